@@ -1,0 +1,114 @@
+"""GA settings shared by the compiled planner and the reference, with their documented defaults."""
+
+from __future__ import annotations
+
+import math
+import numbers
+from dataclasses import asdict, dataclass, fields, replace
+from typing import Any, Dict, Mapping, Optional, Tuple, Union
+
+METHODS = ("proposed", "traditional")
+
+
+@dataclass(frozen=True)
+class Config:
+    """GA settings (the README's table gives the reason for each default).
+
+    population_size: individuals per generation (>= 2).
+    max_generations: generations bred at most.
+    crossover_rate: probability that a selected pair is crossed over (else copied).
+    mutation_rate: per-gene mutation probability.
+    n_waypoints: interior waypoints of a traditional chromosome; most visibility steps of a proposed one.
+    weights: (length, smoothness, infeasibility) weights of Eq. 1; the cost is
+        w0 * length / diagonal + w1 * smoothness / pi + w2 * infeasible_segments (lower is better).
+    time_limit_s: wall-clock limit in seconds, or None. A run it cuts short is not reproducible.
+    stop_tolerance: stop when mean - best <= stop_tolerance * |best| (the paper's criterion).
+    """
+
+    population_size: int = 40
+    max_generations: int = 300
+    crossover_rate: float = 0.9
+    mutation_rate: float = 0.1
+    n_waypoints: int = 10
+    weights: Tuple[float, float, float] = (1.0, 0.05, 10.0)
+    time_limit_s: Optional[float] = None
+    stop_tolerance: float = 1e-3
+
+    def __post_init__(self) -> None:
+        for name in ("population_size", "max_generations", "n_waypoints"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, numbers.Integral):
+                raise TypeError(f"{name}: expected an integer, got {type(v).__name__} {v!r}")
+            if v < 0 or v >= 2**32:
+                raise ValueError(f"{name}: must be in [0, 2**32), got {v}")
+            object.__setattr__(self, name, int(v))
+        if self.population_size < 2:
+            raise ValueError(f"population_size: must be at least 2, got {self.population_size}")
+        for name in ("crossover_rate", "mutation_rate", "stop_tolerance"):
+            v = _real(getattr(self, name), name)
+            object.__setattr__(self, name, v)
+        for name in ("crossover_rate", "mutation_rate"):
+            v = getattr(self, name)
+            if not 0.0 <= v <= 1.0:
+                raise ValueError(f"{name}: must be a probability in [0, 1], got {v}")
+        if self.stop_tolerance < 0.0:
+            raise ValueError(f"stop_tolerance: must be >= 0, got {self.stop_tolerance}")
+        w = self.weights
+        if isinstance(w, (str, bytes)) or not hasattr(w, "__len__") or len(w) != 3:
+            raise ValueError(f"weights: expected 3 numbers (length, smoothness, infeasibility), got {w!r}")
+        ws = tuple(_real(x, f"weights[{i}]") for i, x in enumerate(w))
+        if any(x < 0.0 for x in ws):
+            raise ValueError(f"weights: must be >= 0, got {list(ws)}")
+        object.__setattr__(self, "weights", ws)
+        if self.time_limit_s is not None:
+            t = _real(self.time_limit_s, "time_limit_s")
+            if t <= 0.0:
+                raise ValueError(f"time_limit_s: must be positive, got {t}")
+            object.__setattr__(self, "time_limit_s", t)
+
+    @classmethod
+    def resolve(cls, config: Union["Config", Mapping[str, Any], None] = None, **overrides: Any) -> "Config":
+        """A Config from an optional base (Config or mapping) and keyword overrides.
+        An unknown name raises TypeError."""
+        names = {f.name for f in fields(cls)}
+        base: Dict[str, Any] = {}
+        if isinstance(config, Config):
+            base = asdict(config)
+        elif config is not None:
+            if not isinstance(config, Mapping):
+                raise TypeError(f"config: expected a Config or a mapping, got {type(config).__name__}")
+            base = dict(config)
+        for k in list(base) + list(overrides):
+            if k not in names:
+                raise TypeError(f"unknown config option {k!r}; valid options: {', '.join(sorted(names))}")
+        return replace(cls(), **{**base, **overrides})
+
+    def to_dict(self) -> Dict[str, Any]:
+        d = asdict(self)
+        d["weights"] = list(self.weights)
+        return d
+
+
+def _real(v: Any, name: str) -> float:
+    if isinstance(v, bool) or not isinstance(v, numbers.Real):
+        raise TypeError(f"{name}: expected a number, got {type(v).__name__} {v!r}")
+    x = float(v)
+    if not math.isfinite(x):
+        raise ValueError(f"{name}: must be finite, got {x}")
+    return x
+
+
+def check_method(method: Any) -> str:
+    if not isinstance(method, str):
+        raise TypeError(f"method: expected a string, got {type(method).__name__}")
+    if method not in METHODS:
+        raise ValueError(f"method: unknown method {method!r}; expected one of {', '.join(METHODS)}")
+    return method
+
+
+def check_seed(seed: Any) -> int:
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral):
+        raise TypeError(f"seed: expected an integer, got {type(seed).__name__} {seed!r}")
+    if not 0 <= int(seed) < 2**64:
+        raise ValueError(f"seed: must be in [0, 2**64), got {seed}")
+    return int(seed)

@@ -1,0 +1,36 @@
+"""The pure-Python reference planner: the test oracle, written to read like the paper.
+
+``gapath_rs.reference.plan`` has the signature and result of ``gapath_rs.plan`` and produces the same
+run for the same seed and config. Modules: rng, geometry, environment, metrics (Eq. 3-6), fitness
+(Eq. 1), visibility (Alg. 1, §III.B), operators (§II.A, §III), ga (Alg. 1).
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict
+from typing import TYPE_CHECKING, Any, Mapping, Optional, Union
+
+from ..config import Config
+from ..result import PlanResult
+from . import ga
+
+if TYPE_CHECKING:
+    from ..scenario import Scenario
+
+
+def plan(
+    scenario: "Scenario",
+    method: str = "proposed",
+    seed: int = 0,
+    config: Optional[Union[Config, Mapping[str, Any]]] = None,
+    **overrides: Any,
+) -> PlanResult:
+    """Same as ``gapath_rs.plan``, in pure Python (slow; for tests and reading)."""
+    from ..planner import prepare
+
+    scenario, method, seed, cfg = prepare(scenario, method, seed, config, overrides)
+    env = scenario.reference_environment()
+    env.check_endpoint(scenario.start, "start")
+    env.check_endpoint(scenario.goal, "goal")
+    r = ga.run(env, scenario.start, scenario.goal, method, cfg, seed)
+    return PlanResult.from_run(asdict(r), method, seed, cfg)

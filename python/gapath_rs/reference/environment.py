@@ -1,0 +1,168 @@
+"""The workspace: bounds, obstacles, robot radius (paper Fig. 1), as in ``rust/src/environment.rs``.
+
+The reference scans every obstacle's bounding box where Rust walks a BVH; both broad phases are
+conservative (boxes inflated by radius + tol), so the narrow phase alone decides and the two agree.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import List, Optional, Sequence, Tuple
+
+from .geometry import TOL_REL, Point, Shape
+
+#: Detour vertices sit this far (relative to the diagonal) outside the clearance boundary.
+MARGIN_REL = 1e-6
+#: A blob (obstacles with overlapping boxes) is listed breadth first, up to this many members.
+BLOB_MAX = 128
+
+
+def segment_hits_box(a: Point, b: Point, lo: Point, hi: Point) -> bool:
+    """Slab test: does segment a->b meet the box [lo, hi]?"""
+    t0 = 0.0
+    t1 = 1.0
+    for s, d, l, h in ((a[0], b[0] - a[0], lo[0], hi[0]), (a[1], b[1] - a[1], lo[1], hi[1])):
+        if d == 0.0:
+            if s < l or s > h:
+                return False
+        else:
+            inv = 1.0 / d
+            ta = (l - s) * inv
+            tb = (h - s) * inv
+            if ta > tb:
+                ta, tb = tb, ta
+            t0 = max(t0, ta)
+            t1 = min(t1, tb)
+            if t0 > t1:
+                return False
+    return True
+
+
+def dist2_point_box(p: Point, lo: Point, hi: Point) -> float:
+    dx = max(max(lo[0] - p[0], 0.0), p[0] - hi[0])
+    dy = max(max(lo[1] - p[1], 0.0), p[1] - hi[1])
+    return dx * dx + dy * dy
+
+
+class Environment:
+    """Bounds ``[xmin, ymin, xmax, ymax]``, obstacle shapes and the robot radius (workspace units)."""
+
+    def __init__(self, bounds: Sequence[float], obstacles: List[Shape], radius: float) -> None:
+        self.bounds = tuple(float(v) for v in bounds)
+        x0, y0, x1, y1 = self.bounds
+        if not all(math.isfinite(v) for v in self.bounds):
+            raise ValueError(f"bounds: must be finite, got {list(self.bounds)}")
+        if not (x1 > x0 and y1 > y0):
+            raise ValueError(f"bounds: need xmax > xmin and ymax > ymin, got {list(self.bounds)}")
+        if not (math.isfinite(radius) and radius >= 0.0):
+            raise ValueError(f"robot_radius: must be finite and >= 0, got {radius}")
+        w = x1 - x0
+        h = y1 - y0
+        if 2.0 * radius >= min(w, h):
+            raise ValueError(f"robot_radius: {radius} does not fit in the bounds {list(self.bounds)}")
+        self.obstacles = obstacles
+        self.radius = float(radius)
+        self.diag = math.sqrt(w * w + h * h)
+        self.tol = TOL_REL * self.diag
+        self.boxes = [s.aabb() for s in obstacles]
+        pad = self.radius + self.tol
+        self.fat_boxes = [((lo[0] - pad, lo[1] - pad), (hi[0] + pad, hi[1] + pad)) for lo, hi in self.boxes]
+        e = self.radius + MARGIN_REL * self.diag
+        self.detour_vertices = [[v for v in s.expanded_vertices(e) if self.point_free(v)] for s in obstacles]
+        self.blobs = self.make_blobs()
+
+    def overlapping(self, k: int) -> List[int]:
+        """Obstacles whose inflated boxes overlap obstacle k's, ascending (k included)."""
+        lo, hi = self.fat_boxes[k]
+        return [
+            j
+            for j, (l, h) in enumerate(self.fat_boxes)
+            if lo[0] <= h[0] and l[0] <= hi[0] and lo[1] <= h[1] and l[1] <= hi[1]
+        ]
+
+    def make_blobs(self) -> List[List[int]]:
+        """Each obstacle's blob: breadth first over overlapping boxes, at most BLOB_MAX members."""
+        rings = [self.overlapping(k) for k in range(len(self.obstacles))]
+        blobs = []
+        for k in range(len(self.obstacles)):
+            order = [k]
+            seen = {k}
+            head = 0
+            while head < len(order) and len(order) < BLOB_MAX:
+                u = order[head]
+                head += 1
+                for v in rings[u]:
+                    if v not in seen and len(order) < BLOB_MAX:
+                        seen.add(v)
+                        order.append(v)
+            blobs.append(order)
+        return blobs
+
+    def check_endpoint(self, p: Point, name: str) -> None:
+        """Raise ValueError unless p is finite, in bounds and outside every obstacle."""
+        if not (math.isfinite(p[0]) and math.isfinite(p[1])):
+            raise ValueError(f"{name}: coordinates must be finite, got ({p[0]}, {p[1]})")
+        if not self.in_bounds(p):
+            raise ValueError(
+                f"{name}: ({p[0]}, {p[1]}) is outside the bounds {list(self.bounds)} (robot radius {self.radius})"
+            )
+        for k in range(len(self.obstacles)):
+            if self.obstacle_blocks(k, p, p):
+                raise ValueError(f"{name}: ({p[0]}, {p[1]}) lies inside obstacle {k} (robot radius {self.radius})")
+
+    def in_bounds(self, p: Point) -> bool:
+        m = self.radius - self.tol
+        b = self.bounds
+        return p[0] >= b[0] + m and p[0] <= b[2] - m and p[1] >= b[1] + m and p[1] <= b[3] - m
+
+    def clamp(self, p: Point) -> Point:
+        """Nearest point where the robot fits inside the bounds."""
+        r = self.radius
+        b = self.bounds
+        return (min(max(p[0], b[0] + r), b[2] - r), min(max(p[1], b[1] + r), b[3] - r))
+
+    def obstacle_blocks(self, k: int, a: Point, b: Point) -> bool:
+        return self.obstacles[k].blocks_segment(a, b, self.radius, self.tol)
+
+    def segment_free(self, a: Point, b: Point) -> bool:
+        """Can the robot move along a->b: in bounds and entering no obstacle?"""
+        if not (self.in_bounds(a) and self.in_bounds(b)):
+            return False
+        for k, (lo, hi) in enumerate(self.fat_boxes):
+            if segment_hits_box(a, b, lo, hi) and self.obstacle_blocks(k, a, b):
+                return False
+        return True
+
+    def point_free(self, p: Point) -> bool:
+        return self.segment_free(p, p)
+
+    def blocking_obstacle(self, a: Point, b: Point) -> Optional[int]:
+        """Among the obstacles blocking a->b, the one whose box is nearest a (ties: lowest index)."""
+        best: Optional[Tuple[float, int]] = None
+        for k, (lo, hi) in enumerate(self.fat_boxes):
+            if segment_hits_box(a, b, lo, hi) and self.obstacle_blocks(k, a, b):
+                d = dist2_point_box(a, self.boxes[k][0], self.boxes[k][1])
+                if best is None or d < best[0]:
+                    best = (d, k)
+        return None if best is None else best[1]
+
+    def nearest_obstacle(self, p: Point) -> Optional[int]:
+        """The obstacle whose box is nearest p (ties: lowest index)."""
+        best: Optional[Tuple[float, int]] = None
+        for k, (lo, hi) in enumerate(self.boxes):
+            d = dist2_point_box(p, lo, hi)
+            if best is None or d < best[0]:
+                best = (d, k)
+        return None if best is None else best[1]
+
+    def count_infeasible(self, path: Sequence[Point]) -> int:
+        """Number of segments the robot cannot traverse (the feasibility term of Eq. 1)."""
+        return sum(1 for i in range(len(path) - 1) if not self.segment_free(path[i], path[i + 1]))
+
+    def clearance(self, path: Sequence[Point]) -> float:
+        """Smallest distance between the robot's disc along the path and any obstacle; inf without obstacles."""
+        best = math.inf
+        for i in range(len(path) - 1):
+            for s in self.obstacles:
+                best = min(best, s.distance_to_segment(path[i], path[i + 1]) - self.radius)
+        return best

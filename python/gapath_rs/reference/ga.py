@@ -1,0 +1,153 @@
+"""The generation loop, the stopping rule and the run's statistics (Algorithm 1, steps 5-7)."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import List, Optional, Sequence, Tuple
+
+from . import rng
+from .environment import Environment
+from .fitness import cost
+from .geometry import Point
+from .metrics import path_length, smoothness
+from .operators import (
+    middle_crossover,
+    obstacle_avoidance,
+    position_update,
+    random_chromosome,
+    rank_select,
+    repair_genes,
+    shortest_path_mutation,
+    uniform_mutation,
+    visibility_chromosome,
+)
+
+ELITE = 2
+
+
+@dataclass
+class Individual:
+    path: List[Point]
+    cost: float
+
+
+@dataclass
+class RunResult:
+    path: List[Point]
+    cost: float
+    length: float
+    smoothness: float
+    infeasible_segments: int
+    clearance: float
+    generations: int
+    mutations: int
+    best_history: List[float] = field(default_factory=list)
+    mean_history: List[float] = field(default_factory=list)
+    elapsed_s: float = 0.0
+    status: str = ""
+
+
+def rank_order(pop: Sequence[Individual]) -> List[int]:
+    """Best first: by cost, then by index."""
+    return sorted(range(len(pop)), key=lambda i: (pop[i].cost, i))
+
+
+def mean_cost(pop: Sequence[Individual]) -> float:
+    s = 0.0
+    for ind in pop:
+        s += ind.cost
+    return s / float(len(pop))
+
+
+def initial_population(env, start, goal, method: str, cfg, seed: int) -> List[Individual]:
+    pop = []
+    for i in range(cfg.population_size):
+        s = rng.Stream(seed, 0, i, rng.INIT)
+        if method == "traditional":
+            path = random_chromosome(env, start, goal, cfg.n_waypoints, s)
+        else:
+            path = visibility_chromosome(env, start, goal, cfg.n_waypoints, s)
+        pop.append(Individual(path, cost(env, cfg.weights, path)))
+    return pop
+
+
+def breed_pair(env, pop, order, method: str, cfg, seed: int, gen: int, k: int, one_child: bool) -> Tuple[List[Individual], int]:
+    """Pair k of generation gen: selection, middle crossover, then the method's operators per child."""
+    s = rng.Stream(seed, gen, k, rng.BREED)
+    p1 = pop[rank_select(order, s)].path
+    p2 = pop[rank_select(order, s)].path
+    if s.uniform() < cfg.crossover_rate:
+        c1, c2 = middle_crossover(p1, p2)
+    else:
+        c1, c2 = list(p1), list(p2)
+    children = []
+    mutations = 0
+    for path in [c1, c2][: 1 if one_child else 2]:
+        if method == "traditional":
+            mutations += uniform_mutation(env, path, cfg.mutation_rate, s)
+            c = cost(env, cfg.weights, path)
+        else:
+            repair_genes(env, path, s)
+            obstacle_avoidance(env, path)
+            c = cost(env, cfg.weights, path)
+            c, m = shortest_path_mutation(env, cfg.weights, path, c, cfg.mutation_rate, s)
+            mutations += m
+            c = position_update(env, cfg.weights, path, c, s)
+        children.append(Individual(path, c))
+    return children, mutations
+
+
+def run(env: Environment, start: Point, goal: Point, method: str, cfg, seed: int) -> RunResult:
+    """The GA from start to goal; ``cfg`` must be validated."""
+    t0 = time.perf_counter()
+    n = cfg.population_size
+    elite = min(ELITE, n - 1)
+    pop = initial_population(env, start, goal, method, cfg, seed)
+    best_history: List[float] = []
+    mean_history: List[float] = []
+    mutations = 0
+    gen = 0
+    while True:
+        order = rank_order(pop)
+        best = pop[order[0]].cost
+        mean = mean_cost(pop)
+        best_history.append(best)
+        mean_history.append(mean)
+        # "A solution is found when the best fitness meets the average": only a feasible best is one.
+        if mean - best <= cfg.stop_tolerance * abs(best) and env.count_infeasible(pop[order[0]].path) == 0:
+            status = "converged"
+            break
+        if gen >= cfg.max_generations:
+            status = "max_generations"
+            break
+        if cfg.time_limit_s is not None and time.perf_counter() - t0 >= cfg.time_limit_s:
+            status = "time_limit"
+            break
+        gen += 1
+        n_children = n - elite
+        n_pairs = (n_children + 1) // 2
+        nxt = [Individual(list(pop[i].path), pop[i].cost) for i in order[:elite]]
+        for k in range(n_pairs):
+            children, m = breed_pair(env, pop, order, method, cfg, seed, gen, k, 2 * k + 1 == n_children)
+            mutations += m
+            nxt.extend(children)
+        pop = nxt
+    best_ind = pop[order[0]]
+    infeasible = env.count_infeasible(best_ind.path)
+    if infeasible > 0:
+        status = "no_feasible_path"
+    return RunResult(
+        path=best_ind.path,
+        cost=best_ind.cost,
+        length=path_length(best_ind.path),
+        smoothness=smoothness(best_ind.path),
+        infeasible_segments=infeasible,
+        clearance=env.clearance(best_ind.path),
+        generations=gen,
+        mutations=mutations,
+        best_history=best_history,
+        mean_history=mean_history,
+        elapsed_s=time.perf_counter() - t0,
+        status=status,
+    )

@@ -1,0 +1,365 @@
+"""Shapes and the segment-versus-shape predicates (paper §II.B), as in ``rust/src/geometry.rs``.
+
+The tolerance policy for grazing contacts, the same in both implementations:
+
+* point robot (radius 0): a segment is blocked when some point of it lies deeper than ``tol`` inside
+  a shape (its distance to the shape's boundary exceeds ``tol``);
+* robot radius ``r > 0``: blocked when the segment's distance to the shape is below ``r - tol``.
+
+``tol`` is ``TOL_REL`` times the workspace diagonal. Points are ``(x, y)`` tuples.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import List, Optional, Sequence, Tuple
+
+Point = Tuple[float, float]
+
+#: Grazing tolerance, relative to the workspace diagonal.
+TOL_REL = 1e-9
+
+# Unit directions every 22.5 degrees, written out so Rust and Python place circle vertices alike.
+DIR16 = [
+    (1.0, 0.0),
+    (0.9238795325112867, 0.3826834323650898),
+    (0.7071067811865476, 0.7071067811865476),
+    (0.3826834323650898, 0.9238795325112867),
+    (0.0, 1.0),
+    (-0.3826834323650898, 0.9238795325112867),
+    (-0.7071067811865476, 0.7071067811865476),
+    (-0.9238795325112867, 0.3826834323650898),
+    (-1.0, 0.0),
+    (-0.9238795325112867, -0.3826834323650898),
+    (-0.7071067811865476, -0.7071067811865476),
+    (-0.3826834323650898, -0.9238795325112867),
+    (0.0, -1.0),
+    (0.3826834323650898, -0.9238795325112867),
+    (0.7071067811865476, -0.7071067811865476),
+    (0.9238795325112867, -0.3826834323650898),
+]
+#: 1 / cos(11.25 degrees): circumradius of the 16-gon whose apothem is 1.
+SEC16 = 1.0195911582083184
+
+
+def dist(a: Point, b: Point) -> float:
+    """Euclidean distance (Eq. 4)."""
+    dx = b[0] - a[0]
+    dy = b[1] - a[1]
+    return math.sqrt(dx * dx + dy * dy)
+
+
+def orient(a: Point, b: Point, c: Point) -> float:
+    """Twice the signed area of (a, b, c): positive when c is left of a->b."""
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+
+def closest_param(p: Point, a: Point, b: Point) -> float:
+    """Parameter in [0, 1] of the point of a->b closest to p (0 for a degenerate segment)."""
+    dx = b[0] - a[0]
+    dy = b[1] - a[1]
+    l2 = dx * dx + dy * dy
+    if l2 > 0.0:
+        t = ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2
+        return min(max(t, 0.0), 1.0)
+    return 0.0
+
+
+def dist_point_segment(p: Point, a: Point, b: Point) -> float:
+    t = closest_param(p, a, b)
+    q = (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]))
+    return dist(p, q)
+
+
+def segments_cross(a: Point, b: Point, c: Point, d: Point) -> bool:
+    """True when a->b and c->d cross at a point interior to both."""
+    o1 = orient(a, b, c)
+    o2 = orient(a, b, d)
+    o3 = orient(c, d, a)
+    o4 = orient(c, d, b)
+    return ((o1 > 0.0 and o2 < 0.0) or (o1 < 0.0 and o2 > 0.0)) and (
+        (o3 > 0.0 and o4 < 0.0) or (o3 < 0.0 and o4 > 0.0)
+    )
+
+
+def dist_segment_segment(a: Point, b: Point, c: Point, d: Point) -> float:
+    if segments_cross(a, b, c, d):
+        return 0.0
+    return min(
+        min(min(dist_point_segment(a, c, d), dist_point_segment(b, c, d)), dist_point_segment(c, a, b)),
+        dist_point_segment(d, a, b),
+    )
+
+
+def point_in_polygon(p: Point, pts: Sequence[Point]) -> bool:
+    """Even-odd test."""
+    inside = False
+    j = len(pts) - 1
+    for i in range(len(pts)):
+        pi = pts[i]
+        pj = pts[j]
+        if (pi[1] > p[1]) != (pj[1] > p[1]):
+            xint = (pj[0] - pi[0]) * (p[1] - pi[1]) / (pj[1] - pi[1]) + pi[0]
+            if p[0] < xint:
+                inside = not inside
+        j = i
+    return inside
+
+
+def dist_point_boundary(p: Point, pts: Sequence[Point]) -> float:
+    best = math.inf
+    j = len(pts) - 1
+    for i in range(len(pts)):
+        best = min(best, dist_point_segment(p, pts[j], pts[i]))
+        j = i
+    return best
+
+
+def dist_segment_polygon(a: Point, b: Point, pts: Sequence[Point]) -> float:
+    """Distance from a->b to the closed polygon region (0 when they meet)."""
+    if point_in_polygon(a, pts):
+        return 0.0
+    best = math.inf
+    j = len(pts) - 1
+    for i in range(len(pts)):
+        best = min(best, dist_segment_segment(a, b, pts[j], pts[i]))
+        j = i
+    return best
+
+
+def segment_enters_halfplanes(a: Point, b: Point, normals, offsets, depth: float) -> bool:
+    """Cyrus-Beck: is there a point of a->b with n.x - off < -depth for every half-plane?"""
+    lo = 0.0
+    hi = 1.0
+    for n, off in zip(normals, offsets):
+        fa = n[0] * a[0] + n[1] * a[1] - off + depth
+        fb = n[0] * b[0] + n[1] * b[1] - off + depth
+        if fa < 0.0 and fb < 0.0:
+            continue
+        if fa >= 0.0 and fb >= 0.0:
+            return False
+        t = fa / (fa - fb)
+        if fa >= 0.0:
+            lo = max(lo, t)
+        else:
+            hi = min(hi, t)
+        if lo >= hi:
+            return False
+    return lo < hi
+
+
+def segment_enters_simple(a: Point, b: Point, pts: Sequence[Point], depth: float) -> bool:
+    """Is some point of a->b inside the simple polygon deeper than ``depth``?
+
+    The segment is cut where vertices touch it; each open piece is wholly inside or outside unless it
+    properly crosses an edge, so one midpoint per piece decides.
+    """
+    dx = b[0] - a[0]
+    dy = b[1] - a[1]
+    l2 = dx * dx + dy * dy
+    ln = math.sqrt(l2)
+    ts = [0.0, 1.0]
+    j = len(pts) - 1
+    for i in range(len(pts)):
+        p = pts[j]
+        q = pts[i]
+        j = i
+        if l2 > 0.0:
+            le = dist(p, q)
+            s1 = orient(p, q, a) / le
+            s2 = orient(p, q, b) / le
+            s3 = orient(a, b, p) / ln
+            s4 = orient(a, b, q) / ln
+            if ((s1 > depth and s2 < -depth) or (s1 < -depth and s2 > depth)) and (
+                (s3 > depth and s4 < -depth) or (s3 < -depth and s4 > depth)
+            ):
+                return True
+            t = closest_param(p, a, b)
+            c = (a[0] + t * dx, a[1] + t * dy)
+            if dist(c, p) <= depth:
+                ts.append(t)
+    ts.sort()
+    for k in range(1, len(ts)):
+        t0, t1 = ts[k - 1], ts[k]
+        if t1 > t0 or l2 == 0.0:
+            tm = 0.5 * (t0 + t1)
+            m = (a[0] + tm * dx, a[1] + tm * dy)
+            if point_in_polygon(m, pts) and dist_point_boundary(m, pts) > depth:
+                return True
+        if l2 == 0.0:
+            break
+    return False
+
+
+def signed_area2(pts: Sequence[Point]) -> float:
+    s = 0.0
+    for i in range(len(pts)):
+        p = pts[i]
+        q = pts[(i + 1) % len(pts)]
+        s += p[0] * q[1] - q[0] * p[1]
+    return s
+
+
+class Shape:
+    """An obstacle: a closed set. Subclasses: Rect, Circle, Convex, Simple."""
+
+    def aabb(self) -> Tuple[Point, Point]:
+        raise NotImplementedError
+
+    def blocks_segment(self, a: Point, b: Point, r: float, tol: float) -> bool:
+        raise NotImplementedError
+
+    def distance_to_segment(self, a: Point, b: Point) -> float:
+        raise NotImplementedError
+
+    def expanded_vertices(self, e: float) -> List[Point]:
+        raise NotImplementedError
+
+
+class Rect(Shape):
+    """Axis-aligned rectangle [min, max]."""
+
+    NORMALS = ((-1.0, 0.0), (1.0, 0.0), (0.0, -1.0), (0.0, 1.0))
+
+    def __init__(self, lo: Point, hi: Point) -> None:
+        self.lo = lo
+        self.hi = hi
+        self.offsets = (-lo[0], hi[0], -lo[1], hi[1])
+        self.corners = [lo, (hi[0], lo[1]), hi, (lo[0], hi[1])]
+
+    def aabb(self):
+        return self.lo, self.hi
+
+    def blocks_segment(self, a, b, r, tol):
+        if r > 0.0:
+            return self.distance_to_segment(a, b) < r - tol
+        return segment_enters_halfplanes(a, b, self.NORMALS, self.offsets, tol)
+
+    def distance_to_segment(self, a, b):
+        return dist_segment_polygon(a, b, self.corners)
+
+    def expanded_vertices(self, e):
+        lo, hi = self.lo, self.hi
+        return [(lo[0] - e, lo[1] - e), (hi[0] + e, lo[1] - e), (hi[0] + e, hi[1] + e), (lo[0] - e, hi[1] + e)]
+
+
+class Circle(Shape):
+    """Disc."""
+
+    def __init__(self, center: Point, radius: float) -> None:
+        self.center = center
+        self.radius = radius
+
+    def aabb(self):
+        c, r = self.center, self.radius
+        return (c[0] - r, c[1] - r), (c[0] + r, c[1] + r)
+
+    def blocks_segment(self, a, b, r, tol):
+        if r > 0.0:
+            return self.distance_to_segment(a, b) < r - tol
+        return dist_point_segment(self.center, a, b) < self.radius - tol
+
+    def distance_to_segment(self, a, b):
+        return max(dist_point_segment(self.center, a, b) - self.radius, 0.0)
+
+    def expanded_vertices(self, e):
+        rr = (self.radius + e) * SEC16
+        c = self.center
+        return [(c[0] + rr * dc, c[1] + rr * ds) for dc, ds in DIR16]
+
+
+class _Polygon(Shape):
+    def __init__(self, pts: List[Point]) -> None:
+        self.pts = pts
+
+    def aabb(self):
+        xs = [p[0] for p in self.pts]
+        ys = [p[1] for p in self.pts]
+        return (min(xs), min(ys)), (max(xs), max(ys))
+
+    def distance_to_segment(self, a, b):
+        return dist_segment_polygon(a, b, self.pts)
+
+    def expanded_vertices(self, e):
+        pts = self.pts
+        n = len(pts)
+        out = []
+        for i in range(n):
+            p = pts[(i + n - 1) % n]
+            v = pts[i]
+            q = pts[(i + 1) % n]
+            if orient(p, v, q) <= 0.0:
+                continue  # reflex or flat corners never carry a shortest path
+            l1 = dist(p, v)
+            l2 = dist(v, q)
+            n1 = ((v[1] - p[1]) / l1, -(v[0] - p[0]) / l1)
+            n2 = ((q[1] - v[1]) / l2, -(q[0] - v[0]) / l2)
+            k = e / max(1.0 + n1[0] * n2[0] + n1[1] * n2[1], 0.1)
+            out.append((v[0] + k * (n1[0] + n2[0]), v[1] + k * (n1[1] + n2[1])))
+        return out
+
+
+class Convex(_Polygon):
+    """Convex polygon, counter-clockwise, with outward unit normals and offsets (n.x <= off inside)."""
+
+    def __init__(self, pts: List[Point]) -> None:
+        super().__init__(pts)
+        n = len(pts)
+        self.normals = []
+        self.offsets = []
+        for i in range(n):
+            p = pts[i]
+            q = pts[(i + 1) % n]
+            le = dist(p, q)
+            nrm = ((q[1] - p[1]) / le, -(q[0] - p[0]) / le)
+            self.offsets.append(nrm[0] * p[0] + nrm[1] * p[1])
+            self.normals.append(nrm)
+
+    def blocks_segment(self, a, b, r, tol):
+        if r > 0.0:
+            return self.distance_to_segment(a, b) < r - tol
+        return segment_enters_halfplanes(a, b, self.normals, self.offsets, tol)
+
+
+class Simple(_Polygon):
+    """Simple (possibly non-convex) polygon, counter-clockwise."""
+
+    def blocks_segment(self, a, b, r, tol):
+        if r > 0.0:
+            return self.distance_to_segment(a, b) < r - tol
+        return segment_enters_simple(a, b, self.pts, tol)
+
+
+def polygon_problem(points: Sequence[Point]) -> Optional[str]:
+    """What is wrong with a polygon's points (fewer than 3, repeated, self-intersecting, flat), or None."""
+    n = len(points)
+    if n < 3:
+        return f"needs at least 3 points, got {n}"
+    for i in range(n):
+        if points[i] == points[(i + 1) % n]:
+            return f"point {i} is repeated by the next point"
+    for i in range(n):
+        for j in range(i + 1, n):
+            if j == i + 1 or (i == 0 and j == n - 1):
+                continue
+            a, b = points[i], points[(i + 1) % n]
+            c, d = points[j], points[(j + 1) % n]
+            if segments_cross(a, b, c, d) or dist_segment_segment(a, b, c, d) == 0.0:
+                return f"self-intersecting (edges {i} and {j} meet)"
+    if signed_area2(points) == 0.0:
+        return "zero area"
+    return None
+
+
+def polygon(points: Sequence[Point]) -> Shape:
+    """A validated polygon shape: stored counter-clockwise; convex ones get half-planes."""
+    problem = polygon_problem(points)
+    if problem is not None:
+        raise ValueError(f"polygon: {problem}")
+    pts = [(float(x), float(y)) for x, y in points]
+    if signed_area2(pts) < 0.0:
+        pts.reverse()
+    n = len(pts)
+    if all(orient(pts[i], pts[(i + 1) % n], pts[(i + 2) % n]) >= 0.0 for i in range(n)):
+        return Convex(pts)
+    return Simple(pts)

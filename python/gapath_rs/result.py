@@ -1,0 +1,91 @@
+"""The result of a plan, the same for the compiled planner and the reference."""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from typing import Any, Dict, Mapping
+
+import numpy as np
+
+from .config import Config
+
+
+@dataclass
+class PlanResult:
+    """One run's outcome.
+
+    path: float64 array (n, 2), start first, goal last (workspace units).
+    length: path length (workspace units). smoothness: mean turning angle at the interior waypoints
+    (radians; 0 for a straight path). feasible: no segment enters an obstacle or leaves the bounds.
+    infeasible_segments: how many do. clearance: smallest distance between the robot's disc and an
+    obstacle along the path (inf without obstacles). cost: Eq. 1, lower is better.
+    generations: generations bred (the initial population is generation 0). mutations: mutations
+    applied. best_history, mean_history: best and mean cost of generations 0..generations.
+    elapsed_s: wall-clock seconds. status: why the run stopped, one of 'converged' (best met the
+    mean), 'max_generations', 'time_limit', or 'no_feasible_path' (it ended without a feasible path).
+    """
+
+    path: np.ndarray
+    length: float
+    smoothness: float
+    feasible: bool
+    infeasible_segments: int
+    clearance: float
+    cost: float
+    generations: int
+    mutations: int
+    best_history: np.ndarray
+    mean_history: np.ndarray
+    elapsed_s: float
+    method: str
+    seed: int
+    status: str
+    config: Config
+
+    @classmethod
+    def from_run(cls, r: Mapping[str, Any], method: str, seed: int, config: Config) -> "PlanResult":
+        path = np.asarray(r["path"], dtype=np.float64).reshape(-1, 2)
+        return cls(
+            path=path,
+            length=float(r["length"]),
+            smoothness=float(r["smoothness"]),
+            feasible=int(r["infeasible_segments"]) == 0,
+            infeasible_segments=int(r["infeasible_segments"]),
+            clearance=float(r["clearance"]),
+            cost=float(r["cost"]),
+            generations=int(r["generations"]),
+            mutations=int(r["mutations"]),
+            best_history=np.asarray(r["best_history"], dtype=np.float64),
+            mean_history=np.asarray(r["mean_history"], dtype=np.float64),
+            elapsed_s=float(r["elapsed_s"]),
+            method=method,
+            seed=seed,
+            status=str(r["status"]),
+            config=config,
+        )
+
+    def to_dict(self) -> Dict[str, Any]:
+        """A JSON-ready dict (inf clearance becomes null)."""
+        return {
+            "method": self.method,
+            "seed": self.seed,
+            "status": self.status,
+            "feasible": self.feasible,
+            "infeasible_segments": self.infeasible_segments,
+            "length": self.length,
+            "smoothness": self.smoothness,
+            "clearance": self.clearance if math.isfinite(self.clearance) else None,
+            "cost": self.cost,
+            "generations": self.generations,
+            "mutations": self.mutations,
+            "elapsed_s": self.elapsed_s,
+            "path": self.path.tolist(),
+            "best_history": self.best_history.tolist(),
+            "mean_history": self.mean_history.tolist(),
+            "config": self.config.to_dict(),
+        }
+
+    def to_json(self) -> str:
+        return json.dumps(self.to_dict())

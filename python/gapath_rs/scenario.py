@@ -1,0 +1,271 @@
+"""Scenarios: bounds, start, goal, obstacles and robot radius; the JSON format of FORMAT.md.
+
+All lengths are workspace units (the paper's pixels). Every field is checked when a Scenario is
+built; errors name the field. The values given are copied, never modified.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import numbers
+import os
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+
+from .reference.geometry import polygon_problem
+
+Point = Tuple[float, float]
+
+
+def _number(value: Any, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{where}: expected a number, got {type(value).__name__} {value!r}")
+    x = float(value)
+    if not math.isfinite(x):
+        raise ValueError(f"{where}: must be finite, got {x}")
+    return x
+
+
+def _point(value: Any, where: str) -> Point:
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__"):
+        raise TypeError(f"{where}: expected [x, y], got {value!r}")
+    if len(value) != 2:
+        raise ValueError(f"{where}: expected 2 coordinates [x, y], got {len(value)}")
+    return (_number(value[0], f"{where}[0]"), _number(value[1], f"{where}[1]"))
+
+
+@dataclass(frozen=True)
+class Rect:
+    """Axis-aligned rectangle from ``min`` (lower-left) to ``max`` (upper-right) corner."""
+
+    min: Point
+    max: Point
+
+    def __post_init__(self) -> None:
+        lo = _point(self.min, "min")
+        hi = _point(self.max, "max")
+        if not (hi[0] > lo[0] and hi[1] > lo[1]):
+            raise ValueError(f"rect: max {list(hi)} must exceed min {list(lo)} in x and y (non-positive size)")
+        object.__setattr__(self, "min", lo)
+        object.__setattr__(self, "max", hi)
+
+    def to_dict(self) -> Dict[str, Any]:
+        return {"type": "rect", "min": list(self.min), "max": list(self.max)}
+
+    def core_values(self) -> Tuple[str, List[float]]:
+        return "rect", [self.min[0], self.min[1], self.max[0], self.max[1]]
+
+
+@dataclass(frozen=True)
+class Circle:
+    """Disc of ``radius`` around ``center``."""
+
+    center: Point
+    radius: float
+
+    def __post_init__(self) -> None:
+        c = _point(self.center, "center")
+        r = _number(self.radius, "radius")
+        if r <= 0.0:
+            raise ValueError(f"radius: must be positive, got {r}")
+        object.__setattr__(self, "center", c)
+        object.__setattr__(self, "radius", r)
+
+    def to_dict(self) -> Dict[str, Any]:
+        return {"type": "circle", "center": list(self.center), "radius": self.radius}
+
+    def core_values(self) -> Tuple[str, List[float]]:
+        return "circle", [self.center[0], self.center[1], self.radius]
+
+
+@dataclass(frozen=True)
+class Polygon:
+    """Simple polygon (convex or not), its points in either orientation, not repeated at the end."""
+
+    points: Tuple[Point, ...]
+
+    def __post_init__(self) -> None:
+        if isinstance(self.points, (str, bytes)) or not hasattr(self.points, "__len__"):
+            raise TypeError(f"points: expected a list of [x, y], got {self.points!r}")
+        pts = tuple(_point(p, f"points[{i}]") for i, p in enumerate(self.points))
+        problem = polygon_problem(pts)
+        if problem is not None:
+            raise ValueError(f"polygon: {problem}")
+        object.__setattr__(self, "points", pts)
+
+    def to_dict(self) -> Dict[str, Any]:
+        return {"type": "polygon", "points": [list(p) for p in self.points]}
+
+    def core_values(self) -> Tuple[str, List[float]]:
+        return "polygon", [v for p in self.points for v in p]
+
+
+Obstacle = Union[Rect, Circle, Polygon]
+
+
+def obstacle_from_dict(d: Any, where: str) -> Obstacle:
+    """An obstacle from its JSON object; errors name ``where`` and the field."""
+    if not isinstance(d, Mapping):
+        raise TypeError(f"{where}: expected an object, got {d!r}")
+    kind = d.get("type")
+    keys = {"rect": ("min", "max"), "circle": ("center", "radius"), "polygon": ("points",)}
+    if kind not in keys:
+        raise ValueError(f"{where}.type: unknown obstacle type {kind!r}; expected 'rect', 'circle' or 'polygon'")
+    extra = set(d) - set(keys[kind]) - {"type"}
+    allowed_extra = {"velocity", "appears_at", "disappears_at", "name", "id"}
+    if extra - allowed_extra:
+        raise ValueError(f"{where}: unknown field(s) {sorted(extra - allowed_extra)} for a {kind}")
+    for k in keys[kind]:
+        if k not in d:
+            raise ValueError(f"{where}.{k}: missing")
+    try:
+        if kind == "rect":
+            return Rect(d["min"], d["max"])
+        if kind == "circle":
+            return Circle(d["center"], d["radius"])
+        return Polygon(d["points"])
+    except (TypeError, ValueError) as e:
+        raise type(e)(f"{where}.{e}") from None
+
+
+@dataclass
+class Scenario:
+    """A planning problem. ``bounds`` is [xmin, ymin, xmax, ymax]; ``start``/``goal`` are the robot's
+    centre; ``robot_radius`` (>= 0) the clearance every path keeps; ``reference`` the optional exact
+    shortest path of FORMAT.md (``shortest_length``, ``shortest_path``, ``solver``)."""
+
+    bounds: Tuple[float, float, float, float]
+    start: Point
+    goal: Point
+    obstacles: Tuple[Obstacle, ...] = ()
+    robot_radius: float = 0.0
+    name: str = ""
+    reference: Optional[Dict[str, Any]] = None
+    _core_env: Any = field(default=None, init=False, repr=False, compare=False)
+    _ref_env: Any = field(default=None, init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        b = self.bounds
+        if isinstance(b, (str, bytes)) or not hasattr(b, "__len__") or len(b) != 4:
+            raise ValueError(f"bounds: expected [xmin, ymin, xmax, ymax], got {b!r}")
+        bounds = tuple(_number(v, f"bounds[{i}]") for i, v in enumerate(b))
+        if not (bounds[2] > bounds[0] and bounds[3] > bounds[1]):
+            raise ValueError(f"bounds: need xmax > xmin and ymax > ymin, got {list(bounds)}")
+        self.bounds = bounds  # type: ignore[assignment]
+        self.start = _point(self.start, "start")
+        self.goal = _point(self.goal, "goal")
+        self.robot_radius = _number(self.robot_radius, "robot_radius")
+        if self.robot_radius < 0.0:
+            raise ValueError(f"robot_radius: must be >= 0, got {self.robot_radius}")
+        obs = []
+        for i, o in enumerate(self.obstacles):
+            if isinstance(o, (Rect, Circle, Polygon)):
+                obs.append(o)
+            else:
+                obs.append(obstacle_from_dict(o, f"obstacles[{i}]"))
+        self.obstacles = tuple(obs)
+        for name in ("start", "goal"):
+            p = getattr(self, name)
+            r = self.robot_radius
+            if not (bounds[0] + r <= p[0] <= bounds[2] - r and bounds[1] + r <= p[1] <= bounds[3] - r):
+                raise ValueError(f"{name}: {list(p)} is outside the bounds {list(bounds)} (robot radius {r})")
+        if self.reference is not None and not isinstance(self.reference, Mapping):
+            raise TypeError(f"reference: expected an object, got {self.reference!r}")
+        if self.reference is not None:
+            self.reference = dict(self.reference)
+
+    @property
+    def shortest_length(self) -> Optional[float]:
+        """The exact shortest path length of the scenario's reference, if it has one (workspace units)."""
+        if self.reference and "shortest_length" in self.reference:
+            return float(self.reference["shortest_length"])
+        return None
+
+    @classmethod
+    def from_dict(cls, d: Any, source: str = "<scenario>") -> "Scenario":
+        """A Scenario from the JSON object of FORMAT.md; errors start with ``source``."""
+        try:
+            if not isinstance(d, Mapping):
+                raise ValueError(f"expected a JSON object, got {type(d).__name__}")
+            for key in ("bounds", "start", "goal"):
+                if key not in d:
+                    raise ValueError(f"{key}: missing")
+            obstacles = d.get("obstacles", [])
+            if not isinstance(obstacles, list):
+                raise ValueError(f"obstacles: expected a list, got {obstacles!r}")
+            obs = [obstacle_from_dict(o, f"obstacles[{i}]") for i, o in enumerate(obstacles)]
+            return cls(
+                bounds=d["bounds"],
+                start=d["start"],
+                goal=d["goal"],
+                obstacles=tuple(obs),
+                robot_radius=d.get("robot_radius", 0.0),
+                name=str(d.get("name", "")),
+                reference=d.get("reference"),
+            )
+        except (TypeError, ValueError) as e:
+            raise ValueError(f"{source}: {e}") from None
+
+    def to_dict(self) -> Dict[str, Any]:
+        d: Dict[str, Any] = {
+            "name": self.name,
+            "bounds": list(self.bounds),
+            "start": list(self.start),
+            "goal": list(self.goal),
+            "robot_radius": self.robot_radius,
+            "obstacles": [o.to_dict() for o in self.obstacles],
+        }
+        if self.reference is not None:
+            d["reference"] = self.reference
+        return d
+
+    def save(self, path: Union[str, os.PathLike]) -> None:
+        """Write the scenario as JSON (FORMAT.md)."""
+        with open(path, "w", encoding="utf-8") as f:
+            json.dump(self.to_dict(), f, indent=1)
+            f.write("\n")
+
+    def core_environment(self) -> Any:
+        """The compiled environment (built once, cached)."""
+        if self._core_env is None:
+            from . import _core
+
+            obs = [o.core_values() for o in self.obstacles]
+            self._core_env = _core.Environment(list(self.bounds), obs, self.robot_radius)
+        return self._core_env
+
+    def reference_environment(self) -> Any:
+        """The pure-Python environment of the reference planner (built once, cached)."""
+        if self._ref_env is None:
+            from .reference import geometry as g
+            from .reference.environment import Environment
+
+            shapes: List[g.Shape] = []
+            for o in self.obstacles:
+                if isinstance(o, Rect):
+                    shapes.append(g.Rect(o.min, o.max))
+                elif isinstance(o, Circle):
+                    shapes.append(g.Circle(o.center, o.radius))
+                else:
+                    shapes.append(g.polygon(o.points))
+            self._ref_env = Environment(self.bounds, shapes, self.robot_radius)
+        return self._ref_env
+
+
+def load_scenario(path: Union[str, os.PathLike]) -> Scenario:
+    """Read a scenario JSON file (FORMAT.md). Raises ValueError naming the file and the field."""
+    p = os.fspath(path)
+    try:
+        with open(p, encoding="utf-8") as f:
+            text = f.read()
+    except OSError as e:
+        raise ValueError(f"{p}: cannot read: {e.strerror or e}") from None
+    try:
+        d = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise ValueError(f"{p}: malformed JSON at line {e.lineno}, column {e.colno}: {e.msg}") from None
+    sc = Scenario.from_dict(d, source=p)
+    if not sc.name:
+        sc.name = os.path.splitext(os.path.basename(p))[0]
+    return sc

@@ -1,0 +1,90 @@
+//! The GA's settings, with the defaults documented in the README.
+
+/// Which GA: the paper's baseline or its proposed method.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// Random chromosomes, rank selection, middle crossover, uniform mutation; infeasibility only penalised.
+    Traditional,
+    /// Adds the visibility-based initial population, gene repair, shortest-path point mutation, the
+    /// position update of Eq. 7–8 and obstacle-avoidance repair (paper §III).
+    Proposed,
+}
+
+impl Method {
+    pub fn parse(name: &str) -> Result<Method, String> {
+        match name {
+            "traditional" => Ok(Method::Traditional),
+            "proposed" => Ok(Method::Proposed),
+            other => Err(format!("method: unknown method {other:?}; expected 'proposed' or 'traditional'")),
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Traditional => "traditional",
+            Method::Proposed => "proposed",
+        }
+    }
+}
+
+/// GA settings. Rates are probabilities; lengths are in workspace units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Config {
+    /// Individuals per generation (at least 2).
+    pub population_size: usize,
+    /// Generations bred at most.
+    pub max_generations: usize,
+    /// Probability that a selected pair is crossed over (else copied).
+    pub crossover_rate: f64,
+    /// Per-gene mutation probability.
+    pub mutation_rate: f64,
+    /// Interior waypoints of a traditional chromosome; the most visibility steps of a proposed one.
+    pub n_waypoints: usize,
+    /// Weights of normalised length, normalised smoothness and infeasible segments (Eq. 1).
+    pub weights: [f64; 3],
+    /// Wall-clock limit in seconds (`None`: no limit). A run cut by it is not reproducible.
+    pub time_limit_s: Option<f64>,
+    /// Stop when mean − best ≤ stop_tolerance · |best| (the paper's "best meets average").
+    pub stop_tolerance: f64,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config {
+            population_size: 40,
+            max_generations: 300,
+            crossover_rate: 0.9,
+            mutation_rate: 0.1,
+            n_waypoints: 10,
+            weights: [1.0, 0.05, 10.0],
+            time_limit_s: None,
+            stop_tolerance: 1e-3,
+        }
+    }
+}
+
+impl Config {
+    /// Checks every field; the error names the field.
+    pub fn validate(&self) -> Result<(), String> {
+        if self.population_size < 2 {
+            return Err(format!("population_size: must be at least 2, got {}", self.population_size));
+        }
+        for (name, v) in [("crossover_rate", self.crossover_rate), ("mutation_rate", self.mutation_rate)] {
+            if !(0.0..=1.0).contains(&v) {
+                return Err(format!("{name}: must be a probability in [0, 1], got {v}"));
+            }
+        }
+        if self.weights.iter().any(|w| !(w.is_finite() && *w >= 0.0)) {
+            return Err(format!("weights: must be finite and >= 0, got {:?}", self.weights));
+        }
+        if let Some(t) = self.time_limit_s {
+            if !(t > 0.0) || t.is_nan() {
+                return Err(format!("time_limit_s: must be positive, got {t}"));
+            }
+        }
+        if !(self.stop_tolerance.is_finite() && self.stop_tolerance >= 0.0) {
+            return Err(format!("stop_tolerance: must be finite and >= 0, got {}", self.stop_tolerance));
+        }
+        Ok(())
+    }
+}

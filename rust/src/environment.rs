@@ -1,0 +1,446 @@
+//! The workspace: bounds, obstacles and robot radius, built once per plan (paper Fig. 1).
+//!
+//! Collision queries go through a parry `Bvh` over the obstacles' bounding boxes (inflated by the robot
+//! radius and the tolerance, so the broad phase never drops a blocking obstacle), then through the
+//! closed-form narrow phase of [`crate::geometry`]. Clearances are measured with parry's distance queries.
+
+use std::cell::RefCell;
+
+use parry2d_f64::bounding_volume::Aabb;
+use parry2d_f64::math::{Pose2, Vector};
+use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy};
+use parry2d_f64::query;
+use parry2d_f64::shape::{Ball, ConvexPolygon, Cuboid, Segment, SharedShape};
+
+use crate::geometry::{dist_segment_polygon, P2, Shape, TOL_REL};
+
+/// Detour vertices sit this far (relative to the workspace diagonal) outside the clearance boundary.
+pub const MARGIN_REL: f64 = 1e-6;
+
+/// Obstacles whose inflated boxes overlap form one blob that detours go around; the blob of an
+/// obstacle is listed in breadth-first order from it, up to this many members.
+pub const BLOB_MAX: usize = 128;
+
+/// Below this many obstacles a plain loop over bounding boxes beats the tree.
+const BVH_MIN_OBSTACLES: usize = 16;
+
+thread_local! {
+    static SCRATCH: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Bounds, obstacles and robot radius, with the derived tolerance and the broad-phase tree.
+pub struct Environment {
+    /// `[xmin, ymin, xmax, ymax]`.
+    pub bounds: [f64; 4],
+    pub obstacles: Vec<Shape>,
+    /// Robot radius (clearance every segment must keep), workspace units.
+    pub radius: f64,
+    /// Workspace diagonal, the length scale of every relative constant.
+    pub diag: f64,
+    /// Grazing tolerance `TOL_REL * diag`.
+    pub tol: f64,
+    boxes: Vec<(P2, P2)>,
+    /// Boxes inflated by radius + tol: the conservative broad phase.
+    fat_boxes: Vec<(P2, P2)>,
+    bvh: Option<Bvh>,
+    /// Per obstacle, its expanded vertices that are themselves free: the visibility-graph nodes.
+    detour_vertices: Vec<Vec<P2>>,
+    /// Per obstacle, its blob in breadth-first order (itself first).
+    blobs: Vec<Vec<usize>>,
+    parry_shapes: Vec<Option<(Pose2, SharedShape)>>,
+}
+
+#[inline]
+fn segment_hits_box(a: P2, b: P2, lo: P2, hi: P2) -> bool {
+    let mut t0 = 0.0_f64;
+    let mut t1 = 1.0_f64;
+    for (s, d, l, h) in [(a.x, b.x - a.x, lo.x, hi.x), (a.y, b.y - a.y, lo.y, hi.y)] {
+        if d == 0.0 {
+            if s < l || s > h {
+                return false;
+            }
+        } else {
+            let inv = 1.0 / d;
+            let mut ta = (l - s) * inv;
+            let mut tb = (h - s) * inv;
+            if ta > tb {
+                std::mem::swap(&mut ta, &mut tb);
+            }
+            t0 = t0.max(ta);
+            t1 = t1.min(tb);
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Squared distance from p to the box [lo, hi].
+#[inline]
+pub fn dist2_point_box(p: P2, lo: P2, hi: P2) -> f64 {
+    let dx = (lo.x - p.x).max(0.0).max(p.x - hi.x);
+    let dy = (lo.y - p.y).max(0.0).max(p.y - hi.y);
+    dx * dx + dy * dy
+}
+
+impl Environment {
+    /// Builds the environment; errors name what is wrong.
+    pub fn new(bounds: [f64; 4], obstacles: Vec<Shape>, radius: f64) -> Result<Environment, String> {
+        if bounds.iter().any(|v| !v.is_finite()) {
+            return Err(format!("bounds: must be finite, got {bounds:?}"));
+        }
+        if !(bounds[2] > bounds[0] && bounds[3] > bounds[1]) {
+            return Err(format!("bounds: need xmax > xmin and ymax > ymin, got {bounds:?}"));
+        }
+        if !(radius.is_finite() && radius >= 0.0) {
+            return Err(format!("robot_radius: must be finite and >= 0, got {radius}"));
+        }
+        let w = bounds[2] - bounds[0];
+        let h = bounds[3] - bounds[1];
+        if 2.0 * radius >= w.min(h) {
+            return Err(format!("robot_radius: {radius} does not fit in the bounds {bounds:?}"));
+        }
+        let diag = (w * w + h * h).sqrt();
+        let tol = TOL_REL * diag;
+        let boxes: Vec<(P2, P2)> = obstacles.iter().map(|s| s.aabb()).collect();
+        let pad = radius + tol;
+        let fat_boxes: Vec<(P2, P2)> = boxes
+            .iter()
+            .map(|(lo, hi)| (P2::new(lo.x - pad, lo.y - pad), P2::new(hi.x + pad, hi.y + pad)))
+            .collect();
+        let bvh = (obstacles.len() >= BVH_MIN_OBSTACLES).then(|| {
+            let leaves: Vec<Aabb> = fat_boxes
+                .iter()
+                .map(|(lo, hi)| Aabb::new(Vector::new(lo.x, lo.y), Vector::new(hi.x, hi.y)))
+                .collect();
+            Bvh::from_leaves(BvhBuildStrategy::default(), &leaves)
+        });
+        let parry_shapes = obstacles.iter().map(to_parry).collect();
+        let mut env = Environment {
+            bounds,
+            obstacles,
+            radius,
+            diag,
+            tol,
+            boxes,
+            fat_boxes,
+            bvh,
+            detour_vertices: Vec::new(),
+            blobs: Vec::new(),
+            parry_shapes,
+        };
+        let e = radius + MARGIN_REL * diag;
+        let detour: Vec<Vec<P2>> = env
+            .obstacles
+            .iter()
+            .map(|s| s.expanded_vertices(e).into_iter().filter(|v| env.point_free(*v)).collect())
+            .collect();
+        env.detour_vertices = detour;
+        env.blobs = env.make_blobs();
+        Ok(env)
+    }
+
+    /// Obstacles whose inflated boxes overlap obstacle k's, ascending (k itself included).
+    fn overlapping(&self, k: usize) -> Vec<usize> {
+        let (lo, hi) = self.fat_boxes[k];
+        let meets = |j: usize| {
+            let (l, h) = self.fat_boxes[j];
+            lo.x <= h.x && l.x <= hi.x && lo.y <= h.y && l.y <= hi.y
+        };
+        let mut out: Vec<usize> = match &self.bvh {
+            Some(bvh) => {
+                let q = Aabb::new(Vector::new(lo.x, lo.y), Vector::new(hi.x, hi.y));
+                bvh.intersect_aabb(&q).map(|j| j as usize).filter(|&j| meets(j)).collect()
+            }
+            None => (0..self.fat_boxes.len()).filter(|&j| meets(j)).collect(),
+        };
+        out.sort_unstable();
+        out
+    }
+
+    /// The blob of every obstacle: breadth-first over overlapping boxes (neighbours ascending), at
+    /// most `BLOB_MAX` members.
+    fn make_blobs(&self) -> Vec<Vec<usize>> {
+        let n = self.obstacles.len();
+        let rings: Vec<Vec<usize>> = (0..n).map(|k| self.overlapping(k)).collect();
+        let mut seen = vec![usize::MAX; n];
+        (0..n)
+            .map(|k| {
+                let mut order = vec![k];
+                seen[k] = k;
+                let mut head = 0;
+                while head < order.len() && order.len() < BLOB_MAX {
+                    let u = order[head];
+                    head += 1;
+                    for &v in &rings[u] {
+                        if seen[v] != k && order.len() < BLOB_MAX {
+                            seen[v] = k;
+                            order.push(v);
+                        }
+                    }
+                }
+                order
+            })
+            .collect()
+    }
+
+    /// The blob a detour around obstacle k goes around: k first, then the obstacles overlapping it,
+    /// breadth first.
+    #[inline]
+    pub fn blob(&self, k: usize) -> &[usize] {
+        &self.blobs[k]
+    }
+
+    /// Checks that a start or goal point is finite, in bounds and outside every obstacle.
+    pub fn check_endpoint(&self, p: P2, name: &str) -> Result<(), String> {
+        if !(p.x.is_finite() && p.y.is_finite()) {
+            return Err(format!("{name}: coordinates must be finite, got ({:?}, {:?})", p.x, p.y));
+        }
+        if !self.in_bounds(p) {
+            return Err(format!(
+                "{name}: ({:?}, {:?}) is outside the bounds {:?} (robot radius {:?})",
+                p.x, p.y, self.bounds, self.radius
+            ));
+        }
+        if let Some(k) = (0..self.obstacles.len()).find(|&k| self.obstacle_blocks(k, p, p)) {
+            return Err(format!("{name}: ({:?}, {:?}) lies inside obstacle {k} (robot radius {:?})", p.x, p.y, self.radius));
+        }
+        Ok(())
+    }
+
+    /// True when p keeps the robot inside the bounds (up to the tolerance).
+    #[inline]
+    pub fn in_bounds(&self, p: P2) -> bool {
+        let m = self.radius - self.tol;
+        p.x >= self.bounds[0] + m && p.x <= self.bounds[2] - m && p.y >= self.bounds[1] + m && p.y <= self.bounds[3] - m
+    }
+
+    /// Moves p to the nearest point of the region where the robot fits inside the bounds.
+    #[inline]
+    pub fn clamp(&self, p: P2) -> P2 {
+        let r = self.radius;
+        P2::new(p.x.clamp(self.bounds[0] + r, self.bounds[2] - r), p.y.clamp(self.bounds[1] + r, self.bounds[3] - r))
+    }
+
+    /// True when obstacle k blocks segment a→b (narrow phase only).
+    #[inline]
+    pub fn obstacle_blocks(&self, k: usize, a: P2, b: P2) -> bool {
+        match &self.obstacles[k] {
+            Shape::Simple { .. } if self.radius == 0.0 => {
+                SCRATCH.with(|s| self.obstacles[k].blocks_segment(a, b, 0.0, self.tol, &mut s.borrow_mut()))
+            }
+            shape => shape.blocks_segment(a, b, self.radius, self.tol, &mut Vec::new()),
+        }
+    }
+
+    /// Calls `f` with each obstacle whose inflated box meets segment a→b; stops when `f` returns true.
+    #[inline]
+    fn any_candidate(&self, a: P2, b: P2, mut f: impl FnMut(usize) -> bool) -> bool {
+        match &self.bvh {
+            Some(bvh) => {
+                let check = |node: &parry2d_f64::partitioning::BvhNode| {
+                    let bb = node.aabb();
+                    segment_hits_box(a, b, P2::new(bb.mins.x, bb.mins.y), P2::new(bb.maxs.x, bb.maxs.y))
+                };
+                for k in bvh.leaves(check) {
+                    if f(k as usize) {
+                        return true;
+                    }
+                }
+                false
+            }
+            None => {
+                for (k, (lo, hi)) in self.fat_boxes.iter().enumerate() {
+                    if segment_hits_box(a, b, *lo, *hi) && f(k) {
+                        return true;
+                    }
+                }
+                false
+            }
+        }
+    }
+
+    /// True when the robot can move along a→b: in bounds and entering no obstacle.
+    #[inline]
+    pub fn segment_free(&self, a: P2, b: P2) -> bool {
+        self.in_bounds(a) && self.in_bounds(b) && !self.any_candidate(a, b, |k| self.obstacle_blocks(k, a, b))
+    }
+
+    /// True when the robot fits at p.
+    #[inline]
+    pub fn point_free(&self, p: P2) -> bool {
+        self.segment_free(p, p)
+    }
+
+    /// The obstacle to detour around for a blocked segment: among those blocking a→b, the one whose
+    /// bounding box is nearest to a (ties: lowest index). `None` when no obstacle blocks it.
+    pub fn blocking_obstacle(&self, a: P2, b: P2) -> Option<usize> {
+        let mut best: Option<(f64, usize)> = None;
+        self.any_candidate(a, b, |k| {
+            if self.obstacle_blocks(k, a, b) {
+                let d = dist2_point_box(a, self.boxes[k].0, self.boxes[k].1);
+                if best.map_or(true, |(bd, bk)| d < bd || (d == bd && k < bk)) {
+                    best = Some((d, k));
+                }
+            }
+            false
+        });
+        best.map(|(_, k)| k)
+    }
+
+    /// The obstacle whose bounding box is nearest to p (ties: lowest index).
+    pub fn nearest_obstacle(&self, p: P2) -> Option<usize> {
+        let mut best: Option<(f64, usize)> = None;
+        for (k, (lo, hi)) in self.boxes.iter().enumerate() {
+            let d = dist2_point_box(p, *lo, *hi);
+            if best.map_or(true, |(bd, _)| d < bd) {
+                best = Some((d, k));
+            }
+        }
+        best.map(|(_, k)| k)
+    }
+
+    /// The free expanded vertices of obstacle k (visibility-graph nodes).
+    #[inline]
+    pub fn detour_vertices(&self, k: usize) -> &[P2] {
+        &self.detour_vertices[k]
+    }
+
+    /// Number of segments of `path` the robot cannot traverse (the feasibility term of Eq. 1).
+    pub fn count_infeasible(&self, path: &[P2]) -> usize {
+        path.windows(2).filter(|w| !self.segment_free(w[0], w[1])).count()
+    }
+
+    /// Smallest distance between the robot's disc along `path` and any obstacle (parry distance
+    /// queries), i.e. centre-line distance minus the robot radius; +inf without obstacles.
+    pub fn clearance(&self, path: &[P2]) -> f64 {
+        let mut best = f64::INFINITY;
+        for w in path.windows(2) {
+            let seg = Segment::new(Vector::new(w[0].x, w[0].y), Vector::new(w[1].x, w[1].y));
+            for (k, shape) in self.obstacles.iter().enumerate() {
+                let d = match &self.parry_shapes[k] {
+                    Some((pose, s)) => query::distance(&Pose2::IDENTITY, &seg, pose, s.as_ref())
+                        .map(|r| r.distance)
+                        .unwrap_or_else(|_| shape.distance_to_segment(w[0], w[1])),
+                    None => match shape {
+                        Shape::Simple { pts } => dist_segment_polygon(w[0], w[1], pts),
+                        _ => shape.distance_to_segment(w[0], w[1]),
+                    },
+                };
+                best = best.min(d - self.radius);
+            }
+        }
+        best
+    }
+}
+
+/// The parry shape of an obstacle, placed by its pose; simple polygons have no convex parry shape.
+fn to_parry(shape: &Shape) -> Option<(Pose2, SharedShape)> {
+    match shape {
+        Shape::Rect { min, max } => {
+            let half = Vector::new(0.5 * (max.x - min.x), 0.5 * (max.y - min.y));
+            let pose = Pose2::translation(0.5 * (min.x + max.x), 0.5 * (min.y + max.y));
+            Some((pose, SharedShape::new(Cuboid::new(half))))
+        }
+        Shape::Circle { center, radius } => {
+            Some((Pose2::translation(center.x, center.y), SharedShape::new(Ball::new(*radius))))
+        }
+        Shape::Convex { pts, .. } => {
+            let v: Vec<Vector> = pts.iter().map(|p| Vector::new(p.x, p.y)).collect();
+            ConvexPolygon::from_convex_polyline_unmodified(v).map(|c| (Pose2::IDENTITY, SharedShape::new(c)))
+        }
+        Shape::Simple { .. } => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::Stream;
+
+    fn env_with(obstacles: Vec<Shape>, r: f64) -> Environment {
+        Environment::new([0.0, 0.0, 100.0, 100.0], obstacles, r).unwrap()
+    }
+
+    fn random_rects(n: usize, seed: u64) -> Vec<Shape> {
+        let mut s = Stream::new(seed, 0, 0, 9);
+        (0..n)
+            .map(|_| {
+                let x = s.range(0.0, 95.0);
+                let y = s.range(0.0, 95.0);
+                let w = s.range(0.5, 5.0);
+                Shape::rect(P2::new(x, y), P2::new(x + w, y + w)).unwrap()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn bvh_and_linear_broad_phase_agree() {
+        let obs = random_rects(200, 3);
+        let with_tree = env_with(obs.clone(), 0.0);
+        assert!(with_tree.bvh.is_some());
+        let mut s = Stream::new(4, 0, 0, 0);
+        for _ in 0..2000 {
+            let a = P2::new(s.range(0.0, 100.0), s.range(0.0, 100.0));
+            let b = P2::new(s.range(0.0, 100.0), s.range(0.0, 100.0));
+            let brute = (0..obs.len()).any(|k| with_tree.obstacle_blocks(k, a, b));
+            assert_eq!(with_tree.segment_free(a, b), !brute);
+        }
+    }
+
+    #[test]
+    fn narrow_phase_agrees_with_parry_away_from_contact() {
+        // parry's distance query is the independent judge; skip near-grazing cases.
+        let shapes = vec![
+            Shape::rect(P2::new(20.0, 20.0), P2::new(40.0, 50.0)).unwrap(),
+            Shape::circle(P2::new(70.0, 30.0), 12.0).unwrap(),
+            Shape::polygon(&[P2::new(50.0, 60.0), P2::new(80.0, 65.0), P2::new(60.0, 90.0)]).unwrap(),
+        ];
+        for r in [0.0, 2.5] {
+            let env = env_with(shapes.clone(), r);
+            let mut s = Stream::new(5, 0, 0, 0);
+            let mut checked = 0;
+            for _ in 0..5000 {
+                let a = env.clamp(P2::new(s.range(0.0, 100.0), s.range(0.0, 100.0)));
+                let b = env.clamp(P2::new(s.range(0.0, 100.0), s.range(0.0, 100.0)));
+                let seg = Segment::new(Vector::new(a.x, a.y), Vector::new(b.x, b.y));
+                for k in 0..shapes.len() {
+                    let (pose, sh) = env.parry_shapes[k].as_ref().unwrap();
+                    let d = query::distance(&Pose2::IDENTITY, &seg, pose, sh.as_ref()).unwrap().distance;
+                    if r == 0.0 {
+                        if d > 1e-6 {
+                            assert!(!env.obstacle_blocks(k, a, b));
+                            checked += 1;
+                        }
+                    } else if (d - r).abs() > 1e-6 {
+                        assert_eq!(env.obstacle_blocks(k, a, b), d < r, "{a:?} {b:?} {k}");
+                        checked += 1;
+                    }
+                }
+            }
+            assert!(checked > 5000);
+        }
+    }
+
+    #[test]
+    fn detour_vertices_are_free_and_endpoints_checked() {
+        let env = env_with(
+            vec![
+                Shape::rect(P2::new(10.0, 10.0), P2::new(30.0, 30.0)).unwrap(),
+                Shape::rect(P2::new(25.0, 25.0), P2::new(45.0, 45.0)).unwrap(),
+            ],
+            1.0,
+        );
+        // Corner (30,30)+ of the first square lies inside the second: dropped.
+        assert_eq!(env.detour_vertices(0).len(), 3);
+        for v in env.detour_vertices(0) {
+            assert!(env.point_free(*v));
+        }
+        assert!(env.check_endpoint(P2::new(20.0, 20.0), "start").unwrap_err().contains("inside obstacle 0"));
+        assert!(env.check_endpoint(P2::new(0.5, 50.0), "goal").unwrap_err().contains("outside the bounds"));
+        assert!(env.check_endpoint(P2::new(5.0, 50.0), "goal").is_ok());
+        let c = env.clearance(&[P2::new(5.0, 50.0), P2::new(5.0, 60.0)]);
+        assert!((c - (((5.0f64).powi(2) + 20.0f64.powi(2)).sqrt() - 1.0)).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,280 @@
+//! The generation loop, the stopping rule and the run's statistics (Algorithm 1, steps 5–7).
+
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use crate::config::{Config, Method};
+use crate::environment::Environment;
+use crate::fitness::cost;
+use crate::geometry::P2;
+use crate::metrics::{length, smoothness};
+use crate::operators::*;
+use crate::rng::{streams, Stream};
+
+/// Best individuals copied unchanged into the next generation.
+pub const ELITE: usize = 2;
+/// Below this many pairs, breeding runs on the calling thread (rayon's overhead would dominate).
+const PAR_MIN_PAIRS: usize = 4;
+
+/// Why a run stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    /// The best fitness, of a feasible path, met the population's mean (within `stop_tolerance`).
+    Converged,
+    MaxGenerations,
+    TimeLimit,
+    /// The run ended (for any of the reasons above) without a feasible path.
+    NoFeasiblePath,
+}
+
+impl Status {
+    pub fn name(self) -> &'static str {
+        match self {
+            Status::Converged => "converged",
+            Status::MaxGenerations => "max_generations",
+            Status::TimeLimit => "time_limit",
+            Status::NoFeasiblePath => "no_feasible_path",
+        }
+    }
+}
+
+/// A chromosome [S, p_0 … p_n, T] with its cost.
+#[derive(Clone, Debug)]
+pub struct Individual {
+    pub path: Vec<P2>,
+    pub cost: f64,
+}
+
+/// The outcome of one run.
+#[derive(Clone, Debug)]
+pub struct RunResult {
+    pub path: Vec<P2>,
+    pub cost: f64,
+    /// Workspace units.
+    pub length: f64,
+    /// Mean turning angle, radians.
+    pub smoothness: f64,
+    pub infeasible_segments: usize,
+    /// Smallest distance from the robot's disc to an obstacle along the path (workspace units).
+    pub clearance: f64,
+    /// Generations bred (the initial population is generation 0).
+    pub generations: usize,
+    /// Mutations applied (uniform mutations, or shortest-path mutations tried).
+    pub mutations: usize,
+    /// Best and mean cost of generations 0 ..= generations.
+    pub best_history: Vec<f64>,
+    pub mean_history: Vec<f64>,
+    pub elapsed_s: f64,
+    pub status: Status,
+}
+
+/// Sorts the population best first: by cost, then by index (a fixed tie-break).
+pub fn rank_order(pop: &[Individual]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..pop.len()).collect();
+    order.sort_by(|&i, &j| pop[i].cost.total_cmp(&pop[j].cost).then(i.cmp(&j)));
+    order
+}
+
+/// Mean cost, summed left to right in population order.
+pub fn mean_cost(pop: &[Individual]) -> f64 {
+    let mut s = 0.0;
+    for ind in pop {
+        s += ind.cost;
+    }
+    s / pop.len() as f64
+}
+
+/// The initial population (generation 0), individual i drawing from stream (seed, 0, i, INIT).
+pub fn initial_population(env: &Environment, start: P2, goal: P2, method: Method, cfg: &Config, seed: u64) -> Vec<Individual> {
+    let make = |i: usize| {
+        let mut s = Stream::new(seed, 0, i as u64, streams::INIT);
+        let path = match method {
+            Method::Traditional => random_chromosome(env, start, goal, cfg.n_waypoints, &mut s),
+            Method::Proposed => visibility_chromosome(env, start, goal, cfg.n_waypoints, &mut s),
+        };
+        let c = cost(env, &cfg.weights, &path);
+        Individual { path, cost: c }
+    };
+    if cfg.population_size >= 2 * PAR_MIN_PAIRS {
+        (0..cfg.population_size).into_par_iter().map(make).collect()
+    } else {
+        (0..cfg.population_size).map(make).collect()
+    }
+}
+
+/// Breeds pair k of generation `gen`: selection, crossover, then the method's operators on each child.
+/// Returns the children (one when `one_child`) and the mutations applied.
+pub fn breed_pair(
+    env: &Environment,
+    pop: &[Individual],
+    order: &[usize],
+    method: Method,
+    cfg: &Config,
+    seed: u64,
+    gen: u64,
+    k: u64,
+    one_child: bool,
+) -> (Vec<Individual>, usize) {
+    let mut s = Stream::new(seed, gen, k, streams::BREED);
+    let p1 = &pop[rank_select(order, &mut s)].path;
+    let p2 = &pop[rank_select(order, &mut s)].path;
+    let (c1, c2) = if s.uniform() < cfg.crossover_rate { middle_crossover(p1, p2) } else { (p1.clone(), p2.clone()) };
+    let mut children = Vec::with_capacity(2);
+    let mut mutations = 0;
+    let n = if one_child { 1 } else { 2 };
+    for mut path in [c1, c2].into_iter().take(n) {
+        let c = match method {
+            Method::Traditional => {
+                mutations += uniform_mutation(env, &mut path, cfg.mutation_rate, &mut s);
+                cost(env, &cfg.weights, &path)
+            }
+            Method::Proposed => {
+                repair_genes(env, &mut path, &mut s);
+                obstacle_avoidance(env, &mut path);
+                let mut c = cost(env, &cfg.weights, &path);
+                mutations += shortest_path_mutation(env, &cfg.weights, &mut path, &mut c, cfg.mutation_rate, &mut s);
+                position_update(env, &cfg.weights, &mut path, &mut c, &mut s);
+                c
+            }
+        };
+        children.push(Individual { path, cost: c });
+    }
+    (children, mutations)
+}
+
+/// Runs the GA from `start` to `goal`. The config must have been validated.
+pub fn run(env: &Environment, start: P2, goal: P2, method: Method, cfg: &Config, seed: u64) -> RunResult {
+    let t0 = Instant::now();
+    let n = cfg.population_size;
+    let elite = ELITE.min(n - 1);
+    let mut pop = initial_population(env, start, goal, method, cfg, seed);
+    let mut best_history = Vec::new();
+    let mut mean_history = Vec::new();
+    let mut mutations = 0;
+    let mut gen = 0usize;
+    let (order, status) = loop {
+        let order = rank_order(&pop);
+        let best = pop[order[0]].cost;
+        let mean = mean_cost(&pop);
+        best_history.push(best);
+        mean_history.push(mean);
+        // "A solution is found when the best fitness meets the average": only a feasible best is one.
+        if mean - best <= cfg.stop_tolerance * best.abs() && env.count_infeasible(&pop[order[0]].path) == 0 {
+            break (order, Status::Converged);
+        }
+        if gen >= cfg.max_generations {
+            break (order, Status::MaxGenerations);
+        }
+        if cfg.time_limit_s.is_some_and(|t| t0.elapsed().as_secs_f64() >= t) {
+            break (order, Status::TimeLimit);
+        }
+        gen += 1;
+        let n_children = n - elite;
+        let n_pairs = n_children.div_ceil(2);
+        let breed = |k: usize| {
+            let one = 2 * k + 1 == n_children;
+            breed_pair(env, &pop, &order, method, cfg, seed, gen as u64, k as u64, one)
+        };
+        let bred: Vec<(Vec<Individual>, usize)> = if n_pairs >= PAR_MIN_PAIRS {
+            (0..n_pairs).into_par_iter().map(breed).collect()
+        } else {
+            (0..n_pairs).map(breed).collect()
+        };
+        let mut next: Vec<Individual> = order[..elite].iter().map(|&i| pop[i].clone()).collect();
+        for (children, m) in bred {
+            mutations += m;
+            next.extend(children);
+        }
+        pop = next;
+    };
+    let best = pop[order[0]].clone();
+    let infeasible = env.count_infeasible(&best.path);
+    let status = if infeasible > 0 { Status::NoFeasiblePath } else { status };
+    RunResult {
+        length: length(&best.path),
+        smoothness: smoothness(&best.path),
+        infeasible_segments: infeasible,
+        clearance: env.clearance(&best.path),
+        cost: best.cost,
+        path: best.path,
+        generations: gen,
+        mutations,
+        best_history,
+        mean_history,
+        elapsed_s: t0.elapsed().as_secs_f64(),
+        status,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Shape;
+
+    fn env() -> Environment {
+        Environment::new(
+            [0.0, 0.0, 500.0, 500.0],
+            vec![
+                Shape::rect(P2::new(150.0, 150.0), P2::new(250.0, 250.0)).unwrap(),
+                Shape::rect(P2::new(300.0, 280.0), P2::new(380.0, 360.0)).unwrap(),
+                Shape::circle(P2::new(120.0, 330.0), 40.0).unwrap(),
+            ],
+            0.0,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn proposed_finds_a_feasible_short_path() {
+        let e = env();
+        let cfg = Config::default();
+        let r = run(&e, P2::new(50.0, 50.0), P2::new(450.0, 450.0), Method::Proposed, &cfg, 1);
+        assert_eq!(r.infeasible_segments, 0);
+        assert_eq!(r.status == Status::NoFeasiblePath, false);
+        // The straight line is blocked by the first square; the detour is a few percent longer.
+        let straight = (2.0f64).sqrt() * 400.0;
+        assert!(r.length > straight && r.length < 1.05 * straight, "{}", r.length);
+        assert_eq!(r.best_history.len(), r.generations + 1);
+        assert!(r.best_history.windows(2).all(|w| w[1] <= w[0]), "elitism keeps the best");
+    }
+
+    #[test]
+    fn runs_are_reproducible_and_thread_independent() {
+        let e = env();
+        let cfg = Config { max_generations: 30, ..Config::default() };
+        for method in [Method::Proposed, Method::Traditional] {
+            let a = run(&e, P2::new(50.0, 50.0), P2::new(450.0, 450.0), method, &cfg, 7);
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+            let b = pool.install(|| run(&e, P2::new(50.0, 50.0), P2::new(450.0, 450.0), method, &cfg, 7));
+            assert_eq!(a.path, b.path);
+            assert_eq!(a.best_history, b.best_history);
+            assert_eq!(a.mutations, b.mutations);
+        }
+    }
+
+    #[test]
+    fn enclosed_goal_reports_no_feasible_path() {
+        let e = Environment::new(
+            [0.0, 0.0, 100.0, 100.0],
+            vec![Shape::polygon(&[
+                P2::new(60.0, 60.0),
+                P2::new(90.0, 60.0),
+                P2::new(90.0, 90.0),
+                P2::new(60.0, 90.0),
+                P2::new(60.0, 80.0),
+                P2::new(80.0, 80.0),
+                P2::new(80.0, 70.0),
+                P2::new(60.0, 70.0),
+            ])
+            .unwrap(),
+            Shape::rect(P2::new(50.0, 69.0), P2::new(61.0, 81.0)).unwrap()],
+            0.0,
+        )
+        .unwrap();
+        let cfg = Config { max_generations: 20, ..Config::default() };
+        let r = run(&e, P2::new(10.0, 10.0), P2::new(70.0, 75.0), Method::Proposed, &cfg, 0);
+        assert_eq!(r.status, Status::NoFeasiblePath);
+        assert!(r.infeasible_segments > 0);
+    }
+}

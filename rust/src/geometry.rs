@@ -1,0 +1,519 @@
+//! Shapes and the segment-versus-shape predicates (paper §II.B).
+//!
+//! Every decision (is this segment free?) is a closed-form test written the same way, operation for
+//! operation, in `gapath_rs.reference.geometry`, so the two planners take the same branch on every
+//! input. The one tolerance policy for grazing contacts:
+//!
+//! * point robot (radius 0): a segment is blocked by a shape when some point of it lies strictly
+//!   deeper than `tol` inside the shape (its distance to the boundary exceeds `tol`);
+//! * robot radius `r > 0`: blocked when the segment's distance to the shape is below `r - tol`.
+//!
+//! `tol` is `TOL_REL` times the workspace diagonal, so touching a boundary (up to rounding) is allowed.
+
+/// Grazing tolerance, relative to the workspace diagonal.
+pub const TOL_REL: f64 = 1e-9;
+
+/// A point or vector in the plane, in workspace units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct P2 {
+    pub x: f64,
+    pub y: f64,
+}
+
+impl P2 {
+    #[inline]
+    pub const fn new(x: f64, y: f64) -> Self {
+        P2 { x, y }
+    }
+}
+
+/// Euclidean distance between two points, `sqrt(dx² + dy²)` (Eq. 4).
+#[inline]
+pub fn dist(a: P2, b: P2) -> f64 {
+    let dx = b.x - a.x;
+    let dy = b.y - a.y;
+    (dx * dx + dy * dy).sqrt()
+}
+
+/// Twice the signed area of (a, b, c): positive when c is left of a→b.
+#[inline]
+pub fn orient(a: P2, b: P2, c: P2) -> f64 {
+    (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x)
+}
+
+/// Parameter in [0, 1] of the point of segment a→b closest to p (0 for a degenerate segment).
+#[inline]
+pub fn closest_param(p: P2, a: P2, b: P2) -> f64 {
+    let dx = b.x - a.x;
+    let dy = b.y - a.y;
+    let l2 = dx * dx + dy * dy;
+    if l2 > 0.0 {
+        let t = ((p.x - a.x) * dx + (p.y - a.y) * dy) / l2;
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    }
+}
+
+/// Distance from point p to segment a→b.
+#[inline]
+pub fn dist_point_segment(p: P2, a: P2, b: P2) -> f64 {
+    let t = closest_param(p, a, b);
+    let q = P2::new(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y));
+    dist(p, q)
+}
+
+/// True when segments a→b and c→d cross at a point interior to both (strict orientation signs).
+#[inline]
+pub fn segments_cross(a: P2, b: P2, c: P2, d: P2) -> bool {
+    let o1 = orient(a, b, c);
+    let o2 = orient(a, b, d);
+    let o3 = orient(c, d, a);
+    let o4 = orient(c, d, b);
+    ((o1 > 0.0 && o2 < 0.0) || (o1 < 0.0 && o2 > 0.0))
+        && ((o3 > 0.0 && o4 < 0.0) || (o3 < 0.0 && o4 > 0.0))
+}
+
+/// Distance between segments a→b and c→d (0 when they cross).
+#[inline]
+pub fn dist_segment_segment(a: P2, b: P2, c: P2, d: P2) -> f64 {
+    if segments_cross(a, b, c, d) {
+        return 0.0;
+    }
+    dist_point_segment(a, c, d)
+        .min(dist_point_segment(b, c, d))
+        .min(dist_point_segment(c, a, b))
+        .min(dist_point_segment(d, a, b))
+}
+
+/// Even-odd point-in-polygon test (points on the boundary may go either way: callers add depth).
+pub fn point_in_polygon(p: P2, pts: &[P2]) -> bool {
+    let mut inside = false;
+    let mut j = pts.len() - 1;
+    for i in 0..pts.len() {
+        let pi = pts[i];
+        let pj = pts[j];
+        if (pi.y > p.y) != (pj.y > p.y) {
+            let xint = (pj.x - pi.x) * (p.y - pi.y) / (pj.y - pi.y) + pi.x;
+            if p.x < xint {
+                inside = !inside;
+            }
+        }
+        j = i;
+    }
+    inside
+}
+
+/// Distance from p to the boundary of a closed polygon.
+pub fn dist_point_boundary(p: P2, pts: &[P2]) -> f64 {
+    let mut best = f64::INFINITY;
+    let mut j = pts.len() - 1;
+    for i in 0..pts.len() {
+        best = best.min(dist_point_segment(p, pts[j], pts[i]));
+        j = i;
+    }
+    best
+}
+
+/// Distance from segment a→b to a closed polygon region (0 when they meet).
+pub fn dist_segment_polygon(a: P2, b: P2, pts: &[P2]) -> f64 {
+    if point_in_polygon(a, pts) {
+        return 0.0;
+    }
+    let mut best = f64::INFINITY;
+    let mut j = pts.len() - 1;
+    for i in 0..pts.len() {
+        best = best.min(dist_segment_segment(a, b, pts[j], pts[i]));
+        j = i;
+    }
+    best
+}
+
+/// True when some point of a→b satisfies `n·x - off < -depth` for every half-plane (Cyrus–Beck clip).
+#[inline]
+pub fn segment_enters_halfplanes(a: P2, b: P2, normals: &[P2], offsets: &[f64], depth: f64) -> bool {
+    let mut lo = 0.0_f64;
+    let mut hi = 1.0_f64;
+    for (n, off) in normals.iter().zip(offsets) {
+        let fa = n.x * a.x + n.y * a.y - off + depth;
+        let fb = n.x * b.x + n.y * b.y - off + depth;
+        if fa < 0.0 && fb < 0.0 {
+            continue;
+        }
+        if fa >= 0.0 && fb >= 0.0 {
+            return false;
+        }
+        let t = fa / (fa - fb);
+        if fa >= 0.0 {
+            lo = lo.max(t);
+        } else {
+            hi = hi.min(t);
+        }
+        if lo >= hi {
+            return false;
+        }
+    }
+    lo < hi
+}
+
+/// True when some point of a→b lies inside the simple polygon deeper than `depth`.
+///
+/// The segment is cut at the parameters where polygon vertices touch it; each open piece is then
+/// either wholly inside or wholly outside unless it properly crosses an edge, so one midpoint decides.
+pub fn segment_enters_simple(a: P2, b: P2, pts: &[P2], depth: f64, ts: &mut Vec<f64>) -> bool {
+    let dx = b.x - a.x;
+    let dy = b.y - a.y;
+    let l2 = dx * dx + dy * dy;
+    let l = l2.sqrt();
+    ts.clear();
+    ts.push(0.0);
+    ts.push(1.0);
+    let mut j = pts.len() - 1;
+    for i in 0..pts.len() {
+        let p = pts[j];
+        let q = pts[i];
+        j = i;
+        if l2 > 0.0 {
+            let le = dist(p, q);
+            let s1 = orient(p, q, a) / le;
+            let s2 = orient(p, q, b) / le;
+            let s3 = orient(a, b, p) / l;
+            let s4 = orient(a, b, q) / l;
+            if ((s1 > depth && s2 < -depth) || (s1 < -depth && s2 > depth))
+                && ((s3 > depth && s4 < -depth) || (s3 < -depth && s4 > depth))
+            {
+                return true;
+            }
+            let t = closest_param(p, a, b);
+            let c = P2::new(a.x + t * dx, a.y + t * dy);
+            if dist(c, p) <= depth {
+                ts.push(t);
+            }
+        }
+    }
+    ts.sort_by(|u, v| u.total_cmp(v));
+    for k in 1..ts.len() {
+        let (t0, t1) = (ts[k - 1], ts[k]);
+        if t1 > t0 || l2 == 0.0 {
+            let tm = 0.5 * (t0 + t1);
+            let m = P2::new(a.x + tm * dx, a.y + tm * dy);
+            if point_in_polygon(m, pts) && dist_point_boundary(m, pts) > depth {
+                return true;
+            }
+        }
+        if l2 == 0.0 {
+            break;
+        }
+    }
+    false
+}
+
+/// An obstacle: a closed set in the plane.
+#[derive(Clone, Debug)]
+pub enum Shape {
+    /// Axis-aligned rectangle (the paper's squares).
+    Rect { min: P2, max: P2 },
+    /// Disc.
+    Circle { center: P2, radius: f64 },
+    /// Convex polygon, counter-clockwise, with outward unit edge normals and offsets (`n·x <= off` inside).
+    Convex { pts: Vec<P2>, normals: Vec<P2>, offsets: Vec<f64> },
+    /// Simple (possibly non-convex) polygon, counter-clockwise.
+    Simple { pts: Vec<P2> },
+}
+
+/// Hard-coded unit directions every 22.5°, so Rust and Python place circle vertices identically.
+const DIR16: [(f64, f64); 16] = [
+    (1.0, 0.0),
+    (0.9238795325112867, 0.3826834323650898),
+    (0.7071067811865476, 0.7071067811865476),
+    (0.3826834323650898, 0.9238795325112867),
+    (0.0, 1.0),
+    (-0.3826834323650898, 0.9238795325112867),
+    (-0.7071067811865476, 0.7071067811865476),
+    (-0.9238795325112867, 0.3826834323650898),
+    (-1.0, 0.0),
+    (-0.9238795325112867, -0.3826834323650898),
+    (-0.7071067811865476, -0.7071067811865476),
+    (-0.3826834323650898, -0.9238795325112867),
+    (0.0, -1.0),
+    (0.3826834323650898, -0.9238795325112867),
+    (0.7071067811865476, -0.7071067811865476),
+    (0.9238795325112867, -0.3826834323650898),
+];
+/// 1 / cos(11.25°): circumradius of the 16-gon whose apothem is 1.
+const SEC16: f64 = 1.0195911582083184;
+
+/// Twice the signed area (shoelace, summed left to right).
+fn signed_area2(pts: &[P2]) -> f64 {
+    let mut s = 0.0;
+    for i in 0..pts.len() {
+        let p = pts[i];
+        let q = pts[(i + 1) % pts.len()];
+        s += p.x * q.y - q.x * p.y;
+    }
+    s
+}
+
+fn check_point(p: P2, what: &str) -> Result<(), String> {
+    if p.x.is_finite() && p.y.is_finite() {
+        Ok(())
+    } else {
+        Err(format!("{what}: coordinates must be finite, got ({}, {})", p.x, p.y))
+    }
+}
+
+impl Shape {
+    /// An axis-aligned rectangle from its lower-left and upper-right corners.
+    pub fn rect(min: P2, max: P2) -> Result<Shape, String> {
+        check_point(min, "rect min")?;
+        check_point(max, "rect max")?;
+        if !(max.x > min.x && max.y > min.y) {
+            return Err(format!(
+                "rect: max must exceed min in x and y (non-positive size), got min ({}, {}) max ({}, {})",
+                min.x, min.y, max.x, max.y
+            ));
+        }
+        Ok(Shape::Rect { min, max })
+    }
+
+    /// A disc; the radius must be positive.
+    pub fn circle(center: P2, radius: f64) -> Result<Shape, String> {
+        check_point(center, "circle center")?;
+        if !(radius.is_finite() && radius > 0.0) {
+            return Err(format!("circle: radius must be positive and finite, got {radius}"));
+        }
+        Ok(Shape::Circle { center, radius })
+    }
+
+    /// A simple polygon in either orientation; stored counter-clockwise, convex ones with normals.
+    pub fn polygon(points: &[P2]) -> Result<Shape, String> {
+        if points.len() < 3 {
+            return Err(format!("polygon: needs at least 3 points, got {}", points.len()));
+        }
+        for (i, p) in points.iter().enumerate() {
+            check_point(*p, &format!("polygon point {i}"))?;
+        }
+        let n = points.len();
+        for i in 0..n {
+            if points[i] == points[(i + 1) % n] {
+                return Err(format!("polygon: point {i} is repeated by the next point"));
+            }
+        }
+        for i in 0..n {
+            for j in (i + 1)..n {
+                // Adjacent edges share a vertex; any other contact is a self-intersection.
+                if j == i + 1 || (i == 0 && j == n - 1) {
+                    continue;
+                }
+                let (a, b) = (points[i], points[(i + 1) % n]);
+                let (c, d) = (points[j], points[(j + 1) % n]);
+                if segments_cross(a, b, c, d) || dist_segment_segment(a, b, c, d) == 0.0 {
+                    return Err(format!("polygon: self-intersecting (edges {i} and {j} meet)"));
+                }
+            }
+        }
+        let area2 = signed_area2(points);
+        if area2 == 0.0 {
+            return Err("polygon: zero area".to_string());
+        }
+        let mut pts = points.to_vec();
+        if area2 < 0.0 {
+            pts.reverse();
+        }
+        let convex = (0..n).all(|i| orient(pts[i], pts[(i + 1) % n], pts[(i + 2) % n]) >= 0.0);
+        if !convex {
+            return Ok(Shape::Simple { pts });
+        }
+        let mut normals = Vec::with_capacity(n);
+        let mut offsets = Vec::with_capacity(n);
+        for i in 0..n {
+            let p = pts[i];
+            let q = pts[(i + 1) % n];
+            let le = dist(p, q);
+            let nrm = P2::new((q.y - p.y) / le, -(q.x - p.x) / le);
+            offsets.push(nrm.x * p.x + nrm.y * p.y);
+            normals.push(nrm);
+        }
+        Ok(Shape::Convex { pts, normals, offsets })
+    }
+
+    /// Axis-aligned bounding box (min, max).
+    pub fn aabb(&self) -> (P2, P2) {
+        match self {
+            Shape::Rect { min, max } => (*min, *max),
+            Shape::Circle { center, radius } => (
+                P2::new(center.x - radius, center.y - radius),
+                P2::new(center.x + radius, center.y + radius),
+            ),
+            Shape::Convex { pts, .. } | Shape::Simple { pts } => {
+                let mut lo = pts[0];
+                let mut hi = pts[0];
+                for p in pts {
+                    lo = P2::new(lo.x.min(p.x), lo.y.min(p.y));
+                    hi = P2::new(hi.x.max(p.x), hi.y.max(p.y));
+                }
+                (lo, hi)
+            }
+        }
+    }
+
+    /// True when segment a→b is blocked by this shape for a robot of radius `r` (see module docs).
+    pub fn blocks_segment(&self, a: P2, b: P2, r: f64, tol: f64, scratch: &mut Vec<f64>) -> bool {
+        if r > 0.0 {
+            return self.distance_to_segment(a, b) < r - tol;
+        }
+        match self {
+            Shape::Rect { min, max } => {
+                let normals = [P2::new(-1.0, 0.0), P2::new(1.0, 0.0), P2::new(0.0, -1.0), P2::new(0.0, 1.0)];
+                let offsets = [-min.x, max.x, -min.y, max.y];
+                segment_enters_halfplanes(a, b, &normals, &offsets, tol)
+            }
+            Shape::Circle { center, radius } => dist_point_segment(*center, a, b) < radius - tol,
+            Shape::Convex { normals, offsets, .. } => segment_enters_halfplanes(a, b, normals, offsets, tol),
+            Shape::Simple { pts } => segment_enters_simple(a, b, pts, tol, scratch),
+        }
+    }
+
+    /// Distance from segment a→b to this shape (0 when they meet), closed form.
+    pub fn distance_to_segment(&self, a: P2, b: P2) -> f64 {
+        match self {
+            Shape::Rect { min, max } => {
+                let pts = [*min, P2::new(max.x, min.y), *max, P2::new(min.x, max.y)];
+                dist_segment_polygon(a, b, &pts)
+            }
+            Shape::Circle { center, radius } => (dist_point_segment(*center, a, b) - radius).max(0.0),
+            Shape::Convex { pts, .. } | Shape::Simple { pts } => dist_segment_polygon(a, b, pts),
+        }
+    }
+
+    /// Detour vertices for the visibility graph: the shape's convex corners pushed out by `e`, so that
+    /// each lies at distance `e` from the adjacent edge lines (circles: a circumscribed 16-gon).
+    pub fn expanded_vertices(&self, e: f64) -> Vec<P2> {
+        match self {
+            Shape::Rect { min, max } => vec![
+                P2::new(min.x - e, min.y - e),
+                P2::new(max.x + e, min.y - e),
+                P2::new(max.x + e, max.y + e),
+                P2::new(min.x - e, max.y + e),
+            ],
+            Shape::Circle { center, radius } => {
+                let rr = (radius + e) * SEC16;
+                DIR16.iter().map(|&(c, s)| P2::new(center.x + rr * c, center.y + rr * s)).collect()
+            }
+            Shape::Convex { pts, .. } | Shape::Simple { pts } => {
+                let n = pts.len();
+                let mut out = Vec::with_capacity(n);
+                for i in 0..n {
+                    let p = pts[(i + n - 1) % n];
+                    let v = pts[i];
+                    let q = pts[(i + 1) % n];
+                    if orient(p, v, q) <= 0.0 {
+                        continue; // reflex or flat corners never carry a shortest path
+                    }
+                    let l1 = dist(p, v);
+                    let l2 = dist(v, q);
+                    let n1 = P2::new((v.y - p.y) / l1, -(v.x - p.x) / l1);
+                    let n2 = P2::new((q.y - v.y) / l2, -(q.x - v.x) / l2);
+                    let k = e / (1.0 + n1.x * n2.x + n1.y * n2.y).max(0.1);
+                    out.push(P2::new(v.x + k * (n1.x + n2.x), v.y + k * (n1.y + n2.y)));
+                }
+                out
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Shape {
+        Shape::rect(P2::new(x0, y0), P2::new(x1, y1)).unwrap()
+    }
+
+    #[test]
+    fn rect_blocks_crossing_not_touching() {
+        let s = rect(0.0, 0.0, 1.0, 1.0);
+        let mut sc = Vec::new();
+        let tol = 1e-9;
+        assert!(s.blocks_segment(P2::new(-1.0, 0.5), P2::new(2.0, 0.5), 0.0, tol, &mut sc));
+        // Along an edge and through a corner: touching only.
+        assert!(!s.blocks_segment(P2::new(-1.0, 1.0), P2::new(2.0, 1.0), 0.0, tol, &mut sc));
+        assert!(s.blocks_segment(P2::new(-1.0, 2.0), P2::new(2.0, -1.0), 0.0, tol, &mut sc));
+        assert!(!s.blocks_segment(P2::new(1.0, 2.0), P2::new(2.0, 1.0), 0.0, tol, &mut sc));
+        // Clearance: a segment 0.5 above the square is blocked for r = 0.6, free for r = 0.4.
+        assert!(s.blocks_segment(P2::new(-1.0, 1.5), P2::new(2.0, 1.5), 0.6, tol, &mut sc));
+        assert!(!s.blocks_segment(P2::new(-1.0, 1.5), P2::new(2.0, 1.5), 0.4, tol, &mut sc));
+    }
+
+    #[test]
+    fn corner_touch_is_free() {
+        let s = rect(0.0, 0.0, 1.0, 1.0);
+        let mut sc = Vec::new();
+        // The line x + y = 2 touches the square only at its corner (1, 1).
+        assert!(!s.blocks_segment(P2::new(0.0, 2.0), P2::new(2.0, 0.0), 0.0, 1e-9, &mut sc));
+        // x + y = 1.9 cuts the corner off.
+        assert!(s.blocks_segment(P2::new(0.0, 1.9), P2::new(1.9, 0.0), 0.0, 1e-9, &mut sc));
+    }
+
+    #[test]
+    fn circle_and_convex() {
+        let c = Shape::circle(P2::new(0.0, 0.0), 1.0).unwrap();
+        let mut sc = Vec::new();
+        assert!(c.blocks_segment(P2::new(-2.0, 0.9), P2::new(2.0, 0.9), 0.0, 1e-9, &mut sc));
+        assert!(!c.blocks_segment(P2::new(-2.0, 1.0), P2::new(2.0, 1.0), 0.0, 1e-9, &mut sc));
+        let tri = Shape::polygon(&[P2::new(0.0, 0.0), P2::new(0.0, 2.0), P2::new(2.0, 0.0)]).unwrap();
+        assert!(matches!(tri, Shape::Convex { .. }));
+        assert!(tri.blocks_segment(P2::new(0.5, -1.0), P2::new(0.5, 3.0), 0.0, 1e-9, &mut sc));
+        assert!(!tri.blocks_segment(P2::new(1.5, 1.5), P2::new(3.0, 3.0), 0.0, 1e-9, &mut sc));
+        // The hypotenuse itself is boundary.
+        assert!(!tri.blocks_segment(P2::new(0.0, 2.0), P2::new(2.0, 0.0), 0.0, 1e-9, &mut sc));
+    }
+
+    #[test]
+    fn simple_polygon_diagonal_inside_is_blocked() {
+        // An L shape; the segment from (0,0) to (2,1) runs through its interior between two vertices.
+        let l = Shape::polygon(&[
+            P2::new(0.0, 0.0),
+            P2::new(2.0, 0.0),
+            P2::new(2.0, 1.0),
+            P2::new(1.0, 1.0),
+            P2::new(1.0, 2.0),
+            P2::new(0.0, 2.0),
+        ])
+        .unwrap();
+        assert!(matches!(l, Shape::Simple { .. }));
+        let mut sc = Vec::new();
+        assert!(l.blocks_segment(P2::new(0.0, 0.0), P2::new(2.0, 1.0), 0.0, 1e-9, &mut sc));
+        // Outside, through the notch: (2,1) to (1,2) touches the reflex corner only.
+        assert!(!l.blocks_segment(P2::new(2.0, 1.0), P2::new(1.0, 2.0), 0.0, 1e-9, &mut sc));
+        assert!(!l.blocks_segment(P2::new(2.0, 2.0), P2::new(1.5, 1.5), 0.0, 1e-9, &mut sc));
+        assert!(l.blocks_segment(P2::new(0.5, 0.5), P2::new(0.5, 0.5), 0.0, 1e-9, &mut sc));
+        assert!(!l.blocks_segment(P2::new(1.5, 1.5), P2::new(1.5, 1.5), 0.0, 1e-9, &mut sc));
+    }
+
+    #[test]
+    fn polygon_validation() {
+        assert!(Shape::polygon(&[P2::new(0.0, 0.0), P2::new(1.0, 0.0)]).is_err());
+        // A bow tie.
+        let bow = Shape::polygon(&[P2::new(0.0, 0.0), P2::new(1.0, 1.0), P2::new(1.0, 0.0), P2::new(0.0, 1.0)]);
+        assert!(bow.unwrap_err().contains("self-intersecting"));
+        assert!(Shape::rect(P2::new(0.0, 0.0), P2::new(0.0, 1.0)).is_err());
+        assert!(Shape::circle(P2::new(0.0, 0.0), -1.0).is_err());
+        assert!(Shape::circle(P2::new(f64::NAN, 0.0), 1.0).is_err());
+    }
+
+    #[test]
+    fn expanded_vertices_clear_the_shape() {
+        let tri = Shape::polygon(&[P2::new(0.0, 0.0), P2::new(2.0, 0.0), P2::new(0.0, 2.0)]).unwrap();
+        for v in tri.expanded_vertices(0.1) {
+            assert!(tri.distance_to_segment(v, v) >= 0.1 - 1e-12);
+        }
+        let c = Shape::circle(P2::new(0.0, 0.0), 1.0).unwrap();
+        let vs = c.expanded_vertices(0.0);
+        for k in 0..16 {
+            let (a, b) = (vs[k], vs[(k + 1) % 16]);
+            assert!((dist_point_segment(P2::new(0.0, 0.0), a, b) - 1.0).abs() < 1e-12);
+        }
+    }
+}

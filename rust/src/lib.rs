@@ -1,0 +1,21 @@
+//! gapath_rs: genetic-algorithm path planning for mobile robots in 2D workspaces with obstacles.
+//!
+//! The modules mirror `gapath_rs.reference` one for one; none of them knows about Python
+//! (the PyO3 bindings live in `bindings`, compiled only with the `python` feature).
+pub mod config;
+pub mod environment;
+pub mod fitness;
+pub mod ga;
+pub mod geometry;
+pub mod metrics;
+pub mod operators;
+pub mod rng;
+pub mod visibility;
+
+#[cfg(feature = "python")]
+mod bindings;
+
+pub use config::{Config, Method};
+pub use environment::Environment;
+pub use ga::{run, RunResult, Status};
+pub use geometry::{Shape, P2};

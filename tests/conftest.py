@@ -1,0 +1,92 @@
+"""Shared fixtures: the scenarios of ../shared, hypothesis profiles, random-scenario strategies."""
+
+import json
+import os
+from pathlib import Path
+
+import pytest
+from hypothesis import HealthCheck, settings
+from hypothesis import strategies as st
+
+import gapath_rs
+
+ROOT = Path(__file__).resolve().parents[1]
+SHARED = Path(os.environ.get("GAPATH_SHARED", ROOT.parent / "shared"))
+SCENARIOS = SHARED / "scenarios" / "public"
+EXAMPLES = ROOT / "examples"
+
+# CI: a fixed, bounded number of examples and no deadline (shared machines are noisy).
+settings.register_profile(
+    "ci", max_examples=60, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
+)
+settings.register_profile("fuzz", max_examples=2000, deadline=None)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+
+def scenario_files(family):
+    if not SCENARIOS.is_dir():
+        pytest.skip(f"shared scenarios not found at {SCENARIOS}")
+    files = sorted(SCENARIOS.glob(f"{family}_*.json"))
+    assert files, f"no {family} scenarios in {SCENARIOS}"
+    return files
+
+
+coord = st.floats(min_value=0.0, max_value=100.0, allow_nan=False, allow_infinity=False)
+size = st.floats(min_value=1.0, max_value=30.0, allow_nan=False, allow_infinity=False)
+
+
+@st.composite
+def obstacles(draw):
+    kind = draw(st.sampled_from(["rect", "circle", "triangle", "lshape", "convex"]))
+    x, y = draw(coord), draw(coord)
+    w, h = draw(size), draw(size)
+    if kind == "rect":
+        return gapath_rs.Rect((x, y), (x + w, y + h))
+    if kind == "circle":
+        return gapath_rs.Circle((x, y), w / 2)
+    if kind == "triangle":
+        pts = [(x, y), (x + w, y), (x + draw(st.floats(0, 1)) * w, y + h)]
+        return gapath_rs.Polygon(pts)
+    if kind == "convex":
+        # A convex pentagon inscribed in an ellipse.
+        import math
+
+        angles = [0.0, 1.1, 2.3, 3.6, 5.0]
+        return gapath_rs.Polygon([(x + w * math.cos(a), y + h * math.sin(a)) for a in angles])
+    # A non-convex L shape.
+    return gapath_rs.Polygon([(x, y), (x + w, y), (x + w, y + h / 2), (x + w / 2, y + h / 2), (x + w / 2, y + h), (x, y + h)])
+
+
+@st.composite
+def scenarios(draw, max_obstacles=6, radius=None):
+    obs = draw(st.lists(obstacles(), min_size=1, max_size=max_obstacles))
+    r = draw(st.sampled_from([0.0, 0.0, 1.5])) if radius is None else radius
+    return gapath_rs.Scenario(bounds=(0, 0, 130, 130), start=(2.0, 2.0), goal=(128.0, 128.0), obstacles=obs, robot_radius=r)
+
+
+def free_scenario(sc):
+    """Scenarios whose start and goal are free (others are rejected by plan)."""
+    env = sc.reference_environment()
+    return env.point_free(sc.start) and env.point_free(sc.goal)
+
+
+def shapely_obstacles(sc):
+    from shapely.geometry import Point as SPoint
+    from shapely.geometry import Polygon as SPolygon
+    from shapely.geometry import box
+
+    out = []
+    for o in sc.obstacles:
+        if isinstance(o, gapath_rs.Rect):
+            out.append(box(o.min[0], o.min[1], o.max[0], o.max[1]))
+        elif isinstance(o, gapath_rs.Circle):
+            # A fine polygon inside the disc is exact to 1e-6 relative: enough for margins used.
+            out.append(SPoint(o.center).buffer(o.radius, quad_segs=256))
+        else:
+            out.append(SPolygon(o.points))
+    return out
+
+
+@pytest.fixture(scope="session")
+def paper_example():
+    return gapath_rs.load_scenario(EXAMPLES / "paper_n5.json")

@@ -1,0 +1,151 @@
+"""The public API: results, config, scenario I/O, reproducibility, GIL release, the type stub."""
+
+import json
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import gapath_rs
+import gapath_rs.reference as reference
+from conftest import EXAMPLES, ROOT
+
+
+def test_result_fields(paper_example):
+    r = gapath_rs.plan(paper_example, method="proposed", seed=1)
+    assert isinstance(r, gapath_rs.PlanResult)
+    assert r.path.dtype == np.float64 and r.path.ndim == 2 and r.path.shape[1] == 2
+    assert tuple(r.path[0]) == paper_example.start and tuple(r.path[-1]) == paper_example.goal
+    assert r.feasible and r.infeasible_segments == 0
+    assert r.length >= paper_example.shortest_length * (1 - 1e-9)
+    assert r.length == pytest.approx(float(np.sum(np.hypot(*np.diff(r.path, axis=0).T))))
+    assert r.smoothness >= 0.0 and r.clearance >= -1e-6
+    assert r.method == "proposed" and r.seed == 1
+    assert r.status in ("converged", "max_generations", "time_limit")
+    assert len(r.best_history) == len(r.mean_history) == r.generations + 1
+    assert np.all(r.best_history <= r.mean_history + 1e-12)
+    assert np.all(np.diff(r.best_history) <= 1e-15)  # elitism: the best never gets worse
+    assert r.elapsed_s > 0
+    d = json.loads(r.to_json())
+    assert d["length"] == r.length and len(d["path"]) == len(r.path)
+
+
+def test_traditional_runs_fixed_length(paper_example):
+    r = gapath_rs.plan(paper_example, method="traditional", seed=0, n_waypoints=7, max_generations=20)
+    assert r.path.shape == (9, 2)
+    assert r.generations == 20 or r.status == "converged"
+    assert r.mutations > 0
+
+
+def test_config_object_and_overrides(paper_example):
+    cfg = gapath_rs.Config(population_size=10, max_generations=5)
+    a = gapath_rs.plan(paper_example, config=cfg, seed=2)
+    b = gapath_rs.plan(paper_example, seed=2, population_size=10, max_generations=5)
+    c = gapath_rs.plan(paper_example, config={"population_size": 10}, max_generations=5, seed=2)
+    assert np.array_equal(a.path, b.path) and np.array_equal(a.path, c.path)
+    assert a.config == b.config == cfg
+    with pytest.raises(TypeError, match="unknown config option 'populaton_size'"):
+        gapath_rs.plan(paper_example, populaton_size=10)
+    assert gapath_rs.Config().population_size == 40
+
+
+def test_same_seed_same_result_and_seeds_differ(paper_example):
+    a = gapath_rs.plan(paper_example, method="traditional", seed=11, max_generations=30)
+    b = gapath_rs.plan(paper_example, method="traditional", seed=11, max_generations=30)
+    c = gapath_rs.plan(paper_example, method="traditional", seed=12, max_generations=30)
+    assert np.array_equal(a.path, b.path) and np.array_equal(a.best_history, b.best_history)
+    assert not np.array_equal(a.path, c.path)
+
+
+RUN_SNIPPET = """
+import json, sys, gapath_rs
+sc = gapath_rs.load_scenario(sys.argv[1])
+out = []
+for m in ("proposed", "traditional"):
+    r = gapath_rs.plan(sc, method=m, seed=4, population_size=64, max_generations=60)
+    out.append([r.path.tolist(), r.generations, r.mutations, r.best_history.tolist()])
+print(json.dumps(out))
+"""
+
+
+def test_thread_count_does_not_change_results():
+    sc = str(EXAMPLES / "cluttered_n10.json")
+    runs = []
+    for n in ("1", "2", "3"):
+        env = dict(**__import__("os").environ, RAYON_NUM_THREADS=n)
+        p = subprocess.run([sys.executable, "-c", RUN_SNIPPET, sc], capture_output=True, text=True, env=env, check=True)
+        runs.append(json.loads(p.stdout))
+    assert runs[0] == runs[1] == runs[2]
+
+
+def test_inputs_are_not_modified():
+    start = np.array([5.0, 5.0])
+    goal = np.array([95.0, 95.0])
+    pts = np.array([[40.0, 40.0], [60.0, 40.0], [50.0, 60.0]])
+    sc = gapath_rs.Scenario(bounds=np.array([0.0, 0.0, 100.0, 100.0]), start=start, goal=goal, obstacles=[gapath_rs.Polygon(pts)])
+    before = (start.copy(), goal.copy(), pts.copy())
+    r = gapath_rs.plan(sc, seed=0, max_generations=20)
+    reference.plan(sc, seed=0, max_generations=5, population_size=6)
+    r.path[:] = 0.0  # the result is the caller's own copy
+    assert np.array_equal(start, before[0]) and np.array_equal(goal, before[1]) and np.array_equal(pts, before[2])
+    assert sc.start == (5.0, 5.0)
+
+
+def test_gil_is_released_while_planning():
+    sc = gapath_rs.load_scenario(EXAMPLES / "cluttered_n10.json")
+    done = threading.Event()
+    ticks = 0
+
+    def work():
+        gapath_rs.plan(sc, method="traditional", seed=0, population_size=200, max_generations=400, stop_tolerance=0.0)
+        done.set()
+
+    t = threading.Thread(target=work)
+    t0 = time.perf_counter()
+    t.start()
+    while not done.is_set():
+        ticks += 1
+        time.sleep(0.001)
+    t.join()
+    elapsed = time.perf_counter() - t0
+    # With the GIL held for the whole plan, this loop could not run until it ended.
+    assert elapsed > 0.05
+    assert ticks > 10
+
+
+def test_scenario_roundtrip(tmp_path, paper_example):
+    p = tmp_path / "s.json"
+    paper_example.save(p)
+    again = gapath_rs.load_scenario(p)
+    assert again.obstacles == paper_example.obstacles
+    assert again.bounds == paper_example.bounds and again.start == paper_example.start
+    assert again.shortest_length == paper_example.shortest_length
+    built = gapath_rs.Scenario(
+        bounds=(0, 0, 10, 10),
+        start=(1, 1),
+        goal=(9, 9),
+        obstacles=[gapath_rs.Rect((3, 3), (4, 4)), gapath_rs.Circle((6, 6), 1), gapath_rs.Polygon([(1, 6), (2, 6), (1, 8)])],
+        robot_radius=0.1,
+    )
+    built.save(p)
+    assert gapath_rs.load_scenario(p).obstacles == built.obstacles
+
+
+def test_goal_unreachable_reports_status():
+    ring = [gapath_rs.Rect((40, 40), (60, 45)), gapath_rs.Rect((40, 55), (60, 60)), gapath_rs.Rect((40, 40), (45, 60)), gapath_rs.Rect((55, 40), (60, 60))]
+    sc = gapath_rs.Scenario(bounds=(0, 0, 100, 100), start=(5, 5), goal=(50, 50), obstacles=ring)
+    t0 = time.perf_counter()
+    r = gapath_rs.plan(sc, seed=0, max_generations=50)
+    assert time.perf_counter() - t0 < 30
+    assert not r.feasible and r.status == "no_feasible_path"
+    r2 = gapath_rs.plan(sc, seed=0, max_generations=10**6, time_limit_s=0.2)
+    assert not r2.feasible and r2.status == "no_feasible_path"
+    assert r2.elapsed_s < 5
+
+
+def test_stub_matches_compiled_module():
+    p = subprocess.run([sys.executable, "-m", "mypy.stubtest", "gapath_rs._core"], capture_output=True, text=True, cwd=ROOT)
+    assert p.returncode == 0, p.stdout + p.stderr
