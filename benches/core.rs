@@ -1,1 +1,124 @@
-fn main(){}
+//! Criterion benchmarks of the core: population fitness evaluation, segment checks, operators, whole plans.
+//! Run with `cargo bench` (release profile). Environments are generated here, seeded, so no files are needed.
+
+use std::hint::black_box;
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use gapath_rs::config::{Config, Method};
+use gapath_rs::environment::Environment;
+use gapath_rs::fitness::cost;
+use gapath_rs::geometry::{Shape, P2};
+use gapath_rs::operators;
+use gapath_rs::rng::Stream;
+use rayon::prelude::*;
+
+/// `n` random squares in a 500×500 workspace, sized so the covered fraction stays moderate.
+fn squares(n: usize, seed: u64) -> Environment {
+    let mut s = Stream::new(seed, 0, 0, 99);
+    let side = (500.0 * 500.0 * 0.2 / n as f64).sqrt();
+    let obs = (0..n)
+        .map(|_| {
+            let x = s.range(0.0, 500.0 - side);
+            let y = s.range(0.0, 500.0 - side);
+            Shape::rect(P2::new(x, y), P2::new(x + side, y + side)).unwrap()
+        })
+        .collect();
+    Environment::new([0.0, 0.0, 500.0, 500.0], obs, 0.0).unwrap()
+}
+
+fn random_paths(count: usize, len: usize, seed: u64) -> Vec<Vec<P2>> {
+    let mut s = Stream::new(seed, 1, 0, 98);
+    (0..count).map(|_| (0..len).map(|_| P2::new(s.range(0.0, 500.0), s.range(0.0, 500.0))).collect()).collect()
+}
+
+fn population_fitness(c: &mut Criterion) {
+    let mut g = c.benchmark_group("population_fitness");
+    let w = [1.0, 0.05, 10.0];
+    for n_obs in [10, 1000] {
+        let env = squares(n_obs, 1);
+        for pop in [16, 256, 4096] {
+            for len in [10, 40] {
+                let paths = random_paths(pop, len, 2);
+                g.throughput(Throughput::Elements(pop as u64));
+                let id = BenchmarkId::new(format!("obs{n_obs}_len{len}"), pop);
+                g.bench_with_input(id, &paths, |b, paths| {
+                    b.iter(|| paths.par_iter().map(|p| cost(&env, &w, p)).sum::<f64>())
+                });
+            }
+        }
+    }
+    g.finish();
+}
+
+fn segment_checks(c: &mut Criterion) {
+    let mut g = c.benchmark_group("segment_free");
+    for n_obs in [10, 100, 1000, 10_000] {
+        let env = squares(n_obs, 3);
+        let segs: Vec<(P2, P2)> = random_paths(1000, 2, 4).into_iter().map(|p| (p[0], p[1])).collect();
+        g.throughput(Throughput::Elements(segs.len() as u64));
+        g.bench_with_input(BenchmarkId::from_parameter(n_obs), &segs, |b, segs| {
+            b.iter(|| segs.iter().filter(|(a, q)| env.segment_free(*a, *q)).count())
+        });
+    }
+    g.finish();
+}
+
+fn operator_benches(c: &mut Criterion) {
+    let env = squares(10, 5);
+    let w = [1.0, 0.05, 10.0];
+    let (s0, t) = (P2::new(5.0, 5.0), P2::new(495.0, 495.0));
+    let mut g = c.benchmark_group("operators");
+    g.bench_function("visibility_chromosome", |b| {
+        let mut k = 0;
+        b.iter(|| {
+            k += 1;
+            operators::visibility_chromosome(&env, s0, t, 10, &mut Stream::new(0, 0, k, 1))
+        })
+    });
+    let base = operators::random_chromosome(&env, s0, t, 10, &mut Stream::new(0, 0, 0, 1));
+    g.bench_function("obstacle_avoidance", |b| {
+        b.iter(|| {
+            let mut p = base.clone();
+            operators::obstacle_avoidance(&env, &mut p)
+        })
+    });
+    g.bench_function("shortest_path_mutation", |b| {
+        b.iter(|| {
+            let mut p = base.clone();
+            let mut c = cost(&env, &w, &p);
+            operators::shortest_path_mutation(&env, &w, &mut p, &mut c, 0.5, &mut Stream::new(1, 1, 1, 2))
+        })
+    });
+    g.bench_function("position_update", |b| {
+        b.iter(|| {
+            let mut p = base.clone();
+            let mut c = cost(&env, &w, &p);
+            operators::position_update(&env, &w, &mut p, &mut c, &mut Stream::new(1, 1, 1, 2));
+            c
+        })
+    });
+    g.bench_function("middle_crossover", |b| b.iter(|| operators::middle_crossover(black_box(&base), black_box(&base))));
+    g.finish();
+}
+
+fn whole_plans(c: &mut Criterion) {
+    let mut g = c.benchmark_group("plan");
+    g.sample_size(20);
+    for n_obs in [10, 100, 300] {
+        let env = squares(n_obs, 7);
+        let cfg = Config::default();
+        let (s0, t) = (P2::new(5.0, 5.0), P2::new(495.0, 495.0));
+        if !(env.point_free(s0) && env.point_free(t)) {
+            continue;
+        }
+        for method in [Method::Proposed, Method::Traditional] {
+            g.bench_function(BenchmarkId::new(method.name(), n_obs), |b| {
+                b.iter(|| gapath_rs::run(&env, s0, t, method, &cfg, 0).length)
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, population_fitness, segment_checks, operator_benches, whole_plans);
+criterion_main!(benches);
