@@ -1,0 +1,198 @@
+"""The ``gapath`` command line: ``gapath plan`` and ``gapath experiment`` (``python -m gapath_rs`` too).
+
+User mistakes (a missing or malformed file, a bad option) print one line naming the file and the
+problem and exit with status 2, without a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+from typing import Any, Dict, List, Optional, Sequence
+
+from . import __version__
+from .config import METHODS, Config
+from .planner import plan
+from .scenario import load_scenario
+
+
+class UsageError(Exception):
+    """A user mistake: reported in one line, exit status 2."""
+
+
+def load_config(path: Optional[str]) -> Dict[str, Any]:
+    """The options of a TOML or JSON config file (the API's names; a [gapath] table is accepted too)."""
+    if path is None:
+        return {}
+    p = Path(path)
+    try:
+        text = p.read_bytes()
+    except OSError as e:
+        raise UsageError(f"{p}: cannot read: {e.strerror or e}") from None
+    try:
+        if p.suffix.lower() == ".json":
+            data = json.loads(text)
+        else:
+            try:
+                import tomllib
+            except ImportError:  # Python < 3.11
+                import tomli as tomllib  # type: ignore[no-redef]
+            data = tomllib.loads(text.decode("utf-8"))
+    except Exception as e:  # malformed TOML or JSON, whatever the parser's own error class
+        raise UsageError(f"{p}: malformed {'JSON' if p.suffix.lower() == '.json' else 'TOML'}: {e}") from None
+    if isinstance(data, dict) and set(data) == {"gapath"}:
+        data = data["gapath"]
+    if not isinstance(data, dict):
+        raise UsageError(f"{p}: expected a table of options, got {type(data).__name__}")
+    try:
+        Config.resolve(data)
+    except (TypeError, ValueError) as e:
+        raise UsageError(f"{p}: {e}") from None
+    return data
+
+
+def _progress(total: int):
+    try:
+        from tqdm import tqdm
+
+        bar = tqdm(total=total, unit="run", file=sys.stderr, dynamic_ncols=True)
+
+        def update(done: int, _total: int) -> None:
+            bar.update(done - bar.n)
+            if done == _total:
+                bar.close()
+
+        return update
+    except ImportError:
+
+        def update(done: int, _total: int) -> None:
+            width = 30
+            k = width * done // _total
+            sys.stderr.write(f"\r[{'#' * k}{'.' * (width - k)}] {done}/{_total} runs")
+            if done == _total:
+                sys.stderr.write("\n")
+            sys.stderr.flush()
+
+        return update
+
+
+def cmd_plan(args: argparse.Namespace) -> int:
+    sc = load_scenario(args.scenario)
+    options = load_config(args.config)
+    for name in ("population_size", "max_generations", "time_limit_s"):
+        v = getattr(args, name)
+        if v is not None:
+            options[name] = v
+    r = plan(sc, method=args.method, seed=args.seed, config=options)
+    sl = sc.shortest_length
+    lines = [
+        f"scenario     {sc.name}  ({len(sc.obstacles)} obstacles)",
+        f"method       {r.method}  seed {r.seed}",
+        f"feasible     {r.feasible}  ({r.status})",
+        f"length       {r.length:.3f}" + (f"  (shortest {sl:.3f}, ratio {r.length / sl:.4f})" if sl else ""),
+        f"smoothness   {r.smoothness:.4f} rad  ({r.smoothness * 57.29577951308232:.2f} deg)",
+        f"clearance    {r.clearance:.3f}",
+        f"generations  {r.generations}",
+        f"mutations    {r.mutations}",
+        f"waypoints    {len(r.path)}",
+        f"time         {r.elapsed_s * 1e3:.2f} ms",
+    ]
+    print("\n".join(lines))
+    if args.json:
+        d = r.to_dict()
+        d["scenario"] = sc.name
+        Path(args.json).write_text(json.dumps(d, indent=1))
+    if args.plot:
+        from .plot import _pyplot, plot_fitness, plot_result, save_figure
+
+        plt = _pyplot()
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=(12, 5.4))
+        plot_result(sc, r, ax=a1)
+        plot_fitness(r, ax=a2)
+        save_figure(fig, args.plot)
+    return 0
+
+
+def cmd_experiment(args: argparse.Namespace) -> int:
+    from .experiment import builtin_scenarios, run_experiment, write_outputs
+
+    if args.scenarios:
+        d = Path(args.scenarios)
+        if not d.is_dir():
+            raise UsageError(f"{d}: not a directory")
+        files = sorted(f for f in d.glob("*.json") if f.name != "index.json")
+        if not files:
+            raise UsageError(f"{d}: no scenario files (*.json)")
+        scenarios = [load_scenario(f) for f in files]
+    else:
+        scenarios = builtin_scenarios(per_count=args.per_count, seed=args.scenario_seed)
+    if args.seeds < 1:
+        raise UsageError(f"--seeds: must be at least 1, got {args.seeds}")
+    cfg = Config.resolve(load_config(args.config))
+    jobs = args.jobs or os.cpu_count() or 1
+    total = len(scenarios) * args.seeds * 2
+    records = run_experiment(scenarios, args.seeds, config=cfg, jobs=jobs, progress=None if args.quiet else _progress(total))
+    out = Path(args.out)
+    summary = write_outputs(records, scenarios, out, figures=not args.no_figures)
+    print((out / "table1.md").read_text())
+    print((out / "table2.md").read_text())
+    c = summary["comparison"]
+    if c:
+        print(f"proposed / traditional: time {c['time_ratio']:.3f} (paper {c['paper_time_ratio']:.3f}), "
+              f"length {c['length_ratio']:.3f} (paper {c['paper_length_ratio']:.3f}), "
+              f"smoothness {c['smoothness_ratio']:.3f} (paper {c['paper_smoothness_ratio']:.3f})")
+    print(f"written to {out}/")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="gapath", description="Genetic-algorithm path planning (gapath_rs).")
+    ap.add_argument("--version", action="version", version=f"gapath_rs {__version__}")
+    sub = ap.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("plan", help="plan one scenario")
+    p.add_argument("scenario", help="scenario JSON file")
+    p.add_argument("--method", choices=METHODS, default="proposed")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--config", help="TOML or JSON file of options (population_size, max_generations, ...)")
+    p.add_argument("--population-size", dest="population_size", type=int)
+    p.add_argument("--max-generations", dest="max_generations", type=int)
+    p.add_argument("--time-limit", dest="time_limit_s", type=float, help="seconds")
+    p.add_argument("--plot", metavar="OUT.png", help="write the path and fitness curves")
+    p.add_argument("--json", metavar="OUT.json", help="write the full result")
+    p.set_defaults(func=cmd_plan)
+
+    e = sub.add_parser("experiment", help="the paper's Tables I-II and Fig. 5-7, both methods")
+    e.add_argument("--scenarios", metavar="DIR", help="scenario files (default: a built-in set like the paper's)")
+    e.add_argument("--seeds", type=int, default=5, help="seeds per scenario and method (default 5)")
+    e.add_argument("--out", default="experiment-out", help="output directory (default experiment-out)")
+    e.add_argument("--jobs", type=int, default=0, help="runs in parallel (default: the number of cores)")
+    e.add_argument("--config", help="TOML or JSON file of options")
+    e.add_argument("--per-count", type=int, default=10, help="built-in scenarios per obstacle count (default 10)")
+    e.add_argument("--scenario-seed", type=int, default=0, help="seed of the built-in scenarios")
+    e.add_argument("--no-figures", action="store_true")
+    e.add_argument("--quiet", action="store_true", help="no progress bar")
+    e.set_defaults(func=cmd_experiment)
+    return ap
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.func(args))
+    except (UsageError, ValueError, TypeError) as e:
+        print(f"gapath: error: {e}", file=sys.stderr)
+        return 2
+    except ImportError as e:
+        print(f"gapath: error: {e} (install the extra: pip install 'gapath_rs[cli]')", file=sys.stderr)
+        return 2
+    except OSError as e:
+        print(f"gapath: error: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,272 @@
+"""The paper's experiment (Section IV, Tables I-II, Fig. 5-7): both methods on scenarios with 5, 8 and
+10 obstacles, K seeds each, summarised as the paper's tables plus the columns it lacks."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import statistics
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence
+
+from .config import Config
+from .planner import plan
+from .reference.rng import Stream
+from .scenario import Rect, Scenario
+from .shortest import shortest_path
+
+#: The paper's main points (Fig. 1): start and target are chosen among them.
+MAIN_POINTS = {"A": (50.0, 50.0), "B": (450.0, 50.0), "C": (450.0, 450.0), "D": (50.0, 450.0)}
+#: The paper's published figures (Table I: mean over its runs; Table II: per obstacle count).
+PAPER_TABLE_I = {"traditional": {"time_s": 10.68, "length": 565.0, "smoothness": 7.8},
+                 "proposed": {"time_s": 8.57, "length": 521.0, "smoothness": 6.5}}
+PAPER_TABLE_II = {5: {"generations": 1002, "mutations": 1955, "mean_fitness": 13646},
+                  8: {"generations": 1008, "mutations": 2056, "mean_fitness": 14283},
+                  10: {"generations": 1012, "mutations": 2086, "mean_fitness": 16382}}
+STREAM_SCENARIO = 7  # rng stream of the scenario generator (apart from the planner's)
+
+
+def paper_scenario(n_obstacles: int, index: int, seed: int = 0) -> Scenario:
+    """A scenario generated like the paper's: a 500x500 workspace, ``n_obstacles`` random squares
+    (side 40-90), start and target two distinct main points A-D, the straight line between them
+    blocked, the target reachable; with its exact shortest length as ``reference``."""
+    s = Stream(seed, n_obstacles, index, STREAM_SCENARIO)
+    names = sorted(MAIN_POINTS)
+    for attempt in range(1000):
+        i = s.below(4)
+        j = (i + 1 + s.below(3)) % 4
+        start, goal = MAIN_POINTS[names[i]], MAIN_POINTS[names[j]]
+        obs = []
+        while len(obs) < n_obstacles:
+            side = s.range(40.0, 90.0)
+            x = s.range(0.0, 500.0 - side)
+            y = s.range(0.0, 500.0 - side)
+            r = Rect((x, y), (x + side, y + side))
+            # Keep the main points (all four) clear by 5 units, as in Fig. 1.
+            if any(x - 5 <= p[0] <= x + side + 5 and y - 5 <= p[1] <= y + side + 5 for p in MAIN_POINTS.values()):
+                continue
+            obs.append(r)
+        sc = Scenario(bounds=(0, 0, 500, 500), start=start, goal=goal, obstacles=tuple(obs),
+                      name=f"paper-n{n_obstacles}-i{index}-{names[i]}{names[j]}")
+        if sc.reference_environment().segment_free(start, goal):
+            continue  # the straight line is free: nothing to plan
+        sp = shortest_path(sc)
+        if sp is None:
+            continue
+        sc.reference = {"shortest_length": sp[0], "shortest_path": [list(p) for p in sp[1]], "solver": "gapath_rs.shortest"}
+        return sc
+    raise RuntimeError("could not generate a scenario")  # pragma: no cover
+
+
+def builtin_scenarios(counts: Sequence[int] = (5, 8, 10), per_count: int = 10, seed: int = 0) -> List[Scenario]:
+    """The built-in set: ``per_count`` scenarios for each obstacle count, seeded."""
+    return [paper_scenario(n, i, seed) for n in counts for i in range(per_count)]
+
+
+def run_one(scenario: Scenario, method: str, seed: int, config: Config) -> Dict[str, Any]:
+    """One run as a plain record."""
+    t0 = time.perf_counter()
+    r = plan(scenario, method=method, seed=seed, config=config)
+    wall = time.perf_counter() - t0
+    sl = scenario.shortest_length
+    return {
+        "scenario": scenario.name,
+        "n_obstacles": len(scenario.obstacles),
+        "method": method,
+        "seed": seed,
+        "feasible": r.feasible,
+        "length": r.length,
+        "shortest_length": sl,
+        "length_ratio": r.length / sl if sl else None,
+        "smoothness": r.smoothness,
+        "generations": r.generations,
+        "mutations": r.mutations,
+        "best_fitness": float(r.best_history[-1]),
+        "mean_fitness": float(r.mean_history[-1]),
+        "time_s": r.elapsed_s,
+        "wall_s": wall,
+        "status": r.status,
+        "_result": r,
+    }
+
+
+def run_experiment(
+    scenarios: Sequence[Scenario],
+    seeds: int,
+    methods: Sequence[str] = ("traditional", "proposed"),
+    config: Optional[Config] = None,
+    jobs: int = 1,
+    progress: Optional[Callable[[int, int], None]] = None,
+) -> List[Dict[str, Any]]:
+    """Every method on every scenario with seeds 0..seeds-1; records in input order whatever ``jobs``
+    (planner threads; the GIL is released while planning). ``progress(done, total)`` after each run."""
+    cfg = config or Config()
+    tasks = [(sc, m, k) for sc in scenarios for m in methods for k in range(seeds)]
+    out: List[Optional[Dict[str, Any]]] = [None] * len(tasks)
+    done = 0
+    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        futures = {pool.submit(run_one, sc, m, k, cfg): i for i, (sc, m, k) in enumerate(tasks)}
+        from concurrent.futures import as_completed
+
+        for fut in as_completed(futures):
+            out[futures[fut]] = fut.result()
+            done += 1
+            if progress:
+                progress(done, len(tasks))
+    return [r for r in out if r is not None]
+
+
+def _mean_sd(xs: Iterable[float]) -> str:
+    v = [x for x in xs if x is not None]
+    if not v:
+        return "–"
+    m = statistics.fmean(v)
+    sd = statistics.stdev(v) if len(v) > 1 else 0.0
+    return f"{m:.4g} ± {sd:.2g}"
+
+
+def table_one(records: Sequence[Dict[str, Any]]) -> List[Dict[str, Any]]:
+    """Table I per method: mean time, length, smoothness (radians, and degrees), plus feasibility rate
+    and length / shortest (mean ± sd over all runs, median, max)."""
+    rows = []
+    for m in sorted({r["method"] for r in records}, reverse=True):
+        rs = [r for r in records if r["method"] == m]
+        ratios = [r["length_ratio"] for r in rs if r["length_ratio"] is not None]
+        rows.append({
+            "method": m,
+            "runs": len(rs),
+            "time_s": statistics.fmean(r["time_s"] for r in rs),
+            "time_s_sd": statistics.stdev([r["time_s"] for r in rs]) if len(rs) > 1 else 0.0,
+            "length": statistics.fmean(r["length"] for r in rs),
+            "length_sd": statistics.stdev([r["length"] for r in rs]) if len(rs) > 1 else 0.0,
+            "smoothness_rad": statistics.fmean(r["smoothness"] for r in rs),
+            "smoothness_deg": math.degrees(statistics.fmean(r["smoothness"] for r in rs)),
+            "feasible_rate": sum(r["feasible"] for r in rs) / len(rs),
+            "length_ratio_mean": statistics.fmean(ratios) if ratios else None,
+            "length_ratio_sd": statistics.stdev(ratios) if len(ratios) > 1 else 0.0,
+            "length_ratio_median": statistics.median(ratios) if ratios else None,
+            "length_ratio_max": max(ratios) if ratios else None,
+        })
+    return rows
+
+
+def table_two(records: Sequence[Dict[str, Any]]) -> List[Dict[str, Any]]:
+    """Table II per obstacle count and method: generations, mutations, final mean fitness (means with sd)."""
+    rows = []
+    for n in sorted({r["n_obstacles"] for r in records}):
+        for m in sorted({r["method"] for r in records}, reverse=True):
+            rs = [r for r in records if r["n_obstacles"] == n and r["method"] == m]
+            if not rs:
+                continue
+            row: Dict[str, Any] = {"n_obstacles": n, "method": m, "runs": len(rs)}
+            for key in ("generations", "mutations", "mean_fitness"):
+                v = [float(r[key]) for r in rs]
+                row[key] = statistics.fmean(v)
+                row[key + "_sd"] = statistics.stdev(v) if len(v) > 1 else 0.0
+            row["feasible_rate"] = sum(r["feasible"] for r in rs) / len(rs)
+            ratios = [r["length_ratio"] for r in rs if r["length_ratio"] is not None]
+            row["length_ratio_mean"] = statistics.fmean(ratios) if ratios else None
+            row["length_ratio_sd"] = statistics.stdev(ratios) if len(ratios) > 1 else 0.0
+            rows.append(row)
+    return rows
+
+
+def _fmt(v: Any) -> str:
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    return "–" if v is None else str(v)
+
+
+def markdown(rows: Sequence[Dict[str, Any]]) -> str:
+    cols = list(rows[0])
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    lines += ["| " + " | ".join(_fmt(r[c]) for c in cols) + " |" for r in rows]
+    return "\n".join(lines) + "\n"
+
+
+def write_csv(rows: Sequence[Dict[str, Any]], path: Path) -> None:
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+
+
+def comparison(t1: Sequence[Dict[str, Any]]) -> Dict[str, float]:
+    """The paper's relative claims measured on our runs: proposed / traditional ratios."""
+    by = {r["method"]: r for r in t1}
+    if not {"proposed", "traditional"} <= set(by):
+        return {}
+    p, t = by["proposed"], by["traditional"]
+    return {
+        "time_ratio": p["time_s"] / t["time_s"],
+        "length_ratio": p["length"] / t["length"],
+        "smoothness_ratio": p["smoothness_rad"] / t["smoothness_rad"] if t["smoothness_rad"] else math.nan,
+        "paper_time_ratio": PAPER_TABLE_I["proposed"]["time_s"] / PAPER_TABLE_I["traditional"]["time_s"],
+        "paper_length_ratio": PAPER_TABLE_I["proposed"]["length"] / PAPER_TABLE_I["traditional"]["length"],
+        "paper_smoothness_ratio": PAPER_TABLE_I["proposed"]["smoothness"] / PAPER_TABLE_I["traditional"]["smoothness"],
+    }
+
+
+def write_outputs(records: Sequence[Dict[str, Any]], scenarios: Sequence[Scenario], out: Path, figures: bool = True) -> Dict[str, Any]:
+    """Tables as Markdown, CSV and JSON, the runs as JSON, and one figure per obstacle count."""
+    out.mkdir(parents=True, exist_ok=True)
+    t1, t2 = table_one(records), table_two(records)
+    cmp = comparison(t1)
+    (out / "table1.md").write_text(markdown(t1))
+    (out / "table2.md").write_text(markdown(t2))
+    write_csv(t1, out / "table1.csv")
+    write_csv(t2, out / "table2.csv")
+    plain = [{k: v for k, v in r.items() if not k.startswith("_")} for r in records]
+    (out / "runs.json").write_text(json.dumps(plain, indent=1))
+    summary = {"table1": t1, "table2": t2, "comparison": cmp, "paper_table1": PAPER_TABLE_I,
+               "paper_table2": {str(k): v for k, v in PAPER_TABLE_II.items()}}
+    (out / "tables.json").write_text(json.dumps(summary, indent=1))
+    report = ["# Experiment (Tables I-II)", "", "## Table I (means over all runs)", "", markdown(t1),
+              "## Table II (per obstacle count)", "", markdown(t2)]
+    if cmp:
+        report += ["## Proposed / traditional", "",
+                   f"time {cmp['time_ratio']:.3f} (paper {cmp['paper_time_ratio']:.3f}), "
+                   f"length {cmp['length_ratio']:.3f} (paper {cmp['paper_length_ratio']:.3f}), "
+                   f"smoothness {cmp['smoothness_ratio']:.3f} (paper {cmp['paper_smoothness_ratio']:.3f})", ""]
+    if figures:
+        names = write_figures(records, scenarios, out)
+        report += ["## Figures", ""] + [f"![{n}]({n})" for n in names] + [""]
+    (out / "report.md").write_text("\n".join(report))
+    return summary
+
+
+def write_figures(records: Sequence[Dict[str, Any]], scenarios: Sequence[Scenario], out: Path) -> List[str]:
+    """Per obstacle count, like Fig. 5-7: (a) traditional, (b) proposed, (c) their fitness curves,
+    for the first scenario of that count and seed 0."""
+    from .plot import _pyplot, plot_fitness, plot_result, save_figure
+
+    plt = _pyplot()
+    by_name = {sc.name: sc for sc in scenarios}
+    names = []
+    for n in sorted({r["n_obstacles"] for r in records}):
+        first = next(r["scenario"] for r in records if r["n_obstacles"] == n)
+        runs = {r["method"]: r["_result"] for r in records if r["scenario"] == first and r["seed"] == 0 and "_result" in r}
+        if not runs:
+            continue
+        fig, axes = plt.subplots(1, 3, figsize=(16, 5.4))
+        for ax, m in zip(axes[:2], ("traditional", "proposed")):
+            if m in runs:
+                plot_result(by_name[first], runs[m], ax=ax, title=f"({'ab'[m == 'proposed']}) {m}: length {runs[m].length:.1f}")
+            else:
+                ax.set_visible(False)
+        for m, ls in (("traditional", "--"), ("proposed", "-")):
+            if m in runs:
+                plot_fitness(runs[m], ax=axes[2])
+                for line in axes[2].lines[-2:]:
+                    line.set_linestyle(ls)
+                    line.set_label(f"{m} {line.get_label()}")
+        axes[2].legend(fontsize=7)
+        axes[2].set_title("(c) mean (green) and best (red) cost", fontsize=9)
+        fig.suptitle(f"{n} obstacles: {first}")
+        name = f"fig_n{n}.png"
+        save_figure(fig, str(out / name))
+        names.append(name)
+    return names

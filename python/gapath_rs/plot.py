@@ -1,0 +1,106 @@
+"""Figures in the style of the paper's Fig. 5-7 (needs the ``plot`` extra: matplotlib).
+
+``plot_result`` draws the scenario, the path with its numbered waypoints, start S and target T;
+``plot_fitness`` the mean (green) and best (red) cost per generation. Both draw into ``ax`` (a new
+figure when None) and return the axes, so they work in a notebook. Without a display, matplotlib's
+Agg backend is selected.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from typing import Any, Optional
+
+from .result import PlanResult
+from .scenario import Circle, Polygon, Rect, Scenario
+
+
+def _pyplot() -> Any:
+    try:
+        import matplotlib
+    except ImportError:  # pragma: no cover - depends on the installation
+        raise ImportError("gapath_rs.plot needs matplotlib: pip install 'gapath_rs[plot]'") from None
+    headless = sys.platform.startswith("linux") and not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY")
+    if headless and "matplotlib.pyplot" not in sys.modules:
+        matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def plot_scenario(scenario: Scenario, ax: Optional[Any] = None, label_centres: bool = True) -> Any:
+    """Draw the bounds and obstacles (blue, with their centres as in the paper's figures)."""
+    plt = _pyplot()
+    from matplotlib import patches
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6, 6))
+    x0, y0, x1, y1 = scenario.bounds
+    ax.add_patch(patches.Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, edgecolor="black", linewidth=1))
+    few = len(scenario.obstacles) <= 12
+    for o in scenario.obstacles:
+        if isinstance(o, Rect):
+            patch = patches.Rectangle(o.min, o.max[0] - o.min[0], o.max[1] - o.min[1])
+            c = (0.5 * (o.min[0] + o.max[0]), 0.5 * (o.min[1] + o.max[1]))
+        elif isinstance(o, Circle):
+            patch = patches.Circle(o.center, o.radius)
+            c = o.center
+        else:
+            assert isinstance(o, Polygon)
+            patch = patches.Polygon(o.points, closed=True)
+            c = (sum(p[0] for p in o.points) / len(o.points), sum(p[1] for p in o.points) / len(o.points))
+        patch.set_facecolor("#4a74c9")
+        patch.set_edgecolor("#24418a")
+        patch.set_alpha(0.85)
+        ax.add_patch(patch)
+        if label_centres and few:
+            ax.annotate(f"({c[0]:.0f},{c[1]:.0f})", c, ha="center", va="center", fontsize=7, color="white")
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    ax.set_aspect("equal")
+    return ax
+
+
+def plot_result(scenario: Scenario, result: PlanResult, ax: Optional[Any] = None, title: Optional[str] = None) -> Any:
+    """Draw the scenario and the result's path: numbered waypoints, start S and target T."""
+    ax = plot_scenario(scenario, ax)
+    p = result.path
+    color = "#d62728" if not result.feasible else "#2ca02c"
+    ax.plot(p[:, 0], p[:, 1], "-", color=color, linewidth=1.8, zorder=3)
+    ax.plot(p[1:-1, 0], p[1:-1, 1], "o", color="#1f4e9c", markersize=4, zorder=4)
+    if len(p) <= 40:
+        for i, (x, y) in enumerate(p[1:-1], start=1):
+            ax.annotate(str(i), (x, y), textcoords="offset points", xytext=(4, 4), fontsize=7, zorder=5)
+    ax.plot(*p[0], marker="s", color="black", markersize=7, zorder=5)
+    ax.plot(*p[-1], marker="*", color="black", markersize=11, zorder=5)
+    ax.annotate("S", p[0], textcoords="offset points", xytext=(-10, -12), fontsize=9, weight="bold")
+    ax.annotate("T", p[-1], textcoords="offset points", xytext=(6, 6), fontsize=9, weight="bold")
+    if title is None:
+        status = "feasible" if result.feasible else "INFEASIBLE"
+        title = f"{result.method}: length {result.length:.1f}, smoothness {result.smoothness:.3f} rad, {status}"
+    ax.set_title(title, fontsize=9)
+    return ax
+
+
+def plot_fitness(result: PlanResult, ax: Optional[Any] = None, title: Optional[str] = None) -> Any:
+    """Mean (green) and best (red) cost per generation, as in the paper's Fig. 5-7 (c)."""
+    plt = _pyplot()
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6, 4))
+    g = range(len(result.best_history))
+    ax.plot(g, result.mean_history, color="#2ca02c", label="mean cost")
+    ax.plot(g, result.best_history, color="#d62728", label="best cost")
+    ax.set_xlabel("generation")
+    ax.set_ylabel("cost (Eq. 1, lower is better)")
+    if len(result.best_history) and max(result.mean_history) > 5 * max(min(result.best_history), 1e-12):
+        ax.set_yscale("log")
+    ax.legend(fontsize=8)
+    ax.set_title(title or f"{result.method}: {result.generations} generations ({result.status})", fontsize=9)
+    return ax
+
+
+def save_figure(fig: Any, path: str) -> None:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    _pyplot().close(fig)

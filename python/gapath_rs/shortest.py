@@ -1,0 +1,37 @@
+"""Exact Euclidean shortest paths for polygonal obstacles (a plain visibility graph + Dijkstra).
+
+Used to give generated scenarios their ``reference.shortest_length``; the feasibility test is the
+planner's own (reference geometry, the same tolerance policy). Circles are not polygonal: scenarios
+with circles are rejected rather than answered approximately.
+"""
+
+from __future__ import annotations
+
+from typing import List, Optional, Tuple
+
+from .reference.geometry import Point, dist
+from .reference.visibility import dijkstra
+from .scenario import Circle, Polygon, Rect, Scenario
+
+
+def shortest_path(scenario: Scenario) -> Optional[Tuple[float, List[Point]]]:
+    """(length, path) of the shortest collision-free path for a point robot, or None if the goal is
+    unreachable. Raises ValueError for circles or a robot radius (the graph is exact only without)."""
+    if scenario.robot_radius != 0.0:
+        raise ValueError("shortest_path: exact only for a point robot (robot_radius 0)")
+    env = scenario.reference_environment()
+    corners: List[Point] = []
+    for o in scenario.obstacles:
+        if isinstance(o, Circle):
+            raise ValueError("shortest_path: circles have no exact visibility graph")
+        if isinstance(o, Rect):
+            corners += [o.min, (o.max[0], o.min[1]), o.max, (o.min[0], o.max[1])]
+        else:
+            assert isinstance(o, Polygon)
+            corners += list(o.points)
+    nodes = [scenario.start, scenario.goal] + [c for c in corners if env.point_free(c)]
+    seq = dijkstra(len(nodes), 0, 1, lambda u, v: dist(nodes[u], nodes[v]) if env.segment_free(nodes[u], nodes[v]) else None)
+    if seq is None:
+        return None
+    path = [nodes[i] for i in seq]
+    return sum(dist(a, b) for a, b in zip(path, path[1:])), path
