@@ -30,7 +30,14 @@ def shortest_path(scenario: Scenario) -> Optional[Tuple[float, List[Point]]]:
             assert isinstance(o, Polygon)
             corners += list(o.points)
     nodes = [scenario.start, scenario.goal] + [c for c in corners if env.point_free(c)]
-    seq = dijkstra(len(nodes), 0, 1, lambda u, v: dist(nodes[u], nodes[v]) if env.segment_free(nodes[u], nodes[v]) else None)
+    goal = scenario.goal
+    seq = dijkstra(
+        len(nodes),
+        0,
+        1,
+        lambda u, v: dist(nodes[u], nodes[v]) if env.segment_free(nodes[u], nodes[v]) else None,
+        lambda u: dist(nodes[u], goal),
+    )
     if seq is None:
         return None
     path = [nodes[i] for i in seq]

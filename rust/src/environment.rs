@@ -234,6 +234,13 @@ impl Environment {
         }
     }
 
+    /// `obstacle_blocks` behind a bounding-box test (for loops over many obstacles).
+    #[inline]
+    pub fn obstacle_blocks_fast(&self, k: usize, a: P2, b: P2) -> bool {
+        let (lo, hi) = self.fat_boxes[k];
+        segment_hits_box(a, b, lo, hi) && self.obstacle_blocks(k, a, b)
+    }
+
     /// Calls `f` with each obstacle whose inflated box meets segment a→b; stops when `f` returns true.
     #[inline]
     fn any_candidate(&self, a: P2, b: P2, mut f: impl FnMut(usize) -> bool) -> bool {

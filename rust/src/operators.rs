@@ -43,7 +43,7 @@ pub fn random_chromosome(env: &Environment, start: P2, goal: P2, n: usize, s: &m
 
 /// Proposed initial chromosome (Algorithm 1, steps 3–4): from S, step to a point of the visible space
 /// until T is visible (at most a random number of steps in [0, n_max], so that the population mixes
-/// short and long walks), then close with T and repair what is still blocked.
+/// short and long walks), then close with T, repair what is still blocked and make the path taut.
 pub fn visibility_chromosome(env: &Environment, start: P2, goal: P2, n_max: usize, s: &mut Stream) -> Vec<P2> {
     let mut path = vec![start];
     let mut cur = start;
@@ -62,7 +62,42 @@ pub fn visibility_chromosome(env: &Environment, start: P2, goal: P2, n_max: usiz
     }
     path.push(goal);
     obstacle_avoidance(env, &mut path);
+    tighten(env, &mut path);
     path
+}
+
+/// Makes an initial chromosome taut (Algorithm 1 step 5, "determine the feasible path"), from S to T:
+/// a point whose neighbours see each other is dropped (the limit case of the position update); a
+/// point whose neighbours' chord is blocked is replaced by the obstacle-avoidance detour of that chord
+/// (§III.B) when the detour is free and shorter. At most `MAX_DETOUR_POINTS` points are inserted.
+pub fn tighten(env: &Environment, path: &mut Vec<P2>) {
+    let mut budget = MAX_DETOUR_POINTS;
+    let mut i = 1;
+    while i + 1 < path.len() {
+        let (a, p, c) = (path[i - 1], path[i], path[i + 1]);
+        if env.segment_free(a, c) {
+            path.remove(i);
+            continue;
+        }
+        let d = env.blocking_obstacle(a, c).and_then(|k| detour(env, a, c, k));
+        if let Some(q) = d {
+            if !q.is_empty() && q.len() <= budget + 1 {
+                let mut prev = a;
+                let mut len = 0.0;
+                let mut free = true;
+                for &x in q.iter().chain(std::iter::once(&c)) {
+                    free = free && env.segment_free(prev, x);
+                    len += dist(prev, x);
+                    prev = x;
+                }
+                if free && len < dist(a, p) + dist(p, c) - env.tol {
+                    budget -= q.len() - 1;
+                    path.splice(i..i + 1, q);
+                }
+            }
+        }
+        i += 1;
+    }
 }
 
 /// Linear rank selection: the individual of rank k (0 best) of N is drawn with weight N − k.

@@ -9,21 +9,36 @@ pub const VISIBLE_TRIES: usize = 32;
 /// Visible points gathered before the one nearest the target is taken.
 pub const VISIBLE_CANDIDATES: usize = 1;
 
-/// Dijkstra on a dense graph of `n` nodes from `src` to `dst`; `weight(u, v)` is the edge length or
-/// `None` when there is no edge. Ties go to the lowest node index. Returns the node sequence.
-pub fn dijkstra(n: usize, src: usize, dst: usize, mut weight: impl FnMut(usize, usize) -> Option<f64>) -> Option<Vec<usize>> {
+/// Dijkstra on a dense graph of `n` nodes from `src` to `dst`, guided by `heuristic` (a lower bound
+/// of the distance to `dst`, e.g. the straight line; with 0 it is plain Dijkstra, otherwise A*, which
+/// settles fewer nodes and finds a path as short). `weight(u, v)` is the edge length or `None` when
+/// there is no edge; it is called once per edge leaving a settled node. Ties go to the lowest node
+/// index. Returns the node sequence.
+pub fn dijkstra(
+    n: usize,
+    src: usize,
+    dst: usize,
+    mut weight: impl FnMut(usize, usize) -> Option<f64>,
+    heuristic: impl Fn(usize) -> f64,
+) -> Option<Vec<usize>> {
+    let h: Vec<f64> = (0..n).map(&heuristic).collect();
     let mut d = vec![f64::INFINITY; n];
     let mut prev = vec![usize::MAX; n];
     let mut done = vec![false; n];
     d[src] = 0.0;
     loop {
         let mut u = usize::MAX;
+        let mut fu = f64::INFINITY;
         for v in 0..n {
-            if !done[v] && (u == usize::MAX || d[v] < d[u]) {
-                u = v;
+            if !done[v] && d[v] < f64::INFINITY {
+                let fv = d[v] + h[v];
+                if fv < fu {
+                    u = v;
+                    fu = fv;
+                }
             }
         }
-        if u == usize::MAX || d[u] == f64::INFINITY {
+        if u == usize::MAX {
             return None;
         }
         if u == dst {
@@ -57,12 +72,16 @@ pub const BLOB_LEVELS: [usize; 3] = [8, 32, 128];
 
 /// The shortest detour from a to b around obstacle k (§III.B): the visibility graph of a, b and the
 /// free expanded vertices of k's blob (k and the obstacles overlapping it), edges that enter the
-/// blob deleted, then Dijkstra; the blob grows through `BLOB_LEVELS` until the graph connects a to b.
-/// Returns the points to insert between a and b, or `None`.
+/// blob deleted, then Dijkstra (guided by the straight-line distance to b, i.e. A*). When that detour
+/// runs into obstacles outside the blob, the same graph is searched again with the edges that enter
+/// *any* obstacle deleted; the blob grows through `BLOB_LEVELS` until a detour free of every obstacle
+/// is found. Returns the points to insert between a and b (the first blob-only detour when no free one
+/// exists, so the repair still makes progress), or `None`.
 pub fn detour(env: &Environment, a: P2, b: P2, k: usize) -> Option<Vec<P2>> {
     let blob = env.blob(k);
     let mut nodes = vec![a, b];
     let mut used = 0;
+    let mut fallback: Option<Vec<P2>> = None;
     for level in BLOB_LEVELS {
         let group = &blob[..level.min(blob.len())];
         if group.len() == used {
@@ -72,15 +91,34 @@ pub fn detour(env: &Environment, a: P2, b: P2, k: usize) -> Option<Vec<P2>> {
             nodes.extend_from_slice(env.detour_vertices(j));
         }
         used = group.len();
-        let seq = dijkstra(nodes.len(), 0, 1, |u, v| {
-            let (p, q) = (nodes[u], nodes[v]);
-            (!group.iter().any(|&j| env.obstacle_blocks(j, p, q))).then(|| dist(p, q))
+        let search = |free: &dyn Fn(P2, P2) -> bool| {
+            dijkstra(
+                nodes.len(),
+                0,
+                1,
+                |u, v| free(nodes[u], nodes[v]).then(|| dist(nodes[u], nodes[v])),
+                |u| dist(nodes[u], b),
+            )
+            .map(|seq| seq[1..seq.len() - 1].iter().map(|&i| nodes[i]).collect::<Vec<P2>>())
+        };
+        let Some(local) = search(&|p, q| !group.iter().any(|&j| env.obstacle_blocks_fast(j, p, q))) else {
+            continue;
+        };
+        let mut prev = a;
+        let clear = local.iter().chain(std::iter::once(&b)).all(|&q| {
+            let ok = env.segment_free(prev, q);
+            prev = q;
+            ok
         });
-        if let Some(seq) = seq {
-            return Some(seq[1..seq.len() - 1].iter().map(|&i| nodes[i]).collect());
+        if clear {
+            return Some(local);
         }
+        if let Some(global) = search(&|p, q| env.segment_free(p, q)) {
+            return Some(global);
+        }
+        fallback.get_or_insert(local);
     }
-    None
+    fallback
 }
 
 /// A random point of the visible space of `from` (a point the robot can reach in a straight line):
@@ -120,8 +158,8 @@ mod tests {
             let e = [(0, 1, 5.0), (0, 2, 2.0), (2, 1, 2.0), (0, 3, 2.0), (3, 1, 2.0)];
             e.iter().find(|(a, b, _)| (*a == u && *b == v) || (*a == v && *b == u)).map(|x| x.2)
         };
-        assert_eq!(dijkstra(4, 0, 1, w), Some(vec![0, 2, 1]));
-        assert_eq!(dijkstra(3, 0, 1, |_, _| None), None);
+        assert_eq!(dijkstra(4, 0, 1, w, |_| 0.0), Some(vec![0, 2, 1]));
+        assert_eq!(dijkstra(3, 0, 1, |_, _| None, |_| 0.0), None);
     }
 
     #[test]

@@ -124,6 +124,11 @@ class Environment:
     def obstacle_blocks(self, k: int, a: Point, b: Point) -> bool:
         return self.obstacles[k].blocks_segment(a, b, self.radius, self.tol)
 
+    def obstacle_blocks_fast(self, k: int, a: Point, b: Point) -> bool:
+        """obstacle_blocks behind a bounding-box test."""
+        lo, hi = self.fat_boxes[k]
+        return segment_hits_box(a, b, lo, hi) and self.obstacle_blocks(k, a, b)
+
     def segment_free(self, a: Point, b: Point) -> bool:
         """Can the robot move along a->b: in bounds and entering no obstacle?"""
         if not (self.in_bounds(a) and self.in_bounds(b)):

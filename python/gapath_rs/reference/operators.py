@@ -39,7 +39,7 @@ def random_chromosome(env: Environment, start: Point, goal: Point, n: int, s: St
 
 def visibility_chromosome(env: Environment, start: Point, goal: Point, n_max: int, s: Stream) -> Path:
     """Algorithm 1 steps 3-4: from S, step into the visible space until T is visible (at most a random
-    number of steps in [0, n_max], for a varied population), then close with T and repair."""
+    number of steps in [0, n_max], for a varied population), then close with T, repair, make taut."""
     path = [start]
     cur = start
     for _ in range(s.below(n_max + 1)):
@@ -52,7 +52,33 @@ def visibility_chromosome(env: Environment, start: Point, goal: Point, n_max: in
         cur = p
     path.append(goal)
     obstacle_avoidance(env, path)
+    tighten(env, path)
     return path
+
+
+def tighten(env: Environment, path: Path) -> None:
+    """Algorithm 1 step 5 ("determine the feasible path"), from S to T: drop a point whose neighbours
+    see each other (the limit case of the position update); replace a point whose neighbours' chord is
+    blocked by the §III.B detour of that chord when the detour is free and shorter."""
+    budget = MAX_DETOUR_POINTS
+    i = 1
+    while i + 1 < len(path):
+        a, p, c = path[i - 1], path[i], path[i + 1]
+        if env.segment_free(a, c):
+            del path[i]
+            continue
+        k = env.blocking_obstacle(a, c)
+        q = None if k is None else detour(env, a, c, k)
+        if q and len(q) <= budget + 1:
+            legs = [a] + q + [c]
+            free = all(env.segment_free(x, y) for x, y in zip(legs, legs[1:]))
+            length = 0.0
+            for x, y in zip(legs, legs[1:]):
+                length += dist(x, y)
+            if free and length < dist(a, p) + dist(p, c) - env.tol:
+                budget -= len(q) - 1
+                path[i : i + 1] = q
+        i += 1
 
 
 def rank_select(order: Sequence[int], s: Stream) -> int:
