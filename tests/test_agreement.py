@@ -143,6 +143,8 @@ def _same_run(a, b):
     assert a.status == b.status
     assert np.array_equal(a.best_history, b.best_history)
     assert np.array_equal(a.mean_history, b.mean_history)
+    assert np.array_equal(a.best_length_history, b.best_length_history)
+    assert len(a.time_history) == len(b.time_history) == a.generations + 1
 
 
 SMALL = dict(population_size=12, max_generations=15)

@@ -29,6 +29,10 @@ def test_result_fields(paper_example):
     assert np.all(r.best_history <= r.mean_history + 1e-12)
     assert np.all(np.diff(r.best_history) <= 1e-15)  # elitism: the best never gets worse
     assert r.elapsed_s > 0
+    assert r.best_length_history[-1] == pytest.approx(r.length)
+    assert np.all(np.diff(r.time_history) >= 0) and r.time_history[-1] <= r.elapsed_s
+    assert r.time_to_within(r.length) <= r.elapsed_s
+    assert r.time_to_within(0.5 * paper_example.shortest_length) == float("inf")
     d = json.loads(r.to_json())
     assert d["length"] == r.length and len(d["path"]) == len(r.path)
 
@@ -149,3 +153,25 @@ def test_goal_unreachable_reports_status():
 def test_stub_matches_compiled_module():
     p = subprocess.run([sys.executable, "-m", "mypy.stubtest", "gapath_rs._core"], capture_output=True, text=True, cwd=ROOT)
     assert p.returncode == 0, p.stdout + p.stderr
+
+
+def test_plan_many_matches_plan_in_input_order():
+    from conftest import scenario_files
+
+    scs = [gapath_rs.load_scenario(f) for f in scenario_files("paper")[:6]]
+    seeds = [5, 1, 4, 1, 5, 9]
+    many = gapath_rs.plan_many(scs, method="proposed", seeds=seeds, population_size=24)
+    assert len(many) == len(scs)
+    for sc, s, r in zip(scs, seeds, many):
+        one = gapath_rs.plan(sc, method="proposed", seed=s, population_size=24)
+        assert np.array_equal(one.path, r.path) and one.generations == r.generations and r.seed == s
+    same = gapath_rs.plan_many(scs[:2], method="traditional", seeds=3, max_generations=5)
+    assert [r.seed for r in same] == [3, 3] and all(r.method == "traditional" for r in same)
+    with pytest.raises(ValueError, match="seeds: expected one per scenario"):
+        gapath_rs.plan_many(scs, seeds=[1, 2])
+    bad = gapath_rs.Scenario(bounds=(0, 0, 10, 10), start=(1, 1), goal=(5, 5), obstacles=[gapath_rs.Rect((4, 4), (6, 6))])
+    with pytest.raises(ValueError, match=r"scenarios\[1\]: goal: .* inside obstacle 0"):
+        gapath_rs.plan_many([scs[0], bad])
+    assert gapath_rs.plan_many([]) == []
+    refs = reference.plan_many(scs[:2], seeds=[5, 1], population_size=24)
+    assert all(np.array_equal(a.path, b.path) for a, b in zip(refs, many[:2]))

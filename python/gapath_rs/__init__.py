@@ -11,10 +11,10 @@ Quick use::
 """
 
 from .config import Config
-from .planner import plan
+from .planner import plan, plan_many
 from .result import PlanResult
 from .scenario import Circle, Polygon, Rect, Scenario, load_scenario
 
 __version__ = "0.1.0"
 
-__all__ = ["Config", "PlanResult", "Scenario", "Rect", "Circle", "Polygon", "load_scenario", "plan", "__version__"]
+__all__ = ["Config", "PlanResult", "Scenario", "Rect", "Circle", "Polygon", "load_scenario", "plan", "plan_many", "__version__"]

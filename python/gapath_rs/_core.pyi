@@ -4,7 +4,7 @@ from typing import List, Optional, Sequence, Tuple
 
 from typing_extensions import TypeAlias, final
 
-__all__ = ["Environment", "TOL_REL", "path_length", "path_smoothness", "plan", "rng_draws", "run_operator"]
+__all__ = ["Environment", "TOL_REL", "path_length", "path_smoothness", "plan", "plan_many", "rng_draws", "run_operator"]
 
 _Point: TypeAlias = Tuple[float, float]
 
@@ -28,6 +28,7 @@ class Environment:
     def count_infeasible(self, path: Sequence[_Point]) -> int: ...
     def clearance(self, path: Sequence[_Point]) -> float: ...
     def cost(self, weights: Sequence[float], path: Sequence[_Point]) -> float: ...
+    def evaluate_population(self, weights: Sequence[float], paths: Sequence[Sequence[_Point]]) -> List[float]: ...
 
 def plan(
     env: Environment,
@@ -44,6 +45,18 @@ def plan(
     time_limit_s: Optional[float],
     stop_tolerance: float,
 ) -> dict: ...
+def plan_many(
+    tasks: Sequence[Tuple[Environment, _Point, _Point, int]],
+    method: str,
+    population_size: int,
+    max_generations: int,
+    crossover_rate: float,
+    mutation_rate: float,
+    n_waypoints: int,
+    weights: Sequence[float],
+    time_limit_s: Optional[float],
+    stop_tolerance: float,
+) -> List[dict]: ...
 def run_operator(
     name: str,
     env: Environment,

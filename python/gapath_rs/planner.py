@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from typing import Any, Mapping, Optional, Tuple, Union
+import numbers
+from typing import Any, List, Mapping, Optional, Sequence, Tuple, Union
 
 from .config import Config, check_method, check_seed
 from .result import PlanResult
@@ -38,12 +39,12 @@ def plan(
 
     scenario, method, seed, cfg = prepare(scenario, method, seed, config, overrides)
     env = scenario.core_environment()
-    r = _core.plan(
-        env,
-        scenario.start,
-        scenario.goal,
-        method,
-        seed,
+    r = _core.plan(env, scenario.start, scenario.goal, method, seed, *_core_config(cfg))
+    return PlanResult.from_run(r, method, seed, cfg)
+
+
+def _core_config(cfg: Config) -> Tuple[Any, ...]:
+    return (
         cfg.population_size,
         cfg.max_generations,
         cfg.crossover_rate,
@@ -53,4 +54,34 @@ def plan(
         cfg.time_limit_s,
         cfg.stop_tolerance,
     )
-    return PlanResult.from_run(r, method, seed, cfg)
+
+
+def plan_many(
+    scenarios: Sequence[Scenario],
+    method: str = "proposed",
+    seeds: Union[int, Sequence[int]] = 0,
+    config: Optional[Union[Config, Mapping[str, Any]]] = None,
+    **overrides: Any,
+) -> List[PlanResult]:
+    """Plan many scenarios in parallel on the Rust core's threads (GIL released); results in input
+    order, each identical to ``plan(scenarios[i], method, seeds[i], ...)``.
+
+    seeds: one seed for all, or one per scenario. The options are those of ``plan``.
+    """
+    from . import _core
+
+    scenarios = list(scenarios)
+    if isinstance(seeds, numbers.Integral) and not isinstance(seeds, bool):
+        seed_list = [check_seed(seeds)] * len(scenarios)
+    else:
+        seed_list = [check_seed(s) for s in seeds]
+        if len(seed_list) != len(scenarios):
+            raise ValueError(f"seeds: expected one per scenario ({len(scenarios)}), got {len(seed_list)}")
+    for i, sc in enumerate(scenarios):
+        if not isinstance(sc, Scenario):
+            raise TypeError(f"scenarios[{i}]: expected a gapath_rs.Scenario, got {type(sc).__name__}")
+    method = check_method(method)
+    cfg = Config.resolve(config, **overrides)
+    tasks = [(sc.core_environment(), sc.start, sc.goal, s) for sc, s in zip(scenarios, seed_list)]
+    runs = _core.plan_many(tasks, method, *_core_config(cfg))
+    return [PlanResult.from_run(r, method, s, cfg) for r, s in zip(runs, seed_list)]

@@ -22,7 +22,9 @@ class PlanResult:
     infeasible_segments: how many do. clearance: smallest distance between the robot's disc and an
     obstacle along the path (inf without obstacles). cost: Eq. 1, lower is better.
     generations: generations bred (the initial population is generation 0). mutations: mutations
-    applied. best_history, mean_history: best and mean cost of generations 0..generations.
+    applied. best_history, mean_history: best and mean cost of generations 0..generations;
+    best_length_history: the best path's length per generation; time_history: seconds since the start
+    at which each generation had been evaluated (machine-dependent).
     elapsed_s: wall-clock seconds. status: why the run stopped, one of 'converged' (best met the
     mean), 'max_generations', 'time_limit', or 'no_feasible_path' (it ended without a feasible path).
     """
@@ -38,6 +40,8 @@ class PlanResult:
     mutations: int
     best_history: np.ndarray
     mean_history: np.ndarray
+    best_length_history: np.ndarray
+    time_history: np.ndarray
     elapsed_s: float
     method: str
     seed: int
@@ -59,12 +63,19 @@ class PlanResult:
             mutations=int(r["mutations"]),
             best_history=np.asarray(r["best_history"], dtype=np.float64),
             mean_history=np.asarray(r["mean_history"], dtype=np.float64),
+            best_length_history=np.asarray(r["best_length_history"], dtype=np.float64),
+            time_history=np.asarray(r["time_history"], dtype=np.float64),
             elapsed_s=float(r["elapsed_s"]),
             method=method,
             seed=seed,
             status=str(r["status"]),
             config=config,
         )
+
+    def time_to_within(self, target_length: float) -> float:
+        """Seconds until the best path was at most ``target_length`` long (inf if never)."""
+        hit = np.nonzero(self.best_length_history <= target_length)[0]
+        return float(self.time_history[hit[0]]) if len(hit) else math.inf
 
     def to_dict(self) -> Dict[str, Any]:
         """A JSON-ready dict (inf clearance becomes null)."""
@@ -84,6 +95,8 @@ class PlanResult:
             "path": self.path.tolist(),
             "best_history": self.best_history.tolist(),
             "mean_history": self.mean_history.tolist(),
+            "best_length_history": self.best_length_history.tolist(),
+            "time_history": self.time_history.tolist(),
             "config": self.config.to_dict(),
         }
 

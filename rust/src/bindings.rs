@@ -110,6 +110,13 @@ impl PyEnvironment {
     fn cost(&self, weights: [f64; 3], path: Vec<(f64, f64)>) -> f64 {
         fitness::cost(&self.env, &weights, &pts(&path))
     }
+
+    /// Costs of many paths, evaluated in parallel (rayon) with the GIL released.
+    fn evaluate_population(&self, py: Python<'_>, weights: [f64; 3], paths: Vec<Vec<(f64, f64)>>) -> Vec<f64> {
+        use rayon::prelude::*;
+        let paths: Vec<Vec<P2>> = paths.iter().map(|p| pts(p)).collect();
+        py.detach(|| paths.par_iter().map(|p| fitness::cost(&self.env, &weights, p)).collect())
+    }
 }
 
 #[pyfunction]
@@ -177,6 +184,95 @@ fn run_operator(
     Ok((tuples(&p), c, count))
 }
 
+fn result_dict<'py>(py: Python<'py>, r: &ga::RunResult) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("path", tuples(&r.path))?;
+    d.set_item("cost", r.cost)?;
+    d.set_item("length", r.length)?;
+    d.set_item("smoothness", r.smoothness)?;
+    d.set_item("infeasible_segments", r.infeasible_segments)?;
+    d.set_item("clearance", r.clearance)?;
+    d.set_item("generations", r.generations)?;
+    d.set_item("mutations", r.mutations)?;
+    d.set_item("best_history", r.best_history.clone())?;
+    d.set_item("mean_history", r.mean_history.clone())?;
+    d.set_item("best_length_history", r.best_length_history.clone())?;
+    d.set_item("time_history", r.time_history.clone())?;
+    d.set_item("elapsed_s", r.elapsed_s)?;
+    d.set_item("status", r.status.name())?;
+    Ok(d)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn make_config(
+    population_size: usize,
+    max_generations: usize,
+    crossover_rate: f64,
+    mutation_rate: f64,
+    n_waypoints: usize,
+    weights: [f64; 3],
+    time_limit_s: Option<f64>,
+    stop_tolerance: f64,
+) -> PyResult<Config> {
+    let cfg = Config {
+        population_size,
+        max_generations,
+        crossover_rate,
+        mutation_rate,
+        n_waypoints,
+        weights,
+        time_limit_s,
+        stop_tolerance,
+    };
+    cfg.validate().map_err(err)?;
+    Ok(cfg)
+}
+
+/// Plans many problems in parallel (rayon, GIL released); results in input order. Each task is
+/// (environment, start, goal, seed).
+#[pyfunction]
+#[pyo3(signature = (tasks, method, population_size, max_generations, crossover_rate, mutation_rate,
+                    n_waypoints, weights, time_limit_s, stop_tolerance))]
+#[allow(clippy::too_many_arguments)]
+fn plan_many<'py>(
+    py: Python<'py>,
+    tasks: Vec<(Py<PyEnvironment>, (f64, f64), (f64, f64), u64)>,
+    method: &str,
+    population_size: usize,
+    max_generations: usize,
+    crossover_rate: f64,
+    mutation_rate: f64,
+    n_waypoints: usize,
+    weights: [f64; 3],
+    time_limit_s: Option<f64>,
+    stop_tolerance: f64,
+) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    use rayon::prelude::*;
+    let method = Method::parse(method).map_err(err)?;
+    let cfg = make_config(
+        population_size,
+        max_generations,
+        crossover_rate,
+        mutation_rate,
+        n_waypoints,
+        weights,
+        time_limit_s,
+        stop_tolerance,
+    )?;
+    for (i, (env, start, goal, _)) in tasks.iter().enumerate() {
+        let e = &env.get().env;
+        e.check_endpoint(pt(*start), "start").map_err(|m| err(format!("scenarios[{i}]: {m}")))?;
+        e.check_endpoint(pt(*goal), "goal").map_err(|m| err(format!("scenarios[{i}]: {m}")))?;
+    }
+    let results: Vec<ga::RunResult> = py.detach(|| {
+        tasks
+            .par_iter()
+            .map(|(env, start, goal, seed)| ga::run(&env.get().env, pt(*start), pt(*goal), method, &cfg, *seed))
+            .collect()
+    });
+    results.iter().map(|r| result_dict(py, r)).collect()
+}
+
 /// Plans from start to goal; returns the result as a dict (see `gapath_rs.PlanResult`). The GIL is
 /// released while the GA runs.
 #[pyfunction]
@@ -200,7 +296,7 @@ fn plan<'py>(
     stop_tolerance: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let method = Method::parse(method).map_err(err)?;
-    let cfg = Config {
+    let cfg = make_config(
         population_size,
         max_generations,
         crossover_rate,
@@ -209,32 +305,19 @@ fn plan<'py>(
         weights,
         time_limit_s,
         stop_tolerance,
-    };
-    cfg.validate().map_err(err)?;
+    )?;
     let e = &env.env;
     e.check_endpoint(pt(start), "start").map_err(err)?;
     e.check_endpoint(pt(goal), "goal").map_err(err)?;
     let r = py.detach(|| ga::run(e, pt(start), pt(goal), method, &cfg, seed));
-    let d = PyDict::new(py);
-    d.set_item("path", tuples(&r.path))?;
-    d.set_item("cost", r.cost)?;
-    d.set_item("length", r.length)?;
-    d.set_item("smoothness", r.smoothness)?;
-    d.set_item("infeasible_segments", r.infeasible_segments)?;
-    d.set_item("clearance", r.clearance)?;
-    d.set_item("generations", r.generations)?;
-    d.set_item("mutations", r.mutations)?;
-    d.set_item("best_history", r.best_history)?;
-    d.set_item("mean_history", r.mean_history)?;
-    d.set_item("elapsed_s", r.elapsed_s)?;
-    d.set_item("status", r.status.name())?;
-    Ok(d)
+    result_dict(py, &r)
 }
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyEnvironment>()?;
     m.add_function(wrap_pyfunction!(plan, m)?)?;
+    m.add_function(wrap_pyfunction!(plan_many, m)?)?;
     m.add_function(wrap_pyfunction!(run_operator, m)?)?;
     m.add_function(wrap_pyfunction!(path_length, m)?)?;
     m.add_function(wrap_pyfunction!(path_smoothness, m)?)?;

@@ -65,6 +65,10 @@ pub struct RunResult {
     /// Best and mean cost of generations 0 ..= generations.
     pub best_history: Vec<f64>,
     pub mean_history: Vec<f64>,
+    /// Length of the best path of each generation (workspace units).
+    pub best_length_history: Vec<f64>,
+    /// Seconds since the start when each generation had been evaluated (machine-dependent).
+    pub time_history: Vec<f64>,
     pub elapsed_s: f64,
     pub status: Status,
 }
@@ -151,6 +155,8 @@ pub fn run(env: &Environment, start: P2, goal: P2, method: Method, cfg: &Config,
     let mut pop = initial_population(env, start, goal, method, cfg, seed);
     let mut best_history = Vec::new();
     let mut mean_history = Vec::new();
+    let mut best_length_history = Vec::new();
+    let mut time_history = Vec::new();
     let mut mutations = 0;
     let mut gen = 0usize;
     let (order, status) = loop {
@@ -159,6 +165,8 @@ pub fn run(env: &Environment, start: P2, goal: P2, method: Method, cfg: &Config,
         let mean = mean_cost(&pop);
         best_history.push(best);
         mean_history.push(mean);
+        best_length_history.push(length(&pop[order[0]].path));
+        time_history.push(t0.elapsed().as_secs_f64());
         // "A solution is found when the best fitness meets the average": only a feasible best is one.
         if mean - best <= cfg.stop_tolerance * best.abs() && env.count_infeasible(&pop[order[0]].path) == 0 {
             break (order, Status::Converged);
@@ -202,6 +210,8 @@ pub fn run(env: &Environment, start: P2, goal: P2, method: Method, cfg: &Config,
         mutations,
         best_history,
         mean_history,
+        best_length_history,
+        time_history,
         elapsed_s: t0.elapsed().as_secs_f64(),
         status,
     }

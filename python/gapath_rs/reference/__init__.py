@@ -34,3 +34,16 @@ def plan(
     env.check_endpoint(scenario.goal, "goal")
     r = ga.run(env, scenario.start, scenario.goal, method, cfg, seed)
     return PlanResult.from_run(asdict(r), method, seed, cfg)
+
+
+def plan_many(scenarios, method: str = "proposed", seeds=0, config=None, **overrides: Any):
+    """Same as ``gapath_rs.plan_many``, one scenario after the other."""
+    import numbers
+
+    scenarios = list(scenarios)
+    if isinstance(seeds, numbers.Integral) and not isinstance(seeds, bool):
+        seeds = [seeds] * len(scenarios)
+    seeds = list(seeds)
+    if len(seeds) != len(scenarios):
+        raise ValueError(f"seeds: expected one per scenario ({len(scenarios)}), got {len(seeds)}")
+    return [plan(sc, method, s, config, **overrides) for sc, s in zip(scenarios, seeds)]

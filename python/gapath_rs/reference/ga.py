@@ -44,6 +44,8 @@ class RunResult:
     mutations: int
     best_history: List[float] = field(default_factory=list)
     mean_history: List[float] = field(default_factory=list)
+    best_length_history: List[float] = field(default_factory=list)
+    time_history: List[float] = field(default_factory=list)
     elapsed_s: float = 0.0
     status: str = ""
 
@@ -106,6 +108,8 @@ def run(env: Environment, start: Point, goal: Point, method: str, cfg, seed: int
     pop = initial_population(env, start, goal, method, cfg, seed)
     best_history: List[float] = []
     mean_history: List[float] = []
+    best_length_history: List[float] = []
+    time_history: List[float] = []
     mutations = 0
     gen = 0
     while True:
@@ -114,6 +118,8 @@ def run(env: Environment, start: Point, goal: Point, method: str, cfg, seed: int
         mean = mean_cost(pop)
         best_history.append(best)
         mean_history.append(mean)
+        best_length_history.append(path_length(pop[order[0]].path))
+        time_history.append(time.perf_counter() - t0)
         # "A solution is found when the best fitness meets the average": only a feasible best is one.
         if mean - best <= cfg.stop_tolerance * abs(best) and env.count_infeasible(pop[order[0]].path) == 0:
             status = "converged"
@@ -148,6 +154,8 @@ def run(env: Environment, start: Point, goal: Point, method: str, cfg, seed: int
         mutations=mutations,
         best_history=best_history,
         mean_history=mean_history,
+        best_length_history=best_length_history,
+        time_history=time_history,
         elapsed_s=time.perf_counter() - t0,
         status=status,
     )
