@@ -1,15 +1,28 @@
-"""Quality and speed on the shared scenarios: the Rust planner vs the pure-Python reference.
+"""Quality and speed measured in one run: families of the shared scenarios, the Rust planner vs the
+pure-Python reference, 1 vs 2 threads, and population evaluation as the obstacle count grows.
 
-    python benches/compare.py [--families paper,cluttered] [--seeds 3] [--reference] [--json out.json]
+    python benches/compare.py                       # everything (a few minutes on 2 cores)
+    python benches/compare.py --only families --families paper,cluttered --reference
+    python benches/compare.py --json out.json
 
-Per family: feasibility rate, length / exact shortest (median, max), median plan time of the Rust
-planner, and with --reference the reference's median time on the same runs (seed 0), the ratio of
-the medians, and whether every run was identical. Timings are wall-clock on this machine.
+Sections:
+  families  per family: feasibility rate (exact check), length / shortest (median, max), median plan
+            time, median time until the best path is within 1% of the shortest (all on one thread:
+            RAYON_NUM_THREADS=1), and with --reference the reference's median time on the same runs
+            (seed 0), the ratio of the medians and whether every run was identical;
+  threads   population evaluation (1024 individuals, 20 waypoints, 10 obstacles) and plan_many over
+            the paper family, RAYON_NUM_THREADS=1 vs 2 (each in its own process);
+  obstacles population evaluation of the same 1024 paths against 10, 100, 1000 and 10000 obstacles
+            (squares covering 20% of the workspace), as a ratio to 10 (one thread).
+Times are medians of repeats; machine-dependent. Ratios measured in the same run are the figures to
+compare.
 """
 
 import argparse
 import json
+import os
 import statistics
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -18,8 +31,10 @@ import numpy as np
 
 import gapath_rs
 import gapath_rs.reference as reference
+from gapath_rs.reference.rng import Stream
 
 ROOT = Path(__file__).resolve().parents[1]
+DEFAULT_SCENARIOS = ROOT.parent / "shared" / "scenarios" / "public"
 
 
 def same_run(a, b):
@@ -31,61 +46,160 @@ def same_run(a, b):
     )
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--scenarios", default=str(ROOT.parent / "shared" / "scenarios" / "public"))
-    ap.add_argument("--families", default="paper,cluttered,maze,dense,polygons")
-    ap.add_argument("--method", default="proposed")
-    ap.add_argument("--seeds", type=int, default=3)
-    ap.add_argument("--reference", action="store_true", help="also time the pure-Python reference (seed 0)")
-    ap.add_argument("--json", help="write the table as JSON here")
-    args = ap.parse_args(argv)
+def median_time(f, repeats):
+    ts = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        f()
+        ts.append(time.perf_counter() - t0)
+    return statistics.median(ts)
 
+
+def squares_scenario(n, seed=0, coverage=0.2):
+    """n random squares in 500x500 covering about `coverage` of it (the same law as benches/core.rs)."""
+    s = Stream(seed, 0, 0, 99)
+    side = (500.0 * 500.0 * coverage / n) ** 0.5
+    obs = []
+    for _ in range(n):
+        x = s.range(0.0, 500.0 - side)
+        y = s.range(0.0, 500.0 - side)
+        obs.append(gapath_rs.Rect((x, y), (x + side, y + side)))
+    return gapath_rs.Scenario(bounds=(0, 0, 500, 500), start=(0, 0), goal=(500, 500), obstacles=obs)
+
+
+def random_paths(count, length, seed=1):
+    """A float64 array (count, length, 2) of uniform random waypoints."""
+    s = Stream(seed, 1, 0, 98)
+    return np.array([[(s.range(0.0, 500.0), s.range(0.0, 500.0)) for _ in range(length)] for _ in range(count)])
+
+
+def section_families(args):
     rows = []
     for fam in args.families.split(","):
         files = sorted(Path(args.scenarios).glob(f"{fam}_*.json"))
         if not files:
-            print(f"no scenarios for family {fam!r} in {args.scenarios}", file=sys.stderr)
-            return 2
-        ratios, feas, t_rust, t_ref, t_rust0, identical = [], [], [], [], [], True
+            raise SystemExit(f"no scenarios for family {fam!r} in {args.scenarios}")
+        ratios, feas, t_plan, t_1pct, t_ref, t_rust0, identical = [], [], [], [], [], [], True
         for f in files:
             sc = gapath_rs.load_scenario(f)
+            sc.core_environment()
             for seed in range(args.seeds):
-                t0 = time.perf_counter()
                 r = gapath_rs.plan(sc, method=args.method, seed=seed)
-                dt = time.perf_counter() - t0
-                t_rust.append(dt)
-                feas.append(r.feasible)
-                if sc.shortest_length:
-                    ratios.append(r.length / sc.shortest_length)
+                dt = median_time(lambda: gapath_rs.plan(sc, method=args.method, seed=seed), args.repeats)
+                t_plan.append(dt)
+                feas.append(r.feasible and sc.reference_environment().count_infeasible([tuple(p) for p in r.path]) == 0)
+                ratios.append(r.length / sc.shortest_length)
+                t_1pct.append(r.time_to_within(1.01 * sc.shortest_length))
                 if args.reference and seed == 0:
                     t_rust0.append(dt)
                     t0 = time.perf_counter()
                     rr = reference.plan(sc, method=args.method, seed=seed)
                     t_ref.append(time.perf_counter() - t0)
                     identical &= same_run(r, rr)
+        reached = [t for t in t_1pct if t != float("inf")]
         row = {
             "family": fam,
-            "runs": len(t_rust),
+            "runs": len(t_plan),
             "feasible_rate": float(np.mean(feas)),
             "ratio_median": float(np.median(ratios)),
             "ratio_max": float(np.max(ratios)),
-            "time_median_ms": 1e3 * statistics.median(t_rust),
+            "plan_ms_median": 1e3 * statistics.median(t_plan),
+            "plan_ms_p90": 1e3 * float(np.quantile(t_plan, 0.9)),
+            "within_1pct_rate": len(reached) / len(t_1pct),
+            # Runs that never got within 1% count as infinitely slow in the median.
+            "to_1pct_ms_median": 1e3 * float(np.median(t_1pct)),
         }
         if args.reference:
-            row["reference_median_ms"] = 1e3 * statistics.median(t_ref)
-            row["rust_seed0_median_ms"] = 1e3 * statistics.median(t_rust0)
+            row["reference_ms_median"] = 1e3 * statistics.median(t_ref)
+            row["rust_ms_median_same_runs"] = 1e3 * statistics.median(t_rust0)
             row["speedup_of_medians"] = statistics.median(t_ref) / statistics.median(t_rust0)
             row["identical_runs"] = identical
         rows.append(row)
+    return rows
 
+
+def worker_threads(args):
+    """Runs in a child process with RAYON_NUM_THREADS set; prints JSON timings."""
+    sc = squares_scenario(10)
+    env = sc.core_environment()
+    paths = random_paths(1024, 20)
+    w = [1.0, 0.05, 10.0]
+    t_eval = median_time(lambda: env.evaluate_population(w, paths), 30)
+    scs = [gapath_rs.load_scenario(f) for f in sorted(Path(args.scenarios).glob("paper_*.json"))]
+    for s in scs:
+        s.core_environment()
+    t_many = median_time(lambda: gapath_rs.plan_many(scs, seeds=0), 5)
+    print(json.dumps({"evaluate_1024_ms": 1e3 * t_eval, "plan_many_paper_ms": 1e3 * t_many}))
+
+
+def section_threads(args):
+    out = {}
+    for n in ("1", "2"):
+        env = dict(os.environ, RAYON_NUM_THREADS=n)
+        p = subprocess.run(
+            [sys.executable, __file__, "--worker", "threads", "--scenarios", args.scenarios],
+            capture_output=True, text=True, env=env, check=True,
+        )
+        out[n] = json.loads(p.stdout)
+    return [
+        {"measure": "evaluate_population 1024", "one_thread_ms": out["1"]["evaluate_1024_ms"],
+         "two_threads_ms": out["2"]["evaluate_1024_ms"], "speedup": out["1"]["evaluate_1024_ms"] / out["2"]["evaluate_1024_ms"]},
+        {"measure": "plan_many paper family", "one_thread_ms": out["1"]["plan_many_paper_ms"],
+         "two_threads_ms": out["2"]["plan_many_paper_ms"], "speedup": out["1"]["plan_many_paper_ms"] / out["2"]["plan_many_paper_ms"]},
+    ]
+
+
+def section_obstacles(args):
+    paths = random_paths(1024, 20)
+    w = [1.0, 0.05, 10.0]
+    rows, base = [], None
+    for n in (10, 100, 1000, 10000):
+        env = squares_scenario(n).core_environment()
+        t = median_time(lambda: env.evaluate_population(w, paths), 15)
+        base = base or t
+        rows.append({"obstacles": n, "evaluate_1024_ms": 1e3 * t, "ratio_to_10": t / base})
+    return rows
+
+
+def print_table(title, rows):
+    print(f"\n## {title}\n")
     cols = list(rows[0])
     print("| " + " | ".join(cols) + " |")
     print("|" + "---|" * len(cols))
     for row in rows:
         print("| " + " | ".join(f"{v:.4g}" if isinstance(v, float) else str(v) for v in row.values()) + " |")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--scenarios", default=str(DEFAULT_SCENARIOS))
+    ap.add_argument("--families", default="paper,cluttered,maze,dense,polygons")
+    ap.add_argument("--method", default="proposed")
+    ap.add_argument("--seeds", type=int, default=3)
+    ap.add_argument("--repeats", type=int, default=5, help="timing repeats per run (median)")
+    ap.add_argument("--reference", action="store_true", help="also time the pure-Python reference (seed 0)")
+    ap.add_argument("--only", choices=["families", "threads", "obstacles"])
+    ap.add_argument("--json", help="write all tables as JSON here")
+    ap.add_argument("--worker", help=argparse.SUPPRESS)
+    args = ap.parse_args(argv)
+    if args.worker == "threads":
+        worker_threads(args)
+        return 0
+    results = {}
+    # This process runs on one thread (set before rayon's pool starts): the per-plan targets are
+    # stated for one core; the threads section measures 1 vs 2 threads in child processes.
+    os.environ.setdefault("RAYON_NUM_THREADS", "1")
+    if args.only in (None, "families"):
+        results["families"] = section_families(args)
+        print_table(f"Families (method {args.method}, {args.seeds} seeds, RAYON_NUM_THREADS={os.environ['RAYON_NUM_THREADS']})", results["families"])
+    if args.only in (None, "threads"):
+        results["threads"] = section_threads(args)
+        print_table("Threads", results["threads"])
+    if args.only in (None, "obstacles"):
+        results["obstacles"] = section_obstacles(args)
+        print_table("Population evaluation vs obstacle count", results["obstacles"])
     if args.json:
-        Path(args.json).write_text(json.dumps(rows, indent=1))
+        Path(args.json).write_text(json.dumps(results, indent=1))
     return 0
 
 

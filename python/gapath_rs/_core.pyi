@@ -2,6 +2,8 @@
 
 from typing import List, Optional, Sequence, Tuple
 
+import numpy as np
+import numpy.typing as npt
 from typing_extensions import TypeAlias, final
 
 __all__ = ["Environment", "TOL_REL", "path_length", "path_smoothness", "plan", "plan_many", "rng_draws", "run_operator"]
@@ -28,7 +30,7 @@ class Environment:
     def count_infeasible(self, path: Sequence[_Point]) -> int: ...
     def clearance(self, path: Sequence[_Point]) -> float: ...
     def cost(self, weights: Sequence[float], path: Sequence[_Point]) -> float: ...
-    def evaluate_population(self, weights: Sequence[float], paths: Sequence[Sequence[_Point]]) -> List[float]: ...
+    def evaluate_population(self, weights: Sequence[float], paths: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
 
 def plan(
     env: Environment,

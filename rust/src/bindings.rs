@@ -111,11 +111,25 @@ impl PyEnvironment {
         fitness::cost(&self.env, &weights, &pts(&path))
     }
 
-    /// Costs of many paths, evaluated in parallel (rayon) with the GIL released.
-    fn evaluate_population(&self, py: Python<'_>, weights: [f64; 3], paths: Vec<Vec<(f64, f64)>>) -> Vec<f64> {
+    /// Costs of a population of equal-length paths, a float64 array (n, L, 2), evaluated in parallel
+    /// (rayon) with the GIL released.
+    fn evaluate_population<'py>(
+        &self,
+        py: Python<'py>,
+        weights: [f64; 3],
+        paths: numpy::PyReadonlyArray3<'py, f64>,
+    ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+        use numpy::{IntoPyArray, PyUntypedArrayMethods};
         use rayon::prelude::*;
-        let paths: Vec<Vec<P2>> = paths.iter().map(|p| pts(p)).collect();
-        py.detach(|| paths.par_iter().map(|p| fitness::cost(&self.env, &weights, p)).collect())
+        let shape = paths.shape().to_vec();
+        if shape[2] != 2 || shape[1] < 2 {
+            return Err(err(format!("paths: expected shape (n, L >= 2, 2), got {shape:?}")));
+        }
+        let flat: Vec<P2> = paths.as_array().as_standard_layout().as_slice().unwrap().chunks(2).map(|c| P2::new(c[0], c[1])).collect();
+        let len = shape[1];
+        let env = &self.env;
+        let costs: Vec<f64> = py.detach(|| flat.par_chunks(len).map(|p| fitness::cost(env, &weights, p)).collect());
+        Ok(costs.into_pyarray(py))
     }
 }
 

@@ -50,30 +50,50 @@ pub struct Environment {
     parry_shapes: Vec<Option<(Pose2, SharedShape)>>,
 }
 
-#[inline]
-fn segment_hits_box(a: P2, b: P2, lo: P2, hi: P2) -> bool {
-    let mut t0 = 0.0_f64;
-    let mut t1 = 1.0_f64;
-    for (s, d, l, h) in [(a.x, b.x - a.x, lo.x, hi.x), (a.y, b.y - a.y, lo.y, hi.y)] {
-        if d == 0.0 {
-            if s < l || s > h {
-                return false;
-            }
-        } else {
-            let inv = 1.0 / d;
-            let mut ta = (l - s) * inv;
-            let mut tb = (h - s) * inv;
-            if ta > tb {
-                std::mem::swap(&mut ta, &mut tb);
-            }
-            t0 = t0.max(ta);
-            t1 = t1.min(tb);
-            if t0 > t1 {
-                return false;
+/// A segment prepared for many box tests: its start and the inverse of its direction, computed once.
+#[derive(Clone, Copy)]
+struct SegmentRay {
+    a: P2,
+    b: P2,
+    inv: P2,
+}
+
+impl SegmentRay {
+    #[inline]
+    fn new(a: P2, b: P2) -> Self {
+        SegmentRay { a, b, inv: P2::new(1.0 / (b.x - a.x), 1.0 / (b.y - a.y)) }
+    }
+
+    /// Slab test: does the segment meet the box [lo, hi]? (A conservative broad phase: boxes are padded.)
+    #[inline]
+    fn hits(&self, lo: P2, hi: P2) -> bool {
+        let mut t0 = 0.0_f64;
+        let mut t1 = 1.0_f64;
+        for (s, e, inv, l, h) in [(self.a.x, self.b.x, self.inv.x, lo.x, hi.x), (self.a.y, self.b.y, self.inv.y, lo.y, hi.y)] {
+            if inv.is_infinite() {
+                if s < l || s > h {
+                    return false;
+                }
+            } else {
+                if s.max(e) < l || s.min(e) > h {
+                    return false;
+                }
+                let ta = (l - s) * inv;
+                let tb = (h - s) * inv;
+                t0 = t0.max(ta.min(tb));
+                t1 = t1.min(ta.max(tb));
+                if t0 > t1 {
+                    return false;
+                }
             }
         }
+        true
     }
-    true
+}
+
+#[inline]
+fn segment_hits_box(a: P2, b: P2, lo: P2, hi: P2) -> bool {
+    SegmentRay::new(a, b).hits(lo, hi)
 }
 
 /// Squared distance from p to the box [lo, hi].
@@ -244,11 +264,12 @@ impl Environment {
     /// Calls `f` with each obstacle whose inflated box meets segment a→b; stops when `f` returns true.
     #[inline]
     fn any_candidate(&self, a: P2, b: P2, mut f: impl FnMut(usize) -> bool) -> bool {
+        let ray = SegmentRay::new(a, b);
         match &self.bvh {
             Some(bvh) => {
                 let check = |node: &parry2d_f64::partitioning::BvhNode| {
-                    let bb = node.aabb();
-                    segment_hits_box(a, b, P2::new(bb.mins.x, bb.mins.y), P2::new(bb.maxs.x, bb.maxs.y))
+                    let (lo, hi) = (node.mins(), node.maxs());
+                    ray.hits(P2::new(lo.x, lo.y), P2::new(hi.x, hi.y))
                 };
                 for k in bvh.leaves(check) {
                     if f(k as usize) {
@@ -259,7 +280,7 @@ impl Environment {
             }
             None => {
                 for (k, (lo, hi)) in self.fat_boxes.iter().enumerate() {
-                    if segment_hits_box(a, b, *lo, *hi) && f(k) {
+                    if ray.hits(*lo, *hi) && f(k) {
                         return true;
                     }
                 }
