@@ -79,8 +79,45 @@ def _progress(total: int):
         return update
 
 
-def cmd_plan(args: argparse.Namespace) -> int:
+def _plan_scenario(args: argparse.Namespace):
+    """The scenario of ``gapath plan``: a JSON file, a map with --start/--goal, or a .scen query.
+    Returns (scenario, occupancy map or None)."""
+    from . import maps
+
+    given = [x is not None for x in (args.scenario, args.map, args.scen)]
+    if args.scen is not None:
+        queries = maps.read_scen(args.scen)
+        if args.query is None:
+            raise UsageError("--scen needs --query N")
+        if not 0 <= args.query < len(queries):
+            raise UsageError(f"{args.scen}: --query {args.query} out of range (0..{len(queries) - 1})")
+        map_path = args.map or os.path.join(os.path.dirname(args.scen), os.path.basename(queries[args.query]["map"]))
+        grid = maps.load_movingai_map(map_path)
+        q = queries[args.query]
+        sc = grid.scenario(q["start"], q["goal"], args.robot_radius or 0.0, name=f"{os.path.basename(map_path)}#{args.query}",
+                           reference={"grid_optimal_length": q["optimal_length"]})
+        return sc, grid
+    if args.map is not None:
+        if given[0]:
+            raise UsageError("give a scenario file or --map, not both")
+        if args.start is None or args.goal is None:
+            raise UsageError("--map needs --start X Y and --goal X Y")
+        grid = maps.load_ros_map(args.map) if args.map.lower().endswith((".yaml", ".yml")) else maps.load_movingai_map(args.map)
+        return grid.scenario(args.start, args.goal, args.robot_radius or 0.0), grid
+    if args.scenario is None:
+        raise UsageError("give a scenario file, --map FILE --start X Y --goal X Y, or --scen FILE --query N")
     sc = load_scenario(args.scenario)
+    if args.robot_radius is not None:
+        d = sc.to_dict()
+        d["robot_radius"] = args.robot_radius
+        from .scenario import Scenario
+
+        sc = Scenario.from_dict(d, source=args.scenario)
+    return sc, None
+
+
+def cmd_plan(args: argparse.Namespace) -> int:
+    sc, grid = _plan_scenario(args)
     options = load_config(args.config)
     for name in ("population_size", "max_generations", "time_limit_s"):
         v = getattr(args, name)
@@ -93,6 +130,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
         f"method       {r.method}  seed {r.seed}",
         f"feasible     {r.feasible}  ({r.status})",
         f"length       {r.length:.3f}" + (f"  (shortest {sl:.3f}, ratio {r.length / sl:.4f})" if sl else ""),
+        f"obstacles    {len(sc.obstacles)}  robot radius {sc.robot_radius}",
         f"smoothness   {r.smoothness:.4f} rad  ({r.smoothness * 57.29577951308232:.2f} deg)",
         f"clearance    {r.clearance:.3f}",
         f"generations  {r.generations}",
@@ -106,11 +144,14 @@ def cmd_plan(args: argparse.Namespace) -> int:
         d["scenario"] = sc.name
         Path(args.json).write_text(json.dumps(d, indent=1))
     if args.plot:
-        from .plot import _pyplot, plot_fitness, plot_result, save_figure
+        from .plot import _pyplot, plot_fitness, plot_map, plot_result, save_figure
 
         plt = _pyplot()
         fig, (a1, a2) = plt.subplots(1, 2, figsize=(12, 5.4))
-        plot_result(sc, r, ax=a1)
+        if grid is not None:
+            plot_map(grid, r, ax=a1)
+        else:
+            plot_result(sc, r, ax=a1)
         plot_fitness(r, ax=a2)
         save_figure(fig, args.plot)
     return 0
@@ -153,8 +194,14 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--version", action="version", version=f"gapath_rs {__version__}")
     sub = ap.add_subparsers(dest="command", required=True)
 
-    p = sub.add_parser("plan", help="plan one scenario")
-    p.add_argument("scenario", help="scenario JSON file")
+    p = sub.add_parser("plan", help="plan one scenario (a JSON file, a map, or a .scen query)")
+    p.add_argument("scenario", nargs="?", help="scenario JSON file")
+    p.add_argument("--map", help="a MovingAI .map or a ROS map_server .yaml file")
+    p.add_argument("--start", nargs=2, type=float, metavar=("X", "Y"), help="start on --map (map units: cells or metres)")
+    p.add_argument("--goal", nargs=2, type=float, metavar=("X", "Y"), help="goal on --map")
+    p.add_argument("--scen", help="a MovingAI .scen file (its map is looked up beside it unless --map is given)")
+    p.add_argument("--query", type=int, help="the query of --scen to plan (0-based)")
+    p.add_argument("--robot-radius", dest="robot_radius", type=float, help="robot radius (clearance kept by every check)")
     p.add_argument("--method", choices=METHODS, default="proposed")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--config", help="TOML or JSON file of options (population_size, max_generations, ...)")

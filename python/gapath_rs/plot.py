@@ -83,6 +83,29 @@ def plot_result(scenario: Scenario, result: PlanResult, ax: Optional[Any] = None
     return ax
 
 
+def plot_map(grid: Any, result: Optional[PlanResult] = None, ax: Optional[Any] = None, title: Optional[str] = None) -> Any:
+    """Draw an occupancy map (``gapath_rs.maps.OccupancyMap``) as its image, blocked cells dark, and
+    optionally a result's path on it."""
+    plt = _pyplot()
+    if ax is None:
+        _, ax = plt.subplots(figsize=(8, 8 * grid.occupied.shape[0] / max(grid.occupied.shape[1], 1) + 0.5))
+    x0, y0, x1, y1 = grid.bounds
+    # Row 0 is drawn at y0 for MovingAI (y down), at y1 for ROS (first row on top).
+    origin = "upper" if not grid.y_down else "lower"
+    extent = (x0, x1, y0, y1)
+    ax.imshow(grid.occupied, cmap="Greys", vmin=0, vmax=1.4, origin=origin, extent=extent, interpolation="nearest")
+    if grid.y_down:
+        ax.invert_yaxis()
+    if result is not None:
+        p = result.path
+        ax.plot(p[:, 0], p[:, 1], "-", color="#d62728" if not result.feasible else "#1f77b4", linewidth=1.8)
+        ax.plot(*p[0], marker="s", color="#2ca02c", markersize=7)
+        ax.plot(*p[-1], marker="*", color="#d62728", markersize=11)
+        ax.set_title(title or f"{result.method}: length {result.length:.2f}, clearance {result.clearance:.3f}", fontsize=9)
+    ax.set_aspect("equal")
+    return ax
+
+
 def plot_fitness(result: PlanResult, ax: Optional[Any] = None, title: Optional[str] = None) -> Any:
     """Mean (green) and best (red) cost per generation, as in the paper's Fig. 5-7 (c)."""
     plt = _pyplot()

@@ -1,0 +1,303 @@
+"""Real maps: MovingAI grid benchmarks (``.map`` / ``.scen``) and ROS occupancy maps (map_server YAML
++ PGM/PNG), turned into scenarios whose obstacles are the occupied cells merged into few rectangles.
+
+Conventions:
+- MovingAI: cell (x, y) is the square [x, x+1] x [y, y+1], y growing downwards (row y of the file);
+  ``.scen`` start and goal values are used directly as points (the convention of the any-angle
+  lengths in ``arena.anyangle.json``). ``.`` and ``G`` are free; ``@``, ``O``, ``T``, ``S``, ``W``
+  are not passable.
+- ROS: world coordinates in metres; ``origin`` is the pose [x, y, yaw] of the lower-left pixel; the
+  image's first row is the top of the map; pixel (row i, column j) covers
+  [x0 + j*res, x0 + (j+1)*res] x [y0 + (H-1-i)*res, y0 + (H-i)*res]. Unknown cells are obstacles
+  unless ``unknown_is_free=True``.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from .scenario import Rect, Scenario
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+MOVINGAI_FREE = set(".G")
+MOVINGAI_BLOCKED = set("@OTSW")
+
+
+def merge_cells(occupied: np.ndarray) -> List[Tuple[int, int, int, int]]:
+    """Occupied cells of a boolean grid (rows, cols) as few rectangles (row0, col0, row1, col1),
+    half-open: runs of a row are merged, then equal runs of consecutive rows. They cover exactly the
+    occupied cells, without overlap."""
+    occ = np.asarray(occupied, dtype=bool)
+    rows, cols = occ.shape
+    open_runs: Dict[Tuple[int, int], int] = {}  # (c0, c1) -> first row
+    out: List[Tuple[int, int, int, int]] = []
+    for r in range(rows + 1):
+        runs = set()
+        if r < rows:
+            line = occ[r]
+            edges = np.flatnonzero(np.diff(np.concatenate(([0], line.view(np.int8), [0]))))
+            runs = {(int(edges[k]), int(edges[k + 1])) for k in range(0, len(edges), 2)}
+        for run in sorted(set(open_runs) - runs):
+            out.append((open_runs.pop(run), run[0], r, run[1]))
+        for run in sorted(runs - set(open_runs)):
+            open_runs[run] = r
+    return sorted(out)
+
+
+@dataclass
+class OccupancyMap:
+    """A grid map: ``occupied`` (rows, cols) with row 0 first in the file, the world box of each cell,
+    and the merged rectangles as scenario obstacles."""
+
+    occupied: np.ndarray
+    bounds: Tuple[float, float, float, float]
+    resolution: float
+    y_down: bool  # MovingAI: row r is y in [r, r+1]; ROS: row 0 is the top
+    source: str
+    obstacles: Tuple[Rect, ...] = ()
+
+    def __post_init__(self) -> None:
+        if not self.obstacles:
+            self.obstacles = tuple(self.cell_box(r0, c0, r1, c1) for r0, c0, r1, c1 in merge_cells(self.occupied))
+
+    def cell_box(self, r0: int, c0: int, r1: int, c1: int) -> Rect:
+        """The world rectangle of the cells [r0, r1) x [c0, c1)."""
+        x0, y0, _, y1 = self.bounds
+        res = self.resolution
+        if self.y_down:
+            return Rect((x0 + c0 * res, y0 + r0 * res), (x0 + c1 * res, y0 + r1 * res))
+        return Rect((x0 + c0 * res, y1 - r1 * res), (x0 + c1 * res, y1 - r0 * res))
+
+    def scenario(self, start: Sequence[float], goal: Sequence[float], robot_radius: float = 0.0, name: str = "",
+                 reference: Optional[Dict[str, Any]] = None) -> Scenario:
+        """A scenario on this map (start and goal in world coordinates)."""
+        return Scenario(bounds=self.bounds, start=tuple(start), goal=tuple(goal), obstacles=self.obstacles,
+                        robot_radius=robot_radius, name=name or os.path.basename(self.source), reference=reference)
+
+    def cell_of(self, p: Sequence[float]) -> Tuple[int, int]:
+        """(row, col) of the cell containing world point p."""
+        x0, y0, _, y1 = self.bounds
+        c = int(math.floor((p[0] - x0) / self.resolution))
+        r = int(math.floor((p[1] - y0) / self.resolution)) if self.y_down else int(math.floor((y1 - p[1]) / self.resolution))
+        return r, c
+
+
+def load_movingai_map(map_path: PathLike) -> OccupancyMap:
+    """Read a MovingAI ``.map`` file; errors name the file and the line."""
+    p = os.fspath(map_path)
+    try:
+        with open(p, encoding="ascii", errors="replace") as f:
+            lines = f.read().splitlines()
+    except OSError as e:
+        raise ValueError(f"{p}: cannot read: {e.strerror or e}") from None
+    header: Dict[str, str] = {}
+    i = 0
+    while i < len(lines) and lines[i].strip() != "map":
+        parts = lines[i].split()
+        if len(parts) != 2 or parts[0] not in ("type", "height", "width"):
+            raise ValueError(f"{p}: line {i + 1}: expected a header line 'type|height|width VALUE' or 'map', got {lines[i]!r}")
+        header[parts[0]] = parts[1]
+        i += 1
+    for key in ("type", "height", "width"):
+        if key not in header:
+            raise ValueError(f"{p}: header: missing '{key}'")
+    if i == len(lines):
+        raise ValueError(f"{p}: header: missing the 'map' line")
+    try:
+        h, w = int(header["height"]), int(header["width"])
+    except ValueError:
+        raise ValueError(f"{p}: header: height and width must be integers, got {header['height']!r}, {header['width']!r}") from None
+    if h <= 0 or w <= 0:
+        raise ValueError(f"{p}: header: height and width must be positive, got {h} x {w}")
+    grid = lines[i + 1 :]
+    while grid and not grid[-1].strip():
+        grid.pop()
+    if len(grid) != h:
+        raise ValueError(f"{p}: expected {h} grid rows (height), got {len(grid)}")
+    occ = np.zeros((h, w), dtype=bool)
+    for r, row in enumerate(grid):
+        if len(row) != w:
+            raise ValueError(f"{p}: line {i + 2 + r}: expected {w} cells (width), got {len(row)}")
+        for c, ch in enumerate(row):
+            if ch in MOVINGAI_BLOCKED:
+                occ[r, c] = True
+            elif ch not in MOVINGAI_FREE:
+                raise ValueError(f"{p}: line {i + 2 + r}, column {c + 1}: unknown cell character {ch!r}")
+    return OccupancyMap(occupied=occ, bounds=(0.0, 0.0, float(w), float(h)), resolution=1.0, y_down=True, source=p)
+
+
+def read_scen(scen_path: PathLike) -> List[Dict[str, Any]]:
+    """The queries of a MovingAI ``.scen`` file (version 1): bucket, map, width, height, start, goal,
+    optimal (octile) length."""
+    p = os.fspath(scen_path)
+    try:
+        with open(p, encoding="utf-8") as f:
+            lines = f.read().splitlines()
+    except OSError as e:
+        raise ValueError(f"{p}: cannot read: {e.strerror or e}") from None
+    if not lines or lines[0].split() != ["version", "1"] and lines[0].split() != ["version", "1.0"]:
+        raise ValueError(f"{p}: line 1: expected 'version 1'")
+    out = []
+    for n, line in enumerate(lines[1:], start=2):
+        if not line.strip():
+            continue
+        f = line.split("\t")
+        if len(f) != 9:
+            raise ValueError(f"{p}: line {n}: expected 9 tab-separated fields, got {len(f)}")
+        try:
+            out.append({"bucket": int(f[0]), "map": f[1], "width": int(f[2]), "height": int(f[3]),
+                        "start": (float(f[4]), float(f[5])), "goal": (float(f[6]), float(f[7])), "optimal_length": float(f[8])})
+        except ValueError as e:
+            raise ValueError(f"{p}: line {n}: {e}") from None
+    return out
+
+
+def load_movingai(map_path: PathLike, scen_path: Optional[PathLike] = None, start: Optional[Sequence[float]] = None,
+                  goal: Optional[Sequence[float]] = None, robot_radius: float = 0.0) -> Union[Scenario, List[Scenario]]:
+    """A MovingAI map as a Scenario from ``start`` to ``goal``, or, with a ``.scen`` file, the list of
+    scenarios of its queries (``reference`` holds the query's octile ``grid_optimal_length``)."""
+    grid = load_movingai_map(map_path)
+    if scen_path is None:
+        if start is None or goal is None:
+            raise ValueError(f"{os.fspath(map_path)}: give start and goal, or a .scen file")
+        return grid.scenario(start, goal, robot_radius)
+    queries = read_scen(scen_path)
+    h, w = grid.occupied.shape
+    out = []
+    for k, q in enumerate(queries):
+        if (q["width"], q["height"]) != (w, h):
+            raise ValueError(f"{os.fspath(scen_path)}: query {k}: map size {q['width']}x{q['height']} differs from the map's {w}x{h}")
+        out.append(grid.scenario(q["start"], q["goal"], robot_radius, name=f"{os.path.basename(os.fspath(map_path))}#{k}",
+                                 reference={"grid_optimal_length": q["optimal_length"]}))
+    return out
+
+
+def _read_yaml(p: str) -> Dict[str, Any]:
+    try:
+        import yaml
+    except ImportError:  # pragma: no cover - depends on the installation
+        raise ImportError("ROS maps need PyYAML: pip install 'gapath_rs[maps]'") from None
+    try:
+        with open(p, encoding="utf-8") as f:
+            d = yaml.safe_load(f)
+    except OSError as e:
+        raise ValueError(f"{p}: cannot read: {e.strerror or e}") from None
+    except yaml.YAMLError as e:
+        raise ValueError(f"{p}: malformed YAML: {e}") from None
+    if not isinstance(d, dict):
+        raise ValueError(f"{p}: expected a YAML mapping of map_server fields")
+    return d
+
+
+def read_pgm(path: str) -> np.ndarray:
+    """A P5 (binary) or P2 (ASCII) PGM image as a (rows, cols) array of grey levels 0..maxval scaled to 0..255."""
+    try:
+        data = open(path, "rb").read()
+    except OSError as e:
+        raise ValueError(f"{path}: cannot read: {e.strerror or e}") from None
+    magic = data[:2]
+    if magic not in (b"P5", b"P2"):
+        raise ValueError(f"{path}: not a PGM image (magic {magic!r}, expected P5 or P2)")
+    fields: List[bytes] = []
+    pos = 2
+    while len(fields) < 3:
+        while pos < len(data) and data[pos : pos + 1].isspace():
+            pos += 1
+        if data[pos : pos + 1] == b"#":
+            while pos < len(data) and data[pos : pos + 1] not in (b"\n", b"\r"):
+                pos += 1
+            continue
+        start = pos
+        while pos < len(data) and not data[pos : pos + 1].isspace():
+            pos += 1
+        if start == pos:
+            raise ValueError(f"{path}: truncated PGM header")
+        fields.append(data[start:pos])
+    try:
+        w, h, maxval = (int(x) for x in fields)
+    except ValueError:
+        raise ValueError(f"{path}: bad PGM header {fields!r}") from None
+    if w <= 0 or h <= 0 or not 0 < maxval < 65536:
+        raise ValueError(f"{path}: bad PGM size {w}x{h} or maxval {maxval}")
+    if magic == b"P5":
+        pos += 1  # one whitespace byte after maxval
+        dtype = np.dtype(">u2") if maxval > 255 else np.dtype(np.uint8)
+        n = w * h * dtype.itemsize
+        if len(data) - pos < n:
+            raise ValueError(f"{path}: expected {w}x{h} pixels, the file is too short")
+        img = np.frombuffer(data[pos : pos + n], dtype=dtype).reshape(h, w).astype(np.float64)
+    else:
+        vals = data[pos:].split()
+        if len(vals) < w * h:
+            raise ValueError(f"{path}: expected {w * h} pixel values, got {len(vals)}")
+        img = np.array([int(v) for v in vals[: w * h]], dtype=np.float64).reshape(h, w)
+    return img * (255.0 / maxval)
+
+
+def _read_image(path: str) -> np.ndarray:
+    if path.lower().endswith((".pgm", ".pnm")):
+        return read_pgm(path)
+    try:
+        from PIL import Image
+    except ImportError:  # pragma: no cover - depends on the installation
+        raise ImportError(f"{path}: reading this image needs Pillow: pip install 'gapath_rs[maps]'") from None
+    try:
+        im = Image.open(path)
+        im.load()
+    except OSError as e:
+        raise ValueError(f"{path}: cannot read image: {e}") from None
+    return np.asarray(im.convert("L"), dtype=np.float64)
+
+
+def load_ros_map(yaml_path: PathLike, unknown_is_free: bool = False) -> OccupancyMap:
+    """A ROS map_server map (YAML + PGM/PNG). Fields: image, resolution, origin [x, y, yaw], negate,
+    occupied_thresh, free_thresh, mode (trinary, scale, raw). Errors name the file and the field."""
+    p = os.fspath(yaml_path)
+    d = _read_yaml(p)
+    for key in ("image", "resolution", "origin"):
+        if key not in d:
+            raise ValueError(f"{p}: {key}: missing")
+    res = d["resolution"]
+    if isinstance(res, bool) or not isinstance(res, (int, float)) or not (res > 0 and math.isfinite(res)):
+        raise ValueError(f"{p}: resolution: must be a positive number, got {res!r}")
+    origin = d["origin"]
+    if not (isinstance(origin, list) and len(origin) == 3 and all(isinstance(v, (int, float)) and math.isfinite(v) for v in origin)):
+        raise ValueError(f"{p}: origin: expected [x, y, yaw] numbers, got {origin!r}")
+    if origin[2] != 0:
+        raise ValueError(f"{p}: origin: a rotated map (yaw {origin[2]}) is not supported; obstacles are axis-aligned")
+    occ_t = d.get("occupied_thresh", 0.65)
+    free_t = d.get("free_thresh", 0.196)
+    for name, v in (("occupied_thresh", occ_t), ("free_thresh", free_t)):
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0.0 <= v <= 1.0:
+            raise ValueError(f"{p}: {name}: must be in [0, 1], got {v!r}")
+    if free_t > occ_t:
+        raise ValueError(f"{p}: free_thresh ({free_t}) must not exceed occupied_thresh ({occ_t})")
+    negate = d.get("negate", 0)
+    if negate not in (0, 1, True, False):
+        raise ValueError(f"{p}: negate: must be 0 or 1, got {negate!r}")
+    mode = d.get("mode", "trinary")
+    if mode not in ("trinary", "scale", "raw"):
+        raise ValueError(f"{p}: mode: must be trinary, scale or raw, got {mode!r}")
+    img_path = str(d["image"])
+    if not os.path.isabs(img_path):
+        img_path = os.path.join(os.path.dirname(p), img_path)
+    if not os.path.exists(img_path):
+        raise ValueError(f"{p}: image: file not found: {img_path}")
+    img = _read_image(img_path)
+    if mode == "raw":
+        occ_prob = np.where(img <= 100, img / 100.0, np.nan)
+    else:
+        occ_prob = img / 255.0 if negate else (255.0 - img) / 255.0
+    occupied = occ_prob > occ_t
+    free = occ_prob < free_t
+    unknown = ~(occupied | free)
+    blocked = occupied | (unknown & (not unknown_is_free))
+    h, w = blocked.shape
+    x0, y0 = float(origin[0]), float(origin[1])
+    return OccupancyMap(occupied=blocked, bounds=(x0, y0, x0 + w * res, y0 + h * res), resolution=float(res), y_down=False, source=p)

@@ -1,0 +1,231 @@
+"""Map loaders on the shared real maps and on small hand-written ones; plans checked against the cell
+grid itself (shapely), independently of the merged rectangles."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+from shapely.geometry import LineString, box
+from shapely.ops import unary_union
+
+import gapath_rs
+from gapath_rs import maps
+from conftest import SHARED
+
+MOVINGAI = SHARED / "maps" / "movingai"
+ROS = SHARED / "maps" / "ros"
+
+
+def rasterize(grid):
+    """The cells covered by the merged rectangles, rebuilt from the rectangles' world boxes."""
+    out = np.zeros(grid.occupied.shape, dtype=int)
+    for o in grid.obstacles:
+        r0, c0 = grid.cell_of((o.min[0] + 1e-9, o.max[1] - 1e-9) if not grid.y_down else (o.min[0] + 1e-9, o.min[1] + 1e-9))
+        r1, c1 = grid.cell_of((o.max[0] - 1e-9, o.min[1] + 1e-9) if not grid.y_down else (o.max[0] - 1e-9, o.max[1] - 1e-9))
+        out[r0 : r1 + 1, c0 : c1 + 1] += 1
+    return out
+
+
+@given(arrays(bool, st.tuples(st.integers(1, 12), st.integers(1, 12))))
+def test_merged_rectangles_cover_exactly_the_occupied_cells(occ):
+    rects = maps.merge_cells(occ)
+    cover = np.zeros(occ.shape, dtype=int)
+    for r0, c0, r1, c1 in rects:
+        assert r0 < r1 and c0 < c1
+        cover[r0:r1, c0:c1] += 1
+    assert np.array_equal(cover, occ.astype(int))  # no cell lost, none added, none twice
+
+
+def cell_union(grid):
+    res = grid.resolution
+    cells = []
+    for r, c in zip(*np.nonzero(grid.occupied)):
+        o = grid.cell_box(r, c, r + 1, c + 1)
+        cells.append(box(o.min[0], o.min[1], o.max[0], o.max[1]))
+    return unary_union(cells)
+
+
+def pinch_points(grid):
+    """Corners where two blocked cells touch diagonally with both other cells free: no passage there."""
+    occ = grid.occupied
+    pts = []
+    for r in range(occ.shape[0] - 1):
+        for c in range(occ.shape[1] - 1):
+            q = occ[r : r + 2, c : c + 2]
+            if (q[0, 0] and q[1, 1] and not q[0, 1] and not q[1, 0]) or (q[0, 1] and q[1, 0] and not q[0, 0] and not q[1, 1]):
+                o = grid.cell_box(r + 1, c + 1, r + 2, c + 2)
+                pts.append(o.min if grid.y_down else (o.min[0], o.max[1]))
+    return pts
+
+
+def test_movingai_arena_loads_and_merges():
+    grid = maps.load_movingai_map(MOVINGAI / "arena.map")
+    assert grid.occupied.shape == (49, 49) and grid.bounds == (0, 0, 49, 49)
+    assert 0 < len(grid.obstacles) < grid.occupied.sum() / 3
+    assert np.array_equal(rasterize(grid), grid.occupied.astype(int))
+
+
+def test_arena_queries_feasible_on_the_grid_and_near_optimal():
+    scs = maps.load_movingai(MOVINGAI / "arena.map", MOVINGAI / "arena.map.scen")
+    queries = json.loads((MOVINGAI / "arena.anyangle.json").read_text())["queries"]
+    assert len(scs) == len(queries) == 160
+    grid = maps.load_movingai_map(MOVINGAI / "arena.map")
+    blocked = cell_union(grid).buffer(-1e-6)
+    pinches = pinch_points(grid)
+    results = gapath_rs.plan_many(scs, seeds=0)
+    ratios = []
+    for sc, q, r in zip(scs, queries, results):
+        assert sc.start == tuple(q["start"]) and sc.goal == tuple(q["goal"])
+        assert r.feasible, sc.name
+        line = LineString(r.path) if len(r.path) > 1 and r.length > 0 else None
+        if line is not None:
+            assert not line.intersects(blocked), sc.name
+            assert all(line.distance(__import__("shapely").geometry.Point(p)) > 1e-7 for p in pinches
+                       if p not in (sc.start, sc.goal)), sc.name
+        if q["length"] > 0:
+            ratios.append(r.length / q["length"])
+            assert r.length >= q["length"] * (1 - 1e-4)  # never shorter than the exact length (5 digits)
+    assert np.median(ratios) <= 1.02
+
+
+def test_ros_depot_loads_with_few_rectangles_and_plans_with_clearance():
+    grid = maps.load_ros_map(ROS / "depot.yaml")
+    h, w = grid.occupied.shape
+    assert (h, w) == (307, 604)
+    assert grid.bounds == pytest.approx((0.0, 0.0, 604 * 0.05, 307 * 0.05))
+    assert 100 < len(grid.obstacles) < 3000
+    assert np.array_equal(rasterize(grid), grid.occupied.astype(int))
+    sc = grid.scenario((3.3, 0.7), (29.65, 14.5), robot_radius=0.2)
+    r = gapath_rs.plan(sc, seed=0)
+    assert r.feasible
+    d = LineString(r.path).distance(cell_union(grid))
+    assert d >= 0.2 - 1e-6  # the disc keeps clear of every occupied cell
+    assert r.clearance == pytest.approx(d - 0.2, abs=1e-6)
+
+
+def write_map(tmp_path, text, name="m.map"):
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+@pytest.mark.parametrize(
+    "text, match",
+    [
+        ("type octile\nheight 2\nmap\n..\n..\n", "header: missing 'width'"),
+        ("type octile\nheight 2\nwidth x\nmap\n..\n..\n", "height and width must be integers"),
+        ("type octile\nheight 2\nwidth 2\nmap\n..\n", "expected 2 grid rows"),
+        ("type octile\nheight 2\nwidth 2\nmap\n..\n...\n", "line 6: expected 2 cells"),
+        ("type octile\nheight 2\nwidth 2\nmap\n..\n.x\n", "line 6, column 2: unknown cell character 'x'"),
+        ("tipe octile\nheight 2\nwidth 2\nmap\n..\n..\n", "line 1: expected a header line"),
+        ("type octile\nheight 2\nwidth 2\n", "missing the 'map' line"),
+    ],
+)
+def test_bad_movingai_maps(tmp_path, text, match):
+    p = write_map(tmp_path, text)
+    with pytest.raises(ValueError, match=match) as e:
+        maps.load_movingai_map(p)
+    assert str(p) in str(e.value)
+
+
+def test_small_movingai_map_and_scen(tmp_path):
+    p = write_map(tmp_path, "type octile\nheight 3\nwidth 4\nmap\n....\n.@@.\n..T.\n")
+    grid = maps.load_movingai_map(p)
+    assert grid.occupied.tolist() == [[False] * 4, [False, True, True, False], [False, False, True, False]]
+    scen = tmp_path / "m.map.scen"
+    scen.write_text("version 1\n0\tm.map\t4\t3\t0\t0\t4\t3\t5.0\n")
+    (sc,) = maps.load_movingai(p, scen)
+    assert sc.start == (0.0, 0.0) and sc.goal == (4.0, 3.0) and sc.reference["grid_optimal_length"] == 5.0
+    bad = tmp_path / "bad.scen"
+    bad.write_text("version 1\n0\tm.map\t4\t3\t0\t0\n")
+    with pytest.raises(ValueError, match="line 2: expected 9 tab-separated fields"):
+        maps.load_movingai(p, bad)
+    bad.write_text("version 1\n0\tm.map\t5\t3\t0\t0\t4\t3\t5.0\n")
+    with pytest.raises(ValueError, match="query 0: map size 5x3 differs"):
+        maps.load_movingai(p, bad)
+
+
+def write_ros(tmp_path, yaml_text, pixels=None, fmt="P5"):
+    if pixels is not None:
+        h, w = pixels.shape
+        if fmt == "P5":
+            (tmp_path / "m.pgm").write_bytes(f"P5\n# comment\n{w} {h}\n255\n".encode() + pixels.astype(np.uint8).tobytes())
+        elif fmt == "P2":
+            body = "\n".join(" ".join(str(int(v)) for v in row) for row in pixels)
+            (tmp_path / "m.pgm").write_text(f"P2\n{w} {h}\n255\n{body}\n")
+        else:
+            from PIL import Image
+
+            Image.fromarray(pixels.astype(np.uint8)).save(tmp_path / "m.png")
+    y = tmp_path / "m.yaml"
+    y.write_text(yaml_text)
+    return y
+
+
+PIX = np.array([[254, 0, 205], [254, 254, 0]])  # free, occupied, unknown / free, free, occupied
+YAML = "image: {img}\nresolution: 0.5\norigin: [1.0, 2.0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n"
+
+
+@pytest.mark.parametrize("fmt, img", [("P5", "m.pgm"), ("P2", "m.pgm"), ("PNG", "m.png")])
+def test_small_ros_maps(tmp_path, fmt, img):
+    y = write_ros(tmp_path, YAML.format(img=img), PIX, fmt)
+    g = maps.load_ros_map(y)
+    assert g.occupied.tolist() == [[False, True, True], [False, False, True]]
+    assert maps.load_ros_map(y, unknown_is_free=True).occupied.tolist() == [[False, True, False], [False, False, True]]
+    assert g.bounds == (1.0, 2.0, 2.5, 3.0)
+    # The first row is the top: pixel (0, 1) covers x in [1.5, 2], y in [2.5, 3].
+    assert g.cell_box(0, 1, 1, 2) == gapath_rs.Rect((1.5, 2.5), (2.0, 3.0))
+    neg = write_ros(tmp_path, YAML.format(img=img).replace("negate: 0", "negate: 1"))
+    assert maps.load_ros_map(neg).occupied.tolist() == [[True, False, True], [True, True, False]]
+
+
+@pytest.mark.parametrize(
+    "yaml_text, match",
+    [
+        ("image: nope.pgm\nresolution: 0.5\norigin: [0, 0, 0]\n", "image: file not found"),
+        ("image: m.pgm\norigin: [0, 0, 0]\n", "resolution: missing"),
+        ("image: m.pgm\nresolution: -1\norigin: [0, 0, 0]\n", "resolution: must be a positive number"),
+        ("image: m.pgm\nresolution: 0.5\norigin: [0, 0]\n", r"origin: expected \[x, y, yaw\]"),
+        ("image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0]\noccupied_thresh: 1.5\n", "occupied_thresh: must be in"),
+        ("image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0]\noccupied_thresh: 0.1\nfree_thresh: 0.5\n", "free_thresh .* must not exceed"),
+        ("image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0]\nmode: fancy\n", "mode: must be trinary, scale or raw"),
+        ("image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0.3]\n", "rotated map"),
+        ("image: [m.pgm\n", "malformed YAML"),
+    ],
+)
+def test_bad_ros_maps(tmp_path, yaml_text, match):
+    y = write_ros(tmp_path, yaml_text, PIX)
+    with pytest.raises(ValueError, match=match) as e:
+        maps.load_ros_map(y)
+    assert str(y) in str(e.value)
+
+
+def test_bad_pgm(tmp_path):
+    (tmp_path / "m.pgm").write_bytes(b"P5\n3 2\n255\n\x00\x00")
+    y = write_ros(tmp_path, YAML.format(img="m.pgm"))
+    with pytest.raises(ValueError, match="m.pgm: expected 3x2 pixels"):
+        maps.load_ros_map(y)
+    (tmp_path / "m.pgm").write_bytes(b"P6\n3 2\n255\n")
+    with pytest.raises(ValueError, match="not a PGM image"):
+        maps.load_ros_map(y)
+
+
+def test_cli_on_maps(tmp_path):
+    out = tmp_path / "r.json"
+    p = subprocess.run([sys.executable, "-m", "gapath_rs", "plan", "--scen", str(MOVINGAI / "arena.map.scen"), "--query", "42",
+                        "--json", str(out)], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert json.loads(out.read_text())["feasible"]
+    png = tmp_path / "d.png"
+    p = subprocess.run([sys.executable, "-m", "gapath_rs", "plan", "--map", str(ROS / "depot.yaml"), "--start", "3.3", "0.7",
+                        "--goal", "29.65", "14.5", "--robot-radius", "0.2", "--plot", str(png)], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert "robot radius 0.2" in p.stdout and png.stat().st_size > 10_000
+    p = subprocess.run([sys.executable, "-m", "gapath_rs", "plan", "--scen", str(MOVINGAI / "arena.map.scen"), "--query", "999"],
+                       capture_output=True, text=True)
+    assert p.returncode == 2 and "out of range" in p.stderr
