@@ -126,3 +126,20 @@ def test_experiment_on_a_directory(tmp_path):
     assert len(json.loads((out / "runs.json").read_text())) == 2
     p = run("experiment", "--scenarios", str(tmp_path / "none"), "--out", str(out))
     assert p.returncode == 2 and "not a directory" in p.stderr
+
+
+def test_experiment_on_a_local_dask_cluster(tmp_path):
+    pytest.importorskip("dask.distributed")
+    out = tmp_path / "out"
+    p = run("experiment", "--per-count", "1", "--seeds", "2", "--scheduler", "local:2", "--batch-size", "3", "--out", str(out),
+            "--quiet")
+    assert p.returncode == 0, p.stderr
+    lines = (out / "records.jsonl").read_text().splitlines()
+    assert len(lines) == 3 * 2 * 2
+    local = tmp_path / "local"
+    p = run("experiment", "--per-count", "1", "--seeds", "2", "--out", str(local), "--quiet", "--no-figures")
+    a = json.loads((out / "runs.json").read_text())
+    b = json.loads((local / "runs.json").read_text())
+    keys = ("scenario", "method", "seed", "length", "generations", "mutations", "feasible")
+    assert sorted([r[k] for k in keys] for r in a) == sorted([r[k] for k in keys] for r in b)
+    assert (out / "fig_n5.png").exists()

@@ -173,10 +173,35 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     if args.seeds < 1:
         raise UsageError(f"--seeds: must be at least 1, got {args.seeds}")
     cfg = Config.resolve(load_config(args.config))
-    jobs = args.jobs or os.cpu_count() or 1
-    total = len(scenarios) * args.seeds * 2
-    records = run_experiment(scenarios, args.seeds, config=cfg, jobs=jobs, progress=None if args.quiet else _progress(total))
     out = Path(args.out)
+    if args.scheduler:
+        from .distributed import make_client, run_sweep
+        from .experiment import run_one
+
+        client = make_client(args.scheduler)
+        try:
+            names = {sc.name for sc in scenarios}
+            if len(names) != len(scenarios):
+                raise UsageError("--scheduler: scenarios need distinct names")
+            out.mkdir(parents=True, exist_ok=True)
+            batches = -(-len(scenarios) * args.seeds // args.batch_size) * 2
+            records = run_sweep(scenarios, args.seeds, cfg, client, batch_size=args.batch_size, out=out / "records.jsonl",
+                                progress=None if args.quiet else _progress(batches))
+        finally:
+            client.close()
+        # The figures need whole results: replan their few runs here (the planner is deterministic).
+        firsts = {}
+        for sc in scenarios:
+            firsts.setdefault(len(sc.obstacles), sc)
+        by = {(r["scenario"], r["method"], r["seed"]): r for r in records}
+        for sc in firsts.values():
+            for m in ("traditional", "proposed"):
+                if (sc.name, m, 0) in by:
+                    by[(sc.name, m, 0)]["_result"] = run_one(sc, m, 0, cfg)["_result"]
+    else:
+        jobs = args.jobs or os.cpu_count() or 1
+        total = len(scenarios) * args.seeds * 2
+        records = run_experiment(scenarios, args.seeds, config=cfg, jobs=jobs, progress=None if args.quiet else _progress(total))
     summary = write_outputs(records, scenarios, out, figures=not args.no_figures)
     print((out / "table1.md").read_text())
     print((out / "table2.md").read_text())
@@ -220,6 +245,8 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--config", help="TOML or JSON file of options")
     e.add_argument("--per-count", type=int, default=10, help="built-in scenarios per obstacle count (default 10)")
     e.add_argument("--scenario-seed", type=int, default=0, help="seed of the built-in scenarios")
+    e.add_argument("--scheduler", help="run on Dask: local:N (a LocalCluster of N workers) or a scheduler address")
+    e.add_argument("--batch-size", type=int, default=16, help="runs per Dask task (default 16)")
     e.add_argument("--no-figures", action="store_true")
     e.add_argument("--quiet", action="store_true", help="no progress bar")
     e.set_defaults(func=cmd_experiment)

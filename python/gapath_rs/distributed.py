@@ -1,0 +1,212 @@
+"""Sweeps on a Dask cluster (the ``dask`` extra): scenario x method x config x seed runs, sent as tasks
+that each plan a batch with ``plan_many`` on a worker's cores, gathered as they finish.
+
+- Scenarios travel as their JSON (a dict), configs as plain dicts; results come back as plain records
+  (the records of ``gapath_rs.experiment``), never as pickled Rust objects.
+- Faults: tasks lost with a dead worker are recomputed elsewhere (Dask's retries); with ``out`` every
+  record is appended to a JSON-lines file as it arrives, and a rerun skips the runs already there.
+- ``client=None`` runs the same batches in this process: the reference for "same records".
+
+Records are deterministic except their timing fields (``time_s``, ``wall_s``), which depend on the
+machine; ``same_record`` compares the rest.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+from dataclasses import asdict
+from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+
+from .config import Config
+from .scenario import Scenario
+
+TIMING_FIELDS = ("time_s", "wall_s")
+RECORD_VERSION = 1
+
+
+def _config_dict(c: Union[Config, Mapping[str, Any], None]) -> Dict[str, Any]:
+    return Config.resolve(c).to_dict()
+
+
+def config_id(cfg: Mapping[str, Any]) -> str:
+    """A short stable name of a config (hash of its JSON)."""
+    return hashlib.sha1(json.dumps(cfg, sort_keys=True).encode()).hexdigest()[:10]
+
+
+def run_key(scenario: str, method: str, cfg_id: str, seed: int) -> str:
+    return f"{scenario}|{method}|{cfg_id}|{seed}"
+
+
+def plan_batch(scenario_dicts: Sequence[Mapping[str, Any]], method: str, cfg: Mapping[str, Any], seeds: Sequence[int]) -> List[Dict[str, Any]]:
+    """One task: plan a batch (scenarios given as JSON dicts) with plan_many; plain records back."""
+    import time
+
+    from .planner import plan_many
+
+    scs = [Scenario.from_dict(d, source=str(d.get("name", "<scenario>"))) for d in scenario_dicts]
+    config = Config.resolve(cfg)
+    t0 = time.perf_counter()
+    results = plan_many(scs, method=method, seeds=list(seeds), config=config)
+    wall = (time.perf_counter() - t0) / max(1, len(scs))
+    cid = config_id(config.to_dict())
+    out = []
+    for sc, seed, r in zip(scs, seeds, results):
+        sl = sc.shortest_length
+        out.append({
+            "version": RECORD_VERSION,
+            "key": run_key(sc.name, method, cid, int(seed)),
+            "scenario": sc.name,
+            "n_obstacles": len(sc.obstacles),
+            "method": method,
+            "config_id": cid,
+            "seed": int(seed),
+            "feasible": r.feasible,
+            "length": r.length,
+            "shortest_length": sl,
+            "length_ratio": r.length / sl if sl else None,
+            "smoothness": r.smoothness,
+            "generations": r.generations,
+            "mutations": r.mutations,
+            "best_fitness": float(r.best_history[-1]),
+            "mean_fitness": float(r.mean_history[-1]),
+            "status": r.status,
+            "time_s": r.elapsed_s,
+            "wall_s": wall,
+        })
+    return out
+
+
+def same_record(a: Mapping[str, Any], b: Mapping[str, Any]) -> bool:
+    """Equal in everything but the machine-dependent timings."""
+    strip = lambda r: {k: v for k, v in r.items() if k not in TIMING_FIELDS}  # noqa: E731
+    return strip(a) == strip(b)
+
+
+def _batches(scenarios: Sequence[Scenario], seeds: Sequence[int], configs: Sequence[Dict[str, Any]], methods: Sequence[str],
+             batch_size: int, done: set) -> Tuple[List[Tuple[List[Dict[str, Any]], str, Dict[str, Any], List[int]]], List[str]]:
+    """The batches still to run (one method and config per batch) and every run's key in order."""
+    dicts = [sc.to_dict() for sc in scenarios]
+    order, todo = [], []
+    for cfg in configs:
+        cid = config_id(cfg)
+        for m in methods:
+            pending: List[Tuple[Dict[str, Any], int]] = []
+            for d in dicts:
+                for s in seeds:
+                    k = run_key(d["name"], m, cid, int(s))
+                    order.append(k)
+                    if k not in done:
+                        pending.append((d, int(s)))
+            for i in range(0, len(pending), batch_size):
+                chunk = pending[i : i + batch_size]
+                todo.append(([d for d, _ in chunk], m, cfg, [s for _, s in chunk]))
+    return todo, order
+
+
+def read_records(path: Union[str, "os.PathLike[str]"]) -> Dict[str, Dict[str, Any]]:
+    """The records already in a JSON-lines file (a last line cut short by a crash is ignored)."""
+    out: Dict[str, Dict[str, Any]] = {}
+    if not os.path.exists(path):
+        return out
+    with open(path, encoding="utf-8") as f:
+        for line in f:
+            line = line.strip()
+            if not line:
+                continue
+            try:
+                r = json.loads(line)
+            except json.JSONDecodeError:
+                continue
+            out.setdefault(r["key"], r)
+    return out
+
+
+def run_sweep(
+    scenarios: Sequence[Scenario],
+    seeds: Union[int, Sequence[int]],
+    configs: Union[Config, Mapping[str, Any], Sequence[Union[Config, Mapping[str, Any]]], None] = None,
+    client: Any = None,
+    methods: Sequence[str] = ("traditional", "proposed"),
+    batch_size: int = 16,
+    out: Optional[Union[str, "os.PathLike[str]"]] = None,
+    progress: Optional[Callable[[int, int], None]] = None,
+    retries: int = 3,
+) -> List[Dict[str, Any]]:
+    """Every (scenario, method, config, seed) run, as records in a fixed order (configs, methods,
+    scenarios, seeds). ``seeds``: a count (0..K-1) or a list. ``client``: a ``dask.distributed.Client``
+    or None (run here). ``out``: a JSON-lines file appended to as results arrive; runs already in it are
+    not run again. ``progress(done, total)`` is called per finished task (batch)."""
+    names = [sc.name for sc in scenarios]
+    if len(set(names)) != len(names) or not all(names):
+        raise ValueError("scenarios: every scenario needs a distinct, non-empty name (records are keyed by it)")
+    seed_list = list(range(seeds)) if isinstance(seeds, int) else [int(s) for s in seeds]
+    if isinstance(configs, (Config, Mapping)) or configs is None:
+        cfgs = [_config_dict(configs)]
+    else:
+        cfgs = [_config_dict(c) for c in configs]
+    if batch_size < 1:
+        raise ValueError(f"batch_size: must be at least 1, got {batch_size}")
+    have = read_records(out) if out is not None else {}
+    todo, order = _batches(scenarios, seed_list, cfgs, methods, batch_size, set(have))
+    sink = open(out, "a", encoding="utf-8") if out is not None else None
+    if sink is not None and sink.tell() > 0:
+        with open(out, "rb") as f:
+            f.seek(-1, os.SEEK_END)
+            if f.read(1) != b"\n":
+                sink.write("\n")  # end a line cut short by a crash before appending
+    done = 0
+
+    def keep(records: Iterable[Dict[str, Any]]) -> None:
+        for r in records:
+            if r["key"] in have:
+                continue  # a batch computed twice (a retried task) is recorded once
+            have[r["key"]] = r
+            if sink is not None:
+                sink.write(json.dumps(r) + "\n")
+        if sink is not None:
+            sink.flush()
+            os.fsync(sink.fileno())
+
+    try:
+        if client is None:
+            for batch in todo:
+                keep(plan_batch(*batch))
+                done += 1
+                if progress:
+                    progress(done, len(todo))
+        else:
+            from dask.distributed import as_completed
+
+            futures = [client.submit(plan_batch, *batch, retries=retries, pure=False) for batch in todo]
+            for fut in as_completed(futures):
+                keep(fut.result())
+                done += 1
+                if progress:
+                    progress(done, len(todo))
+    finally:
+        if sink is not None:
+            sink.close()
+    return [have[k] for k in order]
+
+
+def make_client(scheduler: str) -> Any:
+    """A Dask client for ``--scheduler``: ``local:N`` starts a LocalCluster of N worker processes on
+    this machine (one thread each; the planner's own threads do the rest), anything else is the
+    address of a running scheduler (``tcp://host:8786``)."""
+    try:
+        from dask.distributed import Client, LocalCluster
+    except ImportError:  # pragma: no cover - depends on the installation
+        raise ImportError("distributed sweeps need Dask: pip install 'gapath_rs[dask]'") from None
+    if scheduler.startswith("local:"):
+        try:
+            n = int(scheduler.split(":", 1)[1])
+        except ValueError:
+            raise ValueError(f"--scheduler: expected local:N, got {scheduler!r}") from None
+        if n < 1:
+            raise ValueError(f"--scheduler: local:N needs N >= 1, got {n}")
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
+                               dashboard_address=None)
+        return Client(cluster)
+    return Client(scheduler)
