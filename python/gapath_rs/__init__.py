@@ -12,9 +12,17 @@ Quick use::
 
 from .config import Config
 from .planner import plan, plan_many
+from .replanning import Planner
 from .result import PlanResult
 from .scenario import Circle, Polygon, Rect, Scenario, load_scenario
 
 __version__ = "0.1.0"
 
-__all__ = ["Config", "PlanResult", "Scenario", "Rect", "Circle", "Polygon", "load_scenario", "plan", "plan_many", "__version__"]
+__all__ = ["Config", "PlanResult", "Scenario", "Rect", "Circle", "Polygon", "load_scenario", "plan", "plan_many", "Planner", "simulate", "__version__"]
+
+
+def simulate(scenario, speed=10.0, dt=0.1, horizon=60.0, lookahead=2.0, method="proposed", seed=0, **config):
+    """Simulate the robot in a dynamic scenario with replanning (module ``gapath_rs.simulation``)."""
+    from .simulation import simulate as _simulate
+
+    return _simulate(scenario, speed=speed, dt=dt, horizon=horizon, lookahead=lookahead, method=method, seed=seed, **config)

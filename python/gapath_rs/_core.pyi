@@ -46,6 +46,7 @@ def plan(
     weights: Sequence[float],
     time_limit_s: Optional[float],
     stop_tolerance: float,
+    population: Optional[Sequence[Sequence[_Point]]] = None,
 ) -> dict: ...
 def plan_many(
     tasks: Sequence[Tuple[Environment, _Point, _Point, int]],

@@ -214,6 +214,30 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_simulate(args: argparse.Namespace) -> int:
+    from .simulation import animate, simulate
+
+    sc = load_scenario(args.scenario)
+    options = load_config(args.config)
+    sim = simulate(sc, speed=args.speed, dt=args.dt, horizon=args.horizon, lookahead=args.lookahead, method=args.method,
+                   seed=args.seed, **options)
+    lat = [r["latency_s"] for r in sim.replans[1:]]
+    print(f"scenario       {sc.name}")
+    print(f"status         {sim.status}  (reached goal: {sim.reached_goal}, collision: {sim.collided}"
+          + (f" at t = {sim.collision_time:.2f} s)" if sim.collided else ")"))
+    print(f"time           {sim.final_time:.2f} s simulated")
+    print(f"min clearance  {sim.min_clearance:.4f}")
+    print(f"replans        {len(sim.replans) - 1}" + (f"  (median latency {1e3 * sorted(lat)[len(lat) // 2]:.2f} ms)" if lat else ""))
+    if args.json:
+        d = {"status": sim.status, "reached_goal": sim.reached_goal, "collided": sim.collided, "collision_time": sim.collision_time,
+             "min_clearance": sim.min_clearance, "final_time": sim.final_time, "replans": sim.replans,
+             "trajectory": sim.trajectory.tolist()}
+        Path(args.json).write_text(json.dumps(d, indent=1))
+    if args.animate:
+        animate(sc, sim, args.animate)
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="gapath", description="Genetic-algorithm path planning (gapath_rs).")
     ap.add_argument("--version", action="version", version=f"gapath_rs {__version__}")
@@ -236,6 +260,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plot", metavar="OUT.png", help="write the path and fitness curves")
     p.add_argument("--json", metavar="OUT.json", help="write the full result")
     p.set_defaults(func=cmd_plan)
+
+    m = sub.add_parser("simulate", help="follow the path in a dynamic scenario, replanning when it becomes blocked")
+    m.add_argument("scenario", help="scenario JSON file (obstacles may have velocity, appears_at, disappears_at)")
+    m.add_argument("--speed", type=float, default=10.0, help="robot speed, units per second (default 10)")
+    m.add_argument("--dt", type=float, default=0.1, help="time step, seconds (default 0.1)")
+    m.add_argument("--horizon", type=float, default=60.0, help="simulated seconds at most (default 60)")
+    m.add_argument("--lookahead", type=float, default=2.0, help="seconds of path ahead kept feasible (default 2)")
+    m.add_argument("--method", choices=METHODS, default="proposed")
+    m.add_argument("--seed", type=int, default=0)
+    m.add_argument("--config", help="TOML or JSON file of planner options")
+    m.add_argument("--animate", metavar="OUT.gif", help="write an animation of the run")
+    m.add_argument("--json", metavar="OUT.json", help="write the trajectory and the replans")
+    m.set_defaults(func=cmd_simulate)
 
     e = sub.add_parser("experiment", help="the paper's Tables I-II and Fig. 5-7, both methods")
     e.add_argument("--scenarios", metavar="DIR", help="scenario files (default: a built-in set like the paper's)")

@@ -35,12 +35,51 @@ def _point(value: Any, where: str) -> Point:
     return (_number(value[0], f"{where}[0]"), _number(value[1], f"{where}[1]"))
 
 
+class _Motion:
+    """Optional motion of an obstacle: ``velocity`` (units per second) and a presence window
+    [``appears_at``, ``disappears_at``) in seconds (None: always)."""
+
+    velocity: Point
+    appears_at: Optional[float]
+    disappears_at: Optional[float]
+
+    def _check_motion(self) -> None:
+        object.__setattr__(self, "velocity", _point(self.velocity, "velocity"))
+        for name in ("appears_at", "disappears_at"):
+            v = getattr(self, name)
+            if v is not None:
+                object.__setattr__(self, name, _number(v, name))
+        if self.appears_at is not None and self.disappears_at is not None and self.disappears_at <= self.appears_at:
+            raise ValueError(f"disappears_at: {self.disappears_at} must be after appears_at {self.appears_at}")
+
+    @property
+    def moving(self) -> bool:
+        return self.velocity != (0.0, 0.0) or self.appears_at is not None or self.disappears_at is not None
+
+    def present(self, t: float) -> bool:
+        """Is the obstacle there at time t (seconds)?"""
+        return (self.appears_at is None or t >= self.appears_at) and (self.disappears_at is None or t < self.disappears_at)
+
+    def _motion_dict(self) -> Dict[str, Any]:
+        d: Dict[str, Any] = {}
+        if self.velocity != (0.0, 0.0):
+            d["velocity"] = list(self.velocity)
+        if self.appears_at is not None:
+            d["appears_at"] = self.appears_at
+        if self.disappears_at is not None:
+            d["disappears_at"] = self.disappears_at
+        return d
+
+
 @dataclass(frozen=True)
-class Rect:
+class Rect(_Motion):
     """Axis-aligned rectangle from ``min`` (lower-left) to ``max`` (upper-right) corner."""
 
     min: Point
     max: Point
+    velocity: Point = (0.0, 0.0)
+    appears_at: Optional[float] = None
+    disappears_at: Optional[float] = None
 
     def __post_init__(self) -> None:
         lo = _point(self.min, "min")
@@ -49,20 +88,29 @@ class Rect:
             raise ValueError(f"rect: max {list(hi)} must exceed min {list(lo)} in x and y (non-positive size)")
         object.__setattr__(self, "min", lo)
         object.__setattr__(self, "max", hi)
+        self._check_motion()
+
+    def moved(self, t: float) -> "Rect":
+        """The static rectangle where this one is at time t."""
+        dx, dy = self.velocity[0] * t, self.velocity[1] * t
+        return Rect((self.min[0] + dx, self.min[1] + dy), (self.max[0] + dx, self.max[1] + dy))
 
     def to_dict(self) -> Dict[str, Any]:
-        return {"type": "rect", "min": list(self.min), "max": list(self.max)}
+        return {"type": "rect", "min": list(self.min), "max": list(self.max), **self._motion_dict()}
 
     def core_values(self) -> Tuple[str, List[float]]:
         return "rect", [self.min[0], self.min[1], self.max[0], self.max[1]]
 
 
 @dataclass(frozen=True)
-class Circle:
+class Circle(_Motion):
     """Disc of ``radius`` around ``center``."""
 
     center: Point
     radius: float
+    velocity: Point = (0.0, 0.0)
+    appears_at: Optional[float] = None
+    disappears_at: Optional[float] = None
 
     def __post_init__(self) -> None:
         c = _point(self.center, "center")
@@ -71,19 +119,26 @@ class Circle:
             raise ValueError(f"radius: must be positive, got {r}")
         object.__setattr__(self, "center", c)
         object.__setattr__(self, "radius", r)
+        self._check_motion()
+
+    def moved(self, t: float) -> "Circle":
+        return Circle((self.center[0] + self.velocity[0] * t, self.center[1] + self.velocity[1] * t), self.radius)
 
     def to_dict(self) -> Dict[str, Any]:
-        return {"type": "circle", "center": list(self.center), "radius": self.radius}
+        return {"type": "circle", "center": list(self.center), "radius": self.radius, **self._motion_dict()}
 
     def core_values(self) -> Tuple[str, List[float]]:
         return "circle", [self.center[0], self.center[1], self.radius]
 
 
 @dataclass(frozen=True)
-class Polygon:
+class Polygon(_Motion):
     """Simple polygon (convex or not), its points in either orientation, not repeated at the end."""
 
     points: Tuple[Point, ...]
+    velocity: Point = (0.0, 0.0)
+    appears_at: Optional[float] = None
+    disappears_at: Optional[float] = None
 
     def __post_init__(self) -> None:
         if isinstance(self.points, (str, bytes)) or not hasattr(self.points, "__len__"):
@@ -93,9 +148,14 @@ class Polygon:
         if problem is not None:
             raise ValueError(f"polygon: {problem}")
         object.__setattr__(self, "points", pts)
+        self._check_motion()
+
+    def moved(self, t: float) -> "Polygon":
+        dx, dy = self.velocity[0] * t, self.velocity[1] * t
+        return Polygon(tuple((x + dx, y + dy) for x, y in self.points))
 
     def to_dict(self) -> Dict[str, Any]:
-        return {"type": "polygon", "points": [list(p) for p in self.points]}
+        return {"type": "polygon", "points": [list(p) for p in self.points], **self._motion_dict()}
 
     def core_values(self) -> Tuple[str, List[float]]:
         return "polygon", [v for p in self.points for v in p]
@@ -113,6 +173,7 @@ def obstacle_from_dict(d: Any, where: str) -> Obstacle:
     if kind not in keys:
         raise ValueError(f"{where}.type: unknown obstacle type {kind!r}; expected 'rect', 'circle' or 'polygon'")
     extra = set(d) - set(keys[kind]) - {"type"}
+    motion = {k: d[k] for k in ("velocity", "appears_at", "disappears_at") if k in d}
     allowed_extra = {"velocity", "appears_at", "disappears_at", "name", "id"}
     if extra - allowed_extra:
         raise ValueError(f"{where}: unknown field(s) {sorted(extra - allowed_extra)} for a {kind}")
@@ -121,10 +182,10 @@ def obstacle_from_dict(d: Any, where: str) -> Obstacle:
             raise ValueError(f"{where}.{k}: missing")
     try:
         if kind == "rect":
-            return Rect(d["min"], d["max"])
+            return Rect(d["min"], d["max"], **motion)
         if kind == "circle":
-            return Circle(d["center"], d["radius"])
-        return Polygon(d["points"])
+            return Circle(d["center"], d["radius"], **motion)
+        return Polygon(d["points"], **motion)
     except (TypeError, ValueError) as e:
         raise type(e)(f"{where}.{e}") from None
 
@@ -174,6 +235,25 @@ class Scenario:
             raise TypeError(f"reference: expected an object, got {self.reference!r}")
         if self.reference is not None:
             self.reference = dict(self.reference)
+
+    @property
+    def dynamic(self) -> bool:
+        """Does any obstacle move, appear or disappear?"""
+        return any(o.moving for o in self.obstacles)
+
+    def at_time(self, t: float) -> "Scenario":
+        """The static scenario at time t (seconds): moving obstacles where they are then, only those
+        present then; no reference (it is for the scenario as given)."""
+        obs = tuple(o.moved(t) for o in self.obstacles if o.present(t))
+        return Scenario(bounds=self.bounds, start=self.start, goal=self.goal, obstacles=obs, robot_radius=self.robot_radius,
+                        name=self.name)
+
+    def replace(self, **changes: Any) -> "Scenario":
+        """A copy with some fields changed (start, goal, obstacles, robot_radius, ...); no reference."""
+        d = dict(bounds=self.bounds, start=self.start, goal=self.goal, obstacles=self.obstacles,
+                 robot_radius=self.robot_radius, name=self.name, reference=None)
+        d.update(changes)
+        return Scenario(**d)
 
     @property
     def shortest_length(self) -> Optional[float]:

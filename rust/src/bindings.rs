@@ -291,7 +291,7 @@ fn plan_many<'py>(
 /// released while the GA runs.
 #[pyfunction]
 #[pyo3(signature = (env, start, goal, method, seed, population_size, max_generations, crossover_rate,
-                    mutation_rate, n_waypoints, weights, time_limit_s, stop_tolerance))]
+                    mutation_rate, n_waypoints, weights, time_limit_s, stop_tolerance, population=None))]
 #[allow(clippy::too_many_arguments)]
 fn plan<'py>(
     py: Python<'py>,
@@ -308,6 +308,7 @@ fn plan<'py>(
     weights: [f64; 3],
     time_limit_s: Option<f64>,
     stop_tolerance: f64,
+    population: Option<Vec<Vec<(f64, f64)>>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let method = Method::parse(method).map_err(err)?;
     let cfg = make_config(
@@ -323,8 +324,11 @@ fn plan<'py>(
     let e = &env.env;
     e.check_endpoint(pt(start), "start").map_err(err)?;
     e.check_endpoint(pt(goal), "goal").map_err(err)?;
-    let r = py.detach(|| ga::run(e, pt(start), pt(goal), method, &cfg, seed));
-    result_dict(py, &r)
+    let previous: Option<Vec<Vec<P2>>> = population.map(|pop| pop.iter().map(|p| pts(p)).collect());
+    let (r, last) = py.detach(|| ga::run_from(e, pt(start), pt(goal), method, &cfg, seed, previous.as_deref()));
+    let d = result_dict(py, &r)?;
+    d.set_item("population", last.iter().map(|p| tuples(p)).collect::<Vec<_>>())?;
+    Ok(d)
 }
 
 #[pymodule]

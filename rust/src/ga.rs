@@ -107,6 +107,42 @@ pub fn initial_population(env: &Environment, start: P2, goal: P2, method: Method
     }
 }
 
+/// A warm-start population (replanning): individual i continues `previous[i % len]` with its ends
+/// moved to the new start and goal; then, for the proposed method, its genes are repaired, its blocked
+/// segments detoured and the path made taut, exactly as a new chromosome would be (stream INIT).
+pub fn warm_population(
+    env: &Environment,
+    start: P2,
+    goal: P2,
+    method: Method,
+    cfg: &Config,
+    seed: u64,
+    previous: &[Vec<P2>],
+) -> Vec<Individual> {
+    let make = |i: usize| {
+        let mut s = Stream::new(seed, 0, i as u64, streams::INIT);
+        let old = &previous[i % previous.len()];
+        let mut path = Vec::with_capacity(old.len().max(2));
+        path.push(start);
+        if old.len() > 2 {
+            path.extend_from_slice(&old[1..old.len() - 1]);
+        }
+        path.push(goal);
+        if method == Method::Proposed {
+            repair_genes(env, &mut path, &mut s);
+            obstacle_avoidance(env, &mut path);
+            tighten(env, &mut path);
+        }
+        let c = cost(env, &cfg.weights, &path);
+        Individual { path, cost: c }
+    };
+    if cfg.population_size >= 2 * PAR_MIN_PAIRS {
+        (0..cfg.population_size).into_par_iter().map(make).collect()
+    } else {
+        (0..cfg.population_size).map(make).collect()
+    }
+}
+
 /// Breeds pair k of generation `gen`: selection, crossover, then the method's operators on each child.
 /// Returns the children (one when `one_child`) and the mutations applied.
 pub fn breed_pair(
@@ -149,10 +185,27 @@ pub fn breed_pair(
 
 /// Runs the GA from `start` to `goal`. The config must have been validated.
 pub fn run(env: &Environment, start: P2, goal: P2, method: Method, cfg: &Config, seed: u64) -> RunResult {
+    run_from(env, start, goal, method, cfg, seed, None).0
+}
+
+/// Runs the GA from a fresh population, or warm-started from `previous` (a former run's final
+/// population, see [`warm_population`]); returns the result and the final population's paths.
+pub fn run_from(
+    env: &Environment,
+    start: P2,
+    goal: P2,
+    method: Method,
+    cfg: &Config,
+    seed: u64,
+    previous: Option<&[Vec<P2>]>,
+) -> (RunResult, Vec<Vec<P2>>) {
     let t0 = Instant::now();
     let n = cfg.population_size;
     let elite = ELITE.min(n - 1);
-    let mut pop = initial_population(env, start, goal, method, cfg, seed);
+    let mut pop = match previous {
+        Some(prev) if !prev.is_empty() => warm_population(env, start, goal, method, cfg, seed, prev),
+        _ => initial_population(env, start, goal, method, cfg, seed),
+    };
     let mut best_history = Vec::new();
     let mut mean_history = Vec::new();
     let mut best_length_history = Vec::new();
@@ -199,7 +252,7 @@ pub fn run(env: &Environment, start: P2, goal: P2, method: Method, cfg: &Config,
     let best = pop[order[0]].clone();
     let infeasible = env.count_infeasible(&best.path);
     let status = if infeasible > 0 { Status::NoFeasiblePath } else { status };
-    RunResult {
+    let result = RunResult {
         length: length(&best.path),
         smoothness: smoothness(&best.path),
         infeasible_segments: infeasible,
@@ -214,7 +267,8 @@ pub fn run(env: &Environment, start: P2, goal: P2, method: Method, cfg: &Config,
         time_history,
         elapsed_s: t0.elapsed().as_secs_f64(),
         status,
-    }
+    };
+    (result, pop.into_iter().map(|ind| ind.path).collect())
 }
 
 #[cfg(test)]

@@ -47,3 +47,24 @@ def plan_many(scenarios, method: str = "proposed", seeds=0, config=None, **overr
     if len(seeds) != len(scenarios):
         raise ValueError(f"seeds: expected one per scenario ({len(scenarios)}), got {len(seeds)}")
     return [plan(sc, method, s, config, **overrides) for sc, s in zip(scenarios, seeds)]
+
+
+def _planner_class():
+    from ..replanning import ReferencePlanner
+
+    return ReferencePlanner
+
+
+def __getattr__(name: str):
+    # gapath_rs.reference.Planner: the stateful planner on the reference (imported lazily: no cycle).
+    if name == "Planner":
+        return _planner_class()
+    raise AttributeError(name)
+
+
+def simulate(scenario, speed=10.0, dt=0.1, horizon=60.0, lookahead=2.0, method="proposed", seed=0, **config):
+    """``gapath_rs.simulate`` with the reference planner."""
+    from ..simulation import simulate as _simulate
+
+    return _simulate(scenario, speed=speed, dt=dt, horizon=horizon, lookahead=lookahead, method=method, seed=seed,
+                     planner_class=_planner_class(), **config)

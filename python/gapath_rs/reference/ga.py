@@ -19,6 +19,7 @@ from .operators import (
     rank_select,
     repair_genes,
     shortest_path_mutation,
+    tighten,
     uniform_mutation,
     visibility_chromosome,
 )
@@ -48,6 +49,7 @@ class RunResult:
     time_history: List[float] = field(default_factory=list)
     elapsed_s: float = 0.0
     status: str = ""
+    population: List[List[Point]] = field(default_factory=list)
 
 
 def rank_order(pop: Sequence[Individual]) -> List[int]:
@@ -70,6 +72,22 @@ def initial_population(env, start, goal, method: str, cfg, seed: int) -> List[In
             path = random_chromosome(env, start, goal, cfg.n_waypoints, s)
         else:
             path = visibility_chromosome(env, start, goal, cfg.n_waypoints, s)
+        pop.append(Individual(path, cost(env, cfg.weights, path)))
+    return pop
+
+
+def warm_population(env, start, goal, method: str, cfg, seed: int, previous) -> List[Individual]:
+    """Replanning: individual i continues previous[i % len] with its ends moved to the new start and
+    goal; for the proposed method its genes are repaired, blocked segments detoured, path made taut."""
+    pop = []
+    for i in range(cfg.population_size):
+        s = rng.Stream(seed, 0, i, rng.INIT)
+        old = previous[i % len(previous)]
+        path = [start] + [tuple(p) for p in old[1:-1]] + [goal]
+        if method == "proposed":
+            repair_genes(env, path, s)
+            obstacle_avoidance(env, path)
+            tighten(env, path)
         pop.append(Individual(path, cost(env, cfg.weights, path)))
     return pop
 
@@ -100,12 +118,16 @@ def breed_pair(env, pop, order, method: str, cfg, seed: int, gen: int, k: int, o
     return children, mutations
 
 
-def run(env: Environment, start: Point, goal: Point, method: str, cfg, seed: int) -> RunResult:
-    """The GA from start to goal; ``cfg`` must be validated."""
+def run(env: Environment, start: Point, goal: Point, method: str, cfg, seed: int, previous=None) -> RunResult:
+    """The GA from start to goal, from a fresh population or warm-started from ``previous`` (a former
+    run's final population); ``cfg`` must be validated. The final population is ``result.population``."""
     t0 = time.perf_counter()
     n = cfg.population_size
     elite = min(ELITE, n - 1)
-    pop = initial_population(env, start, goal, method, cfg, seed)
+    if previous:
+        pop = warm_population(env, start, goal, method, cfg, seed, previous)
+    else:
+        pop = initial_population(env, start, goal, method, cfg, seed)
     best_history: List[float] = []
     mean_history: List[float] = []
     best_length_history: List[float] = []
@@ -158,4 +180,5 @@ def run(env: Environment, start: Point, goal: Point, method: str, cfg, seed: int
         time_history=time_history,
         elapsed_s=time.perf_counter() - t0,
         status=status,
+        population=[ind.path for ind in pop],
     )

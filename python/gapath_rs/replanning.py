@@ -1,0 +1,95 @@
+"""Stateful planning for changing environments: ``Planner.plan()`` then ``Planner.replan(...)``, which
+warm-starts from the last population (its individuals continued from the robot's new start, repaired
+where the change made them infeasible) instead of starting over.
+
+The replans of one Planner draw from seed_k = seed + k * 0x9E3779B97F4A7C15 (mod 2**64) for the k-th
+call, so a sequence of calls is reproducible, and the compiled Planner and
+``gapath_rs.reference.Planner`` agree call for call.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any, List, Mapping, Optional, Sequence, Union
+
+from .config import Config, check_method, check_seed
+from .result import PlanResult
+from .scenario import Obstacle, Scenario, obstacle_from_dict
+
+GOLDEN = 0x9E3779B97F4A7C15
+MASK = (1 << 64) - 1
+
+
+class Planner:
+    """A planner that keeps its population between calls (Rust core; GIL released while planning).
+
+    scenario: the problem (a dynamic scenario is taken at time 0). method, seed, config/options: as
+    for ``gapath_rs.plan``. ``last`` is the last result, ``scenario`` the problem it solved.
+    """
+
+    def __init__(self, scenario: Scenario, method: str = "proposed", seed: int = 0,
+                 config: Optional[Union[Config, Mapping[str, Any]]] = None, **overrides: Any) -> None:
+        if not isinstance(scenario, Scenario):
+            raise TypeError(f"scenario: expected a gapath_rs.Scenario, got {type(scenario).__name__}")
+        self.scenario = scenario.at_time(0.0) if scenario.dynamic else scenario
+        self.method = check_method(method)
+        self.seed = check_seed(seed)
+        self.config = Config.resolve(config, **overrides)
+        self.calls = 0
+        self.population: List[List[Any]] = []
+        self.last: Optional[PlanResult] = None
+
+    def _seed(self) -> int:
+        return (self.seed + self.calls * GOLDEN) & MASK
+
+    def _run(self, scenario: Scenario, seed: int, population: Optional[List[List[Any]]]) -> tuple:
+        """(result dict, final population) from the backend."""
+        from . import _core
+        from .planner import _core_config
+
+        r = _core.plan(scenario.core_environment(), scenario.start, scenario.goal, self.method, seed,
+                       *_core_config(self.config), population)
+        return r, r["population"]
+
+    def _go(self, scenario: Scenario, warm: bool) -> PlanResult:
+        seed = self._seed()
+        r, pop = self._run(scenario, seed, self.population if warm and self.population else None)
+        self.calls += 1
+        self.scenario = scenario
+        self.population = pop
+        self.last = PlanResult.from_run(r, self.method, seed, self.config)
+        return self.last
+
+    def plan(self) -> PlanResult:
+        """Plan from scratch on the current scenario."""
+        return self._go(self.scenario, warm=False)
+
+    def replan(self, obstacles: Optional[Sequence[Union[Obstacle, Mapping[str, Any]]]] = None,
+               start: Optional[Sequence[float]] = None, goal: Optional[Sequence[float]] = None, warm: bool = True) -> PlanResult:
+        """Plan again after a change: new ``obstacles`` (the whole list), a new ``start`` (where the robot
+        now is) and/or ``goal``; warm-started from the last population unless ``warm=False``."""
+        changes: dict = {}
+        if obstacles is not None:
+            changes["obstacles"] = tuple(o if not isinstance(o, Mapping) else obstacle_from_dict(o, f"obstacles[{i}]")
+                                         for i, o in enumerate(obstacles))
+        if start is not None:
+            changes["start"] = tuple(start)
+        if goal is not None:
+            changes["goal"] = tuple(goal)
+        scenario = self.scenario.replace(**changes) if changes else self.scenario
+        return self._go(scenario, warm=warm)
+
+
+class ReferencePlanner(Planner):
+    """``Planner`` on the pure-Python reference (``gapath_rs.reference.Planner``)."""
+
+    def _run(self, scenario: Scenario, seed: int, population: Optional[List[List[Any]]]) -> tuple:
+        from dataclasses import asdict
+
+        from .reference import ga
+
+        env = scenario.reference_environment()
+        env.check_endpoint(scenario.start, "start")
+        env.check_endpoint(scenario.goal, "goal")
+        run = ga.run(env, scenario.start, scenario.goal, self.method, self.config, seed, population)
+        return asdict(run), run.population

@@ -1,0 +1,207 @@
+"""Simulation in a dynamic environment: the robot (a disc of the scenario's robot radius) follows its
+path at constant speed while the obstacles move; when the remaining path within a look-ahead window
+becomes infeasible, it replans from where it stands (``Planner.replan``, warm-started).
+
+Collisions are checked exactly between steps: over a step (or the part of it between two waypoints)
+robot and obstacle both move linearly, so in the obstacle's frame the robot sweeps a segment, and the
+disc hits the obstacle iff that segment comes closer than the robot radius — the same closed-form
+test (and tolerance) as the planner's. The minimum clearance is measured the same way.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Optional, Tuple, Type
+
+import numpy as np
+
+from .replanning import Planner
+from .scenario import Circle, Obstacle, Polygon, Rect, Scenario
+
+
+def _shape(o: Obstacle) -> Any:
+    from .reference import geometry as g
+
+    if isinstance(o, Rect):
+        return g.Rect(o.min, o.max)
+    if isinstance(o, Circle):
+        return g.Circle(o.center, o.radius)
+    return g.polygon(o.points)
+
+
+@dataclass
+class SimulationResult:
+    """trajectory: (n, 3) array of (t, x, y) at every step. replans: one dict per plan (time, reason,
+    latency_s, feasible, status, length). min_clearance: smallest gap between the robot's disc and any
+    obstacle over the run (negative when they overlapped). collided / collision_time. reached_goal.
+    status: 'reached', 'collision', 'trapped' (no feasible path when the run ended) or 'horizon'."""
+
+    trajectory: np.ndarray
+    replans: List[Dict[str, Any]]
+    min_clearance: float
+    collided: bool
+    collision_time: Optional[float]
+    reached_goal: bool
+    status: str
+    final_time: float
+
+
+def _advance(path: List[Tuple[float, float]], d: float) -> Tuple[List[Tuple[float, float]], List[Tuple[float, float]]]:
+    """Move distance d along path from path[0]: (the points passed, start first, end last; the rest of the path)."""
+    pts = [path[0]]
+    i = 0
+    cur = path[0]
+    while i + 1 < len(path) and d > 0.0:
+        nxt = path[i + 1]
+        seg = math.dist(cur, nxt)
+        if seg <= d:
+            d -= seg
+            cur = nxt
+            i += 1
+            pts.append(cur)
+        else:
+            f = d / seg
+            cur = (cur[0] + f * (nxt[0] - cur[0]), cur[1] + f * (nxt[1] - cur[1]))
+            pts.append(cur)
+            d = 0.0
+    return pts, [cur] + path[i + 1 :]
+
+
+def _truncate(path: List[Tuple[float, float]], d: float) -> List[Tuple[float, float]]:
+    return _advance(path, d)[0] if len(path) > 1 else list(path)
+
+
+def simulate(scenario: Scenario, speed: float = 10.0, dt: float = 0.1, horizon: float = 60.0, lookahead: float = 2.0,
+             method: str = "proposed", seed: int = 0, planner_class: Type[Planner] = Planner, **config: Any) -> SimulationResult:
+    """Run the robot from start to goal. speed: units per second; dt: step in seconds; horizon: the most
+    simulated seconds; lookahead: seconds of path ahead that must stay feasible (checked against the
+    obstacles now and where they will be ``lookahead`` seconds later). Other keywords are planner options."""
+    for name, v in (("speed", speed), ("dt", dt), ("horizon", horizon), ("lookahead", lookahead)):
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
+            raise ValueError(f"{name}: must be a positive number, got {v!r}")
+    r = scenario.robot_radius
+    tol = 1e-9 * math.hypot(scenario.bounds[2] - scenario.bounds[0], scenario.bounds[3] - scenario.bounds[1])
+    goal = scenario.goal
+    planner = planner_class(scenario.at_time(0.0), method=method, seed=seed, **config)
+    if not scenario.at_time(0.0).reference_environment().point_free(scenario.start):
+        raise ValueError("start: inside an obstacle at time 0")
+    replans: List[Dict[str, Any]] = []
+
+    def predicted(t: float, pos: Tuple[float, float]) -> Optional[Scenario]:
+        """What to plan against at time t: every obstacle where it is now and, for those that move or
+        appear, where it will be over the look-ahead window (at t + lookahead/2 and t + lookahead);
+        the future copies that already cover the robot are left out (it must first get away)."""
+        now = scenario.at_time(t)
+        obs = list(now.obstacles)
+        for tt in (t + 0.5 * lookahead, t + lookahead):
+            for o in scenario.obstacles:
+                if o.moving and o.present(tt):
+                    m = o.moved(tt)
+                    if _shape(m).distance_to_segment(pos, pos) >= r + tol:
+                        obs.append(m)
+        return now.replace(obstacles=tuple(obs), start=pos)
+
+    def do_plan(t: float, pos: Tuple[float, float], reason: str) -> Optional[List[Tuple[float, float]]]:
+        t0 = time.perf_counter()
+        snap = predicted(t, pos)
+        env = snap.reference_environment()
+        if not env.point_free(pos) or not env.point_free(goal):
+            res = None
+        elif reason == "initial" and snap.obstacles == planner.scenario.obstacles:
+            res = planner.plan()
+        else:
+            res = planner.replan(obstacles=snap.obstacles, start=pos)
+        replans.append({"time": t, "reason": reason, "latency_s": time.perf_counter() - t0,
+                        "feasible": bool(res is not None and res.feasible),
+                        "status": res.status if res is not None else "start_blocked",
+                        "length": res.length if res is not None else math.nan})
+        if res is None or not res.feasible:
+            return None
+        return [tuple(map(float, p)) for p in res.path]
+
+    def window_free(path: List[Tuple[float, float]], t: float) -> bool:
+        ahead = _truncate(path, speed * lookahead)
+        for tt in (t, t + 0.5 * lookahead, t + lookahead):
+            env = scenario.at_time(tt).reference_environment()
+            if any(not env.segment_free(a, b) for a, b in zip(ahead, ahead[1:])):
+                return False
+        return True
+
+    t = 0.0
+    pos = scenario.start
+    path = do_plan(0.0, pos, "initial")
+    traj = [(0.0, pos[0], pos[1])]
+    min_clear = math.inf
+    collided, t_hit = False, None
+    status = "horizon"
+    n_steps = int(math.ceil(horizon / dt - 1e-9))
+    for _ in range(n_steps):
+        if math.dist(pos, goal) <= 1e-9:
+            status = "reached"
+            break
+        if path is None or not window_free(path, t):
+            path = do_plan(t, pos, "blocked" if path is None else "lookahead")
+        if path is None:
+            moved = [pos, pos]  # no feasible path: hold position
+        else:
+            moved, path = _advance(path, speed * dt)
+        # Exact check over [t, t + dt]: each piece between waypoints, against each obstacle's motion.
+        total = sum(math.dist(a, b) for a, b in zip(moved, moved[1:]))
+        tau = t
+        pieces = list(zip(moved, moved[1:])) if total > 0 else [(pos, pos)]
+        for a, b in pieces:
+            span = dt * (math.dist(a, b) / total) if total > 0 else dt
+            for o in scenario.obstacles:
+                if not (o.present(tau) or o.present(tau + span)):
+                    continue
+                here = o.moved(tau)
+                v = o.velocity
+                rel_b = (b[0] - v[0] * span, b[1] - v[1] * span)  # the robot's end, in the obstacle's frame
+                d = _shape(here).distance_to_segment(a, rel_b) - r
+                min_clear = min(min_clear, d)
+                if d < -tol and not collided:
+                    collided, t_hit = True, tau
+            tau += span
+        t += dt
+        pos = moved[-1]
+        traj.append((t, pos[0], pos[1]))
+        if collided:
+            status = "collision"
+            break
+    else:
+        if math.dist(pos, goal) <= 1e-9:
+            status = "reached"
+    if status == "horizon" and path is None:
+        status = "trapped"
+    return SimulationResult(trajectory=np.array(traj), replans=replans, min_clearance=min_clear, collided=collided,
+                            collision_time=t_hit, reached_goal=math.dist(pos, goal) <= 1e-9, status=status, final_time=t)
+
+
+def animate(scenario: Scenario, sim: SimulationResult, path: str, fps: int = 10, max_frames: int = 200) -> None:
+    """Write the run as an animated GIF (matplotlib + Pillow): obstacles where they are at each frame,
+    the trajectory so far, and the robot's disc."""
+    from matplotlib import animation, patches
+
+    from .plot import _pyplot, plot_scenario
+
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6, 6))
+    traj = sim.trajectory
+    idx = np.unique(np.linspace(0, len(traj) - 1, min(max_frames, len(traj))).astype(int))
+    r = max(scenario.robot_radius, 0.005 * (scenario.bounds[2] - scenario.bounds[0]))
+
+    def frame(k: int):
+        ax.clear()
+        t = traj[k, 0]
+        plot_scenario(scenario.at_time(t), ax, label_centres=False)
+        ax.plot(traj[: k + 1, 1], traj[: k + 1, 2], "-", color="#1f77b4")
+        ax.add_patch(patches.Circle((traj[k, 1], traj[k, 2]), r, color="#d62728" if sim.collided and k == len(traj) - 1 else "#2ca02c"))
+        ax.plot(*scenario.goal, marker="*", color="black", markersize=11)
+        ax.set_title(f"t = {t:.1f} s  ({sim.status})", fontsize=9)
+        return []
+
+    anim = animation.FuncAnimation(fig, frame, frames=list(idx), blit=False)
+    anim.save(path, writer=animation.PillowWriter(fps=fps))
+    plt.close(fig)
