@@ -43,6 +43,7 @@ def plan_batch(scenario_dicts: Sequence[Mapping[str, Any]], method: str, cfg: Ma
     """One task: plan a batch (scenarios given as JSON dicts) with plan_many; plain records back."""
     import time
 
+    from .experiment import record
     from .planner import plan_many
 
     scs = [Scenario.from_dict(d, source=str(d.get("name", "<scenario>"))) for d in scenario_dicts]
@@ -53,28 +54,9 @@ def plan_batch(scenario_dicts: Sequence[Mapping[str, Any]], method: str, cfg: Ma
     cid = config_id(config.to_dict())
     out = []
     for sc, seed, r in zip(scs, seeds, results):
-        sl = sc.shortest_length
-        out.append({
-            "version": RECORD_VERSION,
-            "key": run_key(sc.name, method, cid, int(seed)),
-            "scenario": sc.name,
-            "n_obstacles": len(sc.obstacles),
-            "method": method,
-            "config_id": cid,
-            "seed": int(seed),
-            "feasible": r.feasible,
-            "length": r.length,
-            "shortest_length": sl,
-            "length_ratio": r.length / sl if sl else None,
-            "smoothness": r.smoothness,
-            "generations": r.generations,
-            "mutations": r.mutations,
-            "best_fitness": float(r.best_history[-1]),
-            "mean_fitness": float(r.mean_history[-1]),
-            "status": r.status,
-            "time_s": r.elapsed_s,
-            "wall_s": wall,
-        })
+        rec = {"version": RECORD_VERSION, "key": run_key(sc.name, method, cid, int(seed)), "config_id": cid}
+        rec.update(record(sc, method, int(seed), r, wall))
+        out.append(rec)
     return out
 
 

@@ -66,11 +66,8 @@ def builtin_scenarios(counts: Sequence[int] = (5, 8, 10), per_count: int = 10, s
     return [paper_scenario(n, i, seed) for n in counts for i in range(per_count)]
 
 
-def run_one(scenario: Scenario, method: str, seed: int, config: Config) -> Dict[str, Any]:
-    """One run as a plain record."""
-    t0 = time.perf_counter()
-    r = plan(scenario, method=method, seed=seed, config=config)
-    wall = time.perf_counter() - t0
+def record(scenario: Scenario, method: str, seed: int, r: Any, wall_s: float) -> Dict[str, Any]:
+    """One run as a plain record (the experiment's and the distributed sweep's)."""
     sl = scenario.shortest_length
     return {
         "scenario": scenario.name,
@@ -87,10 +84,18 @@ def run_one(scenario: Scenario, method: str, seed: int, config: Config) -> Dict[
         "best_fitness": float(r.best_history[-1]),
         "mean_fitness": float(r.mean_history[-1]),
         "time_s": r.elapsed_s,
-        "wall_s": wall,
+        "wall_s": wall_s,
         "status": r.status,
-        "_result": r,
     }
+
+
+def run_one(scenario: Scenario, method: str, seed: int, config: Config) -> Dict[str, Any]:
+    """One run as a plain record, with the whole result under ``_result``."""
+    t0 = time.perf_counter()
+    r = plan(scenario, method=method, seed=seed, config=config)
+    rec = record(scenario, method, seed, r, time.perf_counter() - t0)
+    rec["_result"] = r
+    return rec
 
 
 def run_experiment(

@@ -100,10 +100,15 @@ pub fn initial_population(env: &Environment, start: P2, goal: P2, method: Method
         let c = cost(env, &cfg.weights, &path);
         Individual { path, cost: c }
     };
-    if cfg.population_size >= 2 * PAR_MIN_PAIRS {
-        (0..cfg.population_size).into_par_iter().map(make).collect()
+    build(cfg.population_size, make)
+}
+
+/// Individuals 0..n made by `make`, in parallel for populations large enough to pay for it.
+fn build(n: usize, make: impl Fn(usize) -> Individual + Sync + Send) -> Vec<Individual> {
+    if n >= 2 * PAR_MIN_PAIRS {
+        (0..n).into_par_iter().map(make).collect()
     } else {
-        (0..cfg.population_size).map(make).collect()
+        (0..n).map(make).collect()
     }
 }
 
@@ -136,11 +141,7 @@ pub fn warm_population(
         let c = cost(env, &cfg.weights, &path);
         Individual { path, cost: c }
     };
-    if cfg.population_size >= 2 * PAR_MIN_PAIRS {
-        (0..cfg.population_size).into_par_iter().map(make).collect()
-    } else {
-        (0..cfg.population_size).map(make).collect()
-    }
+    build(cfg.population_size, make)
 }
 
 /// Breeds pair k of generation `gen`: selection, crossover, then the method's operators on each child.
