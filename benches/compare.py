@@ -18,9 +18,14 @@ Times are medians of repeats; machine-dependent. Ratios measured in the same run
 compare.
 """
 
+import os
+
+# numpy's OpenBLAS threads spin after numpy calls and steal a core of this 2-core machine; the
+# planner uses no BLAS, so they only add noise to the timings (set before numpy is imported).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 import argparse
 import json
-import os
 import statistics
 import subprocess
 import sys

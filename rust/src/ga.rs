@@ -6,7 +6,7 @@ use rayon::prelude::*;
 
 use crate::config::{Config, Method};
 use crate::environment::Environment;
-use crate::fitness::cost;
+use crate::fitness::{combine, cost};
 use crate::geometry::P2;
 use crate::metrics::{length, smoothness};
 use crate::operators::*;
@@ -103,9 +103,16 @@ pub fn initial_population(env: &Environment, start: P2, goal: P2, method: Method
     build(cfg.population_size, make)
 }
 
+/// Whether `items` work items are worth sending to rayon: enough of them, and more than one thread
+/// (a one-thread pool would only add a context switch per call).
+#[inline]
+fn parallel(items: usize, min: usize) -> bool {
+    items >= min && rayon::current_num_threads() > 1
+}
+
 /// Individuals 0..n made by `make`, in parallel for populations large enough to pay for it.
 fn build(n: usize, make: impl Fn(usize) -> Individual + Sync + Send) -> Vec<Individual> {
-    if n >= 2 * PAR_MIN_PAIRS {
+    if parallel(n, 2 * PAR_MIN_PAIRS) {
         (0..n).into_par_iter().map(make).collect()
     } else {
         (0..n).map(make).collect()
@@ -173,9 +180,11 @@ pub fn breed_pair(
             Method::Proposed => {
                 repair_genes(env, &mut path, &mut s);
                 obstacle_avoidance(env, &mut path);
-                let mut c = cost(env, &cfg.weights, &path);
-                mutations += shortest_path_mutation(env, &cfg.weights, &mut path, &mut c, cfg.mutation_rate, &mut s);
-                position_update(env, &cfg.weights, &mut path, &mut c, &mut s);
+                let mut f = Feasibility::of(env, &path);
+                let mut c = combine(&cfg.weights, length(&path), smoothness(&path), f.blocked(), env.diag);
+                mutations +=
+                    shortest_path_mutation_tracked(env, &cfg.weights, &mut path, &mut c, &mut f, cfg.mutation_rate, &mut s);
+                position_update_tracked(env, &cfg.weights, &mut path, &mut c, &mut f, &mut s);
                 c
             }
         };
@@ -238,7 +247,7 @@ pub fn run_from(
             let one = 2 * k + 1 == n_children;
             breed_pair(env, &pop, &order, method, cfg, seed, gen as u64, k as u64, one)
         };
-        let bred: Vec<(Vec<Individual>, usize)> = if n_pairs >= PAR_MIN_PAIRS {
+        let bred: Vec<(Vec<Individual>, usize)> = if parallel(n_pairs, PAR_MIN_PAIRS) {
             (0..n_pairs).into_par_iter().map(breed).collect()
         } else {
             (0..n_pairs).map(breed).collect()

@@ -1,7 +1,8 @@
 //! The genetic operators (paper §II.A.1–6 and §III.A–B), each drawing from a caller's [`Stream`].
 
 use crate::environment::Environment;
-use crate::fitness::cost;
+use crate::fitness::combine;
+use crate::metrics::{length, smoothness};
 use crate::geometry::{dist, P2};
 use crate::rng::Stream;
 use crate::visibility::{detour, visible_point};
@@ -202,6 +203,52 @@ pub fn obstacle_avoidance(env: &Environment, path: &mut Vec<P2>) -> usize {
     inserted
 }
 
+/// Which segments of a path are free, kept up to date by the greedy operators: a one-gene change then
+/// costs two segment checks instead of a whole path's. The cost stays bit-identical to
+/// [`fitness::cost`]: length and smoothness are recomputed in full, and the blocked count is exact.
+pub struct Feasibility {
+    free: Vec<bool>,
+    blocked: usize,
+}
+
+impl Feasibility {
+    pub fn of(env: &Environment, path: &[P2]) -> Self {
+        let free: Vec<bool> = path.windows(2).map(|w| env.segment_free(w[0], w[1])).collect();
+        let blocked = free.iter().filter(|f| !**f).count();
+        Feasibility { free, blocked }
+    }
+
+    /// Blocked segments.
+    pub fn blocked(&self) -> usize {
+        self.blocked
+    }
+
+    /// The cost of `path` whose segments are those of `self` except the ones counted in `blocked`.
+    fn cost(env: &Environment, weights: &[f64; 3], path: &[P2], blocked: usize) -> f64 {
+        combine(weights, length(path), smoothness(path), blocked, env.diag)
+    }
+}
+
+/// Replaces gene i by `q` if that does not raise the cost; true when kept.
+fn try_gene(env: &Environment, w: &[f64; 3], path: &mut [P2], cost: &mut f64, f: &mut Feasibility, i: usize, q: P2) -> bool {
+    let old = path[i];
+    path[i] = q;
+    let nl = env.segment_free(path[i - 1], q);
+    let nr = env.segment_free(q, path[i + 1]);
+    let blocked = f.blocked - usize::from(!f.free[i - 1]) - usize::from(!f.free[i]) + usize::from(!nl) + usize::from(!nr);
+    let c = Feasibility::cost(env, w, path, blocked);
+    if c <= *cost {
+        *cost = c;
+        f.free[i - 1] = nl;
+        f.free[i] = nr;
+        f.blocked = blocked;
+        true
+    } else {
+        path[i] = old;
+        false
+    }
+}
+
 /// Shortest-path point mutation (§III.A.1): each interior gene, with probability `rate`, is replaced by
 /// a random point around a vertex of its nearest obstacle; the change is kept when the cost does not
 /// rise. Returns the number of mutations tried.
@@ -210,6 +257,20 @@ pub fn shortest_path_mutation(
     weights: &[f64; 3],
     path: &mut [P2],
     path_cost: &mut f64,
+    rate: f64,
+    s: &mut Stream,
+) -> usize {
+    let mut f = Feasibility::of(env, path);
+    shortest_path_mutation_tracked(env, weights, path, path_cost, &mut f, rate, s)
+}
+
+/// [`shortest_path_mutation`] with the path's segment feasibility already known.
+pub fn shortest_path_mutation_tracked(
+    env: &Environment,
+    weights: &[f64; 3],
+    path: &mut [P2],
+    path_cost: &mut f64,
+    f: &mut Feasibility,
     rate: f64,
     s: &mut Stream,
 ) -> usize {
@@ -233,13 +294,7 @@ pub fn shortest_path_mutation(
             let dy = s.range(-h2, h2);
             P2::new(v.x + dx, v.y + dy)
         };
-        path[i] = env.clamp(cand);
-        let c = cost(env, weights, path);
-        if c <= *path_cost {
-            *path_cost = c;
-        } else {
-            path[i] = g;
-        }
+        try_gene(env, weights, path, path_cost, f, i, env.clamp(cand));
     }
     count
 }
@@ -249,6 +304,19 @@ pub fn shortest_path_mutation(
 /// rise. When p_n−1 sees p_n+1 the limit of the update, p_n on the chord, makes p_n redundant: it is
 /// dropped if that does not raise the cost.
 pub fn position_update(env: &Environment, weights: &[f64; 3], path: &mut Vec<P2>, path_cost: &mut f64, s: &mut Stream) {
+    let mut f = Feasibility::of(env, path);
+    position_update_tracked(env, weights, path, path_cost, &mut f, s)
+}
+
+/// [`position_update`] with the path's segment feasibility already known.
+pub fn position_update_tracked(
+    env: &Environment,
+    weights: &[f64; 3],
+    path: &mut Vec<P2>,
+    path_cost: &mut f64,
+    f: &mut Feasibility,
+    s: &mut Stream,
+) {
     let step = POSITION_STEP_REL * env.diag;
     for _ in 0..POSITION_UPDATES {
         if path.len() < 3 {
@@ -258,9 +326,13 @@ pub fn position_update(env: &Environment, weights: &[f64; 3], path: &mut Vec<P2>
         let (a, p, b) = (path[i - 1], path[i], path[i + 1]);
         if env.segment_free(a, b) {
             path.remove(i);
-            let c = cost(env, weights, path);
+            let blocked = f.blocked - usize::from(!f.free[i - 1]) - usize::from(!f.free[i]);
+            let c = Feasibility::cost(env, weights, path, blocked);
             if c <= *path_cost {
                 *path_cost = c;
+                f.free.remove(i);
+                f.free[i - 1] = true;
+                f.blocked = blocked;
                 continue;
             }
             path.insert(i, p);
@@ -272,13 +344,7 @@ pub fn position_update(env: &Environment, weights: &[f64; 3], path: &mut Vec<P2>
         let (uax, uay) = if la > 0.0 { ((a.x - p.x) / la, (a.y - p.y) / la) } else { (0.0, 0.0) };
         let (ubx, uby) = if lb > 0.0 { ((b.x - p.x) / lb, (b.y - p.y) / lb) } else { (0.0, 0.0) };
         let q = env.clamp(P2::new(p.x + (alpha * uax + beta * ubx), p.y + (alpha * uay + beta * uby)));
-        path[i] = q;
-        let c = cost(env, weights, path);
-        if c <= *path_cost {
-            *path_cost = c;
-        } else {
-            path[i] = p;
-        }
+        try_gene(env, weights, path, path_cost, f, i, q);
     }
 }
 
