@@ -351,6 +351,7 @@ pub fn position_update_tracked(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fitness::cost;
     use crate::geometry::Shape;
 
     fn env() -> Environment {
