@@ -43,6 +43,7 @@ pub struct Environment {
     /// Boxes inflated by radius + tol: the conservative broad phase.
     fat_boxes: Vec<(P2, P2)>,
     bvh: Option<Bvh>,
+    grid: Option<Grid>,
     /// Per obstacle, its expanded vertices that are themselves free: the visibility-graph nodes.
     detour_vertices: Vec<Vec<P2>>,
     /// Per obstacle, its blob in breadth-first order (itself first).
@@ -96,6 +97,135 @@ fn segment_hits_box(a: P2, b: P2, lo: P2, hi: P2) -> bool {
     SegmentRay::new(a, b).hits(lo, hi)
 }
 
+/// A uniform grid over the obstacles' padded boxes, each cell listing (CSR) the obstacles whose box
+/// overlaps it. A segment query walks its cells from start to end (Amanatides–Woo), so the first
+/// blocking obstacle of a long segment is met after a few cells, where a depth-first walk of the BVH
+/// explores every subtree whose box the segment crosses.
+struct Grid {
+    x0: f64,
+    y0: f64,
+    inv_cell: f64,
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    starts: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Grid {
+    fn new(boxes: &[(P2, P2)], bounds: [f64; 4]) -> Grid {
+        let (mut x0, mut y0, mut x1, mut y1) = (bounds[0], bounds[1], bounds[2], bounds[3]);
+        for (lo, hi) in boxes {
+            x0 = x0.min(lo.x);
+            y0 = y0.min(lo.y);
+            x1 = x1.max(hi.x);
+            y1 = y1.max(hi.y);
+        }
+        // About one cell per obstacle, at most 1024 per side.
+        let cell = (((x1 - x0) * (y1 - y0)) / boxes.len().max(1) as f64).sqrt().max((x1 - x0).max(y1 - y0) / 1024.0);
+        let nx = (((x1 - x0) / cell).ceil() as usize).clamp(1, 1024);
+        let ny = (((y1 - y0) / cell).ceil() as usize).clamp(1, 1024);
+        let inv = 1.0 / cell;
+        let span = |lo: f64, hi: f64, o: f64, n: usize| {
+            let a = (((lo - o) * inv).floor().max(0.0) as usize).min(n - 1);
+            let b = (((hi - o) * inv).floor().max(0.0) as usize).min(n - 1);
+            (a, b)
+        };
+        let mut counts = vec![0u32; nx * ny + 1];
+        for (lo, hi) in boxes {
+            let (ax, bx) = span(lo.x, hi.x, x0, nx);
+            let (ay, by) = span(lo.y, hi.y, y0, ny);
+            for cy in ay..=by {
+                for cx in ax..=bx {
+                    counts[cy * nx + cx + 1] += 1;
+                }
+            }
+        }
+        for i in 1..counts.len() {
+            counts[i] += counts[i - 1];
+        }
+        let mut fill = counts.clone();
+        let mut items = vec![0u32; *counts.last().unwrap() as usize];
+        for (k, (lo, hi)) in boxes.iter().enumerate() {
+            let (ax, bx) = span(lo.x, hi.x, x0, nx);
+            let (ay, by) = span(lo.y, hi.y, y0, ny);
+            for cy in ay..=by {
+                for cx in ax..=bx {
+                    let c = cy * nx + cx;
+                    items[fill[c] as usize] = k as u32;
+                    fill[c] += 1;
+                }
+            }
+        }
+        Grid { x0, y0, inv_cell: inv, cell, nx, ny, starts: counts, items }
+    }
+
+    #[inline]
+    fn cell_items(&self, cx: usize, cy: usize) -> &[u32] {
+        let c = cy * self.nx + cx;
+        &self.items[self.starts[c] as usize..self.starts[c + 1] as usize]
+    }
+
+    /// Calls `visit` with the obstacles of every cell segment a→b passes, from a to b (an obstacle
+    /// may come more than once); stops when it returns true. None when a or b lies off the grid.
+    fn walk(&self, a: P2, b: P2, mut visit: impl FnMut(u32) -> bool) -> Option<bool> {
+        let fx = (a.x - self.x0) * self.inv_cell;
+        let fy = (a.y - self.y0) * self.inv_cell;
+        let gx = (b.x - self.x0) * self.inv_cell;
+        let gy = (b.y - self.y0) * self.inv_cell;
+        let (nxf, nyf) = (self.nx as f64, self.ny as f64);
+        if !(fx >= 0.0 && fy >= 0.0 && gx >= 0.0 && gy >= 0.0 && fx <= nxf && fy <= nyf && gx <= nxf && gy <= nyf) {
+            return None;
+        }
+        let clampc = |v: f64, n: usize| (v.floor() as usize).min(n - 1);
+        let (mut cx, mut cy) = (clampc(fx, self.nx), clampc(fy, self.ny));
+        let (ex, ey) = (clampc(gx, self.nx), clampc(gy, self.ny));
+        let (dx, dy) = (gx - fx, gy - fy);
+        let step_x: isize = if dx > 0.0 { 1 } else { -1 };
+        let step_y: isize = if dy > 0.0 { 1 } else { -1 };
+        let t_delta_x = if dx != 0.0 { 1.0 / dx.abs() } else { f64::INFINITY };
+        let t_delta_y = if dy != 0.0 { 1.0 / dy.abs() } else { f64::INFINITY };
+        let mut t_max_x = if dx > 0.0 { ((cx + 1) as f64 - fx) * t_delta_x } else if dx < 0.0 { (fx - cx as f64) * t_delta_x } else { f64::INFINITY };
+        let mut t_max_y = if dy > 0.0 { ((cy + 1) as f64 - fy) * t_delta_y } else if dy < 0.0 { (fy - cy as f64) * t_delta_y } else { f64::INFINITY };
+        let _ = self.cell;
+        for _ in 0..(self.nx + self.ny + 2) {
+            if self.cell_items(cx, cy).iter().any(|&k| visit(k)) {
+                return Some(true);
+            }
+            if (cx, cy) == (ex, ey) {
+                return Some(false);
+            }
+            if t_max_x == t_max_y {
+                // Through a cell corner exactly: visit both side cells too (the walk stays conservative).
+                let sx = cx as isize + step_x;
+                let sy = cy as isize + step_y;
+                if sx >= 0 && (sx as usize) < self.nx && self.cell_items(sx as usize, cy).iter().any(|&k| visit(k)) {
+                    return Some(true);
+                }
+                if sy >= 0 && (sy as usize) < self.ny && self.cell_items(cx, sy as usize).iter().any(|&k| visit(k)) {
+                    return Some(true);
+                }
+            }
+            if t_max_x < t_max_y {
+                let n = cx as isize + step_x;
+                if n < 0 || n as usize >= self.nx {
+                    return Some(false);
+                }
+                cx = n as usize;
+                t_max_x += t_delta_x;
+            } else {
+                let n = cy as isize + step_y;
+                if n < 0 || n as usize >= self.ny {
+                    return Some(false);
+                }
+                cy = n as usize;
+                t_max_y += t_delta_y;
+            }
+        }
+        Some(false)
+    }
+}
+
 /// Squared distance from p to the box [lo, hi].
 #[inline]
 pub fn dist2_point_box(p: P2, lo: P2, hi: P2) -> f64 {
@@ -137,6 +267,8 @@ impl Environment {
             Bvh::from_leaves(BvhBuildStrategy::default(), &leaves)
         });
         let parry_shapes = obstacles.iter().map(to_parry).collect();
+        let obstacles_len = obstacles.len();
+        let fat_boxes_for_grid = fat_boxes.clone();
         let mut env = Environment {
             bounds,
             obstacles,
@@ -145,6 +277,7 @@ impl Environment {
             tol,
             boxes,
             fat_boxes,
+            grid: (obstacles_len >= BVH_MIN_OBSTACLES).then(|| Grid::new(&fat_boxes_for_grid, bounds)),
             bvh,
             detour_vertices: Vec::new(),
             blobs: Vec::new(),
@@ -265,6 +398,16 @@ impl Environment {
     #[inline]
     fn any_candidate(&self, a: P2, b: P2, mut f: impl FnMut(usize) -> bool) -> bool {
         let ray = SegmentRay::new(a, b);
+        if let Some(grid) = &self.grid {
+            let fat = &self.fat_boxes;
+            let hit = grid.walk(a, b, |k| {
+                let (lo, hi) = fat[k as usize];
+                ray.hits(lo, hi) && f(k as usize)
+            });
+            if let Some(h) = hit {
+                return h;
+            }
+        }
         match &self.bvh {
             Some(bvh) => {
                 let check = |node: &parry2d_f64::partitioning::BvhNode| {
@@ -414,6 +557,45 @@ mod tests {
             let b = P2::new(s.range(0.0, 100.0), s.range(0.0, 100.0));
             let brute = (0..obs.len()).any(|k| with_tree.obstacle_blocks(k, a, b));
             assert_eq!(with_tree.segment_free(a, b), !brute);
+        }
+    }
+
+    #[test]
+    fn grid_walk_agrees_with_brute_force_on_awkward_segments() {
+        let obs = random_rects(1000, 8);
+        let env = env_with(obs.clone(), 0.0);
+        assert!(env.grid.is_some());
+        let brute_blocker = |a: P2, b: P2| {
+            let mut best: Option<(f64, usize)> = None;
+            for k in 0..obs.len() {
+                if env.obstacle_blocks(k, a, b) {
+                    let d = dist2_point_box(a, env.boxes[k].0, env.boxes[k].1);
+                    if best.map_or(true, |(bd, _)| d < bd) {
+                        best = Some((d, k));
+                    }
+                }
+            }
+            best.map(|(_, k)| k)
+        };
+        let mut s = Stream::new(9, 0, 0, 0);
+        let cell = env.grid.as_ref().unwrap().cell;
+        for i in 0..4000 {
+            let mut a = P2::new(s.range(0.0, 100.0), s.range(0.0, 100.0));
+            let mut b = P2::new(s.range(0.0, 100.0), s.range(0.0, 100.0));
+            match i % 4 {
+                1 => b.y = a.y,                                                           // horizontal
+                2 => b.x = a.x,                                                           // vertical
+                3 => {
+                    // Through grid corners exactly: a diagonal from a cell corner.
+                    a = P2::new((a.x / cell).floor() * cell, (a.y / cell).floor() * cell);
+                    let d = s.range(1.0, 30.0);
+                    b = P2::new((a.x + d).min(100.0), (a.y + d).min(100.0));
+                }
+                _ => {}
+            }
+            let brute = (0..obs.len()).any(|k| env.obstacle_blocks(k, a, b));
+            assert_eq!(env.segment_free(a, b), !brute, "{a:?} {b:?}");
+            assert_eq!(env.blocking_obstacle(a, b), brute_blocker(a, b));
         }
     }
 
