@@ -160,7 +160,7 @@ def section_obstacles(args):
     rows, base = [], None
     for n in (10, 100, 1000, 10000):
         env = squares_scenario(n).core_environment()
-        t = median_time(lambda: env.evaluate_population(w, paths), 15)
+        t = median_time(lambda: env.evaluate_population(w, paths), 40)
         base = base or t
         rows.append({"obstacles": n, "evaluate_1024_ms": 1e3 * t, "ratio_to_10": t / base})
     return rows
