@@ -105,7 +105,7 @@ def test_core_validates_on_its_own():
         _core.Environment([0, 0, 10, 10], [], -1.0)
     env = _core.Environment([0, 0, 10, 10], [], 0.0)
     with pytest.raises(ValueError, match="population_size"):
-        _core.plan(env, (1, 1), (9, 9), "proposed", 0, 1, 10, 0.9, 0.1, 5, [1, 0, 1], None, 1e-3)
+        _core.plan(env, (1, 1), (9, 9), "proposed", 0, (1, 10, 0.9, 0.1, 5, [1, 0, 1], None, 1e-3))
     with pytest.raises(ValueError, match="obstacle index 3 out of range"):
         env.detour((1, 1), (2, 2), 3)
 

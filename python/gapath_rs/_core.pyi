@@ -32,34 +32,18 @@ class Environment:
     def cost(self, weights: Sequence[float], path: Sequence[_Point]) -> float: ...
     def evaluate_population(self, weights: Sequence[float], paths: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
 
+_ConfigTuple: TypeAlias = Tuple[int, int, float, float, int, Sequence[float], Optional[float], float]
+
 def plan(
     env: Environment,
     start: _Point,
     goal: _Point,
     method: str,
     seed: int,
-    population_size: int,
-    max_generations: int,
-    crossover_rate: float,
-    mutation_rate: float,
-    n_waypoints: int,
-    weights: Sequence[float],
-    time_limit_s: Optional[float],
-    stop_tolerance: float,
+    config: _ConfigTuple,
     population: Optional[Sequence[Sequence[_Point]]] = None,
 ) -> dict: ...
-def plan_many(
-    tasks: Sequence[Tuple[Environment, _Point, _Point, int]],
-    method: str,
-    population_size: int,
-    max_generations: int,
-    crossover_rate: float,
-    mutation_rate: float,
-    n_waypoints: int,
-    weights: Sequence[float],
-    time_limit_s: Optional[float],
-    stop_tolerance: float,
-) -> List[dict]: ...
+def plan_many(tasks: Sequence[Tuple[Environment, _Point, _Point, int]], method: str, config: _ConfigTuple) -> List[dict]: ...
 def run_operator(
     name: str,
     env: Environment,

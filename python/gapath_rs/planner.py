@@ -39,7 +39,7 @@ def plan(
 
     scenario, method, seed, cfg = prepare(scenario, method, seed, config, overrides)
     env = scenario.core_environment()
-    r = _core.plan(env, scenario.start, scenario.goal, method, seed, *_core_config(cfg))
+    r = _core.plan(env, scenario.start, scenario.goal, method, seed, _core_config(cfg))
     return PlanResult.from_run(r, method, seed, cfg)
 
 
@@ -83,5 +83,5 @@ def plan_many(
     method = check_method(method)
     cfg = Config.resolve(config, **overrides)
     tasks = [(sc.core_environment(), sc.start, sc.goal, s) for sc, s in zip(scenarios, seed_list)]
-    runs = _core.plan_many(tasks, method, *_core_config(cfg))
+    runs = _core.plan_many(tasks, method, _core_config(cfg))
     return [PlanResult.from_run(r, method, s, cfg) for r, s in zip(runs, seed_list)]

@@ -217,62 +217,42 @@ fn result_dict<'py>(py: Python<'py>, r: &ga::RunResult) -> PyResult<Bound<'py, P
     Ok(d)
 }
 
-#[allow(clippy::too_many_arguments)]
-fn make_config(
-    population_size: usize,
-    max_generations: usize,
-    crossover_rate: f64,
-    mutation_rate: f64,
-    n_waypoints: usize,
-    weights: [f64; 3],
-    time_limit_s: Option<f64>,
-    stop_tolerance: f64,
-) -> PyResult<Config> {
-    let cfg = Config {
-        population_size,
-        max_generations,
-        crossover_rate,
-        mutation_rate,
-        n_waypoints,
-        weights,
-        time_limit_s,
-        stop_tolerance,
-    };
-    cfg.validate().map_err(err)?;
-    Ok(cfg)
+/// The GA settings as the Python layer passes them: (population_size, max_generations,
+/// crossover_rate, mutation_rate, n_waypoints, weights, time_limit_s, stop_tolerance).
+#[derive(FromPyObject)]
+struct ConfigTuple(usize, usize, f64, f64, usize, [f64; 3], Option<f64>, f64);
+
+impl ConfigTuple {
+    fn validated(self) -> PyResult<Config> {
+        let ConfigTuple(population_size, max_generations, crossover_rate, mutation_rate, n_waypoints, weights, time_limit_s, stop_tolerance) =
+            self;
+        let cfg = Config {
+            population_size,
+            max_generations,
+            crossover_rate,
+            mutation_rate,
+            n_waypoints,
+            weights,
+            time_limit_s,
+            stop_tolerance,
+        };
+        cfg.validate().map_err(err)?;
+        Ok(cfg)
+    }
 }
 
 /// Plans many problems in parallel (rayon, GIL released); results in input order. Each task is
 /// (environment, start, goal, seed).
 #[pyfunction]
-#[pyo3(signature = (tasks, method, population_size, max_generations, crossover_rate, mutation_rate,
-                    n_waypoints, weights, time_limit_s, stop_tolerance))]
-#[allow(clippy::too_many_arguments)]
 fn plan_many<'py>(
     py: Python<'py>,
     tasks: Vec<(Py<PyEnvironment>, (f64, f64), (f64, f64), u64)>,
     method: &str,
-    population_size: usize,
-    max_generations: usize,
-    crossover_rate: f64,
-    mutation_rate: f64,
-    n_waypoints: usize,
-    weights: [f64; 3],
-    time_limit_s: Option<f64>,
-    stop_tolerance: f64,
+    config: ConfigTuple,
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
     use rayon::prelude::*;
     let method = Method::parse(method).map_err(err)?;
-    let cfg = make_config(
-        population_size,
-        max_generations,
-        crossover_rate,
-        mutation_rate,
-        n_waypoints,
-        weights,
-        time_limit_s,
-        stop_tolerance,
-    )?;
+    let cfg = config.validated()?;
     for (i, (env, start, goal, _)) in tasks.iter().enumerate() {
         let e = &env.get().env;
         e.check_endpoint(pt(*start), "start").map_err(|m| err(format!("scenarios[{i}]: {m}")))?;
@@ -290,9 +270,7 @@ fn plan_many<'py>(
 /// Plans from start to goal; returns the result as a dict (see `gapath_rs.PlanResult`). The GIL is
 /// released while the GA runs.
 #[pyfunction]
-#[pyo3(signature = (env, start, goal, method, seed, population_size, max_generations, crossover_rate,
-                    mutation_rate, n_waypoints, weights, time_limit_s, stop_tolerance, population=None))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (env, start, goal, method, seed, config, population=None))]
 fn plan<'py>(
     py: Python<'py>,
     env: &PyEnvironment,
@@ -300,27 +278,11 @@ fn plan<'py>(
     goal: (f64, f64),
     method: &str,
     seed: u64,
-    population_size: usize,
-    max_generations: usize,
-    crossover_rate: f64,
-    mutation_rate: f64,
-    n_waypoints: usize,
-    weights: [f64; 3],
-    time_limit_s: Option<f64>,
-    stop_tolerance: f64,
+    config: ConfigTuple,
     population: Option<Vec<Vec<(f64, f64)>>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let method = Method::parse(method).map_err(err)?;
-    let cfg = make_config(
-        population_size,
-        max_generations,
-        crossover_rate,
-        mutation_rate,
-        n_waypoints,
-        weights,
-        time_limit_s,
-        stop_tolerance,
-    )?;
+    let cfg = config.validated()?;
     let e = &env.env;
     e.check_endpoint(pt(start), "start").map_err(err)?;
     e.check_endpoint(pt(goal), "goal").map_err(err)?;
