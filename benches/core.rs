@@ -28,7 +28,13 @@ fn squares(n: usize, seed: u64) -> Environment {
 
 fn random_paths(count: usize, len: usize, seed: u64) -> Vec<Vec<P2>> {
     let mut s = Stream::new(seed, 1, 0, 98);
-    (0..count).map(|_| (0..len).map(|_| P2::new(s.range(0.0, 500.0), s.range(0.0, 500.0))).collect()).collect()
+    (0..count)
+        .map(|_| {
+            (0..len)
+                .map(|_| P2::new(s.range(0.0, 500.0), s.range(0.0, 500.0)))
+                .collect()
+        })
+        .collect()
 }
 
 fn population_fitness(c: &mut Criterion) {
@@ -54,10 +60,17 @@ fn segment_checks(c: &mut Criterion) {
     let mut g = c.benchmark_group("segment_free");
     for n_obs in [10, 100, 1000, 10_000] {
         let env = squares(n_obs, 3);
-        let segs: Vec<(P2, P2)> = random_paths(1000, 2, 4).into_iter().map(|p| (p[0], p[1])).collect();
+        let segs: Vec<(P2, P2)> = random_paths(1000, 2, 4)
+            .into_iter()
+            .map(|p| (p[0], p[1]))
+            .collect();
         g.throughput(Throughput::Elements(segs.len() as u64));
         g.bench_with_input(BenchmarkId::from_parameter(n_obs), &segs, |b, segs| {
-            b.iter(|| segs.iter().filter(|(a, q)| env.segment_free(*a, *q)).count())
+            b.iter(|| {
+                segs.iter()
+                    .filter(|(a, q)| env.segment_free(*a, *q))
+                    .count()
+            })
         });
     }
     g.finish();
@@ -86,7 +99,14 @@ fn operator_benches(c: &mut Criterion) {
         b.iter(|| {
             let mut p = base.clone();
             let mut c = cost(&env, &w, &p);
-            operators::shortest_path_mutation(&env, &w, &mut p, &mut c, 0.5, &mut Stream::new(1, 1, 1, 2))
+            operators::shortest_path_mutation(
+                &env,
+                &w,
+                &mut p,
+                &mut c,
+                0.5,
+                &mut Stream::new(1, 1, 1, 2),
+            )
         })
     });
     g.bench_function("position_update", |b| {
@@ -97,7 +117,9 @@ fn operator_benches(c: &mut Criterion) {
             c
         })
     });
-    g.bench_function("middle_crossover", |b| b.iter(|| operators::middle_crossover(black_box(&base), black_box(&base))));
+    g.bench_function("middle_crossover", |b| {
+        b.iter(|| operators::middle_crossover(black_box(&base), black_box(&base)))
+    });
     g.finish();
 }
 
@@ -120,5 +142,11 @@ fn whole_plans(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, population_fitness, segment_checks, operator_benches, whole_plans);
+criterion_group!(
+    benches,
+    population_fitness,
+    segment_checks,
+    operator_benches,
+    whole_plans
+);
 criterion_main!(benches);

@@ -36,7 +36,10 @@ fn shape(i: usize, kind: &str, v: &[f64]) -> Result<Shape, String> {
             let p: Vec<P2> = v.chunks(2).map(|c| P2::new(c[0], c[1])).collect();
             Shape::polygon(&p).map_err(at)
         }
-        _ => Err(at(format!("unknown kind or wrong number of values ({})", v.len()))),
+        _ => Err(at(format!(
+            "unknown kind or wrong number of values ({})",
+            v.len()
+        ))),
     }
 }
 
@@ -49,14 +52,20 @@ pub struct PyEnvironment {
 #[pymethods]
 impl PyEnvironment {
     #[new]
-    fn new(bounds: [f64; 4], obstacles: Vec<(String, Vec<f64>)>, robot_radius: f64) -> PyResult<Self> {
+    fn new(
+        bounds: [f64; 4],
+        obstacles: Vec<(String, Vec<f64>)>,
+        robot_radius: f64,
+    ) -> PyResult<Self> {
         let shapes = obstacles
             .iter()
             .enumerate()
             .map(|(i, (k, v))| shape(i, k, v))
             .collect::<Result<Vec<_>, _>>()
             .map_err(err)?;
-        Ok(PyEnvironment { env: Environment::new(bounds, shapes, robot_radius).map_err(err)? })
+        Ok(PyEnvironment {
+            env: Environment::new(bounds, shapes, robot_radius).map_err(err)?,
+        })
     }
 
     #[getter]
@@ -123,12 +132,25 @@ impl PyEnvironment {
         use rayon::prelude::*;
         let shape = paths.shape().to_vec();
         if shape[2] != 2 || shape[1] < 2 {
-            return Err(err(format!("paths: expected shape (n, L >= 2, 2), got {shape:?}")));
+            return Err(err(format!(
+                "paths: expected shape (n, L >= 2, 2), got {shape:?}"
+            )));
         }
-        let flat: Vec<P2> = paths.as_array().as_standard_layout().as_slice().unwrap().chunks(2).map(|c| P2::new(c[0], c[1])).collect();
+        let flat: Vec<P2> = paths
+            .as_array()
+            .as_standard_layout()
+            .as_slice()
+            .unwrap()
+            .chunks(2)
+            .map(|c| P2::new(c[0], c[1]))
+            .collect();
         let len = shape[1];
         let env = &self.env;
-        let costs: Vec<f64> = py.detach(|| flat.par_chunks(len).map(|p| fitness::cost(env, &weights, p)).collect());
+        let costs: Vec<f64> = py.detach(|| {
+            flat.par_chunks(len)
+                .map(|p| fitness::cost(env, &weights, p))
+                .collect()
+        });
         Ok(costs.into_pyarray(py))
     }
 }
@@ -168,7 +190,10 @@ fn run_operator(
     let e = &env.env;
     let mut s = Stream::new(key.0, key.1, key.2, key.3);
     let mut p = pts(&path);
-    let needs_interior = matches!(name, "uniform_mutation" | "shortest_path_mutation" | "position_update");
+    let needs_interior = matches!(
+        name,
+        "uniform_mutation" | "shortest_path_mutation" | "position_update"
+    );
     if needs_interior && p.len() < 2 {
         return Err(err("path: needs at least 2 points".into()));
     }
@@ -188,7 +213,9 @@ fn run_operator(
             0
         }
         "obstacle_avoidance" => operators::obstacle_avoidance(e, &mut p),
-        "shortest_path_mutation" => operators::shortest_path_mutation(e, &weights, &mut p, &mut c, rate, &mut s),
+        "shortest_path_mutation" => {
+            operators::shortest_path_mutation(e, &weights, &mut p, &mut c, rate, &mut s)
+        }
         "position_update" => {
             operators::position_update(e, &weights, &mut p, &mut c, &mut s);
             0
@@ -224,8 +251,16 @@ struct ConfigTuple(usize, usize, f64, f64, usize, [f64; 3], Option<f64>, f64);
 
 impl ConfigTuple {
     fn validated(self) -> PyResult<Config> {
-        let ConfigTuple(population_size, max_generations, crossover_rate, mutation_rate, n_waypoints, weights, time_limit_s, stop_tolerance) =
-            self;
+        let ConfigTuple(
+            population_size,
+            max_generations,
+            crossover_rate,
+            mutation_rate,
+            n_waypoints,
+            weights,
+            time_limit_s,
+            stop_tolerance,
+        ) = self;
         let cfg = Config {
             population_size,
             max_generations,
@@ -255,13 +290,17 @@ fn plan_many<'py>(
     let cfg = config.validated()?;
     for (i, (env, start, goal, _)) in tasks.iter().enumerate() {
         let e = &env.get().env;
-        e.check_endpoint(pt(*start), "start").map_err(|m| err(format!("scenarios[{i}]: {m}")))?;
-        e.check_endpoint(pt(*goal), "goal").map_err(|m| err(format!("scenarios[{i}]: {m}")))?;
+        e.check_endpoint(pt(*start), "start")
+            .map_err(|m| err(format!("scenarios[{i}]: {m}")))?;
+        e.check_endpoint(pt(*goal), "goal")
+            .map_err(|m| err(format!("scenarios[{i}]: {m}")))?;
     }
     let results: Vec<ga::RunResult> = py.detach(|| {
         tasks
             .par_iter()
-            .map(|(env, start, goal, seed)| ga::run(&env.get().env, pt(*start), pt(*goal), method, &cfg, *seed))
+            .map(|(env, start, goal, seed)| {
+                ga::run(&env.get().env, pt(*start), pt(*goal), method, &cfg, *seed)
+            })
             .collect()
     });
     results.iter().map(|r| result_dict(py, r)).collect()
@@ -287,9 +326,22 @@ fn plan<'py>(
     e.check_endpoint(pt(start), "start").map_err(err)?;
     e.check_endpoint(pt(goal), "goal").map_err(err)?;
     let previous: Option<Vec<Vec<P2>>> = population.map(|pop| pop.iter().map(|p| pts(p)).collect());
-    let (r, last) = py.detach(|| ga::run_from(e, pt(start), pt(goal), method, &cfg, seed, previous.as_deref()));
+    let (r, last) = py.detach(|| {
+        ga::run_from(
+            e,
+            pt(start),
+            pt(goal),
+            method,
+            &cfg,
+            seed,
+            previous.as_deref(),
+        )
+    });
     let d = result_dict(py, &r)?;
-    d.set_item("population", last.iter().map(|p| tuples(p)).collect::<Vec<_>>())?;
+    d.set_item(
+        "population",
+        last.iter().map(|p| tuples(p)).collect::<Vec<_>>(),
+    )?;
     Ok(d)
 }
 

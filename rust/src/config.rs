@@ -15,7 +15,9 @@ impl Method {
         match name {
             "traditional" => Ok(Method::Traditional),
             "proposed" => Ok(Method::Proposed),
-            other => Err(format!("method: unknown method {other:?}; expected 'proposed' or 'traditional'")),
+            other => Err(format!(
+                "method: unknown method {other:?}; expected 'proposed' or 'traditional'"
+            )),
         }
     }
 
@@ -67,15 +69,24 @@ impl Config {
     /// Checks every field; the error names the field.
     pub fn validate(&self) -> Result<(), String> {
         if self.population_size < 2 {
-            return Err(format!("population_size: must be at least 2, got {}", self.population_size));
+            return Err(format!(
+                "population_size: must be at least 2, got {}",
+                self.population_size
+            ));
         }
-        for (name, v) in [("crossover_rate", self.crossover_rate), ("mutation_rate", self.mutation_rate)] {
+        for (name, v) in [
+            ("crossover_rate", self.crossover_rate),
+            ("mutation_rate", self.mutation_rate),
+        ] {
             if !(0.0..=1.0).contains(&v) {
                 return Err(format!("{name}: must be a probability in [0, 1], got {v}"));
             }
         }
         if self.weights.iter().any(|w| !(w.is_finite() && *w >= 0.0)) {
-            return Err(format!("weights: must be finite and >= 0, got {:?}", self.weights));
+            return Err(format!(
+                "weights: must be finite and >= 0, got {:?}",
+                self.weights
+            ));
         }
         if let Some(t) = self.time_limit_s {
             if !(t > 0.0) || t.is_nan() {
@@ -83,7 +94,10 @@ impl Config {
             }
         }
         if !(self.stop_tolerance.is_finite() && self.stop_tolerance >= 0.0) {
-            return Err(format!("stop_tolerance: must be finite and >= 0, got {}", self.stop_tolerance));
+            return Err(format!(
+                "stop_tolerance: must be finite and >= 0, got {}",
+                self.stop_tolerance
+            ));
         }
         Ok(())
     }

@@ -12,7 +12,7 @@ use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy};
 use parry2d_f64::query;
 use parry2d_f64::shape::{Ball, ConvexPolygon, Cuboid, Segment, SharedShape};
 
-use crate::geometry::{dist_segment_polygon, P2, Shape, TOL_REL};
+use crate::geometry::{dist_segment_polygon, Shape, P2, TOL_REL};
 
 /// Detour vertices sit this far (relative to the workspace diagonal) outside the clearance boundary.
 pub const MARGIN_REL: f64 = 1e-6;
@@ -62,7 +62,11 @@ struct SegmentRay {
 impl SegmentRay {
     #[inline]
     fn new(a: P2, b: P2) -> Self {
-        SegmentRay { a, b, inv: P2::new(1.0 / (b.x - a.x), 1.0 / (b.y - a.y)) }
+        SegmentRay {
+            a,
+            b,
+            inv: P2::new(1.0 / (b.x - a.x), 1.0 / (b.y - a.y)),
+        }
     }
 
     /// Slab test: does the segment meet the box [lo, hi]? (A conservative broad phase: boxes are padded.)
@@ -70,7 +74,10 @@ impl SegmentRay {
     fn hits(&self, lo: P2, hi: P2) -> bool {
         let mut t0 = 0.0_f64;
         let mut t1 = 1.0_f64;
-        for (s, e, inv, l, h) in [(self.a.x, self.b.x, self.inv.x, lo.x, hi.x), (self.a.y, self.b.y, self.inv.y, lo.y, hi.y)] {
+        for (s, e, inv, l, h) in [
+            (self.a.x, self.b.x, self.inv.x, lo.x, hi.x),
+            (self.a.y, self.b.y, self.inv.y, lo.y, hi.y),
+        ] {
             if inv.is_infinite() {
                 if s < l || s > h {
                     return false;
@@ -122,7 +129,9 @@ impl Grid {
             y1 = y1.max(hi.y);
         }
         // About one cell per obstacle, at most 1024 per side.
-        let cell = (((x1 - x0) * (y1 - y0)) / boxes.len().max(1) as f64).sqrt().max((x1 - x0).max(y1 - y0) / 1024.0);
+        let cell = (((x1 - x0) * (y1 - y0)) / boxes.len().max(1) as f64)
+            .sqrt()
+            .max((x1 - x0).max(y1 - y0) / 1024.0);
         let nx = (((x1 - x0) / cell).ceil() as usize).clamp(1, 1024);
         let ny = (((y1 - y0) / cell).ceil() as usize).clamp(1, 1024);
         let inv = 1.0 / cell;
@@ -157,7 +166,16 @@ impl Grid {
                 }
             }
         }
-        Grid { x0, y0, inv_cell: inv, cell, nx, ny, starts: counts, items }
+        Grid {
+            x0,
+            y0,
+            inv_cell: inv,
+            cell,
+            nx,
+            ny,
+            starts: counts,
+            items,
+        }
     }
 
     #[inline]
@@ -174,7 +192,15 @@ impl Grid {
         let gx = (b.x - self.x0) * self.inv_cell;
         let gy = (b.y - self.y0) * self.inv_cell;
         let (nxf, nyf) = (self.nx as f64, self.ny as f64);
-        if !(fx >= 0.0 && fy >= 0.0 && gx >= 0.0 && gy >= 0.0 && fx <= nxf && fy <= nyf && gx <= nxf && gy <= nyf) {
+        if !(fx >= 0.0
+            && fy >= 0.0
+            && gx >= 0.0
+            && gy >= 0.0
+            && fx <= nxf
+            && fy <= nyf
+            && gx <= nxf
+            && gy <= nyf)
+        {
             return None;
         }
         let clampc = |v: f64, n: usize| (v.floor() as usize).min(n - 1);
@@ -183,10 +209,30 @@ impl Grid {
         let (dx, dy) = (gx - fx, gy - fy);
         let step_x: isize = if dx > 0.0 { 1 } else { -1 };
         let step_y: isize = if dy > 0.0 { 1 } else { -1 };
-        let t_delta_x = if dx != 0.0 { 1.0 / dx.abs() } else { f64::INFINITY };
-        let t_delta_y = if dy != 0.0 { 1.0 / dy.abs() } else { f64::INFINITY };
-        let mut t_max_x = if dx > 0.0 { ((cx + 1) as f64 - fx) * t_delta_x } else if dx < 0.0 { (fx - cx as f64) * t_delta_x } else { f64::INFINITY };
-        let mut t_max_y = if dy > 0.0 { ((cy + 1) as f64 - fy) * t_delta_y } else if dy < 0.0 { (fy - cy as f64) * t_delta_y } else { f64::INFINITY };
+        let t_delta_x = if dx != 0.0 {
+            1.0 / dx.abs()
+        } else {
+            f64::INFINITY
+        };
+        let t_delta_y = if dy != 0.0 {
+            1.0 / dy.abs()
+        } else {
+            f64::INFINITY
+        };
+        let mut t_max_x = if dx > 0.0 {
+            ((cx + 1) as f64 - fx) * t_delta_x
+        } else if dx < 0.0 {
+            (fx - cx as f64) * t_delta_x
+        } else {
+            f64::INFINITY
+        };
+        let mut t_max_y = if dy > 0.0 {
+            ((cy + 1) as f64 - fy) * t_delta_y
+        } else if dy < 0.0 {
+            (fy - cy as f64) * t_delta_y
+        } else {
+            f64::INFINITY
+        };
         let _ = self.cell;
         for _ in 0..(self.nx + self.ny + 2) {
             if self.cell_items(cx, cy).iter().any(|&k| visit(k)) {
@@ -199,10 +245,16 @@ impl Grid {
                 // Through a cell corner exactly: visit both side cells too (the walk stays conservative).
                 let sx = cx as isize + step_x;
                 let sy = cy as isize + step_y;
-                if sx >= 0 && (sx as usize) < self.nx && self.cell_items(sx as usize, cy).iter().any(|&k| visit(k)) {
+                if sx >= 0
+                    && (sx as usize) < self.nx
+                    && self.cell_items(sx as usize, cy).iter().any(|&k| visit(k))
+                {
                     return Some(true);
                 }
-                if sy >= 0 && (sy as usize) < self.ny && self.cell_items(cx, sy as usize).iter().any(|&k| visit(k)) {
+                if sy >= 0
+                    && (sy as usize) < self.ny
+                    && self.cell_items(cx, sy as usize).iter().any(|&k| visit(k))
+                {
                     return Some(true);
                 }
             }
@@ -236,20 +288,30 @@ pub fn dist2_point_box(p: P2, lo: P2, hi: P2) -> f64 {
 
 impl Environment {
     /// Builds the environment; errors name what is wrong.
-    pub fn new(bounds: [f64; 4], obstacles: Vec<Shape>, radius: f64) -> Result<Environment, String> {
+    pub fn new(
+        bounds: [f64; 4],
+        obstacles: Vec<Shape>,
+        radius: f64,
+    ) -> Result<Environment, String> {
         if bounds.iter().any(|v| !v.is_finite()) {
             return Err(format!("bounds: must be finite, got {bounds:?}"));
         }
         if !(bounds[2] > bounds[0] && bounds[3] > bounds[1]) {
-            return Err(format!("bounds: need xmax > xmin and ymax > ymin, got {bounds:?}"));
+            return Err(format!(
+                "bounds: need xmax > xmin and ymax > ymin, got {bounds:?}"
+            ));
         }
         if !(radius.is_finite() && radius >= 0.0) {
-            return Err(format!("robot_radius: must be finite and >= 0, got {radius}"));
+            return Err(format!(
+                "robot_radius: must be finite and >= 0, got {radius}"
+            ));
         }
         let w = bounds[2] - bounds[0];
         let h = bounds[3] - bounds[1];
         if 2.0 * radius >= w.min(h) {
-            return Err(format!("robot_radius: {radius} does not fit in the bounds {bounds:?}"));
+            return Err(format!(
+                "robot_radius: {radius} does not fit in the bounds {bounds:?}"
+            ));
         }
         let diag = (w * w + h * h).sqrt();
         let tol = TOL_REL * diag;
@@ -257,7 +319,12 @@ impl Environment {
         let pad = radius + tol;
         let fat_boxes: Vec<(P2, P2)> = boxes
             .iter()
-            .map(|(lo, hi)| (P2::new(lo.x - pad, lo.y - pad), P2::new(hi.x + pad, hi.y + pad)))
+            .map(|(lo, hi)| {
+                (
+                    P2::new(lo.x - pad, lo.y - pad),
+                    P2::new(hi.x + pad, hi.y + pad),
+                )
+            })
             .collect();
         let bvh = (obstacles.len() >= BVH_MIN_OBSTACLES).then(|| {
             let leaves: Vec<Aabb> = fat_boxes
@@ -277,7 +344,8 @@ impl Environment {
             tol,
             boxes,
             fat_boxes,
-            grid: (obstacles_len >= BVH_MIN_OBSTACLES).then(|| Grid::new(&fat_boxes_for_grid, bounds)),
+            grid: (obstacles_len >= BVH_MIN_OBSTACLES)
+                .then(|| Grid::new(&fat_boxes_for_grid, bounds)),
             bvh,
             detour_vertices: Vec::new(),
             blobs: Vec::new(),
@@ -287,7 +355,12 @@ impl Environment {
         let detour: Vec<Vec<P2>> = env
             .obstacles
             .iter()
-            .map(|s| s.expanded_vertices(e).into_iter().filter(|v| env.point_free(*v)).collect())
+            .map(|s| {
+                s.expanded_vertices(e)
+                    .into_iter()
+                    .filter(|v| env.point_free(*v))
+                    .collect()
+            })
             .collect();
         env.detour_vertices = detour;
         env.blobs = env.make_blobs();
@@ -304,7 +377,10 @@ impl Environment {
         let mut out: Vec<usize> = match &self.bvh {
             Some(bvh) => {
                 let q = Aabb::new(Vector::new(lo.x, lo.y), Vector::new(hi.x, hi.y));
-                bvh.intersect_aabb(&q).map(|j| j as usize).filter(|&j| meets(j)).collect()
+                bvh.intersect_aabb(&q)
+                    .map(|j| j as usize)
+                    .filter(|&j| meets(j))
+                    .collect()
             }
             None => (0..self.fat_boxes.len()).filter(|&j| meets(j)).collect(),
         };
@@ -348,7 +424,10 @@ impl Environment {
     /// Checks that a start or goal point is finite, in bounds and outside every obstacle.
     pub fn check_endpoint(&self, p: P2, name: &str) -> Result<(), String> {
         if !(p.x.is_finite() && p.y.is_finite()) {
-            return Err(format!("{name}: coordinates must be finite, got ({:?}, {:?})", p.x, p.y));
+            return Err(format!(
+                "{name}: coordinates must be finite, got ({:?}, {:?})",
+                p.x, p.y
+            ));
         }
         if !self.in_bounds(p) {
             return Err(format!(
@@ -357,7 +436,10 @@ impl Environment {
             ));
         }
         if let Some(k) = (0..self.obstacles.len()).find(|&k| self.obstacle_blocks(k, p, p)) {
-            return Err(format!("{name}: ({:?}, {:?}) lies inside obstacle {k} (robot radius {:?})", p.x, p.y, self.radius));
+            return Err(format!(
+                "{name}: ({:?}, {:?}) lies inside obstacle {k} (robot radius {:?})",
+                p.x, p.y, self.radius
+            ));
         }
         Ok(())
     }
@@ -366,23 +448,29 @@ impl Environment {
     #[inline]
     pub fn in_bounds(&self, p: P2) -> bool {
         let m = self.radius - self.tol;
-        p.x >= self.bounds[0] + m && p.x <= self.bounds[2] - m && p.y >= self.bounds[1] + m && p.y <= self.bounds[3] - m
+        p.x >= self.bounds[0] + m
+            && p.x <= self.bounds[2] - m
+            && p.y >= self.bounds[1] + m
+            && p.y <= self.bounds[3] - m
     }
 
     /// Moves p to the nearest point of the region where the robot fits inside the bounds.
     #[inline]
     pub fn clamp(&self, p: P2) -> P2 {
         let r = self.radius;
-        P2::new(p.x.clamp(self.bounds[0] + r, self.bounds[2] - r), p.y.clamp(self.bounds[1] + r, self.bounds[3] - r))
+        P2::new(
+            p.x.clamp(self.bounds[0] + r, self.bounds[2] - r),
+            p.y.clamp(self.bounds[1] + r, self.bounds[3] - r),
+        )
     }
 
     /// True when obstacle k blocks segment a→b (narrow phase only).
     #[inline]
     pub fn obstacle_blocks(&self, k: usize, a: P2, b: P2) -> bool {
         match &self.obstacles[k] {
-            Shape::Simple { .. } if self.radius == 0.0 => {
-                SCRATCH.with(|s| self.obstacles[k].blocks_segment(a, b, 0.0, self.tol, &mut s.borrow_mut()))
-            }
+            Shape::Simple { .. } if self.radius == 0.0 => SCRATCH.with(|s| {
+                self.obstacles[k].blocks_segment(a, b, 0.0, self.tol, &mut s.borrow_mut())
+            }),
             shape => shape.blocks_segment(a, b, self.radius, self.tol, &mut Vec::new()),
         }
     }
@@ -435,7 +523,9 @@ impl Environment {
     /// True when the robot can move along a→b: in bounds and entering no obstacle.
     #[inline]
     pub fn segment_free(&self, a: P2, b: P2) -> bool {
-        self.in_bounds(a) && self.in_bounds(b) && !self.any_candidate(a, b, |k| self.obstacle_blocks(k, a, b))
+        self.in_bounds(a)
+            && self.in_bounds(b)
+            && !self.any_candidate(a, b, |k| self.obstacle_blocks(k, a, b))
     }
 
     /// True when the robot fits at p.
@@ -480,7 +570,9 @@ impl Environment {
 
     /// Number of segments of `path` the robot cannot traverse (the feasibility term of Eq. 1).
     pub fn count_infeasible(&self, path: &[P2]) -> usize {
-        path.windows(2).filter(|w| !self.segment_free(w[0], w[1])).count()
+        path.windows(2)
+            .filter(|w| !self.segment_free(w[0], w[1]))
+            .count()
     }
 
     /// Smallest distance between the robot's disc along `path` and any obstacle (parry distance
@@ -514,12 +606,14 @@ fn to_parry(shape: &Shape) -> Option<(Pose2, SharedShape)> {
             let pose = Pose2::translation(0.5 * (min.x + max.x), 0.5 * (min.y + max.y));
             Some((pose, SharedShape::new(Cuboid::new(half))))
         }
-        Shape::Circle { center, radius } => {
-            Some((Pose2::translation(center.x, center.y), SharedShape::new(Ball::new(*radius))))
-        }
+        Shape::Circle { center, radius } => Some((
+            Pose2::translation(center.x, center.y),
+            SharedShape::new(Ball::new(*radius)),
+        )),
         Shape::Convex { pts, .. } => {
             let v: Vec<Vector> = pts.iter().map(|p| Vector::new(p.x, p.y)).collect();
-            ConvexPolygon::from_convex_polyline_unmodified(v).map(|c| (Pose2::IDENTITY, SharedShape::new(c)))
+            ConvexPolygon::from_convex_polyline_unmodified(v)
+                .map(|c| (Pose2::IDENTITY, SharedShape::new(c)))
         }
         Shape::Simple { .. } => None,
     }
@@ -583,8 +677,8 @@ mod tests {
             let mut a = P2::new(s.range(0.0, 100.0), s.range(0.0, 100.0));
             let mut b = P2::new(s.range(0.0, 100.0), s.range(0.0, 100.0));
             match i % 4 {
-                1 => b.y = a.y,                                                           // horizontal
-                2 => b.x = a.x,                                                           // vertical
+                1 => b.y = a.y, // horizontal
+                2 => b.x = a.x, // vertical
                 3 => {
                     // Through grid corners exactly: a diagonal from a cell corner.
                     a = P2::new((a.x / cell).floor() * cell, (a.y / cell).floor() * cell);
@@ -605,7 +699,12 @@ mod tests {
         let shapes = vec![
             Shape::rect(P2::new(20.0, 20.0), P2::new(40.0, 50.0)).unwrap(),
             Shape::circle(P2::new(70.0, 30.0), 12.0).unwrap(),
-            Shape::polygon(&[P2::new(50.0, 60.0), P2::new(80.0, 65.0), P2::new(60.0, 90.0)]).unwrap(),
+            Shape::polygon(&[
+                P2::new(50.0, 60.0),
+                P2::new(80.0, 65.0),
+                P2::new(60.0, 90.0),
+            ])
+            .unwrap(),
         ];
         for r in [0.0, 2.5] {
             let env = env_with(shapes.clone(), r);
@@ -617,7 +716,9 @@ mod tests {
                 let seg = Segment::new(Vector::new(a.x, a.y), Vector::new(b.x, b.y));
                 for k in 0..shapes.len() {
                     let (pose, sh) = env.parry_shapes[k].as_ref().unwrap();
-                    let d = query::distance(&Pose2::IDENTITY, &seg, pose, sh.as_ref()).unwrap().distance;
+                    let d = query::distance(&Pose2::IDENTITY, &seg, pose, sh.as_ref())
+                        .unwrap()
+                        .distance;
                     if r == 0.0 {
                         if d > 1e-6 {
                             assert!(!env.obstacle_blocks(k, a, b));
@@ -647,8 +748,14 @@ mod tests {
         for v in env.detour_vertices(0) {
             assert!(env.point_free(*v));
         }
-        assert!(env.check_endpoint(P2::new(20.0, 20.0), "start").unwrap_err().contains("inside obstacle 0"));
-        assert!(env.check_endpoint(P2::new(0.5, 50.0), "goal").unwrap_err().contains("outside the bounds"));
+        assert!(env
+            .check_endpoint(P2::new(20.0, 20.0), "start")
+            .unwrap_err()
+            .contains("inside obstacle 0"));
+        assert!(env
+            .check_endpoint(P2::new(0.5, 50.0), "goal")
+            .unwrap_err()
+            .contains("outside the bounds"));
         assert!(env.check_endpoint(P2::new(5.0, 50.0), "goal").is_ok());
         let c = env.clearance(&[P2::new(5.0, 50.0), P2::new(5.0, 60.0)]);
         assert!((c - (((5.0f64).powi(2) + 20.0f64.powi(2)).sqrt() - 1.0)).abs() < 1e-9);

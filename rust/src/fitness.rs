@@ -17,7 +17,13 @@ pub fn cost(env: &Environment, weights: &[f64; 3], path: &[P2]) -> f64 {
 
 /// The weighted sum of Eq. 1 from its three terms, added in this order in both implementations.
 #[inline]
-pub fn combine(weights: &[f64; 3], length: f64, smoothness: f64, infeasible: usize, diag: f64) -> f64 {
+pub fn combine(
+    weights: &[f64; 3],
+    length: f64,
+    smoothness: f64,
+    infeasible: usize,
+    diag: f64,
+) -> f64 {
     weights[0] * (length / diag) + weights[1] * (smoothness / PI) + weights[2] * (infeasible as f64)
 }
 

@@ -90,7 +90,14 @@ pub fn mean_cost(pop: &[Individual]) -> f64 {
 }
 
 /// The initial population (generation 0), individual i drawing from stream (seed, 0, i, INIT).
-pub fn initial_population(env: &Environment, start: P2, goal: P2, method: Method, cfg: &Config, seed: u64) -> Vec<Individual> {
+pub fn initial_population(
+    env: &Environment,
+    start: P2,
+    goal: P2,
+    method: Method,
+    cfg: &Config,
+    seed: u64,
+) -> Vec<Individual> {
     let make = |i: usize| {
         let mut s = Stream::new(seed, 0, i as u64, streams::INIT);
         let path = match method {
@@ -167,7 +174,11 @@ pub fn breed_pair(
     let mut s = Stream::new(seed, gen, k, streams::BREED);
     let p1 = &pop[rank_select(order, &mut s)].path;
     let p2 = &pop[rank_select(order, &mut s)].path;
-    let (c1, c2) = if s.uniform() < cfg.crossover_rate { middle_crossover(p1, p2) } else { (p1.clone(), p2.clone()) };
+    let (c1, c2) = if s.uniform() < cfg.crossover_rate {
+        middle_crossover(p1, p2)
+    } else {
+        (p1.clone(), p2.clone())
+    };
     let mut children = Vec::with_capacity(2);
     let mut mutations = 0;
     let n = if one_child { 1 } else { 2 };
@@ -181,9 +192,22 @@ pub fn breed_pair(
                 repair_genes(env, &mut path, &mut s);
                 obstacle_avoidance(env, &mut path);
                 let mut f = Feasibility::of(env, &path);
-                let mut c = combine(&cfg.weights, length(&path), smoothness(&path), f.blocked(), env.diag);
-                mutations +=
-                    shortest_path_mutation_tracked(env, &cfg.weights, &mut path, &mut c, &mut f, cfg.mutation_rate, &mut s);
+                let mut c = combine(
+                    &cfg.weights,
+                    length(&path),
+                    smoothness(&path),
+                    f.blocked(),
+                    env.diag,
+                );
+                mutations += shortest_path_mutation_tracked(
+                    env,
+                    &cfg.weights,
+                    &mut path,
+                    &mut c,
+                    &mut f,
+                    cfg.mutation_rate,
+                    &mut s,
+                );
                 position_update_tracked(env, &cfg.weights, &mut path, &mut c, &mut f, &mut s);
                 c
             }
@@ -194,7 +218,14 @@ pub fn breed_pair(
 }
 
 /// Runs the GA from `start` to `goal`. The config must have been validated.
-pub fn run(env: &Environment, start: P2, goal: P2, method: Method, cfg: &Config, seed: u64) -> RunResult {
+pub fn run(
+    env: &Environment,
+    start: P2,
+    goal: P2,
+    method: Method,
+    cfg: &Config,
+    seed: u64,
+) -> RunResult {
     run_from(env, start, goal, method, cfg, seed, None).0
 }
 
@@ -213,7 +244,9 @@ pub fn run_from(
     let n = cfg.population_size;
     let elite = ELITE.min(n - 1);
     let mut pop = match previous {
-        Some(prev) if !prev.is_empty() => warm_population(env, start, goal, method, cfg, seed, prev),
+        Some(prev) if !prev.is_empty() => {
+            warm_population(env, start, goal, method, cfg, seed, prev)
+        }
         _ => initial_population(env, start, goal, method, cfg, seed),
     };
     let mut best_history = Vec::new();
@@ -231,13 +264,18 @@ pub fn run_from(
         best_length_history.push(length(&pop[order[0]].path));
         time_history.push(t0.elapsed().as_secs_f64());
         // "A solution is found when the best fitness meets the average": only a feasible best is one.
-        if mean - best <= cfg.stop_tolerance * best.abs() && env.count_infeasible(&pop[order[0]].path) == 0 {
+        if mean - best <= cfg.stop_tolerance * best.abs()
+            && env.count_infeasible(&pop[order[0]].path) == 0
+        {
             break (order, Status::Converged);
         }
         if gen >= cfg.max_generations {
             break (order, Status::MaxGenerations);
         }
-        if cfg.time_limit_s.is_some_and(|t| t0.elapsed().as_secs_f64() >= t) {
+        if cfg
+            .time_limit_s
+            .is_some_and(|t| t0.elapsed().as_secs_f64() >= t)
+        {
             break (order, Status::TimeLimit);
         }
         gen += 1;
@@ -245,7 +283,9 @@ pub fn run_from(
         let n_pairs = n_children.div_ceil(2);
         let breed = |k: usize| {
             let one = 2 * k + 1 == n_children;
-            breed_pair(env, &pop, &order, method, cfg, seed, gen as u64, k as u64, one)
+            breed_pair(
+                env, &pop, &order, method, cfg, seed, gen as u64, k as u64, one,
+            )
         };
         let bred: Vec<(Vec<Individual>, usize)> = if parallel(n_pairs, PAR_MIN_PAIRS) {
             (0..n_pairs).into_par_iter().map(breed).collect()
@@ -261,7 +301,11 @@ pub fn run_from(
     };
     let best = pop[order[0]].clone();
     let infeasible = env.count_infeasible(&best.path);
-    let status = if infeasible > 0 { Status::NoFeasiblePath } else { status };
+    let status = if infeasible > 0 {
+        Status::NoFeasiblePath
+    } else {
+        status
+    };
     let result = RunResult {
         length: length(&best.path),
         smoothness: smoothness(&best.path),
@@ -303,24 +347,60 @@ mod tests {
     fn proposed_finds_a_feasible_short_path() {
         let e = env();
         let cfg = Config::default();
-        let r = run(&e, P2::new(50.0, 50.0), P2::new(450.0, 450.0), Method::Proposed, &cfg, 1);
+        let r = run(
+            &e,
+            P2::new(50.0, 50.0),
+            P2::new(450.0, 450.0),
+            Method::Proposed,
+            &cfg,
+            1,
+        );
         assert_eq!(r.infeasible_segments, 0);
         assert_eq!(r.status == Status::NoFeasiblePath, false);
         // The straight line is blocked by the first square; the detour is a few percent longer.
         let straight = (2.0f64).sqrt() * 400.0;
-        assert!(r.length > straight && r.length < 1.05 * straight, "{}", r.length);
+        assert!(
+            r.length > straight && r.length < 1.05 * straight,
+            "{}",
+            r.length
+        );
         assert_eq!(r.best_history.len(), r.generations + 1);
-        assert!(r.best_history.windows(2).all(|w| w[1] <= w[0]), "elitism keeps the best");
+        assert!(
+            r.best_history.windows(2).all(|w| w[1] <= w[0]),
+            "elitism keeps the best"
+        );
     }
 
     #[test]
     fn runs_are_reproducible_and_thread_independent() {
         let e = env();
-        let cfg = Config { max_generations: 30, ..Config::default() };
+        let cfg = Config {
+            max_generations: 30,
+            ..Config::default()
+        };
         for method in [Method::Proposed, Method::Traditional] {
-            let a = run(&e, P2::new(50.0, 50.0), P2::new(450.0, 450.0), method, &cfg, 7);
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
-            let b = pool.install(|| run(&e, P2::new(50.0, 50.0), P2::new(450.0, 450.0), method, &cfg, 7));
+            let a = run(
+                &e,
+                P2::new(50.0, 50.0),
+                P2::new(450.0, 450.0),
+                method,
+                &cfg,
+                7,
+            );
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(1)
+                .build()
+                .unwrap();
+            let b = pool.install(|| {
+                run(
+                    &e,
+                    P2::new(50.0, 50.0),
+                    P2::new(450.0, 450.0),
+                    method,
+                    &cfg,
+                    7,
+                )
+            });
             assert_eq!(a.path, b.path);
             assert_eq!(a.best_history, b.best_history);
             assert_eq!(a.mutations, b.mutations);
@@ -331,23 +411,35 @@ mod tests {
     fn enclosed_goal_reports_no_feasible_path() {
         let e = Environment::new(
             [0.0, 0.0, 100.0, 100.0],
-            vec![Shape::polygon(&[
-                P2::new(60.0, 60.0),
-                P2::new(90.0, 60.0),
-                P2::new(90.0, 90.0),
-                P2::new(60.0, 90.0),
-                P2::new(60.0, 80.0),
-                P2::new(80.0, 80.0),
-                P2::new(80.0, 70.0),
-                P2::new(60.0, 70.0),
-            ])
-            .unwrap(),
-            Shape::rect(P2::new(50.0, 69.0), P2::new(61.0, 81.0)).unwrap()],
+            vec![
+                Shape::polygon(&[
+                    P2::new(60.0, 60.0),
+                    P2::new(90.0, 60.0),
+                    P2::new(90.0, 90.0),
+                    P2::new(60.0, 90.0),
+                    P2::new(60.0, 80.0),
+                    P2::new(80.0, 80.0),
+                    P2::new(80.0, 70.0),
+                    P2::new(60.0, 70.0),
+                ])
+                .unwrap(),
+                Shape::rect(P2::new(50.0, 69.0), P2::new(61.0, 81.0)).unwrap(),
+            ],
             0.0,
         )
         .unwrap();
-        let cfg = Config { max_generations: 20, ..Config::default() };
-        let r = run(&e, P2::new(10.0, 10.0), P2::new(70.0, 75.0), Method::Proposed, &cfg, 0);
+        let cfg = Config {
+            max_generations: 20,
+            ..Config::default()
+        };
+        let r = run(
+            &e,
+            P2::new(10.0, 10.0),
+            P2::new(70.0, 75.0),
+            Method::Proposed,
+            &cfg,
+            0,
+        );
         assert_eq!(r.status, Status::NoFeasiblePath);
         assert!(r.infeasible_segments > 0);
     }

@@ -131,7 +131,13 @@ pub fn dist_segment_polygon(a: P2, b: P2, pts: &[P2]) -> f64 {
 
 /// True when some point of a→b satisfies `n·x - off < -depth` for every half-plane (Cyrus–Beck clip).
 #[inline]
-pub fn segment_enters_halfplanes(a: P2, b: P2, normals: &[P2], offsets: &[f64], depth: f64) -> bool {
+pub fn segment_enters_halfplanes(
+    a: P2,
+    b: P2,
+    normals: &[P2],
+    offsets: &[f64],
+    depth: f64,
+) -> bool {
     let mut lo = 0.0_f64;
     let mut hi = 1.0_f64;
     for (n, off) in normals.iter().zip(offsets) {
@@ -216,7 +222,11 @@ pub enum Shape {
     /// Disc.
     Circle { center: P2, radius: f64 },
     /// Convex polygon, counter-clockwise, with outward unit edge normals and offsets (`n·x <= off` inside).
-    Convex { pts: Vec<P2>, normals: Vec<P2>, offsets: Vec<f64> },
+    Convex {
+        pts: Vec<P2>,
+        normals: Vec<P2>,
+        offsets: Vec<f64>,
+    },
     /// Simple (possibly non-convex) polygon, counter-clockwise.
     Simple { pts: Vec<P2> },
 }
@@ -258,7 +268,10 @@ fn check_point(p: P2, what: &str) -> Result<(), String> {
     if p.x.is_finite() && p.y.is_finite() {
         Ok(())
     } else {
-        Err(format!("{what}: coordinates must be finite, got ({}, {})", p.x, p.y))
+        Err(format!(
+            "{what}: coordinates must be finite, got ({}, {})",
+            p.x, p.y
+        ))
     }
 }
 
@@ -280,7 +293,9 @@ impl Shape {
     pub fn circle(center: P2, radius: f64) -> Result<Shape, String> {
         check_point(center, "circle center")?;
         if !(radius.is_finite() && radius > 0.0) {
-            return Err(format!("circle: radius must be positive and finite, got {radius}"));
+            return Err(format!(
+                "circle: radius must be positive and finite, got {radius}"
+            ));
         }
         Ok(Shape::Circle { center, radius })
     }
@@ -288,7 +303,10 @@ impl Shape {
     /// A simple polygon in either orientation; stored counter-clockwise, convex ones with normals.
     pub fn polygon(points: &[P2]) -> Result<Shape, String> {
         if points.len() < 3 {
-            return Err(format!("polygon: needs at least 3 points, got {}", points.len()));
+            return Err(format!(
+                "polygon: needs at least 3 points, got {}",
+                points.len()
+            ));
         }
         for (i, p) in points.iter().enumerate() {
             check_point(*p, &format!("polygon point {i}"))?;
@@ -308,7 +326,9 @@ impl Shape {
                 let (a, b) = (points[i], points[(i + 1) % n]);
                 let (c, d) = (points[j], points[(j + 1) % n]);
                 if segments_cross(a, b, c, d) || dist_segment_segment(a, b, c, d) == 0.0 {
-                    return Err(format!("polygon: self-intersecting (edges {i} and {j} meet)"));
+                    return Err(format!(
+                        "polygon: self-intersecting (edges {i} and {j} meet)"
+                    ));
                 }
             }
         }
@@ -334,7 +354,11 @@ impl Shape {
             offsets.push(nrm.x * p.x + nrm.y * p.y);
             normals.push(nrm);
         }
-        Ok(Shape::Convex { pts, normals, offsets })
+        Ok(Shape::Convex {
+            pts,
+            normals,
+            offsets,
+        })
     }
 
     /// Axis-aligned bounding box (min, max).
@@ -364,12 +388,19 @@ impl Shape {
         }
         match self {
             Shape::Rect { min, max } => {
-                let normals = [P2::new(-1.0, 0.0), P2::new(1.0, 0.0), P2::new(0.0, -1.0), P2::new(0.0, 1.0)];
+                let normals = [
+                    P2::new(-1.0, 0.0),
+                    P2::new(1.0, 0.0),
+                    P2::new(0.0, -1.0),
+                    P2::new(0.0, 1.0),
+                ];
                 let offsets = [-min.x, max.x, -min.y, max.y];
                 segment_enters_halfplanes(a, b, &normals, &offsets, tol)
             }
             Shape::Circle { center, radius } => dist_point_segment(*center, a, b) < radius - tol,
-            Shape::Convex { normals, offsets, .. } => segment_enters_halfplanes(a, b, normals, offsets, tol),
+            Shape::Convex {
+                normals, offsets, ..
+            } => segment_enters_halfplanes(a, b, normals, offsets, tol),
             Shape::Simple { pts } => segment_enters_simple(a, b, pts, tol, scratch),
         }
     }
@@ -381,7 +412,9 @@ impl Shape {
                 let pts = [*min, P2::new(max.x, min.y), *max, P2::new(min.x, max.y)];
                 dist_segment_polygon(a, b, &pts)
             }
-            Shape::Circle { center, radius } => (dist_point_segment(*center, a, b) - radius).max(0.0),
+            Shape::Circle { center, radius } => {
+                (dist_point_segment(*center, a, b) - radius).max(0.0)
+            }
             Shape::Convex { pts, .. } | Shape::Simple { pts } => dist_segment_polygon(a, b, pts),
         }
     }
@@ -398,7 +431,10 @@ impl Shape {
             ],
             Shape::Circle { center, radius } => {
                 let rr = (radius + e) * SEC16;
-                DIR16.iter().map(|&(c, s)| P2::new(center.x + rr * c, center.y + rr * s)).collect()
+                DIR16
+                    .iter()
+                    .map(|&(c, s)| P2::new(center.x + rr * c, center.y + rr * s))
+                    .collect()
             }
             Shape::Convex { pts, .. } | Shape::Simple { pts } => {
                 let n = pts.len();
@@ -462,7 +498,8 @@ mod tests {
         let mut sc = Vec::new();
         assert!(c.blocks_segment(P2::new(-2.0, 0.9), P2::new(2.0, 0.9), 0.0, 1e-9, &mut sc));
         assert!(!c.blocks_segment(P2::new(-2.0, 1.0), P2::new(2.0, 1.0), 0.0, 1e-9, &mut sc));
-        let tri = Shape::polygon(&[P2::new(0.0, 0.0), P2::new(0.0, 2.0), P2::new(2.0, 0.0)]).unwrap();
+        let tri =
+            Shape::polygon(&[P2::new(0.0, 0.0), P2::new(0.0, 2.0), P2::new(2.0, 0.0)]).unwrap();
         assert!(matches!(tri, Shape::Convex { .. }));
         assert!(tri.blocks_segment(P2::new(0.5, -1.0), P2::new(0.5, 3.0), 0.0, 1e-9, &mut sc));
         assert!(!tri.blocks_segment(P2::new(1.5, 1.5), P2::new(3.0, 3.0), 0.0, 1e-9, &mut sc));
@@ -496,7 +533,12 @@ mod tests {
     fn polygon_validation() {
         assert!(Shape::polygon(&[P2::new(0.0, 0.0), P2::new(1.0, 0.0)]).is_err());
         // A bow tie.
-        let bow = Shape::polygon(&[P2::new(0.0, 0.0), P2::new(1.0, 1.0), P2::new(1.0, 0.0), P2::new(0.0, 1.0)]);
+        let bow = Shape::polygon(&[
+            P2::new(0.0, 0.0),
+            P2::new(1.0, 1.0),
+            P2::new(1.0, 0.0),
+            P2::new(0.0, 1.0),
+        ]);
         assert!(bow.unwrap_err().contains("self-intersecting"));
         assert!(Shape::rect(P2::new(0.0, 0.0), P2::new(0.0, 1.0)).is_err());
         assert!(Shape::circle(P2::new(0.0, 0.0), -1.0).is_err());
@@ -505,7 +547,8 @@ mod tests {
 
     #[test]
     fn expanded_vertices_clear_the_shape() {
-        let tri = Shape::polygon(&[P2::new(0.0, 0.0), P2::new(2.0, 0.0), P2::new(0.0, 2.0)]).unwrap();
+        let tri =
+            Shape::polygon(&[P2::new(0.0, 0.0), P2::new(2.0, 0.0), P2::new(0.0, 2.0)]).unwrap();
         for v in tri.expanded_vertices(0.1) {
             assert!(tri.distance_to_segment(v, v) >= 0.1 - 1e-12);
         }

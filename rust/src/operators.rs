@@ -2,8 +2,8 @@
 
 use crate::environment::Environment;
 use crate::fitness::combine;
-use crate::metrics::{length, smoothness};
 use crate::geometry::{dist, P2};
+use crate::metrics::{length, smoothness};
 use crate::rng::Stream;
 use crate::visibility::{detour, visible_point};
 
@@ -29,10 +29,19 @@ fn random_free_coords(env: &Environment, s: &mut Stream) -> P2 {
 }
 
 /// Traditional initial chromosome: `n` uniform random waypoints ordered by their projection on S→T.
-pub fn random_chromosome(env: &Environment, start: P2, goal: P2, n: usize, s: &mut Stream) -> Vec<P2> {
+pub fn random_chromosome(
+    env: &Environment,
+    start: P2,
+    goal: P2,
+    n: usize,
+    s: &mut Stream,
+) -> Vec<P2> {
     let pts: Vec<P2> = (0..n).map(|_| random_free_coords(env, s)).collect();
     let (dx, dy) = (goal.x - start.x, goal.y - start.y);
-    let t: Vec<f64> = pts.iter().map(|p| (p.x - start.x) * dx + (p.y - start.y) * dy).collect();
+    let t: Vec<f64> = pts
+        .iter()
+        .map(|p| (p.x - start.x) * dx + (p.y - start.y) * dy)
+        .collect();
     let mut idx: Vec<usize> = (0..n).collect();
     idx.sort_by(|&i, &j| t[i].total_cmp(&t[j]).then(i.cmp(&j)));
     let mut path = Vec::with_capacity(n + 2);
@@ -45,7 +54,13 @@ pub fn random_chromosome(env: &Environment, start: P2, goal: P2, n: usize, s: &m
 /// Proposed initial chromosome (Algorithm 1, steps 3–4): from S, step to a point of the visible space
 /// until T is visible (at most a random number of steps in [0, n_max], so that the population mixes
 /// short and long walks), then close with T, repair what is still blocked and make the path taut.
-pub fn visibility_chromosome(env: &Environment, start: P2, goal: P2, n_max: usize, s: &mut Stream) -> Vec<P2> {
+pub fn visibility_chromosome(
+    env: &Environment,
+    start: P2,
+    goal: P2,
+    n_max: usize,
+    s: &mut Stream,
+) -> Vec<P2> {
     let mut path = vec![start];
     let mut cur = start;
     let steps = s.below(n_max + 1);
@@ -80,7 +95,9 @@ pub fn tighten(env: &Environment, path: &mut Vec<P2>) {
             path.remove(i);
             continue;
         }
-        let d = env.blocking_obstacle(a, c).and_then(|k| detour(env, a, c, k));
+        let d = env
+            .blocking_obstacle(a, c)
+            .and_then(|k| detour(env, a, c, k));
         if let Some(q) = d {
             if !q.is_empty() && q.len() <= budget + 1 {
                 let mut prev = a;
@@ -190,7 +207,9 @@ pub fn obstacle_avoidance(env: &Environment, path: &mut Vec<P2>) -> usize {
             i += 1;
             continue;
         }
-        let d = env.blocking_obstacle(a, b).and_then(|k| detour(env, a, b, k));
+        let d = env
+            .blocking_obstacle(a, b)
+            .and_then(|k| detour(env, a, b, k));
         match d {
             Some(q) if !q.is_empty() && q.len() <= budget => {
                 budget -= q.len();
@@ -213,7 +232,10 @@ pub struct Feasibility {
 
 impl Feasibility {
     pub fn of(env: &Environment, path: &[P2]) -> Self {
-        let free: Vec<bool> = path.windows(2).map(|w| env.segment_free(w[0], w[1])).collect();
+        let free: Vec<bool> = path
+            .windows(2)
+            .map(|w| env.segment_free(w[0], w[1]))
+            .collect();
         let blocked = free.iter().filter(|f| !**f).count();
         Feasibility { free, blocked }
     }
@@ -230,12 +252,22 @@ impl Feasibility {
 }
 
 /// Replaces gene i by `q` if that does not raise the cost; true when kept.
-fn try_gene(env: &Environment, w: &[f64; 3], path: &mut [P2], cost: &mut f64, f: &mut Feasibility, i: usize, q: P2) -> bool {
+fn try_gene(
+    env: &Environment,
+    w: &[f64; 3],
+    path: &mut [P2],
+    cost: &mut f64,
+    f: &mut Feasibility,
+    i: usize,
+    q: P2,
+) -> bool {
     let old = path[i];
     path[i] = q;
     let nl = env.segment_free(path[i - 1], q);
     let nr = env.segment_free(q, path[i + 1]);
-    let blocked = f.blocked - usize::from(!f.free[i - 1]) - usize::from(!f.free[i]) + usize::from(!nl) + usize::from(!nr);
+    let blocked = f.blocked - usize::from(!f.free[i - 1]) - usize::from(!f.free[i])
+        + usize::from(!nl)
+        + usize::from(!nr);
     let c = Feasibility::cost(env, w, path, blocked);
     if c <= *cost {
         *cost = c;
@@ -283,7 +315,10 @@ pub fn shortest_path_mutation_tracked(
         }
         count += 1;
         let g = path[i];
-        let verts = env.nearest_obstacle(g).map(|k| env.detour_vertices(k)).unwrap_or(&[]);
+        let verts = env
+            .nearest_obstacle(g)
+            .map(|k| env.detour_vertices(k))
+            .unwrap_or(&[]);
         let cand = if verts.is_empty() {
             let dx = s.range(-h, h);
             let dy = s.range(-h, h);
@@ -303,7 +338,13 @@ pub fn shortest_path_mutation_tracked(
 /// Δa = p_n−1 − p_n, Δb = p_n+1 − p_n, α, β uniform in ±1% of the diagonal; kept when the cost does not
 /// rise. When p_n−1 sees p_n+1 the limit of the update, p_n on the chord, makes p_n redundant: it is
 /// dropped if that does not raise the cost.
-pub fn position_update(env: &Environment, weights: &[f64; 3], path: &mut Vec<P2>, path_cost: &mut f64, s: &mut Stream) {
+pub fn position_update(
+    env: &Environment,
+    weights: &[f64; 3],
+    path: &mut Vec<P2>,
+    path_cost: &mut f64,
+    s: &mut Stream,
+) {
     let mut f = Feasibility::of(env, path);
     position_update_tracked(env, weights, path, path_cost, &mut f, s)
 }
@@ -341,9 +382,20 @@ pub fn position_update_tracked(
         let beta = s.range(-step, step);
         let la = dist(p, a);
         let lb = dist(p, b);
-        let (uax, uay) = if la > 0.0 { ((a.x - p.x) / la, (a.y - p.y) / la) } else { (0.0, 0.0) };
-        let (ubx, uby) = if lb > 0.0 { ((b.x - p.x) / lb, (b.y - p.y) / lb) } else { (0.0, 0.0) };
-        let q = env.clamp(P2::new(p.x + (alpha * uax + beta * ubx), p.y + (alpha * uay + beta * uby)));
+        let (uax, uay) = if la > 0.0 {
+            ((a.x - p.x) / la, (a.y - p.y) / la)
+        } else {
+            (0.0, 0.0)
+        };
+        let (ubx, uby) = if lb > 0.0 {
+            ((b.x - p.x) / lb, (b.y - p.y) / lb)
+        } else {
+            (0.0, 0.0)
+        };
+        let q = env.clamp(P2::new(
+            p.x + (alpha * uax + beta * ubx),
+            p.y + (alpha * uay + beta * uby),
+        ));
         try_gene(env, weights, path, path_cost, f, i, q);
     }
 }
@@ -422,7 +474,11 @@ mod tests {
     #[test]
     fn gene_repair_frees_genes() {
         let e = env();
-        let mut p = vec![P2::new(10.0, 50.0), P2::new(50.0, 50.0), P2::new(90.0, 50.0)];
+        let mut p = vec![
+            P2::new(10.0, 50.0),
+            P2::new(50.0, 50.0),
+            P2::new(90.0, 50.0),
+        ];
         let mut st = Stream::new(0, 0, 0, 0);
         repair_genes(&e, &mut p, &mut st);
         assert!(p.iter().all(|q| e.point_free(*q)));

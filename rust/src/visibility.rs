@@ -99,9 +99,15 @@ pub fn detour(env: &Environment, a: P2, b: P2, k: usize) -> Option<Vec<P2>> {
                 |u, v| free(nodes[u], nodes[v]).then(|| dist(nodes[u], nodes[v])),
                 |u| dist(nodes[u], b),
             )
-            .map(|seq| seq[1..seq.len() - 1].iter().map(|&i| nodes[i]).collect::<Vec<P2>>())
+            .map(|seq| {
+                seq[1..seq.len() - 1]
+                    .iter()
+                    .map(|&i| nodes[i])
+                    .collect::<Vec<P2>>()
+            })
         };
-        let Some(local) = search(&|p, q| !group.iter().any(|&j| env.obstacle_blocks_fast(j, p, q))) else {
+        let Some(local) = search(&|p, q| !group.iter().any(|&j| env.obstacle_blocks_fast(j, p, q)))
+        else {
             continue;
         };
         let mut prev = a;
@@ -155,8 +161,16 @@ mod tests {
     fn dijkstra_shortest_with_ties_by_index() {
         // 0 -> 1 directly costs 5; via 2 costs 2 + 2; via 3 also 2 + 2: the tie goes to node 2.
         let w = |u: usize, v: usize| -> Option<f64> {
-            let e = [(0, 1, 5.0), (0, 2, 2.0), (2, 1, 2.0), (0, 3, 2.0), (3, 1, 2.0)];
-            e.iter().find(|(a, b, _)| (*a == u && *b == v) || (*a == v && *b == u)).map(|x| x.2)
+            let e = [
+                (0, 1, 5.0),
+                (0, 2, 2.0),
+                (2, 1, 2.0),
+                (0, 3, 2.0),
+                (3, 1, 2.0),
+            ];
+            e.iter()
+                .find(|(a, b, _)| (*a == u && *b == v) || (*a == v && *b == u))
+                .map(|x| x.2)
         };
         assert_eq!(dijkstra(4, 0, 1, w, |_| 0.0), Some(vec![0, 2, 1]));
         assert_eq!(dijkstra(3, 0, 1, |_, _| None, |_| 0.0), None);
@@ -177,7 +191,8 @@ mod tests {
         path.extend(d);
         path.push(b);
         assert_eq!(env.count_infeasible(&path), 0);
-        let best = (10.0f64 * 10.0 + 20.0 * 20.0).sqrt() + 30.0 + (10.0f64 * 10.0 + 30.0 * 30.0).sqrt();
+        let best =
+            (10.0f64 * 10.0 + 20.0 * 20.0).sqrt() + 30.0 + (10.0f64 * 10.0 + 30.0 * 30.0).sqrt();
         assert!((crate::metrics::length(&path) - best).abs() < 1e-3);
     }
 }
