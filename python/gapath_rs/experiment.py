@@ -8,7 +8,7 @@ import json
 import math
 import statistics
 import time
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence
 
@@ -114,8 +114,6 @@ def run_experiment(
     done = 0
     with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
         futures = {pool.submit(run_one, sc, m, k, cfg): i for i, (sc, m, k) in enumerate(tasks)}
-        from concurrent.futures import as_completed
-
         for fut in as_completed(futures):
             out[futures[fut]] = fut.result()
             done += 1

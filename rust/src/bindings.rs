@@ -251,25 +251,15 @@ struct ConfigTuple(usize, usize, f64, f64, usize, [f64; 3], Option<f64>, f64);
 
 impl ConfigTuple {
     fn validated(self) -> PyResult<Config> {
-        let ConfigTuple(
-            population_size,
-            max_generations,
-            crossover_rate,
-            mutation_rate,
-            n_waypoints,
-            weights,
-            time_limit_s,
-            stop_tolerance,
-        ) = self;
         let cfg = Config {
-            population_size,
-            max_generations,
-            crossover_rate,
-            mutation_rate,
-            n_waypoints,
-            weights,
-            time_limit_s,
-            stop_tolerance,
+            population_size: self.0,
+            max_generations: self.1,
+            crossover_rate: self.2,
+            mutation_rate: self.3,
+            n_waypoints: self.4,
+            weights: self.5,
+            time_limit_s: self.6,
+            stop_tolerance: self.7,
         };
         cfg.validate().map_err(err)?;
         Ok(cfg)

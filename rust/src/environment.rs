@@ -112,6 +112,7 @@ struct Grid {
     x0: f64,
     y0: f64,
     inv_cell: f64,
+    #[cfg_attr(not(test), allow(dead_code))]
     cell: f64,
     nx: usize,
     ny: usize,
@@ -184,6 +185,19 @@ impl Grid {
         &self.items[self.starts[c] as usize..self.starts[c + 1] as usize]
     }
 
+    /// One axis of the cell walk from grid coordinate `f` moving by `d` (in cells) out of cell `c`: the
+    /// step direction, the parameter span of one cell, and the parameter of the first cell boundary.
+    #[inline]
+    fn axis(f: f64, d: f64, c: usize) -> (isize, f64, f64) {
+        if d > 0.0 {
+            (1, 1.0 / d, ((c + 1) as f64 - f) / d)
+        } else if d < 0.0 {
+            (-1, -1.0 / d, (f - c as f64) / -d)
+        } else {
+            (-1, f64::INFINITY, f64::INFINITY)
+        }
+    }
+
     /// Calls `visit` with the obstacles of every cell segment a→b passes, from a to b (an obstacle
     /// may come more than once); stops when it returns true. None when a or b lies off the grid.
     fn walk(&self, a: P2, b: P2, mut visit: impl FnMut(u32) -> bool) -> Option<bool> {
@@ -206,34 +220,8 @@ impl Grid {
         let clampc = |v: f64, n: usize| (v.floor() as usize).min(n - 1);
         let (mut cx, mut cy) = (clampc(fx, self.nx), clampc(fy, self.ny));
         let (ex, ey) = (clampc(gx, self.nx), clampc(gy, self.ny));
-        let (dx, dy) = (gx - fx, gy - fy);
-        let step_x: isize = if dx > 0.0 { 1 } else { -1 };
-        let step_y: isize = if dy > 0.0 { 1 } else { -1 };
-        let t_delta_x = if dx != 0.0 {
-            1.0 / dx.abs()
-        } else {
-            f64::INFINITY
-        };
-        let t_delta_y = if dy != 0.0 {
-            1.0 / dy.abs()
-        } else {
-            f64::INFINITY
-        };
-        let mut t_max_x = if dx > 0.0 {
-            ((cx + 1) as f64 - fx) * t_delta_x
-        } else if dx < 0.0 {
-            (fx - cx as f64) * t_delta_x
-        } else {
-            f64::INFINITY
-        };
-        let mut t_max_y = if dy > 0.0 {
-            ((cy + 1) as f64 - fy) * t_delta_y
-        } else if dy < 0.0 {
-            (fy - cy as f64) * t_delta_y
-        } else {
-            f64::INFINITY
-        };
-        let _ = self.cell;
+        let (step_x, t_delta_x, mut t_max_x) = Self::axis(fx, gx - fx, cx);
+        let (step_y, t_delta_y, mut t_max_y) = Self::axis(fy, gy - fy, cy);
         for _ in 0..(self.nx + self.ny + 2) {
             if self.cell_items(cx, cy).iter().any(|&k| visit(k)) {
                 return Some(true);
