@@ -1,15 +1,18 @@
 """Quality and speed measured in one run: families of the shared scenarios, the Rust planner vs the
 pure-Python reference, 1 vs 2 threads, and population evaluation as the obstacle count grows.
 
-    python benches/compare.py                       # everything (a few minutes on 2 cores)
-    python benches/compare.py --only families --families paper,cluttered --reference
+    python benches/compare.py                       # everything (several minutes on 2 cores)
+    python benches/compare.py --only families --families paper,cluttered --methods proposed --reference
     python benches/compare.py --json out.json
 
 Sections:
-  families  per family: feasibility rate (exact check), length / shortest (median, max), median plan
+  families  per family and method (--methods, default all three: the paper's two and ours):
+            feasibility rate (exact check), length / shortest (median, max), median and p90 plan
             time, median time until the best path is within 1% of the shortest (all on one thread:
             RAYON_NUM_THREADS=1), and with --reference the reference's median time on the same runs
             (seed 0), the ratio of the medians and whether every run was identical;
+  roadmap   per family: the global roadmap's shortest path alone (Environment.roadmap_path, what
+            method ours seeds its population with): median and max query time, length / shortest;
   threads   population evaluation (1024 individuals, 20 waypoints, 10 obstacles) and plan_many over
             the paper family, RAYON_NUM_THREADS=1 vs 2 (each in its own process);
   obstacles population evaluation of the same 1024 paths against 10, 100, 1000 and 10000 obstacles
@@ -84,42 +87,65 @@ def section_families(args):
         files = sorted(Path(args.scenarios).glob(f"{fam}_*.json"))
         if not files:
             raise SystemExit(f"no scenarios for family {fam!r} in {args.scenarios}")
-        ratios, feas, t_plan, t_1pct, t_ref, t_rust0, identical = [], [], [], [], [], [], True
-        for f in files:
+        for method in args.methods.split(","):
+            rows.append(family_row(args, fam, files, method))
+    return rows
+
+
+def family_row(args, fam, files, method):
+    ratios, feas, t_plan, t_1pct, t_ref, t_rust0, identical = [], [], [], [], [], [], True
+    for f in files:
+        sc = gapath_rs.load_scenario(f)
+        sc.core_environment()
+        for seed in range(args.seeds):
+            r = gapath_rs.plan(sc, method=method, seed=seed)
+            dt = median_time(lambda: gapath_rs.plan(sc, method=method, seed=seed), args.repeats)
+            t_plan.append(dt)
+            feas.append(r.feasible and sc.reference_environment().count_infeasible([tuple(p) for p in r.path]) == 0)
+            ratios.append(r.length / sc.shortest_length)
+            t_1pct.append(r.time_to_within(1.01 * sc.shortest_length))
+            if args.reference and seed == 0:
+                t_rust0.append(dt)
+                t0 = time.perf_counter()
+                rr = reference.plan(sc, method=method, seed=seed)
+                t_ref.append(time.perf_counter() - t0)
+                identical &= same_run(r, rr)
+    reached = [t for t in t_1pct if t != float("inf")]
+    row = {
+        "family": fam,
+        "method": method,
+        "runs": len(t_plan),
+        "feasible_rate": float(np.mean(feas)),
+        "ratio_median": float(np.median(ratios)),
+        "ratio_max": float(np.max(ratios)),
+        "plan_ms_median": 1e3 * statistics.median(t_plan),
+        "plan_ms_p90": 1e3 * float(np.quantile(t_plan, 0.9)),
+        "within_1pct_rate": len(reached) / len(t_1pct),
+        # Runs that never got within 1% count as infinitely slow in the median.
+        "to_1pct_ms_median": 1e3 * float(np.median(t_1pct)),
+    }
+    if args.reference:
+        row["reference_ms_median"] = 1e3 * statistics.median(t_ref)
+        row["rust_ms_median_same_runs"] = 1e3 * statistics.median(t_rust0)
+        row["speedup_of_medians"] = statistics.median(t_ref) / statistics.median(t_rust0)
+        row["identical_runs"] = identical
+    return row
+
+
+def section_roadmap(args):
+    rows = []
+    for fam in args.families.split(","):
+        ts, ratios = [], []
+        for f in sorted(Path(args.scenarios).glob(f"{fam}_*.json")):
             sc = gapath_rs.load_scenario(f)
-            sc.core_environment()
-            for seed in range(args.seeds):
-                r = gapath_rs.plan(sc, method=args.method, seed=seed)
-                dt = median_time(lambda: gapath_rs.plan(sc, method=args.method, seed=seed), args.repeats)
-                t_plan.append(dt)
-                feas.append(r.feasible and sc.reference_environment().count_infeasible([tuple(p) for p in r.path]) == 0)
-                ratios.append(r.length / sc.shortest_length)
-                t_1pct.append(r.time_to_within(1.01 * sc.shortest_length))
-                if args.reference and seed == 0:
-                    t_rust0.append(dt)
-                    t0 = time.perf_counter()
-                    rr = reference.plan(sc, method=args.method, seed=seed)
-                    t_ref.append(time.perf_counter() - t0)
-                    identical &= same_run(r, rr)
-        reached = [t for t in t_1pct if t != float("inf")]
-        row = {
-            "family": fam,
-            "runs": len(t_plan),
-            "feasible_rate": float(np.mean(feas)),
-            "ratio_median": float(np.median(ratios)),
-            "ratio_max": float(np.max(ratios)),
-            "plan_ms_median": 1e3 * statistics.median(t_plan),
-            "plan_ms_p90": 1e3 * float(np.quantile(t_plan, 0.9)),
-            "within_1pct_rate": len(reached) / len(t_1pct),
-            # Runs that never got within 1% count as infinitely slow in the median.
-            "to_1pct_ms_median": 1e3 * float(np.median(t_1pct)),
-        }
-        if args.reference:
-            row["reference_ms_median"] = 1e3 * statistics.median(t_ref)
-            row["rust_ms_median_same_runs"] = 1e3 * statistics.median(t_rust0)
-            row["speedup_of_medians"] = statistics.median(t_ref) / statistics.median(t_rust0)
-            row["identical_runs"] = identical
-        rows.append(row)
+            env = sc.core_environment()
+            inner = env.roadmap_path(sc.start, sc.goal)
+            ts.append(median_time(lambda: env.roadmap_path(sc.start, sc.goal), args.repeats))
+            path = np.array([sc.start] + inner + [sc.goal])
+            ratios.append(float(np.sum(np.hypot(*np.diff(path, axis=0).T))) / sc.shortest_length)
+        rows.append({"family": fam, "scenarios": len(ts), "query_ms_median": 1e3 * statistics.median(ts),
+                     "query_ms_max": 1e3 * max(ts), "ratio_median": float(np.median(ratios)),
+                     "ratio_max": float(np.max(ratios))})
     return rows
 
 
@@ -179,11 +205,11 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scenarios", default=str(DEFAULT_SCENARIOS))
     ap.add_argument("--families", default="paper,cluttered,maze,dense,polygons")
-    ap.add_argument("--method", default="proposed")
+    ap.add_argument("--methods", default="traditional,proposed,ours", help="comma-separated (families section)")
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--repeats", type=int, default=5, help="timing repeats per run (median)")
     ap.add_argument("--reference", action="store_true", help="also time the pure-Python reference (seed 0)")
-    ap.add_argument("--only", choices=["families", "threads", "obstacles"])
+    ap.add_argument("--only", choices=["families", "roadmap", "threads", "obstacles"])
     ap.add_argument("--json", help="write all tables as JSON here")
     ap.add_argument("--worker", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
@@ -196,7 +222,10 @@ def main(argv=None):
     os.environ.setdefault("RAYON_NUM_THREADS", "1")
     if args.only in (None, "families"):
         results["families"] = section_families(args)
-        print_table(f"Families (method {args.method}, {args.seeds} seeds, RAYON_NUM_THREADS={os.environ['RAYON_NUM_THREADS']})", results["families"])
+        print_table(f"Families ({args.seeds} seeds, RAYON_NUM_THREADS={os.environ['RAYON_NUM_THREADS']})", results["families"])
+    if args.only in (None, "roadmap"):
+        results["roadmap"] = section_roadmap(args)
+        print_table("Roadmap shortest path alone (one thread)", results["roadmap"])
     if args.only in (None, "threads"):
         results["threads"] = section_threads(args)
         print_table("Threads", results["threads"])

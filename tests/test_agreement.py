@@ -150,7 +150,7 @@ def _same_run(a, b):
 SMALL = dict(population_size=12, max_generations=15)
 
 
-@pytest.mark.parametrize("method", ["proposed", "traditional"])
+@pytest.mark.parametrize("method", ["proposed", "traditional", "ours"])
 @given(sc=scenarios(max_obstacles=5), seed=u64)
 def test_whole_runs_identical_on_random_scenarios(method, sc, seed):
     assume(free_scenario(sc))
@@ -158,7 +158,7 @@ def test_whole_runs_identical_on_random_scenarios(method, sc, seed):
 
 
 @pytest.mark.parametrize("family", ["paper", "cluttered", "polygons", "maze"])
-@pytest.mark.parametrize("method", ["proposed", "traditional"])
+@pytest.mark.parametrize("method", ["proposed", "traditional", "ours"])
 def test_whole_runs_identical_on_shared_scenarios(family, method):
     for f in scenario_files(family)[::4]:
         sc = gapath_rs.load_scenario(f)
@@ -168,3 +168,10 @@ def test_whole_runs_identical_on_shared_scenarios(family, method):
 
 def test_default_config_runs_identical(paper_example):
     _same_run(gapath_rs.plan(paper_example, seed=5), reference.plan(paper_example, seed=5))
+
+
+def test_ours_runs_identical_on_a_dense_scenario():
+    # Big blobs: the roadmap seed and the stall stop, on 100 overlapping squares.
+    sc = gapath_rs.load_scenario(scenario_files("dense")[10])
+    cfg = dict(population_size=10, max_generations=12)
+    _same_run(gapath_rs.plan(sc, "ours", 1, **cfg), reference.plan(sc, "ours", 1, **cfg))

@@ -126,6 +126,15 @@ def test_experiment_on_a_directory(tmp_path):
     assert len(json.loads((out / "runs.json").read_text())) == 2
     p = run("experiment", "--scenarios", str(tmp_path / "none"), "--out", str(out))
     assert p.returncode == 2 and "not a directory" in p.stderr
+    p = run("experiment", "--scenarios", str(d), "--seeds", "1", "--out", str(out), "--no-figures", "--quiet",
+            "--methods", "traditional,proposed,ours")
+    assert p.returncode == 0, p.stderr
+    t1 = list(csv.DictReader(open(out / "table1.csv")))
+    assert [r["method"] for r in t1] == ["traditional", "proposed", "ours"]
+    assert float(t1[2]["length_ratio_max"]) <= 1.01
+    for bad in ("proposed,best", "ours,ours", ","):
+        p = run("experiment", "--scenarios", str(d), "--out", str(out), "--methods", bad)
+        assert p.returncode == 2 and "--methods" in p.stderr, bad
 
 
 def test_experiment_on_a_local_dask_cluster(tmp_path):

@@ -37,10 +37,11 @@ def test_warm_replan_after_an_obstacle_moves_onto_the_path(cls, paper_example):
     assert moved.feasible and tuple(moved.path[0]) == tuple(again.path[1])
 
 
-def test_planners_agree_call_for_call(paper_example):
+@pytest.mark.parametrize("method", ["proposed", "ours"])
+def test_planners_agree_call_for_call(paper_example, method):
     runs = []
     for cls in (gapath_rs.Planner, ReferencePlanner):
-        pl = cls(paper_example, seed=7, **SMALL)
+        pl = cls(paper_example, method=method, seed=7, **SMALL)
         a = pl.plan()
         b = pl.replan(obstacles=list(paper_example.obstacles) + [blocker_on(a.path)])
         c = pl.replan(start=(60.0, 400.0))

@@ -3,13 +3,14 @@
 
 import math
 
+import numpy as np
 import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
 from shapely.geometry import LineString, Point
 
 import gapath_rs
-from conftest import coord, scenarios, shapely_obstacles
+from conftest import coord, scenario_files, scenarios, shapely_obstacles
 
 seg = st.tuples(st.floats(-5, 135), st.floats(-5, 135), st.floats(-5, 135), st.floats(-5, 135))
 
@@ -98,6 +99,53 @@ def test_detours_agree_and_avoid_the_blocking_obstacle(sc):
         assert len(path) > 2
         assert all(ref.point_free(p) for p in d)
         assert all(not ref.obstacle_blocks(k, p, q) for p, q in zip(path, path[1:]))
+
+
+@given(scenarios())
+def test_roadmap_paths_agree_and_are_free(sc):
+    from gapath_rs.reference.visibility import roadmap_path
+
+    core, ref = sc.core_environment(), sc.reference_environment()
+    a, b = sc.start, sc.goal
+    assume(ref.point_free(a) and ref.point_free(b))
+    got = core.roadmap_path(a, b)
+    assert got == roadmap_path(ref, a, b)
+    if got is not None:
+        assert ref.count_infeasible([a] + got + [b]) == 0
+
+
+@pytest.mark.parametrize("family", ["paper", "cluttered", "polygons", "maze", "dense"])
+def test_roadmap_is_the_exact_shortest_path(family):
+    # Rects and polygons: the reduced visibility graph holds the Euclidean shortest path, so the
+    # roadmap must match the independent solver's length up to the corners' 1e-6 push-out.
+    for f in scenario_files(family):
+        sc = gapath_rs.load_scenario(f)
+        inner = sc.core_environment().roadmap_path(sc.start, sc.goal)
+        path = [sc.start] + inner + [sc.goal]
+        length = float(np.sum(np.hypot(*np.diff(np.array(path), axis=0).T)))
+        assert sc.shortest_length * (1 - 1e-9) <= length <= sc.shortest_length * (1 + 1e-4), f
+
+
+def test_roadmap_reports_an_enclosed_goal():
+    ring = [gapath_rs.Rect((40, 40), (60, 45)), gapath_rs.Rect((40, 55), (60, 60)),
+            gapath_rs.Rect((40, 40), (45, 60)), gapath_rs.Rect((55, 40), (60, 60))]
+    sc = gapath_rs.Scenario(bounds=(0, 0, 100, 100), start=(5, 5), goal=(50, 50), obstacles=ring)
+    assert sc.core_environment().roadmap_path(sc.start, sc.goal) is None
+    assert sc.core_environment().roadmap_path(sc.start, (95, 5)) == []  # in plain sight
+
+
+def test_corner_tangent_rule():
+    from gapath_rs.reference.geometry import Rect
+
+    c = Rect((0, 0), (2, 1)).expanded_corners(0.0)[0]  # lower-left corner, edges along +x and +y
+    assert c.tangent((1, -1), 0.0) and c.tangent((-1, 1), 0.0)  # the line only touches the corner
+    assert not c.tangent((1, 1), 0.0) and not c.tangent((-1, -1), 0.0)  # it cuts through the rectangle
+    assert c.tangent((1, 0), 0.0) and c.tangent((0, 1), 0.0)  # along an edge
+    assert c.tangent((1, 1e-12), 0.0)  # along an edge up to rounding
+    # A segment ending 1e-4 off the edge's line, 10 away: cut by 1e-5 rad, within a slack of 2e-4.
+    assert not c.tangent((10, 1e-4), 0.0) and c.tangent((10, 1e-4), 2e-4)
+    assert not c.tangent((10, 1e-2), 2e-4)
+    assert c.tangent((0.0, 0.0), 0.0)  # coincident ends: no line
 
 
 def test_touching_boundary_is_allowed():

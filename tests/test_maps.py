@@ -93,6 +93,18 @@ def test_arena_queries_feasible_on_the_grid_and_near_optimal():
     assert np.median(ratios) <= 1.02
 
 
+def test_arena_roadmap_is_exact_and_ours_within_one_percent():
+    # Starts and goals sit on cell corners, on obstacle boundaries: the tangent rule's slack matters.
+    scs = maps.load_movingai(MOVINGAI / "arena.map", MOVINGAI / "arena.map.scen")
+    queries = json.loads((MOVINGAI / "arena.anyangle.json").read_text())["queries"]
+    for sc, q, r in zip(scs, queries, gapath_rs.plan_many(scs, method="ours", seeds=0)):
+        inner = sc.core_environment().roadmap_path(sc.start, sc.goal)
+        path = np.array([sc.start] + inner + [sc.goal])
+        length = float(np.sum(np.hypot(*np.diff(path, axis=0).T)))
+        assert length == pytest.approx(q["length"], rel=1e-4, abs=1e-4), sc.name
+        assert r.feasible and r.length <= 1.01 * q["length"] + 1e-9, sc.name
+
+
 def test_ros_depot_loads_with_few_rectangles_and_plans_with_clearance():
     grid = maps.load_ros_map(ROS / "depot.yaml")
     h, w = grid.occupied.shape

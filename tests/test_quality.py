@@ -1,5 +1,6 @@
 """On every paper and cluttered scenario the proposed GA, default config, finds a feasible path (judged
-by shapely, independently of the planner) within 5% of the exact shortest length, median within 2%."""
+by shapely, independently of the planner) within 5% of the exact shortest length, median within 2%;
+method ours does so within 1% on every shared family, the maze and dense ones included."""
 
 import numpy as np
 import pytest
@@ -31,6 +32,33 @@ def test_proposed_is_feasible_and_near_optimal(family):
         assert ratio <= 1.05, (f, ratio)
         ratios.append(ratio)
     assert np.median(ratios) <= 1.02
+
+
+@pytest.mark.parametrize("family", ["paper", "cluttered", "polygons", "maze", "dense"])
+def test_ours_is_feasible_and_within_one_percent(family):
+    for f in scenario_files(family):
+        sc = gapath_rs.load_scenario(f)
+        r = gapath_rs.plan(sc, method="ours", seed=0)
+        assert r.feasible and feasible_by_shapely(sc, r.path), f
+        ratio = r.length / sc.shortest_length
+        assert 1 - 1e-6 <= ratio <= 1.01, (f, ratio)
+        assert r.status in ("converged", "stalled"), (f, r.status)
+
+
+def test_ours_finds_the_homotopy_class_proposed_misses():
+    # maze_n6_s9: the proposed GA's taut population all passes one wrong gap (about 6% long).
+    sc = gapath_rs.load_scenario(next(f for f in scenario_files("maze") if f.stem == "maze_n6_s9"))
+    assert gapath_rs.plan(sc, method="proposed", seed=0).length / sc.shortest_length > 1.03
+    assert gapath_rs.plan(sc, method="ours", seed=0).length / sc.shortest_length < 1.001
+
+
+def test_ours_stops_when_the_best_stalls():
+    sc = gapath_rs.load_scenario(next(f for f in scenario_files("dense") if f.stem == "dense_n300_s8"))
+    r = gapath_rs.plan(sc, method="ours", seed=0)
+    assert r.status == "stalled" and r.generations >= 10
+    h = r.best_history
+    assert h[-11] - h[-1] <= 1e-3 * abs(h[-1])  # no real progress over the last 10 generations
+    assert gapath_rs.plan(sc, method="proposed", seed=0).generations > r.generations
 
 
 def test_shapely_judge_rejects_a_colliding_path():

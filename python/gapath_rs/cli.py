@@ -172,6 +172,10 @@ def cmd_experiment(args: argparse.Namespace) -> int:
         scenarios = builtin_scenarios(per_count=args.per_count, seed=args.scenario_seed)
     if args.seeds < 1:
         raise UsageError(f"--seeds: must be at least 1, got {args.seeds}")
+    methods = [m.strip() for m in args.methods.split(",") if m.strip()]
+    bad = [m for m in methods if m not in METHODS]
+    if bad or not methods or len(set(methods)) != len(methods):
+        raise UsageError(f"--methods: expected distinct names among {', '.join(METHODS)}, got {args.methods!r}")
     cfg = Config.resolve(load_config(args.config))
     out = Path(args.out)
     if args.scheduler:
@@ -184,8 +188,9 @@ def cmd_experiment(args: argparse.Namespace) -> int:
             if len(names) != len(scenarios):
                 raise UsageError("--scheduler: scenarios need distinct names")
             out.mkdir(parents=True, exist_ok=True)
-            batches = -(-len(scenarios) * args.seeds // args.batch_size) * 2
-            records = run_sweep(scenarios, args.seeds, cfg, client, batch_size=args.batch_size, out=out / "records.jsonl",
+            batches = -(-len(scenarios) * args.seeds // args.batch_size) * len(methods)
+            records = run_sweep(scenarios, args.seeds, cfg, client, methods=methods, batch_size=args.batch_size,
+                                out=out / "records.jsonl",
                                 progress=None if args.quiet else _progress(batches))
         finally:
             client.close()
@@ -195,13 +200,14 @@ def cmd_experiment(args: argparse.Namespace) -> int:
             firsts.setdefault(len(sc.obstacles), sc)
         by = {(r["scenario"], r["method"], r["seed"]): r for r in records}
         for sc in firsts.values():
-            for m in ("traditional", "proposed"):
+            for m in methods:
                 if (sc.name, m, 0) in by:
                     by[(sc.name, m, 0)]["_result"] = run_one(sc, m, 0, cfg)["_result"]
     else:
         jobs = args.jobs or os.cpu_count() or 1
-        total = len(scenarios) * args.seeds * 2
-        records = run_experiment(scenarios, args.seeds, config=cfg, jobs=jobs, progress=None if args.quiet else _progress(total))
+        total = len(scenarios) * args.seeds * len(methods)
+        records = run_experiment(scenarios, args.seeds, methods=methods, config=cfg, jobs=jobs,
+                                 progress=None if args.quiet else _progress(total))
     summary = write_outputs(records, scenarios, out, figures=not args.no_figures)
     print((out / "table1.md").read_text())
     print((out / "table2.md").read_text())
@@ -274,9 +280,11 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--json", metavar="OUT.json", help="write the trajectory and the replans")
     m.set_defaults(func=cmd_simulate)
 
-    e = sub.add_parser("experiment", help="the paper's Tables I-II and Fig. 5-7, both methods")
+    e = sub.add_parser("experiment", help="the paper's Tables I-II and Fig. 5-7, both methods (and ours on request)")
     e.add_argument("--scenarios", metavar="DIR", help="scenario files (default: a built-in set like the paper's)")
     e.add_argument("--seeds", type=int, default=5, help="seeds per scenario and method (default 5)")
+    e.add_argument("--methods", default="traditional,proposed",
+                   help="comma-separated methods to run (default traditional,proposed: the paper's two; add ours)")
     e.add_argument("--out", default="experiment-out", help="output directory (default experiment-out)")
     e.add_argument("--jobs", type=int, default=0, help="runs in parallel (default: the number of cores)")
     e.add_argument("--config", help="TOML or JSON file of options")

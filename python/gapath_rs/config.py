@@ -7,7 +7,7 @@ import numbers
 from dataclasses import asdict, dataclass, fields, replace
 from typing import Any, Dict, Mapping, Optional, Tuple, Union
 
-METHODS = ("proposed", "traditional")
+METHODS = ("proposed", "traditional", "ours")
 
 
 @dataclass(frozen=True)

@@ -242,8 +242,8 @@ def write_outputs(records: Sequence[Dict[str, Any]], scenarios: Sequence[Scenari
 
 
 def write_figures(records: Sequence[Dict[str, Any]], scenarios: Sequence[Scenario], out: Path) -> List[str]:
-    """Per obstacle count, like Fig. 5-7: (a) traditional, (b) proposed, (c) their fitness curves,
-    for the first scenario of that count and seed 0."""
+    """Per obstacle count, like Fig. 5-7: (a) traditional, (b) proposed, (c) their fitness curves (and
+    ours, dotted, when it ran), for the first scenario of that count and seed 0."""
     from .plot import _pyplot, plot_fitness, plot_result, save_figure
 
     plt = _pyplot()
@@ -260,7 +260,7 @@ def write_figures(records: Sequence[Dict[str, Any]], scenarios: Sequence[Scenari
                 plot_result(by_name[first], runs[m], ax=ax, title=f"({'ab'[m == 'proposed']}) {m}: length {runs[m].length:.1f}")
             else:
                 ax.set_visible(False)
-        for m, ls in (("traditional", "--"), ("proposed", "-")):
+        for m, ls in (("traditional", "--"), ("proposed", "-"), ("ours", ":")):
             if m in runs:
                 plot_fitness(runs[m], ax=axes[2])
                 for line in axes[2].lines[-2:]:

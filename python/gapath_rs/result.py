@@ -26,7 +26,8 @@ class PlanResult:
     best_length_history: the best path's length per generation; time_history: seconds since the start
     at which each generation had been evaluated (machine-dependent).
     elapsed_s: wall-clock seconds. status: why the run stopped, one of 'converged' (best met the
-    mean), 'max_generations', 'time_limit', or 'no_feasible_path' (it ended without a feasible path).
+    mean), 'stalled' (method 'ours': the best stopped improving), 'max_generations', 'time_limit', or
+    'no_feasible_path' (it ended without a feasible path).
     """
 
     path: np.ndarray

@@ -7,11 +7,55 @@ with circles are rejected rather than answered approximately.
 
 from __future__ import annotations
 
-from typing import List, Optional, Tuple
+import math
+from typing import Callable, List, Optional, Tuple
 
 from .reference.geometry import Point, dist
-from .reference.visibility import dijkstra
 from .scenario import Circle, Polygon, Rect, Scenario
+
+
+def dijkstra(
+    n: int,
+    src: int,
+    dst: int,
+    weight: Callable[[int, int], Optional[float]],
+    heuristic: Callable[[int], float] = lambda u: 0.0,
+) -> Optional[List[int]]:
+    """Shortest node sequence src..dst on a dense graph (every pair a candidate edge, no tangent
+    rule: independent of the planner's roadmap), guided by ``heuristic``; None if unreachable."""
+    h = [heuristic(u) for u in range(n)]
+    d = [math.inf] * n
+    prev = [-1] * n
+    done = [False] * n
+    d[src] = 0.0
+    while True:
+        u = -1
+        fu = math.inf
+        for v in range(n):
+            if not done[v] and d[v] < math.inf:
+                fv = d[v] + h[v]
+                if fv < fu:
+                    u = v
+                    fu = fv
+        if u == -1:
+            return None
+        if u == dst:
+            break
+        done[u] = True
+        for v in range(n):
+            if done[v]:
+                continue
+            w = weight(u, v)
+            if w is not None:
+                nd = d[u] + w
+                if nd < d[v]:
+                    d[v] = nd
+                    prev[v] = u
+    seq = [dst]
+    while seq[-1] != src:
+        seq.append(prev[seq[-1]])
+    seq.reverse()
+    return seq
 
 
 def shortest_path(scenario: Scenario) -> Optional[Tuple[float, List[Point]]]:

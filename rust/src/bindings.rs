@@ -11,6 +11,11 @@ use crate::geometry::{Shape, P2};
 use crate::rng::Stream;
 use crate::{fitness, ga, metrics, operators, visibility};
 
+/// What `run_operator` returns: the path, its cost and the operator's count.
+type OperatorOutput = (Vec<(f64, f64)>, f64, usize);
+/// One `plan_many` task: environment, start, goal, seed.
+type PlanTask = (Py<PyEnvironment>, (f64, f64), (f64, f64), u64);
+
 fn err(msg: String) -> PyErr {
     PyValueError::new_err(msg)
 }
@@ -108,6 +113,16 @@ impl PyEnvironment {
         Ok(visibility::detour(&self.env, pt(a), pt(b), k).map(|d| tuples(&d)))
     }
 
+    fn roadmap_path(
+        &self,
+        py: Python<'_>,
+        a: (f64, f64),
+        b: (f64, f64),
+    ) -> Option<Vec<(f64, f64)>> {
+        py.detach(|| visibility::roadmap_path(&self.env, pt(a), pt(b)))
+            .map(|d| tuples(&d))
+    }
+
     fn count_infeasible(&self, path: Vec<(f64, f64)>) -> usize {
         self.env.count_infeasible(&pts(&path))
     }
@@ -186,7 +201,7 @@ fn run_operator(
     start: (f64, f64),
     goal: (f64, f64),
     n: usize,
-) -> PyResult<(Vec<(f64, f64)>, f64, usize)> {
+) -> PyResult<OperatorOutput> {
     let e = &env.env;
     let mut s = Stream::new(key.0, key.1, key.2, key.3);
     let mut p = pts(&path);
@@ -271,7 +286,7 @@ impl ConfigTuple {
 #[pyfunction]
 fn plan_many<'py>(
     py: Python<'py>,
-    tasks: Vec<(Py<PyEnvironment>, (f64, f64), (f64, f64), u64)>,
+    tasks: Vec<PlanTask>,
     method: &str,
     config: ConfigTuple,
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
@@ -300,6 +315,7 @@ fn plan_many<'py>(
 /// released while the GA runs.
 #[pyfunction]
 #[pyo3(signature = (env, start, goal, method, seed, config, population=None))]
+#[allow(clippy::too_many_arguments)] // mirrors the Python signature, argument for argument
 fn plan<'py>(
     py: Python<'py>,
     env: &PyEnvironment,

@@ -8,6 +8,9 @@ pub enum Method {
     /// Adds the visibility-based initial population, gene repair, shortest-path point mutation, the
     /// position update of Eq. 7–8 and obstacle-avoidance repair (paper §III).
     Proposed,
+    /// Ours: the proposed GA with the global roadmap's shortest path (`visibility::roadmap_path`)
+    /// seeded into the initial population, so no homotopy class is missed.
+    Ours,
 }
 
 impl Method {
@@ -15,8 +18,9 @@ impl Method {
         match name {
             "traditional" => Ok(Method::Traditional),
             "proposed" => Ok(Method::Proposed),
+            "ours" => Ok(Method::Ours),
             other => Err(format!(
-                "method: unknown method {other:?}; expected 'proposed' or 'traditional'"
+                "method: unknown method {other:?}; expected 'proposed', 'traditional' or 'ours'"
             )),
         }
     }
@@ -25,6 +29,7 @@ impl Method {
         match self {
             Method::Traditional => "traditional",
             Method::Proposed => "proposed",
+            Method::Ours => "ours",
         }
     }
 }
@@ -89,7 +94,7 @@ impl Config {
             ));
         }
         if let Some(t) = self.time_limit_s {
-            if !(t > 0.0) || t.is_nan() {
+            if t.is_nan() || t <= 0.0 {
                 return Err(format!("time_limit_s: must be positive, got {t}"));
             }
         }

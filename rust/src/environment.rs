@@ -12,7 +12,7 @@ use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy};
 use parry2d_f64::query;
 use parry2d_f64::shape::{Ball, ConvexPolygon, Cuboid, Segment, SharedShape};
 
-use crate::geometry::{dist_segment_polygon, Shape, P2, TOL_REL};
+use crate::geometry::{dist_segment_polygon, Corner, Shape, P2, TOL_REL};
 
 /// Detour vertices sit this far (relative to the workspace diagonal) outside the clearance boundary.
 pub const MARGIN_REL: f64 = 1e-6;
@@ -46,6 +46,10 @@ pub struct Environment {
     grid: Option<Grid>,
     /// Per obstacle, its expanded vertices that are themselves free: the visibility-graph nodes.
     detour_vertices: Vec<Vec<P2>>,
+    /// Every obstacle's free expanded corners, obstacle by obstacle: the global roadmap's nodes.
+    corners: Vec<Corner>,
+    /// Obstacle k's corners are `corners[corner_start[k]..corner_start[k + 1]]`.
+    corner_start: Vec<usize>,
     /// Per obstacle, its blob in breadth-first order (itself first).
     blobs: Vec<Vec<usize>>,
     parry_shapes: Vec<Option<(Pose2, SharedShape)>>,
@@ -336,21 +340,33 @@ impl Environment {
                 .then(|| Grid::new(&fat_boxes_for_grid, bounds)),
             bvh,
             detour_vertices: Vec::new(),
+            corners: Vec::new(),
+            corner_start: Vec::new(),
             blobs: Vec::new(),
             parry_shapes,
         };
         let e = radius + MARGIN_REL * diag;
-        let detour: Vec<Vec<P2>> = env
+        let free_corners: Vec<Vec<Corner>> = env
             .obstacles
             .iter()
             .map(|s| {
-                s.expanded_vertices(e)
+                s.expanded_corners(e)
                     .into_iter()
-                    .filter(|v| env.point_free(*v))
+                    .filter(|c| env.point_free(c.p))
                     .collect()
             })
             .collect();
-        env.detour_vertices = detour;
+        env.detour_vertices = free_corners
+            .iter()
+            .map(|cs| cs.iter().map(|c| c.p).collect())
+            .collect();
+        env.corner_start = std::iter::once(0)
+            .chain(free_corners.iter().scan(0, |n, cs| {
+                *n += cs.len();
+                Some(*n)
+            }))
+            .collect();
+        env.corners = free_corners.into_iter().flatten().collect();
         env.blobs = env.make_blobs();
         Ok(env)
     }
@@ -470,6 +486,13 @@ impl Environment {
         segment_hits_box(a, b, lo, hi) && self.obstacle_blocks(k, a, b)
     }
 
+    /// True when an obstacle k with `member[k]` blocks a→b (the broad phase picks the candidates, so
+    /// this costs about what `segment_free` does, however many members there are).
+    #[inline]
+    pub fn member_blocks(&self, a: P2, b: P2, member: &[bool]) -> bool {
+        self.any_candidate(a, b, |k| member[k] && self.obstacle_blocks(k, a, b))
+    }
+
     /// Calls `f` with each obstacle whose inflated box meets segment a→b; stops when `f` returns true.
     #[inline]
     fn any_candidate(&self, a: P2, b: P2, mut f: impl FnMut(usize) -> bool) -> bool {
@@ -554,6 +577,25 @@ impl Environment {
     #[inline]
     pub fn detour_vertices(&self, k: usize) -> &[P2] {
         &self.detour_vertices[k]
+    }
+
+    /// How far (workspace units) a segment's end may sit off a corner edge's line and still count as
+    /// along it in the tangent rule: twice the corners' push-out margin.
+    #[inline]
+    pub fn corner_slack(&self) -> f64 {
+        2.0 * MARGIN_REL * self.diag
+    }
+
+    /// Every obstacle's free expanded corners, obstacle by obstacle (global roadmap nodes).
+    #[inline]
+    pub fn corners(&self) -> &[Corner] {
+        &self.corners
+    }
+
+    /// Obstacle k's free expanded corners (its detour vertices, with their edge directions).
+    #[inline]
+    pub fn obstacle_corners(&self, k: usize) -> &[Corner] {
+        &self.corners[self.corner_start[k]..self.corner_start[k + 1]]
     }
 
     /// Number of segments of `path` the robot cannot traverse (the feasibility term of Eq. 1).

@@ -11,9 +11,14 @@ use crate::geometry::P2;
 use crate::metrics::{length, smoothness};
 use crate::operators::*;
 use crate::rng::{streams, Stream};
+use crate::visibility::roadmap_path;
 
 /// Best individuals copied unchanged into the next generation.
 pub const ELITE: usize = 2;
+/// Method ours also stops once the best cost has improved by no more than `stop_tolerance` (relative)
+/// over this many generations: the seeded best rarely moves, and waiting for the mean to meet it
+/// costs whole generations of repairs.
+pub const STALL_GENERATIONS: usize = 10;
 /// Below this many pairs, breeding runs on the calling thread (rayon's overhead would dominate).
 const PAR_MIN_PAIRS: usize = 4;
 
@@ -22,6 +27,8 @@ const PAR_MIN_PAIRS: usize = 4;
 pub enum Status {
     /// The best fitness, of a feasible path, met the population's mean (within `stop_tolerance`).
     Converged,
+    /// Method ours: the best fitness, of a feasible path, stopped improving (`STALL_GENERATIONS`).
+    Stalled,
     MaxGenerations,
     TimeLimit,
     /// The run ended (for any of the reasons above) without a feasible path.
@@ -32,6 +39,7 @@ impl Status {
     pub fn name(self) -> &'static str {
         match self {
             Status::Converged => "converged",
+            Status::Stalled => "stalled",
             Status::MaxGenerations => "max_generations",
             Status::TimeLimit => "time_limit",
             Status::NoFeasiblePath => "no_feasible_path",
@@ -98,16 +106,34 @@ pub fn initial_population(
     cfg: &Config,
     seed: u64,
 ) -> Vec<Individual> {
+    let seeded = roadmap_seed(env, start, goal, method);
     let make = |i: usize| {
         let mut s = Stream::new(seed, 0, i as u64, streams::INIT);
-        let path = match method {
-            Method::Traditional => random_chromosome(env, start, goal, cfg.n_waypoints, &mut s),
-            Method::Proposed => visibility_chromosome(env, start, goal, cfg.n_waypoints, &mut s),
+        let path = match (method, &seeded) {
+            (Method::Ours, Some(path)) if i == 0 => path.clone(),
+            (Method::Traditional, _) => {
+                random_chromosome(env, start, goal, cfg.n_waypoints, &mut s)
+            }
+            _ => visibility_chromosome(env, start, goal, cfg.n_waypoints, &mut s),
         };
         let c = cost(env, &cfg.weights, &path);
         Individual { path, cost: c }
     };
     build(cfg.population_size, make)
+}
+
+/// For method ours, the chromosome [S, roadmap corners…, T] of the global shortest path
+/// (`None` for the paper's methods, or when T cannot be reached).
+pub fn roadmap_seed(env: &Environment, start: P2, goal: P2, method: Method) -> Option<Vec<P2>> {
+    if method != Method::Ours {
+        return None;
+    }
+    let corners = roadmap_path(env, start, goal)?;
+    let mut path = Vec::with_capacity(corners.len() + 2);
+    path.push(start);
+    path.extend(corners);
+    path.push(goal);
+    Some(path)
 }
 
 /// Whether `items` work items are worth sending to rayon: enough of them, and more than one thread
@@ -129,6 +155,7 @@ fn build(n: usize, make: impl Fn(usize) -> Individual + Sync + Send) -> Vec<Indi
 /// A warm-start population (replanning): individual i continues `previous[i % len]` with its ends
 /// moved to the new start and goal; then, for the proposed method, its genes are repaired, its blocked
 /// segments detoured and the path made taut, exactly as a new chromosome would be (stream INIT).
+/// Method ours puts the new roadmap path in place of individual 0.
 pub fn warm_population(
     env: &Environment,
     start: P2,
@@ -138,8 +165,16 @@ pub fn warm_population(
     seed: u64,
     previous: &[Vec<P2>],
 ) -> Vec<Individual> {
+    let seeded = roadmap_seed(env, start, goal, method);
     let make = |i: usize| {
         let mut s = Stream::new(seed, 0, i as u64, streams::INIT);
+        if let (0, Some(path)) = (i, &seeded) {
+            let c = cost(env, &cfg.weights, path);
+            return Individual {
+                path: path.clone(),
+                cost: c,
+            };
+        }
         let old = &previous[i % previous.len()];
         let mut path = Vec::with_capacity(old.len().max(2));
         path.push(start);
@@ -147,7 +182,7 @@ pub fn warm_population(
             path.extend_from_slice(&old[1..old.len() - 1]);
         }
         path.push(goal);
-        if method == Method::Proposed {
+        if method != Method::Traditional {
             repair_genes(env, &mut path, &mut s);
             obstacle_avoidance(env, &mut path);
             tighten(env, &mut path);
@@ -160,6 +195,7 @@ pub fn warm_population(
 
 /// Breeds pair k of generation `gen`: selection, crossover, then the method's operators on each child.
 /// Returns the children (one when `one_child`) and the mutations applied.
+#[allow(clippy::too_many_arguments)] // one stream key (seed, gen, k) plus the run's context
 pub fn breed_pair(
     env: &Environment,
     pop: &[Individual],
@@ -188,7 +224,7 @@ pub fn breed_pair(
                 mutations += uniform_mutation(env, &mut path, cfg.mutation_rate, &mut s);
                 cost(env, &cfg.weights, &path)
             }
-            Method::Proposed => {
+            Method::Proposed | Method::Ours => {
                 repair_genes(env, &mut path, &mut s);
                 obstacle_avoidance(env, &mut path);
                 let mut f = Feasibility::of(env, &path);
@@ -268,6 +304,13 @@ pub fn run_from(
             && env.count_infeasible(&pop[order[0]].path) == 0
         {
             break (order, Status::Converged);
+        }
+        if method == Method::Ours
+            && gen >= STALL_GENERATIONS
+            && best_history[gen - STALL_GENERATIONS] - best <= cfg.stop_tolerance * best.abs()
+            && env.count_infeasible(&pop[order[0]].path) == 0
+        {
+            break (order, Status::Stalled);
         }
         if gen >= cfg.max_generations {
             break (order, Status::MaxGenerations);
@@ -356,7 +399,7 @@ mod tests {
             1,
         );
         assert_eq!(r.infeasible_segments, 0);
-        assert_eq!(r.status == Status::NoFeasiblePath, false);
+        assert_ne!(r.status, Status::NoFeasiblePath);
         // The straight line is blocked by the first square; the detour is a few percent longer.
         let straight = (2.0f64).sqrt() * 400.0;
         assert!(

@@ -232,6 +232,7 @@ pub enum Shape {
 }
 
 /// Hard-coded unit directions every 22.5°, so Rust and Python place circle vertices identically.
+#[allow(clippy::approx_constant)] // the digits are the shared table's, not std's constants
 const DIR16: [(f64, f64); 16] = [
     (1.0, 0.0),
     (0.9238795325112867, 0.3826834323650898),
@@ -422,18 +423,51 @@ impl Shape {
     /// Detour vertices for the visibility graph: the shape's convex corners pushed out by `e`, so that
     /// each lies at distance `e` from the adjacent edge lines (circles: a circumscribed 16-gon).
     pub fn expanded_vertices(&self, e: f64) -> Vec<P2> {
+        self.expanded_corners(e).into_iter().map(|c| c.p).collect()
+    }
+
+    /// The expanded vertices with, for each, the directions of the shape's two edges at that corner
+    /// (what the roadmap's tangency test needs).
+    pub fn expanded_corners(&self, e: f64) -> Vec<Corner> {
         match self {
-            Shape::Rect { min, max } => vec![
-                P2::new(min.x - e, min.y - e),
-                P2::new(max.x + e, min.y - e),
-                P2::new(max.x + e, max.y + e),
-                P2::new(min.x - e, max.y + e),
-            ],
+            Shape::Rect { min, max } => {
+                let (w, h) = (max.x - min.x, max.y - min.y);
+                vec![
+                    Corner::new(
+                        P2::new(min.x - e, min.y - e),
+                        P2::new(0.0, h),
+                        P2::new(w, 0.0),
+                    ),
+                    Corner::new(
+                        P2::new(max.x + e, min.y - e),
+                        P2::new(-w, 0.0),
+                        P2::new(0.0, h),
+                    ),
+                    Corner::new(
+                        P2::new(max.x + e, max.y + e),
+                        P2::new(0.0, -h),
+                        P2::new(-w, 0.0),
+                    ),
+                    Corner::new(
+                        P2::new(min.x - e, max.y + e),
+                        P2::new(w, 0.0),
+                        P2::new(0.0, -h),
+                    ),
+                ]
+            }
             Shape::Circle { center, radius } => {
                 let rr = (radius + e) * SEC16;
-                DIR16
-                    .iter()
-                    .map(|&(c, s)| P2::new(center.x + rr * c, center.y + rr * s))
+                (0..16)
+                    .map(|i| {
+                        let (c, s) = DIR16[i];
+                        let (cp, sp) = DIR16[(i + 15) % 16];
+                        let (cn, sn) = DIR16[(i + 1) % 16];
+                        Corner::new(
+                            P2::new(center.x + rr * c, center.y + rr * s),
+                            P2::new(cp - c, sp - s),
+                            P2::new(cn - c, sn - s),
+                        )
+                    })
                     .collect()
             }
             Shape::Convex { pts, .. } | Shape::Simple { pts } => {
@@ -451,11 +485,60 @@ impl Shape {
                     let n1 = P2::new((v.y - p.y) / l1, -(v.x - p.x) / l1);
                     let n2 = P2::new((q.y - v.y) / l2, -(q.x - v.x) / l2);
                     let k = e / (1.0 + n1.x * n2.x + n1.y * n2.y).max(0.1);
-                    out.push(P2::new(v.x + k * (n1.x + n2.x), v.y + k * (n1.y + n2.y)));
+                    out.push(Corner::new(
+                        P2::new(v.x + k * (n1.x + n2.x), v.y + k * (n1.y + n2.y)),
+                        P2::new(p.x - v.x, p.y - v.y),
+                        P2::new(q.x - v.x, q.y - v.y),
+                    ));
                 }
                 out
             }
         }
+    }
+}
+
+/// Angle (radians) below which a line counts as running along a corner's edge, besides the slack
+/// (see `Corner::tangent`).
+pub const TANGENT_EPS: f64 = 1e-9;
+
+/// A convex corner of an obstacle, pushed out: a roadmap node. `d1`, `d2` point from the corner
+/// along the shape's two edges there; the shape lies inside the wedge they span.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Corner {
+    pub p: P2,
+    pub d1: P2,
+    pub d2: P2,
+}
+
+impl Corner {
+    pub const fn new(p: P2, d1: P2, d2: P2) -> Self {
+        Corner { p, d1, d2 }
+    }
+
+    /// True when the line through the corner in direction `w` does not cut the shape's wedge there
+    /// (both edges on one side, or on the line): only such lines carry a shortest path through the
+    /// corner (the bitangent rule of the reduced visibility graph). An edge within
+    /// `TANGENT_EPS + slack / |w|` radians of the line counts as on it: the other end of the segment
+    /// may sit up to `slack` off the edge's line (a start on an obstacle's boundary, while corners are
+    /// pushed out by the margin), and two pushed-out corners of one edge line up only to rounding.
+    #[inline]
+    pub fn tangent(&self, w: P2, slack: f64) -> bool {
+        let w2 = w.x * w.x + w.y * w.y;
+        if w2 == 0.0 {
+            return true; // coincident points: no line to cut with
+        }
+        let th = TANGENT_EPS + slack / w2.sqrt();
+        let side = |d: P2| {
+            let s = w.x * d.y - w.y * d.x;
+            if s * s <= th * th * w2 * (d.x * d.x + d.y * d.y) {
+                0
+            } else if s > 0.0 {
+                1
+            } else {
+                -1
+            }
+        };
+        side(self.d1) * side(self.d2) >= 0
     }
 }
 

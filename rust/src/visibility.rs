@@ -1,7 +1,10 @@
 //! Visible space, the local visibility graph and Dijkstra (Algorithm 1 steps 3–4, §III.B).
 
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
 use crate::environment::Environment;
-use crate::geometry::{dist, P2};
+use crate::geometry::{dist, Corner, P2};
 use crate::rng::Stream;
 
 /// Random draws tried when looking for a visible point.
@@ -9,58 +12,93 @@ pub const VISIBLE_TRIES: usize = 32;
 /// Visible points gathered before the one nearest the target is taken.
 pub const VISIBLE_CANDIDATES: usize = 1;
 
-/// Dijkstra on a dense graph of `n` nodes from `src` to `dst`, guided by `heuristic` (a lower bound
-/// of the distance to `dst`, e.g. the straight line; with 0 it is plain Dijkstra, otherwise A*, which
-/// settles fewer nodes and finds a path as short). `weight(u, v)` is the edge length or `None` when
-/// there is no edge; it is called once per edge leaving a settled node. Ties go to the lowest node
-/// index. Returns the node sequence.
-pub fn dijkstra(
-    n: usize,
-    src: usize,
-    dst: usize,
-    mut weight: impl FnMut(usize, usize) -> Option<f64>,
-    heuristic: impl Fn(usize) -> f64,
-) -> Option<Vec<usize>> {
-    let h: Vec<f64> = (0..n).map(&heuristic).collect();
+/// An entry of the search's open list, popped smallest estimate first, ties to the lowest node.
+#[derive(PartialEq)]
+struct Open(f64, usize);
+
+impl Eq for Open {}
+
+impl Ord for Open {
+    fn cmp(&self, other: &Self) -> Ordering {
+        // Reversed: BinaryHeap is a max-heap.
+        other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
+    }
+}
+
+impl PartialOrd for Open {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+/// Dijkstra on the visibility graph of a, b and `corners` (nodes 0, 1, 2…), guided by the
+/// straight-line distance to b (A*: the same shortest length, fewer nodes settled). Two nodes are
+/// joined when `free` says the segment is; with `tangent_slack` (see `Corner::tangent`), only when
+/// the segment is also tangent to the obstacle at each corner end (the reduced visibility graph: it keeps every shortest path
+/// around the obstacles the corners belong to). Edges are tested lazily, only when they would
+/// shorten the known distance to their end; ties go to the lowest node. Returns the corners to pass
+/// between a and b (empty when a→b itself is free), or `None` when b cannot be reached.
+pub fn shortest_path(
+    a: P2,
+    b: P2,
+    corners: &[Corner],
+    tangent_slack: Option<f64>,
+    mut free: impl FnMut(P2, P2) -> bool,
+) -> Option<Vec<P2>> {
+    let n = corners.len() + 2;
+    let point = |i: usize| match i {
+        0 => a,
+        1 => b,
+        _ => corners[i - 2].p,
+    };
     let mut d = vec![f64::INFINITY; n];
     let mut prev = vec![usize::MAX; n];
     let mut done = vec![false; n];
-    d[src] = 0.0;
-    loop {
-        let mut u = usize::MAX;
-        let mut fu = f64::INFINITY;
-        for v in 0..n {
-            if !done[v] && d[v] < f64::INFINITY {
-                let fv = d[v] + h[v];
-                if fv < fu {
-                    u = v;
-                    fu = fv;
-                }
-            }
+    let mut open = BinaryHeap::new();
+    d[0] = 0.0;
+    open.push(Open(dist(a, b), 0));
+    while let Some(Open(_, u)) = open.pop() {
+        if done[u] {
+            continue;
         }
-        if u == usize::MAX {
-            return None;
-        }
-        if u == dst {
+        if u == 1 {
             break;
         }
         done[u] = true;
-        for v in 0..n {
+        let pu = point(u);
+        for v in 1..n {
             if done[v] {
                 continue;
             }
-            if let Some(w) = weight(u, v) {
-                let nd = d[u] + w;
-                if nd < d[v] {
-                    d[v] = nd;
-                    prev[v] = u;
+            let pv = point(v);
+            let nd = d[u] + dist(pu, pv);
+            if nd >= d[v] {
+                continue;
+            }
+            if let Some(slack) = tangent_slack {
+                let w = P2::new(pv.x - pu.x, pv.y - pu.y);
+                if (u >= 2 && !corners[u - 2].tangent(w, slack))
+                    || (v >= 2 && !corners[v - 2].tangent(w, slack))
+                {
+                    continue;
                 }
             }
+            if !free(pu, pv) {
+                continue;
+            }
+            d[v] = nd;
+            prev[v] = u;
+            open.push(Open(nd + dist(pv, b), v));
         }
     }
-    let mut seq = vec![dst];
-    while *seq.last().unwrap() != src {
-        seq.push(prev[*seq.last().unwrap()]);
+    if d[1] == f64::INFINITY {
+        return None;
+    }
+    let mut seq = Vec::new();
+    let mut i = prev[1];
+    while i != 0 {
+        seq.push(point(i));
+        i = prev[i];
     }
     seq.reverse();
     Some(seq)
@@ -72,14 +110,15 @@ pub const BLOB_LEVELS: [usize; 3] = [8, 32, 128];
 
 /// The shortest detour from a to b around obstacle k (§III.B): the visibility graph of a, b and the
 /// free expanded vertices of k's blob (k and the obstacles overlapping it), edges that enter the
-/// blob deleted, then Dijkstra (guided by the straight-line distance to b, i.e. A*). When that detour
-/// runs into obstacles outside the blob, the same graph is searched again with the edges that enter
-/// *any* obstacle deleted; the blob grows through `BLOB_LEVELS` until a detour free of every obstacle
+/// blob deleted, then Dijkstra ([`shortest_path`], tangent edges only). When that detour runs into
+/// obstacles outside the blob, the same nodes are searched again with the edges that enter *any*
+/// obstacle deleted; the blob grows through `BLOB_LEVELS` until a detour free of every obstacle
 /// is found. Returns the points to insert between a and b (the first blob-only detour when no free one
 /// exists, so the repair still makes progress), or `None`.
 pub fn detour(env: &Environment, a: P2, b: P2, k: usize) -> Option<Vec<P2>> {
     let blob = env.blob(k);
-    let mut nodes = vec![a, b];
+    let mut nodes: Vec<Corner> = Vec::new();
+    let mut member = vec![false; env.obstacles.len()];
     let mut used = 0;
     let mut fallback: Option<Vec<P2>> = None;
     for level in BLOB_LEVELS {
@@ -88,26 +127,13 @@ pub fn detour(env: &Environment, a: P2, b: P2, k: usize) -> Option<Vec<P2>> {
             break;
         }
         for &j in &group[used..] {
-            nodes.extend_from_slice(env.detour_vertices(j));
+            nodes.extend_from_slice(env.obstacle_corners(j));
+            member[j] = true;
         }
         used = group.len();
-        let search = |free: &dyn Fn(P2, P2) -> bool| {
-            dijkstra(
-                nodes.len(),
-                0,
-                1,
-                |u, v| free(nodes[u], nodes[v]).then(|| dist(nodes[u], nodes[v])),
-                |u| dist(nodes[u], b),
-            )
-            .map(|seq| {
-                seq[1..seq.len() - 1]
-                    .iter()
-                    .map(|&i| nodes[i])
-                    .collect::<Vec<P2>>()
-            })
-        };
-        let Some(local) = search(&|p, q| !group.iter().any(|&j| env.obstacle_blocks_fast(j, p, q)))
-        else {
+        let Some(local) = shortest_path(a, b, &nodes, Some(env.corner_slack()), |p, q| {
+            !env.member_blocks(p, q, &member)
+        }) else {
             continue;
         };
         let mut prev = a;
@@ -119,12 +145,23 @@ pub fn detour(env: &Environment, a: P2, b: P2, k: usize) -> Option<Vec<P2>> {
         if clear {
             return Some(local);
         }
-        if let Some(global) = search(&|p, q| env.segment_free(p, q)) {
+        // Around outside obstacles the path may bend at a blob corner the other way: no tangent rule.
+        if let Some(global) = shortest_path(a, b, &nodes, None, |p, q| env.segment_free(p, q)) {
             return Some(global);
         }
         fallback.get_or_insert(local);
     }
     fallback
+}
+
+/// The shortest path from a to b on the global roadmap (ours, not the paper's): the reduced
+/// visibility graph of a, b and every obstacle's free expanded corner (see [`shortest_path`]), which
+/// holds the Euclidean shortest path around polygons. Returns the corners between a and b, or `None`
+/// when b cannot be reached.
+pub fn roadmap_path(env: &Environment, a: P2, b: P2) -> Option<Vec<P2>> {
+    shortest_path(a, b, env.corners(), Some(env.corner_slack()), |p, q| {
+        env.segment_free(p, q)
+    })
 }
 
 /// A random point of the visible space of `from` (a point the robot can reach in a straight line):
@@ -156,24 +193,74 @@ pub fn visible_point(env: &Environment, from: P2, goal: P2, s: &mut Stream) -> O
 mod tests {
     use super::*;
     use crate::geometry::Shape;
+    use crate::rng::Stream;
+
+    fn square_env() -> Environment {
+        Environment::new(
+            [-10.0, -10.0, 10.0, 10.0],
+            vec![Shape::rect(P2::new(1.0, -1.0), P2::new(3.0, 1.0)).unwrap()],
+            0.0,
+        )
+        .unwrap()
+    }
 
     #[test]
-    fn dijkstra_shortest_with_ties_by_index() {
-        // 0 -> 1 directly costs 5; via 2 costs 2 + 2; via 3 also 2 + 2: the tie goes to node 2.
-        let w = |u: usize, v: usize| -> Option<f64> {
-            let e = [
-                (0, 1, 5.0),
-                (0, 2, 2.0),
-                (2, 1, 2.0),
-                (0, 3, 2.0),
-                (3, 1, 2.0),
-            ];
-            e.iter()
-                .find(|(a, b, _)| (*a == u && *b == v) || (*a == v && *b == u))
-                .map(|x| x.2)
-        };
-        assert_eq!(dijkstra(4, 0, 1, w, |_| 0.0), Some(vec![0, 2, 1]));
-        assert_eq!(dijkstra(3, 0, 1, |_, _| None, |_| 0.0), None);
+    fn shortest_path_ties_go_to_the_lowest_node() {
+        // Below (corners 0, 1) and above (corners 3, 2) the square are mirror images, equally long.
+        let env = square_env();
+        let c = env.corners();
+        let (a, b) = (P2::new(0.0, 0.0), P2::new(4.0, 0.0));
+        for slack in [Some(env.corner_slack()), None] {
+            let p = shortest_path(a, b, c, slack, |p, q| env.segment_free(p, q)).unwrap();
+            assert_eq!(p, vec![c[0].p, c[1].p]);
+        }
+        assert_eq!(shortest_path(a, b, c, None, |_, _| false), None);
+        let free = P2::new(0.0, 5.0);
+        assert_eq!(roadmap_path(&env, a, free), Some(vec![]));
+    }
+
+    #[test]
+    fn tangent_rule_keeps_the_shortest_length() {
+        // The reduced graph (tangent edges only) and the full one give the same shortest length.
+        let mut s = Stream::new(5, 0, 0, 77);
+        let mut compared = 0;
+        for trial in 0..40 {
+            let obstacles: Vec<Shape> = (0..12)
+                .map(|_| {
+                    let (x, y) = (s.range(5.0, 85.0), s.range(5.0, 85.0));
+                    let (w, h) = (s.range(2.0, 12.0), s.range(2.0, 12.0));
+                    Shape::rect(P2::new(x, y), P2::new(x + w, y + h)).unwrap()
+                })
+                .collect();
+            let env = Environment::new([0.0, 0.0, 100.0, 100.0], obstacles, 0.0).unwrap();
+            let (a, b) = (
+                P2::new(1.0, 1.0 + trial as f64),
+                P2::new(99.0, 99.0 - trial as f64),
+            );
+            if !(env.point_free(a) && env.point_free(b)) {
+                continue;
+            }
+            let len = |inner: Option<Vec<P2>>| {
+                inner.map(|v| {
+                    let mut p = vec![a];
+                    p.extend(v);
+                    p.push(b);
+                    crate::metrics::length(&p)
+                })
+            };
+            let reduced = len(roadmap_path(&env, a, b));
+            let full = len(shortest_path(a, b, env.corners(), None, |p, q| {
+                env.segment_free(p, q)
+            }));
+            match (reduced, full) {
+                (Some(r), Some(f)) => {
+                    assert!((r - f).abs() <= 1e-9 * f, "{trial}: {r} vs {f}");
+                    compared += 1;
+                }
+                (r, f) => assert_eq!(r.is_some(), f.is_some(), "{trial}"),
+            }
+        }
+        assert!(compared >= 20, "only {compared} scenes compared");
     }
 
     #[test]

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from typing import List, Optional, Sequence, Tuple
 
-from .geometry import TOL_REL, Point, Shape
+from .geometry import TOL_REL, Corner, Point, Shape
 
 #: Detour vertices sit this far (relative to the diagonal) outside the clearance boundary.
 MARGIN_REL = 1e-6
@@ -68,7 +68,15 @@ class Environment:
         pad = self.radius + self.tol
         self.fat_boxes = [((lo[0] - pad, lo[1] - pad), (hi[0] + pad, hi[1] + pad)) for lo, hi in self.boxes]
         e = self.radius + MARGIN_REL * self.diag
-        self.detour_vertices = [[v for v in s.expanded_vertices(e) if self.point_free(v)] for s in obstacles]
+        free_corners = [[c for c in s.expanded_corners(e) if self.point_free(c.p)] for s in obstacles]
+        self.detour_vertices = [[c.p for c in cs] for cs in free_corners]
+        #: Every obstacle's free expanded corners, obstacle by obstacle: the global roadmap's nodes.
+        self.corners = [c for cs in free_corners for c in cs]
+        #: A segment's end may sit this far off a corner edge's line in the tangent rule (2 x margin).
+        self.corner_slack = 2.0 * MARGIN_REL * self.diag
+        self.corner_start = [0]
+        for cs in free_corners:
+            self.corner_start.append(self.corner_start[-1] + len(cs))
         self.blobs = self.make_blobs()
 
     def overlapping(self, k: int) -> List[int]:
@@ -159,6 +167,10 @@ class Environment:
             if best is None or d < best[0]:
                 best = (d, k)
         return None if best is None else best[1]
+
+    def obstacle_corners(self, k: int) -> List[Corner]:
+        """Obstacle k's free expanded corners (its detour vertices, with their edge directions)."""
+        return self.corners[self.corner_start[k] : self.corner_start[k + 1]]
 
     def count_infeasible(self, path: Sequence[Point]) -> int:
         """Number of segments the robot cannot traverse (the feasibility term of Eq. 1)."""

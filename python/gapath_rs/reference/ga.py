@@ -23,8 +23,12 @@ from .operators import (
     uniform_mutation,
     visibility_chromosome,
 )
+from .visibility import roadmap_path
 
 ELITE = 2
+#: Method ours also stops once the best cost improved by no more than stop_tolerance (relative) over
+#: this many generations.
+STALL_GENERATIONS = 10
 
 
 @dataclass
@@ -64,11 +68,23 @@ def mean_cost(pop: Sequence[Individual]) -> float:
     return s / float(len(pop))
 
 
+def roadmap_seed(env, start, goal, method: str) -> Optional[List[Point]]:
+    """Method ours: the chromosome [S, roadmap corners..., T] of the global shortest path (None for
+    the paper's methods, or when T cannot be reached)."""
+    if method != "ours":
+        return None
+    corners = roadmap_path(env, start, goal)
+    return None if corners is None else [start] + corners + [goal]
+
+
 def initial_population(env, start, goal, method: str, cfg, seed: int) -> List[Individual]:
+    seeded = roadmap_seed(env, start, goal, method)
     pop = []
     for i in range(cfg.population_size):
         s = rng.Stream(seed, 0, i, rng.INIT)
-        if method == "traditional":
+        if i == 0 and seeded is not None:
+            path = list(seeded)
+        elif method == "traditional":
             path = random_chromosome(env, start, goal, cfg.n_waypoints, s)
         else:
             path = visibility_chromosome(env, start, goal, cfg.n_waypoints, s)
@@ -78,13 +94,18 @@ def initial_population(env, start, goal, method: str, cfg, seed: int) -> List[In
 
 def warm_population(env, start, goal, method: str, cfg, seed: int, previous) -> List[Individual]:
     """Replanning: individual i continues previous[i % len] with its ends moved to the new start and
-    goal; for the proposed method its genes are repaired, blocked segments detoured, path made taut."""
+    goal; for the proposed method its genes are repaired, blocked segments detoured, path made taut.
+    Method ours puts the new roadmap path in place of individual 0."""
+    seeded = roadmap_seed(env, start, goal, method)
     pop = []
     for i in range(cfg.population_size):
         s = rng.Stream(seed, 0, i, rng.INIT)
+        if i == 0 and seeded is not None:
+            pop.append(Individual(list(seeded), cost(env, cfg.weights, seeded)))
+            continue
         old = previous[i % len(previous)]
         path = [start] + [tuple(p) for p in old[1:-1]] + [goal]
-        if method == "proposed":
+        if method != "traditional":
             repair_genes(env, path, s)
             obstacle_avoidance(env, path)
             tighten(env, path)
@@ -145,6 +166,14 @@ def run(env: Environment, start: Point, goal: Point, method: str, cfg, seed: int
         # "A solution is found when the best fitness meets the average": only a feasible best is one.
         if mean - best <= cfg.stop_tolerance * abs(best) and env.count_infeasible(pop[order[0]].path) == 0:
             status = "converged"
+            break
+        if (
+            method == "ours"
+            and gen >= STALL_GENERATIONS
+            and best_history[gen - STALL_GENERATIONS] - best <= cfg.stop_tolerance * abs(best)
+            and env.count_infeasible(pop[order[0]].path) == 0
+        ):
+            status = "stalled"
             break
         if gen >= cfg.max_generations:
             status = "max_generations"

@@ -213,7 +213,44 @@ class Shape:
         raise NotImplementedError
 
     def expanded_vertices(self, e: float) -> List[Point]:
+        """The convex corners pushed out by ``e`` (circles: a circumscribed 16-gon)."""
+        return [c.p for c in self.expanded_corners(e)]
+
+    def expanded_corners(self, e: float) -> List["Corner"]:
         raise NotImplementedError
+
+
+#: Angle (radians) below which a line counts as running along a corner's edge, besides the slack.
+TANGENT_EPS = 1e-9
+
+
+class Corner:
+    """A convex corner of an obstacle, pushed out: a roadmap node. ``d1``, ``d2`` point from the corner
+    along the shape's two edges there; the shape lies inside the wedge they span."""
+
+    __slots__ = ("p", "d1", "d2")
+
+    def __init__(self, p: Point, d1: Point, d2: Point) -> None:
+        self.p = p
+        self.d1 = d1
+        self.d2 = d2
+
+    def tangent(self, w: Point, slack: float) -> bool:
+        """The line through the corner along ``w`` does not cut the wedge (the bitangent rule); within
+        TANGENT_EPS + slack / |w| radians of an edge counts as along it (a segment's other end may sit up
+        to ``slack`` off the edge's line)."""
+        w2 = w[0] * w[0] + w[1] * w[1]
+        if w2 == 0.0:
+            return True  # coincident points: no line to cut with
+        th = TANGENT_EPS + slack / math.sqrt(w2)
+
+        def side(d: Point) -> int:
+            s = w[0] * d[1] - w[1] * d[0]
+            if s * s <= th * th * w2 * (d[0] * d[0] + d[1] * d[1]):
+                return 0  # along the edge, up to rounding
+            return 1 if s > 0.0 else -1
+
+        return side(self.d1) * side(self.d2) >= 0
 
 
 class Rect(Shape):
@@ -238,9 +275,16 @@ class Rect(Shape):
     def distance_to_segment(self, a, b):
         return dist_segment_polygon(a, b, self.corners)
 
-    def expanded_vertices(self, e):
+    def expanded_corners(self, e):
         lo, hi = self.lo, self.hi
-        return [(lo[0] - e, lo[1] - e), (hi[0] + e, lo[1] - e), (hi[0] + e, hi[1] + e), (lo[0] - e, hi[1] + e)]
+        w = hi[0] - lo[0]
+        h = hi[1] - lo[1]
+        return [
+            Corner((lo[0] - e, lo[1] - e), (0.0, h), (w, 0.0)),
+            Corner((hi[0] + e, lo[1] - e), (-w, 0.0), (0.0, h)),
+            Corner((hi[0] + e, hi[1] + e), (0.0, -h), (-w, 0.0)),
+            Corner((lo[0] - e, hi[1] + e), (w, 0.0), (0.0, -h)),
+        ]
 
 
 class Circle(Shape):
@@ -262,10 +306,15 @@ class Circle(Shape):
     def distance_to_segment(self, a, b):
         return max(dist_point_segment(self.center, a, b) - self.radius, 0.0)
 
-    def expanded_vertices(self, e):
+    def expanded_corners(self, e):
         rr = (self.radius + e) * SEC16
         c = self.center
-        return [(c[0] + rr * dc, c[1] + rr * ds) for dc, ds in DIR16]
+        out = []
+        for i, (dc, ds) in enumerate(DIR16):
+            cp, sp = DIR16[(i + 15) % 16]
+            cn, sn = DIR16[(i + 1) % 16]
+            out.append(Corner((c[0] + rr * dc, c[1] + rr * ds), (cp - dc, sp - ds), (cn - dc, sn - ds)))
+        return out
 
 
 class _Polygon(Shape):
@@ -280,7 +329,7 @@ class _Polygon(Shape):
     def distance_to_segment(self, a, b):
         return dist_segment_polygon(a, b, self.pts)
 
-    def expanded_vertices(self, e):
+    def expanded_corners(self, e):
         pts = self.pts
         n = len(pts)
         out = []
@@ -295,7 +344,7 @@ class _Polygon(Shape):
             n1 = ((v[1] - p[1]) / l1, -(v[0] - p[0]) / l1)
             n2 = ((q[1] - v[1]) / l2, -(q[0] - v[0]) / l2)
             k = e / max(1.0 + n1[0] * n2[0] + n1[1] * n2[1], 0.1)
-            out.append((v[0] + k * (n1[0] + n2[0]), v[1] + k * (n1[1] + n2[1])))
+            out.append(Corner((v[0] + k * (n1[0] + n2[0]), v[1] + k * (n1[1] + n2[1])), (p[0] - v[0], p[1] - v[1]), (q[0] - v[0], q[1] - v[1])))
         return out
 
 

@@ -2,58 +2,73 @@
 
 from __future__ import annotations
 
+import heapq
 import math
-from typing import Callable, List, Optional
+from typing import Callable, List, Optional, Sequence
 
 from .environment import Environment
-from .geometry import Point, dist
+from .geometry import Corner, Point, dist
 from .rng import Stream
 
 VISIBLE_TRIES = 32
 VISIBLE_CANDIDATES = 1
 
 
-def dijkstra(
-    n: int,
-    src: int,
-    dst: int,
-    weight: Callable[[int, int], Optional[float]],
-    heuristic: Callable[[int], float] = lambda u: 0.0,
-) -> Optional[List[int]]:
-    """Shortest node sequence src..dst on a dense graph, guided by ``heuristic`` (a lower bound of the
-    distance to dst; 0 gives plain Dijkstra, the straight line gives A*, same path length, fewer nodes
-    settled). ``weight(u, v)`` is called once per edge leaving a settled node; ties go to the lowest index."""
-    h = [heuristic(u) for u in range(n)]
+def shortest_path(
+    a: Point,
+    b: Point,
+    corners: Sequence[Corner],
+    tangent_slack: Optional[float],
+    free: Callable[[Point, Point], bool],
+) -> Optional[List[Point]]:
+    """Dijkstra on the visibility graph of a, b and ``corners`` (nodes 0, 1, 2...), guided by the
+    straight-line distance to b (A*). Nodes are joined where ``free`` says the segment is; with
+    ``tangent_slack`` (see ``Corner.tangent``) only where it is also tangent to the obstacle at each corner end (the reduced
+    visibility graph). Edges are tested lazily, only when they would shorten the known distance to
+    their end; ties go to the lowest node. Returns the corners between a and b, or None."""
+    n = len(corners) + 2
+
+    def point(i: int) -> Point:
+        return a if i == 0 else b if i == 1 else corners[i - 2].p
+
     d = [math.inf] * n
     prev = [-1] * n
     done = [False] * n
-    d[src] = 0.0
-    while True:
-        u = -1
-        fu = math.inf
-        for v in range(n):
-            if not done[v] and d[v] < math.inf:
-                fv = d[v] + h[v]
-                if fv < fu:
-                    u = v
-                    fu = fv
-        if u == -1:
-            return None
-        if u == dst:
+    d[0] = 0.0
+    open_ = [(dist(a, b), 0)]
+    while open_:
+        _, u = heapq.heappop(open_)
+        if done[u]:
+            continue
+        if u == 1:
             break
         done[u] = True
-        for v in range(n):
+        pu = point(u)
+        for v in range(1, n):
             if done[v]:
                 continue
-            w = weight(u, v)
-            if w is not None:
-                nd = d[u] + w
-                if nd < d[v]:
-                    d[v] = nd
-                    prev[v] = u
-    seq = [dst]
-    while seq[-1] != src:
-        seq.append(prev[seq[-1]])
+            pv = point(v)
+            nd = d[u] + dist(pu, pv)
+            if nd >= d[v]:
+                continue
+            if tangent_slack is not None:
+                w = (pv[0] - pu[0], pv[1] - pu[1])
+                if (u >= 2 and not corners[u - 2].tangent(w, tangent_slack)) or (
+                    v >= 2 and not corners[v - 2].tangent(w, tangent_slack)
+                ):
+                    continue
+            if not free(pu, pv):
+                continue
+            d[v] = nd
+            prev[v] = u
+            heapq.heappush(open_, (nd + dist(pv, b), v))
+    if d[1] == math.inf:
+        return None
+    seq = []
+    i = prev[1]
+    while i != 0:
+        seq.append(point(i))
+        i = prev[i]
     seq.reverse()
     return seq
 
@@ -65,12 +80,12 @@ BLOB_LEVELS = (8, 32, 128)
 def detour(env: Environment, a: Point, b: Point, k: int) -> Optional[List[Point]]:
     """§III.B: the points of the shortest path from a to b around obstacle k's blob (k and the
     obstacles overlapping it): the visibility graph of a, b and the blob's free expanded vertices,
-    edges entering the blob deleted, then Dijkstra guided by the straight-line distance to b (A*).
-    When that detour runs into obstacles outside the blob, the graph is searched again with the edges
+    edges entering the blob deleted, then Dijkstra (``shortest_path``, tangent edges only). When that
+    detour runs into obstacles outside the blob, the same nodes are searched again with the edges
     entering any obstacle deleted; the blob grows through BLOB_LEVELS until a detour free of every
     obstacle is found. Falls back to the first blob-only detour; None if there is none."""
     blob = env.blobs[k]
-    nodes = [a, b]
+    nodes: List[Corner] = []
     used = 0
     fallback = None
     for level in BLOB_LEVELS:
@@ -78,31 +93,28 @@ def detour(env: Environment, a: Point, b: Point, k: int) -> Optional[List[Point]
         if len(group) == used:
             break
         for j in group[used:]:
-            nodes.extend(env.detour_vertices[j])
+            nodes.extend(env.obstacle_corners(j))
         used = len(group)
-
-        def search(free: Callable[[Point, Point], bool]) -> Optional[List[Point]]:
-            seq = dijkstra(
-                len(nodes),
-                0,
-                1,
-                lambda u, v: dist(nodes[u], nodes[v]) if free(nodes[u], nodes[v]) else None,
-                lambda u: dist(nodes[u], b),
-            )
-            return None if seq is None else [nodes[i] for i in seq[1:-1]]
-
-        local = search(lambda p, q: not any(env.obstacle_blocks_fast(j, p, q) for j in group))
+        local = shortest_path(a, b, nodes, env.corner_slack, lambda p, q: not any(env.obstacle_blocks_fast(j, p, q) for j in group))
         if local is None:
             continue
         legs = [a] + local + [b]
         if all(env.segment_free(p, q) for p, q in zip(legs, legs[1:])):
             return local
-        found = search(env.segment_free)
+        # Around outside obstacles the path may bend at a blob corner the other way: no tangent rule.
+        found = shortest_path(a, b, nodes, None, env.segment_free)
         if found is not None:
             return found
         if fallback is None:
             fallback = local
     return fallback
+
+
+def roadmap_path(env: Environment, a: Point, b: Point) -> Optional[List[Point]]:
+    """Ours, not the paper's: the shortest path from a to b on the global roadmap, the reduced
+    visibility graph of a, b and every obstacle's free expanded corner (see ``shortest_path``).
+    Returns the corners between a and b, or None when b cannot be reached."""
+    return shortest_path(a, b, env.corners, env.corner_slack, env.segment_free)
 
 
 def visible_point(env: Environment, start: Point, goal: Point, s: Stream) -> Optional[Point]:
