@@ -133,11 +133,14 @@ fn whole_plans(c: &mut Criterion) {
         if !(env.point_free(s0) && env.point_free(t)) {
             continue;
         }
-        for method in [Method::Proposed, Method::Traditional] {
+        for method in [Method::Proposed, Method::Traditional, Method::Ours] {
             g.bench_function(BenchmarkId::new(method.name(), n_obs), |b| {
                 b.iter(|| gapath_rs::run(&env, s0, t, method, &cfg, 0).length)
             });
         }
+        g.bench_function(BenchmarkId::new("roadmap_path", n_obs), |b| {
+            b.iter(|| gapath_rs::visibility::roadmap_path(&env, s0, t))
+        });
     }
     g.finish();
 }

@@ -175,3 +175,19 @@ def test_plan_many_matches_plan_in_input_order():
     assert gapath_rs.plan_many([]) == []
     refs = reference.plan_many(scs[:2], seeds=[5, 1], population_size=24)
     assert all(np.array_equal(a.path, b.path) for a, b in zip(refs, many[:2]))
+
+
+def test_roadmap_path_api(paper_example):
+    p = gapath_rs.roadmap_path(paper_example)
+    q = gapath_rs.reference.roadmap_path(paper_example)
+    assert np.array_equal(p, q)
+    assert tuple(p[0]) == paper_example.start and tuple(p[-1]) == paper_example.goal
+    length = float(np.sum(np.hypot(*np.diff(p, axis=0).T)))
+    assert length == pytest.approx(paper_example.shortest_length, rel=1e-4)
+    assert paper_example.reference_environment().count_infeasible([tuple(x) for x in p]) == 0
+    o = paper_example.obstacles[0]
+    inside = paper_example.replace(goal=((o.min[0] + o.max[0]) / 2, (o.min[1] + o.max[1]) / 2))
+    with pytest.raises(ValueError, match="goal"):
+        gapath_rs.roadmap_path(inside)
+    with pytest.raises(TypeError, match="scenario"):
+        gapath_rs.roadmap_path("examples/paper_n5.json")

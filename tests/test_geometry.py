@@ -138,14 +138,18 @@ def test_corner_tangent_rule():
     from gapath_rs.reference.geometry import Rect
 
     c = Rect((0, 0), (2, 1)).expanded_corners(0.0)[0]  # lower-left corner, edges along +x and +y
-    assert c.tangent((1, -1), 0.0) and c.tangent((-1, 1), 0.0)  # the line only touches the corner
-    assert not c.tangent((1, 1), 0.0) and not c.tangent((-1, -1), 0.0)  # it cuts through the rectangle
-    assert c.tangent((1, 0), 0.0) and c.tangent((0, 1), 0.0)  # along an edge
-    assert c.tangent((1, 1e-12), 0.0)  # along an edge up to rounding
+
+    def tangent(w, slack=0.0):
+        return c.tangent(w, math.hypot(*w), slack)
+
+    assert tangent((1, -1)) and tangent((-1, 1))  # the line only touches the corner
+    assert not tangent((1, 1)) and not tangent((-1, -1))  # it cuts through the rectangle
+    assert tangent((1, 0)) and tangent((0, 1))  # along an edge
+    assert tangent((1, 1e-12))  # along an edge up to rounding
     # A segment ending 1e-4 off the edge's line, 10 away: cut by 1e-5 rad, within a slack of 2e-4.
-    assert not c.tangent((10, 1e-4), 0.0) and c.tangent((10, 1e-4), 2e-4)
-    assert not c.tangent((10, 1e-2), 2e-4)
-    assert c.tangent((0.0, 0.0), 0.0)  # coincident ends: no line
+    assert not tangent((10, 1e-4)) and tangent((10, 1e-4), 2e-4)
+    assert not tangent((10, 1e-2), 2e-4)
+    assert tangent((0.0, 0.0))  # coincident ends: no line
 
 
 def test_touching_boundary_is_allowed():

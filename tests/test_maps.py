@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
-from shapely.geometry import LineString, box
+from shapely.geometry import LineString, Point, box
 from shapely.ops import unary_union
 
 import gapath_rs
@@ -25,6 +25,8 @@ def rasterize(grid):
     """The cells covered by the merged rectangles, rebuilt from the rectangles' world boxes."""
     out = np.zeros(grid.occupied.shape, dtype=int)
     for o in grid.obstacles:
+        if o.max[0] - o.min[0] < grid.resolution / 2:
+            continue  # a pinch plug, not cells
         r0, c0 = grid.cell_of((o.min[0] + 1e-9, o.max[1] - 1e-9) if not grid.y_down else (o.min[0] + 1e-9, o.min[1] + 1e-9))
         r1, c1 = grid.cell_of((o.max[0] - 1e-9, o.min[1] + 1e-9) if not grid.y_down else (o.max[0] - 1e-9, o.max[1] - 1e-9))
         out[r0 : r1 + 1, c0 : c1 + 1] += 1
@@ -85,7 +87,7 @@ def test_arena_queries_feasible_on_the_grid_and_near_optimal():
         line = LineString(r.path) if len(r.path) > 1 and r.length > 0 else None
         if line is not None:
             assert not line.intersects(blocked), sc.name
-            assert all(line.distance(__import__("shapely").geometry.Point(p)) > 1e-7 for p in pinches
+            assert all(line.distance(Point(p)) > 1e-7 for p in pinches
                        if p not in (sc.start, sc.goal)), sc.name
         if q["length"] > 0:
             ratios.append(r.length / q["length"])
@@ -103,6 +105,30 @@ def test_arena_roadmap_is_exact_and_ours_within_one_percent():
         length = float(np.sum(np.hypot(*np.diff(path, axis=0).T)))
         assert length == pytest.approx(q["length"], rel=1e-4, abs=1e-4), sc.name
         assert r.feasible and r.length <= 1.01 * q["length"] + 1e-9, sc.name
+
+
+@given(arrays(bool, st.tuples(st.integers(2, 10), st.integers(2, 10))))
+def test_pinch_points_match_the_2x2_rule(occ):
+    grid = maps.OccupancyMap(occupied=occ, bounds=(0.0, 0.0, float(occ.shape[1]), float(occ.shape[0])),
+                             resolution=1.0, y_down=True, source="test")
+    assert [tuple(p) for p in pinch_points(grid)] == [(float(c), float(r)) for r, c in maps.pinch_points(occ)]
+    plugs = [o for o in grid.obstacles if o.max[0] - o.min[0] < 0.5]
+    assert len(plugs) == len(maps.pinch_points(occ))
+
+
+@pytest.mark.parametrize("method", ["proposed", "ours"])
+def test_no_passage_through_a_diagonal_pinch(tmp_path, method):
+    # Cells (0, 0) and (1, 1) touch at the point (1, 1); the straight line (0, 2) -> (2, 0) runs
+    # exactly through it. The way round, along cell (1, 1)'s free sides, is 4 long.
+    p = write_map(tmp_path, "type octile\nheight 4\nwidth 4\nmap\n@...\n.@..\n....\n....\n")
+    grid = maps.load_movingai_map(p)
+    assert maps.pinch_points(grid.occupied) == [(1, 1)]
+    sc = grid.scenario((0.0, 2.0), (2.0, 0.0))
+    for path in (gapath_rs.plan(sc, method=method, seed=0).path, gapath_rs.roadmap_path(sc)):
+        line = LineString(path)
+        assert line.distance(Point(1.0, 1.0)) > 1e-7
+        assert line.length >= 4.0 - 1e-6
+        assert not line.intersects(cell_union(grid).buffer(-1e-6))
 
 
 def test_ros_depot_loads_with_few_rectangles_and_plans_with_clearance():

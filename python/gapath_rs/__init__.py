@@ -11,14 +11,14 @@ Quick use::
 """
 
 from .config import Config
-from .planner import plan, plan_many
+from .planner import plan, plan_many, roadmap_path
 from .replanning import Planner
 from .result import PlanResult
 from .scenario import Circle, Polygon, Rect, Scenario, load_scenario
 
 __version__ = "0.1.0"
 
-__all__ = ["Config", "PlanResult", "Scenario", "Rect", "Circle", "Polygon", "load_scenario", "plan", "plan_many", "Planner", "simulate", "__version__"]
+__all__ = ["Config", "PlanResult", "Scenario", "Rect", "Circle", "Polygon", "load_scenario", "plan", "plan_many", "roadmap_path", "Planner", "simulate", "__version__"]
 
 
 def simulate(scenario, speed=10.0, dt=0.1, horizon=60.0, lookahead=2.0, method="proposed", seed=0, **config):

@@ -43,6 +43,7 @@ def plan(
     seed: int,
     config: _ConfigTuple,
     population: Optional[Sequence[Sequence[_Point]]] = None,
+    keep_population: bool = False,
 ) -> dict: ...
 def plan_many(tasks: Sequence[Tuple[Environment, _Point, _Point, int]], method: str, config: _ConfigTuple) -> List[dict]: ...
 def run_operator(

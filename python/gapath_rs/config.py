@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 import numbers
-from dataclasses import asdict, dataclass, fields, replace
+from dataclasses import asdict, dataclass, fields
 from typing import Any, Dict, Mapping, Optional, Tuple, Union
 
 METHODS = ("proposed", "traditional", "ours")
@@ -70,6 +70,12 @@ class Config:
     def resolve(cls, config: Union["Config", Mapping[str, Any], None] = None, **overrides: Any) -> "Config":
         """A Config from an optional base (Config or mapping) and keyword overrides.
         An unknown name raises TypeError."""
+        if not overrides and cls is Config:
+            # Frozen, so shared: the common calls cost no validation.
+            if config is None:
+                return _DEFAULT
+            if isinstance(config, Config):
+                return config
         names = {f.name for f in fields(cls)}
         base: Dict[str, Any] = {}
         if isinstance(config, Config):
@@ -81,7 +87,7 @@ class Config:
         for k in list(base) + list(overrides):
             if k not in names:
                 raise TypeError(f"unknown config option {k!r}; valid options: {', '.join(sorted(names))}")
-        return replace(cls(), **{**base, **overrides})
+        return cls(**{**base, **overrides})
 
     def to_dict(self) -> Dict[str, Any]:
         d = asdict(self)
@@ -96,6 +102,9 @@ def _real(v: Any, name: str) -> float:
     if not math.isfinite(x):
         raise ValueError(f"{name}: must be finite, got {x}")
     return x
+
+
+_DEFAULT = Config()
 
 
 def check_method(method: Any) -> str:

@@ -25,6 +25,9 @@ from .scenario import Rect, Scenario
 
 PathLike = Union[str, "os.PathLike[str]"]
 
+#: Half-side of the plug closing a diagonal pinch, relative to the cell size (see ``pinch_plugs``).
+PLUG_REL = 1e-3
+
 MOVINGAI_FREE = set(".G")
 MOVINGAI_BLOCKED = set("@OTSW")
 
@@ -50,10 +53,20 @@ def merge_cells(occupied: np.ndarray) -> List[Tuple[int, int, int, int]]:
     return sorted(out)
 
 
+def pinch_points(occupied: np.ndarray) -> List[Tuple[int, int]]:
+    """Grid corners (row, col) where two blocked cells touch diagonally and the other two cells of
+    the 2x2 block are free: the blocked cells meet in one point, with no passage between them."""
+    occ = np.asarray(occupied, dtype=bool)
+    a, b = occ[:-1, :-1], occ[1:, 1:]  # upper-left, lower-right of each 2x2 block
+    c, d = occ[:-1, 1:], occ[1:, :-1]  # upper-right, lower-left
+    pinch = (a & b & ~c & ~d) | (c & d & ~a & ~b)
+    return [(int(r) + 1, int(k) + 1) for r, k in zip(*np.nonzero(pinch))]
+
+
 @dataclass
 class OccupancyMap:
     """A grid map: ``occupied`` (rows, cols) with row 0 first in the file, the world box of each cell,
-    and the merged rectangles as scenario obstacles."""
+    and the merged rectangles as scenario obstacles, plus a plug at each diagonal pinch."""
 
     occupied: np.ndarray
     bounds: Tuple[float, float, float, float]
@@ -64,7 +77,20 @@ class OccupancyMap:
 
     def __post_init__(self) -> None:
         if not self.obstacles:
-            self.obstacles = tuple(self.cell_box(r0, c0, r1, c1) for r0, c0, r1, c1 in merge_cells(self.occupied))
+            rects = [self.cell_box(r0, c0, r1, c1) for r0, c0, r1, c1 in merge_cells(self.occupied)]
+            self.obstacles = tuple(rects + self.pinch_plugs())
+
+    def pinch_plugs(self) -> List[Rect]:
+        """A square of half-side ``PLUG_REL`` cells on each diagonal pinch: two cells that touch at a
+        corner are one wall (no zero-width corridor), but the collision predicate lets a segment
+        through their single common point, which the plug closes."""
+        h = PLUG_REL * self.resolution
+        out = []
+        for r, c in pinch_points(self.occupied):
+            corner = self.cell_box(r, c, r + 1, c + 1)
+            x, y = corner.min if self.y_down else (corner.min[0], corner.max[1])
+            out.append(Rect((x - h, y - h), (x + h, y + h)))
+        return out
 
     def cell_box(self, r0: int, c0: int, r1: int, c1: int) -> Rect:
         """The world rectangle of the cells [r0, r1) x [c0, c1)."""

@@ -5,6 +5,8 @@ from __future__ import annotations
 import numbers
 from typing import Any, List, Mapping, Optional, Sequence, Tuple, Union
 
+import numpy as np
+
 from .config import Config, check_method, check_seed
 from .result import PlanResult
 from .scenario import Scenario
@@ -86,3 +88,22 @@ def plan_many(
     tasks = [(sc.core_environment(), sc.start, sc.goal, s) for sc, s in zip(scenarios, seed_list)]
     runs = _core.plan_many(tasks, method, _core_config(cfg))
     return [PlanResult.from_run(r, method, s, cfg) for r, s in zip(runs, seed_list)]
+
+
+def roadmap_path(scenario: Scenario) -> Optional[np.ndarray]:
+    """The shortest path from start to goal on the global roadmap (ours, what method 'ours' seeds its
+    population with): the reduced visibility graph of every obstacle's convex corners, pushed out by
+    the robot radius plus 1e-6 of the diagonal, searched by A* (Rust, GIL released).
+
+    Returns a float64 array (n, 2) from start to goal (workspace units), or None when the goal cannot
+    be reached. Exact for rectangles and polygons up to the push-out; circles are approximated by a
+    circumscribed 16-gon (at most 0.26% longer around them). Raises ValueError for a start or goal
+    that is outside the bounds or inside an obstacle.
+    """
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"scenario: expected a gapath_rs.Scenario, got {type(scenario).__name__}")
+    env = scenario.core_environment()
+    env.check_endpoint(scenario.start, "start")
+    env.check_endpoint(scenario.goal, "goal")
+    inner = env.roadmap_path(scenario.start, scenario.goal)
+    return None if inner is None else np.array([scenario.start, *inner, scenario.goal], dtype=float)

@@ -48,7 +48,7 @@ class Planner:
         from .planner import _core_config
 
         r = _core.plan(scenario.core_environment(), scenario.start, scenario.goal, self.method, seed,
-                       _core_config(self.config), population)
+                       _core_config(self.config), population, keep_population=True)
         return r, r["population"]
 
     def _go(self, scenario: Scenario, warm: bool) -> PlanResult:

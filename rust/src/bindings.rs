@@ -311,10 +311,11 @@ fn plan_many<'py>(
     results.iter().map(|r| result_dict(py, r)).collect()
 }
 
-/// Plans from start to goal; returns the result as a dict (see `gapath_rs.PlanResult`). The GIL is
-/// released while the GA runs.
+/// Plans from start to goal; returns the result as a dict (see `gapath_rs.PlanResult`), with the
+/// final population's paths under "population" when `keep_population`. `population` warm-starts the
+/// run from a former one's. The GIL is released while the GA runs.
 #[pyfunction]
-#[pyo3(signature = (env, start, goal, method, seed, config, population=None))]
+#[pyo3(signature = (env, start, goal, method, seed, config, population=None, keep_population=false))]
 #[allow(clippy::too_many_arguments)] // mirrors the Python signature, argument for argument
 fn plan<'py>(
     py: Python<'py>,
@@ -325,6 +326,7 @@ fn plan<'py>(
     seed: u64,
     config: ConfigTuple,
     population: Option<Vec<Vec<(f64, f64)>>>,
+    keep_population: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let method = Method::parse(method).map_err(err)?;
     let cfg = config.validated()?;
@@ -344,10 +346,13 @@ fn plan<'py>(
         )
     });
     let d = result_dict(py, &r)?;
-    d.set_item(
-        "population",
-        last.iter().map(|p| tuples(p)).collect::<Vec<_>>(),
-    )?;
+    // Only replanning wants the final population; converting it costs a plan's 5%.
+    if keep_population {
+        d.set_item(
+            "population",
+            last.iter().map(|p| tuples(p)).collect::<Vec<_>>(),
+        )?;
+    }
     Ok(d)
 }
 

@@ -517,20 +517,17 @@ impl Corner {
 
     /// True when the line through the corner in direction `w` does not cut the shape's wedge there
     /// (both edges on one side, or on the line): only such lines carry a shortest path through the
-    /// corner (the bitangent rule of the reduced visibility graph). An edge within
+    /// corner (the bitangent rule of the reduced visibility graph). `len` is |w|. An edge within
     /// `TANGENT_EPS + slack / |w|` radians of the line counts as on it: the other end of the segment
     /// may sit up to `slack` off the edge's line (a start on an obstacle's boundary, while corners are
     /// pushed out by the margin), and two pushed-out corners of one edge line up only to rounding.
     #[inline]
-    pub fn tangent(&self, w: P2, slack: f64) -> bool {
-        let w2 = w.x * w.x + w.y * w.y;
-        if w2 == 0.0 {
-            return true; // coincident points: no line to cut with
-        }
-        let th = TANGENT_EPS + slack / w2.sqrt();
+    pub fn tangent(&self, w: P2, len: f64, slack: f64) -> bool {
+        // |w × d| ≤ (TANGENT_EPS + slack/|w|)·|w|·|d|, squared, without a square root.
+        let m = TANGENT_EPS * len + slack;
         let side = |d: P2| {
             let s = w.x * d.y - w.y * d.x;
-            if s * s <= th * th * w2 * (d.x * d.x + d.y * d.y) {
+            if s * s <= m * m * (d.x * d.x + d.y * d.y) {
                 0
             } else if s > 0.0 {
                 1

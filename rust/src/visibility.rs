@@ -71,14 +71,15 @@ pub fn shortest_path(
                 continue;
             }
             let pv = point(v);
-            let nd = d[u] + dist(pu, pv);
+            let len = dist(pu, pv);
+            let nd = d[u] + len;
             if nd >= d[v] {
                 continue;
             }
             if let Some(slack) = tangent_slack {
                 let w = P2::new(pv.x - pu.x, pv.y - pu.y);
-                if (u >= 2 && !corners[u - 2].tangent(w, slack))
-                    || (v >= 2 && !corners[v - 2].tangent(w, slack))
+                if (u >= 2 && !corners[u - 2].tangent(w, len, slack))
+                    || (v >= 2 && !corners[v - 2].tangent(w, len, slack))
                 {
                     continue;
                 }
@@ -103,6 +104,9 @@ pub fn shortest_path(
     seq.reverse();
     Some(seq)
 }
+
+/// Up to this many blob members, a detour edge is tested against each member directly.
+const DIRECT_MEMBERS: usize = 8;
 
 /// Blob sizes a detour tries in turn: a small blob is cheap, a larger one is needed when the small
 /// one does not connect the two points.
@@ -131,9 +135,15 @@ pub fn detour(env: &Environment, a: P2, b: P2, k: usize) -> Option<Vec<P2>> {
             member[j] = true;
         }
         used = group.len();
-        let Some(local) = shortest_path(a, b, &nodes, Some(env.corner_slack()), |p, q| {
-            !env.member_blocks(p, q, &member)
-        }) else {
+        // Few members: test them directly; many: let the broad phase find the candidates.
+        let blob_free = |p: P2, q: P2| {
+            if group.len() <= DIRECT_MEMBERS {
+                !group.iter().any(|&j| env.obstacle_blocks_fast(j, p, q))
+            } else {
+                !env.member_blocks(p, q, &member)
+            }
+        };
+        let Some(local) = shortest_path(a, b, &nodes, Some(env.corner_slack()), blob_free) else {
             continue;
         };
         let mut prev = a;

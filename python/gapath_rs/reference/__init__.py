@@ -36,6 +36,19 @@ def plan(
     return PlanResult.from_run(asdict(r), method, seed, cfg)
 
 
+def roadmap_path(scenario: "Scenario"):
+    """Same as ``gapath_rs.roadmap_path``, in pure Python."""
+    import numpy as np
+
+    from .visibility import roadmap_path as _roadmap_path
+
+    env = scenario.reference_environment()
+    env.check_endpoint(scenario.start, "start")
+    env.check_endpoint(scenario.goal, "goal")
+    inner = _roadmap_path(env, scenario.start, scenario.goal)
+    return None if inner is None else np.array([scenario.start, *inner, scenario.goal], dtype=float)
+
+
 def plan_many(scenarios, method: str = "proposed", seeds=0, config=None, **overrides: Any):
     """Same as ``gapath_rs.plan_many``, one scenario after the other."""
     import numbers

@@ -235,18 +235,15 @@ class Corner:
         self.d1 = d1
         self.d2 = d2
 
-    def tangent(self, w: Point, slack: float) -> bool:
-        """The line through the corner along ``w`` does not cut the wedge (the bitangent rule); within
-        TANGENT_EPS + slack / |w| radians of an edge counts as along it (a segment's other end may sit up
-        to ``slack`` off the edge's line)."""
-        w2 = w[0] * w[0] + w[1] * w[1]
-        if w2 == 0.0:
-            return True  # coincident points: no line to cut with
-        th = TANGENT_EPS + slack / math.sqrt(w2)
+    def tangent(self, w: Point, length: float, slack: float) -> bool:
+        """The line through the corner along ``w`` (of length ``length``) does not cut the wedge (the
+        bitangent rule); within TANGENT_EPS + slack / |w| radians of an edge counts as along it (a
+        segment's other end may sit up to ``slack`` off the edge's line)."""
+        m = TANGENT_EPS * length + slack  # |w x d| <= (eps + slack/|w|) |w| |d|, squared
 
         def side(d: Point) -> int:
             s = w[0] * d[1] - w[1] * d[0]
-            if s * s <= th * th * w2 * (d[0] * d[0] + d[1] * d[1]):
+            if s * s <= m * m * (d[0] * d[0] + d[1] * d[1]):
                 return 0  # along the edge, up to rounding
             return 1 if s > 0.0 else -1
 

@@ -48,13 +48,14 @@ def shortest_path(
             if done[v]:
                 continue
             pv = point(v)
-            nd = d[u] + dist(pu, pv)
+            length = dist(pu, pv)
+            nd = d[u] + length
             if nd >= d[v]:
                 continue
             if tangent_slack is not None:
                 w = (pv[0] - pu[0], pv[1] - pu[1])
-                if (u >= 2 and not corners[u - 2].tangent(w, tangent_slack)) or (
-                    v >= 2 and not corners[v - 2].tangent(w, tangent_slack)
+                if (u >= 2 and not corners[u - 2].tangent(w, length, tangent_slack)) or (
+                    v >= 2 and not corners[v - 2].tangent(w, length, tangent_slack)
                 ):
                     continue
             if not free(pu, pv):
