@@ -1,6 +1,6 @@
 """Planning on the real maps of ../shared/maps (issue: real maps).
 
-    python benches/maps.py [--json out.json]
+    python benches/maps.py [--methods proposed,ours] [--json out.json]
 
 MovingAI arena: the 160 queries of arena.map.scen, feasibility and length / exact any-angle length
 (arena.anyangle.json), plan time. ROS depot: start/goal pairs across the map with a 0.2 m robot
@@ -36,32 +36,40 @@ def timed(f, repeats=5):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--maps", default=str(SHARED))
+    ap.add_argument("--methods", default="proposed,ours", help="comma-separated")
     ap.add_argument("--json")
     args = ap.parse_args(argv)
     root = Path(args.maps)
+    methods = args.methods.split(",")
     report = {}
 
     arena, t_load = timed(lambda: maps.load_movingai_map(root / "movingai" / "arena.map"))
     scs = maps.load_movingai(root / "movingai" / "arena.map", root / "movingai" / "arena.map.scen")
     exact = json.loads((root / "movingai" / "arena.anyangle.json").read_text())["queries"]
-    ratios, feas, times = [], [], []
-    for sc, q in zip(scs, exact):
-        r, t = timed(lambda: gapath_rs.plan(sc, seed=0), 3)
-        feas.append(r.feasible)
-        times.append(t)
-        if q["length"] > 0:
-            ratios.append(r.length / q["length"])
-    report["arena"] = {"queries": len(scs), "cells_blocked": int(arena.occupied.sum()), "merged_obstacles": len(arena.obstacles),
-                       "load_ms": 1e3 * t_load, "feasible_rate": float(np.mean(feas)), "ratio_median": float(np.median(ratios)),
-                       "ratio_max": float(np.max(ratios)), "plan_ms_median": 1e3 * statistics.median(times)}
+    report["arena"] = {"queries": len(scs), "cells_blocked": int(arena.occupied.sum()),
+                       "merged_rectangles": len(arena.obstacles) - len(arena.pinch_plugs()),
+                       "pinch_plugs": len(arena.pinch_plugs()), "load_ms": 1e3 * t_load, "methods": {}}
+    for m in methods:
+        ratios, feas, times = [], [], []
+        for sc, q in zip(scs, exact):
+            r, t = timed(lambda: gapath_rs.plan(sc, method=m, seed=0), 3)
+            feas.append(r.feasible)
+            times.append(t)
+            if q["length"] > 0:
+                ratios.append(r.length / q["length"])
+        report["arena"]["methods"][m] = {"feasible_rate": float(np.mean(feas)), "ratio_median": float(np.median(ratios)),
+                                         "ratio_max": float(np.max(ratios)), "plan_ms_median": 1e3 * statistics.median(times)}
     depot, t_load = timed(lambda: maps.load_ros_map(root / "ros" / "depot.yaml"))
     report["depot"] = {"cells": list(depot.occupied.shape), "cells_blocked": int(depot.occupied.sum()),
-                       "merged_obstacles": len(depot.obstacles), "load_ms": 1e3 * t_load, "runs": []}
-    for name, (s, g) in DEPOT_PAIRS.items():
-        sc = depot.scenario(s, g, robot_radius=0.2)
-        r, t = timed(lambda: gapath_rs.plan(sc, seed=0), 3)
-        report["depot"]["runs"].append({"pair": name, "start": s, "goal": g, "feasible": r.feasible, "length_m": r.length,
-                                        "min_clearance_m": r.clearance, "plan_ms": 1e3 * t, "generations": r.generations})
+                       "merged_rectangles": len(depot.obstacles) - len(depot.pinch_plugs()),
+                       "pinch_plugs": len(depot.pinch_plugs()), "load_ms": 1e3 * t_load, "runs": []}
+    for m in methods:
+        for name, (s, g) in DEPOT_PAIRS.items():
+            sc = depot.scenario(s, g, robot_radius=0.2)
+            r, t = timed(lambda: gapath_rs.plan(sc, method=m, seed=0), 3)
+            report["depot"]["runs"].append({"method": m, "pair": name, "start": s, "goal": g, "feasible": r.feasible,
+                                            "length_m": r.length, "min_clearance_m": r.clearance, "plan_ms": 1e3 * t,
+                                            "generations": r.generations})
     print(json.dumps(report, indent=1))
     if args.json:
         Path(args.json).write_text(json.dumps(report, indent=1))

@@ -29,12 +29,13 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--scenarios", default=str(ROOT.parent / "shared" / "scenarios" / "public"))
     ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--method", default="proposed", choices=["proposed", "ours"])
     args = ap.parse_args(argv)
     warm_t, cold_t, warm_len, cold_len, warm_ok, cold_ok = [], [], [], [], [], []
     for fam in ("paper", "cluttered"):
         for f in sorted(Path(args.scenarios).glob(f"{fam}_*.json")):
             sc = gapath_rs.load_scenario(f)
-            base = gapath_rs.Planner(sc, seed=0).plan()
+            base = gapath_rs.Planner(sc, method=args.method, seed=0).plan()
             new_obs = list(sc.obstacles) + [blocker_on(base.path, 20.0)]
             start = tuple(base.path[1]) if len(base.path) > 2 else sc.start
             changed = sc.replace(obstacles=tuple(new_obs), start=start)
@@ -43,13 +44,13 @@ def main(argv=None):
                 continue
             tw, tc = [], []
             for _ in range(args.repeats):
-                pl = gapath_rs.Planner(sc, seed=0)
+                pl = gapath_rs.Planner(sc, method=args.method, seed=0)
                 pl.plan()
                 t0 = time.perf_counter()
                 w = pl.replan(obstacles=new_obs, start=start)
                 tw.append(time.perf_counter() - t0)
                 t0 = time.perf_counter()
-                c = gapath_rs.Planner(changed, seed=1).plan()
+                c = gapath_rs.Planner(changed, method=args.method, seed=1).plan()
                 tc.append(time.perf_counter() - t0)
                 changed._core_env = None  # rebuild the environment each time, as replan does
             warm_t.append(statistics.median(tw))
@@ -59,7 +60,7 @@ def main(argv=None):
             warm_ok.append(w.feasible)
             cold_ok.append(c.feasible)
     mw, mc = statistics.median(warm_t), statistics.median(cold_t)
-    print(f"changes: {len(warm_t)} (paper and cluttered scenarios; a 20x20 square on the path, start moved to waypoint 1)")
+    print(f"method {args.method}; changes: {len(warm_t)} (paper and cluttered scenarios; a 20x20 square on the path, start moved to waypoint 1)")
     print(f"warm replan: median {1e3 * mw:.3f} ms (p90 {1e3 * float(np.quantile(warm_t, 0.9)):.3f}), feasible {np.mean(warm_ok):.0%}")
     print(f"cold plan:   median {1e3 * mc:.3f} ms (p90 {1e3 * float(np.quantile(cold_t, 0.9)):.3f}), feasible {np.mean(cold_ok):.0%}")
     print(f"ratio of medians cold / warm: {mc / mw:.2f}; per change, warm faster in {np.mean(np.array(warm_t) < np.array(cold_t)):.0%}")
