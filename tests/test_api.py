@@ -148,6 +148,10 @@ def test_goal_unreachable_reports_status():
     r2 = gapath_rs.plan(sc, seed=0, max_generations=10**6, time_limit_s=0.2)
     assert not r2.feasible and r2.status == "no_feasible_path"
     assert r2.elapsed_s < 5
+    # Ours: no roadmap path to seed, so the proposed start; the stall stop needs a feasible best.
+    r3 = gapath_rs.plan(sc, method="ours", seed=0, max_generations=50)
+    assert not r3.feasible and r3.status == "no_feasible_path" and r3.generations == 50
+    assert gapath_rs.roadmap_path(sc) is None
 
 
 def test_stub_matches_compiled_module():

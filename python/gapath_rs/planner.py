@@ -96,9 +96,10 @@ def roadmap_path(scenario: Scenario) -> Optional[np.ndarray]:
     the robot radius plus 1e-6 of the diagonal, searched by A* (Rust, GIL released).
 
     Returns a float64 array (n, 2) from start to goal (workspace units), or None when the goal cannot
-    be reached. Exact for rectangles and polygons up to the push-out; circles are approximated by a
-    circumscribed 16-gon (at most 0.26% longer around them). Raises ValueError for a start or goal
-    that is outside the bounds or inside an obstacle.
+    be reached. Exact for a point robot among rectangles and polygons up to the push-out; circles are
+    approximated by a circumscribed 16-gon (at most 0.26% longer around them); with a robot radius it
+    is conservative at corners (see the README). Raises ValueError for a start or goal that is outside
+    the bounds or inside an obstacle.
     """
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario: expected a gapath_rs.Scenario, got {type(scenario).__name__}")
