@@ -109,9 +109,9 @@ pub fn initial_population(
     let seeded = roadmap_seed(env, start, goal, method);
     let make = |i: usize| {
         let mut s = Stream::new(seed, 0, i as u64, streams::INIT);
-        let path = match (method, &seeded) {
-            (Method::Ours, Some(path)) if i == 0 => path.clone(),
-            (Method::Traditional, _) => {
+        let path = match &seeded {
+            Some(path) if i == 0 => path.clone(),
+            _ if method == Method::Traditional => {
                 random_chromosome(env, start, goal, cfg.n_waypoints, &mut s)
             }
             _ => visibility_chromosome(env, start, goal, cfg.n_waypoints, &mut s),

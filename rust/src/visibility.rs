@@ -1,4 +1,5 @@
-//! Visible space, the local visibility graph and Dijkstra (Algorithm 1 steps 3–4, §III.B).
+//! Visible space, the visibility graphs — the blob's local one (Algorithm 1 steps 3–4, §III.B) and the
+//! global roadmap of method ours — and their A*-guided Dijkstra.
 
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -34,8 +35,8 @@ impl PartialOrd for Open {
 /// Dijkstra on the visibility graph of a, b and `corners` (nodes 0, 1, 2…), guided by the
 /// straight-line distance to b (A*: the same shortest length, fewer nodes settled). Two nodes are
 /// joined when `free` says the segment is; with `tangent_slack` (see `Corner::tangent`), only when
-/// the segment is also tangent to the obstacle at each corner end (the reduced visibility graph: it keeps every shortest path
-/// around the obstacles the corners belong to). Edges are tested lazily, only when they would
+/// the segment is also tangent to the obstacle at each corner end (the reduced visibility graph: it
+/// keeps every shortest path around the obstacles the corners belong to). Edges are tested lazily, only when they would
 /// shorten the known distance to their end; ties go to the lowest node. Returns the corners to pass
 /// between a and b (empty when a→b itself is free), or `None` when b cannot be reached.
 pub fn shortest_path(

@@ -1,4 +1,5 @@
-"""Visible space, the local visibility graph and Dijkstra (Algorithm 1 steps 3-4, §III.B)."""
+"""Visible space, the visibility graphs (the blob's local one, Algorithm 1 steps 3-4, §III.B; the global
+roadmap of method ours) and their A*-guided Dijkstra, as in ``rust/src/visibility.rs``."""
 
 from __future__ import annotations
 
