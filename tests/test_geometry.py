@@ -91,7 +91,7 @@ def test_detours_agree_and_avoid_the_blocking_obstacle(sc):
     assume(ref.point_free(a) and ref.point_free(b))
     k = ref.blocking_obstacle(a, b)
     assume(k is not None)
-    assert core.detour_vertices(k) == ref.detour_vertices[k]
+    assert core.detour_vertices(k) == [c.p for c in ref.obstacle_corners(k)]
     d = detour(ref, a, b, k)
     assert core.detour(a, b, k) == d
     if d is not None:

@@ -103,7 +103,12 @@ impl PyEnvironment {
         if k >= self.env.obstacles.len() {
             return Err(err(format!("obstacle index {k} out of range")));
         }
-        Ok(tuples(self.env.detour_vertices(k)))
+        Ok(self
+            .env
+            .obstacle_corners(k)
+            .iter()
+            .map(|c| (c.p.x, c.p.y))
+            .collect())
     }
 
     fn detour(&self, a: (f64, f64), b: (f64, f64), k: usize) -> PyResult<Option<Vec<(f64, f64)>>> {

@@ -44,9 +44,8 @@ pub struct Environment {
     fat_boxes: Vec<(P2, P2)>,
     bvh: Option<Bvh>,
     grid: Option<Grid>,
-    /// Per obstacle, its expanded vertices that are themselves free: the visibility-graph nodes.
-    detour_vertices: Vec<Vec<P2>>,
-    /// Every obstacle's free expanded corners, obstacle by obstacle: the global roadmap's nodes.
+    /// Every obstacle's expanded corners that are themselves free, obstacle by obstacle: the nodes of
+    /// the blob detours and of the global roadmap.
     corners: Vec<Corner>,
     /// Obstacle k's corners are `corners[corner_start[k]..corner_start[k + 1]]`.
     corner_start: Vec<usize>,
@@ -339,7 +338,6 @@ impl Environment {
             grid: (obstacles_len >= BVH_MIN_OBSTACLES)
                 .then(|| Grid::new(&fat_boxes_for_grid, bounds)),
             bvh,
-            detour_vertices: Vec::new(),
             corners: Vec::new(),
             corner_start: Vec::new(),
             blobs: Vec::new(),
@@ -355,10 +353,6 @@ impl Environment {
                     .filter(|c| env.point_free(c.p))
                     .collect()
             })
-            .collect();
-        env.detour_vertices = free_corners
-            .iter()
-            .map(|cs| cs.iter().map(|c| c.p).collect())
             .collect();
         env.corner_start = std::iter::once(0)
             .chain(free_corners.iter().scan(0, |n, cs| {
@@ -573,12 +567,6 @@ impl Environment {
         best.map(|(_, k)| k)
     }
 
-    /// The free expanded vertices of obstacle k (visibility-graph nodes).
-    #[inline]
-    pub fn detour_vertices(&self, k: usize) -> &[P2] {
-        &self.detour_vertices[k]
-    }
-
     /// How far (workspace units) a segment's end may sit off a corner edge's line and still count as
     /// along it in the tangent rule: twice the corners' push-out margin.
     #[inline]
@@ -774,9 +762,9 @@ mod tests {
             1.0,
         );
         // Corner (30,30)+ of the first square lies inside the second: dropped.
-        assert_eq!(env.detour_vertices(0).len(), 3);
-        for v in env.detour_vertices(0) {
-            assert!(env.point_free(*v));
+        assert_eq!(env.obstacle_corners(0).len(), 3);
+        for c in env.obstacle_corners(0) {
+            assert!(env.point_free(c.p));
         }
         assert!(env
             .check_endpoint(P2::new(20.0, 20.0), "start")

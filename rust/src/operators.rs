@@ -317,14 +317,14 @@ pub fn shortest_path_mutation_tracked(
         let g = path[i];
         let verts = env
             .nearest_obstacle(g)
-            .map(|k| env.detour_vertices(k))
+            .map(|k| env.obstacle_corners(k))
             .unwrap_or(&[]);
         let cand = if verts.is_empty() {
             let dx = s.range(-h, h);
             let dy = s.range(-h, h);
             P2::new(g.x + dx, g.y + dy)
         } else {
-            let v = verts[s.below(verts.len())];
+            let v = verts[s.below(verts.len())].p;
             let dx = s.range(-h2, h2);
             let dy = s.range(-h2, h2);
             P2::new(v.x + dx, v.y + dy)

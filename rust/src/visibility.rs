@@ -123,7 +123,12 @@ pub const BLOB_LEVELS: [usize; 3] = [8, 32, 128];
 pub fn detour(env: &Environment, a: P2, b: P2, k: usize) -> Option<Vec<P2>> {
     let blob = env.blob(k);
     let mut nodes: Vec<Corner> = Vec::new();
-    let mut member = vec![false; env.obstacles.len()];
+    // Membership mask for the broad-phase test, needed only once the group outgrows DIRECT_MEMBERS.
+    let mut member = if blob.len() > DIRECT_MEMBERS {
+        vec![false; env.obstacles.len()]
+    } else {
+        Vec::new()
+    };
     let mut used = 0;
     let mut fallback: Option<Vec<P2>> = None;
     for level in BLOB_LEVELS {
@@ -133,7 +138,9 @@ pub fn detour(env: &Environment, a: P2, b: P2, k: usize) -> Option<Vec<P2>> {
         }
         for &j in &group[used..] {
             nodes.extend_from_slice(env.obstacle_corners(j));
-            member[j] = true;
+            if let Some(m) = member.get_mut(j) {
+                *m = true;
+            }
         }
         used = group.len();
         // Few members: test them directly; many: let the broad phase find the candidates.

@@ -69,8 +69,8 @@ class Environment:
         self.fat_boxes = [((lo[0] - pad, lo[1] - pad), (hi[0] + pad, hi[1] + pad)) for lo, hi in self.boxes]
         e = self.radius + MARGIN_REL * self.diag
         free_corners = [[c for c in s.expanded_corners(e) if self.point_free(c.p)] for s in obstacles]
-        self.detour_vertices = [[c.p for c in cs] for cs in free_corners]
-        #: Every obstacle's free expanded corners, obstacle by obstacle: the global roadmap's nodes.
+        #: Every obstacle's free expanded corners, obstacle by obstacle: the nodes of the blob detours
+        #: and of the global roadmap.
         self.corners = [c for cs in free_corners for c in cs]
         #: A segment's end may sit this far off a corner edge's line in the tangent rule (2 x margin).
         self.corner_slack = 2.0 * MARGIN_REL * self.diag

@@ -172,13 +172,13 @@ def shortest_path_mutation(
         count += 1
         g = path[i]
         k = env.nearest_obstacle(g)
-        verts = [] if k is None else env.detour_vertices[k]
+        verts = [] if k is None else env.obstacle_corners(k)
         if not verts:
             dx = s.range(-h, h)
             dy = s.range(-h, h)
             cand = (g[0] + dx, g[1] + dy)
         else:
-            v = verts[s.below(len(verts))]
+            v = verts[s.below(len(verts))].p
             dx = s.range(-h2, h2)
             dy = s.range(-h2, h2)
             cand = (v[0] + dx, v[1] + dy)
