@@ -90,3 +90,26 @@ def shapely_obstacles(sc):
 @pytest.fixture(scope="session")
 def paper_example():
     return gapath_rs.load_scenario(EXAMPLES / "paper_n5.json")
+
+
+def blocked_region(sc):
+    """The closed set a point robot may touch but not enter: the union of the obstacles and of a band
+    around the outside of the bounds (shapely, independent of the planner)."""
+    from shapely.geometry import box
+    from shapely.ops import unary_union
+
+    x0, y0, x1, y1 = sc.bounds
+    pad = max(x1 - x0, y1 - y0)
+    frame = box(x0 - pad, y0 - pad, x1 + pad, y1 + pad).difference(box(x0, y0, x1, y1))
+    return unary_union(shapely_obstacles(sc) + [frame])
+
+
+def union_depth_verdict(region, line, deep=1e-6, shallow=1e-8, gap=1e-6):
+    """'blocked' when the line enters the region deeper than ``deep``; 'free' when it stays out of the
+    region with its gaps narrower than ``gap`` closed (the planner closes gaps below its tolerance),
+    eroded by ``shallow``; None (too close to call) in between."""
+    if line.intersects(region.buffer(-deep)):
+        return "blocked"
+    if not line.intersects(region.buffer(gap / 2, join_style="mitre").buffer(-gap / 2 - shallow, join_style="mitre")):
+        return "free"
+    return None

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from shapely.geometry import LineString, Point
 
 import gapath_rs
-from conftest import coord, scenario_files, scenarios, shapely_obstacles
+from conftest import blocked_region, coord, scenario_files, scenarios, shapely_obstacles, union_depth_verdict
 
 seg = st.tuples(st.floats(-5, 135), st.floats(-5, 135), st.floats(-5, 135), st.floats(-5, 135))
 
@@ -55,7 +55,11 @@ def test_segment_free_agrees_with_reference_and_shapely(sc, segs):
         in_bounds = all(x0 + r <= p[0] <= x1 - r and y0 + r <= p[1] <= y1 - r for p in (a, b))
         m = r - 1e-6
         out_of_bounds = any(not (x0 + m <= p[0] <= x1 - m and y0 + m <= p[1] <= y1 - m) for p in (a, b))
-        verdicts = [shapely_depth_verdict(o, line, r) for o in sc.obstacles]
+        if r == 0.0:
+            # A point robot is judged against the union of the obstacles and the outside of the bounds.
+            verdicts = [union_depth_verdict(blocked_region(sc), line)]
+        else:
+            verdicts = [shapely_depth_verdict(o, line, r) for o in sc.obstacles]
         if out_of_bounds:
             assert not got
         elif not in_bounds:

@@ -12,7 +12,8 @@ use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy};
 use parry2d_f64::query;
 use parry2d_f64::shape::{Ball, ConvexPolygon, Cuboid, Segment, SharedShape};
 
-use crate::geometry::{dist_segment_polygon, Corner, Shape, P2, TOL_REL};
+use crate::contact;
+use crate::geometry::{dist_segment_polygon, tolerance_problem, Corner, Shape, P2, TOL_REL};
 
 /// Detour vertices sit this far (relative to the workspace diagonal) outside the clearance boundary.
 pub const MARGIN_REL: f64 = 1e-6;
@@ -26,6 +27,7 @@ const BVH_MIN_OBSTACLES: usize = 16;
 
 thread_local! {
     static SCRATCH: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
+    static UNION: RefCell<contact::Scratch> = RefCell::new(contact::Scratch::default());
 }
 
 /// Bounds, obstacles and robot radius, with the derived tolerance and the broad-phase tree.
@@ -306,6 +308,16 @@ impl Environment {
         }
         let diag = (w * w + h * h).sqrt();
         let tol = TOL_REL * diag;
+        if !(diag.is_finite() && tol > 0.0) {
+            return Err(format!(
+                "bounds: {bounds:?} span too much for floating point (diagonal {diag:?}, tolerance {tol:?})"
+            ));
+        }
+        for (k, shape) in obstacles.iter().enumerate() {
+            if let Some(problem) = tolerance_problem(shape, tol) {
+                return Err(format!("obstacles[{k}]: {problem}"));
+            }
+        }
         let boxes: Vec<(P2, P2)> = obstacles.iter().map(|s| s.aabb()).collect();
         let pad = radius + tol;
         let fat_boxes: Vec<(P2, P2)> = boxes
@@ -439,6 +451,12 @@ impl Environment {
                 p.x, p.y, self.radius
             ));
         }
+        if let Some(ks) = self.union_contacts(p, p) {
+            return Err(format!(
+                "{name}: ({:?}, {:?}) lies inside the union of the touching obstacles {ks:?} (and the outside of the bounds, if fewer than two)",
+                p.x, p.y
+            ));
+        }
         Ok(())
     }
 
@@ -525,12 +543,59 @@ impl Environment {
         }
     }
 
-    /// True when the robot can move along a→b: in bounds and entering no obstacle.
+    /// True when a point robot is tested against the union of the obstacles (`crate::contact`); a
+    /// robot radius above the tolerance inflates touching obstacles into overlapping ones instead.
+    #[inline]
+    fn point_robot(&self) -> bool {
+        self.radius <= self.tol
+    }
+
+    /// True when the robot can move along a→b: in bounds and never inside an obstacle or (point robot)
+    /// inside the union of touching obstacles and the outside of the bounds.
     #[inline]
     pub fn segment_free(&self, a: P2, b: P2) -> bool {
-        self.in_bounds(a)
-            && self.in_bounds(b)
-            && !self.any_candidate(a, b, |k| self.obstacle_blocks(k, a, b))
+        if !(self.in_bounds(a) && self.in_bounds(b)) {
+            return false;
+        }
+        if !self.point_robot() {
+            return !self.any_candidate(a, b, |k| self.obstacle_blocks(k, a, b));
+        }
+        UNION.with(|u| {
+            let u = &mut *u.borrow_mut();
+            !(self.collect_contacts(a, b, &mut u.contacts)
+                || contact::union_covers(&self.obstacles, self.bounds, a, b, self.tol, u))
+        })
+    }
+
+    /// Point robot: true when an obstacle blocks a→b on its own; otherwise `contacts` gets (once each,
+    /// ascending) the obstacles within `tol` of the segment.
+    fn collect_contacts(&self, a: P2, b: P2, contacts: &mut Vec<usize>) -> bool {
+        contacts.clear();
+        let blocked = self.any_candidate(a, b, |k| {
+            if self.obstacle_blocks(k, a, b) {
+                return true;
+            }
+            if !contacts.contains(&k) && contact::near_segment(&self.obstacles[k], a, b, self.tol) {
+                contacts.push(k);
+            }
+            false
+        });
+        contacts.sort_unstable();
+        blocked
+    }
+
+    /// Point robot, a→b in bounds and entering no obstacle alone: the touching obstacles whose union
+    /// (with the outside of the bounds) covers a piece of it, or `None` when it is free.
+    fn union_contacts(&self, a: P2, b: P2) -> Option<Vec<usize>> {
+        if !(self.point_robot() && self.in_bounds(a) && self.in_bounds(b)) {
+            return None;
+        }
+        UNION.with(|u| {
+            let u = &mut *u.borrow_mut();
+            let blocked = self.collect_contacts(a, b, &mut u.contacts);
+            (!blocked && contact::union_covers(&self.obstacles, self.bounds, a, b, self.tol, u))
+                .then(|| u.contacts.clone())
+        })
     }
 
     /// True when the robot fits at p.
@@ -540,7 +605,8 @@ impl Environment {
     }
 
     /// The obstacle to detour around for a blocked segment: among those blocking a→b, the one whose
-    /// bounding box is nearest to a (ties: lowest index). `None` when no obstacle blocks it.
+    /// bounding box is nearest to a (ties: lowest index); when only a union of touching obstacles
+    /// blocks it, the nearest of those. `None` when no obstacle blocks it.
     pub fn blocking_obstacle(&self, a: P2, b: P2) -> Option<usize> {
         let mut best: Option<(f64, usize)> = None;
         self.any_candidate(a, b, |k| {
@@ -552,6 +618,15 @@ impl Environment {
             }
             false
         });
+        if best.is_none() {
+            // Blocked only by a union of touching obstacles: detour around the contact nearest a.
+            for k in self.union_contacts(a, b).unwrap_or_default() {
+                let d = dist2_point_box(a, self.boxes[k].0, self.boxes[k].1);
+                if best.map_or(true, |(bd, bk)| d < bd || (d == bd && k < bk)) {
+                    best = Some((d, k));
+                }
+            }
+        }
         best.map(|(_, k)| k)
     }
 

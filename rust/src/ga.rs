@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use crate::config::{Config, Method};
 use crate::environment::Environment;
 use crate::fitness::{combine, cost};
-use crate::geometry::P2;
+use crate::geometry::{cmp_f64, P2};
 use crate::metrics::{length, smoothness};
 use crate::operators::*;
 use crate::rng::{streams, Stream};
@@ -84,7 +84,7 @@ pub struct RunResult {
 /// Sorts the population best first: by cost, then by index (a fixed tie-break).
 pub fn rank_order(pop: &[Individual]) -> Vec<usize> {
     let mut order: Vec<usize> = (0..pop.len()).collect();
-    order.sort_by(|&i, &j| pop[i].cost.total_cmp(&pop[j].cost).then(i.cmp(&j)));
+    order.sort_by(|&i, &j| cmp_f64(pop[i].cost, pop[j].cost).then(i.cmp(&j)));
     order
 }
 

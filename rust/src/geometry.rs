@@ -27,6 +27,13 @@ impl P2 {
     }
 }
 
+/// Orders two floats as Python's `sorted` does: −0.0 equals +0.0 (adding +0.0 turns −0.0 into +0.0),
+/// so that ties fall to the same index tie-break on both sides.
+#[inline]
+pub fn cmp_f64(a: f64, b: f64) -> std::cmp::Ordering {
+    (a + 0.0).total_cmp(&(b + 0.0))
+}
+
 /// Euclidean distance between two points, `sqrt(dx² + dy²)` (Eq. 4).
 #[inline]
 pub fn dist(a: P2, b: P2) -> f64 {
@@ -197,7 +204,7 @@ pub fn segment_enters_simple(a: P2, b: P2, pts: &[P2], depth: f64, ts: &mut Vec<
             }
         }
     }
-    ts.sort_by(|u, v| u.total_cmp(v));
+    ts.sort_by(|u, v| cmp_f64(*u, *v));
     for k in 1..ts.len() {
         let (t0, t1) = (ts[k - 1], ts[k]);
         if t1 > t0 || l2 == 0.0 {
@@ -383,8 +390,9 @@ impl Shape {
     }
 
     /// True when segment a→b is blocked by this shape for a robot of radius `r` (see module docs).
+    /// A radius not above `tol` counts as a point robot (else `r - tol` would make every shape transparent).
     pub fn blocks_segment(&self, a: P2, b: P2, r: f64, tol: f64, scratch: &mut Vec<f64>) -> bool {
-        if r > 0.0 {
+        if r > tol {
             return self.distance_to_segment(a, b) < r - tol;
         }
         match self {
@@ -493,6 +501,61 @@ impl Shape {
                 }
                 out
             }
+        }
+    }
+}
+
+/// What makes a shape unusable at the workspace's tolerance, or `None`: a rectangle or disc thinner
+/// than `2 tol` (no point of it lies deeper than `tol`, so it would block nothing), or a polygon with a
+/// vertex within `2 tol` of an edge that is not its own (within `tol`: a self-intersection up to
+/// rounding; within `2 tol`: a part thinner than the tolerance).
+pub fn tolerance_problem(shape: &Shape, tol: f64) -> Option<String> {
+    match shape {
+        Shape::Rect { min, max } => {
+            let thin = (max.x - min.x).min(max.y - min.y);
+            (thin < 2.0 * tol).then(|| {
+                format!(
+                    "thinner than 2 x tolerance ({thin:?} < {:?}): it would block nothing",
+                    2.0 * tol
+                )
+            })
+        }
+        Shape::Circle { radius, .. } => (*radius < tol).then(|| {
+            format!(
+                "diameter {:?} is below 2 x tolerance ({:?}): it would block nothing",
+                2.0 * radius,
+                2.0 * tol
+            )
+        }),
+        Shape::Convex { pts, .. } | Shape::Simple { pts } => {
+            let n = pts.len();
+            for j in 0..n {
+                let (p, q) = (pts[j], pts[(j + 1) % n]);
+                let (lo, hi) = (
+                    P2::new(p.x.min(q.x), p.y.min(q.y)),
+                    P2::new(p.x.max(q.x), p.y.max(q.y)),
+                );
+                let reach = 2.0 * tol;
+                for (i, v) in pts.iter().enumerate() {
+                    if i == j || i == (j + 1) % n {
+                        continue;
+                    }
+                    if v.x < lo.x - reach
+                        || v.x > hi.x + reach
+                        || v.y < lo.y - reach
+                        || v.y > hi.y + reach
+                    {
+                        continue;
+                    }
+                    let d = dist_point_segment(*v, p, q);
+                    if d < reach {
+                        return Some(format!(
+                            "point {i} (counter-clockwise order) lies {d:?} from edge {j}, within 2 x tolerance ({reach:?}): the polygon self-intersects up to rounding or is thinner than the tolerance"
+                        ));
+                    }
+                }
+            }
+            None
         }
     }
 }

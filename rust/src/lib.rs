@@ -3,6 +3,7 @@
 //! The modules mirror `gapath_rs.reference` one for one; none of them knows about Python
 //! (the PyO3 bindings live in `bindings`, compiled only with the `python` feature).
 pub mod config;
+pub mod contact;
 pub mod environment;
 pub mod fitness;
 pub mod ga;

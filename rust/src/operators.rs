@@ -2,7 +2,7 @@
 
 use crate::environment::Environment;
 use crate::fitness::combine;
-use crate::geometry::{dist, P2};
+use crate::geometry::{cmp_f64, dist, P2};
 use crate::metrics::{length, smoothness};
 use crate::rng::Stream;
 use crate::visibility::{detour, visible_point};
@@ -43,7 +43,7 @@ pub fn random_chromosome(
         .map(|p| (p.x - start.x) * dx + (p.y - start.y) * dy)
         .collect();
     let mut idx: Vec<usize> = (0..n).collect();
-    idx.sort_by(|&i, &j| t[i].total_cmp(&t[j]).then(i.cmp(&j)));
+    idx.sort_by(|&i, &j| cmp_f64(t[i], t[j]).then(i.cmp(&j)));
     let mut path = Vec::with_capacity(n + 2);
     path.push(start);
     path.extend(idx.iter().map(|&i| pts[i]));

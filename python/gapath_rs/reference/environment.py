@@ -9,7 +9,8 @@ from __future__ import annotations
 import math
 from typing import List, Optional, Sequence, Tuple
 
-from .geometry import TOL_REL, Corner, Point, Shape
+from . import contact
+from .geometry import TOL_REL, Corner, Point, Shape, tolerance_problem
 
 #: Detour vertices sit this far (relative to the diagonal) outside the clearance boundary.
 MARGIN_REL = 1e-6
@@ -64,6 +65,14 @@ class Environment:
         self.radius = float(radius)
         self.diag = math.sqrt(w * w + h * h)
         self.tol = TOL_REL * self.diag
+        if not (math.isfinite(self.diag) and self.tol > 0.0):
+            raise ValueError(
+                f"bounds: {list(self.bounds)} span too much for floating point (diagonal {self.diag!r}, tolerance {self.tol!r})"
+            )
+        for k, s in enumerate(obstacles):
+            problem = tolerance_problem(s, self.tol)
+            if problem is not None:
+                raise ValueError(f"obstacles[{k}]: {problem}")
         self.boxes = [s.aabb() for s in obstacles]
         pad = self.radius + self.tol
         self.fat_boxes = [((lo[0] - pad, lo[1] - pad), (hi[0] + pad, hi[1] + pad)) for lo, hi in self.boxes]
@@ -117,6 +126,12 @@ class Environment:
         for k in range(len(self.obstacles)):
             if self.obstacle_blocks(k, p, p):
                 raise ValueError(f"{name}: ({p[0]}, {p[1]}) lies inside obstacle {k} (robot radius {self.radius})")
+        ks = self.union_contacts(p, p)
+        if ks is not None:
+            raise ValueError(
+                f"{name}: ({p[0]}, {p[1]}) lies inside the union of the touching obstacles {ks}"
+                " (and the outside of the bounds, if fewer than two)"
+            )
 
     def in_bounds(self, p: Point) -> bool:
         m = self.radius - self.tol
@@ -137,23 +152,60 @@ class Environment:
         lo, hi = self.fat_boxes[k]
         return segment_hits_box(a, b, lo, hi) and self.obstacle_blocks(k, a, b)
 
+    def point_robot(self) -> bool:
+        """A point robot is tested against the union of the obstacles (:mod:`.contact`); a radius above
+        the tolerance inflates touching obstacles into overlapping ones instead."""
+        return self.radius <= self.tol
+
     def segment_free(self, a: Point, b: Point) -> bool:
-        """Can the robot move along a->b: in bounds and entering no obstacle?"""
+        """Can the robot move along a->b: in bounds and never inside an obstacle or (point robot) inside
+        the union of touching obstacles and the outside of the bounds?"""
         if not (self.in_bounds(a) and self.in_bounds(b)):
             return False
+        if not self.point_robot():
+            for k, (lo, hi) in enumerate(self.fat_boxes):
+                if segment_hits_box(a, b, lo, hi) and self.obstacle_blocks(k, a, b):
+                    return False
+            return True
+        contacts = self.collect_contacts(a, b)
+        return contacts is not None and not contact.union_covers(self.obstacles, self.bounds, contacts, a, b, self.tol)
+
+    def collect_contacts(self, a: Point, b: Point) -> Optional[List[int]]:
+        """Point robot: None when an obstacle blocks a->b on its own, else the obstacles within tol of it."""
+        contacts = []
         for k, (lo, hi) in enumerate(self.fat_boxes):
-            if segment_hits_box(a, b, lo, hi) and self.obstacle_blocks(k, a, b):
-                return False
-        return True
+            if segment_hits_box(a, b, lo, hi):
+                if self.obstacle_blocks(k, a, b):
+                    return None
+                if contact.near_segment(self.obstacles[k], a, b, self.tol):
+                    contacts.append(k)
+        return contacts
+
+    def union_contacts(self, a: Point, b: Point) -> Optional[List[int]]:
+        """Point robot, a->b in bounds and entering no obstacle alone: the touching obstacles whose union
+        (with the outside of the bounds) covers a piece of it, or None when it is free."""
+        if not self.point_robot() or not (self.in_bounds(a) and self.in_bounds(b)):
+            return None
+        contacts = self.collect_contacts(a, b)
+        if contacts is not None and contact.union_covers(self.obstacles, self.bounds, contacts, a, b, self.tol):
+            return contacts
+        return None
 
     def point_free(self, p: Point) -> bool:
         return self.segment_free(p, p)
 
     def blocking_obstacle(self, a: Point, b: Point) -> Optional[int]:
-        """Among the obstacles blocking a->b, the one whose box is nearest a (ties: lowest index)."""
+        """Among the obstacles blocking a->b, the one whose box is nearest a (ties: lowest index); when only
+        a union of touching obstacles blocks it, the nearest of those."""
         best: Optional[Tuple[float, int]] = None
         for k, (lo, hi) in enumerate(self.fat_boxes):
             if segment_hits_box(a, b, lo, hi) and self.obstacle_blocks(k, a, b):
+                d = dist2_point_box(a, self.boxes[k][0], self.boxes[k][1])
+                if best is None or d < best[0]:
+                    best = (d, k)
+        if best is None:
+            # Blocked only by a union of touching obstacles: detour around the contact nearest a.
+            for k in self.union_contacts(a, b) or []:
                 d = dist2_point_box(a, self.boxes[k][0], self.boxes[k][1])
                 if best is None or d < best[0]:
                     best = (d, k)

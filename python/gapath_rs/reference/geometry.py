@@ -220,6 +220,41 @@ class Shape:
         raise NotImplementedError
 
 
+def tolerance_problem(shape: "Shape", tol: float) -> Optional[str]:
+    """What makes a shape unusable at the workspace's tolerance, or None: a rectangle or disc thinner
+    than 2 tol (no point of it lies deeper than tol, so it would block nothing), or a polygon with a
+    vertex within 2 tol of an edge that is not its own (within tol: a self-intersection up to
+    rounding; within 2 tol: a part thinner than the tolerance)."""
+    if isinstance(shape, Rect):
+        thin = min(shape.hi[0] - shape.lo[0], shape.hi[1] - shape.lo[1])
+        if thin < 2.0 * tol:
+            return f"thinner than 2 x tolerance ({thin!r} < {2.0 * tol!r}): it would block nothing"
+        return None
+    if isinstance(shape, Circle):
+        if shape.radius < tol:
+            return f"diameter {2.0 * shape.radius!r} is below 2 x tolerance ({2.0 * tol!r}): it would block nothing"
+        return None
+    pts = shape.pts  # type: ignore[attr-defined]
+    n = len(pts)
+    reach = 2.0 * tol
+    for j in range(n):
+        p, q = pts[j], pts[(j + 1) % n]
+        lo = (min(p[0], q[0]), min(p[1], q[1]))
+        hi = (max(p[0], q[0]), max(p[1], q[1]))
+        for i, v in enumerate(pts):
+            if i == j or i == (j + 1) % n:
+                continue
+            if v[0] < lo[0] - reach or v[0] > hi[0] + reach or v[1] < lo[1] - reach or v[1] > hi[1] + reach:
+                continue
+            d = dist_point_segment(v, p, q)
+            if d < reach:
+                return (
+                    f"point {i} (counter-clockwise order) lies {d!r} from edge {j}, within 2 x tolerance ({reach!r}):"
+                    " the polygon self-intersects up to rounding or is thinner than the tolerance"
+                )
+    return None
+
+
 #: Angle (radians) below which a line counts as running along a corner's edge, besides the slack.
 TANGENT_EPS = 1e-9
 
@@ -265,7 +300,7 @@ class Rect(Shape):
         return self.lo, self.hi
 
     def blocks_segment(self, a, b, r, tol):
-        if r > 0.0:
+        if r > tol:  # a radius not above tol counts as a point robot
             return self.distance_to_segment(a, b) < r - tol
         return segment_enters_halfplanes(a, b, self.NORMALS, self.offsets, tol)
 
@@ -296,7 +331,7 @@ class Circle(Shape):
         return (c[0] - r, c[1] - r), (c[0] + r, c[1] + r)
 
     def blocks_segment(self, a, b, r, tol):
-        if r > 0.0:
+        if r > tol:  # a radius not above tol counts as a point robot
             return self.distance_to_segment(a, b) < r - tol
         return dist_point_segment(self.center, a, b) < self.radius - tol
 
@@ -362,7 +397,7 @@ class Convex(_Polygon):
             self.normals.append(nrm)
 
     def blocks_segment(self, a, b, r, tol):
-        if r > 0.0:
+        if r > tol:  # a radius not above tol counts as a point robot
             return self.distance_to_segment(a, b) < r - tol
         return segment_enters_halfplanes(a, b, self.normals, self.offsets, tol)
 
@@ -371,7 +406,7 @@ class Simple(_Polygon):
     """Simple (possibly non-convex) polygon, counter-clockwise."""
 
     def blocks_segment(self, a, b, r, tol):
-        if r > 0.0:
+        if r > tol:  # a radius not above tol counts as a point robot
             return self.distance_to_segment(a, b) < r - tol
         return segment_enters_simple(a, b, self.pts, tol)
 
