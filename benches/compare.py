@@ -35,10 +35,9 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
-
 import gapath_rs
 import gapath_rs.reference as reference
+import numpy as np
 from gapath_rs.reference.rng import Stream
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -78,7 +77,9 @@ def squares_scenario(n, seed=0, coverage=0.2):
 def random_paths(count, length, seed=1):
     """A float64 array (count, length, 2) of uniform random waypoints."""
     s = Stream(seed, 1, 0, 98)
-    return np.array([[(s.range(0.0, 500.0), s.range(0.0, 500.0)) for _ in range(length)] for _ in range(count)])
+    return np.array(
+        [[(s.range(0.0, 500.0), s.range(0.0, 500.0)) for _ in range(length)] for _ in range(count)]
+    )
 
 
 def section_families(args):
@@ -101,7 +102,10 @@ def family_row(args, fam, files, method):
             r = gapath_rs.plan(sc, method=method, seed=seed)
             dt = median_time(lambda: gapath_rs.plan(sc, method=method, seed=seed), args.repeats)
             t_plan.append(dt)
-            feas.append(r.feasible and sc.reference_environment().count_infeasible([tuple(p) for p in r.path]) == 0)
+            feas.append(
+                r.feasible
+                and sc.reference_environment().count_infeasible([tuple(p) for p in r.path]) == 0
+            )
             ratios.append(r.length / sc.shortest_length)
             t_1pct.append(r.time_to_within(1.01 * sc.shortest_length))
             if args.reference and seed == 0:
@@ -143,9 +147,16 @@ def section_roadmap(args):
             ts.append(median_time(lambda: env.roadmap_path(sc.start, sc.goal), args.repeats))
             path = np.array([sc.start] + inner + [sc.goal])
             ratios.append(float(np.sum(np.hypot(*np.diff(path, axis=0).T))) / sc.shortest_length)
-        rows.append({"family": fam, "scenarios": len(ts), "query_ms_median": 1e3 * statistics.median(ts),
-                     "query_ms_max": 1e3 * max(ts), "ratio_median": float(np.median(ratios)),
-                     "ratio_max": float(np.max(ratios))})
+        rows.append(
+            {
+                "family": fam,
+                "scenarios": len(ts),
+                "query_ms_median": 1e3 * statistics.median(ts),
+                "query_ms_max": 1e3 * max(ts),
+                "ratio_median": float(np.median(ratios)),
+                "ratio_max": float(np.max(ratios)),
+            }
+        )
     return rows
 
 
@@ -169,14 +180,25 @@ def section_threads(args):
         env = dict(os.environ, RAYON_NUM_THREADS=n)
         p = subprocess.run(
             [sys.executable, __file__, "--worker", "threads", "--scenarios", args.scenarios],
-            capture_output=True, text=True, env=env, check=True,
+            capture_output=True,
+            text=True,
+            env=env,
+            check=True,
         )
         out[n] = json.loads(p.stdout)
     return [
-        {"measure": "evaluate_population 1024", "one_thread_ms": out["1"]["evaluate_1024_ms"],
-         "two_threads_ms": out["2"]["evaluate_1024_ms"], "speedup": out["1"]["evaluate_1024_ms"] / out["2"]["evaluate_1024_ms"]},
-        {"measure": "plan_many paper family", "one_thread_ms": out["1"]["plan_many_paper_ms"],
-         "two_threads_ms": out["2"]["plan_many_paper_ms"], "speedup": out["1"]["plan_many_paper_ms"] / out["2"]["plan_many_paper_ms"]},
+        {
+            "measure": "evaluate_population 1024",
+            "one_thread_ms": out["1"]["evaluate_1024_ms"],
+            "two_threads_ms": out["2"]["evaluate_1024_ms"],
+            "speedup": out["1"]["evaluate_1024_ms"] / out["2"]["evaluate_1024_ms"],
+        },
+        {
+            "measure": "plan_many paper family",
+            "one_thread_ms": out["1"]["plan_many_paper_ms"],
+            "two_threads_ms": out["2"]["plan_many_paper_ms"],
+            "speedup": out["1"]["plan_many_paper_ms"] / out["2"]["plan_many_paper_ms"],
+        },
     ]
 
 
@@ -198,17 +220,27 @@ def print_table(title, rows):
     print("| " + " | ".join(cols) + " |")
     print("|" + "---|" * len(cols))
     for row in rows:
-        print("| " + " | ".join(f"{v:.4g}" if isinstance(v, float) else str(v) for v in row.values()) + " |")
+        print(
+            "| "
+            + " | ".join(f"{v:.4g}" if isinstance(v, float) else str(v) for v in row.values())
+            + " |"
+        )
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     ap.add_argument("--scenarios", default=str(DEFAULT_SCENARIOS))
     ap.add_argument("--families", default="paper,cluttered,maze,dense,polygons")
-    ap.add_argument("--methods", default="traditional,proposed,ours", help="comma-separated (families section)")
+    ap.add_argument(
+        "--methods", default="traditional,proposed,ours", help="comma-separated (families section)"
+    )
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--repeats", type=int, default=5, help="timing repeats per run (median)")
-    ap.add_argument("--reference", action="store_true", help="also time the pure-Python reference (seed 0)")
+    ap.add_argument(
+        "--reference", action="store_true", help="also time the pure-Python reference (seed 0)"
+    )
     ap.add_argument("--only", choices=["families", "roadmap", "threads", "obstacles"])
     ap.add_argument("--json", help="write all tables as JSON here")
     ap.add_argument("--worker", help=argparse.SUPPRESS)
@@ -222,7 +254,10 @@ def main(argv=None):
     os.environ.setdefault("RAYON_NUM_THREADS", "1")
     if args.only in (None, "families"):
         results["families"] = section_families(args)
-        print_table(f"Families ({args.seeds} seeds, RAYON_NUM_THREADS={os.environ['RAYON_NUM_THREADS']})", results["families"])
+        print_table(
+            f"Families ({args.seeds} seeds, RAYON_NUM_THREADS={os.environ['RAYON_NUM_THREADS']})",
+            results["families"],
+        )
     if args.only in (None, "roadmap"):
         results["roadmap"] = section_roadmap(args)
         print_table("Roadmap shortest path alone (one thread)", results["roadmap"])

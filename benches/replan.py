@@ -11,9 +11,8 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
-
 import gapath_rs
+import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -60,10 +59,22 @@ def main(argv=None):
             warm_ok.append(w.feasible)
             cold_ok.append(c.feasible)
     mw, mc = statistics.median(warm_t), statistics.median(cold_t)
-    print(f"method {args.method}; changes: {len(warm_t)} (paper and cluttered scenarios; a 20x20 square on the path, start moved to waypoint 1)")
-    print(f"warm replan: median {1e3 * mw:.3f} ms (p90 {1e3 * float(np.quantile(warm_t, 0.9)):.3f}), feasible {np.mean(warm_ok):.0%}")
-    print(f"cold plan:   median {1e3 * mc:.3f} ms (p90 {1e3 * float(np.quantile(cold_t, 0.9)):.3f}), feasible {np.mean(cold_ok):.0%}")
-    print(f"ratio of medians cold / warm: {mc / mw:.2f}; per change, warm faster in {np.mean(np.array(warm_t) < np.array(cold_t)):.0%}")
+    print(
+        f"method {args.method}; changes: {len(warm_t)} (paper and cluttered scenarios;"
+        " a 20x20 square on the path, start moved to waypoint 1)"
+    )
+    print(
+        f"warm replan: median {1e3 * mw:.3f} ms (p90 {1e3 * float(np.quantile(warm_t, 0.9)):.3f}),"
+        f" feasible {np.mean(warm_ok):.0%}"
+    )
+    print(
+        f"cold plan:   median {1e3 * mc:.3f} ms (p90 {1e3 * float(np.quantile(cold_t, 0.9)):.3f}),"
+        f" feasible {np.mean(cold_ok):.0%}"
+    )
+    print(
+        f"ratio of medians cold / warm: {mc / mw:.2f}; per change, warm faster in"
+        f" {np.mean(np.array(warm_t) < np.array(cold_t)):.0%}"
+    )
     print(f"length warm / cold: median {np.median(np.array(warm_len) / np.array(cold_len)):.4f}")
     return 0
 

@@ -14,9 +14,8 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
-
 import gapath_rs
+import numpy as np
 from gapath_rs import maps
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -28,8 +27,10 @@ METHODS = ("traditional", "proposed", "ours")
 
 
 def grid_rows(name, grid, n_queries, n_plans, rng, radius=0.0, points=None):
-    judge = WallJudge(grid_region(grid.occupied, grid.bounds, grid.resolution, grid.y_down),
-                      grid_pinches(grid.occupied, grid.bounds, grid.resolution, grid.y_down))
+    judge = WallJudge(
+        grid_region(grid.occupied, grid.bounds, grid.resolution, grid.y_down),
+        grid_pinches(grid.occupied, grid.bounds, grid.resolution, grid.y_down),
+    )
     pts = points if points is not None else random_grid_points(grid.occupied, 2 * n_queries, rng)
     counts = {m: [0, 0, 0] for m in ("roadmap",) + METHODS}
     t0 = time.perf_counter()
@@ -46,14 +47,22 @@ def grid_rows(name, grid, n_queries, n_plans, rng, radius=0.0, points=None):
                 counts[m][1] += 1
                 counts[m][2] += 0 if judge.path_ok(path) else 1
         if k % 200 == 199:
-            print(f"  {name}: {k + 1}/{n_queries} queries, {time.perf_counter() - t0:.0f} s", file=sys.stderr)
-    return [{"set": name, "method": m, "tried": c[0], "feasible": c[1], "through_walls": c[2]} for m, c in counts.items()]
+            print(
+                f"  {name}: {k + 1}/{n_queries} queries, {time.perf_counter() - t0:.0f} s",
+                file=sys.stderr,
+            )
+    return [
+        {"set": name, "method": m, "tried": c[0], "feasible": c[1], "through_walls": c[2]}
+        for m, c in counts.items()
+    ]
 
 
 def touching_scene(rng):
     """As tests/test_union.py: lattice pieces that share edges, T-junctions, flush with the bounds."""
     obs = []
-    cells = {(int(rng.integers(10)), int(rng.integers(10))) for _ in range(int(rng.integers(4, 30)))}
+    cells = {
+        (int(rng.integers(10)), int(rng.integers(10))) for _ in range(int(rng.integers(4, 30)))
+    }
     for i, j in sorted(cells):
         x, y = 10.0 * i, 10.0 * j
         kind = int(rng.integers(4))
@@ -62,10 +71,15 @@ def touching_scene(rng):
         elif kind == 1:
             obs.append(gapath_rs.Rect((x, y), (min(x + 20, 100.0), y + 10)))
         elif kind == 2:
-            obs += [gapath_rs.Rect((x, y), (x + 10, y + 5)), gapath_rs.Rect((x, y + 5), (x + 10, y + 10))]
+            obs += [
+                gapath_rs.Rect((x, y), (x + 10, y + 5)),
+                gapath_rs.Rect((x, y + 5), (x + 10, y + 10)),
+            ]
         else:
-            obs += [gapath_rs.Polygon([(x, y), (x + 10, y), (x, y + 10)]),
-                    gapath_rs.Polygon([(x + 10, y), (x + 10, y + 10), (x, y + 10)])]
+            obs += [
+                gapath_rs.Polygon([(x, y), (x + 10, y), (x, y + 10)]),
+                gapath_rs.Polygon([(x + 10, y), (x + 10, y + 10), (x, y + 10)]),
+            ]
     return obs
 
 
@@ -97,15 +111,34 @@ def scene_rows(n_scenes, rng):
             if path is not None:
                 counts[m][1] += 1
                 counts[m][2] += 0 if judge.path_ok(path) else 1
-    return [{"set": "touching scenes", "method": m, "tried": c[0], "feasible": c[1], "through_walls": c[2]}
-            for m, c in counts.items()]
+    return [
+        {
+            "set": "touching scenes",
+            "method": m,
+            "tried": c[0],
+            "feasible": c[1],
+            "through_walls": c[2],
+        }
+        for m, c in counts.items()
+    ]
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--queries", type=int, default=2000, help="roadmap queries per map (default 2000)")
-    ap.add_argument("--plans", type=int, default=200, help="of those, how many also run every GA method (default 200)")
-    ap.add_argument("--scenes", type=int, default=300, help="random touching scenes, every method (default 300)")
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    ap.add_argument(
+        "--queries", type=int, default=2000, help="roadmap queries per map (default 2000)"
+    )
+    ap.add_argument(
+        "--plans",
+        type=int,
+        default=200,
+        help="of those, how many also run every GA method (default 200)",
+    )
+    ap.add_argument(
+        "--scenes", type=int, default=300, help="random touching scenes, every method (default 300)"
+    )
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", help="write the rows here as JSON")
     args = ap.parse_args(argv)
@@ -121,14 +154,16 @@ def main(argv=None):
     pts = []
     while len(pts) < 2 * args.queries:
         r, c = int(rng.integers(free.shape[0])), int(rng.integers(free.shape[1]))
-        if free[max(r - 3, 0):r + 4, max(c - 3, 0):c + 4].all():
+        if free[max(r - 3, 0) : r + 4, max(c - 3, 0) : c + 4].all():
             x0, _, _, y1 = depot.bounds
             pts.append((x0 + (c + 0.5) * depot.resolution, y1 - (r + 0.5) * depot.resolution))
     rows += grid_rows("depot.yaml", depot, args.queries, args.plans, rng, points=pts)
     rows += scene_rows(args.scenes, rng)
     print(f"{'set':<18} {'method':<12} {'tried':>6} {'feasible':>9} {'through walls':>14}")
     for r in rows:
-        print(f"{r['set']:<18} {r['method']:<12} {r['tried']:>6} {r['feasible']:>9} {r['through_walls']:>14}")
+        print(
+            f"{r['set']:<18} {r['method']:<12} {r['tried']:>6} {r['feasible']:>9} {r['through_walls']:>14}"
+        )
     if args.json:
         Path(args.json).write_text(json.dumps(rows, indent=1) + "\n")
 

@@ -1,14 +1,12 @@
 """Shared fixtures: the scenarios of ../shared, hypothesis profiles, random-scenario strategies."""
 
-import json
 import os
 from pathlib import Path
 
+import gapath_rs
 import pytest
 from hypothesis import HealthCheck, settings
 from hypothesis import strategies as st
-
-import gapath_rs
 
 ROOT = Path(__file__).resolve().parents[1]
 SHARED = Path(os.environ.get("GAPATH_SHARED", ROOT.parent / "shared"))
@@ -17,7 +15,11 @@ EXAMPLES = ROOT / "examples"
 
 # CI: a fixed, bounded number of examples and no deadline (shared machines are noisy).
 settings.register_profile(
-    "ci", max_examples=60, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
+    "ci",
+    max_examples=60,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.too_slow],
 )
 settings.register_profile("fuzz", max_examples=2000, deadline=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
@@ -54,14 +56,29 @@ def obstacles(draw):
         angles = [0.0, 1.1, 2.3, 3.6, 5.0]
         return gapath_rs.Polygon([(x + w * math.cos(a), y + h * math.sin(a)) for a in angles])
     # A non-convex L shape.
-    return gapath_rs.Polygon([(x, y), (x + w, y), (x + w, y + h / 2), (x + w / 2, y + h / 2), (x + w / 2, y + h), (x, y + h)])
+    return gapath_rs.Polygon(
+        [
+            (x, y),
+            (x + w, y),
+            (x + w, y + h / 2),
+            (x + w / 2, y + h / 2),
+            (x + w / 2, y + h),
+            (x, y + h),
+        ]
+    )
 
 
 @st.composite
 def scenarios(draw, max_obstacles=6, radius=None):
     obs = draw(st.lists(obstacles(), min_size=1, max_size=max_obstacles))
     r = draw(st.sampled_from([0.0, 0.0, 1.5])) if radius is None else radius
-    return gapath_rs.Scenario(bounds=(0, 0, 130, 130), start=(2.0, 2.0), goal=(128.0, 128.0), obstacles=obs, robot_radius=r)
+    return gapath_rs.Scenario(
+        bounds=(0, 0, 130, 130),
+        start=(2.0, 2.0),
+        goal=(128.0, 128.0),
+        obstacles=obs,
+        robot_radius=r,
+    )
 
 
 def free_scenario(sc):
@@ -110,6 +127,8 @@ def union_depth_verdict(region, line, deep=1e-6, shallow=1e-8, gap=1e-6):
     eroded by ``shallow``; None (too close to call) in between."""
     if line.intersects(region.buffer(-deep)):
         return "blocked"
-    if not line.intersects(region.buffer(gap / 2, join_style="mitre").buffer(-gap / 2 - shallow, join_style="mitre")):
+    if not line.intersects(
+        region.buffer(gap / 2, join_style="mitre").buffer(-gap / 2 - shallow, join_style="mitre")
+    ):
         return "free"
     return None

@@ -2,16 +2,15 @@
 
 import math
 
-import numpy as np
-import pytest
-from hypothesis import assume, given
-from hypothesis import strategies as st
-
 import gapath_rs
 import gapath_rs.reference as reference
+import numpy as np
+import pytest
+from conftest import coord, free_scenario, scenario_files, scenarios
 from gapath_rs import _core
 from gapath_rs.reference import fitness, metrics, operators, rng
-from conftest import coord, free_scenario, scenarios, scenario_files
+from hypothesis import assume, given
+from hypothesis import strategies as st
 
 u64 = st.integers(min_value=0, max_value=2**64 - 1)
 paths = st.lists(st.tuples(coord, coord), min_size=2, max_size=12)
@@ -40,7 +39,9 @@ def test_metrics_identical(path):
     # And against a plain numpy formula (Eq. 3, Eq. 5-6 with the corrected denominator).
     p = np.array(path)
     d = np.diff(p, axis=0)
-    assert metrics.path_length(path) == pytest.approx(np.sum(np.hypot(d[:, 0], d[:, 1])), rel=1e-12, abs=1e-12)
+    assert metrics.path_length(path) == pytest.approx(
+        np.sum(np.hypot(d[:, 0], d[:, 1])), rel=1e-12, abs=1e-12
+    )
     n = np.hypot(d[:, 0], d[:, 1])
     angles = []
     for i in range(len(d) - 1):
@@ -66,7 +67,12 @@ def test_cost_identical(sc, path):
 
 
 def test_cost_penalises_infeasible_segments():
-    sc = gapath_rs.Scenario(bounds=(0, 0, 30, 40), start=(0, 0), goal=(30, 0), obstacles=[gapath_rs.Rect((10, 10), (20, 20))])
+    sc = gapath_rs.Scenario(
+        bounds=(0, 0, 30, 40),
+        start=(0, 0),
+        goal=(30, 0),
+        obstacles=[gapath_rs.Rect((10, 10), (20, 20))],
+    )
     env = sc.reference_environment()
     assert fitness.cost(env, (1, 0, 10), [(0, 0), (30, 0)]) == pytest.approx(30 / 50)
     assert fitness.cost(env, (1, 0, 10), [(0, 15), (30, 15)]) == pytest.approx(30 / 50 + 10)
@@ -106,7 +112,12 @@ OPERATORS = [
 
 
 @pytest.mark.parametrize("name", OPERATORS)
-@given(sc=scenarios(), path=paths, key=st.tuples(u64, u64, u64, st.integers(0, 3)), rate=st.floats(0, 1))
+@given(
+    sc=scenarios(),
+    path=paths,
+    key=st.tuples(u64, u64, u64, st.integers(0, 3)),
+    rate=st.floats(0, 1),
+)
 def test_operators_identical(name, sc, path, key, rate):
     assume(free_scenario(sc))
     core, ref = sc.core_environment(), sc.reference_environment()

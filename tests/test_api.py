@@ -6,11 +6,10 @@ import sys
 import threading
 import time
 
-import numpy as np
-import pytest
-
 import gapath_rs
 import gapath_rs.reference as reference
+import numpy as np
+import pytest
 from conftest import EXAMPLES, ROOT
 
 
@@ -38,7 +37,9 @@ def test_result_fields(paper_example):
 
 
 def test_traditional_runs_fixed_length(paper_example):
-    r = gapath_rs.plan(paper_example, method="traditional", seed=0, n_waypoints=7, max_generations=20)
+    r = gapath_rs.plan(
+        paper_example, method="traditional", seed=0, n_waypoints=7, max_generations=20
+    )
     assert r.path.shape == (9, 2)
     assert r.generations == 20 or r.status == "converged"
     assert r.mutations > 0
@@ -80,7 +81,13 @@ def test_thread_count_does_not_change_results():
     runs = []
     for n in ("1", "2", "3"):
         env = dict(**__import__("os").environ, RAYON_NUM_THREADS=n)
-        p = subprocess.run([sys.executable, "-c", RUN_SNIPPET, sc], capture_output=True, text=True, env=env, check=True)
+        p = subprocess.run(
+            [sys.executable, "-c", RUN_SNIPPET, sc],
+            capture_output=True,
+            text=True,
+            env=env,
+            check=True,
+        )
         runs.append(json.loads(p.stdout))
     assert runs[0] == runs[1] == runs[2]
 
@@ -89,12 +96,21 @@ def test_inputs_are_not_modified():
     start = np.array([5.0, 5.0])
     goal = np.array([95.0, 95.0])
     pts = np.array([[40.0, 40.0], [60.0, 40.0], [50.0, 60.0]])
-    sc = gapath_rs.Scenario(bounds=np.array([0.0, 0.0, 100.0, 100.0]), start=start, goal=goal, obstacles=[gapath_rs.Polygon(pts)])
+    sc = gapath_rs.Scenario(
+        bounds=np.array([0.0, 0.0, 100.0, 100.0]),
+        start=start,
+        goal=goal,
+        obstacles=[gapath_rs.Polygon(pts)],
+    )
     before = (start.copy(), goal.copy(), pts.copy())
     r = gapath_rs.plan(sc, seed=0, max_generations=20)
     reference.plan(sc, seed=0, max_generations=5, population_size=6)
     r.path[:] = 0.0  # the result is the caller's own copy
-    assert np.array_equal(start, before[0]) and np.array_equal(goal, before[1]) and np.array_equal(pts, before[2])
+    assert (
+        np.array_equal(start, before[0])
+        and np.array_equal(goal, before[1])
+        and np.array_equal(pts, before[2])
+    )
     assert sc.start == (5.0, 5.0)
 
 
@@ -104,7 +120,14 @@ def test_gil_is_released_while_planning():
     ticks = 0
 
     def work():
-        gapath_rs.plan(sc, method="traditional", seed=0, population_size=200, max_generations=400, stop_tolerance=0.0)
+        gapath_rs.plan(
+            sc,
+            method="traditional",
+            seed=0,
+            population_size=200,
+            max_generations=400,
+            stop_tolerance=0.0,
+        )
         done.set()
 
     t = threading.Thread(target=work)
@@ -131,7 +154,11 @@ def test_scenario_roundtrip(tmp_path, paper_example):
         bounds=(0, 0, 10, 10),
         start=(1, 1),
         goal=(9, 9),
-        obstacles=[gapath_rs.Rect((3, 3), (4, 4)), gapath_rs.Circle((6, 6), 1), gapath_rs.Polygon([(1, 6), (2, 6), (1, 8)])],
+        obstacles=[
+            gapath_rs.Rect((3, 3), (4, 4)),
+            gapath_rs.Circle((6, 6), 1),
+            gapath_rs.Polygon([(1, 6), (2, 6), (1, 8)]),
+        ],
         robot_radius=0.1,
     )
     built.save(p)
@@ -139,7 +166,12 @@ def test_scenario_roundtrip(tmp_path, paper_example):
 
 
 def test_goal_unreachable_reports_status():
-    ring = [gapath_rs.Rect((40, 40), (60, 45)), gapath_rs.Rect((40, 55), (60, 60)), gapath_rs.Rect((40, 40), (45, 60)), gapath_rs.Rect((55, 40), (60, 60))]
+    ring = [
+        gapath_rs.Rect((40, 40), (60, 45)),
+        gapath_rs.Rect((40, 55), (60, 60)),
+        gapath_rs.Rect((40, 40), (45, 60)),
+        gapath_rs.Rect((55, 40), (60, 60)),
+    ]
     sc = gapath_rs.Scenario(bounds=(0, 0, 100, 100), start=(5, 5), goal=(50, 50), obstacles=ring)
     t0 = time.perf_counter()
     r = gapath_rs.plan(sc, seed=0, max_generations=50)
@@ -155,7 +187,12 @@ def test_goal_unreachable_reports_status():
 
 
 def test_stub_matches_compiled_module():
-    p = subprocess.run([sys.executable, "-m", "mypy.stubtest", "gapath_rs._core"], capture_output=True, text=True, cwd=ROOT)
+    p = subprocess.run(
+        [sys.executable, "-m", "mypy.stubtest", "gapath_rs._core"],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
     assert p.returncode == 0, p.stdout + p.stderr
 
 
@@ -173,7 +210,9 @@ def test_plan_many_matches_plan_in_input_order():
     assert [r.seed for r in same] == [3, 3] and all(r.method == "traditional" for r in same)
     with pytest.raises(ValueError, match="seeds: expected one per scenario"):
         gapath_rs.plan_many(scs, seeds=[1, 2])
-    bad = gapath_rs.Scenario(bounds=(0, 0, 10, 10), start=(1, 1), goal=(5, 5), obstacles=[gapath_rs.Rect((4, 4), (6, 6))])
+    bad = gapath_rs.Scenario(
+        bounds=(0, 0, 10, 10), start=(1, 1), goal=(5, 5), obstacles=[gapath_rs.Rect((4, 4), (6, 6))]
+    )
     with pytest.raises(ValueError, match=r"scenarios\[1\]: goal: .* inside obstacle 0"):
         gapath_rs.plan_many([scs[0], bad])
     assert gapath_rs.plan_many([]) == []

@@ -7,7 +7,6 @@ import subprocess
 import sys
 
 import pytest
-
 from conftest import EXAMPLES
 
 GAPATH = shutil.which("gapath")
@@ -20,13 +19,24 @@ def run(*args, cwd=None):
 
 def test_entry_point_is_installed():
     assert GAPATH, "the gapath console script is not on PATH"
-    p = subprocess.run([sys.executable, "-m", "gapath_rs", "--version"], capture_output=True, text=True)
+    p = subprocess.run(
+        [sys.executable, "-m", "gapath_rs", "--version"], capture_output=True, text=True
+    )
     assert p.returncode == 0 and "gapath_rs" in p.stdout
 
 
 def test_plan_writes_json_and_png(tmp_path):
     out_json, out_png = tmp_path / "r.json", tmp_path / "r.png"
-    p = run("plan", str(EXAMPLES / "paper_n5.json"), "--seed", "3", "--json", str(out_json), "--plot", str(out_png))
+    p = run(
+        "plan",
+        str(EXAMPLES / "paper_n5.json"),
+        "--seed",
+        "3",
+        "--json",
+        str(out_json),
+        "--plot",
+        str(out_png),
+    )
     assert p.returncode == 0, p.stderr
     for word in ("feasible", "length", "smoothness", "ratio", "generations", "mutations", "time"):
         assert word in p.stdout
@@ -44,7 +54,16 @@ def test_plan_with_config_files(tmp_path):
     outs = []
     for cfg in (toml, js):
         o = tmp_path / f"{cfg.suffix[1:]}.json"
-        p = run("plan", str(EXAMPLES / "paper_n5.json"), "--method", "traditional", "--config", str(cfg), "--json", str(o))
+        p = run(
+            "plan",
+            str(EXAMPLES / "paper_n5.json"),
+            "--method",
+            "traditional",
+            "--config",
+            str(cfg),
+            "--json",
+            str(o),
+        )
         assert p.returncode == 0, p.stderr
         outs.append(json.loads(o.read_text()))
     assert outs[0]["config"]["population_size"] == 8 and outs[0]["generations"] <= 3
@@ -56,7 +75,11 @@ def test_plan_with_config_files(tmp_path):
     [
         (None, "missing.json", "missing.json: cannot read"),
         ("{oops", "bad.json", "bad.json: malformed JSON at line 1"),
-        ('{"bounds": [0, 0, 10, 10], "start": [1, 1]}', "nogoal.json", "nogoal.json: goal: missing"),
+        (
+            '{"bounds": [0, 0, 10, 10], "start": [1, 1]}',
+            "nogoal.json",
+            "nogoal.json: goal: missing",
+        ),
     ],
 )
 def test_bad_scenario_files(tmp_path, content, name, match):
@@ -89,26 +112,55 @@ def test_experiment_tiny(tmp_path):
     cfg = tmp_path / "c.toml"
     cfg.write_text("population_size = 10\nmax_generations = 8\n")
     out = tmp_path / "out"
-    p = run("experiment", "--per-count", "1", "--seeds", "2", "--config", str(cfg), "--out", str(out), "--jobs", "2")
+    p = run(
+        "experiment",
+        "--per-count",
+        "1",
+        "--seeds",
+        "2",
+        "--config",
+        str(cfg),
+        "--out",
+        str(out),
+        "--jobs",
+        "2",
+    )
     assert p.returncode == 0, p.stderr
     runs = json.loads((out / "runs.json").read_text())
     assert len(runs) == 3 * 2 * 2  # 3 obstacle counts x 2 methods x 2 seeds
     t1 = list(csv.DictReader(open(out / "table1.csv")))
     t2 = list(csv.DictReader(open(out / "table2.csv")))
     assert [r["method"] for r in t1] == ["traditional", "proposed"]
-    for col in ("time_s", "length", "smoothness_rad", "feasible_rate", "length_ratio_mean", "length_ratio_sd"):
+    for col in (
+        "time_s",
+        "length",
+        "smoothness_rad",
+        "feasible_rate",
+        "length_ratio_mean",
+        "length_ratio_sd",
+    ):
         assert col in t1[0]
-    assert {(int(r["n_obstacles"]), r["method"]) for r in t2} == {(n, m) for n in (5, 8, 10) for m in ("proposed", "traditional")}
+    assert {(int(r["n_obstacles"]), r["method"]) for r in t2} == {
+        (n, m) for n in (5, 8, 10) for m in ("proposed", "traditional")
+    }
     for col in ("generations", "mutations", "mean_fitness", "feasible_rate"):
         assert col in t2[0]
     # The tables agree with the runs they summarise.
     for row in t1:
         rs = [r for r in runs if r["method"] == row["method"]]
         assert float(row["length"]) == pytest.approx(sum(r["length"] for r in rs) / len(rs))
-        assert float(row["feasible_rate"]) == pytest.approx(sum(r["feasible"] for r in rs) / len(rs))
+        assert float(row["feasible_rate"]) == pytest.approx(
+            sum(r["feasible"] for r in rs) / len(rs)
+        )
     for row in t2:
-        rs = [r for r in runs if r["method"] == row["method"] and r["n_obstacles"] == int(row["n_obstacles"])]
-        assert float(row["generations"]) == pytest.approx(sum(r["generations"] for r in rs) / len(rs))
+        rs = [
+            r
+            for r in runs
+            if r["method"] == row["method"] and r["n_obstacles"] == int(row["n_obstacles"])
+        ]
+        assert float(row["generations"]) == pytest.approx(
+            sum(r["generations"] for r in rs) / len(rs)
+        )
         assert float(row["mutations"]) == pytest.approx(sum(r["mutations"] for r in rs) / len(rs))
     assert all(r["generations"] <= 8 for r in runs)
     assert "| method |" in (out / "table1.md").read_text()
@@ -121,13 +173,34 @@ def test_experiment_on_a_directory(tmp_path):
     d.mkdir()
     shutil.copy(EXAMPLES / "paper_n5.json", d)
     out = tmp_path / "out"
-    p = run("experiment", "--scenarios", str(d), "--seeds", "1", "--out", str(out), "--no-figures", "--quiet")
+    p = run(
+        "experiment",
+        "--scenarios",
+        str(d),
+        "--seeds",
+        "1",
+        "--out",
+        str(out),
+        "--no-figures",
+        "--quiet",
+    )
     assert p.returncode == 0, p.stderr
     assert len(json.loads((out / "runs.json").read_text())) == 2
     p = run("experiment", "--scenarios", str(tmp_path / "none"), "--out", str(out))
     assert p.returncode == 2 and "not a directory" in p.stderr
-    p = run("experiment", "--scenarios", str(d), "--seeds", "1", "--out", str(out), "--no-figures", "--quiet",
-            "--methods", "traditional,proposed,ours")
+    p = run(
+        "experiment",
+        "--scenarios",
+        str(d),
+        "--seeds",
+        "1",
+        "--out",
+        str(out),
+        "--no-figures",
+        "--quiet",
+        "--methods",
+        "traditional,proposed,ours",
+    )
     assert p.returncode == 0, p.stderr
     t1 = list(csv.DictReader(open(out / "table1.csv")))
     assert [r["method"] for r in t1] == ["traditional", "proposed", "ours"]
@@ -140,13 +213,35 @@ def test_experiment_on_a_directory(tmp_path):
 def test_experiment_on_a_local_dask_cluster(tmp_path):
     pytest.importorskip("dask.distributed")
     out = tmp_path / "out"
-    p = run("experiment", "--per-count", "1", "--seeds", "2", "--scheduler", "local:2", "--batch-size", "3", "--out", str(out),
-            "--quiet")
+    p = run(
+        "experiment",
+        "--per-count",
+        "1",
+        "--seeds",
+        "2",
+        "--scheduler",
+        "local:2",
+        "--batch-size",
+        "3",
+        "--out",
+        str(out),
+        "--quiet",
+    )
     assert p.returncode == 0, p.stderr
     lines = (out / "records.jsonl").read_text().splitlines()
     assert len(lines) == 3 * 2 * 2
     local = tmp_path / "local"
-    p = run("experiment", "--per-count", "1", "--seeds", "2", "--out", str(local), "--quiet", "--no-figures")
+    p = run(
+        "experiment",
+        "--per-count",
+        "1",
+        "--seeds",
+        "2",
+        "--out",
+        str(local),
+        "--quiet",
+        "--no-figures",
+    )
     a = json.loads((out / "runs.json").read_text())
     b = json.loads((local / "runs.json").read_text())
     keys = ("scenario", "method", "seed", "length", "generations", "mutations", "feasible")

@@ -6,13 +6,11 @@ import json
 import os
 import signal
 import threading
-import time
 
 import pytest
 
 pytest.importorskip("dask.distributed")
 from dask.distributed import Client, LocalCluster  # noqa: E402
-
 from gapath_rs.distributed import read_records, run_sweep, same_record  # noqa: E402
 from gapath_rs.experiment import builtin_scenarios  # noqa: E402
 
@@ -21,7 +19,9 @@ CFG = {"max_generations": 25, "population_size": 16}
 
 @pytest.fixture(scope="module")
 def client():
-    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None)
+    cluster = LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+    )
     c = Client(cluster)
     yield c
     c.close()
@@ -44,7 +44,10 @@ def test_cluster_sweep_matches_local_record_for_record(client, scenarios, tmp_pa
 
 def test_worker_death_loses_no_record(client, scenarios, tmp_path):
     out = tmp_path / "r.jsonl"
-    cfg = {"max_generations": 150, "population_size": 40}  # traditional runs all 150: batches take a while
+    cfg = {
+        "max_generations": 150,
+        "population_size": 40,
+    }  # traditional runs all 150: batches take a while
     seen = []
     killed = threading.Event()
 
@@ -55,7 +58,16 @@ def test_worker_death_loses_no_record(client, scenarios, tmp_path):
             os.kill(sorted(pids.values())[0], signal.SIGKILL)
             killed.set()
 
-    records = run_sweep(scenarios, 8, cfg, client, methods=("traditional",), batch_size=2, out=out, progress=progress)
+    records = run_sweep(
+        scenarios,
+        8,
+        cfg,
+        client,
+        methods=("traditional",),
+        batch_size=2,
+        out=out,
+        progress=progress,
+    )
     assert killed.is_set()
     keys = [json.loads(line)["key"] for line in out.read_text().splitlines()]
     assert len(keys) == len(set(keys)) == len(scenarios) * 8  # every record exactly once
@@ -68,12 +80,20 @@ def test_resume_half_written_sweep(scenarios, tmp_path):
     complete = run_sweep(scenarios, 2, CFG, out=full)
     lines = full.read_text().splitlines()
     half = tmp_path / "half.jsonl"
-    half.write_text("\n".join(lines[: len(lines) // 2]) + "\n" + lines[len(lines) // 2][:25])  # a cut-off last line
+    half.write_text(
+        "\n".join(lines[: len(lines) // 2]) + "\n" + lines[len(lines) // 2][:25]
+    )  # a cut-off last line
     calls = []
-    resumed = run_sweep(scenarios, 2, CFG, out=half, batch_size=4, progress=lambda d, t: calls.append(t))
+    resumed = run_sweep(
+        scenarios, 2, CFG, out=half, batch_size=4, progress=lambda d, t: calls.append(t)
+    )
     assert all(same_record(a, b) for a, b in zip(complete, resumed))
     keys = list(read_records(half))
-    counts = collections.Counter(json.loads(line)["key"] for line in half.read_text().splitlines() if line.startswith("{") and line.endswith("}"))
+    counts = collections.Counter(
+        json.loads(line)["key"]
+        for line in half.read_text().splitlines()
+        if line.startswith("{") and line.endswith("}")
+    )
     assert set(keys) == {r["key"] for r in complete} and max(counts.values()) == 1
     assert calls and calls[0] < -(-len(complete) // 4)  # only the missing half was run
     again = []

@@ -1,15 +1,13 @@
 """Dynamic environments: warm replanning, moving/appearing obstacles, the simulation's exact collisions."""
 
 import json
-import math
-
-import numpy as np
-import pytest
 
 import gapath_rs
 import gapath_rs.reference as reference
-from gapath_rs.replanning import ReferencePlanner
+import numpy as np
+import pytest
 from conftest import EXAMPLES
+from gapath_rs.replanning import ReferencePlanner
 
 SMALL = dict(population_size=12, max_generations=15)
 
@@ -76,7 +74,9 @@ def test_avoidable_examples_have_no_collision(name):
 def test_forced_collision_is_reported():
     # A full-height wall sweeping left at 30 units/s: the robot (speed 5) cannot escape it.
     wall = gapath_rs.Rect((60, 0), (70, 100), velocity=(-30, 0))
-    sc = gapath_rs.Scenario(bounds=(0, 0, 100, 100), start=(10, 50), goal=(95, 50), obstacles=[wall], robot_radius=1.0)
+    sc = gapath_rs.Scenario(
+        bounds=(0, 0, 100, 100), start=(10, 50), goal=(95, 50), obstacles=[wall], robot_radius=1.0
+    )
     sim = gapath_rs.simulate(sc, speed=5, dt=0.1, horizon=10)
     assert sim.collided and sim.status == "collision"
     # The wall's left face reaches the robot's disc near x = 11 at t = (60 - 11) / 30, give or take a step.
@@ -87,7 +87,13 @@ def test_forced_collision_is_reported():
 def test_collision_between_sampled_instants_is_caught():
     # A thin fast bar crosses the robot's line between two steps: sampling at steps would miss it.
     bar = gapath_rs.Rect((40, -155), (41, -145), velocity=(0, 1000))
-    sc = gapath_rs.Scenario(bounds=(0, -300, 100, 300), start=(1, 0.0), goal=(99, 0.0), obstacles=[bar], robot_radius=0.5)
+    sc = gapath_rs.Scenario(
+        bounds=(0, -300, 100, 300),
+        start=(1, 0.0),
+        goal=(99, 0.0),
+        obstacles=[bar],
+        robot_radius=0.5,
+    )
     sim = gapath_rs.simulate(sc, speed=260, dt=0.1, horizon=2, lookahead=0.01)
     # The robot (x = 1 + 260 t) passes the bar's column during t in [0.150, 0.158]; the bar covers the
     # robot's line during t in [0.1445, 0.1555]. At the sampled instants 0.1 and 0.2 they are far apart.
@@ -100,9 +106,14 @@ def test_collision_between_sampled_instants_is_caught():
 
 
 def test_door_that_closes_with_no_way_round_traps_the_robot():
-    walls = [gapath_rs.Rect((48, 0), (52, 42)), gapath_rs.Rect((48, 58), (52, 100)),
-             gapath_rs.Rect((48, 42), (52, 58), appears_at=1.0)]
-    sc = gapath_rs.Scenario(bounds=(0, 0, 100, 100), start=(10, 50), goal=(90, 50), obstacles=walls, robot_radius=1.0)
+    walls = [
+        gapath_rs.Rect((48, 0), (52, 42)),
+        gapath_rs.Rect((48, 58), (52, 100)),
+        gapath_rs.Rect((48, 42), (52, 58), appears_at=1.0),
+    ]
+    sc = gapath_rs.Scenario(
+        bounds=(0, 0, 100, 100), start=(10, 50), goal=(90, 50), obstacles=walls, robot_radius=1.0
+    )
     sim = gapath_rs.simulate(sc, speed=10, dt=0.1, horizon=8, lookahead=1.0, **SMALL)
     assert not sim.collided and not sim.reached_goal
     assert sim.status == "trapped"
@@ -115,8 +126,9 @@ def test_simulation_core_and_reference_agree():
     a = gapath_rs.simulate(sc, speed=10, dt=0.2, horizon=6, **SMALL)
     b = reference.simulate(sc, speed=10, dt=0.2, horizon=6, **SMALL)
     assert np.array_equal(a.trajectory, b.trajectory)
-    assert [(r["time"], r["reason"], r["feasible"], r["length"]) for r in a.replans] == \
-           [(r["time"], r["reason"], r["feasible"], r["length"]) for r in b.replans]
+    assert [(r["time"], r["reason"], r["feasible"], r["length"]) for r in a.replans] == [
+        (r["time"], r["reason"], r["feasible"], r["length"]) for r in b.replans
+    ]
     assert a.status == b.status and a.min_clearance == b.min_clearance
 
 
@@ -125,13 +137,20 @@ def test_simulation_core_and_reference_agree():
     [
         ({"velocity": [float("nan"), 0]}, r"obstacles\[0\].velocity\[0\]: must be finite"),
         ({"velocity": [1]}, r"obstacles\[0\].velocity: expected 2 coordinates"),
-        ({"appears_at": 5, "disappears_at": 2}, r"obstacles\[0\].disappears_at: 2.0 must be after appears_at 5.0"),
+        (
+            {"appears_at": 5, "disappears_at": 2},
+            r"obstacles\[0\].disappears_at: 2.0 must be after appears_at 5.0",
+        ),
         ({"appears_at": "soon"}, r"obstacles\[0\].appears_at: expected a number"),
     ],
 )
 def test_bad_motion_fields(tmp_path, field, match):
-    d = {"bounds": [0, 0, 10, 10], "start": [1, 1], "goal": [9, 9],
-         "obstacles": [{"type": "rect", "min": [4, 4], "max": [6, 6], **field}]}
+    d = {
+        "bounds": [0, 0, 10, 10],
+        "start": [1, 1],
+        "goal": [9, 9],
+        "obstacles": [{"type": "rect", "min": [4, 4], "max": [6, 6], **field}],
+    }
     p = tmp_path / "s.json"
     p.write_text(json.dumps(d).replace("NaN", "NaN"))
     with pytest.raises(ValueError, match=match):
@@ -157,13 +176,33 @@ def test_simulate_cli(tmp_path):
 
     gif = tmp_path / "a.gif"
     out = tmp_path / "s.json"
-    p = subprocess.run([sys.executable, "-m", "gapath_rs", "simulate", str(EXAMPLES / "door.json"), "--animate", str(gif),
-                        "--json", str(out), "--horizon", "20", "--dt", "0.5"], capture_output=True, text=True)
+    p = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "gapath_rs",
+            "simulate",
+            str(EXAMPLES / "door.json"),
+            "--animate",
+            str(gif),
+            "--json",
+            str(out),
+            "--horizon",
+            "20",
+            "--dt",
+            "0.5",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert p.returncode == 0, p.stderr
     assert "reached" in p.stdout
     assert gif.read_bytes()[:6] in (b"GIF89a", b"GIF87a")
     d = json.loads(out.read_text())
     assert d["status"] == "reached" and not d["collided"] and len(d["trajectory"]) > 10
-    p = subprocess.run([sys.executable, "-m", "gapath_rs", "simulate", str(EXAMPLES / "door.json"), "--dt", "-1"],
-                       capture_output=True, text=True)
+    p = subprocess.run(
+        [sys.executable, "-m", "gapath_rs", "simulate", str(EXAMPLES / "door.json"), "--dt", "-1"],
+        capture_output=True,
+        text=True,
+    )
     assert p.returncode == 2 and "dt: must be a positive number" in p.stderr

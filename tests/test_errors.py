@@ -3,10 +3,9 @@
 import json
 import math
 
-import pytest
-
 import gapath_rs
 import gapath_rs.reference as reference
+import pytest
 
 R = gapath_rs.Rect
 OK = dict(bounds=(0, 0, 100, 100), start=(5, 5), goal=(95, 95))
@@ -23,7 +22,11 @@ OK = dict(bounds=(0, 0, 100, 100), start=(5, 5), goal=(95, 95))
         (dict(OK, bounds=(0, 0, 100)), ValueError, "bounds: expected"),
         (dict(OK, robot_radius=-1), ValueError, "robot_radius: must be >= 0"),
         (dict(OK, start="ab"), TypeError, "start: expected"),
-        (dict(OK, obstacles=[{"type": "blob"}]), ValueError, r"obstacles\[0\].type: unknown obstacle type"),
+        (
+            dict(OK, obstacles=[{"type": "blob"}]),
+            ValueError,
+            r"obstacles\[0\].type: unknown obstacle type",
+        ),
     ],
 )
 def test_bad_scenarios(kwargs, exc, match):
@@ -116,9 +119,20 @@ def test_core_validates_on_its_own():
         ("{not json", r"malformed JSON at line 1"),
         ("[1, 2]", "expected a JSON object"),
         (json.dumps({"bounds": [0, 0, 10, 10], "start": [1, 1]}), "goal: missing"),
-        (json.dumps({**OK, "obstacles": [{"type": "rect", "min": [1, 1]}]}), r"obstacles\[0\].max: missing"),
-        (json.dumps({**OK, "obstacles": [{"type": "circle", "center": [1, 1], "radius": "big"}]}), r"obstacles\[0\].radius: expected a number"),
-        (json.dumps({**OK, "obstacles": [{"type": "polygon", "points": [[0, 0], [1, 1]]}]}), r"obstacles\[0\].polygon: needs at least 3"),
+        (
+            json.dumps({**OK, "obstacles": [{"type": "rect", "min": [1, 1]}]}),
+            r"obstacles\[0\].max: missing",
+        ),
+        (
+            json.dumps(
+                {**OK, "obstacles": [{"type": "circle", "center": [1, 1], "radius": "big"}]}
+            ),
+            r"obstacles\[0\].radius: expected a number",
+        ),
+        (
+            json.dumps({**OK, "obstacles": [{"type": "polygon", "points": [[0, 0], [1, 1]]}]}),
+            r"obstacles\[0\].polygon: needs at least 3",
+        ),
         (json.dumps({**OK, "obstacles": {"a": 1}}), "obstacles: expected a list"),
     ],
 )

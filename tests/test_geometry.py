@@ -3,14 +3,20 @@
 
 import math
 
+import gapath_rs
 import numpy as np
 import pytest
+from conftest import (
+    blocked_region,
+    coord,
+    scenario_files,
+    scenarios,
+    shapely_obstacles,
+    union_depth_verdict,
+)
 from hypothesis import assume, given
 from hypothesis import strategies as st
 from shapely.geometry import LineString, Point
-
-import gapath_rs
-from conftest import blocked_region, coord, scenario_files, scenarios, shapely_obstacles, union_depth_verdict
 
 seg = st.tuples(st.floats(-5, 135), st.floats(-5, 135), st.floats(-5, 135), st.floats(-5, 135))
 
@@ -54,7 +60,9 @@ def test_segment_free_agrees_with_reference_and_shapely(sc, segs):
         line = LineString([a, b]) if a != b else Point(a)
         in_bounds = all(x0 + r <= p[0] <= x1 - r and y0 + r <= p[1] <= y1 - r for p in (a, b))
         m = r - 1e-6
-        out_of_bounds = any(not (x0 + m <= p[0] <= x1 - m and y0 + m <= p[1] <= y1 - m) for p in (a, b))
+        out_of_bounds = any(
+            not (x0 + m <= p[0] <= x1 - m and y0 + m <= p[1] <= y1 - m) for p in (a, b)
+        )
         if r == 0.0:
             # A point robot is judged against the union of the obstacles and the outside of the bounds.
             verdicts = [union_depth_verdict(blocked_region(sc), line)]
@@ -131,8 +139,12 @@ def test_roadmap_is_the_exact_shortest_path(family):
 
 
 def test_roadmap_reports_an_enclosed_goal():
-    ring = [gapath_rs.Rect((40, 40), (60, 45)), gapath_rs.Rect((40, 55), (60, 60)),
-            gapath_rs.Rect((40, 40), (45, 60)), gapath_rs.Rect((55, 40), (60, 60))]
+    ring = [
+        gapath_rs.Rect((40, 40), (60, 45)),
+        gapath_rs.Rect((40, 55), (60, 60)),
+        gapath_rs.Rect((40, 40), (45, 60)),
+        gapath_rs.Rect((55, 40), (60, 60)),
+    ]
     sc = gapath_rs.Scenario(bounds=(0, 0, 100, 100), start=(5, 5), goal=(50, 50), obstacles=ring)
     assert sc.core_environment().roadmap_path(sc.start, sc.goal) is None
     assert sc.core_environment().roadmap_path(sc.start, (95, 5)) == []  # in plain sight
@@ -157,7 +169,12 @@ def test_corner_tangent_rule():
 
 
 def test_touching_boundary_is_allowed():
-    sc = gapath_rs.Scenario(bounds=(0, 0, 10, 10), start=(0, 0), goal=(10, 10), obstacles=[gapath_rs.Rect((2, 2), (4, 4))])
+    sc = gapath_rs.Scenario(
+        bounds=(0, 0, 10, 10),
+        start=(0, 0),
+        goal=(10, 10),
+        obstacles=[gapath_rs.Rect((2, 2), (4, 4))],
+    )
     env = sc.core_environment()
     assert env.segment_free((0, 2), (10, 2))  # along an edge
     assert env.segment_free((2, 6), (6, 2))  # x + y = 8 touches the corner (4, 4) only
@@ -169,7 +186,9 @@ def test_touching_boundary_is_allowed():
 
 def test_robot_radius_clearance():
     obs = [gapath_rs.Rect((4, 4), (6, 6))]
-    sc = gapath_rs.Scenario(bounds=(0, 0, 10, 10), start=(1, 1), goal=(9, 1), obstacles=obs, robot_radius=1.0)
+    sc = gapath_rs.Scenario(
+        bounds=(0, 0, 10, 10), start=(1, 1), goal=(9, 1), obstacles=obs, robot_radius=1.0
+    )
     env = sc.core_environment()
     assert env.segment_free((1, 2.9), (9, 2.9))
     assert not env.segment_free((1, 3.1), (9, 3.1))
@@ -178,7 +197,12 @@ def test_robot_radius_clearance():
 
 def test_overlapping_obstacles_and_nonconvex():
     L = gapath_rs.Polygon([(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)])
-    sc = gapath_rs.Scenario(bounds=(-1, -1, 6, 6), start=(5, 5), goal=(-0.5, -0.5), obstacles=[L, gapath_rs.Circle((3, 3), 0.5)])
+    sc = gapath_rs.Scenario(
+        bounds=(-1, -1, 6, 6),
+        start=(5, 5),
+        goal=(-0.5, -0.5),
+        obstacles=[L, gapath_rs.Circle((3, 3), 0.5)],
+    )
     env = sc.core_environment()
     assert not env.segment_free((0, 0), (4, 2))  # inside the L, vertex to vertex
     assert env.segment_free((4, 2), (2, 4)) is False  # crosses the circle at (3, 3)

@@ -5,17 +5,16 @@ import json
 import subprocess
 import sys
 
+import gapath_rs
 import numpy as np
 import pytest
+from conftest import SHARED
+from gapath_rs import maps
 from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 from shapely.geometry import LineString, Point, box
 from shapely.ops import unary_union
-
-import gapath_rs
-from gapath_rs import maps
-from conftest import SHARED
 
 MOVINGAI = SHARED / "maps" / "movingai"
 ROS = SHARED / "maps" / "ros"
@@ -27,8 +26,16 @@ def rasterize(grid):
     for o in grid.obstacles:
         if o.max[0] - o.min[0] < grid.resolution / 2:
             continue  # a pinch plug, not cells
-        r0, c0 = grid.cell_of((o.min[0] + 1e-9, o.max[1] - 1e-9) if not grid.y_down else (o.min[0] + 1e-9, o.min[1] + 1e-9))
-        r1, c1 = grid.cell_of((o.max[0] - 1e-9, o.min[1] + 1e-9) if not grid.y_down else (o.max[0] - 1e-9, o.max[1] - 1e-9))
+        r0, c0 = grid.cell_of(
+            (o.min[0] + 1e-9, o.max[1] - 1e-9)
+            if not grid.y_down
+            else (o.min[0] + 1e-9, o.min[1] + 1e-9)
+        )
+        r1, c1 = grid.cell_of(
+            (o.max[0] - 1e-9, o.min[1] + 1e-9)
+            if not grid.y_down
+            else (o.max[0] - 1e-9, o.max[1] - 1e-9)
+        )
         out[r0 : r1 + 1, c0 : c1 + 1] += 1
     return out
 
@@ -44,7 +51,6 @@ def test_merged_rectangles_cover_exactly_the_occupied_cells(occ):
 
 
 def cell_union(grid):
-    res = grid.resolution
     cells = []
     for r, c in zip(*np.nonzero(grid.occupied)):
         o = grid.cell_box(r, c, r + 1, c + 1)
@@ -59,7 +65,9 @@ def pinch_points(grid):
     for r in range(occ.shape[0] - 1):
         for c in range(occ.shape[1] - 1):
             q = occ[r : r + 2, c : c + 2]
-            if (q[0, 0] and q[1, 1] and not q[0, 1] and not q[1, 0]) or (q[0, 1] and q[1, 0] and not q[0, 0] and not q[1, 1]):
+            if (q[0, 0] and q[1, 1] and not q[0, 1] and not q[1, 0]) or (
+                q[0, 1] and q[1, 0] and not q[0, 0] and not q[1, 1]
+            ):
                 o = grid.cell_box(r + 1, c + 1, r + 2, c + 2)
                 pts.append(o.min if grid.y_down else (o.min[0], o.max[1]))
     return pts
@@ -87,11 +95,14 @@ def test_arena_queries_feasible_on_the_grid_and_near_optimal():
         line = LineString(r.path) if len(r.path) > 1 and r.length > 0 else None
         if line is not None:
             assert not line.intersects(blocked), sc.name
-            assert all(line.distance(Point(p)) > 1e-7 for p in pinches
-                       if p not in (sc.start, sc.goal)), sc.name
+            assert all(
+                line.distance(Point(p)) > 1e-7 for p in pinches if p not in (sc.start, sc.goal)
+            ), sc.name
         if q["length"] > 0:
             ratios.append(r.length / q["length"])
-            assert r.length >= q["length"] * (1 - 1e-4)  # never shorter than the exact length (5 digits)
+            assert r.length >= q["length"] * (
+                1 - 1e-4
+            )  # never shorter than the exact length (5 digits)
     assert np.median(ratios) <= 1.02
 
 
@@ -109,9 +120,16 @@ def test_arena_roadmap_is_exact_and_ours_within_one_percent():
 
 @given(arrays(bool, st.tuples(st.integers(2, 10), st.integers(2, 10))))
 def test_pinch_points_match_the_2x2_rule(occ):
-    grid = maps.OccupancyMap(occupied=occ, bounds=(0.0, 0.0, float(occ.shape[1]), float(occ.shape[0])),
-                             resolution=1.0, y_down=True, source="test")
-    assert [tuple(p) for p in pinch_points(grid)] == [(float(c), float(r)) for r, c in maps.pinch_points(occ)]
+    grid = maps.OccupancyMap(
+        occupied=occ,
+        bounds=(0.0, 0.0, float(occ.shape[1]), float(occ.shape[0])),
+        resolution=1.0,
+        y_down=True,
+        source="test",
+    )
+    assert [tuple(p) for p in pinch_points(grid)] == [
+        (float(c), float(r)) for r, c in maps.pinch_points(occ)
+    ]
     plugs = [o for o in grid.obstacles if o.max[0] - o.min[0] < 0.5]
     assert len(plugs) == len(maps.pinch_points(occ))
 
@@ -159,7 +177,10 @@ def write_map(tmp_path, text, name="m.map"):
         ("type octile\nheight 2\nwidth x\nmap\n..\n..\n", "height and width must be integers"),
         ("type octile\nheight 2\nwidth 2\nmap\n..\n", "expected 2 grid rows"),
         ("type octile\nheight 2\nwidth 2\nmap\n..\n...\n", "line 6: expected 2 cells"),
-        ("type octile\nheight 2\nwidth 2\nmap\n..\n.x\n", "line 6, column 2: unknown cell character 'x'"),
+        (
+            "type octile\nheight 2\nwidth 2\nmap\n..\n.x\n",
+            "line 6, column 2: unknown cell character 'x'",
+        ),
         ("tipe octile\nheight 2\nwidth 2\nmap\n..\n..\n", "line 1: expected a header line"),
         ("type octile\nheight 2\nwidth 2\n", "missing the 'map' line"),
     ],
@@ -174,11 +195,19 @@ def test_bad_movingai_maps(tmp_path, text, match):
 def test_small_movingai_map_and_scen(tmp_path):
     p = write_map(tmp_path, "type octile\nheight 3\nwidth 4\nmap\n....\n.@@.\n..T.\n")
     grid = maps.load_movingai_map(p)
-    assert grid.occupied.tolist() == [[False] * 4, [False, True, True, False], [False, False, True, False]]
+    assert grid.occupied.tolist() == [
+        [False] * 4,
+        [False, True, True, False],
+        [False, False, True, False],
+    ]
     scen = tmp_path / "m.map.scen"
     scen.write_text("version 1\n0\tm.map\t4\t3\t0\t0\t4\t3\t5.0\n")
     (sc,) = maps.load_movingai(p, scen)
-    assert sc.start == (0.0, 0.0) and sc.goal == (4.0, 3.0) and sc.reference["grid_optimal_length"] == 5.0
+    assert (
+        sc.start == (0.0, 0.0)
+        and sc.goal == (4.0, 3.0)
+        and sc.reference["grid_optimal_length"] == 5.0
+    )
     bad = tmp_path / "bad.scen"
     bad.write_text("version 1\n0\tm.map\t4\t3\t0\t0\n")
     with pytest.raises(ValueError, match="line 2: expected 9 tab-separated fields"):
@@ -192,7 +221,9 @@ def write_ros(tmp_path, yaml_text, pixels=None, fmt="P5"):
     if pixels is not None:
         h, w = pixels.shape
         if fmt == "P5":
-            (tmp_path / "m.pgm").write_bytes(f"P5\n# comment\n{w} {h}\n255\n".encode() + pixels.astype(np.uint8).tobytes())
+            (tmp_path / "m.pgm").write_bytes(
+                f"P5\n# comment\n{w} {h}\n255\n".encode() + pixels.astype(np.uint8).tobytes()
+            )
         elif fmt == "P2":
             body = "\n".join(" ".join(str(int(v)) for v in row) for row in pixels)
             (tmp_path / "m.pgm").write_text(f"P2\n{w} {h}\n255\n{body}\n")
@@ -214,7 +245,10 @@ def test_small_ros_maps(tmp_path, fmt, img):
     y = write_ros(tmp_path, YAML.format(img=img), PIX, fmt)
     g = maps.load_ros_map(y)
     assert g.occupied.tolist() == [[False, True, True], [False, False, True]]
-    assert maps.load_ros_map(y, unknown_is_free=True).occupied.tolist() == [[False, True, False], [False, False, True]]
+    assert maps.load_ros_map(y, unknown_is_free=True).occupied.tolist() == [
+        [False, True, False],
+        [False, False, True],
+    ]
     assert g.bounds == (1.0, 2.0, 2.5, 3.0)
     # The first row is the top: pixel (0, 1) covers x in [1.5, 2], y in [2.5, 3].
     assert g.cell_box(0, 1, 1, 2) == gapath_rs.Rect((1.5, 2.5), (2.0, 3.0))
@@ -227,11 +261,23 @@ def test_small_ros_maps(tmp_path, fmt, img):
     [
         ("image: nope.pgm\nresolution: 0.5\norigin: [0, 0, 0]\n", "image: file not found"),
         ("image: m.pgm\norigin: [0, 0, 0]\n", "resolution: missing"),
-        ("image: m.pgm\nresolution: -1\norigin: [0, 0, 0]\n", "resolution: must be a positive number"),
+        (
+            "image: m.pgm\nresolution: -1\norigin: [0, 0, 0]\n",
+            "resolution: must be a positive number",
+        ),
         ("image: m.pgm\nresolution: 0.5\norigin: [0, 0]\n", r"origin: expected \[x, y, yaw\]"),
-        ("image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0]\noccupied_thresh: 1.5\n", "occupied_thresh: must be in"),
-        ("image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0]\noccupied_thresh: 0.1\nfree_thresh: 0.5\n", "free_thresh .* must not exceed"),
-        ("image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0]\nmode: fancy\n", "mode: must be trinary, scale or raw"),
+        (
+            "image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0]\noccupied_thresh: 1.5\n",
+            "occupied_thresh: must be in",
+        ),
+        (
+            "image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0]\noccupied_thresh: 0.1\nfree_thresh: 0.5\n",
+            "free_thresh .* must not exceed",
+        ),
+        (
+            "image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0]\nmode: fancy\n",
+            "mode: must be trinary, scale or raw",
+        ),
         ("image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0.3]\n", "rotated map"),
         ("image: [m.pgm\n", "malformed YAML"),
     ],
@@ -255,15 +301,61 @@ def test_bad_pgm(tmp_path):
 
 def test_cli_on_maps(tmp_path):
     out = tmp_path / "r.json"
-    p = subprocess.run([sys.executable, "-m", "gapath_rs", "plan", "--scen", str(MOVINGAI / "arena.map.scen"), "--query", "42",
-                        "--json", str(out)], capture_output=True, text=True)
+    p = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "gapath_rs",
+            "plan",
+            "--scen",
+            str(MOVINGAI / "arena.map.scen"),
+            "--query",
+            "42",
+            "--json",
+            str(out),
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert p.returncode == 0, p.stderr
     assert json.loads(out.read_text())["feasible"]
     png = tmp_path / "d.png"
-    p = subprocess.run([sys.executable, "-m", "gapath_rs", "plan", "--map", str(ROS / "depot.yaml"), "--start", "3.3", "0.7",
-                        "--goal", "29.65", "14.5", "--robot-radius", "0.2", "--plot", str(png)], capture_output=True, text=True)
+    p = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "gapath_rs",
+            "plan",
+            "--map",
+            str(ROS / "depot.yaml"),
+            "--start",
+            "3.3",
+            "0.7",
+            "--goal",
+            "29.65",
+            "14.5",
+            "--robot-radius",
+            "0.2",
+            "--plot",
+            str(png),
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert p.returncode == 0, p.stderr
     assert "robot radius 0.2" in p.stdout and png.stat().st_size > 10_000
-    p = subprocess.run([sys.executable, "-m", "gapath_rs", "plan", "--scen", str(MOVINGAI / "arena.map.scen"), "--query", "999"],
-                       capture_output=True, text=True)
+    p = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "gapath_rs",
+            "plan",
+            "--scen",
+            str(MOVINGAI / "arena.map.scen"),
+            "--query",
+            "999",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert p.returncode == 2 and "out of range" in p.stderr

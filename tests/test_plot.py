@@ -3,9 +3,8 @@
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
 import gapath_rs  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
 from gapath_rs.plot import plot_fitness, plot_result  # noqa: E402
 
 

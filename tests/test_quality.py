@@ -2,12 +2,11 @@
 by shapely, independently of the planner) within 5% of the exact shortest length, median within 2%;
 method ours does so within 1% on every shared family, the maze and dense ones included."""
 
+import gapath_rs
 import numpy as np
 import pytest
-from shapely.geometry import LineString, box
-
-import gapath_rs
 from conftest import scenario_files, shapely_obstacles
+from shapely.geometry import LineString, box
 
 
 def feasible_by_shapely(sc, path):
@@ -53,7 +52,9 @@ def test_ours_finds_the_homotopy_class_proposed_misses():
 
 
 def test_ours_stops_when_the_best_stalls():
-    sc = gapath_rs.load_scenario(next(f for f in scenario_files("dense") if f.stem == "dense_n300_s8"))
+    sc = gapath_rs.load_scenario(
+        next(f for f in scenario_files("dense") if f.stem == "dense_n300_s8")
+    )
     r = gapath_rs.plan(sc, method="ours", seed=0)
     assert r.status == "stalled" and r.generations >= 10
     h = r.best_history

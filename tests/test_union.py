@@ -5,17 +5,16 @@ touch (shared edges, T-junctions, flush with the bounds, corner to corner), judg
 import math
 from pathlib import Path
 
-import numpy as np
-import pytest
-from hypothesis import assume, given
-from hypothesis import strategies as st
-from shapely.geometry import LineString, Point
-
 import gapath_rs
 import gapath_rs.reference as reference
+import numpy as np
+import pytest
 from conftest import SHARED, blocked_region
 from gapath_rs import maps
 from helpers import WallJudge, grid_pinches, grid_region, random_grid_points
+from hypothesis import assume, given
+from hypothesis import strategies as st
+from shapely.geometry import LineString, Point
 
 METHODS = ("traditional", "proposed", "ours")
 FAST = {"max_generations": 25}
@@ -24,8 +23,12 @@ FAST = {"max_generations": 25}
 def wall_scenarios():
     wall = [gapath_rs.Rect((45, 0), (55, 50)), gapath_rs.Rect((45, 50), (55, 100))]
     yield gapath_rs.Scenario(bounds=(0, 0, 100, 100), start=(10, 50), goal=(90, 50), obstacles=wall)
-    yield gapath_rs.Scenario(bounds=(0, 0, 100, 100), start=(10, 0), goal=(90, 0),
-                             obstacles=[gapath_rs.Rect((45, 0), (55, 100))])
+    yield gapath_rs.Scenario(
+        bounds=(0, 0, 100, 100),
+        start=(10, 0),
+        goal=(90, 0),
+        obstacles=[gapath_rs.Rect((45, 0), (55, 100))],
+    )
 
 
 @pytest.mark.parametrize("sc", list(wall_scenarios()))
@@ -42,7 +45,11 @@ def test_solid_wall_has_no_way_through(sc):
 
 
 def test_wall_with_a_gap_is_passed_through_the_gap():
-    wall = [gapath_rs.Rect((45, 0), (55, 40)), gapath_rs.Rect((45, 40), (55, 60)), gapath_rs.Rect((45, 70), (55, 100))]
+    wall = [
+        gapath_rs.Rect((45, 0), (55, 40)),
+        gapath_rs.Rect((45, 40), (55, 60)),
+        gapath_rs.Rect((45, 70), (55, 100)),
+    ]
     sc = gapath_rs.Scenario(bounds=(0, 0, 100, 100), start=(10, 50), goal=(90, 50), obstacles=wall)
     judge = WallJudge(blocked_region(sc))
     for method in METHODS:
@@ -59,7 +66,11 @@ def test_points_inside_a_union_are_refused_and_boundary_points_accepted():
     for env in (sc.core_environment(), sc.reference_environment()):
         assert not env.point_free((50.0, 50.0))
         assert not env.point_free((50.0, 0.0))  # under the wall, on the bounds
-        assert env.point_free((45.0, 50.0)) and env.point_free((45.0, 0.0)) and env.point_free((55.0, 100.0))
+        assert (
+            env.point_free((45.0, 50.0))
+            and env.point_free((45.0, 0.0))
+            and env.point_free((55.0, 100.0))
+        )
         with pytest.raises(ValueError, match="union of the touching obstacles"):
             env.check_endpoint((50.0, 50.0), "start")
     with pytest.raises(ValueError, match="start: .*union of the touching obstacles"):
@@ -77,7 +88,9 @@ def test_pinch_point_is_the_unions_boundary():
 
 def test_radius_below_the_tolerance_counts_as_a_point_robot():
     wall = [gapath_rs.Rect((45, 0), (55, 50)), gapath_rs.Rect((45, 50), (55, 100))]
-    sc = gapath_rs.Scenario(bounds=(0, 0, 100, 100), start=(10, 20), goal=(90, 20), obstacles=wall, robot_radius=1e-12)
+    sc = gapath_rs.Scenario(
+        bounds=(0, 0, 100, 100), start=(10, 20), goal=(90, 20), obstacles=wall, robot_radius=1e-12
+    )
     for env in (sc.core_environment(), sc.reference_environment()):
         assert not env.segment_free((10.0, 20.0), (90.0, 20.0))  # once transparent: r - tol < 0
         assert not env.segment_free((10.0, 50.0), (90.0, 50.0))
@@ -92,7 +105,11 @@ CELL = 10.0
 def touching_scene(draw):
     """Pieces of lattice cells (10 x 10 on a 100 x 100 workspace) that touch each other and the bounds:
     whole cells, two-cell bars, half cells (T-junctions), and cells cut into two triangles."""
-    cells = draw(st.lists(st.tuples(st.integers(0, 9), st.integers(0, 9)), min_size=2, max_size=14, unique=True))
+    cells = draw(
+        st.lists(
+            st.tuples(st.integers(0, 9), st.integers(0, 9)), min_size=2, max_size=14, unique=True
+        )
+    )
     obstacles = []
     for i, j in cells:
         x, y = i * CELL, j * CELL
@@ -106,17 +123,31 @@ def touching_scene(draw):
             obstacles.append(gapath_rs.Rect((x, y + CELL / 2), (x + CELL, y + CELL)))
         elif kind == "triangles":
             obstacles.append(gapath_rs.Polygon([(x, y), (x + CELL, y), (x, y + CELL)]))
-            obstacles.append(gapath_rs.Polygon([(x + CELL, y), (x + CELL, y + CELL), (x, y + CELL)]))
+            obstacles.append(
+                gapath_rs.Polygon([(x + CELL, y), (x + CELL, y + CELL), (x, y + CELL)])
+            )
         else:
             # A non-convex L filling three quarters of the cell beside a square filling its notch.
             h = CELL / 2
-            obstacles.append(gapath_rs.Polygon([(x, y), (x + CELL, y), (x + CELL, y + h), (x + h, y + h),
-                                                (x + h, y + CELL), (x, y + CELL)]))
+            obstacles.append(
+                gapath_rs.Polygon(
+                    [
+                        (x, y),
+                        (x + CELL, y),
+                        (x + CELL, y + h),
+                        (x + h, y + h),
+                        (x + h, y + CELL),
+                        (x, y + CELL),
+                    ]
+                )
+            )
             obstacles.append(gapath_rs.Rect((x + h, y + h), (x + CELL, y + CELL)))
     return obstacles
 
 
-lattice_point = st.tuples(st.integers(0, 20), st.integers(0, 20)).map(lambda p: (p[0] * 5.0, p[1] * 5.0))
+lattice_point = st.tuples(st.integers(0, 20), st.integers(0, 20)).map(
+    lambda p: (p[0] * 5.0, p[1] * 5.0)
+)
 any_point = st.tuples(st.floats(0, 100), st.floats(0, 100))
 point = st.one_of(lattice_point, lattice_point, any_point)
 
@@ -189,11 +220,15 @@ def _map(name):
     return maps.load_movingai_map(path) if name.endswith(".map") else maps.load_ros_map(path)
 
 
-@pytest.mark.parametrize("name, n_road, n_plan", [("arena.map", 300, 40), ("maze512-32-0.map", 60, 0)])
+@pytest.mark.parametrize(
+    "name, n_road, n_plan", [("arena.map", 300, 40), ("maze512-32-0.map", 60, 0)]
+)
 def test_random_grid_queries_never_cross_a_wall(name, n_road, n_plan):
     grid = _map(name)
-    judge = WallJudge(grid_region(grid.occupied, grid.bounds, grid.resolution, grid.y_down),
-                      grid_pinches(grid.occupied, grid.bounds, grid.resolution, grid.y_down))
+    judge = WallJudge(
+        grid_region(grid.occupied, grid.bounds, grid.resolution, grid.y_down),
+        grid_pinches(grid.occupied, grid.bounds, grid.resolution, grid.y_down),
+    )
     rng = np.random.default_rng(11)
     pts = random_grid_points(grid.occupied, 2 * n_road, rng)
     found = 0
@@ -225,7 +260,9 @@ def test_issue_arena_query_goes_round_the_wall():
 def test_depot_queries_with_and_without_radius():
     grid = _map("depot.yaml")
     region = grid_region(grid.occupied, grid.bounds, grid.resolution, grid.y_down)
-    judge = WallJudge(region, grid_pinches(grid.occupied, grid.bounds, grid.resolution, grid.y_down))
+    judge = WallJudge(
+        region, grid_pinches(grid.occupied, grid.bounds, grid.resolution, grid.y_down)
+    )
     rng = np.random.default_rng(5)
     x0, y0, x1, y1 = grid.bounds
     pts = []
@@ -248,13 +285,23 @@ def test_depot_queries_with_and_without_radius():
 
 
 def test_self_intersecting_polygon_from_the_campaign_is_refused():
-    pts = [(39.0, 208.44838268701255), (15.531315081445568, 208.44838268701255), (26.963499454919354, 208.44838268701255),
-           (76.0, 216.0), (-24.0, 241.0), (14.0, 189.0)]
+    pts = [
+        (39.0, 208.44838268701255),
+        (15.531315081445568, 208.44838268701255),
+        (26.963499454919354, 208.44838268701255),
+        (76.0, 216.0),
+        (-24.0, 241.0),
+        (14.0, 189.0),
+    ]
     from shapely.geometry import Polygon
 
     assert not Polygon(pts).is_valid
-    poly = gapath_rs.Polygon(pts)  # exact contact tests pass it: the vertex is on the edge only up to rounding
-    sc = gapath_rs.Scenario(bounds=(-50, 150, 100, 250), start=(90, 160), goal=(90, 240), obstacles=[poly])
+    poly = gapath_rs.Polygon(
+        pts
+    )  # exact contact tests pass it: the vertex is on the edge only up to rounding
+    sc = gapath_rs.Scenario(
+        bounds=(-50, 150, 100, 250), start=(90, 160), goal=(90, 240), obstacles=[poly]
+    )
     for env in ("core_environment", "reference_environment"):
         with pytest.raises(ValueError, match=r"obstacles\[0\]: point \d .* self-intersects"):
             getattr(sc, env)()
@@ -280,8 +327,12 @@ def test_polygon_validation_matches_shapely_away_from_the_tolerance(pts):
     n = len(pts)
     ring = LineString(pts + [pts[0]])
     margin = min(
-        (LineString([pts[j], pts[(j + 1) % n]]).distance(Point(pts[i])) for i in range(n) for j in range(n)
-         if i != j and i != (j + 1) % n),
+        (
+            LineString([pts[j], pts[(j + 1) % n]]).distance(Point(pts[i]))
+            for i in range(n)
+            for j in range(n)
+            if i != j and i != (j + 1) % n
+        ),
         default=math.inf,
     )
     if margin > 1e3 * tol and sp.area > 1e-6:
@@ -289,11 +340,16 @@ def test_polygon_validation_matches_shapely_away_from_the_tolerance(pts):
 
 
 def test_thin_obstacles_and_huge_bounds_are_refused():
-    for o in (gapath_rs.Rect((10, 10), (10 + 1e-9, 50)), gapath_rs.Circle((20, 20), 1e-10),
-              gapath_rs.Polygon([(10, 10), (50, 10 + 1e-8), (90, 10)])):
+    for o in (
+        gapath_rs.Rect((10, 10), (10 + 1e-9, 50)),
+        gapath_rs.Circle((20, 20), 1e-10),
+        gapath_rs.Polygon([(10, 10), (50, 10 + 1e-8), (90, 10)]),
+    ):
         sc = scene([gapath_rs.Rect((60, 60), (70, 70)), o], (0.0, 0.0), (1.0, 1.0))
         for env in ("core_environment", "reference_environment"):
-            with pytest.raises(ValueError, match=r"obstacles\[1\]: .*(thinner|below 2 x tolerance)"):
+            with pytest.raises(
+                ValueError, match=r"obstacles\[1\]: .*(thinner|below 2 x tolerance)"
+            ):
                 getattr(sc, env)()
     big = gapath_rs.Scenario(bounds=(-1e300, -1e300, 1e300, 1e300), start=(0, 0), goal=(1, 1))
     for env in ("core_environment", "reference_environment"):
@@ -304,7 +360,15 @@ def test_thin_obstacles_and_huge_bounds_are_refused():
 
 
 def test_start_equal_to_goal_agrees():
-    sc = gapath_rs.Scenario(bounds=(0, 0, 100, 100), start=(10, 50), goal=(10, 50), obstacles=[gapath_rs.Rect((45, 0), (55, 50))])
+    sc = gapath_rs.Scenario(
+        bounds=(0, 0, 100, 100),
+        start=(10, 50),
+        goal=(10, 50),
+        obstacles=[gapath_rs.Rect((45, 0), (55, 50))],
+    )
     for method in METHODS:
-        a, b = gapath_rs.plan(sc, method=method, max_generations=20), reference.plan(sc, method=method, max_generations=20)
+        a, b = (
+            gapath_rs.plan(sc, method=method, max_generations=20),
+            reference.plan(sc, method=method, max_generations=20),
+        )
         assert a.path.tolist() == b.path.tolist() and a.generations == b.generations, method

@@ -18,11 +18,36 @@ from .scenario import Circle, Polygon, Rect, Scenario, load_scenario
 
 __version__ = "0.1.0"
 
-__all__ = ["Config", "PlanResult", "Scenario", "Rect", "Circle", "Polygon", "load_scenario", "plan", "plan_many", "roadmap_path", "Planner", "simulate", "__version__"]
+__all__ = [
+    "Config",
+    "PlanResult",
+    "Scenario",
+    "Rect",
+    "Circle",
+    "Polygon",
+    "load_scenario",
+    "plan",
+    "plan_many",
+    "roadmap_path",
+    "Planner",
+    "simulate",
+    "__version__",
+]
 
 
-def simulate(scenario, speed=10.0, dt=0.1, horizon=60.0, lookahead=2.0, method="proposed", seed=0, **config):
+def simulate(
+    scenario, speed=10.0, dt=0.1, horizon=60.0, lookahead=2.0, method="proposed", seed=0, **config
+):
     """Simulate the robot in a dynamic scenario with replanning (module ``gapath_rs.simulation``)."""
     from .simulation import simulate as _simulate
 
-    return _simulate(scenario, speed=speed, dt=dt, horizon=horizon, lookahead=lookahead, method=method, seed=seed, **config)
+    return _simulate(
+        scenario,
+        speed=speed,
+        dt=dt,
+        horizon=horizon,
+        lookahead=lookahead,
+        method=method,
+        seed=seed,
+        **config,
+    )

@@ -6,7 +6,16 @@ import numpy as np
 import numpy.typing as npt
 from typing_extensions import TypeAlias, final
 
-__all__ = ["Environment", "TOL_REL", "path_length", "path_smoothness", "plan", "plan_many", "rng_draws", "run_operator"]
+__all__ = [
+    "Environment",
+    "TOL_REL",
+    "path_length",
+    "path_smoothness",
+    "plan",
+    "plan_many",
+    "rng_draws",
+    "run_operator",
+]
 
 _Point: TypeAlias = Tuple[float, float]
 
@@ -16,7 +25,12 @@ TOL_REL: float
 class Environment:
     """Bounds [xmin, ymin, xmax, ymax], obstacles as (kind, values), robot radius (workspace units)."""
 
-    def __new__(cls, bounds: Sequence[float], obstacles: Sequence[Tuple[str, Sequence[float]]], robot_radius: float) -> "Environment": ...
+    def __new__(
+        cls,
+        bounds: Sequence[float],
+        obstacles: Sequence[Tuple[str, Sequence[float]]],
+        robot_radius: float,
+    ) -> "Environment": ...
     @property
     def tol(self) -> float: ...
     @property
@@ -31,9 +45,13 @@ class Environment:
     def count_infeasible(self, path: Sequence[_Point]) -> int: ...
     def clearance(self, path: Sequence[_Point]) -> float: ...
     def cost(self, weights: Sequence[float], path: Sequence[_Point]) -> float: ...
-    def evaluate_population(self, weights: Sequence[float], paths: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
+    def evaluate_population(
+        self, weights: Sequence[float], paths: npt.NDArray[np.float64]
+    ) -> npt.NDArray[np.float64]: ...
 
-_ConfigTuple: TypeAlias = Tuple[int, int, float, float, int, Sequence[float], Optional[float], float]
+_ConfigTuple: TypeAlias = Tuple[
+    int, int, float, float, int, Sequence[float], Optional[float], float
+]
 
 def plan(
     env: Environment,
@@ -45,7 +63,9 @@ def plan(
     population: Optional[Sequence[Sequence[_Point]]] = None,
     keep_population: bool = False,
 ) -> dict: ...
-def plan_many(tasks: Sequence[Tuple[Environment, _Point, _Point, int]], method: str, config: _ConfigTuple) -> List[dict]: ...
+def plan_many(
+    tasks: Sequence[Tuple[Environment, _Point, _Point, int]], method: str, config: _ConfigTuple
+) -> List[dict]: ...
 def run_operator(
     name: str,
     env: Environment,

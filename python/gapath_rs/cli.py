@@ -11,7 +11,7 @@ import json
 import os
 import sys
 from pathlib import Path
-from typing import Any, Dict, List, Optional, Sequence
+from typing import Any, Dict, Optional, Sequence
 
 from . import __version__
 from .config import METHODS, Config
@@ -42,7 +42,9 @@ def load_config(path: Optional[str]) -> Dict[str, Any]:
                 import tomli as tomllib  # type: ignore[no-redef]
             data = tomllib.loads(text.decode("utf-8"))
     except Exception as e:  # malformed TOML or JSON, whatever the parser's own error class
-        raise UsageError(f"{p}: malformed {'JSON' if p.suffix.lower() == '.json' else 'TOML'}: {e}") from None
+        raise UsageError(
+            f"{p}: malformed {'JSON' if p.suffix.lower() == '.json' else 'TOML'}: {e}"
+        ) from None
     if isinstance(data, dict) and set(data) == {"gapath"}:
         data = data["gapath"]
     if not isinstance(data, dict):
@@ -90,22 +92,37 @@ def _plan_scenario(args: argparse.Namespace):
         if args.query is None:
             raise UsageError("--scen needs --query N")
         if not 0 <= args.query < len(queries):
-            raise UsageError(f"{args.scen}: --query {args.query} out of range (0..{len(queries) - 1})")
-        map_path = args.map or os.path.join(os.path.dirname(args.scen), os.path.basename(queries[args.query]["map"]))
+            raise UsageError(
+                f"{args.scen}: --query {args.query} out of range (0..{len(queries) - 1})"
+            )
+        map_path = args.map or os.path.join(
+            os.path.dirname(args.scen), os.path.basename(queries[args.query]["map"])
+        )
         grid = maps.load_movingai_map(map_path)
         q = queries[args.query]
-        sc = grid.scenario(q["start"], q["goal"], args.robot_radius or 0.0, name=f"{os.path.basename(map_path)}#{args.query}",
-                           reference={"grid_optimal_length": q["optimal_length"]})
+        sc = grid.scenario(
+            q["start"],
+            q["goal"],
+            args.robot_radius or 0.0,
+            name=f"{os.path.basename(map_path)}#{args.query}",
+            reference={"grid_optimal_length": q["optimal_length"]},
+        )
         return sc, grid
     if args.map is not None:
         if given[0]:
             raise UsageError("give a scenario file or --map, not both")
         if args.start is None or args.goal is None:
             raise UsageError("--map needs --start X Y and --goal X Y")
-        grid = maps.load_ros_map(args.map) if args.map.lower().endswith((".yaml", ".yml")) else maps.load_movingai_map(args.map)
+        grid = (
+            maps.load_ros_map(args.map)
+            if args.map.lower().endswith((".yaml", ".yml"))
+            else maps.load_movingai_map(args.map)
+        )
         return grid.scenario(args.start, args.goal, args.robot_radius or 0.0), grid
     if args.scenario is None:
-        raise UsageError("give a scenario file, --map FILE --start X Y --goal X Y, or --scen FILE --query N")
+        raise UsageError(
+            "give a scenario file, --map FILE --start X Y --goal X Y, or --scen FILE --query N"
+        )
     sc = load_scenario(args.scenario)
     if args.robot_radius is not None:
         d = sc.to_dict()
@@ -129,7 +146,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
         f"scenario     {sc.name}  ({len(sc.obstacles)} obstacles)",
         f"method       {r.method}  seed {r.seed}",
         f"feasible     {r.feasible}  ({r.status})",
-        f"length       {r.length:.3f}" + (f"  (shortest {sl:.3f}, ratio {r.length / sl:.4f})" if sl else ""),
+        f"length       {r.length:.3f}"
+        + (f"  (shortest {sl:.3f}, ratio {r.length / sl:.4f})" if sl else ""),
         f"obstacles    {len(sc.obstacles)}  robot radius {sc.robot_radius}",
         f"smoothness   {r.smoothness:.4f} rad  ({r.smoothness * 57.29577951308232:.2f} deg)",
         f"clearance    {r.clearance:.3f}",
@@ -175,7 +193,9 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     methods = [m.strip() for m in args.methods.split(",") if m.strip()]
     bad = [m for m in methods if m not in METHODS]
     if bad or not methods or len(set(methods)) != len(methods):
-        raise UsageError(f"--methods: expected distinct names among {', '.join(METHODS)}, got {args.methods!r}")
+        raise UsageError(
+            f"--methods: expected distinct names among {', '.join(METHODS)}, got {args.methods!r}"
+        )
     cfg = Config.resolve(load_config(args.config))
     out = Path(args.out)
     if args.scheduler:
@@ -189,9 +209,16 @@ def cmd_experiment(args: argparse.Namespace) -> int:
                 raise UsageError("--scheduler: scenarios need distinct names")
             out.mkdir(parents=True, exist_ok=True)
             batches = -(-len(scenarios) * args.seeds // args.batch_size) * len(methods)
-            records = run_sweep(scenarios, args.seeds, cfg, client, methods=methods, batch_size=args.batch_size,
-                                out=out / "records.jsonl",
-                                progress=None if args.quiet else _progress(batches))
+            records = run_sweep(
+                scenarios,
+                args.seeds,
+                cfg,
+                client,
+                methods=methods,
+                batch_size=args.batch_size,
+                out=out / "records.jsonl",
+                progress=None if args.quiet else _progress(batches),
+            )
         finally:
             client.close()
         # The figures need whole results: replan their few runs here (the planner is deterministic).
@@ -206,16 +233,24 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     else:
         jobs = args.jobs or os.cpu_count() or 1
         total = len(scenarios) * args.seeds * len(methods)
-        records = run_experiment(scenarios, args.seeds, methods=methods, config=cfg, jobs=jobs,
-                                 progress=None if args.quiet else _progress(total))
+        records = run_experiment(
+            scenarios,
+            args.seeds,
+            methods=methods,
+            config=cfg,
+            jobs=jobs,
+            progress=None if args.quiet else _progress(total),
+        )
     summary = write_outputs(records, scenarios, out, figures=not args.no_figures)
     print((out / "table1.md").read_text())
     print((out / "table2.md").read_text())
     c = summary["comparison"]
     if c:
-        print(f"proposed / traditional: time {c['time_ratio']:.3f} (paper {c['paper_time_ratio']:.3f}), "
-              f"length {c['length_ratio']:.3f} (paper {c['paper_length_ratio']:.3f}), "
-              f"smoothness {c['smoothness_ratio']:.3f} (paper {c['paper_smoothness_ratio']:.3f})")
+        print(
+            f"proposed / traditional: time {c['time_ratio']:.3f} (paper {c['paper_time_ratio']:.3f}), "
+            f"length {c['length_ratio']:.3f} (paper {c['paper_length_ratio']:.3f}), "
+            f"smoothness {c['smoothness_ratio']:.3f} (paper {c['paper_smoothness_ratio']:.3f})"
+        )
     print(f"written to {out}/")
     return 0
 
@@ -225,19 +260,39 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
     sc = load_scenario(args.scenario)
     options = load_config(args.config)
-    sim = simulate(sc, speed=args.speed, dt=args.dt, horizon=args.horizon, lookahead=args.lookahead, method=args.method,
-                   seed=args.seed, **options)
+    sim = simulate(
+        sc,
+        speed=args.speed,
+        dt=args.dt,
+        horizon=args.horizon,
+        lookahead=args.lookahead,
+        method=args.method,
+        seed=args.seed,
+        **options,
+    )
     lat = [r["latency_s"] for r in sim.replans[1:]]
     print(f"scenario       {sc.name}")
-    print(f"status         {sim.status}  (reached goal: {sim.reached_goal}, collision: {sim.collided}"
-          + (f" at t = {sim.collision_time:.2f} s)" if sim.collided else ")"))
+    print(
+        f"status         {sim.status}  (reached goal: {sim.reached_goal}, collision: {sim.collided}"
+        + (f" at t = {sim.collision_time:.2f} s)" if sim.collided else ")")
+    )
     print(f"time           {sim.final_time:.2f} s simulated")
     print(f"min clearance  {sim.min_clearance:.4f}")
-    print(f"replans        {len(sim.replans) - 1}" + (f"  (median latency {1e3 * sorted(lat)[len(lat) // 2]:.2f} ms)" if lat else ""))
+    print(
+        f"replans        {len(sim.replans) - 1}"
+        + (f"  (median latency {1e3 * sorted(lat)[len(lat) // 2]:.2f} ms)" if lat else "")
+    )
     if args.json:
-        d = {"status": sim.status, "reached_goal": sim.reached_goal, "collided": sim.collided, "collision_time": sim.collision_time,
-             "min_clearance": sim.min_clearance, "final_time": sim.final_time, "replans": sim.replans,
-             "trajectory": sim.trajectory.tolist()}
+        d = {
+            "status": sim.status,
+            "reached_goal": sim.reached_goal,
+            "collided": sim.collided,
+            "collision_time": sim.collision_time,
+            "min_clearance": sim.min_clearance,
+            "final_time": sim.final_time,
+            "replans": sim.replans,
+            "trajectory": sim.trajectory.tolist(),
+        }
         Path(args.json).write_text(json.dumps(d, indent=1))
     if args.animate:
         animate(sc, sim, args.animate)
@@ -245,21 +300,39 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="gapath", description="Genetic-algorithm path planning (gapath_rs).")
+    ap = argparse.ArgumentParser(
+        prog="gapath", description="Genetic-algorithm path planning (gapath_rs)."
+    )
     ap.add_argument("--version", action="version", version=f"gapath_rs {__version__}")
     sub = ap.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("plan", help="plan one scenario (a JSON file, a map, or a .scen query)")
     p.add_argument("scenario", nargs="?", help="scenario JSON file")
     p.add_argument("--map", help="a MovingAI .map or a ROS map_server .yaml file")
-    p.add_argument("--start", nargs=2, type=float, metavar=("X", "Y"), help="start on --map (map units: cells or metres)")
+    p.add_argument(
+        "--start",
+        nargs=2,
+        type=float,
+        metavar=("X", "Y"),
+        help="start on --map (map units: cells or metres)",
+    )
     p.add_argument("--goal", nargs=2, type=float, metavar=("X", "Y"), help="goal on --map")
-    p.add_argument("--scen", help="a MovingAI .scen file (its map is looked up beside it unless --map is given)")
+    p.add_argument(
+        "--scen",
+        help="a MovingAI .scen file (its map is looked up beside it unless --map is given)",
+    )
     p.add_argument("--query", type=int, help="the query of --scen to plan (0-based)")
-    p.add_argument("--robot-radius", dest="robot_radius", type=float, help="robot radius (clearance kept by every check)")
+    p.add_argument(
+        "--robot-radius",
+        dest="robot_radius",
+        type=float,
+        help="robot radius (clearance kept by every check)",
+    )
     p.add_argument("--method", choices=METHODS, default="proposed")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--config", help="TOML or JSON file of options (population_size, max_generations, ...)")
+    p.add_argument(
+        "--config", help="TOML or JSON file of options (population_size, max_generations, ...)"
+    )
     p.add_argument("--population-size", dest="population_size", type=int)
     p.add_argument("--max-generations", dest="max_generations", type=int)
     p.add_argument("--time-limit", dest="time_limit_s", type=float, help="seconds")
@@ -267,12 +340,26 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", metavar="OUT.json", help="write the full result")
     p.set_defaults(func=cmd_plan)
 
-    m = sub.add_parser("simulate", help="follow the path in a dynamic scenario, replanning when it becomes blocked")
-    m.add_argument("scenario", help="scenario JSON file (obstacles may have velocity, appears_at, disappears_at)")
-    m.add_argument("--speed", type=float, default=10.0, help="robot speed, units per second (default 10)")
+    m = sub.add_parser(
+        "simulate", help="follow the path in a dynamic scenario, replanning when it becomes blocked"
+    )
+    m.add_argument(
+        "scenario",
+        help="scenario JSON file (obstacles may have velocity, appears_at, disappears_at)",
+    )
+    m.add_argument(
+        "--speed", type=float, default=10.0, help="robot speed, units per second (default 10)"
+    )
     m.add_argument("--dt", type=float, default=0.1, help="time step, seconds (default 0.1)")
-    m.add_argument("--horizon", type=float, default=60.0, help="simulated seconds at most (default 60)")
-    m.add_argument("--lookahead", type=float, default=2.0, help="seconds of path ahead kept feasible (default 2)")
+    m.add_argument(
+        "--horizon", type=float, default=60.0, help="simulated seconds at most (default 60)"
+    )
+    m.add_argument(
+        "--lookahead",
+        type=float,
+        default=2.0,
+        help="seconds of path ahead kept feasible (default 2)",
+    )
     m.add_argument("--method", choices=METHODS, default="proposed")
     m.add_argument("--seed", type=int, default=0)
     m.add_argument("--config", help="TOML or JSON file of planner options")
@@ -280,17 +367,39 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--json", metavar="OUT.json", help="write the trajectory and the replans")
     m.set_defaults(func=cmd_simulate)
 
-    e = sub.add_parser("experiment", help="the paper's Tables I-II and Fig. 5-7, both methods (and ours on request)")
-    e.add_argument("--scenarios", metavar="DIR", help="scenario files (default: a built-in set like the paper's)")
+    e = sub.add_parser(
+        "experiment",
+        help="the paper's Tables I-II and Fig. 5-7, both methods (and ours on request)",
+    )
+    e.add_argument(
+        "--scenarios",
+        metavar="DIR",
+        help="scenario files (default: a built-in set like the paper's)",
+    )
     e.add_argument("--seeds", type=int, default=5, help="seeds per scenario and method (default 5)")
-    e.add_argument("--methods", default="traditional,proposed",
-                   help="comma-separated methods to run (default traditional,proposed: the paper's two; add ours)")
-    e.add_argument("--out", default="experiment-out", help="output directory (default experiment-out)")
-    e.add_argument("--jobs", type=int, default=0, help="runs in parallel (default: the number of cores)")
+    e.add_argument(
+        "--methods",
+        default="traditional,proposed",
+        help="comma-separated methods to run (default traditional,proposed: the paper's two; add ours)",
+    )
+    e.add_argument(
+        "--out", default="experiment-out", help="output directory (default experiment-out)"
+    )
+    e.add_argument(
+        "--jobs", type=int, default=0, help="runs in parallel (default: the number of cores)"
+    )
     e.add_argument("--config", help="TOML or JSON file of options")
-    e.add_argument("--per-count", type=int, default=10, help="built-in scenarios per obstacle count (default 10)")
+    e.add_argument(
+        "--per-count",
+        type=int,
+        default=10,
+        help="built-in scenarios per obstacle count (default 10)",
+    )
     e.add_argument("--scenario-seed", type=int, default=0, help="seed of the built-in scenarios")
-    e.add_argument("--scheduler", help="run on Dask: local:N (a LocalCluster of N workers) or a scheduler address")
+    e.add_argument(
+        "--scheduler",
+        help="run on Dask: local:N (a LocalCluster of N workers) or a scheduler address",
+    )
     e.add_argument("--batch-size", type=int, default=16, help="runs per Dask task (default 16)")
     e.add_argument("--no-figures", action="store_true")
     e.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -306,7 +415,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         print(f"gapath: error: {e}", file=sys.stderr)
         return 2
     except ImportError as e:
-        print(f"gapath: error: {e} (install the extra: pip install 'gapath_rs[cli]')", file=sys.stderr)
+        print(
+            f"gapath: error: {e} (install the extra: pip install 'gapath_rs[cli]')", file=sys.stderr
+        )
         return 2
     except OSError as e:
         print(f"gapath: error: {e}", file=sys.stderr)

@@ -55,7 +55,9 @@ class Config:
             raise ValueError(f"stop_tolerance: must be >= 0, got {self.stop_tolerance}")
         w = self.weights
         if isinstance(w, (str, bytes)) or not hasattr(w, "__len__") or len(w) != 3:
-            raise ValueError(f"weights: expected 3 numbers (length, smoothness, infeasibility), got {w!r}")
+            raise ValueError(
+                f"weights: expected 3 numbers (length, smoothness, infeasibility), got {w!r}"
+            )
         ws = tuple(_real(x, f"weights[{i}]") for i, x in enumerate(w))
         if any(x < 0.0 for x in ws):
             raise ValueError(f"weights: must be >= 0, got {list(ws)}")
@@ -67,7 +69,9 @@ class Config:
             object.__setattr__(self, "time_limit_s", t)
 
     @classmethod
-    def resolve(cls, config: Union["Config", Mapping[str, Any], None] = None, **overrides: Any) -> "Config":
+    def resolve(
+        cls, config: Union["Config", Mapping[str, Any], None] = None, **overrides: Any
+    ) -> "Config":
         """A Config from an optional base (Config or mapping) and keyword overrides.
         An unknown name raises TypeError."""
         if not overrides and cls is Config:
@@ -82,11 +86,15 @@ class Config:
             base = asdict(config)
         elif config is not None:
             if not isinstance(config, Mapping):
-                raise TypeError(f"config: expected a Config or a mapping, got {type(config).__name__}")
+                raise TypeError(
+                    f"config: expected a Config or a mapping, got {type(config).__name__}"
+                )
             base = dict(config)
         for k in list(base) + list(overrides):
             if k not in names:
-                raise TypeError(f"unknown config option {k!r}; valid options: {', '.join(sorted(names))}")
+                raise TypeError(
+                    f"unknown config option {k!r}; valid options: {', '.join(sorted(names))}"
+                )
         return cls(**{**base, **overrides})
 
     def to_dict(self) -> Dict[str, Any]:

@@ -16,7 +16,6 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-from dataclasses import asdict
 from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
 from .config import Config
@@ -39,7 +38,12 @@ def run_key(scenario: str, method: str, cfg_id: str, seed: int) -> str:
     return f"{scenario}|{method}|{cfg_id}|{seed}"
 
 
-def plan_batch(scenario_dicts: Sequence[Mapping[str, Any]], method: str, cfg: Mapping[str, Any], seeds: Sequence[int]) -> List[Dict[str, Any]]:
+def plan_batch(
+    scenario_dicts: Sequence[Mapping[str, Any]],
+    method: str,
+    cfg: Mapping[str, Any],
+    seeds: Sequence[int],
+) -> List[Dict[str, Any]]:
     """One task: plan a batch (scenarios given as JSON dicts) with plan_many; plain records back."""
     import time
 
@@ -54,7 +58,11 @@ def plan_batch(scenario_dicts: Sequence[Mapping[str, Any]], method: str, cfg: Ma
     cid = config_id(config.to_dict())
     out = []
     for sc, seed, r in zip(scs, seeds, results):
-        rec = {"version": RECORD_VERSION, "key": run_key(sc.name, method, cid, int(seed)), "config_id": cid}
+        rec = {
+            "version": RECORD_VERSION,
+            "key": run_key(sc.name, method, cid, int(seed)),
+            "config_id": cid,
+        }
         rec.update(record(sc, method, int(seed), r, wall))
         out.append(rec)
     return out
@@ -66,8 +74,14 @@ def same_record(a: Mapping[str, Any], b: Mapping[str, Any]) -> bool:
     return strip(a) == strip(b)
 
 
-def _batches(scenarios: Sequence[Scenario], seeds: Sequence[int], configs: Sequence[Dict[str, Any]], methods: Sequence[str],
-             batch_size: int, done: set) -> Tuple[List[Tuple[List[Dict[str, Any]], str, Dict[str, Any], List[int]]], List[str]]:
+def _batches(
+    scenarios: Sequence[Scenario],
+    seeds: Sequence[int],
+    configs: Sequence[Dict[str, Any]],
+    methods: Sequence[str],
+    batch_size: int,
+    done: set,
+) -> Tuple[List[Tuple[List[Dict[str, Any]], str, Dict[str, Any], List[int]]], List[str]]:
     """The batches still to run (one method and config per batch) and every run's key in order."""
     dicts = [sc.to_dict() for sc in scenarios]
     order, todo = [], []
@@ -108,7 +122,9 @@ def read_records(path: Union[str, "os.PathLike[str]"]) -> Dict[str, Dict[str, An
 def run_sweep(
     scenarios: Sequence[Scenario],
     seeds: Union[int, Sequence[int]],
-    configs: Union[Config, Mapping[str, Any], Sequence[Union[Config, Mapping[str, Any]]], None] = None,
+    configs: Union[
+        Config, Mapping[str, Any], Sequence[Union[Config, Mapping[str, Any]]], None
+    ] = None,
     client: Any = None,
     methods: Sequence[str] = ("traditional", "proposed"),
     batch_size: int = 16,
@@ -122,7 +138,9 @@ def run_sweep(
     not run again. ``progress(done, total)`` is called per finished task (batch)."""
     names = [sc.name for sc in scenarios]
     if len(set(names)) != len(names) or not all(names):
-        raise ValueError("scenarios: every scenario needs a distinct, non-empty name (records are keyed by it)")
+        raise ValueError(
+            "scenarios: every scenario needs a distinct, non-empty name (records are keyed by it)"
+        )
     seed_list = list(range(seeds)) if isinstance(seeds, int) else [int(s) for s in seeds]
     if isinstance(configs, (Config, Mapping)) or configs is None:
         cfgs = [_config_dict(configs)]
@@ -161,7 +179,9 @@ def run_sweep(
         else:
             from dask.distributed import as_completed
 
-            futures = [client.submit(plan_batch, *batch, retries=retries, pure=False) for batch in todo]
+            futures = [
+                client.submit(plan_batch, *batch, retries=retries, pure=False) for batch in todo
+            ]
             for fut in as_completed(futures):
                 keep(fut.result())
                 done += 1
@@ -188,7 +208,12 @@ def make_client(scheduler: str) -> Any:
             raise ValueError(f"--scheduler: expected local:N, got {scheduler!r}") from None
         if n < 1:
             raise ValueError(f"--scheduler: local:N needs N >= 1, got {n}")
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
-                               dashboard_address=None)
+        cluster = LocalCluster(
+            n_workers=n,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address=None,
+        )
         return Client(cluster)
     return Client(scheduler)

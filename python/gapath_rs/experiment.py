@@ -21,11 +21,15 @@ from .shortest import shortest_path
 #: The paper's main points (Fig. 1): start and target are chosen among them.
 MAIN_POINTS = {"A": (50.0, 50.0), "B": (450.0, 50.0), "C": (450.0, 450.0), "D": (50.0, 450.0)}
 #: The paper's published figures (Table I: mean over its runs; Table II: per obstacle count).
-PAPER_TABLE_I = {"traditional": {"time_s": 10.68, "length": 565.0, "smoothness": 7.8},
-                 "proposed": {"time_s": 8.57, "length": 521.0, "smoothness": 6.5}}
-PAPER_TABLE_II = {5: {"generations": 1002, "mutations": 1955, "mean_fitness": 13646},
-                  8: {"generations": 1008, "mutations": 2056, "mean_fitness": 14283},
-                  10: {"generations": 1012, "mutations": 2086, "mean_fitness": 16382}}
+PAPER_TABLE_I = {
+    "traditional": {"time_s": 10.68, "length": 565.0, "smoothness": 7.8},
+    "proposed": {"time_s": 8.57, "length": 521.0, "smoothness": 6.5},
+}
+PAPER_TABLE_II = {
+    5: {"generations": 1002, "mutations": 1955, "mean_fitness": 13646},
+    8: {"generations": 1008, "mutations": 2056, "mean_fitness": 14283},
+    10: {"generations": 1012, "mutations": 2086, "mean_fitness": 16382},
+}
 STREAM_SCENARIO = 7  # rng stream of the scenario generator (apart from the planner's)
 
 
@@ -46,22 +50,36 @@ def paper_scenario(n_obstacles: int, index: int, seed: int = 0) -> Scenario:
             y = s.range(0.0, 500.0 - side)
             r = Rect((x, y), (x + side, y + side))
             # Keep the main points (all four) clear by 5 units, as in Fig. 1.
-            if any(x - 5 <= p[0] <= x + side + 5 and y - 5 <= p[1] <= y + side + 5 for p in MAIN_POINTS.values()):
+            if any(
+                x - 5 <= p[0] <= x + side + 5 and y - 5 <= p[1] <= y + side + 5
+                for p in MAIN_POINTS.values()
+            ):
                 continue
             obs.append(r)
-        sc = Scenario(bounds=(0, 0, 500, 500), start=start, goal=goal, obstacles=tuple(obs),
-                      name=f"paper-n{n_obstacles}-i{index}-{names[i]}{names[j]}")
+        sc = Scenario(
+            bounds=(0, 0, 500, 500),
+            start=start,
+            goal=goal,
+            obstacles=tuple(obs),
+            name=f"paper-n{n_obstacles}-i{index}-{names[i]}{names[j]}",
+        )
         if sc.reference_environment().segment_free(start, goal):
             continue  # the straight line is free: nothing to plan
         sp = shortest_path(sc)
         if sp is None:
             continue
-        sc.reference = {"shortest_length": sp[0], "shortest_path": [list(p) for p in sp[1]], "solver": "gapath_rs.shortest"}
+        sc.reference = {
+            "shortest_length": sp[0],
+            "shortest_path": [list(p) for p in sp[1]],
+            "solver": "gapath_rs.shortest",
+        }
         return sc
     raise RuntimeError("could not generate a scenario")  # pragma: no cover
 
 
-def builtin_scenarios(counts: Sequence[int] = (5, 8, 10), per_count: int = 10, seed: int = 0) -> List[Scenario]:
+def builtin_scenarios(
+    counts: Sequence[int] = (5, 8, 10), per_count: int = 10, seed: int = 0
+) -> List[Scenario]:
     """The built-in set: ``per_count`` scenarios for each obstacle count, seeded."""
     return [paper_scenario(n, i, seed) for n in counts for i in range(per_count)]
 
@@ -138,21 +156,23 @@ def table_one(records: Sequence[Dict[str, Any]]) -> List[Dict[str, Any]]:
     for m in sorted({r["method"] for r in records}, reverse=True):
         rs = [r for r in records if r["method"] == m]
         ratios = [r["length_ratio"] for r in rs if r["length_ratio"] is not None]
-        rows.append({
-            "method": m,
-            "runs": len(rs),
-            "time_s": statistics.fmean(r["time_s"] for r in rs),
-            "time_s_sd": statistics.stdev([r["time_s"] for r in rs]) if len(rs) > 1 else 0.0,
-            "length": statistics.fmean(r["length"] for r in rs),
-            "length_sd": statistics.stdev([r["length"] for r in rs]) if len(rs) > 1 else 0.0,
-            "smoothness_rad": statistics.fmean(r["smoothness"] for r in rs),
-            "smoothness_deg": math.degrees(statistics.fmean(r["smoothness"] for r in rs)),
-            "feasible_rate": sum(r["feasible"] for r in rs) / len(rs),
-            "length_ratio_mean": statistics.fmean(ratios) if ratios else None,
-            "length_ratio_sd": statistics.stdev(ratios) if len(ratios) > 1 else 0.0,
-            "length_ratio_median": statistics.median(ratios) if ratios else None,
-            "length_ratio_max": max(ratios) if ratios else None,
-        })
+        rows.append(
+            {
+                "method": m,
+                "runs": len(rs),
+                "time_s": statistics.fmean(r["time_s"] for r in rs),
+                "time_s_sd": statistics.stdev([r["time_s"] for r in rs]) if len(rs) > 1 else 0.0,
+                "length": statistics.fmean(r["length"] for r in rs),
+                "length_sd": statistics.stdev([r["length"] for r in rs]) if len(rs) > 1 else 0.0,
+                "smoothness_rad": statistics.fmean(r["smoothness"] for r in rs),
+                "smoothness_deg": math.degrees(statistics.fmean(r["smoothness"] for r in rs)),
+                "feasible_rate": sum(r["feasible"] for r in rs) / len(rs),
+                "length_ratio_mean": statistics.fmean(ratios) if ratios else None,
+                "length_ratio_sd": statistics.stdev(ratios) if len(ratios) > 1 else 0.0,
+                "length_ratio_median": statistics.median(ratios) if ratios else None,
+                "length_ratio_max": max(ratios) if ratios else None,
+            }
+        )
     return rows
 
 
@@ -206,14 +226,24 @@ def comparison(t1: Sequence[Dict[str, Any]]) -> Dict[str, float]:
     return {
         "time_ratio": p["time_s"] / t["time_s"],
         "length_ratio": p["length"] / t["length"],
-        "smoothness_ratio": p["smoothness_rad"] / t["smoothness_rad"] if t["smoothness_rad"] else math.nan,
-        "paper_time_ratio": PAPER_TABLE_I["proposed"]["time_s"] / PAPER_TABLE_I["traditional"]["time_s"],
-        "paper_length_ratio": PAPER_TABLE_I["proposed"]["length"] / PAPER_TABLE_I["traditional"]["length"],
-        "paper_smoothness_ratio": PAPER_TABLE_I["proposed"]["smoothness"] / PAPER_TABLE_I["traditional"]["smoothness"],
+        "smoothness_ratio": p["smoothness_rad"] / t["smoothness_rad"]
+        if t["smoothness_rad"]
+        else math.nan,
+        "paper_time_ratio": PAPER_TABLE_I["proposed"]["time_s"]
+        / PAPER_TABLE_I["traditional"]["time_s"],
+        "paper_length_ratio": PAPER_TABLE_I["proposed"]["length"]
+        / PAPER_TABLE_I["traditional"]["length"],
+        "paper_smoothness_ratio": PAPER_TABLE_I["proposed"]["smoothness"]
+        / PAPER_TABLE_I["traditional"]["smoothness"],
     }
 
 
-def write_outputs(records: Sequence[Dict[str, Any]], scenarios: Sequence[Scenario], out: Path, figures: bool = True) -> Dict[str, Any]:
+def write_outputs(
+    records: Sequence[Dict[str, Any]],
+    scenarios: Sequence[Scenario],
+    out: Path,
+    figures: bool = True,
+) -> Dict[str, Any]:
     """Tables as Markdown, CSV and JSON, the runs as JSON, and one figure per obstacle count."""
     out.mkdir(parents=True, exist_ok=True)
     t1, t2 = table_one(records), table_two(records)
@@ -224,16 +254,33 @@ def write_outputs(records: Sequence[Dict[str, Any]], scenarios: Sequence[Scenari
     write_csv(t2, out / "table2.csv")
     plain = [{k: v for k, v in r.items() if not k.startswith("_")} for r in records]
     (out / "runs.json").write_text(json.dumps(plain, indent=1))
-    summary = {"table1": t1, "table2": t2, "comparison": cmp, "paper_table1": PAPER_TABLE_I,
-               "paper_table2": {str(k): v for k, v in PAPER_TABLE_II.items()}}
+    summary = {
+        "table1": t1,
+        "table2": t2,
+        "comparison": cmp,
+        "paper_table1": PAPER_TABLE_I,
+        "paper_table2": {str(k): v for k, v in PAPER_TABLE_II.items()},
+    }
     (out / "tables.json").write_text(json.dumps(summary, indent=1))
-    report = ["# Experiment (Tables I-II)", "", "## Table I (means over all runs)", "", markdown(t1),
-              "## Table II (per obstacle count)", "", markdown(t2)]
+    report = [
+        "# Experiment (Tables I-II)",
+        "",
+        "## Table I (means over all runs)",
+        "",
+        markdown(t1),
+        "## Table II (per obstacle count)",
+        "",
+        markdown(t2),
+    ]
     if cmp:
-        report += ["## Proposed / traditional", "",
-                   f"time {cmp['time_ratio']:.3f} (paper {cmp['paper_time_ratio']:.3f}), "
-                   f"length {cmp['length_ratio']:.3f} (paper {cmp['paper_length_ratio']:.3f}), "
-                   f"smoothness {cmp['smoothness_ratio']:.3f} (paper {cmp['paper_smoothness_ratio']:.3f})", ""]
+        report += [
+            "## Proposed / traditional",
+            "",
+            f"time {cmp['time_ratio']:.3f} (paper {cmp['paper_time_ratio']:.3f}), "
+            f"length {cmp['length_ratio']:.3f} (paper {cmp['paper_length_ratio']:.3f}), "
+            f"smoothness {cmp['smoothness_ratio']:.3f} (paper {cmp['paper_smoothness_ratio']:.3f})",
+            "",
+        ]
     if figures:
         names = write_figures(records, scenarios, out)
         report += ["## Figures", ""] + [f"![{n}]({n})" for n in names] + [""]
@@ -241,7 +288,9 @@ def write_outputs(records: Sequence[Dict[str, Any]], scenarios: Sequence[Scenari
     return summary
 
 
-def write_figures(records: Sequence[Dict[str, Any]], scenarios: Sequence[Scenario], out: Path) -> List[str]:
+def write_figures(
+    records: Sequence[Dict[str, Any]], scenarios: Sequence[Scenario], out: Path
+) -> List[str]:
     """Per obstacle count, like Fig. 5-7: (a) traditional, (b) proposed, (c) their fitness curves (and
     ours, dotted, when it ran), for the first scenario of that count and seed 0."""
     from .plot import _pyplot, plot_fitness, plot_result, save_figure
@@ -251,13 +300,22 @@ def write_figures(records: Sequence[Dict[str, Any]], scenarios: Sequence[Scenari
     names = []
     for n in sorted({r["n_obstacles"] for r in records}):
         first = next(r["scenario"] for r in records if r["n_obstacles"] == n)
-        runs = {r["method"]: r["_result"] for r in records if r["scenario"] == first and r["seed"] == 0 and "_result" in r}
+        runs = {
+            r["method"]: r["_result"]
+            for r in records
+            if r["scenario"] == first and r["seed"] == 0 and "_result" in r
+        }
         if not runs:
             continue
         fig, axes = plt.subplots(1, 3, figsize=(16, 5.4))
         for ax, m in zip(axes[:2], ("traditional", "proposed")):
             if m in runs:
-                plot_result(by_name[first], runs[m], ax=ax, title=f"({'ab'[m == 'proposed']}) {m}: length {runs[m].length:.1f}")
+                plot_result(
+                    by_name[first],
+                    runs[m],
+                    ax=ax,
+                    title=f"({'ab'[m == 'proposed']}) {m}: length {runs[m].length:.1f}",
+                )
             else:
                 ax.set_visible(False)
         for m, ls in (("traditional", "--"), ("proposed", "-"), ("ours", ":")):

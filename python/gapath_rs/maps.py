@@ -100,17 +100,34 @@ class OccupancyMap:
             return Rect((x0 + c0 * res, y0 + r0 * res), (x0 + c1 * res, y0 + r1 * res))
         return Rect((x0 + c0 * res, y1 - r1 * res), (x0 + c1 * res, y1 - r0 * res))
 
-    def scenario(self, start: Sequence[float], goal: Sequence[float], robot_radius: float = 0.0, name: str = "",
-                 reference: Optional[Dict[str, Any]] = None) -> Scenario:
+    def scenario(
+        self,
+        start: Sequence[float],
+        goal: Sequence[float],
+        robot_radius: float = 0.0,
+        name: str = "",
+        reference: Optional[Dict[str, Any]] = None,
+    ) -> Scenario:
         """A scenario on this map (start and goal in world coordinates)."""
-        return Scenario(bounds=self.bounds, start=tuple(start), goal=tuple(goal), obstacles=self.obstacles,
-                        robot_radius=robot_radius, name=name or os.path.basename(self.source), reference=reference)
+        return Scenario(
+            bounds=self.bounds,
+            start=tuple(start),
+            goal=tuple(goal),
+            obstacles=self.obstacles,
+            robot_radius=robot_radius,
+            name=name or os.path.basename(self.source),
+            reference=reference,
+        )
 
     def cell_of(self, p: Sequence[float]) -> Tuple[int, int]:
         """(row, col) of the cell containing world point p."""
         x0, y0, _, y1 = self.bounds
         c = int(math.floor((p[0] - x0) / self.resolution))
-        r = int(math.floor((p[1] - y0) / self.resolution)) if self.y_down else int(math.floor((y1 - p[1]) / self.resolution))
+        r = (
+            int(math.floor((p[1] - y0) / self.resolution))
+            if self.y_down
+            else int(math.floor((y1 - p[1]) / self.resolution))
+        )
         return r, c
 
 
@@ -127,7 +144,9 @@ def load_movingai_map(map_path: PathLike) -> OccupancyMap:
     while i < len(lines) and lines[i].strip() != "map":
         parts = lines[i].split()
         if len(parts) != 2 or parts[0] not in ("type", "height", "width"):
-            raise ValueError(f"{p}: line {i + 1}: expected a header line 'type|height|width VALUE' or 'map', got {lines[i]!r}")
+            raise ValueError(
+                f"{p}: line {i + 1}: expected a header line 'type|height|width VALUE' or 'map', got {lines[i]!r}"
+            )
         header[parts[0]] = parts[1]
         i += 1
     for key in ("type", "height", "width"):
@@ -138,7 +157,9 @@ def load_movingai_map(map_path: PathLike) -> OccupancyMap:
     try:
         h, w = int(header["height"]), int(header["width"])
     except ValueError:
-        raise ValueError(f"{p}: header: height and width must be integers, got {header['height']!r}, {header['width']!r}") from None
+        raise ValueError(
+            f"{p}: header: height and width must be integers, got {header['height']!r}, {header['width']!r}"
+        ) from None
     if h <= 0 or w <= 0:
         raise ValueError(f"{p}: header: height and width must be positive, got {h} x {w}")
     grid = lines[i + 1 :]
@@ -154,8 +175,12 @@ def load_movingai_map(map_path: PathLike) -> OccupancyMap:
             if ch in MOVINGAI_BLOCKED:
                 occ[r, c] = True
             elif ch not in MOVINGAI_FREE:
-                raise ValueError(f"{p}: line {i + 2 + r}, column {c + 1}: unknown cell character {ch!r}")
-    return OccupancyMap(occupied=occ, bounds=(0.0, 0.0, float(w), float(h)), resolution=1.0, y_down=True, source=p)
+                raise ValueError(
+                    f"{p}: line {i + 2 + r}, column {c + 1}: unknown cell character {ch!r}"
+                )
+    return OccupancyMap(
+        occupied=occ, bounds=(0.0, 0.0, float(w), float(h)), resolution=1.0, y_down=True, source=p
+    )
 
 
 def read_scen(scen_path: PathLike) -> List[Dict[str, Any]]:
@@ -177,15 +202,29 @@ def read_scen(scen_path: PathLike) -> List[Dict[str, Any]]:
         if len(f) != 9:
             raise ValueError(f"{p}: line {n}: expected 9 tab-separated fields, got {len(f)}")
         try:
-            out.append({"bucket": int(f[0]), "map": f[1], "width": int(f[2]), "height": int(f[3]),
-                        "start": (float(f[4]), float(f[5])), "goal": (float(f[6]), float(f[7])), "optimal_length": float(f[8])})
+            out.append(
+                {
+                    "bucket": int(f[0]),
+                    "map": f[1],
+                    "width": int(f[2]),
+                    "height": int(f[3]),
+                    "start": (float(f[4]), float(f[5])),
+                    "goal": (float(f[6]), float(f[7])),
+                    "optimal_length": float(f[8]),
+                }
+            )
         except ValueError as e:
             raise ValueError(f"{p}: line {n}: {e}") from None
     return out
 
 
-def load_movingai(map_path: PathLike, scen_path: Optional[PathLike] = None, start: Optional[Sequence[float]] = None,
-                  goal: Optional[Sequence[float]] = None, robot_radius: float = 0.0) -> Union[Scenario, List[Scenario]]:
+def load_movingai(
+    map_path: PathLike,
+    scen_path: Optional[PathLike] = None,
+    start: Optional[Sequence[float]] = None,
+    goal: Optional[Sequence[float]] = None,
+    robot_radius: float = 0.0,
+) -> Union[Scenario, List[Scenario]]:
     """A MovingAI map as a Scenario from ``start`` to ``goal``, or, with a ``.scen`` file, the list of
     scenarios of its queries (``reference`` holds the query's octile ``grid_optimal_length``)."""
     grid = load_movingai_map(map_path)
@@ -198,9 +237,18 @@ def load_movingai(map_path: PathLike, scen_path: Optional[PathLike] = None, star
     out = []
     for k, q in enumerate(queries):
         if (q["width"], q["height"]) != (w, h):
-            raise ValueError(f"{os.fspath(scen_path)}: query {k}: map size {q['width']}x{q['height']} differs from the map's {w}x{h}")
-        out.append(grid.scenario(q["start"], q["goal"], robot_radius, name=f"{os.path.basename(os.fspath(map_path))}#{k}",
-                                 reference={"grid_optimal_length": q["optimal_length"]}))
+            raise ValueError(
+                f"{os.fspath(scen_path)}: query {k}: map size {q['width']}x{q['height']} differs from the map's {w}x{h}"
+            )
+        out.append(
+            grid.scenario(
+                q["start"],
+                q["goal"],
+                robot_radius,
+                name=f"{os.path.basename(os.fspath(map_path))}#{k}",
+                reference={"grid_optimal_length": q["optimal_length"]},
+            )
+        )
     return out
 
 
@@ -272,7 +320,9 @@ def _read_image(path: str) -> np.ndarray:
     try:
         from PIL import Image
     except ImportError:  # pragma: no cover - depends on the installation
-        raise ImportError(f"{path}: reading this image needs Pillow: pip install 'gapath_rs[maps]'") from None
+        raise ImportError(
+            f"{path}: reading this image needs Pillow: pip install 'gapath_rs[maps]'"
+        ) from None
     try:
         im = Image.open(path)
         im.load()
@@ -290,13 +340,23 @@ def load_ros_map(yaml_path: PathLike, unknown_is_free: bool = False) -> Occupanc
         if key not in d:
             raise ValueError(f"{p}: {key}: missing")
     res = d["resolution"]
-    if isinstance(res, bool) or not isinstance(res, (int, float)) or not (res > 0 and math.isfinite(res)):
+    if (
+        isinstance(res, bool)
+        or not isinstance(res, (int, float))
+        or not (res > 0 and math.isfinite(res))
+    ):
         raise ValueError(f"{p}: resolution: must be a positive number, got {res!r}")
     origin = d["origin"]
-    if not (isinstance(origin, list) and len(origin) == 3 and all(isinstance(v, (int, float)) and math.isfinite(v) for v in origin)):
+    if not (
+        isinstance(origin, list)
+        and len(origin) == 3
+        and all(isinstance(v, (int, float)) and math.isfinite(v) for v in origin)
+    ):
         raise ValueError(f"{p}: origin: expected [x, y, yaw] numbers, got {origin!r}")
     if origin[2] != 0:
-        raise ValueError(f"{p}: origin: a rotated map (yaw {origin[2]}) is not supported; obstacles are axis-aligned")
+        raise ValueError(
+            f"{p}: origin: a rotated map (yaw {origin[2]}) is not supported; obstacles are axis-aligned"
+        )
     occ_t = d.get("occupied_thresh", 0.65)
     free_t = d.get("free_thresh", 0.196)
     for name, v in (("occupied_thresh", occ_t), ("free_thresh", free_t)):
@@ -326,4 +386,10 @@ def load_ros_map(yaml_path: PathLike, unknown_is_free: bool = False) -> Occupanc
     blocked = occupied | (unknown & (not unknown_is_free))
     h, w = blocked.shape
     x0, y0 = float(origin[0]), float(origin[1])
-    return OccupancyMap(occupied=blocked, bounds=(x0, y0, x0 + w * res, y0 + h * res), resolution=float(res), y_down=False, source=p)
+    return OccupancyMap(
+        occupied=blocked,
+        bounds=(x0, y0, x0 + w * res, y0 + h * res),
+        resolution=float(res),
+        y_down=False,
+        source=p,
+    )

@@ -13,7 +13,11 @@ from .scenario import Scenario
 
 
 def prepare(
-    scenario: Any, method: Any, seed: Any, config: Union[Config, Mapping[str, Any], None], overrides: Mapping[str, Any]
+    scenario: Any,
+    method: Any,
+    seed: Any,
+    config: Union[Config, Mapping[str, Any], None],
+    overrides: Mapping[str, Any],
 ) -> Tuple[Scenario, str, int, Config]:
     """Check every argument of ``plan`` (shared with the reference)."""
     if not isinstance(scenario, Scenario):
@@ -79,10 +83,14 @@ def plan_many(
     else:
         seed_list = [check_seed(s) for s in seeds]
         if len(seed_list) != len(scenarios):
-            raise ValueError(f"seeds: expected one per scenario ({len(scenarios)}), got {len(seed_list)}")
+            raise ValueError(
+                f"seeds: expected one per scenario ({len(scenarios)}), got {len(seed_list)}"
+            )
     for i, sc in enumerate(scenarios):
         if not isinstance(sc, Scenario):
-            raise TypeError(f"scenarios[{i}]: expected a gapath_rs.Scenario, got {type(sc).__name__}")
+            raise TypeError(
+                f"scenarios[{i}]: expected a gapath_rs.Scenario, got {type(sc).__name__}"
+            )
     method = check_method(method)
     cfg = Config.resolve(config, **overrides)
     tasks = [(sc.core_environment(), sc.start, sc.goal, s) for sc, s in zip(scenarios, seed_list)]

@@ -20,8 +20,14 @@ def _pyplot() -> Any:
     try:
         import matplotlib
     except ImportError:  # pragma: no cover - depends on the installation
-        raise ImportError("gapath_rs.plot needs matplotlib: pip install 'gapath_rs[plot]'") from None
-    headless = sys.platform.startswith("linux") and not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY")
+        raise ImportError(
+            "gapath_rs.plot needs matplotlib: pip install 'gapath_rs[plot]'"
+        ) from None
+    headless = (
+        sys.platform.startswith("linux")
+        and not os.environ.get("DISPLAY")
+        and not os.environ.get("WAYLAND_DISPLAY")
+    )
     if headless and "matplotlib.pyplot" not in sys.modules:
         matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -37,7 +43,9 @@ def plot_scenario(scenario: Scenario, ax: Optional[Any] = None, label_centres: b
     if ax is None:
         _, ax = plt.subplots(figsize=(6, 6))
     x0, y0, x1, y1 = scenario.bounds
-    ax.add_patch(patches.Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, edgecolor="black", linewidth=1))
+    ax.add_patch(
+        patches.Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, edgecolor="black", linewidth=1)
+    )
     few = len(scenario.obstacles) <= 12
     for o in scenario.obstacles:
         if isinstance(o, Rect):
@@ -49,20 +57,27 @@ def plot_scenario(scenario: Scenario, ax: Optional[Any] = None, label_centres: b
         else:
             assert isinstance(o, Polygon)
             patch = patches.Polygon(o.points, closed=True)
-            c = (sum(p[0] for p in o.points) / len(o.points), sum(p[1] for p in o.points) / len(o.points))
+            c = (
+                sum(p[0] for p in o.points) / len(o.points),
+                sum(p[1] for p in o.points) / len(o.points),
+            )
         patch.set_facecolor("#4a74c9")
         patch.set_edgecolor("#24418a")
         patch.set_alpha(0.85)
         ax.add_patch(patch)
         if label_centres and few:
-            ax.annotate(f"({c[0]:.0f},{c[1]:.0f})", c, ha="center", va="center", fontsize=7, color="white")
+            ax.annotate(
+                f"({c[0]:.0f},{c[1]:.0f})", c, ha="center", va="center", fontsize=7, color="white"
+            )
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
     ax.set_aspect("equal")
     return ax
 
 
-def plot_result(scenario: Scenario, result: PlanResult, ax: Optional[Any] = None, title: Optional[str] = None) -> Any:
+def plot_result(
+    scenario: Scenario, result: PlanResult, ax: Optional[Any] = None, title: Optional[str] = None
+) -> Any:
     """Draw the scenario and the result's path: numbered waypoints, start S and target T."""
     ax = plot_scenario(scenario, ax)
     p = result.path
@@ -71,7 +86,9 @@ def plot_result(scenario: Scenario, result: PlanResult, ax: Optional[Any] = None
     ax.plot(p[1:-1, 0], p[1:-1, 1], "o", color="#1f4e9c", markersize=4, zorder=4)
     if len(p) <= 40:
         for i, (x, y) in enumerate(p[1:-1], start=1):
-            ax.annotate(str(i), (x, y), textcoords="offset points", xytext=(4, 4), fontsize=7, zorder=5)
+            ax.annotate(
+                str(i), (x, y), textcoords="offset points", xytext=(4, 4), fontsize=7, zorder=5
+            )
     ax.plot(*p[0], marker="s", color="black", markersize=7, zorder=5)
     ax.plot(*p[-1], marker="*", color="black", markersize=11, zorder=5)
     ax.annotate("S", p[0], textcoords="offset points", xytext=(-10, -12), fontsize=9, weight="bold")
@@ -83,25 +100,50 @@ def plot_result(scenario: Scenario, result: PlanResult, ax: Optional[Any] = None
     return ax
 
 
-def plot_map(grid: Any, result: Optional[PlanResult] = None, ax: Optional[Any] = None, title: Optional[str] = None) -> Any:
+def plot_map(
+    grid: Any,
+    result: Optional[PlanResult] = None,
+    ax: Optional[Any] = None,
+    title: Optional[str] = None,
+) -> Any:
     """Draw an occupancy map (``gapath_rs.maps.OccupancyMap``) as its image, blocked cells dark, and
     optionally a result's path on it."""
     plt = _pyplot()
     if ax is None:
-        _, ax = plt.subplots(figsize=(8, 8 * grid.occupied.shape[0] / max(grid.occupied.shape[1], 1) + 0.5))
+        _, ax = plt.subplots(
+            figsize=(8, 8 * grid.occupied.shape[0] / max(grid.occupied.shape[1], 1) + 0.5)
+        )
     x0, y0, x1, y1 = grid.bounds
     # Row 0 is drawn at y0 for MovingAI (y down), at y1 for ROS (first row on top).
     origin = "upper" if not grid.y_down else "lower"
     extent = (x0, x1, y0, y1)
-    ax.imshow(grid.occupied, cmap="Greys", vmin=0, vmax=1.4, origin=origin, extent=extent, interpolation="nearest")
+    ax.imshow(
+        grid.occupied,
+        cmap="Greys",
+        vmin=0,
+        vmax=1.4,
+        origin=origin,
+        extent=extent,
+        interpolation="nearest",
+    )
     if grid.y_down:
         ax.invert_yaxis()
     if result is not None:
         p = result.path
-        ax.plot(p[:, 0], p[:, 1], "-", color="#d62728" if not result.feasible else "#1f77b4", linewidth=1.8)
+        ax.plot(
+            p[:, 0],
+            p[:, 1],
+            "-",
+            color="#d62728" if not result.feasible else "#1f77b4",
+            linewidth=1.8,
+        )
         ax.plot(*p[0], marker="s", color="#2ca02c", markersize=7)
         ax.plot(*p[-1], marker="*", color="#d62728", markersize=11)
-        ax.set_title(title or f"{result.method}: length {result.length:.2f}, clearance {result.clearance:.3f}", fontsize=9)
+        ax.set_title(
+            title
+            or f"{result.method}: length {result.length:.2f}, clearance {result.clearance:.3f}",
+            fontsize=9,
+        )
     ax.set_aspect("equal")
     return ax
 
@@ -116,10 +158,14 @@ def plot_fitness(result: PlanResult, ax: Optional[Any] = None, title: Optional[s
     ax.plot(g, result.best_history, color="#d62728", label="best cost")
     ax.set_xlabel("generation")
     ax.set_ylabel("cost (Eq. 1, lower is better)")
-    if len(result.best_history) and max(result.mean_history) > 5 * max(min(result.best_history), 1e-12):
+    if len(result.best_history) and max(result.mean_history) > 5 * max(
+        min(result.best_history), 1e-12
+    ):
         ax.set_yscale("log")
     ax.legend(fontsize=8)
-    ax.set_title(title or f"{result.method}: {result.generations} generations ({result.status})", fontsize=9)
+    ax.set_title(
+        title or f"{result.method}: {result.generations} generations ({result.status})", fontsize=9
+    )
     return ax
 
 

@@ -9,7 +9,6 @@ call, so a sequence of calls is reproducible, and the compiled Planner and
 
 from __future__ import annotations
 
-import time
 from typing import Any, List, Mapping, Optional, Sequence, Union
 
 from .config import Config, check_method, check_seed
@@ -27,10 +26,18 @@ class Planner:
     for ``gapath_rs.plan``. ``last`` is the last result, ``scenario`` the problem it solved.
     """
 
-    def __init__(self, scenario: Scenario, method: str = "proposed", seed: int = 0,
-                 config: Optional[Union[Config, Mapping[str, Any]]] = None, **overrides: Any) -> None:
+    def __init__(
+        self,
+        scenario: Scenario,
+        method: str = "proposed",
+        seed: int = 0,
+        config: Optional[Union[Config, Mapping[str, Any]]] = None,
+        **overrides: Any,
+    ) -> None:
         if not isinstance(scenario, Scenario):
-            raise TypeError(f"scenario: expected a gapath_rs.Scenario, got {type(scenario).__name__}")
+            raise TypeError(
+                f"scenario: expected a gapath_rs.Scenario, got {type(scenario).__name__}"
+            )
         self.scenario = scenario.at_time(0.0) if scenario.dynamic else scenario
         self.method = check_method(method)
         self.seed = check_seed(seed)
@@ -47,8 +54,16 @@ class Planner:
         from . import _core
         from .planner import _core_config
 
-        r = _core.plan(scenario.core_environment(), scenario.start, scenario.goal, self.method, seed,
-                       _core_config(self.config), population, keep_population=True)
+        r = _core.plan(
+            scenario.core_environment(),
+            scenario.start,
+            scenario.goal,
+            self.method,
+            seed,
+            _core_config(self.config),
+            population,
+            keep_population=True,
+        )
         return r, r["population"]
 
     def _go(self, scenario: Scenario, warm: bool) -> PlanResult:
@@ -64,14 +79,21 @@ class Planner:
         """Plan from scratch on the current scenario."""
         return self._go(self.scenario, warm=False)
 
-    def replan(self, obstacles: Optional[Sequence[Union[Obstacle, Mapping[str, Any]]]] = None,
-               start: Optional[Sequence[float]] = None, goal: Optional[Sequence[float]] = None, warm: bool = True) -> PlanResult:
+    def replan(
+        self,
+        obstacles: Optional[Sequence[Union[Obstacle, Mapping[str, Any]]]] = None,
+        start: Optional[Sequence[float]] = None,
+        goal: Optional[Sequence[float]] = None,
+        warm: bool = True,
+    ) -> PlanResult:
         """Plan again after a change: new ``obstacles`` (the whole list), a new ``start`` (where the robot
         now is) and/or ``goal``; warm-started from the last population unless ``warm=False``."""
         changes: dict = {}
         if obstacles is not None:
-            changes["obstacles"] = tuple(o if not isinstance(o, Mapping) else obstacle_from_dict(o, f"obstacles[{i}]")
-                                         for i, o in enumerate(obstacles))
+            changes["obstacles"] = tuple(
+                o if not isinstance(o, Mapping) else obstacle_from_dict(o, f"obstacles[{i}]")
+                for i, o in enumerate(obstacles)
+            )
         if start is not None:
             changes["start"] = tuple(start)
         if goal is not None:

@@ -11,7 +11,7 @@ import math
 import numbers
 import os
 from dataclasses import dataclass, field
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
 
 from .reference.geometry import polygon_problem
 
@@ -49,16 +49,28 @@ class _Motion:
             v = getattr(self, name)
             if v is not None:
                 object.__setattr__(self, name, _number(v, name))
-        if self.appears_at is not None and self.disappears_at is not None and self.disappears_at <= self.appears_at:
-            raise ValueError(f"disappears_at: {self.disappears_at} must be after appears_at {self.appears_at}")
+        if (
+            self.appears_at is not None
+            and self.disappears_at is not None
+            and self.disappears_at <= self.appears_at
+        ):
+            raise ValueError(
+                f"disappears_at: {self.disappears_at} must be after appears_at {self.appears_at}"
+            )
 
     @property
     def moving(self) -> bool:
-        return self.velocity != (0.0, 0.0) or self.appears_at is not None or self.disappears_at is not None
+        return (
+            self.velocity != (0.0, 0.0)
+            or self.appears_at is not None
+            or self.disappears_at is not None
+        )
 
     def present(self, t: float) -> bool:
         """Is the obstacle there at time t (seconds)?"""
-        return (self.appears_at is None or t >= self.appears_at) and (self.disappears_at is None or t < self.disappears_at)
+        return (self.appears_at is None or t >= self.appears_at) and (
+            self.disappears_at is None or t < self.disappears_at
+        )
 
     def _motion_dict(self) -> Dict[str, Any]:
         d: Dict[str, Any] = {}
@@ -85,7 +97,9 @@ class Rect(_Motion):
         lo = _point(self.min, "min")
         hi = _point(self.max, "max")
         if not (hi[0] > lo[0] and hi[1] > lo[1]):
-            raise ValueError(f"rect: max {list(hi)} must exceed min {list(lo)} in x and y (non-positive size)")
+            raise ValueError(
+                f"rect: max {list(hi)} must exceed min {list(lo)} in x and y (non-positive size)"
+            )
         object.__setattr__(self, "min", lo)
         object.__setattr__(self, "max", hi)
         self._check_motion()
@@ -122,10 +136,18 @@ class Circle(_Motion):
         self._check_motion()
 
     def moved(self, t: float) -> "Circle":
-        return Circle((self.center[0] + self.velocity[0] * t, self.center[1] + self.velocity[1] * t), self.radius)
+        return Circle(
+            (self.center[0] + self.velocity[0] * t, self.center[1] + self.velocity[1] * t),
+            self.radius,
+        )
 
     def to_dict(self) -> Dict[str, Any]:
-        return {"type": "circle", "center": list(self.center), "radius": self.radius, **self._motion_dict()}
+        return {
+            "type": "circle",
+            "center": list(self.center),
+            "radius": self.radius,
+            **self._motion_dict(),
+        }
 
     def core_values(self) -> Tuple[str, List[float]]:
         return "circle", [self.center[0], self.center[1], self.radius]
@@ -171,7 +193,9 @@ def obstacle_from_dict(d: Any, where: str) -> Obstacle:
     kind = d.get("type")
     keys = {"rect": ("min", "max"), "circle": ("center", "radius"), "polygon": ("points",)}
     if kind not in keys:
-        raise ValueError(f"{where}.type: unknown obstacle type {kind!r}; expected 'rect', 'circle' or 'polygon'")
+        raise ValueError(
+            f"{where}.type: unknown obstacle type {kind!r}; expected 'rect', 'circle' or 'polygon'"
+        )
     extra = set(d) - set(keys[kind]) - {"type"}
     motion = {k: d[k] for k in ("velocity", "appears_at", "disappears_at") if k in d}
     allowed_extra = {"velocity", "appears_at", "disappears_at", "name", "id"}
@@ -229,8 +253,12 @@ class Scenario:
         for name in ("start", "goal"):
             p = getattr(self, name)
             r = self.robot_radius
-            if not (bounds[0] + r <= p[0] <= bounds[2] - r and bounds[1] + r <= p[1] <= bounds[3] - r):
-                raise ValueError(f"{name}: {list(p)} is outside the bounds {list(bounds)} (robot radius {r})")
+            if not (
+                bounds[0] + r <= p[0] <= bounds[2] - r and bounds[1] + r <= p[1] <= bounds[3] - r
+            ):
+                raise ValueError(
+                    f"{name}: {list(p)} is outside the bounds {list(bounds)} (robot radius {r})"
+                )
         if self.reference is not None and not isinstance(self.reference, Mapping):
             raise TypeError(f"reference: expected an object, got {self.reference!r}")
         if self.reference is not None:
@@ -245,13 +273,26 @@ class Scenario:
         """The static scenario at time t (seconds): moving obstacles where they are then, only those
         present then; no reference (it is for the scenario as given)."""
         obs = tuple(o.moved(t) for o in self.obstacles if o.present(t))
-        return Scenario(bounds=self.bounds, start=self.start, goal=self.goal, obstacles=obs, robot_radius=self.robot_radius,
-                        name=self.name)
+        return Scenario(
+            bounds=self.bounds,
+            start=self.start,
+            goal=self.goal,
+            obstacles=obs,
+            robot_radius=self.robot_radius,
+            name=self.name,
+        )
 
     def replace(self, **changes: Any) -> "Scenario":
         """A copy with some fields changed (start, goal, obstacles, robot_radius, ...); no reference."""
-        d = dict(bounds=self.bounds, start=self.start, goal=self.goal, obstacles=self.obstacles,
-                 robot_radius=self.robot_radius, name=self.name, reference=None)
+        d = dict(
+            bounds=self.bounds,
+            start=self.start,
+            goal=self.goal,
+            obstacles=self.obstacles,
+            robot_radius=self.robot_radius,
+            name=self.name,
+            reference=None,
+        )
         d.update(changes)
         return Scenario(**d)
 
@@ -344,7 +385,9 @@ def load_scenario(path: Union[str, os.PathLike]) -> Scenario:
     try:
         d = json.loads(text)
     except json.JSONDecodeError as e:
-        raise ValueError(f"{p}: malformed JSON at line {e.lineno}, column {e.colno}: {e.msg}") from None
+        raise ValueError(
+            f"{p}: malformed JSON at line {e.lineno}, column {e.colno}: {e.msg}"
+        ) from None
     sc = Scenario.from_dict(d, source=p)
     if not sc.name:
         sc.name = os.path.splitext(os.path.basename(p))[0]

@@ -12,13 +12,13 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Dict, List, Optional, Tuple, Type
 
 import numpy as np
 
 from .replanning import Planner
-from .scenario import Circle, Obstacle, Polygon, Rect, Scenario
+from .scenario import Circle, Obstacle, Rect, Scenario
 
 
 def _shape(o: Obstacle) -> Any:
@@ -48,7 +48,9 @@ class SimulationResult:
     final_time: float
 
 
-def _advance(path: List[Tuple[float, float]], d: float) -> Tuple[List[Tuple[float, float]], List[Tuple[float, float]]]:
+def _advance(
+    path: List[Tuple[float, float]], d: float
+) -> Tuple[List[Tuple[float, float]], List[Tuple[float, float]]]:
     """Move distance d along path from path[0]: (the points passed, start first, end last; the rest of the path)."""
     pts = [path[0]]
     i = 0
@@ -73,8 +75,17 @@ def _truncate(path: List[Tuple[float, float]], d: float) -> List[Tuple[float, fl
     return _advance(path, d)[0] if len(path) > 1 else list(path)
 
 
-def simulate(scenario: Scenario, speed: float = 10.0, dt: float = 0.1, horizon: float = 60.0, lookahead: float = 2.0,
-             method: str = "proposed", seed: int = 0, planner_class: Type[Planner] = Planner, **config: Any) -> SimulationResult:
+def simulate(
+    scenario: Scenario,
+    speed: float = 10.0,
+    dt: float = 0.1,
+    horizon: float = 60.0,
+    lookahead: float = 2.0,
+    method: str = "proposed",
+    seed: int = 0,
+    planner_class: Type[Planner] = Planner,
+    **config: Any,
+) -> SimulationResult:
     """Run the robot from start to goal. speed: units per second; dt: step in seconds; horizon: the most
     simulated seconds; lookahead: seconds of path ahead that must stay feasible (checked against the
     obstacles now and where they will be ``lookahead`` seconds later). Other keywords are planner options."""
@@ -82,7 +93,9 @@ def simulate(scenario: Scenario, speed: float = 10.0, dt: float = 0.1, horizon: 
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
             raise ValueError(f"{name}: must be a positive number, got {v!r}")
     r = scenario.robot_radius
-    tol = 1e-9 * math.hypot(scenario.bounds[2] - scenario.bounds[0], scenario.bounds[3] - scenario.bounds[1])
+    tol = 1e-9 * math.hypot(
+        scenario.bounds[2] - scenario.bounds[0], scenario.bounds[3] - scenario.bounds[1]
+    )
     goal = scenario.goal
     planner = planner_class(scenario.at_time(0.0), method=method, seed=seed, **config)
     if not scenario.at_time(0.0).reference_environment().point_free(scenario.start):
@@ -103,7 +116,9 @@ def simulate(scenario: Scenario, speed: float = 10.0, dt: float = 0.1, horizon: 
                         obs.append(m)
         return now.replace(obstacles=tuple(obs), start=pos)
 
-    def do_plan(t: float, pos: Tuple[float, float], reason: str) -> Optional[List[Tuple[float, float]]]:
+    def do_plan(
+        t: float, pos: Tuple[float, float], reason: str
+    ) -> Optional[List[Tuple[float, float]]]:
         t0 = time.perf_counter()
         snap = predicted(t, pos)
         env = snap.reference_environment()
@@ -113,10 +128,16 @@ def simulate(scenario: Scenario, speed: float = 10.0, dt: float = 0.1, horizon: 
             res = planner.plan()
         else:
             res = planner.replan(obstacles=snap.obstacles, start=pos)
-        replans.append({"time": t, "reason": reason, "latency_s": time.perf_counter() - t0,
-                        "feasible": bool(res is not None and res.feasible),
-                        "status": res.status if res is not None else "start_blocked",
-                        "length": res.length if res is not None else math.nan})
+        replans.append(
+            {
+                "time": t,
+                "reason": reason,
+                "latency_s": time.perf_counter() - t0,
+                "feasible": bool(res is not None and res.feasible),
+                "status": res.status if res is not None else "start_blocked",
+                "length": res.length if res is not None else math.nan,
+            }
+        )
         if res is None or not res.feasible:
             return None
         return [tuple(map(float, p)) for p in res.path]
@@ -158,7 +179,10 @@ def simulate(scenario: Scenario, speed: float = 10.0, dt: float = 0.1, horizon: 
                     continue
                 here = o.moved(tau)
                 v = o.velocity
-                rel_b = (b[0] - v[0] * span, b[1] - v[1] * span)  # the robot's end, in the obstacle's frame
+                rel_b = (
+                    b[0] - v[0] * span,
+                    b[1] - v[1] * span,
+                )  # the robot's end, in the obstacle's frame
                 d = _shape(here).distance_to_segment(a, rel_b) - r
                 min_clear = min(min_clear, d)
                 if d < -tol and not collided:
@@ -175,11 +199,21 @@ def simulate(scenario: Scenario, speed: float = 10.0, dt: float = 0.1, horizon: 
             status = "reached"
     if status == "horizon" and path is None:
         status = "trapped"
-    return SimulationResult(trajectory=np.array(traj), replans=replans, min_clearance=min_clear, collided=collided,
-                            collision_time=t_hit, reached_goal=math.dist(pos, goal) <= 1e-9, status=status, final_time=t)
+    return SimulationResult(
+        trajectory=np.array(traj),
+        replans=replans,
+        min_clearance=min_clear,
+        collided=collided,
+        collision_time=t_hit,
+        reached_goal=math.dist(pos, goal) <= 1e-9,
+        status=status,
+        final_time=t,
+    )
 
 
-def animate(scenario: Scenario, sim: SimulationResult, path: str, fps: int = 10, max_frames: int = 200) -> None:
+def animate(
+    scenario: Scenario, sim: SimulationResult, path: str, fps: int = 10, max_frames: int = 200
+) -> None:
     """Write the run as an animated GIF (matplotlib + Pillow): obstacles where they are at each frame,
     the trajectory so far, and the robot's disc."""
     from matplotlib import animation, patches
@@ -197,7 +231,13 @@ def animate(scenario: Scenario, sim: SimulationResult, path: str, fps: int = 10,
         t = traj[k, 0]
         plot_scenario(scenario.at_time(t), ax, label_centres=False)
         ax.plot(traj[: k + 1, 1], traj[: k + 1, 2], "-", color="#1f77b4")
-        ax.add_patch(patches.Circle((traj[k, 1], traj[k, 2]), r, color="#d62728" if sim.collided and k == len(traj) - 1 else "#2ca02c"))
+        ax.add_patch(
+            patches.Circle(
+                (traj[k, 1], traj[k, 2]),
+                r,
+                color="#d62728" if sim.collided and k == len(traj) - 1 else "#2ca02c",
+            )
+        )
         ax.plot(*scenario.goal, marker="*", color="black", markersize=11)
         ax.set_title(f"t = {t:.1f} s  ({sim.status})", fontsize=9)
         return []

@@ -75,9 +75,20 @@ def __getattr__(name: str):
     raise AttributeError(name)
 
 
-def simulate(scenario, speed=10.0, dt=0.1, horizon=60.0, lookahead=2.0, method="proposed", seed=0, **config):
+def simulate(
+    scenario, speed=10.0, dt=0.1, horizon=60.0, lookahead=2.0, method="proposed", seed=0, **config
+):
     """``gapath_rs.simulate`` with the reference planner."""
     from ..simulation import simulate as _simulate
 
-    return _simulate(scenario, speed=speed, dt=dt, horizon=horizon, lookahead=lookahead, method=method, seed=seed,
-                     planner_class=_planner_class(), **config)
+    return _simulate(
+        scenario,
+        speed=speed,
+        dt=dt,
+        horizon=horizon,
+        lookahead=lookahead,
+        method=method,
+        seed=seed,
+        planner_class=_planner_class(),
+        **config,
+    )

@@ -87,7 +87,12 @@ def cover_all(cones: Sequence[Cone]) -> bool:
 
 def frame_halfplanes(bounds: Sequence[float]) -> List[Tuple[Point, float]]:
     """The outside of the bounds as four closed half-planes n.x <= off (left, right, bottom, top)."""
-    return [((1.0, 0.0), bounds[0]), ((-1.0, 0.0), -bounds[2]), ((0.0, 1.0), bounds[1]), ((0.0, -1.0), -bounds[3])]
+    return [
+        ((1.0, 0.0), bounds[0]),
+        ((-1.0, 0.0), -bounds[2]),
+        ((0.0, 1.0), bounds[1]),
+        ((0.0, -1.0), -bounds[3]),
+    ]
 
 
 def _f(n: Point, off: float, p: Point) -> float:
@@ -223,8 +228,14 @@ def tangent_cones(shape: Shape, p: Point, tol: float, cones: List[Cone]) -> None
         cones.append(tuple(active))
 
 
-def union_covers(shapes: Sequence[Shape], bounds: Sequence[float], contacts: Sequence[int], a: Point, b: Point,
-                 tol: float) -> bool:
+def union_covers(
+    shapes: Sequence[Shape],
+    bounds: Sequence[float],
+    contacts: Sequence[int],
+    a: Point,
+    b: Point,
+    tol: float,
+) -> bool:
     """Does a piece of a->b (or the point a, when a == b) lie inside the union of the contact obstacles
     and the outside of the bounds? Assumes no single obstacle is entered deeper than tol."""
     frame = frame_halfplanes(bounds)

@@ -22,13 +22,13 @@ def segment_hits_box(a: Point, b: Point, lo: Point, hi: Point) -> bool:
     """Slab test: does segment a->b meet the box [lo, hi]?"""
     t0 = 0.0
     t1 = 1.0
-    for s, d, l, h in ((a[0], b[0] - a[0], lo[0], hi[0]), (a[1], b[1] - a[1], lo[1], hi[1])):
+    for s, d, lb, h in ((a[0], b[0] - a[0], lo[0], hi[0]), (a[1], b[1] - a[1], lo[1], hi[1])):
         if d == 0.0:
-            if s < l or s > h:
+            if s < lb or s > h:
                 return False
         else:
             inv = 1.0 / d
-            ta = (l - s) * inv
+            ta = (lb - s) * inv
             tb = (h - s) * inv
             if ta > tb:
                 ta, tb = tb, ta
@@ -60,14 +60,17 @@ class Environment:
         w = x1 - x0
         h = y1 - y0
         if 2.0 * radius >= min(w, h):
-            raise ValueError(f"robot_radius: {radius} does not fit in the bounds {list(self.bounds)}")
+            raise ValueError(
+                f"robot_radius: {radius} does not fit in the bounds {list(self.bounds)}"
+            )
         self.obstacles = obstacles
         self.radius = float(radius)
         self.diag = math.sqrt(w * w + h * h)
         self.tol = TOL_REL * self.diag
         if not (math.isfinite(self.diag) and self.tol > 0.0):
             raise ValueError(
-                f"bounds: {list(self.bounds)} span too much for floating point (diagonal {self.diag!r}, tolerance {self.tol!r})"
+                f"bounds: {list(self.bounds)} span too much for floating point"
+                f" (diagonal {self.diag!r}, tolerance {self.tol!r})"
             )
         for k, s in enumerate(obstacles):
             problem = tolerance_problem(s, self.tol)
@@ -75,9 +78,13 @@ class Environment:
                 raise ValueError(f"obstacles[{k}]: {problem}")
         self.boxes = [s.aabb() for s in obstacles]
         pad = self.radius + self.tol
-        self.fat_boxes = [((lo[0] - pad, lo[1] - pad), (hi[0] + pad, hi[1] + pad)) for lo, hi in self.boxes]
+        self.fat_boxes = [
+            ((lo[0] - pad, lo[1] - pad), (hi[0] + pad, hi[1] + pad)) for lo, hi in self.boxes
+        ]
         e = self.radius + MARGIN_REL * self.diag
-        free_corners = [[c for c in s.expanded_corners(e) if self.point_free(c.p)] for s in obstacles]
+        free_corners = [
+            [c for c in s.expanded_corners(e) if self.point_free(c.p)] for s in obstacles
+        ]
         #: Every obstacle's free expanded corners, obstacle by obstacle: the nodes of the blob detours
         #: and of the global roadmap.
         self.corners = [c for cs in free_corners for c in cs]
@@ -93,8 +100,8 @@ class Environment:
         lo, hi = self.fat_boxes[k]
         return [
             j
-            for j, (l, h) in enumerate(self.fat_boxes)
-            if lo[0] <= h[0] and l[0] <= hi[0] and lo[1] <= h[1] and l[1] <= hi[1]
+            for j, (lb, h) in enumerate(self.fat_boxes)
+            if lo[0] <= h[0] and lb[0] <= hi[0] and lo[1] <= h[1] and lb[1] <= hi[1]
         ]
 
     def make_blobs(self) -> List[List[int]]:
@@ -125,7 +132,9 @@ class Environment:
             )
         for k in range(len(self.obstacles)):
             if self.obstacle_blocks(k, p, p):
-                raise ValueError(f"{name}: ({p[0]}, {p[1]}) lies inside obstacle {k} (robot radius {self.radius})")
+                raise ValueError(
+                    f"{name}: ({p[0]}, {p[1]}) lies inside obstacle {k} (robot radius {self.radius})"
+                )
         ks = self.union_contacts(p, p)
         if ks is not None:
             raise ValueError(
@@ -168,7 +177,9 @@ class Environment:
                     return False
             return True
         contacts = self.collect_contacts(a, b)
-        return contacts is not None and not contact.union_covers(self.obstacles, self.bounds, contacts, a, b, self.tol)
+        return contacts is not None and not contact.union_covers(
+            self.obstacles, self.bounds, contacts, a, b, self.tol
+        )
 
     def collect_contacts(self, a: Point, b: Point) -> Optional[List[int]]:
         """Point robot: None when an obstacle blocks a->b on its own, else the obstacles within tol of it."""
@@ -187,7 +198,9 @@ class Environment:
         if not self.point_robot() or not (self.in_bounds(a) and self.in_bounds(b)):
             return None
         contacts = self.collect_contacts(a, b)
-        if contacts is not None and contact.union_covers(self.obstacles, self.bounds, contacts, a, b, self.tol):
+        if contacts is not None and contact.union_covers(
+            self.obstacles, self.bounds, contacts, a, b, self.tol
+        ):
             return contacts
         return None
 

@@ -10,11 +10,19 @@ from .geometry import Point
 from .metrics import path_length, smoothness
 
 
-def combine(weights: Sequence[float], length: float, smooth: float, infeasible: int, diag: float) -> float:
+def combine(
+    weights: Sequence[float], length: float, smooth: float, infeasible: int, diag: float
+) -> float:
     """F = w_len * length/D + w_smooth * smoothness/pi + w_feas * infeasible (dimensionless)."""
-    return weights[0] * (length / diag) + weights[1] * (smooth / math.pi) + weights[2] * float(infeasible)
+    return (
+        weights[0] * (length / diag)
+        + weights[1] * (smooth / math.pi)
+        + weights[2] * float(infeasible)
+    )
 
 
 def cost(env: Environment, weights: Sequence[float], path: Sequence[Point]) -> float:
     """Eq. 1 for one path."""
-    return combine(weights, path_length(path), smoothness(path), env.count_infeasible(path), env.diag)
+    return combine(
+        weights, path_length(path), smoothness(path), env.count_infeasible(path), env.diag
+    )

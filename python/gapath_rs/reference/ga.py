@@ -113,7 +113,9 @@ def warm_population(env, start, goal, method: str, cfg, seed: int, previous) -> 
     return pop
 
 
-def breed_pair(env, pop, order, method: str, cfg, seed: int, gen: int, k: int, one_child: bool) -> Tuple[List[Individual], int]:
+def breed_pair(
+    env, pop, order, method: str, cfg, seed: int, gen: int, k: int, one_child: bool
+) -> Tuple[List[Individual], int]:
     """Pair k of generation gen: selection, middle crossover, then the method's operators per child."""
     s = rng.Stream(seed, gen, k, rng.BREED)
     p1 = pop[rank_select(order, s)].path
@@ -139,7 +141,9 @@ def breed_pair(env, pop, order, method: str, cfg, seed: int, gen: int, k: int, o
     return children, mutations
 
 
-def run(env: Environment, start: Point, goal: Point, method: str, cfg, seed: int, previous=None) -> RunResult:
+def run(
+    env: Environment, start: Point, goal: Point, method: str, cfg, seed: int, previous=None
+) -> RunResult:
     """The GA from start to goal, from a fresh population or warm-started from ``previous`` (a former
     run's final population); ``cfg`` must be validated. The final population is ``result.population``."""
     t0 = time.perf_counter()
@@ -164,7 +168,10 @@ def run(env: Environment, start: Point, goal: Point, method: str, cfg, seed: int
         best_length_history.append(path_length(pop[order[0]].path))
         time_history.append(time.perf_counter() - t0)
         # "A solution is found when the best fitness meets the average": only a feasible best is one.
-        if mean - best <= cfg.stop_tolerance * abs(best) and env.count_infeasible(pop[order[0]].path) == 0:
+        if (
+            mean - best <= cfg.stop_tolerance * abs(best)
+            and env.count_infeasible(pop[order[0]].path) == 0
+        ):
             status = "converged"
             break
         if (
@@ -186,7 +193,9 @@ def run(env: Environment, start: Point, goal: Point, method: str, cfg, seed: int
         n_pairs = (n_children + 1) // 2
         nxt = [Individual(list(pop[i].path), pop[i].cost) for i in order[:elite]]
         for k in range(n_pairs):
-            children, m = breed_pair(env, pop, order, method, cfg, seed, gen, k, 2 * k + 1 == n_children)
+            children, m = breed_pair(
+                env, pop, order, method, cfg, seed, gen, k, 2 * k + 1 == n_children
+            )
             mutations += m
             nxt.extend(children)
         pop = nxt

@@ -86,7 +86,10 @@ def dist_segment_segment(a: Point, b: Point, c: Point, d: Point) -> float:
     if segments_cross(a, b, c, d):
         return 0.0
     return min(
-        min(min(dist_point_segment(a, c, d), dist_point_segment(b, c, d)), dist_point_segment(c, a, b)),
+        min(
+            min(dist_point_segment(a, c, d), dist_point_segment(b, c, d)),
+            dist_point_segment(c, a, b),
+        ),
         dist_point_segment(d, a, b),
     )
 
@@ -244,7 +247,12 @@ def tolerance_problem(shape: "Shape", tol: float) -> Optional[str]:
         for i, v in enumerate(pts):
             if i == j or i == (j + 1) % n:
                 continue
-            if v[0] < lo[0] - reach or v[0] > hi[0] + reach or v[1] < lo[1] - reach or v[1] > hi[1] + reach:
+            if (
+                v[0] < lo[0] - reach
+                or v[0] > hi[0] + reach
+                or v[1] < lo[1] - reach
+                or v[1] > hi[1] + reach
+            ):
                 continue
             d = dist_point_segment(v, p, q)
             if d < reach:
@@ -345,7 +353,9 @@ class Circle(Shape):
         for i, (dc, ds) in enumerate(DIR16):
             cp, sp = DIR16[(i + 15) % 16]
             cn, sn = DIR16[(i + 1) % 16]
-            out.append(Corner((c[0] + rr * dc, c[1] + rr * ds), (cp - dc, sp - ds), (cn - dc, sn - ds)))
+            out.append(
+                Corner((c[0] + rr * dc, c[1] + rr * ds), (cp - dc, sp - ds), (cn - dc, sn - ds))
+            )
         return out
 
 
@@ -376,7 +386,13 @@ class _Polygon(Shape):
             n1 = ((v[1] - p[1]) / l1, -(v[0] - p[0]) / l1)
             n2 = ((q[1] - v[1]) / l2, -(q[0] - v[0]) / l2)
             k = e / max(1.0 + n1[0] * n2[0] + n1[1] * n2[1], 0.1)
-            out.append(Corner((v[0] + k * (n1[0] + n2[0]), v[1] + k * (n1[1] + n2[1])), (p[0] - v[0], p[1] - v[1]), (q[0] - v[0], q[1] - v[1])))
+            out.append(
+                Corner(
+                    (v[0] + k * (n1[0] + n2[0]), v[1] + k * (n1[1] + n2[1])),
+                    (p[0] - v[0], p[1] - v[1]),
+                    (q[0] - v[0], q[1] - v[1]),
+                )
+            )
         return out
 
 

@@ -37,7 +37,9 @@ def random_chromosome(env: Environment, start: Point, goal: Point, n: int, s: St
     return [start] + [pts[i] for i in order] + [goal]
 
 
-def visibility_chromosome(env: Environment, start: Point, goal: Point, n_max: int, s: Stream) -> Path:
+def visibility_chromosome(
+    env: Environment, start: Point, goal: Point, n_max: int, s: Stream
+) -> Path:
     """Algorithm 1 steps 3-4: from S, step into the visible space until T is visible (at most a random
     number of steps in [0, n_max], for a varied population), then close with T, repair, make taut."""
     path = [start]
@@ -191,7 +193,9 @@ def shortest_path_mutation(
     return path_cost, count
 
 
-def position_update(env: Environment, weights: Sequence[float], path: Path, path_cost: float, s: Stream) -> float:
+def position_update(
+    env: Environment, weights: Sequence[float], path: Path, path_cost: float, s: Stream
+) -> float:
     """§III.A.2, Eq. 7-8: p_n' = p_n + alpha*da/|da| + beta*db/|db|, alpha, beta uniform in +-1% of the
     diagonal, kept when the cost does not rise. If p_n-1 sees p_n+1, p_n on the chord (the limit of
     the update) is redundant and is dropped when that does not raise the cost. Returns the cost."""
@@ -214,7 +218,9 @@ def position_update(env: Environment, weights: Sequence[float], path: Path, path
         lb = dist(p, b)
         ua = ((a[0] - p[0]) / la, (a[1] - p[1]) / la) if la > 0.0 else (0.0, 0.0)
         ub = ((b[0] - p[0]) / lb, (b[1] - p[1]) / lb) if lb > 0.0 else (0.0, 0.0)
-        q = env.clamp((p[0] + (alpha * ua[0] + beta * ub[0]), p[1] + (alpha * ua[1] + beta * ub[1])))
+        q = env.clamp(
+            (p[0] + (alpha * ua[0] + beta * ub[0]), p[1] + (alpha * ua[1] + beta * ub[1]))
+        )
         path[i] = q
         c = cost(env, weights, path)
         if c <= path_cost:

@@ -25,8 +25,8 @@ def shortest_path(
     """Dijkstra on the visibility graph of a, b and ``corners`` (nodes 0, 1, 2...), guided by the
     straight-line distance to b (A*). Nodes are joined where ``free`` says the segment is; with
     ``tangent_slack`` (see ``Corner.tangent``) only where it is also tangent to the obstacle at each
-    corner end (the reduced visibility graph). Edges are tested lazily, only when they would shorten the known distance to
-    their end; ties go to the lowest node. Returns the corners between a and b, or None."""
+    corner end (the reduced visibility graph). Edges are tested lazily, only when they would shorten
+    the known distance to their end; ties go to the lowest node. Returns the corners between a and b, or None."""
     n = len(corners) + 2
 
     def point(i: int) -> Point:
@@ -98,7 +98,11 @@ def detour(env: Environment, a: Point, b: Point, k: int) -> Optional[List[Point]
             nodes.extend(env.obstacle_corners(j))
         used = len(group)
         local = shortest_path(
-            a, b, nodes, env.corner_slack, lambda p, q: not any(env.obstacle_blocks_fast(j, p, q) for j in group)
+            a,
+            b,
+            nodes,
+            env.corner_slack,
+            lambda p, q: not any(env.obstacle_blocks_fast(j, p, q) for j in group),
         )
         if local is None:
             continue
