@@ -4,6 +4,7 @@ by 1e-6) plus the frame, and against the grid's diagonal pinches.
 
     python benches/walls.py [--queries 2000] [--plans 200] [--scenes 300] [--json out.json]
 
+"aligned" queries put start and goal on one grid line (row or column), along the walls.
 Prints, per map or scene family and per method, how many queries were tried, how many returned a
 feasible path, and how many of those cross a wall (the goal: 0).
 """
@@ -20,7 +21,13 @@ from gapath_rs import maps
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
-from helpers import WallJudge, grid_pinches, grid_region, random_grid_points  # noqa: E402
+from helpers import (  # noqa: E402
+    WallJudge,
+    aligned_grid_pairs,
+    grid_pinches,
+    grid_region,
+    random_grid_points,
+)
 
 SHARED = ROOT.parent / "shared" / "maps"
 METHODS = ("traditional", "proposed", "ours")
@@ -141,6 +148,9 @@ def main(argv=None):
     )
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", help="write the rows here as JSON")
+    ap.add_argument(
+        "--only-grids", action="store_true", help="MovingAI maps only (no depot, no scenes)"
+    )
     args = ap.parse_args(argv)
     sys.path.insert(0, str(ROOT / "tests"))
     rng = np.random.default_rng(args.seed)
@@ -149,6 +159,10 @@ def main(argv=None):
         grid = maps.load_movingai_map(SHARED / "movingai" / name)
         plans = args.plans if name == "arena.map" else args.plans // 10
         rows += grid_rows(name, grid, args.queries, plans, rng)
+        pairs = aligned_grid_pairs(grid.occupied, args.queries, rng)
+        rows += grid_rows(name + " (aligned)", grid, args.queries, plans, rng, points=pairs)
+    if args.only_grids:
+        return report(rows, args.json)
     depot = maps.load_ros_map(SHARED / "ros" / "depot.yaml")
     free = ~depot.occupied
     pts = []
@@ -159,13 +173,17 @@ def main(argv=None):
             pts.append((x0 + (c + 0.5) * depot.resolution, y1 - (r + 0.5) * depot.resolution))
     rows += grid_rows("depot.yaml", depot, args.queries, args.plans, rng, points=pts)
     rows += scene_rows(args.scenes, rng)
-    print(f"{'set':<18} {'method':<12} {'tried':>6} {'feasible':>9} {'through walls':>14}")
+    report(rows, args.json)
+
+
+def report(rows, json_path):
+    print(f"{'set':<28} {'method':<12} {'tried':>6} {'feasible':>9} {'through walls':>14}")
     for r in rows:
         print(
-            f"{r['set']:<18} {r['method']:<12} {r['tried']:>6} {r['feasible']:>9} {r['through_walls']:>14}"
+            f"{r['set']:<28} {r['method']:<12} {r['tried']:>6} {r['feasible']:>9} {r['through_walls']:>14}"
         )
-    if args.json:
-        Path(args.json).write_text(json.dumps(rows, indent=1) + "\n")
+    if json_path:
+        Path(json_path).write_text(json.dumps(rows, indent=1) + "\n")
 
 
 if __name__ == "__main__":

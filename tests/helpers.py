@@ -88,3 +88,20 @@ def random_grid_points(occ: np.ndarray, n: int, rng: np.random.Generator):
             if not all(around) and not pinch:
                 out.append((float(x), float(y)))
     return out
+
+
+def aligned_grid_pairs(occ: np.ndarray, n: int, rng: np.random.Generator):
+    """n start/goal pairs of usable cell corners (as in random_grid_points) on one grid line, row or
+    column: the queries that run along walls made of rectangles sharing edges."""
+    corners = random_grid_points(occ, 8 * n, rng)[1::2]
+    by_x, by_y = {}, {}
+    for p in corners:
+        by_x.setdefault(p[0], []).append(p)
+        by_y.setdefault(p[1], []).append(p)
+    lines = [v for v in list(by_x.values()) + list(by_y.values()) if len(v) > 1]
+    out = []
+    while len(out) < 2 * n:
+        line = lines[int(rng.integers(len(lines)))]
+        i, j = rng.choice(len(line), 2, replace=False)
+        out += [line[int(i)], line[int(j)]]
+    return out
