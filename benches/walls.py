@@ -33,6 +33,19 @@ SHARED = ROOT.parent / "shared" / "maps"
 METHODS = ("traditional", "proposed", "ours")
 
 
+def tally(counts, judge, sc, methods):
+    """Plans sc with the roadmap and each of methods; counts tried / feasible / through walls."""
+    runs = [("roadmap", gapath_rs.roadmap_path(sc))]
+    for m in methods:
+        r = gapath_rs.plan(sc, method=m)
+        runs.append((m, r.path if r.feasible else None))
+    for m, path in runs:
+        counts[m][0] += 1
+        if path is not None:
+            counts[m][1] += 1
+            counts[m][2] += 0 if judge.path_ok(path) else 1
+
+
 def grid_rows(name, grid, n_queries, n_plans, rng, radius=0.0, points=None):
     judge = WallJudge(
         grid_region(grid.occupied, grid.bounds, grid.resolution, grid.y_down),
@@ -43,16 +56,7 @@ def grid_rows(name, grid, n_queries, n_plans, rng, radius=0.0, points=None):
     t0 = time.perf_counter()
     for k in range(n_queries):
         sc = grid.scenario(pts[2 * k], pts[2 * k + 1], robot_radius=radius)
-        runs = [("roadmap", gapath_rs.roadmap_path(sc))]
-        if k < n_plans:
-            for m in METHODS:
-                r = gapath_rs.plan(sc, method=m)
-                runs.append((m, r.path if r.feasible else None))
-        for m, path in runs:
-            counts[m][0] += 1
-            if path is not None:
-                counts[m][1] += 1
-                counts[m][2] += 0 if judge.path_ok(path) else 1
+        tally(counts, judge, sc, METHODS if k < n_plans else ())
         if k % 200 == 199:
             print(
                 f"  {name}: {k + 1}/{n_queries} queries, {time.perf_counter() - t0:.0f} s",
@@ -109,15 +113,7 @@ def scene_rows(n_scenes, rng):
         else:
             continue
         judge = WallJudge(blocked_region(sc))
-        runs = [("roadmap", gapath_rs.roadmap_path(sc))]
-        for m in METHODS:
-            r = gapath_rs.plan(sc, method=m)
-            runs.append((m, r.path if r.feasible else None))
-        for m, path in runs:
-            counts[m][0] += 1
-            if path is not None:
-                counts[m][1] += 1
-                counts[m][2] += 0 if judge.path_ok(path) else 1
+        tally(counts, judge, sc, METHODS)
     return [
         {
             "set": "touching scenes",
