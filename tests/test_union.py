@@ -152,6 +152,15 @@ any_point = st.tuples(st.floats(0, 100), st.floats(0, 100))
 point = st.one_of(lattice_point, lattice_point, any_point)
 
 
+def assume_endpoints_free(sc):
+    """Skips the example unless the planner accepts its start and goal."""
+    try:
+        sc.core_environment().check_endpoint(sc.start, "start")
+        sc.core_environment().check_endpoint(sc.goal, "goal")
+    except ValueError:
+        assume(False)
+
+
 def scene(obstacles, start, goal):
     return gapath_rs.Scenario(bounds=(0, 0, 100, 100), start=start, goal=goal, obstacles=obstacles)
 
@@ -176,11 +185,7 @@ def test_segments_on_touching_scenes_agree_and_respect_the_union(obstacles, segs
 @given(touching_scene(), point, point, st.sampled_from(METHODS))
 def test_plans_on_touching_scenes_never_cross_a_wall(obstacles, start, goal, method):
     sc = scene(obstacles, start, goal)
-    try:
-        sc.core_environment().check_endpoint(start, "start")
-        sc.core_environment().check_endpoint(goal, "goal")
-    except ValueError:
-        assume(False)
+    assume_endpoints_free(sc)
     judge = WallJudge(blocked_region(sc))
     assert judge.segment_ok(start, start) and judge.segment_ok(goal, goal)
     r = gapath_rs.plan(sc, method=method, **FAST)
@@ -189,17 +194,14 @@ def test_plans_on_touching_scenes_never_cross_a_wall(obstacles, start, goal, met
     road = gapath_rs.roadmap_path(sc)
     if road is not None:
         assert judge.path_ok(road), road.tolist()
-        assert r.feasible or method == "traditional" or r.status == "no_feasible_path"
+        if method == "ours":
+            assert r.feasible  # seeded with the roadmap's path
 
 
 @given(touching_scene(), lattice_point, lattice_point)
 def test_reference_agrees_on_touching_scenes(obstacles, start, goal):
     sc = scene(obstacles, start, goal)
-    try:
-        sc.core_environment().check_endpoint(start, "start")
-        sc.core_environment().check_endpoint(goal, "goal")
-    except ValueError:
-        assume(False)
+    assume_endpoints_free(sc)
     for method in ("proposed", "ours"):
         a = gapath_rs.plan(sc, method=method, max_generations=5)
         b = reference.plan(sc, method=method, max_generations=5)
