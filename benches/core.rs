@@ -135,7 +135,15 @@ fn whole_plans(c: &mut Criterion) {
         }
         for method in [Method::Proposed, Method::Traditional, Method::Ours] {
             g.bench_function(BenchmarkId::new(method.name(), n_obs), |b| {
-                b.iter(|| gapath_rs::run(&env, s0, t, method, &cfg, 0).length)
+                let problem = gapath_rs::Problem {
+                    env: &env,
+                    start: s0,
+                    goal: t,
+                    method,
+                    cfg: &cfg,
+                    seed: 0,
+                };
+                b.iter(|| gapath_rs::run(&problem, None).length)
             });
         }
         g.bench_function(BenchmarkId::new("roadmap_path", n_obs), |b| {

@@ -51,7 +51,7 @@ def main(argv=None):
                 t0 = time.perf_counter()
                 c = gapath_rs.Planner(changed, method=args.method, seed=1).plan()
                 tc.append(time.perf_counter() - t0)
-                changed._core_env = None  # rebuild the environment each time, as replan does
+                changed._environments.clear()  # rebuild the environment each time, as replan does
             warm_t.append(statistics.median(tw))
             cold_t.append(statistics.median(tc))
             warm_len.append(w.length)

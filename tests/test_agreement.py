@@ -7,7 +7,7 @@ import gapath_rs.reference as reference
 import numpy as np
 import pytest
 from conftest import coord, free_scenario, scenario_files, scenarios
-from gapath_rs import _core
+from gapath_rs.backends import CORE, REFERENCE
 from gapath_rs.reference import fitness, metrics, operators, rng
 from hypothesis import assume, given
 from hypothesis import strategies as st
@@ -20,7 +20,10 @@ WEIGHTS = (1.0, 0.05, 10.0)
 @given(u64, u64, u64, st.integers(0, 5))
 def test_rng_streams_identical(seed, gen, ind, stream):
     s = rng.Stream(seed, gen, ind, stream)
-    assert _core.rng_draws(seed, gen, ind, stream, 20) == [s.uniform() for _ in range(20)]
+    assert CORE.testing.rng_draws(seed, gen, ind, stream, 20) == [s.uniform() for _ in range(20)]
+    assert REFERENCE.testing.rng_draws(seed, gen, ind, stream, 20) == CORE.testing.rng_draws(
+        seed, gen, ind, stream, 20
+    )
 
 
 def test_rng_uniformity():
@@ -34,8 +37,8 @@ def test_rng_uniformity():
 
 @given(paths)
 def test_metrics_identical(path):
-    assert _core.path_length(path) == metrics.path_length(path)
-    assert _core.path_smoothness(path) == metrics.smoothness(path)
+    assert CORE.testing.path_length(path) == metrics.path_length(path)
+    assert CORE.testing.path_smoothness(path) == metrics.smoothness(path)
     # And against a plain numpy formula (Eq. 3, Eq. 5-6 with the corrected denominator).
     p = np.array(path)
     d = np.diff(p, axis=0)
@@ -78,28 +81,6 @@ def test_cost_penalises_infeasible_segments():
     assert fitness.cost(env, (1, 0, 10), [(0, 15), (30, 15)]) == pytest.approx(30 / 50 + 10)
 
 
-def _ref_operator(name, env, path, key, rate, start, goal, n):
-    s = rng.Stream(*key)
-    path = list(path)
-    c = fitness.cost(env, WEIGHTS, path)
-    count = 0
-    if name == "random_chromosome":
-        path = operators.random_chromosome(env, start, goal, n, s)
-    elif name == "visibility_chromosome":
-        path = operators.visibility_chromosome(env, start, goal, n, s)
-    elif name == "uniform_mutation":
-        count = operators.uniform_mutation(env, path, rate, s)
-    elif name == "repair_genes":
-        operators.repair_genes(env, path, s)
-    elif name == "obstacle_avoidance":
-        count = operators.obstacle_avoidance(env, path)
-    elif name == "shortest_path_mutation":
-        c, count = operators.shortest_path_mutation(env, WEIGHTS, path, c, rate, s)
-    elif name == "position_update":
-        c = operators.position_update(env, WEIGHTS, path, c, s)
-    return path, c, count
-
-
 OPERATORS = [
     "random_chromosome",
     "visibility_chromosome",
@@ -122,8 +103,9 @@ def test_operators_identical(name, sc, path, key, rate):
     assume(free_scenario(sc))
     core, ref = sc.core_environment(), sc.reference_environment()
     path = [sc.start] + path[1:-1] + [sc.goal]
-    got = _core.run_operator(name, core, path, key, list(WEIGHTS), rate, sc.start, sc.goal, 6)
-    want = _ref_operator(name, ref, path, key, rate, sc.start, sc.goal, 6)
+    args = (path, key, list(WEIGHTS), rate, sc.start, sc.goal, 6)
+    got = CORE.testing.run_operator(name, core, *args)
+    want = REFERENCE.testing.run_operator(name, ref, *args)
     assert got[0] == want[0]
     assert got[1] == want[1]
     assert got[2] == want[2]

@@ -188,6 +188,7 @@ def test_goal_unreachable_reports_status():
 
 def test_stub_matches_compiled_module():
     p = subprocess.run(
+        # Checks the stub package, gapath_rs._core and its submodule testing.
         [sys.executable, "-m", "mypy.stubtest", "gapath_rs._core"],
         capture_output=True,
         text=True,

@@ -7,7 +7,6 @@ import gapath_rs.reference as reference
 import numpy as np
 import pytest
 from conftest import EXAMPLES
-from gapath_rs.replanning import ReferencePlanner
 
 SMALL = dict(population_size=12, max_generations=15)
 
@@ -20,7 +19,7 @@ def blocker_on(path, size=8.0):
     return gapath_rs.Rect((c[0] - size / 2, c[1] - size / 2), (c[0] + size / 2, c[1] + size / 2))
 
 
-@pytest.mark.parametrize("cls", [gapath_rs.Planner, ReferencePlanner])
+@pytest.mark.parametrize("cls", [gapath_rs.Planner, reference.Planner])
 def test_warm_replan_after_an_obstacle_moves_onto_the_path(cls, paper_example):
     pl = cls(paper_example, seed=3, **SMALL)
     first = pl.plan()
@@ -38,7 +37,7 @@ def test_warm_replan_after_an_obstacle_moves_onto_the_path(cls, paper_example):
 @pytest.mark.parametrize("method", ["proposed", "ours"])
 def test_planners_agree_call_for_call(paper_example, method):
     runs = []
-    for cls in (gapath_rs.Planner, ReferencePlanner):
+    for cls in (gapath_rs.Planner, reference.Planner):
         pl = cls(paper_example, method=method, seed=7, **SMALL)
         a = pl.plan()
         b = pl.replan(obstacles=list(paper_example.obstacles) + [blocker_on(a.path)])

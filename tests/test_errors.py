@@ -98,17 +98,25 @@ def test_bad_scenario_argument():
 
 
 def test_core_validates_on_its_own():
-    from gapath_rs import _core
+    from types import SimpleNamespace
 
+    from gapath_rs.backends import CORE
+
+    _core = CORE.core
+    # Objects that skip the Python-side checks: the core reads obstacles and config by attribute.
+    bow = SimpleNamespace(points=[(0, 0), (1, 1), (1, 0), (0, 1)])
     with pytest.raises(ValueError, match=r"obstacles\[0\] \(polygon\): polygon: self-intersecting"):
-        _core.Environment([0, 0, 10, 10], [("polygon", [0, 0, 1, 1, 1, 0, 0, 1])], 0.0)
+        _core.Environment([0, 0, 10, 10], [bow], 0.0)
     with pytest.raises(ValueError, match="bounds: must be finite"):
         _core.Environment([0, 0, math.nan, 10], [], 0.0)
     with pytest.raises(ValueError, match="robot_radius"):
         _core.Environment([0, 0, 10, 10], [], -1.0)
     env = _core.Environment([0, 0, 10, 10], [], 0.0)
     with pytest.raises(ValueError, match="population_size"):
-        _core.plan(env, (1, 1), (9, 9), "proposed", 0, (1, 10, 0.9, 0.1, 5, [1, 0, 1], None, 1e-3))
+        bad = SimpleNamespace(**{**gapath_rs.Config().to_dict(), "population_size": 1})
+        _core.plan(env, (1, 1), (9, 9), "proposed", 0, bad)
+    with pytest.raises(ValueError, match='unknown method "fastest"'):
+        _core.plan(env, (1, 1), (9, 9), "fastest", 0, gapath_rs.Config())
     with pytest.raises(ValueError, match="obstacle index 3 out of range"):
         env.detour((1, 1), (2, 2), 3)
 

@@ -7,14 +7,18 @@ Quick use::
     res = gapath_rs.plan(sc, method="proposed", seed=0)
     print(res.length, res.smoothness, res.feasible)
 
-``gapath_rs.reference.plan`` is the pure-Python oracle with the same API and the same runs.
+Every planning function takes ``backend=``: ``gapath_rs.backends.CORE`` (the compiled Rust core,
+the default) or ``REFERENCE`` (the pure-Python oracle, also bound as ``gapath_rs.reference.plan``
+and friends): the same API and the same runs.
 """
 
+from . import backends
 from .config import Config
 from .planner import plan, plan_many, roadmap_path
 from .replanning import Planner
 from .result import PlanResult
 from .scenario import Circle, Polygon, Rect, Scenario, load_scenario
+from .simulation import SimulationResult, simulate
 
 __version__ = "0.1.0"
 
@@ -31,23 +35,7 @@ __all__ = [
     "roadmap_path",
     "Planner",
     "simulate",
+    "SimulationResult",
+    "backends",
     "__version__",
 ]
-
-
-def simulate(
-    scenario, speed=10.0, dt=0.1, horizon=60.0, lookahead=2.0, method="proposed", seed=0, **config
-):
-    """Simulate the robot in a dynamic scenario with replanning (module ``gapath_rs.simulation``)."""
-    from .simulation import simulate as _simulate
-
-    return _simulate(
-        scenario,
-        speed=speed,
-        dt=dt,
-        horizon=horizon,
-        lookahead=lookahead,
-        method=method,
-        seed=seed,
-        **config,
-    )

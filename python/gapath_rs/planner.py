@@ -1,35 +1,34 @@
-"""The compiled planner's Python face: checks the arguments, then delegates to ``gapath_rs._core``."""
+"""The planning API, written once for both implementations: checks the arguments, then delegates to
+a backend (``gapath_rs.backends``; the compiled core by default)."""
 
 from __future__ import annotations
 
 import numbers
-from typing import Any, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, List, Mapping, Optional, Sequence, Union
 
 import numpy as np
 
+from .backends import CORE, Backend, check_backend
 from .config import Config, check_method, check_seed
 from .result import PlanResult
 from .scenario import Scenario
 
+ConfigArg = Optional[Union[Config, Mapping[str, Any]]]
 
-def prepare(
-    scenario: Any,
-    method: Any,
-    seed: Any,
-    config: Union[Config, Mapping[str, Any], None],
-    overrides: Mapping[str, Any],
-) -> Tuple[Scenario, str, int, Config]:
-    """Check every argument of ``plan`` (shared with the reference)."""
+
+def check_scenario(scenario: Any, where: str = "scenario") -> Scenario:
+    """``scenario`` if it is a Scenario, else TypeError naming ``where``."""
     if not isinstance(scenario, Scenario):
-        raise TypeError(f"scenario: expected a gapath_rs.Scenario, got {type(scenario).__name__}")
-    return scenario, check_method(method), check_seed(seed), Config.resolve(config, **overrides)
+        raise TypeError(f"{where}: expected a gapath_rs.Scenario, got {type(scenario).__name__}")
+    return scenario
 
 
 def plan(
     scenario: Scenario,
     method: str = "proposed",
     seed: int = 0,
-    config: Optional[Union[Config, Mapping[str, Any]]] = None,
+    config: ConfigArg = None,
+    backend: Backend = CORE,
     **overrides: Any,
 ) -> PlanResult:
     """Plan a path from ``scenario.start`` to ``scenario.goal`` with the GA (Rust core, GIL released).
@@ -38,46 +37,34 @@ def plan(
         proposed GA seeded with the global roadmap's shortest path, with a stall stop; see README).
     seed: integer in [0, 2**64); the same seed and config give the same result on any thread count.
     config / overrides: a Config or mapping and/or keyword options (population_size, max_generations,
-    crossover_rate, mutation_rate, n_waypoints, weights, time_limit_s, stop_tolerance).
+        crossover_rate, mutation_rate, n_waypoints, weights, time_limit_s, stop_tolerance).
+    backend: ``gapath_rs.backends.CORE`` (default) or ``REFERENCE`` (the pure-Python oracle; same
+        runs, slower).
     Raises TypeError/ValueError naming the bad argument; an unreachable goal is not an error: the
     result then has feasible=False and status 'no_feasible_path'.
     """
-    from . import _core
-
-    scenario, method, seed, cfg = prepare(scenario, method, seed, config, overrides)
-    env = scenario.core_environment()
-    r = _core.plan(env, scenario.start, scenario.goal, method, seed, _core_config(cfg))
+    scenario = check_scenario(scenario)
+    method, seed = check_method(method), check_seed(seed)
+    cfg = Config.resolve(config, **overrides)
+    b = check_backend(backend)
+    r = b.run(b.environment(scenario), scenario.start, scenario.goal, method, seed, cfg)
     return PlanResult.from_run(r, method, seed, cfg)
-
-
-def _core_config(cfg: Config) -> Tuple[Any, ...]:
-    return (
-        cfg.population_size,
-        cfg.max_generations,
-        cfg.crossover_rate,
-        cfg.mutation_rate,
-        cfg.n_waypoints,
-        list(cfg.weights),
-        cfg.time_limit_s,
-        cfg.stop_tolerance,
-    )
 
 
 def plan_many(
     scenarios: Sequence[Scenario],
     method: str = "proposed",
     seeds: Union[int, Sequence[int]] = 0,
-    config: Optional[Union[Config, Mapping[str, Any]]] = None,
+    config: ConfigArg = None,
+    backend: Backend = CORE,
     **overrides: Any,
 ) -> List[PlanResult]:
-    """Plan many scenarios in parallel on the Rust core's threads (GIL released); results in input
+    """Plan many scenarios (in parallel on the Rust core's threads, GIL released); results in input
     order, each identical to ``plan(scenarios[i], method, seeds[i], ...)``.
 
-    seeds: one seed for all, or one per scenario. The options are those of ``plan``.
+    seeds: one seed for all, or one per scenario. The other options are those of ``plan``.
     """
-    from . import _core
-
-    scenarios = list(scenarios)
+    scenarios = [check_scenario(sc, f"scenarios[{i}]") for i, sc in enumerate(scenarios)]
     if isinstance(seeds, numbers.Integral) and not isinstance(seeds, bool):
         seed_list = [check_seed(seeds)] * len(scenarios)
     else:
@@ -86,19 +73,15 @@ def plan_many(
             raise ValueError(
                 f"seeds: expected one per scenario ({len(scenarios)}), got {len(seed_list)}"
             )
-    for i, sc in enumerate(scenarios):
-        if not isinstance(sc, Scenario):
-            raise TypeError(
-                f"scenarios[{i}]: expected a gapath_rs.Scenario, got {type(sc).__name__}"
-            )
     method = check_method(method)
     cfg = Config.resolve(config, **overrides)
-    tasks = [(sc.core_environment(), sc.start, sc.goal, s) for sc, s in zip(scenarios, seed_list)]
-    runs = _core.plan_many(tasks, method, _core_config(cfg))
+    b = check_backend(backend)
+    tasks = [(b.environment(sc), sc.start, sc.goal, s) for sc, s in zip(scenarios, seed_list)]
+    runs = b.run_many(tasks, method, cfg)
     return [PlanResult.from_run(r, method, s, cfg) for r, s in zip(runs, seed_list)]
 
 
-def roadmap_path(scenario: Scenario) -> Optional[np.ndarray]:
+def roadmap_path(scenario: Scenario, backend: Backend = CORE) -> Optional[np.ndarray]:
     """The shortest path from start to goal on the global roadmap (ours, what method 'ours' seeds its
     population with): the reduced visibility graph of every obstacle's convex corners, pushed out by
     the robot radius plus 1e-6 of the diagonal, searched by A* (Rust, GIL released).
@@ -109,10 +92,10 @@ def roadmap_path(scenario: Scenario) -> Optional[np.ndarray]:
     is conservative at corners (see the README). Raises ValueError for a start or goal that is outside
     the bounds or inside an obstacle.
     """
-    if not isinstance(scenario, Scenario):
-        raise TypeError(f"scenario: expected a gapath_rs.Scenario, got {type(scenario).__name__}")
-    env = scenario.core_environment()
+    scenario = check_scenario(scenario)
+    b = check_backend(backend)
+    env = b.environment(scenario)
     env.check_endpoint(scenario.start, "start")
     env.check_endpoint(scenario.goal, "goal")
-    inner = env.roadmap_path(scenario.start, scenario.goal)
+    inner = b.roadmap_path(env, scenario.start, scenario.goal)
     return None if inner is None else np.array([scenario.start, *inner, scenario.goal], dtype=float)

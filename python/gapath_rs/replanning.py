@@ -3,15 +3,18 @@ warm-starts from the last population (its individuals continued from the robot's
 where the change made them infeasible) instead of starting over.
 
 The replans of one Planner draw from seed_k = seed + k * 0x9E3779B97F4A7C15 (mod 2**64) for the k-th
-call, so a sequence of calls is reproducible, and the compiled Planner and
-``gapath_rs.reference.Planner`` agree call for call.
+call, so a sequence of calls is reproducible, and the Planner on either backend (the compiled core,
+or ``gapath_rs.reference.Planner``) agrees call for call. The population stays with the backend
+between calls (an opaque handle on the core: it never crosses into Python).
 """
 
 from __future__ import annotations
 
-from typing import Any, List, Mapping, Optional, Sequence, Union
+from typing import Any, Mapping, Optional, Sequence, Union
 
+from .backends import CORE, Backend, check_backend
 from .config import Config, check_method, check_seed
+from .planner import check_scenario
 from .result import PlanResult
 from .scenario import Obstacle, Scenario, obstacle_from_dict
 
@@ -20,10 +23,12 @@ MASK = (1 << 64) - 1
 
 
 class Planner:
-    """A planner that keeps its population between calls (Rust core; GIL released while planning).
+    """A planner that keeps its population between calls (Rust core by default; GIL released while
+    planning).
 
-    scenario: the problem (a dynamic scenario is taken at time 0). method, seed, config/options: as
-    for ``gapath_rs.plan``. ``last`` is the last result, ``scenario`` the problem it solved.
+    scenario: the problem (a dynamic scenario is taken at time 0). method, seed, config/options,
+    backend: as for ``gapath_rs.plan``. ``last`` is the last result, ``scenario`` the problem it
+    solved.
     """
 
     def __init__(
@@ -32,46 +37,38 @@ class Planner:
         method: str = "proposed",
         seed: int = 0,
         config: Optional[Union[Config, Mapping[str, Any]]] = None,
+        backend: Backend = CORE,
         **overrides: Any,
     ) -> None:
-        if not isinstance(scenario, Scenario):
-            raise TypeError(
-                f"scenario: expected a gapath_rs.Scenario, got {type(scenario).__name__}"
-            )
+        scenario = check_scenario(scenario)
         self.scenario = scenario.at_time(0.0) if scenario.dynamic else scenario
         self.method = check_method(method)
         self.seed = check_seed(seed)
         self.config = Config.resolve(config, **overrides)
+        self.backend = check_backend(backend)
         self.calls = 0
-        self.population: List[List[Any]] = []
+        self.population: Any = None
         self.last: Optional[PlanResult] = None
 
     def _seed(self) -> int:
         return (self.seed + self.calls * GOLDEN) & MASK
 
-    def _run(self, scenario: Scenario, seed: int, population: Optional[List[List[Any]]]) -> tuple:
-        """(result dict, final population) from the backend."""
-        from . import _core
-        from .planner import _core_config
-
-        r = _core.plan(
-            scenario.core_environment(),
+    def _go(self, scenario: Scenario, warm: bool) -> PlanResult:
+        seed = self._seed()
+        b = self.backend
+        previous = self.population if warm and self.population else None
+        r = b.run(
+            b.environment(scenario),
             scenario.start,
             scenario.goal,
             self.method,
             seed,
-            _core_config(self.config),
-            population,
-            keep_population=True,
+            self.config,
+            previous,
         )
-        return r, r["population"]
-
-    def _go(self, scenario: Scenario, warm: bool) -> PlanResult:
-        seed = self._seed()
-        r, pop = self._run(scenario, seed, self.population if warm and self.population else None)
         self.calls += 1
         self.scenario = scenario
-        self.population = pop
+        self.population = r.population
         self.last = PlanResult.from_run(r, self.method, seed, self.config)
         return self.last
 
@@ -100,18 +97,3 @@ class Planner:
             changes["goal"] = tuple(goal)
         scenario = self.scenario.replace(**changes) if changes else self.scenario
         return self._go(scenario, warm=warm)
-
-
-class ReferencePlanner(Planner):
-    """``Planner`` on the pure-Python reference (``gapath_rs.reference.Planner``)."""
-
-    def _run(self, scenario: Scenario, seed: int, population: Optional[List[List[Any]]]) -> tuple:
-        from dataclasses import asdict
-
-        from .reference import ga
-
-        env = scenario.reference_environment()
-        env.check_endpoint(scenario.start, "start")
-        env.check_endpoint(scenario.goal, "goal")
-        run = ga.run(env, scenario.start, scenario.goal, self.method, self.config, seed, population)
-        return asdict(run), run.population

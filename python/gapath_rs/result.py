@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass
-from typing import Any, Dict, Mapping
+from typing import Any, Dict
 
 import numpy as np
 
@@ -50,26 +50,27 @@ class PlanResult:
     config: Config
 
     @classmethod
-    def from_run(cls, r: Mapping[str, Any], method: str, seed: int, config: Config) -> "PlanResult":
-        path = np.asarray(r["path"], dtype=np.float64).reshape(-1, 2)
+    def from_run(cls, r: Any, method: str, seed: int, config: Config) -> "PlanResult":
+        """From a backend's run record (attributes named as the fields here)."""
+        path = np.asarray(r.path, dtype=np.float64).reshape(-1, 2)
         return cls(
             path=path,
-            length=float(r["length"]),
-            smoothness=float(r["smoothness"]),
-            feasible=int(r["infeasible_segments"]) == 0,
-            infeasible_segments=int(r["infeasible_segments"]),
-            clearance=float(r["clearance"]),
-            cost=float(r["cost"]),
-            generations=int(r["generations"]),
-            mutations=int(r["mutations"]),
-            best_history=np.asarray(r["best_history"], dtype=np.float64),
-            mean_history=np.asarray(r["mean_history"], dtype=np.float64),
-            best_length_history=np.asarray(r["best_length_history"], dtype=np.float64),
-            time_history=np.asarray(r["time_history"], dtype=np.float64),
-            elapsed_s=float(r["elapsed_s"]),
+            length=float(r.length),
+            smoothness=float(r.smoothness),
+            feasible=int(r.infeasible_segments) == 0,
+            infeasible_segments=int(r.infeasible_segments),
+            clearance=float(r.clearance),
+            cost=float(r.cost),
+            generations=int(r.generations),
+            mutations=int(r.mutations),
+            best_history=np.asarray(r.best_history, dtype=np.float64),
+            mean_history=np.asarray(r.mean_history, dtype=np.float64),
+            best_length_history=np.asarray(r.best_length_history, dtype=np.float64),
+            time_history=np.asarray(r.time_history, dtype=np.float64),
+            elapsed_s=float(r.elapsed_s),
             method=method,
             seed=seed,
-            status=str(r["status"]),
+            status=str(r.status),
             config=config,
         )
 

@@ -11,9 +11,9 @@ import math
 import numbers
 import os
 from dataclasses import dataclass, field
-from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
+from typing import Any, Dict, Mapping, Optional, Tuple, Union
 
-from .reference.geometry import polygon_problem
+from .backends import CORE, REFERENCE
 
 Point = Tuple[float, float]
 
@@ -112,9 +112,6 @@ class Rect(_Motion):
     def to_dict(self) -> Dict[str, Any]:
         return {"type": "rect", "min": list(self.min), "max": list(self.max), **self._motion_dict()}
 
-    def core_values(self) -> Tuple[str, List[float]]:
-        return "rect", [self.min[0], self.min[1], self.max[0], self.max[1]]
-
 
 @dataclass(frozen=True)
 class Circle(_Motion):
@@ -149,9 +146,6 @@ class Circle(_Motion):
             **self._motion_dict(),
         }
 
-    def core_values(self) -> Tuple[str, List[float]]:
-        return "circle", [self.center[0], self.center[1], self.radius]
-
 
 @dataclass(frozen=True)
 class Polygon(_Motion):
@@ -166,6 +160,9 @@ class Polygon(_Motion):
         if isinstance(self.points, (str, bytes)) or not hasattr(self.points, "__len__"):
             raise TypeError(f"points: expected a list of [x, y], got {self.points!r}")
         pts = tuple(_point(p, f"points[{i}]") for i, p in enumerate(self.points))
+        # Imported here: gapath_rs.reference binds the public API, which imports this module.
+        from .reference.geometry import polygon_problem
+
         problem = polygon_problem(pts)
         if problem is not None:
             raise ValueError(f"polygon: {problem}")
@@ -178,9 +175,6 @@ class Polygon(_Motion):
 
     def to_dict(self) -> Dict[str, Any]:
         return {"type": "polygon", "points": [list(p) for p in self.points], **self._motion_dict()}
-
-    def core_values(self) -> Tuple[str, List[float]]:
-        return "polygon", [v for p in self.points for v in p]
 
 
 Obstacle = Union[Rect, Circle, Polygon]
@@ -227,8 +221,10 @@ class Scenario:
     robot_radius: float = 0.0
     name: str = ""
     reference: Optional[Dict[str, Any]] = None
-    _core_env: Any = field(default=None, init=False, repr=False, compare=False)
-    _ref_env: Any = field(default=None, init=False, repr=False, compare=False)
+    #: Prepared environments by backend name (``gapath_rs.backends``), built on first use.
+    _environments: Dict[str, Any] = field(
+        default_factory=dict, init=False, repr=False, compare=False
+    )
 
     def __post_init__(self) -> None:
         b = self.bounds
@@ -348,30 +344,12 @@ class Scenario:
             f.write("\n")
 
     def core_environment(self) -> Any:
-        """The compiled environment (built once, cached)."""
-        if self._core_env is None:
-            from . import _core
-
-            obs = [o.core_values() for o in self.obstacles]
-            self._core_env = _core.Environment(list(self.bounds), obs, self.robot_radius)
-        return self._core_env
+        """The compiled environment (``gapath_rs.backends.CORE``; built once, cached)."""
+        return CORE.environment(self)
 
     def reference_environment(self) -> Any:
-        """The pure-Python environment of the reference planner (built once, cached)."""
-        if self._ref_env is None:
-            from .reference import geometry as g
-            from .reference.environment import Environment
-
-            shapes: List[g.Shape] = []
-            for o in self.obstacles:
-                if isinstance(o, Rect):
-                    shapes.append(g.Rect(o.min, o.max))
-                elif isinstance(o, Circle):
-                    shapes.append(g.Circle(o.center, o.radius))
-                else:
-                    shapes.append(g.polygon(o.points))
-            self._ref_env = Environment(self.bounds, shapes, self.robot_radius)
-        return self._ref_env
+        """The pure-Python environment of the reference (``backends.REFERENCE``; built once, cached)."""
+        return REFERENCE.environment(self)
 
 
 def load_scenario(path: Union[str, os.PathLike]) -> Scenario:

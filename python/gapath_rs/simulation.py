@@ -13,22 +13,15 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
-from typing import Any, Dict, List, Optional, Tuple, Type
+from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
+from .backends import CORE, Backend, check_backend
 from .replanning import Planner
-from .scenario import Circle, Obstacle, Rect, Scenario
+from .scenario import Scenario
 
-
-def _shape(o: Obstacle) -> Any:
-    from .reference import geometry as g
-
-    if isinstance(o, Rect):
-        return g.Rect(o.min, o.max)
-    if isinstance(o, Circle):
-        return g.Circle(o.center, o.radius)
-    return g.polygon(o.points)
+Point = Tuple[float, float]
 
 
 @dataclass
@@ -75,60 +68,55 @@ def _truncate(path: List[Tuple[float, float]], d: float) -> List[Tuple[float, fl
     return _advance(path, d)[0] if len(path) > 1 else list(path)
 
 
-def simulate(
-    scenario: Scenario,
-    speed: float = 10.0,
-    dt: float = 0.1,
-    horizon: float = 60.0,
-    lookahead: float = 2.0,
-    method: str = "proposed",
-    seed: int = 0,
-    planner_class: Type[Planner] = Planner,
-    **config: Any,
-) -> SimulationResult:
-    """Run the robot from start to goal. speed: units per second; dt: step in seconds; horizon: the most
-    simulated seconds; lookahead: seconds of path ahead that must stay feasible (checked against the
-    obstacles now and where they will be ``lookahead`` seconds later). Other keywords are planner options."""
-    for name, v in (("speed", speed), ("dt", dt), ("horizon", horizon), ("lookahead", lookahead)):
+def _check_timing(**values: float) -> None:
+    for name, v in values.items():
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
             raise ValueError(f"{name}: must be a positive number, got {v!r}")
-    r = scenario.robot_radius
-    tol = 1e-9 * math.hypot(
-        scenario.bounds[2] - scenario.bounds[0], scenario.bounds[3] - scenario.bounds[1]
-    )
-    goal = scenario.goal
-    planner = planner_class(scenario.at_time(0.0), method=method, seed=seed, **config)
-    if not scenario.at_time(0.0).reference_environment().point_free(scenario.start):
-        raise ValueError("start: inside an obstacle at time 0")
-    replans: List[Dict[str, Any]] = []
 
-    def predicted(t: float, pos: Tuple[float, float]) -> Optional[Scenario]:
+
+class _Run:
+    """One simulation's state: the scenario, the planner and what has happened so far."""
+
+    def __init__(self, scenario, speed, dt, lookahead, planner, backend) -> None:
+        self.scenario = scenario
+        self.speed, self.dt, self.lookahead = speed, dt, lookahead
+        self.planner = planner
+        self.backend = backend
+        self.r = scenario.robot_radius
+        b = scenario.bounds
+        self.tol = 1e-9 * math.hypot(b[2] - b[0], b[3] - b[1])
+        self.replans: List[Dict[str, Any]] = []
+        self.min_clear = math.inf
+        self.t_hit: Optional[float] = None
+
+    def predicted(self, t: float, pos: Point) -> Scenario:
         """What to plan against at time t: every obstacle where it is now and, for those that move or
         appear, where it will be over the look-ahead window (at t + lookahead/2 and t + lookahead);
         the future copies that already cover the robot are left out (it must first get away)."""
-        now = scenario.at_time(t)
+        now = self.scenario.at_time(t)
         obs = list(now.obstacles)
-        for tt in (t + 0.5 * lookahead, t + lookahead):
-            for o in scenario.obstacles:
+        for tt in (t + 0.5 * self.lookahead, t + self.lookahead):
+            for o in self.scenario.obstacles:
                 if o.moving and o.present(tt):
                     m = o.moved(tt)
-                    if _shape(m).distance_to_segment(pos, pos) >= r + tol:
+                    if self.backend.swept_clearance(m, (0.0, 0.0), pos, pos, 0.0, 0.0) >= (
+                        self.r + self.tol
+                    ):
                         obs.append(m)
         return now.replace(obstacles=tuple(obs), start=pos)
 
-    def do_plan(
-        t: float, pos: Tuple[float, float], reason: str
-    ) -> Optional[List[Tuple[float, float]]]:
+    def plan(self, t: float, pos: Point, reason: str) -> Optional[List[Point]]:
+        """Plan (or replan) from pos at time t; records it in ``replans``; None: no feasible path."""
         t0 = time.perf_counter()
-        snap = predicted(t, pos)
-        env = snap.reference_environment()
-        if not env.point_free(pos) or not env.point_free(goal):
+        snap = self.predicted(t, pos)
+        env = self.backend.environment(snap)
+        if not env.point_free(pos) or not env.point_free(self.scenario.goal):
             res = None
-        elif reason == "initial" and snap.obstacles == planner.scenario.obstacles:
-            res = planner.plan()
+        elif reason == "initial" and snap.obstacles == self.planner.scenario.obstacles:
+            res = self.planner.plan()
         else:
-            res = planner.replan(obstacles=snap.obstacles, start=pos)
-        replans.append(
+            res = self.planner.replan(obstacles=snap.obstacles, start=pos)
+        self.replans.append(
             {
                 "time": t,
                 "reason": reason,
@@ -142,52 +130,75 @@ def simulate(
             return None
         return [tuple(map(float, p)) for p in res.path]
 
-    def window_free(path: List[Tuple[float, float]], t: float) -> bool:
-        ahead = _truncate(path, speed * lookahead)
-        for tt in (t, t + 0.5 * lookahead, t + lookahead):
-            env = scenario.at_time(tt).reference_environment()
+    def window_free(self, path: List[Point], t: float) -> bool:
+        """Is the path's next ``lookahead`` seconds free now, at t + lookahead/2 and t + lookahead?"""
+        ahead = _truncate(path, self.speed * self.lookahead)
+        for tt in (t, t + 0.5 * self.lookahead, t + self.lookahead):
+            env = self.backend.environment(self.scenario.at_time(tt))
             if any(not env.segment_free(a, b) for a, b in zip(ahead, ahead[1:])):
                 return False
         return True
 
+    def check_step(self, moved: List[Point], pos: Point, t: float) -> bool:
+        """The exact test over [t, t + dt]: each piece between waypoints against each obstacle's
+        motion; updates the minimum clearance; True at the first collision."""
+        total = sum(math.dist(a, b) for a, b in zip(moved, moved[1:]))
+        tau = t
+        pieces = list(zip(moved, moved[1:])) if total > 0 else [(pos, pos)]
+        collided = False
+        for a, b in pieces:
+            span = self.dt * (math.dist(a, b) / total) if total > 0 else self.dt
+            for o in self.scenario.obstacles:
+                if not (o.present(tau) or o.present(tau + span)):
+                    continue
+                d = self.backend.swept_clearance(o.moved(tau), o.velocity, a, b, span, self.r)
+                self.min_clear = min(self.min_clear, d)
+                if d < -self.tol and not collided:
+                    collided, self.t_hit = True, tau
+            tau += span
+        return collided
+
+
+def simulate(
+    scenario: Scenario,
+    speed: float = 10.0,
+    dt: float = 0.1,
+    horizon: float = 60.0,
+    lookahead: float = 2.0,
+    method: str = "proposed",
+    seed: int = 0,
+    backend: Backend = CORE,
+    **config: Any,
+) -> SimulationResult:
+    """Run the robot from start to goal. speed: units per second; dt: step in seconds; horizon: the most
+    simulated seconds; lookahead: seconds of path ahead that must stay feasible (checked against the
+    obstacles now and where they will be ``lookahead`` seconds later). method, seed, backend and the
+    other keywords (planner options) are those of ``gapath_rs.plan``."""
+    _check_timing(speed=speed, dt=dt, horizon=horizon, lookahead=lookahead)
+    backend = check_backend(backend)
+    goal = scenario.goal
+    planner = Planner(scenario.at_time(0.0), method=method, seed=seed, backend=backend, **config)
+    if not backend.environment(scenario.at_time(0.0)).point_free(scenario.start):
+        raise ValueError("start: inside an obstacle at time 0")
+    run = _Run(scenario, speed, dt, lookahead, planner, backend)
     t = 0.0
     pos = scenario.start
-    path = do_plan(0.0, pos, "initial")
+    path = run.plan(0.0, pos, "initial")
     traj = [(0.0, pos[0], pos[1])]
-    min_clear = math.inf
-    collided, t_hit = False, None
+    collided = False
     status = "horizon"
     n_steps = int(math.ceil(horizon / dt - 1e-9))
     for _ in range(n_steps):
         if math.dist(pos, goal) <= 1e-9:
             status = "reached"
             break
-        if path is None or not window_free(path, t):
-            path = do_plan(t, pos, "blocked" if path is None else "lookahead")
+        if path is None or not run.window_free(path, t):
+            path = run.plan(t, pos, "blocked" if path is None else "lookahead")
         if path is None:
             moved = [pos, pos]  # no feasible path: hold position
         else:
             moved, path = _advance(path, speed * dt)
-        # Exact check over [t, t + dt]: each piece between waypoints, against each obstacle's motion.
-        total = sum(math.dist(a, b) for a, b in zip(moved, moved[1:]))
-        tau = t
-        pieces = list(zip(moved, moved[1:])) if total > 0 else [(pos, pos)]
-        for a, b in pieces:
-            span = dt * (math.dist(a, b) / total) if total > 0 else dt
-            for o in scenario.obstacles:
-                if not (o.present(tau) or o.present(tau + span)):
-                    continue
-                here = o.moved(tau)
-                v = o.velocity
-                rel_b = (
-                    b[0] - v[0] * span,
-                    b[1] - v[1] * span,
-                )  # the robot's end, in the obstacle's frame
-                d = _shape(here).distance_to_segment(a, rel_b) - r
-                min_clear = min(min_clear, d)
-                if d < -tol and not collided:
-                    collided, t_hit = True, tau
-            tau += span
+        collided = run.check_step(moved, pos, t)
         t += dt
         pos = moved[-1]
         traj.append((t, pos[0], pos[1]))
@@ -201,10 +212,10 @@ def simulate(
         status = "trapped"
     return SimulationResult(
         trajectory=np.array(traj),
-        replans=replans,
-        min_clearance=min_clear,
+        replans=run.replans,
+        min_clearance=run.min_clear,
         collided=collided,
-        collision_time=t_hit,
+        collision_time=run.t_hit,
         reached_goal=math.dist(pos, goal) <= 1e-9,
         status=status,
         final_time=t,

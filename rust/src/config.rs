@@ -1,4 +1,6 @@
 //! The GA's settings, with the defaults documented in the README.
+//!
+//! Twin: `gapath_rs.config` (the Python `Config`, shared by both backends, which validates first).
 
 /// Which GA: the paper's baseline or its proposed method.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -35,7 +37,11 @@ impl Method {
 }
 
 /// GA settings. Rates are probabilities; lengths are in workspace units.
+///
+/// With the `python` feature it is read from a `gapath_rs.Config` by attribute name, so a new option
+/// is one field here and one in `config.py` (plus its row in the README).
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "python", derive(pyo3::FromPyObject))]
 pub struct Config {
     /// Individuals per generation (at least 2).
     pub population_size: usize,

@@ -1,17 +1,18 @@
 //! The workspace: bounds, obstacles and robot radius, built once per plan (paper Fig. 1).
 //!
-//! Collision queries go through a parry `Bvh` over the obstacles' bounding boxes (inflated by the robot
-//! radius and the tolerance, so the broad phase never drops a blocking obstacle), then through the
-//! closed-form narrow phase of [`crate::geometry`]. Clearances are measured with parry's distance queries.
+//! Twin: `gapath_rs.reference.environment`.
+//!
+//! Collision queries ask [`crate::broad_phase`] for the obstacles whose padded boxes a segment meets,
+//! then decide with the closed-form tests of [`crate::geometry`] and, for a point robot, the union
+//! test of [`crate::contact`]. Clearances are measured with parry's distance queries.
 
 use std::cell::RefCell;
 
-use parry2d_f64::bounding_volume::Aabb;
 use parry2d_f64::math::{Pose2, Vector};
-use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy};
 use parry2d_f64::query;
-use parry2d_f64::shape::{Ball, ConvexPolygon, Cuboid, Segment, SharedShape};
+use parry2d_f64::shape::{Segment, SharedShape};
 
+use crate::broad_phase::{to_parry, BroadPhase};
 use crate::contact;
 use crate::geometry::{dist_segment_polygon, tolerance_problem, Corner, Shape, P2, TOL_REL};
 
@@ -21,9 +22,6 @@ pub const MARGIN_REL: f64 = 1e-6;
 /// Obstacles whose inflated boxes overlap form one blob that detours go around; the blob of an
 /// obstacle is listed in breadth-first order from it, up to this many members.
 pub const BLOB_MAX: usize = 128;
-
-/// Below this many obstacles a plain loop over bounding boxes beats the tree.
-const BVH_MIN_OBSTACLES: usize = 16;
 
 thread_local! {
     static SCRATCH: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
@@ -41,11 +39,8 @@ pub struct Environment {
     pub diag: f64,
     /// Grazing tolerance `TOL_REL * diag`.
     pub tol: f64,
-    boxes: Vec<(P2, P2)>,
-    /// Boxes inflated by radius + tol: the conservative broad phase.
-    fat_boxes: Vec<(P2, P2)>,
-    bvh: Option<Bvh>,
-    grid: Option<Grid>,
+    /// The obstacles' boxes padded by radius + tol, with the grid and tree over them.
+    broad: BroadPhase,
     /// Every obstacle's expanded corners that are themselves free, obstacle by obstacle: the nodes of
     /// the blob detours and of the global roadmap.
     corners: Vec<Corner>,
@@ -54,229 +49,6 @@ pub struct Environment {
     /// Per obstacle, its blob in breadth-first order (itself first).
     blobs: Vec<Vec<usize>>,
     parry_shapes: Vec<Option<(Pose2, SharedShape)>>,
-}
-
-/// A segment prepared for many box tests: its start and the inverse of its direction, computed once.
-#[derive(Clone, Copy)]
-struct SegmentRay {
-    a: P2,
-    b: P2,
-    inv: P2,
-}
-
-impl SegmentRay {
-    #[inline]
-    fn new(a: P2, b: P2) -> Self {
-        SegmentRay {
-            a,
-            b,
-            inv: P2::new(1.0 / (b.x - a.x), 1.0 / (b.y - a.y)),
-        }
-    }
-
-    /// Slab test: does the segment meet the box [lo, hi]? (A conservative broad phase: boxes are padded.)
-    #[inline]
-    fn hits(&self, lo: P2, hi: P2) -> bool {
-        let mut t0 = 0.0_f64;
-        let mut t1 = 1.0_f64;
-        for (s, e, inv, l, h) in [
-            (self.a.x, self.b.x, self.inv.x, lo.x, hi.x),
-            (self.a.y, self.b.y, self.inv.y, lo.y, hi.y),
-        ] {
-            if inv.is_infinite() {
-                if s < l || s > h {
-                    return false;
-                }
-            } else {
-                if s.max(e) < l || s.min(e) > h {
-                    return false;
-                }
-                let ta = (l - s) * inv;
-                let tb = (h - s) * inv;
-                t0 = t0.max(ta.min(tb));
-                t1 = t1.min(ta.max(tb));
-                if t0 > t1 {
-                    return false;
-                }
-            }
-        }
-        true
-    }
-}
-
-#[inline]
-fn segment_hits_box(a: P2, b: P2, lo: P2, hi: P2) -> bool {
-    SegmentRay::new(a, b).hits(lo, hi)
-}
-
-/// A uniform grid over the obstacles' padded boxes, each cell listing (CSR) the obstacles whose box
-/// overlaps it. A segment query walks its cells from start to end (Amanatides–Woo), so the first
-/// blocking obstacle of a long segment is met after a few cells, where a depth-first walk of the BVH
-/// explores every subtree whose box the segment crosses.
-struct Grid {
-    x0: f64,
-    y0: f64,
-    inv_cell: f64,
-    #[cfg_attr(not(test), allow(dead_code))]
-    cell: f64,
-    nx: usize,
-    ny: usize,
-    starts: Vec<u32>,
-    items: Vec<u32>,
-}
-
-impl Grid {
-    fn new(boxes: &[(P2, P2)], bounds: [f64; 4]) -> Grid {
-        let (mut x0, mut y0, mut x1, mut y1) = (bounds[0], bounds[1], bounds[2], bounds[3]);
-        for (lo, hi) in boxes {
-            x0 = x0.min(lo.x);
-            y0 = y0.min(lo.y);
-            x1 = x1.max(hi.x);
-            y1 = y1.max(hi.y);
-        }
-        // About one cell per obstacle, at most 1024 per side.
-        let cell = (((x1 - x0) * (y1 - y0)) / boxes.len().max(1) as f64)
-            .sqrt()
-            .max((x1 - x0).max(y1 - y0) / 1024.0);
-        let nx = (((x1 - x0) / cell).ceil() as usize).clamp(1, 1024);
-        let ny = (((y1 - y0) / cell).ceil() as usize).clamp(1, 1024);
-        let inv = 1.0 / cell;
-        let span = |lo: f64, hi: f64, o: f64, n: usize| {
-            let a = (((lo - o) * inv).floor().max(0.0) as usize).min(n - 1);
-            let b = (((hi - o) * inv).floor().max(0.0) as usize).min(n - 1);
-            (a, b)
-        };
-        let mut counts = vec![0u32; nx * ny + 1];
-        for (lo, hi) in boxes {
-            let (ax, bx) = span(lo.x, hi.x, x0, nx);
-            let (ay, by) = span(lo.y, hi.y, y0, ny);
-            for cy in ay..=by {
-                for cx in ax..=bx {
-                    counts[cy * nx + cx + 1] += 1;
-                }
-            }
-        }
-        for i in 1..counts.len() {
-            counts[i] += counts[i - 1];
-        }
-        let mut fill = counts.clone();
-        let mut items = vec![0u32; *counts.last().unwrap() as usize];
-        for (k, (lo, hi)) in boxes.iter().enumerate() {
-            let (ax, bx) = span(lo.x, hi.x, x0, nx);
-            let (ay, by) = span(lo.y, hi.y, y0, ny);
-            for cy in ay..=by {
-                for cx in ax..=bx {
-                    let c = cy * nx + cx;
-                    items[fill[c] as usize] = k as u32;
-                    fill[c] += 1;
-                }
-            }
-        }
-        Grid {
-            x0,
-            y0,
-            inv_cell: inv,
-            cell,
-            nx,
-            ny,
-            starts: counts,
-            items,
-        }
-    }
-
-    #[inline]
-    fn cell_items(&self, cx: usize, cy: usize) -> &[u32] {
-        let c = cy * self.nx + cx;
-        &self.items[self.starts[c] as usize..self.starts[c + 1] as usize]
-    }
-
-    /// One axis of the cell walk from grid coordinate `f` moving by `d` (in cells) out of cell `c`: the
-    /// step direction, the parameter span of one cell, and the parameter of the first cell boundary.
-    #[inline]
-    fn axis(f: f64, d: f64, c: usize) -> (isize, f64, f64) {
-        if d > 0.0 {
-            (1, 1.0 / d, ((c + 1) as f64 - f) / d)
-        } else if d < 0.0 {
-            (-1, -1.0 / d, (f - c as f64) / -d)
-        } else {
-            (-1, f64::INFINITY, f64::INFINITY)
-        }
-    }
-
-    /// Calls `visit` with the obstacles of every cell segment a→b passes, from a to b (an obstacle
-    /// may come more than once); stops when it returns true. None when a or b lies off the grid.
-    fn walk(&self, a: P2, b: P2, mut visit: impl FnMut(u32) -> bool) -> Option<bool> {
-        let fx = (a.x - self.x0) * self.inv_cell;
-        let fy = (a.y - self.y0) * self.inv_cell;
-        let gx = (b.x - self.x0) * self.inv_cell;
-        let gy = (b.y - self.y0) * self.inv_cell;
-        let (nxf, nyf) = (self.nx as f64, self.ny as f64);
-        if !(fx >= 0.0
-            && fy >= 0.0
-            && gx >= 0.0
-            && gy >= 0.0
-            && fx <= nxf
-            && fy <= nyf
-            && gx <= nxf
-            && gy <= nyf)
-        {
-            return None;
-        }
-        let clampc = |v: f64, n: usize| (v.floor() as usize).min(n - 1);
-        let (mut cx, mut cy) = (clampc(fx, self.nx), clampc(fy, self.ny));
-        let (ex, ey) = (clampc(gx, self.nx), clampc(gy, self.ny));
-        let (step_x, t_delta_x, mut t_max_x) = Self::axis(fx, gx - fx, cx);
-        let (step_y, t_delta_y, mut t_max_y) = Self::axis(fy, gy - fy, cy);
-        for _ in 0..(self.nx + self.ny + 2) {
-            if self.cell_items(cx, cy).iter().any(|&k| visit(k)) {
-                return Some(true);
-            }
-            if (cx, cy) == (ex, ey) {
-                return Some(false);
-            }
-            if t_max_x == t_max_y {
-                // Through a cell corner exactly: visit both side cells too (the walk stays conservative).
-                let sx = cx as isize + step_x;
-                let sy = cy as isize + step_y;
-                if sx >= 0
-                    && (sx as usize) < self.nx
-                    && self.cell_items(sx as usize, cy).iter().any(|&k| visit(k))
-                {
-                    return Some(true);
-                }
-                if sy >= 0
-                    && (sy as usize) < self.ny
-                    && self.cell_items(cx, sy as usize).iter().any(|&k| visit(k))
-                {
-                    return Some(true);
-                }
-            }
-            if t_max_x < t_max_y {
-                let n = cx as isize + step_x;
-                if n < 0 || n as usize >= self.nx {
-                    return Some(false);
-                }
-                cx = n as usize;
-                t_max_x += t_delta_x;
-            } else {
-                let n = cy as isize + step_y;
-                if n < 0 || n as usize >= self.ny {
-                    return Some(false);
-                }
-                cy = n as usize;
-                t_max_y += t_delta_y;
-            }
-        }
-        Some(false)
-    }
-}
-
-/// Squared distance from p to the box [lo, hi].
-#[inline]
-pub fn dist2_point_box(p: P2, lo: P2, hi: P2) -> f64 {
-    let dx = (lo.x - p.x).max(0.0).max(p.x - hi.x);
-    let dy = (lo.y - p.y).max(0.0).max(p.y - hi.y);
-    dx * dx + dy * dy
 }
 
 impl Environment {
@@ -318,38 +90,15 @@ impl Environment {
                 return Err(format!("obstacles[{k}]: {problem}"));
             }
         }
-        let boxes: Vec<(P2, P2)> = obstacles.iter().map(|s| s.aabb()).collect();
-        let pad = radius + tol;
-        let fat_boxes: Vec<(P2, P2)> = boxes
-            .iter()
-            .map(|(lo, hi)| {
-                (
-                    P2::new(lo.x - pad, lo.y - pad),
-                    P2::new(hi.x + pad, hi.y + pad),
-                )
-            })
-            .collect();
-        let bvh = (obstacles.len() >= BVH_MIN_OBSTACLES).then(|| {
-            let leaves: Vec<Aabb> = fat_boxes
-                .iter()
-                .map(|(lo, hi)| Aabb::new(Vector::new(lo.x, lo.y), Vector::new(hi.x, hi.y)))
-                .collect();
-            Bvh::from_leaves(BvhBuildStrategy::default(), &leaves)
-        });
+        let broad = BroadPhase::new(&obstacles, bounds, radius + tol);
         let parry_shapes = obstacles.iter().map(to_parry).collect();
-        let obstacles_len = obstacles.len();
-        let fat_boxes_for_grid = fat_boxes.clone();
         let mut env = Environment {
             bounds,
             obstacles,
             radius,
             diag,
             tol,
-            boxes,
-            fat_boxes,
-            grid: (obstacles_len >= BVH_MIN_OBSTACLES)
-                .then(|| Grid::new(&fat_boxes_for_grid, bounds)),
-            bvh,
+            broad,
             corners: Vec::new(),
             corner_start: Vec::new(),
             blobs: Vec::new(),
@@ -377,32 +126,11 @@ impl Environment {
         Ok(env)
     }
 
-    /// Obstacles whose inflated boxes overlap obstacle k's, ascending (k itself included).
-    fn overlapping(&self, k: usize) -> Vec<usize> {
-        let (lo, hi) = self.fat_boxes[k];
-        let meets = |j: usize| {
-            let (l, h) = self.fat_boxes[j];
-            lo.x <= h.x && l.x <= hi.x && lo.y <= h.y && l.y <= hi.y
-        };
-        let mut out: Vec<usize> = match &self.bvh {
-            Some(bvh) => {
-                let q = Aabb::new(Vector::new(lo.x, lo.y), Vector::new(hi.x, hi.y));
-                bvh.intersect_aabb(&q)
-                    .map(|j| j as usize)
-                    .filter(|&j| meets(j))
-                    .collect()
-            }
-            None => (0..self.fat_boxes.len()).filter(|&j| meets(j)).collect(),
-        };
-        out.sort_unstable();
-        out
-    }
-
     /// The blob of every obstacle: breadth-first over overlapping boxes (neighbours ascending), at
     /// most `BLOB_MAX` members.
     fn make_blobs(&self) -> Vec<Vec<usize>> {
         let n = self.obstacles.len();
-        let rings: Vec<Vec<usize>> = (0..n).map(|k| self.overlapping(k)).collect();
+        let rings: Vec<Vec<usize>> = (0..n).map(|k| self.broad.overlapping(k)).collect();
         let mut seen = vec![usize::MAX; n];
         (0..n)
             .map(|k| {
@@ -494,53 +222,15 @@ impl Environment {
     /// `obstacle_blocks` behind a bounding-box test (for loops over many obstacles).
     #[inline]
     pub fn obstacle_blocks_fast(&self, k: usize, a: P2, b: P2) -> bool {
-        let (lo, hi) = self.fat_boxes[k];
-        segment_hits_box(a, b, lo, hi) && self.obstacle_blocks(k, a, b)
+        self.broad.may_touch(k, a, b) && self.obstacle_blocks(k, a, b)
     }
 
     /// True when an obstacle k with `member[k]` blocks a→b (the broad phase picks the candidates, so
     /// this costs about what `segment_free` does, however many members there are).
     #[inline]
     pub fn member_blocks(&self, a: P2, b: P2, member: &[bool]) -> bool {
-        self.any_candidate(a, b, |k| member[k] && self.obstacle_blocks(k, a, b))
-    }
-
-    /// Calls `f` with each obstacle whose inflated box meets segment a→b; stops when `f` returns true.
-    #[inline]
-    fn any_candidate(&self, a: P2, b: P2, mut f: impl FnMut(usize) -> bool) -> bool {
-        let ray = SegmentRay::new(a, b);
-        if let Some(grid) = &self.grid {
-            let fat = &self.fat_boxes;
-            let hit = grid.walk(a, b, |k| {
-                let (lo, hi) = fat[k as usize];
-                ray.hits(lo, hi) && f(k as usize)
-            });
-            if let Some(h) = hit {
-                return h;
-            }
-        }
-        match &self.bvh {
-            Some(bvh) => {
-                let check = |node: &parry2d_f64::partitioning::BvhNode| {
-                    let (lo, hi) = (node.mins(), node.maxs());
-                    ray.hits(P2::new(lo.x, lo.y), P2::new(hi.x, hi.y))
-                };
-                for k in bvh.leaves(check) {
-                    if f(k as usize) {
-                        return true;
-                    }
-                }
-                false
-            }
-            None => {
-                for (k, (lo, hi)) in self.fat_boxes.iter().enumerate() {
-                    if ray.hits(*lo, *hi) && f(k) {
-                        return true;
-                    }
-                }
-                false
-            }
-        }
+        self.broad
+            .any_candidate(a, b, |k| member[k] && self.obstacle_blocks(k, a, b))
     }
 
     /// True when a point robot is tested against the union of the obstacles (`crate::contact`); a
@@ -558,7 +248,9 @@ impl Environment {
             return false;
         }
         if !self.point_robot() {
-            return !self.any_candidate(a, b, |k| self.obstacle_blocks(k, a, b));
+            return !self
+                .broad
+                .any_candidate(a, b, |k| self.obstacle_blocks(k, a, b));
         }
         UNION.with(|u| {
             let u = &mut *u.borrow_mut();
@@ -571,7 +263,7 @@ impl Environment {
     /// ascending) the obstacles within `tol` of the segment.
     fn collect_contacts(&self, a: P2, b: P2, contacts: &mut Vec<usize>) -> bool {
         contacts.clear();
-        let blocked = self.any_candidate(a, b, |k| {
+        let blocked = self.broad.any_candidate(a, b, |k| {
             if self.obstacle_blocks(k, a, b) {
                 return true;
             }
@@ -609,9 +301,9 @@ impl Environment {
     /// blocks it, the nearest of those. `None` when no obstacle blocks it.
     pub fn blocking_obstacle(&self, a: P2, b: P2) -> Option<usize> {
         let mut best: Option<(f64, usize)> = None;
-        self.any_candidate(a, b, |k| {
+        self.broad.any_candidate(a, b, |k| {
             if self.obstacle_blocks(k, a, b) {
-                let d = dist2_point_box(a, self.boxes[k].0, self.boxes[k].1);
+                let d = self.broad.box_dist2(k, a);
                 if best.map_or(true, |(bd, bk)| d < bd || (d == bd && k < bk)) {
                     best = Some((d, k));
                 }
@@ -621,7 +313,7 @@ impl Environment {
         if best.is_none() {
             // Blocked only by a union of touching obstacles: detour around the contact nearest a.
             for k in self.union_contacts(a, b).unwrap_or_default() {
-                let d = dist2_point_box(a, self.boxes[k].0, self.boxes[k].1);
+                let d = self.broad.box_dist2(k, a);
                 if best.map_or(true, |(bd, bk)| d < bd || (d == bd && k < bk)) {
                     best = Some((d, k));
                 }
@@ -633,8 +325,8 @@ impl Environment {
     /// The obstacle whose bounding box is nearest to p (ties: lowest index).
     pub fn nearest_obstacle(&self, p: P2) -> Option<usize> {
         let mut best: Option<(f64, usize)> = None;
-        for (k, (lo, hi)) in self.boxes.iter().enumerate() {
-            let d = dist2_point_box(p, *lo, *hi);
+        for k in 0..self.broad.boxes.len() {
+            let d = self.broad.box_dist2(k, p);
             if best.map_or(true, |(bd, _)| d < bd) {
                 best = Some((d, k));
             }
@@ -691,27 +383,6 @@ impl Environment {
     }
 }
 
-/// The parry shape of an obstacle, placed by its pose; simple polygons have no convex parry shape.
-fn to_parry(shape: &Shape) -> Option<(Pose2, SharedShape)> {
-    match shape {
-        Shape::Rect { min, max } => {
-            let half = Vector::new(0.5 * (max.x - min.x), 0.5 * (max.y - min.y));
-            let pose = Pose2::translation(0.5 * (min.x + max.x), 0.5 * (min.y + max.y));
-            Some((pose, SharedShape::new(Cuboid::new(half))))
-        }
-        Shape::Circle { center, radius } => Some((
-            Pose2::translation(center.x, center.y),
-            SharedShape::new(Ball::new(*radius)),
-        )),
-        Shape::Convex { pts, .. } => {
-            let v: Vec<Vector> = pts.iter().map(|p| Vector::new(p.x, p.y)).collect();
-            ConvexPolygon::from_convex_polyline_unmodified(v)
-                .map(|c| (Pose2::IDENTITY, SharedShape::new(c)))
-        }
-        Shape::Simple { .. } => None,
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -737,7 +408,7 @@ mod tests {
     fn bvh_and_linear_broad_phase_agree() {
         let obs = random_rects(200, 3);
         let with_tree = env_with(obs.clone(), 0.0);
-        assert!(with_tree.bvh.is_some());
+        assert!(with_tree.broad.bvh.is_some());
         let mut s = Stream::new(4, 0, 0, 0);
         for _ in 0..2000 {
             let a = P2::new(s.range(0.0, 100.0), s.range(0.0, 100.0));
@@ -751,12 +422,12 @@ mod tests {
     fn grid_walk_agrees_with_brute_force_on_awkward_segments() {
         let obs = random_rects(1000, 8);
         let env = env_with(obs.clone(), 0.0);
-        assert!(env.grid.is_some());
+        assert!(env.broad.grid.is_some());
         let brute_blocker = |a: P2, b: P2| {
             let mut best: Option<(f64, usize)> = None;
             for k in 0..obs.len() {
                 if env.obstacle_blocks(k, a, b) {
-                    let d = dist2_point_box(a, env.boxes[k].0, env.boxes[k].1);
+                    let d = env.broad.box_dist2(k, a);
                     if best.map_or(true, |(bd, _)| d < bd) {
                         best = Some((d, k));
                     }
@@ -765,7 +436,7 @@ mod tests {
             best.map(|(_, k)| k)
         };
         let mut s = Stream::new(9, 0, 0, 0);
-        let cell = env.grid.as_ref().unwrap().cell;
+        let cell = env.broad.grid.as_ref().unwrap().cell;
         for i in 0..4000 {
             let mut a = P2::new(s.range(0.0, 100.0), s.range(0.0, 100.0));
             let mut b = P2::new(s.range(0.0, 100.0), s.range(0.0, 100.0));

@@ -1,18 +1,35 @@
 //! The cost of a path (Eq. 1): lower is better.
+//!
+//! Twin: `gapath_rs.reference.fitness`.
 
 use std::f64::consts::PI;
 
 use crate::environment::Environment;
 use crate::geometry::P2;
-use crate::metrics::{length, smoothness};
+use crate::metrics::{path_length, smoothness};
 
 /// F = w_len · λ/D + w_smooth · ω/π + w_feas · k, with D the workspace diagonal, ω the smoothness in
 /// radians and k the number of infeasible segments. Dimensionless; lower is better.
 pub fn cost(env: &Environment, weights: &[f64; 3], path: &[P2]) -> f64 {
-    let l = length(path);
+    let l = path_length(path);
     let s = smoothness(path);
     let k = env.count_infeasible(path);
     combine(weights, l, s, k, env.diag)
+}
+
+/// The costs of `paths.len() / len` paths of `len` points each, stored one after the other, evaluated
+/// in parallel (rayon); in path order whatever the thread count.
+pub fn evaluate_population(
+    env: &Environment,
+    weights: &[f64; 3],
+    paths: &[P2],
+    len: usize,
+) -> Vec<f64> {
+    use rayon::prelude::*;
+    paths
+        .par_chunks(len)
+        .map(|p| cost(env, weights, p))
+        .collect()
 }
 
 /// The weighted sum of Eq. 1 from its three terms, added in this order in both implementations.

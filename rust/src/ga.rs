@@ -1,4 +1,6 @@
 //! The generation loop, the stopping rule and the run's statistics (Algorithm 1, steps 5–7).
+//!
+//! Twin: `gapath_rs.reference.ga`.
 
 use std::time::Instant;
 
@@ -8,7 +10,7 @@ use crate::config::{Config, Method};
 use crate::environment::Environment;
 use crate::fitness::{combine, cost};
 use crate::geometry::{cmp_f64, P2};
-use crate::metrics::{length, smoothness};
+use crate::metrics::{path_length, smoothness};
 use crate::operators::*;
 use crate::rng::{streams, Stream};
 use crate::visibility::roadmap_path;
@@ -54,6 +56,18 @@ pub struct Individual {
     pub cost: f64,
 }
 
+/// One planning problem: what every stage of a run reads (the environment, the ends, the method,
+/// the validated settings and the seed of every stream).
+#[derive(Clone, Copy)]
+pub struct Problem<'a> {
+    pub env: &'a Environment,
+    pub start: P2,
+    pub goal: P2,
+    pub method: Method,
+    pub cfg: &'a Config,
+    pub seed: u64,
+}
+
 /// The outcome of one run.
 #[derive(Clone, Debug)]
 pub struct RunResult {
@@ -79,6 +93,8 @@ pub struct RunResult {
     pub time_history: Vec<f64>,
     pub elapsed_s: f64,
     pub status: Status,
+    /// The final population's paths (what a warm start continues from).
+    pub population: Vec<Vec<P2>>,
 }
 
 /// Sorts the population best first: by cost, then by index (a fixed tie-break).
@@ -98,15 +114,16 @@ pub fn mean_cost(pop: &[Individual]) -> f64 {
 }
 
 /// The initial population (generation 0), individual i drawing from stream (seed, 0, i, INIT).
-pub fn initial_population(
-    env: &Environment,
-    start: P2,
-    goal: P2,
-    method: Method,
-    cfg: &Config,
-    seed: u64,
-) -> Vec<Individual> {
-    let seeded = roadmap_seed(env, start, goal, method);
+pub fn initial_population(p: &Problem) -> Vec<Individual> {
+    let Problem {
+        env,
+        start,
+        goal,
+        method,
+        cfg,
+        seed,
+    } = *p;
+    let seeded = roadmap_seed(p);
     let make = |i: usize| {
         let mut s = Stream::new(seed, 0, i as u64, streams::INIT);
         let path = match &seeded {
@@ -124,11 +141,12 @@ pub fn initial_population(
 
 /// For method ours, the chromosome [S, roadmap corners…, T] of the global shortest path
 /// (`None` for the paper's methods, or when T cannot be reached).
-pub fn roadmap_seed(env: &Environment, start: P2, goal: P2, method: Method) -> Option<Vec<P2>> {
-    if method != Method::Ours {
+pub fn roadmap_seed(p: &Problem) -> Option<Vec<P2>> {
+    let (start, goal) = (p.start, p.goal);
+    if p.method != Method::Ours {
         return None;
     }
-    let corners = roadmap_path(env, start, goal)?;
+    let corners = roadmap_path(p.env, start, goal)?;
     let mut path = Vec::with_capacity(corners.len() + 2);
     path.push(start);
     path.extend(corners);
@@ -156,16 +174,16 @@ fn build(n: usize, make: impl Fn(usize) -> Individual + Sync + Send) -> Vec<Indi
 /// moved to the new start and goal; then, for the proposed method, its genes are repaired, its blocked
 /// segments detoured and the path made taut, exactly as a new chromosome would be (stream INIT).
 /// Method ours puts the new roadmap path in place of individual 0.
-pub fn warm_population(
-    env: &Environment,
-    start: P2,
-    goal: P2,
-    method: Method,
-    cfg: &Config,
-    seed: u64,
-    previous: &[Vec<P2>],
-) -> Vec<Individual> {
-    let seeded = roadmap_seed(env, start, goal, method);
+pub fn warm_population(p: &Problem, previous: &[Vec<P2>]) -> Vec<Individual> {
+    let Problem {
+        env,
+        start,
+        goal,
+        method,
+        cfg,
+        seed,
+    } = *p;
+    let seeded = roadmap_seed(p);
     let make = |i: usize| {
         let mut s = Stream::new(seed, 0, i as u64, streams::INIT);
         if let (0, Some(path)) = (i, &seeded) {
@@ -195,19 +213,18 @@ pub fn warm_population(
 
 /// Breeds pair k of generation `gen`: selection, crossover, then the method's operators on each child.
 /// Returns the children (one when `one_child`) and the mutations applied.
-#[allow(clippy::too_many_arguments)] // one stream key (seed, gen, k) plus the run's context
 pub fn breed_pair(
-    env: &Environment,
+    p: &Problem,
     pop: &[Individual],
     order: &[usize],
-    method: Method,
-    cfg: &Config,
-    seed: u64,
     gen: u64,
     k: u64,
     one_child: bool,
 ) -> (Vec<Individual>, usize) {
-    let mut s = Stream::new(seed, gen, k, streams::BREED);
+    let Problem {
+        env, method, cfg, ..
+    } = *p;
+    let mut s = Stream::new(p.seed, gen, k, streams::BREED);
     let p1 = &pop[rank_select(order, &mut s)].path;
     let p2 = &pop[rank_select(order, &mut s)].path;
     let (c1, c2) = if s.uniform() < cfg.crossover_rate {
@@ -230,7 +247,7 @@ pub fn breed_pair(
                 let mut f = Feasibility::of(env, &path);
                 let mut c = combine(
                     &cfg.weights,
-                    length(&path),
+                    path_length(&path),
                     smoothness(&path),
                     f.blocked(),
                     env.diag,
@@ -253,37 +270,18 @@ pub fn breed_pair(
     (children, mutations)
 }
 
-/// Runs the GA from `start` to `goal`. The config must have been validated.
-pub fn run(
-    env: &Environment,
-    start: P2,
-    goal: P2,
-    method: Method,
-    cfg: &Config,
-    seed: u64,
-) -> RunResult {
-    run_from(env, start, goal, method, cfg, seed, None).0
-}
-
-/// Runs the GA from a fresh population, or warm-started from `previous` (a former run's final
-/// population, see [`warm_population`]); returns the result and the final population's paths.
-pub fn run_from(
-    env: &Environment,
-    start: P2,
-    goal: P2,
-    method: Method,
-    cfg: &Config,
-    seed: u64,
-    previous: Option<&[Vec<P2>]>,
-) -> (RunResult, Vec<Vec<P2>>) {
+/// Runs the GA on `p` from a fresh population, or warm-started from `previous` (a former run's
+/// final population, see [`warm_population`]). The config must have been validated.
+pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
+    let Problem {
+        env, method, cfg, ..
+    } = *p;
     let t0 = Instant::now();
     let n = cfg.population_size;
     let elite = ELITE.min(n - 1);
     let mut pop = match previous {
-        Some(prev) if !prev.is_empty() => {
-            warm_population(env, start, goal, method, cfg, seed, prev)
-        }
-        _ => initial_population(env, start, goal, method, cfg, seed),
+        Some(prev) if !prev.is_empty() => warm_population(p, prev),
+        _ => initial_population(p),
     };
     let mut best_history = Vec::new();
     let mut mean_history = Vec::new();
@@ -297,7 +295,7 @@ pub fn run_from(
         let mean = mean_cost(&pop);
         best_history.push(best);
         mean_history.push(mean);
-        best_length_history.push(length(&pop[order[0]].path));
+        best_length_history.push(path_length(&pop[order[0]].path));
         time_history.push(t0.elapsed().as_secs_f64());
         // "A solution is found when the best fitness meets the average": only a feasible best is one.
         if mean - best <= cfg.stop_tolerance * best.abs()
@@ -326,9 +324,7 @@ pub fn run_from(
         let n_pairs = n_children.div_ceil(2);
         let breed = |k: usize| {
             let one = 2 * k + 1 == n_children;
-            breed_pair(
-                env, &pop, &order, method, cfg, seed, gen as u64, k as u64, one,
-            )
+            breed_pair(p, &pop, &order, gen as u64, k as u64, one)
         };
         let bred: Vec<(Vec<Individual>, usize)> = if parallel(n_pairs, PAR_MIN_PAIRS) {
             (0..n_pairs).into_par_iter().map(breed).collect()
@@ -349,8 +345,8 @@ pub fn run_from(
     } else {
         status
     };
-    let result = RunResult {
-        length: length(&best.path),
+    RunResult {
+        length: path_length(&best.path),
         smoothness: smoothness(&best.path),
         infeasible_segments: infeasible,
         clearance: env.clearance(&best.path),
@@ -364,14 +360,36 @@ pub fn run_from(
         time_history,
         elapsed_s: t0.elapsed().as_secs_f64(),
         status,
-    };
-    (result, pop.into_iter().map(|ind| ind.path).collect())
+        population: pop.into_iter().map(|ind| ind.path).collect(),
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::geometry::Shape;
+
+    /// A fresh run (shadows `super::run`, which takes a `Problem`).
+    fn run(
+        e: &Environment,
+        start: P2,
+        goal: P2,
+        method: Method,
+        cfg: &Config,
+        seed: u64,
+    ) -> RunResult {
+        super::run(
+            &Problem {
+                env: e,
+                start,
+                goal,
+                method,
+                cfg,
+                seed,
+            },
+            None,
+        )
+    }
 
     fn env() -> Environment {
         Environment::new(

@@ -1,5 +1,7 @@
 //! Shapes and the segment-versus-shape predicates (paper §II.B).
 //!
+//! Twin: `gapath_rs.reference.geometry`.
+//!
 //! Every decision (is this segment free?) is a closed-form test written the same way, operation for
 //! operation, in `gapath_rs.reference.geometry`, so the two planners take the same branch on every
 //! input. The one tolerance policy for grazing contacts:
@@ -429,13 +431,8 @@ impl Shape {
     }
 
     /// Detour vertices for the visibility graph: the shape's convex corners pushed out by `e`, so that
-    /// each lies at distance `e` from the adjacent edge lines (circles: a circumscribed 16-gon).
-    pub fn expanded_vertices(&self, e: f64) -> Vec<P2> {
-        self.expanded_corners(e).into_iter().map(|c| c.p).collect()
-    }
-
-    /// The expanded vertices with, for each, the directions of the shape's two edges at that corner
-    /// (what the roadmap's tangency test needs).
+    /// each lies at distance `e` from the adjacent edge lines (circles: a circumscribed 16-gon), each
+    /// with the directions of the shape's two edges at that corner (what the tangency test needs).
     pub fn expanded_corners(&self, e: f64) -> Vec<Corner> {
         match self {
             Shape::Rect { min, max } => {
@@ -692,13 +689,13 @@ mod tests {
     fn expanded_vertices_clear_the_shape() {
         let tri =
             Shape::polygon(&[P2::new(0.0, 0.0), P2::new(2.0, 0.0), P2::new(0.0, 2.0)]).unwrap();
-        for v in tri.expanded_vertices(0.1) {
+        for v in tri.expanded_corners(0.1).iter().map(|c| c.p) {
             assert!(tri.distance_to_segment(v, v) >= 0.1 - 1e-12);
         }
         let c = Shape::circle(P2::new(0.0, 0.0), 1.0).unwrap();
-        let vs = c.expanded_vertices(0.0);
+        let vs = c.expanded_corners(0.0);
         for k in 0..16 {
-            let (a, b) = (vs[k], vs[(k + 1) % 16]);
+            let (a, b) = (vs[k].p, vs[(k + 1) % 16].p);
             assert!((dist_point_segment(P2::new(0.0, 0.0), a, b) - 1.0).abs() < 1e-12);
         }
     }

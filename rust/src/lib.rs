@@ -2,6 +2,7 @@
 //!
 //! The modules mirror `gapath_rs.reference` one for one; none of them knows about Python
 //! (the PyO3 bindings live in `bindings`, compiled only with the `python` feature).
+pub mod broad_phase;
 pub mod config;
 pub mod contact;
 pub mod environment;
@@ -11,6 +12,7 @@ pub mod geometry;
 pub mod metrics;
 pub mod operators;
 pub mod rng;
+pub mod sweep;
 pub mod visibility;
 
 #[cfg(feature = "python")]
@@ -18,5 +20,5 @@ mod bindings;
 
 pub use config::{Config, Method};
 pub use environment::Environment;
-pub use ga::{run, RunResult, Status};
+pub use ga::{run, Problem, RunResult, Status};
 pub use geometry::{Shape, P2};

@@ -1,9 +1,11 @@
 //! Path metrics: length (Eq. 3–4), turning angles and smoothness (Eq. 5–6).
+//!
+//! Twin: `gapath_rs.reference.metrics`.
 
 use crate::geometry::{dist, P2};
 
 /// Path length λ_p: the sum of segment lengths, added left to right (Eq. 3), workspace units.
-pub fn length(path: &[P2]) -> f64 {
+pub fn path_length(path: &[P2]) -> f64 {
     let mut s = 0.0;
     for w in path.windows(2) {
         s += dist(w[0], w[1]);
@@ -48,7 +50,7 @@ mod tests {
     #[test]
     fn length_and_smoothness() {
         let p = [P2::new(0.0, 0.0), P2::new(3.0, 0.0), P2::new(3.0, 4.0)];
-        assert_eq!(length(&p), 7.0);
+        assert_eq!(path_length(&p), 7.0);
         assert!((smoothness(&p) - FRAC_PI_2).abs() < 1e-15);
         let straight = [P2::new(0.0, 0.0), P2::new(1.0, 1.0), P2::new(2.0, 2.0)];
         assert!(smoothness(&straight).abs() < 1e-7);

@@ -1,9 +1,12 @@
 //! The genetic operators (paper §II.A.1–6 and §III.A–B), each drawing from a caller's [`Stream`].
+//!
+//! Twin: `gapath_rs.reference.operators`. Rust only: the `*_tracked` forms of the greedy operators,
+//! which carry the feasibility count from one tried gene to the next (same results, fewer tests).
 
 use crate::environment::Environment;
 use crate::fitness::combine;
 use crate::geometry::{cmp_f64, dist, P2};
-use crate::metrics::{length, smoothness};
+use crate::metrics::{path_length, smoothness};
 use crate::rng::Stream;
 use crate::visibility::{detour, visible_point};
 
@@ -20,7 +23,7 @@ pub const REPAIR_TRIES: usize = 8;
 /// Detour points obstacle-avoidance repair may insert into one chromosome per call.
 pub const MAX_DETOUR_POINTS: usize = 32;
 
-fn random_free_coords(env: &Environment, s: &mut Stream) -> P2 {
+fn random_point(env: &Environment, s: &mut Stream) -> P2 {
     let [x0, y0, x1, y1] = env.bounds;
     let r = env.radius;
     let x = s.range(x0 + r, x1 - r);
@@ -36,7 +39,7 @@ pub fn random_chromosome(
     n: usize,
     s: &mut Stream,
 ) -> Vec<P2> {
-    let pts: Vec<P2> = (0..n).map(|_| random_free_coords(env, s)).collect();
+    let pts: Vec<P2> = (0..n).map(|_| random_point(env, s)).collect();
     let (dx, dy) = (goal.x - start.x, goal.y - start.y);
     let t: Vec<f64> = pts
         .iter()
@@ -68,7 +71,7 @@ pub fn visibility_chromosome(
         if env.segment_free(cur, goal) {
             break;
         }
-        match visible_point(env, cur, goal, s) {
+        match visible_point(env, cur, s) {
             Some(p) => {
                 path.push(p);
                 cur = p;
@@ -247,7 +250,13 @@ impl Feasibility {
 
     /// The cost of `path` whose segments are those of `self` except the ones counted in `blocked`.
     fn cost(env: &Environment, weights: &[f64; 3], path: &[P2], blocked: usize) -> f64 {
-        combine(weights, length(path), smoothness(path), blocked, env.diag)
+        combine(
+            weights,
+            path_length(path),
+            smoothness(path),
+            blocked,
+            env.diag,
+        )
     }
 }
 

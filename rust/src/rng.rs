@@ -1,4 +1,6 @@
-//! The counter-based random generator shared, draw for draw, with `gapath_rs.reference.rng`.
+//! The counter-based random generator, draw for draw the same as its twin.
+//!
+//! Twin: `gapath_rs.reference.rng`.
 //!
 //! A draw depends only on (seed, generation, individual, stream, counter), never on the order in
 //! which rayon runs the work, so results do not depend on the number of threads.

@@ -1,5 +1,7 @@
 //! Visible space, the visibility graphs — the blob's local one (Algorithm 1 steps 3–4, §III.B) and the
 //! global roadmap of method ours — and their A*-guided Dijkstra.
+//!
+//! Twin: `gapath_rs.reference.visibility`.
 
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -10,8 +12,6 @@ use crate::rng::Stream;
 
 /// Random draws tried when looking for a visible point.
 pub const VISIBLE_TRIES: usize = 32;
-/// Visible points gathered before the one nearest the target is taken.
-pub const VISIBLE_CANDIDATES: usize = 1;
 
 /// An entry of the search's open list, popped smallest estimate first, ties to the lowest node.
 #[derive(PartialEq)]
@@ -182,29 +182,21 @@ pub fn roadmap_path(env: &Environment, a: P2, b: P2) -> Option<Vec<P2>> {
     })
 }
 
-/// A random point of the visible space of `from` (a point the robot can reach in a straight line):
-/// of the first `VISIBLE_CANDIDATES` visible draws, the one nearest `goal`. `None` when no draw is visible.
-pub fn visible_point(env: &Environment, from: P2, goal: P2, s: &mut Stream) -> Option<P2> {
+/// A random point of the visible space of `origin` (a point the robot reaches from it in a straight
+/// line): the first of up to `VISIBLE_TRIES` uniform draws in the bounds that is visible. `None` when
+/// none is.
+pub fn visible_point(env: &Environment, origin: P2, s: &mut Stream) -> Option<P2> {
     let [x0, y0, x1, y1] = env.bounds;
     let r = env.radius;
-    let mut best: Option<(f64, P2)> = None;
-    let mut found = 0;
     for _ in 0..VISIBLE_TRIES {
         let x = s.range(x0 + r, x1 - r);
         let y = s.range(y0 + r, y1 - r);
         let p = P2::new(x, y);
-        if env.segment_free(from, p) {
-            let d = dist(p, goal);
-            if best.map_or(true, |(bd, _)| d < bd) {
-                best = Some((d, p));
-            }
-            found += 1;
-            if found == VISIBLE_CANDIDATES {
-                break;
-            }
+        if env.segment_free(origin, p) {
+            return Some(p);
         }
     }
-    best.map(|(_, p)| p)
+    None
 }
 
 #[cfg(test)]
@@ -263,7 +255,7 @@ mod tests {
                     let mut p = vec![a];
                     p.extend(v);
                     p.push(b);
-                    crate::metrics::length(&p)
+                    crate::metrics::path_length(&p)
                 })
             };
             let reduced = len(roadmap_path(&env, a, b));
@@ -298,6 +290,6 @@ mod tests {
         assert_eq!(env.count_infeasible(&path), 0);
         let best =
             (10.0f64 * 10.0 + 20.0 * 20.0).sqrt() + 30.0 + (10.0f64 * 10.0 + 30.0 * 30.0).sqrt();
-        assert!((crate::metrics::length(&path) - best).abs() < 1e-3);
+        assert!((crate::metrics::path_length(&path) - best).abs() < 1e-3);
     }
 }

@@ -1,7 +1,10 @@
-"""The workspace: bounds, obstacles, robot radius (paper Fig. 1), as in ``rust/src/environment.rs``.
+"""The workspace: bounds, obstacles, robot radius (paper Fig. 1).
 
-The reference scans every obstacle's bounding box where Rust walks a BVH; both broad phases are
-conservative (boxes inflated by radius + tol), so the narrow phase alone decides and the two agree.
+Twin: ``rust/src/environment.rs`` and, for the broad phase, ``rust/src/broad_phase.rs``.
+
+The reference scans every obstacle's padded bounding box where Rust walks a uniform grid (or asks a
+BVH); both broad phases are conservative (boxes inflated by radius + tol), so the exact tests alone
+decide and the two agree.
 """
 
 from __future__ import annotations
@@ -40,6 +43,7 @@ def segment_hits_box(a: Point, b: Point, lo: Point, hi: Point) -> bool:
 
 
 def dist2_point_box(p: Point, lo: Point, hi: Point) -> float:
+    """Squared distance from p to the box [lo, hi] (0 inside it)."""
     dx = max(max(lo[0] - p[0], 0.0), p[0] - hi[0])
     dy = max(max(lo[1] - p[1], 0.0), p[1] - hi[1])
     return dx * dx + dy * dy
@@ -143,6 +147,7 @@ class Environment:
             )
 
     def in_bounds(self, p: Point) -> bool:
+        """True when p keeps the robot inside the bounds (up to the tolerance)."""
         m = self.radius - self.tol
         b = self.bounds
         return p[0] >= b[0] + m and p[0] <= b[2] - m and p[1] >= b[1] + m and p[1] <= b[3] - m
@@ -154,6 +159,7 @@ class Environment:
         return (min(max(p[0], b[0] + r), b[2] - r), min(max(p[1], b[1] + r), b[3] - r))
 
     def obstacle_blocks(self, k: int, a: Point, b: Point) -> bool:
+        """True when obstacle k blocks segment a->b (the exact test alone)."""
         return self.obstacles[k].blocks_segment(a, b, self.radius, self.tol)
 
     def obstacle_blocks_fast(self, k: int, a: Point, b: Point) -> bool:
@@ -205,6 +211,7 @@ class Environment:
         return None
 
     def point_free(self, p: Point) -> bool:
+        """True when the robot fits at p."""
         return self.segment_free(p, p)
 
     def blocking_obstacle(self, a: Point, b: Point) -> Optional[int]:

@@ -1,4 +1,7 @@
-"""The cost of a path (Eq. 1). Lower is better."""
+"""The cost of a path (Eq. 1). Lower is better.
+
+Twin: ``rust/src/fitness.rs``.
+"""
 
 from __future__ import annotations
 

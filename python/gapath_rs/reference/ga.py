@@ -1,10 +1,13 @@
-"""The generation loop, the stopping rule and the run's statistics (Algorithm 1, steps 5-7)."""
+"""The generation loop, the stopping rule and the run's statistics (Algorithm 1, steps 5-7).
+
+Twin: ``rust/src/ga.rs``.
+"""
 
 from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from typing import List, Optional, Sequence, Tuple
+from typing import Any, List, Optional, Sequence, Tuple
 
 from . import rng
 from .environment import Environment
@@ -33,12 +36,30 @@ STALL_GENERATIONS = 10
 
 @dataclass
 class Individual:
+    """A chromosome [S, p_0 ... p_n, T] (workspace units) with its cost (Eq. 1)."""
+
     path: List[Point]
     cost: float
 
 
+@dataclass(frozen=True)
+class Problem:
+    """One planning problem: what every stage of a run reads. ``cfg`` is a validated Config; ``seed``
+    keys every random stream of the run."""
+
+    env: Environment
+    start: Point
+    goal: Point
+    method: str
+    cfg: Any
+    seed: int
+
+
 @dataclass
 class RunResult:
+    """The outcome of one run; the fields of ``gapath_rs.PlanResult`` (which documents them) plus
+    the final population's paths."""
+
     path: List[Point]
     cost: float
     length: float
@@ -62,23 +83,28 @@ def rank_order(pop: Sequence[Individual]) -> List[int]:
 
 
 def mean_cost(pop: Sequence[Individual]) -> float:
+    """Mean cost, summed left to right in population order."""
     s = 0.0
     for ind in pop:
         s += ind.cost
     return s / float(len(pop))
 
 
-def roadmap_seed(env, start, goal, method: str) -> Optional[List[Point]]:
+def roadmap_seed(p: Problem) -> Optional[List[Point]]:
     """Method ours: the chromosome [S, roadmap corners..., T] of the global shortest path (None for
     the paper's methods, or when T cannot be reached)."""
-    if method != "ours":
+    if p.method != "ours":
         return None
-    corners = roadmap_path(env, start, goal)
-    return None if corners is None else [start] + corners + [goal]
+    corners = roadmap_path(p.env, p.start, p.goal)
+    return None if corners is None else [p.start] + corners + [p.goal]
 
 
-def initial_population(env, start, goal, method: str, cfg, seed: int) -> List[Individual]:
-    seeded = roadmap_seed(env, start, goal, method)
+def initial_population(p: Problem) -> List[Individual]:
+    """Generation 0, individual i drawing from stream (seed, 0, i, INIT): random chromosomes for the
+    traditional GA, visibility chromosomes (Alg. 1 step 2) otherwise; method ours puts the roadmap
+    path in place of individual 0."""
+    env, start, goal, method, cfg, seed = p.env, p.start, p.goal, p.method, p.cfg, p.seed
+    seeded = roadmap_seed(p)
     pop = []
     for i in range(cfg.population_size):
         s = rng.Stream(seed, 0, i, rng.INIT)
@@ -92,11 +118,12 @@ def initial_population(env, start, goal, method: str, cfg, seed: int) -> List[In
     return pop
 
 
-def warm_population(env, start, goal, method: str, cfg, seed: int, previous) -> List[Individual]:
+def warm_population(p: Problem, previous) -> List[Individual]:
     """Replanning: individual i continues previous[i % len] with its ends moved to the new start and
     goal; for the proposed method its genes are repaired, blocked segments detoured, path made taut.
     Method ours puts the new roadmap path in place of individual 0."""
-    seeded = roadmap_seed(env, start, goal, method)
+    env, start, goal, method, cfg, seed = p.env, p.start, p.goal, p.method, p.cfg, p.seed
+    seeded = roadmap_seed(p)
     pop = []
     for i in range(cfg.population_size):
         s = rng.Stream(seed, 0, i, rng.INIT)
@@ -104,7 +131,7 @@ def warm_population(env, start, goal, method: str, cfg, seed: int, previous) -> 
             pop.append(Individual(list(seeded), cost(env, cfg.weights, seeded)))
             continue
         old = previous[i % len(previous)]
-        path = [start] + [tuple(p) for p in old[1:-1]] + [goal]
+        path = [start] + [tuple(q) for q in old[1:-1]] + [goal]
         if method != "traditional":
             repair_genes(env, path, s)
             obstacle_avoidance(env, path)
@@ -114,10 +141,12 @@ def warm_population(env, start, goal, method: str, cfg, seed: int, previous) -> 
 
 
 def breed_pair(
-    env, pop, order, method: str, cfg, seed: int, gen: int, k: int, one_child: bool
+    p: Problem, pop, order, gen: int, k: int, one_child: bool
 ) -> Tuple[List[Individual], int]:
-    """Pair k of generation gen: selection, middle crossover, then the method's operators per child."""
-    s = rng.Stream(seed, gen, k, rng.BREED)
+    """Pair k of generation gen: rank selection, middle crossover, then the method's operators on
+    each child (one when ``one_child``); returns the children and the mutations applied."""
+    env, method, cfg = p.env, p.method, p.cfg
+    s = rng.Stream(p.seed, gen, k, rng.BREED)
     p1 = pop[rank_select(order, s)].path
     p2 = pop[rank_select(order, s)].path
     if s.uniform() < cfg.crossover_rate:
@@ -141,18 +170,17 @@ def breed_pair(
     return children, mutations
 
 
-def run(
-    env: Environment, start: Point, goal: Point, method: str, cfg, seed: int, previous=None
-) -> RunResult:
-    """The GA from start to goal, from a fresh population or warm-started from ``previous`` (a former
-    run's final population); ``cfg`` must be validated. The final population is ``result.population``."""
+def run(p: Problem, previous=None) -> RunResult:
+    """The GA on ``p`` from a fresh population, or warm-started from ``previous`` (a former run's
+    final population); the final population is ``result.population``."""
+    env, method, cfg = p.env, p.method, p.cfg
     t0 = time.perf_counter()
     n = cfg.population_size
     elite = min(ELITE, n - 1)
     if previous:
-        pop = warm_population(env, start, goal, method, cfg, seed, previous)
+        pop = warm_population(p, previous)
     else:
-        pop = initial_population(env, start, goal, method, cfg, seed)
+        pop = initial_population(p)
     best_history: List[float] = []
     mean_history: List[float] = []
     best_length_history: List[float] = []
@@ -193,9 +221,7 @@ def run(
         n_pairs = (n_children + 1) // 2
         nxt = [Individual(list(pop[i].path), pop[i].cost) for i in order[:elite]]
         for k in range(n_pairs):
-            children, m = breed_pair(
-                env, pop, order, method, cfg, seed, gen, k, 2 * k + 1 == n_children
-            )
+            children, m = breed_pair(p, pop, order, gen, k, 2 * k + 1 == n_children)
             mutations += m
             nxt.extend(children)
         pop = nxt

@@ -1,4 +1,6 @@
-"""Shapes and the segment-versus-shape predicates (paper §II.B), as in ``rust/src/geometry.rs``.
+"""Shapes and the segment-versus-shape predicates (paper §II.B).
+
+Twin: ``rust/src/geometry.rs``.
 
 The tolerance policy for grazing contacts, the same in both implementations:
 
@@ -66,6 +68,7 @@ def closest_param(p: Point, a: Point, b: Point) -> float:
 
 
 def dist_point_segment(p: Point, a: Point, b: Point) -> float:
+    """Distance from p to segment a-b (workspace units)."""
     t = closest_param(p, a, b)
     q = (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]))
     return dist(p, q)
@@ -83,6 +86,7 @@ def segments_cross(a: Point, b: Point, c: Point, d: Point) -> bool:
 
 
 def dist_segment_segment(a: Point, b: Point, c: Point, d: Point) -> float:
+    """Distance between segments a-b and c-d (0 when they cross)."""
     if segments_cross(a, b, c, d):
         return 0.0
     return min(
@@ -110,6 +114,7 @@ def point_in_polygon(p: Point, pts: Sequence[Point]) -> bool:
 
 
 def dist_point_boundary(p: Point, pts: Sequence[Point]) -> float:
+    """Distance from p to the boundary of polygon pts."""
     best = math.inf
     j = len(pts) - 1
     for i in range(len(pts)):
@@ -195,6 +200,7 @@ def segment_enters_simple(a: Point, b: Point, pts: Sequence[Point], depth: float
 
 
 def signed_area2(pts: Sequence[Point]) -> float:
+    """Twice the signed area of polygon pts (positive: counter-clockwise)."""
     s = 0.0
     for i in range(len(pts)):
         p = pts[i]
@@ -207,19 +213,20 @@ class Shape:
     """An obstacle: a closed set. Subclasses: Rect, Circle, Convex, Simple."""
 
     def aabb(self) -> Tuple[Point, Point]:
+        """The bounding box (lo, hi)."""
         raise NotImplementedError
 
     def blocks_segment(self, a: Point, b: Point, r: float, tol: float) -> bool:
+        """True when segment a->b is blocked for a robot of radius r at tolerance tol (the policy above)."""
         raise NotImplementedError
 
     def distance_to_segment(self, a: Point, b: Point) -> float:
+        """Distance from segment a->b to this shape (0 when they meet), closed form."""
         raise NotImplementedError
 
-    def expanded_vertices(self, e: float) -> List[Point]:
-        """The convex corners pushed out by ``e`` (circles: a circumscribed 16-gon)."""
-        return [c.p for c in self.expanded_corners(e)]
-
     def expanded_corners(self, e: float) -> List["Corner"]:
+        """Detour vertices: the convex corners pushed out by ``e`` (circles: a circumscribed
+        16-gon), each with the directions of the two edges at that corner (for the tangency test)."""
         raise NotImplementedError
 
 
@@ -360,6 +367,8 @@ class Circle(Shape):
 
 
 class _Polygon(Shape):
+    """A polygon's points, counter-clockwise, with the shared distance and corner code."""
+
     def __init__(self, pts: List[Point]) -> None:
         self.pts = pts
 

@@ -1,4 +1,7 @@
-"""Path metrics: length (Eq. 3-4), turning angle and smoothness (Eq. 5-6)."""
+"""Path metrics: length (Eq. 3-4), turning angle and smoothness (Eq. 5-6).
+
+Twin: ``rust/src/metrics.rs``.
+"""
 
 from __future__ import annotations
 

@@ -1,4 +1,8 @@
-"""The genetic operators (paper §II.A.1-6, §III.A-B), each drawing from a caller's Stream."""
+"""The genetic operators (paper §II.A.1-6, §III.A-B), each drawing from a caller's Stream.
+
+Twin: ``rust/src/operators.rs`` (which also has ``*_tracked`` forms of the greedy operators that
+carry the feasibility count from one tried gene to the next: the same results, fewer segment tests).
+"""
 
 from __future__ import annotations
 
@@ -21,6 +25,7 @@ Path = List[Point]
 
 
 def random_point(env: Environment, s: Stream) -> Point:
+    """A uniform random point of the bounds where the robot fits (the gene of a random chromosome)."""
     x0, y0, x1, y1 = env.bounds
     r = env.radius
     x = s.range(x0 + r, x1 - r)
@@ -47,7 +52,7 @@ def visibility_chromosome(
     for _ in range(s.below(n_max + 1)):
         if env.segment_free(cur, goal):
             break
-        p = visible_point(env, cur, goal, s)
+        p = visible_point(env, cur, s)
         if p is None:
             break
         path.append(p)

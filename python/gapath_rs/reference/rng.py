@@ -1,4 +1,6 @@
-"""The counter-based random generator, draw for draw the same as ``rust/src/rng.rs``.
+"""The counter-based random generator, draw for draw the same as its twin.
+
+Twin: ``rust/src/rng.rs``.
 
 A draw depends only on (seed, generation, individual, stream, counter): the order in which the
 population is processed cannot change a result.
@@ -31,6 +33,7 @@ class Stream:
         self.counter = 0
 
     def next_u64(self) -> int:
+        """The next 64-bit draw of the stream."""
         self.counter += 1
         return mix((self.key + self.counter * GOLDEN) & MASK)
 

@@ -1,5 +1,8 @@
 """Visible space, the visibility graphs (the blob's local one, Algorithm 1 steps 3-4, §III.B; the global
-roadmap of method ours) and their A*-guided Dijkstra, as in ``rust/src/visibility.rs``."""
+roadmap of method ours) and their A*-guided Dijkstra.
+
+Twin: ``rust/src/visibility.rs``.
+"""
 
 from __future__ import annotations
 
@@ -12,7 +15,6 @@ from .geometry import Corner, Point, dist
 from .rng import Stream
 
 VISIBLE_TRIES = 32
-VISIBLE_CANDIDATES = 1
 
 
 def shortest_path(
@@ -30,6 +32,7 @@ def shortest_path(
     n = len(corners) + 2
 
     def point(i: int) -> Point:
+        """Node i of the graph: a, b, then the corners."""
         return a if i == 0 else b if i == 1 else corners[i - 2].p
 
     d = [math.inf] * n
@@ -125,21 +128,16 @@ def roadmap_path(env: Environment, a: Point, b: Point) -> Optional[List[Point]]:
     return shortest_path(a, b, env.corners, env.corner_slack, env.segment_free)
 
 
-def visible_point(env: Environment, start: Point, goal: Point, s: Stream) -> Optional[Point]:
-    """A random point of the visible space of ``start``: of the first few visible draws, the one nearest the goal."""
+def visible_point(env: Environment, origin: Point, s: Stream) -> Optional[Point]:
+    """A random point of the visible space of ``origin`` (one the robot reaches from it in a straight
+    line): the first of up to VISIBLE_TRIES uniform draws in the bounds that is visible; None when
+    none is."""
     x0, y0, x1, y1 = env.bounds
     r = env.radius
-    best = None
-    found = 0
     for _ in range(VISIBLE_TRIES):
         x = s.range(x0 + r, x1 - r)
         y = s.range(y0 + r, y1 - r)
         p = (x, y)
-        if env.segment_free(start, p):
-            d = dist(p, goal)
-            if best is None or d < best[0]:
-                best = (d, p)
-            found += 1
-            if found == VISIBLE_CANDIDATES:
-                break
-    return None if best is None else best[1]
+        if env.segment_free(origin, p):
+            return p
+    return None

@@ -1,0 +1,113 @@
+"""Type stub of the compiled core (checked against the built module with mypy.stubtest)."""
+
+from typing import Any, List, Optional, Sequence, Tuple
+
+import numpy as np
+import numpy.typing as npt
+from typing_extensions import TypeAlias, final
+
+from . import testing as testing
+
+__all__ = [
+    "Environment",
+    "Population",
+    "Run",
+    "TOL_REL",
+    "plan",
+    "plan_many",
+    "swept_clearance",
+    "testing",
+]
+
+_Point: TypeAlias = Tuple[float, float]
+#: A gapath_rs.Rect, Circle or Polygon (read by attribute: min/max, center/radius, points).
+_Obstacle: TypeAlias = Any
+#: A gapath_rs.Config (read by attribute).
+_Config: TypeAlias = Any
+
+TOL_REL: float
+
+@final
+class Environment:
+    """Bounds [xmin, ymin, xmax, ymax], obstacles, robot radius (workspace units)."""
+
+    def __new__(
+        cls,
+        bounds: Sequence[float],
+        obstacles: Sequence[_Obstacle],
+        robot_radius: float,
+    ) -> "Environment": ...
+    @property
+    def tol(self) -> float: ...
+    @property
+    def diag(self) -> float: ...
+    def check_endpoint(self, p: _Point, name: str) -> None: ...
+    def segment_free(self, a: _Point, b: _Point) -> bool: ...
+    def point_free(self, p: _Point) -> bool: ...
+    def blocking_obstacle(self, a: _Point, b: _Point) -> Optional[int]: ...
+    def detour_vertices(self, k: int) -> List[_Point]: ...
+    def detour(self, a: _Point, b: _Point, k: int) -> Optional[List[_Point]]: ...
+    def roadmap_path(self, a: _Point, b: _Point) -> Optional[List[_Point]]: ...
+    def count_infeasible(self, path: Sequence[_Point]) -> int: ...
+    def clearance(self, path: Sequence[_Point]) -> float: ...
+    def cost(self, weights: Sequence[float], path: Sequence[_Point]) -> float: ...
+    def evaluate_population(
+        self, weights: Sequence[float], paths: npt.NDArray[np.float64]
+    ) -> npt.NDArray[np.float64]: ...
+
+@final
+class Population:
+    """A run's final population, kept in Rust between replans."""
+
+    def __len__(self) -> int: ...
+
+@final
+class Run:
+    """One run's outcome (the fields of gapath_rs.PlanResult, plus the final population)."""
+
+    @property
+    def path(self) -> List[_Point]: ...
+    @property
+    def cost(self) -> float: ...
+    @property
+    def length(self) -> float: ...
+    @property
+    def smoothness(self) -> float: ...
+    @property
+    def infeasible_segments(self) -> int: ...
+    @property
+    def clearance(self) -> float: ...
+    @property
+    def generations(self) -> int: ...
+    @property
+    def mutations(self) -> int: ...
+    @property
+    def best_history(self) -> List[float]: ...
+    @property
+    def mean_history(self) -> List[float]: ...
+    @property
+    def best_length_history(self) -> List[float]: ...
+    @property
+    def time_history(self) -> List[float]: ...
+    @property
+    def elapsed_s(self) -> float: ...
+    @property
+    def status(self) -> str: ...
+    @property
+    def population(self) -> Population: ...
+
+def plan(
+    env: Environment,
+    start: _Point,
+    goal: _Point,
+    method: str,
+    seed: int,
+    config: _Config,
+    population: Optional[Population] = None,
+) -> Run: ...
+def plan_many(
+    tasks: Sequence[Tuple[Environment, _Point, _Point, int]], method: str, config: _Config
+) -> List[Run]: ...
+def swept_clearance(
+    obstacle: _Obstacle, velocity: _Point, a: _Point, b: _Point, span: float, radius: float
+) -> float: ...

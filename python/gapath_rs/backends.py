@@ -1,0 +1,168 @@
+"""The one seam between the public API and the two implementations of the planner.
+
+``CORE`` is the compiled Rust core (``gapath_rs._core``; this is the only module that imports it)
+and ``REFERENCE`` the pure-Python oracle (``gapath_rs.reference``'s modules). Both have the small
+interface of :class:`Backend`; ``plan``, ``plan_many``, ``roadmap_path``, ``Planner`` and
+``simulate`` are written once against it and take ``backend=``.
+
+Each backend loads its implementation on first use, so the reference runs without a compiled build
+and the compiled path never imports the reference.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import Any, List, Optional, Sequence, Tuple
+
+Point = Tuple[float, float]
+#: One plan_many task: (environment, start, goal, seed).
+Task = Tuple[Any, Point, Point, int]
+
+
+class Backend:
+    """What the public API needs from an implementation. Environments are built once per scenario
+    (cached on it); runs check their start and goal (``ValueError`` naming them) and return a record
+    with the fields of ``PlanResult`` plus ``population``, an opaque value a later run can be
+    warm-started from."""
+
+    name = ""
+
+    def environment(self, scenario: Any) -> Any:
+        """The prepared workspace of ``scenario`` (built once, cached on the scenario)."""
+        cache = scenario._environments
+        env = cache.get(self.name)
+        if env is None:
+            env = cache[self.name] = self.build_environment(scenario)
+        return env
+
+    def build_environment(self, scenario: Any) -> Any:
+        raise NotImplementedError
+
+    def run(
+        self, env: Any, start: Point, goal: Point, method: str, seed: int, cfg: Any, population=None
+    ) -> Any:
+        """One run of the GA (warm-started from ``population`` when given)."""
+        raise NotImplementedError
+
+    def run_many(self, tasks: Sequence[Task], method: str, cfg: Any) -> List[Any]:
+        """Many runs, results in input order; a bad start or goal is reported as 'scenarios[i]: ...'
+        before any run."""
+        raise NotImplementedError
+
+    def roadmap_path(self, env: Any, start: Point, goal: Point) -> Optional[List[Point]]:
+        """The corners of the global roadmap's shortest path from start to goal (None: unreachable)."""
+        return env.roadmap_path(start, goal)
+
+    def swept_clearance(
+        self, obstacle: Any, velocity: Point, a: Point, b: Point, span: float, radius: float
+    ) -> float:
+        """Clearance of the robot's disc moving a -> b during ``span`` s against ``obstacle`` moving
+        at ``velocity`` (see ``rust/src/sweep.rs``)."""
+        raise NotImplementedError
+
+    @property
+    def testing(self) -> Any:
+        """The cross-check entry points: run_operator, rng_draws, path_length, path_smoothness."""
+        raise NotImplementedError
+
+    def __repr__(self) -> str:
+        return f"<gapath_rs backend {self.name!r}>"
+
+
+class CoreBackend(Backend):
+    """The compiled Rust core: parallel (rayon), GIL released while planning."""
+
+    name = "core"
+
+    @property
+    def core(self) -> Any:
+        from . import _core
+
+        return _core
+
+    def build_environment(self, scenario):
+        return self.core.Environment(
+            list(scenario.bounds), list(scenario.obstacles), scenario.robot_radius
+        )
+
+    def run(self, env, start, goal, method, seed, cfg, population=None):
+        return self.core.plan(env, start, goal, method, seed, cfg, population)
+
+    def run_many(self, tasks, method, cfg):
+        return self.core.plan_many(list(tasks), method, cfg)
+
+    def swept_clearance(self, obstacle, velocity, a, b, span, radius):
+        return self.core.swept_clearance(obstacle, velocity, a, b, span, radius)
+
+    @property
+    def testing(self):
+        return importlib.import_module("gapath_rs._core.testing")
+
+
+class ReferenceBackend(Backend):
+    """The pure-Python reference: one run after another, slow, written to be read."""
+
+    name = "reference"
+
+    @staticmethod
+    def shape(obstacle: Any) -> Any:
+        """The reference shape of a scenario obstacle (read by attribute, as the core does)."""
+        from .reference import geometry as g
+
+        if hasattr(obstacle, "min"):
+            return g.Rect(obstacle.min, obstacle.max)
+        if hasattr(obstacle, "center"):
+            return g.Circle(obstacle.center, obstacle.radius)
+        return g.polygon(obstacle.points)
+
+    def build_environment(self, scenario):
+        from .reference.environment import Environment
+
+        shapes = [self.shape(o) for o in scenario.obstacles]
+        return Environment(scenario.bounds, shapes, scenario.robot_radius)
+
+    def run(self, env, start, goal, method, seed, cfg, population=None):
+        from .reference import ga
+
+        env.check_endpoint(start, "start")
+        env.check_endpoint(goal, "goal")
+        return ga.run(ga.Problem(env, start, goal, method, cfg, seed), population)
+
+    def run_many(self, tasks, method, cfg):
+        from .reference import ga
+
+        for i, (env, start, goal, _) in enumerate(tasks):
+            for p, name in ((start, "start"), (goal, "goal")):
+                try:
+                    env.check_endpoint(p, name)
+                except ValueError as e:
+                    raise ValueError(f"scenarios[{i}]: {e}") from None
+        return [ga.run(ga.Problem(e, s, g, method, cfg, seed)) for e, s, g, seed in tasks]
+
+    def roadmap_path(self, env, start, goal):
+        from .reference.visibility import roadmap_path
+
+        return roadmap_path(env, start, goal)
+
+    def swept_clearance(self, obstacle, velocity, a, b, span, radius):
+        from .reference.sweep import swept_clearance
+
+        return swept_clearance(self.shape(obstacle), velocity, a, b, span, radius)
+
+    @property
+    def testing(self):
+        return importlib.import_module("gapath_rs.reference.testing")
+
+
+CORE: Backend = CoreBackend()
+REFERENCE: Backend = ReferenceBackend()
+
+
+def check_backend(backend: Any) -> Backend:
+    """``backend`` if it is one (``gapath_rs.backends.CORE`` or ``REFERENCE``), else TypeError."""
+    if not isinstance(backend, Backend):
+        raise TypeError(
+            "backend: expected gapath_rs.backends.CORE or REFERENCE, got "
+            f"{type(backend).__name__} {backend!r}"
+        )
+    return backend

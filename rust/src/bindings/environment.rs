@@ -1,0 +1,162 @@
+//! The prepared workspace and its queries, as `gapath_rs._core.Environment`.
+
+use pyo3::prelude::*;
+
+use super::conversion::{err, pt, pts, tuples, ObstacleArg};
+use crate::environment::Environment;
+use crate::geometry::P2;
+use crate::{fitness, sweep, visibility};
+
+/// The workspace, built once (GIL released): bounds [xmin, ymin, xmax, ymax], obstacles (objects
+/// like `gapath_rs.Rect`, `Circle`, `Polygon`), robot radius; workspace units.
+#[pyclass(name = "Environment", module = "gapath_rs._core", frozen)]
+pub struct PyEnvironment {
+    pub env: Environment,
+}
+
+impl PyEnvironment {
+    fn obstacle_index(&self, k: usize) -> PyResult<usize> {
+        if k >= self.env.obstacles.len() {
+            return Err(err(format!("obstacle index {k} out of range")));
+        }
+        Ok(k)
+    }
+}
+
+#[pymethods]
+impl PyEnvironment {
+    #[new]
+    fn new(
+        py: Python<'_>,
+        bounds: [f64; 4],
+        obstacles: Vec<ObstacleArg>,
+        robot_radius: f64,
+    ) -> PyResult<Self> {
+        let env = py.detach(|| {
+            let shapes = obstacles
+                .iter()
+                .enumerate()
+                .map(|(i, o)| o.shape().map_err(|e| format!("obstacles[{i}] {e}")))
+                .collect::<Result<Vec<_>, _>>()?;
+            Environment::new(bounds, shapes, robot_radius)
+        });
+        Ok(PyEnvironment {
+            env: env.map_err(err)?,
+        })
+    }
+
+    /// Grazing tolerance, workspace units.
+    #[getter]
+    fn tol(&self) -> f64 {
+        self.env.tol
+    }
+
+    /// Workspace diagonal, workspace units.
+    #[getter]
+    fn diag(&self) -> f64 {
+        self.env.diag
+    }
+
+    fn check_endpoint(&self, p: (f64, f64), name: &str) -> PyResult<()> {
+        self.env.check_endpoint(pt(p), name).map_err(err)
+    }
+
+    fn segment_free(&self, a: (f64, f64), b: (f64, f64)) -> bool {
+        self.env.segment_free(pt(a), pt(b))
+    }
+
+    fn point_free(&self, p: (f64, f64)) -> bool {
+        self.env.point_free(pt(p))
+    }
+
+    fn blocking_obstacle(&self, a: (f64, f64), b: (f64, f64)) -> Option<usize> {
+        self.env.blocking_obstacle(pt(a), pt(b))
+    }
+
+    fn detour_vertices(&self, k: usize) -> PyResult<Vec<(f64, f64)>> {
+        let k = self.obstacle_index(k)?;
+        Ok(self
+            .env
+            .obstacle_corners(k)
+            .iter()
+            .map(|c| (c.p.x, c.p.y))
+            .collect())
+    }
+
+    fn detour(&self, a: (f64, f64), b: (f64, f64), k: usize) -> PyResult<Option<Vec<(f64, f64)>>> {
+        let k = self.obstacle_index(k)?;
+        Ok(visibility::detour(&self.env, pt(a), pt(b), k).map(|d| tuples(&d)))
+    }
+
+    fn roadmap_path(
+        &self,
+        py: Python<'_>,
+        a: (f64, f64),
+        b: (f64, f64),
+    ) -> Option<Vec<(f64, f64)>> {
+        py.detach(|| visibility::roadmap_path(&self.env, pt(a), pt(b)))
+            .map(|d| tuples(&d))
+    }
+
+    fn count_infeasible(&self, path: Vec<(f64, f64)>) -> usize {
+        self.env.count_infeasible(&pts(&path))
+    }
+
+    fn clearance(&self, path: Vec<(f64, f64)>) -> f64 {
+        self.env.clearance(&pts(&path))
+    }
+
+    fn cost(&self, weights: [f64; 3], path: Vec<(f64, f64)>) -> f64 {
+        fitness::cost(&self.env, &weights, &pts(&path))
+    }
+
+    /// Costs of a population of equal-length paths, a float64 array (n, L, 2), evaluated in parallel
+    /// (rayon) with the GIL released.
+    fn evaluate_population<'py>(
+        &self,
+        py: Python<'py>,
+        weights: [f64; 3],
+        paths: numpy::PyReadonlyArray3<'py, f64>,
+    ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+        use numpy::{IntoPyArray, PyUntypedArrayMethods};
+        let shape = paths.shape().to_vec();
+        if shape[2] != 2 || shape[1] < 2 {
+            return Err(err(format!(
+                "paths: expected shape (n, L >= 2, 2), got {shape:?}"
+            )));
+        }
+        let view = paths.as_array();
+        let flat: Vec<P2> = view
+            .as_standard_layout()
+            .as_slice()
+            .expect("a standard-layout array is contiguous")
+            .chunks(2)
+            .map(|c| P2::new(c[0], c[1]))
+            .collect();
+        let env = &self.env;
+        let costs = py.detach(|| fitness::evaluate_population(env, &weights, &flat, shape[1]));
+        Ok(costs.into_pyarray(py))
+    }
+}
+
+/// Clearance of the robot's disc moving from a to b during `span` seconds against `obstacle` (where
+/// it is at the step's start) moving at `velocity`; see `crate::sweep`.
+#[pyfunction]
+pub fn swept_clearance(
+    obstacle: ObstacleArg,
+    velocity: (f64, f64),
+    a: (f64, f64),
+    b: (f64, f64),
+    span: f64,
+    radius: f64,
+) -> PyResult<f64> {
+    let shape = obstacle.shape().map_err(|e| err(format!("obstacle {e}")))?;
+    Ok(sweep::swept_clearance(
+        &shape,
+        pt(velocity),
+        pt(a),
+        pt(b),
+        span,
+        radius,
+    ))
+}

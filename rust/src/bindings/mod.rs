@@ -1,0 +1,28 @@
+//! PyO3 bindings, the extension module `gapath_rs._core`: they convert Python values, delegate to
+//! the crate and map its errors to `ValueError`. No algorithm lives here.
+//!
+//! * `conversion`: points, obstacles, methods and results between Python and the crate;
+//! * `environment`: the prepared workspace (`Environment`) and its queries;
+//! * `plan`: runs of the GA (`plan`, `plan_many`), their results (`Run`) and the opaque
+//!   `Population` a replan continues from;
+//! * `testing`: entry points for the cross-checks against the reference (`_core.testing`).
+
+use pyo3::prelude::*;
+
+mod conversion;
+mod environment;
+mod plan;
+mod testing;
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<environment::PyEnvironment>()?;
+    m.add_class::<plan::PyRun>()?;
+    m.add_class::<plan::PyPopulation>()?;
+    m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
+    m.add_function(wrap_pyfunction!(plan::plan_many, m)?)?;
+    m.add_function(wrap_pyfunction!(environment::swept_clearance, m)?)?;
+    m.add("TOL_REL", crate::geometry::TOL_REL)?;
+    testing::register(m)?;
+    Ok(())
+}

@@ -1,0 +1,173 @@
+//! Runs of the GA: `plan`, `plan_many`, their result `Run` and the opaque `Population`.
+
+use pyo3::prelude::*;
+
+use super::conversion::{err, pt, tuples, MethodArg};
+use super::environment::PyEnvironment;
+use crate::config::Config;
+use crate::ga::{self, Problem, RunResult};
+use crate::geometry::P2;
+
+/// One `plan_many` task: environment, start, goal, seed.
+type PlanTask = (Py<PyEnvironment>, (f64, f64), (f64, f64), u64);
+
+/// The outcome of one run (see `gapath_rs.PlanResult`, which is built from it); lengths in
+/// workspace units, angles in radians, times in seconds.
+#[pyclass(name = "Run", module = "gapath_rs._core", frozen)]
+pub struct PyRun {
+    run: RunResult,
+}
+
+#[pymethods]
+impl PyRun {
+    #[getter]
+    fn path(&self) -> Vec<(f64, f64)> {
+        tuples(&self.run.path)
+    }
+    #[getter]
+    fn cost(&self) -> f64 {
+        self.run.cost
+    }
+    #[getter]
+    fn length(&self) -> f64 {
+        self.run.length
+    }
+    #[getter]
+    fn smoothness(&self) -> f64 {
+        self.run.smoothness
+    }
+    #[getter]
+    fn infeasible_segments(&self) -> usize {
+        self.run.infeasible_segments
+    }
+    #[getter]
+    fn clearance(&self) -> f64 {
+        self.run.clearance
+    }
+    #[getter]
+    fn generations(&self) -> usize {
+        self.run.generations
+    }
+    #[getter]
+    fn mutations(&self) -> usize {
+        self.run.mutations
+    }
+    #[getter]
+    fn best_history(&self) -> Vec<f64> {
+        self.run.best_history.clone()
+    }
+    #[getter]
+    fn mean_history(&self) -> Vec<f64> {
+        self.run.mean_history.clone()
+    }
+    #[getter]
+    fn best_length_history(&self) -> Vec<f64> {
+        self.run.best_length_history.clone()
+    }
+    #[getter]
+    fn time_history(&self) -> Vec<f64> {
+        self.run.time_history.clone()
+    }
+    #[getter]
+    fn elapsed_s(&self) -> f64 {
+        self.run.elapsed_s
+    }
+    #[getter]
+    fn status(&self) -> &'static str {
+        self.run.status.name()
+    }
+    /// The final population, for a warm start (`plan(..., population=run.population)`).
+    #[getter]
+    fn population(&self) -> PyPopulation {
+        PyPopulation {
+            paths: self.run.population.clone(),
+        }
+    }
+}
+
+/// A run's final population, kept on the Rust side between replans (opaque to Python).
+#[pyclass(name = "Population", module = "gapath_rs._core", frozen)]
+pub struct PyPopulation {
+    paths: Vec<Vec<P2>>,
+}
+
+#[pymethods]
+impl PyPopulation {
+    fn __len__(&self) -> usize {
+        self.paths.len()
+    }
+}
+
+fn validated(config: Config) -> PyResult<Config> {
+    config.validate().map_err(err)?;
+    Ok(config)
+}
+
+/// Plans from start to goal on `env` (GIL released while the GA runs), warm-started from
+/// `population` (a former run's) when given. `config` is read by attribute (a `gapath_rs.Config`).
+#[pyfunction]
+#[pyo3(signature = (env, start, goal, method, seed, config, population=None))]
+#[allow(clippy::too_many_arguments)] // mirrors the Python signature, argument for argument
+pub fn plan(
+    py: Python<'_>,
+    env: &PyEnvironment,
+    start: (f64, f64),
+    goal: (f64, f64),
+    method: MethodArg,
+    seed: u64,
+    config: Config,
+    population: Option<PyRef<'_, PyPopulation>>,
+) -> PyResult<PyRun> {
+    let cfg = validated(config)?;
+    let e = &env.env;
+    e.check_endpoint(pt(start), "start").map_err(err)?;
+    e.check_endpoint(pt(goal), "goal").map_err(err)?;
+    let previous = population.as_ref().map(|p| p.paths.as_slice());
+    let problem = Problem {
+        env: e,
+        start: pt(start),
+        goal: pt(goal),
+        method: method.0,
+        cfg: &cfg,
+        seed,
+    };
+    let run = py.detach(|| ga::run(&problem, previous));
+    Ok(PyRun { run })
+}
+
+/// Plans many problems in parallel (rayon, GIL released); results in input order. Each task is
+/// (environment, start, goal, seed).
+#[pyfunction]
+pub fn plan_many(
+    py: Python<'_>,
+    tasks: Vec<PlanTask>,
+    method: MethodArg,
+    config: Config,
+) -> PyResult<Vec<PyRun>> {
+    use rayon::prelude::*;
+    let cfg = validated(config)?;
+    for (i, (env, start, goal, _)) in tasks.iter().enumerate() {
+        let e = &env.get().env;
+        for (p, name) in [(start, "start"), (goal, "goal")] {
+            e.check_endpoint(pt(*p), name)
+                .map_err(|m| err(format!("scenarios[{i}]: {m}")))?;
+        }
+    }
+    let runs: Vec<RunResult> = py.detach(|| {
+        tasks
+            .par_iter()
+            .map(|(env, start, goal, seed)| {
+                let problem = Problem {
+                    env: &env.get().env,
+                    start: pt(*start),
+                    goal: pt(*goal),
+                    method: method.0,
+                    cfg: &cfg,
+                    seed: *seed,
+                };
+                ga::run(&problem, None)
+            })
+            .collect()
+    });
+    Ok(runs.into_iter().map(|run| PyRun { run }).collect())
+}

@@ -1,0 +1,377 @@
+//! The broad phase: which obstacles a query may touch, before the exact tests of
+//! [`crate::geometry`] decide. Twin: `gapath_rs.reference.environment` (which loops over every
+//! obstacle's padded box: the same candidates, so the same answers, only slower).
+//!
+//! What runs: below `GRID_MIN_OBSTACLES` obstacles, a plain loop over the padded boxes. From there a
+//! uniform grid answers segment queries (walked from the segment's start, so the first blocking
+//! obstacle of a long segment is met after a few cells) and a parry `Bvh` answers box-overlap
+//! queries (the blobs) and segments that leave the grid. The parry shapes at the end serve the
+//! clearance's distance queries.
+
+use parry2d_f64::bounding_volume::Aabb;
+use parry2d_f64::math::{Pose2, Vector};
+use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy};
+use parry2d_f64::shape::{Ball, ConvexPolygon, Cuboid, SharedShape};
+
+use crate::geometry::{Shape, P2};
+
+/// Below this many obstacles a plain loop over bounding boxes beats the grid and the tree.
+pub const GRID_MIN_OBSTACLES: usize = 16;
+
+/// The obstacles' boxes, padded by robot radius + tolerance (so the broad phase never drops a
+/// blocking obstacle), with the grid and the tree built over them once.
+pub struct BroadPhase {
+    /// Each obstacle's bounding box (lo, hi).
+    pub boxes: Vec<(P2, P2)>,
+    /// The boxes padded by `pad`.
+    pub fat: Vec<(P2, P2)>,
+    pub(crate) bvh: Option<Bvh>,
+    pub(crate) grid: Option<Grid>,
+}
+
+impl BroadPhase {
+    /// Builds the broad phase over `shapes` inside `bounds`, boxes padded by `pad` (workspace units).
+    pub fn new(shapes: &[Shape], bounds: [f64; 4], pad: f64) -> BroadPhase {
+        let boxes: Vec<(P2, P2)> = shapes.iter().map(|s| s.aabb()).collect();
+        let fat: Vec<(P2, P2)> = boxes
+            .iter()
+            .map(|(lo, hi)| {
+                (
+                    P2::new(lo.x - pad, lo.y - pad),
+                    P2::new(hi.x + pad, hi.y + pad),
+                )
+            })
+            .collect();
+        let big = shapes.len() >= GRID_MIN_OBSTACLES;
+        let bvh = big.then(|| {
+            let leaves: Vec<Aabb> = fat
+                .iter()
+                .map(|(lo, hi)| Aabb::new(Vector::new(lo.x, lo.y), Vector::new(hi.x, hi.y)))
+                .collect();
+            Bvh::from_leaves(BvhBuildStrategy::default(), &leaves)
+        });
+        let grid = big.then(|| Grid::new(&fat, bounds));
+        BroadPhase {
+            boxes,
+            fat,
+            bvh,
+            grid,
+        }
+    }
+
+    /// `segment_hits_box` against obstacle k's padded box.
+    #[inline]
+    pub fn may_touch(&self, k: usize, a: P2, b: P2) -> bool {
+        let (lo, hi) = self.fat[k];
+        segment_hits_box(a, b, lo, hi)
+    }
+
+    /// Squared distance from p to obstacle k's (unpadded) bounding box.
+    #[inline]
+    pub fn box_dist2(&self, k: usize, p: P2) -> f64 {
+        dist2_point_box(p, self.boxes[k].0, self.boxes[k].1)
+    }
+
+    /// Obstacles whose inflated boxes overlap obstacle k's, ascending (k itself included).
+    pub fn overlapping(&self, k: usize) -> Vec<usize> {
+        let (lo, hi) = self.fat[k];
+        let meets = |j: usize| {
+            let (l, h) = self.fat[j];
+            lo.x <= h.x && l.x <= hi.x && lo.y <= h.y && l.y <= hi.y
+        };
+        let mut out: Vec<usize> = match &self.bvh {
+            Some(bvh) => {
+                let q = Aabb::new(Vector::new(lo.x, lo.y), Vector::new(hi.x, hi.y));
+                bvh.intersect_aabb(&q)
+                    .map(|j| j as usize)
+                    .filter(|&j| meets(j))
+                    .collect()
+            }
+            None => (0..self.fat.len()).filter(|&j| meets(j)).collect(),
+        };
+        out.sort_unstable();
+        out
+    }
+
+    /// Calls `f` with each obstacle whose inflated box meets segment a→b; stops when `f` returns true.
+    #[inline]
+    pub fn any_candidate(&self, a: P2, b: P2, mut f: impl FnMut(usize) -> bool) -> bool {
+        let ray = SegmentRay::new(a, b);
+        if let Some(grid) = &self.grid {
+            let fat = &self.fat;
+            let hit = grid.walk(a, b, |k| {
+                let (lo, hi) = fat[k as usize];
+                ray.hits(lo, hi) && f(k as usize)
+            });
+            if let Some(h) = hit {
+                return h;
+            }
+        }
+        match &self.bvh {
+            Some(bvh) => {
+                let check = |node: &parry2d_f64::partitioning::BvhNode| {
+                    let (lo, hi) = (node.mins(), node.maxs());
+                    ray.hits(P2::new(lo.x, lo.y), P2::new(hi.x, hi.y))
+                };
+                for k in bvh.leaves(check) {
+                    if f(k as usize) {
+                        return true;
+                    }
+                }
+                false
+            }
+            None => {
+                for (k, (lo, hi)) in self.fat.iter().enumerate() {
+                    if ray.hits(*lo, *hi) && f(k) {
+                        return true;
+                    }
+                }
+                false
+            }
+        }
+    }
+}
+
+/// A segment prepared for many box tests: its start and the inverse of its direction, computed once.
+#[derive(Clone, Copy)]
+struct SegmentRay {
+    a: P2,
+    b: P2,
+    inv: P2,
+}
+
+impl SegmentRay {
+    #[inline]
+    fn new(a: P2, b: P2) -> Self {
+        SegmentRay {
+            a,
+            b,
+            inv: P2::new(1.0 / (b.x - a.x), 1.0 / (b.y - a.y)),
+        }
+    }
+
+    /// Slab test: does the segment meet the box [lo, hi]? (A conservative broad phase: boxes are padded.)
+    #[inline]
+    fn hits(&self, lo: P2, hi: P2) -> bool {
+        let mut t0 = 0.0_f64;
+        let mut t1 = 1.0_f64;
+        for (s, e, inv, l, h) in [
+            (self.a.x, self.b.x, self.inv.x, lo.x, hi.x),
+            (self.a.y, self.b.y, self.inv.y, lo.y, hi.y),
+        ] {
+            if inv.is_infinite() {
+                if s < l || s > h {
+                    return false;
+                }
+            } else {
+                if s.max(e) < l || s.min(e) > h {
+                    return false;
+                }
+                let ta = (l - s) * inv;
+                let tb = (h - s) * inv;
+                t0 = t0.max(ta.min(tb));
+                t1 = t1.min(ta.max(tb));
+                if t0 > t1 {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+}
+
+#[inline]
+fn segment_hits_box(a: P2, b: P2, lo: P2, hi: P2) -> bool {
+    SegmentRay::new(a, b).hits(lo, hi)
+}
+
+/// A uniform grid over the obstacles' padded boxes, each cell listing (CSR) the obstacles whose box
+/// overlaps it. A segment query walks its cells from start to end (Amanatides–Woo), so the first
+/// blocking obstacle of a long segment is met after a few cells, where a depth-first walk of the BVH
+/// explores every subtree whose box the segment crosses.
+pub(crate) struct Grid {
+    x0: f64,
+    y0: f64,
+    inv_cell: f64,
+    #[cfg_attr(not(test), allow(dead_code))]
+    pub(crate) cell: f64,
+    nx: usize,
+    ny: usize,
+    starts: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Grid {
+    fn new(boxes: &[(P2, P2)], bounds: [f64; 4]) -> Grid {
+        let (mut x0, mut y0, mut x1, mut y1) = (bounds[0], bounds[1], bounds[2], bounds[3]);
+        for (lo, hi) in boxes {
+            x0 = x0.min(lo.x);
+            y0 = y0.min(lo.y);
+            x1 = x1.max(hi.x);
+            y1 = y1.max(hi.y);
+        }
+        // About one cell per obstacle, at most 1024 per side.
+        let cell = (((x1 - x0) * (y1 - y0)) / boxes.len().max(1) as f64)
+            .sqrt()
+            .max((x1 - x0).max(y1 - y0) / 1024.0);
+        let nx = (((x1 - x0) / cell).ceil() as usize).clamp(1, 1024);
+        let ny = (((y1 - y0) / cell).ceil() as usize).clamp(1, 1024);
+        let inv = 1.0 / cell;
+        let span = |lo: f64, hi: f64, o: f64, n: usize| {
+            let a = (((lo - o) * inv).floor().max(0.0) as usize).min(n - 1);
+            let b = (((hi - o) * inv).floor().max(0.0) as usize).min(n - 1);
+            (a, b)
+        };
+        let mut counts = vec![0u32; nx * ny + 1];
+        for (lo, hi) in boxes {
+            let (ax, bx) = span(lo.x, hi.x, x0, nx);
+            let (ay, by) = span(lo.y, hi.y, y0, ny);
+            for cy in ay..=by {
+                for cx in ax..=bx {
+                    counts[cy * nx + cx + 1] += 1;
+                }
+            }
+        }
+        for i in 1..counts.len() {
+            counts[i] += counts[i - 1];
+        }
+        let mut fill = counts.clone();
+        let mut items = vec![0u32; *counts.last().unwrap() as usize];
+        for (k, (lo, hi)) in boxes.iter().enumerate() {
+            let (ax, bx) = span(lo.x, hi.x, x0, nx);
+            let (ay, by) = span(lo.y, hi.y, y0, ny);
+            for cy in ay..=by {
+                for cx in ax..=bx {
+                    let c = cy * nx + cx;
+                    items[fill[c] as usize] = k as u32;
+                    fill[c] += 1;
+                }
+            }
+        }
+        Grid {
+            x0,
+            y0,
+            inv_cell: inv,
+            cell,
+            nx,
+            ny,
+            starts: counts,
+            items,
+        }
+    }
+
+    #[inline]
+    fn cell_items(&self, cx: usize, cy: usize) -> &[u32] {
+        let c = cy * self.nx + cx;
+        &self.items[self.starts[c] as usize..self.starts[c + 1] as usize]
+    }
+
+    /// One axis of the cell walk from grid coordinate `f` moving by `d` (in cells) out of cell `c`: the
+    /// step direction, the parameter span of one cell, and the parameter of the first cell boundary.
+    #[inline]
+    fn axis(f: f64, d: f64, c: usize) -> (isize, f64, f64) {
+        if d > 0.0 {
+            (1, 1.0 / d, ((c + 1) as f64 - f) / d)
+        } else if d < 0.0 {
+            (-1, -1.0 / d, (f - c as f64) / -d)
+        } else {
+            (-1, f64::INFINITY, f64::INFINITY)
+        }
+    }
+
+    /// Calls `visit` with the obstacles of every cell segment a→b passes, from a to b (an obstacle
+    /// may come more than once); stops when it returns true. None when a or b lies off the grid.
+    fn walk(&self, a: P2, b: P2, mut visit: impl FnMut(u32) -> bool) -> Option<bool> {
+        let fx = (a.x - self.x0) * self.inv_cell;
+        let fy = (a.y - self.y0) * self.inv_cell;
+        let gx = (b.x - self.x0) * self.inv_cell;
+        let gy = (b.y - self.y0) * self.inv_cell;
+        let (nxf, nyf) = (self.nx as f64, self.ny as f64);
+        if !(fx >= 0.0
+            && fy >= 0.0
+            && gx >= 0.0
+            && gy >= 0.0
+            && fx <= nxf
+            && fy <= nyf
+            && gx <= nxf
+            && gy <= nyf)
+        {
+            return None;
+        }
+        let clampc = |v: f64, n: usize| (v.floor() as usize).min(n - 1);
+        let (mut cx, mut cy) = (clampc(fx, self.nx), clampc(fy, self.ny));
+        let (ex, ey) = (clampc(gx, self.nx), clampc(gy, self.ny));
+        let (step_x, t_delta_x, mut t_max_x) = Self::axis(fx, gx - fx, cx);
+        let (step_y, t_delta_y, mut t_max_y) = Self::axis(fy, gy - fy, cy);
+        for _ in 0..(self.nx + self.ny + 2) {
+            if self.cell_items(cx, cy).iter().any(|&k| visit(k)) {
+                return Some(true);
+            }
+            if (cx, cy) == (ex, ey) {
+                return Some(false);
+            }
+            if t_max_x == t_max_y {
+                // Through a cell corner exactly: visit both side cells too (the walk stays conservative).
+                let sx = cx as isize + step_x;
+                let sy = cy as isize + step_y;
+                if sx >= 0
+                    && (sx as usize) < self.nx
+                    && self.cell_items(sx as usize, cy).iter().any(|&k| visit(k))
+                {
+                    return Some(true);
+                }
+                if sy >= 0
+                    && (sy as usize) < self.ny
+                    && self.cell_items(cx, sy as usize).iter().any(|&k| visit(k))
+                {
+                    return Some(true);
+                }
+            }
+            if t_max_x < t_max_y {
+                let n = cx as isize + step_x;
+                if n < 0 || n as usize >= self.nx {
+                    return Some(false);
+                }
+                cx = n as usize;
+                t_max_x += t_delta_x;
+            } else {
+                let n = cy as isize + step_y;
+                if n < 0 || n as usize >= self.ny {
+                    return Some(false);
+                }
+                cy = n as usize;
+                t_max_y += t_delta_y;
+            }
+        }
+        Some(false)
+    }
+}
+
+/// Squared distance from p to the box [lo, hi].
+#[inline]
+pub fn dist2_point_box(p: P2, lo: P2, hi: P2) -> f64 {
+    let dx = (lo.x - p.x).max(0.0).max(p.x - hi.x);
+    let dy = (lo.y - p.y).max(0.0).max(p.y - hi.y);
+    dx * dx + dy * dy
+}
+
+/// The parry shape of an obstacle, placed by its pose; simple polygons have no convex parry shape.
+pub fn to_parry(shape: &Shape) -> Option<(Pose2, SharedShape)> {
+    match shape {
+        Shape::Rect { min, max } => {
+            let half = Vector::new(0.5 * (max.x - min.x), 0.5 * (max.y - min.y));
+            let pose = Pose2::translation(0.5 * (min.x + max.x), 0.5 * (min.y + max.y));
+            Some((pose, SharedShape::new(Cuboid::new(half))))
+        }
+        Shape::Circle { center, radius } => Some((
+            Pose2::translation(center.x, center.y),
+            SharedShape::new(Ball::new(*radius)),
+        )),
+        Shape::Convex { pts, .. } => {
+            let v: Vec<Vector> = pts.iter().map(|p| Vector::new(p.x, p.y)).collect();
+            ConvexPolygon::from_convex_polyline_unmodified(v)
+                .map(|c| (Pose2::IDENTITY, SharedShape::new(c)))
+        }
+        Shape::Simple { .. } => None,
+    }
+}
