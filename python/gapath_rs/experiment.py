@@ -10,7 +10,7 @@ import statistics
 import time
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
-from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence
+from typing import Any, Callable, Dict, List, Optional, Sequence
 
 from .config import Config
 from .planner import plan
@@ -138,15 +138,6 @@ def run_experiment(
             if progress:
                 progress(done, len(tasks))
     return [r for r in out if r is not None]
-
-
-def _mean_sd(xs: Iterable[float]) -> str:
-    v = [x for x in xs if x is not None]
-    if not v:
-        return "–"
-    m = statistics.fmean(v)
-    sd = statistics.stdev(v) if len(v) > 1 else 0.0
-    return f"{m:.4g} ± {sd:.2g}"
 
 
 def table_one(records: Sequence[Dict[str, Any]]) -> List[Dict[str, Any]]:
