@@ -165,7 +165,7 @@ def worker_threads(args):
     sc = squares_scenario(10)
     env = sc.core_environment()
     paths = random_paths(1024, 20)
-    w = [1.0, 0.05, 10.0]
+    w = [1.0, 0.02, 10.0, 1.0]
     t_eval = median_time(lambda: env.evaluate_population(w, paths), 30)
     scs = [gapath_rs.load_scenario(f) for f in sorted(Path(args.scenarios).glob("paper_*.json"))]
     for s in scs:
@@ -204,7 +204,7 @@ def section_threads(args):
 
 def section_obstacles(args):
     paths = random_paths(1024, 20)
-    w = [1.0, 0.05, 10.0]
+    w = [1.0, 0.02, 10.0, 1.0]
     rows, base = [], None
     for n in (10, 100, 1000, 10000):
         env = squares_scenario(n).core_environment()

@@ -39,7 +39,7 @@ fn random_paths(count: usize, len: usize, seed: u64) -> Vec<Vec<P2>> {
 
 fn population_fitness(c: &mut Criterion) {
     let mut g = c.benchmark_group("population_fitness");
-    let w = [1.0, 0.05, 10.0];
+    let w = [1.0, 0.02, 10.0, 0.0];
     for n_obs in [10, 1000] {
         let env = squares(n_obs, 1);
         for pop in [16, 256, 4096] {
@@ -78,7 +78,7 @@ fn segment_checks(c: &mut Criterion) {
 
 fn operator_benches(c: &mut Criterion) {
     let env = squares(10, 5);
-    let w = [1.0, 0.05, 10.0];
+    let w = [1.0, 0.02, 10.0, 0.0];
     let (s0, t) = (P2::new(5.0, 5.0), P2::new(495.0, 495.0));
     let mut g = c.benchmark_group("operators");
     g.bench_function("visibility_chromosome", |b| {

@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 
 u64 = st.integers(min_value=0, max_value=2**64 - 1)
 paths = st.lists(st.tuples(coord, coord), min_size=2, max_size=12)
-WEIGHTS = (1.0, 0.05, 10.0)
+WEIGHTS = (1.0, 0.02, 10.0, 1.0)
 
 
 @given(u64, u64, u64, st.integers(0, 5))
@@ -138,6 +138,8 @@ def _same_run(a, b):
     assert np.array_equal(a.mean_history, b.mean_history)
     assert np.array_equal(a.best_length_history, b.best_length_history)
     assert len(a.time_history) == len(b.time_history) == a.generations + 1
+    for name in ("length", "smoothness", "total_turning", "max_turn", "travel_time", "cost"):
+        assert getattr(a, name) == getattr(b, name), name
 
 
 SMALL = dict(population_size=12, max_generations=15)
@@ -157,6 +159,25 @@ def test_whole_runs_identical_on_shared_scenarios(family, method):
         sc = gapath_rs.load_scenario(f)
         cfg = dict(population_size=20, max_generations=40)
         _same_run(gapath_rs.plan(sc, method, 3, **cfg), reference.plan(sc, method, 3, **cfg))
+
+
+@pytest.mark.parametrize("method", ["proposed", "traditional", "ours"])
+@given(
+    sc=scenarios(max_obstacles=5),
+    seed=u64,
+    margin=st.sampled_from([0.0, 0.5, 2.0]),
+    preferred=st.sampled_from([0.0, 3.0]),
+)
+def test_runs_with_margins_identical(method, sc, seed, margin, preferred):
+    cfg = dict(SMALL, safety_margin=margin, preferred_clearance=preferred)
+    try:
+        a = gapath_rs.plan(sc, method, seed, **cfg)
+    except ValueError as e:  # start or goal inside an obstacle or its margin: the same refusal
+        with pytest.raises(ValueError) as f:
+            reference.plan(sc, method, seed, **cfg)
+        assert str(f.value) == str(e)
+        return
+    _same_run(a, reference.plan(sc, method, seed, **cfg))
 
 
 def test_default_config_runs_identical(paper_example):

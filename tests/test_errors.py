@@ -76,7 +76,7 @@ def test_endpoint_inside_obstacle(planner):
         (dict(population_size=-3), ValueError, "population_size"),
         (dict(crossover_rate=1.5), ValueError, "crossover_rate: must be a probability"),
         (dict(mutation_rate=math.nan), ValueError, "mutation_rate: must be finite"),
-        (dict(weights=(1, 2)), ValueError, "weights: expected 3 numbers"),
+        (dict(weights=(1, 2)), ValueError, "weights: expected 3 or 4 numbers"),
         (dict(weights=(1, -2, 3)), ValueError, "weights: must be >= 0"),
         (dict(time_limit_s=0), ValueError, "time_limit_s: must be positive"),
         (dict(max_generations=True), TypeError, "max_generations: expected an integer"),

@@ -27,15 +27,19 @@ class Backend:
 
     name = ""
 
-    def environment(self, scenario: Any) -> Any:
-        """The prepared workspace of ``scenario`` (built once, cached on the scenario)."""
+    def environment(self, scenario: Any, cfg: Any = None) -> Any:
+        """The prepared workspace of ``scenario`` with the safety margin and preferred clearance of
+        ``cfg`` (a Config; None: neither), built once per scenario and margins, cached on it."""
+        margin = 0.0 if cfg is None else cfg.safety_margin
+        preferred = 0.0 if cfg is None else cfg.preferred_clearance
+        key = (self.name, margin, preferred)
         cache = scenario._environments
-        env = cache.get(self.name)
+        env = cache.get(key)
         if env is None:
-            env = cache[self.name] = self.build_environment(scenario)
+            env = cache[key] = self.build_environment(scenario, margin, preferred)
         return env
 
-    def build_environment(self, scenario: Any) -> Any:
+    def build_environment(self, scenario: Any, safety_margin: float, preferred: float) -> Any:
         raise NotImplementedError
 
     def run(
@@ -80,9 +84,13 @@ class CoreBackend(Backend):
 
         return _core
 
-    def build_environment(self, scenario):
+    def build_environment(self, scenario, safety_margin, preferred):
         return self.core.Environment(
-            list(scenario.bounds), list(scenario.obstacles), scenario.robot_radius
+            list(scenario.bounds),
+            list(scenario.obstacles),
+            scenario.robot_radius,
+            safety_margin,
+            preferred,
         )
 
     def run(self, env, start, goal, method, seed, cfg, population=None):
@@ -115,11 +123,11 @@ class ReferenceBackend(Backend):
             return g.Circle(obstacle.center, obstacle.radius)
         return g.polygon(obstacle.points)
 
-    def build_environment(self, scenario):
+    def build_environment(self, scenario, safety_margin, preferred):
         from .reference.environment import Environment
 
         shapes = [self.shape(o) for o in scenario.obstacles]
-        return Environment(scenario.bounds, shapes, scenario.robot_radius)
+        return Environment(scenario.bounds, shapes, scenario.robot_radius, safety_margin, preferred)
 
     def run(self, env, start, goal, method, seed, cfg, population=None):
         from .reference import ga

@@ -8,6 +8,8 @@ from dataclasses import asdict, dataclass, fields
 from typing import Any, Dict, Mapping, Optional, Tuple, Union
 
 METHODS = ("proposed", "traditional", "ours")
+#: The clearance weight given to a 3-number ``weights`` (the paper's three terms).
+_DEFAULT_CLEARANCE_WEIGHT = 1.0
 
 
 @dataclass(frozen=True)
@@ -19,10 +21,18 @@ class Config:
     crossover_rate: probability that a selected pair is crossed over (else copied).
     mutation_rate: per-gene mutation probability.
     n_waypoints: interior waypoints of a traditional chromosome; most visibility steps of a proposed one.
-    weights: (length, smoothness, infeasibility) weights of Eq. 1; the cost is
-        w0 * length / diagonal + w1 * smoothness / pi + w2 * infeasible_segments (lower is better).
+    weights: (length, smoothness, infeasibility, clearance) weights of Eq. 1; the cost is
+        w0 * length / diagonal + w1 * total_turning / pi + w2 * infeasible_segments
+        + w3 * shortfall / (preferred_clearance * diagonal), on the canonical path (lower is
+        better). Three numbers leave the clearance weight at its default, 1.
     time_limit_s: wall-clock limit in seconds, or None. A run it cuts short is not reproducible.
     stop_tolerance: stop when mean - best <= stop_tolerance * |best| (the paper's criterion).
+    max_speed, max_turn_rate: the robot of ``PlanResult.travel_time`` (units/s, rad/s): it drives
+        each leg at max_speed and turns on the spot at each waypoint at max_turn_rate.
+    safety_margin: hard constraint: every segment keeps the robot's disc at least this far from the
+        obstacles (workspace units; the bounds need only the robot radius).
+    preferred_clearance: soft: the cost grows with the path's length-weighted shortfall below this
+        clearance (workspace units; 0: off).
     """
 
     population_size: int = 40
@@ -30,38 +40,37 @@ class Config:
     crossover_rate: float = 0.9
     mutation_rate: float = 0.1
     n_waypoints: int = 10
-    weights: Tuple[float, float, float] = (1.0, 0.05, 10.0)
+    weights: Tuple[float, ...] = (1.0, 0.02, 10.0, 1.0)
     time_limit_s: Optional[float] = None
     stop_tolerance: float = 1e-3
+    max_speed: float = 1.0
+    max_turn_rate: float = 1.0
+    safety_margin: float = 0.0
+    preferred_clearance: float = 0.0
 
     def __post_init__(self) -> None:
         for name in ("population_size", "max_generations", "n_waypoints"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, numbers.Integral):
-                raise TypeError(f"{name}: expected an integer, got {type(v).__name__} {v!r}")
-            if v < 0 or v >= 2**32:
-                raise ValueError(f"{name}: must be in [0, 2**32), got {v}")
-            object.__setattr__(self, name, int(v))
+            object.__setattr__(self, name, _count(getattr(self, name), name))
         if self.population_size < 2:
             raise ValueError(f"population_size: must be at least 2, got {self.population_size}")
-        for name in ("crossover_rate", "mutation_rate", "stop_tolerance"):
-            v = _real(getattr(self, name), name)
-            object.__setattr__(self, name, v)
         for name in ("crossover_rate", "mutation_rate"):
-            v = getattr(self, name)
+            v = _real(getattr(self, name), name)
             if not 0.0 <= v <= 1.0:
                 raise ValueError(f"{name}: must be a probability in [0, 1], got {v}")
-        if self.stop_tolerance < 0.0:
-            raise ValueError(f"stop_tolerance: must be >= 0, got {self.stop_tolerance}")
-        w = self.weights
-        if isinstance(w, (str, bytes)) or not hasattr(w, "__len__") or len(w) != 3:
-            raise ValueError(
-                f"weights: expected 3 numbers (length, smoothness, infeasibility), got {w!r}"
-            )
-        ws = tuple(_real(x, f"weights[{i}]") for i, x in enumerate(w))
-        if any(x < 0.0 for x in ws):
-            raise ValueError(f"weights: must be >= 0, got {list(ws)}")
-        object.__setattr__(self, "weights", ws)
+            object.__setattr__(self, name, v)
+        # Each other real option with its lower bound and whether the bound itself is allowed.
+        for name, low, closed in (
+            ("stop_tolerance", 0.0, True),
+            ("max_speed", 0.0, False),
+            ("max_turn_rate", 0.0, False),
+            ("safety_margin", 0.0, True),
+            ("preferred_clearance", 0.0, True),
+        ):
+            v = _real(getattr(self, name), name)
+            if v < low or (v == low and not closed):
+                raise ValueError(f"{name}: must be {'>=' if closed else '>'} {low:g}, got {v}")
+            object.__setattr__(self, name, v)
+        object.__setattr__(self, "weights", _weights(self.weights))
         if self.time_limit_s is not None:
             t = _real(self.time_limit_s, "time_limit_s")
             if t <= 0.0:
@@ -101,6 +110,28 @@ class Config:
         d = asdict(self)
         d["weights"] = list(self.weights)
         return d
+
+
+def _count(v: Any, name: str) -> int:
+    if isinstance(v, bool) or not isinstance(v, numbers.Integral):
+        raise TypeError(f"{name}: expected an integer, got {type(v).__name__} {v!r}")
+    if v < 0 or v >= 2**32:
+        raise ValueError(f"{name}: must be in [0, 2**32), got {v}")
+    return int(v)
+
+
+def _weights(w: Any) -> Tuple[float, float, float, float]:
+    if isinstance(w, (str, bytes)) or not hasattr(w, "__len__") or len(w) not in (3, 4):
+        raise ValueError(
+            "weights: expected 3 or 4 numbers (length, smoothness, infeasibility[, clearance]),"
+            f" got {w!r}"
+        )
+    ws = tuple(_real(x, f"weights[{i}]") for i, x in enumerate(w))
+    if len(ws) == 3:
+        ws = ws + (_DEFAULT_CLEARANCE_WEIGHT,)
+    if any(x < 0.0 for x in ws):
+        raise ValueError(f"weights: must be >= 0, got {list(ws)}")
+    return ws  # type: ignore[return-value]
 
 
 def _real(v: Any, name: str) -> float:

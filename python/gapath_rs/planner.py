@@ -37,7 +37,8 @@ def plan(
         proposed GA seeded with the global roadmap's shortest path, with a stall stop; see README).
     seed: integer in [0, 2**64); the same seed and config give the same result on any thread count.
     config / overrides: a Config or mapping and/or keyword options (population_size, max_generations,
-        crossover_rate, mutation_rate, n_waypoints, weights, time_limit_s, stop_tolerance).
+        crossover_rate, mutation_rate, n_waypoints, weights, time_limit_s, stop_tolerance, max_speed,
+        max_turn_rate, safety_margin, preferred_clearance; see ``Config``).
     backend: ``gapath_rs.backends.CORE`` (default) or ``REFERENCE`` (the pure-Python oracle; same
         runs, slower).
     Raises TypeError/ValueError naming the bad argument; an unreachable goal is not an error: the
@@ -47,7 +48,7 @@ def plan(
     method, seed = check_method(method), check_seed(seed)
     cfg = Config.resolve(config, **overrides)
     b = check_backend(backend)
-    r = b.run(b.environment(scenario), scenario.start, scenario.goal, method, seed, cfg)
+    r = b.run(b.environment(scenario, cfg), scenario.start, scenario.goal, method, seed, cfg)
     return PlanResult.from_run(r, method, seed, cfg)
 
 
@@ -76,12 +77,17 @@ def plan_many(
     method = check_method(method)
     cfg = Config.resolve(config, **overrides)
     b = check_backend(backend)
-    tasks = [(b.environment(sc), sc.start, sc.goal, s) for sc, s in zip(scenarios, seed_list)]
+    tasks = [(b.environment(sc, cfg), sc.start, sc.goal, s) for sc, s in zip(scenarios, seed_list)]
     runs = b.run_many(tasks, method, cfg)
     return [PlanResult.from_run(r, method, s, cfg) for r, s in zip(runs, seed_list)]
 
 
-def roadmap_path(scenario: Scenario, backend: Backend = CORE) -> Optional[np.ndarray]:
+def roadmap_path(
+    scenario: Scenario,
+    backend: Backend = CORE,
+    config: ConfigArg = None,
+    **overrides: Any,
+) -> Optional[np.ndarray]:
     """The shortest path from start to goal on the global roadmap (ours, what method 'ours' seeds its
     population with): the reduced visibility graph of every obstacle's convex corners, pushed out by
     the robot radius plus 1e-6 of the diagonal, searched by A* (Rust, GIL released).
@@ -89,12 +95,14 @@ def roadmap_path(scenario: Scenario, backend: Backend = CORE) -> Optional[np.nda
     Returns a float64 array (n, 2) from start to goal (workspace units), or None when the goal cannot
     be reached. Exact for a point robot among rectangles and polygons up to the push-out; circles are
     approximated by a circumscribed 16-gon (at most 0.26% longer around them); with a robot radius it
-    is conservative at corners (see the README). Raises ValueError for a start or goal that is outside
-    the bounds or inside an obstacle.
+    is conservative at corners (see the README). Of the options (as for ``plan``), ``safety_margin``
+    applies: the path keeps it from every obstacle. Raises ValueError for a start or goal that is
+    outside the bounds or inside an obstacle (or its margin).
     """
     scenario = check_scenario(scenario)
+    cfg = Config.resolve(config, **overrides)
     b = check_backend(backend)
-    env = b.environment(scenario)
+    env = b.environment(scenario, cfg)
     env.check_endpoint(scenario.start, "start")
     env.check_endpoint(scenario.goal, "goal")
     inner = b.roadmap_path(env, scenario.start, scenario.goal)

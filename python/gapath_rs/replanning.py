@@ -58,7 +58,7 @@ class Planner:
         b = self.backend
         previous = self.population if warm and self.population else None
         r = b.run(
-            b.environment(scenario),
+            b.environment(scenario, self.config),
             scenario.start,
             scenario.goal,
             self.method,

@@ -16,9 +16,13 @@ from .config import Config
 class PlanResult:
     """One run's outcome.
 
-    path: float64 array (n, 2), start first, goal last (workspace units).
+    path: float64 array (n, 2), start first, goal last (workspace units), canonical: no zero-length
+    legs and no waypoint on a straight leg (every metric below is of this path).
     length: path length (workspace units). smoothness: mean turning angle at the interior waypoints
-    (radians; 0 for a straight path). feasible: no segment enters an obstacle or leaves the bounds.
+    (radians; 0 for a straight path). total_turning: the sum of the turning angles (radians);
+    max_turn: the largest (radians). travel_time: seconds for a differential-drive robot driving
+    each leg at config.max_speed and turning on the spot at config.max_turn_rate.
+    feasible: no segment enters an obstacle (or its safety margin) or leaves the bounds.
     infeasible_segments: how many do. clearance: smallest distance between the robot's disc and an
     obstacle along the path (inf without obstacles). cost: Eq. 1, lower is better.
     generations: generations bred (the initial population is generation 0). mutations: mutations
@@ -33,6 +37,9 @@ class PlanResult:
     path: np.ndarray
     length: float
     smoothness: float
+    total_turning: float
+    max_turn: float
+    travel_time: float
     feasible: bool
     infeasible_segments: int
     clearance: float
@@ -57,6 +64,9 @@ class PlanResult:
             path=path,
             length=float(r.length),
             smoothness=float(r.smoothness),
+            total_turning=float(r.total_turning),
+            max_turn=float(r.max_turn),
+            travel_time=float(r.travel_time),
             feasible=int(r.infeasible_segments) == 0,
             infeasible_segments=int(r.infeasible_segments),
             clearance=float(r.clearance),
@@ -89,6 +99,9 @@ class PlanResult:
             "infeasible_segments": self.infeasible_segments,
             "length": self.length,
             "smoothness": self.smoothness,
+            "total_turning": self.total_turning,
+            "max_turn": self.max_turn,
+            "travel_time": self.travel_time,
             "clearance": self.clearance if math.isfinite(self.clearance) else None,
             "cost": self.cost,
             "generations": self.generations,

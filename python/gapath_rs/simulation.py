@@ -109,7 +109,7 @@ class _Run:
         """Plan (or replan) from pos at time t; records it in ``replans``; None: no feasible path."""
         t0 = time.perf_counter()
         snap = self.predicted(t, pos)
-        env = self.backend.environment(snap)
+        env = self.backend.environment(snap, self.planner.config)
         if not env.point_free(pos) or not env.point_free(self.scenario.goal):
             res = None
         elif reason == "initial" and snap.obstacles == self.planner.scenario.obstacles:
@@ -134,7 +134,7 @@ class _Run:
         """Is the path's next ``lookahead`` seconds free now, at t + lookahead/2 and t + lookahead?"""
         ahead = _truncate(path, self.speed * self.lookahead)
         for tt in (t, t + 0.5 * self.lookahead, t + self.lookahead):
-            env = self.backend.environment(self.scenario.at_time(tt))
+            env = self.backend.environment(self.scenario.at_time(tt), self.planner.config)
             if any(not env.segment_free(a, b) for a, b in zip(ahead, ahead[1:])):
                 return False
         return True
@@ -178,7 +178,7 @@ def simulate(
     backend = check_backend(backend)
     goal = scenario.goal
     planner = Planner(scenario.at_time(0.0), method=method, seed=seed, backend=backend, **config)
-    if not backend.environment(scenario.at_time(0.0)).point_free(scenario.start):
+    if not backend.environment(scenario.at_time(0.0), planner.config).point_free(scenario.start):
         raise ValueError("start: inside an obstacle at time 0")
     run = _Run(scenario, speed, dt, lookahead, planner, backend)
     t = 0.0

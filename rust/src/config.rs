@@ -53,12 +53,23 @@ pub struct Config {
     pub mutation_rate: f64,
     /// Interior waypoints of a traditional chromosome; the most visibility steps of a proposed one.
     pub n_waypoints: usize,
-    /// Weights of normalised length, normalised smoothness and infeasible segments (Eq. 1).
-    pub weights: [f64; 3],
+    /// Weights of normalised length, normalised total turning, infeasible segments (Eq. 1) and the
+    /// clearance shortfall below `preferred_clearance`.
+    pub weights: [f64; 4],
     /// Wall-clock limit in seconds (`None`: no limit). A run cut by it is not reproducible.
     pub time_limit_s: Option<f64>,
     /// Stop when mean − best ≤ stop_tolerance · |best| (the paper's "best meets average").
     pub stop_tolerance: f64,
+    /// Top speed for `travel_time`, workspace units per second.
+    pub max_speed: f64,
+    /// Turning rate on the spot for `travel_time`, radians per second.
+    pub max_turn_rate: f64,
+    /// Hard constraint: every segment keeps the robot's disc at least this far from obstacles
+    /// (workspace units; the bounds need only the robot radius).
+    pub safety_margin: f64,
+    /// Soft: the parts of the path whose clearance is below this are penalised (weight 4), workspace
+    /// units; 0 turns the term off.
+    pub preferred_clearance: f64,
 }
 
 impl Default for Config {
@@ -69,9 +80,13 @@ impl Default for Config {
             crossover_rate: 0.9,
             mutation_rate: 0.1,
             n_waypoints: 10,
-            weights: [1.0, 0.05, 10.0],
+            weights: [1.0, 0.02, 10.0, 1.0],
             time_limit_s: None,
             stop_tolerance: 1e-3,
+            max_speed: 1.0,
+            max_turn_rate: 1.0,
+            safety_margin: 0.0,
+            preferred_clearance: 0.0,
         }
     }
 }
@@ -102,6 +117,22 @@ impl Config {
         if let Some(t) = self.time_limit_s {
             if t.is_nan() || t <= 0.0 {
                 return Err(format!("time_limit_s: must be positive, got {t}"));
+            }
+        }
+        for (name, v) in [
+            ("max_speed", self.max_speed),
+            ("max_turn_rate", self.max_turn_rate),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("{name}: must be finite and > 0, got {v}"));
+            }
+        }
+        for (name, v) in [
+            ("safety_margin", self.safety_margin),
+            ("preferred_clearance", self.preferred_clearance),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!("{name}: must be finite and >= 0, got {v}"));
             }
         }
         if !(self.stop_tolerance.is_finite() && self.stop_tolerance >= 0.0) {

@@ -14,10 +14,13 @@ use parry2d_f64::shape::{Segment, SharedShape};
 
 use crate::broad_phase::{to_parry, BroadPhase};
 use crate::contact;
-use crate::geometry::{dist_segment_polygon, tolerance_problem, Corner, Shape, P2, TOL_REL};
+use crate::geometry::{dist, dist_segment_polygon, tolerance_problem, Corner, Shape, P2, TOL_REL};
 
 /// Detour vertices sit this far (relative to the workspace diagonal) outside the clearance boundary.
 pub const MARGIN_REL: f64 = 1e-6;
+
+/// Most pieces per segment of the clearance shortfall's quadrature.
+pub const SHORTFALL_MAX_PIECES: usize = 64;
 
 /// Obstacles whose inflated boxes overlap form one blob that detours go around; the blob of an
 /// obstacle is listed in breadth-first order from it, up to this many members.
@@ -33,8 +36,14 @@ pub struct Environment {
     /// `[xmin, ymin, xmax, ymax]`.
     pub bounds: [f64; 4],
     pub obstacles: Vec<Shape>,
-    /// Robot radius (clearance every segment must keep), workspace units.
+    /// The clearance every segment must keep: robot radius + safety margin, workspace units.
     pub radius: f64,
+    /// The robot's radius alone (what `clearance` is measured from), workspace units.
+    pub robot_radius: f64,
+    /// Hard extra distance from obstacles, workspace units (`radius - robot_radius`).
+    pub safety_margin: f64,
+    /// Soft: clearances below this are penalised by the fitness (0: off), workspace units.
+    pub preferred_clearance: f64,
     /// Workspace diagonal, the length scale of every relative constant.
     pub diag: f64,
     /// Grazing tolerance `TOL_REL * diag`.
@@ -52,12 +61,33 @@ pub struct Environment {
 }
 
 impl Environment {
-    /// Builds the environment; errors name what is wrong.
+    /// Builds the environment for a robot of `radius` without margins; errors name what is wrong.
     pub fn new(
         bounds: [f64; 4],
         obstacles: Vec<Shape>,
         radius: f64,
     ) -> Result<Environment, String> {
+        Environment::with_clearances(bounds, obstacles, radius, 0.0, 0.0)
+    }
+
+    /// Builds the environment for a robot of `robot_radius` that must keep `safety_margin` from
+    /// every obstacle and the bounds, and prefers `preferred_clearance` (workspace units).
+    pub fn with_clearances(
+        bounds: [f64; 4],
+        obstacles: Vec<Shape>,
+        robot_radius: f64,
+        safety_margin: f64,
+        preferred_clearance: f64,
+    ) -> Result<Environment, String> {
+        for (name, v) in [
+            ("safety_margin", safety_margin),
+            ("preferred_clearance", preferred_clearance),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!("{name}: must be finite and >= 0, got {v}"));
+            }
+        }
+        let radius = robot_radius + safety_margin;
         if bounds.iter().any(|v| !v.is_finite()) {
             return Err(format!("bounds: must be finite, got {bounds:?}"));
         }
@@ -66,16 +96,16 @@ impl Environment {
                 "bounds: need xmax > xmin and ymax > ymin, got {bounds:?}"
             ));
         }
-        if !(radius.is_finite() && radius >= 0.0) {
+        if !(robot_radius.is_finite() && robot_radius >= 0.0) {
             return Err(format!(
-                "robot_radius: must be finite and >= 0, got {radius}"
+                "robot_radius: must be finite and >= 0, got {robot_radius}"
             ));
         }
         let w = bounds[2] - bounds[0];
         let h = bounds[3] - bounds[1];
-        if 2.0 * radius >= w.min(h) {
+        if 2.0 * robot_radius >= w.min(h) {
             return Err(format!(
-                "robot_radius: {radius} does not fit in the bounds {bounds:?}"
+                "robot_radius: {robot_radius} does not fit in the bounds {bounds:?}"
             ));
         }
         let diag = (w * w + h * h).sqrt();
@@ -96,6 +126,9 @@ impl Environment {
             bounds,
             obstacles,
             radius,
+            robot_radius,
+            safety_margin,
+            preferred_clearance,
             diag,
             tol,
             broad,
@@ -159,6 +192,18 @@ impl Environment {
         &self.blobs[k]
     }
 
+    /// "robot radius r", with " + safety margin m" when there is one (for messages).
+    fn radius_note(&self) -> String {
+        if self.safety_margin > 0.0 {
+            format!(
+                "robot radius {:?} + safety margin {:?}",
+                self.robot_radius, self.safety_margin
+            )
+        } else {
+            format!("robot radius {:?}", self.radius)
+        }
+    }
+
     /// Checks that a start or goal point is finite, in bounds and outside every obstacle.
     pub fn check_endpoint(&self, p: P2, name: &str) -> Result<(), String> {
         if !(p.x.is_finite() && p.y.is_finite()) {
@@ -170,13 +215,15 @@ impl Environment {
         if !self.in_bounds(p) {
             return Err(format!(
                 "{name}: ({:?}, {:?}) is outside the bounds {:?} (robot radius {:?})",
-                p.x, p.y, self.bounds, self.radius
+                p.x, p.y, self.bounds, self.robot_radius
             ));
         }
         if let Some(k) = (0..self.obstacles.len()).find(|&k| self.obstacle_blocks(k, p, p)) {
             return Err(format!(
-                "{name}: ({:?}, {:?}) lies inside obstacle {k} (robot radius {:?})",
-                p.x, p.y, self.radius
+                "{name}: ({:?}, {:?}) lies inside obstacle {k} ({})",
+                p.x,
+                p.y,
+                self.radius_note()
             ));
         }
         if let Some(ks) = self.union_contacts(p, p) {
@@ -188,10 +235,11 @@ impl Environment {
         Ok(())
     }
 
-    /// True when p keeps the robot inside the bounds (up to the tolerance).
+    /// True when p keeps the robot inside the bounds (up to the tolerance; the safety margin is
+    /// kept from obstacles, not from the bounds).
     #[inline]
     pub fn in_bounds(&self, p: P2) -> bool {
-        let m = self.radius - self.tol;
+        let m = self.robot_radius - self.tol;
         p.x >= self.bounds[0] + m
             && p.x <= self.bounds[2] - m
             && p.y >= self.bounds[1] + m
@@ -201,7 +249,7 @@ impl Environment {
     /// Moves p to the nearest point of the region where the robot fits inside the bounds.
     #[inline]
     pub fn clamp(&self, p: P2) -> P2 {
-        let r = self.radius;
+        let r = self.robot_radius;
         P2::new(
             p.x.clamp(self.bounds[0] + r, self.bounds[2] - r),
             p.y.clamp(self.bounds[1] + r, self.bounds[3] - r),
@@ -361,7 +409,8 @@ impl Environment {
     }
 
     /// Smallest distance between the robot's disc along `path` and any obstacle (parry distance
-    /// queries), i.e. centre-line distance minus the robot radius; +inf without obstacles.
+    /// queries), i.e. centre-line distance minus the robot radius (not the margin); +inf without
+    /// obstacles.
     pub fn clearance(&self, path: &[P2]) -> f64 {
         let mut best = f64::INFINITY;
         for w in path.windows(2) {
@@ -376,10 +425,47 @@ impl Environment {
                         _ => shape.distance_to_segment(w[0], w[1]),
                     },
                 };
-                best = best.min(d - self.radius);
+                best = best.min(d - self.robot_radius);
             }
         }
         best
+    }
+
+    /// How far below `preferred_clearance` the robot's disc comes at p: preferred_clearance minus
+    /// the smallest clearance (centre distance minus the robot radius) of an obstacle there, or 0.
+    pub fn shortfall_at(&self, p: P2) -> f64 {
+        let pc = self.preferred_clearance;
+        let reach = self.robot_radius + pc;
+        let mut c = pc;
+        for (k, shape) in self.obstacles.iter().enumerate() {
+            if self.broad.box_dist2(k, p) < reach * reach {
+                c = c.min(shape.distance_to_segment(p, p) - self.robot_radius);
+            }
+        }
+        pc - c
+    }
+
+    /// The clearance shortfall integrated along `path` (workspace units²): on each segment, the
+    /// midpoint rule over `ceil(length / (preferred_clearance / 2))` equal pieces (1 to
+    /// `SHORTFALL_MAX_PIECES`). 0 when `preferred_clearance` is 0.
+    pub fn clearance_shortfall(&self, path: &[P2]) -> f64 {
+        if self.preferred_clearance <= 0.0 {
+            return 0.0;
+        }
+        let mut s = 0.0;
+        for w in path.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            let len = dist(a, b);
+            let m = ((len / (0.5 * self.preferred_clearance)).ceil() as usize)
+                .clamp(1, SHORTFALL_MAX_PIECES);
+            let h = len / m as f64;
+            for j in 0..m {
+                let t = (j as f64 + 0.5) / m as f64;
+                let p = P2::new(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y));
+                s += h * self.shortfall_at(p);
+            }
+        }
+        s
     }
 }
 

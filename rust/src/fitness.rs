@@ -6,22 +6,53 @@ use std::f64::consts::PI;
 
 use crate::environment::Environment;
 use crate::geometry::P2;
-use crate::metrics::{path_length, smoothness};
+use std::cell::RefCell;
 
-/// F = w_len · λ/D + w_smooth · ω/π + w_feas · k, with D the workspace diagonal, ω the smoothness in
-/// radians and k the number of infeasible segments. Dimensionless; lower is better.
-pub fn cost(env: &Environment, weights: &[f64; 3], path: &[P2]) -> f64 {
-    let l = path_length(path);
-    let s = smoothness(path);
-    let k = env.count_infeasible(path);
-    combine(weights, l, s, k, env.diag)
+use crate::metrics::{canonicalize, is_canonical, path_length, total_turning};
+
+thread_local! {
+    /// The canonical form of the path being costed (reused: no allocation per evaluation).
+    static CANONICAL: RefCell<Vec<P2>> = const { RefCell::new(Vec::new()) };
+}
+
+/// F = w_len · λ/D + w_smooth · θ/π + w_feas · k (Eq. 1, with the smoothness term read as total
+/// turning, see the README's notes), on the canonical path: D the workspace diagonal, θ the total
+/// turning in radians and k the number of infeasible segments. Dimensionless; lower is better.
+/// Duplicate or collinear waypoints change none of the terms.
+pub fn cost(env: &Environment, weights: &[f64; 4], path: &[P2]) -> f64 {
+    if is_canonical(path, env.tol) {
+        return terms(env, weights, path, env.count_infeasible(path));
+    }
+    CANONICAL.with(|c| {
+        let c = &mut *c.borrow_mut();
+        canonicalize(path, env.tol, c);
+        terms(env, weights, c, env.count_infeasible(c))
+    })
+}
+
+/// Eq. 1 of an already canonical path whose infeasible segments are known, plus the clearance
+/// term when the environment has a preferred clearance.
+#[inline]
+pub fn terms(env: &Environment, weights: &[f64; 4], path: &[P2], infeasible: usize) -> f64 {
+    let c = combine(
+        weights,
+        path_length(path),
+        total_turning(path),
+        infeasible,
+        env.diag,
+    );
+    if env.preferred_clearance > 0.0 {
+        c + weights[3] * (env.clearance_shortfall(path) / (env.preferred_clearance * env.diag))
+    } else {
+        c
+    }
 }
 
 /// The costs of `paths.len() / len` paths of `len` points each, stored one after the other, evaluated
 /// in parallel (rayon); in path order whatever the thread count.
 pub fn evaluate_population(
     env: &Environment,
-    weights: &[f64; 3],
+    weights: &[f64; 4],
     paths: &[P2],
     len: usize,
 ) -> Vec<f64> {
@@ -34,14 +65,8 @@ pub fn evaluate_population(
 
 /// The weighted sum of Eq. 1 from its three terms, added in this order in both implementations.
 #[inline]
-pub fn combine(
-    weights: &[f64; 3],
-    length: f64,
-    smoothness: f64,
-    infeasible: usize,
-    diag: f64,
-) -> f64 {
-    weights[0] * (length / diag) + weights[1] * (smoothness / PI) + weights[2] * (infeasible as f64)
+pub fn combine(weights: &[f64; 4], length: f64, turning: f64, infeasible: usize, diag: f64) -> f64 {
+    weights[0] * (length / diag) + weights[1] * (turning / PI) + weights[2] * (infeasible as f64)
 }
 
 #[cfg(test)]
@@ -57,10 +82,39 @@ mod tests {
             0.0,
         )
         .unwrap();
-        let w = [1.0, 0.0, 10.0];
+        let w = [1.0, 0.0, 10.0, 0.0];
         let free = [P2::new(0.0, 0.0), P2::new(30.0, 0.0)];
         let hit = [P2::new(0.0, 15.0), P2::new(30.0, 15.0)];
         assert!((cost(&env, &w, &free) - 30.0 / 50.0).abs() < 1e-15);
         assert!((cost(&env, &w, &hit) - (30.0 / 50.0 + 10.0)).abs() < 1e-15);
+        // A waypoint in the middle of the blocked segment does not count it twice.
+        let split = [P2::new(0.0, 15.0), P2::new(15.0, 15.0), P2::new(30.0, 15.0)];
+        assert_eq!(cost(&env, &w, &split), cost(&env, &w, &hit));
+    }
+
+    #[test]
+    fn duplicates_and_straight_waypoints_change_no_cost() {
+        let env = Environment::with_clearances(
+            [0.0, 0.0, 30.0, 40.0],
+            vec![Shape::rect(P2::new(10.0, 10.0), P2::new(20.0, 20.0)).unwrap()],
+            0.0,
+            0.0,
+            2.0,
+        )
+        .unwrap();
+        let w = [1.0, 0.5, 10.0, 1.0];
+        let p = [P2::new(0.0, 0.0), P2::new(21.0, 9.0), P2::new(25.0, 30.0)];
+        let padded = [
+            P2::new(0.0, 0.0),
+            P2::new(0.0, 0.0),
+            P2::new(10.5, 4.5),
+            P2::new(21.0, 9.0),
+            P2::new(21.0, 9.0),
+            P2::new(25.0, 30.0),
+        ];
+        let (a, b) = (cost(&env, &w, &p), cost(&env, &w, &padded));
+        assert!((a - b).abs() < 1e-12, "{a} {b}");
+        // The path passes within 2 of the square's corner (20, 10): the clearance term is on.
+        assert!(env.clearance_shortfall(&p) > 0.0);
     }
 }

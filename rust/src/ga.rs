@@ -8,9 +8,9 @@ use rayon::prelude::*;
 
 use crate::config::{Config, Method};
 use crate::environment::Environment;
-use crate::fitness::{combine, cost};
+use crate::fitness::cost;
 use crate::geometry::{cmp_f64, P2};
-use crate::metrics::{path_length, smoothness};
+use crate::metrics::{canonicalize, max_turn, path_length, smoothness, total_turning, travel_time};
 use crate::operators::*;
 use crate::rng::{streams, Stream};
 use crate::visibility::roadmap_path;
@@ -77,6 +77,12 @@ pub struct RunResult {
     pub length: f64,
     /// Mean turning angle, radians.
     pub smoothness: f64,
+    /// Sum of the turning angles, radians.
+    pub total_turning: f64,
+    /// Largest turning angle, radians.
+    pub max_turn: f64,
+    /// Seconds for the robot of `Config::max_speed` / `max_turn_rate` (see `metrics::travel_time`).
+    pub travel_time: f64,
     pub infeasible_segments: usize,
     /// Smallest distance from the robot's disc to an obstacle along the path (workspace units).
     pub clearance: f64,
@@ -95,6 +101,13 @@ pub struct RunResult {
     pub status: Status,
     /// The final population's paths (what a warm start continues from).
     pub population: Vec<Vec<P2>>,
+}
+
+/// The length of the canonical form of `path` (workspace units).
+fn canonical_length(path: &[P2], tol: f64) -> f64 {
+    let mut c = Vec::with_capacity(path.len());
+    canonicalize(path, tol, &mut c);
+    path_length(&c)
 }
 
 /// Sorts the population best first: by cost, then by index (a fixed tie-break).
@@ -123,11 +136,11 @@ pub fn initial_population(p: &Problem) -> Vec<Individual> {
         cfg,
         seed,
     } = *p;
-    let seeded = roadmap_seed(p);
+    let seeded = roadmap_seeds(p);
     let make = |i: usize| {
         let mut s = Stream::new(seed, 0, i as u64, streams::INIT);
-        let path = match &seeded {
-            Some(path) if i == 0 => path.clone(),
+        let path = match seeded.get(i) {
+            Some(path) => path.clone(),
             _ if method == Method::Traditional => {
                 random_chromosome(env, start, goal, cfg.n_waypoints, &mut s)
             }
@@ -139,19 +152,44 @@ pub fn initial_population(p: &Problem) -> Vec<Individual> {
     build(cfg.population_size, make)
 }
 
-/// For method ours, the chromosome [S, roadmap corners…, T] of the global shortest path
-/// (`None` for the paper's methods, or when T cannot be reached).
-pub fn roadmap_seed(p: &Problem) -> Option<Vec<P2>> {
-    let (start, goal) = (p.start, p.goal);
+/// For method ours, the chromosomes [S, roadmap corners…, T] of the global shortest path and, when
+/// the environment has a preferred clearance above its safety margin, of the shortest path that
+/// keeps that clearance as a margin (so the GA starts from both ends of the trade-off). Empty for
+/// the paper's methods, or when T cannot be reached.
+pub fn roadmap_seeds(p: &Problem) -> Vec<Vec<P2>> {
+    let (env, start, goal) = (p.env, p.start, p.goal);
     if p.method != Method::Ours {
-        return None;
+        return Vec::new();
     }
-    let corners = roadmap_path(p.env, start, goal)?;
-    let mut path = Vec::with_capacity(corners.len() + 2);
-    path.push(start);
-    path.extend(corners);
-    path.push(goal);
-    Some(path)
+    let chromosome = |corners: Vec<P2>| {
+        let mut path = Vec::with_capacity(corners.len() + 2);
+        path.push(start);
+        path.extend(corners);
+        path.push(goal);
+        path
+    };
+    let Some(shortest) = roadmap_path(env, start, goal) else {
+        return Vec::new();
+    };
+    let mut seeds = vec![chromosome(shortest)];
+    let pc = env.preferred_clearance;
+    if pc > env.safety_margin && p.cfg.population_size > 1 {
+        let wide = Environment::with_clearances(
+            env.bounds,
+            env.obstacles.clone(),
+            env.robot_radius,
+            pc,
+            0.0,
+        );
+        if let Some(corners) = wide
+            .ok()
+            .filter(|w| w.point_free(start) && w.point_free(goal))
+            .and_then(|w| roadmap_path(&w, start, goal))
+        {
+            seeds.push(chromosome(corners));
+        }
+    }
+    seeds
 }
 
 /// Whether `items` work items are worth sending to rayon: enough of them, and more than one thread
@@ -173,7 +211,7 @@ fn build(n: usize, make: impl Fn(usize) -> Individual + Sync + Send) -> Vec<Indi
 /// A warm-start population (replanning): individual i continues `previous[i % len]` with its ends
 /// moved to the new start and goal; then, for the proposed method, its genes are repaired, its blocked
 /// segments detoured and the path made taut, exactly as a new chromosome would be (stream INIT).
-/// Method ours puts the new roadmap path in place of individual 0.
+/// Method ours puts the new roadmap seeds in place of the first individuals.
 pub fn warm_population(p: &Problem, previous: &[Vec<P2>]) -> Vec<Individual> {
     let Problem {
         env,
@@ -183,10 +221,10 @@ pub fn warm_population(p: &Problem, previous: &[Vec<P2>]) -> Vec<Individual> {
         cfg,
         seed,
     } = *p;
-    let seeded = roadmap_seed(p);
+    let seeded = roadmap_seeds(p);
     let make = |i: usize| {
         let mut s = Stream::new(seed, 0, i as u64, streams::INIT);
-        if let (0, Some(path)) = (i, &seeded) {
+        if let Some(path) = seeded.get(i) {
             let c = cost(env, &cfg.weights, path);
             return Individual {
                 path: path.clone(),
@@ -245,13 +283,7 @@ pub fn breed_pair(
                 repair_genes(env, &mut path, &mut s);
                 obstacle_avoidance(env, &mut path);
                 let mut f = Feasibility::of(env, &path);
-                let mut c = combine(
-                    &cfg.weights,
-                    path_length(&path),
-                    smoothness(&path),
-                    f.blocked(),
-                    env.diag,
-                );
+                let mut c = Feasibility::cost(env, &cfg.weights, &path, f.blocked());
                 mutations += shortest_path_mutation_tracked(
                     env,
                     &cfg.weights,
@@ -295,7 +327,7 @@ pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
         let mean = mean_cost(&pop);
         best_history.push(best);
         mean_history.push(mean);
-        best_length_history.push(path_length(&pop[order[0]].path));
+        best_length_history.push(canonical_length(&pop[order[0]].path, env.tol));
         time_history.push(t0.elapsed().as_secs_f64());
         // "A solution is found when the best fitness meets the average": only a feasible best is one.
         if mean - best <= cfg.stop_tolerance * best.abs()
@@ -339,19 +371,24 @@ pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
         pop = next;
     };
     let best = pop[order[0]].clone();
-    let infeasible = env.count_infeasible(&best.path);
+    let mut path = Vec::with_capacity(best.path.len());
+    canonicalize(&best.path, env.tol, &mut path);
+    let infeasible = env.count_infeasible(&path);
     let status = if infeasible > 0 {
         Status::NoFeasiblePath
     } else {
         status
     };
     RunResult {
-        length: path_length(&best.path),
-        smoothness: smoothness(&best.path),
+        length: path_length(&path),
+        smoothness: smoothness(&path),
+        total_turning: total_turning(&path),
+        max_turn: max_turn(&path),
+        travel_time: travel_time(&path, cfg.max_speed, cfg.max_turn_rate),
         infeasible_segments: infeasible,
-        clearance: env.clearance(&best.path),
+        clearance: env.clearance(&path),
         cost: best.cost,
-        path: best.path,
+        path,
         generations: gen,
         mutations,
         best_history,

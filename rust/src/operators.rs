@@ -4,9 +4,9 @@
 //! which carry the feasibility count from one tried gene to the next (same results, fewer tests).
 
 use crate::environment::Environment;
-use crate::fitness::combine;
+use crate::fitness::{cost, terms};
 use crate::geometry::{cmp_f64, dist, P2};
-use crate::metrics::{path_length, smoothness};
+use crate::metrics::is_canonical;
 use crate::rng::Stream;
 use crate::visibility::{detour, visible_point};
 
@@ -25,7 +25,7 @@ pub const MAX_DETOUR_POINTS: usize = 32;
 
 fn random_point(env: &Environment, s: &mut Stream) -> P2 {
     let [x0, y0, x1, y1] = env.bounds;
-    let r = env.radius;
+    let r = env.robot_radius;
     let x = s.range(x0 + r, x1 - r);
     let y = s.range(y0 + r, y1 - r);
     P2::new(x, y)
@@ -227,7 +227,8 @@ pub fn obstacle_avoidance(env: &Environment, path: &mut Vec<P2>) -> usize {
 
 /// Which segments of a path are free, kept up to date by the greedy operators: a one-gene change then
 /// costs two segment checks instead of a whole path's. The cost stays bit-identical to
-/// [`fitness::cost`]: length and smoothness are recomputed in full, and the blocked count is exact.
+/// [`fitness::cost`]: length and turning are recomputed in full, the blocked count is exact, and a
+/// path that is not canonical is costed by `fitness::cost` itself.
 pub struct Feasibility {
     free: Vec<bool>,
     blocked: usize,
@@ -249,21 +250,19 @@ impl Feasibility {
     }
 
     /// The cost of `path` whose segments are those of `self` except the ones counted in `blocked`.
-    fn cost(env: &Environment, weights: &[f64; 3], path: &[P2], blocked: usize) -> f64 {
-        combine(
-            weights,
-            path_length(path),
-            smoothness(path),
-            blocked,
-            env.diag,
-        )
+    pub fn cost(env: &Environment, weights: &[f64; 4], path: &[P2], blocked: usize) -> f64 {
+        if is_canonical(path, env.tol) {
+            terms(env, weights, path, blocked)
+        } else {
+            cost(env, weights, path)
+        }
     }
 }
 
 /// Replaces gene i by `q` if that does not raise the cost; true when kept.
 fn try_gene(
     env: &Environment,
-    w: &[f64; 3],
+    w: &[f64; 4],
     path: &mut [P2],
     cost: &mut f64,
     f: &mut Feasibility,
@@ -295,7 +294,7 @@ fn try_gene(
 /// rise. Returns the number of mutations tried.
 pub fn shortest_path_mutation(
     env: &Environment,
-    weights: &[f64; 3],
+    weights: &[f64; 4],
     path: &mut [P2],
     path_cost: &mut f64,
     rate: f64,
@@ -308,7 +307,7 @@ pub fn shortest_path_mutation(
 /// [`shortest_path_mutation`] with the path's segment feasibility already known.
 pub fn shortest_path_mutation_tracked(
     env: &Environment,
-    weights: &[f64; 3],
+    weights: &[f64; 4],
     path: &mut [P2],
     path_cost: &mut f64,
     f: &mut Feasibility,
@@ -349,7 +348,7 @@ pub fn shortest_path_mutation_tracked(
 /// dropped if that does not raise the cost.
 pub fn position_update(
     env: &Environment,
-    weights: &[f64; 3],
+    weights: &[f64; 4],
     path: &mut Vec<P2>,
     path_cost: &mut f64,
     s: &mut Stream,
@@ -361,7 +360,7 @@ pub fn position_update(
 /// [`position_update`] with the path's segment feasibility already known.
 pub fn position_update_tracked(
     env: &Environment,
-    weights: &[f64; 3],
+    weights: &[f64; 4],
     path: &mut Vec<P2>,
     path_cost: &mut f64,
     f: &mut Feasibility,
@@ -467,7 +466,7 @@ mod tests {
     #[test]
     fn greedy_operators_never_raise_cost() {
         let e = env();
-        let w = [1.0, 0.05, 10.0];
+        let w = [1.0, 0.02, 10.0, 0.0];
         let mut st = Stream::new(3, 0, 0, 2);
         for _ in 0..50 {
             let mut p = random_chromosome(&e, P2::new(10.0, 50.0), P2::new(90.0, 50.0), 6, &mut st);

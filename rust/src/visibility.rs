@@ -187,7 +187,7 @@ pub fn roadmap_path(env: &Environment, a: P2, b: P2) -> Option<Vec<P2>> {
 /// none is.
 pub fn visible_point(env: &Environment, origin: P2, s: &mut Stream) -> Option<P2> {
     let [x0, y0, x1, y1] = env.bounds;
-    let r = env.radius;
+    let r = env.robot_radius;
     for _ in 0..VISIBLE_TRIES {
         let x = s.range(x0 + r, x1 - r);
         let y = s.range(y0 + r, y1 - r);

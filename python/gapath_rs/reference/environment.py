@@ -13,7 +13,7 @@ import math
 from typing import List, Optional, Sequence, Tuple
 
 from . import contact
-from .geometry import TOL_REL, Corner, Point, Shape, tolerance_problem
+from .geometry import TOL_REL, Corner, Point, Shape, dist, tolerance_problem
 
 #: Detour vertices sit this far (relative to the diagonal) outside the clearance boundary.
 MARGIN_REL = 1e-6
@@ -49,10 +49,29 @@ def dist2_point_box(p: Point, lo: Point, hi: Point) -> float:
     return dx * dx + dy * dy
 
 
-class Environment:
-    """Bounds ``[xmin, ymin, xmax, ymax]``, obstacle shapes and the robot radius (workspace units)."""
+#: Most pieces per segment of the clearance shortfall's quadrature.
+SHORTFALL_MAX_PIECES = 64
 
-    def __init__(self, bounds: Sequence[float], obstacles: List[Shape], radius: float) -> None:
+
+class Environment:
+    """Bounds ``[xmin, ymin, xmax, ymax]``, obstacle shapes, the robot radius and its clearances
+    (workspace units). ``radius`` is the clearance every segment keeps: robot radius + safety
+    margin; ``preferred_clearance`` is the soft one the fitness rewards (0: off)."""
+
+    def __init__(
+        self,
+        bounds: Sequence[float],
+        obstacles: List[Shape],
+        radius: float,
+        safety_margin: float = 0.0,
+        preferred_clearance: float = 0.0,
+    ) -> None:
+        for name, v in (
+            ("safety_margin", safety_margin),
+            ("preferred_clearance", preferred_clearance),
+        ):
+            if not (math.isfinite(v) and v >= 0.0):
+                raise ValueError(f"{name}: must be finite and >= 0, got {v}")
         self.bounds = tuple(float(v) for v in bounds)
         x0, y0, x1, y1 = self.bounds
         if not all(math.isfinite(v) for v in self.bounds):
@@ -63,12 +82,16 @@ class Environment:
             raise ValueError(f"robot_radius: must be finite and >= 0, got {radius}")
         w = x1 - x0
         h = y1 - y0
-        if 2.0 * radius >= min(w, h):
+        self.robot_radius = float(radius)
+        self.safety_margin = float(safety_margin)
+        self.preferred_clearance = float(preferred_clearance)
+        radius = self.robot_radius + self.safety_margin
+        if 2.0 * self.robot_radius >= min(w, h):
             raise ValueError(
-                f"robot_radius: {radius} does not fit in the bounds {list(self.bounds)}"
+                f"robot_radius: {self.robot_radius} does not fit in the bounds {list(self.bounds)}"
             )
         self.obstacles = obstacles
-        self.radius = float(radius)
+        self.radius = radius
         self.diag = math.sqrt(w * w + h * h)
         self.tol = TOL_REL * self.diag
         if not (math.isfinite(self.diag) and self.tol > 0.0):
@@ -126,18 +149,25 @@ class Environment:
             blobs.append(order)
         return blobs
 
+    def radius_note(self) -> str:
+        """'robot radius r', with ' + safety margin m' when there is one (for messages)."""
+        if self.safety_margin > 0.0:
+            return f"robot radius {self.robot_radius} + safety margin {self.safety_margin}"
+        return f"robot radius {self.radius}"
+
     def check_endpoint(self, p: Point, name: str) -> None:
         """Raise ValueError unless p is finite, in bounds and outside every obstacle."""
         if not (math.isfinite(p[0]) and math.isfinite(p[1])):
             raise ValueError(f"{name}: coordinates must be finite, got ({p[0]}, {p[1]})")
         if not self.in_bounds(p):
             raise ValueError(
-                f"{name}: ({p[0]}, {p[1]}) is outside the bounds {list(self.bounds)} (robot radius {self.radius})"
+                f"{name}: ({p[0]}, {p[1]}) is outside the bounds {list(self.bounds)}"
+                f" (robot radius {self.robot_radius})"
             )
         for k in range(len(self.obstacles)):
             if self.obstacle_blocks(k, p, p):
                 raise ValueError(
-                    f"{name}: ({p[0]}, {p[1]}) lies inside obstacle {k} (robot radius {self.radius})"
+                    f"{name}: ({p[0]}, {p[1]}) lies inside obstacle {k} ({self.radius_note()})"
                 )
         ks = self.union_contacts(p, p)
         if ks is not None:
@@ -147,14 +177,15 @@ class Environment:
             )
 
     def in_bounds(self, p: Point) -> bool:
-        """True when p keeps the robot inside the bounds (up to the tolerance)."""
-        m = self.radius - self.tol
+        """True when p keeps the robot inside the bounds (up to the tolerance; the safety margin is
+        kept from obstacles, not from the bounds)."""
+        m = self.robot_radius - self.tol
         b = self.bounds
         return p[0] >= b[0] + m and p[0] <= b[2] - m and p[1] >= b[1] + m and p[1] <= b[3] - m
 
     def clamp(self, p: Point) -> Point:
         """Nearest point where the robot fits inside the bounds."""
-        r = self.radius
+        r = self.robot_radius
         b = self.bounds
         return (min(max(p[0], b[0] + r), b[2] - r), min(max(p[1], b[1] + r), b[3] - r))
 
@@ -249,9 +280,40 @@ class Environment:
         return sum(1 for i in range(len(path) - 1) if not self.segment_free(path[i], path[i + 1]))
 
     def clearance(self, path: Sequence[Point]) -> float:
-        """Smallest distance between the robot's disc along the path and any obstacle; inf without obstacles."""
+        """Smallest distance between the robot's disc along the path and any obstacle (centre-line
+        distance minus the robot radius, not the margin); inf without obstacles."""
         best = math.inf
         for i in range(len(path) - 1):
             for s in self.obstacles:
-                best = min(best, s.distance_to_segment(path[i], path[i + 1]) - self.radius)
+                best = min(best, s.distance_to_segment(path[i], path[i + 1]) - self.robot_radius)
         return best
+
+    def shortfall_at(self, p: Point) -> float:
+        """How far below ``preferred_clearance`` the robot's disc comes at p (0 when it does not)."""
+        pc = self.preferred_clearance
+        reach = self.robot_radius + pc
+        c = pc
+        for k, s in enumerate(self.obstacles):
+            lo, hi = self.boxes[k]
+            if dist2_point_box(p, lo, hi) < reach * reach:
+                c = min(c, s.distance_to_segment(p, p) - self.robot_radius)
+        return pc - c
+
+    def clearance_shortfall(self, path: Sequence[Point]) -> float:
+        """The shortfall integrated along the path (units²): on each segment, the midpoint rule over
+        ceil(length / (preferred_clearance / 2)) equal pieces (1 to SHORTFALL_MAX_PIECES)."""
+        if self.preferred_clearance <= 0.0:
+            return 0.0
+        s = 0.0
+        for i in range(len(path) - 1):
+            a, b = path[i], path[i + 1]
+            length = dist(a, b)
+            m = min(
+                SHORTFALL_MAX_PIECES, max(1, math.ceil(length / (0.5 * self.preferred_clearance)))
+            )
+            h = length / float(m)
+            for j in range(m):
+                t = (float(j) + 0.5) / float(m)
+                p = (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]))
+                s += h * self.shortfall_at(p)
+        return s

@@ -7,13 +7,13 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from typing import Any, List, Optional, Sequence, Tuple
+from typing import Any, List, Sequence, Tuple
 
 from . import rng
 from .environment import Environment
 from .fitness import cost
 from .geometry import Point
-from .metrics import path_length, smoothness
+from .metrics import canonical, max_turn, path_length, smoothness, total_turning, travel_time
 from .operators import (
     middle_crossover,
     obstacle_avoidance,
@@ -64,6 +64,9 @@ class RunResult:
     cost: float
     length: float
     smoothness: float
+    total_turning: float
+    max_turn: float
+    travel_time: float
     infeasible_segments: int
     clearance: float
     generations: int
@@ -90,26 +93,41 @@ def mean_cost(pop: Sequence[Individual]) -> float:
     return s / float(len(pop))
 
 
-def roadmap_seed(p: Problem) -> Optional[List[Point]]:
-    """Method ours: the chromosome [S, roadmap corners..., T] of the global shortest path (None for
-    the paper's methods, or when T cannot be reached)."""
+def roadmap_seeds(p: Problem) -> List[List[Point]]:
+    """Method ours: the chromosomes [S, roadmap corners..., T] of the global shortest path and, when
+    the environment has a preferred clearance above its safety margin, of the shortest path that
+    keeps that clearance as a margin. Empty for the paper's methods, or when T cannot be reached."""
+    env, start, goal = p.env, p.start, p.goal
     if p.method != "ours":
-        return None
-    corners = roadmap_path(p.env, p.start, p.goal)
-    return None if corners is None else [p.start] + corners + [p.goal]
+        return []
+    shortest = roadmap_path(env, start, goal)
+    if shortest is None:
+        return []
+    seeds = [[start] + shortest + [goal]]
+    pc = env.preferred_clearance
+    if pc > env.safety_margin and p.cfg.population_size > 1:
+        try:
+            wide = Environment(env.bounds, env.obstacles, env.robot_radius, pc, 0.0)
+        except ValueError:
+            wide = None
+        if wide is not None and wide.point_free(start) and wide.point_free(goal):
+            corners = roadmap_path(wide, start, goal)
+            if corners is not None:
+                seeds.append([start] + corners + [goal])
+    return seeds
 
 
 def initial_population(p: Problem) -> List[Individual]:
     """Generation 0, individual i drawing from stream (seed, 0, i, INIT): random chromosomes for the
     traditional GA, visibility chromosomes (Alg. 1 step 2) otherwise; method ours puts the roadmap
-    path in place of individual 0."""
+    seeds in place of the first individuals."""
     env, start, goal, method, cfg, seed = p.env, p.start, p.goal, p.method, p.cfg, p.seed
-    seeded = roadmap_seed(p)
+    seeded = roadmap_seeds(p)
     pop = []
     for i in range(cfg.population_size):
         s = rng.Stream(seed, 0, i, rng.INIT)
-        if i == 0 and seeded is not None:
-            path = list(seeded)
+        if i < len(seeded):
+            path = list(seeded[i])
         elif method == "traditional":
             path = random_chromosome(env, start, goal, cfg.n_waypoints, s)
         else:
@@ -121,14 +139,14 @@ def initial_population(p: Problem) -> List[Individual]:
 def warm_population(p: Problem, previous) -> List[Individual]:
     """Replanning: individual i continues previous[i % len] with its ends moved to the new start and
     goal; for the proposed method its genes are repaired, blocked segments detoured, path made taut.
-    Method ours puts the new roadmap path in place of individual 0."""
+    Method ours puts the new roadmap seeds in place of the first individuals."""
     env, start, goal, method, cfg, seed = p.env, p.start, p.goal, p.method, p.cfg, p.seed
-    seeded = roadmap_seed(p)
+    seeded = roadmap_seeds(p)
     pop = []
     for i in range(cfg.population_size):
         s = rng.Stream(seed, 0, i, rng.INIT)
-        if i == 0 and seeded is not None:
-            pop.append(Individual(list(seeded), cost(env, cfg.weights, seeded)))
+        if i < len(seeded):
+            pop.append(Individual(list(seeded[i]), cost(env, cfg.weights, seeded[i])))
             continue
         old = previous[i % len(previous)]
         path = [start] + [tuple(q) for q in old[1:-1]] + [goal]
@@ -193,7 +211,7 @@ def run(p: Problem, previous=None) -> RunResult:
         mean = mean_cost(pop)
         best_history.append(best)
         mean_history.append(mean)
-        best_length_history.append(path_length(pop[order[0]].path))
+        best_length_history.append(path_length(canonical(pop[order[0]].path, env.tol)))
         time_history.append(time.perf_counter() - t0)
         # "A solution is found when the best fitness meets the average": only a feasible best is one.
         if (
@@ -226,16 +244,20 @@ def run(p: Problem, previous=None) -> RunResult:
             nxt.extend(children)
         pop = nxt
     best_ind = pop[order[0]]
-    infeasible = env.count_infeasible(best_ind.path)
+    path = canonical(best_ind.path, env.tol)
+    infeasible = env.count_infeasible(path)
     if infeasible > 0:
         status = "no_feasible_path"
     return RunResult(
-        path=best_ind.path,
+        path=path,
         cost=best_ind.cost,
-        length=path_length(best_ind.path),
-        smoothness=smoothness(best_ind.path),
+        length=path_length(path),
+        smoothness=smoothness(path),
+        total_turning=total_turning(path),
+        max_turn=max_turn(path),
+        travel_time=travel_time(path, cfg.max_speed, cfg.max_turn_rate),
         infeasible_segments=infeasible,
-        clearance=env.clearance(best_ind.path),
+        clearance=env.clearance(path),
         generations=gen,
         mutations=mutations,
         best_history=best_history,

@@ -27,7 +27,7 @@ Path = List[Point]
 def random_point(env: Environment, s: Stream) -> Point:
     """A uniform random point of the bounds where the robot fits (the gene of a random chromosome)."""
     x0, y0, x1, y1 = env.bounds
-    r = env.radius
+    r = env.robot_radius
     x = s.range(x0 + r, x1 - r)
     y = s.range(y0 + r, y1 - r)
     return (x, y)

@@ -133,7 +133,7 @@ def visible_point(env: Environment, origin: Point, s: Stream) -> Optional[Point]
     line): the first of up to VISIBLE_TRIES uniform draws in the bounds that is visible; None when
     none is."""
     x0, y0, x1, y1 = env.bounds
-    r = env.radius
+    r = env.robot_radius
     for _ in range(VISIBLE_TRIES):
         x = s.range(x0 + r, x1 - r)
         y = s.range(y0 + r, y1 - r)

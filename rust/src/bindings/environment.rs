@@ -26,11 +26,14 @@ impl PyEnvironment {
 #[pymethods]
 impl PyEnvironment {
     #[new]
+    #[pyo3(signature = (bounds, obstacles, robot_radius, safety_margin=0.0, preferred_clearance=0.0))]
     fn new(
         py: Python<'_>,
         bounds: [f64; 4],
         obstacles: Vec<ObstacleArg>,
         robot_radius: f64,
+        safety_margin: f64,
+        preferred_clearance: f64,
     ) -> PyResult<Self> {
         let env = py.detach(|| {
             let shapes = obstacles
@@ -38,7 +41,13 @@ impl PyEnvironment {
                 .enumerate()
                 .map(|(i, o)| o.shape().map_err(|e| format!("obstacles[{i}] {e}")))
                 .collect::<Result<Vec<_>, _>>()?;
-            Environment::new(bounds, shapes, robot_radius)
+            Environment::with_clearances(
+                bounds,
+                shapes,
+                robot_radius,
+                safety_margin,
+                preferred_clearance,
+            )
         });
         Ok(PyEnvironment {
             env: env.map_err(err)?,
@@ -106,7 +115,12 @@ impl PyEnvironment {
         self.env.clearance(&pts(&path))
     }
 
-    fn cost(&self, weights: [f64; 3], path: Vec<(f64, f64)>) -> f64 {
+    /// The clearance shortfall below the preferred clearance integrated along `path` (units²).
+    fn clearance_shortfall(&self, path: Vec<(f64, f64)>) -> f64 {
+        self.env.clearance_shortfall(&pts(&path))
+    }
+
+    fn cost(&self, weights: [f64; 4], path: Vec<(f64, f64)>) -> f64 {
         fitness::cost(&self.env, &weights, &pts(&path))
     }
 
@@ -115,7 +129,7 @@ impl PyEnvironment {
     fn evaluate_population<'py>(
         &self,
         py: Python<'py>,
-        weights: [f64; 3],
+        weights: [f64; 4],
         paths: numpy::PyReadonlyArray3<'py, f64>,
     ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
         use numpy::{IntoPyArray, PyUntypedArrayMethods};

@@ -37,6 +37,18 @@ impl PyRun {
         self.run.smoothness
     }
     #[getter]
+    fn total_turning(&self) -> f64 {
+        self.run.total_turning
+    }
+    #[getter]
+    fn max_turn(&self) -> f64 {
+        self.run.max_turn
+    }
+    #[getter]
+    fn travel_time(&self) -> f64 {
+        self.run.travel_time
+    }
+    #[getter]
     fn infeasible_segments(&self) -> usize {
         self.run.infeasible_segments
     }

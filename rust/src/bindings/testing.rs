@@ -56,7 +56,7 @@ fn run_operator(
     env: &PyEnvironment,
     path: Vec<(f64, f64)>,
     key: (u64, u64, u64, u64),
-    weights: [f64; 3],
+    weights: [f64; 4],
     rate: f64,
     start: (f64, f64),
     goal: (f64, f64),
