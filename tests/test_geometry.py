@@ -153,7 +153,9 @@ def test_roadmap_reports_an_enclosed_goal():
 def test_corner_tangent_rule():
     from gapath_rs.reference.geometry import Rect
 
-    c = Rect((0, 0), (2, 1)).expanded_corners(0.0)[0]  # lower-left corner, edges along +x and +y
+    c = Rect((0, 0), (2, 1)).expanded_corners(0.0, False)[
+        0
+    ]  # lower-left corner, edges along +x and +y
 
     def tangent(w, slack=0.0):
         return c.tangent(w, math.hypot(*w), slack)

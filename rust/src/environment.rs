@@ -142,7 +142,7 @@ impl Environment {
             .obstacles
             .iter()
             .map(|s| {
-                s.expanded_corners(e)
+                s.expanded_corners(e, radius > 0.0)
                     .into_iter()
                     .filter(|c| env.point_free(c.p))
                     .collect()
@@ -593,8 +593,9 @@ mod tests {
             ],
             1.0,
         );
-        // Corner (30,30)+ of the first square lies inside the second: dropped.
-        assert_eq!(env.obstacle_corners(0).len(), 3);
+        // Corner (30,30)+ of the first square lies inside the second: dropped. The three others are
+        // rounded (robot radius 1): six pieces each for a right angle at a 1% error bound.
+        assert_eq!(env.obstacle_corners(0).len(), 18);
         for c in env.obstacle_corners(0) {
             assert!(env.point_free(c.p));
         }

@@ -433,8 +433,16 @@ impl Shape {
     /// Detour vertices for the visibility graph: the shape's convex corners pushed out by `e`, so that
     /// each lies at distance `e` from the adjacent edge lines (circles: a circumscribed 16-gon), each
     /// with the directions of the shape's two edges at that corner (what the tangency test needs).
-    pub fn expanded_corners(&self, e: f64) -> Vec<Corner> {
+    ///
+    /// With `rounded`, each convex polygon or rectangle corner becomes the corners of the outer
+    /// polygon of the arc of radius `e` around it (the true inflated corner), `ceil(φ / ROUND_STEP)`
+    /// of them for an exterior angle φ, so that they lie at most `ROUND_ERR · e` outside the arc.
+    pub fn expanded_corners(&self, e: f64, rounded: bool) -> Vec<Corner> {
         match self {
+            Shape::Rect { min, max } if rounded => {
+                let pts = [*min, P2::new(max.x, min.y), *max, P2::new(min.x, max.y)];
+                polygon_corners(&pts, e, true)
+            }
             Shape::Rect { min, max } => {
                 let (w, h) = (max.x - min.x, max.y - min.y);
                 vec![
@@ -475,31 +483,82 @@ impl Shape {
                     })
                     .collect()
             }
-            Shape::Convex { pts, .. } | Shape::Simple { pts } => {
-                let n = pts.len();
-                let mut out = Vec::with_capacity(n);
-                for i in 0..n {
-                    let p = pts[(i + n - 1) % n];
-                    let v = pts[i];
-                    let q = pts[(i + 1) % n];
-                    if orient(p, v, q) <= 0.0 {
-                        continue; // reflex or flat corners never carry a shortest path
-                    }
-                    let l1 = dist(p, v);
-                    let l2 = dist(v, q);
-                    let n1 = P2::new((v.y - p.y) / l1, -(v.x - p.x) / l1);
-                    let n2 = P2::new((q.y - v.y) / l2, -(q.x - v.x) / l2);
-                    let k = e / (1.0 + n1.x * n2.x + n1.y * n2.y).max(0.1);
-                    out.push(Corner::new(
-                        P2::new(v.x + k * (n1.x + n2.x), v.y + k * (n1.y + n2.y)),
-                        P2::new(p.x - v.x, p.y - v.y),
-                        P2::new(q.x - v.x, q.y - v.y),
-                    ));
-                }
-                out
-            }
+            Shape::Convex { pts, .. } | Shape::Simple { pts } => polygon_corners(pts, e, rounded),
         }
     }
+}
+
+/// Relative error bound of the rounded corners: their outer polygon lies within `ROUND_ERR · e` of
+/// the arc of radius `e` it replaces.
+pub const ROUND_ERR: f64 = 0.01;
+/// The angle one piece of a rounded corner spans: 2·acos(1 / (1 + ROUND_ERR)), radians.
+pub const ROUND_STEP: f64 = 0.28167174713283466;
+
+/// `n` rotated counter-clockwise by `a` radians.
+#[inline]
+fn rotate(n: P2, a: f64) -> P2 {
+    let (c, s) = (a.cos(), a.sin());
+    P2::new(n.x * c - n.y * s, n.x * s + n.y * c)
+}
+
+/// The expanded corners of a counter-clockwise polygon (see [`Shape::expanded_corners`]).
+fn polygon_corners(pts: &[P2], e: f64, rounded: bool) -> Vec<Corner> {
+    let n = pts.len();
+    let mut out = Vec::with_capacity(n);
+    for i in 0..n {
+        let p = pts[(i + n - 1) % n];
+        let v = pts[i];
+        let q = pts[(i + 1) % n];
+        if orient(p, v, q) <= 0.0 {
+            continue; // reflex or flat corners never carry a shortest path
+        }
+        let l1 = dist(p, v);
+        let l2 = dist(v, q);
+        let n1 = P2::new((v.y - p.y) / l1, -(v.x - p.x) / l1);
+        let n2 = P2::new((q.y - v.y) / l2, -(q.x - v.x) / l2);
+        let d_in = P2::new(p.x - v.x, p.y - v.y);
+        let d_out = P2::new(q.x - v.x, q.y - v.y);
+        let phi = (n1.x * n2.y - n1.y * n2.x).atan2(n1.x * n2.x + n1.y * n2.y);
+        let pieces = if rounded {
+            ((phi / ROUND_STEP).ceil() as usize).max(1)
+        } else {
+            1
+        };
+        if pieces == 1 {
+            // The corner of the square around the rounded one: both edge lines pushed out by e.
+            let k = e / (1.0 + n1.x * n2.x + n1.y * n2.y).max(0.1);
+            out.push(Corner::new(
+                P2::new(v.x + k * (n1.x + n2.x), v.y + k * (n1.y + n2.y)),
+                d_in,
+                d_out,
+            ));
+            continue;
+        }
+        // The outer polygon of the arc: its corners where consecutive tangents meet.
+        let step = phi / pieces as f64;
+        let rho = e / (0.5 * step).cos();
+        for j in 0..pieces {
+            let d = rotate(n1, (j as f64 + 0.5) * step);
+            let d1 = if j == 0 {
+                d_in
+            } else {
+                let m = rotate(n1, j as f64 * step);
+                P2::new(m.y, -m.x)
+            };
+            let d2 = if j + 1 == pieces {
+                d_out
+            } else {
+                let m = rotate(n1, (j + 1) as f64 * step);
+                P2::new(-m.y, m.x)
+            };
+            out.push(Corner::new(
+                P2::new(v.x + rho * d.x, v.y + rho * d.y),
+                d1,
+                d2,
+            ));
+        }
+    }
+    out
 }
 
 /// What makes a shape unusable at the workspace's tolerance, or `None`: a rectangle or disc thinner
@@ -689,11 +748,11 @@ mod tests {
     fn expanded_vertices_clear_the_shape() {
         let tri =
             Shape::polygon(&[P2::new(0.0, 0.0), P2::new(2.0, 0.0), P2::new(0.0, 2.0)]).unwrap();
-        for v in tri.expanded_corners(0.1).iter().map(|c| c.p) {
+        for v in tri.expanded_corners(0.1, false).iter().map(|c| c.p) {
             assert!(tri.distance_to_segment(v, v) >= 0.1 - 1e-12);
         }
         let c = Shape::circle(P2::new(0.0, 0.0), 1.0).unwrap();
-        let vs = c.expanded_corners(0.0);
+        let vs = c.expanded_corners(0.0, false);
         for k in 0..16 {
             let (a, b) = (vs[k].p, vs[(k + 1) % 16].p);
             assert!((dist_point_segment(P2::new(0.0, 0.0), a, b) - 1.0).abs() < 1e-12);

@@ -110,7 +110,8 @@ class Environment:
         ]
         e = self.radius + MARGIN_REL * self.diag
         free_corners = [
-            [c for c in s.expanded_corners(e) if self.point_free(c.p)] for s in obstacles
+            [c for c in s.expanded_corners(e, radius > 0.0) if self.point_free(c.p)]
+            for s in obstacles
         ]
         #: Every obstacle's free expanded corners, obstacle by obstacle: the nodes of the blob detours
         #: and of the global roadmap.

@@ -224,9 +224,12 @@ class Shape:
         """Distance from segment a->b to this shape (0 when they meet), closed form."""
         raise NotImplementedError
 
-    def expanded_corners(self, e: float) -> List["Corner"]:
+    def expanded_corners(self, e: float, rounded: bool) -> List["Corner"]:
         """Detour vertices: the convex corners pushed out by ``e`` (circles: a circumscribed
-        16-gon), each with the directions of the two edges at that corner (for the tangency test)."""
+        16-gon), each with the directions of the two edges at that corner (for the tangency test).
+        With ``rounded``, each polygon or rectangle corner becomes the corners of the outer polygon
+        of the arc of radius ``e`` around it, ceil(phi / ROUND_STEP) of them for an exterior angle
+        phi, at most ROUND_ERR * e outside the arc."""
         raise NotImplementedError
 
 
@@ -322,7 +325,9 @@ class Rect(Shape):
     def distance_to_segment(self, a, b):
         return dist_segment_polygon(a, b, self.corners)
 
-    def expanded_corners(self, e):
+    def expanded_corners(self, e, rounded):
+        if rounded:
+            return polygon_corners(self.corners, e, True)
         lo, hi = self.lo, self.hi
         w = hi[0] - lo[0]
         h = hi[1] - lo[1]
@@ -353,7 +358,7 @@ class Circle(Shape):
     def distance_to_segment(self, a, b):
         return max(dist_point_segment(self.center, a, b) - self.radius, 0.0)
 
-    def expanded_corners(self, e):
+    def expanded_corners(self, e, rounded):
         rr = (self.radius + e) * SEC16
         c = self.center
         out = []
@@ -380,29 +385,64 @@ class _Polygon(Shape):
     def distance_to_segment(self, a, b):
         return dist_segment_polygon(a, b, self.pts)
 
-    def expanded_corners(self, e):
-        pts = self.pts
-        n = len(pts)
-        out = []
-        for i in range(n):
-            p = pts[(i + n - 1) % n]
-            v = pts[i]
-            q = pts[(i + 1) % n]
-            if orient(p, v, q) <= 0.0:
-                continue  # reflex or flat corners never carry a shortest path
-            l1 = dist(p, v)
-            l2 = dist(v, q)
-            n1 = ((v[1] - p[1]) / l1, -(v[0] - p[0]) / l1)
-            n2 = ((q[1] - v[1]) / l2, -(q[0] - v[0]) / l2)
+    def expanded_corners(self, e, rounded):
+        return polygon_corners(self.pts, e, rounded)
+
+
+#: Relative error bound of the rounded corners (their outer polygon within ROUND_ERR * e of the arc).
+ROUND_ERR = 0.01
+#: The angle one piece of a rounded corner spans: 2 acos(1 / (1 + ROUND_ERR)), radians.
+ROUND_STEP = 0.28167174713283466
+
+
+def rotate(n: Point, a: float) -> Point:
+    """``n`` rotated counter-clockwise by ``a`` radians."""
+    c, s = math.cos(a), math.sin(a)
+    return (n[0] * c - n[1] * s, n[0] * s + n[1] * c)
+
+
+def polygon_corners(pts: Sequence[Point], e: float, rounded: bool) -> List["Corner"]:
+    """The expanded corners of a counter-clockwise polygon (see ``Shape.expanded_corners``)."""
+    n = len(pts)
+    out = []
+    for i in range(n):
+        p = pts[(i + n - 1) % n]
+        v = pts[i]
+        q = pts[(i + 1) % n]
+        if orient(p, v, q) <= 0.0:
+            continue  # reflex or flat corners never carry a shortest path
+        l1 = dist(p, v)
+        l2 = dist(v, q)
+        n1 = ((v[1] - p[1]) / l1, -(v[0] - p[0]) / l1)
+        n2 = ((q[1] - v[1]) / l2, -(q[0] - v[0]) / l2)
+        d_in = (p[0] - v[0], p[1] - v[1])
+        d_out = (q[0] - v[0], q[1] - v[1])
+        phi = math.atan2(n1[0] * n2[1] - n1[1] * n2[0], n1[0] * n2[0] + n1[1] * n2[1])
+        pieces = max(1, math.ceil(phi / ROUND_STEP)) if rounded else 1
+        if pieces == 1:
+            # The corner of the square around the rounded one: both edge lines pushed out by e.
             k = e / max(1.0 + n1[0] * n2[0] + n1[1] * n2[1], 0.1)
             out.append(
-                Corner(
-                    (v[0] + k * (n1[0] + n2[0]), v[1] + k * (n1[1] + n2[1])),
-                    (p[0] - v[0], p[1] - v[1]),
-                    (q[0] - v[0], q[1] - v[1]),
-                )
+                Corner((v[0] + k * (n1[0] + n2[0]), v[1] + k * (n1[1] + n2[1])), d_in, d_out)
             )
-        return out
+            continue
+        # The outer polygon of the arc: its corners where consecutive tangents meet.
+        step = phi / float(pieces)
+        rho = e / math.cos(0.5 * step)
+        for j in range(pieces):
+            d = rotate(n1, (float(j) + 0.5) * step)
+            if j == 0:
+                d1 = d_in
+            else:
+                m = rotate(n1, float(j) * step)
+                d1 = (m[1], -m[0])
+            if j + 1 == pieces:
+                d2 = d_out
+            else:
+                m = rotate(n1, float(j + 1) * step)
+                d2 = (-m[1], m[0])
+            out.append(Corner((v[0] + rho * d[0], v[1] + rho * d[1]), d1, d2))
+    return out
 
 
 class Convex(_Polygon):
