@@ -136,7 +136,13 @@ def _plan_scenario(args: argparse.Namespace):
 def cmd_plan(args: argparse.Namespace) -> int:
     sc, grid = _plan_scenario(args)
     options = load_config(args.config)
-    for name in ("population_size", "max_generations", "time_limit_s"):
+    for name in (
+        "population_size",
+        "max_generations",
+        "time_limit_s",
+        "safety_margin",
+        "preferred_clearance",
+    ):
         v = getattr(args, name)
         if v is not None:
             options[name] = v
@@ -149,8 +155,13 @@ def cmd_plan(args: argparse.Namespace) -> int:
         f"length       {r.length:.3f}"
         + (f"  (shortest {sl:.3f}, ratio {r.length / sl:.4f})" if sl else ""),
         f"obstacles    {len(sc.obstacles)}  robot radius {sc.robot_radius}",
-        f"smoothness   {r.smoothness:.4f} rad  ({r.smoothness * 57.29577951308232:.2f} deg)",
-        f"clearance    {r.clearance:.3f}",
+        f"smoothness   {r.smoothness:.4f} rad  ({r.smoothness * 57.29577951308232:.2f} deg)"
+        " mean turning angle",
+        f"turning      {r.total_turning:.4f} rad in all, largest {r.max_turn:.4f} rad",
+        f"travel time  {r.travel_time:.3f} s  (at {r.config.max_speed:g} units/s,"
+        f" {r.config.max_turn_rate:g} rad/s on the spot)",
+        f"clearance    {r.clearance:.3f}"
+        + (f"  (safety margin {r.config.safety_margin:g})" if r.config.safety_margin else ""),
         f"generations  {r.generations}",
         f"mutations    {r.mutations}",
         f"waypoints    {len(r.path)}",
@@ -249,7 +260,8 @@ def cmd_experiment(args: argparse.Namespace) -> int:
         print(
             f"proposed / traditional: time {c['time_ratio']:.3f} (paper {c['paper_time_ratio']:.3f}), "
             f"length {c['length_ratio']:.3f} (paper {c['paper_length_ratio']:.3f}), "
-            f"smoothness {c['smoothness_ratio']:.3f} (paper {c['paper_smoothness_ratio']:.3f})"
+            f"smoothness {c['smoothness_ratio']:.3f} (paper {c['paper_smoothness_ratio']:.3f}), "
+            f"total turning {c['total_turning_ratio']:.3f}, travel time {c['travel_time_ratio']:.3f}"
         )
     print(f"written to {out}/")
     return 0
@@ -336,6 +348,20 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--population-size", dest="population_size", type=int)
     p.add_argument("--max-generations", dest="max_generations", type=int)
     p.add_argument("--time-limit", dest="time_limit_s", type=float, help="seconds")
+    p.add_argument(
+        "--safety-margin",
+        dest="safety_margin",
+        type=float,
+        metavar="D",
+        help="keep the robot at least D from every obstacle (workspace units; hard constraint)",
+    )
+    p.add_argument(
+        "--preferred-clearance",
+        dest="preferred_clearance",
+        type=float,
+        metavar="D",
+        help="penalise clearance below D along the path (workspace units; soft)",
+    )
     p.add_argument("--plot", metavar="OUT.png", help="write the path and fitness curves")
     p.add_argument("--json", metavar="OUT.json", help="write the full result")
     p.set_defaults(func=cmd_plan)

@@ -97,6 +97,9 @@ def record(scenario: Scenario, method: str, seed: int, r: Any, wall_s: float) ->
         "shortest_length": sl,
         "length_ratio": r.length / sl if sl else None,
         "smoothness": r.smoothness,
+        "total_turning": r.total_turning,
+        "max_turn": r.max_turn,
+        "travel_time": r.travel_time,
         "generations": r.generations,
         "mutations": r.mutations,
         "best_fitness": float(r.best_history[-1]),
@@ -141,8 +144,10 @@ def run_experiment(
 
 
 def table_one(records: Sequence[Dict[str, Any]]) -> List[Dict[str, Any]]:
-    """Table I per method: mean time, length, smoothness (radians, and degrees), plus feasibility rate
-    and length / shortest (mean ± sd over all runs, median, max)."""
+    """Table I per method: mean time, length, smoothness (mean turning angle, radians and degrees),
+    total turning, largest turn and travel time (the default robot: 1 unit/s, 1 rad/s), plus
+    feasibility rate and length / shortest (mean ± sd over all runs, median, max). All on the
+    canonical paths."""
     rows = []
     for m in sorted({r["method"] for r in records}, reverse=True):
         rs = [r for r in records if r["method"] == m]
@@ -157,6 +162,9 @@ def table_one(records: Sequence[Dict[str, Any]]) -> List[Dict[str, Any]]:
                 "length_sd": statistics.stdev([r["length"] for r in rs]) if len(rs) > 1 else 0.0,
                 "smoothness_rad": statistics.fmean(r["smoothness"] for r in rs),
                 "smoothness_deg": math.degrees(statistics.fmean(r["smoothness"] for r in rs)),
+                "total_turning_rad": statistics.fmean(r["total_turning"] for r in rs),
+                "max_turn_rad": statistics.fmean(r["max_turn"] for r in rs),
+                "travel_time_s": statistics.fmean(r["travel_time"] for r in rs),
                 "feasible_rate": sum(r["feasible"] for r in rs) / len(rs),
                 "length_ratio_mean": statistics.fmean(ratios) if ratios else None,
                 "length_ratio_sd": statistics.stdev(ratios) if len(ratios) > 1 else 0.0,
@@ -220,6 +228,10 @@ def comparison(t1: Sequence[Dict[str, Any]]) -> Dict[str, float]:
         "smoothness_ratio": p["smoothness_rad"] / t["smoothness_rad"]
         if t["smoothness_rad"]
         else math.nan,
+        "total_turning_ratio": p["total_turning_rad"] / t["total_turning_rad"]
+        if t["total_turning_rad"]
+        else math.nan,
+        "travel_time_ratio": p["travel_time_s"] / t["travel_time_s"],
         "paper_time_ratio": PAPER_TABLE_I["proposed"]["time_s"]
         / PAPER_TABLE_I["traditional"]["time_s"],
         "paper_length_ratio": PAPER_TABLE_I["proposed"]["length"]
@@ -269,7 +281,9 @@ def write_outputs(
             "",
             f"time {cmp['time_ratio']:.3f} (paper {cmp['paper_time_ratio']:.3f}), "
             f"length {cmp['length_ratio']:.3f} (paper {cmp['paper_length_ratio']:.3f}), "
-            f"smoothness {cmp['smoothness_ratio']:.3f} (paper {cmp['paper_smoothness_ratio']:.3f})",
+            f"smoothness {cmp['smoothness_ratio']:.3f} (paper {cmp['paper_smoothness_ratio']:.3f}), "
+            f"total turning {cmp['total_turning_ratio']:.3f}, "
+            f"travel time {cmp['travel_time_ratio']:.3f}",
             "",
         ]
     if figures:

@@ -78,9 +78,12 @@ def plot_scenario(scenario: Scenario, ax: Optional[Any] = None, label_centres: b
 def plot_result(
     scenario: Scenario, result: PlanResult, ax: Optional[Any] = None, title: Optional[str] = None
 ) -> Any:
-    """Draw the scenario and the result's path: numbered waypoints, start S and target T."""
+    """Draw the scenario and the result's path: numbered waypoints, start S and target T, and, when
+    the robot has a radius or the plan a safety margin, the band the robot's disc plus that margin
+    sweeps along the path (shaded)."""
     ax = plot_scenario(scenario, ax)
     p = result.path
+    draw_band(ax, p, scenario.robot_radius + result.config.safety_margin)
     color = "#d62728" if not result.feasible else "#2ca02c"
     ax.plot(p[:, 0], p[:, 1], "-", color=color, linewidth=1.8, zorder=3)
     ax.plot(p[1:-1, 0], p[1:-1, 1], "o", color="#1f4e9c", markersize=4, zorder=4)
@@ -98,6 +101,24 @@ def plot_result(
         title = f"{result.method}: length {result.length:.1f}, smoothness {result.smoothness:.3f} rad, {status}"
     ax.set_title(title, fontsize=9)
     return ax
+
+
+def draw_band(ax: Any, path: Any, half_width: float, color: str = "#b9dfb9") -> None:
+    """Shade the band of ``half_width`` (workspace units) around ``path``: a rectangle per segment and
+    a disc per waypoint, one opaque light colour (overlaps do not darken), below the path."""
+    if half_width <= 0.0:
+        return
+    from matplotlib import patches
+
+    for (x0, y0), (x1, y1) in zip(path[:-1], path[1:]):
+        dx, dy = x1 - x0, y1 - y0
+        n = (dx * dx + dy * dy) ** 0.5
+        if n > 0.0:
+            ox, oy = -dy / n * half_width, dx / n * half_width
+            quad = [(x0 + ox, y0 + oy), (x1 + ox, y1 + oy), (x1 - ox, y1 - oy), (x0 - ox, y0 - oy)]
+            ax.add_patch(patches.Polygon(quad, closed=True, color=color, lw=0, zorder=2))
+    for x, y in path:
+        ax.add_patch(patches.Circle((x, y), half_width, color=color, lw=0, zorder=2))
 
 
 def plot_map(
