@@ -66,6 +66,25 @@ impl BroadPhase {
         segment_hits_box(a, b, lo, hi)
     }
 
+    /// Calls `f` with every obstacle whose padded box may lie within `reach` of p (some more than
+    /// once, on the grid): the grid cells around p when there is a grid, else every obstacle.
+    pub fn for_each_near(&self, p: P2, reach: f64, mut f: impl FnMut(usize)) {
+        match &self.grid {
+            Some(g) => {
+                let (cx0, cx1) = g.cells_between(p.x - reach, p.x + reach, g.x0, g.nx);
+                let (cy0, cy1) = g.cells_between(p.y - reach, p.y + reach, g.y0, g.ny);
+                for cy in cy0..=cy1 {
+                    for cx in cx0..=cx1 {
+                        for &k in g.cell_items(cx, cy) {
+                            f(k as usize);
+                        }
+                    }
+                }
+            }
+            None => (0..self.boxes.len()).for_each(f),
+        }
+    }
+
     /// Squared distance from p to obstacle k's (unpadded) bounding box.
     #[inline]
     pub fn box_dist2(&self, k: usize, p: P2) -> f64 {
@@ -258,6 +277,15 @@ impl Grid {
             starts: counts,
             items,
         }
+    }
+
+    /// The cells [first, last] of one axis (origin `o`, `n` cells) that [lo, hi] overlaps, clamped
+    /// to the grid.
+    #[inline]
+    fn cells_between(&self, lo: f64, hi: f64, o: f64, n: usize) -> (usize, usize) {
+        let a = (((lo - o) * self.inv_cell).floor().max(0.0) as usize).min(n - 1);
+        let b = (((hi - o) * self.inv_cell).floor().max(0.0) as usize).min(n - 1);
+        (a, b)
     }
 
     #[inline]

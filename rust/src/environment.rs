@@ -437,11 +437,12 @@ impl Environment {
         let pc = self.preferred_clearance;
         let reach = self.robot_radius + pc;
         let mut c = pc;
-        for (k, shape) in self.obstacles.iter().enumerate() {
+        // The minimum does not depend on the order or on repeats: the grid's candidates will do.
+        self.broad.for_each_near(p, reach, |k| {
             if self.broad.box_dist2(k, p) < reach * reach {
-                c = c.min(shape.distance_to_segment(p, p) - self.robot_radius);
+                c = c.min(self.obstacles[k].distance_to_segment(p, p) - self.robot_radius);
             }
-        }
+        });
         pc - c
     }
 
@@ -581,6 +582,23 @@ mod tests {
                 }
             }
             assert!(checked > 5000);
+        }
+    }
+
+    #[test]
+    fn shortfall_on_the_grid_matches_the_plain_loop() {
+        let obs = random_rects(300, 11);
+        let env =
+            Environment::with_clearances([0.0, 0.0, 100.0, 100.0], obs, 0.5, 0.0, 3.0).unwrap();
+        assert!(env.broad.grid.is_some());
+        let mut s = Stream::new(12, 0, 0, 0);
+        for _ in 0..3000 {
+            let p = P2::new(s.range(0.0, 100.0), s.range(0.0, 100.0));
+            let mut c = env.preferred_clearance;
+            for shape in &env.obstacles {
+                c = c.min(shape.distance_to_segment(p, p) - env.robot_radius);
+            }
+            assert_eq!(env.shortfall_at(p), env.preferred_clearance - c, "{p:?}");
         }
     }
 
