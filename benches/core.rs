@@ -85,14 +85,21 @@ fn operator_benches(c: &mut Criterion) {
         let mut k = 0;
         b.iter(|| {
             k += 1;
-            operators::visibility_chromosome(&env, s0, t, 10, &mut Stream::new(0, 0, k, 1))
+            operators::visibility_chromosome(
+                &env,
+                s0,
+                t,
+                10,
+                &mut Stream::new(0, 0, k, 1),
+                &gapath_rs::visibility::never,
+            )
         })
     });
     let base = operators::random_chromosome(&env, s0, t, 10, &mut Stream::new(0, 0, 0, 1));
     g.bench_function("obstacle_avoidance", |b| {
         b.iter(|| {
             let mut p = base.clone();
-            operators::obstacle_avoidance(&env, &mut p)
+            operators::obstacle_avoidance(&env, &mut p, &gapath_rs::visibility::never)
         })
     });
     g.bench_function("shortest_path_mutation", |b| {
@@ -142,6 +149,7 @@ fn whole_plans(c: &mut Criterion) {
                     method,
                     cfg: &cfg,
                     seed: 0,
+                    interrupt: None,
                 };
                 b.iter(|| gapath_rs::run(&problem, None).length)
             });

@@ -133,6 +133,17 @@ def _plan_scenario(args: argparse.Namespace):
     return sc, None
 
 
+def _positive_int(text: str) -> int:
+    """argparse type: an integer >= 1 (argparse turns the ValueError into a one-line usage error)."""
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {v}")
+    return v
+
+
 def cmd_plan(args: argparse.Namespace) -> int:
     sc, grid = _plan_scenario(args)
     options = load_config(args.config)
@@ -402,7 +413,9 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="DIR",
         help="scenario files (default: a built-in set like the paper's)",
     )
-    e.add_argument("--seeds", type=int, default=5, help="seeds per scenario and method (default 5)")
+    e.add_argument(
+        "--seeds", type=_positive_int, default=5, help="seeds per scenario and method (default 5)"
+    )
     e.add_argument(
         "--methods",
         default="traditional,proposed",
@@ -417,7 +430,7 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--config", help="TOML or JSON file of options")
     e.add_argument(
         "--per-count",
-        type=int,
+        type=_positive_int,
         default=10,
         help="built-in scenarios per obstacle count (default 10)",
     )
@@ -426,7 +439,9 @@ def build_parser() -> argparse.ArgumentParser:
         "--scheduler",
         help="run on Dask: local:N (a LocalCluster of N workers) or a scheduler address",
     )
-    e.add_argument("--batch-size", type=int, default=16, help="runs per Dask task (default 16)")
+    e.add_argument(
+        "--batch-size", type=_positive_int, default=16, help="runs per Dask task (default 16)"
+    )
     e.add_argument("--no-figures", action="store_true")
     e.add_argument("--quiet", action="store_true", help="no progress bar")
     e.set_defaults(func=cmd_experiment)
@@ -447,6 +462,15 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         return 2
     except OSError as e:
         print(f"gapath: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("gapath: interrupted", file=sys.stderr)
+        return 130
+    except (MemoryError, RecursionError) as e:
+        print(
+            f"gapath: error: the input needs more than this machine has ({type(e).__name__})",
+            file=sys.stderr,
+        )
         return 2
 
 

@@ -7,7 +7,12 @@ import numbers
 from dataclasses import asdict, dataclass, fields
 from typing import Any, Dict, Mapping, Optional, Tuple, Union
 
+from ._text import short_repr as _short
+
 METHODS = ("proposed", "traditional", "ours")
+#: Genes a chromosome may carry beyond n_waypoints: its two ends and one repair's detour points
+#: (MAX_DETOUR_POINTS of the operators modules).
+_EXTRA_GENES = 2 + 32
 #: The clearance weight given to a 3-number ``weights`` (the paper's three terms).
 _DEFAULT_CLEARANCE_WEIGHT = 1.0
 
@@ -33,6 +38,8 @@ class Config:
         obstacles (workspace units; the bounds need only the robot radius).
     preferred_clearance: soft: the cost grows with the path's length-weighted shortfall below this
         clearance (workspace units; 0: off).
+    max_memory_bytes: a run whose estimated memory (``memory_estimate``) exceeds this is refused
+        with a ValueError before anything is allocated.
     """
 
     population_size: int = 40
@@ -47,10 +54,15 @@ class Config:
     max_turn_rate: float = 1.0
     safety_margin: float = 0.0
     preferred_clearance: float = 0.0
+    max_memory_bytes: int = 4 * 2**30
 
     def __post_init__(self) -> None:
         for name in ("population_size", "max_generations", "n_waypoints"):
             object.__setattr__(self, name, _count(getattr(self, name), name))
+        v = self.max_memory_bytes
+        if isinstance(v, bool) or not isinstance(v, numbers.Integral) or v < 1:
+            raise ValueError(f"max_memory_bytes: expected a positive integer, got {_short(v)}")
+        object.__setattr__(self, "max_memory_bytes", int(v))
         if self.population_size < 2:
             raise ValueError(f"population_size: must be at least 2, got {self.population_size}")
         for name in ("crossover_rate", "mutation_rate"):
@@ -76,6 +88,25 @@ class Config:
             if t <= 0.0:
                 raise ValueError(f"time_limit_s: must be positive, got {t}")
             object.__setattr__(self, "time_limit_s", t)
+        self.check_memory()
+
+    def memory_estimate(self) -> int:
+        """Bytes a run needs at most, roughly: three populations of the longest chromosomes (two
+        generations and the children being bred; each gene 16 bytes) and the per-generation
+        histories (32 bytes a generation). The twin of ``Config::memory_estimate`` in Rust."""
+        genes = self.population_size * (self.n_waypoints + _EXTRA_GENES)
+        return 3 * 16 * genes + 32 * (self.max_generations + 1)
+
+    def check_memory(self) -> None:
+        """ValueError when ``memory_estimate`` is above ``max_memory_bytes``."""
+        need = self.memory_estimate()
+        if need > self.max_memory_bytes:
+            raise ValueError(
+                f"max_memory_bytes: a run with population_size {self.population_size}, n_waypoints"
+                f" {self.n_waypoints} and max_generations {self.max_generations} needs about"
+                f" {need} bytes (estimate), above max_memory_bytes {self.max_memory_bytes};"
+                " lower those options or raise max_memory_bytes"
+            )
 
     @classmethod
     def resolve(
@@ -102,7 +133,7 @@ class Config:
         for k in list(base) + list(overrides):
             if k not in names:
                 raise TypeError(
-                    f"unknown config option {k!r}; valid options: {', '.join(sorted(names))}"
+                    f"unknown config option {_short(k)}; valid options: {', '.join(sorted(names))}"
                 )
         return cls(**{**base, **overrides})
 
@@ -114,7 +145,7 @@ class Config:
 
 def _count(v: Any, name: str) -> int:
     if isinstance(v, bool) or not isinstance(v, numbers.Integral):
-        raise TypeError(f"{name}: expected an integer, got {type(v).__name__} {v!r}")
+        raise TypeError(f"{name}: expected an integer, got {type(v).__name__} {_short(v)}")
     if v < 0 or v >= 2**32:
         raise ValueError(f"{name}: must be in [0, 2**32), got {v}")
     return int(v)
@@ -124,7 +155,7 @@ def _weights(w: Any) -> Tuple[float, float, float, float]:
     if isinstance(w, (str, bytes)) or not hasattr(w, "__len__") or len(w) not in (3, 4):
         raise ValueError(
             "weights: expected 3 or 4 numbers (length, smoothness, infeasibility[, clearance]),"
-            f" got {w!r}"
+            f" got {_short(w)}"
         )
     ws = tuple(_real(x, f"weights[{i}]") for i, x in enumerate(w))
     if len(ws) == 3:
@@ -136,7 +167,7 @@ def _weights(w: Any) -> Tuple[float, float, float, float]:
 
 def _real(v: Any, name: str) -> float:
     if isinstance(v, bool) or not isinstance(v, numbers.Real):
-        raise TypeError(f"{name}: expected a number, got {type(v).__name__} {v!r}")
+        raise TypeError(f"{name}: expected a number, got {type(v).__name__} {_short(v)}")
     x = float(v)
     if not math.isfinite(x):
         raise ValueError(f"{name}: must be finite, got {x}")
@@ -150,13 +181,15 @@ def check_method(method: Any) -> str:
     if not isinstance(method, str):
         raise TypeError(f"method: expected a string, got {type(method).__name__}")
     if method not in METHODS:
-        raise ValueError(f"method: unknown method {method!r}; expected one of {', '.join(METHODS)}")
+        raise ValueError(
+            f"method: unknown method {_short(method)}; expected one of {', '.join(METHODS)}"
+        )
     return method
 
 
 def check_seed(seed: Any) -> int:
     if isinstance(seed, bool) or not isinstance(seed, numbers.Integral):
-        raise TypeError(f"seed: expected an integer, got {type(seed).__name__} {seed!r}")
+        raise TypeError(f"seed: expected an integer, got {type(seed).__name__} {_short(seed)}")
     if not 0 <= int(seed) < 2**64:
         raise ValueError(f"seed: must be in [0, 2**64), got {seed}")
     return int(seed)

@@ -21,6 +21,7 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
+from ._text import short_repr as _short
 from .scenario import Rect, Scenario
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -145,7 +146,7 @@ def load_movingai_map(map_path: PathLike) -> OccupancyMap:
         parts = lines[i].split()
         if len(parts) != 2 or parts[0] not in ("type", "height", "width"):
             raise ValueError(
-                f"{p}: line {i + 1}: expected a header line 'type|height|width VALUE' or 'map', got {lines[i]!r}"
+                f"{p}: line {i + 1}: expected a header line 'type|height|width VALUE' or 'map', got {_short(lines[i])}"
             )
         header[parts[0]] = parts[1]
         i += 1
@@ -158,7 +159,7 @@ def load_movingai_map(map_path: PathLike) -> OccupancyMap:
         h, w = int(header["height"]), int(header["width"])
     except ValueError:
         raise ValueError(
-            f"{p}: header: height and width must be integers, got {header['height']!r}, {header['width']!r}"
+            f"{p}: header: height and width must be integers, got {_short(header['height'])}, {_short(header['width'])}"
         ) from None
     if h <= 0 or w <= 0:
         raise ValueError(f"{p}: header: height and width must be positive, got {h} x {w}")
@@ -277,7 +278,7 @@ def read_pgm(path: str) -> np.ndarray:
         raise ValueError(f"{path}: cannot read: {e.strerror or e}") from None
     magic = data[:2]
     if magic not in (b"P5", b"P2"):
-        raise ValueError(f"{path}: not a PGM image (magic {magic!r}, expected P5 or P2)")
+        raise ValueError(f"{path}: not a PGM image (magic {_short(magic)}, expected P5 or P2)")
     fields: List[bytes] = []
     pos = 2
     while len(fields) < 3:
@@ -296,7 +297,7 @@ def read_pgm(path: str) -> np.ndarray:
     try:
         w, h, maxval = (int(x) for x in fields)
     except ValueError:
-        raise ValueError(f"{path}: bad PGM header {fields!r}") from None
+        raise ValueError(f"{path}: bad PGM header {_short(fields)}") from None
     if w <= 0 or h <= 0 or not 0 < maxval < 65536:
         raise ValueError(f"{path}: bad PGM size {w}x{h} or maxval {maxval}")
     if magic == b"P5":
@@ -345,14 +346,14 @@ def load_ros_map(yaml_path: PathLike, unknown_is_free: bool = False) -> Occupanc
         or not isinstance(res, (int, float))
         or not (res > 0 and math.isfinite(res))
     ):
-        raise ValueError(f"{p}: resolution: must be a positive number, got {res!r}")
+        raise ValueError(f"{p}: resolution: must be a positive number, got {_short(res)}")
     origin = d["origin"]
     if not (
         isinstance(origin, list)
         and len(origin) == 3
         and all(isinstance(v, (int, float)) and math.isfinite(v) for v in origin)
     ):
-        raise ValueError(f"{p}: origin: expected [x, y, yaw] numbers, got {origin!r}")
+        raise ValueError(f"{p}: origin: expected [x, y, yaw] numbers, got {_short(origin)}")
     if origin[2] != 0:
         raise ValueError(
             f"{p}: origin: a rotated map (yaw {origin[2]}) is not supported; obstacles are axis-aligned"
@@ -361,15 +362,15 @@ def load_ros_map(yaml_path: PathLike, unknown_is_free: bool = False) -> Occupanc
     free_t = d.get("free_thresh", 0.196)
     for name, v in (("occupied_thresh", occ_t), ("free_thresh", free_t)):
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0.0 <= v <= 1.0:
-            raise ValueError(f"{p}: {name}: must be in [0, 1], got {v!r}")
+            raise ValueError(f"{p}: {name}: must be in [0, 1], got {_short(v)}")
     if free_t > occ_t:
         raise ValueError(f"{p}: free_thresh ({free_t}) must not exceed occupied_thresh ({occ_t})")
     negate = d.get("negate", 0)
     if negate not in (0, 1, True, False):
-        raise ValueError(f"{p}: negate: must be 0 or 1, got {negate!r}")
+        raise ValueError(f"{p}: negate: must be 0 or 1, got {_short(negate)}")
     mode = d.get("mode", "trinary")
     if mode not in ("trinary", "scale", "raw"):
-        raise ValueError(f"{p}: mode: must be trinary, scale or raw, got {mode!r}")
+        raise ValueError(f"{p}: mode: must be trinary, scale or raw, got {_short(mode)}")
     img_path = str(d["image"])
     if not os.path.isabs(img_path):
         img_path = os.path.join(os.path.dirname(p), img_path)

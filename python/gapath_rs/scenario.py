@@ -13,23 +13,29 @@ import os
 from dataclasses import dataclass, field
 from typing import Any, Dict, Mapping, Optional, Tuple, Union
 
+from ._text import short_repr as _short
 from .backends import CORE, REFERENCE
 
 Point = Tuple[float, float]
+#: The top-level fields of a scenario file (FORMAT.md).
+_FIELDS = ("name", "bounds", "start", "goal", "robot_radius", "obstacles", "reference")
 
 
 def _number(value: Any, where: str) -> float:
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise TypeError(f"{where}: expected a number, got {type(value).__name__} {value!r}")
-    x = float(value)
+        raise TypeError(f"{where}: expected a number, got {type(value).__name__} {_short(value)}")
+    try:
+        x = float(value)
+    except OverflowError:
+        raise ValueError(f"{where}: too large for a float, got {_short(value)}") from None
     if not math.isfinite(x):
         raise ValueError(f"{where}: must be finite, got {x}")
     return x
 
 
 def _point(value: Any, where: str) -> Point:
-    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__"):
-        raise TypeError(f"{where}: expected [x, y], got {value!r}")
+    if isinstance(value, (str, bytes, Mapping)) or not hasattr(value, "__len__"):
+        raise TypeError(f"{where}: expected [x, y], got {type(value).__name__} {_short(value)}")
     if len(value) != 2:
         raise ValueError(f"{where}: expected 2 coordinates [x, y], got {len(value)}")
     return (_number(value[0], f"{where}[0]"), _number(value[1], f"{where}[1]"))
@@ -158,7 +164,7 @@ class Polygon(_Motion):
 
     def __post_init__(self) -> None:
         if isinstance(self.points, (str, bytes)) or not hasattr(self.points, "__len__"):
-            raise TypeError(f"points: expected a list of [x, y], got {self.points!r}")
+            raise TypeError(f"points: expected a list of [x, y], got {_short(self.points)}")
         pts = tuple(_point(p, f"points[{i}]") for i, p in enumerate(self.points))
         # Imported here: gapath_rs.reference binds the public API, which imports this module.
         from .reference.geometry import polygon_problem
@@ -183,12 +189,12 @@ Obstacle = Union[Rect, Circle, Polygon]
 def obstacle_from_dict(d: Any, where: str) -> Obstacle:
     """An obstacle from its JSON object; errors name ``where`` and the field."""
     if not isinstance(d, Mapping):
-        raise TypeError(f"{where}: expected an object, got {d!r}")
+        raise TypeError(f"{where}: expected an object, got {_short(d)}")
     kind = d.get("type")
     keys = {"rect": ("min", "max"), "circle": ("center", "radius"), "polygon": ("points",)}
     if kind not in keys:
         raise ValueError(
-            f"{where}.type: unknown obstacle type {kind!r}; expected 'rect', 'circle' or 'polygon'"
+            f"{where}.type: unknown obstacle type {_short(kind)}; expected 'rect', 'circle' or 'polygon'"
         )
     extra = set(d) - set(keys[kind]) - {"type"}
     motion = {k: d[k] for k in ("velocity", "appears_at", "disappears_at") if k in d}
@@ -229,7 +235,7 @@ class Scenario:
     def __post_init__(self) -> None:
         b = self.bounds
         if isinstance(b, (str, bytes)) or not hasattr(b, "__len__") or len(b) != 4:
-            raise ValueError(f"bounds: expected [xmin, ymin, xmax, ymax], got {b!r}")
+            raise ValueError(f"bounds: expected [xmin, ymin, xmax, ymax], got {_short(b)}")
         bounds = tuple(_number(v, f"bounds[{i}]") for i, v in enumerate(b))
         if not (bounds[2] > bounds[0] and bounds[3] > bounds[1]):
             raise ValueError(f"bounds: need xmax > xmin and ymax > ymin, got {list(bounds)}")
@@ -256,9 +262,15 @@ class Scenario:
                     f"{name}: {list(p)} is outside the bounds {list(bounds)} (robot radius {r})"
                 )
         if self.reference is not None and not isinstance(self.reference, Mapping):
-            raise TypeError(f"reference: expected an object, got {self.reference!r}")
+            raise TypeError(f"reference: expected an object, got {_short(self.reference)}")
         if self.reference is not None:
             self.reference = dict(self.reference)
+            if "shortest_length" in self.reference:
+                sl = _number(self.reference["shortest_length"], "reference.shortest_length")
+                if sl < 0.0:
+                    raise ValueError(f"reference.shortest_length: must be >= 0, got {sl}")
+        if not isinstance(self.name, str):
+            raise TypeError(f"name: expected a string, got {type(self.name).__name__}")
 
     @property
     def dynamic(self) -> bool:
@@ -308,9 +320,15 @@ class Scenario:
             for key in ("bounds", "start", "goal"):
                 if key not in d:
                     raise ValueError(f"{key}: missing")
+            unknown = sorted(str(k) for k in d if k not in _FIELDS)
+            if unknown:
+                raise ValueError(
+                    f"unknown field(s) {', '.join(map(_short, unknown))}; a scenario has"
+                    f" {', '.join(_FIELDS)}"
+                )
             obstacles = d.get("obstacles", [])
             if not isinstance(obstacles, list):
-                raise ValueError(f"obstacles: expected a list, got {obstacles!r}")
+                raise ValueError(f"obstacles: expected a list, got {_short(obstacles)}")
             obs = [obstacle_from_dict(o, f"obstacles[{i}]") for i, o in enumerate(obstacles)]
             return cls(
                 bounds=d["bounds"],
@@ -318,7 +336,7 @@ class Scenario:
                 goal=d["goal"],
                 obstacles=tuple(obs),
                 robot_radius=d.get("robot_radius", 0.0),
-                name=str(d.get("name", "")),
+                name=d.get("name", ""),
                 reference=d.get("reference"),
             )
         except (TypeError, ValueError) as e:
@@ -362,6 +380,8 @@ def load_scenario(path: Union[str, os.PathLike]) -> Scenario:
         raise ValueError(f"{p}: cannot read: {e.strerror or e}") from None
     try:
         d = json.loads(text)
+    except RecursionError:
+        raise ValueError(f"{p}: nested too deeply to be a scenario") from None
     except json.JSONDecodeError as e:
         raise ValueError(
             f"{p}: malformed JSON at line {e.lineno}, column {e.colno}: {e.msg}"

@@ -18,6 +18,7 @@ from typing import Any, Dict, List, Optional, Tuple
 import numpy as np
 
 from .backends import CORE, Backend, check_backend
+from .planner import check_scenario
 from .replanning import Planner
 from .scenario import Scenario
 
@@ -68,10 +69,20 @@ def _truncate(path: List[Tuple[float, float]], d: float) -> List[Tuple[float, fl
     return _advance(path, d)[0] if len(path) > 1 else list(path)
 
 
+#: The most steps one simulation may take (horizon / dt): a bound on its time and memory.
+MAX_STEPS = 1_000_000
+
+
 def _check_timing(**values: float) -> None:
     for name, v in values.items():
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
             raise ValueError(f"{name}: must be a positive number, got {v!r}")
+    steps = values["horizon"] / values["dt"]
+    if steps > MAX_STEPS:
+        raise ValueError(
+            f"horizon: {values['horizon']:g} s at dt {values['dt']:g} s is {steps:.3g} steps,"
+            f" above the {MAX_STEPS} a simulation may take; raise dt or lower horizon"
+        )
 
 
 class _Run:
@@ -174,6 +185,7 @@ def simulate(
     simulated seconds; lookahead: seconds of path ahead that must stay feasible (checked against the
     obstacles now and where they will be ``lookahead`` seconds later). method, seed, backend and the
     other keywords (planner options) are those of ``gapath_rs.plan``."""
+    scenario = check_scenario(scenario)
     _check_timing(speed=speed, dt=dt, horizon=horizon, lookahead=lookahead)
     backend = check_backend(backend)
     goal = scenario.goal

@@ -68,11 +68,21 @@ impl BroadPhase {
 
     /// Calls `f` with every obstacle whose padded box may lie within `reach` of p (some more than
     /// once, on the grid): the grid cells around p when there is a grid, else every obstacle.
-    pub fn for_each_near(&self, p: P2, reach: f64, mut f: impl FnMut(usize)) {
+    pub fn for_each_near(&self, p: P2, reach: f64, f: impl FnMut(usize)) {
+        self.for_each_in_box(
+            P2::new(p.x - reach, p.y - reach),
+            P2::new(p.x + reach, p.y + reach),
+            f,
+        )
+    }
+
+    /// Calls `f` with every obstacle whose padded box may meet the box [lo, hi] (some more than
+    /// once, on the grid): the grid cells it covers when there is a grid, else every obstacle.
+    pub fn for_each_in_box(&self, lo: P2, hi: P2, mut f: impl FnMut(usize)) {
         match &self.grid {
             Some(g) => {
-                let (cx0, cx1) = g.cells_between(p.x - reach, p.x + reach, g.x0, g.nx);
-                let (cy0, cy1) = g.cells_between(p.y - reach, p.y + reach, g.y0, g.ny);
+                let (cx0, cx1) = g.cells_between(lo.x, hi.x, g.x0, g.nx);
+                let (cy0, cy1) = g.cells_between(lo.y, hi.y, g.y0, g.ny);
                 for cy in cy0..=cy1 {
                     for cx in cx0..=cx1 {
                         for &k in g.cell_items(cx, cy) {
@@ -83,6 +93,16 @@ impl BroadPhase {
             }
             None => (0..self.boxes.len()).for_each(f),
         }
+    }
+
+    /// A lower bound of the distance between anything in the box [lo, hi] and obstacle k: the gap
+    /// between that box and the obstacle's (unpadded) bounding box (0 when they meet).
+    #[inline]
+    pub fn box_gap(&self, k: usize, lo: P2, hi: P2) -> f64 {
+        let (blo, bhi) = self.boxes[k];
+        let dx = (blo.x - hi.x).max(lo.x - bhi.x).max(0.0);
+        let dy = (blo.y - hi.y).max(lo.y - bhi.y).max(0.0);
+        (dx * dx + dy * dy).sqrt()
     }
 
     /// Squared distance from p to obstacle k's (unpadded) bounding box.

@@ -70,6 +70,8 @@ pub struct Config {
     /// Soft: the parts of the path whose clearance is below this are penalised (weight 4), workspace
     /// units; 0 turns the term off.
     pub preferred_clearance: f64,
+    /// A run whose [`Config::memory_estimate`] exceeds this is refused before allocating.
+    pub max_memory_bytes: u64,
 }
 
 impl Default for Config {
@@ -87,11 +89,22 @@ impl Default for Config {
             max_turn_rate: 1.0,
             safety_margin: 0.0,
             preferred_clearance: 0.0,
+            max_memory_bytes: 4 << 30,
         }
     }
 }
 
 impl Config {
+    /// Bytes a run needs at most, roughly: three populations of the longest chromosomes (each gene
+    /// 16 bytes) and the histories (32 bytes a generation). Saturates instead of overflowing.
+    pub fn memory_estimate(&self) -> u64 {
+        let extra = 2 + crate::operators::MAX_DETOUR_POINTS as u64;
+        let genes = (self.population_size as u64).saturating_mul(self.n_waypoints as u64 + extra);
+        48u64
+            .saturating_mul(genes)
+            .saturating_add(32u64.saturating_mul(self.max_generations as u64 + 1))
+    }
+
     /// Checks every field; the error names the field.
     pub fn validate(&self) -> Result<(), String> {
         if self.population_size < 2 {
@@ -134,6 +147,13 @@ impl Config {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(format!("{name}: must be finite and >= 0, got {v}"));
             }
+        }
+        let need = self.memory_estimate();
+        if need > self.max_memory_bytes {
+            return Err(format!(
+                "max_memory_bytes: a run with population_size {}, n_waypoints {} and max_generations {} needs about {need} bytes (estimate), above max_memory_bytes {}; lower those options or raise max_memory_bytes",
+                self.population_size, self.n_waypoints, self.max_generations, self.max_memory_bytes
+            ));
         }
         if !(self.stop_tolerance.is_finite() && self.stop_tolerance >= 0.0) {
             return Err(format!(

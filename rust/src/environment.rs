@@ -412,20 +412,43 @@ impl Environment {
     /// queries), i.e. centre-line distance minus the robot radius (not the margin); +inf without
     /// obstacles.
     pub fn clearance(&self, path: &[P2]) -> f64 {
+        let r = self.robot_radius;
         let mut best = f64::INFINITY;
         for w in path.windows(2) {
-            let seg = Segment::new(Vector::new(w[0].x, w[0].y), Vector::new(w[1].x, w[1].y));
-            for (k, shape) in self.obstacles.iter().enumerate() {
+            let lo = P2::new(w[0].x.min(w[1].x), w[0].y.min(w[1].y));
+            let hi = P2::new(w[0].x.max(w[1].x), w[0].y.max(w[1].y));
+            let known = best;
+            // Obstacles whose box is farther than the best so far cannot lower it: skipping them
+            // leaves the minimum unchanged, and the grid finds the rest near the segment.
+            let mut visit = |k: usize| {
+                if self.broad.box_gap(k, lo, hi) - r >= best {
+                    return;
+                }
+                let shape = &self.obstacles[k];
                 let d = match &self.parry_shapes[k] {
-                    Some((pose, s)) => query::distance(&Pose2::IDENTITY, &seg, pose, s.as_ref())
-                        .map(|r| r.distance)
-                        .unwrap_or_else(|_| shape.distance_to_segment(w[0], w[1])),
+                    Some((pose, s)) => {
+                        let seg =
+                            Segment::new(Vector::new(w[0].x, w[0].y), Vector::new(w[1].x, w[1].y));
+                        query::distance(&Pose2::IDENTITY, &seg, pose, s.as_ref())
+                            .map(|q| q.distance)
+                            .unwrap_or_else(|_| shape.distance_to_segment(w[0], w[1]))
+                    }
                     None => match shape {
                         Shape::Simple { pts } => dist_segment_polygon(w[0], w[1], pts),
                         _ => shape.distance_to_segment(w[0], w[1]),
                     },
                 };
-                best = best.min(d - self.robot_radius);
+                best = best.min(d - r);
+            };
+            if known.is_finite() {
+                let reach = known + r + self.tol;
+                self.broad.for_each_in_box(
+                    P2::new(lo.x - reach, lo.y - reach),
+                    P2::new(hi.x + reach, hi.y + reach),
+                    &mut visit,
+                );
+            } else {
+                (0..self.obstacles.len()).for_each(&mut visit);
             }
         }
         best
@@ -582,6 +605,29 @@ mod tests {
                 }
             }
             assert!(checked > 5000);
+        }
+    }
+
+    #[test]
+    fn pruned_clearance_matches_every_obstacle() {
+        let obs = random_rects(400, 13);
+        let env = env_with(obs, 0.3);
+        let mut s = Stream::new(14, 0, 0, 0);
+        for _ in 0..200 {
+            let path: Vec<P2> = (0..4)
+                .map(|_| P2::new(s.range(0.0, 100.0), s.range(0.0, 100.0)))
+                .collect();
+            let mut brute = f64::INFINITY;
+            for w in path.windows(2) {
+                let seg = Segment::new(Vector::new(w[0].x, w[0].y), Vector::new(w[1].x, w[1].y));
+                for (pose, sh) in env.parry_shapes.iter().flatten() {
+                    let d = query::distance(&Pose2::IDENTITY, &seg, pose, sh.as_ref())
+                        .unwrap()
+                        .distance;
+                    brute = brute.min(d - 0.3);
+                }
+            }
+            assert_eq!(env.clearance(&path), brute);
         }
     }
 

@@ -13,7 +13,7 @@ use crate::geometry::{cmp_f64, P2};
 use crate::metrics::{canonicalize, max_turn, path_length, smoothness, total_turning, travel_time};
 use crate::operators::*;
 use crate::rng::{streams, Stream};
-use crate::visibility::roadmap_path;
+use crate::visibility::roadmap_path_until;
 
 /// Best individuals copied unchanged into the next generation.
 pub const ELITE: usize = 2;
@@ -33,6 +33,8 @@ pub enum Status {
     Stalled,
     MaxGenerations,
     TimeLimit,
+    /// Stopped by its `interrupt` (Ctrl-C).
+    Interrupted,
     /// The run ended (for any of the reasons above) without a feasible path.
     NoFeasiblePath,
 }
@@ -44,6 +46,7 @@ impl Status {
             Status::Stalled => "stalled",
             Status::MaxGenerations => "max_generations",
             Status::TimeLimit => "time_limit",
+            Status::Interrupted => "interrupted",
             Status::NoFeasiblePath => "no_feasible_path",
         }
     }
@@ -66,6 +69,26 @@ pub struct Problem<'a> {
     pub method: Method,
     pub cfg: &'a Config,
     pub seed: u64,
+    /// Asked between individuals and pairs: true when the run must stop at once (Ctrl-C). Such a
+    /// run ends with status `Interrupted`.
+    pub interrupt: Option<&'a (dyn Fn() -> bool + Sync)>,
+}
+
+impl Problem<'_> {
+    /// True when the run must wind down: its time limit has passed (counted from `started`) or it
+    /// was interrupted. Breeding then copies the parents and the initial population takes straight
+    /// chromosomes, so a limit holds within a generation, not only between generations.
+    pub fn halted(&self, started: Instant) -> bool {
+        self.cfg
+            .time_limit_s
+            .is_some_and(|t| started.elapsed().as_secs_f64() >= t)
+            || self.interrupted()
+    }
+
+    /// True when `interrupt` says so.
+    pub fn interrupted(&self) -> bool {
+        self.interrupt.is_some_and(|f| f())
+    }
 }
 
 /// The outcome of one run.
@@ -127,7 +150,7 @@ pub fn mean_cost(pop: &[Individual]) -> f64 {
 }
 
 /// The initial population (generation 0), individual i drawing from stream (seed, 0, i, INIT).
-pub fn initial_population(p: &Problem) -> Vec<Individual> {
+pub fn initial_population(p: &Problem, started: Instant) -> Vec<Individual> {
     let Problem {
         env,
         start,
@@ -135,16 +158,20 @@ pub fn initial_population(p: &Problem) -> Vec<Individual> {
         method,
         cfg,
         seed,
+        ..
     } = *p;
-    let seeded = roadmap_seeds(p);
+    let seeded = roadmap_seeds(p, started);
+    let halted = || p.halted(started);
     let make = |i: usize| {
         let mut s = Stream::new(seed, 0, i as u64, streams::INIT);
         let path = match seeded.get(i) {
             Some(path) => path.clone(),
+            // Out of time: the straight chromosome costs nothing to build (repairs come later).
+            None if p.halted(started) => vec![start, goal],
             _ if method == Method::Traditional => {
                 random_chromosome(env, start, goal, cfg.n_waypoints, &mut s)
             }
-            _ => visibility_chromosome(env, start, goal, cfg.n_waypoints, &mut s),
+            _ => visibility_chromosome(env, start, goal, cfg.n_waypoints, &mut s, &halted),
         };
         let c = cost(env, &cfg.weights, &path);
         Individual { path, cost: c }
@@ -156,7 +183,7 @@ pub fn initial_population(p: &Problem) -> Vec<Individual> {
 /// the environment has a preferred clearance above its safety margin, of the shortest path that
 /// keeps that clearance as a margin (so the GA starts from both ends of the trade-off). Empty for
 /// the paper's methods, or when T cannot be reached.
-pub fn roadmap_seeds(p: &Problem) -> Vec<Vec<P2>> {
+pub fn roadmap_seeds(p: &Problem, started: Instant) -> Vec<Vec<P2>> {
     let (env, start, goal) = (p.env, p.start, p.goal);
     if p.method != Method::Ours {
         return Vec::new();
@@ -168,7 +195,8 @@ pub fn roadmap_seeds(p: &Problem) -> Vec<Vec<P2>> {
         path.push(goal);
         path
     };
-    let Some(shortest) = roadmap_path(env, start, goal) else {
+    let halted = || p.halted(started);
+    let Some(shortest) = roadmap_path_until(env, start, goal, &halted) else {
         return Vec::new();
     };
     let mut seeds = vec![chromosome(shortest)];
@@ -184,7 +212,7 @@ pub fn roadmap_seeds(p: &Problem) -> Vec<Vec<P2>> {
         if let Some(corners) = wide
             .ok()
             .filter(|w| w.point_free(start) && w.point_free(goal))
-            .and_then(|w| roadmap_path(&w, start, goal))
+            .and_then(|w| roadmap_path_until(&w, start, goal, &halted))
         {
             seeds.push(chromosome(corners));
         }
@@ -212,7 +240,7 @@ fn build(n: usize, make: impl Fn(usize) -> Individual + Sync + Send) -> Vec<Indi
 /// moved to the new start and goal; then, for the proposed method, its genes are repaired, its blocked
 /// segments detoured and the path made taut, exactly as a new chromosome would be (stream INIT).
 /// Method ours puts the new roadmap seeds in place of the first individuals.
-pub fn warm_population(p: &Problem, previous: &[Vec<P2>]) -> Vec<Individual> {
+pub fn warm_population(p: &Problem, previous: &[Vec<P2>], started: Instant) -> Vec<Individual> {
     let Problem {
         env,
         start,
@@ -220,8 +248,10 @@ pub fn warm_population(p: &Problem, previous: &[Vec<P2>]) -> Vec<Individual> {
         method,
         cfg,
         seed,
+        ..
     } = *p;
-    let seeded = roadmap_seeds(p);
+    let seeded = roadmap_seeds(p, started);
+    let halted = || p.halted(started);
     let make = |i: usize| {
         let mut s = Stream::new(seed, 0, i as u64, streams::INIT);
         if let Some(path) = seeded.get(i) {
@@ -238,10 +268,10 @@ pub fn warm_population(p: &Problem, previous: &[Vec<P2>]) -> Vec<Individual> {
             path.extend_from_slice(&old[1..old.len() - 1]);
         }
         path.push(goal);
-        if method != Method::Traditional {
+        if method != Method::Traditional && !p.halted(started) {
             repair_genes(env, &mut path, &mut s);
-            obstacle_avoidance(env, &mut path);
-            tighten(env, &mut path);
+            obstacle_avoidance(env, &mut path, &halted);
+            tighten(env, &mut path, &halted);
         }
         let c = cost(env, &cfg.weights, &path);
         Individual { path, cost: c }
@@ -258,13 +288,24 @@ pub fn breed_pair(
     gen: u64,
     k: u64,
     one_child: bool,
+    started: Instant,
 ) -> (Vec<Individual>, usize) {
     let Problem {
         env, method, cfg, ..
     } = *p;
     let mut s = Stream::new(p.seed, gen, k, streams::BREED);
-    let p1 = &pop[rank_select(order, &mut s)].path;
-    let p2 = &pop[rank_select(order, &mut s)].path;
+    let halted = || p.halted(started);
+    let (i1, i2) = (rank_select(order, &mut s), rank_select(order, &mut s));
+    if p.halted(started) {
+        // Out of time: the parents go on as they are.
+        let n = if one_child { 1 } else { 2 };
+        return (
+            [i1, i2].iter().take(n).map(|&i| pop[i].clone()).collect(),
+            0,
+        );
+    }
+    let p1 = &pop[i1].path;
+    let p2 = &pop[i2].path;
     let (c1, c2) = if s.uniform() < cfg.crossover_rate {
         middle_crossover(p1, p2)
     } else {
@@ -281,7 +322,7 @@ pub fn breed_pair(
             }
             Method::Proposed | Method::Ours => {
                 repair_genes(env, &mut path, &mut s);
-                obstacle_avoidance(env, &mut path);
+                obstacle_avoidance(env, &mut path, &halted);
                 let mut f = Feasibility::of(env, &path);
                 let mut c = Feasibility::cost(env, &cfg.weights, &path, f.blocked());
                 mutations += shortest_path_mutation_tracked(
@@ -312,8 +353,8 @@ pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
     let n = cfg.population_size;
     let elite = ELITE.min(n - 1);
     let mut pop = match previous {
-        Some(prev) if !prev.is_empty() => warm_population(p, prev),
-        _ => initial_population(p),
+        Some(prev) if !prev.is_empty() => warm_population(p, prev, t0),
+        _ => initial_population(p, t0),
     };
     let mut best_history = Vec::new();
     let mut mean_history = Vec::new();
@@ -345,6 +386,9 @@ pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
         if gen >= cfg.max_generations {
             break (order, Status::MaxGenerations);
         }
+        if p.interrupted() {
+            break (order, Status::Interrupted);
+        }
         if cfg
             .time_limit_s
             .is_some_and(|t| t0.elapsed().as_secs_f64() >= t)
@@ -356,7 +400,7 @@ pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
         let n_pairs = n_children.div_ceil(2);
         let breed = |k: usize| {
             let one = 2 * k + 1 == n_children;
-            breed_pair(p, &pop, &order, gen as u64, k as u64, one)
+            breed_pair(p, &pop, &order, gen as u64, k as u64, one, t0)
         };
         let bred: Vec<(Vec<Individual>, usize)> = if parallel(n_pairs, PAR_MIN_PAIRS) {
             (0..n_pairs).into_par_iter().map(breed).collect()
@@ -423,6 +467,7 @@ mod tests {
                 method,
                 cfg,
                 seed,
+                interrupt: None,
             },
             None,
         )

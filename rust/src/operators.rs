@@ -63,12 +63,13 @@ pub fn visibility_chromosome(
     goal: P2,
     n_max: usize,
     s: &mut Stream,
+    halted: &dyn Fn() -> bool,
 ) -> Vec<P2> {
     let mut path = vec![start];
     let mut cur = start;
     let steps = s.below(n_max + 1);
     for _ in 0..steps {
-        if env.segment_free(cur, goal) {
+        if env.segment_free(cur, goal) || halted() {
             break;
         }
         match visible_point(env, cur, s) {
@@ -80,8 +81,8 @@ pub fn visibility_chromosome(
         }
     }
     path.push(goal);
-    obstacle_avoidance(env, &mut path);
-    tighten(env, &mut path);
+    obstacle_avoidance(env, &mut path, halted);
+    tighten(env, &mut path, halted);
     path
 }
 
@@ -89,10 +90,11 @@ pub fn visibility_chromosome(
 /// a point whose neighbours see each other is dropped (the limit case of the position update); a
 /// point whose neighbours' chord is blocked is replaced by the obstacle-avoidance detour of that chord
 /// (§III.B) when the detour is free and shorter. At most `MAX_DETOUR_POINTS` points are inserted.
-pub fn tighten(env: &Environment, path: &mut Vec<P2>) {
+/// Stops where it is once `halted` says so (a run's time limit).
+pub fn tighten(env: &Environment, path: &mut Vec<P2>, halted: &dyn Fn() -> bool) {
     let mut budget = MAX_DETOUR_POINTS;
     let mut i = 1;
-    while i + 1 < path.len() {
+    while i + 1 < path.len() && !halted() {
         let (a, p, c) = (path[i - 1], path[i], path[i + 1]);
         if env.segment_free(a, c) {
             path.remove(i);
@@ -100,7 +102,7 @@ pub fn tighten(env: &Environment, path: &mut Vec<P2>) {
         }
         let d = env
             .blocking_obstacle(a, c)
-            .and_then(|k| detour(env, a, c, k));
+            .and_then(|k| detour(env, a, c, k, halted));
         if let Some(q) = d {
             if !q.is_empty() && q.len() <= budget + 1 {
                 let mut prev = a;
@@ -200,11 +202,15 @@ pub fn repair_genes(env: &Environment, path: &mut Vec<P2>, s: &mut Stream) {
 /// Obstacle-avoidance repair (§III.B): each blocked segment gets the Dijkstra detour around its
 /// blocking obstacle inserted, p' = [.., p_n, q.., p_n+1, ..]; the new segments are checked in turn.
 /// Returns the number of points inserted.
-pub fn obstacle_avoidance(env: &Environment, path: &mut Vec<P2>) -> usize {
+pub fn obstacle_avoidance(
+    env: &Environment,
+    path: &mut Vec<P2>,
+    halted: &dyn Fn() -> bool,
+) -> usize {
     let mut budget = MAX_DETOUR_POINTS;
     let mut inserted = 0;
     let mut i = 0;
-    while i + 1 < path.len() {
+    while i + 1 < path.len() && !halted() {
         let (a, b) = (path[i], path[i + 1]);
         if env.segment_free(a, b) {
             i += 1;
@@ -212,7 +218,7 @@ pub fn obstacle_avoidance(env: &Environment, path: &mut Vec<P2>) -> usize {
         }
         let d = env
             .blocking_obstacle(a, b)
-            .and_then(|k| detour(env, a, b, k));
+            .and_then(|k| detour(env, a, b, k, halted));
         match d {
             Some(q) if !q.is_empty() && q.len() <= budget => {
                 budget -= q.len();
@@ -413,6 +419,7 @@ mod tests {
     use super::*;
     use crate::fitness::cost;
     use crate::geometry::Shape;
+    use crate::visibility::never;
 
     fn env() -> Environment {
         Environment::new(
@@ -453,11 +460,11 @@ mod tests {
         let e = env();
         let (s0, g) = (P2::new(10.0, 50.0), P2::new(90.0, 50.0));
         let mut path = vec![s0, g];
-        assert_eq!(obstacle_avoidance(&e, &mut path), 2);
+        assert_eq!(obstacle_avoidance(&e, &mut path, &never), 2);
         assert_eq!(e.count_infeasible(&path), 0);
         for seed in 0..20 {
             let mut st = Stream::new(seed, 0, 0, 1);
-            let p = visibility_chromosome(&e, s0, g, 10, &mut st);
+            let p = visibility_chromosome(&e, s0, g, 10, &mut st, &never);
             assert_eq!(e.count_infeasible(&p), 0);
             assert_eq!((p[0], *p.last().unwrap()), (s0, g));
         }

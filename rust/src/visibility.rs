@@ -38,13 +38,15 @@ impl PartialOrd for Open {
 /// the segment is also tangent to the obstacle at each corner end (the reduced visibility graph: it
 /// keeps every shortest path around the obstacles the corners belong to). Edges are tested lazily, only when they would
 /// shorten the known distance to their end; ties go to the lowest node. Returns the corners to pass
-/// between a and b (empty when a→b itself is free), or `None` when b cannot be reached.
+/// between a and b (empty when a→b itself is free), or `None` when b cannot be reached or `halted`
+/// (asked before each node is settled) says to give up.
 pub fn shortest_path(
     a: P2,
     b: P2,
     corners: &[Corner],
     tangent_slack: Option<f64>,
     mut free: impl FnMut(P2, P2) -> bool,
+    halted: &dyn Fn() -> bool,
 ) -> Option<Vec<P2>> {
     let n = corners.len() + 2;
     let point = |i: usize| match i {
@@ -64,6 +66,9 @@ pub fn shortest_path(
         }
         if u == 1 {
             break;
+        }
+        if halted() {
+            return None;
         }
         done[u] = true;
         let pu = point(u);
@@ -119,8 +124,14 @@ pub const BLOB_LEVELS: [usize; 3] = [8, 32, 128];
 /// obstacles outside the blob, the same nodes are searched again with the edges that enter *any*
 /// obstacle deleted; the blob grows through `BLOB_LEVELS` until a detour free of every obstacle
 /// is found. Returns the points to insert between a and b (the first blob-only detour when no free one
-/// exists, so the repair still makes progress), or `None`.
-pub fn detour(env: &Environment, a: P2, b: P2, k: usize) -> Option<Vec<P2>> {
+/// exists, so the repair still makes progress), or `None` (also once `halted` says to give up).
+pub fn detour(
+    env: &Environment,
+    a: P2,
+    b: P2,
+    k: usize,
+    halted: &dyn Fn() -> bool,
+) -> Option<Vec<P2>> {
     let blob = env.blob(k);
     let mut nodes: Vec<Corner> = Vec::new();
     // Membership mask for the broad-phase test, needed only once the group outgrows DIRECT_MEMBERS.
@@ -151,7 +162,8 @@ pub fn detour(env: &Environment, a: P2, b: P2, k: usize) -> Option<Vec<P2>> {
                 !env.member_blocks(p, q, &member)
             }
         };
-        let Some(local) = shortest_path(a, b, &nodes, Some(env.corner_slack()), blob_free) else {
+        let Some(local) = shortest_path(a, b, &nodes, Some(env.corner_slack()), blob_free, halted)
+        else {
             continue;
         };
         let mut prev = a;
@@ -164,7 +176,9 @@ pub fn detour(env: &Environment, a: P2, b: P2, k: usize) -> Option<Vec<P2>> {
             return Some(local);
         }
         // Around outside obstacles the path may bend at a blob corner the other way: no tangent rule.
-        if let Some(global) = shortest_path(a, b, &nodes, None, |p, q| env.segment_free(p, q)) {
+        if let Some(global) =
+            shortest_path(a, b, &nodes, None, |p, q| env.segment_free(p, q), halted)
+        {
             return Some(global);
         }
         fallback.get_or_insert(local);
@@ -177,9 +191,29 @@ pub fn detour(env: &Environment, a: P2, b: P2, k: usize) -> Option<Vec<P2>> {
 /// holds the Euclidean shortest path around polygons. Returns the corners between a and b, or `None`
 /// when b cannot be reached.
 pub fn roadmap_path(env: &Environment, a: P2, b: P2) -> Option<Vec<P2>> {
-    shortest_path(a, b, env.corners(), Some(env.corner_slack()), |p, q| {
-        env.segment_free(p, q)
-    })
+    roadmap_path_until(env, a, b, &never)
+}
+
+/// [`roadmap_path`], giving up (`None`) as soon as `halted` says so (a run's time limit).
+pub fn roadmap_path_until(
+    env: &Environment,
+    a: P2,
+    b: P2,
+    halted: &dyn Fn() -> bool,
+) -> Option<Vec<P2>> {
+    shortest_path(
+        a,
+        b,
+        env.corners(),
+        Some(env.corner_slack()),
+        |p, q| env.segment_free(p, q),
+        halted,
+    )
+}
+
+/// A `halted` that never halts.
+pub fn never() -> bool {
+    false
 }
 
 /// A random point of the visible space of `origin` (a point the robot reaches from it in a straight
@@ -221,10 +255,10 @@ mod tests {
         let c = env.corners();
         let (a, b) = (P2::new(0.0, 0.0), P2::new(4.0, 0.0));
         for slack in [Some(env.corner_slack()), None] {
-            let p = shortest_path(a, b, c, slack, |p, q| env.segment_free(p, q)).unwrap();
+            let p = shortest_path(a, b, c, slack, |p, q| env.segment_free(p, q), &never).unwrap();
             assert_eq!(p, vec![c[0].p, c[1].p]);
         }
-        assert_eq!(shortest_path(a, b, c, None, |_, _| false), None);
+        assert_eq!(shortest_path(a, b, c, None, |_, _| false, &never), None);
         let free = P2::new(0.0, 5.0);
         assert_eq!(roadmap_path(&env, a, free), Some(vec![]));
     }
@@ -259,9 +293,14 @@ mod tests {
                 })
             };
             let reduced = len(roadmap_path(&env, a, b));
-            let full = len(shortest_path(a, b, env.corners(), None, |p, q| {
-                env.segment_free(p, q)
-            }));
+            let full = len(shortest_path(
+                a,
+                b,
+                env.corners(),
+                None,
+                |p, q| env.segment_free(p, q),
+                &never,
+            ));
             match (reduced, full) {
                 (Some(r), Some(f)) => {
                     assert!((r - f).abs() <= 1e-9 * f, "{trial}: {r} vs {f}");
@@ -282,7 +321,7 @@ mod tests {
         )
         .unwrap();
         let (a, b) = (P2::new(50.0, 10.0), P2::new(50.0, 90.0));
-        let d = detour(&env, a, b, 0).unwrap();
+        let d = detour(&env, a, b, 0, &never).unwrap();
         assert_eq!(d.len(), 2);
         let mut path = vec![a];
         path.extend(d);

@@ -4,7 +4,7 @@ from typing import List, Sequence, Tuple
 
 from . import Environment
 
-__all__ = ["path_length", "path_smoothness", "rng_draws", "run_operator"]
+__all__ = ["panic", "path_length", "path_smoothness", "rng_draws", "run_operator"]
 
 _Point = Tuple[float, float]
 
@@ -22,3 +22,4 @@ def run_operator(
 def path_length(path: Sequence[_Point]) -> float: ...
 def path_smoothness(path: Sequence[_Point]) -> float: ...
 def rng_draws(seed: int, generation: int, individual: int, stream: int, n: int) -> List[float]: ...
+def panic() -> None: ...

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from typing import Any, List, Sequence, Tuple
+from typing import Any, Callable, List, Optional, Sequence, Tuple
 
 from . import rng
 from .environment import Environment
@@ -53,6 +53,20 @@ class Problem:
     method: str
     cfg: Any
     seed: int
+    #: Asked between individuals and pairs: True when the run must stop at once (status
+    #: 'interrupted'). Python's own Ctrl-C needs none: KeyboardInterrupt stops the run.
+    interrupt: Optional[Callable[[], bool]] = None
+
+    def halted(self, started: float) -> bool:
+        """True when the run must wind down: its time limit has passed (counted from ``started``,
+        a perf_counter time) or it was interrupted. Breeding then copies the parents and the initial
+        population takes straight chromosomes, so a limit holds within a generation."""
+        limit = self.cfg.time_limit_s
+        return (limit is not None and time.perf_counter() - started >= limit) or self.interrupted()
+
+    def interrupted(self) -> bool:
+        """True when ``interrupt`` says so."""
+        return self.interrupt is not None and self.interrupt()
 
 
 @dataclass
@@ -93,14 +107,18 @@ def mean_cost(pop: Sequence[Individual]) -> float:
     return s / float(len(pop))
 
 
-def roadmap_seeds(p: Problem) -> List[List[Point]]:
+def roadmap_seeds(p: Problem, started: float) -> List[List[Point]]:
     """Method ours: the chromosomes [S, roadmap corners..., T] of the global shortest path and, when
     the environment has a preferred clearance above its safety margin, of the shortest path that
     keeps that clearance as a margin. Empty for the paper's methods, or when T cannot be reached."""
     env, start, goal = p.env, p.start, p.goal
     if p.method != "ours":
         return []
-    shortest = roadmap_path(env, start, goal)
+
+    def halted() -> bool:
+        return p.halted(started)
+
+    shortest = roadmap_path(env, start, goal, halted)
     if shortest is None:
         return []
     seeds = [[start] + shortest + [goal]]
@@ -111,37 +129,41 @@ def roadmap_seeds(p: Problem) -> List[List[Point]]:
         except ValueError:
             wide = None
         if wide is not None and wide.point_free(start) and wide.point_free(goal):
-            corners = roadmap_path(wide, start, goal)
+            corners = roadmap_path(wide, start, goal, halted)
             if corners is not None:
                 seeds.append([start] + corners + [goal])
     return seeds
 
 
-def initial_population(p: Problem) -> List[Individual]:
+def initial_population(p: Problem, started: float) -> List[Individual]:
     """Generation 0, individual i drawing from stream (seed, 0, i, INIT): random chromosomes for the
     traditional GA, visibility chromosomes (Alg. 1 step 2) otherwise; method ours puts the roadmap
     seeds in place of the first individuals."""
     env, start, goal, method, cfg, seed = p.env, p.start, p.goal, p.method, p.cfg, p.seed
-    seeded = roadmap_seeds(p)
+    seeded = roadmap_seeds(p, started)
     pop = []
     for i in range(cfg.population_size):
         s = rng.Stream(seed, 0, i, rng.INIT)
         if i < len(seeded):
             path = list(seeded[i])
+        elif p.halted(started):
+            path = [start, goal]  # out of time: the straight chromosome costs nothing to build
         elif method == "traditional":
             path = random_chromosome(env, start, goal, cfg.n_waypoints, s)
         else:
-            path = visibility_chromosome(env, start, goal, cfg.n_waypoints, s)
+            path = visibility_chromosome(
+                env, start, goal, cfg.n_waypoints, s, lambda: p.halted(started)
+            )
         pop.append(Individual(path, cost(env, cfg.weights, path)))
     return pop
 
 
-def warm_population(p: Problem, previous) -> List[Individual]:
+def warm_population(p: Problem, previous, started: float) -> List[Individual]:
     """Replanning: individual i continues previous[i % len] with its ends moved to the new start and
     goal; for the proposed method its genes are repaired, blocked segments detoured, path made taut.
     Method ours puts the new roadmap seeds in place of the first individuals."""
     env, start, goal, method, cfg, seed = p.env, p.start, p.goal, p.method, p.cfg, p.seed
-    seeded = roadmap_seeds(p)
+    seeded = roadmap_seeds(p, started)
     pop = []
     for i in range(cfg.population_size):
         s = rng.Stream(seed, 0, i, rng.INIT)
@@ -150,23 +172,28 @@ def warm_population(p: Problem, previous) -> List[Individual]:
             continue
         old = previous[i % len(previous)]
         path = [start] + [tuple(q) for q in old[1:-1]] + [goal]
-        if method != "traditional":
+        if method != "traditional" and not p.halted(started):
             repair_genes(env, path, s)
-            obstacle_avoidance(env, path)
-            tighten(env, path)
+            obstacle_avoidance(env, path, lambda: p.halted(started))
+            tighten(env, path, lambda: p.halted(started))
         pop.append(Individual(path, cost(env, cfg.weights, path)))
     return pop
 
 
 def breed_pair(
-    p: Problem, pop, order, gen: int, k: int, one_child: bool
+    p: Problem, pop, order, gen: int, k: int, one_child: bool, started: float
 ) -> Tuple[List[Individual], int]:
     """Pair k of generation gen: rank selection, middle crossover, then the method's operators on
     each child (one when ``one_child``); returns the children and the mutations applied."""
     env, method, cfg = p.env, p.method, p.cfg
     s = rng.Stream(p.seed, gen, k, rng.BREED)
-    p1 = pop[rank_select(order, s)].path
-    p2 = pop[rank_select(order, s)].path
+    i1, i2 = rank_select(order, s), rank_select(order, s)
+    if p.halted(started):  # out of time: the parents go on as they are
+        return [
+            Individual(list(pop[i].path), pop[i].cost) for i in (i1, i2)[: 1 if one_child else 2]
+        ], 0
+    p1 = pop[i1].path
+    p2 = pop[i2].path
     if s.uniform() < cfg.crossover_rate:
         c1, c2 = middle_crossover(p1, p2)
     else:
@@ -179,7 +206,7 @@ def breed_pair(
             c = cost(env, cfg.weights, path)
         else:
             repair_genes(env, path, s)
-            obstacle_avoidance(env, path)
+            obstacle_avoidance(env, path, lambda: p.halted(started))
             c = cost(env, cfg.weights, path)
             c, m = shortest_path_mutation(env, cfg.weights, path, c, cfg.mutation_rate, s)
             mutations += m
@@ -196,9 +223,9 @@ def run(p: Problem, previous=None) -> RunResult:
     n = cfg.population_size
     elite = min(ELITE, n - 1)
     if previous:
-        pop = warm_population(p, previous)
+        pop = warm_population(p, previous, t0)
     else:
-        pop = initial_population(p)
+        pop = initial_population(p, t0)
     best_history: List[float] = []
     mean_history: List[float] = []
     best_length_history: List[float] = []
@@ -231,6 +258,9 @@ def run(p: Problem, previous=None) -> RunResult:
         if gen >= cfg.max_generations:
             status = "max_generations"
             break
+        if p.interrupted():
+            status = "interrupted"
+            break
         if cfg.time_limit_s is not None and time.perf_counter() - t0 >= cfg.time_limit_s:
             status = "time_limit"
             break
@@ -239,7 +269,7 @@ def run(p: Problem, previous=None) -> RunResult:
         n_pairs = (n_children + 1) // 2
         nxt = [Individual(list(pop[i].path), pop[i].cost) for i in order[:elite]]
         for k in range(n_pairs):
-            children, m = breed_pair(p, pop, order, gen, k, 2 * k + 1 == n_children)
+            children, m = breed_pair(p, pop, order, gen, k, 2 * k + 1 == n_children, t0)
             mutations += m
             nxt.extend(children)
         pop = nxt

@@ -6,13 +6,13 @@ carry the feasibility count from one tried gene to the next: the same results, f
 
 from __future__ import annotations
 
-from typing import List, Sequence, Tuple
+from typing import Callable, List, Sequence, Tuple
 
 from .environment import Environment
 from .fitness import cost
 from .geometry import Point, dist
 from .rng import Stream
-from .visibility import detour, visible_point
+from .visibility import detour, never, visible_point
 
 MUTATION_STEP_REL = 0.05  # neighbourhood half-width of a uniform mutation (x diagonal)
 AROUND_REL = 0.02  # half-width of the square around an obstacle vertex (x diagonal)
@@ -43,14 +43,19 @@ def random_chromosome(env: Environment, start: Point, goal: Point, n: int, s: St
 
 
 def visibility_chromosome(
-    env: Environment, start: Point, goal: Point, n_max: int, s: Stream
+    env: Environment,
+    start: Point,
+    goal: Point,
+    n_max: int,
+    s: Stream,
+    halted: Callable[[], bool] = never,
 ) -> Path:
     """Algorithm 1 steps 3-4: from S, step into the visible space until T is visible (at most a random
     number of steps in [0, n_max], for a varied population), then close with T, repair, make taut."""
     path = [start]
     cur = start
     for _ in range(s.below(n_max + 1)):
-        if env.segment_free(cur, goal):
+        if env.segment_free(cur, goal) or halted():
             break
         p = visible_point(env, cur, s)
         if p is None:
@@ -58,24 +63,25 @@ def visibility_chromosome(
         path.append(p)
         cur = p
     path.append(goal)
-    obstacle_avoidance(env, path)
-    tighten(env, path)
+    obstacle_avoidance(env, path, halted)
+    tighten(env, path, halted)
     return path
 
 
-def tighten(env: Environment, path: Path) -> None:
+def tighten(env: Environment, path: Path, halted: Callable[[], bool] = never) -> None:
     """Algorithm 1 step 5 ("determine the feasible path"), from S to T: drop a point whose neighbours
     see each other (the limit case of the position update); replace a point whose neighbours' chord is
-    blocked by the §III.B detour of that chord when the detour is free and shorter."""
+    blocked by the §III.B detour of that chord when the detour is free and shorter. Stops where it is
+    once ``halted`` says so."""
     budget = MAX_DETOUR_POINTS
     i = 1
-    while i + 1 < len(path):
+    while i + 1 < len(path) and not halted():
         a, p, c = path[i - 1], path[i], path[i + 1]
         if env.segment_free(a, c):
             del path[i]
             continue
         k = env.blocking_obstacle(a, c)
-        q = None if k is None else detour(env, a, c, k)
+        q = None if k is None else detour(env, a, c, k, halted)
         if q and len(q) <= budget + 1:
             legs = [a] + q + [c]
             free = all(env.segment_free(x, y) for x, y in zip(legs, legs[1:]))
@@ -144,18 +150,19 @@ def repair_genes(env: Environment, path: Path, s: Stream) -> None:
             del path[i]
 
 
-def obstacle_avoidance(env: Environment, path: Path) -> int:
-    """§III.B: insert the Dijkstra detour around the blocking obstacle into each blocked segment."""
+def obstacle_avoidance(env: Environment, path: Path, halted: Callable[[], bool] = never) -> int:
+    """§III.B: insert the Dijkstra detour around the blocking obstacle into each blocked segment
+    (stopping where it is once ``halted`` says so)."""
     budget = MAX_DETOUR_POINTS
     inserted = 0
     i = 0
-    while i + 1 < len(path):
+    while i + 1 < len(path) and not halted():
         a, b = path[i], path[i + 1]
         if env.segment_free(a, b):
             i += 1
             continue
         k = env.blocking_obstacle(a, b)
-        q = None if k is None else detour(env, a, b, k)
+        q = None if k is None else detour(env, a, b, k, halted)
         if q and len(q) <= budget:
             budget -= len(q)
             inserted += len(q)

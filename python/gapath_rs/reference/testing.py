@@ -62,3 +62,10 @@ def run_operator(
     else:
         raise ValueError(f"unknown operator {name!r}")
     return path, c, count
+
+
+def panic() -> None:
+    """The twin of the core's deliberate panic: the error a bug inside the planner becomes."""
+    raise RuntimeError(
+        "gapath_rs.reference.testing.panic: internal error (a bug; please report it)"
+    )

@@ -17,18 +17,25 @@ from .rng import Stream
 VISIBLE_TRIES = 32
 
 
+def never() -> bool:
+    """A ``halted`` that never halts."""
+    return False
+
+
 def shortest_path(
     a: Point,
     b: Point,
     corners: Sequence[Corner],
     tangent_slack: Optional[float],
     free: Callable[[Point, Point], bool],
+    halted: Callable[[], bool] = never,
 ) -> Optional[List[Point]]:
     """Dijkstra on the visibility graph of a, b and ``corners`` (nodes 0, 1, 2...), guided by the
     straight-line distance to b (A*). Nodes are joined where ``free`` says the segment is; with
     ``tangent_slack`` (see ``Corner.tangent``) only where it is also tangent to the obstacle at each
     corner end (the reduced visibility graph). Edges are tested lazily, only when they would shorten
-    the known distance to their end; ties go to the lowest node. Returns the corners between a and b, or None."""
+    the known distance to their end; ties go to the lowest node. Returns the corners between a and b, or
+    None when b cannot be reached or ``halted`` (asked before each node is settled) says to give up."""
     n = len(corners) + 2
 
     def point(i: int) -> Point:
@@ -46,6 +53,8 @@ def shortest_path(
             continue
         if u == 1:
             break
+        if halted():
+            return None
         done[u] = True
         pu = point(u)
         for v in range(1, n):
@@ -82,7 +91,9 @@ def shortest_path(
 BLOB_LEVELS = (8, 32, 128)
 
 
-def detour(env: Environment, a: Point, b: Point, k: int) -> Optional[List[Point]]:
+def detour(
+    env: Environment, a: Point, b: Point, k: int, halted: Callable[[], bool] = never
+) -> Optional[List[Point]]:
     """§III.B: the points of the shortest path from a to b around obstacle k's blob (k and the
     obstacles overlapping it): the visibility graph of a, b and the blob's free expanded vertices,
     edges entering the blob deleted, then Dijkstra (``shortest_path``, tangent edges only). When that
@@ -106,6 +117,7 @@ def detour(env: Environment, a: Point, b: Point, k: int) -> Optional[List[Point]
             nodes,
             env.corner_slack,
             lambda p, q: not any(env.obstacle_blocks_fast(j, p, q) for j in group),
+            halted,
         )
         if local is None:
             continue
@@ -113,7 +125,7 @@ def detour(env: Environment, a: Point, b: Point, k: int) -> Optional[List[Point]
         if all(env.segment_free(p, q) for p, q in zip(legs, legs[1:])):
             return local
         # Around outside obstacles the path may bend at a blob corner the other way: no tangent rule.
-        found = shortest_path(a, b, nodes, None, env.segment_free)
+        found = shortest_path(a, b, nodes, None, env.segment_free, halted)
         if found is not None:
             return found
         if fallback is None:
@@ -121,11 +133,13 @@ def detour(env: Environment, a: Point, b: Point, k: int) -> Optional[List[Point]
     return fallback
 
 
-def roadmap_path(env: Environment, a: Point, b: Point) -> Optional[List[Point]]:
+def roadmap_path(
+    env: Environment, a: Point, b: Point, halted: Callable[[], bool] = never
+) -> Optional[List[Point]]:
     """Ours, not the paper's: the shortest path from a to b on the global roadmap, the reduced
     visibility graph of a, b and every obstacle's free expanded corner (see ``shortest_path``).
     Returns the corners between a and b, or None when b cannot be reached."""
-    return shortest_path(a, b, env.corners, env.corner_slack, env.segment_free)
+    return shortest_path(a, b, env.corners, env.corner_slack, env.segment_free, halted)
 
 
 def visible_point(env: Environment, origin: Point, s: Stream) -> Optional[Point]:

@@ -1,7 +1,11 @@
 //! Conversions between Python values and the crate's types; errors become `ValueError`s that name
 //! what is wrong.
 
-use pyo3::exceptions::PyValueError;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::Mutex;
+use std::time::Instant;
+
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
 use crate::config::Method;
@@ -9,6 +13,21 @@ use crate::geometry::{Shape, P2};
 
 pub fn err(msg: String) -> PyErr {
     PyValueError::new_err(msg)
+}
+
+/// Runs `f`, turning a panic (a bug in the core) into a `RuntimeError` that names the entry point,
+/// so that a caller's `except Exception` sees it and the interpreter stays usable.
+pub fn guarded<T>(name: &str, f: impl FnOnce() -> T) -> PyResult<T> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).map_err(|payload| {
+        let what = payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".to_string());
+        PyRuntimeError::new_err(format!(
+            "gapath_rs._core.{name}: internal error (a bug; please report it): {what}"
+        ))
+    })
 }
 
 pub fn pt(p: (f64, f64)) -> P2 {
@@ -59,5 +78,63 @@ impl<'a, 'py> FromPyObject<'a, 'py> for MethodArg {
     fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
         let name: String = obj.extract()?;
         Method::parse(&name).map(MethodArg).map_err(err)
+    }
+}
+
+/// Ctrl-C while the GIL is released: every 20 ms at most, the calling thread, when it is Python's
+/// main thread (the only one signal handlers run in), asks Python whether a signal arrived; the
+/// run's other threads read the flag it raises. The handler's exception (`KeyboardInterrupt`) is
+/// kept and raised when the run has wound down.
+pub struct SignalWatch {
+    caller: std::thread::ThreadId,
+    main: bool,
+    origin: Instant,
+    last_us: AtomicU64,
+    raised: AtomicBool,
+    error: Mutex<Option<PyErr>>,
+}
+
+impl SignalWatch {
+    pub fn new(py: Python<'_>) -> PyResult<Self> {
+        let threading = py.import("threading")?;
+        let main = threading
+            .call_method0("current_thread")?
+            .is(&threading.call_method0("main_thread")?);
+        Ok(SignalWatch {
+            caller: std::thread::current().id(),
+            main,
+            origin: Instant::now(),
+            last_us: AtomicU64::new(0),
+            raised: AtomicBool::new(false),
+            error: Mutex::new(None),
+        })
+    }
+
+    pub fn check(&self) -> bool {
+        if self.raised.load(Ordering::Relaxed) {
+            return true;
+        }
+        if !self.main || std::thread::current().id() != self.caller {
+            return false;
+        }
+        let now = self.origin.elapsed().as_micros() as u64;
+        if now < self.last_us.load(Ordering::Relaxed) + 20_000 {
+            return false;
+        }
+        self.last_us.store(now, Ordering::Relaxed);
+        if let Err(e) = Python::attach(|py| py.check_signals()) {
+            *self.error.lock().unwrap_or_else(|p| p.into_inner()) = Some(e);
+            self.raised.store(true, Ordering::Relaxed);
+            return true;
+        }
+        false
+    }
+
+    /// `value`, or the exception a signal handler raised meanwhile.
+    pub fn outcome<T>(self, value: T) -> PyResult<T> {
+        match self.error.into_inner().unwrap_or_else(|p| p.into_inner()) {
+            Some(e) => Err(e),
+            None => Ok(value),
+        }
     }
 }

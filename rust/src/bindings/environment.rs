@@ -2,7 +2,7 @@
 
 use pyo3::prelude::*;
 
-use super::conversion::{err, pt, pts, tuples, ObstacleArg};
+use super::conversion::{err, guarded, pt, pts, tuples, ObstacleArg, SignalWatch};
 use crate::environment::Environment;
 use crate::geometry::P2;
 use crate::{fitness, sweep, visibility};
@@ -36,19 +36,21 @@ impl PyEnvironment {
         preferred_clearance: f64,
     ) -> PyResult<Self> {
         let env = py.detach(|| {
-            let shapes = obstacles
-                .iter()
-                .enumerate()
-                .map(|(i, o)| o.shape().map_err(|e| format!("obstacles[{i}] {e}")))
-                .collect::<Result<Vec<_>, _>>()?;
-            Environment::with_clearances(
-                bounds,
-                shapes,
-                robot_radius,
-                safety_margin,
-                preferred_clearance,
-            )
-        });
+            guarded("Environment", || {
+                let shapes = obstacles
+                    .iter()
+                    .enumerate()
+                    .map(|(i, o)| o.shape().map_err(|e| format!("obstacles[{i}] {e}")))
+                    .collect::<Result<Vec<_>, _>>()?;
+                Environment::with_clearances(
+                    bounds,
+                    shapes,
+                    robot_radius,
+                    safety_margin,
+                    preferred_clearance,
+                )
+            })
+        })?;
         Ok(PyEnvironment {
             env: env.map_err(err)?,
         })
@@ -94,7 +96,7 @@ impl PyEnvironment {
 
     fn detour(&self, a: (f64, f64), b: (f64, f64), k: usize) -> PyResult<Option<Vec<(f64, f64)>>> {
         let k = self.obstacle_index(k)?;
-        Ok(visibility::detour(&self.env, pt(a), pt(b), k).map(|d| tuples(&d)))
+        Ok(visibility::detour(&self.env, pt(a), pt(b), k, &visibility::never).map(|d| tuples(&d)))
     }
 
     fn roadmap_path(
@@ -102,9 +104,15 @@ impl PyEnvironment {
         py: Python<'_>,
         a: (f64, f64),
         b: (f64, f64),
-    ) -> Option<Vec<(f64, f64)>> {
-        py.detach(|| visibility::roadmap_path(&self.env, pt(a), pt(b)))
-            .map(|d| tuples(&d))
+    ) -> PyResult<Option<Vec<(f64, f64)>>> {
+        let watch = SignalWatch::new(py)?;
+        let interrupt = || watch.check();
+        let found = py.detach(|| {
+            guarded("Environment.roadmap_path", || {
+                visibility::roadmap_path_until(&self.env, pt(a), pt(b), &interrupt)
+            })
+        })?;
+        watch.outcome(found.map(|d| tuples(&d)))
     }
 
     fn count_infeasible(&self, path: Vec<(f64, f64)>) -> usize {

@@ -2,7 +2,7 @@
 
 use pyo3::prelude::*;
 
-use super::conversion::{err, pt, tuples, MethodArg};
+use super::conversion::{err, guarded, pt, tuples, MethodArg, SignalWatch};
 use super::environment::PyEnvironment;
 use crate::config::Config;
 use crate::ga::{self, Problem, RunResult};
@@ -135,6 +135,8 @@ pub fn plan(
     e.check_endpoint(pt(start), "start").map_err(err)?;
     e.check_endpoint(pt(goal), "goal").map_err(err)?;
     let previous = population.as_ref().map(|p| p.paths.as_slice());
+    let watch = SignalWatch::new(py)?;
+    let interrupt = || watch.check();
     let problem = Problem {
         env: e,
         start: pt(start),
@@ -142,9 +144,10 @@ pub fn plan(
         method: method.0,
         cfg: &cfg,
         seed,
+        interrupt: Some(&interrupt),
     };
-    let run = py.detach(|| ga::run(&problem, previous));
-    Ok(PyRun { run })
+    let run = py.detach(|| guarded("plan", || ga::run(&problem, previous)))?;
+    watch.outcome(PyRun { run })
 }
 
 /// Plans many problems in parallel (rayon, GIL released); results in input order. Each task is
@@ -165,21 +168,26 @@ pub fn plan_many(
                 .map_err(|m| err(format!("scenarios[{i}]: {m}")))?;
         }
     }
+    let watch = SignalWatch::new(py)?;
+    let interrupt = || watch.check();
     let runs: Vec<RunResult> = py.detach(|| {
-        tasks
-            .par_iter()
-            .map(|(env, start, goal, seed)| {
-                let problem = Problem {
-                    env: &env.get().env,
-                    start: pt(*start),
-                    goal: pt(*goal),
-                    method: method.0,
-                    cfg: &cfg,
-                    seed: *seed,
-                };
-                ga::run(&problem, None)
-            })
-            .collect()
-    });
-    Ok(runs.into_iter().map(|run| PyRun { run }).collect())
+        guarded("plan_many", || {
+            tasks
+                .par_iter()
+                .map(|(env, start, goal, seed)| {
+                    let problem = Problem {
+                        env: &env.get().env,
+                        start: pt(*start),
+                        goal: pt(*goal),
+                        method: method.0,
+                        cfg: &cfg,
+                        seed: *seed,
+                        interrupt: Some(&interrupt),
+                    };
+                    ga::run(&problem, None)
+                })
+                .collect()
+        })
+    })?;
+    watch.outcome(runs.into_iter().map(|run| PyRun { run }).collect())
 }

@@ -5,9 +5,10 @@
 
 use pyo3::prelude::*;
 
-use super::conversion::{err, pt, pts, tuples};
+use super::conversion::{err, guarded, pt, pts, tuples};
 use super::environment::PyEnvironment;
 use crate::rng::Stream;
+use crate::visibility::never;
 use crate::{fitness, metrics, operators};
 
 /// What `run_operator` returns: the path, its cost and the operator's count.
@@ -22,12 +23,20 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     t.add_function(wrap_pyfunction!(path_length, &t)?)?;
     t.add_function(wrap_pyfunction!(path_smoothness, &t)?)?;
     t.add_function(wrap_pyfunction!(rng_draws, &t)?)?;
+    t.add_function(wrap_pyfunction!(panic, &t)?)?;
     m.add_submodule(&t)?;
     // A submodule of an extension is only importable by name once it is in sys.modules.
     py.import("sys")?
         .getattr("modules")?
         .set_item("gapath_rs._core.testing", &t)?;
     Ok(())
+}
+
+/// Panics inside [`guarded`], as a bug in the core would: checks that it reaches Python as a
+/// `RuntimeError` naming the entry point.
+#[pyfunction]
+fn panic() -> PyResult<()> {
+    guarded("testing.panic", || panic!("a deliberate panic"))
 }
 
 #[pyfunction]
@@ -79,7 +88,7 @@ fn run_operator(
             0
         }
         "visibility_chromosome" => {
-            p = operators::visibility_chromosome(e, pt(start), pt(goal), n, &mut s);
+            p = operators::visibility_chromosome(e, pt(start), pt(goal), n, &mut s, &never);
             0
         }
         "uniform_mutation" => operators::uniform_mutation(e, &mut p, rate, &mut s),
@@ -87,7 +96,7 @@ fn run_operator(
             operators::repair_genes(e, &mut p, &mut s);
             0
         }
-        "obstacle_avoidance" => operators::obstacle_avoidance(e, &mut p),
+        "obstacle_avoidance" => operators::obstacle_avoidance(e, &mut p, &never),
         "shortest_path_mutation" => {
             operators::shortest_path_mutation(e, &weights, &mut p, &mut c, rate, &mut s)
         }

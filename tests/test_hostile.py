@@ -1,0 +1,140 @@
+"""Hostile input and long runs: clear errors, bounded resources, interruptible runs."""
+
+import json
+import subprocess
+import sys
+import textwrap
+
+import gapath_rs
+import pytest
+from conftest import EXAMPLES, ROOT
+
+BASE = {"bounds": [0, 0, 10, 10], "start": [1, 1], "goal": [9, 9], "obstacles": []}
+
+
+@pytest.mark.parametrize(
+    "change, match",
+    [
+        ({"start": {"x": 1, "y": 1}}, r"start: expected \[x, y\], got dict"),
+        ({"bounds": [0, 0, 10**400, 10]}, r"bounds\[2\]: too large for a float"),
+        ({"obstacle": []}, r"unknown field\(s\) 'obstacle'; a scenario has name, bounds"),
+        ({"name": [1]}, "name: expected a string, got list"),
+        ({"reference": {"shortest_length": "x"}}, "reference.shortest_length: expected a number"),
+        ({"reference": {"shortest_length": -1}}, "reference.shortest_length: must be >= 0"),
+        (
+            {"bounds": list(range(10**5))},
+            r"bounds: expected \[xmin, ymin, xmax, ymax\], got \[0, 1",
+        ),
+    ],
+)
+def test_scenario_mistakes_are_named(change, match):
+    with pytest.raises(ValueError, match=match) as e:
+        gapath_rs.Scenario.from_dict({**BASE, **change})
+    assert len(str(e.value)) < 300  # a huge value is never expanded into the message
+
+
+def test_a_deeply_nested_file_is_a_value_error(tmp_path):
+    p = tmp_path / "deep.json"
+    p.write_text("[" * 100000 + "]" * 100000)
+    with pytest.raises(ValueError, match="nested too deeply"):
+        gapath_rs.load_scenario(p)
+
+
+@pytest.mark.parametrize(
+    "options",
+    [dict(population_size=10**9), dict(method="traditional", n_waypoints=10**9)],
+)
+def test_runs_that_would_exhaust_memory_are_refused(paper_example, options):
+    method = options.pop("method", "proposed")
+    for planner in (gapath_rs.plan, gapath_rs.reference.plan):
+        with pytest.raises(
+            ValueError, match="max_memory_bytes: a run with population_size .* needs about"
+        ):
+            planner(paper_example, method=method, **options)
+    # Raising the cap is the way out; the estimate is documented, so it is testable.
+    cfg = gapath_rs.Config(population_size=1000, max_memory_bytes=10**9)
+    assert cfg.memory_estimate() == 48 * 1000 * (10 + 34) + 32 * 301
+
+
+def test_the_core_refuses_them_on_its_own(paper_example):
+    from types import SimpleNamespace
+
+    from gapath_rs.backends import CORE
+
+    big = SimpleNamespace(**{**gapath_rs.Config().to_dict(), "population_size": 10**9})
+    env = CORE.environment(paper_example)
+    with pytest.raises(ValueError, match="max_memory_bytes"):
+        CORE.core.plan(env, paper_example.start, paper_example.goal, "proposed", 0, big)
+
+
+def test_simulations_that_would_never_end_are_refused():
+    sc = gapath_rs.load_scenario(EXAMPLES / "crossing.json")
+    with pytest.raises(ValueError, match="horizon: .* steps, above the 1000000"):
+        gapath_rs.simulate(sc, dt=1e-6, horizon=1e6)
+    with pytest.raises(TypeError, match="scenario: expected a gapath_rs.Scenario"):
+        gapath_rs.simulate(None)
+
+
+def test_a_time_limit_ends_the_run_inside_a_generation(paper_example):
+    # The traditional GA never converges: only the limit can stop it, and it reports so.
+    r = gapath_rs.plan(paper_example, "traditional", 0, max_generations=10**6, time_limit_s=0.05)
+    assert r.status in ("time_limit", "no_feasible_path") and r.generations < 10**6
+
+
+def test_ctrl_c_interrupts_a_plan_and_the_interpreter_stays_usable():
+    code = textwrap.dedent(
+        f"""
+        import os, signal, threading, time, gapath_rs
+        sc = gapath_rs.load_scenario({str(EXAMPLES / "paper_n5.json")!r})
+        threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+        t = time.perf_counter()
+        try:
+            gapath_rs.plan(sc, "traditional", 0, max_generations=10**6)
+            print("finished")
+        except KeyboardInterrupt:
+            print("interrupted", time.perf_counter() - t)
+        print(gapath_rs.plan(sc, "ours", 0).feasible)
+        """
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=120
+    )
+    lines = out.stdout.split()
+    assert lines[0] == "interrupted", out.stdout + out.stderr
+    assert lines[-1] == "True"
+
+
+@pytest.mark.parametrize(
+    "argv, match",
+    [
+        (["experiment", "--per-count", "0"], "--per-count: must be at least 1"),
+        (["experiment", "--batch-size", "0"], "--batch-size: must be at least 1"),
+        (["experiment", "--seeds", "x"], "--seeds: expected a positive integer"),
+    ],
+)
+def test_cli_refuses_bad_counts_without_a_traceback(argv, match):
+    out = subprocess.run(
+        [sys.executable, "-m", "gapath_rs", *argv], capture_output=True, text=True, cwd=ROOT
+    )
+    assert out.returncode == 2 and match in out.stderr and "Traceback" not in out.stderr
+
+
+def test_cli_reports_a_deep_file_without_a_traceback(tmp_path):
+    p = tmp_path / "deep.json"
+    p.write_text("[" * 5000 + "]" * 5000)
+    out = subprocess.run(
+        [sys.executable, "-m", "gapath_rs", "plan", str(p)],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
+    assert out.returncode == 2 and "nested too deeply" in out.stderr, out.stderr
+    assert "Traceback" not in out.stderr
+
+
+def test_panics_become_runtime_errors_naming_the_entry_point():
+    from gapath_rs.backends import CORE
+
+    with pytest.raises(RuntimeError, match=r"gapath_rs._core.testing.panic: internal error"):
+        CORE.testing.panic()
+    assert json.dumps(gapath_rs.Config().to_dict())  # still usable
