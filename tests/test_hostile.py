@@ -6,8 +6,11 @@ import sys
 import textwrap
 
 import gapath_rs
+import gapath_rs.reference  # noqa: F401  (binds gapath_rs.reference)
 import pytest
 from conftest import EXAMPLES, ROOT
+from hypothesis import assume, given
+from hypothesis import strategies as st
 
 BASE = {"bounds": [0, 0, 10, 10], "start": [1, 1], "goal": [9, 9], "obstacles": []}
 
@@ -138,3 +141,59 @@ def test_panics_become_runtime_errors_naming_the_entry_point():
     with pytest.raises(RuntimeError, match=r"gapath_rs._core.testing.panic: internal error"):
         CORE.testing.panic()
     assert json.dumps(gapath_rs.Config().to_dict())  # still usable
+
+
+def _meeting_brute(points):
+    from gapath_rs.reference.geometry import dist_segment_segment, segments_cross
+
+    n = len(points)
+    for i in range(n):
+        for j in range(i + 1, n):
+            if j == i + 1 or (i == 0 and j == n - 1):
+                continue
+            a, b, c, d = points[i], points[(i + 1) % n], points[j], points[(j + 1) % n]
+            if segments_cross(a, b, c, d) or dist_segment_segment(a, b, c, d) == 0.0:
+                return (i, j)
+    return None
+
+
+@given(st.lists(st.tuples(st.integers(0, 6), st.integers(0, 6)), min_size=3, max_size=10))
+def test_the_polygon_sweep_finds_the_pair_every_pair_check_finds(points):
+    from gapath_rs.reference.geometry import meeting_edges
+
+    assume(all(points[i] != points[(i + 1) % len(points)] for i in range(len(points))))
+    assert meeting_edges(points) == _meeting_brute(points)
+
+
+def test_maps_and_files_within_bounds(tmp_path):
+    import os
+
+    import numpy as np
+    from gapath_rs import maps
+
+    fifo = tmp_path / "map.pgm"
+    os.mkfifo(fifo)
+    for call in (lambda: maps.read_pgm(str(fifo)), lambda: gapath_rs.load_scenario("/dev/zero")):
+        with pytest.raises(ValueError, match="not a regular file"):
+            call()
+    huge = tmp_path / "huge.map"
+    huge.write_text("type octile\nheight 1000000\nwidth 1000000000000\nmap\n")
+    with pytest.raises(ValueError, match="cells, above the 67108864 a map may have"):
+        maps.load_movingai_map(huge)
+    checker = (np.indices((1500, 1500)).sum(axis=0) % 2).astype(bool)
+    with pytest.raises(
+        ValueError, match="checker: the map merges into more than 500000 rectangles"
+    ):
+        maps.OccupancyMap(checker, (0, 0, 1500, 1500), 1.0, True, "checker")
+
+
+def test_an_environment_too_large_for_the_memory_cap_is_refused(paper_example):
+    fresh = paper_example.replace()  # no environment cached yet: the estimate is checked on build
+    with pytest.raises(ValueError, match="max_memory_bytes: the environment of 5 obstacles needs"):
+        gapath_rs.plan(
+            fresh,
+            max_memory_bytes=10000,
+            population_size=2,
+            n_waypoints=0,
+            max_generations=0,
+        )

@@ -36,6 +36,7 @@ class Backend:
         cache = scenario._environments
         env = cache.get(key)
         if env is None:
+            check_environment_memory(scenario, cfg)
             env = cache[key] = self.build_environment(scenario, margin, preferred)
         return env
 
@@ -71,6 +72,32 @@ class Backend:
 
     def __repr__(self) -> str:
         return f"<gapath_rs backend {self.name!r}>"
+
+
+#: Bytes an environment takes per obstacle, at most, roughly (shape, boxes, grid entries, rounded
+#: corners, its blob of up to BLOB_MAX members) and per polygon point.
+BYTES_PER_OBSTACLE = 2560
+BYTES_PER_POINT = 64
+
+
+def environment_estimate(scenario: Any) -> int:
+    """Bytes the prepared environment of ``scenario`` takes at most, roughly."""
+    points = sum(len(o.points) for o in scenario.obstacles if hasattr(o, "points"))
+    return BYTES_PER_OBSTACLE * len(scenario.obstacles) + BYTES_PER_POINT * points
+
+
+def check_environment_memory(scenario: Any, cfg: Any) -> None:
+    """ValueError when the environment's estimate is above ``cfg.max_memory_bytes`` (the default
+    Config's when cfg is None), before anything is built."""
+    from .config import Config
+
+    cap = (cfg or Config()).max_memory_bytes
+    need = environment_estimate(scenario)
+    if need > cap:
+        raise ValueError(
+            f"max_memory_bytes: the environment of {len(scenario.obstacles)} obstacles needs about"
+            f" {need} bytes (estimate), above max_memory_bytes {cap}"
+        )
 
 
 class CoreBackend(Backend):

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any, Dict, Optional, Sequence
 
 from . import __version__
+from ._files import read_bytes
 from .config import METHODS, Config
 from .planner import plan
 from .scenario import load_scenario
@@ -29,9 +30,9 @@ def load_config(path: Optional[str]) -> Dict[str, Any]:
         return {}
     p = Path(path)
     try:
-        text = p.read_bytes()
-    except OSError as e:
-        raise UsageError(f"{p}: cannot read: {e.strerror or e}") from None
+        text = read_bytes(str(p))
+    except ValueError as e:
+        raise UsageError(str(e)) from None
     try:
         if p.suffix.lower() == ".json":
             data = json.loads(text)

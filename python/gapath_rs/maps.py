@@ -21,6 +21,7 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
+from ._files import check_pixels, read_bytes, read_text
 from ._text import short_repr as _short
 from .scenario import Rect, Scenario
 
@@ -33,12 +34,20 @@ MOVINGAI_FREE = set(".G")
 MOVINGAI_BLOCKED = set("@OTSW")
 
 
+#: The most rectangles a map may merge into (the planner's environment takes about 2.5 KB each).
+MAX_OBSTACLES = 500_000
+
+
 def merge_cells(occupied: np.ndarray) -> List[Tuple[int, int, int, int]]:
     """Occupied cells of a boolean grid (rows, cols) as few rectangles (row0, col0, row1, col1),
     half-open: runs of a row are merged, then equal runs of consecutive rows. They cover exactly the
-    occupied cells, without overlap."""
+    occupied cells, without overlap. ValueError past MAX_OBSTACLES rectangles (a checkerboard of a
+    few kilobytes of PNG would otherwise make millions)."""
     occ = np.asarray(occupied, dtype=bool)
     rows, cols = occ.shape
+    # Each rectangle starts a run in some row: when even the runs are few, no counting is needed.
+    starts = int(np.count_nonzero(occ[:, :1])) + int(np.count_nonzero(occ[:, 1:] & ~occ[:, :-1]))
+    check = starts > MAX_OBSTACLES
     open_runs: Dict[Tuple[int, int], int] = {}  # (c0, c1) -> first row
     out: List[Tuple[int, int, int, int]] = []
     for r in range(rows + 1):
@@ -49,6 +58,11 @@ def merge_cells(occupied: np.ndarray) -> List[Tuple[int, int, int, int]]:
             runs = {(int(edges[k]), int(edges[k + 1])) for k in range(0, len(edges), 2)}
         for run in sorted(set(open_runs) - runs):
             out.append((open_runs.pop(run), run[0], r, run[1]))
+        if check and len(out) + len(open_runs) > MAX_OBSTACLES:
+            raise ValueError(
+                f"the map merges into more than {MAX_OBSTACLES} rectangles (about {starts} runs of"
+                " blocked cells); a map this fragmented is refused"
+            )
         for run in sorted(runs - set(open_runs)):
             open_runs[run] = r
     return sorted(out)
@@ -78,7 +92,11 @@ class OccupancyMap:
 
     def __post_init__(self) -> None:
         if not self.obstacles:
-            rects = [self.cell_box(r0, c0, r1, c1) for r0, c0, r1, c1 in merge_cells(self.occupied)]
+            try:
+                cells = merge_cells(self.occupied)
+            except ValueError as e:
+                raise ValueError(f"{self.source}: {e}") from None
+            rects = [self.cell_box(r0, c0, r1, c1) for r0, c0, r1, c1 in cells]
             self.obstacles = tuple(rects + self.pinch_plugs())
 
     def pinch_plugs(self) -> List[Rect]:
@@ -135,11 +153,7 @@ class OccupancyMap:
 def load_movingai_map(map_path: PathLike) -> OccupancyMap:
     """Read a MovingAI ``.map`` file; errors name the file and the line."""
     p = os.fspath(map_path)
-    try:
-        with open(p, encoding="ascii", errors="replace") as f:
-            lines = f.read().splitlines()
-    except OSError as e:
-        raise ValueError(f"{p}: cannot read: {e.strerror or e}") from None
+    lines = read_text(p, "ascii", "replace").splitlines()
     header: Dict[str, str] = {}
     i = 0
     while i < len(lines) and lines[i].strip() != "map":
@@ -163,6 +177,7 @@ def load_movingai_map(map_path: PathLike) -> OccupancyMap:
         ) from None
     if h <= 0 or w <= 0:
         raise ValueError(f"{p}: header: height and width must be positive, got {h} x {w}")
+    check_pixels(p, h, w)
     grid = lines[i + 1 :]
     while grid and not grid[-1].strip():
         grid.pop()
@@ -188,11 +203,7 @@ def read_scen(scen_path: PathLike) -> List[Dict[str, Any]]:
     """The queries of a MovingAI ``.scen`` file (version 1): bucket, map, width, height, start, goal,
     optimal (octile) length."""
     p = os.fspath(scen_path)
-    try:
-        with open(p, encoding="utf-8") as f:
-            lines = f.read().splitlines()
-    except OSError as e:
-        raise ValueError(f"{p}: cannot read: {e.strerror or e}") from None
+    lines = read_text(p).splitlines()
     if not lines or lines[0].split() != ["version", "1"] and lines[0].split() != ["version", "1.0"]:
         raise ValueError(f"{p}: line 1: expected 'version 1'")
     out = []
@@ -258,11 +269,9 @@ def _read_yaml(p: str) -> Dict[str, Any]:
         import yaml
     except ImportError:  # pragma: no cover - depends on the installation
         raise ImportError("ROS maps need PyYAML: pip install 'gapath_rs[maps]'") from None
+    text = read_text(p)
     try:
-        with open(p, encoding="utf-8") as f:
-            d = yaml.safe_load(f)
-    except OSError as e:
-        raise ValueError(f"{p}: cannot read: {e.strerror or e}") from None
+        d = yaml.safe_load(text)
     except yaml.YAMLError as e:
         raise ValueError(f"{p}: malformed YAML: {e}") from None
     if not isinstance(d, dict):
@@ -272,10 +281,7 @@ def _read_yaml(p: str) -> Dict[str, Any]:
 
 def read_pgm(path: str) -> np.ndarray:
     """A P5 (binary) or P2 (ASCII) PGM image as a (rows, cols) array of grey levels 0..maxval scaled to 0..255."""
-    try:
-        data = open(path, "rb").read()
-    except OSError as e:
-        raise ValueError(f"{path}: cannot read: {e.strerror or e}") from None
+    data = read_bytes(path)
     magic = data[:2]
     if magic not in (b"P5", b"P2"):
         raise ValueError(f"{path}: not a PGM image (magic {_short(magic)}, expected P5 or P2)")
@@ -300,6 +306,7 @@ def read_pgm(path: str) -> np.ndarray:
         raise ValueError(f"{path}: bad PGM header {_short(fields)}") from None
     if w <= 0 or h <= 0 or not 0 < maxval < 65536:
         raise ValueError(f"{path}: bad PGM size {w}x{h} or maxval {maxval}")
+    check_pixels(path, h, w)
     if magic == b"P5":
         pos += 1  # one whitespace byte after maxval
         dtype = np.dtype(">u2") if maxval > 255 else np.dtype(np.uint8)
@@ -324,8 +331,10 @@ def _read_image(path: str) -> np.ndarray:
         raise ImportError(
             f"{path}: reading this image needs Pillow: pip install 'gapath_rs[maps]'"
         ) from None
+    read_bytes(path)  # a regular file, not too large
     try:
         im = Image.open(path)
+        check_pixels(path, im.size[1], im.size[0])  # from the header, before decoding
         im.load()
     except OSError as e:
         raise ValueError(f"{path}: cannot read image: {e}") from None

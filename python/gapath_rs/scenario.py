@@ -13,6 +13,7 @@ import os
 from dataclasses import dataclass, field
 from typing import Any, Dict, Mapping, Optional, Tuple, Union
 
+from ._files import read_text
 from ._text import short_repr as _short
 from .backends import CORE, REFERENCE
 
@@ -373,11 +374,7 @@ class Scenario:
 def load_scenario(path: Union[str, os.PathLike]) -> Scenario:
     """Read a scenario JSON file (FORMAT.md). Raises ValueError naming the file and the field."""
     p = os.fspath(path)
-    try:
-        with open(p, encoding="utf-8") as f:
-            text = f.read()
-    except OSError as e:
-        raise ValueError(f"{p}: cannot read: {e.strerror or e}") from None
+    text = read_text(p)
     try:
         d = json.loads(text)
     except RecursionError:

@@ -111,8 +111,11 @@ impl BroadPhase {
         dist2_point_box(p, self.boxes[k].0, self.boxes[k].1)
     }
 
-    /// Obstacles whose inflated boxes overlap obstacle k's, ascending (k itself included).
-    pub fn overlapping(&self, k: usize) -> Vec<usize> {
+    /// The first `limit` (ascending) of the obstacles whose inflated boxes overlap obstacle k's (k
+    /// itself included). A breadth-first blob of at most `limit` members needs no more of any ring,
+    /// and keeping only those bounds the rings' memory (20 000 copies of one rectangle overlap
+    /// pairwise).
+    pub fn overlapping(&self, k: usize, limit: usize) -> Vec<usize> {
         let (lo, hi) = self.fat[k];
         let meets = |j: usize| {
             let (l, h) = self.fat[j];
@@ -128,6 +131,10 @@ impl BroadPhase {
             }
             None => (0..self.fat.len()).filter(|&j| meets(j)).collect(),
         };
+        if out.len() > limit {
+            out.select_nth_unstable(limit);
+            out.truncate(limit);
+        }
         out.sort_unstable();
         out
     }

@@ -163,7 +163,9 @@ impl Environment {
     /// most `BLOB_MAX` members.
     fn make_blobs(&self) -> Vec<Vec<usize>> {
         let n = self.obstacles.len();
-        let rings: Vec<Vec<usize>> = (0..n).map(|k| self.broad.overlapping(k)).collect();
+        let rings: Vec<Vec<usize>> = (0..n)
+            .map(|k| self.broad.overlapping(k, BLOB_MAX))
+            .collect();
         let mut seen = vec![usize::MAX; n];
         (0..n)
             .map(|k| {

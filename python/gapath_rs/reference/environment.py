@@ -123,18 +123,19 @@ class Environment:
             self.corner_start.append(self.corner_start[-1] + len(cs))
         self.blobs = self.make_blobs()
 
-    def overlapping(self, k: int) -> List[int]:
-        """Obstacles whose inflated boxes overlap obstacle k's, ascending (k included)."""
+    def overlapping(self, k: int, limit: int) -> List[int]:
+        """The first ``limit`` (ascending) of the obstacles whose inflated boxes overlap obstacle k's
+        (k included): a breadth-first blob of at most ``limit`` members needs no more of any ring."""
         lo, hi = self.fat_boxes[k]
         return [
             j
             for j, (lb, h) in enumerate(self.fat_boxes)
             if lo[0] <= h[0] and lb[0] <= hi[0] and lo[1] <= h[1] and lb[1] <= hi[1]
-        ]
+        ][:limit]
 
     def make_blobs(self) -> List[List[int]]:
         """Each obstacle's blob: breadth first over overlapping boxes, at most BLOB_MAX members."""
-        rings = [self.overlapping(k) for k in range(len(self.obstacles))]
+        rings = [self.overlapping(k, BLOB_MAX) for k in range(len(self.obstacles))]
         blobs = []
         for k in range(len(self.obstacles)):
             order = [k]
