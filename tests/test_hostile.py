@@ -197,3 +197,33 @@ def test_an_environment_too_large_for_the_memory_cap_is_refused(paper_example):
             n_waypoints=0,
             max_generations=0,
         )
+
+
+def test_sweeps_survive_bad_records_stale_records_and_refused_scenarios(tmp_path):
+    from gapath_rs.distributed import read_records, run_sweep
+    from gapath_rs.experiment import builtin_scenarios
+
+    cfg = {"max_generations": 5, "population_size": 8}
+    scs = builtin_scenarios(per_count=1)[:2]
+    out = tmp_path / "r.jsonl"
+    first = run_sweep(scs, 1, cfg, methods=("proposed",), out=out)
+    with open(out, "ab") as f:  # foreign and corrupt lines
+        f.write(b'{"a": 1}\n[1]\n\xff\xfe not utf-8\n{"key": 5}\n')
+    with pytest.warns(UserWarning, match=r"skipped 4 line\(s\) that are not version-2 records"):
+        assert len(read_records(out)) == len(first)
+    # A scenario changed under the same name is planned again, not served from the file.
+    moved = [scs[0].replace(goal=(scs[0].goal[0] - 1.0, scs[0].goal[1])), scs[1]]
+    moved[0].name = scs[0].name
+    with pytest.warns(UserWarning):
+        again = run_sweep(moved, 1, cfg, methods=("proposed",), out=out)
+    assert again[0]["key"] != first[0]["key"] and again[1]["key"] == first[1]["key"]
+    # A scenario the planner refuses is an error record; the others are planned.
+    bad = scs[0].replace(
+        start=scs[0].obstacles[0].center
+        if hasattr(scs[0].obstacles[0], "center")
+        else tuple((a + b) / 2 for a, b in zip(scs[0].obstacles[0].min, scs[0].obstacles[0].max))
+    )
+    bad.name = "refused"
+    recs = run_sweep([bad, scs[1]], 1, cfg, methods=("proposed",))
+    assert recs[0]["status"] == "error" and "lies inside obstacle 0" in recs[0]["error"]
+    assert recs[1]["status"] != "error" and recs[1]["feasible"]

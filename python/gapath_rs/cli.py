@@ -244,6 +244,18 @@ def cmd_experiment(args: argparse.Namespace) -> int:
             )
         finally:
             client.close()
+        failed = [r for r in records if r.get("status") == "error"]
+        for r in failed[:5]:
+            print(
+                f"gapath: {r['scenario']} ({r['method']}, seed {r['seed']}): {r['error']}",
+                file=sys.stderr,
+            )
+        if failed:
+            print(
+                f"gapath: {len(failed)} run(s) refused by the planner, left out of the tables",
+                file=sys.stderr,
+            )
+        records = [r for r in records if r.get("status") != "error"]
         # The figures need whole results: replan their few runs here (the planner is deterministic).
         firsts = {}
         for sc in scenarios:

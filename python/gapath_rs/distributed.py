@@ -8,7 +8,11 @@ that each plan a batch with ``plan_many`` on a worker's cores, gathered as they 
 - ``client=None`` runs the same batches in this process: the reference for "same records".
 
 Records are deterministic except their timing fields (``time_s``, ``wall_s``), which depend on the
-machine; ``same_record`` compares the rest.
+machine; ``same_record`` compares the rest. A run is keyed by its scenario's name *and content*
+(a hash of its JSON), method, config and seed, so a record of a scenario since changed is not reused.
+A scenario the planner refuses (a start inside an obstacle, ...) gives a record with status
+``"error"`` and the reason; the sweep goes on. Lines of the records file that are not records of
+this version are skipped, with a warning.
 """
 
 from __future__ import annotations
@@ -22,7 +26,8 @@ from .config import Config
 from .scenario import Scenario
 
 TIMING_FIELDS = ("time_s", "wall_s")
-RECORD_VERSION = 1
+#: Version 2: keys carry the scenario's content hash; error records.
+RECORD_VERSION = 2
 
 
 def _config_dict(c: Union[Config, Mapping[str, Any], None]) -> Dict[str, Any]:
@@ -34,8 +39,32 @@ def config_id(cfg: Mapping[str, Any]) -> str:
     return hashlib.sha1(json.dumps(cfg, sort_keys=True).encode()).hexdigest()[:10]
 
 
+def scenario_id(d: Mapping[str, Any]) -> str:
+    """The scenario's name and a short hash of its JSON: ``name#0123456789``."""
+    digest = hashlib.sha1(json.dumps(d, sort_keys=True).encode()).hexdigest()[:10]
+    return f"{d.get('name', '')}#{digest}"
+
+
 def run_key(scenario: str, method: str, cfg_id: str, seed: int) -> str:
+    """A run's key: scenario id (``scenario_id``), method, config id and seed."""
     return f"{scenario}|{method}|{cfg_id}|{seed}"
+
+
+def error_record(
+    d: Mapping[str, Any], method: str, cid: str, seed: int, e: Exception
+) -> Dict[str, Any]:
+    """The record of a run the planner refused: status 'error' and the reason."""
+    return {
+        "version": RECORD_VERSION,
+        "key": run_key(scenario_id(d), method, cid, seed),
+        "config_id": cid,
+        "scenario": d.get("name", ""),
+        "method": method,
+        "seed": seed,
+        "feasible": False,
+        "status": "error",
+        "error": f"{type(e).__name__}: {e}",
+    }
 
 
 def plan_batch(
@@ -50,22 +79,51 @@ def plan_batch(
     from .experiment import record
     from .planner import plan_many
 
-    scs = [Scenario.from_dict(d, source=str(d.get("name", "<scenario>"))) for d in scenario_dicts]
     config = Config.resolve(cfg)
-    t0 = time.perf_counter()
-    results = plan_many(scs, method=method, seeds=list(seeds), config=config)
-    wall = (time.perf_counter() - t0) / max(1, len(scs))
     cid = config_id(config.to_dict())
+    try:
+        scs = [
+            Scenario.from_dict(d, source=str(d.get("name", "<scenario>"))) for d in scenario_dicts
+        ]
+        t0 = time.perf_counter()
+        results = plan_many(scs, method=method, seeds=list(seeds), config=config)
+        wall = (time.perf_counter() - t0) / max(1, len(scs))
+    except (ValueError, TypeError):
+        # One scenario the planner refuses must not sink the batch: plan them one by one.
+        return [_plan_one(d, method, config, cid, int(s)) for d, s in zip(scenario_dicts, seeds)]
     out = []
-    for sc, seed, r in zip(scs, seeds, results):
+    for d, sc, seed, r in zip(scenario_dicts, scs, seeds, results):
         rec = {
             "version": RECORD_VERSION,
-            "key": run_key(sc.name, method, cid, int(seed)),
+            "key": run_key(scenario_id(d), method, cid, int(seed)),
             "config_id": cid,
         }
         rec.update(record(sc, method, int(seed), r, wall))
         out.append(rec)
     return out
+
+
+def _plan_one(
+    d: Mapping[str, Any], method: str, config: Config, cid: str, seed: int
+) -> Dict[str, Any]:
+    import time
+
+    from .experiment import record
+    from .planner import plan
+
+    try:
+        sc = Scenario.from_dict(d, source=str(d.get("name", "<scenario>")))
+        t0 = time.perf_counter()
+        r = plan(sc, method=method, seed=seed, config=config)
+    except (ValueError, TypeError) as e:
+        return error_record(d, method, cid, seed, e)
+    rec = {
+        "version": RECORD_VERSION,
+        "key": run_key(scenario_id(d), method, cid, seed),
+        "config_id": cid,
+    }
+    rec.update(record(sc, method, seed, r, time.perf_counter() - t0))
+    return rec
 
 
 def same_record(a: Mapping[str, Any], b: Mapping[str, Any]) -> bool:
@@ -91,7 +149,7 @@ def _batches(
             pending: List[Tuple[Dict[str, Any], int]] = []
             for d in dicts:
                 for s in seeds:
-                    k = run_key(d["name"], m, cid, int(s))
+                    k = run_key(scenario_id(d), m, cid, int(s))
                     order.append(k)
                     if k not in done:
                         pending.append((d, int(s)))
@@ -102,20 +160,38 @@ def _batches(
 
 
 def read_records(path: Union[str, "os.PathLike[str]"]) -> Dict[str, Dict[str, Any]]:
-    """The records already in a JSON-lines file (a last line cut short by a crash is ignored)."""
+    """The records already in a JSON-lines file. A line that is not a record of this version (cut
+    short by a crash, foreign, corrupt, not UTF-8, an older version) is skipped, and the skipped
+    lines are reported in one warning."""
+    import warnings
+
     out: Dict[str, Dict[str, Any]] = {}
     if not os.path.exists(path):
         return out
-    with open(path, encoding="utf-8") as f:
-        for line in f:
-            line = line.strip()
-            if not line:
+    skipped: List[int] = []
+    with open(path, "rb") as f:
+        for n, raw in enumerate(f, start=1):
+            if not raw.strip():
                 continue
             try:
-                r = json.loads(line)
-            except json.JSONDecodeError:
+                r = json.loads(raw.decode("utf-8"))
+            except (UnicodeDecodeError, ValueError, RecursionError):
+                r = None
+            if not (
+                isinstance(r, dict)
+                and r.get("version") == RECORD_VERSION
+                and isinstance(r.get("key"), str)
+                and isinstance(r.get("status"), str)
+            ):
+                skipped.append(n)
                 continue
             out.setdefault(r["key"], r)
+    if skipped:
+        warnings.warn(
+            f"{os.fspath(path)}: skipped {len(skipped)} line(s) that are not version-{RECORD_VERSION}"
+            f" records (first: line {skipped[0]})",
+            stacklevel=2,
+        )
     return out
 
 
