@@ -7,8 +7,9 @@ import textwrap
 
 import gapath_rs
 import gapath_rs.reference  # noqa: F401  (binds gapath_rs.reference)
+import numpy as np
 import pytest
-from conftest import EXAMPLES, ROOT
+from conftest import EXAMPLES, ROOT, free_scenario, scenarios
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
@@ -227,3 +228,26 @@ def test_sweeps_survive_bad_records_stale_records_and_refused_scenarios(tmp_path
     recs = run_sweep([bad, scs[1]], 1, cfg, methods=("proposed",))
     assert recs[0]["status"] == "error" and "lies inside obstacle 0" in recs[0]["error"]
     assert recs[1]["status"] != "error" and recs[1]["feasible"]
+
+
+@pytest.mark.parametrize("method", ["proposed", "traditional", "ours"])
+@given(sc=scenarios(max_obstacles=5), picks=st.lists(st.integers(0, 4), min_size=1, max_size=6))
+def test_repeated_obstacles_change_nothing(method, sc, picks):
+    # Repeats appended at the end are skipped by the broad phase and have no corners: the run is
+    # the run without them, on both backends.
+    assume(free_scenario(sc))
+    extra = tuple(sc.obstacles[i % len(sc.obstacles)] for i in picks)
+    padded = sc.replace(obstacles=sc.obstacles + extra)
+    cfg = dict(population_size=10, max_generations=8)
+    a, b = gapath_rs.plan(sc, method, 3, **cfg), gapath_rs.plan(padded, method, 3, **cfg)
+    assert np.array_equal(a.path, b.path) and a.best_history.tolist() == b.best_history.tolist()
+    c = gapath_rs.reference.plan(padded, method, 3, **cfg)
+    assert np.array_equal(b.path, c.path) and b.cost == c.cost
+
+
+def test_twenty_thousand_copies_of_one_rectangle_plan_like_one():
+    one = gapath_rs.Rect((40, 40), (60, 60))
+    sc = gapath_rs.Scenario((0, 0, 100, 100), (5, 5), (95, 95), [one] * 20000)
+    single = sc.replace(obstacles=(one,))
+    assert np.array_equal(gapath_rs.roadmap_path(sc), gapath_rs.roadmap_path(single))
+    assert np.array_equal(gapath_rs.plan(sc, "ours").path, gapath_rs.plan(single, "ours").path)

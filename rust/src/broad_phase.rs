@@ -25,13 +25,17 @@ pub struct BroadPhase {
     pub boxes: Vec<(P2, P2)>,
     /// The boxes padded by `pad`.
     pub fat: Vec<(P2, P2)>,
+    /// The obstacles the queries report, ascending: all but exact duplicates of an earlier one
+    /// (a duplicate blocks exactly what its original does). The grid and the tree hold these.
+    pub ids: Vec<usize>,
     pub(crate) bvh: Option<Bvh>,
     pub(crate) grid: Option<Grid>,
 }
 
 impl BroadPhase {
-    /// Builds the broad phase over `shapes` inside `bounds`, boxes padded by `pad` (workspace units).
-    pub fn new(shapes: &[Shape], bounds: [f64; 4], pad: f64) -> BroadPhase {
+    /// Builds the broad phase over `shapes` inside `bounds`, boxes padded by `pad` (workspace units);
+    /// queries report only the obstacles of `ids` (ascending).
+    pub fn new(shapes: &[Shape], bounds: [f64; 4], pad: f64, ids: Vec<usize>) -> BroadPhase {
         let boxes: Vec<(P2, P2)> = shapes.iter().map(|s| s.aabb()).collect();
         let fat: Vec<(P2, P2)> = boxes
             .iter()
@@ -42,18 +46,20 @@ impl BroadPhase {
                 )
             })
             .collect();
-        let big = shapes.len() >= GRID_MIN_OBSTACLES;
+        let big = ids.len() >= GRID_MIN_OBSTACLES;
+        let active: Vec<(P2, P2)> = ids.iter().map(|&k| fat[k]).collect();
         let bvh = big.then(|| {
-            let leaves: Vec<Aabb> = fat
+            let leaves: Vec<Aabb> = active
                 .iter()
                 .map(|(lo, hi)| Aabb::new(Vector::new(lo.x, lo.y), Vector::new(hi.x, hi.y)))
                 .collect();
             Bvh::from_leaves(BvhBuildStrategy::default(), &leaves)
         });
-        let grid = big.then(|| Grid::new(&fat, bounds));
+        let grid = big.then(|| Grid::new(&active, bounds));
         BroadPhase {
             boxes,
             fat,
+            ids,
             bvh,
             grid,
         }
@@ -85,13 +91,13 @@ impl BroadPhase {
                 let (cy0, cy1) = g.cells_between(lo.y, hi.y, g.y0, g.ny);
                 for cy in cy0..=cy1 {
                     for cx in cx0..=cx1 {
-                        for &k in g.cell_items(cx, cy) {
-                            f(k as usize);
+                        for &i in g.cell_items(cx, cy) {
+                            f(self.ids[i as usize]);
                         }
                     }
                 }
             }
-            None => (0..self.boxes.len()).for_each(f),
+            None => self.ids.iter().copied().for_each(f),
         }
     }
 
@@ -125,11 +131,11 @@ impl BroadPhase {
             Some(bvh) => {
                 let q = Aabb::new(Vector::new(lo.x, lo.y), Vector::new(hi.x, hi.y));
                 bvh.intersect_aabb(&q)
-                    .map(|j| j as usize)
+                    .map(|i| self.ids[i as usize])
                     .filter(|&j| meets(j))
                     .collect()
             }
-            None => (0..self.fat.len()).filter(|&j| meets(j)).collect(),
+            None => self.ids.iter().copied().filter(|&j| meets(j)).collect(),
         };
         if out.len() > limit {
             out.select_nth_unstable(limit);
@@ -144,10 +150,11 @@ impl BroadPhase {
     pub fn any_candidate(&self, a: P2, b: P2, mut f: impl FnMut(usize) -> bool) -> bool {
         let ray = SegmentRay::new(a, b);
         if let Some(grid) = &self.grid {
-            let fat = &self.fat;
-            let hit = grid.walk(a, b, |k| {
-                let (lo, hi) = fat[k as usize];
-                ray.hits(lo, hi) && f(k as usize)
+            let (fat, ids) = (&self.fat, &self.ids);
+            let hit = grid.walk(a, b, |i| {
+                let k = ids[i as usize];
+                let (lo, hi) = fat[k];
+                ray.hits(lo, hi) && f(k)
             });
             if let Some(h) = hit {
                 return h;
@@ -159,16 +166,17 @@ impl BroadPhase {
                     let (lo, hi) = (node.mins(), node.maxs());
                     ray.hits(P2::new(lo.x, lo.y), P2::new(hi.x, hi.y))
                 };
-                for k in bvh.leaves(check) {
-                    if f(k as usize) {
+                for i in bvh.leaves(check) {
+                    if f(self.ids[i as usize]) {
                         return true;
                     }
                 }
                 false
             }
             None => {
-                for (k, (lo, hi)) in self.fat.iter().enumerate() {
-                    if ray.hits(*lo, *hi) && f(k) {
+                for &k in &self.ids {
+                    let (lo, hi) = self.fat[k];
+                    if ray.hits(lo, hi) && f(k) {
                         return true;
                     }
                 }

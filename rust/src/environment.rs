@@ -19,6 +19,34 @@ use crate::geometry::{dist, dist_segment_polygon, tolerance_problem, Corner, Sha
 /// Detour vertices sit this far (relative to the workspace diagonal) outside the clearance boundary.
 pub const MARGIN_REL: f64 = 1e-6;
 
+/// For each shape, the index of the first one identical to it (±0 counted equal).
+fn originals(shapes: &[Shape]) -> Vec<usize> {
+    use std::collections::HashMap;
+    let bits = |x: f64| (x + 0.0).to_bits(); // -0.0 + 0.0 is +0.0
+    let key = |s: &Shape| -> Vec<u64> {
+        let mut out = Vec::new();
+        match s {
+            Shape::Rect { min, max } => {
+                out.extend([0, bits(min.x), bits(min.y), bits(max.x), bits(max.y)])
+            }
+            Shape::Circle { center, radius } => {
+                out.extend([1, bits(center.x), bits(center.y), bits(*radius)])
+            }
+            Shape::Convex { pts, .. } | Shape::Simple { pts } => {
+                out.push(2);
+                out.extend(pts.iter().flat_map(|p| [bits(p.x), bits(p.y)]));
+            }
+        }
+        out
+    };
+    let mut first: HashMap<Vec<u64>, usize> = HashMap::with_capacity(shapes.len());
+    shapes
+        .iter()
+        .enumerate()
+        .map(|(k, s)| *first.entry(key(s)).or_insert(k))
+        .collect()
+}
+
 /// Most pieces per segment of the clearance shortfall's quadrature.
 pub const SHORTFALL_MAX_PIECES: usize = 64;
 
@@ -50,6 +78,10 @@ pub struct Environment {
     pub tol: f64,
     /// The obstacles' boxes padded by radius + tol, with the grid and tree over them.
     broad: BroadPhase,
+    /// For each obstacle, the first one identical to it (itself unless it repeats an earlier one).
+    /// Repeats block exactly what their original does: the broad phase leaves them out, and they
+    /// have no corners of their own.
+    pub original: Vec<usize>,
     /// Every obstacle's expanded corners that are themselves free, obstacle by obstacle: the nodes of
     /// the blob detours and of the global roadmap.
     corners: Vec<Corner>,
@@ -120,7 +152,9 @@ impl Environment {
                 return Err(format!("obstacles[{k}]: {problem}"));
             }
         }
-        let broad = BroadPhase::new(&obstacles, bounds, radius + tol);
+        let original = originals(&obstacles);
+        let ids: Vec<usize> = (0..obstacles.len()).filter(|&k| original[k] == k).collect();
+        let broad = BroadPhase::new(&obstacles, bounds, radius + tol, ids);
         let parry_shapes = obstacles.iter().map(to_parry).collect();
         let mut env = Environment {
             bounds,
@@ -132,6 +166,7 @@ impl Environment {
             diag,
             tol,
             broad,
+            original,
             corners: Vec::new(),
             corner_start: Vec::new(),
             blobs: Vec::new(),
@@ -141,7 +176,11 @@ impl Environment {
         let free_corners: Vec<Vec<Corner>> = env
             .obstacles
             .iter()
-            .map(|s| {
+            .enumerate()
+            .map(|(k, s)| {
+                if env.original[k] != k {
+                    return Vec::new();
+                }
                 s.expanded_corners(e, radius > 0.0)
                     .into_iter()
                     .filter(|c| env.point_free(c.p))
@@ -163,12 +202,22 @@ impl Environment {
     /// most `BLOB_MAX` members.
     fn make_blobs(&self) -> Vec<Vec<usize>> {
         let n = self.obstacles.len();
+        let is_original = |k: usize| self.original[k] == k;
         let rings: Vec<Vec<usize>> = (0..n)
-            .map(|k| self.broad.overlapping(k, BLOB_MAX))
+            .map(|k| {
+                if is_original(k) {
+                    self.broad.overlapping(k, BLOB_MAX)
+                } else {
+                    Vec::new()
+                }
+            })
             .collect();
         let mut seen = vec![usize::MAX; n];
-        (0..n)
+        let mut blobs: Vec<Vec<usize>> = (0..n)
             .map(|k| {
+                if !is_original(k) {
+                    return Vec::new(); // filled in below, from its original's
+                }
                 let mut order = vec![k];
                 seen[k] = k;
                 let mut head = 0;
@@ -184,7 +233,13 @@ impl Environment {
                 }
                 order
             })
-            .collect()
+            .collect();
+        for k in 0..n {
+            if !is_original(k) {
+                blobs[k] = blobs[self.original[k]].clone();
+            }
+        }
+        blobs
     }
 
     /// The blob a detour around obstacle k goes around: k first, then the obstacles overlapping it,
@@ -450,7 +505,7 @@ impl Environment {
                     &mut visit,
                 );
             } else {
-                (0..self.obstacles.len()).for_each(&mut visit);
+                self.broad.ids.iter().copied().for_each(&mut visit);
             }
         }
         best

@@ -13,7 +13,7 @@ import math
 from typing import List, Optional, Sequence, Tuple
 
 from . import contact
-from .geometry import TOL_REL, Corner, Point, Shape, dist, tolerance_problem
+from .geometry import TOL_REL, Circle, Corner, Point, Rect, Shape, dist, tolerance_problem
 
 #: Detour vertices sit this far (relative to the diagonal) outside the clearance boundary.
 MARGIN_REL = 1e-6
@@ -51,6 +51,22 @@ def dist2_point_box(p: Point, lo: Point, hi: Point) -> float:
 
 #: Most pieces per segment of the clearance shortfall's quadrature.
 SHORTFALL_MAX_PIECES = 64
+
+
+def originals(shapes: Sequence[Shape]) -> List[int]:
+    """For each shape, the index of the first one identical to it (same kind and numbers; -0.0 and
+    0.0 count equal, as in Python's float equality)."""
+    first: dict = {}
+    out = []
+    for k, s in enumerate(shapes):
+        if isinstance(s, Rect):
+            key: tuple = ("rect", s.lo, s.hi)
+        elif isinstance(s, Circle):
+            key = ("circle", s.center, s.radius)
+        else:
+            key = ("polygon", tuple(s.pts))  # type: ignore[attr-defined]
+        out.append(first.setdefault(key, k))
+    return out
 
 
 class Environment:
@@ -103,6 +119,10 @@ class Environment:
             problem = tolerance_problem(s, self.tol)
             if problem is not None:
                 raise ValueError(f"obstacles[{k}]: {problem}")
+        #: For each obstacle, the first one identical to it: repeats block exactly what their original
+        #: does, so the loops below skip them (``active``) and they have no corners of their own.
+        self.original = originals(obstacles)
+        self.active = [k for k in range(len(obstacles)) if self.original[k] == k]
         self.boxes = [s.aabb() for s in obstacles]
         pad = self.radius + self.tol
         self.fat_boxes = [
@@ -111,7 +131,9 @@ class Environment:
         e = self.radius + MARGIN_REL * self.diag
         free_corners = [
             [c for c in s.expanded_corners(e, radius > 0.0) if self.point_free(c.p)]
-            for s in obstacles
+            if self.original[k] == k
+            else []
+            for k, s in enumerate(obstacles)
         ]
         #: Every obstacle's free expanded corners, obstacle by obstacle: the nodes of the blob detours
         #: and of the global roadmap.
@@ -127,17 +149,22 @@ class Environment:
         """The first ``limit`` (ascending) of the obstacles whose inflated boxes overlap obstacle k's
         (k included): a breadth-first blob of at most ``limit`` members needs no more of any ring."""
         lo, hi = self.fat_boxes[k]
-        return [
-            j
-            for j, (lb, h) in enumerate(self.fat_boxes)
-            if lo[0] <= h[0] and lb[0] <= hi[0] and lo[1] <= h[1] and lb[1] <= hi[1]
-        ][:limit]
+        out = []
+        for j in self.active:
+            lb, h = self.fat_boxes[j]
+            if lo[0] <= h[0] and lb[0] <= hi[0] and lo[1] <= h[1] and lb[1] <= hi[1]:
+                out.append(j)
+        return out[:limit]
 
     def make_blobs(self) -> List[List[int]]:
         """Each obstacle's blob: breadth first over overlapping boxes, at most BLOB_MAX members."""
-        rings = [self.overlapping(k, BLOB_MAX) for k in range(len(self.obstacles))]
-        blobs = []
-        for k in range(len(self.obstacles)):
+        n = len(self.obstacles)
+        rings = [self.overlapping(k, BLOB_MAX) if self.original[k] == k else [] for k in range(n)]
+        blobs: List[List[int]] = []
+        for k in range(n):
+            if self.original[k] != k:
+                blobs.append(blobs[self.original[k]])  # a repeat's blob is its original's
+                continue
             order = [k]
             seen = {k}
             head = 0
@@ -211,7 +238,8 @@ class Environment:
         if not (self.in_bounds(a) and self.in_bounds(b)):
             return False
         if not self.point_robot():
-            for k, (lo, hi) in enumerate(self.fat_boxes):
+            for k in self.active:
+                lo, hi = self.fat_boxes[k]
                 if segment_hits_box(a, b, lo, hi) and self.obstacle_blocks(k, a, b):
                     return False
             return True
@@ -223,7 +251,8 @@ class Environment:
     def collect_contacts(self, a: Point, b: Point) -> Optional[List[int]]:
         """Point robot: None when an obstacle blocks a->b on its own, else the obstacles within tol of it."""
         contacts = []
-        for k, (lo, hi) in enumerate(self.fat_boxes):
+        for k in self.active:
+            lo, hi = self.fat_boxes[k]
             if segment_hits_box(a, b, lo, hi):
                 if self.obstacle_blocks(k, a, b):
                     return None
@@ -251,7 +280,8 @@ class Environment:
         """Among the obstacles blocking a->b, the one whose box is nearest a (ties: lowest index); when only
         a union of touching obstacles blocks it, the nearest of those."""
         best: Optional[Tuple[float, int]] = None
-        for k, (lo, hi) in enumerate(self.fat_boxes):
+        for k in self.active:
+            lo, hi = self.fat_boxes[k]
             if segment_hits_box(a, b, lo, hi) and self.obstacle_blocks(k, a, b):
                 d = dist2_point_box(a, self.boxes[k][0], self.boxes[k][1])
                 if best is None or d < best[0]:
