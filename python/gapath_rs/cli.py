@@ -485,6 +485,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             file=sys.stderr,
         )
         return 2
+    except RuntimeError as e:  # a bug inside the core, reported as such (gapath_rs._core...)
+        print(f"gapath: error: {e}", file=sys.stderr)
+        return 3
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -227,6 +227,9 @@ def read_scen(scen_path: PathLike) -> List[Dict[str, Any]]:
             )
         except ValueError as e:
             raise ValueError(f"{p}: line {n}: {e}") from None
+        q = out[-1]
+        if not all(math.isfinite(v) for v in (*q["start"], *q["goal"], q["optimal_length"])):
+            raise ValueError(f"{p}: line {n}: start, goal and optimal length must be finite")
     return out
 
 
@@ -319,6 +322,8 @@ def read_pgm(path: str) -> np.ndarray:
         if len(vals) < w * h:
             raise ValueError(f"{path}: expected {w * h} pixel values, got {len(vals)}")
         img = np.array([int(v) for v in vals[: w * h]], dtype=np.float64).reshape(h, w)
+    if img.size and img.max() > maxval:
+        raise ValueError(f"{path}: pixel values up to {int(img.max())}, above maxval {maxval}")
     return img * (255.0 / maxval)
 
 
@@ -356,11 +361,16 @@ def load_ros_map(yaml_path: PathLike, unknown_is_free: bool = False) -> Occupanc
         or not (res > 0 and math.isfinite(res))
     ):
         raise ValueError(f"{p}: resolution: must be a positive number, got {_short(res)}")
+    if res < 1e-9:
+        raise ValueError(f"{p}: resolution: {res!r} m per cell is too small to compute with")
     origin = d["origin"]
     if not (
         isinstance(origin, list)
         and len(origin) == 3
-        and all(isinstance(v, (int, float)) and math.isfinite(v) for v in origin)
+        and all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+            for v in origin
+        )
     ):
         raise ValueError(f"{p}: origin: expected [x, y, yaw] numbers, got {_short(origin)}")
     if origin[2] != 0:
