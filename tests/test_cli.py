@@ -7,7 +7,7 @@ import subprocess
 import sys
 
 import pytest
-from conftest import EXAMPLES
+from conftest import EXAMPLES, ROOT
 
 GAPATH = shutil.which("gapath")
 
@@ -247,3 +247,19 @@ def test_experiment_on_a_local_dask_cluster(tmp_path):
     keys = ("scenario", "method", "seed", "length", "generations", "mutations", "feasible")
     assert sorted([r[k] for k in keys] for r in a) == sorted([r[k] for k in keys] for r in b)
     assert (out / "fig_n5.png").exists()
+
+
+def test_a_missing_plot_extra_is_reported_before_the_run_with_one_hint():
+    code = (
+        "import sys; sys.modules['matplotlib'] = None\n"
+        "from gapath_rs.cli import main\n"
+        "sys.exit(main(['experiment', '--quiet', '--out', sys.argv[1]]))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code, "unused-out"], capture_output=True, text=True, cwd=ROOT
+    )
+    assert out.returncode == 2, out.stderr
+    assert "needs matplotlib: pip install 'gapath_rs[plot]'" in out.stderr
+    assert out.stderr.count("pip install") == 2  # the package form and the clone form, nothing else
+    assert "Traceback" not in out.stderr
+    assert not (ROOT / "unused-out").exists()  # nothing was run

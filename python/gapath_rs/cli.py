@@ -146,6 +146,8 @@ def _positive_int(text: str) -> int:
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
+    if args.plot:
+        _need_matplotlib("--plot")
     sc, grid = _plan_scenario(args)
     options = load_config(args.config)
     for name in (
@@ -198,9 +200,60 @@ def cmd_plan(args: argparse.Namespace) -> int:
     return 0
 
 
+def _sweep_records(args: argparse.Namespace, scenarios, methods, cfg, out: Path) -> list:
+    """The experiment's records from a Dask sweep (``--scheduler``): refused runs listed on stderr and
+    left out, the figures' runs replanned here for their whole results."""
+    from .distributed import make_client, run_sweep
+    from .experiment import run_one
+
+    client = make_client(args.scheduler)
+    try:
+        names = {sc.name for sc in scenarios}
+        if len(names) != len(scenarios):
+            raise UsageError("--scheduler: scenarios need distinct names")
+        out.mkdir(parents=True, exist_ok=True)
+        batches = -(-len(scenarios) * args.seeds // args.batch_size) * len(methods)
+        records = run_sweep(
+            scenarios,
+            args.seeds,
+            cfg,
+            client,
+            methods=methods,
+            batch_size=args.batch_size,
+            out=out / "records.jsonl",
+            progress=None if args.quiet else _progress(batches),
+        )
+    finally:
+        client.close()
+    failed = [r for r in records if r.get("status") == "error"]
+    for r in failed[:5]:
+        print(
+            f"gapath: {r['scenario']} ({r['method']}, seed {r['seed']}): {r['error']}",
+            file=sys.stderr,
+        )
+    if failed:
+        print(
+            f"gapath: {len(failed)} run(s) refused by the planner, left out of the tables",
+            file=sys.stderr,
+        )
+    records = [r for r in records if r.get("status") != "error"]
+    # The figures need whole results: replan their few runs here (the planner is deterministic).
+    firsts = {}
+    for sc in scenarios:
+        firsts.setdefault(len(sc.obstacles), sc)
+    by = {(r["scenario"], r["method"], r["seed"]): r for r in records}
+    for sc in firsts.values():
+        for m in methods:
+            if (sc.name, m, 0) in by:
+                by[(sc.name, m, 0)]["_result"] = run_one(sc, m, 0, cfg)["_result"]
+    return records
+
+
 def cmd_experiment(args: argparse.Namespace) -> int:
     from .experiment import builtin_scenarios, run_experiment, write_outputs
 
+    if not args.no_figures:
+        _need_matplotlib("the experiment's figures (or pass --no-figures)")
     if args.scenarios:
         d = Path(args.scenarios)
         if not d.is_dir():
@@ -222,49 +275,7 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     cfg = Config.resolve(load_config(args.config))
     out = Path(args.out)
     if args.scheduler:
-        from .distributed import make_client, run_sweep
-        from .experiment import run_one
-
-        client = make_client(args.scheduler)
-        try:
-            names = {sc.name for sc in scenarios}
-            if len(names) != len(scenarios):
-                raise UsageError("--scheduler: scenarios need distinct names")
-            out.mkdir(parents=True, exist_ok=True)
-            batches = -(-len(scenarios) * args.seeds // args.batch_size) * len(methods)
-            records = run_sweep(
-                scenarios,
-                args.seeds,
-                cfg,
-                client,
-                methods=methods,
-                batch_size=args.batch_size,
-                out=out / "records.jsonl",
-                progress=None if args.quiet else _progress(batches),
-            )
-        finally:
-            client.close()
-        failed = [r for r in records if r.get("status") == "error"]
-        for r in failed[:5]:
-            print(
-                f"gapath: {r['scenario']} ({r['method']}, seed {r['seed']}): {r['error']}",
-                file=sys.stderr,
-            )
-        if failed:
-            print(
-                f"gapath: {len(failed)} run(s) refused by the planner, left out of the tables",
-                file=sys.stderr,
-            )
-        records = [r for r in records if r.get("status") != "error"]
-        # The figures need whole results: replan their few runs here (the planner is deterministic).
-        firsts = {}
-        for sc in scenarios:
-            firsts.setdefault(len(sc.obstacles), sc)
-        by = {(r["scenario"], r["method"], r["seed"]): r for r in records}
-        for sc in firsts.values():
-            for m in methods:
-                if (sc.name, m, 0) in by:
-                    by[(sc.name, m, 0)]["_result"] = run_one(sc, m, 0, cfg)["_result"]
+        records = _sweep_records(args, scenarios, methods, cfg, out)
     else:
         jobs = args.jobs or os.cpu_count() or 1
         total = len(scenarios) * args.seeds * len(methods)
@@ -294,6 +305,8 @@ def cmd_experiment(args: argparse.Namespace) -> int:
 def cmd_simulate(args: argparse.Namespace) -> int:
     from .simulation import animate, simulate
 
+    if args.animate:
+        _need_matplotlib("--animate")
     sc = load_scenario(args.scenario)
     options = load_config(args.config)
     sim = simulate(
@@ -335,6 +348,29 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     return 0
 
 
+METHOD_HELP = (
+    "proposed (default): the paper's improved GA; traditional: its baseline GA; ours: the proposed"
+    " GA seeded with the exact roadmap path (the shortest paths)"
+)
+PLAN_EXAMPLES = """examples:
+  gapath plan examples/paper_n5.json --plot path.png
+  gapath plan examples/cluttered_n10.json --method ours --safety-margin 5 --json out.json
+  gapath plan --map depot.yaml --start 3.3 0.7 --goal 29.65 14.5 --robot-radius 0.2
+  gapath plan --scen arena.map.scen --query 7 --method ours
+"""
+
+
+def _need_matplotlib(what: str) -> None:
+    """UsageError before a long run when the figures it would end with cannot be drawn."""
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        raise UsageError(
+            f"{what} needs matplotlib: pip install 'gapath_rs[plot]' (from a clone: pip install"
+            " '.[plot]')"
+        ) from None
+
+
 def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(
         prog="gapath", description="Genetic-algorithm path planning (gapath_rs)."
@@ -342,7 +378,12 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--version", action="version", version=f"gapath_rs {__version__}")
     sub = ap.add_subparsers(dest="command", required=True)
 
-    p = sub.add_parser("plan", help="plan one scenario (a JSON file, a map, or a .scen query)")
+    p = sub.add_parser(
+        "plan",
+        help="plan one scenario (a JSON file, a map, or a .scen query)",
+        epilog=PLAN_EXAMPLES,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     p.add_argument("scenario", nargs="?", help="scenario JSON file")
     p.add_argument("--map", help="a MovingAI .map or a ROS map_server .yaml file")
     p.add_argument(
@@ -364,7 +405,7 @@ def build_parser() -> argparse.ArgumentParser:
         type=float,
         help="robot radius (clearance kept by every check)",
     )
-    p.add_argument("--method", choices=METHODS, default="proposed")
+    p.add_argument("--method", choices=METHODS, default="proposed", help=METHOD_HELP)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument(
         "--config", help="TOML or JSON file of options (population_size, max_generations, ...)"
@@ -410,7 +451,7 @@ def build_parser() -> argparse.ArgumentParser:
         default=2.0,
         help="seconds of path ahead kept feasible (default 2)",
     )
-    m.add_argument("--method", choices=METHODS, default="proposed")
+    m.add_argument("--method", choices=METHODS, default="proposed", help=METHOD_HELP)
     m.add_argument("--seed", type=int, default=0)
     m.add_argument("--config", help="TOML or JSON file of planner options")
     m.add_argument("--animate", metavar="OUT.gif", help="write an animation of the run")
@@ -468,10 +509,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except (UsageError, ValueError, TypeError) as e:
         print(f"gapath: error: {e}", file=sys.stderr)
         return 2
-    except ImportError as e:
-        print(
-            f"gapath: error: {e} (install the extra: pip install 'gapath_rs[cli]')", file=sys.stderr
-        )
+    except ImportError as e:  # the message names the extra to install
+        print(f"gapath: error: {e}", file=sys.stderr)
         return 2
     except OSError as e:
         print(f"gapath: error: {e}", file=sys.stderr)
