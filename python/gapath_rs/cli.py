@@ -192,7 +192,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
         plt = _pyplot()
         fig, (a1, a2) = plt.subplots(1, 2, figsize=(12, 5.4))
         if grid is not None:
-            plot_map(grid, r, ax=a1)
+            plot_map(grid, r, ax=a1, robot_radius=sc.robot_radius)
         else:
             plot_result(sc, r, ax=a1)
         plot_fitness(r, ax=a2)

@@ -126,9 +126,11 @@ def plot_map(
     result: Optional[PlanResult] = None,
     ax: Optional[Any] = None,
     title: Optional[str] = None,
+    robot_radius: float = 0.0,
 ) -> Any:
     """Draw an occupancy map (``gapath_rs.maps.OccupancyMap``) as its image, blocked cells dark, and
-    optionally a result's path on it."""
+    optionally a result's path on it, with the band the robot's disc (``robot_radius``, map units)
+    plus the plan's safety margin sweeps shaded."""
     plt = _pyplot()
     if ax is None:
         _, ax = plt.subplots(
@@ -151,6 +153,7 @@ def plot_map(
         ax.invert_yaxis()
     if result is not None:
         p = result.path
+        draw_band(ax, p, robot_radius + result.config.safety_margin)
         ax.plot(
             p[:, 0],
             p[:, 1],
