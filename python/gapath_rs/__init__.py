@@ -19,6 +19,7 @@ from .replanning import Planner
 from .result import PlanResult
 from .scenario import Circle, Polygon, Rect, Scenario, load_scenario
 from .simulation import SimulationResult, simulate
+from .workspace import Workspace
 
 __version__ = "0.1.0"
 
@@ -36,6 +37,7 @@ __all__ = [
     "Planner",
     "simulate",
     "SimulationResult",
+    "Workspace",
     "backends",
     "__version__",
 ]

@@ -145,10 +145,8 @@ def _positive_int(text: str) -> int:
     return v
 
 
-def cmd_plan(args: argparse.Namespace) -> int:
-    if args.plot:
-        _need_matplotlib("--plot")
-    sc, grid = _plan_scenario(args)
+def _plan_options(args: argparse.Namespace) -> Dict[str, Any]:
+    """The options of ``gapath plan``: the config file's, then the flags'."""
     options = load_config(args.config)
     for name in (
         "population_size",
@@ -160,6 +158,61 @@ def cmd_plan(args: argparse.Namespace) -> int:
         v = getattr(args, name)
         if v is not None:
             options[name] = v
+    return options
+
+
+def _plan_all_queries(args: argparse.Namespace, options: Dict[str, Any]) -> int:
+    """``gapath plan --scen FILE --all-queries``: every query on one prepared map."""
+    import statistics
+
+    from . import maps
+    from .workspace import Workspace
+
+    if args.scen is None:
+        raise UsageError("--all-queries needs --scen FILE")
+    queries = maps.read_scen(args.scen)
+    map_path = args.map or os.path.join(
+        os.path.dirname(args.scen), os.path.basename(queries[0]["map"]) if queries else ""
+    )
+    grid = maps.load_movingai_map(map_path)
+    ws = Workspace(grid, robot_radius=args.robot_radius, config=options)
+    rows = []
+    for k, q in enumerate(queries):
+        r = ws.plan(q["start"], q["goal"], method=args.method, seed=args.seed)
+        rows.append((k, q, r))
+    times = sorted(r.elapsed_s for _, _, r in rows)
+    ratios = [
+        r.length / q["optimal_length"] for _, q, r in rows if r.feasible and q["optimal_length"]
+    ]
+    print(f"map          {map_path}  ({len(grid.obstacles)} obstacles)")
+    print(f"queries      {len(rows)}  method {args.method}  seed {args.seed}")
+    print(f"feasible     {sum(r.feasible for _, _, r in rows)} of {len(rows)}")
+    if ratios:
+        print(
+            f"length       / the .scen's octile optimum: median {statistics.median(ratios):.4f},"
+            f" max {max(ratios):.4f} (any-angle paths are shorter than octile ones)"
+        )
+    if times:
+        print(
+            f"plan time    median {statistics.median(times) * 1e3:.2f} ms,"
+            f" p90 {times[int(0.9 * (len(times) - 1))] * 1e3:.2f} ms"
+        )
+    if args.json:
+        out = [
+            dict(r.to_dict(), query=k, start=list(q["start"]), goal=list(q["goal"]))
+            for k, q, r in rows
+        ]
+        Path(args.json).write_text(json.dumps(out, indent=1))
+    return 0
+
+
+def cmd_plan(args: argparse.Namespace) -> int:
+    if args.plot:
+        _need_matplotlib("--plot")
+    if args.all_queries:
+        return _plan_all_queries(args, _plan_options(args))
+    sc, grid = _plan_scenario(args)
+    options = _plan_options(args)
     r = plan(sc, method=args.method, seed=args.seed, config=options)
     sl = sc.shortest_length
     lines = [
@@ -399,6 +452,12 @@ def build_parser() -> argparse.ArgumentParser:
         help="a MovingAI .scen file (its map is looked up beside it unless --map is given)",
     )
     p.add_argument("--query", type=int, help="the query of --scen to plan (0-based)")
+    p.add_argument(
+        "--all-queries",
+        action="store_true",
+        help="plan every query of --scen on the map prepared once (gapath_rs.Workspace); prints a"
+        " summary, and --json writes every result",
+    )
     p.add_argument(
         "--robot-radius",
         dest="robot_radius",

@@ -249,21 +249,18 @@ def load_movingai(
         return grid.scenario(start, goal, robot_radius)
     queries = read_scen(scen_path)
     h, w = grid.occupied.shape
-    out = []
+    out: List[Scenario] = []
     for k, q in enumerate(queries):
         if (q["width"], q["height"]) != (w, h):
             raise ValueError(
                 f"{os.fspath(scen_path)}: query {k}: map size {q['width']}x{q['height']} differs from the map's {w}x{h}"
             )
-        out.append(
-            grid.scenario(
-                q["start"],
-                q["goal"],
-                robot_radius,
-                name=f"{os.path.basename(os.fspath(map_path))}#{k}",
-                reference={"grid_optimal_length": q["optimal_length"]},
-            )
-        )
+        name = f"{os.path.basename(os.fspath(map_path))}#{k}"
+        ref = {"grid_optimal_length": q["optimal_length"]}
+        if not out:
+            out.append(grid.scenario(q["start"], q["goal"], robot_radius, name=name, reference=ref))
+        else:  # one map: the queries share its prepared environment
+            out.append(out[0].with_ends(q["start"], q["goal"], name=name, reference=ref))
     return out
 
 

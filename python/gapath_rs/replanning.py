@@ -95,5 +95,10 @@ class Planner:
             changes["start"] = tuple(start)
         if goal is not None:
             changes["goal"] = tuple(goal)
-        scenario = self.scenario.replace(**changes) if changes else self.scenario
+        if "obstacles" in changes:
+            scenario = self.scenario.replace(**changes)
+        elif changes:  # only the ends moved: the prepared environment is reused
+            scenario = self.scenario.with_ends(changes.get("start"), changes.get("goal"))
+        else:
+            scenario = self.scenario
         return self._go(scenario, warm=warm)

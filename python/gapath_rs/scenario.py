@@ -305,6 +305,28 @@ class Scenario:
         d.update(changes)
         return Scenario(**d)
 
+    def with_ends(
+        self,
+        start: Any = None,
+        goal: Any = None,
+        name: Optional[str] = None,
+        reference: Optional[Mapping[str, Any]] = None,
+    ) -> "Scenario":
+        """A copy with a new start and/or goal (and name, reference) that *shares* this scenario's
+        prepared environments: they depend on everything but the ends, so a query on the copy
+        builds nothing (``gapath_rs.Workspace`` is built on this)."""
+        q = Scenario(
+            bounds=self.bounds,
+            start=self.start if start is None else start,
+            goal=self.goal if goal is None else goal,
+            obstacles=self.obstacles,
+            robot_radius=self.robot_radius,
+            name=self.name if name is None else name,
+            reference=reference,
+        )
+        q._environments = self._environments
+        return q
+
     @property
     def shortest_length(self) -> Optional[float]:
         """The exact shortest path length of the scenario's reference, if it has one (workspace units)."""

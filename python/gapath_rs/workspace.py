@@ -1,0 +1,94 @@
+"""A workspace prepared once and queried many times: ``Workspace(scenario_or_map)`` builds the
+environment (obstacles, broad phase, corners, blobs) on creation; ``roadmap_path``, ``plan`` and
+``plan_many`` then answer start/goal queries on it without rebuilding anything. Thread-safe: the
+environment is immutable, and the core releases the GIL while it plans."""
+
+from __future__ import annotations
+
+from typing import Any, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from .backends import CORE, Backend, check_backend
+from .config import Config
+from .planner import check_scenario, plan, plan_many, roadmap_path
+from .result import PlanResult
+from .scenario import Scenario
+
+Point = Tuple[float, float]
+
+
+class Workspace:
+    """A scenario, or an occupancy map (``gapath_rs.maps.OccupancyMap``, with ``robot_radius`` in map
+    units), prepared for many queries.
+
+    config / overrides: the options every query starts from (a query may override them; a new
+    ``safety_margin`` or ``preferred_clearance`` prepares, once, the environment it needs).
+    backend: ``gapath_rs.backends.CORE`` (default) or ``REFERENCE``.
+    """
+
+    def __init__(
+        self,
+        source: Any,
+        robot_radius: Optional[float] = None,
+        config: Optional[Union[Config, Mapping[str, Any]]] = None,
+        backend: Backend = CORE,
+        **overrides: Any,
+    ) -> None:
+        if hasattr(source, "occupied") and hasattr(source, "scenario"):
+            x0, y0, x1, y1 = source.bounds
+            centre = (0.5 * (x0 + x1), 0.5 * (y0 + y1))  # the ends are given per query
+            scenario = source.scenario(centre, centre, robot_radius or 0.0)
+        else:
+            scenario = check_scenario(source, "source")
+            if robot_radius is not None:
+                scenario = scenario.replace(robot_radius=robot_radius)
+        self.scenario = scenario
+        self.config = Config.resolve(config, **overrides)
+        self.backend = check_backend(backend)
+        #: The prepared environment (of the workspace's own margins).
+        self.environment = self.backend.environment(scenario, self.config)
+
+    def query(self, start: Sequence[float], goal: Sequence[float]) -> Scenario:
+        """The scenario of one query: the workspace's, with these ends, sharing its preparation."""
+        return self.scenario.with_ends(tuple(start), tuple(goal))
+
+    def _config(self, config: Any, overrides: Mapping[str, Any]) -> Config:
+        base = self.config if config is None else Config.resolve(config)
+        return Config.resolve(base, **overrides) if overrides else base
+
+    def roadmap_path(self, start: Sequence[float], goal: Sequence[float]) -> Optional[np.ndarray]:
+        """``gapath_rs.roadmap_path`` from start to goal on the prepared workspace."""
+        return roadmap_path(self.query(start, goal), self.backend, self.config)
+
+    def plan(
+        self,
+        start: Sequence[float],
+        goal: Sequence[float],
+        method: str = "proposed",
+        seed: int = 0,
+        config: Optional[Union[Config, Mapping[str, Any]]] = None,
+        **overrides: Any,
+    ) -> PlanResult:
+        """``gapath_rs.plan`` from start to goal on the prepared workspace."""
+        cfg = self._config(config, overrides)
+        return plan(self.query(start, goal), method, seed, cfg, self.backend)
+
+    def plan_many(
+        self,
+        queries: Sequence[Tuple[Sequence[float], Sequence[float]]],
+        method: str = "proposed",
+        seeds: Union[int, Sequence[int]] = 0,
+        config: Optional[Union[Config, Mapping[str, Any]]] = None,
+        **overrides: Any,
+    ) -> List[PlanResult]:
+        """``gapath_rs.plan_many`` over (start, goal) queries, in parallel on the core's threads."""
+        cfg = self._config(config, overrides)
+        scs = [self.query(s, g) for s, g in queries]
+        return plan_many(scs, method, seeds, cfg, self.backend)
+
+    def __repr__(self) -> str:
+        return (
+            f"Workspace({self.scenario.name or 'unnamed'}: {len(self.scenario.obstacles)} obstacles,"
+            f" robot radius {self.scenario.robot_radius}, {self.backend.name})"
+        )

@@ -1,0 +1,93 @@
+"""gapath_rs.Workspace: prepared once, queried many times, the same runs as unprepared plans."""
+
+import subprocess
+import sys
+
+import gapath_rs
+import gapath_rs.reference  # noqa: F401  (binds gapath_rs.reference)
+import numpy as np
+import pytest
+from conftest import ROOT, SHARED
+from gapath_rs import maps
+from gapath_rs.backends import CORE, REFERENCE
+
+MOVINGAI = SHARED / "maps" / "movingai"
+
+
+def test_queries_plan_like_fresh_scenarios_and_build_nothing(paper_example):
+    ws = gapath_rs.Workspace(paper_example)
+    env = ws.environment
+    ends = [((50, 450), (450, 50)), ((60, 60), (440, 440)), ((450, 450), (50, 50))]
+    for start, goal in ends:
+        fresh = paper_example.replace(start=start, goal=goal)
+        for method in ("proposed", "ours"):
+            a, b = ws.plan(start, goal, method, 2), gapath_rs.plan(fresh, method, 2)
+            assert np.array_equal(a.path, b.path) and a.cost == b.cost
+        assert np.array_equal(ws.roadmap_path(start, goal), gapath_rs.roadmap_path(fresh))
+        assert CORE.environment(ws.query(start, goal), ws.config) is env  # shared, not rebuilt
+    many = ws.plan_many(ends, "ours", seeds=[1, 2, 3])
+    assert [r.seed for r in many] == [1, 2, 3] and all(r.feasible for r in many)
+
+
+def test_the_reference_has_the_same_workspace(paper_example):
+    a = gapath_rs.Workspace(paper_example).plan((60, 60), (440, 440), "proposed", 4)
+    b = gapath_rs.Workspace(paper_example, backend=REFERENCE).plan(
+        (60, 60), (440, 440), "proposed", 4
+    )
+    assert np.array_equal(a.path, b.path) and a.best_history.tolist() == b.best_history.tolist()
+
+
+def test_a_margin_prepares_its_own_environment_once(paper_example):
+    ws = gapath_rs.Workspace(paper_example)
+    r = ws.plan((60, 60), (440, 440), "ours", safety_margin=5.0)
+    assert r.feasible and r.clearance >= 5.0 - 1e-9
+    q = ws.query((60, 60), (440, 440))
+    cfg = gapath_rs.Config(safety_margin=5.0)
+    assert CORE.environment(q, cfg) is CORE.environment(ws.query((1, 2), (3, 4)), cfg)
+    assert CORE.environment(q, cfg) is not ws.environment
+
+
+def test_a_map_workspace_and_bad_ends(paper_example):
+    grid = maps.load_movingai_map(MOVINGAI / "arena.map")
+    ws = gapath_rs.Workspace(grid)
+    queries = maps.read_scen(MOVINGAI / "arena.map.scen")[:5]
+    for q in queries:
+        assert ws.plan(q["start"], q["goal"], "ours").feasible
+    with pytest.raises(ValueError, match="start: .* outside the bounds"):
+        ws.plan((-5, -5), queries[0]["goal"])
+    with pytest.raises(TypeError, match="source: expected a gapath_rs.Scenario"):
+        gapath_rs.Workspace({"bounds": [0, 0, 1, 1]})
+
+
+def test_replanning_a_moved_start_reuses_the_environment(paper_example):
+    pl = gapath_rs.Planner(paper_example, seed=1)
+    pl.plan()
+    env = CORE.environment(pl.scenario, pl.config)
+    pl.replan(start=(60.0, 440.0))
+    assert CORE.environment(pl.scenario, pl.config) is env
+
+
+def test_cli_plans_every_query_of_a_scen_file(tmp_path):
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "gapath_rs",
+            "plan",
+            "--scen",
+            str(MOVINGAI / "arena.map.scen"),
+            "--all-queries",
+            "--method",
+            "ours",
+            "--json",
+            str(tmp_path / "all.json"),
+        ],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
+    assert out.returncode == 0, out.stderr
+    assert "feasible     160 of 160" in out.stdout
+    import json
+
+    assert len(json.loads((tmp_path / "all.json").read_text())) == 160
