@@ -31,7 +31,7 @@ def campaign(target, n):
         tried[0] += 1
         try:
             check(target, value)
-        except Exception as e:  # a failure: keep it, go on
+        except AssertionError as e:  # a failure (check() wraps every unexpected error): keep it
             failures.append((value, f"{type(e).__name__}: {e}"))
 
     t0 = time.perf_counter()

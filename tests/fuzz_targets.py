@@ -194,8 +194,10 @@ def check(target, value):
         f(value)
     except ACCEPTED:
         pass
-    except RecursionError:  # pragma: no cover - a failure the caller reports
-        raise AssertionError(f"{target}: RecursionError") from None
+    except (KeyboardInterrupt, SystemExit):
+        raise
+    except BaseException as e:  # a panic (pyo3's PanicException is a BaseException), a bug
+        raise AssertionError(f"{target}: {type(e).__name__}: {e}") from None
 
 
 __all__ = ["TARGETS", "check", "math"]

@@ -27,3 +27,21 @@ def test_short_campaign(target):
 )
 def test_corpus(path):
     check(path.parent.name, path.read_bytes())
+
+
+def test_found_core_inputs_stay_fixed():
+    # Found by benches/fuzz.py (core_environment): a non-finite point reached parry's distance query,
+    # whose assertion panicked. Every query now names a non-finite point instead.
+    import math
+
+    from gapath_rs.backends import CORE
+
+    env = CORE.core.Environment([0, 0, 10, 10], [], 0.0)
+    for call in (
+        lambda: env.clearance([(math.nan, 0.0), (1.0, 1.0)]),
+        lambda: env.segment_free((0.0, math.inf), (1.0, 1.0)),
+        lambda: env.roadmap_path((0.0, 0.0), (math.nan, 1.0)),
+        lambda: env.cost([1, 0, 10, 1], [(0.0, 0.0), (math.inf, 1.0)]),
+    ):
+        with pytest.raises(ValueError, match="must be finite"):
+            call()

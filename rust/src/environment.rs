@@ -7,6 +7,7 @@
 //! test of [`crate::contact`]. Clearances are measured with parry's distance queries.
 
 use std::cell::RefCell;
+use std::sync::OnceLock;
 
 use parry2d_f64::math::{Pose2, Vector};
 use parry2d_f64::query;
@@ -47,6 +48,10 @@ fn originals(shapes: &[Shape]) -> Vec<usize> {
         .collect()
 }
 
+/// Up to this many corners, each corner's roadmap edges are kept once computed, so that later
+/// queries on the same environment (a `Workspace`) expand a corner by its list, not by all corners.
+pub const ROADMAP_CACHE_MAX: usize = 20_000;
+
 /// Most pieces per segment of the clearance shortfall's quadrature.
 pub const SHORTFALL_MAX_PIECES: usize = 64;
 
@@ -85,6 +90,9 @@ pub struct Environment {
     /// Every obstacle's expanded corners that are themselves free, obstacle by obstacle: the nodes of
     /// the blob detours and of the global roadmap.
     corners: Vec<Corner>,
+    /// Roadmap edges, corner by corner, computed on first use and kept (`roadmap_neighbours`):
+    /// only when there are at most `ROADMAP_CACHE_MAX` corners (memory grows with the edges).
+    roadmap_edges: Vec<OnceLock<Box<[u32]>>>,
     /// Obstacle k's corners are `corners[corner_start[k]..corner_start[k + 1]]`.
     corner_start: Vec<usize>,
     /// Per obstacle, its blob in breadth-first order (itself first).
@@ -168,6 +176,7 @@ impl Environment {
             broad,
             original,
             corners: Vec::new(),
+            roadmap_edges: Vec::new(),
             corner_start: Vec::new(),
             blobs: Vec::new(),
             parry_shapes,
@@ -194,6 +203,9 @@ impl Environment {
             }))
             .collect();
         env.corners = free_corners.into_iter().flatten().collect();
+        if env.corners.len() <= ROADMAP_CACHE_MAX {
+            env.roadmap_edges = (0..env.corners.len()).map(|_| OnceLock::new()).collect();
+        }
         env.blobs = env.make_blobs();
         Ok(env)
     }
@@ -444,6 +456,34 @@ impl Environment {
     #[inline]
     pub fn corner_slack(&self) -> f64 {
         2.0 * MARGIN_REL * self.diag
+    }
+
+    /// True when roadmap edges are cached (at most `ROADMAP_CACHE_MAX` corners, and some).
+    #[inline]
+    pub fn caches_roadmap(&self) -> bool {
+        !self.roadmap_edges.is_empty()
+    }
+
+    /// The corners `j` (ascending) that corner `i` is joined to in the roadmap: the segment from `i`
+    /// to `j` is tangent to the obstacle at both corners and free. Computed on first use and kept
+    /// (thread-safe) when the environment caches roadmap edges; `None` when it does not.
+    pub fn roadmap_neighbours(&self, i: usize) -> Option<&[u32]> {
+        let cell = self.roadmap_edges.get(i)?;
+        Some(cell.get_or_init(|| {
+            let (ci, slack) = (&self.corners[i], self.corner_slack());
+            (0..self.corners.len())
+                .filter(|&j| {
+                    let cj = &self.corners[j];
+                    let w = P2::new(cj.p.x - ci.p.x, cj.p.y - ci.p.y);
+                    let len = dist(ci.p, cj.p);
+                    j != i
+                        && ci.tangent(w, len, slack)
+                        && cj.tangent(w, len, slack)
+                        && self.segment_free(ci.p, cj.p)
+                })
+                .map(|j| j as u32)
+                .collect()
+        }))
     }
 
     /// Every obstacle's free expanded corners, obstacle by obstacle (global roadmap nodes).

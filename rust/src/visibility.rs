@@ -201,6 +201,9 @@ pub fn roadmap_path_until(
     b: P2,
     halted: &dyn Fn() -> bool,
 ) -> Option<Vec<P2>> {
+    if env.caches_roadmap() {
+        return roadmap_search(env, a, b, halted);
+    }
     shortest_path(
         a,
         b,
@@ -209,6 +212,87 @@ pub fn roadmap_path_until(
         |p, q| env.segment_free(p, q),
         halted,
     )
+}
+
+/// [`shortest_path`] on the roadmap with the environment's cached corner edges: the same nodes,
+/// the same relaxations in the same order (a corner's cached list holds exactly the corners the
+/// full scan would join it to, ascending), hence the same path; only the start's edges and the
+/// edges to the goal are tested per query.
+fn roadmap_search(env: &Environment, a: P2, b: P2, halted: &dyn Fn() -> bool) -> Option<Vec<P2>> {
+    let corners = env.corners();
+    let slack = env.corner_slack();
+    let n = corners.len() + 2;
+    let point = |i: usize| match i {
+        0 => a,
+        1 => b,
+        _ => corners[i - 2].p,
+    };
+    let mut d = vec![f64::INFINITY; n];
+    let mut prev = vec![usize::MAX; n];
+    let mut done = vec![false; n];
+    let mut open = BinaryHeap::new();
+    d[0] = 0.0;
+    open.push(Open(dist(a, b), 0));
+    while let Some(Open(_, u)) = open.pop() {
+        if done[u] {
+            continue;
+        }
+        if u == 1 {
+            break;
+        }
+        if halted() {
+            return None;
+        }
+        done[u] = true;
+        let pu = point(u);
+        let mut relax = |v: usize, known: bool, open: &mut BinaryHeap<Open>| {
+            if done[v] {
+                return;
+            }
+            let pv = point(v);
+            let len = dist(pu, pv);
+            let nd = d[u] + len;
+            if nd >= d[v] {
+                return;
+            }
+            if !known {
+                let w = P2::new(pv.x - pu.x, pv.y - pu.y);
+                if (u >= 2 && !corners[u - 2].tangent(w, len, slack))
+                    || (v >= 2 && !corners[v - 2].tangent(w, len, slack))
+                    || !env.segment_free(pu, pv)
+                {
+                    return;
+                }
+            }
+            d[v] = nd;
+            prev[v] = u;
+            open.push(Open(nd + dist(pv, b), v));
+        };
+        if u == 0 {
+            for v in 1..n {
+                relax(v, false, &mut open);
+            }
+        } else {
+            relax(1, false, &mut open);
+            let list = env
+                .roadmap_neighbours(u - 2)
+                .expect("the caller checked the cache");
+            for &j in list {
+                relax(j as usize + 2, true, &mut open);
+            }
+        }
+    }
+    if d[1] == f64::INFINITY {
+        return None;
+    }
+    let mut seq = Vec::new();
+    let mut i = prev[1];
+    while i != 0 {
+        seq.push(point(i));
+        i = prev[i];
+    }
+    seq.reverse();
+    Some(seq)
 }
 
 /// A `halted` that never halts.
@@ -330,5 +414,41 @@ mod tests {
         let best =
             (10.0f64 * 10.0 + 20.0 * 20.0).sqrt() + 30.0 + (10.0f64 * 10.0 + 30.0 * 30.0).sqrt();
         assert!((crate::metrics::path_length(&path) - best).abs() < 1e-3);
+    }
+
+    #[test]
+    fn cached_roadmap_edges_give_the_same_paths() {
+        let mut st = Stream::new(21, 0, 0, 0);
+        let shapes: Vec<Shape> = (0..60)
+            .map(|_| {
+                let x = st.range(0.0, 90.0);
+                let y = st.range(0.0, 90.0);
+                Shape::rect(
+                    P2::new(x, y),
+                    P2::new(x + st.range(1.0, 9.0), y + st.range(1.0, 9.0)),
+                )
+                .unwrap()
+            })
+            .collect();
+        for r in [0.0, 0.4] {
+            let env = Environment::new([0.0, 0.0, 100.0, 100.0], shapes.clone(), r).unwrap();
+            assert!(env.caches_roadmap());
+            for _ in 0..200 {
+                let a = P2::new(st.range(0.0, 100.0), st.range(0.0, 100.0));
+                let b = P2::new(st.range(0.0, 100.0), st.range(0.0, 100.0));
+                if !(env.point_free(a) && env.point_free(b)) {
+                    continue;
+                }
+                let full = shortest_path(
+                    a,
+                    b,
+                    env.corners(),
+                    Some(env.corner_slack()),
+                    |p, q| env.segment_free(p, q),
+                    &never,
+                );
+                assert_eq!(roadmap_path(&env, a, b), full, "{a:?} {b:?}");
+            }
+        }
     }
 }

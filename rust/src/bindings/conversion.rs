@@ -38,6 +38,26 @@ pub fn pts(v: &[(f64, f64)]) -> Vec<P2> {
     v.iter().map(|&p| pt(p)).collect()
 }
 
+/// A point that must be finite; the error names it (`what`).
+pub fn fpt(p: (f64, f64), what: &str) -> PyResult<P2> {
+    if p.0.is_finite() && p.1.is_finite() {
+        Ok(pt(p))
+    } else {
+        Err(err(format!(
+            "{what}: coordinates must be finite, got ({:?}, {:?})",
+            p.0, p.1
+        )))
+    }
+}
+
+/// A path whose points must all be finite; the error names the first that is not.
+pub fn fpts(v: &[(f64, f64)], what: &str) -> PyResult<Vec<P2>> {
+    v.iter()
+        .enumerate()
+        .map(|(i, &p)| fpt(p, &format!("{what}[{i}]")))
+        .collect()
+}
+
 pub fn tuples(v: &[P2]) -> Vec<(f64, f64)> {
     v.iter().map(|p| (p.x, p.y)).collect()
 }

@@ -2,7 +2,7 @@
 
 use pyo3::prelude::*;
 
-use super::conversion::{err, guarded, pt, pts, tuples, ObstacleArg, SignalWatch};
+use super::conversion::{err, fpt, fpts, guarded, pt, tuples, ObstacleArg, SignalWatch};
 use crate::environment::Environment;
 use crate::geometry::P2;
 use crate::{fitness, sweep, visibility};
@@ -72,16 +72,19 @@ impl PyEnvironment {
         self.env.check_endpoint(pt(p), name).map_err(err)
     }
 
-    fn segment_free(&self, a: (f64, f64), b: (f64, f64)) -> bool {
-        self.env.segment_free(pt(a), pt(b))
+    fn segment_free(&self, a: (f64, f64), b: (f64, f64)) -> PyResult<bool> {
+        Ok(self.env.segment_free(fpt(a, "a")?, fpt(b, "b")?))
     }
 
-    fn point_free(&self, p: (f64, f64)) -> bool {
-        self.env.point_free(pt(p))
+    fn point_free(&self, p: (f64, f64)) -> PyResult<bool> {
+        Ok(self.env.point_free(fpt(p, "p")?))
     }
 
-    fn blocking_obstacle(&self, a: (f64, f64), b: (f64, f64)) -> Option<usize> {
-        self.env.blocking_obstacle(pt(a), pt(b))
+    fn blocking_obstacle(&self, a: (f64, f64), b: (f64, f64)) -> PyResult<Option<usize>> {
+        let (a, b) = (fpt(a, "a")?, fpt(b, "b")?);
+        guarded("Environment.blocking_obstacle", || {
+            self.env.blocking_obstacle(a, b)
+        })
     }
 
     fn detour_vertices(&self, k: usize) -> PyResult<Vec<(f64, f64)>> {
@@ -96,7 +99,11 @@ impl PyEnvironment {
 
     fn detour(&self, a: (f64, f64), b: (f64, f64), k: usize) -> PyResult<Option<Vec<(f64, f64)>>> {
         let k = self.obstacle_index(k)?;
-        Ok(visibility::detour(&self.env, pt(a), pt(b), k, &visibility::never).map(|d| tuples(&d)))
+        let (a, b) = (fpt(a, "a")?, fpt(b, "b")?);
+        let found = guarded("Environment.detour", || {
+            visibility::detour(&self.env, a, b, k, &visibility::never)
+        })?;
+        Ok(found.map(|d| tuples(&d)))
     }
 
     fn roadmap_path(
@@ -105,31 +112,42 @@ impl PyEnvironment {
         a: (f64, f64),
         b: (f64, f64),
     ) -> PyResult<Option<Vec<(f64, f64)>>> {
+        let (a, b) = (fpt(a, "a")?, fpt(b, "b")?);
         let watch = SignalWatch::new(py)?;
         let interrupt = || watch.check();
         let found = py.detach(|| {
             guarded("Environment.roadmap_path", || {
-                visibility::roadmap_path_until(&self.env, pt(a), pt(b), &interrupt)
+                visibility::roadmap_path_until(&self.env, a, b, &interrupt)
             })
         })?;
         watch.outcome(found.map(|d| tuples(&d)))
     }
 
-    fn count_infeasible(&self, path: Vec<(f64, f64)>) -> usize {
-        self.env.count_infeasible(&pts(&path))
+    fn count_infeasible(&self, path: Vec<(f64, f64)>) -> PyResult<usize> {
+        let p = fpts(&path, "path")?;
+        guarded("Environment.count_infeasible", || {
+            self.env.count_infeasible(&p)
+        })
     }
 
-    fn clearance(&self, path: Vec<(f64, f64)>) -> f64 {
-        self.env.clearance(&pts(&path))
+    fn clearance(&self, path: Vec<(f64, f64)>) -> PyResult<f64> {
+        let p = fpts(&path, "path")?;
+        guarded("Environment.clearance", || self.env.clearance(&p))
     }
 
     /// The clearance shortfall below the preferred clearance integrated along `path` (units²).
-    fn clearance_shortfall(&self, path: Vec<(f64, f64)>) -> f64 {
-        self.env.clearance_shortfall(&pts(&path))
+    fn clearance_shortfall(&self, path: Vec<(f64, f64)>) -> PyResult<f64> {
+        let p = fpts(&path, "path")?;
+        guarded("Environment.clearance_shortfall", || {
+            self.env.clearance_shortfall(&p)
+        })
     }
 
-    fn cost(&self, weights: [f64; 4], path: Vec<(f64, f64)>) -> f64 {
-        fitness::cost(&self.env, &weights, &pts(&path))
+    fn cost(&self, weights: [f64; 4], path: Vec<(f64, f64)>) -> PyResult<f64> {
+        let p = fpts(&path, "path")?;
+        guarded("Environment.cost", || {
+            fitness::cost(&self.env, &weights, &p)
+        })
     }
 
     /// Costs of a population of equal-length paths, a float64 array (n, L, 2), evaluated in parallel
@@ -155,8 +173,22 @@ impl PyEnvironment {
             .chunks(2)
             .map(|c| P2::new(c[0], c[1]))
             .collect();
+        if let Some(i) = flat
+            .iter()
+            .position(|p| !(p.x.is_finite() && p.y.is_finite()))
+        {
+            return Err(err(format!(
+                "paths: coordinates must be finite (path {}, point {})",
+                i / shape[1],
+                i % shape[1]
+            )));
+        }
         let env = &self.env;
-        let costs = py.detach(|| fitness::evaluate_population(env, &weights, &flat, shape[1]));
+        let costs = py.detach(|| {
+            guarded("Environment.evaluate_population", || {
+                fitness::evaluate_population(env, &weights, &flat, shape[1])
+            })
+        })?;
         Ok(costs.into_pyarray(py))
     }
 }
@@ -173,12 +205,11 @@ pub fn swept_clearance(
     radius: f64,
 ) -> PyResult<f64> {
     let shape = obstacle.shape().map_err(|e| err(format!("obstacle {e}")))?;
-    Ok(sweep::swept_clearance(
-        &shape,
-        pt(velocity),
-        pt(a),
-        pt(b),
-        span,
-        radius,
-    ))
+    let (v, a, b) = (fpt(velocity, "velocity")?, fpt(a, "a")?, fpt(b, "b")?);
+    if !(span.is_finite() && radius.is_finite()) {
+        return Err(err(format!(
+            "span and radius must be finite, got {span:?}, {radius:?}"
+        )));
+    }
+    Ok(sweep::swept_clearance(&shape, v, a, b, span, radius))
 }
