@@ -183,17 +183,22 @@ def load_movingai_map(map_path: PathLike) -> OccupancyMap:
         grid.pop()
     if len(grid) != h:
         raise ValueError(f"{p}: expected {h} grid rows (height), got {len(grid)}")
-    occ = np.zeros((h, w), dtype=bool)
     for r, row in enumerate(grid):
         if len(row) != w:
             raise ValueError(f"{p}: line {i + 2 + r}: expected {w} cells (width), got {len(row)}")
-        for c, ch in enumerate(row):
-            if ch in MOVINGAI_BLOCKED:
-                occ[r, c] = True
-            elif ch not in MOVINGAI_FREE:
-                raise ValueError(
-                    f"{p}: line {i + 2 + r}, column {c + 1}: unknown cell character {ch!r}"
-                )
+    # One lookup over all cells (vectorised: a 2000 x 2000 map parses in milliseconds).
+    cells = np.frombuffer("".join(grid).encode("latin-1", "replace"), dtype=np.uint8).reshape(h, w)
+    kind = np.full(256, 2, dtype=np.uint8)  # 0 free, 1 blocked, 2 unknown character
+    kind[[ord(ch) for ch in MOVINGAI_FREE]] = 0
+    kind[[ord(ch) for ch in MOVINGAI_BLOCKED]] = 1
+    k = kind[cells]
+    bad = np.argwhere(k == 2)
+    if len(bad):
+        r, c = (int(v) for v in bad[0])
+        raise ValueError(
+            f"{p}: line {i + 2 + r}, column {c + 1}: unknown cell character {grid[r][c]!r}"
+        )
+    occ = k == 1
     return OccupancyMap(
         occupied=occ, bounds=(0.0, 0.0, float(w), float(h)), resolution=1.0, y_down=True, source=p
     )
