@@ -45,8 +45,23 @@ pub fn shortest_path(
     b: P2,
     corners: &[Corner],
     tangent_slack: Option<f64>,
+    free: impl FnMut(P2, P2) -> bool,
+    halted: &dyn Fn() -> bool,
+) -> Option<Vec<P2>> {
+    search(a, b, corners, tangent_slack, free, halted, |_| None)
+}
+
+/// [`shortest_path`], where `known(i)` may give corner i's edges, found before (ascending; see
+/// `Environment::roadmap_neighbours`): a settled corner with known edges relaxes only those (and
+/// the edge to b), without testing them again. The relaxations, and so the path, are the same.
+fn search<'k>(
+    a: P2,
+    b: P2,
+    corners: &[Corner],
+    tangent_slack: Option<f64>,
     mut free: impl FnMut(P2, P2) -> bool,
     halted: &dyn Fn() -> bool,
+    known: impl Fn(usize) -> Option<&'k [u32]>,
 ) -> Option<Vec<P2>> {
     let n = corners.len() + 2;
     let point = |i: usize| match i {
@@ -72,30 +87,46 @@ pub fn shortest_path(
         }
         done[u] = true;
         let pu = point(u);
-        for v in 1..n {
+        // Relaxes u→v; `tested`: v is one of u's known edges (tangent and free already).
+        let mut relax = |v: usize, tested: bool| {
             if done[v] {
-                continue;
+                return;
             }
             let pv = point(v);
             let len = dist(pu, pv);
             let nd = d[u] + len;
             if nd >= d[v] {
-                continue;
+                return;
             }
-            if let Some(slack) = tangent_slack {
-                let w = P2::new(pv.x - pu.x, pv.y - pu.y);
-                if (u >= 2 && !corners[u - 2].tangent(w, len, slack))
-                    || (v >= 2 && !corners[v - 2].tangent(w, len, slack))
-                {
-                    continue;
+            if !tested {
+                if let Some(slack) = tangent_slack {
+                    let w = P2::new(pv.x - pu.x, pv.y - pu.y);
+                    if (u >= 2 && !corners[u - 2].tangent(w, len, slack))
+                        || (v >= 2 && !corners[v - 2].tangent(w, len, slack))
+                    {
+                        return;
+                    }
                 }
-            }
-            if !free(pu, pv) {
-                continue;
+                if !free(pu, pv) {
+                    return;
+                }
             }
             d[v] = nd;
             prev[v] = u;
             open.push(Open(nd + dist(pv, b), v));
+        };
+        match (u >= 2).then(|| known(u - 2)).flatten() {
+            Some(list) => {
+                relax(1, false);
+                for &j in list {
+                    relax(j as usize + 2, true);
+                }
+            }
+            None => {
+                for v in 1..n {
+                    relax(v, false);
+                }
+            }
         }
     }
     if d[1] == f64::INFINITY {
@@ -201,98 +232,16 @@ pub fn roadmap_path_until(
     b: P2,
     halted: &dyn Fn() -> bool,
 ) -> Option<Vec<P2>> {
-    if env.caches_roadmap() {
-        return roadmap_search(env, a, b, halted);
-    }
-    shortest_path(
+    // With the environment's cached corner edges, a corner is expanded by its list.
+    search(
         a,
         b,
         env.corners(),
         Some(env.corner_slack()),
         |p, q| env.segment_free(p, q),
         halted,
+        |i| env.roadmap_neighbours(i),
     )
-}
-
-/// [`shortest_path`] on the roadmap with the environment's cached corner edges: the same nodes,
-/// the same relaxations in the same order (a corner's cached list holds exactly the corners the
-/// full scan would join it to, ascending), hence the same path; only the start's edges and the
-/// edges to the goal are tested per query.
-fn roadmap_search(env: &Environment, a: P2, b: P2, halted: &dyn Fn() -> bool) -> Option<Vec<P2>> {
-    let corners = env.corners();
-    let slack = env.corner_slack();
-    let n = corners.len() + 2;
-    let point = |i: usize| match i {
-        0 => a,
-        1 => b,
-        _ => corners[i - 2].p,
-    };
-    let mut d = vec![f64::INFINITY; n];
-    let mut prev = vec![usize::MAX; n];
-    let mut done = vec![false; n];
-    let mut open = BinaryHeap::new();
-    d[0] = 0.0;
-    open.push(Open(dist(a, b), 0));
-    while let Some(Open(_, u)) = open.pop() {
-        if done[u] {
-            continue;
-        }
-        if u == 1 {
-            break;
-        }
-        if halted() {
-            return None;
-        }
-        done[u] = true;
-        let pu = point(u);
-        let mut relax = |v: usize, known: bool, open: &mut BinaryHeap<Open>| {
-            if done[v] {
-                return;
-            }
-            let pv = point(v);
-            let len = dist(pu, pv);
-            let nd = d[u] + len;
-            if nd >= d[v] {
-                return;
-            }
-            if !known {
-                let w = P2::new(pv.x - pu.x, pv.y - pu.y);
-                if (u >= 2 && !corners[u - 2].tangent(w, len, slack))
-                    || (v >= 2 && !corners[v - 2].tangent(w, len, slack))
-                    || !env.segment_free(pu, pv)
-                {
-                    return;
-                }
-            }
-            d[v] = nd;
-            prev[v] = u;
-            open.push(Open(nd + dist(pv, b), v));
-        };
-        if u == 0 {
-            for v in 1..n {
-                relax(v, false, &mut open);
-            }
-        } else {
-            relax(1, false, &mut open);
-            let list = env
-                .roadmap_neighbours(u - 2)
-                .expect("the caller checked the cache");
-            for &j in list {
-                relax(j as usize + 2, true, &mut open);
-            }
-        }
-    }
-    if d[1] == f64::INFINITY {
-        return None;
-    }
-    let mut seq = Vec::new();
-    let mut i = prev[1];
-    while i != 0 {
-        seq.push(point(i));
-        i = prev[i];
-    }
-    seq.reverse();
-    Some(seq)
 }
 
 /// A `halted` that never halts.
