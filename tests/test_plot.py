@@ -21,3 +21,21 @@ def test_plot_into_axes(paper_example, tmp_path):
     ax = plot_result(paper_example, r)  # a new figure when no axes are given
     assert ax.figure is not None
     plt.close(ax.figure)
+
+
+def test_only_the_infeasible_segments_are_red_and_short_runs_read():
+    # The traditional GA with no waypoints keeps the straight line, through the square.
+    sc = gapath_rs.Scenario(
+        (0, 0, 100, 100), (5, 50), (95, 50), [gapath_rs.Rect((40, 30), (60, 70))]
+    )
+    r = gapath_rs.plan(sc, method="traditional", seed=0, max_generations=3, n_waypoints=0)
+    assert not r.feasible and r.infeasible_segments == 1
+    ax = plot_result(sc, r)
+    red = [ln for ln in ax.lines if ln.get_color() == "#d62728"]
+    assert len(red) == r.infeasible_segments
+    plt.close(ax.figure)
+    ax = plot_fitness(r)
+    ticks = [t for t in ax.get_xticks() if 0 <= t <= r.generations]
+    assert all(float(t).is_integer() for t in ticks)
+    assert ax.lines[0].get_marker() == "o"  # 4 generations: markers, not an empty panel
+    plt.close(ax.figure)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import os
 import sys
-from typing import Any, Optional
+from typing import Any, List, Optional, Tuple
 
 from .result import PlanResult
 from .scenario import Circle, Polygon, Rect, Scenario
@@ -84,8 +84,9 @@ def plot_result(
     ax = plot_scenario(scenario, ax)
     p = result.path
     draw_band(ax, p, scenario.robot_radius + result.config.safety_margin)
-    color = "#d62728" if not result.feasible else "#2ca02c"
-    ax.plot(p[:, 0], p[:, 1], "-", color=color, linewidth=1.8, zorder=3)
+    ax.plot(p[:, 0], p[:, 1], "-", color="#2ca02c", linewidth=1.8, zorder=3)
+    for a, b in blocked_segments(scenario, result):  # only the segments that are infeasible, in red
+        ax.plot([a[0], b[0]], [a[1], b[1]], "-", color="#d62728", linewidth=2.6, zorder=3.5)
     ax.plot(p[1:-1, 0], p[1:-1, 1], "o", color="#1f4e9c", markersize=4, zorder=4)
     if len(p) <= 40:
         for i, (x, y) in enumerate(p[1:-1], start=1):
@@ -101,6 +102,17 @@ def plot_result(
         title = f"{result.method}: length {result.length:.1f}, smoothness {result.smoothness:.3f} rad, {status}"
     ax.set_title(title, fontsize=9)
     return ax
+
+
+def blocked_segments(scenario: Scenario, result: PlanResult) -> List[Tuple[Any, Any]]:
+    """The result's segments the robot cannot traverse (the same exact test as the planner's)."""
+    from .backends import CORE
+
+    if result.feasible:
+        return []
+    env = CORE.environment(scenario, result.config)
+    p = [tuple(map(float, q)) for q in result.path]
+    return [(a, b) for a, b in zip(p, p[1:]) if not env.segment_free(a, b)]
 
 
 def draw_band(ax: Any, path: Any, half_width: float, color: str = "#b9dfb9") -> None:
@@ -178,8 +190,12 @@ def plot_fitness(result: PlanResult, ax: Optional[Any] = None, title: Optional[s
     if ax is None:
         _, ax = plt.subplots(figsize=(6, 4))
     g = range(len(result.best_history))
-    ax.plot(g, result.mean_history, color="#2ca02c", label="mean cost")
-    ax.plot(g, result.best_history, color="#d62728", label="best cost")
+    marker = "o" if len(g) <= 30 else None  # a run of a few generations still shows its points
+    ax.plot(g, result.mean_history, color="#2ca02c", label="mean cost", marker=marker, ms=3)
+    ax.plot(g, result.best_history, color="#d62728", label="best cost", marker=marker, ms=3)
+    from matplotlib.ticker import MaxNLocator
+
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_xlabel("generation")
     ax.set_ylabel("cost (Eq. 1, lower is better)")
     if len(result.best_history) and max(result.mean_history) > 5 * max(
