@@ -39,3 +39,13 @@ def test_only_the_infeasible_segments_are_red_and_short_runs_read():
     assert all(float(t).is_integer() for t in ticks)
     assert ax.lines[0].get_marker() == "o"  # 4 generations: markers, not an empty panel
     plt.close(ax.figure)
+
+
+def test_figures_say_what_they_show(paper_example):
+    from gapath_rs.plot import plot_scenario
+
+    ax = plot_scenario(paper_example)
+    assert ax.get_xlabel() == "x (workspace units)" and ax.get_ylabel() == "y (workspace units)"
+    assert {ln.get_label() for ln in ax.lines} == {"start", "goal"}
+    assert not ax.texts  # obstacle-centre labels are off by default (they overlapped)
+    plt.close(ax.figure)

@@ -35,8 +35,11 @@ def _pyplot() -> Any:
     return plt
 
 
-def plot_scenario(scenario: Scenario, ax: Optional[Any] = None, label_centres: bool = True) -> Any:
-    """Draw the bounds and obstacles (blue, with their centres as in the paper's figures)."""
+def plot_scenario(
+    scenario: Scenario, ax: Optional[Any] = None, label_centres: bool = False, ends: bool = True
+) -> Any:
+    """Draw the bounds and obstacles (blue; with ``label_centres``, their centres as in the paper's
+    figures), the start (square) and goal (star) when ``ends``, axes in workspace units."""
     plt = _pyplot()
     from matplotlib import patches
 
@@ -69,9 +72,14 @@ def plot_scenario(scenario: Scenario, ax: Optional[Any] = None, label_centres: b
             ax.annotate(
                 f"({c[0]:.0f},{c[1]:.0f})", c, ha="center", va="center", fontsize=7, color="white"
             )
+    if ends:
+        ax.plot(*scenario.start, marker="s", color="black", markersize=7, zorder=5, label="start")
+        ax.plot(*scenario.goal, marker="*", color="black", markersize=11, zorder=5, label="goal")
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
     ax.set_aspect("equal")
+    ax.set_xlabel("x (workspace units)")
+    ax.set_ylabel("y (workspace units)")
     return ax
 
 
@@ -81,7 +89,7 @@ def plot_result(
     """Draw the scenario and the result's path: numbered waypoints, start S and target T, and, when
     the robot has a radius or the plan a safety margin, the band the robot's disc plus that margin
     sweeps along the path (shaded)."""
-    ax = plot_scenario(scenario, ax)
+    ax = plot_scenario(scenario, ax, ends=False)
     p = result.path
     draw_band(ax, p, scenario.robot_radius + result.config.safety_margin)
     ax.plot(p[:, 0], p[:, 1], "-", color="#2ca02c", linewidth=1.8, zorder=3)
@@ -163,6 +171,9 @@ def plot_map(
     )
     if grid.y_down:
         ax.invert_yaxis()
+    unit = "cells" if grid.y_down else "m"  # MovingAI grids are in cells, ROS maps in metres
+    ax.set_xlabel(f"x ({unit})")
+    ax.set_ylabel(f"y ({unit})")
     if result is not None:
         p = result.path
         draw_band(ax, p, robot_radius + result.config.safety_margin)
