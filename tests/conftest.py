@@ -1,6 +1,9 @@
 """Shared fixtures: the scenarios of ../shared, hypothesis profiles, random-scenario strategies."""
 
 import os
+import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import gapath_rs
@@ -12,6 +15,15 @@ ROOT = Path(__file__).resolve().parents[1]
 SHARED = Path(os.environ.get("GAPATH_SHARED", ROOT.parent / "shared"))
 SCENARIOS = SHARED / "scenarios" / "public"
 EXAMPLES = ROOT / "examples"
+#: The installed console script, when there is one (else ``python -m gapath_rs``).
+GAPATH = shutil.which("gapath")
+
+
+def run_cli(*args, cwd=None, **kwargs):
+    """Run ``gapath ARGS`` in a subprocess; returns the CompletedProcess (text output captured)."""
+    cmd = [GAPATH, *args] if GAPATH else [sys.executable, "-m", "gapath_rs", *args]
+    return subprocess.run(cmd, capture_output=True, text=True, cwd=cwd, **kwargs)
+
 
 # CI: a fixed, bounded number of examples and no deadline (shared machines are noisy).
 settings.register_profile(

@@ -7,14 +7,8 @@ import subprocess
 import sys
 
 import pytest
-from conftest import EXAMPLES, ROOT
-
-GAPATH = shutil.which("gapath")
-
-
-def run(*args, cwd=None):
-    cmd = [GAPATH, *args] if GAPATH else [sys.executable, "-m", "gapath_rs", *args]
-    return subprocess.run(cmd, capture_output=True, text=True, cwd=cwd)
+from conftest import EXAMPLES, GAPATH, ROOT
+from conftest import run_cli as run
 
 
 def test_entry_point_is_installed():

@@ -9,7 +9,7 @@ import gapath_rs
 import gapath_rs.reference  # noqa: F401  (binds gapath_rs.reference)
 import numpy as np
 import pytest
-from conftest import EXAMPLES, ROOT, free_scenario, scenarios
+from conftest import EXAMPLES, ROOT, free_scenario, run_cli, scenarios
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
@@ -117,21 +117,14 @@ def test_ctrl_c_interrupts_a_plan_and_the_interpreter_stays_usable():
     ],
 )
 def test_cli_refuses_bad_counts_without_a_traceback(argv, match):
-    out = subprocess.run(
-        [sys.executable, "-m", "gapath_rs", *argv], capture_output=True, text=True, cwd=ROOT
-    )
+    out = run_cli(*argv, cwd=ROOT)
     assert out.returncode == 2 and match in out.stderr and "Traceback" not in out.stderr
 
 
 def test_cli_reports_a_deep_file_without_a_traceback(tmp_path):
     p = tmp_path / "deep.json"
     p.write_text("[" * 5000 + "]" * 5000)
-    out = subprocess.run(
-        [sys.executable, "-m", "gapath_rs", "plan", str(p)],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-    )
+    out = run_cli("plan", str(p), cwd=ROOT)
     assert out.returncode == 2 and "nested too deeply" in out.stderr, out.stderr
     assert "Traceback" not in out.stderr
 

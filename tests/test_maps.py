@@ -2,13 +2,11 @@
 grid itself (shapely), independently of the merged rectangles."""
 
 import json
-import subprocess
-import sys
 
 import gapath_rs
 import numpy as np
 import pytest
-from conftest import SHARED
+from conftest import SHARED, run_cli
 from gapath_rs import maps
 from hypothesis import given
 from hypothesis import strategies as st
@@ -301,61 +299,28 @@ def test_bad_pgm(tmp_path):
 
 def test_cli_on_maps(tmp_path):
     out = tmp_path / "r.json"
-    p = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "gapath_rs",
-            "plan",
-            "--scen",
-            str(MOVINGAI / "arena.map.scen"),
-            "--query",
-            "42",
-            "--json",
-            str(out),
-        ],
-        capture_output=True,
-        text=True,
+    p = run_cli(
+        "plan", "--scen", str(MOVINGAI / "arena.map.scen"), "--query", "42", "--json", str(out)
     )
     assert p.returncode == 0, p.stderr
     assert json.loads(out.read_text())["feasible"]
     png = tmp_path / "d.png"
-    p = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "gapath_rs",
-            "plan",
-            "--map",
-            str(ROS / "depot.yaml"),
-            "--start",
-            "3.3",
-            "0.7",
-            "--goal",
-            "29.65",
-            "14.5",
-            "--robot-radius",
-            "0.2",
-            "--plot",
-            str(png),
-        ],
-        capture_output=True,
-        text=True,
+    p = run_cli(
+        "plan",
+        "--map",
+        str(ROS / "depot.yaml"),
+        "--start",
+        "3.3",
+        "0.7",
+        "--goal",
+        "29.65",
+        "14.5",
+        "--robot-radius",
+        "0.2",
+        "--plot",
+        str(png),
     )
     assert p.returncode == 0, p.stderr
     assert "robot radius 0.2" in p.stdout and png.stat().st_size > 10_000
-    p = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "gapath_rs",
-            "plan",
-            "--scen",
-            str(MOVINGAI / "arena.map.scen"),
-            "--query",
-            "999",
-        ],
-        capture_output=True,
-        text=True,
-    )
+    p = run_cli("plan", "--scen", str(MOVINGAI / "arena.map.scen"), "--query", "999")
     assert p.returncode == 2 and "out of range" in p.stderr

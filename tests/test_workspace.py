@@ -1,13 +1,10 @@
 """gapath_rs.Workspace: prepared once, queried many times, the same runs as unprepared plans."""
 
-import subprocess
-import sys
-
 import gapath_rs
 import gapath_rs.reference  # noqa: F401  (binds gapath_rs.reference)
 import numpy as np
 import pytest
-from conftest import ROOT, SHARED
+from conftest import ROOT, SHARED, run_cli
 from gapath_rs import maps
 from gapath_rs.backends import CORE, REFERENCE
 
@@ -68,22 +65,16 @@ def test_replanning_a_moved_start_reuses_the_environment(paper_example):
 
 
 def test_cli_plans_every_query_of_a_scen_file(tmp_path):
-    out = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "gapath_rs",
-            "plan",
-            "--scen",
-            str(MOVINGAI / "arena.map.scen"),
-            "--all-queries",
-            "--method",
-            "ours",
-            "--json",
-            str(tmp_path / "all.json"),
-        ],
-        capture_output=True,
-        text=True,
+    scen = str(MOVINGAI / "arena.map.scen")
+    out = run_cli(
+        "plan",
+        "--scen",
+        scen,
+        "--all-queries",
+        "--method",
+        "ours",
+        "--json",
+        str(tmp_path / "all.json"),
         cwd=ROOT,
     )
     assert out.returncode == 0, out.stderr

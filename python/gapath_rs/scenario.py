@@ -315,15 +315,11 @@ class Scenario:
         """A copy with a new start and/or goal (and name, reference) that *shares* this scenario's
         prepared environments: they depend on everything but the ends, so a query on the copy
         builds nothing (``gapath_rs.Workspace`` is built on this)."""
-        q = Scenario(
-            bounds=self.bounds,
-            start=self.start if start is None else start,
-            goal=self.goal if goal is None else goal,
-            obstacles=self.obstacles,
-            robot_radius=self.robot_radius,
-            name=self.name if name is None else name,
-            reference=reference,
-        )
+        changes: Dict[str, Any] = {"reference": reference}
+        for key, value in (("start", start), ("goal", goal), ("name", name)):
+            if value is not None:
+                changes[key] = value
+        q = self.replace(**changes)
         q._environments = self._environments
         return q
 

@@ -515,6 +515,7 @@ impl Environment {
             let lo = P2::new(w[0].x.min(w[1].x), w[0].y.min(w[1].y));
             let hi = P2::new(w[0].x.max(w[1].x), w[0].y.max(w[1].y));
             let known = best;
+            let seg = Segment::new(Vector::new(w[0].x, w[0].y), Vector::new(w[1].x, w[1].y));
             // Obstacles whose box is farther than the best so far cannot lower it: skipping them
             // leaves the minimum unchanged, and the grid finds the rest near the segment.
             let mut visit = |k: usize| {
@@ -523,13 +524,9 @@ impl Environment {
                 }
                 let shape = &self.obstacles[k];
                 let d = match &self.parry_shapes[k] {
-                    Some((pose, s)) => {
-                        let seg =
-                            Segment::new(Vector::new(w[0].x, w[0].y), Vector::new(w[1].x, w[1].y));
-                        query::distance(&Pose2::IDENTITY, &seg, pose, s.as_ref())
-                            .map(|q| q.distance)
-                            .unwrap_or_else(|_| shape.distance_to_segment(w[0], w[1]))
-                    }
+                    Some((pose, s)) => query::distance(&Pose2::IDENTITY, &seg, pose, s.as_ref())
+                        .map(|q| q.distance)
+                        .unwrap_or_else(|_| shape.distance_to_segment(w[0], w[1])),
                     None => match shape {
                         Shape::Simple { pts } => dist_segment_polygon(w[0], w[1], pts),
                         _ => shape.distance_to_segment(w[0], w[1]),
