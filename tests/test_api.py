@@ -180,10 +180,21 @@ def test_goal_unreachable_reports_status():
     r2 = gapath_rs.plan(sc, seed=0, max_generations=10**6, time_limit_s=0.2)
     assert not r2.feasible and r2.status == "no_feasible_path"
     assert r2.elapsed_s < 5
-    # Ours: no roadmap path to seed, so the proposed start; the stall stop needs a feasible best.
+    # Ours: the roadmap is complete for a point robot among polygons, so its failure proves the goal
+    # unreachable and the run ends at generation 0 (the reference agrees, run for run).
     r3 = gapath_rs.plan(sc, method="ours", seed=0, max_generations=50)
-    assert not r3.feasible and r3.status == "no_feasible_path" and r3.generations == 50
+    assert not r3.feasible and r3.status == "no_feasible_path" and r3.generations == 0
+    ref = gapath_rs.reference.plan(sc, method="ours", seed=0, max_generations=50)
+    assert ref.generations == 0 and (ref.path == r3.path).all() and ref.cost == r3.cost
     assert gapath_rs.roadmap_path(sc) is None
+    # With a robot radius (rounded corners) or a circle (a 16-gon) the roadmap closes slightly more
+    # than the exact predicate, so it proves nothing: the GA runs.
+    for changed in (
+        sc.replace(robot_radius=0.5),
+        sc.replace(obstacles=ring + [gapath_rs.Circle((90, 90), 3)]),
+    ):
+        r4 = gapath_rs.plan(changed, method="ours", seed=0, max_generations=5)
+        assert not r4.feasible and r4.generations == 5
 
 
 def test_stub_matches_compiled_module():

@@ -257,3 +257,38 @@ def test_a_missing_plot_extra_is_reported_before_the_run_with_one_hint():
     assert out.stderr.count("pip install") == 2  # the package form and the clone form, nothing else
     assert "Traceback" not in out.stderr
     assert not (ROOT / "unused-out").exists()  # nothing was run
+
+
+def test_plan_report_units_and_no_ratio_for_a_disc_robot():
+    p = run("plan", str(EXAMPLES / "paper_n5.json"))
+    assert p.returncode == 0, p.stderr
+    assert "ratio" in p.stdout and "units" in p.stdout
+    p = run("plan", str(EXAMPLES / "paper_n5.json"), "--robot-radius", "2")
+    assert p.returncode == 0, p.stderr
+    # The reference is a point robot's shortest path: a bound, not an optimum, for a disc.
+    assert ", ratio" not in p.stdout and "lower bound only" in p.stdout
+    clearance = next(line for line in p.stdout.splitlines() if line.startswith("clearance"))
+    assert clearance.split()[2] == "units" and float(clearance.split()[1]) >= 0
+
+
+def test_help_gives_every_default_and_a_lower_bound_message():
+    import argparse
+
+    from gapath_rs.cli import build_parser
+
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    for name, parser in sub.choices.items():
+        for action in parser._actions:
+            if action.option_strings and action.default not in (None, False, argparse.SUPPRESS):
+                assert action.help and "default" in action.help, (name, action.option_strings)
+    text = " ".join(run("plan", "--help").stdout.split())
+    for flag in (
+        "--population-size N",
+        "--max-generations N",
+        "--time-limit S",
+        "--safety-margin D",
+    ):
+        i = text.index(flag, text.index("options:"))
+        assert "default" in text[i : i + 200], flag
+    p = run("plan", str(EXAMPLES / "paper_n5.json"), "--population-size", "-3")
+    assert p.returncode == 2 and "population_size: must be at least 2, got -3" in p.stderr

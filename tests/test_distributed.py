@@ -53,7 +53,7 @@ def test_worker_death_loses_no_record(client, scenarios, tmp_path):
 
     def progress(done, total):
         seen.append(done)
-        if done == 2 and not killed.is_set():
+        if done == 4 and not killed.is_set():  # runs, not batches: two batches of 2 done
             pids = client.run(os.getpid)
             os.kill(sorted(pids.values())[0], signal.SIGKILL)
             killed.set()
@@ -85,7 +85,7 @@ def test_resume_half_written_sweep(scenarios, tmp_path):
     )  # a cut-off last line
     calls = []
     resumed = run_sweep(
-        scenarios, 2, CFG, out=half, batch_size=4, progress=lambda d, t: calls.append(t)
+        scenarios, 2, CFG, out=half, batch_size=4, progress=lambda d, t: calls.append((d, t))
     )
     assert all(same_record(a, b) for a, b in zip(complete, resumed))
     keys = list(read_records(half))
@@ -95,7 +95,9 @@ def test_resume_half_written_sweep(scenarios, tmp_path):
         if line.startswith("{") and line.endswith("}")
     )
     assert set(keys) == {r["key"] for r in complete} and max(counts.values()) == 1
-    assert calls and calls[0] < -(-len(complete) // 4)  # only the missing half was run
+    # Progress counts runs, and only the missing half is run (the cut line is not a record).
+    missing = len(complete) - len(lines) // 2
+    assert calls and all(t == missing for _, t in calls) and calls[-1][0] == missing
     again = []
     run_sweep(scenarios, 2, CFG, out=half, progress=lambda d, t: again.append(d))
     assert again == []  # nothing left to run

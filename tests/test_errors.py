@@ -56,7 +56,9 @@ def test_bad_obstacles(make, match):
 @pytest.mark.parametrize("planner", [gapath_rs.plan, reference.plan])
 def test_endpoint_inside_obstacle(planner):
     sc = gapath_rs.Scenario(**OK, obstacles=[R((0, 0), (10, 10))])
-    with pytest.raises(ValueError, match=r"start: \(5.0, 5.0\) lies inside obstacle 0"):
+    with pytest.raises(
+        ValueError, match=r"start: \(5, 5\) lies inside obstacle 0 \(robot radius 0\)"
+    ):
         planner(sc)
     sc = gapath_rs.Scenario(**OK, obstacles=[R((90, 90), (99, 99))], robot_radius=0.0)
     with pytest.raises(ValueError, match="goal: .* inside obstacle 0"):
@@ -155,3 +157,28 @@ def test_malformed_files(tmp_path, content, match):
 def test_missing_file(tmp_path):
     with pytest.raises(ValueError, match="nope.json: cannot read"):
         gapath_rs.load_scenario(tmp_path / "nope.json")
+
+
+@pytest.mark.parametrize("planner", [gapath_rs.plan, reference.plan])
+def test_messages_name_the_file_and_carry_no_float_noise(tmp_path, planner):
+    # 604 * 0.05 is 30.200000000000003 in floats: a message says 30.2, and names the file.
+    f = tmp_path / "inside.json"
+    sc = gapath_rs.Scenario(
+        bounds=(0, 0, 604 * 0.05, 10),
+        start=(0.1 + 0.2, 5),
+        goal=(29, 5),
+        obstacles=[R((0, 0), (1, 10))],
+    )
+    sc.save(f)
+    loaded = gapath_rs.load_scenario(f)
+    with pytest.raises(ValueError) as e:
+        planner(loaded)
+    assert str(e.value) == f"{f}: start: (0.3, 5) lies inside obstacle 0 (robot radius 0)"
+    with pytest.raises(
+        ValueError,
+        match=r"inside\.json: goal: \(29\.9, 5\) is outside the bounds \[0, 0, 30\.2, 10\] \(robot radius 0\.5\)",
+    ):
+        loaded.with_ends(start=(2, 5), goal=(29.9, 5)).replace(robot_radius=0.5)
+    # Built in code: no file to name.
+    with pytest.raises(ValueError, match=r"^start: \(0\.3, 5\) lies inside"):
+        planner(sc)

@@ -89,6 +89,9 @@ def test_ctrl_c_interrupts_a_plan_and_the_interpreter_stays_usable():
     code = textwrap.dedent(
         f"""
         import os, signal, threading, time, gapath_rs
+        # Python's own Ctrl-C handler, even if the test runner's process ignores SIGINT (children
+        # inherit an ignored signal; Dask's tests leave it so).
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         sc = gapath_rs.load_scenario({str(EXAMPLES / "paper_n5.json")!r})
         threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
         t = time.perf_counter()

@@ -321,6 +321,43 @@ def test_cli_on_maps(tmp_path):
         str(png),
     )
     assert p.returncode == 0, p.stderr
-    assert "robot radius 0.2" in p.stdout and png.stat().st_size > 10_000
+    assert "radius 0.2 m" in p.stdout and png.stat().st_size > 10_000
     p = run_cli("plan", "--scen", str(MOVINGAI / "arena.map.scen"), "--query", "999")
     assert p.returncode == 2 and "out of range" in p.stderr
+
+
+def test_plain_image_maps_and_images_mistaken_for_movingai_maps(tmp_path):
+    from PIL import Image
+
+    Image.fromarray(PIX.astype(np.uint8)).save(tmp_path / "m.png")
+    g = maps.load_image_map(tmp_path / "m.png", 0.5, origin=(1.0, 2.0))
+    # The same cells as the ROS map with these fields (unknown is blocked).
+    assert g.occupied.tolist() == [[False, True, True], [False, False, True]]
+    assert g.bounds == (1.0, 2.0, 2.5, 3.0) and g.unit == "m"
+    with pytest.raises(ValueError, match=r"m\.png: resolution: must be a positive number"):
+        maps.load_image_map(tmp_path / "m.png", -1.0)
+    with pytest.raises(ValueError, match=r"m\.png: this is a PNG image, not a MovingAI \.map"):
+        maps.load_movingai_map(tmp_path / "m.png")
+    big = np.full((20, 40), 254, dtype=np.uint8)
+    big[:, 20] = 0  # a wall with a gap at the bottom row
+    big[19, 20] = 254
+    Image.fromarray(big).save(tmp_path / "wall.png")
+    args = [
+        "plan",
+        "--map",
+        str(tmp_path / "wall.png"),
+        "--start",
+        "0.5",
+        "0.5",
+        "--goal",
+        "3.5",
+        "1.5",
+    ]
+    p = run_cli(*args, "--resolution", "0.1", "--origin", "0", "0")
+    assert p.returncode == 0, p.stderr
+    assert "feasible     True" in p.stdout and " m  (" not in p.stdout.split("length")[1][:3]
+    assert "length" in p.stdout and "m\n" in p.stdout.split("length", 1)[1]
+    p = run_cli(*args)
+    assert p.returncode == 2 and "this is a PNG image" in p.stderr and "--resolution" in p.stderr
+    p = run_cli(*args, "--origin", "1", "1")
+    assert p.returncode == 2 and "--origin needs --resolution" in p.stderr

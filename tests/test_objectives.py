@@ -157,6 +157,6 @@ def test_bad_objective_options_are_named(paper_example, options, match):
 def test_a_start_inside_the_margin_is_named(paper_example):
     with pytest.raises(
         ValueError,
-        match=r"start: .* lies inside obstacle \d+ \(robot radius 0.0 \+ safety margin 400.0\)",
+        match=r"paper_n5.json: start: .* lies inside obstacle \d+ \(robot radius 0 \+ safety margin 400\)",
     ):
         gapath_rs.plan(paper_example, safety_margin=400.0)

@@ -5,6 +5,7 @@ import matplotlib
 matplotlib.use("Agg")
 import gapath_rs  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
+from conftest import EXAMPLES  # noqa: E402
 from gapath_rs.plot import plot_fitness, plot_result  # noqa: E402
 
 
@@ -49,3 +50,87 @@ def test_figures_say_what_they_show(paper_example):
     assert {ln.get_label() for ln in ax.lines} == {"start", "goal"}
     assert not ax.texts  # obstacle-centre labels are off by default (they overlapped)
     plt.close(ax.figure)
+
+
+def check_axes(ax):
+    """What every figure promises: labelled axes, a legend naming every drawn series, and no text
+    or data outside the axes."""
+    from matplotlib.patches import Rectangle
+
+    ax.figure.canvas.draw()
+    assert ax.get_xlabel() and ax.get_ylabel(), "axis labels"
+    legend = ax.get_legend()
+    assert legend is not None, "legend"
+    named = {t.get_text() for t in legend.get_texts()}
+    for line in ax.lines:
+        assert line.get_label() in named or line.get_label() == "_nolegend_", line.get_label()
+    for patch in ax.patches:
+        label = patch.get_label()
+        frame = isinstance(patch, Rectangle) and not patch.get_fill()  # the workspace's bounds
+        assert label in named or label == "_nolegend_" or frame, (type(patch).__name__, label)
+    box = ax.get_window_extent()
+    for text in ax.texts:
+        e = text.get_window_extent()
+        inside = (
+            box.x0 - 1 <= e.x0 and e.x1 <= box.x1 + 1 and box.y0 - 1 <= e.y0 and e.y1 <= box.y1 + 1
+        )
+        assert inside, text.get_text()
+    (x0, x1), (y0, y1) = sorted(ax.get_xlim()), sorted(ax.get_ylim())
+    for line in ax.lines:
+        xs, ys = line.get_xdata(), line.get_ydata()
+        assert all(x0 <= x <= x1 for x in xs) and all(y0 <= y <= y1 for y in ys), line.get_label()
+    return named
+
+
+def test_every_figure_kind_is_labelled_named_and_inside(tmp_path):
+    from gapath_rs import maps
+    from gapath_rs.experiment import run_one, write_figures
+    from gapath_rs.simulation import draw_frame, simulate
+
+    # A path with an infeasible segment, a robot disc and a safety margin.
+    sc = gapath_rs.Scenario(
+        (0, 0, 100, 100), (5, 50), (95, 50), [gapath_rs.Rect((40, 30), (60, 70))], robot_radius=2
+    )
+    bad = gapath_rs.plan(sc, "traditional", 0, max_generations=2, n_waypoints=0)
+    good = gapath_rs.plan(sc, "ours", 0, safety_margin=1.0)
+    for r, expect in (
+        (bad, {"infeasible segment", "path", "robot's disc, swept", "start S", "target T"}),
+        (good, {"safety margin", "robot's disc", "waypoint", "obstacle"}),
+    ):
+        ax = plot_result(sc, r)
+        assert expect <= check_axes(ax)
+        plt.close(ax.figure)
+    # Fitness panels: one run, then several on one panel (each run's curves named).
+    ax = plot_fitness(good)
+    assert check_axes(ax) == {"mean cost", "best cost"}
+    for m, c in (("traditional", "grey"), ("ours", "orange")):
+        plot_fitness(bad if m == "traditional" else good, ax=ax, color=c, label=m)
+    assert {"ours best cost", "traditional mean cost"} <= check_axes(ax)
+    plt.close(ax.figure)
+    # Maps: a small MovingAI grid (y down, cells) and a ROS-style image map (metres).
+    (tmp_path / "m.map").write_text(
+        "type octile\nheight 4\nwidth 6\nmap\n......\n..@@..\n..@@..\n......\n"
+    )
+    grid = maps.load_movingai_map(tmp_path / "m.map")
+    msc = grid.scenario((0.5, 0.5), (5.5, 3.5), 0.3)
+    ax = gapath_rs.plot.plot_map(grid, gapath_rs.plan(msc, "ours"), robot_radius=0.3)
+    assert {"path", "blocked cell", "start S", "target T"} <= check_axes(ax)
+    assert ax.get_xlabel() == "x (cells)"
+    plt.close(ax.figure)
+    # The experiment's figure: one path panel per method that ran (no blank panel), then fitness.
+    recs = [run_one(sc, m, 0, gapath_rs.Config()) for m in ("proposed", "ours")]
+    for rec in recs:
+        rec["n_obstacles"] = 1
+    write_figures(recs, [sc], tmp_path)
+    assert (tmp_path / "fig_n1.png").stat().st_size > 10_000
+    # Animation frames: the time in the title, the outcome only at the end, the plan drawn.
+    dyn = gapath_rs.load_scenario(EXAMPLES / "crossing.json")
+    sim = simulate(dyn, speed=10, dt=0.5, horizon=30)
+    fig, ax = plt.subplots()
+    draw_frame(dyn, sim, 1, ax)
+    assert {"current plan", "driven so far", "goal"} <= check_axes(ax)
+    assert ax.get_title().startswith("t = 0.5 s of") and sim.status not in ax.get_title()
+    ax.clear()
+    draw_frame(dyn, sim, len(sim.trajectory) - 1, ax)
+    assert ax.get_title().endswith(sim.status)
+    plt.close(fig)

@@ -3,7 +3,7 @@
 Quick use::
 
     import gapath_rs
-    sc = gapath_rs.load_scenario("examples/paper_n5.json")
+    sc = gapath_rs.load_scenario(gapath_rs.examples.path("paper_n5.json"))
     res = gapath_rs.plan(sc, method="proposed", seed=0)
     print(res.length, res.smoothness, res.feasible)
 
@@ -12,7 +12,7 @@ the default) or ``REFERENCE`` (the pure-Python oracle, also bound as ``gapath_rs
 and friends): the same API and the same runs.
 """
 
-from . import backends
+from . import backends, examples
 from .config import Config
 from .planner import plan, plan_many, roadmap_path
 from .replanning import Planner
@@ -39,5 +39,6 @@ __all__ = [
     "SimulationResult",
     "Workspace",
     "backends",
+    "examples",
     "__version__",
 ]

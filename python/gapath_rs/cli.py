@@ -1,4 +1,5 @@
-"""The ``gapath`` command line: ``gapath plan`` and ``gapath experiment`` (``python -m gapath_rs`` too).
+"""The ``gapath`` command line: ``gapath plan``, ``simulate``, ``experiment`` and ``examples``
+(``python -m gapath_rs`` too).
 
 User mistakes (a missing or malformed file, a bad option) print one line naming the file and the
 problem and exit with status 2, without a traceback.
@@ -57,6 +58,13 @@ def load_config(path: Optional[str]) -> Dict[str, Any]:
     return data
 
 
+def _output(path: str) -> Path:
+    """An output file's path, its folder created if missing (``--json out/r.json`` just works)."""
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    return p
+
+
 def _progress(total: int):
     try:
         from tqdm import tqdm
@@ -64,6 +72,8 @@ def _progress(total: int):
         bar = tqdm(total=total, unit="run", file=sys.stderr, dynamic_ncols=True)
 
         def update(done: int, _total: int) -> None:
+            if bar.total != _total:  # a resumed sweep: only the runs still to do
+                bar.total = _total
             bar.update(done - bar.n)
             if done == _total:
                 bar.close()
@@ -114,11 +124,7 @@ def _plan_scenario(args: argparse.Namespace):
             raise UsageError("give a scenario file or --map, not both")
         if args.start is None or args.goal is None:
             raise UsageError("--map needs --start X Y and --goal X Y")
-        grid = (
-            maps.load_ros_map(args.map)
-            if args.map.lower().endswith((".yaml", ".yml"))
-            else maps.load_movingai_map(args.map)
-        )
+        grid = _load_map(args)
         return grid.scenario(args.start, args.goal, args.robot_radius or 0.0), grid
     if args.scenario is None:
         raise UsageError(
@@ -132,6 +138,23 @@ def _plan_scenario(args: argparse.Namespace):
 
         sc = Scenario.from_dict(d, source=args.scenario)
     return sc, None
+
+
+def _load_map(args: argparse.Namespace):
+    """The map of --map: a ROS .yaml, a plain image with --resolution (and --origin), or a MovingAI
+    .map."""
+    from . import maps
+
+    is_yaml = args.map.lower().endswith((".yaml", ".yml"))
+    if args.resolution is None:
+        if args.origin is not None:
+            raise UsageError("--origin needs --resolution (it places an image map)")
+        return maps.load_ros_map(args.map) if is_yaml else maps.load_movingai_map(args.map)
+    if is_yaml or args.map.lower().endswith(".map"):
+        raise UsageError(
+            f"--resolution is for a plain image given as --map; {args.map} carries its own scale"
+        )
+    return maps.load_image_map(args.map, args.resolution, args.origin or (0.0, 0.0))
 
 
 def _positive_int(text: str) -> int:
@@ -202,8 +225,39 @@ def _plan_all_queries(args: argparse.Namespace, options: Dict[str, Any]) -> int:
             dict(r.to_dict(), query=k, start=list(q["start"]), goal=list(q["goal"]))
             for k, q, r in rows
         ]
-        Path(args.json).write_text(json.dumps(out, indent=1))
+        _output(args.json).write_text(json.dumps(out, indent=1))
     return 0
+
+
+def _plan_report(sc, r, unit: str) -> list:
+    """The lines ``gapath plan`` prints for one result (lengths in ``unit``)."""
+    sl = sc.shortest_length
+    if not sl:
+        versus = ""
+    elif sc.robot_radius > 0.0 or r.config.safety_margin > 0.0:
+        # The reference is a point robot's: a lower bound for a disc, not its optimum.
+        versus = f"  (a point robot's shortest is {sl:.3f}: a lower bound only)"
+    else:
+        versus = f"  (shortest {sl:.3f}, ratio {r.length / sl:.4f})"
+    margin = r.config.safety_margin
+    return [
+        f"scenario     {sc.name}  ({len(sc.obstacles)} obstacles)",
+        f"method       {r.method}  seed {r.seed}",
+        f"feasible     {r.feasible}  ({r.status})",
+        f"length       {r.length:.3f} {unit}{versus}",
+        f"robot        radius {sc.robot_radius:g} {unit}"
+        + (f", safety margin {margin:g} {unit}" if margin else ""),
+        f"smoothness   {r.smoothness:.4f} rad  ({r.smoothness * 57.29577951308232:.2f} deg)"
+        " mean turning angle",
+        f"turning      {r.total_turning:.4f} rad in all, largest {r.max_turn:.4f} rad",
+        f"travel time  {r.travel_time:.3f} s  (at {r.config.max_speed:g} {unit}/s,"
+        f" {r.config.max_turn_rate:g} rad/s on the spot)",
+        f"clearance    {r.clearance:.6g} {unit}  (from the robot's disc to the nearest obstacle)",
+        f"generations  {r.generations}",
+        f"mutations    {r.mutations}",
+        f"waypoints    {len(r.path)}",
+        f"time         {r.elapsed_s * 1e3:.2f} ms",
+    ]
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
@@ -214,31 +268,12 @@ def cmd_plan(args: argparse.Namespace) -> int:
     sc, grid = _plan_scenario(args)
     options = _plan_options(args)
     r = plan(sc, method=args.method, seed=args.seed, config=options)
-    sl = sc.shortest_length
-    lines = [
-        f"scenario     {sc.name}  ({len(sc.obstacles)} obstacles)",
-        f"method       {r.method}  seed {r.seed}",
-        f"feasible     {r.feasible}  ({r.status})",
-        f"length       {r.length:.3f}"
-        + (f"  (shortest {sl:.3f}, ratio {r.length / sl:.4f})" if sl else ""),
-        f"obstacles    {len(sc.obstacles)}  robot radius {sc.robot_radius}",
-        f"smoothness   {r.smoothness:.4f} rad  ({r.smoothness * 57.29577951308232:.2f} deg)"
-        " mean turning angle",
-        f"turning      {r.total_turning:.4f} rad in all, largest {r.max_turn:.4f} rad",
-        f"travel time  {r.travel_time:.3f} s  (at {r.config.max_speed:g} units/s,"
-        f" {r.config.max_turn_rate:g} rad/s on the spot)",
-        f"clearance    {r.clearance:.3f}"
-        + (f"  (safety margin {r.config.safety_margin:g})" if r.config.safety_margin else ""),
-        f"generations  {r.generations}",
-        f"mutations    {r.mutations}",
-        f"waypoints    {len(r.path)}",
-        f"time         {r.elapsed_s * 1e3:.2f} ms",
-    ]
-    print("\n".join(lines))
+    unit = grid.unit if grid is not None else "units"
+    print("\n".join(_plan_report(sc, r, unit)))
     if args.json:
         d = r.to_dict()
         d["scenario"] = sc.name
-        Path(args.json).write_text(json.dumps(d, indent=1))
+        _output(args.json).write_text(json.dumps(d, indent=1))
     if args.plot:
         from .plot import _pyplot, plot_fitness, plot_map, plot_result, save_figure
 
@@ -249,7 +284,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
         else:
             plot_result(sc, r, ax=a1)
         plot_fitness(r, ax=a2)
-        save_figure(fig, args.plot)
+        save_figure(fig, str(_output(args.plot)))
     return 0
 
 
@@ -265,7 +300,6 @@ def _sweep_records(args: argparse.Namespace, scenarios, methods, cfg, out: Path)
         if len(names) != len(scenarios):
             raise UsageError("--scheduler: scenarios need distinct names")
         out.mkdir(parents=True, exist_ok=True)
-        batches = -(-len(scenarios) * args.seeds // args.batch_size) * len(methods)
         records = run_sweep(
             scenarios,
             args.seeds,
@@ -274,7 +308,7 @@ def _sweep_records(args: argparse.Namespace, scenarios, methods, cfg, out: Path)
             methods=methods,
             batch_size=args.batch_size,
             out=out / "records.jsonl",
-            progress=None if args.quiet else _progress(batches),
+            progress=None if args.quiet else _progress(len(scenarios) * args.seeds * len(methods)),
         )
     finally:
         client.close()
@@ -395,9 +429,9 @@ def cmd_simulate(args: argparse.Namespace) -> int:
             "replans": sim.replans,
             "trajectory": sim.trajectory.tolist(),
         }
-        Path(args.json).write_text(json.dumps(d, indent=1))
+        _output(args.json).write_text(json.dumps(d, indent=1))
     if args.animate:
-        animate(sc, sim, args.animate)
+        animate(sc, sim, str(_output(args.animate)), progress=True)
     return 0
 
 
@@ -405,12 +439,22 @@ METHOD_HELP = (
     "proposed (default): the paper's improved GA; traditional: its baseline GA; ours: the proposed"
     " GA seeded with the exact roadmap path (the shortest paths)"
 )
-PLAN_EXAMPLES = """examples:
-  gapath plan examples/paper_n5.json --plot path.png
-  gapath plan examples/cluttered_n10.json --method ours --safety-margin 5 --json out.json
-  gapath plan --map depot.yaml --start 3.3 0.7 --goal 29.65 14.5 --robot-radius 0.2
-  gapath plan --scen arena.map.scen --query 7 --method ours
+PLAN_EXAMPLES = """examples (examples/ of a checkout; `gapath examples` says where pip put them):
+  gapath plan examples/paper_n5.json --plot out/path.png
+  gapath plan examples/cluttered_n10.json --method ours --safety-margin 5 --json out/r.json
+  gapath plan --map examples/depot.yaml --start 3.3 0.7 --goal 29.65 14.5 --robot-radius 0.2
+  gapath plan --map floor.png --resolution 0.05 --start 1 1 --goal 9 4
+  gapath plan --scen examples/arena.map.scen --query 7 --method ours
+  gapath plan --scen examples/arena.map.scen --all-queries --method ours
 """
+
+
+def cmd_examples(args: argparse.Namespace) -> int:
+    from . import examples
+
+    for name in examples.names():
+        print(examples.path(name))
+    return 0
 
 
 def _need_matplotlib(what: str) -> None:
@@ -437,8 +481,25 @@ def build_parser() -> argparse.ArgumentParser:
         epilog=PLAN_EXAMPLES,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("scenario", nargs="?", help="scenario JSON file")
-    p.add_argument("--map", help="a MovingAI .map or a ROS map_server .yaml file")
+    p.add_argument("scenario", nargs="?", help="scenario JSON file (the format of the README)")
+    p.add_argument(
+        "--map",
+        help="a MovingAI .map, a ROS map_server .yaml, or an occupancy image (PGM, PNG, ...) with"
+        " --resolution",
+    )
+    p.add_argument(
+        "--resolution",
+        type=float,
+        metavar="R",
+        help="metres per pixel of an image given as --map (dark pixels are occupied, as in ROS)",
+    )
+    p.add_argument(
+        "--origin",
+        nargs=2,
+        type=float,
+        metavar=("X", "Y"),
+        help="world position (m) of the image's lower-left corner (default 0 0)",
+    )
     p.add_argument(
         "--start",
         nargs=2,
@@ -451,7 +512,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--scen",
         help="a MovingAI .scen file (its map is looked up beside it unless --map is given)",
     )
-    p.add_argument("--query", type=int, help="the query of --scen to plan (0-based)")
+    p.add_argument("--query", type=int, metavar="N", help="the query of --scen to plan (0-based)")
     p.add_argument(
         "--all-queries",
         action="store_true",
@@ -462,32 +523,56 @@ def build_parser() -> argparse.ArgumentParser:
         "--robot-radius",
         dest="robot_radius",
         type=float,
-        help="robot radius (clearance kept by every check)",
+        metavar="R",
+        help="robot radius, workspace units (default: the scenario's; 0 on a map)",
     )
     p.add_argument("--method", choices=METHODS, default="proposed", help=METHOD_HELP)
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=int, default=0, help="random seed, in [0, 2**64) (default 0)")
     p.add_argument(
-        "--config", help="TOML or JSON file of options (population_size, max_generations, ...)"
+        "--config",
+        metavar="FILE",
+        help="TOML or JSON file of options (population_size, max_generations, ...; see README)",
     )
-    p.add_argument("--population-size", dest="population_size", type=int)
-    p.add_argument("--max-generations", dest="max_generations", type=int)
-    p.add_argument("--time-limit", dest="time_limit_s", type=float, help="seconds")
+    p.add_argument(
+        "--population-size",
+        dest="population_size",
+        type=int,
+        metavar="N",
+        help=f"individuals per generation, at least 2 (default {Config().population_size})",
+    )
+    p.add_argument(
+        "--max-generations",
+        dest="max_generations",
+        type=int,
+        metavar="N",
+        help=f"generations bred at most (default {Config().max_generations})",
+    )
+    p.add_argument(
+        "--time-limit",
+        dest="time_limit_s",
+        type=float,
+        metavar="S",
+        help="wall-clock limit in seconds (default: none); a run it cuts is not reproducible",
+    )
     p.add_argument(
         "--safety-margin",
         dest="safety_margin",
         type=float,
         metavar="D",
-        help="keep the robot at least D from every obstacle (workspace units; hard constraint)",
+        help="keep the robot's disc at least D from every obstacle (workspace units; hard"
+        " constraint; default 0)",
     )
     p.add_argument(
         "--preferred-clearance",
         dest="preferred_clearance",
         type=float,
         metavar="D",
-        help="penalise clearance below D along the path (workspace units; soft)",
+        help="penalise clearance below D along the path (workspace units; soft; default 0: off)",
     )
-    p.add_argument("--plot", metavar="OUT.png", help="write the path and fitness curves")
-    p.add_argument("--json", metavar="OUT.json", help="write the full result")
+    p.add_argument(
+        "--plot", metavar="OUT.png", help="write a figure of the path and the fitness curves"
+    )
+    p.add_argument("--json", metavar="OUT.json", help="write the full result as JSON")
     p.set_defaults(func=cmd_plan)
 
     m = sub.add_parser(
@@ -511,9 +596,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="seconds of path ahead kept feasible (default 2)",
     )
     m.add_argument("--method", choices=METHODS, default="proposed", help=METHOD_HELP)
-    m.add_argument("--seed", type=int, default=0)
-    m.add_argument("--config", help="TOML or JSON file of planner options")
-    m.add_argument("--animate", metavar="OUT.gif", help="write an animation of the run")
+    m.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    m.add_argument("--config", metavar="FILE", help="TOML or JSON file of planner options")
+    m.add_argument(
+        "--animate", metavar="OUT.gif", help="write an animation of the run (needs Pillow)"
+    )
     m.add_argument("--json", metavar="OUT.json", help="write the trajectory and the replans")
     m.set_defaults(func=cmd_simulate)
 
@@ -527,7 +614,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="scenario files (default: a built-in set like the paper's)",
     )
     e.add_argument(
-        "--seeds", type=_positive_int, default=5, help="seeds per scenario and method (default 5)"
+        "--seeds",
+        type=_positive_int,
+        default=5,
+        metavar="K",
+        help="seeds per scenario and method (default 5)",
     )
     e.add_argument(
         "--methods",
@@ -535,29 +626,55 @@ def build_parser() -> argparse.ArgumentParser:
         help="comma-separated methods to run (default traditional,proposed: the paper's two; add ours)",
     )
     e.add_argument(
-        "--out", default="experiment-out", help="output directory (default experiment-out)"
+        "--out",
+        default="out/experiment",
+        metavar="DIR",
+        help="output directory (default out/experiment)",
     )
     e.add_argument(
-        "--jobs", type=int, default=0, help="runs in parallel (default: the number of cores)"
+        "--jobs",
+        type=int,
+        default=0,
+        metavar="N",
+        help="runs in parallel (default: the number of cores)",
     )
-    e.add_argument("--config", help="TOML or JSON file of options")
+    e.add_argument("--config", metavar="FILE", help="TOML or JSON file of options")
     e.add_argument(
         "--per-count",
         type=_positive_int,
+        metavar="N",
         default=10,
         help="built-in scenarios per obstacle count (default 10)",
     )
-    e.add_argument("--scenario-seed", type=int, default=0, help="seed of the built-in scenarios")
+    e.add_argument(
+        "--scenario-seed",
+        type=int,
+        default=0,
+        metavar="N",
+        help="seed of the built-in scenarios (default 0)",
+    )
     e.add_argument(
         "--scheduler",
+        metavar="ADDR",
         help="run on Dask: local:N (a LocalCluster of N workers) or a scheduler address",
     )
     e.add_argument(
-        "--batch-size", type=_positive_int, default=16, help="runs per Dask task (default 16)"
+        "--batch-size",
+        type=_positive_int,
+        default=16,
+        metavar="N",
+        help="runs per Dask task (default 16)",
     )
-    e.add_argument("--no-figures", action="store_true")
+    e.add_argument(
+        "--no-figures", action="store_true", help="skip the figures (no matplotlib needed)"
+    )
     e.add_argument("--quiet", action="store_true", help="no progress bar")
     e.set_defaults(func=cmd_experiment)
+
+    x = sub.add_parser(
+        "examples", help="print the paths of the sample scenarios and maps installed with gapath_rs"
+    )
+    x.set_defaults(func=cmd_examples)
     return ap
 
 

@@ -57,14 +57,12 @@ class Config:
     max_memory_bytes: int = 4 * 2**30
 
     def __post_init__(self) -> None:
-        for name in ("population_size", "max_generations", "n_waypoints"):
-            object.__setattr__(self, name, _count(getattr(self, name), name))
+        for name, low in (("population_size", 2), ("max_generations", 0), ("n_waypoints", 0)):
+            object.__setattr__(self, name, _count(getattr(self, name), name, low))
         v = self.max_memory_bytes
         if isinstance(v, bool) or not isinstance(v, numbers.Integral) or v < 1:
             raise ValueError(f"max_memory_bytes: expected a positive integer, got {_short(v)}")
         object.__setattr__(self, "max_memory_bytes", int(v))
-        if self.population_size < 2:
-            raise ValueError(f"population_size: must be at least 2, got {self.population_size}")
         for name in ("crossover_rate", "mutation_rate"):
             v = _real(getattr(self, name), name)
             if not 0.0 <= v <= 1.0:
@@ -143,11 +141,14 @@ class Config:
         return d
 
 
-def _count(v: Any, name: str) -> int:
+def _count(v: Any, name: str, low: int) -> int:
+    """An integer option in [low, 2**32) (the core's counters are 32-bit)."""
     if isinstance(v, bool) or not isinstance(v, numbers.Integral):
         raise TypeError(f"{name}: expected an integer, got {type(v).__name__} {_short(v)}")
-    if v < 0 or v >= 2**32:
-        raise ValueError(f"{name}: must be in [0, 2**32), got {v}")
+    if v < low:
+        raise ValueError(f"{name}: must be at least {low}, got {v}")
+    if v >= 2**32:
+        raise ValueError(f"{name}: must be below 2**32, got {_short(v)}")
     return int(v)
 
 

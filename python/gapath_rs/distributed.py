@@ -211,7 +211,8 @@ def run_sweep(
     """Every (scenario, method, config, seed) run, as records in a fixed order (configs, methods,
     scenarios, seeds). ``seeds``: a count (0..K-1) or a list. ``client``: a ``dask.distributed.Client``
     or None (run here). ``out``: a JSON-lines file appended to as results arrive; runs already in it are
-    not run again. ``progress(done, total)`` is called per finished task (batch)."""
+    not run again. ``progress(done, total)`` is called as each task (batch) finishes, counting runs
+    (the runs still to do, not those found in ``out``)."""
     names = [sc.name for sc in scenarios]
     if len(set(names)) != len(names) or not all(names):
         raise ValueError(
@@ -233,6 +234,7 @@ def run_sweep(
             if f.read(1) != b"\n":
                 sink.write("\n")  # end a line cut short by a crash before appending
     done = 0
+    total = sum(len(batch[3]) for batch in todo)
 
     def keep(records: Iterable[Dict[str, Any]]) -> None:
         for r in records:
@@ -249,20 +251,21 @@ def run_sweep(
         if client is None:
             for batch in todo:
                 keep(plan_batch(*batch))
-                done += 1
+                done += len(batch[3])
                 if progress:
-                    progress(done, len(todo))
+                    progress(done, total)
         else:
             from dask.distributed import as_completed
 
             futures = [
                 client.submit(plan_batch, *batch, retries=retries, pure=False) for batch in todo
             ]
+            sizes = {fut.key: len(batch[3]) for fut, batch in zip(futures, todo)}
             for fut in as_completed(futures):
                 keep(fut.result())
-                done += 1
+                done += sizes[fut.key]
                 if progress:
-                    progress(done, len(todo))
+                    progress(done, total)
     finally:
         if sink is not None:
             sink.close()

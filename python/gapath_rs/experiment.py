@@ -293,11 +293,16 @@ def write_outputs(
     return summary
 
 
+#: Each method's colour in the experiment's fitness panels (best solid, mean dashed).
+METHOD_COLOURS = {"traditional": "#7f7f7f", "proposed": "#1f77b4", "ours": "#ff7f0e"}
+
+
 def write_figures(
     records: Sequence[Dict[str, Any]], scenarios: Sequence[Scenario], out: Path
 ) -> List[str]:
-    """Per obstacle count, like Fig. 5-7: (a) traditional, (b) proposed, (c) their fitness curves (and
-    ours, dotted, when it ran), for the first scenario of that count and seed 0."""
+    """Per obstacle count, like Fig. 5-7: the path of each method that ran ((a) traditional, (b)
+    proposed, then ours), and a last panel with their fitness curves, for the first scenario of that
+    count and seed 0."""
     from .plot import _pyplot, plot_fitness, plot_result, save_figure
 
     plt = _pyplot()
@@ -310,27 +315,33 @@ def write_figures(
             for r in records
             if r["scenario"] == first and r["seed"] == 0 and "_result" in r
         }
-        if not runs:
+        ran = [m for m in METHOD_COLOURS if m in runs]
+        if not ran:
             continue
-        fig, axes = plt.subplots(1, 3, figsize=(16, 5.4))
-        for ax, m in zip(axes[:2], ("traditional", "proposed")):
-            if m in runs:
-                plot_result(
-                    by_name[first],
-                    runs[m],
-                    ax=ax,
-                    title=f"({'ab'[m == 'proposed']}) {m}: length {runs[m].length:.1f}",
-                )
-            else:
-                ax.set_visible(False)
-        for m, ls in (("traditional", "--"), ("proposed", "-"), ("ours", ":")):
-            if m in runs:
-                plot_fitness(runs[m], ax=axes[2])
-                for line in axes[2].lines[-2:]:
-                    line.set_linestyle(ls)
-                    line.set_label(f"{m} {line.get_label()}")
-        axes[2].legend(fontsize=7)
-        axes[2].set_title("(c) mean (green) and best (red) cost", fontsize=9)
+        fig, axes = plt.subplots(1, len(ran) + 1, figsize=(5.3 * (len(ran) + 1), 5.4))
+        for k, (ax, m) in enumerate(zip(axes, ran)):
+            plot_result(
+                by_name[first],
+                runs[m],
+                ax=ax,
+                title=f"({'abcd'[k]}) {m}: length {runs[m].length:.1f}",
+                legend=k == 0,
+            )
+        fit = axes[-1]
+        for m in ran:
+            plot_fitness(runs[m], ax=fit, color=METHOD_COLOURS[m], label=m)
+            if m == "ours" and len(runs[m].best_history) <= 30:
+                # Ours often retraces proposed's curve: hollow squares keep both visible.
+                for line in fit.lines[-2:]:
+                    line.set_marker("s")
+                    line.set_markerfacecolor("none")
+                    line.set_markersize(7)
+        fit.legend(fontsize=7)
+        fit.set_title(f"({'abcd'[len(ran)]}) cost per generation", fontsize=9)
+        if max(len(runs[m].best_history) for m in ran) > 30:
+            # Short runs (proposed, ours stop in tens of generations) next to a 300-generation
+            # traditional one: a log-like axis keeps each visible.
+            fit.set_xscale("symlog", linthresh=10)
         fig.suptitle(f"{n} obstacles: {first}")
         name = f"fig_n{n}.png"
         save_figure(fig, str(out / name))

@@ -127,16 +127,26 @@ class OccupancyMap:
         name: str = "",
         reference: Optional[Dict[str, Any]] = None,
     ) -> Scenario:
-        """A scenario on this map (start and goal in world coordinates)."""
-        return Scenario(
-            bounds=self.bounds,
-            start=tuple(start),
-            goal=tuple(goal),
-            obstacles=self.obstacles,
-            robot_radius=robot_radius,
-            name=name or os.path.basename(self.source),
-            reference=reference,
-        )
+        """A scenario on this map (start and goal in world coordinates; errors name the map file)."""
+        try:
+            sc = Scenario(
+                bounds=self.bounds,
+                start=tuple(start),
+                goal=tuple(goal),
+                obstacles=self.obstacles,
+                robot_radius=robot_radius,
+                name=name or os.path.basename(self.source),
+                reference=reference,
+            )
+        except ValueError as e:
+            raise ValueError(f"{self.source}: {e}") from None
+        sc.source = self.source
+        return sc
+
+    @property
+    def unit(self) -> str:
+        """The unit of world coordinates: 'cells' (MovingAI) or 'm' (ROS maps and images)."""
+        return "cells" if self.y_down else "m"
 
     def cell_of(self, p: Sequence[float]) -> Tuple[int, int]:
         """(row, col) of the cell containing world point p."""
@@ -150,10 +160,36 @@ class OccupancyMap:
         return r, c
 
 
+#: The first bytes of the image formats a user may hand over by mistake, with their names.
+_IMAGE_MAGIC = (
+    (b"\x89PNG", "PNG"),
+    (b"\xff\xd8\xff", "JPEG"),
+    (b"GIF8", "GIF"),
+    (b"BM", "BMP"),
+    (b"II*\x00", "TIFF"),
+    (b"MM\x00*", "TIFF"),
+    (b"P5", "PGM"),
+    (b"P2", "PGM"),
+)
+
+
+def _image_kind(data: bytes) -> str:
+    """The name of the image format ``data`` starts with, or ''."""
+    return next((name for magic, name in _IMAGE_MAGIC if data.startswith(magic)), "")
+
+
 def load_movingai_map(map_path: PathLike) -> OccupancyMap:
     """Read a MovingAI ``.map`` file; errors name the file and the line."""
     p = os.fspath(map_path)
-    lines = read_text(p, "ascii", "replace").splitlines()
+    data = read_bytes(p)
+    kind = _image_kind(data)
+    if kind:
+        raise ValueError(
+            f"{p}: this is a {kind} image, not a MovingAI .map (text starting 'type octile'): give"
+            " its ROS map_server .yaml, or the image itself with its resolution"
+            " (maps.load_image_map(path, resolution); gapath plan --map IMAGE --resolution R)"
+        )
+    lines = data.decode("ascii", "replace").splitlines()
     header: Dict[str, str] = {}
     i = 0
     while i < len(lines) and lines[i].strip() != "map":
@@ -352,7 +388,39 @@ def load_ros_map(yaml_path: PathLike, unknown_is_free: bool = False) -> Occupanc
     """A ROS map_server map (YAML + PGM/PNG). Fields: image, resolution, origin [x, y, yaw], negate,
     occupied_thresh, free_thresh, mode (trinary, scale, raw). Errors name the file and the field."""
     p = os.fspath(yaml_path)
-    d = _read_yaml(p)
+    return _map_from_fields(_read_yaml(p), p, os.path.dirname(p), unknown_is_free)
+
+
+def load_image_map(
+    image_path: PathLike,
+    resolution: float,
+    origin: Sequence[float] = (0.0, 0.0),
+    negate: bool = False,
+    occupied_thresh: float = 0.65,
+    free_thresh: float = 0.196,
+    unknown_is_free: bool = False,
+) -> OccupancyMap:
+    """A plain occupancy image (PGM, PNG, ...) read as a ROS map_server map would read it with these
+    fields: ``resolution`` in m per pixel, ``origin`` (x, y) of the lower-left pixel in metres, dark
+    pixels occupied (``negate`` flips it), trinary thresholds. Errors name the image and the field."""
+    p = os.fspath(image_path)
+    if isinstance(origin, (str, bytes)) or not hasattr(origin, "__len__") or len(origin) != 2:
+        raise ValueError(f"{p}: origin: expected (x, y), got {_short(origin)}")
+    fields = {
+        "image": os.path.abspath(p),
+        "resolution": resolution,
+        "origin": [*origin, 0.0],
+        "negate": int(bool(negate)),
+        "occupied_thresh": occupied_thresh,
+        "free_thresh": free_thresh,
+    }
+    return _map_from_fields(fields, p, os.path.dirname(p), unknown_is_free)
+
+
+def _map_from_fields(
+    d: Dict[str, Any], p: str, base_dir: str, unknown_is_free: bool
+) -> OccupancyMap:
+    """The map of map_server fields ``d`` (from the file ``p``; a relative image is under base_dir)."""
     for key in ("image", "resolution", "origin"):
         if key not in d:
             raise ValueError(f"{p}: {key}: missing")
@@ -394,7 +462,7 @@ def load_ros_map(yaml_path: PathLike, unknown_is_free: bool = False) -> Occupanc
         raise ValueError(f"{p}: mode: must be trinary, scale or raw, got {_short(mode)}")
     img_path = str(d["image"])
     if not os.path.isabs(img_path):
-        img_path = os.path.join(os.path.dirname(p), img_path)
+        img_path = os.path.join(base_dir, img_path)
     if not os.path.exists(img_path):
         raise ValueError(f"{p}: image: file not found: {img_path}")
     img = _read_image(img_path)

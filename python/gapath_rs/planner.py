@@ -48,7 +48,8 @@ def plan(
     method, seed = check_method(method), check_seed(seed)
     cfg = Config.resolve(config, **overrides)
     b = check_backend(backend)
-    r = b.run(b.environment(scenario, cfg), scenario.start, scenario.goal, method, seed, cfg)
+    with scenario.named_errors():
+        r = b.run(b.environment(scenario, cfg), scenario.start, scenario.goal, method, seed, cfg)
     return PlanResult.from_run(r, method, seed, cfg)
 
 
@@ -102,8 +103,9 @@ def roadmap_path(
     scenario = check_scenario(scenario)
     cfg = Config.resolve(config, **overrides)
     b = check_backend(backend)
-    env = b.environment(scenario, cfg)
-    env.check_endpoint(scenario.start, "start")
-    env.check_endpoint(scenario.goal, "goal")
+    with scenario.named_errors():
+        env = b.environment(scenario, cfg)
+        env.check_endpoint(scenario.start, "start")
+        env.check_endpoint(scenario.goal, "goal")
     inner = b.roadmap_path(env, scenario.start, scenario.goal)
     return None if inner is None else np.array([scenario.start, *inner, scenario.goal], dtype=float)

@@ -50,7 +50,7 @@ def plot_scenario(
         patches.Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, edgecolor="black", linewidth=1)
     )
     few = len(scenario.obstacles) <= 12
-    for o in scenario.obstacles:
+    for k, o in enumerate(scenario.obstacles):
         if isinstance(o, Rect):
             patch = patches.Rectangle(o.min, o.max[0] - o.min[0], o.max[1] - o.min[1])
             c = (0.5 * (o.min[0] + o.max[0]), 0.5 * (o.min[1] + o.max[1]))
@@ -67,6 +67,7 @@ def plot_scenario(
         patch.set_facecolor("#4a74c9")
         patch.set_edgecolor("#24418a")
         patch.set_alpha(0.85)
+        patch.set_label("obstacle" if k == 0 else "_nolegend_")
         ax.add_patch(patch)
         if label_centres and few:
             ax.annotate(
@@ -84,32 +85,94 @@ def plot_scenario(
 
 
 def plot_result(
-    scenario: Scenario, result: PlanResult, ax: Optional[Any] = None, title: Optional[str] = None
+    scenario: Scenario,
+    result: PlanResult,
+    ax: Optional[Any] = None,
+    title: Optional[str] = None,
+    legend: bool = True,
 ) -> Any:
-    """Draw the scenario and the result's path: numbered waypoints, start S and target T, and, when
-    the robot has a radius or the plan a safety margin, the band the robot's disc plus that margin
-    sweeps along the path (shaded)."""
+    """Draw the scenario and the result's path: numbered waypoints, start S and target T, the
+    infeasible segments in red, and, when the robot has a radius (or the plan a safety margin), the
+    band its disc sweeps along the path (darker) and the margin around it (lighter), with the disc
+    itself at the start and the goal. A legend names every drawn series (``legend=False``: none)."""
     ax = plot_scenario(scenario, ax, ends=False)
     p = result.path
-    draw_band(ax, p, scenario.robot_radius + result.config.safety_margin)
-    ax.plot(p[:, 0], p[:, 1], "-", color="#2ca02c", linewidth=1.8, zorder=3)
-    for a, b in blocked_segments(scenario, result):  # only the segments that are infeasible, in red
-        ax.plot([a[0], b[0]], [a[1], b[1]], "-", color="#d62728", linewidth=2.6, zorder=3.5)
-    ax.plot(p[1:-1, 0], p[1:-1, 1], "o", color="#1f4e9c", markersize=4, zorder=4)
+    r, m = scenario.robot_radius, result.config.safety_margin
+    draw_band(ax, p, r + m, color="#e3f1e3", label="safety margin" if m > 0 else None)
+    draw_band(ax, p, r, label="robot's disc, swept")
+    draw_footprint(ax, p, r)
+    ax.plot(p[:, 0], p[:, 1], "-", color="#2ca02c", linewidth=1.8, zorder=3, label="path")
+    for k, (a, b) in enumerate(blocked_segments(scenario, result)):  # only those, in red
+        label = "infeasible segment" if k == 0 else "_nolegend_"
+        ax.plot([a[0], b[0]], [a[1], b[1]], "-", color="#d62728", lw=2.6, zorder=3.5, label=label)
+    if len(p) > 2:
+        ax.plot(p[1:-1, 0], p[1:-1, 1], "o", color="#1f4e9c", ms=4, zorder=4, label="waypoint")
     if len(p) <= 40:
+        x0, y0, x1, y1 = scenario.bounds
+        near = 0.02 * max(x1 - x0, y1 - y0)  # closer waypoints would print over each other
+        shown: List[Any] = []
         for i, (x, y) in enumerate(p[1:-1], start=1):
+            if any(abs(x - a) < near and abs(y - b) < near for a, b in shown):
+                continue
+            shown.append((x, y))
             ax.annotate(
-                str(i), (x, y), textcoords="offset points", xytext=(4, 4), fontsize=7, zorder=5
+                str(i),
+                (x, y),
+                textcoords="offset points",
+                xytext=(4, 4),
+                fontsize=7,
+                zorder=5,
+                annotation_clip=True,
             )
-    ax.plot(*p[0], marker="s", color="black", markersize=7, zorder=5)
-    ax.plot(*p[-1], marker="*", color="black", markersize=11, zorder=5)
-    ax.annotate("S", p[0], textcoords="offset points", xytext=(-10, -12), fontsize=9, weight="bold")
-    ax.annotate("T", p[-1], textcoords="offset points", xytext=(6, 6), fontsize=9, weight="bold")
+    ax.plot(*p[0], marker="s", color="black", markersize=7, zorder=5, ls="", label="start S")
+    ax.plot(*p[-1], marker="*", color="black", markersize=11, zorder=5, ls="", label="target T")
+    _end_labels(ax, p[0], p[-1])
     if title is None:
         status = "feasible" if result.feasible else "INFEASIBLE"
         title = f"{result.method}: length {result.length:.1f}, smoothness {result.smoothness:.3f} rad, {status}"
     ax.set_title(title, fontsize=9)
+    if legend:
+        ax.legend(fontsize=7, loc="best", framealpha=0.85)
     return ax
+
+
+def _end_labels(ax: Any, start: Any, goal: Any) -> None:
+    """'S' and 'T' beside the start and goal, on the side that stays inside the axes."""
+    x0, x1 = ax.get_xlim()
+    y0, y1 = ax.get_ylim()
+    for text, (x, y) in (("S", start), ("T", goal)):
+        dx = 6 if x < 0.5 * (x0 + x1) else -14
+        dy = 6 if (y - y0) / (y1 - y0 or 1.0) < 0.5 else -14
+        ax.annotate(
+            text,
+            (x, y),
+            textcoords="offset points",
+            xytext=(dx, dy),
+            fontsize=9,
+            weight="bold",
+            zorder=6,
+            annotation_clip=True,
+        )
+
+
+def draw_footprint(ax: Any, path: Any, radius: float) -> None:
+    """The robot's disc (outline) at the start and the goal: its footprint, to scale."""
+    if radius <= 0.0:
+        return
+    from matplotlib import patches
+
+    for k, (x, y) in enumerate((path[0], path[-1])):
+        ax.add_patch(
+            patches.Circle(
+                (x, y),
+                radius,
+                fill=False,
+                edgecolor="black",
+                lw=1.0,
+                zorder=4.5,
+                label="robot's disc" if k == 0 else "_nolegend_",
+            )
+        )
 
 
 def blocked_segments(scenario: Scenario, result: PlanResult) -> List[Tuple[Any, Any]]:
@@ -123,22 +186,32 @@ def blocked_segments(scenario: Scenario, result: PlanResult) -> List[Tuple[Any, 
     return [(a, b) for a, b in zip(p, p[1:]) if not env.segment_free(a, b)]
 
 
-def draw_band(ax: Any, path: Any, half_width: float, color: str = "#b9dfb9") -> None:
+def draw_band(
+    ax: Any, path: Any, half_width: float, color: str = "#b9dfb9", label: Optional[str] = None
+) -> None:
     """Shade the band of ``half_width`` (workspace units) around ``path``: a rectangle per segment and
-    a disc per waypoint, one opaque light colour (overlaps do not darken), below the path."""
+    a disc per waypoint, one opaque light colour (overlaps do not darken), below the path; ``label``
+    names it once in the legend."""
     if half_width <= 0.0:
         return
     from matplotlib import patches
 
+    if label:
+        # A legend entry only: a rectangle of no size draws nothing.
+        ax.add_patch(patches.Rectangle(tuple(path[0]), 0, 0, color=color, lw=0, label=label))
     for (x0, y0), (x1, y1) in zip(path[:-1], path[1:]):
         dx, dy = x1 - x0, y1 - y0
         n = (dx * dx + dy * dy) ** 0.5
         if n > 0.0:
             ox, oy = -dy / n * half_width, dx / n * half_width
             quad = [(x0 + ox, y0 + oy), (x1 + ox, y1 + oy), (x1 - ox, y1 - oy), (x0 - ox, y0 - oy)]
-            ax.add_patch(patches.Polygon(quad, closed=True, color=color, lw=0, zorder=2))
+            ax.add_patch(
+                patches.Polygon(quad, closed=True, color=color, lw=0, zorder=2, label="_nolegend_")
+            )
     for x, y in path:
-        ax.add_patch(patches.Circle((x, y), half_width, color=color, lw=0, zorder=2))
+        ax.add_patch(
+            patches.Circle((x, y), half_width, color=color, lw=0, zorder=2, label="_nolegend_")
+        )
 
 
 def plot_map(
@@ -171,47 +244,75 @@ def plot_map(
     )
     if grid.y_down:
         ax.invert_yaxis()
-    unit = "cells" if grid.y_down else "m"  # MovingAI grids are in cells, ROS maps in metres
+    unit = grid.unit
     ax.set_xlabel(f"x ({unit})")
     ax.set_ylabel(f"y ({unit})")
     if result is not None:
         p = result.path
-        draw_band(ax, p, robot_radius + result.config.safety_margin)
+        m = result.config.safety_margin
+        draw_band(ax, p, robot_radius + m, color="#e3f1e3", label="safety margin" if m else None)
+        draw_band(ax, p, robot_radius, label="robot's disc, swept")
+        draw_footprint(ax, p, robot_radius)
         ax.plot(
             p[:, 0],
             p[:, 1],
             "-",
             color="#d62728" if not result.feasible else "#1f77b4",
             linewidth=1.8,
+            label="path" if result.feasible else "path (INFEASIBLE)",
         )
-        ax.plot(*p[0], marker="s", color="#2ca02c", markersize=7)
-        ax.plot(*p[-1], marker="*", color="#d62728", markersize=11)
+        ax.plot(*p[0], marker="s", color="#2ca02c", markersize=7, ls="", label="start S")
+        ax.plot(*p[-1], marker="*", color="#d62728", markersize=11, ls="", label="target T")
+        _end_labels(ax, p[0], p[-1])
         ax.set_title(
             title
-            or f"{result.method}: length {result.length:.2f}, clearance {result.clearance:.3f}",
+            or f"{result.method}: length {result.length:.2f} {unit},"
+            f" clearance {result.clearance:.3g} {unit}",
             fontsize=9,
         )
+    from matplotlib.patches import Patch
+
+    handles, labels = ax.get_legend_handles_labels()
+    ax.legend(
+        handles + [Patch(color="#5a5a5a", label="blocked cell")],
+        labels + ["blocked cell"],
+        fontsize=7,
+        loc="best",
+        framealpha=0.85,
+    )
     ax.set_aspect("equal")
     return ax
 
 
-def plot_fitness(result: PlanResult, ax: Optional[Any] = None, title: Optional[str] = None) -> Any:
-    """Mean (green) and best (red) cost per generation, as in the paper's Fig. 5-7 (c)."""
+def plot_fitness(
+    result: PlanResult,
+    ax: Optional[Any] = None,
+    title: Optional[str] = None,
+    color: Optional[str] = None,
+    label: str = "",
+) -> Any:
+    """Mean (green) and best (red) cost per generation, as in the paper's Fig. 5-7 (c). With
+    ``color``, both in that colour (best solid, mean dashed) and their labels prefixed by ``label``:
+    several runs on one panel."""
     plt = _pyplot()
     if ax is None:
         _, ax = plt.subplots(figsize=(6, 4))
     g = range(len(result.best_history))
     marker = "o" if len(g) <= 30 else None  # a run of a few generations still shows its points
-    ax.plot(g, result.mean_history, color="#2ca02c", label="mean cost", marker=marker, ms=3)
-    ax.plot(g, result.best_history, color="#d62728", label="best cost", marker=marker, ms=3)
+    prefix = f"{label} " if label else ""
+    mean_style = dict(color=color or "#2ca02c", ls="--" if color else "-")
+    best_style = dict(color=color or "#d62728", ls="-")
+    ax.plot(g, result.mean_history, label=f"{prefix}mean cost", marker=marker, ms=3, **mean_style)
+    ax.plot(g, result.best_history, label=f"{prefix}best cost", marker=marker, ms=4, **best_style)
     from matplotlib.ticker import MaxNLocator
 
     ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    last = max(len(line.get_xdata()) for line in ax.lines) - 1
+    ax.set_xlim(-0.5, max(last, 1) + 0.5)  # a 0- or 1-generation run: a readable axis, not ±0.05
     ax.set_xlabel("generation")
     ax.set_ylabel("cost (Eq. 1, lower is better)")
-    if len(result.best_history) and max(result.mean_history) > 5 * max(
-        min(result.best_history), 1e-12
-    ):
+    costs = [c for line in ax.lines for c in line.get_ydata()]
+    if costs and max(costs) > 5 * max(min(costs), 1e-12):
         ax.set_yscale("log")
     ax.legend(fontsize=8)
     ax.set_title(

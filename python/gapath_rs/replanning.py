@@ -57,15 +57,16 @@ class Planner:
         seed = self._seed()
         b = self.backend
         previous = self.population if warm and self.population else None
-        r = b.run(
-            b.environment(scenario, self.config),
-            scenario.start,
-            scenario.goal,
-            self.method,
-            seed,
-            self.config,
-            previous,
-        )
+        with scenario.named_errors():
+            r = b.run(
+                b.environment(scenario, self.config),
+                scenario.start,
+                scenario.goal,
+                self.method,
+                seed,
+                self.config,
+                previous,
+            )
         self.calls += 1
         self.scenario = scenario
         self.population = r.population

@@ -10,10 +10,13 @@ import json
 import math
 import numbers
 import os
+from contextlib import contextmanager
 from dataclasses import dataclass, field
-from typing import Any, Dict, Mapping, Optional, Tuple, Union
+from typing import Any, Dict, Iterator, Mapping, Optional, Tuple, Union
 
 from ._files import read_text
+from ._text import num as _num
+from ._text import point as _pt
 from ._text import short_repr as _short
 from .backends import CORE, REFERENCE
 
@@ -228,6 +231,9 @@ class Scenario:
     robot_radius: float = 0.0
     name: str = ""
     reference: Optional[Dict[str, Any]] = None
+    #: The file the scenario was read from ("" when built in code): errors found when planning
+    #: (a start inside an obstacle) name it. Copies made by ``replace`` keep it.
+    source: str = field(default="", init=False, repr=False, compare=False)
     #: Prepared environments by backend name (``gapath_rs.backends``), built on first use.
     _environments: Dict[str, Any] = field(
         default_factory=dict, init=False, repr=False, compare=False
@@ -260,7 +266,8 @@ class Scenario:
                 bounds[0] + r <= p[0] <= bounds[2] - r and bounds[1] + r <= p[1] <= bounds[3] - r
             ):
                 raise ValueError(
-                    f"{name}: {list(p)} is outside the bounds {list(bounds)} (robot radius {r})"
+                    f"{name}: {_pt(p)} is outside the bounds [{', '.join(map(_num, bounds))}]"
+                    f" (robot radius {_num(r)})"
                 )
         if self.reference is not None and not isinstance(self.reference, Mapping):
             raise TypeError(f"reference: expected an object, got {_short(self.reference)}")
@@ -282,14 +289,7 @@ class Scenario:
         """The static scenario at time t (seconds): moving obstacles where they are then, only those
         present then; no reference (it is for the scenario as given)."""
         obs = tuple(o.moved(t) for o in self.obstacles if o.present(t))
-        return Scenario(
-            bounds=self.bounds,
-            start=self.start,
-            goal=self.goal,
-            obstacles=obs,
-            robot_radius=self.robot_radius,
-            name=self.name,
-        )
+        return self.replace(obstacles=obs)
 
     def replace(self, **changes: Any) -> "Scenario":
         """A copy with some fields changed (start, goal, obstacles, robot_radius, ...); no reference."""
@@ -303,7 +303,10 @@ class Scenario:
             reference=None,
         )
         d.update(changes)
-        return Scenario(**d)
+        with self.named_errors():
+            copy = Scenario(**d)
+        copy.source = self.source
+        return copy
 
     def with_ends(
         self,
@@ -380,6 +383,17 @@ class Scenario:
             json.dump(self.to_dict(), f, indent=1)
             f.write("\n")
 
+    @contextmanager
+    def named_errors(self) -> Iterator[None]:
+        """Within it, a ValueError (a start inside an obstacle, found when planning) is prefixed
+        with the file the scenario came from, if any."""
+        try:
+            yield
+        except ValueError as e:
+            if self.source and not str(e).startswith(self.source):
+                raise ValueError(f"{self.source}: {e}") from None
+            raise
+
     def core_environment(self) -> Any:
         """The compiled environment (``gapath_rs.backends.CORE``; built once, cached)."""
         return CORE.environment(self)
@@ -402,6 +416,7 @@ def load_scenario(path: Union[str, os.PathLike]) -> Scenario:
             f"{p}: malformed JSON at line {e.lineno}, column {e.colno}: {e.msg}"
         ) from None
     sc = Scenario.from_dict(d, source=p)
+    sc.source = p
     if not sc.name:
         sc.name = os.path.splitext(os.path.basename(p))[0]
     return sc

@@ -11,6 +11,7 @@ test (and tolerance) as the planner's. The minimum clearance is measured the sam
 from __future__ import annotations
 
 import math
+import sys
 import time
 from dataclasses import dataclass
 from typing import Any, Dict, List, Optional, Tuple
@@ -135,6 +136,7 @@ class _Run:
                 "feasible": bool(res is not None and res.feasible),
                 "status": res.status if res is not None else "start_blocked",
                 "length": res.length if res is not None else math.nan,
+                "path": res.path.tolist() if res is not None and res.feasible else None,
             }
         )
         if res is None or not res.feasible:
@@ -234,37 +236,78 @@ def simulate(
     )
 
 
-def animate(
-    scenario: Scenario, sim: SimulationResult, path: str, fps: int = 10, max_frames: int = 200
-) -> None:
-    """Write the run as an animated GIF (matplotlib + Pillow): obstacles where they are at each frame,
-    the trajectory so far, and the robot's disc."""
-    from matplotlib import animation, patches
+def draw_frame(scenario: Scenario, sim: SimulationResult, k: int, ax: Any) -> Any:
+    """Step ``k`` of a simulation into ``ax``: the obstacles where they are then, the trajectory so
+    far, the plan being followed (the latest replan's path), the robot's disc to scale and the time;
+    the outcome only on the last step (a frame must not give the end away). Returns the axes."""
+    from matplotlib import patches
 
-    from .plot import _pyplot, plot_scenario
+    from .plot import plot_scenario
+
+    traj = sim.trajectory
+    width = scenario.bounds[2] - scenario.bounds[0]
+    r = scenario.robot_radius
+    t = traj[k, 0]
+    plot_scenario(scenario.at_time(t), ax, label_centres=False, ends=False)
+    current = next(
+        (rp.get("path") for rp in reversed(sim.replans) if rp["time"] <= t + 1e-12), None
+    )
+    if current is not None:
+        c = np.asarray(current)
+        ax.plot(c[:, 0], c[:, 1], "--", color="#7f7f7f", lw=1.2, label="current plan")
+    ax.plot(traj[: k + 1, 1], traj[: k + 1, 2], "-", color="#1f77b4", label="driven so far")
+    last = k == len(traj) - 1
+    ax.add_patch(
+        patches.Circle(
+            (traj[k, 1], traj[k, 2]),
+            max(r, 0.005 * width),  # a point robot is drawn as a small disc
+            color="#d62728" if sim.collided and last else "#2ca02c",
+            label=f"robot (radius {r:g})" if r > 0 else "robot (a point, drawn enlarged)",
+        )
+    )
+    ax.plot(*scenario.start, marker="s", color="black", ms=7, ls="", label="start")
+    ax.plot(*scenario.goal, marker="*", color="black", ms=11, ls="", label="goal")
+    outcome = f"  {sim.status}" if last else ""
+    ax.set_title(f"t = {t:.1f} s of {sim.final_time:.1f} s{outcome}", fontsize=9)
+    ax.legend(fontsize=7, loc="upper left", framealpha=0.85)
+    return ax
+
+
+def animate(
+    scenario: Scenario,
+    sim: SimulationResult,
+    path: str,
+    fps: int = 10,
+    max_frames: int = 200,
+    progress: bool = False,
+) -> None:
+    """Write the run as an animated GIF (matplotlib + Pillow), one ``draw_frame`` per frame (at most
+    ``max_frames``, evenly spaced over the steps). ``progress`` prints a progress bar on stderr
+    while the frames are written."""
+    from matplotlib import animation
+
+    from .plot import _pyplot
 
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6, 6))
     traj = sim.trajectory
     idx = np.unique(np.linspace(0, len(traj) - 1, min(max_frames, len(traj))).astype(int))
-    r = max(scenario.robot_radius, 0.005 * (scenario.bounds[2] - scenario.bounds[0]))
 
     def frame(k: int):
         ax.clear()
-        t = traj[k, 0]
-        plot_scenario(scenario.at_time(t), ax, label_centres=False)
-        ax.plot(traj[: k + 1, 1], traj[: k + 1, 2], "-", color="#1f77b4")
-        ax.add_patch(
-            patches.Circle(
-                (traj[k, 1], traj[k, 2]),
-                r,
-                color="#d62728" if sim.collided and k == len(traj) - 1 else "#2ca02c",
-            )
-        )
-        ax.plot(*scenario.goal, marker="*", color="black", markersize=11)
-        ax.set_title(f"t = {t:.1f} s  ({sim.status})", fontsize=9)
+        draw_frame(scenario, sim, k, ax)
         return []
 
+    def report(i: int, n: int) -> None:
+        done = i + 1
+        bar = "#" * (30 * done // n)
+        sys.stderr.write(f"\rwriting {path}: [{bar:<30}] {done}/{n} frames")
+        if done == n:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
     anim = animation.FuncAnimation(fig, frame, frames=list(idx), blit=False)
-    anim.save(path, writer=animation.PillowWriter(fps=fps))
+    anim.save(
+        path, writer=animation.PillowWriter(fps=fps), progress_callback=report if progress else None
+    )
     plt.close(fig)

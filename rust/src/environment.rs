@@ -64,6 +64,25 @@ thread_local! {
     static UNION: RefCell<contact::Scratch> = RefCell::new(contact::Scratch::default());
 }
 
+/// A number for a message, to 12 significant digits: 30.2, not 30.200000000000003 (the float
+/// noise of 604 * 0.05). The twin of the reference's `num` (Python's `{:.12g}`).
+pub fn fmt_num(x: f64) -> String {
+    if !x.is_finite() {
+        return format!("{x}");
+    }
+    let rounded: f64 = format!("{x:.11e}").parse().unwrap_or(x);
+    if rounded == rounded.trunc() && rounded.abs() < 1e15 {
+        format!("{}", rounded as i64)
+    } else {
+        format!("{rounded}")
+    }
+}
+
+/// `(x, y)` for a message.
+pub fn fmt_point(p: P2) -> String {
+    format!("({}, {})", fmt_num(p.x), fmt_num(p.y))
+}
+
 /// Bounds, obstacles and robot radius, with the derived tolerance and the broad-phase tree.
 pub struct Environment {
     /// `[xmin, ymin, xmax, ymax]`.
@@ -265,11 +284,12 @@ impl Environment {
     fn radius_note(&self) -> String {
         if self.safety_margin > 0.0 {
             format!(
-                "robot radius {:?} + safety margin {:?}",
-                self.robot_radius, self.safety_margin
+                "robot radius {} + safety margin {}",
+                fmt_num(self.robot_radius),
+                fmt_num(self.safety_margin)
             )
         } else {
-            format!("robot radius {:?}", self.radius)
+            format!("robot radius {}", fmt_num(self.radius))
         }
     }
 
@@ -282,23 +302,24 @@ impl Environment {
             ));
         }
         if !self.in_bounds(p) {
+            let b = self.bounds.map(fmt_num).join(", ");
             return Err(format!(
-                "{name}: ({:?}, {:?}) is outside the bounds {:?} (robot radius {:?})",
-                p.x, p.y, self.bounds, self.robot_radius
+                "{name}: {} is outside the bounds [{b}] (robot radius {})",
+                fmt_point(p),
+                fmt_num(self.robot_radius)
             ));
         }
         if let Some(k) = (0..self.obstacles.len()).find(|&k| self.obstacle_blocks(k, p, p)) {
             return Err(format!(
-                "{name}: ({:?}, {:?}) lies inside obstacle {k} ({})",
-                p.x,
-                p.y,
+                "{name}: {} lies inside obstacle {k} ({})",
+                fmt_point(p),
                 self.radius_note()
             ));
         }
         if let Some(ks) = self.union_contacts(p, p) {
             return Err(format!(
-                "{name}: ({:?}, {:?}) lies inside the union of the touching obstacles {ks:?} (and the outside of the bounds, if fewer than two)",
-                p.x, p.y
+                "{name}: {} lies inside the union of the touching obstacles {ks:?} (and the outside of the bounds, if fewer than two)",
+                fmt_point(p)
             ));
         }
         Ok(())
@@ -405,6 +426,18 @@ impl Environment {
             (!blocked && contact::union_covers(&self.obstacles, self.bounds, a, b, self.tol, u))
                 .then(|| u.contacts.clone())
         })
+    }
+
+    /// True when the global roadmap finds a path whenever the exact predicate allows one (up to the
+    /// corners' push-out of 1e-6 of the diagonal): a point robot among polygons. Around circles (a
+    /// circumscribed 16-gon) and rounded corners (outer polygons of the arcs) it closes slightly
+    /// more than the predicate does, so there its failure proves nothing.
+    pub fn roadmap_complete(&self) -> bool {
+        self.radius <= self.tol
+            && !self
+                .obstacles
+                .iter()
+                .any(|s| matches!(s, Shape::Circle { .. }))
     }
 
     /// True when the robot fits at p.

@@ -150,7 +150,7 @@ pub fn mean_cost(pop: &[Individual]) -> f64 {
 }
 
 /// The initial population (generation 0), individual i drawing from stream (seed, 0, i, INIT).
-pub fn initial_population(p: &Problem, started: Instant) -> Vec<Individual> {
+pub fn initial_population(p: &Problem, seeded: &[Vec<P2>], started: Instant) -> Vec<Individual> {
     let Problem {
         env,
         start,
@@ -160,7 +160,6 @@ pub fn initial_population(p: &Problem, started: Instant) -> Vec<Individual> {
         seed,
         ..
     } = *p;
-    let seeded = roadmap_seeds(p, started);
     let halted = || p.halted(started);
     let make = |i: usize| {
         let mut s = Stream::new(seed, 0, i as u64, streams::INIT);
@@ -182,11 +181,13 @@ pub fn initial_population(p: &Problem, started: Instant) -> Vec<Individual> {
 /// For method ours, the chromosomes [S, roadmap corners…, T] of the global shortest path and, when
 /// the environment has a preferred clearance above its safety margin, of the shortest path that
 /// keeps that clearance as a margin (so the GA starts from both ends of the trade-off). Empty for
-/// the paper's methods, or when T cannot be reached.
-pub fn roadmap_seeds(p: &Problem, started: Instant) -> Vec<Vec<P2>> {
+/// the paper's methods, or when T cannot be reached. The flag is true when the roadmap *proves* T
+/// unreachable: it found no path, was not cut short, and is complete here
+/// ([`Environment::roadmap_complete`]).
+pub fn roadmap_seeds(p: &Problem, started: Instant) -> (Vec<Vec<P2>>, bool) {
     let (env, start, goal) = (p.env, p.start, p.goal);
     if p.method != Method::Ours {
-        return Vec::new();
+        return (Vec::new(), false);
     }
     let chromosome = |corners: Vec<P2>| {
         let mut path = Vec::with_capacity(corners.len() + 2);
@@ -197,7 +198,7 @@ pub fn roadmap_seeds(p: &Problem, started: Instant) -> Vec<Vec<P2>> {
     };
     let halted = || p.halted(started);
     let Some(shortest) = roadmap_path_until(env, start, goal, &halted) else {
-        return Vec::new();
+        return (Vec::new(), !halted() && env.roadmap_complete());
     };
     let mut seeds = vec![chromosome(shortest)];
     let pc = env.preferred_clearance;
@@ -217,7 +218,14 @@ pub fn roadmap_seeds(p: &Problem, started: Instant) -> Vec<Vec<P2>> {
             seeds.push(chromosome(corners));
         }
     }
-    seeds
+    (seeds, false)
+}
+
+/// The population of straight chromosomes [S, T] (what a run reports when T is proven unreachable).
+fn straight_population(p: &Problem) -> Vec<Individual> {
+    let path = vec![p.start, p.goal];
+    let c = cost(p.env, &p.cfg.weights, &path);
+    vec![Individual { path, cost: c }; p.cfg.population_size]
 }
 
 /// Whether `items` work items are worth sending to rayon: enough of them, and more than one thread
@@ -240,7 +248,12 @@ fn build(n: usize, make: impl Fn(usize) -> Individual + Sync + Send) -> Vec<Indi
 /// moved to the new start and goal; then, for the proposed method, its genes are repaired, its blocked
 /// segments detoured and the path made taut, exactly as a new chromosome would be (stream INIT).
 /// Method ours puts the new roadmap seeds in place of the first individuals.
-pub fn warm_population(p: &Problem, previous: &[Vec<P2>], started: Instant) -> Vec<Individual> {
+pub fn warm_population(
+    p: &Problem,
+    previous: &[Vec<P2>],
+    seeded: &[Vec<P2>],
+    started: Instant,
+) -> Vec<Individual> {
     let Problem {
         env,
         start,
@@ -250,7 +263,6 @@ pub fn warm_population(p: &Problem, previous: &[Vec<P2>], started: Instant) -> V
         seed,
         ..
     } = *p;
-    let seeded = roadmap_seeds(p, started);
     let halted = || p.halted(started);
     let make = |i: usize| {
         let mut s = Stream::new(seed, 0, i as u64, streams::INIT);
@@ -352,9 +364,12 @@ pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
     let t0 = Instant::now();
     let n = cfg.population_size;
     let elite = ELITE.min(n - 1);
+    let (seeded, unreachable) = roadmap_seeds(p, t0);
     let mut pop = match previous {
-        Some(prev) if !prev.is_empty() => warm_population(p, prev, t0),
-        _ => initial_population(p, t0),
+        // Proven unreachable (method ours): nothing to breed, straight chromosomes to report.
+        _ if unreachable => straight_population(p),
+        Some(prev) if !prev.is_empty() => warm_population(p, prev, &seeded, t0),
+        _ => initial_population(p, &seeded, t0),
     };
     let mut best_history = Vec::new();
     let mut mean_history = Vec::new();
@@ -382,6 +397,9 @@ pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
             && env.count_infeasible(&pop[order[0]].path) == 0
         {
             break (order, Status::Stalled);
+        }
+        if unreachable {
+            break (order, Status::NoFeasiblePath);
         }
         if gen >= cfg.max_generations {
             break (order, Status::MaxGenerations);

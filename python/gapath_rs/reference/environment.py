@@ -15,6 +15,17 @@ from typing import List, Optional, Sequence, Tuple
 from . import contact
 from .geometry import TOL_REL, Circle, Corner, Point, Rect, Shape, dist, tolerance_problem
 
+
+def num(x: float) -> str:
+    """A number for a message, to 12 significant digits (no float noise; ``fmt_num`` in Rust)."""
+    return f"{float(x):.12g}"
+
+
+def point(p: Sequence[float]) -> str:
+    """``(x, y)`` for a message."""
+    return f"({num(p[0])}, {num(p[1])})"
+
+
 #: Detour vertices sit this far (relative to the diagonal) outside the clearance boundary.
 MARGIN_REL = 1e-6
 #: A blob (obstacles with overlapping boxes) is listed breadth first, up to this many members.
@@ -181,8 +192,10 @@ class Environment:
     def radius_note(self) -> str:
         """'robot radius r', with ' + safety margin m' when there is one (for messages)."""
         if self.safety_margin > 0.0:
-            return f"robot radius {self.robot_radius} + safety margin {self.safety_margin}"
-        return f"robot radius {self.radius}"
+            return (
+                f"robot radius {num(self.robot_radius)} + safety margin {num(self.safety_margin)}"
+            )
+        return f"robot radius {num(self.radius)}"
 
     def check_endpoint(self, p: Point, name: str) -> None:
         """Raise ValueError unless p is finite, in bounds and outside every obstacle."""
@@ -190,18 +203,18 @@ class Environment:
             raise ValueError(f"{name}: coordinates must be finite, got ({p[0]}, {p[1]})")
         if not self.in_bounds(p):
             raise ValueError(
-                f"{name}: ({p[0]}, {p[1]}) is outside the bounds {list(self.bounds)}"
-                f" (robot radius {self.robot_radius})"
+                f"{name}: {point(p)} is outside the bounds [{', '.join(map(num, self.bounds))}]"
+                f" (robot radius {num(self.robot_radius)})"
             )
         for k in range(len(self.obstacles)):
             if self.obstacle_blocks(k, p, p):
                 raise ValueError(
-                    f"{name}: ({p[0]}, {p[1]}) lies inside obstacle {k} ({self.radius_note()})"
+                    f"{name}: {point(p)} lies inside obstacle {k} ({self.radius_note()})"
                 )
         ks = self.union_contacts(p, p)
         if ks is not None:
             raise ValueError(
-                f"{name}: ({p[0]}, {p[1]}) lies inside the union of the touching obstacles {ks}"
+                f"{name}: {point(p)} lies inside the union of the touching obstacles {ks}"
                 " (and the outside of the bounds, if fewer than two)"
             )
 
@@ -271,6 +284,12 @@ class Environment:
         ):
             return contacts
         return None
+
+    def roadmap_complete(self) -> bool:
+        """True when the global roadmap finds a path whenever the exact predicate allows one (up to
+        the corners' push-out): a point robot among polygons. Around circles (a 16-gon) and rounded
+        corners it closes slightly more than the predicate, so there its failure proves nothing."""
+        return self.radius <= self.tol and not any(isinstance(o, Circle) for o in self.obstacles)
 
     def point_free(self, p: Point) -> bool:
         """True when the robot fits at p."""

@@ -107,20 +107,22 @@ def mean_cost(pop: Sequence[Individual]) -> float:
     return s / float(len(pop))
 
 
-def roadmap_seeds(p: Problem, started: float) -> List[List[Point]]:
+def roadmap_seeds(p: Problem, started: float) -> Tuple[List[List[Point]], bool]:
     """Method ours: the chromosomes [S, roadmap corners..., T] of the global shortest path and, when
     the environment has a preferred clearance above its safety margin, of the shortest path that
-    keeps that clearance as a margin. Empty for the paper's methods, or when T cannot be reached."""
+    keeps that clearance as a margin. Empty for the paper's methods, or when T cannot be reached.
+    The flag is true when the roadmap proves T unreachable (no path, not cut short, and the roadmap
+    is complete here: ``Environment.roadmap_complete``)."""
     env, start, goal = p.env, p.start, p.goal
     if p.method != "ours":
-        return []
+        return [], False
 
     def halted() -> bool:
         return p.halted(started)
 
     shortest = roadmap_path(env, start, goal, halted)
     if shortest is None:
-        return []
+        return [], not halted() and env.roadmap_complete()
     seeds = [[start] + shortest + [goal]]
     pc = env.preferred_clearance
     if pc > env.safety_margin and p.cfg.population_size > 1:
@@ -132,15 +134,22 @@ def roadmap_seeds(p: Problem, started: float) -> List[List[Point]]:
             corners = roadmap_path(wide, start, goal, halted)
             if corners is not None:
                 seeds.append([start] + corners + [goal])
-    return seeds
+    return seeds, False
 
 
-def initial_population(p: Problem, started: float) -> List[Individual]:
+def straight_population(p: Problem) -> List[Individual]:
+    """The population of straight chromosomes [S, T] (what a run reports when T is proven
+    unreachable)."""
+    path = [p.start, p.goal]
+    c = cost(p.env, p.cfg.weights, path)
+    return [Individual(list(path), c) for _ in range(p.cfg.population_size)]
+
+
+def initial_population(p: Problem, seeded: List[List[Point]], started: float) -> List[Individual]:
     """Generation 0, individual i drawing from stream (seed, 0, i, INIT): random chromosomes for the
     traditional GA, visibility chromosomes (Alg. 1 step 2) otherwise; method ours puts the roadmap
     seeds in place of the first individuals."""
     env, start, goal, method, cfg, seed = p.env, p.start, p.goal, p.method, p.cfg, p.seed
-    seeded = roadmap_seeds(p, started)
     pop = []
     for i in range(cfg.population_size):
         s = rng.Stream(seed, 0, i, rng.INIT)
@@ -158,12 +167,13 @@ def initial_population(p: Problem, started: float) -> List[Individual]:
     return pop
 
 
-def warm_population(p: Problem, previous, started: float) -> List[Individual]:
+def warm_population(
+    p: Problem, previous, seeded: List[List[Point]], started: float
+) -> List[Individual]:
     """Replanning: individual i continues previous[i % len] with its ends moved to the new start and
     goal; for the proposed method its genes are repaired, blocked segments detoured, path made taut.
     Method ours puts the new roadmap seeds in place of the first individuals."""
     env, start, goal, method, cfg, seed = p.env, p.start, p.goal, p.method, p.cfg, p.seed
-    seeded = roadmap_seeds(p, started)
     pop = []
     for i in range(cfg.population_size):
         s = rng.Stream(seed, 0, i, rng.INIT)
@@ -222,10 +232,13 @@ def run(p: Problem, previous=None) -> RunResult:
     t0 = time.perf_counter()
     n = cfg.population_size
     elite = min(ELITE, n - 1)
-    if previous:
-        pop = warm_population(p, previous, t0)
+    seeded, unreachable = roadmap_seeds(p, t0)
+    if unreachable:  # proven unreachable (method ours): nothing to breed
+        pop = straight_population(p)
+    elif previous:
+        pop = warm_population(p, previous, seeded, t0)
     else:
-        pop = initial_population(p, t0)
+        pop = initial_population(p, seeded, t0)
     best_history: List[float] = []
     mean_history: List[float] = []
     best_length_history: List[float] = []
@@ -254,6 +267,9 @@ def run(p: Problem, previous=None) -> RunResult:
             and env.count_infeasible(pop[order[0]].path) == 0
         ):
             status = "stalled"
+            break
+        if unreachable:
+            status = "no_feasible_path"
             break
         if gen >= cfg.max_generations:
             status = "max_generations"
