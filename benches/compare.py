@@ -38,6 +38,7 @@ from pathlib import Path
 import gapath_rs
 import gapath_rs.reference as reference
 import numpy as np
+from _progress import progress
 from gapath_rs.reference.rng import Stream
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -95,7 +96,8 @@ def section_families(args):
 
 def family_row(args, fam, files, method):
     ratios, feas, t_plan, t_1pct, t_ref, t_rust0, identical = [], [], [], [], [], [], True
-    for f in files:
+    for i, f in enumerate(files):
+        progress(f"{fam} {method}", i, len(files))
         sc = gapath_rs.load_scenario(f)
         sc.core_environment()
         for seed in range(args.seeds):
@@ -133,6 +135,7 @@ def family_row(args, fam, files, method):
         row["rust_ms_median_same_runs"] = 1e3 * statistics.median(t_rust0)
         row["speedup_of_medians"] = statistics.median(t_ref) / statistics.median(t_rust0)
         row["identical_runs"] = identical
+    progress(f"{fam} {method}", len(files), len(files))
     return row
 
 

@@ -91,17 +91,23 @@ fn operator_benches(c: &mut Criterion) {
                 t,
                 10,
                 &mut Stream::new(0, 0, k, 1),
+                operators::Detours::Blob,
                 &gapath_rs::visibility::never,
             )
         })
     });
     let base = operators::random_chromosome(&env, s0, t, 10, &mut Stream::new(0, 0, 0, 1));
-    g.bench_function("obstacle_avoidance", |b| {
-        b.iter(|| {
-            let mut p = base.clone();
-            operators::obstacle_avoidance(&env, &mut p, &gapath_rs::visibility::never)
-        })
-    });
+    for (name, how) in [
+        ("obstacle_avoidance", operators::Detours::Blob),
+        ("obstacle_avoidance_roadmap", operators::Detours::Roadmap),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let mut p = base.clone();
+                operators::obstacle_avoidance(&env, &mut p, how, &gapath_rs::visibility::never)
+            })
+        });
+    }
     g.bench_function("shortest_path_mutation", |b| {
         b.iter(|| {
             let mut p = base.clone();

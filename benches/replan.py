@@ -13,6 +13,7 @@ from pathlib import Path
 
 import gapath_rs
 import numpy as np
+from _progress import progress
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -32,7 +33,9 @@ def main(argv=None):
     args = ap.parse_args(argv)
     warm_t, cold_t, warm_len, cold_len, warm_ok, cold_ok = [], [], [], [], [], []
     for fam in ("paper", "cluttered"):
-        for f in sorted(Path(args.scenarios).glob(f"{fam}_*.json")):
+        files = sorted(Path(args.scenarios).glob(f"{fam}_*.json"))
+        for i, f in enumerate(files):
+            progress(f"{fam} replans", i + 1, len(files))
             sc = gapath_rs.load_scenario(f)
             base = gapath_rs.Planner(sc, method=args.method, seed=0).plan()
             new_obs = list(sc.obstacles) + [blocker_on(base.path, 20.0)]

@@ -89,6 +89,11 @@ OPERATORS = [
     "obstacle_avoidance",
     "shortest_path_mutation",
     "position_update",
+    # Method ours's repairs, detoured by the global roadmap.
+    "visibility_chromosome_roadmap",
+    "obstacle_avoidance_roadmap",
+    "tighten",
+    "tighten_roadmap",
 ]
 
 

@@ -1,6 +1,7 @@
 """Hostile input and long runs: clear errors, bounded resources, interruptible runs."""
 
 import json
+import os
 import subprocess
 import sys
 import textwrap
@@ -135,9 +136,19 @@ def test_cli_reports_a_deep_file_without_a_traceback(tmp_path):
 def test_panics_become_runtime_errors_naming_the_entry_point():
     from gapath_rs.backends import CORE
 
-    with pytest.raises(RuntimeError, match=r"gapath_rs._core.testing.panic: internal error"):
+    with pytest.raises(
+        RuntimeError,
+        match=r"_core.testing.panic: internal error .*: a deliberate panic \(at rust/src/bindings/\S+:\d+\)",
+    ):
         CORE.testing.panic()
     assert json.dumps(gapath_rs.Config().to_dict())  # still usable
+
+
+def test_a_panic_prints_nothing_on_stderr():
+    code = "import gapath_rs.backends as b\ntry:\n    b.CORE.testing.panic()\nexcept RuntimeError as e:\n    print(e)"
+    env = dict(os.environ, RUST_BACKTRACE="0")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+    assert "a deliberate panic" in out.stdout and out.stderr == "", out.stderr
 
 
 def _meeting_brute(points):

@@ -52,8 +52,10 @@ def test_ours_finds_the_homotopy_class_proposed_misses():
 
 
 def test_ours_stops_when_the_best_stalls():
+    # With its repairs detoured by the roadmap, ours mostly converges (best meets mean) at once;
+    # on this scenario the mean keeps away from the best and the stall rule ends the run.
     sc = gapath_rs.load_scenario(
-        next(f for f in scenario_files("dense") if f.stem == "dense_n300_s8")
+        next(f for f in scenario_files("dense") if f.stem == "dense_n100_s7")
     )
     r = gapath_rs.plan(sc, method="ours", seed=0)
     assert r.status == "stalled" and r.generations >= 10

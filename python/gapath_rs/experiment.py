@@ -196,17 +196,124 @@ def table_two(records: Sequence[Dict[str, Any]]) -> List[Dict[str, Any]]:
     return rows
 
 
-def _fmt(v: Any) -> str:
-    if isinstance(v, float):
-        return f"{v:.4g}"
-    return "–" if v is None else str(v)
+def plain(v: Any, sig: int = 4) -> str:
+    """A number for a table: at most ``sig`` significant digits, no trailing zeros, never an
+    exponent (0.00089, 633.9, 11 448 with a space between thousands); None is a dash."""
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return "–"
+    if (
+        isinstance(v, int)
+        or (abs(v) >= 10 ** (sig - 1) and float(v).is_integer())
+        or abs(v) >= 1000
+    ):
+        return f"{round(v):,}".replace(",", " ")
+    if v == 0:
+        return "0"
+    digits = max(0, sig - 1 - math.floor(math.log10(abs(v))))
+    text = f"{v:.{digits}f}"
+    return text.rstrip("0").rstrip(".") if "." in text else text
 
 
-def markdown(rows: Sequence[Dict[str, Any]]) -> str:
-    cols = list(rows[0])
-    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
-    lines += ["| " + " | ".join(_fmt(r[c]) for c in cols) + " |" for r in rows]
+def percent(v: Optional[float]) -> str:
+    """A rate in [0, 1] as a whole percentage."""
+    return "–" if v is None else f"{100 * v:.0f}%"
+
+
+#: Row names of the formatted tables: the paper's methods as run here, and ours.
+ROW_NAMES = {
+    "traditional": "traditional GA (ours)",
+    "proposed": "proposed (ours)",
+    "ours": "method ours",
+}
+
+
+def _table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(r) + " |" for r in rows]
     return "\n".join(lines) + "\n"
+
+
+def table_one_markdown(t1: Sequence[Dict[str, Any]]) -> str:
+    """Table I as in docs/experiment.md: our methods' means, then the paper's rows."""
+    header = [
+        "method",
+        "time (s)",
+        "path length",
+        "smoothness (rad / deg, mean turning angle)",
+        "total turning (rad)",
+        "largest turn (rad)",
+        "travel time (s)",
+        "feasible",
+        "length ÷ shortest, mean ± sd (median, max)",
+    ]
+    rows = []
+    for r in t1:
+        ratio = (
+            "–"
+            if r["length_ratio_mean"] is None
+            else f"{r['length_ratio_mean']:.3f} ± {r['length_ratio_sd']:.4f}"
+            f" ({r['length_ratio_median']:.3f}, {r['length_ratio_max']:.3f})"
+        )
+        rows.append(
+            [
+                ROW_NAMES.get(r["method"], r["method"]),
+                plain(r["time_s"], 3),
+                plain(r["length"]),
+                f"{r['smoothness_rad']:.3f} / {r['smoothness_deg']:.1f}°",
+                f"{r['total_turning_rad']:.2f}",
+                f"{r['max_turn_rad']:.2f}",
+                plain(r["travel_time_s"]),
+                percent(r["feasible_rate"]),
+                ratio,
+            ]
+        )
+    for m, p in PAPER_TABLE_I.items():
+        name = "traditional GA (paper)" if m == "traditional" else f"{m} (paper)"
+        rows.append(
+            [name, plain(p["time_s"]), plain(p["length"]), plain(p["smoothness"])] + ["–"] * 5
+        )
+    return _table(header, rows)
+
+
+def table_two_markdown(t2: Sequence[Dict[str, Any]]) -> str:
+    """Table II as in docs/experiment.md: per obstacle count, our methods, then the paper's row."""
+    header = [
+        "obstacles",
+        "method",
+        "generations",
+        "mutations",
+        "mean fitness (final population)",
+        "feasible",
+        "length ÷ shortest",
+    ]
+    rows = []
+    for n in sorted({r["n_obstacles"] for r in t2}):
+        for r in (r for r in t2 if r["n_obstacles"] == n):
+            rows.append(
+                [
+                    str(n),
+                    ROW_NAMES.get(r["method"], r["method"]),
+                    plain(r["generations"], 3),
+                    plain(r["mutations"], 3),
+                    plain(r["mean_fitness"], 3),
+                    percent(r["feasible_rate"]),
+                    "–" if r["length_ratio_mean"] is None else f"{r['length_ratio_mean']:.3f}",
+                ]
+            )
+        if n in PAPER_TABLE_II:
+            p = PAPER_TABLE_II[n]
+            rows.append(
+                [
+                    str(n),
+                    "proposed (paper)",
+                    plain(p["generations"]),
+                    plain(p["mutations"]),
+                    plain(p["mean_fitness"]),
+                    "–",
+                    "–",
+                ]
+            )
+    return _table(header, rows)
 
 
 def write_csv(rows: Sequence[Dict[str, Any]], path: Path) -> None:
@@ -251,8 +358,8 @@ def write_outputs(
     out.mkdir(parents=True, exist_ok=True)
     t1, t2 = table_one(records), table_two(records)
     cmp = comparison(t1)
-    (out / "table1.md").write_text(markdown(t1))
-    (out / "table2.md").write_text(markdown(t2))
+    (out / "table1.md").write_text(table_one_markdown(t1))
+    (out / "table2.md").write_text(table_two_markdown(t2))
     write_csv(t1, out / "table1.csv")
     write_csv(t2, out / "table2.csv")
     plain = [{k: v for k, v in r.items() if not k.startswith("_")} for r in records]
@@ -268,12 +375,16 @@ def write_outputs(
     report = [
         "# Experiment (Tables I-II)",
         "",
-        "## Table I (means over all runs)",
+        "## Table I (means over all runs of each method)",
         "",
-        markdown(t1),
+        table_one_markdown(t1),
         "## Table II (per obstacle count)",
         "",
-        markdown(t2),
+        table_two_markdown(t2),
+        "Our fitness is the dimensionless cost of Eq. 1 as the README defines it (lower is better);"
+        " the paper's fitness values are on a scale it does not give. The paper's Tables I and II"
+        " are the rows marked (paper).",
+        "",
     ]
     if cmp:
         report += [

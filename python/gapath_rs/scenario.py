@@ -6,6 +6,7 @@ built; errors name the field. The values given are copied, never modified.
 
 from __future__ import annotations
 
+import copy
 import json
 import math
 import numbers
@@ -43,6 +44,20 @@ def _point(value: Any, where: str) -> Point:
     if len(value) != 2:
         raise ValueError(f"{where}: expected 2 coordinates [x, y], got {len(value)}")
     return (_number(value[0], f"{where}[0]"), _number(value[1], f"{where}[1]"))
+
+
+def _reference(value: Any) -> Optional[Dict[str, Any]]:
+    """A scenario's ``reference`` (FORMAT.md), copied and checked; None stays None."""
+    if value is None:
+        return None
+    if not isinstance(value, Mapping):
+        raise TypeError(f"reference: expected an object, got {_short(value)}")
+    ref = dict(value)
+    if "shortest_length" in ref:
+        sl = _number(ref["shortest_length"], "reference.shortest_length")
+        if sl < 0.0:
+            raise ValueError(f"reference.shortest_length: must be >= 0, got {sl}")
+    return ref
 
 
 class _Motion:
@@ -259,26 +274,21 @@ class Scenario:
             else:
                 obs.append(obstacle_from_dict(o, f"obstacles[{i}]"))
         self.obstacles = tuple(obs)
-        for name in ("start", "goal"):
-            p = getattr(self, name)
-            r = self.robot_radius
-            if not (
-                bounds[0] + r <= p[0] <= bounds[2] - r and bounds[1] + r <= p[1] <= bounds[3] - r
-            ):
-                raise ValueError(
-                    f"{name}: {_pt(p)} is outside the bounds [{', '.join(map(_num, bounds))}]"
-                    f" (robot radius {_num(r)})"
-                )
-        if self.reference is not None and not isinstance(self.reference, Mapping):
-            raise TypeError(f"reference: expected an object, got {_short(self.reference)}")
-        if self.reference is not None:
-            self.reference = dict(self.reference)
-            if "shortest_length" in self.reference:
-                sl = _number(self.reference["shortest_length"], "reference.shortest_length")
-                if sl < 0.0:
-                    raise ValueError(f"reference.shortest_length: must be >= 0, got {sl}")
+        self._check_ends()
+        self.reference = _reference(self.reference)
         if not isinstance(self.name, str):
             raise TypeError(f"name: expected a string, got {type(self.name).__name__}")
+
+    def _check_ends(self) -> None:
+        """ValueError unless the start and goal keep the robot inside the bounds."""
+        b, r = self.bounds, self.robot_radius
+        for name in ("start", "goal"):
+            p = getattr(self, name)
+            if not (b[0] + r <= p[0] <= b[2] - r and b[1] + r <= p[1] <= b[3] - r):
+                raise ValueError(
+                    f"{name}: {_pt(p)} is outside the bounds [{', '.join(map(_num, b))}]"
+                    f" (robot radius {_num(r)})"
+                )
 
     @property
     def dynamic(self) -> bool:
@@ -318,12 +328,20 @@ class Scenario:
         """A copy with a new start and/or goal (and name, reference) that *shares* this scenario's
         prepared environments: they depend on everything but the ends, so a query on the copy
         builds nothing (``gapath_rs.Workspace`` is built on this)."""
-        changes: Dict[str, Any] = {"reference": reference}
-        for key, value in (("start", start), ("goal", goal), ("name", name)):
-            if value is not None:
-                changes[key] = value
-        q = self.replace(**changes)
-        q._environments = self._environments
+        # A shallow copy: the obstacles, checked when this scenario was built, are shared as they
+        # are (checking thousands of map rectangles again cost more than a roadmap query).
+        q = copy.copy(self)
+        with self.named_errors():
+            if start is not None:
+                q.start = _point(start, "start")
+            if goal is not None:
+                q.goal = _point(goal, "goal")
+            q._check_ends()
+            if name is not None:
+                if not isinstance(name, str):
+                    raise TypeError(f"name: expected a string, got {type(name).__name__}")
+                q.name = name
+            q.reference = _reference(reference)
         return q
 
     @property

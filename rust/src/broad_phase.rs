@@ -243,6 +243,55 @@ fn segment_hits_box(a: P2, b: P2, lo: P2, hi: P2) -> bool {
 /// overlaps it. A segment query walks its cells from start to end (Amanatides–Woo), so the first
 /// blocking obstacle of a long segment is met after a few cells, where a depth-first walk of the BVH
 /// explores every subtree whose box the segment crosses.
+/// The roadmap's corners in the cells of a uniform grid, walked ring by ring around a point: the
+/// global search inserts the start's edges a ring at a time, only as far as they could matter.
+pub struct CornerGrid(Grid);
+
+impl CornerGrid {
+    /// A grid of about one corner per cell over `bounds` (and the points).
+    pub fn new(points: &[P2], bounds: [f64; 4]) -> CornerGrid {
+        let boxes: Vec<(P2, P2)> = points.iter().map(|&p| (p, p)).collect();
+        CornerGrid(Grid::new(&boxes, bounds))
+    }
+
+    /// Every point of ring `k` (the cells at Chebyshev distance k from p's cell) is at least this
+    /// far from p.
+    #[inline]
+    pub fn ring_distance(&self, k: usize) -> f64 {
+        k.saturating_sub(1) as f64 * self.0.cell
+    }
+
+    /// Appends the corners of ring `k` around p to `out`; false once the ring lies wholly outside
+    /// the grid (so do all later ones).
+    pub fn ring(&self, p: P2, k: usize, out: &mut Vec<u32>) -> bool {
+        let g = &self.0;
+        let (cx, _) = g.cells_between(p.x, p.x, g.x0, g.nx);
+        let (cy, _) = g.cells_between(p.y, p.y, g.y0, g.ny);
+        let (cx, cy, k) = (cx as isize, cy as isize, k as isize);
+        let mut any = false;
+        for gy in cy - k..=cy + k {
+            if gy < 0 || gy >= g.ny as isize {
+                continue;
+            }
+            let edge_row = gy == cy - k || gy == cy + k;
+            let mut gx = cx - k;
+            while gx <= cx + k {
+                if gx >= 0 && gx < g.nx as isize {
+                    any = true;
+                    out.extend_from_slice(g.cell_items(gx as usize, gy as usize));
+                }
+                // Inner rows of the ring: only its two end cells.
+                gx = if edge_row || gx == cx + k {
+                    gx + 1
+                } else {
+                    cx + k
+                };
+            }
+        }
+        any
+    }
+}
+
 pub(crate) struct Grid {
     x0: f64,
     y0: f64,

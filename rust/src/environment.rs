@@ -13,7 +13,7 @@ use parry2d_f64::math::{Pose2, Vector};
 use parry2d_f64::query;
 use parry2d_f64::shape::{Segment, SharedShape};
 
-use crate::broad_phase::{to_parry, BroadPhase};
+use crate::broad_phase::{to_parry, BroadPhase, CornerGrid};
 use crate::contact;
 use crate::geometry::{dist, dist_segment_polygon, tolerance_problem, Corner, Shape, P2, TOL_REL};
 
@@ -112,6 +112,8 @@ pub struct Environment {
     /// Roadmap edges, corner by corner, computed on first use and kept (`roadmap_neighbours`):
     /// only when there are at most `ROADMAP_CACHE_MAX` corners (memory grows with the edges).
     roadmap_edges: Vec<OnceLock<Box<[u32]>>>,
+    /// The corners in grid cells, for the roadmap search's start (built on first use).
+    corner_grid: OnceLock<CornerGrid>,
     /// Obstacle k's corners are `corners[corner_start[k]..corner_start[k + 1]]`.
     corner_start: Vec<usize>,
     /// Per obstacle, its blob in breadth-first order (itself first).
@@ -196,6 +198,7 @@ impl Environment {
             original,
             corners: Vec::new(),
             roadmap_edges: Vec::new(),
+            corner_grid: OnceLock::new(),
             corner_start: Vec::new(),
             blobs: Vec::new(),
             parry_shapes,
@@ -309,7 +312,15 @@ impl Environment {
                 fmt_num(self.robot_radius)
             ));
         }
-        if let Some(k) = (0..self.obstacles.len()).find(|&k| self.obstacle_blocks(k, p, p)) {
+        // The lowest blocking obstacle among the broad phase's candidates (an exact repeat has a
+        // higher index than its original, so this is the lowest of all).
+        let mut first: Option<usize> = None;
+        self.broad.for_each_near(p, 0.0, |k| {
+            if first.is_none_or(|f| k < f) && self.obstacle_blocks(k, p, p) {
+                first = Some(k);
+            }
+        });
+        if let Some(k) = first {
             return Err(format!(
                 "{name}: {} lies inside obstacle {k} ({})",
                 fmt_point(p),
@@ -517,6 +528,14 @@ impl Environment {
                 .map(|j| j as u32)
                 .collect()
         }))
+    }
+
+    /// The corners in the cells of a uniform grid (see `visibility::roadmap_path_until`).
+    pub fn corner_grid(&self) -> &CornerGrid {
+        self.corner_grid.get_or_init(|| {
+            let points: Vec<P2> = self.corners.iter().map(|c| c.p).collect();
+            CornerGrid::new(&points, self.bounds)
+        })
     }
 
     /// Every obstacle's free expanded corners, obstacle by obstacle (global roadmap nodes).

@@ -75,6 +75,16 @@ pub struct Problem<'a> {
 }
 
 impl Problem<'_> {
+    /// Where the repairs take their detours: the paper's blob graphs for its methods, the prepared
+    /// roadmap for method ours.
+    pub fn detours(&self) -> Detours {
+        if self.method == Method::Ours {
+            Detours::Roadmap
+        } else {
+            Detours::Blob
+        }
+    }
+
     /// True when the run must wind down: its time limit has passed (counted from `started`) or it
     /// was interrupted. Breeding then copies the parents and the initial population takes straight
     /// chromosomes, so a limit holds within a generation, not only between generations.
@@ -170,7 +180,15 @@ pub fn initial_population(p: &Problem, seeded: &[Vec<P2>], started: Instant) -> 
             _ if method == Method::Traditional => {
                 random_chromosome(env, start, goal, cfg.n_waypoints, &mut s)
             }
-            _ => visibility_chromosome(env, start, goal, cfg.n_waypoints, &mut s, &halted),
+            _ => visibility_chromosome(
+                env,
+                start,
+                goal,
+                cfg.n_waypoints,
+                &mut s,
+                p.detours(),
+                &halted,
+            ),
         };
         let c = cost(env, &cfg.weights, &path);
         Individual { path, cost: c }
@@ -282,8 +300,8 @@ pub fn warm_population(
         path.push(goal);
         if method != Method::Traditional && !p.halted(started) {
             repair_genes(env, &mut path, &mut s);
-            obstacle_avoidance(env, &mut path, &halted);
-            tighten(env, &mut path, &halted);
+            obstacle_avoidance(env, &mut path, p.detours(), &halted);
+            tighten(env, &mut path, p.detours(), &halted);
         }
         let c = cost(env, &cfg.weights, &path);
         Individual { path, cost: c }
@@ -334,7 +352,7 @@ pub fn breed_pair(
             }
             Method::Proposed | Method::Ours => {
                 repair_genes(env, &mut path, &mut s);
-                obstacle_avoidance(env, &mut path, &halted);
+                obstacle_avoidance(env, &mut path, p.detours(), &halted);
                 let mut f = Feasibility::of(env, &path);
                 let mut c = Feasibility::cost(env, &cfg.weights, &path, f.blocked());
                 mutations += shortest_path_mutation_tracked(

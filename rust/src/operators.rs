@@ -8,7 +8,52 @@ use crate::fitness::{cost, terms};
 use crate::geometry::{cmp_f64, dist, P2};
 use crate::metrics::is_canonical;
 use crate::rng::Stream;
-use crate::visibility::{detour, visible_point};
+use crate::visibility::{detour, roadmap_path_until, visible_point};
+
+/// Where the repairs take a blocked segment's detour from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Detours {
+    /// The paper's (§III.B): the visibility graph of the blocking obstacle's blob, built per call.
+    Blob,
+    /// Method ours: around a small blob (at most `SMALL_BLOB` members), the blob's detour when it is
+    /// free; otherwise the prepared global roadmap's shortest path between the segment's ends (its
+    /// corner edges cached in the environment); the blob's when the roadmap finds none.
+    Roadmap,
+}
+
+/// Blobs up to this size are detoured by their own graph in method ours too: it is local and
+/// cheap, where a roadmap query may first have to find the edges of corners far away.
+pub const SMALL_BLOB: usize = 32;
+
+/// The detour points of the blocked segment a→b (`None`: no detour found).
+pub fn detour_of(
+    env: &Environment,
+    a: P2,
+    b: P2,
+    how: Detours,
+    halted: &dyn Fn() -> bool,
+) -> Option<Vec<P2>> {
+    let k = env.blocking_obstacle(a, b);
+    if how == Detours::Roadmap && env.point_free(a) && env.point_free(b) {
+        if let Some(k) = k.filter(|&k| env.blob(k).len() <= SMALL_BLOB) {
+            if let Some(q) = detour(env, a, b, k, halted) {
+                let mut prev = a;
+                let free = q.iter().chain(std::iter::once(&b)).all(|&x| {
+                    let ok = env.segment_free(prev, x);
+                    prev = x;
+                    ok
+                });
+                if free {
+                    return Some(q);
+                }
+            }
+        }
+        if let Some(q) = roadmap_path_until(env, a, b, halted) {
+            return Some(q);
+        }
+    }
+    k.and_then(|k| detour(env, a, b, k, halted))
+}
 
 /// Half-width of the neighbourhood of a uniform mutation, relative to the workspace diagonal.
 pub const MUTATION_STEP_REL: f64 = 0.05;
@@ -63,6 +108,7 @@ pub fn visibility_chromosome(
     goal: P2,
     n_max: usize,
     s: &mut Stream,
+    how: Detours,
     halted: &dyn Fn() -> bool,
 ) -> Vec<P2> {
     let mut path = vec![start];
@@ -81,8 +127,8 @@ pub fn visibility_chromosome(
         }
     }
     path.push(goal);
-    obstacle_avoidance(env, &mut path, halted);
-    tighten(env, &mut path, halted);
+    obstacle_avoidance(env, &mut path, how, halted);
+    tighten(env, &mut path, how, halted);
     path
 }
 
@@ -91,7 +137,7 @@ pub fn visibility_chromosome(
 /// point whose neighbours' chord is blocked is replaced by the obstacle-avoidance detour of that chord
 /// (§III.B) when the detour is free and shorter. At most `MAX_DETOUR_POINTS` points are inserted.
 /// Stops where it is once `halted` says so (a run's time limit).
-pub fn tighten(env: &Environment, path: &mut Vec<P2>, halted: &dyn Fn() -> bool) {
+pub fn tighten(env: &Environment, path: &mut Vec<P2>, how: Detours, halted: &dyn Fn() -> bool) {
     let mut budget = MAX_DETOUR_POINTS;
     let mut i = 1;
     while i + 1 < path.len() && !halted() {
@@ -100,10 +146,7 @@ pub fn tighten(env: &Environment, path: &mut Vec<P2>, halted: &dyn Fn() -> bool)
             path.remove(i);
             continue;
         }
-        let d = env
-            .blocking_obstacle(a, c)
-            .and_then(|k| detour(env, a, c, k, halted));
-        if let Some(q) = d {
+        if let Some(q) = detour_of(env, a, c, how, halted) {
             if !q.is_empty() && q.len() <= budget + 1 {
                 let mut prev = a;
                 let mut len = 0.0;
@@ -205,6 +248,7 @@ pub fn repair_genes(env: &Environment, path: &mut Vec<P2>, s: &mut Stream) {
 pub fn obstacle_avoidance(
     env: &Environment,
     path: &mut Vec<P2>,
+    how: Detours,
     halted: &dyn Fn() -> bool,
 ) -> usize {
     let mut budget = MAX_DETOUR_POINTS;
@@ -216,10 +260,7 @@ pub fn obstacle_avoidance(
             i += 1;
             continue;
         }
-        let d = env
-            .blocking_obstacle(a, b)
-            .and_then(|k| detour(env, a, b, k, halted));
-        match d {
+        match detour_of(env, a, b, how, halted) {
             Some(q) if !q.is_empty() && q.len() <= budget => {
                 budget -= q.len();
                 inserted += q.len();
@@ -460,11 +501,11 @@ mod tests {
         let e = env();
         let (s0, g) = (P2::new(10.0, 50.0), P2::new(90.0, 50.0));
         let mut path = vec![s0, g];
-        assert_eq!(obstacle_avoidance(&e, &mut path, &never), 2);
+        assert_eq!(obstacle_avoidance(&e, &mut path, Detours::Blob, &never), 2);
         assert_eq!(e.count_infeasible(&path), 0);
         for seed in 0..20 {
             let mut st = Stream::new(seed, 0, 0, 1);
-            let p = visibility_chromosome(&e, s0, g, 10, &mut st, &never);
+            let p = visibility_chromosome(&e, s0, g, 10, &mut st, Detours::Blob, &never);
             assert_eq!(e.count_infeasible(&p), 0);
             assert_eq!((p[0], *p.last().unwrap()), (s0, g));
         }

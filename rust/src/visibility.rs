@@ -6,6 +6,7 @@
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
+use crate::broad_phase::CornerGrid;
 use crate::environment::Environment;
 use crate::geometry::{dist, Corner, P2};
 use crate::rng::Stream;
@@ -13,16 +14,23 @@ use crate::rng::Stream;
 /// Random draws tried when looking for a visible point.
 pub const VISIBLE_TRIES: usize = 32;
 
-/// An entry of the search's open list, popped smallest estimate first, ties to the lowest node.
+/// An entry of the search's open list: (estimate, node, pending, parent), popped smallest estimate
+/// first, ties to the lowest node, then a tested entry before a pending one, then the lowest parent.
+/// A pending entry's edge parent→node has not been tested yet (lazy ends, see [`search`]).
 #[derive(PartialEq)]
-struct Open(f64, usize);
+struct Open(f64, usize, bool, usize);
 
 impl Eq for Open {}
 
 impl Ord for Open {
     fn cmp(&self, other: &Self) -> Ordering {
         // Reversed: BinaryHeap is a max-heap.
-        other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
+        other
+            .0
+            .total_cmp(&self.0)
+            .then(other.1.cmp(&self.1))
+            .then(other.2.cmp(&self.2))
+            .then(other.3.cmp(&self.3))
     }
 }
 
@@ -48,12 +56,31 @@ pub fn shortest_path(
     free: impl FnMut(P2, P2) -> bool,
     halted: &dyn Fn() -> bool,
 ) -> Option<Vec<P2>> {
-    search(a, b, corners, tangent_slack, free, halted, |_| None)
+    search(
+        a,
+        b,
+        corners,
+        tangent_slack,
+        free,
+        halted,
+        |_| None,
+        false,
+        None,
+    )
 }
 
 /// [`shortest_path`], where `known(i)` may give corner i's edges, found before (ascending; see
 /// `Environment::roadmap_neighbours`): a settled corner with known edges relaxes only those (and
 /// the edge to b), without testing them again. The relaxations, and so the path, are the same.
+///
+/// With `lazy_ends` (the global roadmap), the edges from a and those to b are tested only when
+/// their entry is popped (lazy A*: the path stays a shortest one): a's edges to thousands of corners
+/// would otherwise cost a segment test each, and most never lie on the path. With `nearby` as well
+/// (the corners in grid cells), a's edges are even entered a ring of cells at a time, each ring only
+/// once its smallest possible estimate (2·distance − |ab|) could be the next popped: the entries
+/// popped, and their order, are those of entering them all at once (ties included: a ring waits
+/// until every estimate it could hold is above the open list's smallest).
+#[allow(clippy::too_many_arguments)]
 fn search<'k>(
     a: P2,
     b: P2,
@@ -62,7 +89,10 @@ fn search<'k>(
     mut free: impl FnMut(P2, P2) -> bool,
     halted: &dyn Fn() -> bool,
     known: impl Fn(usize) -> Option<&'k [u32]>,
+    lazy_ends: bool,
+    nearby: Option<&CornerGrid>,
 ) -> Option<Vec<P2>> {
+    let nearby = nearby.filter(|_| lazy_ends);
     let n = corners.len() + 2;
     let point = |i: usize| match i {
         0 => a,
@@ -74,10 +104,57 @@ fn search<'k>(
     let mut done = vec![false; n];
     let mut open = BinaryHeap::new();
     d[0] = 0.0;
-    open.push(Open(dist(a, b), 0));
-    while let Some(Open(_, u)) = open.pop() {
+    open.push(Open(dist(a, b), 0, false, 0));
+    let ab = dist(a, b);
+    let (mut ring, mut rings_left, mut cell_corners) = (0usize, nearby.is_some(), Vec::new());
+    loop {
+        // a's edges, a ring of cells at a time, while they could hold the next entry to pop.
+        while let (Some(g), true, true) = (nearby, rings_left, done[0]) {
+            let bound = 2.0 * g.ring_distance(ring) - ab;
+            // A hair below the bound, against the rounding of the estimates it bounds.
+            let bound = bound - 1e-12 * (bound.abs() + ab);
+            if open.peek().is_some_and(|o: &Open| o.0 < bound) {
+                break;
+            }
+            cell_corners.clear();
+            rings_left = g.ring(a, ring, &mut cell_corners);
+            ring += 1;
+            for &j in &cell_corners {
+                let v = j as usize + 2;
+                if done[v] {
+                    continue;
+                }
+                let pv = corners[j as usize].p;
+                let len = dist(a, pv);
+                let nd = d[0] + len;
+                if nd >= d[v] {
+                    continue;
+                }
+                if let Some(slack) = tangent_slack {
+                    let w = P2::new(pv.x - a.x, pv.y - a.y);
+                    if !corners[j as usize].tangent(w, len, slack) {
+                        continue;
+                    }
+                }
+                open.push(Open(nd + dist(pv, b), v, true, 0));
+            }
+        }
+        let Some(Open(_, u, pending, parent)) = open.pop() else {
+            break;
+        };
         if done[u] {
             continue;
+        }
+        if pending {
+            let (pp, pu) = (point(parent), point(u));
+            if !free(pp, pu) {
+                continue;
+            }
+            let g = d[parent] + dist(pp, pu);
+            if g < d[u] {
+                d[u] = g;
+                prev[u] = parent;
+            }
         }
         if u == 1 {
             break;
@@ -107,13 +184,17 @@ fn search<'k>(
                         return;
                     }
                 }
+                if lazy_ends && (u == 0 || v == 1) {
+                    open.push(Open(nd + dist(pv, b), v, true, u));
+                    return;
+                }
                 if !free(pu, pv) {
                     return;
                 }
             }
             d[v] = nd;
             prev[v] = u;
-            open.push(Open(nd + dist(pv, b), v));
+            open.push(Open(nd + dist(pv, b), v, false, 0));
         };
         match (u >= 2).then(|| known(u - 2)).flatten() {
             Some(list) => {
@@ -122,6 +203,7 @@ fn search<'k>(
                     relax(j as usize + 2, true);
                 }
             }
+            None if u == 0 && nearby.is_some() => relax(1, false), // corners: by rings, above
             None => {
                 for v in 1..n {
                     relax(v, false);
@@ -241,6 +323,8 @@ pub fn roadmap_path_until(
         |p, q| env.segment_free(p, q),
         halted,
         |i| env.roadmap_neighbours(i),
+        true,
+        Some(env.corner_grid()),
     )
 }
 
@@ -366,37 +450,62 @@ mod tests {
     }
 
     #[test]
-    fn cached_roadmap_edges_give_the_same_paths() {
+    fn cached_roadmap_edges_and_lazy_ends_give_the_same_paths() {
         let mut st = Stream::new(21, 0, 0, 0);
-        let shapes: Vec<Shape> = (0..60)
-            .map(|_| {
-                let x = st.range(0.0, 90.0);
-                let y = st.range(0.0, 90.0);
-                Shape::rect(
-                    P2::new(x, y),
-                    P2::new(x + st.range(1.0, 9.0), y + st.range(1.0, 9.0)),
-                )
-                .unwrap()
-            })
-            .collect();
-        for r in [0.0, 0.4] {
-            let env = Environment::new([0.0, 0.0, 100.0, 100.0], shapes.clone(), r).unwrap();
-            assert!(env.caches_roadmap());
-            for _ in 0..200 {
-                let a = P2::new(st.range(0.0, 100.0), st.range(0.0, 100.0));
-                let b = P2::new(st.range(0.0, 100.0), st.range(0.0, 100.0));
-                if !(env.point_free(a) && env.point_free(b)) {
-                    continue;
+        // Few large squares, then many small ones (the start's edges entered by rings of cells).
+        for (count, side) in [(60, 9.0), (400, 3.0)] {
+            let shapes: Vec<Shape> = (0..count)
+                .map(|_| {
+                    let x = st.range(0.0, 90.0);
+                    let y = st.range(0.0, 90.0);
+                    Shape::rect(
+                        P2::new(x, y),
+                        P2::new(x + st.range(1.0, side), y + st.range(1.0, side)),
+                    )
+                    .unwrap()
+                })
+                .collect();
+            for r in [0.0, 0.4] {
+                let env = Environment::new([0.0, 0.0, 100.0, 100.0], shapes.clone(), r).unwrap();
+                assert!(env.caches_roadmap());
+                for _ in 0..200 {
+                    let a = P2::new(st.range(0.0, 100.0), st.range(0.0, 100.0));
+                    let b = P2::new(st.range(0.0, 100.0), st.range(0.0, 100.0));
+                    if !(env.point_free(a) && env.point_free(b)) {
+                        continue;
+                    }
+                    let slack = Some(env.corner_slack());
+                    let free = |p, q| env.segment_free(p, q);
+                    let full = search(
+                        a,
+                        b,
+                        env.corners(),
+                        slack,
+                        free,
+                        &never,
+                        |_| None,
+                        true,
+                        None,
+                    );
+                    let got = roadmap_path(&env, a, b);
+                    assert_eq!(got, full, "{a:?} {b:?}");
+                    // Lazy ends change which edges are tested, not the shortest length.
+                    let eager = shortest_path(a, b, env.corners(), slack, free, &never);
+                    let len = |q: &Option<Vec<P2>>| {
+                        q.as_ref().map(|q| {
+                            let mut p = vec![a];
+                            p.extend(q);
+                            p.push(b);
+                            crate::metrics::path_length(&p)
+                        })
+                    };
+                    match (len(&got), len(&eager)) {
+                        (Some(x), Some(y)) => {
+                            assert!((x - y).abs() <= 1e-9 * y.max(1.0), "{x} {y}")
+                        }
+                        (x, y) => assert_eq!(x.is_some(), y.is_some()),
+                    }
                 }
-                let full = shortest_path(
-                    a,
-                    b,
-                    env.corners(),
-                    Some(env.corner_slack()),
-                    |p, q| env.segment_free(p, q),
-                    &never,
-                );
-                assert_eq!(roadmap_path(&env, a, b), full, "{a:?} {b:?}");
             }
         }
     }

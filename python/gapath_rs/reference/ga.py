@@ -15,6 +15,8 @@ from .fitness import cost
 from .geometry import Point
 from .metrics import canonical, max_turn, path_length, smoothness, total_turning, travel_time
 from .operators import (
+    BLOB,
+    ROADMAP,
     middle_crossover,
     obstacle_avoidance,
     position_update,
@@ -56,6 +58,11 @@ class Problem:
     #: Asked between individuals and pairs: True when the run must stop at once (status
     #: 'interrupted'). Python's own Ctrl-C needs none: KeyboardInterrupt stops the run.
     interrupt: Optional[Callable[[], bool]] = None
+
+    def detours(self) -> str:
+        """Where the repairs take their detours: the paper's blob graphs for its methods, the
+        prepared roadmap for method ours (``operators.ROADMAP``)."""
+        return ROADMAP if self.method == "ours" else BLOB
 
     def halted(self, started: float) -> bool:
         """True when the run must wind down: its time limit has passed (counted from ``started``,
@@ -161,7 +168,7 @@ def initial_population(p: Problem, seeded: List[List[Point]], started: float) ->
             path = random_chromosome(env, start, goal, cfg.n_waypoints, s)
         else:
             path = visibility_chromosome(
-                env, start, goal, cfg.n_waypoints, s, lambda: p.halted(started)
+                env, start, goal, cfg.n_waypoints, s, p.detours(), lambda: p.halted(started)
             )
         pop.append(Individual(path, cost(env, cfg.weights, path)))
     return pop
@@ -184,8 +191,8 @@ def warm_population(
         path = [start] + [tuple(q) for q in old[1:-1]] + [goal]
         if method != "traditional" and not p.halted(started):
             repair_genes(env, path, s)
-            obstacle_avoidance(env, path, lambda: p.halted(started))
-            tighten(env, path, lambda: p.halted(started))
+            obstacle_avoidance(env, path, p.detours(), lambda: p.halted(started))
+            tighten(env, path, p.detours(), lambda: p.halted(started))
         pop.append(Individual(path, cost(env, cfg.weights, path)))
     return pop
 
@@ -216,7 +223,7 @@ def breed_pair(
             c = cost(env, cfg.weights, path)
         else:
             repair_genes(env, path, s)
-            obstacle_avoidance(env, path, lambda: p.halted(started))
+            obstacle_avoidance(env, path, p.detours(), lambda: p.halted(started))
             c = cost(env, cfg.weights, path)
             c, m = shortest_path_mutation(env, cfg.weights, path, c, cfg.mutation_rate, s)
             mutations += m

@@ -6,13 +6,13 @@ carry the feasibility count from one tried gene to the next: the same results, f
 
 from __future__ import annotations
 
-from typing import Callable, List, Sequence, Tuple
+from typing import Callable, List, Optional, Sequence, Tuple
 
 from .environment import Environment
 from .fitness import cost
 from .geometry import Point, dist
 from .rng import Stream
-from .visibility import detour, never, visible_point
+from .visibility import detour, never, roadmap_path, visible_point
 
 MUTATION_STEP_REL = 0.05  # neighbourhood half-width of a uniform mutation (x diagonal)
 AROUND_REL = 0.02  # half-width of the square around an obstacle vertex (x diagonal)
@@ -22,6 +22,33 @@ REPAIR_TRIES = 8
 MAX_DETOUR_POINTS = 32
 
 Path = List[Point]
+
+#: Where the repairs take a blocked segment's detour from (``Detours`` in Rust): the paper's blob
+#: graph (§III.B), or, for method ours, around a small blob (at most SMALL_BLOB members) the
+#: blob's detour when it is free, otherwise the prepared global roadmap's shortest path between
+#: the segment's ends (the blob's when the roadmap finds none).
+BLOB = "blob"
+ROADMAP = "roadmap"
+#: Blobs up to this size are detoured by their own graph in method ours too (local and cheap).
+SMALL_BLOB = 32
+
+
+def detour_of(
+    env: Environment, a: Point, b: Point, how: str, halted: Callable[[], bool] = never
+) -> Optional[Path]:
+    """The detour points of the blocked segment a->b (None: no detour found)."""
+    k = env.blocking_obstacle(a, b)
+    if how == ROADMAP and env.point_free(a) and env.point_free(b):
+        if k is not None and len(env.blobs[k]) <= SMALL_BLOB:
+            q = detour(env, a, b, k, halted)
+            if q is not None:
+                legs = [a] + q + [b]
+                if all(env.segment_free(x, y) for x, y in zip(legs, legs[1:])):
+                    return q
+        q = roadmap_path(env, a, b, halted)
+        if q is not None:
+            return q
+    return None if k is None else detour(env, a, b, k, halted)
 
 
 def random_point(env: Environment, s: Stream) -> Point:
@@ -48,6 +75,7 @@ def visibility_chromosome(
     goal: Point,
     n_max: int,
     s: Stream,
+    how: str = BLOB,
     halted: Callable[[], bool] = never,
 ) -> Path:
     """Algorithm 1 steps 3-4: from S, step into the visible space until T is visible (at most a random
@@ -63,12 +91,14 @@ def visibility_chromosome(
         path.append(p)
         cur = p
     path.append(goal)
-    obstacle_avoidance(env, path, halted)
-    tighten(env, path, halted)
+    obstacle_avoidance(env, path, how, halted)
+    tighten(env, path, how, halted)
     return path
 
 
-def tighten(env: Environment, path: Path, halted: Callable[[], bool] = never) -> None:
+def tighten(
+    env: Environment, path: Path, how: str = BLOB, halted: Callable[[], bool] = never
+) -> None:
     """Algorithm 1 step 5 ("determine the feasible path"), from S to T: drop a point whose neighbours
     see each other (the limit case of the position update); replace a point whose neighbours' chord is
     blocked by the §III.B detour of that chord when the detour is free and shorter. Stops where it is
@@ -80,8 +110,7 @@ def tighten(env: Environment, path: Path, halted: Callable[[], bool] = never) ->
         if env.segment_free(a, c):
             del path[i]
             continue
-        k = env.blocking_obstacle(a, c)
-        q = None if k is None else detour(env, a, c, k, halted)
+        q = detour_of(env, a, c, how, halted)
         if q and len(q) <= budget + 1:
             legs = [a] + q + [c]
             free = all(env.segment_free(x, y) for x, y in zip(legs, legs[1:]))
@@ -150,9 +179,11 @@ def repair_genes(env: Environment, path: Path, s: Stream) -> None:
             del path[i]
 
 
-def obstacle_avoidance(env: Environment, path: Path, halted: Callable[[], bool] = never) -> int:
-    """§III.B: insert the Dijkstra detour around the blocking obstacle into each blocked segment
-    (stopping where it is once ``halted`` says so)."""
+def obstacle_avoidance(
+    env: Environment, path: Path, how: str = BLOB, halted: Callable[[], bool] = never
+) -> int:
+    """§III.B: insert the Dijkstra detour around the blocking obstacle (``how``: BLOB, the paper's;
+    ROADMAP, method ours) into each blocked segment (stopping where it is once ``halted`` says so)."""
     budget = MAX_DETOUR_POINTS
     inserted = 0
     i = 0
@@ -161,8 +192,7 @@ def obstacle_avoidance(env: Environment, path: Path, halted: Callable[[], bool] 
         if env.segment_free(a, b):
             i += 1
             continue
-        k = env.blocking_obstacle(a, b)
-        q = None if k is None else detour(env, a, b, k, halted)
+        q = detour_of(env, a, b, how, halted)
         if q and len(q) <= budget:
             budget -= len(q)
             inserted += len(q)

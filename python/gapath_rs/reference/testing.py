@@ -47,14 +47,16 @@ def run_operator(
     count = 0
     if name == "random_chromosome":
         path = operators.random_chromosome(env, start, goal, n, s)
-    elif name == "visibility_chromosome":
-        path = operators.visibility_chromosome(env, start, goal, n, s)
+    elif name in ("visibility_chromosome", "visibility_chromosome_roadmap"):
+        path = operators.visibility_chromosome(env, start, goal, n, s, _detours(name))
     elif name == "uniform_mutation":
         count = operators.uniform_mutation(env, path, rate, s)
     elif name == "repair_genes":
         operators.repair_genes(env, path, s)
-    elif name == "obstacle_avoidance":
-        count = operators.obstacle_avoidance(env, path)
+    elif name in ("obstacle_avoidance", "obstacle_avoidance_roadmap"):
+        count = operators.obstacle_avoidance(env, path, _detours(name))
+    elif name in ("tighten", "tighten_roadmap"):
+        operators.tighten(env, path, _detours(name))
     elif name == "shortest_path_mutation":
         c, count = operators.shortest_path_mutation(env, weights, path, c, rate, s)
     elif name == "position_update":
@@ -62,6 +64,12 @@ def run_operator(
     else:
         raise ValueError(f"unknown operator {name!r}")
     return path, c, count
+
+
+def _detours(name: str) -> str:
+    """The repairs' detours an operator's test name asks for: ``..._roadmap`` (method ours) or the
+    blob's (``detours_of`` in the core's testing module)."""
+    return operators.ROADMAP if name.endswith("_roadmap") else operators.BLOB
 
 
 def panic() -> None:

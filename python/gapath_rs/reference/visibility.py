@@ -29,12 +29,16 @@ def shortest_path(
     tangent_slack: Optional[float],
     free: Callable[[Point, Point], bool],
     halted: Callable[[], bool] = never,
+    lazy_ends: bool = False,
 ) -> Optional[List[Point]]:
     """Dijkstra on the visibility graph of a, b and ``corners`` (nodes 0, 1, 2...), guided by the
     straight-line distance to b (A*). Nodes are joined where ``free`` says the segment is; with
     ``tangent_slack`` (see ``Corner.tangent``) only where it is also tangent to the obstacle at each
     corner end (the reduced visibility graph). Edges are tested lazily, only when they would shorten
-    the known distance to their end; ties go to the lowest node. Returns the corners between a and b, or
+    the known distance to their end; ties go to the lowest node. With ``lazy_ends`` (the global
+    roadmap), the edges from a and those to b are tested only when their entry is popped (lazy A*:
+    still a shortest path; a's edges to every corner would otherwise each cost a test). An entry is
+    (estimate, node, pending, parent), popped smallest first. Returns the corners between a and b, or
     None when b cannot be reached or ``halted`` (asked before each node is settled) says to give up."""
     n = len(corners) + 2
 
@@ -46,11 +50,19 @@ def shortest_path(
     prev = [-1] * n
     done = [False] * n
     d[0] = 0.0
-    open_ = [(dist(a, b), 0)]
+    open_ = [(dist(a, b), 0, 0, 0)]
     while open_:
-        _, u = heapq.heappop(open_)
+        _, u, pending, parent = heapq.heappop(open_)
         if done[u]:
             continue
+        if pending:
+            pp, pu = point(parent), point(u)
+            if not free(pp, pu):
+                continue
+            g = d[parent] + dist(pp, pu)
+            if g < d[u]:
+                d[u] = g
+                prev[u] = parent
         if u == 1:
             break
         if halted():
@@ -63,28 +75,48 @@ def shortest_path(
             pv = point(v)
             length = dist(pu, pv)
             nd = d[u] + length
-            if nd >= d[v]:
+            if nd >= d[v] or not _tangent_ends(corners, u, v, pu, pv, length, tangent_slack):
                 continue
-            if tangent_slack is not None:
-                w = (pv[0] - pu[0], pv[1] - pu[1])
-                if (u >= 2 and not corners[u - 2].tangent(w, length, tangent_slack)) or (
-                    v >= 2 and not corners[v - 2].tangent(w, length, tangent_slack)
-                ):
-                    continue
+            if lazy_ends and (u == 0 or v == 1):
+                heapq.heappush(open_, (nd + dist(pv, b), v, 1, u))
+                continue
             if not free(pu, pv):
                 continue
             d[v] = nd
             prev[v] = u
-            heapq.heappush(open_, (nd + dist(pv, b), v))
-    if d[1] == math.inf:
-        return None
+            heapq.heappush(open_, (nd + dist(pv, b), v, 0, 0))
+    return None if d[1] == math.inf else _corners_to(1, prev, point)
+
+
+def _corners_to(v: int, prev: Sequence[int], point: Callable[[int], Point]) -> List[Point]:
+    """The points of the nodes between node 0 and node v, following ``prev`` back from v."""
     seq = []
-    i = prev[1]
+    i = prev[v]
     while i != 0:
         seq.append(point(i))
         i = prev[i]
     seq.reverse()
     return seq
+
+
+def _tangent_ends(
+    corners: Sequence[Corner],
+    u: int,
+    v: int,
+    pu: Point,
+    pv: Point,
+    length: float,
+    slack: Optional[float],
+) -> bool:
+    """The reduced graph's rule for edge u->v: tangent to the obstacle at each corner end (always
+    true without ``slack``)."""
+    if slack is None:
+        return True
+    w = (pv[0] - pu[0], pv[1] - pu[1])
+    return not (
+        (u >= 2 and not corners[u - 2].tangent(w, length, slack))
+        or (v >= 2 and not corners[v - 2].tangent(w, length, slack))
+    )
 
 
 #: Blob sizes a detour tries in turn, growing while the graph does not connect the two points.
@@ -139,7 +171,9 @@ def roadmap_path(
     """Ours, not the paper's: the shortest path from a to b on the global roadmap, the reduced
     visibility graph of a, b and every obstacle's free expanded corner (see ``shortest_path``).
     Returns the corners between a and b, or None when b cannot be reached."""
-    return shortest_path(a, b, env.corners, env.corner_slack, env.segment_free, halted)
+    return shortest_path(
+        a, b, env.corners, env.corner_slack, env.segment_free, halted, lazy_ends=True
+    )
 
 
 def visible_point(env: Environment, origin: Point, s: Stream) -> Optional[Point]:

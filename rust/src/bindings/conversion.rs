@@ -15,8 +15,30 @@ pub fn err(msg: String) -> PyErr {
     PyValueError::new_err(msg)
 }
 
-/// Runs `f`, turning a panic (a bug in the core) into a `RuntimeError` that names the entry point,
-/// so that a caller's `except Exception` sees it and the interpreter stays usable.
+/// Where the last panic happened (file:line), recorded by the hook of [`quiet_panics`].
+static PANIC_AT: Mutex<Option<String>> = Mutex::new(None);
+
+/// Replaces Rust's panic hook, which prints to stderr, by one that records where the panic
+/// happened: every entry point turns a panic into a `RuntimeError` carrying its message and place
+/// ([`guarded`]), so the print would say it twice. With `RUST_BACKTRACE` set (not 0), the default
+/// hook prints as well, for whoever debugs the core.
+pub fn quiet_panics() {
+    let default = std::panic::take_hook();
+    let loud = std::env::var_os("RUST_BACKTRACE").is_some_and(|v| v != "0");
+    std::panic::set_hook(Box::new(move |info| {
+        let at = info
+            .location()
+            .map(|l| format!("{}:{}", l.file(), l.line()));
+        *PANIC_AT.lock().unwrap_or_else(|p| p.into_inner()) = at;
+        if loud {
+            default(info);
+        }
+    }));
+}
+
+/// Runs `f`, turning a panic (a bug in the core) into a `RuntimeError` that names the entry point
+/// and where it happened, so that a caller's `except Exception` sees it and the interpreter stays
+/// usable.
 pub fn guarded<T>(name: &str, f: impl FnOnce() -> T) -> PyResult<T> {
     std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).map_err(|payload| {
         let what = payload
@@ -24,8 +46,14 @@ pub fn guarded<T>(name: &str, f: impl FnOnce() -> T) -> PyResult<T> {
             .map(|s| s.to_string())
             .or_else(|| payload.downcast_ref::<String>().cloned())
             .unwrap_or_else(|| "unknown panic".to_string());
+        let at = PANIC_AT
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .take()
+            .map(|l| format!(" (at {l})"))
+            .unwrap_or_default();
         PyRuntimeError::new_err(format!(
-            "gapath_rs._core.{name}: internal error (a bug; please report it): {what}"
+            "gapath_rs._core.{name}: internal error (a bug; please report it): {what}{at}"
         ))
     })
 }

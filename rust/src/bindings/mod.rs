@@ -16,6 +16,7 @@ mod testing;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    conversion::quiet_panics();
     m.add_class::<environment::PyEnvironment>()?;
     m.add_class::<plan::PyRun>()?;
     m.add_class::<plan::PyPopulation>()?;

@@ -87,8 +87,9 @@ fn run_operator(
             p = operators::random_chromosome(e, pt(start), pt(goal), n, &mut s);
             0
         }
-        "visibility_chromosome" => {
-            p = operators::visibility_chromosome(e, pt(start), pt(goal), n, &mut s, &never);
+        "visibility_chromosome" | "visibility_chromosome_roadmap" => {
+            let how = detours_of(name);
+            p = operators::visibility_chromosome(e, pt(start), pt(goal), n, &mut s, how, &never);
             0
         }
         "uniform_mutation" => operators::uniform_mutation(e, &mut p, rate, &mut s),
@@ -96,7 +97,13 @@ fn run_operator(
             operators::repair_genes(e, &mut p, &mut s);
             0
         }
-        "obstacle_avoidance" => operators::obstacle_avoidance(e, &mut p, &never),
+        "obstacle_avoidance" | "obstacle_avoidance_roadmap" => {
+            operators::obstacle_avoidance(e, &mut p, detours_of(name), &never)
+        }
+        "tighten" | "tighten_roadmap" => {
+            operators::tighten(e, &mut p, detours_of(name), &never);
+            0
+        }
         "shortest_path_mutation" => {
             operators::shortest_path_mutation(e, &weights, &mut p, &mut c, rate, &mut s)
         }
@@ -107,4 +114,13 @@ fn run_operator(
         other => return Err(err(format!("unknown operator {other:?}"))),
     };
     Ok((tuples(&p), c, count))
+}
+
+/// The repairs' detours an operator's test name asks for: `..._roadmap` (method ours) or the blob's.
+fn detours_of(name: &str) -> operators::Detours {
+    if name.ends_with("_roadmap") {
+        operators::Detours::Roadmap
+    } else {
+        operators::Detours::Blob
+    }
 }
