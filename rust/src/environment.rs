@@ -316,7 +316,7 @@ impl Environment {
         // higher index than its original, so this is the lowest of all).
         let mut first: Option<usize> = None;
         self.broad.for_each_near(p, 0.0, |k| {
-            if first.is_none_or(|f| k < f) && self.obstacle_blocks(k, p, p) {
+            if first.map_or(true, |f| k < f) && self.obstacle_blocks(k, p, p) {
                 first = Some(k);
             }
         });

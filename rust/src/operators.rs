@@ -8,7 +8,7 @@ use crate::fitness::{cost, terms};
 use crate::geometry::{cmp_f64, dist, P2};
 use crate::metrics::is_canonical;
 use crate::rng::Stream;
-use crate::visibility::{detour, roadmap_path_until, visible_point};
+use crate::visibility::{detour, free_detour, roadmap_path_until, visible_point};
 
 /// Where the repairs take a blocked segment's detour from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -34,25 +34,25 @@ pub fn detour_of(
     halted: &dyn Fn() -> bool,
 ) -> Option<Vec<P2>> {
     let k = env.blocking_obstacle(a, b);
-    if how == Detours::Roadmap && env.point_free(a) && env.point_free(b) {
-        if let Some(k) = k.filter(|&k| env.blob(k).len() <= SMALL_BLOB) {
-            if let Some(q) = detour(env, a, b, k, halted) {
-                let mut prev = a;
-                let free = q.iter().chain(std::iter::once(&b)).all(|&x| {
-                    let ok = env.segment_free(prev, x);
-                    prev = x;
-                    ok
-                });
-                if free {
-                    return Some(q);
-                }
-            }
-        }
+    if how == Detours::Blob {
+        return k.and_then(|k| detour(env, a, b, k, halted));
+    }
+    // Ours: a small blob's own detour when it is free, else the roadmap's path, else the blob's.
+    let small = k.filter(|&k| env.blob(k).len() <= SMALL_BLOB);
+    let local = small.and_then(|k| free_detour(env, a, b, k, halted));
+    if let Some((q, true)) = local {
+        return Some(q);
+    }
+    if env.point_free(a) && env.point_free(b) {
         if let Some(q) = roadmap_path_until(env, a, b, halted) {
             return Some(q);
         }
     }
-    k.and_then(|k| detour(env, a, b, k, halted))
+    match local {
+        Some((q, _)) => Some(q),
+        None if small.is_some() => None,
+        None => k.and_then(|k| detour(env, a, b, k, halted)),
+    }
 }
 
 /// Half-width of the neighbourhood of a uniform mutation, relative to the workspace diagonal.

@@ -245,6 +245,17 @@ pub fn detour(
     k: usize,
     halted: &dyn Fn() -> bool,
 ) -> Option<Vec<P2>> {
+    free_detour(env, a, b, k, halted).map(|(q, _)| q)
+}
+
+/// [`detour`], with whether the detour is free of every obstacle (false for the blob-only fallback).
+pub fn free_detour(
+    env: &Environment,
+    a: P2,
+    b: P2,
+    k: usize,
+    halted: &dyn Fn() -> bool,
+) -> Option<(Vec<P2>, bool)> {
     let blob = env.blob(k);
     let mut nodes: Vec<Corner> = Vec::new();
     // Membership mask for the broad-phase test, needed only once the group outgrows DIRECT_MEMBERS.
@@ -286,17 +297,17 @@ pub fn detour(
             ok
         });
         if clear {
-            return Some(local);
+            return Some((local, true));
         }
         // Around outside obstacles the path may bend at a blob corner the other way: no tangent rule.
         if let Some(global) =
             shortest_path(a, b, &nodes, None, |p, q| env.segment_free(p, q), halted)
         {
-            return Some(global);
+            return Some((global, true));
         }
         fallback.get_or_insert(local);
     }
-    fallback
+    fallback.map(|q| (q, false))
 }
 
 /// The shortest path from a to b on the global roadmap (ours, not the paper's): the reduced

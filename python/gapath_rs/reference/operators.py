@@ -12,7 +12,7 @@ from .environment import Environment
 from .fitness import cost
 from .geometry import Point, dist
 from .rng import Stream
-from .visibility import detour, never, roadmap_path, visible_point
+from .visibility import detour, free_detour, never, roadmap_path, visible_point
 
 MUTATION_STEP_REL = 0.05  # neighbourhood half-width of a uniform mutation (x diagonal)
 AROUND_REL = 0.02  # half-width of the square around an obstacle vertex (x diagonal)
@@ -38,17 +38,22 @@ def detour_of(
 ) -> Optional[Path]:
     """The detour points of the blocked segment a->b (None: no detour found)."""
     k = env.blocking_obstacle(a, b)
-    if how == ROADMAP and env.point_free(a) and env.point_free(b):
-        if k is not None and len(env.blobs[k]) <= SMALL_BLOB:
-            q = detour(env, a, b, k, halted)
-            if q is not None:
-                legs = [a] + q + [b]
-                if all(env.segment_free(x, y) for x, y in zip(legs, legs[1:])):
-                    return q
+    if how == BLOB:
+        return None if k is None else detour(env, a, b, k, halted)
+    # Ours: a small blob's own detour when it is free, else the roadmap's path, else the blob's.
+    small = k is not None and len(env.blobs[k]) <= SMALL_BLOB
+    local = free_detour(env, a, b, k, halted) if small else None
+    if local is not None and local[1]:
+        return local[0]
+    if env.point_free(a) and env.point_free(b):
         q = roadmap_path(env, a, b, halted)
         if q is not None:
             return q
-    return None if k is None else detour(env, a, b, k, halted)
+    if local is not None:
+        return local[0]
+    if small or k is None:
+        return None
+    return detour(env, a, b, k, halted)
 
 
 def random_point(env: Environment, s: Stream) -> Point:

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import heapq
 import math
-from typing import Callable, List, Optional, Sequence
+from typing import Callable, List, Optional, Sequence, Tuple
 
 from .environment import Environment
 from .geometry import Corner, Point, dist
@@ -132,6 +132,15 @@ def detour(
     detour runs into obstacles outside the blob, the same nodes are searched again with the edges
     entering any obstacle deleted; the blob grows through BLOB_LEVELS until a detour free of every
     obstacle is found. Falls back to the first blob-only detour; None if there is none."""
+    found = free_detour(env, a, b, k, halted)
+    return None if found is None else found[0]
+
+
+def free_detour(
+    env: Environment, a: Point, b: Point, k: int, halted: Callable[[], bool] = never
+) -> Optional[Tuple[List[Point], bool]]:
+    """``detour``, with whether the detour is free of every obstacle (False for the blob-only
+    fallback)."""
     blob = env.blobs[k]
     nodes: List[Corner] = []
     used = 0
@@ -155,14 +164,14 @@ def detour(
             continue
         legs = [a] + local + [b]
         if all(env.segment_free(p, q) for p, q in zip(legs, legs[1:])):
-            return local
+            return local, True
         # Around outside obstacles the path may bend at a blob corner the other way: no tangent rule.
         found = shortest_path(a, b, nodes, None, env.segment_free, halted)
         if found is not None:
-            return found
+            return found, True
         if fallback is None:
             fallback = local
-    return fallback
+    return None if fallback is None else (fallback, False)
 
 
 def roadmap_path(
