@@ -46,6 +46,13 @@ def _point(value: Any, where: str) -> Point:
     return (_number(value[0], f"{where}[0]"), _number(value[1], f"{where}[1]"))
 
 
+def _name(value: Any) -> str:
+    """A scenario's ``name``: a string (TypeError otherwise)."""
+    if not isinstance(value, str):
+        raise TypeError(f"name: expected a string, got {type(value).__name__}")
+    return value
+
+
 def _reference(value: Any) -> Optional[Dict[str, Any]]:
     """A scenario's ``reference`` (FORMAT.md), copied and checked; None stays None."""
     if value is None:
@@ -276,8 +283,7 @@ class Scenario:
         self.obstacles = tuple(obs)
         self._check_ends()
         self.reference = _reference(self.reference)
-        if not isinstance(self.name, str):
-            raise TypeError(f"name: expected a string, got {type(self.name).__name__}")
+        self.name = _name(self.name)
 
     def _check_ends(self) -> None:
         """ValueError unless the start and goal keep the robot inside the bounds."""
@@ -338,9 +344,7 @@ class Scenario:
                 q.goal = _point(goal, "goal")
             q._check_ends()
             if name is not None:
-                if not isinstance(name, str):
-                    raise TypeError(f"name: expected a string, got {type(name).__name__}")
-                q.name = name
+                q.name = _name(name)
             q.reference = _reference(reference)
         return q
 

@@ -104,8 +104,8 @@ fn search<'k>(
     let mut done = vec![false; n];
     let mut open = BinaryHeap::new();
     d[0] = 0.0;
-    open.push(Open(dist(a, b), 0, false, 0));
     let ab = dist(a, b);
+    open.push(Open(ab, 0, false, 0));
     let (mut ring, mut rings_left, mut cell_corners) = (0usize, nearby.is_some(), Vec::new());
     loop {
         // a's edges, a ring of cells at a time, while they could hold the next entry to pop.
@@ -124,19 +124,13 @@ fn search<'k>(
                 if done[v] {
                     continue;
                 }
+                // What relaxing 0→v does with lazy ends: a pending entry, its edge untested.
                 let pv = corners[j as usize].p;
                 let len = dist(a, pv);
                 let nd = d[0] + len;
-                if nd >= d[v] {
-                    continue;
+                if nd < d[v] && tangent_ends(corners, tangent_slack, 0, v, a, pv, len) {
+                    open.push(Open(nd + dist(pv, b), v, true, 0));
                 }
-                if let Some(slack) = tangent_slack {
-                    let w = P2::new(pv.x - a.x, pv.y - a.y);
-                    if !corners[j as usize].tangent(w, len, slack) {
-                        continue;
-                    }
-                }
-                open.push(Open(nd + dist(pv, b), v, true, 0));
             }
         }
         let Some(Open(_, u, pending, parent)) = open.pop() else {
@@ -176,13 +170,8 @@ fn search<'k>(
                 return;
             }
             if !tested {
-                if let Some(slack) = tangent_slack {
-                    let w = P2::new(pv.x - pu.x, pv.y - pu.y);
-                    if (u >= 2 && !corners[u - 2].tangent(w, len, slack))
-                        || (v >= 2 && !corners[v - 2].tangent(w, len, slack))
-                    {
-                        return;
-                    }
+                if !tangent_ends(corners, tangent_slack, u, v, pu, pv, len) {
+                    return;
                 }
                 if lazy_ends && (u == 0 || v == 1) {
                     open.push(Open(nd + dist(pv, b), v, true, u));
@@ -222,6 +211,26 @@ fn search<'k>(
     }
     seq.reverse();
     Some(seq)
+}
+
+/// The reduced graph's rule for the edge u→v of length `len` (nodes as in [`search`]): tangent to
+/// the obstacle at each corner end; always true without `slack`. Twin: `_tangent_ends`.
+#[inline]
+fn tangent_ends(
+    corners: &[Corner],
+    slack: Option<f64>,
+    u: usize,
+    v: usize,
+    pu: P2,
+    pv: P2,
+    len: f64,
+) -> bool {
+    let Some(slack) = slack else {
+        return true;
+    };
+    let w = P2::new(pv.x - pu.x, pv.y - pu.y);
+    (u < 2 || corners[u - 2].tangent(w, len, slack))
+        && (v < 2 || corners[v - 2].tangent(w, len, slack))
 }
 
 /// Up to this many blob members, a detour edge is tested against each member directly.
