@@ -123,6 +123,13 @@ def test_every_figure_kind_is_labelled_named_and_inside(tmp_path):
         rec["n_obstacles"] = 1
     write_figures(recs, [sc], tmp_path)
     assert (tmp_path / "fig_n1.png").stat().st_size > 10_000
+    # A Pareto front: the paths on the map and two projections, the knee named in each.
+    front = gapath_rs.pareto(sc, seed=0, max_generations=5)
+    axes = gapath_rs.plot.plot_front(sc, front)
+    assert {"highlighted path", "front path (colour: length)", "start S"} <= check_axes(axes[0])
+    for ax in axes[1:]:
+        assert check_axes(ax) == {"front path", "highlighted path"}
+    plt.close(axes[0].figure)
     # Animation frames: the time in the title, the outcome only at the end, the plan drawn.
     dyn = gapath_rs.load_scenario(EXAMPLES / "crossing.json")
     sim = simulate(dyn, speed=10, dt=0.5, horizon=30)

@@ -14,6 +14,7 @@ and friends): the same API and the same runs.
 
 from . import backends, examples
 from .config import Config
+from .multiobjective import ParetoPath, ParetoResult, pareto, path_objectives
 from .planner import plan, plan_many, roadmap_path
 from .replanning import Planner
 from .result import PlanResult
@@ -34,6 +35,10 @@ __all__ = [
     "plan",
     "plan_many",
     "roadmap_path",
+    "pareto",
+    "path_objectives",
+    "ParetoResult",
+    "ParetoPath",
     "Planner",
     "simulate",
     "SimulationResult",

@@ -58,6 +58,27 @@ class Backend:
         """The corners of the global roadmap's shortest path from start to goal (None: unreachable)."""
         return env.roadmap_path(start, goal)
 
+    def pareto(
+        self,
+        env: Any,
+        start: Point,
+        goal: Point,
+        seed: int,
+        cfg: Any,
+        objectives: Sequence[str],
+        clearance_cap: Optional[float],
+        clearance_levels: int,
+    ) -> Any:
+        """One multi-objective run (NSGA-II): a record with the fields of ``_core.ParetoRun``."""
+        raise NotImplementedError
+
+    def pareto_objectives(
+        self, env: Any, paths: Sequence[Sequence[Point]], shortest: float, cap: float
+    ) -> List[Tuple[float, float, float, int]]:
+        """(length / shortest, turning / pi, -min(clearance, cap) / cap, infeasible segments) of
+        each path, on its canonical form."""
+        raise NotImplementedError
+
     def swept_clearance(
         self, obstacle: Any, velocity: Point, a: Point, b: Point, span: float, radius: float
     ) -> float:
@@ -126,6 +147,14 @@ class CoreBackend(Backend):
     def run_many(self, tasks, method, cfg):
         return self.core.plan_many(list(tasks), method, cfg)
 
+    def pareto(self, env, start, goal, seed, cfg, objectives, clearance_cap, clearance_levels):
+        return self.core.pareto(
+            env, start, goal, seed, cfg, list(objectives), clearance_cap, clearance_levels
+        )
+
+    def pareto_objectives(self, env, paths, shortest, cap):
+        return self.core.pareto_objectives(env, [list(map(tuple, p)) for p in paths], shortest, cap)
+
     def swept_clearance(self, obstacle, velocity, a, b, span, radius):
         return self.core.swept_clearance(obstacle, velocity, a, b, span, radius)
 
@@ -178,6 +207,23 @@ class ReferenceBackend(Backend):
         from .reference.visibility import roadmap_path
 
         return roadmap_path(env, start, goal)
+
+    def pareto(self, env, start, goal, seed, cfg, objectives, clearance_cap, clearance_levels):
+        from .reference import nsga2 as moo
+
+        idx, cap, levels = moo.options(objectives, clearance_cap, clearance_levels, env.bounds)
+        env.check_endpoint(start, "start")
+        env.check_endpoint(goal, "goal")
+        return moo.run(moo.ParetoProblem(env, start, goal, cfg, idx, cap, levels, seed))
+
+    def pareto_objectives(self, env, paths, shortest, cap):
+        from .reference import nsga2 as moo
+
+        out = []
+        for p in paths:
+            s = moo.score(env, [tuple(map(float, q)) for q in p], shortest, cap)
+            out.append((*s.f, s.violation))
+        return out
 
     def swept_clearance(self, obstacle, velocity, a, b, span, radius):
         from .reference.sweep import swept_clearance

@@ -1,4 +1,5 @@
-"""The ``gapath`` command line: ``gapath plan``, ``simulate``, ``experiment`` and ``examples``
+"""The ``gapath`` command line: ``gapath plan``, ``pareto``, ``simulate``, ``experiment`` and
+``examples``
 (``python -m gapath_rs`` too).
 
 User mistakes (a missing or malformed file, a bad option) print one line naming the file and the
@@ -449,6 +450,69 @@ PLAN_EXAMPLES = """examples (examples/ of a checkout; `gapath examples` says whe
 """
 
 
+def _front_rows(res, unit: str, limit: int) -> list:
+    """The table ``gapath pareto`` prints: ``limit`` paths spread evenly along the front (its two
+    ends among them) and the knee, marked."""
+    n = len(res)
+    knee = res.pick()
+    keep = sorted(
+        {0, n - 1, res.index(knee)} | {round(i * (n - 1) / max(limit - 1, 1)) for i in range(limit)}
+    )
+    head = f"  {'#':>3}  {'length':>10}  {'x shortest':>10}  {'turning':>9}  {'clearance':>10}"
+    lines = [head, f"  {'':>3}  {unit:>10}  {'':>10}  {'deg':>9}  {unit:>10}"]
+    for i in keep:
+        m = res[i]
+        mark = "  <- knee" if m is knee else ""
+        lines.append(
+            f"  {i:>3}  {m.length:>10.3f}  {m.length_ratio:>10.4f}"
+            f"  {m.total_turning * 57.29577951308232:>9.2f}  {m.clearance:>10.4g}{mark}"
+        )
+    return lines
+
+
+def cmd_pareto(args: argparse.Namespace) -> int:
+    from .multiobjective import pareto
+
+    if args.plot:
+        _need_matplotlib("--plot")
+    sc = load_scenario(args.scenario)
+    options = load_config(args.config)
+    for name in ("population_size", "max_generations", "safety_margin", "time_limit_s"):
+        v = getattr(args, name)
+        if v is not None:
+            options[name] = v
+    objectives = [o.strip() for o in args.objectives.split(",") if o.strip()]
+    res = pareto(
+        sc,
+        objectives=objectives,
+        seed=args.seed,
+        config=options,
+        clearance_cap=args.clearance_cap,
+        clearance_levels=args.clearance_levels,
+    )
+    print(f"scenario     {sc.name}  ({len(sc.obstacles)} obstacles)")
+    print(f"objectives   {', '.join(res.objectives)}  (all minimised)  seed {res.seed}")
+    print(f"status       {res.status} after {res.generations} generations, {res.evaluations} paths")
+    print(
+        f"shortest     {res.shortest_length:.3f} units (roadmap)  clearance cap {res.clearance_cap:g}"
+    )
+    print(f"front        {len(res)} feasible paths, hypervolume {res.hypervolume:.4f}")
+    print(f"time         {res.elapsed_s * 1e3:.2f} ms")
+    if len(res):
+        print("\n".join(_front_rows(res, "units", args.rows)))
+    if args.json:
+        d = res.to_dict()
+        d["scenario"] = sc.name
+        _output(args.json).write_text(json.dumps(d, indent=1))
+    if args.plot:
+        from .plot import _pyplot, plot_front, save_figure
+
+        fig, axes = _pyplot().subplots(1, 3, figsize=(16, 5))
+        plot_front(sc, res, axes=axes)
+        save_figure(fig, str(_output(args.plot)))
+    return 0
+
+
 def cmd_examples(args: argparse.Namespace) -> int:
     from . import examples
 
@@ -670,6 +734,71 @@ def build_parser() -> argparse.ArgumentParser:
     )
     e.add_argument("--quiet", action="store_true", help="no progress bar")
     e.set_defaults(func=cmd_experiment)
+
+    f = sub.add_parser(
+        "pareto",
+        help="the Pareto front of length, smoothness and clearance (NSGA-II) of one scenario",
+    )
+    f.add_argument("scenario", help="scenario JSON file (the format of the README)")
+    f.add_argument(
+        "--objectives",
+        default="length,smoothness,clearance",
+        help="comma-separated objectives to minimise (default length,smoothness,clearance)",
+    )
+    f.add_argument("--seed", type=int, default=0, help="random seed, in [0, 2**64) (default 0)")
+    f.add_argument("--config", metavar="FILE", help="TOML or JSON file of options")
+    f.add_argument(
+        "--population-size",
+        dest="population_size",
+        type=int,
+        metavar="N",
+        help="individuals per generation, at least 2 (default 100 here)",
+    )
+    f.add_argument(
+        "--max-generations",
+        dest="max_generations",
+        type=int,
+        metavar="N",
+        help=f"generations bred at most (default {Config().max_generations}; the run stops"
+        " earlier once the hypervolume stops growing)",
+    )
+    f.add_argument(
+        "--time-limit",
+        dest="time_limit_s",
+        type=float,
+        metavar="S",
+        help="wall-clock limit in seconds (default: none)",
+    )
+    f.add_argument(
+        "--safety-margin",
+        dest="safety_margin",
+        type=float,
+        metavar="D",
+        help="every path keeps the robot's disc at least D from obstacles (units; default 0)",
+    )
+    f.add_argument(
+        "--clearance-cap",
+        type=float,
+        metavar="C",
+        help="clearance beyond C counts as C (units; default: 10%% of the shorter side)",
+    )
+    f.add_argument(
+        "--clearance-levels",
+        type=int,
+        default=16,
+        metavar="N",
+        help="shortest paths keeping N clearance levels seeded (default 16)",
+    )
+    f.add_argument(
+        "--rows", type=_positive_int, default=12, help="front paths printed at most (default 12)"
+    )
+    f.add_argument(
+        "--plot",
+        metavar="OUT.png",
+        help="write a figure: the front's paths on the map and two projections of the front",
+    )
+    f.add_argument("--json", metavar="OUT.json", help="write the front and its history as JSON")
+    f.set_defaults(func=cmd_pareto)
 
     x = sub.add_parser(
         "examples", help="print the paths of the sample scenarios and maps installed with gapath_rs"

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import os
 import sys
-from typing import Any, List, Optional, Tuple
+from typing import Any, List, Optional, Sequence, Tuple
 
 from .result import PlanResult
 from .scenario import Circle, Polygon, Rect, Scenario
@@ -319,6 +319,103 @@ def plot_fitness(
         title or f"{result.method}: {result.generations} generations ({result.status})", fontsize=9
     )
     return ax
+
+
+def plot_front(
+    scenario: Scenario,
+    front: Any,
+    axes: Optional[Sequence[Any]] = None,
+    highlight: Optional[Any] = None,
+) -> Any:
+    """A Pareto front (a ``ParetoResult`` of ``gapath_rs.pareto``) in three panels: its paths on the
+    map, length ratio against clearance, and length ratio against total turning. Each path has one
+    colour in every panel, from its length ratio (a colour bar gives the scale); ``highlight`` (a
+    ``ParetoPath``; default the knee, ``front.pick()``) is drawn bold and ringed. ``axes``: three
+    axes to draw into (a new figure when None). Returns the three axes."""
+    plt = _pyplot()
+    if axes is None:
+        fig, axes = plt.subplots(1, 3, figsize=(15, 4.8))
+    ax_map, ax_c, ax_t = axes
+    plot_scenario(scenario, ax_map, ends=False)
+    members = list(front)
+    unit = "units"
+    if not members:
+        ax_map.set_title(f"no feasible path ({front.status})", fontsize=9)
+        for ax, y in ((ax_c, "clearance"), (ax_t, "total turning, deg")):
+            ax.set_xlabel("length ÷ shortest")
+            ax.set_ylabel(y)
+        return axes
+    if highlight is None:
+        highlight = front.pick()
+    import matplotlib as mpl
+
+    ratios = [m.length_ratio for m in members]
+    lo, hi = min(ratios), max(ratios)
+    norm = mpl.colors.Normalize(vmin=lo, vmax=hi if hi > lo else lo + 1e-9)
+    cmap = mpl.colormaps["viridis"]
+    for m in members:
+        c = cmap(norm(m.length_ratio))
+        ax_map.plot(
+            m.path[:, 0],
+            m.path[:, 1],
+            "-",
+            color=c,
+            lw=1.0,
+            alpha=0.8,
+            zorder=3,
+            label="_nolegend_",
+        )
+    k = highlight.path
+    ax_map.plot(k[:, 0], k[:, 1], "-", color="#d62728", lw=2.4, zorder=4, label="highlighted path")
+    ax_map.plot([], [], "-", color=cmap(0.5), lw=1.0, label="front path (colour: length)")
+    ax_map.plot(*k[0], marker="s", color="black", markersize=7, zorder=5, ls="", label="start S")
+    ax_map.plot(*k[-1], marker="*", color="black", markersize=11, zorder=5, ls="", label="target T")
+    _end_labels(ax_map, k[0], k[-1])
+    ax_map.legend(fontsize=7, loc="best", framealpha=0.85)
+    ax_map.set_title(
+        f"{len(members)} paths on the front; highlighted: length ×{highlight.length_ratio:.4f},"
+        f" clearance {highlight.clearance:.3g} {unit}",
+        fontsize=9,
+    )
+    deg = 57.29577951308232
+    panels = (
+        (
+            ax_c,
+            [m.clearance for m in members],
+            highlight.clearance,
+            "clearance (robot's disc), units",
+        ),
+        (
+            ax_t,
+            [m.total_turning * deg for m in members],
+            highlight.total_turning * deg,
+            "total turning, deg",
+        ),
+    )
+    for ax, ys, y_hi, ylabel in panels:
+        sc_ = ax.scatter(
+            ratios, ys, c=ratios, cmap=cmap, norm=norm, s=18, zorder=3, label="front path"
+        )
+        ax.scatter(
+            [highlight.length_ratio],
+            [y_hi],
+            s=110,
+            facecolors="none",
+            edgecolors="#d62728",
+            linewidths=2,
+            zorder=4,
+            label="highlighted path",
+        )
+        ax.set_xlabel("length ÷ shortest")
+        ax.set_ylabel(ylabel)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="best")
+    ax_c.set_title(
+        f"length vs clearance (cap {front.clearance_cap:.3g}: more counts as the cap)", fontsize=9
+    )
+    ax_t.set_title(f"length vs turning; hypervolume {front.hypervolume:.4f}", fontsize=9)
+    ax_t.figure.colorbar(sc_, ax=ax_t, label="length ÷ shortest")
+    return axes
 
 
 def save_figure(fig: Any, path: str) -> None:

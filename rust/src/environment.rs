@@ -600,6 +600,47 @@ impl Environment {
         best
     }
 
+    /// The clearance of the robot's disc along `path` from obstacles *and the bounds*, capped at
+    /// `cap` (workspace units): the smallest of `cap`, the centre line's distance to each obstacle
+    /// (`Shape::distance_to_segment`, the twin's formula) and each waypoint's distance to the
+    /// bounds' edges (a segment is nearest an edge at one of its ends), each minus the robot radius.
+    /// Obstacles whose box is farther than that (plus `tol`) are not visited. A one-point path
+    /// is the point's clearance. The multi-objective planner's clearance objective.
+    pub fn clearance_capped(&self, path: &[P2], cap: f64) -> f64 {
+        let r = self.robot_radius;
+        let [x0, y0, x1, y1] = self.bounds;
+        let mut best = cap;
+        for p in path {
+            best = best.min((p.x - x0).min(x1 - p.x).min(p.y - y0).min(y1 - p.y) - r);
+        }
+        let mut segment = |a: P2, b: P2| {
+            let lo = P2::new(a.x.min(b.x), a.y.min(b.y));
+            let hi = P2::new(a.x.max(b.x), a.y.max(b.y));
+            let reach = best + r + self.tol;
+            let visit = |k: usize| {
+                // `+ tol`: an obstacle skipped can lower nothing, even by a rounding error, so
+                // the twin's plain loop over every obstacle gets the same minimum.
+                if self.broad.box_gap(k, lo, hi) - r < best + self.tol {
+                    best = best.min(self.obstacles[k].distance_to_segment(a, b) - r);
+                }
+            };
+            if reach.is_finite() {
+                self.broad.for_each_in_box(
+                    P2::new(lo.x - reach, lo.y - reach),
+                    P2::new(hi.x + reach, hi.y + reach),
+                    visit,
+                );
+            } else {
+                self.broad.ids.iter().copied().for_each(visit);
+            }
+        };
+        match path {
+            [p] => segment(*p, *p),
+            _ => path.windows(2).for_each(|w| segment(w[0], w[1])),
+        }
+        best
+    }
+
     /// How far below `preferred_clearance` the robot's disc comes at p: preferred_clearance minus
     /// the smallest clearance (centre distance minus the robot radius) of an obstacle there, or 0.
     pub fn shortfall_at(&self, p: P2) -> f64 {

@@ -10,9 +10,13 @@ from . import testing as testing
 
 __all__ = [
     "Environment",
+    "ParetoMember",
+    "ParetoRun",
     "Population",
     "Run",
     "TOL_REL",
+    "pareto",
+    "pareto_objectives",
     "plan",
     "plan_many",
     "swept_clearance",
@@ -120,3 +124,59 @@ def plan_many(
 def swept_clearance(
     obstacle: _Obstacle, velocity: _Point, a: _Point, b: _Point, span: float, radius: float
 ) -> float: ...
+
+@final
+class ParetoMember:
+    """One path of a Pareto front (see gapath_rs.ParetoPath)."""
+
+    @property
+    def path(self) -> List[_Point]: ...
+    @property
+    def objectives(self) -> Tuple[float, float, float]: ...
+    @property
+    def length(self) -> float: ...
+    @property
+    def smoothness(self) -> float: ...
+    @property
+    def total_turning(self) -> float: ...
+    @property
+    def max_turn(self) -> float: ...
+    @property
+    def clearance(self) -> float: ...
+
+@final
+class ParetoRun:
+    """A multi-objective run's outcome (see gapath_rs.ParetoResult)."""
+
+    @property
+    def front(self) -> List[ParetoMember]: ...
+    @property
+    def shortest_length(self) -> float: ...
+    @property
+    def clearance_cap(self) -> float: ...
+    @property
+    def hypervolume_history(self) -> List[float]: ...
+    @property
+    def time_history(self) -> List[float]: ...
+    @property
+    def generations(self) -> int: ...
+    @property
+    def evaluations(self) -> int: ...
+    @property
+    def elapsed_s(self) -> float: ...
+    @property
+    def status(self) -> str: ...
+
+def pareto(
+    env: Environment,
+    start: _Point,
+    goal: _Point,
+    seed: int,
+    config: _Config,
+    objectives: Sequence[str],
+    clearance_cap: Optional[float],
+    clearance_levels: int,
+) -> ParetoRun: ...
+def pareto_objectives(
+    env: Environment, paths: Sequence[Sequence[_Point]], shortest: float, cap: float
+) -> List[Tuple[float, float, float, int]]: ...

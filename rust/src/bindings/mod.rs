@@ -5,12 +5,15 @@
 //! * `environment`: the prepared workspace (`Environment`) and its queries;
 //! * `plan`: runs of the GA (`plan`, `plan_many`), their results (`Run`) and the opaque
 //!   `Population` a replan continues from;
+//! * `nsga2`: multi-objective runs (`pareto`), their result `ParetoRun` and its members, and
+//!   `pareto_objectives`;
 //! * `testing`: entry points for the cross-checks against the reference (`_core.testing`).
 
 use pyo3::prelude::*;
 
 mod conversion;
 mod environment;
+mod nsga2;
 mod plan;
 mod testing;
 
@@ -22,6 +25,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<plan::PyPopulation>()?;
     m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
     m.add_function(wrap_pyfunction!(plan::plan_many, m)?)?;
+    m.add_class::<nsga2::PyParetoRun>()?;
+    m.add_class::<nsga2::PyMember>()?;
+    m.add_function(wrap_pyfunction!(nsga2::pareto, m)?)?;
+    m.add_function(wrap_pyfunction!(nsga2::pareto_objectives, m)?)?;
     m.add_function(wrap_pyfunction!(environment::swept_clearance, m)?)?;
     m.add("TOL_REL", crate::geometry::TOL_REL)?;
     testing::register(m)?;
