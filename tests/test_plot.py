@@ -130,6 +130,16 @@ def test_every_figure_kind_is_labelled_named_and_inside(tmp_path):
     for ax in axes[1:]:
         assert check_axes(ax) == {"front path", "highlighted path"}
     plt.close(axes[0].figure)
+    # A drivable path: its arcs, the polyline, a turn on the spot (a reversal) named.
+    drive = gapath_rs.plan(sc, "ours", 0, min_turn_radius=5.0)
+    ax = plot_result(sc, drive)
+    assert {"drivable path (arcs of radius >= 5)", "path"} <= check_axes(ax)
+    plt.close(ax.figure)
+    spot = gapath_rs.smooth(sc, [(5, 50), (20, 80), (5, 50.001), (95, 50.0)], 5.0)
+    assert spot.spot_turns
+    ax = gapath_rs.plot.plot_smooth(sc, spot)
+    assert {"turn on the spot", "polyline followed", "start S", "target T"} <= check_axes(ax)
+    plt.close(ax.figure)
     # Animation frames: the time in the title, the outcome only at the end, the plan drawn.
     dyn = gapath_rs.load_scenario(EXAMPLES / "crossing.json")
     sim = simulate(dyn, speed=10, dt=0.5, horizon=30)

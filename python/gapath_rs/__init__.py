@@ -20,6 +20,7 @@ from .replanning import Planner
 from .result import PlanResult
 from .scenario import Circle, Polygon, Rect, Scenario, load_scenario
 from .simulation import SimulationResult, simulate
+from .smoothing import SmoothPath, smooth
 from .workspace import Workspace
 
 __version__ = "0.1.0"
@@ -41,6 +42,8 @@ __all__ = [
     "ParetoPath",
     "Planner",
     "simulate",
+    "smooth",
+    "SmoothPath",
     "SimulationResult",
     "Workspace",
     "backends",

@@ -32,15 +32,34 @@ class Backend:
         ``cfg`` (a Config; None: neither), built once per scenario and margins, cached on it."""
         margin = 0.0 if cfg is None else cfg.safety_margin
         preferred = 0.0 if cfg is None else cfg.preferred_clearance
-        key = (self.name, margin, preferred)
+        drive = (0.0, None, None) if cfg is None else drive_of(cfg)
+        key = (self.name, margin, preferred, drive)
         cache = scenario._environments
         env = cache.get(key)
         if env is None:
             check_environment_memory(scenario, cfg)
-            env = cache[key] = self.build_environment(scenario, margin, preferred)
+            env = cache[key] = self.build_environment(scenario, margin, preferred, drive)
         return env
 
-    def build_environment(self, scenario: Any, safety_margin: float, preferred: float) -> Any:
+    def build_environment(
+        self,
+        scenario: Any,
+        safety_margin: float,
+        preferred: float,
+        drive: Tuple = (0.0, None, None),
+    ) -> Any:
+        """The environment; ``drive`` is (min_turn_radius, start_heading, goal_heading)."""
+        raise NotImplementedError
+
+    def smooth(
+        self,
+        env: Any,
+        path: Sequence[Point],
+        radius: float,
+        start_heading: Optional[float],
+        goal_heading: Optional[float],
+    ) -> Any:
+        """The smoothed path (a record with the fields of ``_core.Smooth``)."""
         raise NotImplementedError
 
     def run(
@@ -101,6 +120,11 @@ BYTES_PER_OBSTACLE = 2560
 BYTES_PER_POINT = 64
 
 
+def drive_of(cfg: Any) -> Tuple[float, Optional[float], Optional[float]]:
+    """(min_turn_radius, start_heading, goal_heading) of a Config."""
+    return (cfg.min_turn_radius, cfg.start_heading, cfg.goal_heading)
+
+
 def environment_estimate(scenario: Any) -> int:
     """Bytes the prepared environment of ``scenario`` takes at most, roughly."""
     points = sum(len(o.points) for o in scenario.obstacles if hasattr(o, "points"))
@@ -132,13 +156,19 @@ class CoreBackend(Backend):
 
         return _core
 
-    def build_environment(self, scenario, safety_margin, preferred):
+    def build_environment(self, scenario, safety_margin, preferred, drive=(0.0, None, None)):
         return self.core.Environment(
             list(scenario.bounds),
             list(scenario.obstacles),
             scenario.robot_radius,
             safety_margin,
             preferred,
+            *drive,
+        )
+
+    def smooth(self, env, path, radius, start_heading, goal_heading):
+        return self.core.smooth(
+            env, [tuple(map(float, p)) for p in path], radius, start_heading, goal_heading
         )
 
     def run(self, env, start, goal, method, seed, cfg, population=None):
@@ -179,11 +209,19 @@ class ReferenceBackend(Backend):
             return g.Circle(obstacle.center, obstacle.radius)
         return g.polygon(obstacle.points)
 
-    def build_environment(self, scenario, safety_margin, preferred):
+    def build_environment(self, scenario, safety_margin, preferred, drive=(0.0, None, None)):
         from .reference.environment import Environment
 
         shapes = [self.shape(o) for o in scenario.obstacles]
-        return Environment(scenario.bounds, shapes, scenario.robot_radius, safety_margin, preferred)
+        env = Environment(scenario.bounds, shapes, scenario.robot_radius, safety_margin, preferred)
+        env.drive = drive if drive[0] > 0.0 else None
+        return env
+
+    def smooth(self, env, path, radius, start_heading, goal_heading):
+        from .reference import smoothing
+
+        pts = [tuple(map(float, p)) for p in path]
+        return ReferenceSmooth(smoothing.smooth(env, pts, radius, start_heading, goal_heading), env)
 
     def run(self, env, start, goal, method, seed, cfg, population=None):
         from .reference import ga
@@ -233,6 +271,29 @@ class ReferenceBackend(Backend):
     @property
     def testing(self):
         return importlib.import_module("gapath_rs.reference.testing")
+
+
+class ReferenceSmooth:
+    """The reference's smoothed path with the fields of ``_core.Smooth``."""
+
+    def __init__(self, s: Any, env: Any) -> None:
+        from .reference.arc import Arc
+
+        self.pieces = [
+            ("arc", p.center, p.radius, p.start, p.sweep)
+            if isinstance(p, Arc)
+            else ("line", p.a, p.b)
+            for p in s.pieces
+        ]
+        self.path = list(s.path)
+        self.spot_turns = list(s.spot_turns)
+        self.pushed = s.pushed
+        self.merged = s.merged
+        self.feasible = s.feasible
+        self.heading_failed = s.heading_failed
+        self.length = s.length()
+        self.max_curvature = s.max_curvature()
+        self.clearance = s.clearance(env)
 
 
 CORE: Backend = CoreBackend()

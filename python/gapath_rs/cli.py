@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
 from pathlib import Path
@@ -178,10 +179,18 @@ def _plan_options(args: argparse.Namespace) -> Dict[str, Any]:
         "time_limit_s",
         "safety_margin",
         "preferred_clearance",
+        "min_turn_radius",
     ):
         v = getattr(args, name)
         if v is not None:
             options[name] = v
+    for name in (
+        "start_heading",
+        "goal_heading",
+    ):  # degrees on the command line, radians in the API
+        v = getattr(args, name)
+        if v is not None:
+            options[name] = math.radians(v)
     return options
 
 
@@ -254,10 +263,32 @@ def _plan_report(sc, r, unit: str) -> list:
         f"travel time  {r.travel_time:.3f} s  (at {r.config.max_speed:g} {unit}/s,"
         f" {r.config.max_turn_rate:g} rad/s on the spot)",
         f"clearance    {r.clearance:.6g} {unit}  (from the robot's disc to the nearest obstacle)",
+        *_drivable_report(r, unit),
         f"generations  {r.generations}",
         f"mutations    {r.mutations}",
         f"waypoints    {len(r.path)}",
         f"time         {r.elapsed_s * 1e3:.2f} ms",
+    ]
+
+
+def _drivable_report(r, unit: str) -> list:
+    """The lines about the smoothed path, when the plan had a turning radius."""
+    s = r.smooth
+    if s is None:
+        return []
+    if s.drivable:
+        verdict = "drivable"
+    elif not s.feasible:
+        verdict = "NOT drivable: a piece is blocked"
+    else:
+        where = ", ".join(f"({x:.4g}, {y:.4g})" for x, y in s.path[list(s.spot_turns)])
+        heading = f"; the {s.heading_failed} heading is not met" if s.heading_failed else ""
+        verdict = f"NOT drivable by a car: turns on the spot at {where or 'the ends'}{heading}"
+    return [
+        f"drivable     {s.length:.3f} {unit} of lines and arcs of radius >= {s.min_turn_radius:g}"
+        f" {unit}: {verdict}",
+        f"             {len(s.pieces)} pieces, {s.pushed} corners pushed outward, clearance"
+        f" {s.clearance:.6g} {unit}",
     ]
 
 
@@ -632,6 +663,29 @@ def build_parser() -> argparse.ArgumentParser:
         type=float,
         metavar="D",
         help="penalise clearance below D along the path (workspace units; soft; default 0: off)",
+    )
+    p.add_argument(
+        "--min-turn-radius",
+        dest="min_turn_radius",
+        type=float,
+        metavar="R",
+        help="drivable path: cost and report the path smoothed into lines and arcs of radius >= R"
+        " (workspace units; default 0: off)",
+    )
+    p.add_argument(
+        "--start-heading",
+        dest="start_heading",
+        type=float,
+        metavar="DEG",
+        help="with --min-turn-radius: leave the start with this heading (degrees, counter-clockwise"
+        " from +x; default: any)",
+    )
+    p.add_argument(
+        "--goal-heading",
+        dest="goal_heading",
+        type=float,
+        metavar="DEG",
+        help="with --min-turn-radius: reach the goal with this heading (degrees; default: any)",
     )
     p.add_argument(
         "--plot", metavar="OUT.png", help="write a figure of the path and the fitness curves"

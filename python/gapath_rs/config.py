@@ -40,6 +40,11 @@ class Config:
         clearance (workspace units; 0: off).
     max_memory_bytes: a run whose estimated memory (``memory_estimate``) exceeds this is refused
         with a ValueError before anything is allocated.
+    min_turn_radius: drivable paths: the cost is that of the path smoothed with arcs of at least this
+        radius (``gapath_rs.smooth``; its length, and each corner kept sharp counted as an
+        infeasible segment), and the result carries the smoothed path (workspace units; 0: off).
+    start_heading, goal_heading: with min_turn_radius, the headings (radians) the path must leave
+        the start and reach the goal with, or None.
     """
 
     population_size: int = 40
@@ -55,6 +60,9 @@ class Config:
     safety_margin: float = 0.0
     preferred_clearance: float = 0.0
     max_memory_bytes: int = 4 * 2**30
+    min_turn_radius: float = 0.0
+    start_heading: Optional[float] = None
+    goal_heading: Optional[float] = None
 
     def __post_init__(self) -> None:
         for name, low in (("population_size", 2), ("max_generations", 0), ("n_waypoints", 0)):
@@ -75,6 +83,7 @@ class Config:
             ("max_turn_rate", 0.0, False),
             ("safety_margin", 0.0, True),
             ("preferred_clearance", 0.0, True),
+            ("min_turn_radius", 0.0, True),
         ):
             v = _real(getattr(self, name), name)
             if v < low or (v == low and not closed):
@@ -86,6 +95,13 @@ class Config:
             if t <= 0.0:
                 raise ValueError(f"time_limit_s: must be positive, got {t}")
             object.__setattr__(self, "time_limit_s", t)
+        for name in ("start_heading", "goal_heading"):
+            h = getattr(self, name)
+            if h is not None:
+                h = _real(h, name)
+                if self.min_turn_radius == 0.0:
+                    raise ValueError(f"{name}: needs min_turn_radius > 0")
+                object.__setattr__(self, name, h)
         self.check_memory()
 
     def memory_estimate(self) -> int:

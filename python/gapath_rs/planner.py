@@ -38,7 +38,9 @@ def plan(
     seed: integer in [0, 2**64); the same seed and config give the same result on any thread count.
     config / overrides: a Config or mapping and/or keyword options (population_size, max_generations,
         crossover_rate, mutation_rate, n_waypoints, weights, time_limit_s, stop_tolerance, max_speed,
-        max_turn_rate, safety_margin, preferred_clearance; see ``Config``).
+        max_turn_rate, safety_margin, preferred_clearance, min_turn_radius, start_heading,
+        goal_heading; see ``Config``). With min_turn_radius, the cost is the smoothed path's and the
+        result's ``smooth`` holds it (``gapath_rs.smooth``).
     backend: ``gapath_rs.backends.CORE`` (default) or ``REFERENCE`` (the pure-Python oracle; same
         runs, slower).
     Raises TypeError/ValueError naming the bad argument; an unreachable goal is not an error: the
@@ -50,7 +52,7 @@ def plan(
     b = check_backend(backend)
     with scenario.named_errors():
         r = b.run(b.environment(scenario, cfg), scenario.start, scenario.goal, method, seed, cfg)
-    return PlanResult.from_run(r, method, seed, cfg)
+    return drivable(PlanResult.from_run(r, method, seed, cfg), scenario, b)
 
 
 def plan_many(
@@ -80,7 +82,28 @@ def plan_many(
     b = check_backend(backend)
     tasks = [(b.environment(sc, cfg), sc.start, sc.goal, s) for sc, s in zip(scenarios, seed_list)]
     runs = b.run_many(tasks, method, cfg)
-    return [PlanResult.from_run(r, method, s, cfg) for r, s in zip(runs, seed_list)]
+    return [
+        drivable(PlanResult.from_run(r, method, s, cfg), sc, b)
+        for r, s, sc in zip(runs, seed_list, scenarios)
+    ]
+
+
+def drivable(result: PlanResult, scenario: Scenario, backend: Backend) -> PlanResult:
+    """``result`` with its smoothed path when the config has a turning radius (what its cost was)."""
+    cfg = result.config
+    if cfg.min_turn_radius > 0.0:
+        from .smoothing import smooth
+
+        result.smooth = smooth(
+            scenario,
+            result.path,
+            cfg.min_turn_radius,
+            cfg.start_heading,
+            cfg.goal_heading,
+            backend=backend,
+            config=cfg,
+        )
+    return result
 
 
 def roadmap_path(

@@ -101,7 +101,11 @@ def plot_result(
     draw_band(ax, p, r + m, color="#e3f1e3", label="safety margin" if m > 0 else None)
     draw_band(ax, p, r, label="robot's disc, swept")
     draw_footprint(ax, p, r)
-    ax.plot(p[:, 0], p[:, 1], "-", color="#2ca02c", linewidth=1.8, zorder=3, label="path")
+    drive = getattr(result, "smooth", None)
+    style = dict(lw=1.0, ls=":") if drive is not None else dict(lw=1.8, ls="-")
+    ax.plot(p[:, 0], p[:, 1], color="#2ca02c", zorder=3, label="path", **style)
+    if drive is not None:
+        draw_smooth(ax, drive)
     for k, (a, b) in enumerate(blocked_segments(scenario, result)):  # only those, in red
         label = "infeasible segment" if k == 0 else "_nolegend_"
         ax.plot([a[0], b[0]], [a[1], b[1]], "-", color="#d62728", lw=2.6, zorder=3.5, label=label)
@@ -130,7 +134,55 @@ def plot_result(
     if title is None:
         status = "feasible" if result.feasible else "INFEASIBLE"
         title = f"{result.method}: length {result.length:.1f}, smoothness {result.smoothness:.3f} rad, {status}"
+        if drive is not None:
+            ok = "drivable" if drive.drivable else "NOT drivable"
+            title += f"\nsmoothed: length {drive.length:.1f}, {ok}"
     ax.set_title(title, fontsize=9)
+    if legend:
+        ax.legend(fontsize=7, loc="best", framealpha=0.85)
+    return ax
+
+
+def draw_smooth(ax: Any, smooth: Any) -> None:
+    """A ``SmoothPath``: its lines and arcs (one colour, arcs drawn as arcs), the corners kept sharp
+    (turns on the spot) marked."""
+    rows = smooth.sample(max(smooth.length / 2000.0, 1e-9))
+    ax.plot(
+        rows[:, 0],
+        rows[:, 1],
+        "-",
+        color="#9467bd",
+        lw=2.0,
+        zorder=3.6,
+        label=f"drivable path (arcs of radius >= {smooth.min_turn_radius:g})",
+    )
+    if smooth.spot_turns:
+        q = smooth.path[list(smooth.spot_turns)]
+        ax.plot(
+            q[:, 0], q[:, 1], "X", color="#d62728", ms=9, zorder=5, ls="", label="turn on the spot"
+        )
+
+
+def plot_smooth(
+    scenario: Scenario, smooth: Any, ax: Optional[Any] = None, legend: bool = True
+) -> Any:
+    """Draw the scenario and a ``SmoothPath``: its lines and arcs, the polyline it follows (dotted),
+    the turns on the spot, start S and target T. Returns the axes."""
+    ax = plot_scenario(scenario, ax, ends=False)
+    p = smooth.path
+    ax.plot(p[:, 0], p[:, 1], ":", color="#2ca02c", lw=1.0, zorder=3, label="polyline followed")
+    draw_smooth(ax, smooth)
+    rows = smooth.sample(max(smooth.length, 1e-9))
+    ax.plot(*rows[0, :2], marker="s", color="black", markersize=7, zorder=5, ls="", label="start S")
+    ax.plot(
+        *rows[-1, :2], marker="*", color="black", markersize=11, zorder=5, ls="", label="target T"
+    )
+    _end_labels(ax, rows[0, :2], rows[-1, :2])
+    ok = "drivable" if smooth.drivable else "NOT drivable"
+    ax.set_title(
+        f"length {smooth.length:.1f}, arcs of radius >= {smooth.min_turn_radius:g}, {ok}",
+        fontsize=9,
+    )
     if legend:
         ax.legend(fontsize=7, loc="best", framealpha=0.85)
     return ax

@@ -14,7 +14,7 @@ from typing import Any, Mapping, Optional, Sequence, Union
 
 from .backends import CORE, Backend, check_backend
 from .config import Config, check_method, check_seed
-from .planner import check_scenario
+from .planner import check_scenario, drivable
 from .result import PlanResult
 from .scenario import Obstacle, Scenario, obstacle_from_dict
 
@@ -70,7 +70,7 @@ class Planner:
         self.calls += 1
         self.scenario = scenario
         self.population = r.population
-        self.last = PlanResult.from_run(r, self.method, seed, self.config)
+        self.last = drivable(PlanResult.from_run(r, self.method, seed, self.config), scenario, b)
         return self.last
 
     def plan(self) -> PlanResult:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass
-from typing import Any, Dict
+from typing import Any, Dict, Optional
 
 import numpy as np
 
@@ -31,7 +31,9 @@ class PlanResult:
     at which each generation had been evaluated (machine-dependent).
     elapsed_s: wall-clock seconds. status: why the run stopped, one of 'converged' (best met the
     mean), 'stalled' (method 'ours': the best stopped improving), 'max_generations', 'time_limit', or
-    'no_feasible_path' (it ended without a feasible path).
+    'no_feasible_path' (it ended without a feasible path). smooth: with config.min_turn_radius, the
+    path smoothed into lines and arcs (a ``gapath_rs.SmoothPath``; the GA's cost was its length),
+    else None.
     """
 
     path: np.ndarray
@@ -55,6 +57,7 @@ class PlanResult:
     seed: int
     status: str
     config: Config
+    smooth: Optional[Any] = None
 
     @classmethod
     def from_run(cls, r: Any, method: str, seed: int, config: Config) -> "PlanResult":
@@ -113,6 +116,7 @@ class PlanResult:
             "best_length_history": self.best_length_history.tolist(),
             "time_history": self.time_history.tolist(),
             "config": self.config.to_dict(),
+            "smooth": None if self.smooth is None else self.smooth.to_dict(),
         }
 
     def to_json(self) -> str:

@@ -72,6 +72,13 @@ pub struct Config {
     pub preferred_clearance: f64,
     /// A run whose [`Config::memory_estimate`] exceeds this is refused before allocating.
     pub max_memory_bytes: u64,
+    /// Drivable paths: the fitness costs the path smoothed with arcs of at least this radius
+    /// (workspace units; 0: off), see `crate::smoothing`.
+    pub min_turn_radius: f64,
+    /// With `min_turn_radius`: the heading the path must leave the start with (radians).
+    pub start_heading: Option<f64>,
+    /// With `min_turn_radius`: the heading the path must reach the goal with (radians).
+    pub goal_heading: Option<f64>,
 }
 
 impl Default for Config {
@@ -90,6 +97,9 @@ impl Default for Config {
             safety_margin: 0.0,
             preferred_clearance: 0.0,
             max_memory_bytes: 4 << 30,
+            min_turn_radius: 0.0,
+            start_heading: None,
+            goal_heading: None,
         }
     }
 }
@@ -148,6 +158,11 @@ impl Config {
                 return Err(format!("{name}: must be finite and >= 0, got {v}"));
             }
         }
+        crate::environment::Drive::new(
+            self.min_turn_radius,
+            self.start_heading,
+            self.goal_heading,
+        )?;
         let need = self.memory_estimate();
         if need > self.max_memory_bytes {
             return Err(format!(

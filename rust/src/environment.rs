@@ -13,6 +13,7 @@ use parry2d_f64::math::{Pose2, Vector};
 use parry2d_f64::query;
 use parry2d_f64::shape::{Segment, SharedShape};
 
+use crate::arc::Arc;
 use crate::broad_phase::{to_parry, BroadPhase, CornerGrid};
 use crate::contact;
 use crate::geometry::{dist, dist_segment_polygon, tolerance_problem, Corner, Shape, P2, TOL_REL};
@@ -96,6 +97,9 @@ pub struct Environment {
     pub safety_margin: f64,
     /// Soft: clearances below this are penalised by the fitness (0: off), workspace units.
     pub preferred_clearance: f64,
+    /// Drivable paths: the fitness costs the smoothed path of this turning radius (and headings),
+    /// see `crate::smoothing` (`None`: the polyline).
+    pub drive: Option<Drive>,
     /// Workspace diagonal, the length scale of every relative constant.
     pub diag: f64,
     /// Grazing tolerance `TOL_REL * diag`.
@@ -119,6 +123,50 @@ pub struct Environment {
     /// Per obstacle, its blob in breadth-first order (itself first).
     blobs: Vec<Vec<usize>>,
     parry_shapes: Vec<Option<(Pose2, SharedShape)>>,
+}
+
+/// A car-like robot's constraints for the fitness: the smallest turning radius (workspace units)
+/// and the optional headings at start and goal (radians).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Drive {
+    pub radius: f64,
+    pub start_heading: Option<f64>,
+    pub goal_heading: Option<f64>,
+}
+
+impl Drive {
+    /// The drive for `radius` (0: none) and the headings; errors name the option.
+    pub fn new(
+        radius: f64,
+        start_heading: Option<f64>,
+        goal_heading: Option<f64>,
+    ) -> Result<Option<Drive>, String> {
+        if !(radius.is_finite() && radius >= 0.0) {
+            return Err(format!(
+                "min_turn_radius: must be finite and >= 0 (workspace units), got {radius}"
+            ));
+        }
+        for (name, h) in [
+            ("start_heading", start_heading),
+            ("goal_heading", goal_heading),
+        ] {
+            if let Some(h) = h {
+                if !h.is_finite() {
+                    return Err(format!(
+                        "{name}: must be a finite angle in radians, got {h}"
+                    ));
+                }
+                if radius == 0.0 {
+                    return Err(format!("{name}: needs min_turn_radius > 0"));
+                }
+            }
+        }
+        Ok((radius > 0.0).then_some(Drive {
+            radius,
+            start_heading,
+            goal_heading,
+        }))
+    }
 }
 
 impl Environment {
@@ -192,6 +240,7 @@ impl Environment {
             robot_radius,
             safety_margin,
             preferred_clearance,
+            drive: None,
             diag,
             tol,
             broad,
@@ -230,6 +279,12 @@ impl Environment {
         }
         env.blobs = env.make_blobs();
         Ok(env)
+    }
+
+    /// This environment with `drive` (the fitness then costs smoothed paths, see [`Drive`]).
+    pub fn with_drive(mut self, drive: Option<Drive>) -> Self {
+        self.drive = drive;
+        self
     }
 
     /// The blob of every obstacle: breadth-first over overlapping boxes (neighbours ascending), at
@@ -598,6 +653,42 @@ impl Environment {
             }
         }
         best
+    }
+
+    /// True when the robot can drive along `arc` (the smoothing's fillets): in bounds (the arc's
+    /// exact bounding box) and, by the segments' tolerance policy, never nearer an obstacle than
+    /// radius − tol (a point robot: nearer than tol, a conservative reading of "entering deeper
+    /// than tol", as arcs have no union test). Exact: closed-form arc distances
+    /// ([`Arc::distance_to_shape`]), no sampling.
+    pub fn arc_free(&self, arc: &Arc) -> bool {
+        let (lo, hi) = arc.bbox();
+        if !(self.in_bounds(lo) && self.in_bounds(hi)) {
+            return false;
+        }
+        let limit = self.arc_limit();
+        let mut free = true;
+        // The padded boxes reach radius + tol ≥ limit beyond each obstacle: the arc's own box finds
+        // every obstacle that could be too near.
+        self.broad.for_each_in_box(lo, hi, |k| {
+            // `- tol`: an obstacle skipped is farther than the limit even after rounding.
+            if free
+                && self.broad.box_gap(k, lo, hi) - self.tol < limit
+                && arc.distance_to_shape(&self.obstacles[k]) < limit
+            {
+                free = false;
+            }
+        });
+        free
+    }
+
+    /// The distance an arc must keep from every obstacle (see [`Environment::arc_free`]).
+    #[inline]
+    pub fn arc_limit(&self) -> f64 {
+        if self.point_robot() {
+            self.tol
+        } else {
+            self.radius - self.tol
+        }
     }
 
     /// The clearance of the robot's disc along `path` from obstacles *and the bounds*, capped at

@@ -9,6 +9,7 @@ use crate::geometry::P2;
 use std::cell::RefCell;
 
 use crate::metrics::{canonicalize, is_canonical, path_length, total_turning};
+use crate::smoothing::drive_cost;
 
 thread_local! {
     /// The canonical form of the path being costed (reused: no allocation per evaluation).
@@ -31,14 +32,20 @@ pub fn cost(env: &Environment, weights: &[f64; 4], path: &[P2]) -> f64 {
 }
 
 /// Eq. 1 of an already canonical path whose infeasible segments are known, plus the clearance
-/// term when the environment has a preferred clearance.
+/// term when the environment has a preferred clearance. With a drive (`min_turn_radius`), the
+/// length is the smoothed path's and each corner kept sharp (or heading not met) counts as an
+/// infeasible segment: a car cannot drive it.
 #[inline]
 pub fn terms(env: &Environment, weights: &[f64; 4], path: &[P2], infeasible: usize) -> f64 {
+    let (length, undrivable) = match env.drive {
+        Some(d) => drive_cost(env, path, d.radius, d.start_heading, d.goal_heading),
+        None => (path_length(path), 0),
+    };
     let c = combine(
         weights,
-        path_length(path),
+        length,
         total_turning(path),
-        infeasible,
+        infeasible + undrivable,
         env.diag,
     );
     if env.preferred_clearance > 0.0 {

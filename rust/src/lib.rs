@@ -2,6 +2,7 @@
 //!
 //! The modules mirror `gapath_rs.reference` one for one; none of them knows about Python
 //! (the PyO3 bindings live in `bindings`, compiled only with the `python` feature).
+pub mod arc;
 pub mod broad_phase;
 pub mod config;
 pub mod contact;
@@ -14,6 +15,7 @@ pub mod metrics;
 pub mod nsga2;
 pub mod operators;
 pub mod rng;
+pub mod smoothing;
 pub mod sweep;
 pub mod visibility;
 

@@ -14,11 +14,13 @@ __all__ = [
     "ParetoRun",
     "Population",
     "Run",
+    "Smooth",
     "TOL_REL",
     "pareto",
     "pareto_objectives",
     "plan",
     "plan_many",
+    "smooth",
     "swept_clearance",
     "testing",
 ]
@@ -42,6 +44,9 @@ class Environment:
         robot_radius: float,
         safety_margin: float = 0.0,
         preferred_clearance: float = 0.0,
+        min_turn_radius: float = 0.0,
+        start_heading: Optional[float] = None,
+        goal_heading: Optional[float] = None,
     ) -> "Environment": ...
     @property
     def tol(self) -> float: ...
@@ -180,3 +185,36 @@ def pareto(
 def pareto_objectives(
     env: Environment, paths: Sequence[Sequence[_Point]], shortest: float, cap: float
 ) -> List[Tuple[float, float, float, int]]: ...
+
+@final
+class Smooth:
+    """A smoothed path (see gapath_rs.SmoothPath)."""
+
+    @property
+    def pieces(self) -> List[Tuple[Any, ...]]: ...
+    @property
+    def path(self) -> List[_Point]: ...
+    @property
+    def spot_turns(self) -> List[int]: ...
+    @property
+    def pushed(self) -> int: ...
+    @property
+    def merged(self) -> int: ...
+    @property
+    def feasible(self) -> bool: ...
+    @property
+    def heading_failed(self) -> int: ...
+    @property
+    def length(self) -> float: ...
+    @property
+    def max_curvature(self) -> float: ...
+    @property
+    def clearance(self) -> float: ...
+
+def smooth(
+    env: Environment,
+    path: Sequence[_Point],
+    min_turn_radius: float,
+    start_heading: Optional[float] = None,
+    goal_heading: Optional[float] = None,
+) -> Smooth: ...

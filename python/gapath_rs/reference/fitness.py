@@ -11,6 +11,7 @@ from typing import List, Sequence
 from .environment import Environment
 from .geometry import Point
 from .metrics import canonical, path_length, total_turning
+from .smoothing import drive_cost
 
 
 def combine(
@@ -28,8 +29,13 @@ def terms(
     env: Environment, weights: Sequence[float], path: Sequence[Point], infeasible: int
 ) -> float:
     """Eq. 1 of a canonical path whose infeasible segments are known, plus the clearance term
-    w_clear * shortfall / (preferred_clearance * D) when the environment has a preferred clearance."""
-    c = combine(weights, path_length(path), total_turning(path), infeasible, env.diag)
+    w_clear * shortfall / (preferred_clearance * D) when the environment has a preferred clearance.
+    With a drive (min_turn_radius), the smoothed path's length, and each corner kept sharp (or
+    heading not met) counted as an infeasible segment."""
+    length, undrivable = path_length(path), 0
+    if env.drive is not None:
+        length, undrivable = drive_cost(env, path, *env.drive)
+    c = combine(weights, length, total_turning(path), infeasible + undrivable, env.diag)
     if env.preferred_clearance > 0.0:
         return c + weights[3] * (
             env.clearance_shortfall(path) / (env.preferred_clearance * env.diag)

@@ -3,7 +3,7 @@
 use pyo3::prelude::*;
 
 use super::conversion::{err, fpt, fpts, guarded, pt, tuples, ObstacleArg, SignalWatch};
-use crate::environment::Environment;
+use crate::environment::{Drive, Environment};
 use crate::geometry::P2;
 use crate::{fitness, sweep, visibility};
 
@@ -26,7 +26,8 @@ impl PyEnvironment {
 #[pymethods]
 impl PyEnvironment {
     #[new]
-    #[pyo3(signature = (bounds, obstacles, robot_radius, safety_margin=0.0, preferred_clearance=0.0))]
+    #[pyo3(signature = (bounds, obstacles, robot_radius, safety_margin=0.0, preferred_clearance=0.0, min_turn_radius=0.0, start_heading=None, goal_heading=None))]
+    #[allow(clippy::too_many_arguments)] // mirrors the Python signature, argument for argument
     fn new(
         py: Python<'_>,
         bounds: [f64; 4],
@@ -34,7 +35,11 @@ impl PyEnvironment {
         robot_radius: f64,
         safety_margin: f64,
         preferred_clearance: f64,
+        min_turn_radius: f64,
+        start_heading: Option<f64>,
+        goal_heading: Option<f64>,
     ) -> PyResult<Self> {
+        let drive = Drive::new(min_turn_radius, start_heading, goal_heading).map_err(err)?;
         let env = py.detach(|| {
             guarded("Environment", || {
                 let shapes = obstacles
@@ -49,6 +54,7 @@ impl PyEnvironment {
                     safety_margin,
                     preferred_clearance,
                 )
+                .map(|e| e.with_drive(drive))
             })
         })?;
         Ok(PyEnvironment {

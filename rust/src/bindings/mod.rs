@@ -7,6 +7,7 @@
 //!   `Population` a replan continues from;
 //! * `nsga2`: multi-objective runs (`pareto`), their result `ParetoRun` and its members, and
 //!   `pareto_objectives`;
+//! * `smoothing`: drivable paths (`smooth`) and their result `Smooth`;
 //! * `testing`: entry points for the cross-checks against the reference (`_core.testing`).
 
 use pyo3::prelude::*;
@@ -15,6 +16,7 @@ mod conversion;
 mod environment;
 mod nsga2;
 mod plan;
+mod smoothing;
 mod testing;
 
 #[pymodule]
@@ -29,6 +31,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<nsga2::PyMember>()?;
     m.add_function(wrap_pyfunction!(nsga2::pareto, m)?)?;
     m.add_function(wrap_pyfunction!(nsga2::pareto_objectives, m)?)?;
+    m.add_class::<smoothing::PySmooth>()?;
+    m.add_function(wrap_pyfunction!(smoothing::smooth, m)?)?;
     m.add_function(wrap_pyfunction!(environment::swept_clearance, m)?)?;
     m.add("TOL_REL", crate::geometry::TOL_REL)?;
     testing::register(m)?;

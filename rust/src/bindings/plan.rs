@@ -5,6 +5,7 @@ use pyo3::prelude::*;
 use super::conversion::{err, guarded, pt, tuples, MethodArg, SignalWatch};
 use super::environment::PyEnvironment;
 use crate::config::Config;
+use crate::environment::Drive;
 use crate::ga::{self, Problem, RunResult};
 use crate::geometry::P2;
 
@@ -115,6 +116,19 @@ fn validated(config: Config) -> PyResult<Config> {
     Ok(config)
 }
 
+/// An error unless `env` was built with the config's turning radius and headings (the fitness
+/// reads them from the environment).
+fn same_drive(env: &crate::Environment, cfg: &Config) -> Result<(), String> {
+    let drive = Drive::new(cfg.min_turn_radius, cfg.start_heading, cfg.goal_heading)?;
+    if drive != env.drive {
+        return Err(format!(
+            "min_turn_radius: the environment was built for {:?}, the config asks for {drive:?}; build it with the config's min_turn_radius and headings",
+            env.drive
+        ));
+    }
+    Ok(())
+}
+
 /// Plans from start to goal on `env` (GIL released while the GA runs), warm-started from
 /// `population` (a former run's) when given. `config` is read by attribute (a `gapath_rs.Config`).
 #[pyfunction]
@@ -132,6 +146,7 @@ pub fn plan(
 ) -> PyResult<PyRun> {
     let cfg = validated(config)?;
     let e = &env.env;
+    same_drive(e, &cfg).map_err(err)?;
     e.check_endpoint(pt(start), "start").map_err(err)?;
     e.check_endpoint(pt(goal), "goal").map_err(err)?;
     let previous = population.as_ref().map(|p| p.paths.as_slice());
@@ -163,6 +178,7 @@ pub fn plan_many(
     let cfg = validated(config)?;
     for (i, (env, start, goal, _)) in tasks.iter().enumerate() {
         let e = &env.get().env;
+        same_drive(e, &cfg).map_err(|m| err(format!("scenarios[{i}]: {m}")))?;
         for (p, name) in [(start, "start"), (goal, "goal")] {
             e.check_endpoint(pt(*p), name)
                 .map_err(|m| err(format!("scenarios[{i}]: {m}")))?;

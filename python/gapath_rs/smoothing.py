@@ -1,0 +1,204 @@
+"""Drivable paths: a polyline smoothed into straight lines and circular arcs of radius at least R,
+tangent-continuous, every piece checked exactly against the obstacles (Rust core; the reference
+twin gives the same pieces). See ``rust/src/smoothing.rs`` for the method."""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from .backends import CORE, Backend, check_backend
+from .config import Config
+from .scenario import Scenario
+
+#: A piece: ("line", (ax, ay), (bx, by)) or ("arc", (cx, cy), radius, start, sweep) (radians;
+#: sweep > 0 counter-clockwise).
+Piece = Tuple[Any, ...]
+
+
+@dataclass(frozen=True, eq=False)
+class SmoothPath:
+    """A drivable path.
+
+    pieces: lines and arcs from start to goal (see ``Piece``), each starting where the previous
+    ends, in its direction (G1). path: the polyline they follow (float64 (n, 2); the input's
+    canonical form with the corners pushed outward to make room for their fillets). length
+    (workspace units). max_curvature: 1 / the tightest arc's radius (0 without arcs; inf when a
+    corner is kept sharp). clearance: smallest distance between the robot's disc and an obstacle
+    along the pieces (units). spot_turns: indices into ``path`` of the corners kept sharp, where a
+    differential-drive robot must turn on the spot (no fillet of the radius fits there).
+    pushed, merged: corners pushed outward, runs of close corners merged into one (the local
+    detours that made room for fillets). heading_failed: "start", "goal", "both" or "" (the
+    headings given and not met: the path then turns on the spot there). feasible: every piece is
+    free (False only when the input polyline itself is blocked). drivable: feasible, with no turn
+    on the spot: a car can follow it.
+    """
+
+    pieces: Tuple[Piece, ...]
+    path: np.ndarray
+    length: float
+    max_curvature: float
+    clearance: float
+    spot_turns: Tuple[int, ...]
+    pushed: int
+    merged: int
+    heading_failed: str
+    feasible: bool
+    min_turn_radius: float
+
+    @classmethod
+    def from_record(cls, s: Any, radius: float) -> "SmoothPath":
+        pieces = []
+        for p in s.pieces:
+            if p[0] == "line":
+                pieces.append(("line", tuple(map(float, p[1])), tuple(map(float, p[2]))))
+            else:
+                pieces.append(
+                    ("arc", tuple(map(float, p[1])), float(p[2]), float(p[3]), float(p[4]))
+                )
+        failed = {0: "", 1: "start", 2: "goal", 3: "both"}[int(s.heading_failed)]
+        return cls(
+            pieces=tuple(pieces),
+            path=np.asarray(s.path, dtype=np.float64).reshape(-1, 2),
+            length=float(s.length),
+            max_curvature=float(s.max_curvature),
+            clearance=float(s.clearance),
+            spot_turns=tuple(int(i) for i in s.spot_turns),
+            pushed=int(s.pushed),
+            merged=int(s.merged),
+            heading_failed=failed,
+            feasible=bool(s.feasible),
+            min_turn_radius=float(radius),
+        )
+
+    @property
+    def drivable(self) -> bool:
+        return self.feasible and not self.spot_turns and not self.heading_failed
+
+    def sample(self, step: float) -> np.ndarray:
+        """Points every ``step`` (units, > 0) along the pieces with the heading of travel: a float64
+        array (n, 3) of x, y, heading (radians); each piece's ends are included, so a turn on the
+        spot shows as two rows at one place with different headings."""
+        if isinstance(step, bool) or not isinstance(step, (int, float)):
+            raise TypeError(f"step: expected a number, got {type(step).__name__}")
+        if not (math.isfinite(step) and step > 0):
+            raise ValueError(f"step: must be finite and > 0 (workspace units), got {step}")
+        rows: List[np.ndarray] = []
+        for p in self.pieces:
+            if p[0] == "line":
+                (ax, ay), (bx, by) = p[1], p[2]
+                m = max(int(math.ceil(math.hypot(bx - ax, by - ay) / step)), 1)
+                t = np.linspace(0.0, 1.0, m + 1)
+                h = np.full_like(t, math.atan2(by - ay, bx - ax))
+                rows.append(np.column_stack([ax + t * (bx - ax), ay + t * (by - ay), h]))
+            else:
+                (cx, cy), r, a0, sw = p[1], p[2], p[3], p[4]
+                m = max(int(math.ceil(r * abs(sw) / step)), 1)
+                ang = a0 + np.linspace(0.0, 1.0, m + 1) * sw
+                h = ang + (math.pi / 2 if sw >= 0 else -math.pi / 2)
+                rows.append(np.column_stack([cx + r * np.cos(ang), cy + r * np.sin(ang), h]))
+        if not rows:
+            return np.zeros((0, 3))
+        out = np.vstack(rows)
+        out[:, 2] = np.angle(np.exp(1j * out[:, 2]))  # headings in (-pi, pi]
+        return out
+
+    def to_dict(self) -> Dict[str, Any]:
+        """A JSON-ready dict (inf curvature or clearance become null)."""
+
+        def finite(x: float) -> Optional[float]:
+            return x if math.isfinite(x) else None
+
+        return {
+            "min_turn_radius": self.min_turn_radius,
+            "length": self.length,
+            "max_curvature": finite(self.max_curvature),
+            "clearance": finite(self.clearance),
+            "drivable": self.drivable,
+            "feasible": self.feasible,
+            "spot_turns": list(self.spot_turns),
+            "heading_failed": self.heading_failed,
+            "pushed": self.pushed,
+            "merged": self.merged,
+            "path": self.path.tolist(),
+            "pieces": [
+                {"type": "line", "a": list(p[1]), "b": list(p[2])}
+                if p[0] == "line"
+                else {
+                    "type": "arc",
+                    "center": list(p[1]),
+                    "radius": p[2],
+                    "start": p[3],
+                    "sweep": p[4],
+                }
+                for p in self.pieces
+            ],
+        }
+
+    def to_json(self) -> str:
+        return json.dumps(self.to_dict())
+
+
+def _radius(v: Any) -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise TypeError(f"min_turn_radius: expected a number, got {type(v).__name__}")
+    if not (math.isfinite(v) and v > 0):
+        raise ValueError(f"min_turn_radius: must be finite and > 0 (workspace units), got {v}")
+    return float(v)
+
+
+def _heading(v: Any, name: str) -> Optional[float]:
+    if v is None:
+        return None
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise TypeError(f"{name}: expected an angle in radians or None, got {type(v).__name__}")
+    if not math.isfinite(v):
+        raise ValueError(f"{name}: must be a finite angle in radians, got {v}")
+    return float(v)
+
+
+def smooth(
+    scenario: Scenario,
+    path: Union[Sequence[Sequence[float]], np.ndarray, Any],
+    min_turn_radius: float,
+    start_heading: Optional[float] = None,
+    goal_heading: Optional[float] = None,
+    backend: Backend = CORE,
+    config: Any = None,
+    **overrides: Any,
+) -> SmoothPath:
+    """The path (an (n, 2) array or a PlanResult) smoothed into lines and arcs of radius at least
+    ``min_turn_radius`` (workspace units), optionally leaving the start with ``start_heading`` and
+    reaching the goal with ``goal_heading`` (radians, counter-clockwise from +x), every piece keeping
+    the robot's disc (robot_radius + safety_margin) out of the obstacles, checked exactly. Corners
+    where no fillet fits are pushed outward; those that still do not are kept sharp and reported
+    (``spot_turns``; ``drivable`` is then False). Of the options, safety_margin applies."""
+    from .planner import check_scenario
+
+    scenario = check_scenario(scenario)
+    radius = _radius(min_turn_radius)
+    sh = _heading(start_heading, "start_heading")
+    gh = _heading(goal_heading, "goal_heading")
+    if hasattr(path, "path") and hasattr(path, "feasible"):
+        path = path.path
+    a = np.asarray(path, dtype=np.float64)
+    if a.ndim != 2 or a.shape[1] != 2 or len(a) < 2:
+        raise ValueError(f"path: expected an (n >= 2, 2) array of points, got shape {a.shape}")
+    if not np.isfinite(a).all():
+        raise ValueError("path: coordinates must be finite")
+    cfg = Config.resolve(config, **overrides)
+    b = check_backend(backend)
+    with scenario.named_errors():
+        env = b.environment(
+            scenario,
+            Config.resolve(cfg, min_turn_radius=0.0, start_heading=None, goal_heading=None),
+        )
+        s = b.smooth(env, [tuple(p) for p in a.tolist()], radius, sh, gh)
+    return SmoothPath.from_record(s, radius)
+
+
+__all__ = ["SmoothPath", "smooth"]

@@ -1,0 +1,111 @@
+//! Drivable paths: `smooth` and its result `Smooth` (pieces as tuples).
+
+use pyo3::prelude::*;
+
+use super::conversion::{err, fpts, guarded, tuples};
+use super::environment::PyEnvironment;
+use crate::environment::Drive;
+use crate::smoothing::{self, Piece, Smooth};
+
+/// A smoothed path (see `gapath_rs.SmoothPath`, built from it): lengths in workspace units,
+/// angles in radians.
+#[pyclass(name = "Smooth", module = "gapath_rs._core", frozen)]
+pub struct PySmooth {
+    s: Smooth,
+    clearance: f64,
+}
+
+#[pymethods]
+impl PySmooth {
+    /// ("line", (ax, ay), (bx, by)) or ("arc", (cx, cy), radius, start, sweep) per piece.
+    #[getter]
+    fn pieces(&self, py: Python<'_>) -> PyResult<Vec<Py<PyAny>>> {
+        self.s
+            .pieces
+            .iter()
+            .map(|p| match p {
+                Piece::Line { a, b } => Ok(("line", (a.x, a.y), (b.x, b.y))
+                    .into_pyobject(py)?
+                    .into_any()
+                    .unbind()),
+                Piece::Arc(a) => Ok(
+                    ("arc", (a.center.x, a.center.y), a.radius, a.start, a.sweep)
+                        .into_pyobject(py)?
+                        .into_any()
+                        .unbind(),
+                ),
+            })
+            .collect()
+    }
+    #[getter]
+    fn path(&self) -> Vec<(f64, f64)> {
+        tuples(&self.s.path)
+    }
+    #[getter]
+    fn spot_turns(&self) -> Vec<usize> {
+        self.s.spot_turns.clone()
+    }
+    #[getter]
+    fn pushed(&self) -> usize {
+        self.s.pushed
+    }
+    #[getter]
+    fn merged(&self) -> usize {
+        self.s.merged
+    }
+    #[getter]
+    fn feasible(&self) -> bool {
+        self.s.feasible
+    }
+    #[getter]
+    fn heading_failed(&self) -> u8 {
+        self.s.heading_failed
+    }
+    #[getter]
+    fn length(&self) -> f64 {
+        self.s.length()
+    }
+    #[getter]
+    fn max_curvature(&self) -> f64 {
+        self.s.max_curvature()
+    }
+    #[getter]
+    fn clearance(&self) -> f64 {
+        self.clearance
+    }
+}
+
+/// Smooths `path` on `env` into lines and arcs of radius at least `min_turn_radius` (> 0), with
+/// optional start and goal headings (radians); GIL released.
+#[pyfunction]
+#[pyo3(signature = (env, path, min_turn_radius, start_heading=None, goal_heading=None))]
+pub fn smooth(
+    py: Python<'_>,
+    env: &PyEnvironment,
+    path: Vec<(f64, f64)>,
+    min_turn_radius: f64,
+    start_heading: Option<f64>,
+    goal_heading: Option<f64>,
+) -> PyResult<PySmooth> {
+    let p = fpts(&path, "path")?;
+    if p.len() < 2 {
+        return Err(err(format!(
+            "path: needs at least 2 points, got {}",
+            p.len()
+        )));
+    }
+    if !min_turn_radius.is_finite() || min_turn_radius <= 0.0 {
+        return Err(err(format!(
+            "min_turn_radius: must be finite and > 0 (workspace units), got {min_turn_radius}"
+        )));
+    }
+    Drive::new(min_turn_radius, start_heading, goal_heading).map_err(err)?;
+    let e = &env.env;
+    py.detach(|| {
+        guarded("smooth", || {
+            let s = smoothing::smooth(e, &p, min_turn_radius, start_heading, goal_heading);
+            let clearance = s.clearance(e);
+            PySmooth { s, clearance }
+        })
+    })
+}

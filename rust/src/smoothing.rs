@@ -1,0 +1,645 @@
+//! Drivable paths: a polyline turned into straight lines and circular arcs of radius at least R,
+//! tangent-continuous (G1), every piece checked exactly against the obstacles
+//! ([`Environment::arc_free`], [`Environment::segment_free`]).
+//!
+//! Twin: `gapath_rs.reference.smoothing`.
+//!
+//! Each corner is filleted with an arc of radius R tangent to both legs (it needs R·tan(θ/2) of
+//! each leg, θ the turning angle; the legs are shared left to right). A fillet that does not fit
+//! or is blocked (a taut path's corner sits on an obstacle's, and the fillet cuts it) gets a local
+//! detour: the corner is pushed outward along its bisector, by the amount that puts the arc's
+//! middle where the corner was plus the robot's clearance, then twice and four times that, the
+//! first push whose legs are free and that leaves fewer corners failing is a candidate; so is
+//! merging a run of close corners turning the same way (a disc robot's path rounds each obstacle
+//! corner with several) into one, where the legs into and out of the run meet; the candidate that
+//! leaves fewer corners failing is kept (ties: the push). A corner that still fails is kept sharp and reported as a turn on the spot (`spot_turns`): the path is then
+//! drivable by a differential-drive robot, not by a car, and says so (`max_curvature` is
+//! infinite). With a start (goal) heading, the path leaves S (enters T) along an arc of radius R
+//! from (to) that heading, then a straight line to the next (from the previous) waypoint: a
+//! Dubins-style CS (SC) connection, the shorter free turning side.
+
+use std::f64::consts::PI;
+
+use crate::arc::{heading, Arc};
+use crate::environment::{Environment, MARGIN_REL};
+use crate::geometry::{dist, P2};
+use crate::metrics::{canonicalize, turning_angle};
+
+/// Push-outs tried per corner, as multiples of the first.
+pub const PUSHES: [f64; 3] = [1.0, 2.0, 4.0];
+/// Waypoints after the start (before the goal) a heading's connection may aim for.
+pub const HEADING_REACH: usize = 3;
+/// Turning angles closer than this to π (a reversal) cannot be filleted.
+pub const MAX_TURN: f64 = PI - 1e-9;
+
+/// A piece of a drivable path.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Piece {
+    Line { a: P2, b: P2 },
+    Arc(Arc),
+}
+
+impl Piece {
+    pub fn length(&self) -> f64 {
+        match self {
+            Piece::Line { a, b } => dist(*a, *b),
+            Piece::Arc(arc) => arc.length(),
+        }
+    }
+}
+
+/// The outcome of [`smooth`].
+#[derive(Clone, Debug)]
+pub struct Smooth {
+    /// Lines and arcs from start to goal, each starting where the previous ends.
+    pub pieces: Vec<Piece>,
+    /// The polyline the pieces follow: the input's canonical form with its pushed corners (and,
+    /// with headings, the ends of the start and goal arcs in place of S and T).
+    pub path: Vec<P2>,
+    /// Indices into `path` of the corners kept sharp: turns on the spot.
+    pub spot_turns: Vec<usize>,
+    /// Corners pushed outward to make room for their fillet.
+    pub pushed: usize,
+    /// Runs of close corners merged into one (each then filleted once).
+    pub merged: usize,
+    /// Every piece is free (false only when the input polyline itself is blocked, or a heading's
+    /// arc could not be placed: then `heading_failed` says which end).
+    pub feasible: bool,
+    /// 1: the start heading could not be met, 2: the goal heading, 3: both (the path then starts
+    /// or ends with a turn on the spot there). 0: met, or none given.
+    pub heading_failed: u8,
+}
+
+impl Smooth {
+    pub fn length(&self) -> f64 {
+        let mut s = 0.0;
+        for p in &self.pieces {
+            s += p.length();
+        }
+        s
+    }
+
+    /// 1/R of the tightest arc, 0 without arcs, +inf with a turn on the spot.
+    pub fn max_curvature(&self) -> f64 {
+        if !self.spot_turns.is_empty() || self.heading_failed != 0 {
+            return f64::INFINITY;
+        }
+        let mut k = 0.0_f64;
+        for p in &self.pieces {
+            if let Piece::Arc(a) = p {
+                k = k.max(1.0 / a.radius);
+            }
+        }
+        k
+    }
+
+    /// Smallest distance from the robot's disc to an obstacle along the pieces (units; +inf
+    /// without obstacles), closed form.
+    pub fn clearance(&self, env: &Environment) -> f64 {
+        let mut best = f64::INFINITY;
+        for p in &self.pieces {
+            for shape in &env.obstacles {
+                let d = match p {
+                    Piece::Line { a, b } => shape.distance_to_segment(*a, *b),
+                    Piece::Arc(arc) => arc.distance_to_shape(shape),
+                };
+                best = best.min(d - env.robot_radius);
+            }
+        }
+        best
+    }
+}
+
+/// A corner's fillet: the arc, and the length it takes from each leg.
+#[derive(Clone, Copy, Debug)]
+struct Fillet {
+    arc: Arc,
+    take: f64,
+}
+
+/// The fillet of radius r at corner i of `path` (i interior), given `used` of its incoming leg
+/// already taken by the previous corner; `None` when it does not fit or is blocked (or the corner
+/// is straight: then `Some` is not needed either, see [`fillets`]).
+fn fillet(env: &Environment, path: &[P2], i: usize, r: f64, used: f64) -> Option<Fillet> {
+    let (a, p, b) = (path[i - 1], path[i], path[i + 1]);
+    let theta = turning_angle(a, p, b);
+    if theta >= MAX_TURN {
+        return None;
+    }
+    let take = r * (0.5 * theta).tan();
+    let (l_in, l_out) = (dist(a, p), dist(p, b));
+    if take > l_in - used + env.tol || take > l_out + env.tol {
+        return None;
+    }
+    let (ux, uy) = ((p.x - a.x) / l_in, (p.y - a.y) / l_in);
+    let (vx, vy) = ((b.x - p.x) / l_out, (b.y - p.y) / l_out);
+    let left = ux * vy - uy * vx > 0.0;
+    let t1 = P2::new(p.x - take * ux, p.y - take * uy);
+    // The centre lies r from the first tangent point, on the inside of the turn.
+    let (nx, ny) = if left { (-uy, ux) } else { (uy, -ux) };
+    let center = P2::new(t1.x + r * nx, t1.y + r * ny);
+    let start = (t1.y - center.y).atan2(t1.x - center.x);
+    let arc = Arc {
+        center,
+        radius: r,
+        start,
+        sweep: if left { theta } else { -theta },
+    };
+    env.arc_free(&arc).then_some(Fillet { arc, take })
+}
+
+/// Per interior corner, its fillet (`None`: kept sharp, or straight), left to right: a corner's
+/// fillet takes from its outgoing leg what the next one then cannot. Corners in `sharp` are not
+/// filleted. Returns the fillets and the corners that turn but got none.
+fn fillets(
+    env: &Environment,
+    path: &[P2],
+    r: f64,
+    sharp: &[bool],
+) -> (Vec<Option<Fillet>>, Vec<usize>) {
+    let n = path.len();
+    let mut out = vec![None; n];
+    let mut failed = Vec::new();
+    let mut used = 0.0;
+    for i in 1..n.saturating_sub(1) {
+        let straight = turning_angle(path[i - 1], path[i], path[i + 1]) == 0.0;
+        let f = if sharp[i] || straight {
+            None
+        } else {
+            fillet(env, path, i, r, used)
+        };
+        if f.is_none() && !straight {
+            failed.push(i);
+        }
+        used = f.map_or(0.0, |f| f.take);
+        out[i] = f;
+    }
+    (out, failed)
+}
+
+/// The first of [`PUSHES`] that moves corner i of `path` outward along its bisector so that its
+/// legs are free and fewer corners fail than `failing`, with the corners then failing; `None`
+/// when none does.
+fn push_out(
+    env: &Environment,
+    path: &[P2],
+    i: usize,
+    r: f64,
+    sharp: &[bool],
+    failing: usize,
+) -> Option<(Vec<P2>, usize)> {
+    let (a, p, b) = (path[i - 1], path[i], path[i + 1]);
+    let (l_in, l_out) = (dist(a, p), dist(p, b));
+    let (ux, uy) = ((p.x - a.x) / l_in, (p.y - a.y) / l_in);
+    let (vx, vy) = ((b.x - p.x) / l_out, (b.y - p.y) / l_out);
+    let (wx, wy) = (ux - vx, uy - vy);
+    let wl = (wx * wx + wy * wy).sqrt();
+    if wl <= 0.0 {
+        return None;
+    }
+    let theta = turning_angle(a, p, b);
+    // Where the fillet's middle would lie inside the corner, plus the clearance it must keep.
+    let base = r * (1.0 / (0.5 * theta).cos() - 1.0) + env.radius + MARGIN_REL * env.diag;
+    for k in PUSHES {
+        let d = k * base;
+        let q = P2::new(p.x + d * wx / wl, p.y + d * wy / wl);
+        if !(env.segment_free(a, q) && env.segment_free(q, b)) {
+            continue;
+        }
+        let mut moved = path.to_vec();
+        moved[i] = q;
+        let (_, failed) = fillets(env, &moved, r, sharp);
+        if failed.len() < failing {
+            return Some((moved, failed.len()));
+        }
+    }
+    None
+}
+
+/// Corners merged at most into one (a disc robot's roadmap path rounds each obstacle corner with
+/// several close waypoints, whose legs are too short for a fillet each).
+pub const MAX_MERGE: usize = 8;
+
+/// The run of corners s..=e (s = i − 1 or i, e ≤ s + [`MAX_MERGE`] − 1, all turning the same way)
+/// that, replaced by the meeting point X of the legs into s and out of e (X pushed out by
+/// [`push_out`] if its own fillet fails), leaves free legs and the fewest corners failing, fewer
+/// than `failing` (ties: the first found). Returns the new path, its sharp flags and its failing
+/// corners' count.
+fn merge(
+    env: &Environment,
+    path: &[P2],
+    i: usize,
+    r: f64,
+    sharp: &[bool],
+    failing: usize,
+) -> Option<(Vec<P2>, Vec<bool>, usize)> {
+    let n = path.len();
+    let cross = |a: P2, b: P2, c: P2| (b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x);
+    let mut best: Option<(Vec<P2>, Vec<bool>, usize)> = None;
+    for s in [i.saturating_sub(1).max(1), i] {
+        let side = cross(path[s - 1], path[s], path[s + 1]);
+        for e in s + 1..(s + MAX_MERGE).min(n - 1) {
+            if cross(path[e - 1], path[e], path[e + 1]) * side <= 0.0 {
+                break;
+            }
+            let (a, u) = (
+                path[s - 1],
+                P2::new(path[s].x - path[s - 1].x, path[s].y - path[s - 1].y),
+            );
+            let (b, v) = (
+                path[e + 1],
+                P2::new(path[e].x - path[e + 1].x, path[e].y - path[e + 1].y),
+            );
+            let den = u.x * v.y - u.y * v.x;
+            if den == 0.0 {
+                continue;
+            }
+            let t = ((b.x - a.x) * v.y - (b.y - a.y) * v.x) / den;
+            let w = ((b.x - a.x) * u.y - (b.y - a.y) * u.x) / den;
+            if !(t >= 1.0 && w >= 1.0) {
+                continue;
+            }
+            let x = P2::new(a.x + t * u.x, a.y + t * u.y);
+            if !(env.segment_free(a, x) && env.segment_free(x, b)) {
+                continue;
+            }
+            let mut moved = path[..s].to_vec();
+            moved.push(x);
+            moved.extend_from_slice(&path[e + 1..]);
+            let mut flags = sharp[..s].to_vec();
+            flags.push(false);
+            flags.extend_from_slice(&sharp[e + 1..]);
+            let (_, failed) = fillets(env, &moved, r, &flags);
+            let candidate = if failed.contains(&s) {
+                push_out(env, &moved, s, r, &flags, failed.len())
+            } else {
+                Some((moved, failed.len()))
+            };
+            if let Some((p, k)) = candidate {
+                if k < best.as_ref().map_or(failing, |b| b.2) {
+                    best = Some((p, flags, k));
+                }
+            }
+        }
+    }
+    best
+}
+
+/// A connection from the pose (p, h) (position, heading in radians) to the point q: an arc of
+/// radius r turning left or right, then the line tangent to it through q (CS). The shorter of the
+/// two whose arc and line are free; `None` when neither is (or q lies inside both turning
+/// circles).
+pub fn turn_to(env: &Environment, p: P2, h: f64, q: P2, r: f64) -> Option<(Arc, P2)> {
+    let mut best: Option<(f64, Arc, P2)> = None;
+    for left in [true, false] {
+        let s = if left { 1.0 } else { -1.0 };
+        let center = P2::new(p.x - s * r * h.sin(), p.y + s * r * h.cos());
+        let d = dist(center, q);
+        if d <= r {
+            continue;
+        }
+        let phi = (q.y - center.y).atan2(q.x - center.x);
+        let alpha = (r / d).acos();
+        let beta = phi - s * alpha;
+        let start = (p.y - center.y).atan2(p.x - center.x);
+        let sweep = s * (s * (beta - start)).rem_euclid(2.0 * PI);
+        let arc = Arc {
+            center,
+            radius: r,
+            start,
+            sweep,
+        };
+        let g = arc.end_point();
+        let total = arc.length() + dist(g, q);
+        if env.arc_free(&arc)
+            && env.segment_free(g, q)
+            && best.as_ref().map_or(true, |(t, _, _)| total < *t)
+        {
+            best = Some((total, arc, g));
+        }
+    }
+    best.map(|(_, arc, g)| (arc, g))
+}
+
+/// The arc leaving `poly[0]` with heading `h` towards the next waypoint, or (when it lies inside
+/// both turning circles, or the way is blocked) one of the few after it ([`HEADING_REACH`]); the
+/// waypoints passed over are dropped and the arc's end becomes the polyline's start. `None` (the
+/// polyline untouched) when no connection is free.
+fn start_turn(env: &Environment, poly: &mut Vec<P2>, h: f64, r: f64) -> Option<Arc> {
+    let (k, (arc, g)) = (1..poly.len().min(1 + HEADING_REACH)).find_map(|k| {
+        turn_to(env, poly[0], h, poly[k], r)
+            .filter(|(_, g)| dist(*g, poly[k]) > env.tol)
+            .map(|t| (k, t))
+    })?;
+    poly.splice(0..k, [g]);
+    Some(arc)
+}
+
+/// The arc reaching the polyline's last point with heading `h` from a previous waypoint (the
+/// mirror of [`start_turn`]: planned backwards from the goal, against its heading).
+fn goal_turn(env: &Environment, poly: &mut Vec<P2>, h: f64, r: f64) -> Option<Arc> {
+    let n = poly.len();
+    let (k, (arc, g)) = (1..n.min(1 + HEADING_REACH)).find_map(|k| {
+        let q = poly[n - 1 - k];
+        turn_to(env, poly[n - 1], h + PI, q, r)
+            .filter(|(_, g)| dist(*g, q) > env.tol)
+            .map(|t| (k, t))
+    })?;
+    poly.splice(n - k.., [g]);
+    Some(reversed(arc))
+}
+
+/// The arc of `a` driven backwards (from its end to its start).
+fn reversed(a: Arc) -> Arc {
+    Arc {
+        start: a.start + a.sweep,
+        sweep: -a.sweep,
+        ..a
+    }
+}
+
+/// The local detours of [`smooth`] on `poly`: while a corner fails, push it out or merge it with
+/// its neighbours, else keep it sharp. `fewest`: take whichever of the two leaves fewer corners
+/// failing (ties: the push); otherwise the push whenever it helps, the merge only when it does not.
+fn detours(env: &Environment, mut poly: Vec<P2>, r: f64, fewest: bool) -> Detoured {
+    let n = poly.len();
+    let mut sharp = vec![false; n];
+    let (mut pushed, mut merged) = (0, 0);
+    let mut done = None;
+    for _ in 0..2 * n + 2 {
+        let (fs, failed) = fillets(env, &poly, r, &sharp);
+        let Some(&i) = failed.first() else {
+            done = Some((fs, failed));
+            break;
+        };
+        let push = push_out(env, &poly, i, r, &sharp, failed.len());
+        let join = if fewest || push.is_none() {
+            merge(env, &poly, i, r, &sharp, failed.len())
+        } else {
+            None
+        };
+        match (push, join) {
+            (Some((p, kp)), j) if j.as_ref().map_or(true, |j| kp <= j.2) => {
+                poly = p;
+                pushed += 1;
+            }
+            (_, Some((p, flags, _))) => {
+                poly = p;
+                sharp = flags;
+                merged += 1;
+            }
+            _ => sharp[i] = true,
+        }
+    }
+    let (fs, failed) = done.unwrap_or_else(|| fillets(env, &poly, r, &sharp));
+    Detoured {
+        poly,
+        pushed,
+        merged,
+        fs,
+        failed,
+    }
+}
+
+/// What [`detours`] made: the polyline, its pushes and merges, and its final fillets and failing
+/// corners.
+struct Detoured {
+    poly: Vec<P2>,
+    pushed: usize,
+    merged: usize,
+    fs: Vec<Option<Fillet>>,
+    failed: Vec<usize>,
+}
+
+/// The length of the lines and arcs that `fs` (the fillets of `poly`) make.
+fn drawn_length(poly: &[P2], fs: &[Option<Fillet>]) -> f64 {
+    let mut s = 0.0;
+    for (i, w) in poly.windows(2).enumerate() {
+        s += dist(w[0], w[1]);
+        for f in [fs[i], fs[i + 1]].into_iter().flatten() {
+            s -= f.take;
+        }
+    }
+    for f in fs.iter().flatten() {
+        s += f.arc.length();
+    }
+    s
+}
+
+/// Smooths `path` (start to goal) into lines and arcs of radius `r` (> 0) on `env`, with optional
+/// start and goal headings (radians); see the module's documentation for what is done where a
+/// fillet does not fit.
+pub fn smooth(
+    env: &Environment,
+    path: &[P2],
+    r: f64,
+    start_heading: Option<f64>,
+    goal_heading: Option<f64>,
+) -> Smooth {
+    solve(env, path, r, start_heading, goal_heading, true)
+}
+
+/// What the fitness needs of [`smooth`]: the smoothed length and the corners and headings that
+/// could not be met (the same pieces; the pieces are not tested again, `feasible` is not set).
+pub fn drive_cost(
+    env: &Environment,
+    path: &[P2],
+    r: f64,
+    start_heading: Option<f64>,
+    goal_heading: Option<f64>,
+) -> (f64, usize) {
+    let s = solve(env, path, r, start_heading, goal_heading, false);
+    (
+        s.length(),
+        s.spot_turns.len() + s.heading_failed.count_ones() as usize,
+    )
+}
+
+/// [`smooth`], testing every piece at the end when `check`.
+fn solve(
+    env: &Environment,
+    path: &[P2],
+    r: f64,
+    start_heading: Option<f64>,
+    goal_heading: Option<f64>,
+    check: bool,
+) -> Smooth {
+    let mut poly = Vec::with_capacity(path.len());
+    canonicalize(path, env.tol, &mut poly);
+    let mut heading_failed = 0u8;
+    let head = start_heading.and_then(|h| {
+        let c = start_turn(env, &mut poly, h, r);
+        heading_failed |= u8::from(c.is_none());
+        c
+    });
+    let tail = goal_heading.and_then(|h| {
+        let c = goal_turn(env, &mut poly, h, r);
+        heading_failed |= 2 * u8::from(c.is_none());
+        c
+    });
+    // Two policies for the local detours: pushes first; where that leaves a turn on the spot, also
+    // the fewest-failing one, and the result with fewer turns on the spot is kept (ties: the
+    // shorter, then the first).
+    let Detoured {
+        poly,
+        pushed,
+        merged,
+        fs,
+        failed,
+    } = {
+        let a = detours(env, poly.clone(), r, false);
+        if a.failed.is_empty() {
+            a
+        } else {
+            let b = detours(env, poly, r, true);
+            let (la, lb) = (drawn_length(&a.poly, &a.fs), drawn_length(&b.poly, &b.fs));
+            if b.failed.len() < a.failed.len() || (b.failed.len() == a.failed.len() && lb < la) {
+                b
+            } else {
+                a
+            }
+        }
+    };
+    let n = poly.len();
+    let mut pieces = Vec::with_capacity(2 * n + 2);
+    let line = |pieces: &mut Vec<Piece>, a: P2, b: P2| {
+        if dist(a, b) > env.tol {
+            pieces.push(Piece::Line { a, b });
+        }
+    };
+    if let Some(arc) = head {
+        pieces.push(Piece::Arc(arc));
+    }
+    let mut cur = poly[0];
+    for (i, f) in fs.iter().enumerate() {
+        if let Some(f) = f {
+            line(&mut pieces, cur, f.arc.start_point());
+            pieces.push(Piece::Arc(f.arc));
+            cur = f.arc.end_point();
+        } else if i > 0 && i + 1 < n {
+            line(&mut pieces, cur, poly[i]);
+            cur = poly[i];
+        }
+    }
+    line(&mut pieces, cur, poly[n - 1]);
+    if let Some(arc) = tail {
+        pieces.push(Piece::Arc(arc));
+    }
+    // The lines lie on free legs and the arcs were checked when placed; only a blocked input (or
+    // none of that asked for: the fitness's own call) needs the pieces tested.
+    let feasible = !check
+        || pieces.iter().all(|p| match p {
+            Piece::Line { a, b } => env.segment_free(*a, *b),
+            Piece::Arc(arc) => env.arc_free(arc),
+        });
+    Smooth {
+        pieces,
+        path: poly,
+        spot_turns: failed,
+        pushed,
+        merged,
+        feasible,
+        heading_failed,
+    }
+}
+
+/// Points every `step` (units) along the pieces, with the heading of travel there (radians):
+/// (x, y, heading) rows; each piece's ends included, so a turn on the spot shows as two rows at
+/// one place with different headings.
+pub fn sample(pieces: &[Piece], step: f64) -> Vec<[f64; 3]> {
+    let mut out = Vec::new();
+    for p in pieces {
+        let m = ((p.length() / step).ceil() as usize).max(1);
+        for k in 0..=m {
+            let t = k as f64 / m as f64;
+            match p {
+                Piece::Line { a, b } => {
+                    let h = heading(*a, *b);
+                    out.push([a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), h]);
+                }
+                Piece::Arc(arc) => {
+                    let ang = arc.start + t * arc.sweep;
+                    let q = arc.at(ang);
+                    out.push([q.x, q.y, arc.heading_at(ang)]);
+                }
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Shape;
+
+    fn env() -> Environment {
+        Environment::new(
+            [0.0, 0.0, 100.0, 100.0],
+            vec![Shape::rect(P2::new(40.0, 0.0), P2::new(60.0, 60.0)).unwrap()],
+            0.0,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn open_corners_are_filleted_g1_and_tight_ones_pushed_out() {
+        let e = env();
+        // Around the wall's top corner (60, 60) the taut path's fillet would cut the wall.
+        let path = [
+            P2::new(10.0, 10.0),
+            P2::new(40.0, 60.0),
+            P2::new(60.0, 60.0),
+            P2::new(90.0, 10.0),
+        ];
+        let s = smooth(&e, &path, 5.0, None, None);
+        assert!(s.feasible && s.spot_turns.is_empty(), "{s:?}");
+        assert!(s.pushed + s.merged >= 1, "{s:?}");
+        assert_eq!(s.max_curvature(), 0.2);
+        // G1: each piece starts where the previous ends, in its direction.
+        let rows = sample(&s.pieces, 0.5);
+        for w in s.pieces.windows(2) {
+            let end = match w[0] {
+                Piece::Line { b, .. } => b,
+                Piece::Arc(a) => a.end_point(),
+            };
+            let begin = match w[1] {
+                Piece::Line { a, .. } => a,
+                Piece::Arc(a) => a.start_point(),
+            };
+            assert!(dist(end, begin) < 1e-9);
+        }
+        for w in rows.windows(2) {
+            let dh = crate::arc::turn(w[0][2], w[1][2]).abs();
+            assert!(dh < 0.2, "{w:?}");
+        }
+        assert!(s.length() > 0.0 && s.clearance(&e) > 0.0);
+    }
+
+    #[test]
+    fn a_reversal_is_a_turn_on_the_spot() {
+        let e = env();
+        let path = [
+            P2::new(10.0, 80.0),
+            P2::new(30.0, 80.0),
+            P2::new(10.0, 80.0 + 1e-12),
+        ];
+        let s = smooth(&e, &path, 5.0, None, None);
+        assert_eq!(s.spot_turns, vec![1]);
+        assert_eq!(s.max_curvature(), f64::INFINITY);
+    }
+
+    #[test]
+    fn headings_are_met_by_an_arc_and_a_tangent_line() {
+        let e = env();
+        let path = [P2::new(10.0, 80.0), P2::new(90.0, 80.0)];
+        let s = smooth(&e, &path, 5.0, Some(PI / 2.0), Some(-PI / 2.0));
+        assert_eq!(s.heading_failed, 0);
+        let rows = sample(&s.pieces, 0.25);
+        assert!((rows[0][2] - PI / 2.0).abs() < 1e-9);
+        let last = rows[rows.len() - 1];
+        assert!(crate::arc::turn(last[2], -PI / 2.0).abs() < 1e-9);
+        assert!((last[0] - 90.0).abs() < 1e-9 && (last[1] - 80.0).abs() < 1e-9);
+        assert!(s.feasible);
+    }
+}

@@ -1,0 +1,205 @@
+"""gapath_rs.smooth and plan(min_turn_radius=R): lines and arcs of radius >= R, G1, never nearer an
+obstacle than the exact test allows (judged by shapely at dense samples), turns on the spot
+reported, headings met, the reference giving the same pieces and runs, and bad input named."""
+
+import math
+
+import gapath_rs
+import gapath_rs.reference as reference
+import numpy as np
+import pytest
+from conftest import run_cli, scenario_files, shapely_obstacles
+from gapath_rs.backends import CORE, REFERENCE
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from shapely import points as spoints
+from shapely.ops import unary_union
+
+
+def _scenario(family="cluttered", k=0):
+    return gapath_rs.load_scenario(scenario_files(family)[k])
+
+
+def _side(sc):
+    return min(sc.bounds[2] - sc.bounds[0], sc.bounds[3] - sc.bounds[1])
+
+
+def _judge(sc, s):
+    """Shapely's verdict on a SmoothPath judged feasible: no sample nearer than the disc allows,
+    every arc of radius >= R, G1 at every joint but the turns on the spot."""
+    walls = unary_union(shapely_obstacles(sc))
+    rows = s.sample(0.001 * _side(sc))
+    pts = spoints(rows[:, :2])
+    r = sc.robot_radius
+    if s.feasible and not walls.is_empty:
+        if r > 0:
+            assert np.min(walls.distance(pts)) >= r - 1e-7
+        else:
+            assert not np.any(walls.buffer(-1e-7).contains(pts))
+    for p in s.pieces:
+        assert p[0] == "line" or p[2] >= s.min_turn_radius * (1 - 1e-12)
+    spots = [tuple(s.path[i]) for i in s.spot_turns]
+    # Consecutive samples: no jump in position beyond the step, none in heading but at spot turns.
+    step = 0.001 * _side(sc)
+    gaps = np.hypot(*np.diff(rows[:, :2], axis=0).T)
+    assert gaps.max() <= step * (1 + 1e-9) + 1e-9
+    dh = np.abs(np.angle(np.exp(1j * np.diff(rows[:, 2]))))
+    for k in np.nonzero(dh > max(step / s.min_turn_radius, 1e-9) * 1.01 + 1e-9)[0]:
+        assert any(math.dist(rows[k, :2], q) < 1e-6 for q in spots), rows[k]
+
+
+@settings(max_examples=40)
+@given(
+    family=st.sampled_from(["paper", "cluttered", "polygons"]),
+    k=st.integers(0, 9),
+    rel=st.floats(0.01, 0.1),
+    jitter=st.floats(0.0, 0.02),
+    seed=st.integers(0, 1000),
+)
+def test_random_smoothings_never_violate_bound_or_clearance(family, k, rel, jitter, seed):
+    sc = _scenario(family, k)
+    rng = np.random.default_rng(seed)
+    path = gapath_rs.roadmap_path(sc)
+    path[1:-1] += rng.normal(0, jitter * _side(sc), size=path[1:-1].shape)
+    s = gapath_rs.smooth(sc, path, rel * _side(sc))
+    _judge(sc, s)
+    if s.feasible:
+        assert s.length >= math.dist(sc.start, sc.goal) - 1e-9
+        assert s.clearance >= -1e-9
+
+
+def test_a_robot_with_a_radius_keeps_its_disc_out():
+    sc = gapath_rs.Scenario(
+        (0, 0, 100, 100),
+        (10, 10),
+        (90, 90),
+        [gapath_rs.Rect((30, 20), (50, 60)), gapath_rs.Circle((70, 60), 8)],
+        robot_radius=2.0,
+    )
+    for margin in (0.0, 1.5):
+        r = gapath_rs.plan(sc, "ours", 0, safety_margin=margin)
+        s = gapath_rs.smooth(sc, r, 8.0, safety_margin=margin)
+        assert s.drivable
+        walls = unary_union(shapely_obstacles(sc))
+        d = walls.distance(spoints(s.sample(0.05)[:, :2]))
+        assert np.min(d) >= 2.0 + margin - 1e-7
+        assert s.clearance == pytest.approx(np.min(d) - 2.0, abs=1e-3)
+
+
+def test_corners_on_obstacles_are_pushed_out_and_reversals_turn_on_the_spot():
+    sc = gapath_rs.Scenario(
+        (0, 0, 100, 100), (10, 10), (90, 10), [gapath_rs.Rect((40, 0), (60, 60))]
+    )
+    taut = gapath_rs.roadmap_path(sc)
+    s = gapath_rs.smooth(sc, taut, 5.0)
+    assert s.drivable and s.pushed + s.merged >= 1 and s.max_curvature == pytest.approx(0.2)
+    _judge(sc, s)
+    back = gapath_rs.smooth(sc, [(10, 80), (30, 80), (10, 80.0000001)], 5.0)
+    assert back.spot_turns == (1,) and not back.drivable and back.max_curvature == math.inf
+    rows = back.sample(1.0)
+    at = np.nonzero(np.hypot(rows[:, 0] - 30, rows[:, 1] - 80) < 1e-9)[0]
+    assert len(at) == 2 and abs(rows[at[0], 2] - rows[at[1], 2]) > 3.0  # the heading flips there
+
+
+def test_duplicate_and_collinear_waypoints_change_nothing():
+    sc = _scenario("paper", 3)
+    p = gapath_rs.roadmap_path(sc)
+    padded = np.vstack([p[:1], p[:1], (p[0] + p[1]) / 2, p[1:], p[-1:]])
+    a, b = gapath_rs.smooth(sc, p, 20.0), gapath_rs.smooth(sc, padded, 20.0)
+    assert a.pieces == b.pieces and a.length == b.length
+
+
+def test_headings_are_met():
+    sc = _scenario("paper", 1)
+    h0, h1 = math.radians(90), math.radians(-30)
+    s = gapath_rs.smooth(sc, gapath_rs.roadmap_path(sc), 20.0, start_heading=h0, goal_heading=h1)
+    assert s.drivable and s.heading_failed == ""
+    rows = s.sample(0.5)
+    assert rows[0, :2] == pytest.approx(sc.start) and rows[-1, :2] == pytest.approx(sc.goal)
+    assert math.cos(rows[0, 2] - h0) == pytest.approx(1.0) and math.cos(
+        rows[-1, 2] - h1
+    ) == pytest.approx(1.0)
+    _judge(sc, s)
+
+
+@pytest.mark.parametrize("family", ["paper", "cluttered", "polygons"])
+def test_reference_gives_the_same_pieces(family):
+    for k in (0, 5):
+        sc = _scenario(family, k)
+        p = gapath_rs.roadmap_path(sc)
+        for kw in ({}, {"start_heading": 0.3, "goal_heading": -2.0}):
+            a = gapath_rs.smooth(sc, p, 0.05 * _side(sc), **kw)
+            b = gapath_rs.smooth(sc, p, 0.05 * _side(sc), backend=REFERENCE, **kw)
+            assert a.pieces == b.pieces and a.spot_turns == b.spot_turns
+            assert (a.length, a.clearance, a.pushed) == (b.length, b.clearance, b.pushed)
+
+
+def test_plan_with_a_radius_costs_the_drivable_path_and_agrees_with_the_reference():
+    sc = _scenario("cluttered", 4)
+    R = 0.05 * _side(sc)
+    r = gapath_rs.plan(sc, "ours", 1, min_turn_radius=R)
+    assert r.smooth is not None and r.smooth.drivable and r.smooth.length >= r.length
+    assert gapath_rs.plan(sc, "ours", 1).smooth is None
+    cfg = dict(population_size=8, max_generations=4, min_turn_radius=R, start_heading=1.0)
+    for method in ("proposed", "ours"):
+        a, b = gapath_rs.plan(sc, method, 2, **cfg), reference.plan(sc, method, 2, **cfg)
+        assert np.array_equal(a.path, b.path) and np.array_equal(a.best_history, b.best_history)
+        assert a.smooth.pieces == b.smooth.pieces
+    d = r.to_dict()
+    assert d["smooth"]["drivable"] and d["smooth"]["pieces"][0]["type"] in ("line", "arc")
+
+
+@pytest.mark.parametrize(
+    "kwargs, exc, match",
+    [
+        (dict(min_turn_radius=0.0), ValueError, "min_turn_radius: must be finite and > 0"),
+        (dict(min_turn_radius=-1.0), ValueError, "min_turn_radius"),
+        (dict(min_turn_radius=math.nan), ValueError, "min_turn_radius"),
+        (dict(min_turn_radius="5"), TypeError, "min_turn_radius"),
+        (dict(min_turn_radius=5.0, start_heading=math.nan), ValueError, "start_heading"),
+        (dict(min_turn_radius=5.0, goal_heading=math.inf), ValueError, "goal_heading"),
+        (dict(min_turn_radius=5.0, goal_heading="north"), TypeError, "goal_heading"),
+    ],
+)
+def test_bad_smoothing_input_names_the_option(kwargs, exc, match):
+    sc = _scenario()
+    for backend in (CORE, REFERENCE):
+        with pytest.raises(exc, match=match):
+            gapath_rs.smooth(sc, [sc.start, sc.goal], backend=backend, **kwargs)
+
+
+def test_bad_plan_options_name_the_option():
+    sc = _scenario()
+    with pytest.raises(ValueError, match="start_heading: needs min_turn_radius > 0"):
+        gapath_rs.plan(sc, start_heading=1.0)
+    with pytest.raises(ValueError, match="min_turn_radius: must be >= 0"):
+        gapath_rs.plan(sc, min_turn_radius=-2.0)
+    with pytest.raises(ValueError, match="goal_heading: must be finite"):
+        gapath_rs.plan(sc, min_turn_radius=2.0, goal_heading=math.nan)
+    with pytest.raises(ValueError, match=r"path: expected an \(n >= 2, 2\) array"):
+        gapath_rs.smooth(sc, [sc.start], 5.0)
+
+
+def test_cli_plans_a_drivable_path_with_headings(tmp_path):
+    f = scenario_files("paper")[2]
+    out = run_cli(
+        "plan",
+        str(f),
+        "--method",
+        "ours",
+        "--min-turn-radius",
+        "25",
+        "--start-heading",
+        "90",
+        "--goal-heading",
+        "0",
+        "--plot",
+        str(tmp_path / "p.png"),
+        "--json",
+        str(tmp_path / "p.json"),
+    )
+    assert out.returncode == 0, out.stderr
+    assert "arcs of radius >= 25" in out.stdout and ": drivable" in out.stdout
+    assert (tmp_path / "p.png").stat().st_size > 10_000
+    bad = run_cli("plan", str(f), "--start-heading", "90")
+    assert bad.returncode == 2 and "needs min_turn_radius" in bad.stderr
