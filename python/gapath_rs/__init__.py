@@ -21,6 +21,7 @@ from .result import PlanResult
 from .scenario import Circle, Polygon, Rect, Scenario, load_scenario
 from .simulation import SimulationResult, simulate
 from .smoothing import SmoothPath, smooth
+from .timing import TimedPath, time_path
 from .workspace import Workspace
 
 __version__ = "0.1.0"
@@ -43,6 +44,8 @@ __all__ = [
     "Planner",
     "simulate",
     "smooth",
+    "time_path",
+    "TimedPath",
     "SmoothPath",
     "SimulationResult",
     "Workspace",

@@ -51,6 +51,20 @@ class Backend:
         """The environment; ``drive`` is (min_turn_radius, start_heading, goal_heading)."""
         raise NotImplementedError
 
+    def time_path(
+        self,
+        env: Any,
+        movers: Sequence[Tuple[Any, Point, Optional[float], Optional[float]]],
+        path: Sequence[Point],
+        t0: float,
+        speed: float,
+        wait_step: float,
+        max_wait: float,
+    ) -> Optional[Tuple[List[float], List[float]]]:
+        """(arrival, departure) times per waypoint of the earliest schedule among ``movers``
+        ((obstacle at time 0, velocity, appears_at, disappears_at)), or None."""
+        raise NotImplementedError
+
     def smooth(
         self,
         env: Any,
@@ -166,6 +180,11 @@ class CoreBackend(Backend):
             *drive,
         )
 
+    def time_path(self, env, movers, path, t0, speed, wait_step, max_wait):
+        return self.core.time_path(
+            env, list(movers), [tuple(map(float, p)) for p in path], t0, speed, wait_step, max_wait
+        )
+
     def smooth(self, env, path, radius, start_heading, goal_heading):
         return self.core.smooth(
             env, [tuple(map(float, p)) for p in path], radius, start_heading, goal_heading
@@ -216,6 +235,23 @@ class ReferenceBackend(Backend):
         env = Environment(scenario.bounds, shapes, scenario.robot_radius, safety_margin, preferred)
         env.drive = drive if drive[0] > 0.0 else None
         return env
+
+    def time_path(self, env, movers, path, t0, speed, wait_step, max_wait):
+        import math
+
+        from .reference import timing
+
+        ms = [
+            timing.Mover(
+                self.shape(o),
+                tuple(map(float, v)),
+                -math.inf if a is None else float(a),
+                math.inf if d is None else float(d),
+            )
+            for o, v, a, d in movers
+        ]
+        pts = [tuple(map(float, p)) for p in path]
+        return timing.time_path(env, ms, pts, t0, speed, wait_step, max_wait)
 
     def smooth(self, env, path, radius, start_heading, goal_heading):
         from .reference import smoothing

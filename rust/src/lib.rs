@@ -17,6 +17,7 @@ pub mod operators;
 pub mod rng;
 pub mod smoothing;
 pub mod sweep;
+pub mod timing;
 pub mod visibility;
 
 #[cfg(feature = "python")]

@@ -23,6 +23,7 @@ __all__ = [
     "smooth",
     "swept_clearance",
     "testing",
+    "time_path",
 ]
 
 _Point: TypeAlias = Tuple[float, float]
@@ -218,3 +219,12 @@ def smooth(
     start_heading: Optional[float] = None,
     goal_heading: Optional[float] = None,
 ) -> Smooth: ...
+def time_path(
+    env: Environment,
+    movers: Sequence[Tuple[_Obstacle, _Point, Optional[float], Optional[float]]],
+    path: Sequence[_Point],
+    t0: float,
+    speed: float,
+    wait_step: float,
+    max_wait: float,
+) -> Optional[Tuple[List[float], List[float]]]: ...

@@ -8,6 +8,7 @@
 //! * `nsga2`: multi-objective runs (`pareto`), their result `ParetoRun` and its members, and
 //!   `pareto_objectives`;
 //! * `smoothing`: drivable paths (`smooth`) and their result `Smooth`;
+//! * `timing`: timed paths among moving obstacles (`time_path`);
 //! * `testing`: entry points for the cross-checks against the reference (`_core.testing`).
 
 use pyo3::prelude::*;
@@ -18,6 +19,7 @@ mod nsga2;
 mod plan;
 mod smoothing;
 mod testing;
+mod timing;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -33,6 +35,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(nsga2::pareto_objectives, m)?)?;
     m.add_class::<smoothing::PySmooth>()?;
     m.add_function(wrap_pyfunction!(smoothing::smooth, m)?)?;
+    m.add_function(wrap_pyfunction!(timing::time_path, m)?)?;
     m.add_function(wrap_pyfunction!(environment::swept_clearance, m)?)?;
     m.add("TOL_REL", crate::geometry::TOL_REL)?;
     testing::register(m)?;

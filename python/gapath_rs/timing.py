@@ -1,0 +1,144 @@
+"""Timed paths among moving obstacles: when the robot reaches and leaves each waypoint of a path,
+driving each leg at its top speed and waiting where an obstacle's known motion requires, every leg
+and every wait checked exactly against that motion (Rust core; the reference twin gives the same
+schedule). See ``rust/src/timing.rs`` for the search."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from .backends import CORE, Backend, check_backend
+from .config import Config
+from .scenario import Scenario
+
+#: Waits are tried in steps of this many seconds unless told otherwise.
+WAIT_STEP = 0.05
+#: The longest wait at one waypoint tried, seconds.
+MAX_WAIT = 30.0
+
+
+@dataclass(frozen=True, eq=False)
+class TimedPath:
+    """path: float64 (n, 2) waypoints (workspace units). arrive, depart: seconds at which the robot
+    reaches and leaves each waypoint (depart - arrive: its wait there; the last two are equal).
+    speed: units per second on every leg."""
+
+    path: np.ndarray
+    arrive: np.ndarray
+    depart: np.ndarray
+    speed: float
+
+    @property
+    def arrival(self) -> float:
+        """Seconds at the goal."""
+        return float(self.arrive[-1])
+
+    @property
+    def waits(self) -> np.ndarray:
+        """Seconds waited at each waypoint."""
+        return self.depart - self.arrive
+
+    def position(self, t: float) -> Tuple[float, float]:
+        """Where the robot is at time t (seconds): before the start's departure at the start, after
+        the arrival at the goal."""
+        if t <= self.depart[0]:
+            return (float(self.path[0, 0]), float(self.path[0, 1]))
+        for i in range(len(self.path) - 1):
+            if t <= self.depart[i]:
+                return (float(self.path[i, 0]), float(self.path[i, 1]))
+            if t < self.arrive[i + 1]:
+                f = (t - self.depart[i]) / (self.arrive[i + 1] - self.depart[i])
+                p = self.path[i] + f * (self.path[i + 1] - self.path[i])
+                return (float(p[0]), float(p[1]))
+        return (float(self.path[-1, 0]), float(self.path[-1, 1]))
+
+    def to_dict(self) -> Dict[str, Any]:
+        return {
+            "arrival": self.arrival,
+            "speed": self.speed,
+            "path": self.path.tolist(),
+            "arrive": self.arrive.tolist(),
+            "depart": self.depart.tolist(),
+        }
+
+
+def movers(scenario: Scenario) -> List[Tuple[Any, Tuple[float, float], Any, Any]]:
+    """The scenario's moving (or appearing) obstacles as (obstacle at time 0, velocity, appears_at,
+    disappears_at)."""
+    return [(o, o.velocity, o.appears_at, o.disappears_at) for o in scenario.obstacles if o.moving]
+
+
+def static_part(scenario: Scenario) -> Scenario:
+    """The scenario without its moving (or appearing) obstacles."""
+    return scenario.replace(obstacles=tuple(o for o in scenario.obstacles if not o.moving))
+
+
+def _positive(v: Any, name: str) -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise TypeError(f"{name}: expected a number, got {type(v).__name__}")
+    if not (math.isfinite(v) and v > 0):
+        raise ValueError(f"{name}: must be finite and > 0, got {v}")
+    return float(v)
+
+
+def time_path(
+    scenario: Scenario,
+    path: Any,
+    speed: float,
+    t0: float = 0.0,
+    wait_step: float = WAIT_STEP,
+    max_wait: float = MAX_WAIT,
+    backend: Backend = CORE,
+    config: Any = None,
+    **overrides: Any,
+) -> Optional[TimedPath]:
+    """The earliest schedule along ``path`` (an (n, 2) array or a PlanResult) from time ``t0``
+    (seconds) at ``speed`` (units per second), waiting at waypoints (up to ``max_wait`` s each, in
+    steps of ``wait_step`` s) where the scenario's moving obstacles require; every leg and wait
+    keeps the robot's disc (plus safety_margin, the one option that applies) clear of the static
+    obstacles and of the moving ones along their known motion, checked exactly. None when no
+    schedule exists within those waits."""
+    from .planner import check_scenario
+
+    scenario = check_scenario(scenario)
+    speed = _positive(speed, "speed")
+    wait_step = _positive(wait_step, "wait_step")
+    if (
+        isinstance(max_wait, bool)
+        or not isinstance(max_wait, (int, float))
+        or not (math.isfinite(max_wait) and max_wait >= 0)
+    ):
+        raise ValueError(f"max_wait: must be finite and >= 0, got {max_wait!r}")
+    if isinstance(t0, bool) or not isinstance(t0, (int, float)) or not math.isfinite(t0):
+        raise ValueError(f"t0: must be a finite time in seconds, got {t0!r}")
+    if hasattr(path, "path") and hasattr(path, "feasible"):
+        path = path.path
+    a = np.asarray(path, dtype=np.float64)
+    if a.ndim != 2 or a.shape[1] != 2 or len(a) < 2 or not np.isfinite(a).all():
+        raise ValueError(f"path: expected an (n >= 2, 2) array of finite points, got {a.shape}")
+    cfg = Config.resolve(config, **overrides)
+    b = check_backend(backend)
+    with scenario.named_errors():
+        env = b.environment(static_part(scenario), cfg)
+        found = b.time_path(
+            env,
+            movers(scenario),
+            [tuple(p) for p in a.tolist()],
+            float(t0),
+            speed,
+            wait_step,
+            float(max_wait),
+        )
+    if found is None:
+        return None
+    arrive, depart = found
+    return TimedPath(
+        a.copy(), np.asarray(arrive, dtype=float), np.asarray(depart, dtype=float), speed
+    )
+
+
+__all__ = ["TimedPath", "time_path", "movers", "static_part"]
