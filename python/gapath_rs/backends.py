@@ -60,9 +60,12 @@ class Backend:
         speed: float,
         wait_step: float,
         max_wait: float,
-    ) -> Optional[Tuple[List[float], List[float]]]:
-        """(arrival, departure) times per waypoint of the earliest schedule among ``movers``
-        ((obstacle at time 0, velocity, appears_at, disappears_at)), or None."""
+        iterations: int = 0,
+        seed: int = 0,
+    ) -> Optional[Tuple[List[Point], List[float], List[float]]]:
+        """(path, arrival times, departure times) of the earliest schedule among ``movers``
+        ((obstacle at time 0, velocity, appears_at, disappears_at)), refined on its arrival by
+        ``iterations`` tries, or None."""
         raise NotImplementedError
 
     def smooth(
@@ -180,9 +183,10 @@ class CoreBackend(Backend):
             *drive,
         )
 
-    def time_path(self, env, movers, path, t0, speed, wait_step, max_wait):
+    def time_path(self, env, movers, path, t0, speed, wait_step, max_wait, iterations=0, seed=0):
+        pts = [tuple(map(float, p)) for p in path]
         return self.core.time_path(
-            env, list(movers), [tuple(map(float, p)) for p in path], t0, speed, wait_step, max_wait
+            env, list(movers), pts, t0, speed, wait_step, max_wait, iterations, seed
         )
 
     def smooth(self, env, path, radius, start_heading, goal_heading):
@@ -236,7 +240,7 @@ class ReferenceBackend(Backend):
         env.drive = drive if drive[0] > 0.0 else None
         return env
 
-    def time_path(self, env, movers, path, t0, speed, wait_step, max_wait):
+    def time_path(self, env, movers, path, t0, speed, wait_step, max_wait, iterations=0, seed=0):
         import math
 
         from .reference import timing
@@ -251,7 +255,11 @@ class ReferenceBackend(Backend):
             for o, v, a, d in movers
         ]
         pts = [tuple(map(float, p)) for p in path]
-        return timing.time_path(env, ms, pts, t0, speed, wait_step, max_wait)
+        found = timing.time_path(env, ms, pts, t0, speed, wait_step, max_wait)
+        if found is None:
+            return None
+        args = (t0, speed, wait_step, max_wait, iterations, seed)
+        return timing.refine(env, ms, pts, found[0], found[1], *args)
 
     def smooth(self, env, path, radius, start_heading, goal_heading):
         from .reference import smoothing

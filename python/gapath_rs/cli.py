@@ -436,6 +436,9 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         lookahead=args.lookahead,
         method=args.method,
         seed=args.seed,
+        timed=args.timed,
+        switch_margin=args.switch_margin,
+        replan_period=args.replan_period,
         **options,
     )
     lat = [r["latency_s"] for r in sim.replans[1:]]
@@ -450,6 +453,10 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         f"replans        {len(sim.replans) - 1}"
         + (f"  (median latency {1e3 * sorted(lat)[len(lat) // 2]:.2f} ms)" if lat else "")
     )
+    print(
+        f"route switches {sim.route_switches}"
+        + ("  (planned in time: waits where the moving obstacles require)" if sim.timed else "")
+    )
     if args.json:
         d = {
             "status": sim.status,
@@ -458,6 +465,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
             "collision_time": sim.collision_time,
             "min_clearance": sim.min_clearance,
             "final_time": sim.final_time,
+            "route_switches": sim.route_switches,
+            "timed": sim.timed,
             "replans": sim.replans,
             "trajectory": sim.trajectory.tolist(),
         }
@@ -716,6 +725,27 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--method", choices=METHODS, default="proposed", help=METHOD_HELP)
     m.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     m.add_argument("--config", metavar="FILE", help="TOML or JSON file of planner options")
+    m.add_argument(
+        "--timed",
+        action="store_true",
+        help="plan in time with the obstacles' known motion: wait, or go behind, instead of"
+        " replanning in space (default: off)",
+    )
+    m.add_argument(
+        "--switch-margin",
+        type=float,
+        default=0.1,
+        metavar="F",
+        help="with --timed: a new route replaces the current one only if it arrives earlier by"
+        " this fraction of the remaining time (default 0.1)",
+    )
+    m.add_argument(
+        "--replan-period",
+        type=float,
+        default=1.0,
+        metavar="S",
+        help="with --timed: seconds between re-evaluations of the route (default 1)",
+    )
     m.add_argument(
         "--animate", metavar="OUT.gif", help="write an animation of the run (needs Pillow)"
     )

@@ -31,7 +31,9 @@ class SimulationResult:
     """trajectory: (n, 3) array of (t, x, y) at every step. replans: one dict per plan (time, reason,
     latency_s, feasible, status, length). min_clearance: smallest gap between the robot's disc and any
     obstacle over the run (negative when they overlapped). collided / collision_time. reached_goal.
-    status: 'reached', 'collision', 'trapped' (no feasible path when the run ended) or 'horizon'."""
+    status: 'reached', 'collision', 'trapped' (no feasible path when the run ended) or 'horizon'.
+    route_switches: how often a new route replaced the one being followed (a replan that keeps the
+    route, or only its timing, is no switch). timed: whether the run planned in time (``timed=True``)."""
 
     trajectory: np.ndarray
     replans: List[Dict[str, Any]]
@@ -41,6 +43,8 @@ class SimulationResult:
     reached_goal: bool
     status: str
     final_time: float
+    route_switches: int = 0
+    timed: bool = False
 
 
 def _advance(
@@ -96,7 +100,8 @@ class _Run:
         self.backend = backend
         self.r = scenario.robot_radius
         b = scenario.bounds
-        self.tol = 1e-9 * math.hypot(b[2] - b[0], b[3] - b[1])
+        self.diag = math.hypot(b[2] - b[0], b[3] - b[1])
+        self.tol = 1e-9 * self.diag
         self.replans: List[Dict[str, Any]] = []
         self.min_clear = math.inf
         self.t_hit: Optional[float] = None
@@ -117,17 +122,21 @@ class _Run:
                         obs.append(m)
         return now.replace(obstacles=tuple(obs), start=pos)
 
-    def plan(self, t: float, pos: Point, reason: str) -> Optional[List[Point]]:
-        """Plan (or replan) from pos at time t; records it in ``replans``; None: no feasible path."""
-        t0 = time.perf_counter()
+    def replanned(self, t: float, pos: Point, initial: bool) -> Any:
+        """The planner's result from pos at time t against ``predicted`` (None: pos or the goal
+        covered there)."""
         snap = self.predicted(t, pos)
         env = self.backend.environment(snap, self.planner.config)
         if not env.point_free(pos) or not env.point_free(self.scenario.goal):
-            res = None
-        elif reason == "initial" and snap.obstacles == self.planner.scenario.obstacles:
-            res = self.planner.plan()
-        else:
-            res = self.planner.replan(obstacles=snap.obstacles, start=pos)
+            return None
+        if initial and snap.obstacles == self.planner.scenario.obstacles:
+            return self.planner.plan()
+        return self.planner.replan(obstacles=snap.obstacles, start=pos)
+
+    def plan(self, t: float, pos: Point, reason: str) -> Optional[List[Point]]:
+        """Plan (or replan) from pos at time t; records it in ``replans``; None: no feasible path."""
+        t0 = time.perf_counter()
+        res = self.replanned(t, pos, reason == "initial")
         self.replans.append(
             {
                 "time": t,
@@ -172,6 +181,194 @@ class _Run:
         return collided
 
 
+#: Timed planning: the snapshots of the obstacles planned around are those at t, t + STEP, ...
+#: up to t + HORIZON (seconds), each a roadmap query whose path is then timed.
+SNAPSHOT_STEP = 0.5
+SNAPSHOT_HORIZON = 8.0
+#: Tries of the local search on the chosen schedule's arrival (``gapath_rs.time_path(refine=)``).
+REFINE_ITERATIONS = 200
+
+
+def _route_distance(a: List[Point], b: List[Point]) -> float:
+    """The larger of the two one-sided distances between the waypoints of a and the segments of b
+    (a discrete Hausdorff distance): how far apart two routes are."""
+
+    def one(p: List[Point], q: List[Point]) -> float:
+        from .reference.geometry import dist_point_segment
+
+        if len(q) == 1:
+            return max(math.dist(x, q[0]) for x in p)
+        return max(min(dist_point_segment(x, u, v) for u, v in zip(q, q[1:])) for x in p)
+
+    return max(one(a, b), one(b, a))
+
+
+class _TimedRun(_Run):
+    """Planning in time: candidate routes (the GA's plan, and the roadmap's paths around the
+    obstacles where they will be at a ladder of future times), each timed against the obstacles'
+    known motion (``gapath_rs.time_path``: waits where needed, every leg checked exactly); the
+    earliest arrival is followed, and a later candidate replaces it only when it arrives earlier by
+    ``switch_margin`` of the remaining time."""
+
+    def __init__(self, *args, switch_margin: float, replan_period: float) -> None:
+        super().__init__(*args)
+        from .timing import movers, static_part
+
+        self.switch_margin = switch_margin
+        self.replan_period = replan_period
+        self.movers = movers(self.scenario)
+        self.static = static_part(self.scenario)
+        self.static_env = self.backend.environment(self.static, self.planner.config)
+        self.schedule = None  # the TimedPath being followed
+        self.switches = 0
+        self.last_check = 0.0
+
+    def candidates(self, t: float, pos: Point) -> List[List[Point]]:
+        """Routes from pos to the goal: the roadmap's around the static obstacles alone and around
+        every snapshot of the moving ones at t, t + STEP, ... (those that do not cover pos or the
+        goal), and the GA's replan of today's planner."""
+        goal = self.scenario.goal
+        out: List[List[Point]] = []
+        snaps = [self.static] + [
+            self.scenario.at_time(t + k * SNAPSHOT_STEP)
+            for k in range(int(SNAPSHOT_HORIZON / SNAPSHOT_STEP) + 1)
+        ]
+        for snap in snaps:
+            env = self.backend.environment(snap, self.planner.config)
+            if not (env.point_free(pos) and env.point_free(goal)):
+                continue
+            corners = self.backend.roadmap_path(env, pos, goal)
+            if corners is not None:
+                route = [pos, *corners, goal]
+                if route not in out:
+                    out.append(route)
+        res = self.replanned(t, pos, t == 0.0)
+        if res is not None and res.feasible:
+            ga = [tuple(map(float, p)) for p in res.path]
+            if ga not in out:
+                out.append(ga)
+        return out
+
+    def timed(self, route: List[Point], t: float, refine: int = 0):
+        from .timing import MAX_WAIT, WAIT_STEP, of_record
+
+        found = self.backend.time_path(
+            self.static_env, self.movers, route, t, self.speed, WAIT_STEP, MAX_WAIT, refine, 0
+        )
+        return None if found is None else of_record(found, self.speed)
+
+    def plan_timed(self, t: float, pos: Point, reason: str) -> None:
+        """Choose (or keep) the schedule to follow from pos at time t."""
+        t0 = time.perf_counter()
+        best = None
+        for route in self.candidates(t, pos):
+            s = self.timed(route, t)
+            if s is not None and (best is None or s.arrival < best.arrival):
+                best = s
+        current = self.schedule
+        keep = current is not None and reason == "periodic"
+        if keep and best is not None:
+            remaining = max(current.arrival - t, 0.0)
+            keep = best.arrival >= current.arrival - self.switch_margin * remaining
+        if not keep and best is not None:  # adopted: its arrival refined (waypoints moved, ...)
+            best = self.timed([tuple(map(float, p)) for p in best.path], t, REFINE_ITERATIONS)
+        if not keep:
+            if best is not None and current is not None:
+                rest = [pos] + [
+                    tuple(map(float, p)) for p, a in zip(current.path, current.arrive) if a > t
+                ]
+                if (
+                    _route_distance(rest, [tuple(map(float, p)) for p in best.path])
+                    > 0.01 * self.diag
+                ):
+                    self.switches += 1
+            self.schedule = best
+        self.replans.append(
+            {
+                "time": t,
+                "reason": reason,
+                "latency_s": time.perf_counter() - t0,
+                "feasible": self.schedule is not None,
+                "status": "kept" if keep else ("timed" if best is not None else "no_schedule"),
+                "length": math.nan
+                if self.schedule is None
+                else float(np.sum(np.hypot(*np.diff(self.schedule.path, axis=0).T))),
+                "arrival": math.nan if self.schedule is None else self.schedule.arrival,
+                "path": None if self.schedule is None else self.schedule.path.tolist(),
+            }
+        )
+
+    def pieces(self, t: float, dt: float) -> List[Tuple[Point, Point, float, float]]:
+        """The schedule's motion over [t, t + dt] as (a, b, start, span) pieces (a = b: waiting)."""
+        s = self.schedule
+        marks = [t] + [float(x) for x in np.concatenate([s.arrive, s.depart]) if t < x < t + dt]
+        marks = sorted(set(marks)) + [t + dt]
+        out = []
+        for u, v in zip(marks, marks[1:]):
+            out.append((s.position(u), s.position(v), u, v - u))
+        return out
+
+    def check_pieces(self, pieces) -> bool:
+        """The exact swept test over each piece; True at the first collision."""
+        collided = False
+        for a, b, tau, span in pieces:
+            for o in self.scenario.obstacles:
+                if not (o.present(tau) or o.present(tau + span)):
+                    continue
+                d = self.backend.swept_clearance(o.moved(tau), o.velocity, a, b, span, self.r)
+                self.min_clear = min(self.min_clear, d)
+                if d < -self.tol and not collided:
+                    collided, self.t_hit = True, tau
+        return collided
+
+
+def _simulate_timed(run: _TimedRun, horizon: float, dt: float) -> SimulationResult:
+    scenario, goal = run.scenario, run.scenario.goal
+    t, pos = 0.0, scenario.start
+    run.plan_timed(0.0, pos, "initial")
+    traj = [(0.0, pos[0], pos[1])]
+    collided = False
+    status = "horizon"
+    next_check = run.replan_period
+    for _ in range(int(math.ceil(horizon / dt - 1e-9))):
+        if math.dist(pos, goal) <= 1e-9:
+            status = "reached"
+            break
+        if run.schedule is None:
+            run.plan_timed(t, pos, "blocked")
+        elif t >= next_check - 1e-12:
+            run.plan_timed(t, pos, "periodic")
+            next_check = t + run.replan_period
+        if run.schedule is None:
+            pieces = [(pos, pos, t, dt)]
+        else:
+            pieces = run.pieces(t, dt)
+        collided = run.check_pieces(pieces)
+        t += dt
+        pos = pieces[-1][1]
+        traj.append((t, pos[0], pos[1]))
+        if collided:
+            status = "collision"
+            break
+    else:
+        if math.dist(pos, goal) <= 1e-9:
+            status = "reached"
+    if status == "horizon" and run.schedule is None:
+        status = "trapped"
+    return SimulationResult(
+        trajectory=np.array(traj),
+        replans=run.replans,
+        min_clearance=run.min_clear,
+        collided=collided,
+        collision_time=run.t_hit,
+        reached_goal=math.dist(pos, goal) <= 1e-9,
+        status=status,
+        final_time=t,
+        route_switches=run.switches,
+        timed=True,
+    )
+
+
 def simulate(
     scenario: Scenario,
     speed: float = 10.0,
@@ -181,19 +378,50 @@ def simulate(
     method: str = "proposed",
     seed: int = 0,
     backend: Backend = CORE,
+    timed: bool = False,
+    switch_margin: float = 0.1,
+    replan_period: float = 1.0,
     **config: Any,
 ) -> SimulationResult:
     """Run the robot from start to goal. speed: units per second; dt: step in seconds; horizon: the most
     simulated seconds; lookahead: seconds of path ahead that must stay feasible (checked against the
     obstacles now and where they will be ``lookahead`` seconds later). method, seed, backend and the
-    other keywords (planner options) are those of ``gapath_rs.plan``."""
+    other keywords (planner options) are those of ``gapath_rs.plan``.
+
+    timed: plan in time with the obstacles' known motion: candidate routes (the GA's plan, and the
+    roadmap's paths around the obstacles where they will be every 0.5 s over the next 8 s) each
+    get the earliest schedule with waits (``gapath_rs.time_path``, every leg checked exactly), the
+    earliest arrival is followed; every ``replan_period`` seconds the candidates are timed again,
+    and a new route replaces the one followed only when it arrives earlier by ``switch_margin`` (a
+    fraction) of the remaining time, so the robot does not flip between sides of an obstacle."""
     scenario = check_scenario(scenario)
     _check_timing(speed=speed, dt=dt, horizon=horizon, lookahead=lookahead)
+    if not isinstance(timed, bool):
+        raise TypeError(f"timed: expected True or False, got {type(timed).__name__}")
+    _check_timing(replan_period=replan_period, horizon=horizon, dt=dt)
+    if (
+        isinstance(switch_margin, bool)
+        or not isinstance(switch_margin, (int, float))
+        or not (0.0 <= switch_margin < 1.0)
+    ):
+        raise ValueError(f"switch_margin: must be a fraction in [0, 1), got {switch_margin!r}")
     backend = check_backend(backend)
     goal = scenario.goal
     planner = Planner(scenario.at_time(0.0), method=method, seed=seed, backend=backend, **config)
     if not backend.environment(scenario.at_time(0.0), planner.config).point_free(scenario.start):
         raise ValueError("start: inside an obstacle at time 0")
+    if timed:
+        trun = _TimedRun(
+            scenario,
+            speed,
+            dt,
+            lookahead,
+            planner,
+            backend,
+            switch_margin=float(switch_margin),
+            replan_period=float(replan_period),
+        )
+        return _simulate_timed(trun, horizon, dt)
     run = _Run(scenario, speed, dt, lookahead, planner, backend)
     t = 0.0
     pos = scenario.start

@@ -7,18 +7,18 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
 from .backends import CORE, Backend, check_backend
-from .config import Config
+from .config import Config, check_seed
 from .scenario import Scenario
 
 #: Waits are tried in steps of this many seconds unless told otherwise.
-WAIT_STEP = 0.05
+WAIT_STEP = 0.1
 #: The longest wait at one waypoint tried, seconds.
-MAX_WAIT = 30.0
+MAX_WAIT = 20.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -92,6 +92,8 @@ def time_path(
     t0: float = 0.0,
     wait_step: float = WAIT_STEP,
     max_wait: float = MAX_WAIT,
+    refine: int = 0,
+    seed: int = 0,
     backend: Backend = CORE,
     config: Any = None,
     **overrides: Any,
@@ -100,8 +102,10 @@ def time_path(
     (seconds) at ``speed`` (units per second), waiting at waypoints (up to ``max_wait`` s each, in
     steps of ``wait_step`` s) where the scenario's moving obstacles require; every leg and wait
     keeps the robot's disc (plus safety_margin, the one option that applies) clear of the static
-    obstacles and of the moving ones along their known motion, checked exactly. None when no
-    schedule exists within those waits."""
+    obstacles and of the moving ones along their known motion, checked exactly. ``refine``: that
+    many tries of a local search on the arrival time (a waypoint moved, inserted or dropped, kept
+    when the schedule arrives earlier; deterministic for a ``seed``), so the path itself may change.
+    None when no schedule exists within those waits."""
     from .planner import check_scenario
 
     scenario = check_scenario(scenario)
@@ -132,13 +136,29 @@ def time_path(
             speed,
             wait_step,
             float(max_wait),
+            _count(refine, "refine"),
+            check_seed(seed),
         )
     if found is None:
         return None
-    arrive, depart = found
+    return of_record(found, speed)
+
+
+def of_record(found: Any, speed: float) -> TimedPath:
+    """A TimedPath from a backend's (path, arrive, depart)."""
+    path, arrive, depart = found
     return TimedPath(
-        a.copy(), np.asarray(arrive, dtype=float), np.asarray(depart, dtype=float), speed
+        np.asarray(path, dtype=float).reshape(-1, 2),
+        np.asarray(arrive, dtype=float),
+        np.asarray(depart, dtype=float),
+        speed,
     )
+
+
+def _count(v: Any, name: str) -> int:
+    if isinstance(v, bool) or not isinstance(v, int) or not 0 <= v <= 1_000_000:
+        raise ValueError(f"{name}: must be an integer in [0, 10**6], got {v!r}")
+    return v
 
 
 __all__ = ["TimedPath", "time_path", "movers", "static_part"]

@@ -22,6 +22,8 @@ pub mod streams {
     pub const INIT: u64 = 1;
     /// Breeding of one pair of children (selection, crossover, mutation, updates), keyed by pair.
     pub const BREED: u64 = 2;
+    /// The refinement of a timed path's arrival (`crate::timing::refine`).
+    pub const TIMING: u64 = 3;
 }
 
 /// A stream of uniform draws keyed by (seed, generation, individual, stream).

@@ -7,10 +7,13 @@
 //! The search is depth first over the waypoints: at each, the waits 0, Δ, 2Δ, … (up to the
 //! longest wait) are tried in order, the first whose wait and next leg are free is followed, and a
 //! dead end makes the previous waypoint try its next wait. States that failed once (waypoint,
-//! arrival time in steps of Δ) are not tried again, so the search visits each at most once.
+//! arrival time in steps of Δ) are not tried again, and the search gives up after
+//! [`LEG_BUDGET`] waits tried.
 
 use crate::environment::Environment;
 use crate::geometry::{dist, Shape, P2};
+use crate::operators::MUTATION_STEP_REL;
+use crate::rng::{streams, Stream};
 
 /// An obstacle in motion: its shape at time 0, its velocity (units per second) and the window
 /// [`appears`, `disappears`) in which it is there (seconds; ±inf: always).
@@ -80,6 +83,7 @@ pub fn time_path(
     let mut failed = std::collections::HashSet::new();
     let mut arrive = vec![t0];
     let mut depart = Vec::with_capacity(path.len());
+    let mut budget = LEG_BUDGET;
     if go(
         env,
         movers,
@@ -88,6 +92,7 @@ pub fn time_path(
         t0,
         (speed, wait_step, waits),
         &mut failed,
+        &mut budget,
         &mut arrive,
         &mut depart,
     ) {
@@ -112,6 +117,7 @@ fn go(
     t: f64,
     (speed, step, waits): (f64, f64, usize),
     failed: &mut std::collections::HashSet<(usize, i64)>,
+    budget: &mut usize,
     arrive: &mut Vec<f64>,
     depart: &mut Vec<f64>,
 ) -> bool {
@@ -125,6 +131,10 @@ fn go(
     let (a, b) = (path[i], path[i + 1]);
     let span = dist(a, b) / speed;
     for k in 0..=waits {
+        if *budget == 0 {
+            return false; // out of tests: no schedule (a count, so the same on every machine)
+        }
+        *budget -= 1;
         let w = k as f64 * step;
         if !leg_free(env, movers, a, a, t, w) {
             break; // a longer wait contains this one
@@ -141,6 +151,7 @@ fn go(
                 leave + span,
                 (speed, step, waits),
                 failed,
+                budget,
                 arrive,
                 depart,
             ) {
@@ -152,6 +163,63 @@ fn go(
     }
     failed.insert(key);
     false
+}
+
+/// Waits tried by one [`time_path`] search at most, over all its waypoints: beyond, it reports no
+/// schedule (a long path among many movers would otherwise try every wait at every waypoint).
+pub const LEG_BUDGET: usize = 20_000;
+/// Interior waypoints a refined path may reach.
+pub const MAX_REFINED_WAYPOINTS: usize = 16;
+/// The smallest factor a refinement step is scaled by (log-uniform in [this, 1]).
+pub const MIN_STEP_SCALE: f64 = 0.01;
+
+/// A local search on the arrival time of `timed` (the timed path from `t0`): `iterations` tries,
+/// each one of the paper's moves on a copy — a waypoint moved by a uniform step in a square of
+/// half-width 5% of the diagonal scaled log-uniformly by [`MIN_STEP_SCALE`]..1 (the neighbouring
+/// point mutation), a waypoint inserted near the middle of a leg (up to
+/// [`MAX_REFINED_WAYPOINTS`]), or one dropped — kept when its schedule ([`time_path`]) arrives
+/// earlier. Draws from the stream (seed, 0, 0, TIMING): the same result on any machine.
+#[allow(clippy::too_many_arguments)] // the schedule's settings, as time_path takes them
+pub fn refine(
+    env: &Environment,
+    movers: &[Mover],
+    timed: Timed,
+    t0: f64,
+    speed: f64,
+    wait_step: f64,
+    max_wait: f64,
+    iterations: usize,
+    seed: u64,
+) -> Timed {
+    let mut s = Stream::new(seed, 0, 0, streams::TIMING);
+    let h = MUTATION_STEP_REL * env.diag;
+    let mut best = timed;
+    for _ in 0..iterations {
+        let mut path = best.path.clone();
+        let n = path.len();
+        let kind = s.below(3);
+        let scale = MIN_STEP_SCALE.powf(s.uniform());
+        let (dx, dy) = (s.range(-h, h) * scale, s.range(-h, h) * scale);
+        if kind == 0 && n > 2 {
+            let i = 1 + s.below(n - 2);
+            path[i] = env.clamp(P2::new(path[i].x + dx, path[i].y + dy));
+        } else if kind == 1 && n < MAX_REFINED_WAYPOINTS + 2 {
+            let i = s.below(n - 1);
+            let (a, b) = (path[i], path[i + 1]);
+            let m = P2::new(0.5 * (a.x + b.x) + dx, 0.5 * (a.y + b.y) + dy);
+            path.insert(i + 1, env.clamp(m));
+        } else if kind == 2 && n > 2 {
+            path.remove(1 + s.below(n - 2));
+        } else {
+            continue;
+        }
+        if let Some(t) = time_path(env, movers, &path, t0, speed, wait_step, max_wait) {
+            if t.arrival() < best.arrival() {
+                best = t;
+            }
+        }
+    }
+    best
 }
 
 #[cfg(test)]
@@ -170,11 +238,27 @@ mod tests {
         };
         let path = [P2::new(10.0, 50.0), P2::new(90.0, 50.0)];
         // At 10 units/s straight away the robot meets the square in the middle.
-        assert!(!leg_free(&env, &[m.clone()], path[0], path[1], 0.0, 8.0));
-        let t = time_path(&env, &[m.clone()], &path, 0.0, 10.0, 0.1, 20.0).unwrap();
+        assert!(!leg_free(&env, std::slice::from_ref(&m), path[0], path[1], 0.0, 8.0));
+        let t = time_path(&env, std::slice::from_ref(&m), &path, 0.0, 10.0, 0.1, 20.0).unwrap();
         assert!(t.depart[0] > 0.0, "{t:?}");
-        assert!(leg_free(&env, &[m], path[0], path[1], t.depart[0], 8.0));
+        assert!(leg_free(
+            &env,
+            std::slice::from_ref(&m),
+            path[0],
+            path[1],
+            t.depart[0],
+            8.0
+        ));
         assert!((t.arrival() - (t.depart[0] + 8.0)).abs() < 1e-12);
+        // Refinement never arrives later, and finds the way behind the square: earlier than waiting.
+        let better = refine(&env, std::slice::from_ref(&m), t.clone(), 0.0, 10.0, 0.1, 20.0, 300, 1);
+        assert!(
+            better.arrival() < t.arrival(),
+            "{} {}",
+            better.arrival(),
+            t.arrival()
+        );
+        assert!(better.path.windows(2).all(|w| env.segment_free(w[0], w[1])));
         // Without movers: no wait.
         let free = time_path(&env, &[], &path, 2.0, 10.0, 0.1, 20.0).unwrap();
         assert_eq!(free.depart, vec![2.0, 10.0]);

@@ -227,4 +227,6 @@ def time_path(
     speed: float,
     wait_step: float,
     max_wait: float,
-) -> Optional[Tuple[List[float], List[float]]]: ...
+    iterations: int = 0,
+    seed: int = 0,
+) -> Optional[Tuple[List[_Point], List[float], List[float]]]: ...

@@ -13,6 +13,8 @@ GOLDEN = 0x9E3779B97F4A7C15
 INIT = 1
 #: Stream of the breeding of one pair of children, keyed by pair.
 BREED = 2
+#: Stream of the refinement of a timed path's arrival (``timing.refine``).
+TIMING = 3
 
 
 def mix(z: int) -> int:

@@ -13,6 +13,11 @@ from typing import List, Optional, Sequence, Set, Tuple
 
 from .environment import Environment
 from .geometry import Point, dist
+from .operators import MUTATION_STEP_REL
+from .rng import TIMING, Stream
+
+#: Waits tried by one ``time_path`` search at most (then: no schedule).
+LEG_BUDGET = 20_000
 
 
 @dataclass(frozen=True)
@@ -53,6 +58,7 @@ def time_path(
     failed: Set[Tuple[int, int]] = set()
     arrive = [t0]
     depart: List[float] = []
+    budget = [LEG_BUDGET]
 
     def go(i: int, t: float) -> bool:
         if i + 1 == len(path):
@@ -63,6 +69,9 @@ def time_path(
         a, b = path[i], path[i + 1]
         span = dist(a, b) / speed
         for k in range(waits + 1):
+            if budget[0] == 0:
+                return False  # out of tests: no schedule
+            budget[0] -= 1
             w = float(k) * wait_step
             if not leg_free(env, movers, a, a, t, w):
                 break
@@ -81,3 +90,38 @@ def time_path(
         return None
     depart.append(arrive[-1])
     return arrive, depart
+
+
+MAX_REFINED_WAYPOINTS = 16
+MIN_STEP_SCALE = 0.01
+
+
+def refine(env, movers, path, arrive, depart, t0, speed, wait_step, max_wait, iterations, seed):
+    """A local search on the arrival time (the twin of Rust's ``refine``): per try, one of the
+    paper's moves on a copy (a waypoint moved by a uniform step scaled log-uniformly, a waypoint
+    inserted near a leg's middle, or one dropped), kept when its schedule arrives earlier. Returns
+    (path, arrive, depart)."""
+    s = Stream(seed, 0, 0, TIMING)
+    h = MUTATION_STEP_REL * env.diag
+    best = (list(path), arrive, depart)
+    for _ in range(iterations):
+        cand = list(best[0])
+        n = len(cand)
+        kind = s.below(3)
+        scale = MIN_STEP_SCALE ** s.uniform()
+        dx, dy = s.range(-h, h) * scale, s.range(-h, h) * scale
+        if kind == 0 and n > 2:
+            i = 1 + s.below(n - 2)
+            cand[i] = env.clamp((cand[i][0] + dx, cand[i][1] + dy))
+        elif kind == 1 and n < MAX_REFINED_WAYPOINTS + 2:
+            i = s.below(n - 1)
+            a, b = cand[i], cand[i + 1]
+            cand.insert(i + 1, env.clamp((0.5 * (a[0] + b[0]) + dx, 0.5 * (a[1] + b[1]) + dy)))
+        elif kind == 2 and n > 2:
+            del cand[1 + s.below(n - 2)]
+        else:
+            continue
+        found = time_path(env, movers, cand, t0, speed, wait_step, max_wait)
+        if found is not None and found[0][-1] < best[1][-1]:
+            best = (cand, found[0], found[1])
+    return best

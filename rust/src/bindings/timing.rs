@@ -2,19 +2,22 @@
 
 use pyo3::prelude::*;
 
-use super::conversion::{err, fpt, fpts, guarded, ObstacleArg};
+use super::conversion::{err, fpt, fpts, guarded, tuples, ObstacleArg};
 use super::environment::PyEnvironment;
 use crate::timing::{self, Mover};
 
 /// One moving obstacle: the obstacle where it is at time 0, its velocity, and its presence window
 /// (None: always).
 type MoverArg = (ObstacleArg, (f64, f64), Option<f64>, Option<f64>);
+/// A timed path: its waypoints, arrival and departure times.
+type TimedTuple = (Vec<(f64, f64)>, Vec<f64>, Vec<f64>);
 
 /// The earliest schedule along `path` from time `t0` at `speed` (units/s), waiting up to
 /// `max_wait` s in steps of `wait_step` s at each waypoint, every leg free of `env`'s obstacles
-/// and of the `movers`: (arrival times, departure times) per waypoint, or None.
+/// and of the `movers`, then refined on its arrival by `iterations` tries (stream `seed`):
+/// (path, arrival times, departure times) per waypoint, or None.
 #[pyfunction]
-#[pyo3(signature = (env, movers, path, t0, speed, wait_step, max_wait))]
+#[pyo3(signature = (env, movers, path, t0, speed, wait_step, max_wait, iterations=0, seed=0))]
 #[allow(clippy::too_many_arguments)] // mirrors the Python signature, argument for argument
 pub fn time_path(
     py: Python<'_>,
@@ -25,7 +28,9 @@ pub fn time_path(
     speed: f64,
     wait_step: f64,
     max_wait: f64,
-) -> PyResult<Option<(Vec<f64>, Vec<f64>)>> {
+    iterations: usize,
+    seed: u64,
+) -> PyResult<Option<TimedTuple>> {
     let p = fpts(&path, "path")?;
     if p.len() < 2 {
         return Err(err(format!(
@@ -61,10 +66,17 @@ pub fn time_path(
         })
         .collect::<PyResult<Vec<_>>>()?;
     let e = &env.env;
+    if iterations > 1_000_000 {
+        return Err(err(format!("iterations: at most 10^6, got {iterations}")));
+    }
     let found = py.detach(|| {
         guarded("time_path", || {
-            timing::time_path(e, &movers, &p, t0, speed, wait_step, max_wait)
+            timing::time_path(e, &movers, &p, t0, speed, wait_step, max_wait).map(|t| {
+                timing::refine(
+                    e, &movers, t, t0, speed, wait_step, max_wait, iterations, seed,
+                )
+            })
         })
     })?;
-    Ok(found.map(|t| (t.arrive, t.depart)))
+    Ok(found.map(|t| (tuples(&t.path), t.arrive, t.depart)))
 }

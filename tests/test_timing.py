@@ -1,0 +1,152 @@
+"""Timed paths among moving obstacles (gapath_rs.time_path) and planning in time
+(simulate(timed=True)): schedules that are free when checked densely in time, waits where a
+crossing needs them, the reference giving the same schedule, route switches held back by the
+switch margin, and bad input named."""
+
+import math
+
+import gapath_rs
+import numpy as np
+import pytest
+from conftest import EXAMPLES, scenario_files
+from gapath_rs.backends import CORE, REFERENCE
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+
+def _crossing():
+    return gapath_rs.load_scenario(EXAMPLES / "crossing.json")
+
+
+def _dense_clearance(sc, timed, step=0.002):
+    """The smallest gap between the robot's disc and any obstacle, judged at many instants (the
+    obstacles moved there, the robot where the schedule puts it), with shapely."""
+    from conftest import shapely_obstacles
+    from shapely.geometry import Point
+
+    best = math.inf
+    for t in np.arange(timed.arrive[0], timed.arrival + step, step):
+        snap = sc.at_time(float(t))
+        walls = shapely_obstacles(snap)
+        p = Point(timed.position(float(t)))
+        best = min(best, min((w.distance(p) for w in walls), default=math.inf))
+    return best - sc.robot_radius
+
+
+def test_the_robot_waits_for_the_crossing_square():
+    sc = _crossing()
+    straight = [sc.start, sc.goal]
+    t = gapath_rs.time_path(sc, straight, 10.0)
+    assert t is not None and t.waits[0] > 0.5  # it must let the square pass first
+    assert t.arrival == pytest.approx(t.depart[0] + 8.0)
+    assert _dense_clearance(sc, t) >= -1e-6
+    # Refined: a way behind the square, earlier than waiting.
+    r = gapath_rs.time_path(sc, straight, 10.0, refine=200, seed=0)
+    assert r.arrival < t.arrival - 0.3 and _dense_clearance(sc, r) >= -1e-6
+    assert r.position(0.0) == pytest.approx(sc.start) and r.position(1e9) == pytest.approx(sc.goal)
+
+
+@settings(max_examples=25)
+@given(
+    vy=st.floats(2.0, 15.0),
+    y0=st.floats(-40.0, 20.0),
+    t0=st.floats(0.0, 3.0),
+    seed=st.integers(0, 100),
+)
+def test_schedules_are_free_at_every_instant_and_the_twins_agree(vy, y0, t0, seed):
+    sc = gapath_rs.Scenario(
+        (0, 0, 100, 100),
+        (10, 50),
+        (90, 50),
+        [
+            gapath_rs.Rect((45, y0), (55, y0 + 10), velocity=(0.0, vy)),
+            gapath_rs.Circle((70, 25), 6),
+        ],
+        robot_radius=1.0,
+    )
+    a = gapath_rs.time_path(sc, [sc.start, (50, 60), sc.goal], 10.0, t0=t0, refine=30, seed=seed)
+    b = gapath_rs.time_path(
+        sc, [sc.start, (50, 60), sc.goal], 10.0, t0=t0, refine=30, seed=seed, backend=REFERENCE
+    )
+    assert (a is None) == (b is None)
+    if a is None:
+        return
+    assert np.array_equal(a.path, b.path) and np.array_equal(a.arrive, b.arrive)
+    assert np.array_equal(a.depart, b.depart)
+    assert np.all(a.depart >= a.arrive - 1e-12) and a.arrive[0] == t0
+    assert _dense_clearance(sc, a, step=0.01) >= -1e-6
+
+
+def test_planning_in_time_reaches_the_crossing_goal_sooner_and_keeps_its_route():
+    sc = _crossing()
+    old = gapath_rs.simulate(sc, speed=10, dt=0.1)
+    new = gapath_rs.simulate(sc, speed=10, dt=0.1, timed=True)
+    assert new.status == "reached" and not new.collided and new.min_clearance > 0
+    assert new.final_time <= 9.0 < old.final_time
+    assert new.timed and new.route_switches == 0
+    assert all("arrival" in r for r in new.replans)
+    # The same run on the reference backend.
+    ref = gapath_rs.simulate(sc, speed=10, dt=0.1, timed=True, backend=REFERENCE)
+    assert np.array_equal(ref.trajectory, new.trajectory)
+
+
+def test_the_switch_margin_holds_back_small_improvements():
+    sc = gapath_rs.load_scenario(scenario_files("paper")[0])
+    x0, y0, x1, y1 = sc.bounds
+    mid = ((sc.start[0] + sc.goal[0]) / 2, (sc.start[1] + sc.goal[1]) / 2)
+    movers = [
+        gapath_rs.Rect(
+            (mid[0] - 10 + k * 30, y0 + 5), (mid[0] + 10 + k * 30, y0 + 25), velocity=(0, 30.0)
+        )
+        for k in (-1, 0, 1)
+    ]
+    dyn = sc.replace(obstacles=sc.obstacles + tuple(movers))
+    eager = gapath_rs.simulate(dyn, speed=40, dt=0.1, timed=True, switch_margin=0.0)
+    calm = gapath_rs.simulate(dyn, speed=40, dt=0.1, timed=True, switch_margin=0.5)
+    for r in (eager, calm):
+        assert not r.collided
+    assert calm.route_switches <= eager.route_switches
+    assert sum(r["status"] == "kept" for r in calm.replans) >= sum(
+        r["status"] == "kept" for r in eager.replans
+    )
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(speed=0.0), "speed"),
+        (dict(speed=10.0, wait_step=-1.0), "wait_step"),
+        (dict(speed=10.0, max_wait=math.nan), "max_wait"),
+        (dict(speed=10.0, t0=math.inf), "t0"),
+        (dict(speed=10.0, refine=-3), "refine"),
+    ],
+)
+def test_bad_timing_input_names_the_option(kwargs, match):
+    sc = _crossing()
+    for backend in (CORE, REFERENCE):
+        with pytest.raises(ValueError, match=match):
+            gapath_rs.time_path(sc, [sc.start, sc.goal], backend=backend, **kwargs)
+
+
+def test_bad_simulation_options_name_the_option():
+    sc = _crossing()
+    with pytest.raises(ValueError, match="switch_margin"):
+        gapath_rs.simulate(sc, timed=True, switch_margin=1.5)
+    with pytest.raises(ValueError, match="replan_period"):
+        gapath_rs.simulate(sc, timed=True, replan_period=0.0)
+    with pytest.raises(TypeError, match="timed"):
+        gapath_rs.simulate(sc, timed="yes")
+
+
+def test_cli_simulates_in_time(tmp_path):
+    from conftest import run_cli
+
+    out = run_cli(
+        "simulate", str(EXAMPLES / "crossing.json"), "--timed", "--json", str(tmp_path / "s.json")
+    )
+    assert out.returncode == 0, out.stderr
+    assert "route switches 0" in out.stdout and "reached" in out.stdout
+    import json
+
+    d = json.loads((tmp_path / "s.json").read_text())
+    assert d["timed"] and d["final_time"] <= 9.0
