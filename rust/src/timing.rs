@@ -238,20 +238,13 @@ mod tests {
         };
         let path = [P2::new(10.0, 50.0), P2::new(90.0, 50.0)];
         // At 10 units/s straight away the robot meets the square in the middle.
-        assert!(!leg_free(&env, std::slice::from_ref(&m), path[0], path[1], 0.0, 8.0));
-        let t = time_path(&env, std::slice::from_ref(&m), &path, 0.0, 10.0, 0.1, 20.0).unwrap();
+        assert!(!leg_free(&env, ms, path[0], path[1], 0.0, 8.0));
+        let t = time_path(&env, ms, &path, 0.0, 10.0, 0.1, 20.0).unwrap();
         assert!(t.depart[0] > 0.0, "{t:?}");
-        assert!(leg_free(
-            &env,
-            std::slice::from_ref(&m),
-            path[0],
-            path[1],
-            t.depart[0],
-            8.0
-        ));
+        assert!(leg_free(&env, ms, path[0], path[1], t.depart[0], 8.0));
         assert!((t.arrival() - (t.depart[0] + 8.0)).abs() < 1e-12);
         // Refinement never arrives later, and finds the way behind the square: earlier than waiting.
-        let better = refine(&env, std::slice::from_ref(&m), t.clone(), 0.0, 10.0, 0.1, 20.0, 300, 1);
+        let better = refine(&env, ms, t.clone(), 0.0, 10.0, 0.1, 20.0, 300, 1);
         assert!(
             better.arrival() < t.arrival(),
             "{} {}",
