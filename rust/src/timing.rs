@@ -237,6 +237,7 @@ mod tests {
             disappears: f64::INFINITY,
         };
         let path = [P2::new(10.0, 50.0), P2::new(90.0, 50.0)];
+        let ms = std::slice::from_ref(&m);
         // At 10 units/s straight away the robot meets the square in the middle.
         assert!(!leg_free(&env, ms, path[0], path[1], 0.0, 8.0));
         let t = time_path(&env, ms, &path, 0.0, 10.0, 0.1, 20.0).unwrap();
