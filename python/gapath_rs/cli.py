@@ -874,7 +874,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="shortest paths keeping N clearance levels seeded (default 16)",
     )
     f.add_argument(
-        "--rows", type=_positive_int, default=12, help="front paths printed at most (default 12)"
+        "--rows",
+        type=_positive_int,
+        default=12,
+        metavar="N",
+        help="paths of the front printed, spread along it, plus the knee (default 12)",
     )
     f.add_argument(
         "--plot",
