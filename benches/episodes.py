@@ -259,17 +259,19 @@ def run_one(k, files):
             time=r.final_time,
             collided=r.collided,
             replans=len(r.replans),
-            switches=r.route_switches if timed else _switches(r),
+            switches=r.route_switches if timed else _switches(r, sc),
             latency=[p["latency_s"] for p in r.replans],
         )
     return row
 
 
-def _switches(r):
+def _switches(r, sc):
     """Route switches of a space-only run: replans whose path is far (1% of the diagonal) from the
     rest of the previous one (the same measure as the timed planner's)."""
     from gapath_rs.simulation import _route_distance
 
+    x0, y0, x1, y1 = sc.bounds
+    diag = math.hypot(x1 - x0, y1 - y0)
     n, prev = 0, None
     for p in r.replans:
         if p["path"] is None:
@@ -278,7 +280,7 @@ def _switches(r):
         if prev is not None:
             here = cur[0]
             rest = [here] + [q for q in prev if math.dist(q, here) > 0]
-            if _route_distance(rest, cur) > 0.01 * 707.1:
+            if _route_distance(rest, cur) > 0.01 * diag:
                 n += 1
         prev = cur
     return n

@@ -162,14 +162,24 @@ class _Run:
         return True
 
     def check_step(self, moved: List[Point], pos: Point, t: float) -> bool:
-        """The exact test over [t, t + dt]: each piece between waypoints against each obstacle's
-        motion; updates the minimum clearance; True at the first collision."""
+        """The exact test over [t, t + dt] of a step at constant speed: each piece between
+        waypoints, for its share of dt (``check_pieces``); True at the first collision."""
         total = sum(math.dist(a, b) for a, b in zip(moved, moved[1:]))
+        if total <= 0:
+            return self.check_pieces([(pos, pos, t, self.dt)])
+        pieces = []
         tau = t
-        pieces = list(zip(moved, moved[1:])) if total > 0 else [(pos, pos)]
+        for a, b in zip(moved, moved[1:]):
+            span = self.dt * (math.dist(a, b) / total)
+            pieces.append((a, b, tau, span))
+            tau += span
+        return self.check_pieces(pieces)
+
+    def check_pieces(self, pieces: List[Tuple[Point, Point, float, float]]) -> bool:
+        """The exact swept test of each (a, b, start, span) piece (a = b: standing still) against
+        each obstacle's motion; updates the minimum clearance; True at the first collision."""
         collided = False
-        for a, b in pieces:
-            span = self.dt * (math.dist(a, b) / total) if total > 0 else self.dt
+        for a, b, tau, span in pieces:
             for o in self.scenario.obstacles:
                 if not (o.present(tau) or o.present(tau + span)):
                     continue
@@ -177,8 +187,21 @@ class _Run:
                 self.min_clear = min(self.min_clear, d)
                 if d < -self.tol and not collided:
                     collided, self.t_hit = True, tau
-            tau += span
         return collided
+
+    def result(self, traj, status: str, collided: bool, t: float, pos: Point, **extra: Any):
+        """The SimulationResult of a run that ended at time t at pos."""
+        return SimulationResult(
+            trajectory=np.array(traj),
+            replans=self.replans,
+            min_clearance=self.min_clear,
+            collided=collided,
+            collision_time=self.t_hit,
+            reached_goal=math.dist(pos, self.scenario.goal) <= 1e-9,
+            status=status,
+            final_time=t,
+            **extra,
+        )
 
 
 #: Timed planning: the snapshots of the obstacles planned around are those at t, t + STEP, ...
@@ -193,12 +216,16 @@ def _route_distance(a: List[Point], b: List[Point]) -> float:
     """The larger of the two one-sided distances between the waypoints of a and the segments of b
     (a discrete Hausdorff distance): how far apart two routes are."""
 
-    def one(p: List[Point], q: List[Point]) -> float:
-        from .reference.geometry import dist_point_segment
+    def to_segment(x: Point, u: Point, v: Point) -> float:
+        dx, dy = v[0] - u[0], v[1] - u[1]
+        l2 = dx * dx + dy * dy
+        f = 0.0 if l2 == 0 else min(max(((x[0] - u[0]) * dx + (x[1] - u[1]) * dy) / l2, 0.0), 1.0)
+        return math.dist(x, (u[0] + f * dx, u[1] + f * dy))
 
+    def one(p: List[Point], q: List[Point]) -> float:
         if len(q) == 1:
             return max(math.dist(x, q[0]) for x in p)
-        return max(min(dist_point_segment(x, u, v) for u, v in zip(q, q[1:])) for x in p)
+        return max(min(to_segment(x, u, v) for u, v in zip(q, q[1:])) for x in p)
 
     return max(one(a, b), one(b, a))
 
@@ -308,19 +335,6 @@ class _TimedRun(_Run):
             out.append((s.position(u), s.position(v), u, v - u))
         return out
 
-    def check_pieces(self, pieces) -> bool:
-        """The exact swept test over each piece; True at the first collision."""
-        collided = False
-        for a, b, tau, span in pieces:
-            for o in self.scenario.obstacles:
-                if not (o.present(tau) or o.present(tau + span)):
-                    continue
-                d = self.backend.swept_clearance(o.moved(tau), o.velocity, a, b, span, self.r)
-                self.min_clear = min(self.min_clear, d)
-                if d < -self.tol and not collided:
-                    collided, self.t_hit = True, tau
-        return collided
-
 
 def _simulate_timed(run: _TimedRun, horizon: float, dt: float) -> SimulationResult:
     scenario, goal = run.scenario, run.scenario.goal
@@ -355,18 +369,7 @@ def _simulate_timed(run: _TimedRun, horizon: float, dt: float) -> SimulationResu
             status = "reached"
     if status == "horizon" and run.schedule is None:
         status = "trapped"
-    return SimulationResult(
-        trajectory=np.array(traj),
-        replans=run.replans,
-        min_clearance=run.min_clear,
-        collided=collided,
-        collision_time=run.t_hit,
-        reached_goal=math.dist(pos, goal) <= 1e-9,
-        status=status,
-        final_time=t,
-        route_switches=run.switches,
-        timed=True,
-    )
+    return run.result(traj, status, collided, t, pos, route_switches=run.switches, timed=True)
 
 
 def simulate(
@@ -452,16 +455,7 @@ def simulate(
             status = "reached"
     if status == "horizon" and path is None:
         status = "trapped"
-    return SimulationResult(
-        trajectory=np.array(traj),
-        replans=run.replans,
-        min_clearance=run.min_clear,
-        collided=collided,
-        collision_time=run.t_hit,
-        reached_goal=math.dist(pos, goal) <= 1e-9,
-        status=status,
-        final_time=t,
-    )
+    return run.result(traj, status, collided, t, pos)
 
 
 def draw_frame(scenario: Scenario, sim: SimulationResult, k: int, ax: Any) -> Any:
