@@ -75,6 +75,7 @@ CASES = {
         g.Scenario.from_dict({"bounds": [0, 0, 10, 10], "start": {"x": 1, "y": 1}, "goal": [9, 9]})""",
     "Ctrl-C during a long plan": """
         import signal, threading
+        signal.signal(signal.SIGINT, signal.default_int_handler)  # a background job ignores it
         sc = g.load_scenario(EX / "paper_n5.json")
         threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
         t = time.perf_counter()

@@ -90,6 +90,103 @@ def test_planning_in_time_reaches_the_crossing_goal_sooner_and_keeps_its_route()
     assert np.array_equal(ref.trajectory, new.trajectory)
 
 
+def test_a_point_robot_waits_for_movers_and_its_collisions_are_seen():
+    # A point robot's clearance is 0 wherever it meets an obstacle: inside or not, the segments'
+    # policy (deeper than tol) must decide, as for static obstacles.
+    sc = _crossing().replace(robot_radius=0.0)
+    for backend in (CORE, REFERENCE):
+        t = gapath_rs.time_path(sc, [sc.start, sc.goal], 10.0, backend=backend)
+        assert t.waits[0] > 0.5 and _dense_clearance(sc, t) >= -1e-6
+    # A square running at the robot faster than it can get away: a collision either way.
+    for r in (0.0, 1.0):
+        ram = gapath_rs.Scenario(
+            (0, 0, 100, 100),
+            (10, 50),
+            (90, 50),
+            [gapath_rs.Rect((60, 40), (80, 60), velocity=(-60.0, 0.0))],
+            robot_radius=r,
+        )
+        for backend in (CORE, REFERENCE):
+            res = gapath_rs.simulate(ram, speed=1.0, dt=0.1, horizon=3.0, backend=backend)
+            assert res.collided and res.status == "collision", (r, backend)
+
+
+def _timed_cost_terms(sc, res, speed):
+    """Eq. 1 of a plan in time from its parts: the length term is the distance driven by the
+    arrival (waits included), the turning term as usual."""
+    x0, y0, x1, y1 = sc.bounds
+    w = res.config.weights
+    diag = math.hypot(x1 - x0, y1 - y0)
+    return w[0] * (res.schedule.arrival * speed / diag) + w[1] * (res.total_turning / math.pi)
+
+
+def test_planning_in_time_optimises_the_arrival_and_the_twins_agree():
+    sc = _crossing()
+    space = gapath_rs.plan(sc, method="ours", max_speed=10.0)
+    space_arrival = gapath_rs.time_path(sc, space.path, 10.0).arrival
+    for method in ("ours", "proposed"):
+        a = gapath_rs.plan(sc, method=method, seed=3, timed=True, max_speed=10.0)
+        b = gapath_rs.reference.plan(sc, method=method, seed=3, timed=True, max_speed=10.0)
+        assert np.array_equal(a.path, b.path) and a.cost == b.cost
+        assert np.array_equal(a.schedule.arrive, b.schedule.arrive)
+        assert a.feasible and a.cost == pytest.approx(_timed_cost_terms(sc, a, 10.0), rel=1e-12)
+        assert _dense_clearance(sc, a.schedule, step=0.01) >= -1e-6
+    # Ours goes behind the square instead of waiting for it on the straight line.
+    ours = gapath_rs.plan(sc, method="ours", seed=3, timed=True, max_speed=10.0)
+    assert ours.schedule.arrival < space_arrival - 0.3
+    assert ours.to_dict()["schedule"]["arrival"] == ours.schedule.arrival
+    with pytest.raises(TypeError, match="timed"):
+        gapath_rs.plan(sc, timed=1)
+
+
+def test_the_timed_cost_ignores_duplicate_and_collinear_waypoints():
+    sc = _crossing()
+    env = CORE.environment(sc, gapath_rs.Config(max_speed=10.0), (0.0, 10.0, 0.1, 20.0))
+    w = (1.0, 0.02, 10.0, 1.0)
+    p = [sc.start, (45.0, 44.5), sc.goal]
+    padded = [sc.start, sc.start, (27.5, 47.25), (45.0, 44.5), (45.0, 44.5), sc.goal]
+    assert env.cost(w, p) == pytest.approx(env.cost(w, padded), abs=1e-12)
+    # Timed, the straight line costs its wait: more than its length alone.
+    plain = CORE.environment(sc, gapath_rs.Config())
+    assert env.cost(w, [sc.start, sc.goal]) > plain.cost(w, [sc.start, sc.goal]) + 1e-3
+
+
+@settings(max_examples=12, deadline=None)
+@given(
+    vy=st.floats(3.0, 12.0),
+    y0=st.floats(-30.0, 20.0),
+    x=st.floats(10.0, 60.0),
+    t=st.floats(0.0, 2.0),
+)
+def test_a_replan_in_time_is_the_same_on_both_backends(vy, y0, x, t):
+    sc = gapath_rs.Scenario(
+        (0, 0, 100, 100),
+        (10, 50),
+        (90, 50),
+        [
+            gapath_rs.Rect((45, y0), (55, y0 + 10), velocity=(0.0, vy)),
+            gapath_rs.Rect((70, 80), (80, 90), velocity=(0.0, -vy)),
+            gapath_rs.Circle((70, 25), 6),
+        ],
+        robot_radius=1.0,
+    )
+    from gapath_rs.backends import movers
+
+    pos = (x, 50.0)
+    got = []
+    for b in (CORE, REFERENCE):
+        env = b.environment(gapath_rs.backends.static_part(sc))
+        extra = [[pos, (60.0, 70.0), sc.goal]]
+        got.append(
+            b.timed_replan(env, movers(sc), pos, sc.goal, t, 10.0, 0.1, 20.0, 0.5, 8.0, extra)
+        )
+    (na, fa), (nb, fb) = got
+    assert na == nb and (fa is None) == (fb is None)
+    if fa is not None:
+        assert [tuple(p) for p in fa[0]] == [tuple(p) for p in fb[0]]
+        assert list(fa[1]) == list(fb[1]) and list(fa[2]) == list(fb[2])
+
+
 def test_the_switch_margin_holds_back_small_improvements():
     sc = gapath_rs.load_scenario(scenario_files("paper")[0])
     x0, y0, x1, y1 = sc.bounds

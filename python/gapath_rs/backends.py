@@ -27,18 +27,30 @@ class Backend:
 
     name = ""
 
-    def environment(self, scenario: Any, cfg: Any = None) -> Any:
+    def environment(
+        self, scenario: Any, cfg: Any = None, traffic: Optional[Tuple[float, ...]] = None
+    ) -> Any:
         """The prepared workspace of ``scenario`` with the safety margin and preferred clearance of
-        ``cfg`` (a Config; None: neither), built once per scenario and margins, cached on it."""
+        ``cfg`` (a Config; None: neither), built once per scenario and margins, cached on it.
+        traffic: (t0, speed, wait_step, max_wait) to plan in time (seconds, units/s): the
+        workspace holds the static obstacles, and its fitness costs a path by its earliest arrival
+        among the moving ones."""
         margin = 0.0 if cfg is None else cfg.safety_margin
         preferred = 0.0 if cfg is None else cfg.preferred_clearance
         drive = (0.0, None, None) if cfg is None else drive_of(cfg)
-        key = (self.name, margin, preferred, drive)
+        key = (self.name, margin, preferred, drive, traffic)
         cache = scenario._environments
         env = cache.get(key)
         if env is None:
             check_environment_memory(scenario, cfg)
-            env = cache[key] = self.build_environment(scenario, margin, preferred, drive)
+            if traffic is None:
+                env = self.build_environment(scenario, margin, preferred, drive)
+            else:
+                moving = (movers(scenario), *traffic)
+                env = self.build_environment(
+                    static_part(scenario), margin, preferred, drive, moving
+                )
+            cache[key] = env
         return env
 
     def build_environment(
@@ -47,8 +59,10 @@ class Backend:
         safety_margin: float,
         preferred: float,
         drive: Tuple = (0.0, None, None),
+        traffic: Optional[Tuple] = None,
     ) -> Any:
-        """The environment; ``drive`` is (min_turn_radius, start_heading, goal_heading)."""
+        """The environment; ``drive`` is (min_turn_radius, start_heading, goal_heading);
+        ``traffic`` is (movers, t0, speed, wait_step, max_wait)."""
         raise NotImplementedError
 
     def time_path(
@@ -66,6 +80,25 @@ class Backend:
         """(path, arrival times, departure times) of the earliest schedule among ``movers``
         ((obstacle at time 0, velocity, appears_at, disappears_at)), refined on its arrival by
         ``iterations`` tries, or None."""
+        raise NotImplementedError
+
+    def timed_replan(
+        self,
+        env: Any,
+        movers: Sequence[Tuple[Any, Point, Optional[float], Optional[float]]],
+        pos: Point,
+        goal: Point,
+        t0: float,
+        speed: float,
+        wait_step: float,
+        max_wait: float,
+        step: float,
+        horizon: float,
+        extra: Sequence[Sequence[Point]],
+    ) -> Tuple[int, Optional[Tuple[List[Point], List[float], List[float]]]]:
+        """One replan in time from pos at t0: the roadmap's routes to goal around the static
+        obstacles and around the movers' snapshots every ``step`` s up to ``horizon`` s, plus the
+        ``extra`` routes, each timed: (routes timed, the earliest (path, arrive, depart) or None)."""
         raise NotImplementedError
 
     def smooth(
@@ -122,6 +155,20 @@ class Backend:
         at ``velocity`` (see ``rust/src/sweep.rs``)."""
         raise NotImplementedError
 
+    def swept_blocks(
+        self,
+        obstacle: Any,
+        velocity: Point,
+        a: Point,
+        b: Point,
+        span: float,
+        radius: float,
+        tol: float,
+    ) -> bool:
+        """Does that disc come nearer than radius - tol, or (a point robot) go deeper inside than
+        tol, where the clearance is 0?"""
+        raise NotImplementedError
+
     @property
     def testing(self) -> Any:
         """The cross-check entry points: run_operator, rng_draws, path_length, path_smoothness."""
@@ -140,6 +187,17 @@ BYTES_PER_POINT = 64
 def drive_of(cfg: Any) -> Tuple[float, Optional[float], Optional[float]]:
     """(min_turn_radius, start_heading, goal_heading) of a Config."""
     return (cfg.min_turn_radius, cfg.start_heading, cfg.goal_heading)
+
+
+def movers(scenario: Any) -> List[Tuple[Any, Tuple[float, float], Any, Any]]:
+    """The scenario's moving (or appearing) obstacles as (obstacle at time 0, velocity, appears_at,
+    disappears_at)."""
+    return [(o, o.velocity, o.appears_at, o.disappears_at) for o in scenario.obstacles if o.moving]
+
+
+def static_part(scenario: Any) -> Any:
+    """The scenario without its moving (or appearing) obstacles."""
+    return scenario.replace(obstacles=tuple(o for o in scenario.obstacles if not o.moving))
 
 
 def environment_estimate(scenario: Any) -> int:
@@ -173,7 +231,9 @@ class CoreBackend(Backend):
 
         return _core
 
-    def build_environment(self, scenario, safety_margin, preferred, drive=(0.0, None, None)):
+    def build_environment(
+        self, scenario, safety_margin, preferred, drive=(0.0, None, None), traffic=None
+    ):
         return self.core.Environment(
             list(scenario.bounds),
             list(scenario.obstacles),
@@ -181,12 +241,21 @@ class CoreBackend(Backend):
             safety_margin,
             preferred,
             *drive,
+            traffic,
         )
 
     def time_path(self, env, movers, path, t0, speed, wait_step, max_wait, iterations=0, seed=0):
         pts = [tuple(map(float, p)) for p in path]
         return self.core.time_path(
             env, list(movers), pts, t0, speed, wait_step, max_wait, iterations, seed
+        )
+
+    def timed_replan(
+        self, env, movers, pos, goal, t0, speed, wait_step, max_wait, step, horizon, extra
+    ):
+        routes = [[tuple(map(float, p)) for p in r] for r in extra]
+        return self.core.timed_replan(
+            env, list(movers), pos, goal, t0, speed, wait_step, max_wait, step, horizon, routes
         )
 
     def smooth(self, env, path, radius, start_heading, goal_heading):
@@ -211,6 +280,9 @@ class CoreBackend(Backend):
     def swept_clearance(self, obstacle, velocity, a, b, span, radius):
         return self.core.swept_clearance(obstacle, velocity, a, b, span, radius)
 
+    def swept_blocks(self, obstacle, velocity, a, b, span, radius, tol):
+        return self.core.swept_blocks(obstacle, velocity, a, b, span, radius, tol)
+
     @property
     def testing(self):
         return importlib.import_module("gapath_rs._core.testing")
@@ -232,20 +304,27 @@ class ReferenceBackend(Backend):
             return g.Circle(obstacle.center, obstacle.radius)
         return g.polygon(obstacle.points)
 
-    def build_environment(self, scenario, safety_margin, preferred, drive=(0.0, None, None)):
+    def build_environment(
+        self, scenario, safety_margin, preferred, drive=(0.0, None, None), traffic=None
+    ):
         from .reference.environment import Environment
+        from .reference.timing import Traffic
 
         shapes = [self.shape(o) for o in scenario.obstacles]
         env = Environment(scenario.bounds, shapes, scenario.robot_radius, safety_margin, preferred)
         env.drive = drive if drive[0] > 0.0 else None
+        if traffic is not None:
+            ms, t0, speed, wait_step, max_wait = traffic
+            env.traffic = Traffic(tuple(self.movers(ms)), t0, speed, wait_step, max_wait)
         return env
 
-    def time_path(self, env, movers, path, t0, speed, wait_step, max_wait, iterations=0, seed=0):
+    def movers(self, movers):
+        """The reference's movers from (obstacle at time 0, velocity, appears_at, disappears_at)."""
         import math
 
         from .reference import timing
 
-        ms = [
+        return [
             timing.Mover(
                 self.shape(o),
                 tuple(map(float, v)),
@@ -254,6 +333,32 @@ class ReferenceBackend(Backend):
             )
             for o, v, a, d in movers
         ]
+
+    def timed_replan(
+        self, env, movers, pos, goal, t0, speed, wait_step, max_wait, step, horizon, extra
+    ):
+        from .reference import timing
+
+        routes = [[tuple(map(float, p)) for p in r] for r in extra]
+        count, best = timing.replan(
+            env,
+            self.movers(movers),
+            tuple(map(float, pos)),
+            tuple(map(float, goal)),
+            t0,
+            speed,
+            wait_step,
+            max_wait,
+            step,
+            horizon,
+            routes,
+        )
+        return count, best
+
+    def time_path(self, env, movers, path, t0, speed, wait_step, max_wait, iterations=0, seed=0):
+        from .reference import timing
+
+        ms = self.movers(movers)
         pts = [tuple(map(float, p)) for p in path]
         found = timing.time_path(env, ms, pts, t0, speed, wait_step, max_wait)
         if found is None:
@@ -311,6 +416,11 @@ class ReferenceBackend(Backend):
         from .reference.sweep import swept_clearance
 
         return swept_clearance(self.shape(obstacle), velocity, a, b, span, radius)
+
+    def swept_blocks(self, obstacle, velocity, a, b, span, radius, tol):
+        from .reference.sweep import swept_blocks
+
+        return swept_blocks(self.shape(obstacle), velocity, a, b, span, radius, tol)
 
     @property
     def testing(self):

@@ -180,6 +180,7 @@ def _plan_options(args: argparse.Namespace) -> Dict[str, Any]:
         "safety_margin",
         "preferred_clearance",
         "min_turn_radius",
+        "max_speed",
     ):
         v = getattr(args, name)
         if v is not None:
@@ -239,8 +240,9 @@ def _plan_all_queries(args: argparse.Namespace, options: Dict[str, Any]) -> int:
     return 0
 
 
-def _plan_report(sc, r, unit: str) -> list:
-    """The lines ``gapath plan`` prints for one result (lengths in ``unit``)."""
+def _plan_report(sc, r, unit: str, timed: bool = False) -> list:
+    """The lines ``gapath plan`` prints for one result (lengths in ``unit``; ``timed``: planned
+    in time, with its schedule)."""
     sl = sc.shortest_length
     if not sl:
         versus = ""
@@ -264,10 +266,24 @@ def _plan_report(sc, r, unit: str) -> list:
         f" {r.config.max_turn_rate:g} rad/s on the spot)",
         f"clearance    {r.clearance:.6g} {unit}  (from the robot's disc to the nearest obstacle)",
         *_drivable_report(r, unit),
+        *_schedule_report(r, timed),
         f"generations  {r.generations}",
         f"mutations    {r.mutations}",
         f"waypoints    {len(r.path)}",
         f"time         {r.elapsed_s * 1e3:.2f} ms",
+    ]
+
+
+def _schedule_report(r, timed: bool) -> list:
+    """The line about the schedule, when the plan was made in time."""
+    if not timed:
+        return []
+    s = r.schedule
+    if s is None:
+        return ["arrival      none: no schedule among the moving obstacles within the waits"]
+    return [
+        f"arrival      {s.arrival:.3f} s among the moving obstacles  (waits {s.waits.sum():.3f} s"
+        f" in all, at {s.speed:g} units/s)"
     ]
 
 
@@ -299,9 +315,11 @@ def cmd_plan(args: argparse.Namespace) -> int:
         return _plan_all_queries(args, _plan_options(args))
     sc, grid = _plan_scenario(args)
     options = _plan_options(args)
-    r = plan(sc, method=args.method, seed=args.seed, config=options)
+    if args.timed and not sc.dynamic:
+        raise UsageError("--timed: the scenario has no moving obstacles to plan around")
+    r = plan(sc, method=args.method, seed=args.seed, config=options, timed=args.timed)
     unit = grid.unit if grid is not None else "units"
-    print("\n".join(_plan_report(sc, r, unit)))
+    print("\n".join(_plan_report(sc, r, unit, args.timed)))
     if args.json:
         d = r.to_dict()
         d["scenario"] = sc.name
@@ -695,6 +713,20 @@ def build_parser() -> argparse.ArgumentParser:
         type=float,
         metavar="DEG",
         help="with --min-turn-radius: reach the goal with this heading (degrees; default: any)",
+    )
+    p.add_argument(
+        "--max-speed",
+        dest="max_speed",
+        type=float,
+        metavar="V",
+        help=f"robot speed for the travel time and --timed (workspace units per second; default"
+        f" {Config().max_speed:g})",
+    )
+    p.add_argument(
+        "--timed",
+        action="store_true",
+        help="plan in time among the scenario's moving obstacles: cost the earliest arrival at"
+        " --max-speed, waits included, and print the schedule (default: off)",
     )
     p.add_argument(
         "--plot", metavar="OUT.png", help="write a figure of the path and the fitness curves"

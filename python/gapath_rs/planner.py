@@ -8,10 +8,11 @@ from typing import Any, List, Mapping, Optional, Sequence, Union
 
 import numpy as np
 
-from .backends import CORE, Backend, check_backend
+from .backends import CORE, Backend, check_backend, movers
 from .config import Config, check_method, check_seed
 from .result import PlanResult
 from .scenario import Scenario
+from .timing import MAX_WAIT, WAIT_STEP, of_record
 
 ConfigArg = Optional[Union[Config, Mapping[str, Any]]]
 
@@ -29,6 +30,7 @@ def plan(
     seed: int = 0,
     config: ConfigArg = None,
     backend: Backend = CORE,
+    timed: bool = False,
     **overrides: Any,
 ) -> PlanResult:
     """Plan a path from ``scenario.start`` to ``scenario.goal`` with the GA (Rust core, GIL released).
@@ -43,16 +45,45 @@ def plan(
         result's ``smooth`` holds it (``gapath_rs.smooth``).
     backend: ``gapath_rs.backends.CORE`` (default) or ``REFERENCE`` (the pure-Python oracle; same
         runs, slower).
+    timed: plan in time among the scenario's moving obstacles (their known motion from time 0):
+        the cost's length term becomes the distance the robot drives at config.max_speed until its
+        earliest arrival, waits included (``gapath_rs.time_path``), a path with no schedule counts
+        as infeasible, and method 'ours' also seeds the roadmap's routes around where the obstacles
+        will be. The result's ``schedule`` is that timed path (a ``TimedPath``).
     Raises TypeError/ValueError naming the bad argument; an unreachable goal is not an error: the
     result then has feasible=False and status 'no_feasible_path'.
     """
     scenario = check_scenario(scenario)
     method, seed = check_method(method), check_seed(seed)
+    if not isinstance(timed, bool):
+        raise TypeError(f"timed: expected True or False, got {type(timed).__name__}")
     cfg = Config.resolve(config, **overrides)
     b = check_backend(backend)
+    traffic = traffic_of(cfg, 0.0) if timed else None
     with scenario.named_errors():
-        r = b.run(b.environment(scenario, cfg), scenario.start, scenario.goal, method, seed, cfg)
-    return drivable(PlanResult.from_run(r, method, seed, cfg), scenario, b)
+        env = b.environment(scenario, cfg, traffic)
+        r = b.run(env, scenario.start, scenario.goal, method, seed, cfg)
+    result = drivable(PlanResult.from_run(r, method, seed, cfg), scenario, b)
+    return scheduled(result, env, scenario, b, traffic) if timed else result
+
+
+def traffic_of(cfg: Config, t0: float, speed: Optional[float] = None) -> tuple:
+    """The (t0, speed, wait_step, max_wait) of a plan in time from t0 (s) at ``speed`` (units/s;
+    None: config.max_speed)."""
+    return (float(t0), float(cfg.max_speed if speed is None else speed), WAIT_STEP, MAX_WAIT)
+
+
+def scheduled(result: PlanResult, env: Any, scenario: Scenario, b: Backend, traffic) -> PlanResult:
+    """``result`` with the schedule its cost was of (``traffic``: see ``traffic_of``); a path
+    that cannot be timed is not feasible."""
+    t0, speed, wait_step, max_wait = traffic
+    pts = [tuple(map(float, p)) for p in result.path]
+    found = b.time_path(env, movers(scenario), pts, t0, speed, wait_step, max_wait)
+    result.schedule = None if found is None else of_record(found, speed)
+    if found is None and result.feasible:
+        result.feasible = False
+        result.status = "no_feasible_path"
+    return result
 
 
 def plan_many(

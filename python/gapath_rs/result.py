@@ -33,7 +33,9 @@ class PlanResult:
     mean), 'stalled' (method 'ours': the best stopped improving), 'max_generations', 'time_limit', or
     'no_feasible_path' (it ended without a feasible path). smooth: with config.min_turn_radius, the
     path smoothed into lines and arcs (a ``gapath_rs.SmoothPath``; the GA's cost was its length),
-    else None.
+    else None. schedule: planned in time (``plan(timed=True)``), the earliest schedule along the
+    path among the moving obstacles (a ``gapath_rs.TimedPath``; None when there is none: then
+    feasible is False), else None.
     """
 
     path: np.ndarray
@@ -58,6 +60,7 @@ class PlanResult:
     status: str
     config: Config
     smooth: Optional[Any] = None
+    schedule: Optional[Any] = None
 
     @classmethod
     def from_run(cls, r: Any, method: str, seed: int, config: Config) -> "PlanResult":
@@ -117,6 +120,7 @@ class PlanResult:
             "time_history": self.time_history.tolist(),
             "config": self.config.to_dict(),
             "smooth": None if self.smooth is None else self.smooth.to_dict(),
+            "schedule": None if self.schedule is None else self.schedule.to_dict(),
         }
 
     def to_json(self) -> str:

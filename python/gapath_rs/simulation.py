@@ -19,7 +19,7 @@ from typing import Any, Dict, List, Optional, Tuple
 import numpy as np
 
 from .backends import CORE, Backend, check_backend
-from .planner import check_scenario
+from .planner import check_scenario, traffic_of
 from .replanning import Planner
 from .scenario import Scenario
 
@@ -183,9 +183,17 @@ class _Run:
             for o in self.scenario.obstacles:
                 if not (o.present(tau) or o.present(tau + span)):
                     continue
-                d = self.backend.swept_clearance(o.moved(tau), o.velocity, a, b, span, self.r)
+                m = o.moved(tau)
+                d = self.backend.swept_clearance(m, o.velocity, a, b, span, self.r)
                 self.min_clear = min(self.min_clear, d)
-                if d < -self.tol and not collided:
+                # A point robot's clearance is 0 wherever it meets the obstacle: inside or not,
+                # the segments' policy decides (deeper than tol).
+                hit = d < -self.tol or (
+                    self.r <= self.tol
+                    and d <= 0.0
+                    and self.backend.swept_blocks(m, o.velocity, a, b, span, self.r, self.tol)
+                )
+                if hit and not collided:
                     collided, self.t_hit = True, tau
         return collided
 
@@ -205,7 +213,8 @@ class _Run:
 
 
 #: Timed planning: the snapshots of the obstacles planned around are those at t, t + STEP, ...
-#: up to t + HORIZON (seconds), each a roadmap query whose path is then timed.
+#: up to t + HORIZON (seconds), each a roadmap query whose path is then timed (the core's
+#: ``timing::SNAPSHOTS``, what a plan in time seeds from, are the same).
 SNAPSHOT_STEP = 0.5
 SNAPSHOT_HORIZON = 8.0
 #: Tries of the local search on the chosen schedule's arrival (``gapath_rs.time_path(refine=)``).
@@ -231,11 +240,12 @@ def _route_distance(a: List[Point], b: List[Point]) -> float:
 
 
 class _TimedRun(_Run):
-    """Planning in time: candidate routes (the GA's plan, and the roadmap's paths around the
-    obstacles where they will be at a ladder of future times), each timed against the obstacles'
-    known motion (``gapath_rs.time_path``: waits where needed, every leg checked exactly); the
-    earliest arrival is followed, and a later candidate replaces it only when it arrives earlier by
-    ``switch_margin`` of the remaining time."""
+    """Planning in time: candidate routes (the roadmap's paths around the obstacles where they
+    will be at a ladder of future times, the rest of the route followed, and at the start or when
+    blocked the GA's plan in time), each timed against the obstacles' known motion (waits where
+    needed, every leg checked exactly; one core call, ``timed_replan``); the earliest arrival is
+    followed, and a later candidate replaces it only when it arrives earlier by ``switch_margin``
+    of the remaining time."""
 
     def __init__(self, *args, switch_margin: float, replan_period: float) -> None:
         super().__init__(*args)
@@ -250,31 +260,35 @@ class _TimedRun(_Run):
         self.switches = 0
         self.last_check = 0.0
 
-    def candidates(self, t: float, pos: Point) -> List[List[Point]]:
-        """Routes from pos to the goal: the roadmap's around the static obstacles alone and around
-        every snapshot of the moving ones at t, t + STEP, ... (those that do not cover pos or the
-        goal), and the GA's replan of today's planner."""
-        goal = self.scenario.goal
-        out: List[List[Point]] = []
-        snaps = [self.static] + [
-            self.scenario.at_time(t + k * SNAPSHOT_STEP)
-            for k in range(int(SNAPSHOT_HORIZON / SNAPSHOT_STEP) + 1)
-        ]
-        for snap in snaps:
-            env = self.backend.environment(snap, self.planner.config)
-            if not (env.point_free(pos) and env.point_free(goal)):
-                continue
-            corners = self.backend.roadmap_path(env, pos, goal)
-            if corners is not None:
-                route = [pos, *corners, goal]
-                if route not in out:
-                    out.append(route)
-        res = self.replanned(t, pos, t == 0.0)
-        if res is not None and res.feasible:
-            ga = [tuple(map(float, p)) for p in res.path]
-            if ga not in out:
-                out.append(ga)
-        return out
+    def rest(self, t: float, pos: Point) -> List[Point]:
+        """The rest of the route followed, from pos at time t (its waypoints not yet reached)."""
+        s = self.schedule
+        return [pos] + [tuple(map(float, p)) for p, a in zip(s.path, s.arrive) if a > t]
+
+    def ga_route(self, t: float, pos: Point) -> Optional[List[Point]]:
+        """The GA's plan in time from pos at time t (``plan(timed=True)``: its cost is the earliest
+        arrival among the obstacles' known motion, at the simulation's speed), or None when it
+        found no free path."""
+        cfg, b = self.planner.config, self.backend
+        here = self.scenario.with_ends(start=pos)
+        env = b.environment(here, cfg, traffic_of(cfg, t, self.speed))
+        if not env.point_free(pos):
+            return None
+        r = b.run(env, pos, here.goal, self.planner.method, self.planner.seed, cfg)
+        if int(r.infeasible_segments) > 0:
+            return None
+        return [tuple(map(float, p)) for p in r.path]
+
+    def earliest(self, t: float, pos: Point, extra: List[List[Point]]):
+        """The earliest schedule among the roadmap's snapshot routes and ``extra`` (one core
+        call), with the number of routes timed."""
+        from .timing import MAX_WAIT, WAIT_STEP, of_record
+
+        count, found = self.backend.timed_replan(
+            self.static_env, self.movers, pos, self.scenario.goal, t, self.speed,
+            WAIT_STEP, MAX_WAIT, SNAPSHOT_STEP, SNAPSHOT_HORIZON, extra,
+        )  # fmt: skip
+        return count, (None if found is None else of_record(found, self.speed))
 
     def timed(self, route: List[Point], t: float, refine: int = 0):
         from .timing import MAX_WAIT, WAIT_STEP, of_record
@@ -285,14 +299,19 @@ class _TimedRun(_Run):
         return None if found is None else of_record(found, self.speed)
 
     def plan_timed(self, t: float, pos: Point, reason: str) -> None:
-        """Choose (or keep) the schedule to follow from pos at time t."""
+        """Choose (or keep) the schedule to follow from pos at time t. The candidates are the
+        roadmap's routes around the obstacles' snapshots and the rest of the route followed; the
+        GA replans too at the start, when blocked, and when those give no schedule."""
         t0 = time.perf_counter()
-        best = None
-        for route in self.candidates(t, pos):
-            s = self.timed(route, t)
-            if s is not None and (best is None or s.arrival < best.arrival):
-                best = s
         current = self.schedule
+        extra = [] if current is None else [self.rest(t, pos)]
+        ga = None if reason == "periodic" else self.ga_route(t, pos)
+        count, best = self.earliest(t, pos, extra + ([] if ga is None else [ga]))
+        if best is None and reason == "periodic":
+            ga = self.ga_route(t, pos)
+            if ga is not None:
+                best = self.timed(ga, t)
+                count += 1
         keep = current is not None and reason == "periodic"
         if keep and best is not None:
             remaining = max(current.arrival - t, 0.0)
@@ -301,11 +320,8 @@ class _TimedRun(_Run):
             best = self.timed([tuple(map(float, p)) for p in best.path], t, REFINE_ITERATIONS)
         if not keep:
             if best is not None and current is not None:
-                rest = [pos] + [
-                    tuple(map(float, p)) for p, a in zip(current.path, current.arrive) if a > t
-                ]
                 if (
-                    _route_distance(rest, [tuple(map(float, p)) for p in best.path])
+                    _route_distance(self.rest(t, pos), [tuple(map(float, p)) for p in best.path])
                     > 0.01 * self.diag
                 ):
                     self.switches += 1
@@ -315,6 +331,7 @@ class _TimedRun(_Run):
                 "time": t,
                 "reason": reason,
                 "latency_s": time.perf_counter() - t0,
+                "routes": count,
                 "feasible": self.schedule is not None,
                 "status": "kept" if keep else ("timed" if best is not None else "no_schedule"),
                 "length": math.nan
@@ -391,8 +408,9 @@ def simulate(
     obstacles now and where they will be ``lookahead`` seconds later). method, seed, backend and the
     other keywords (planner options) are those of ``gapath_rs.plan``.
 
-    timed: plan in time with the obstacles' known motion: candidate routes (the GA's plan, and the
-    roadmap's paths around the obstacles where they will be every 0.5 s over the next 8 s) each
+    timed: plan in time with the obstacles' known motion: candidate routes (the roadmap's paths
+    around the obstacles where they will be every 0.5 s over the next 8 s, the rest of the route
+    followed, and at the start or when blocked the GA's plan in time, ``plan(timed=True)``) each
     get the earliest schedule with waits (``gapath_rs.time_path``, every leg checked exactly), the
     earliest arrival is followed; every ``replan_period`` seconds the candidates are timed again,
     and a new route replaces the one followed only when it arrives earlier by ``switch_margin`` (a

@@ -7,11 +7,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Dict, List, Optional, Tuple
+from typing import Any, Dict, Optional, Tuple
 
 import numpy as np
 
-from .backends import CORE, Backend, check_backend
+from .backends import CORE, Backend, check_backend, movers, static_part
 from .config import Config, check_seed
 from .scenario import Scenario
 
@@ -64,17 +64,6 @@ class TimedPath:
             "arrive": self.arrive.tolist(),
             "depart": self.depart.tolist(),
         }
-
-
-def movers(scenario: Scenario) -> List[Tuple[Any, Tuple[float, float], Any, Any]]:
-    """The scenario's moving (or appearing) obstacles as (obstacle at time 0, velocity, appears_at,
-    disappears_at)."""
-    return [(o, o.velocity, o.appears_at, o.disappears_at) for o in scenario.obstacles if o.moving]
-
-
-def static_part(scenario: Scenario) -> Scenario:
-    """The scenario without its moving (or appearing) obstacles."""
-    return scenario.replace(obstacles=tuple(o for o in scenario.obstacles if not o.moving))
 
 
 def _positive(v: Any, name: str) -> float:

@@ -16,7 +16,9 @@ use parry2d_f64::shape::{Segment, SharedShape};
 use crate::arc::Arc;
 use crate::broad_phase::{to_parry, BroadPhase, CornerGrid};
 use crate::contact;
+use crate::edge_grid::{EdgeGrid, EDGE_GRID_MIN};
 use crate::geometry::{dist, dist_segment_polygon, tolerance_problem, Corner, Shape, P2, TOL_REL};
+use crate::timing::Traffic;
 
 /// Detour vertices sit this far (relative to the workspace diagonal) outside the clearance boundary.
 pub const MARGIN_REL: f64 = 1e-6;
@@ -100,6 +102,9 @@ pub struct Environment {
     /// Drivable paths: the fitness costs the smoothed path of this turning radius (and headings),
     /// see `crate::smoothing` (`None`: the polyline).
     pub drive: Option<Drive>,
+    /// Planning in time: the moving obstacles' known motion and the robot's pace; the fitness then
+    /// costs a path by its earliest arrival (see `crate::timing::Traffic`; `None`: by length).
+    pub traffic: Option<Box<Traffic>>,
     /// Workspace diagonal, the length scale of every relative constant.
     pub diag: f64,
     /// Grazing tolerance `TOL_REL * diag`.
@@ -123,6 +128,9 @@ pub struct Environment {
     /// Per obstacle, its blob in breadth-first order (itself first).
     blobs: Vec<Vec<usize>>,
     parry_shapes: Vec<Option<(Pose2, SharedShape)>>,
+    /// Per obstacle, the grid over its edges when it is a simple polygon of at least
+    /// `EDGE_GRID_MIN` points (its segment tests then visit the edges near the segment only).
+    edge_grids: Vec<Option<EdgeGrid>>,
 }
 
 /// A car-like robot's constraints for the fitness: the smallest turning radius (workspace units)
@@ -233,6 +241,16 @@ impl Environment {
         let ids: Vec<usize> = (0..obstacles.len()).filter(|&k| original[k] == k).collect();
         let broad = BroadPhase::new(&obstacles, bounds, radius + tol, ids);
         let parry_shapes = obstacles.iter().map(to_parry).collect();
+        let edge_grids = obstacles
+            .iter()
+            .enumerate()
+            .map(|(k, s)| match s {
+                Shape::Simple { pts } if pts.len() >= EDGE_GRID_MIN && original[k] == k => {
+                    Some(EdgeGrid::new(pts))
+                }
+                _ => None,
+            })
+            .collect();
         let mut env = Environment {
             bounds,
             obstacles,
@@ -241,6 +259,7 @@ impl Environment {
             safety_margin,
             preferred_clearance,
             drive: None,
+            traffic: None,
             diag,
             tol,
             broad,
@@ -251,6 +270,7 @@ impl Environment {
             corner_start: Vec::new(),
             blobs: Vec::new(),
             parry_shapes,
+            edge_grids,
         };
         let e = radius + MARGIN_REL * diag;
         let free_corners: Vec<Vec<Corner>> = env
@@ -279,6 +299,13 @@ impl Environment {
         }
         env.blobs = env.make_blobs();
         Ok(env)
+    }
+
+    /// This environment with `traffic` (the fitness then costs a path by its earliest arrival among
+    /// the movers, see [`Traffic`]).
+    pub fn with_traffic(mut self, traffic: Option<Traffic>) -> Self {
+        self.traffic = traffic.map(Box::new);
+        self
     }
 
     /// This environment with `drive` (the fitness then costs smoothed paths, see [`Drive`]).
@@ -415,11 +442,18 @@ impl Environment {
     /// True when obstacle k blocks segment a→b (narrow phase only).
     #[inline]
     pub fn obstacle_blocks(&self, k: usize, a: P2, b: P2) -> bool {
-        match &self.obstacles[k] {
-            Shape::Simple { .. } if self.radius == 0.0 => SCRATCH.with(|s| {
-                self.obstacles[k].blocks_segment(a, b, 0.0, self.tol, &mut s.borrow_mut())
+        match (&self.obstacles[k], &self.edge_grids[k]) {
+            (Shape::Simple { pts }, Some(g)) => {
+                if self.radius > self.tol {
+                    g.segment_nearer_than(a, b, pts, self.radius - self.tol)
+                } else {
+                    SCRATCH.with(|s| g.segment_enters(a, b, pts, self.tol, &mut s.borrow_mut()))
+                }
+            }
+            (Shape::Simple { .. }, None) if self.radius <= self.tol => SCRATCH.with(|s| {
+                self.obstacles[k].blocks_segment(a, b, self.radius, self.tol, &mut s.borrow_mut())
             }),
-            shape => shape.blocks_segment(a, b, self.radius, self.tol, &mut Vec::new()),
+            (shape, _) => shape.blocks_segment(a, b, self.radius, self.tol, &mut Vec::new()),
         }
     }
 

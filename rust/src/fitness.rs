@@ -34,18 +34,28 @@ pub fn cost(env: &Environment, weights: &[f64; 4], path: &[P2]) -> f64 {
 /// Eq. 1 of an already canonical path whose infeasible segments are known, plus the clearance
 /// term when the environment has a preferred clearance. With a drive (`min_turn_radius`), the
 /// length is the smoothed path's and each corner kept sharp (or heading not met) counts as an
-/// infeasible segment: a car cannot drive it.
+/// infeasible segment: a car cannot drive it. With traffic (planning in time), a free path's
+/// length is the distance equivalent of its earliest arrival, and one with no schedule counts one
+/// more infeasible segment (see `crate::timing::Traffic`).
 #[inline]
 pub fn terms(env: &Environment, weights: &[f64; 4], path: &[P2], infeasible: usize) -> f64 {
-    let (length, undrivable) = match env.drive {
+    let (mut length, undrivable) = match env.drive {
         Some(d) => drive_cost(env, path, d.radius, d.start_heading, d.goal_heading),
         None => (path_length(path), 0),
     };
+    let mut untimed = 0;
+    if let Some(traffic) = &env.traffic {
+        if infeasible + undrivable == 0 {
+            let (l, failed) = traffic.arrival_length(env, path, length);
+            length = l;
+            untimed = usize::from(failed);
+        }
+    }
     let c = combine(
         weights,
         length,
         total_turning(path),
-        infeasible + undrivable,
+        infeasible + undrivable + untimed,
         env.diag,
     );
     if env.preferred_clearance > 0.0 {

@@ -13,6 +13,7 @@ use crate::geometry::{cmp_f64, P2};
 use crate::metrics::{canonicalize, max_turn, path_length, smoothness, total_turning, travel_time};
 use crate::operators::*;
 use crate::rng::{streams, Stream};
+use crate::timing;
 use crate::visibility::roadmap_path_until;
 
 /// Best individuals copied unchanged into the next generation.
@@ -198,7 +199,9 @@ pub fn initial_population(p: &Problem, seeded: &[Vec<P2>], started: Instant) -> 
 
 /// For method ours, the chromosomes [S, roadmap corners…, T] of the global shortest path and, when
 /// the environment has a preferred clearance above its safety margin, of the shortest path that
-/// keeps that clearance as a margin (so the GA starts from both ends of the trade-off). Empty for
+/// keeps that clearance as a margin (so the GA starts from both ends of the trade-off); planning in
+/// time, also the roadmap's routes around the movers' snapshots (`timing::snapshot_routes`,
+/// leaving room for one bred individual). Empty for
 /// the paper's methods, or when T cannot be reached. The flag is true when the roadmap *proves* T
 /// unreachable: it found no path, was not cut short, and is complete here
 /// ([`Environment::roadmap_complete`]).
@@ -219,6 +222,25 @@ pub fn roadmap_seeds(p: &Problem, started: Instant) -> (Vec<Vec<P2>>, bool) {
         return (Vec::new(), !halted() && env.roadmap_complete());
     };
     let mut seeds = vec![chromosome(shortest)];
+    if let Some(traffic) = &env.traffic {
+        // Planning in time: the roadmap's routes around where the movers will be (behind them).
+        let routes = timing::snapshot_routes(
+            env,
+            &traffic.movers,
+            start,
+            goal,
+            traffic.t0,
+            timing::SNAPSHOTS,
+        );
+        for r in routes {
+            if seeds.len() >= p.cfg.population_size.saturating_sub(1) {
+                break;
+            }
+            if !seeds.contains(&r) {
+                seeds.push(r);
+            }
+        }
+    }
     let pc = env.preferred_clearance;
     if pc > env.safety_margin && p.cfg.population_size > 1 {
         let wide = Environment::with_clearances(
@@ -373,6 +395,51 @@ pub fn breed_pair(
     (children, mutations)
 }
 
+/// Method ours, planning in time: the best individual after [`timing::POLISH_TRIES`] tries of the
+/// timing's local search on its arrival (`timing::refine`, stream (seed, 0, 0, TIMING)), kept
+/// when its cost is lower. The GA's rank selection converges before it has tuned where a path
+/// passes behind a mover; small moves tried one at a time do that.
+fn polish_in_time(
+    env: &Environment,
+    traffic: &timing::Traffic,
+    best: Individual,
+    cfg: &Config,
+    seed: u64,
+) -> Individual {
+    let pace = traffic.pace;
+    let Some(timed) = timing::time_path(
+        env,
+        &traffic.movers,
+        &best.path,
+        traffic.t0,
+        pace.speed,
+        pace.wait_step,
+        pace.max_wait,
+    ) else {
+        return best;
+    };
+    let refined = timing::refine(
+        env,
+        &traffic.movers,
+        timed,
+        traffic.t0,
+        pace.speed,
+        pace.wait_step,
+        pace.max_wait,
+        timing::POLISH_TRIES,
+        seed,
+    );
+    let c = cost(env, &cfg.weights, &refined.path);
+    if c < best.cost {
+        Individual {
+            path: refined.path,
+            cost: c,
+        }
+    } else {
+        best
+    }
+}
+
 /// Runs the GA on `p` from a fresh population, or warm-started from `previous` (a former run's
 /// final population, see [`warm_population`]). The config must have been validated.
 pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
@@ -450,7 +517,12 @@ pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
         }
         pop = next;
     };
-    let best = pop[order[0]].clone();
+    let mut best = pop[order[0]].clone();
+    if method == Method::Ours && !p.halted(t0) {
+        if let Some(traffic) = &env.traffic {
+            best = polish_in_time(env, traffic, best, cfg, p.seed);
+        }
+    }
     let mut path = Vec::with_capacity(best.path.len());
     canonicalize(&best.path, env.tol, &mut path);
     let infeasible = env.count_infeasible(&path);

@@ -223,6 +223,47 @@ pub fn segment_enters_simple(a: P2, b: P2, pts: &[P2], depth: f64, ts: &mut Vec<
     false
 }
 
+/// The first pair (i, j), i < j, of non-adjacent edges of the closed polygon that meet (edge i
+/// runs from point i to point i + 1), or `None`. A sweep over the edges' x-extents compares only
+/// edges whose boxes overlap: the answer of comparing every pair, in about n log n for a polygon
+/// that does not fold over itself much. Twin: `reference.geometry.meeting_edges`.
+pub fn meeting_edges(points: &[P2]) -> Option<(usize, usize)> {
+    let n = points.len();
+    let edge = |k: usize| (points[k], points[(k + 1) % n]);
+    let boxes: Vec<[f64; 4]> = (0..n)
+        .map(|k| {
+            let (a, b) = edge(k);
+            [a.x.min(b.x), a.x.max(b.x), a.y.min(b.y), a.y.max(b.y)]
+        })
+        .collect();
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&u, &v| cmp_f64(boxes[u][0], boxes[v][0]).then(u.cmp(&v)));
+    let mut best: Option<(usize, usize)> = None;
+    let mut active: Vec<usize> = Vec::new();
+    for e in order {
+        let [x0, _, y0, y1] = boxes[e];
+        active.retain(|&f| boxes[f][1] >= x0);
+        for &f in &active {
+            if boxes[f][3] < y0 || boxes[f][2] > y1 {
+                continue;
+            }
+            let (i, j) = (e.min(f), e.max(f));
+            // Adjacent edges share a vertex; any other contact is a self-intersection.
+            if j == i + 1 || (i == 0 && j == n - 1) {
+                continue;
+            }
+            let ((a, b), (c, d)) = (edge(i), edge(j));
+            if (segments_cross(a, b, c, d) || dist_segment_segment(a, b, c, d) == 0.0)
+                && best.map_or(true, |bp| (i, j) < bp)
+            {
+                best = Some((i, j));
+            }
+        }
+        active.push(e);
+    }
+    best
+}
+
 /// An obstacle: a closed set in the plane.
 #[derive(Clone, Debug)]
 pub enum Shape {
@@ -327,20 +368,10 @@ impl Shape {
                 return Err(format!("polygon: point {i} is repeated by the next point"));
             }
         }
-        for i in 0..n {
-            for j in (i + 1)..n {
-                // Adjacent edges share a vertex; any other contact is a self-intersection.
-                if j == i + 1 || (i == 0 && j == n - 1) {
-                    continue;
-                }
-                let (a, b) = (points[i], points[(i + 1) % n]);
-                let (c, d) = (points[j], points[(j + 1) % n]);
-                if segments_cross(a, b, c, d) || dist_segment_segment(a, b, c, d) == 0.0 {
-                    return Err(format!(
-                        "polygon: self-intersecting (edges {i} and {j} meet)"
-                    ));
-                }
-            }
+        if let Some((i, j)) = meeting_edges(points) {
+            return Err(format!(
+                "polygon: self-intersecting (edges {i} and {j} meet)"
+            ));
         }
         let area2 = signed_area2(points);
         if area2 == 0.0 {
@@ -354,6 +385,12 @@ impl Shape {
         if !convex {
             return Ok(Shape::Simple { pts });
         }
+        Ok(Shape::convex(pts))
+    }
+
+    /// The convex polygon of counter-clockwise `pts` with its outward unit normals and offsets.
+    fn convex(pts: Vec<P2>) -> Shape {
+        let n = pts.len();
         let mut normals = Vec::with_capacity(n);
         let mut offsets = Vec::with_capacity(n);
         for i in 0..n {
@@ -364,11 +401,31 @@ impl Shape {
             offsets.push(nrm.x * p.x + nrm.y * p.y);
             normals.push(nrm);
         }
-        Ok(Shape::Convex {
+        Shape::Convex {
             pts,
             normals,
             offsets,
-        })
+        }
+    }
+
+    /// This shape moved by `d` (a polygon keeps its kind; a convex one's half-planes are
+    /// recomputed from the moved points, as its constructor does).
+    pub fn translated(&self, d: P2) -> Shape {
+        let by = |p: &P2| P2::new(p.x + d.x, p.y + d.y);
+        match self {
+            Shape::Rect { min, max } => Shape::Rect {
+                min: by(min),
+                max: by(max),
+            },
+            Shape::Circle { center, radius } => Shape::Circle {
+                center: by(center),
+                radius: *radius,
+            },
+            Shape::Convex { pts, .. } => Shape::convex(pts.iter().map(by).collect()),
+            Shape::Simple { pts } => Shape::Simple {
+                pts: pts.iter().map(by).collect(),
+            },
+        }
     }
 
     /// Axis-aligned bounding box (min, max).
@@ -757,5 +814,50 @@ mod tests {
             let (a, b) = (vs[k].p, vs[(k + 1) % 16].p);
             assert!((dist_point_segment(P2::new(0.0, 0.0), a, b) - 1.0).abs() < 1e-12);
         }
+    }
+
+    #[test]
+    fn the_sweep_finds_the_first_meeting_pair_as_all_pairs_do() {
+        use crate::rng::{streams, Stream};
+        let brute = |pts: &[P2]| {
+            let n = pts.len();
+            for i in 0..n {
+                for j in (i + 1)..n {
+                    if j == i + 1 || (i == 0 && j == n - 1) {
+                        continue;
+                    }
+                    let (a, b) = (pts[i], pts[(i + 1) % n]);
+                    let (c, d) = (pts[j], pts[(j + 1) % n]);
+                    if segments_cross(a, b, c, d) || dist_segment_segment(a, b, c, d) == 0.0 {
+                        return Some((i, j));
+                    }
+                }
+            }
+            None
+        };
+        let mut s = Stream::new(11, 0, 0, streams::INIT);
+        let mut meeting = 0;
+        for k in 0..400 {
+            let n = 3 + s.below(30);
+            // Random walks on a coarse lattice (touching and collinear edges are common), and
+            // star polygons (simple).
+            let pts: Vec<P2> = if k % 2 == 0 {
+                (0..n)
+                    .map(|_| P2::new(s.below(6) as f64, s.below(6) as f64))
+                    .collect()
+            } else {
+                (0..n)
+                    .map(|i| {
+                        let a = std::f64::consts::TAU * i as f64 / n as f64;
+                        let r = s.range(1.0, 2.0);
+                        P2::new(r * a.cos(), r * a.sin())
+                    })
+                    .collect()
+            };
+            let want = brute(&pts);
+            meeting += usize::from(want.is_some());
+            assert_eq!(meeting_edges(&pts), want, "{pts:?}");
+        }
+        assert!(meeting > 100 && meeting < 400, "{meeting}");
     }
 }

@@ -6,6 +6,7 @@ pub mod arc;
 pub mod broad_phase;
 pub mod config;
 pub mod contact;
+pub mod edge_grid;
 pub mod environment;
 pub mod fitness;
 pub mod ga;

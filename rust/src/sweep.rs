@@ -17,6 +17,22 @@ pub fn swept_clearance(shape: &Shape, velocity: P2, a: P2, b: P2, span: f64, rad
     shape.distance_to_segment(a, rel_b) - radius
 }
 
+/// Does the robot's disc of `radius` moving a → b during `span` seconds come nearer `shape`
+/// (moving at `velocity`) than the segments' tolerance policy allows: nearer than radius − tol,
+/// or, for a point robot (radius ≤ tol), deeper inside it than tol (where the clearance is 0)?
+pub fn swept_blocks(
+    shape: &Shape,
+    velocity: P2,
+    a: P2,
+    b: P2,
+    span: f64,
+    radius: f64,
+    tol: f64,
+) -> bool {
+    let rel_b = P2::new(b.x - velocity.x * span, b.y - velocity.y * span);
+    shape.blocks_segment(a, rel_b, radius, tol, &mut Vec::new())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -32,5 +48,18 @@ mod tests {
         // Standing still, the same square stays 2 - 0.1 away.
         let still = swept_clearance(&square, P2::new(0.0, 0.0), a, a, 1.0, 0.1);
         assert!((still - (P2::new(4.5, 2.0).x.hypot(2.0) - 0.1)).abs() < 1e-12);
+        // A point robot: clearance 0 where they meet, and blocked only when it goes inside.
+        let v = P2::new(0.0, -4.0);
+        assert_eq!(swept_clearance(&square, v, a, b, 1.0, 0.0), 0.0);
+        assert!(swept_blocks(&square, v, a, b, 1.0, 0.0, 1e-9));
+        assert!(!swept_blocks(
+            &square,
+            P2::new(0.0, 0.0),
+            a,
+            b,
+            1.0,
+            0.0,
+            1e-9
+        ));
     }
 }

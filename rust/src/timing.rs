@@ -14,6 +14,7 @@ use crate::environment::Environment;
 use crate::geometry::{dist, Shape, P2};
 use crate::operators::MUTATION_STEP_REL;
 use crate::rng::{streams, Stream};
+use crate::visibility::roadmap_path;
 
 /// An obstacle in motion: its shape at time 0, its velocity (units per second) and the window
 /// [`appears`, `disappears`) in which it is there (seconds; ±inf: always).
@@ -26,17 +27,44 @@ pub struct Mover {
 }
 
 impl Mover {
-    /// Clearance of the robot's disc of `radius` moving a → b during [t, t + span] against this
-    /// obstacle (in its frame the robot sweeps a − v·t → b − v·(t + span)); +inf when the obstacle
-    /// is absent throughout.
-    pub fn clearance(&self, a: P2, b: P2, t: f64, span: f64, radius: f64) -> f64 {
+    /// Does the robot's disc of `radius` moving a → b during [t, t + span] come nearer this
+    /// obstacle than the segments' tolerance policy allows (as a static obstacle's
+    /// `blocks_segment`: nearer than radius − tol, or for a point robot deeper inside than tol)?
+    /// In its frame the robot sweeps a − v·t → b − v·(t + span). False when the obstacle is absent
+    /// throughout. Boxes apart by the clearance needed decide without the exact test.
+    pub fn blocks(&self, a: P2, b: P2, t: f64, span: f64, radius: f64, tol: f64) -> bool {
         if t + span < self.appears || t >= self.disappears {
-            return f64::INFINITY;
+            return false;
         }
         let v = self.velocity;
         let ra = P2::new(a.x - v.x * t, a.y - v.y * t);
         let rb = P2::new(b.x - v.x * (t + span), b.y - v.y * (t + span));
-        self.shape.distance_to_segment(ra, rb) - radius
+        let (lo, hi) = self.shape.aabb();
+        let dx = (lo.x - ra.x.max(rb.x)).max(ra.x.min(rb.x) - hi.x).max(0.0);
+        let dy = (lo.y - ra.y.max(rb.y)).max(ra.y.min(rb.y) - hi.y).max(0.0);
+        if radius > tol {
+            let need = radius - tol;
+            if dx >= need || dy >= need || dx * dx + dy * dy >= need * need {
+                return false;
+            }
+        } else if dx > 0.0 || dy > 0.0 {
+            return false;
+        }
+        self.shape
+            .blocks_segment(ra, rb, radius, tol, &mut Vec::new())
+    }
+}
+
+impl Mover {
+    /// Is the obstacle there at time t (seconds)?
+    pub fn present(&self, t: f64) -> bool {
+        self.appears <= t && t < self.disappears
+    }
+
+    /// The obstacle where it is at time t: its shape moved by velocity · t.
+    pub fn at(&self, t: f64) -> Shape {
+        self.shape
+            .translated(P2::new(self.velocity.x * t, self.velocity.y * t))
     }
 }
 
@@ -61,7 +89,7 @@ impl Timed {
 pub fn leg_free(env: &Environment, movers: &[Mover], a: P2, b: P2, t: f64, span: f64) -> bool {
     movers
         .iter()
-        .all(|m| m.clearance(a, b, t, span, env.radius) >= -env.tol)
+        .all(|m| !m.blocks(a, b, t, span, env.radius, env.tol))
 }
 
 /// The earliest schedule along `path` from time `t0` at `speed` (units per second), waiting up to
@@ -168,6 +196,8 @@ fn go(
 /// Waits tried by one [`time_path`] search at most, over all its waypoints: beyond, it reports no
 /// schedule (a long path among many movers would otherwise try every wait at every waypoint).
 pub const LEG_BUDGET: usize = 20_000;
+/// Tries of [`refine`] on the best path of a plan in time (method ours).
+pub const POLISH_TRIES: usize = 200;
 /// Interior waypoints a refined path may reach.
 pub const MAX_REFINED_WAYPOINTS: usize = 16;
 /// The smallest factor a refinement step is scaled by (log-uniform in [this, 1]).
@@ -222,6 +252,179 @@ pub fn refine(
     best
 }
 
+/// Where a replan looks for routes in time: the obstacles' snapshots at t, t + `step`, …,
+/// t + `horizon` (seconds).
+#[derive(Clone, Copy, Debug)]
+pub struct Snapshots {
+    pub step: f64,
+    pub horizon: f64,
+}
+
+/// How a route is timed: `speed` (units per second) and waits up to `max_wait` in steps of
+/// `wait_step` (seconds) at each waypoint, as [`time_path`] takes them.
+#[derive(Clone, Copy, Debug)]
+pub struct Pace {
+    pub speed: f64,
+    pub wait_step: f64,
+    pub max_wait: f64,
+}
+
+/// What planning in time needs besides the static obstacles: the movers, when the robot leaves
+/// the start (seconds) and its pace. With it, the fitness's length term is the distance the robot
+/// could have driven by its earliest arrival, (arrival − `t0`) · speed, waits included; a path
+/// with no schedule counts one more infeasible segment (see `crate::fitness::terms`).
+#[derive(Clone, Debug)]
+pub struct Traffic {
+    pub movers: Vec<Mover>,
+    pub t0: f64,
+    pub pace: Pace,
+}
+
+impl Traffic {
+    /// The length term of a statically free `path` and whether it could not be timed: the
+    /// distance equivalent of its earliest arrival, or (its length, true).
+    pub fn arrival_length(&self, env: &Environment, path: &[P2], length: f64) -> (f64, bool) {
+        let p = self.pace;
+        match time_path(
+            env,
+            &self.movers,
+            path,
+            self.t0,
+            p.speed,
+            p.wait_step,
+            p.max_wait,
+        ) {
+            Some(s) => ((s.arrival() - self.t0) * p.speed, false),
+            None => (length, true),
+        }
+    }
+}
+
+/// The snapshots a plan in time seeds its routes from (see [`snapshot_routes`]): every 0.5 s up
+/// to 8 s ahead (`gapath_rs.simulation.SNAPSHOT_STEP`, `SNAPSHOT_HORIZON`).
+pub const SNAPSHOTS: Snapshots = Snapshots {
+    step: 0.5,
+    horizon: 8.0,
+};
+
+/// The roadmap's routes from `pos` to `goal` (both ends included): around the static obstacles
+/// (`env`) alone, then around each snapshot of the movers (static obstacles first, then the movers
+/// there at that time, moved), skipping a snapshot that covers `pos` or the goal, or whose movers
+/// leave the static route free; distinct, in that order. Each snapshot is a fresh environment with
+/// `env`'s radius and margins.
+pub fn snapshot_routes(
+    env: &Environment,
+    movers: &[Mover],
+    pos: P2,
+    goal: P2,
+    t: f64,
+    snaps: Snapshots,
+) -> Vec<Vec<P2>> {
+    let mut out: Vec<Vec<P2>> = Vec::new();
+    let add = |e: &Environment, out: &mut Vec<Vec<P2>>| {
+        if !(e.point_free(pos) && e.point_free(goal)) {
+            return;
+        }
+        if let Some(corners) = roadmap_path(e, pos, goal) {
+            let mut route = Vec::with_capacity(corners.len() + 2);
+            route.push(pos);
+            route.extend(corners);
+            route.push(goal);
+            if !out.contains(&route) {
+                out.push(route);
+            }
+        }
+    };
+    add(env, &mut out);
+    let base = out.first().cloned();
+    let count = (snaps.horizon / snaps.step).floor() as usize + 1;
+    for k in 0..count {
+        let tk = t + k as f64 * snaps.step;
+        // The static shortest route, where no mover there blocks it, is that snapshot's shortest
+        // too (obstacles added cannot shorten a path): nothing new to find.
+        if let Some(r) = &base {
+            let clear = r.windows(2).all(|w| {
+                movers
+                    .iter()
+                    .filter(|m| m.present(tk))
+                    .all(|m| !m.blocks(w[0], w[1], tk, 0.0, env.radius, env.tol))
+            });
+            if clear {
+                continue;
+            }
+        }
+        let mut shapes = env.obstacles.clone();
+        shapes.extend(movers.iter().filter(|m| m.present(tk)).map(|m| m.at(tk)));
+        // A moved obstacle is the same shape elsewhere, so the build cannot fail on it; were
+        // it to, that snapshot would only give no route.
+        if let Ok(e) = Environment::with_clearances(
+            env.bounds,
+            shapes,
+            env.robot_radius,
+            env.safety_margin,
+            env.preferred_clearance,
+        ) {
+            add(&e, &mut out);
+        }
+    }
+    out
+}
+
+/// The earliest-arriving schedule among `routes` from time `t` (each timed by [`time_path`]; ties
+/// go to the first): its index and schedule, or `None` when none can be timed.
+pub fn earliest(
+    env: &Environment,
+    movers: &[Mover],
+    routes: &[Vec<P2>],
+    t: f64,
+    pace: Pace,
+) -> Option<(usize, Timed)> {
+    let mut best: Option<(usize, Timed)> = None;
+    for (i, route) in routes.iter().enumerate() {
+        if let Some(s) = time_path(
+            env,
+            movers,
+            route,
+            t,
+            pace.speed,
+            pace.wait_step,
+            pace.max_wait,
+        ) {
+            if best
+                .as_ref()
+                .map_or(true, |(_, b)| s.arrival() < b.arrival())
+            {
+                best = Some((i, s));
+            }
+        }
+    }
+    best
+}
+
+/// One replan in time: the [`snapshot_routes`], then the `extra` routes not among them (e.g.
+/// the rest of the route followed, a GA's plan), and the [`earliest`] schedule of them all; with
+/// the number of routes timed.
+#[allow(clippy::too_many_arguments)] // the replan's inputs, as the simulation holds them
+pub fn replan(
+    env: &Environment,
+    movers: &[Mover],
+    pos: P2,
+    goal: P2,
+    t: f64,
+    snaps: Snapshots,
+    pace: Pace,
+    extra: &[Vec<P2>],
+) -> (usize, Option<Timed>) {
+    let mut routes = snapshot_routes(env, movers, pos, goal, t, snaps);
+    for r in extra {
+        if !routes.contains(r) {
+            routes.push(r.clone());
+        }
+    }
+    let best = earliest(env, movers, &routes, t, pace);
+    (routes.len(), best.map(|(_, s)| s))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -253,8 +456,115 @@ mod tests {
             t.arrival()
         );
         assert!(better.path.windows(2).all(|w| env.segment_free(w[0], w[1])));
+        // A point robot waits too: its clearance is 0 wherever it meets the square, inside or not.
+        let point = Environment::new([0.0, 0.0, 100.0, 100.0], vec![], 0.0).unwrap();
+        let p = time_path(&point, ms, &path, 0.0, 10.0, 0.1, 20.0).unwrap();
+        assert!(p.depart[0] > 0.0, "{p:?}");
         // Without movers: no wait.
         let free = time_path(&env, &[], &path, 2.0, 10.0, 0.1, 20.0).unwrap();
         assert_eq!(free.depart, vec![2.0, 10.0]);
+    }
+
+    #[test]
+    fn a_skipped_snapshot_would_have_given_the_static_route() {
+        // Squares crossing a field of static ones: wherever the skip rule holds (no mover there
+        // blocks the static route), the snapshot's own roadmap route is as long as the static one.
+        let mut s = Stream::new(7, 0, 0, streams::TIMING);
+        let mut checked = 0;
+        for _ in 0..40 {
+            let statics: Vec<Shape> = (0..6)
+                .map(|_| {
+                    let (x, y) = (s.range(20.0, 70.0), s.range(10.0, 80.0));
+                    Shape::rect(P2::new(x, y), P2::new(x + 8.0, y + 8.0)).unwrap()
+                })
+                .collect();
+            let env = Environment::new([0.0, 0.0, 100.0, 100.0], statics, 1.0).unwrap();
+            let (pos, goal) = (P2::new(5.0, 50.0), P2::new(95.0, 50.0));
+            let movers: Vec<Mover> = (0..3)
+                .map(|_| {
+                    let x = s.range(20.0, 80.0);
+                    Mover {
+                        shape: Shape::rect(P2::new(x, -10.0), P2::new(x + 10.0, 0.0)).unwrap(),
+                        velocity: P2::new(0.0, s.range(5.0, 20.0)),
+                        appears: f64::NEG_INFINITY,
+                        disappears: f64::INFINITY,
+                    }
+                })
+                .collect();
+            let Some(corners) = roadmap_path(&env, pos, goal) else {
+                continue;
+            };
+            let mut base = vec![pos];
+            base.extend(corners);
+            base.push(goal);
+            let length = |r: &[P2]| r.windows(2).map(|w| dist(w[0], w[1])).sum::<f64>();
+            for k in 0..17 {
+                let tk = k as f64 * 0.5;
+                let clear = base.windows(2).all(|w| {
+                    movers
+                        .iter()
+                        .all(|m| !m.blocks(w[0], w[1], tk, 0.0, env.radius, env.tol))
+                });
+                if !clear {
+                    continue;
+                }
+                let mut shapes = env.obstacles.clone();
+                shapes.extend(movers.iter().map(|m| m.at(tk)));
+                let snap = Environment::new(env.bounds, shapes, 1.0).unwrap();
+                if !(snap.point_free(pos) && snap.point_free(goal)) {
+                    continue;
+                }
+                let mut r = vec![pos];
+                r.extend(roadmap_path(&snap, pos, goal).unwrap());
+                r.push(goal);
+                assert!((length(&r) - length(&base)).abs() < 1e-9, "{r:?} {base:?}");
+                checked += 1;
+            }
+        }
+        assert!(checked > 100, "{checked}");
+    }
+
+    #[test]
+    fn with_traffic_the_fitness_costs_the_arrival() {
+        let env = Environment::new([0.0, 0.0, 100.0, 100.0], vec![], 1.0).unwrap();
+        let m = Mover {
+            shape: Shape::rect(P2::new(45.0, 5.0), P2::new(55.0, 15.0)).unwrap(),
+            velocity: P2::new(0.0, 10.0),
+            appears: f64::NEG_INFINITY,
+            disappears: f64::INFINITY,
+        };
+        let pace = Pace {
+            speed: 10.0,
+            wait_step: 0.1,
+            max_wait: 20.0,
+        };
+        let path = [P2::new(10.0, 50.0), P2::new(90.0, 50.0)];
+        let w = [1.0, 0.0, 10.0, 0.0];
+        let timed = Environment::new([0.0, 0.0, 100.0, 100.0], vec![], 1.0)
+            .unwrap()
+            .with_traffic(Some(Traffic {
+                movers: vec![m.clone()],
+                t0: 0.0,
+                pace,
+            }));
+        let t = time_path(&env, std::slice::from_ref(&m), &path, 0.0, 10.0, 0.1, 20.0).unwrap();
+        let want = t.arrival() * 10.0 / env.diag;
+        assert_eq!(crate::fitness::cost(&timed, &w, &path), want);
+        assert!(want > crate::fitness::cost(&env, &w, &path));
+        // No schedule within the waits: one more infeasible segment.
+        let stuck = Environment::new([0.0, 0.0, 100.0, 100.0], vec![], 1.0)
+            .unwrap()
+            .with_traffic(Some(Traffic {
+                movers: vec![Mover {
+                    shape: Shape::rect(P2::new(40.0, 0.0), P2::new(60.0, 100.0)).unwrap(),
+                    velocity: P2::new(0.0, 0.0),
+                    appears: f64::NEG_INFINITY,
+                    disappears: f64::INFINITY,
+                }],
+                t0: 0.0,
+                pace,
+            }));
+        let c = crate::fitness::cost(&stuck, &w, &path);
+        assert_eq!(c, 80.0 / env.diag + 10.0);
     }
 }

@@ -21,9 +21,11 @@ __all__ = [
     "plan",
     "plan_many",
     "smooth",
+    "swept_blocks",
     "swept_clearance",
     "testing",
     "time_path",
+    "timed_replan",
 ]
 
 _Point: TypeAlias = Tuple[float, float]
@@ -48,6 +50,15 @@ class Environment:
         min_turn_radius: float = 0.0,
         start_heading: Optional[float] = None,
         goal_heading: Optional[float] = None,
+        traffic: Optional[
+            Tuple[
+                Sequence[Tuple[_Obstacle, _Point, Optional[float], Optional[float]]],
+                float,
+                float,
+                float,
+                float,
+            ]
+        ] = None,
     ) -> "Environment": ...
     @property
     def tol(self) -> float: ...
@@ -130,6 +141,15 @@ def plan_many(
 def swept_clearance(
     obstacle: _Obstacle, velocity: _Point, a: _Point, b: _Point, span: float, radius: float
 ) -> float: ...
+def swept_blocks(
+    obstacle: _Obstacle,
+    velocity: _Point,
+    a: _Point,
+    b: _Point,
+    span: float,
+    radius: float,
+    tol: float,
+) -> bool: ...
 
 @final
 class ParetoMember:
@@ -230,3 +250,16 @@ def time_path(
     iterations: int = 0,
     seed: int = 0,
 ) -> Optional[Tuple[List[_Point], List[float], List[float]]]: ...
+def timed_replan(
+    env: Environment,
+    movers: Sequence[Tuple[_Obstacle, _Point, Optional[float], Optional[float]]],
+    pos: _Point,
+    goal: _Point,
+    t0: float,
+    speed: float,
+    wait_step: float,
+    max_wait: float,
+    step: float,
+    horizon: float,
+    extra: Sequence[Sequence[_Point]],
+) -> Tuple[int, Optional[Tuple[List[_Point], List[float], List[float]]]]: ...

@@ -120,6 +120,9 @@ class Environment:
         self.obstacles = obstacles
         #: (min_turn_radius, start_heading, goal_heading) when the fitness costs smoothed paths.
         self.drive = None
+        #: Planning in time: a ``timing.Traffic`` (movers, t0, pace); the fitness then costs a
+        #: path by its earliest arrival.
+        self.traffic = None
         self.radius = radius
         self.diag = math.sqrt(w * w + h * h)
         self.tol = TOL_REL * self.diag

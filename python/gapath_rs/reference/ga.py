@@ -28,6 +28,14 @@ from .operators import (
     uniform_mutation,
     visibility_chromosome,
 )
+from .timing import (
+    POLISH_TRIES,
+    SNAPSHOT_HORIZON,
+    SNAPSHOT_STEP,
+    refine,
+    snapshot_routes,
+    time_path,
+)
 from .visibility import roadmap_path
 
 ELITE = 2
@@ -131,6 +139,15 @@ def roadmap_seeds(p: Problem, started: float) -> Tuple[List[List[Point]], bool]:
     if shortest is None:
         return [], not halted() and env.roadmap_complete()
     seeds = [[start] + shortest + [goal]]
+    if env.traffic is not None:  # in time: the roadmap's routes around the movers' snapshots
+        tr = env.traffic
+        for r in snapshot_routes(
+            env, tr.movers, start, goal, tr.t0, SNAPSHOT_STEP, SNAPSHOT_HORIZON
+        ):
+            if len(seeds) >= max(p.cfg.population_size - 1, 0):
+                break
+            if r not in seeds:
+                seeds.append(r)
     pc = env.preferred_clearance
     if pc > env.safety_margin and p.cfg.population_size > 1:
         try:
@@ -232,6 +249,23 @@ def breed_pair(
     return children, mutations
 
 
+def polish_in_time(env, traffic, best: Individual, cfg, seed: int) -> Individual:
+    """Method ours in time: POLISH_TRIES tries of the timing's local search on the best path's
+    arrival, kept when its cost is lower."""
+    found = time_path(
+        env, traffic.movers, best.path, traffic.t0, traffic.speed, traffic.wait_step,
+        traffic.max_wait,
+    )  # fmt: skip
+    if found is None:
+        return best
+    path, _, _ = refine(
+        env, traffic.movers, best.path, found[0], found[1], traffic.t0, traffic.speed,
+        traffic.wait_step, traffic.max_wait, POLISH_TRIES, seed,
+    )  # fmt: skip
+    c = cost(env, cfg.weights, path)
+    return Individual(list(path), c) if c < best.cost else best
+
+
 def run(p: Problem, previous=None) -> RunResult:
     """The GA on ``p`` from a fresh population, or warm-started from ``previous`` (a former run's
     final population); the final population is ``result.population``."""
@@ -297,6 +331,8 @@ def run(p: Problem, previous=None) -> RunResult:
             nxt.extend(children)
         pop = nxt
     best_ind = pop[order[0]]
+    if p.method == "ours" and env.traffic is not None and not p.halted(t0):
+        best_ind = polish_in_time(env, env.traffic, best_ind, cfg, p.seed)
     path = canonical(best_ind.path, env.tol)
     infeasible = env.count_infeasible(path)
     if infeasible > 0:

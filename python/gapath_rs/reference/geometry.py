@@ -314,6 +314,10 @@ class Rect(Shape):
         self.offsets = (-lo[0], hi[0], -lo[1], hi[1])
         self.corners = [lo, (hi[0], lo[1]), hi, (lo[0], hi[1])]
 
+    def translated(self, dx: float, dy: float) -> "Rect":
+        """This rectangle moved by (dx, dy)."""
+        return Rect((self.lo[0] + dx, self.lo[1] + dy), (self.hi[0] + dx, self.hi[1] + dy))
+
     def aabb(self):
         return self.lo, self.hi
 
@@ -346,6 +350,10 @@ class Circle(Shape):
         self.center = center
         self.radius = radius
 
+    def translated(self, dx: float, dy: float) -> "Circle":
+        """This disc moved by (dx, dy)."""
+        return Circle((self.center[0] + dx, self.center[1] + dy), self.radius)
+
     def aabb(self):
         c, r = self.center, self.radius
         return (c[0] - r, c[1] - r), (c[0] + r, c[1] + r)
@@ -376,6 +384,11 @@ class _Polygon(Shape):
 
     def __init__(self, pts: List[Point]) -> None:
         self.pts = pts
+
+    def translated(self, dx: float, dy: float) -> "_Polygon":
+        """This polygon moved by (dx, dy), of the same kind (a convex one's half-planes recomputed
+        from the moved points)."""
+        return type(self)([(x + dx, y + dy) for x, y in self.pts])
 
     def aabb(self):
         xs = [p[0] for p in self.pts]

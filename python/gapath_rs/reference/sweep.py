@@ -21,3 +21,12 @@ def swept_clearance(
     a -> b - velocity * span, minus the radius. Negative when they overlap at some instant."""
     rel_b = (b[0] - velocity[0] * span, b[1] - velocity[1] * span)
     return shape.distance_to_segment(a, rel_b) - radius
+
+
+def swept_blocks(
+    shape: Shape, velocity: Point, a: Point, b: Point, span: float, radius: float, tol: float
+) -> bool:
+    """Does the disc come nearer than the segments' policy allows (nearer than radius - tol, or
+    for a point robot deeper inside than tol, where the clearance is 0)?"""
+    rel_b = (b[0] - velocity[0] * span, b[1] - velocity[1] * span)
+    return shape.blocks_segment(a, rel_b, radius, tol)

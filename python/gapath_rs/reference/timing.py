@@ -15,6 +15,7 @@ from .environment import Environment
 from .geometry import Point, dist
 from .operators import MUTATION_STEP_REL
 from .rng import TIMING, Stream
+from .visibility import roadmap_path
 
 #: Waits tried by one ``time_path`` search at most (then: no schedule).
 LEG_BUDGET = 20_000
@@ -29,17 +30,35 @@ class Mover:
     appears: float = -math.inf
     disappears: float = math.inf
 
-    def clearance(self, a: Point, b: Point, t: float, span: float, radius: float) -> float:
+    def blocks(self, a: Point, b: Point, t: float, span: float, radius: float, tol: float) -> bool:
+        """Does the disc moving a -> b over [t, t + span] come too near (the static segments'
+        policy), in the obstacle's frame? Boxes apart by the clearance needed decide first."""
         if t + span < self.appears or t >= self.disappears:
-            return math.inf
+            return False
         vx, vy = self.velocity
         ra = (a[0] - vx * t, a[1] - vy * t)
         rb = (b[0] - vx * (t + span), b[1] - vy * (t + span))
-        return self.shape.distance_to_segment(ra, rb) - radius
+        lo, hi = self.shape.aabb()
+        dx = max(max(lo[0] - max(ra[0], rb[0]), min(ra[0], rb[0]) - hi[0]), 0.0)
+        dy = max(max(lo[1] - max(ra[1], rb[1]), min(ra[1], rb[1]) - hi[1]), 0.0)
+        if radius > tol:
+            need = radius - tol
+            if dx >= need or dy >= need or dx * dx + dy * dy >= need * need:
+                return False
+        elif dx > 0.0 or dy > 0.0:
+            return False
+        return self.shape.blocks_segment(ra, rb, radius, tol)
+
+    def present(self, t: float) -> bool:
+        return self.appears <= t < self.disappears
+
+    def at(self, t: float):
+        """The shape where the obstacle is at time t."""
+        return self.shape.translated(self.velocity[0] * t, self.velocity[1] * t)
 
 
 def leg_free(env: Environment, movers: Sequence[Mover], a, b, t: float, span: float) -> bool:
-    return all(m.clearance(a, b, t, span, env.radius) >= -env.tol for m in movers)
+    return not any(m.blocks(a, b, t, span, env.radius, env.tol) for m in movers)
 
 
 def time_path(
@@ -92,6 +111,8 @@ def time_path(
     return arrive, depart
 
 
+#: Tries of ``refine`` on the best path of a plan in time (method ours).
+POLISH_TRIES = 200
 MAX_REFINED_WAYPOINTS = 16
 MIN_STEP_SCALE = 0.01
 
@@ -125,3 +146,86 @@ def refine(env, movers, path, arrive, depart, t0, speed, wait_step, max_wait, it
         if found is not None and found[0][-1] < best[1][-1]:
             best = (cand, found[0], found[1])
     return best
+
+
+@dataclass(frozen=True)
+class Traffic:
+    """Planning in time: the movers, the start's time t0 (s) and the pace (speed in units/s,
+    waits up to max_wait in steps of wait_step, s)."""
+
+    movers: Tuple[Mover, ...]
+    t0: float
+    speed: float
+    wait_step: float
+    max_wait: float
+
+    def arrival_length(self, env, path, length: float) -> Tuple[float, bool]:
+        """(distance equivalent of the earliest arrival, False), or (length, True) untimed."""
+        found = time_path(
+            env, self.movers, path, self.t0, self.speed, self.wait_step, self.max_wait
+        )
+        if found is None:
+            return length, True
+        return (found[0][-1] - self.t0) * self.speed, False
+
+
+#: Snapshots a plan in time seeds its routes from: every STEP s up to HORIZON s ahead.
+SNAPSHOT_STEP = 0.5
+SNAPSHOT_HORIZON = 8.0
+
+
+def snapshot_routes(env, movers, pos, goal, t, step, horizon) -> List[List[Point]]:
+    """The roadmap's routes pos -> goal around the static obstacles, then around each snapshot of
+    the movers at t + k step (k = 0 .. floor(horizon / step)) that covers neither end and blocks
+    the static route; distinct."""
+    out: List[List[Point]] = []
+
+    def add(e: Environment) -> None:
+        if not (e.point_free(pos) and e.point_free(goal)):
+            return
+        corners = roadmap_path(e, pos, goal)
+        if corners is not None:
+            route = [pos, *corners, goal]
+            if route not in out:
+                out.append(route)
+
+    add(env)
+    base = out[0] if out else None
+    for k in range(int(math.floor(horizon / step)) + 1):
+        tk = t + float(k) * step
+        # Movers leaving the static shortest route free cannot give a shorter one.
+        if base is not None and not any(
+            m.blocks(base[i], base[i + 1], tk, 0.0, env.radius, env.tol)
+            for i in range(len(base) - 1)
+            for m in movers
+            if m.present(tk)
+        ):
+            continue
+        shapes = list(env.obstacles) + [m.at(tk) for m in movers if m.present(tk)]
+        try:
+            snap = Environment(
+                env.bounds, shapes, env.robot_radius, env.safety_margin, env.preferred_clearance
+            )
+        except ValueError:
+            continue
+        add(snap)
+    return out
+
+
+def earliest(env, movers, routes, t, speed, wait_step, max_wait):
+    """(route, arrive, depart) of the earliest-arriving route (ties: the first), or None."""
+    best = None
+    for route in routes:
+        found = time_path(env, movers, route, t, speed, wait_step, max_wait)
+        if found is not None and (best is None or found[0][-1] < best[1][-1]):
+            best = (route, found[0], found[1])
+    return best
+
+
+def replan(env, movers, pos, goal, t, speed, wait_step, max_wait, step, horizon, extra):
+    """(routes timed, the earliest schedule among the snapshot routes and the extra ones)."""
+    routes = snapshot_routes(env, movers, pos, goal, t, step, horizon)
+    for r in extra:
+        if r not in routes:
+            routes.append(r)
+    return len(routes), earliest(env, movers, routes, t, speed, wait_step, max_wait)

@@ -3,12 +3,14 @@
 use pyo3::prelude::*;
 
 use super::conversion::{err, fpt, fpts, guarded, pt, tuples, ObstacleArg, SignalWatch};
+use super::timing::{to_traffic, TrafficArg};
 use crate::environment::{Drive, Environment};
 use crate::geometry::P2;
 use crate::{fitness, sweep, visibility};
 
 /// The workspace, built once (GIL released): bounds [xmin, ymin, xmax, ymax], obstacles (objects
-/// like `gapath_rs.Rect`, `Circle`, `Polygon`), robot radius; workspace units.
+/// like `gapath_rs.Rect`, `Circle`, `Polygon`), robot radius; workspace units. With `traffic`
+/// (movers, t0, speed, wait_step, max_wait) the fitness costs paths by their earliest arrival.
 #[pyclass(name = "Environment", module = "gapath_rs._core", frozen)]
 pub struct PyEnvironment {
     pub env: Environment,
@@ -26,7 +28,7 @@ impl PyEnvironment {
 #[pymethods]
 impl PyEnvironment {
     #[new]
-    #[pyo3(signature = (bounds, obstacles, robot_radius, safety_margin=0.0, preferred_clearance=0.0, min_turn_radius=0.0, start_heading=None, goal_heading=None))]
+    #[pyo3(signature = (bounds, obstacles, robot_radius, safety_margin=0.0, preferred_clearance=0.0, min_turn_radius=0.0, start_heading=None, goal_heading=None, traffic=None))]
     #[allow(clippy::too_many_arguments)] // mirrors the Python signature, argument for argument
     fn new(
         py: Python<'_>,
@@ -38,8 +40,10 @@ impl PyEnvironment {
         min_turn_radius: f64,
         start_heading: Option<f64>,
         goal_heading: Option<f64>,
+        traffic: Option<TrafficArg>,
     ) -> PyResult<Self> {
         let drive = Drive::new(min_turn_radius, start_heading, goal_heading).map_err(err)?;
+        let traffic = traffic.as_ref().map(to_traffic).transpose()?;
         let env = py.detach(|| {
             guarded("Environment", || {
                 let shapes = obstacles
@@ -54,7 +58,7 @@ impl PyEnvironment {
                     safety_margin,
                     preferred_clearance,
                 )
-                .map(|e| e.with_drive(drive))
+                .map(|e| e.with_drive(drive).with_traffic(traffic))
             })
         })?;
         Ok(PyEnvironment {
@@ -218,4 +222,27 @@ pub fn swept_clearance(
         )));
     }
     Ok(sweep::swept_clearance(&shape, v, a, b, span, radius))
+}
+
+/// Does the robot's disc moving from a to b during `span` seconds come nearer `obstacle` (moving
+/// at `velocity`) than radius − tol, or, for a point robot, go deeper inside it than tol; see
+/// `crate::sweep`.
+#[pyfunction]
+pub fn swept_blocks(
+    obstacle: ObstacleArg,
+    velocity: (f64, f64),
+    a: (f64, f64),
+    b: (f64, f64),
+    span: f64,
+    radius: f64,
+    tol: f64,
+) -> PyResult<bool> {
+    let shape = obstacle.shape().map_err(|e| err(format!("obstacle {e}")))?;
+    let (v, a, b) = (fpt(velocity, "velocity")?, fpt(a, "a")?, fpt(b, "b")?);
+    if !(span.is_finite() && radius.is_finite() && tol.is_finite()) {
+        return Err(err(format!(
+            "span, radius and tol must be finite, got {span:?}, {radius:?}, {tol:?}"
+        )));
+    }
+    Ok(sweep::swept_blocks(&shape, v, a, b, span, radius, tol))
 }

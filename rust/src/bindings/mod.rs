@@ -8,7 +8,7 @@
 //! * `nsga2`: multi-objective runs (`pareto`), their result `ParetoRun` and its members, and
 //!   `pareto_objectives`;
 //! * `smoothing`: drivable paths (`smooth`) and their result `Smooth`;
-//! * `timing`: timed paths among moving obstacles (`time_path`);
+//! * `timing`: timed paths among moving obstacles (`time_path`, `timed_replan`);
 //! * `testing`: entry points for the cross-checks against the reference (`_core.testing`).
 
 use pyo3::prelude::*;
@@ -36,7 +36,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<smoothing::PySmooth>()?;
     m.add_function(wrap_pyfunction!(smoothing::smooth, m)?)?;
     m.add_function(wrap_pyfunction!(timing::time_path, m)?)?;
+    m.add_function(wrap_pyfunction!(timing::timed_replan, m)?)?;
     m.add_function(wrap_pyfunction!(environment::swept_clearance, m)?)?;
+    m.add_function(wrap_pyfunction!(environment::swept_blocks, m)?)?;
     m.add("TOL_REL", crate::geometry::TOL_REL)?;
     testing::register(m)?;
     Ok(())

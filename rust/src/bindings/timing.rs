@@ -8,7 +8,10 @@ use crate::timing::{self, Mover};
 
 /// One moving obstacle: the obstacle where it is at time 0, its velocity, and its presence window
 /// (None: always).
-type MoverArg = (ObstacleArg, (f64, f64), Option<f64>, Option<f64>);
+pub type MoverArg = (ObstacleArg, (f64, f64), Option<f64>, Option<f64>);
+/// Planning in time: (movers, the start's time t0 in s, speed in units/s, wait_step in s,
+/// max_wait in s).
+pub type TrafficArg = (Vec<MoverArg>, f64, f64, f64, f64);
 /// A timed path: its waypoints, arrival and departure times.
 type TimedTuple = (Vec<(f64, f64)>, Vec<f64>, Vec<f64>);
 
@@ -38,6 +41,42 @@ pub fn time_path(
             p.len()
         )));
     }
+    check_pace(t0, speed, wait_step, max_wait)?;
+    let movers = to_movers(&movers)?;
+    let e = &env.env;
+    if iterations > 1_000_000 {
+        return Err(err(format!("iterations: at most 10^6, got {iterations}")));
+    }
+    let found = py.detach(|| {
+        guarded("time_path", || {
+            timing::time_path(e, &movers, &p, t0, speed, wait_step, max_wait).map(|t| {
+                timing::refine(
+                    e, &movers, t, t0, speed, wait_step, max_wait, iterations, seed,
+                )
+            })
+        })
+    })?;
+    Ok(found.map(|t| (tuples(&t.path), t.arrive, t.depart)))
+}
+
+/// The movers from their Python form; errors name the mover.
+pub fn to_movers(movers: &[MoverArg]) -> PyResult<Vec<Mover>> {
+    movers
+        .iter()
+        .enumerate()
+        .map(|(i, (o, v, appears, disappears))| {
+            Ok(Mover {
+                shape: o.shape().map_err(|e| err(format!("movers[{i}] {e}")))?,
+                velocity: fpt(*v, &format!("movers[{i}].velocity"))?,
+                appears: appears.unwrap_or(f64::NEG_INFINITY),
+                disappears: disappears.unwrap_or(f64::INFINITY),
+            })
+        })
+        .collect()
+}
+
+/// ValueError unless the start time, speed and waits are usable.
+pub fn check_pace(t0: f64, speed: f64, wait_step: f64, max_wait: f64) -> PyResult<()> {
     for (name, v) in [("speed", speed), ("wait_step", wait_step)] {
         if !v.is_finite() || v <= 0.0 {
             return Err(err(format!("{name}: must be finite and > 0, got {v}")));
@@ -53,30 +92,80 @@ pub fn time_path(
             "max_wait: {max_wait} s in steps of {wait_step} s is more than 10^6 waits"
         )));
     }
-    let movers = movers
+    Ok(())
+}
+
+/// One replan in time from `pos` at time `t0`: the roadmap's routes to `goal` around the static
+/// obstacles and around the movers' snapshots every `step` s up to `horizon` s ahead, plus the
+/// `extra` routes, each timed (speed in units/s, waits in s): (routes timed, the earliest
+/// schedule as (path, arrival times, departure times) or None).
+#[pyfunction]
+#[pyo3(signature = (env, movers, pos, goal, t0, speed, wait_step, max_wait, step, horizon, extra))]
+#[allow(clippy::too_many_arguments)] // mirrors the Python signature, argument for argument
+pub fn timed_replan(
+    py: Python<'_>,
+    env: &PyEnvironment,
+    movers: Vec<MoverArg>,
+    pos: (f64, f64),
+    goal: (f64, f64),
+    t0: f64,
+    speed: f64,
+    wait_step: f64,
+    max_wait: f64,
+    step: f64,
+    horizon: f64,
+    extra: Vec<Vec<(f64, f64)>>,
+) -> PyResult<(usize, Option<TimedTuple>)> {
+    check_pace(t0, speed, wait_step, max_wait)?;
+    if !(step.is_finite() && step > 0.0 && horizon.is_finite() && horizon >= 0.0) {
+        return Err(err(format!(
+            "step and horizon: need step > 0 and horizon >= 0 (seconds), got {step}, {horizon}"
+        )));
+    }
+    if horizon / step > 1e4 {
+        return Err(err(format!(
+            "horizon: {horizon} s in steps of {step} s is more than 10^4 snapshots"
+        )));
+    }
+    let (pos, goal) = (fpt(pos, "pos")?, fpt(goal, "goal")?);
+    let extra = extra
         .iter()
         .enumerate()
-        .map(|(i, (o, v, appears, disappears))| {
-            Ok(Mover {
-                shape: o.shape().map_err(|e| err(format!("movers[{i}] {e}")))?,
-                velocity: fpt(*v, &format!("movers[{i}].velocity"))?,
-                appears: appears.unwrap_or(f64::NEG_INFINITY),
-                disappears: disappears.unwrap_or(f64::INFINITY),
-            })
+        .map(|(i, r)| {
+            let p = fpts(r, &format!("extra[{i}]"))?;
+            if p.len() < 2 {
+                return Err(err(format!("extra[{i}]: needs at least 2 points")));
+            }
+            Ok(p)
         })
         .collect::<PyResult<Vec<_>>>()?;
+    let movers = to_movers(&movers)?;
     let e = &env.env;
-    if iterations > 1_000_000 {
-        return Err(err(format!("iterations: at most 10^6, got {iterations}")));
-    }
-    let found = py.detach(|| {
-        guarded("time_path", || {
-            timing::time_path(e, &movers, &p, t0, speed, wait_step, max_wait).map(|t| {
-                timing::refine(
-                    e, &movers, t, t0, speed, wait_step, max_wait, iterations, seed,
-                )
-            })
+    let snaps = timing::Snapshots { step, horizon };
+    let pace = timing::Pace {
+        speed,
+        wait_step,
+        max_wait,
+    };
+    let (count, found) = py.detach(|| {
+        guarded("timed_replan", || {
+            timing::replan(e, &movers, pos, goal, t0, snaps, pace, &extra)
         })
     })?;
-    Ok(found.map(|t| (tuples(&t.path), t.arrive, t.depart)))
+    Ok((count, found.map(|t| (tuples(&t.path), t.arrive, t.depart))))
+}
+
+/// The traffic of a plan in time from its Python form; errors name the field.
+pub fn to_traffic(arg: &TrafficArg) -> PyResult<timing::Traffic> {
+    let (movers, t0, speed, wait_step, max_wait) = arg;
+    check_pace(*t0, *speed, *wait_step, *max_wait)?;
+    Ok(timing::Traffic {
+        movers: to_movers(movers)?,
+        t0: *t0,
+        pace: timing::Pace {
+            speed: *speed,
+            wait_step: *wait_step,
+            max_wait: *max_wait,
+        },
+    })
 }
