@@ -3,6 +3,7 @@
 //!
 //! Twin: `gapath_rs.reference.visibility`.
 
+use std::cell::RefCell;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
@@ -17,20 +18,40 @@ pub const VISIBLE_TRIES: usize = 32;
 /// An entry of the search's open list: (estimate, node, pending, parent), popped smallest estimate
 /// first, ties to the lowest node, then a tested entry before a pending one, then the lowest parent.
 /// A pending entry's edge parent→node has not been tested yet (lazy ends, see [`search`]).
+///
+/// Packed in 16 bytes (the heap moves them often): the node in bits 33.., the pending flag in bit
+/// 32, the parent in bits 0..32, so that comparing the packed word orders node, flag, parent.
 #[derive(PartialEq)]
-struct Open(f64, usize, bool, usize);
+struct Open(f64, u64);
+
+impl Open {
+    #[inline]
+    fn new(estimate: f64, node: usize, pending: bool, parent: usize) -> Open {
+        // Nodes are corners of one environment: far below 2³¹ (its memory cap sees to that).
+        debug_assert!(node < 1 << 31 && parent < 1 << 32);
+        Open(
+            estimate,
+            ((node as u64) << 33) | (u64::from(pending) << 32) | (parent as u64),
+        )
+    }
+
+    /// (node, pending, parent).
+    #[inline]
+    fn parts(&self) -> (usize, bool, usize) {
+        (
+            (self.1 >> 33) as usize,
+            (self.1 >> 32) & 1 == 1,
+            (self.1 & 0xFFFF_FFFF) as usize,
+        )
+    }
+}
 
 impl Eq for Open {}
 
 impl Ord for Open {
     fn cmp(&self, other: &Self) -> Ordering {
         // Reversed: BinaryHeap is a max-heap.
-        other
-            .0
-            .total_cmp(&self.0)
-            .then(other.1.cmp(&self.1))
-            .then(other.2.cmp(&self.2))
-            .then(other.3.cmp(&self.3))
+        other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
     }
 }
 
@@ -86,11 +107,160 @@ fn search<'k>(
     b: P2,
     corners: &[Corner],
     tangent_slack: Option<f64>,
+    free: impl FnMut(P2, P2) -> bool,
+    halted: &dyn Fn() -> bool,
+    known: impl Fn(usize) -> Option<&'k [u32]>,
+    lazy_ends: bool,
+    nearby: Option<&CornerGrid>,
+) -> Option<Vec<P2>> {
+    let n = corners.len() + 2;
+    // The node marks and the open list are kept per thread: a query then costs what it visits,
+    // not the clearing of one entry per corner (a nested search gets fresh ones).
+    SEARCH.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut scratch) => {
+            let SearchScratch {
+                nodes,
+                open,
+                cell_corners,
+            } = &mut *scratch;
+            nodes.reset(n);
+            open.clear();
+            search_with(
+                a,
+                b,
+                corners,
+                tangent_slack,
+                free,
+                halted,
+                known,
+                lazy_ends,
+                nearby,
+                nodes,
+                open,
+                cell_corners,
+            )
+        }
+        Err(_) => {
+            let mut nodes = Nodes::default();
+            nodes.reset(n);
+            search_with(
+                a,
+                b,
+                corners,
+                tangent_slack,
+                free,
+                halted,
+                known,
+                lazy_ends,
+                nearby,
+                &mut nodes,
+                &mut BinaryHeap::new(),
+                &mut Vec::new(),
+            )
+        }
+    })
+}
+
+/// Per node of one search: the distance found, the node it came from and whether it is settled;
+/// a node not stamped with this search's generation has the initial values (∞, none, no).
+#[derive(Default)]
+struct Nodes {
+    d: Vec<f64>,
+    prev: Vec<usize>,
+    done: Vec<bool>,
+    stamp: Vec<u32>,
+    generation: u32,
+}
+
+impl Nodes {
+    /// A new search over `n` nodes: every node back to its initial values.
+    fn reset(&mut self, n: usize) {
+        if self.stamp.len() < n {
+            self.d.resize(n, f64::INFINITY);
+            self.prev.resize(n, usize::MAX);
+            self.done.resize(n, false);
+            self.stamp.resize(n, 0);
+        }
+        self.generation = self.generation.wrapping_add(1);
+        if self.generation == 0 {
+            self.stamp.iter_mut().for_each(|x| *x = 0);
+            self.generation = 1;
+        }
+    }
+
+    #[inline]
+    fn touch(&mut self, v: usize) {
+        if self.stamp[v] != self.generation {
+            self.stamp[v] = self.generation;
+            self.d[v] = f64::INFINITY;
+            self.prev[v] = usize::MAX;
+            self.done[v] = false;
+        }
+    }
+
+    #[inline]
+    fn d(&self, v: usize) -> f64 {
+        if self.stamp[v] == self.generation {
+            self.d[v]
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    #[inline]
+    fn done(&self, v: usize) -> bool {
+        self.stamp[v] == self.generation && self.done[v]
+    }
+
+    #[inline]
+    fn set(&mut self, v: usize, d: f64, prev: usize) {
+        self.touch(v);
+        self.d[v] = d;
+        self.prev[v] = prev;
+    }
+
+    #[inline]
+    fn settle(&mut self, v: usize) {
+        self.touch(v);
+        self.done[v] = true;
+    }
+
+    #[inline]
+    fn prev(&self, v: usize) -> usize {
+        if self.stamp[v] == self.generation {
+            self.prev[v]
+        } else {
+            usize::MAX
+        }
+    }
+}
+
+#[derive(Default)]
+struct SearchScratch {
+    nodes: Nodes,
+    open: BinaryHeap<Open>,
+    cell_corners: Vec<u32>,
+}
+
+thread_local! {
+    static SEARCH: RefCell<SearchScratch> = RefCell::new(SearchScratch::default());
+}
+
+/// [`search`] with its scratch.
+#[allow(clippy::too_many_arguments)]
+fn search_with<'k>(
+    a: P2,
+    b: P2,
+    corners: &[Corner],
+    tangent_slack: Option<f64>,
     mut free: impl FnMut(P2, P2) -> bool,
     halted: &dyn Fn() -> bool,
     known: impl Fn(usize) -> Option<&'k [u32]>,
     lazy_ends: bool,
     nearby: Option<&CornerGrid>,
+    nodes: &mut Nodes,
+    open: &mut BinaryHeap<Open>,
+    cell_corners: &mut Vec<u32>,
 ) -> Option<Vec<P2>> {
     let nearby = nearby.filter(|_| lazy_ends);
     let n = corners.len() + 2;
@@ -99,17 +269,13 @@ fn search<'k>(
         1 => b,
         _ => corners[i - 2].p,
     };
-    let mut d = vec![f64::INFINITY; n];
-    let mut prev = vec![usize::MAX; n];
-    let mut done = vec![false; n];
-    let mut open = BinaryHeap::new();
-    d[0] = 0.0;
+    nodes.set(0, 0.0, usize::MAX);
     let ab = dist(a, b);
-    open.push(Open(ab, 0, false, 0));
-    let (mut ring, mut rings_left, mut cell_corners) = (0usize, nearby.is_some(), Vec::new());
+    open.push(Open::new(ab, 0, false, 0));
+    let (mut ring, mut rings_left) = (0usize, nearby.is_some());
     loop {
         // a's edges, a ring of cells at a time, while they could hold the next entry to pop.
-        while let (Some(g), true, true) = (nearby, rings_left, done[0]) {
+        while let (Some(g), true, true) = (nearby, rings_left, nodes.done(0)) {
             let bound = 2.0 * g.ring_distance(ring) - ab;
             // A hair below the bound, against the rounding of the estimates it bounds.
             let bound = bound - 1e-12 * (bound.abs() + ab);
@@ -117,26 +283,27 @@ fn search<'k>(
                 break;
             }
             cell_corners.clear();
-            rings_left = g.ring(a, ring, &mut cell_corners);
+            rings_left = g.ring(a, ring, cell_corners);
             ring += 1;
-            for &j in &cell_corners {
+            for &j in cell_corners.iter() {
                 let v = j as usize + 2;
-                if done[v] {
+                if nodes.done(v) {
                     continue;
                 }
                 // What relaxing 0→v does with lazy ends: a pending entry, its edge untested.
                 let pv = corners[j as usize].p;
                 let len = dist(a, pv);
-                let nd = d[0] + len;
-                if nd < d[v] && tangent_ends(corners, tangent_slack, 0, v, a, pv, len) {
-                    open.push(Open(nd + dist(pv, b), v, true, 0));
+                let nd = nodes.d(0) + len;
+                if nd < nodes.d(v) && tangent_ends(corners, tangent_slack, 0, v, a, pv, len) {
+                    open.push(Open::new(nd + dist(pv, b), v, true, 0));
                 }
             }
         }
-        let Some(Open(_, u, pending, parent)) = open.pop() else {
+        let Some(entry) = open.pop() else {
             break;
         };
-        if done[u] {
+        let (u, pending, parent) = entry.parts();
+        if nodes.done(u) {
             continue;
         }
         if pending {
@@ -144,10 +311,9 @@ fn search<'k>(
             if !free(pp, pu) {
                 continue;
             }
-            let g = d[parent] + dist(pp, pu);
-            if g < d[u] {
-                d[u] = g;
-                prev[u] = parent;
+            let g = nodes.d(parent) + dist(pp, pu);
+            if g < nodes.d(u) {
+                nodes.set(u, g, parent);
             }
         }
         if u == 1 {
@@ -156,17 +322,17 @@ fn search<'k>(
         if halted() {
             return None;
         }
-        done[u] = true;
+        nodes.settle(u);
         let pu = point(u);
         // Relaxes u→v; `tested`: v is one of u's known edges (tangent and free already).
         let mut relax = |v: usize, tested: bool| {
-            if done[v] {
+            if nodes.done(v) {
                 return;
             }
             let pv = point(v);
             let len = dist(pu, pv);
-            let nd = d[u] + len;
-            if nd >= d[v] {
+            let nd = nodes.d(u) + len;
+            if nd >= nodes.d(v) {
                 return;
             }
             if !tested {
@@ -174,16 +340,15 @@ fn search<'k>(
                     return;
                 }
                 if lazy_ends && (u == 0 || v == 1) {
-                    open.push(Open(nd + dist(pv, b), v, true, u));
+                    open.push(Open::new(nd + dist(pv, b), v, true, u));
                     return;
                 }
                 if !free(pu, pv) {
                     return;
                 }
             }
-            d[v] = nd;
-            prev[v] = u;
-            open.push(Open(nd + dist(pv, b), v, false, 0));
+            nodes.set(v, nd, u);
+            open.push(Open::new(nd + dist(pv, b), v, false, 0));
         };
         match (u >= 2).then(|| known(u - 2)).flatten() {
             Some(list) => {
@@ -200,14 +365,14 @@ fn search<'k>(
             }
         }
     }
-    if d[1] == f64::INFINITY {
+    if nodes.d(1) == f64::INFINITY {
         return None;
     }
     let mut seq = Vec::new();
-    let mut i = prev[1];
+    let mut i = nodes.prev(1);
     while i != 0 {
         seq.push(point(i));
-        i = prev[i];
+        i = nodes.prev(i);
     }
     seq.reverse();
     Some(seq)

@@ -1,7 +1,7 @@
 //! Conversions between Python values and the crate's types; errors become `ValueError`s that name
 //! what is wrong.
 
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
 
@@ -139,6 +139,8 @@ pub struct SignalWatch {
     origin: Instant,
     last_us: AtomicU64,
     raised: AtomicBool,
+    /// Checks asked for so far.
+    calls: AtomicU32,
     error: Mutex<Option<PyErr>>,
 }
 
@@ -154,6 +156,7 @@ impl SignalWatch {
             origin: Instant::now(),
             last_us: AtomicU64::new(0),
             raised: AtomicBool::new(false),
+            calls: AtomicU32::new(0),
             error: Mutex::new(None),
         })
     }
@@ -161,6 +164,10 @@ impl SignalWatch {
     pub fn check(&self) -> bool {
         if self.raised.load(Ordering::Relaxed) {
             return true;
+        }
+        // Asked once per settled node or individual: look at the clock one time in 32 only.
+        if self.calls.fetch_add(1, Ordering::Relaxed) % 32 != 0 {
+            return false;
         }
         if !self.main || std::thread::current().id() != self.caller {
             return false;
