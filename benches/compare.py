@@ -8,7 +8,9 @@ pure-Python reference, 1 vs 2 threads, and population evaluation as the obstacle
 Sections:
   families  per family and method (--methods, default all three: the paper's two and ours):
             feasibility rate (exact check), length / shortest (median, max), median and p90 plan
-            time, median time until the best path is within 1% of the shortest (all on one thread:
+            time, median time until the run has a path within 1% of the shortest (a generation's
+            best, or method ours's roadmap seed; on a warm environment, as the roadmap section;
+            all on one thread:
             RAYON_NUM_THREADS=1), and with --reference the reference's median time on the same runs
             (seed 0), the ratio of the medians and whether every run was identical;
   roadmap   per family: the global roadmap's shortest path alone (Environment.roadmap_path, what
@@ -109,7 +111,10 @@ def family_row(args, fam, files, method):
                 and sc.reference_environment().count_infeasible([tuple(p) for p in r.path]) == 0
             )
             ratios.append(r.length / sc.shortest_length)
-            t_1pct.append(r.time_to_within(1.01 * sc.shortest_length))
+            # From a run after the repeats: the environment's caches as warm as for the roadmap
+            # section's query times, which it is compared with.
+            warm = gapath_rs.plan(sc, method=method, seed=seed)
+            t_1pct.append(warm.time_to_within(1.01 * sc.shortest_length))
             if args.reference and seed == 0:
                 t_rust0.append(dt)
                 t0 = time.perf_counter()

@@ -11,6 +11,12 @@ five start/goal pairs of DEPOT_PAIRS with a 0.2 m robot. Prints a table (and the
 ``--json``); progress on stderr.
 """
 
+import os
+
+# numpy's OpenBLAS threads spin after numpy calls and steal a core of this 2-core machine; the
+# planner uses no BLAS, so they only add noise to the timings (set before numpy is imported).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 import argparse
 import json
 import math

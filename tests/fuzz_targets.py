@@ -55,6 +55,15 @@ def config_dict(d):
     return gapath_rs.Config.resolve(d)
 
 
+def _obstacle(kind, vals):
+    # Points as tuples: what the core reads (a list would only test the conversion's refusal).
+    if kind == "rect":
+        return SimpleNamespace(min=tuple(vals[0:2]), max=tuple(vals[2:4]))
+    if kind == "circle":
+        return SimpleNamespace(center=tuple(vals[0:2]), radius=vals[2])
+    return SimpleNamespace(points=[tuple(vals[i : i + 2]) for i in range(0, 6, 2)])
+
+
 def core_environment(args):
     """The compiled core alone, with the Python checks bypassed (objects read by attribute)."""
     from gapath_rs.backends import CORE
@@ -62,14 +71,7 @@ def core_environment(args):
     bounds, shapes, radius, segments = args
     obstacles = []
     for kind, vals in shapes:
-        if kind == "rect":
-            obstacles.append(SimpleNamespace(min=vals[0:2], max=vals[2:4]))
-        elif kind == "circle":
-            obstacles.append(SimpleNamespace(center=vals[0:2], radius=vals[2]))
-        else:
-            obstacles.append(
-                SimpleNamespace(points=[tuple(vals[i : i + 2]) for i in range(0, 6, 2)])
-            )
+        obstacles.append(_obstacle(kind, vals))
     env = CORE.core.Environment(bounds, obstacles, radius)
     for a, b in segments:
         env.segment_free(a, b)
@@ -80,6 +82,37 @@ def core_environment(args):
         except ValueError:
             continue
         env.roadmap_path(a, b)
+    return env
+
+
+def core_planning(args):
+    """The core's planning entry points on one environment, Python checks bypassed: a plan (any
+    method, planned in time or not, with or without a turning radius), time_path, timed_replan,
+    smooth and the swept tests, with whatever numbers the strategy gives."""
+    from gapath_rs.backends import CORE
+
+    core = CORE.core
+    shapes, radius, (s, g), movers, method, seed, turn, timed, t0, speed = args
+    obstacles = [_obstacle(k, v) for k, v in shapes]
+    ms = [(_obstacle(k, v), vel, app, dis) for (k, v), vel, app, dis in movers]
+    traffic = (ms, t0, speed, 0.1, 2.0) if timed else None
+    env = core.Environment(
+        [0.0, 0.0, 100.0, 100.0], obstacles, radius, 0.0, 0.0, turn, None, None, traffic
+    )
+    cfg = gapath_rs.Config(population_size=4, max_generations=2, time_limit_s=1.0)
+    for call in (
+        lambda: core.plan(env, s, g, method, seed, cfg),
+        lambda: core.time_path(env, ms, [s, g], t0, speed, 0.1, 2.0, 3, seed),
+        lambda: core.timed_replan(env, ms, s, g, t0, speed, 0.1, 2.0, 0.5, 2.0, [[s, g]]),
+        lambda: core.smooth(env, [s, (50.0, 50.0), g], 1.0 if turn <= 0 else turn),
+        lambda: [
+            core.swept_blocks(m[0], m[1], s, g, 1.0, radius, 1e-9) for m in ms if m[1] is not None
+        ],
+    ):
+        try:
+            call()
+        except ACCEPTED:
+            pass
     return env
 
 
@@ -161,6 +194,43 @@ core_args = st.tuples(
 )
 
 
+_pt = st.tuples(anyf, anyf)
+_raw_shape = st.tuples(
+    st.sampled_from(["rect", "circle", "polygon"]), st.lists(anyf, min_size=6, max_size=6)
+)
+# Mostly shapes the core accepts, so that the planning calls behind the constructor are reached.
+_valid_shape = st.builds(
+    lambda kind, x, y, w, h, v: (kind, [x, y, x + w, y + h, x + v, y + h + w]),
+    st.sampled_from(["rect", "circle", "polygon"]),
+    st.floats(0, 100),
+    st.floats(0, 100),
+    st.floats(0.5, 30),
+    st.floats(0.5, 30),
+    st.floats(-20, 20),
+)
+_shape = st.one_of(_valid_shape, _valid_shape, _raw_shape)
+planning_args = st.tuples(
+    st.lists(_shape, max_size=4),
+    st.floats(allow_nan=True, allow_infinity=True) | st.floats(0, 3),
+    st.tuples(_pt, _pt),
+    st.lists(
+        st.tuples(
+            _shape,
+            _pt,
+            st.none() | st.floats(allow_nan=True),
+            st.none() | st.floats(allow_nan=True),
+        ),
+        max_size=3,
+    ),
+    st.sampled_from(["proposed", "traditional", "ours"]),
+    st.integers(0, 2**64 - 1),
+    st.just(0.0) | st.just(0.0) | st.floats(allow_nan=True, allow_infinity=True) | st.floats(0, 10),
+    st.booleans(),
+    anyf,
+    st.floats(allow_nan=True, allow_infinity=True) | st.floats(0.1, 50),
+)
+
+
 def text_bytes(header: bytes):
     """Bytes near a format: its header, then mutated text."""
     return st.builds(
@@ -184,6 +254,7 @@ TARGETS = {
     "scenario_dict": (scenario_dict, scenario_like),
     "config_dict": (config_dict, config_like),
     "core_environment": (core_environment, core_args),
+    "core_planning": (core_planning, planning_args),
 }
 
 

@@ -2,6 +2,8 @@
 by shapely, independently of the planner) within 5% of the exact shortest length, median within 2%;
 method ours does so within 1% on every shared family, the maze and dense ones included."""
 
+import math
+
 import gapath_rs
 import numpy as np
 import pytest
@@ -42,6 +44,27 @@ def test_ours_is_feasible_and_within_one_percent(family):
         ratio = r.length / sc.shortest_length
         assert 1 - 1e-6 <= ratio <= 1.01, (f, ratio)
         assert r.status in ("converged", "stalled"), (f, r.status)
+
+
+def test_ours_has_its_roadmap_seed_before_generation_zero():
+    # time_to_within counts the roadmap's shortest path as soon as ours has it: the seed's length
+    # is the roadmap path's, known before generation 0 was evaluated; the paper's methods have none.
+    import gapath_rs.reference as reference
+
+    for f in scenario_files("dense")[:3]:
+        sc = gapath_rs.load_scenario(f)
+        r = gapath_rs.plan(sc, method="ours", seed=0)
+        road = gapath_rs.roadmap_path(sc)
+        assert r.seed_length == pytest.approx(float(np.sum(np.hypot(*np.diff(road, axis=0).T))))
+        assert 0 < r.seed_time_s <= r.time_history[0]
+        assert r.time_to_within(1.01 * sc.shortest_length) == r.seed_time_s
+        assert r.time_to_within(0.99 * r.seed_length) >= r.time_history[0] or math.isinf(
+            r.time_to_within(0.99 * r.seed_length)
+        )
+        assert reference.plan(sc, method="ours", seed=0).seed_length == r.seed_length
+        p = gapath_rs.plan(sc, method="proposed", seed=0)
+        assert math.isinf(p.seed_length) and math.isinf(p.seed_time_s)
+        assert r.to_dict()["seed_length"] == r.seed_length
 
 
 def test_ours_finds_the_homotopy_class_proposed_misses():

@@ -28,7 +28,10 @@ class PlanResult:
     generations: generations bred (the initial population is generation 0). mutations: mutations
     applied. best_history, mean_history: best and mean cost of generations 0..generations;
     best_length_history: the best path's length per generation; time_history: seconds since the start
-    at which each generation had been evaluated (machine-dependent).
+    at which each generation had been evaluated (machine-dependent). seed_length, seed_time_s:
+    method 'ours', the length of the roadmap's shortest path it seeds (workspace units) and the
+    seconds since the start at which it had it, before generation 0 was evaluated (inf for the
+    paper's methods, or when there was no seed).
     elapsed_s: wall-clock seconds. status: why the run stopped, one of 'converged' (best met the
     mean), 'stalled' (method 'ours': the best stopped improving), 'max_generations', 'time_limit', or
     'no_feasible_path' (it ended without a feasible path). smooth: with config.min_turn_radius, the
@@ -61,6 +64,8 @@ class PlanResult:
     config: Config
     smooth: Optional[Any] = None
     schedule: Optional[Any] = None
+    seed_length: float = math.inf
+    seed_time_s: float = math.inf
 
     @classmethod
     def from_run(cls, r: Any, method: str, seed: int, config: Config) -> "PlanResult":
@@ -88,12 +93,18 @@ class PlanResult:
             seed=seed,
             status=str(r.status),
             config=config,
+            seed_length=float(r.seed_length),
+            seed_time_s=float(r.seed_time_s),
         )
 
     def time_to_within(self, target_length: float) -> float:
-        """Seconds until the best path was at most ``target_length`` long (inf if never)."""
+        """Seconds until the run had a path at most ``target_length`` long (inf if never): the
+        best of a generation, or method ours's roadmap seed as soon as it was known."""
         hit = np.nonzero(self.best_length_history <= target_length)[0]
-        return float(self.time_history[hit[0]]) if len(hit) else math.inf
+        t = float(self.time_history[hit[0]]) if len(hit) else math.inf
+        if self.seed_length <= target_length:
+            t = min(t, self.seed_time_s)
+        return t
 
     def to_dict(self) -> Dict[str, Any]:
         """A JSON-ready dict (inf clearance becomes null)."""
@@ -118,6 +129,8 @@ class PlanResult:
             "mean_history": self.mean_history.tolist(),
             "best_length_history": self.best_length_history.tolist(),
             "time_history": self.time_history.tolist(),
+            "seed_length": self.seed_length if math.isfinite(self.seed_length) else None,
+            "seed_time_s": self.seed_time_s if math.isfinite(self.seed_time_s) else None,
             "config": self.config.to_dict(),
             "smooth": None if self.smooth is None else self.smooth.to_dict(),
             "schedule": None if self.schedule is None else self.schedule.to_dict(),

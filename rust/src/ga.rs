@@ -129,6 +129,11 @@ pub struct RunResult {
     pub mean_history: Vec<f64>,
     /// Length of the best path of each generation (workspace units).
     pub best_length_history: Vec<f64>,
+    /// Method ours: the canonical length of the roadmap's shortest path it seeds (workspace
+    /// units) and the seconds since the start when the seeds were known (machine-dependent): an
+    /// answer the run had before its first generation was evaluated. Both inf otherwise.
+    pub seed_length: f64,
+    pub seed_time_s: f64,
     /// Seconds since the start when each generation had been evaluated (machine-dependent).
     pub time_history: Vec<f64>,
     pub elapsed_s: f64,
@@ -450,6 +455,10 @@ pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
     let n = cfg.population_size;
     let elite = ELITE.min(n - 1);
     let (seeded, unreachable) = roadmap_seeds(p, t0);
+    let (seed_length, seed_time_s) = match seeded.first() {
+        Some(s) => (canonical_length(s, env.tol), t0.elapsed().as_secs_f64()),
+        None => (f64::INFINITY, f64::INFINITY),
+    };
     let mut pop = match previous {
         // Proven unreachable (method ours): nothing to breed, straight chromosomes to report.
         _ if unreachable => straight_population(p),
@@ -546,6 +555,8 @@ pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
         best_history,
         mean_history,
         best_length_history,
+        seed_length,
+        seed_time_s,
         time_history,
         elapsed_s: t0.elapsed().as_secs_f64(),
         status,

@@ -5,6 +5,7 @@ Twin: ``rust/src/ga.rs``.
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 from typing import Any, Callable, List, Optional, Sequence, Tuple
@@ -103,6 +104,8 @@ class RunResult:
     best_history: List[float] = field(default_factory=list)
     mean_history: List[float] = field(default_factory=list)
     best_length_history: List[float] = field(default_factory=list)
+    seed_length: float = math.inf
+    seed_time_s: float = math.inf
     time_history: List[float] = field(default_factory=list)
     elapsed_s: float = 0.0
     status: str = ""
@@ -274,6 +277,10 @@ def run(p: Problem, previous=None) -> RunResult:
     n = cfg.population_size
     elite = min(ELITE, n - 1)
     seeded, unreachable = roadmap_seeds(p, t0)
+    seed_length, seed_time_s = math.inf, math.inf
+    if seeded:
+        seed_length = path_length(canonical(seeded[0], env.tol))
+        seed_time_s = time.perf_counter() - t0
     if unreachable:  # proven unreachable (method ours): nothing to breed
         pop = straight_population(p)
     elif previous:
@@ -352,6 +359,8 @@ def run(p: Problem, previous=None) -> RunResult:
         best_history=best_history,
         mean_history=mean_history,
         best_length_history=best_length_history,
+        seed_length=seed_length,
+        seed_time_s=seed_time_s,
         time_history=time_history,
         elapsed_s=time.perf_counter() - t0,
         status=status,

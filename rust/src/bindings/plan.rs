@@ -77,6 +77,16 @@ impl PyRun {
     fn best_length_history(&self) -> Vec<f64> {
         self.run.best_length_history.clone()
     }
+
+    #[getter]
+    fn seed_length(&self) -> f64 {
+        self.run.seed_length
+    }
+
+    #[getter]
+    fn seed_time_s(&self) -> f64 {
+        self.run.seed_time_s
+    }
     #[getter]
     fn time_history(&self) -> Vec<f64> {
         self.run.time_history.clone()
