@@ -247,3 +247,28 @@ def test_cli_simulates_in_time(tmp_path):
 
     d = json.loads((tmp_path / "s.json").read_text())
     assert d["timed"] and d["final_time"] <= 9.0
+
+
+def test_cli_plans_in_time(tmp_path):
+    from conftest import run_cli
+
+    out = run_cli(
+        "plan",
+        str(EXAMPLES / "crossing.json"),
+        "--method",
+        "ours",
+        "--timed",
+        "--max-speed",
+        "10",
+        "--json",
+        str(tmp_path / "p.json"),
+    )
+    assert out.returncode == 0, out.stderr
+    assert "arrival      8.3" in out.stdout and "among the moving obstacles" in out.stdout
+    import json
+
+    d = json.loads((tmp_path / "p.json").read_text())
+    assert d["schedule"]["arrival"] < 8.5 and d["config"]["max_speed"] == 10.0
+    # Nothing moves in a paper scenario: --timed says so instead of planning.
+    static = run_cli("plan", str(EXAMPLES / "paper_n5.json"), "--timed")
+    assert static.returncode != 0 and "no moving obstacles" in static.stderr

@@ -8,9 +8,7 @@
 
 use std::cell::RefCell;
 
-use crate::geometry::{
-    closest_param, cmp_f64, dist, dist_point_segment, dist_segment_segment, orient, P2,
-};
+use crate::geometry::{dist, dist_point_segment, dist_segment_segment, Cut, P2};
 
 /// Polygons with at least this many points get a grid (below, walking every edge is cheaper).
 pub const EDGE_GRID_MIN: usize = 64;
@@ -227,53 +225,16 @@ impl EdgeGrid {
     /// only: the same crossings, the same cut points (sorted), the same midpoint tests.
     pub fn segment_enters(&self, a: P2, b: P2, pts: &[P2], depth: f64, ts: &mut Vec<f64>) -> bool {
         let n = pts.len();
-        let dx = b.x - a.x;
-        let dy = b.y - a.y;
-        let l2 = dx * dx + dy * dy;
-        let l = l2.sqrt();
-        ts.clear();
-        ts.push(0.0);
-        ts.push(1.0);
-        let crossed = self.any_in_corridor(a, b, depth, |i| {
-            let (p, q) = (pts[(i + n - 1) % n], pts[i]);
-            if l2 > 0.0 {
-                let le = dist(p, q);
-                let s1 = orient(p, q, a) / le;
-                let s2 = orient(p, q, b) / le;
-                let s3 = orient(a, b, p) / l;
-                let s4 = orient(a, b, q) / l;
-                if ((s1 > depth && s2 < -depth) || (s1 < -depth && s2 > depth))
-                    && ((s3 > depth && s4 < -depth) || (s3 < -depth && s4 > depth))
-                {
-                    return true;
-                }
-                let t = closest_param(p, a, b);
-                let c = P2::new(a.x + t * dx, a.y + t * dy);
-                // A vertex seen twice cuts at the same t twice: an empty piece, skipped below.
-                if dist(c, p) <= depth {
-                    ts.push(t);
-                }
-            }
-            false
-        });
-        if crossed {
+        let seg = Cut::new(a, b, depth, ts);
+        // A vertex seen twice cuts at the same t twice: an empty piece, skipped.
+        if self.any_in_corridor(a, b, depth, |i| {
+            seg.crosses_or_cuts(pts[(i + n - 1) % n], pts[i], ts)
+        }) {
             return true;
         }
-        ts.sort_by(|u, v| cmp_f64(*u, *v));
-        for k in 1..ts.len() {
-            let (t0, t1) = (ts[k - 1], ts[k]);
-            if t1 > t0 || l2 == 0.0 {
-                let tm = 0.5 * (t0 + t1);
-                let m = P2::new(a.x + tm * dx, a.y + tm * dy);
-                if self.point_in_polygon(m, pts) && self.boundary_farther_than(m, pts, depth) {
-                    return true;
-                }
-            }
-            if l2 == 0.0 {
-                break;
-            }
-        }
-        false
+        seg.some_piece_inside(ts, |m| {
+            self.point_in_polygon(m, pts) && self.boundary_farther_than(m, pts, depth)
+        })
     }
 
     /// `geometry::dist_point_boundary(p, pts) > depth`: no edge within depth of p.

@@ -176,51 +176,95 @@ pub fn segment_enters_halfplanes(
 /// The segment is cut at the parameters where polygon vertices touch it; each open piece is then
 /// either wholly inside or wholly outside unless it properly crosses an edge, so one midpoint decides.
 pub fn segment_enters_simple(a: P2, b: P2, pts: &[P2], depth: f64, ts: &mut Vec<f64>) -> bool {
-    let dx = b.x - a.x;
-    let dy = b.y - a.y;
-    let l2 = dx * dx + dy * dy;
-    let l = l2.sqrt();
-    ts.clear();
-    ts.push(0.0);
-    ts.push(1.0);
+    let seg = Cut::new(a, b, depth, ts);
     let mut j = pts.len() - 1;
     for i in 0..pts.len() {
-        let p = pts[j];
-        let q = pts[i];
+        let (p, q) = (pts[j], pts[i]);
         j = i;
-        if l2 > 0.0 {
+        if seg.crosses_or_cuts(p, q, ts) {
+            return true;
+        }
+    }
+    seg.some_piece_inside(ts, |m| {
+        point_in_polygon(m, pts) && dist_point_boundary(m, pts) > depth
+    })
+}
+
+/// The walk of [`segment_enters_simple`] over a segment, shared with `edge_grid` (which visits
+/// only the edges near it): the cut parameters go to `ts`.
+pub struct Cut {
+    a: P2,
+    b: P2,
+    dx: f64,
+    dy: f64,
+    l2: f64,
+    l: f64,
+    depth: f64,
+}
+
+impl Cut {
+    /// The walk over a→b at `depth`; `ts` starts as [0, 1].
+    pub fn new(a: P2, b: P2, depth: f64, ts: &mut Vec<f64>) -> Cut {
+        let dx = b.x - a.x;
+        let dy = b.y - a.y;
+        let l2 = dx * dx + dy * dy;
+        ts.clear();
+        ts.push(0.0);
+        ts.push(1.0);
+        Cut {
+            a,
+            b,
+            dx,
+            dy,
+            l2,
+            l: l2.sqrt(),
+            depth,
+        }
+    }
+
+    /// Edge p→q: true when the segment properly crosses it (beyond depth on both sides of both);
+    /// else, when p lies within depth of the segment, its parameter is a cut.
+    #[inline]
+    pub fn crosses_or_cuts(&self, p: P2, q: P2, ts: &mut Vec<f64>) -> bool {
+        let (a, b, depth) = (self.a, self.b, self.depth);
+        if self.l2 > 0.0 {
             let le = dist(p, q);
             let s1 = orient(p, q, a) / le;
             let s2 = orient(p, q, b) / le;
-            let s3 = orient(a, b, p) / l;
-            let s4 = orient(a, b, q) / l;
+            let s3 = orient(a, b, p) / self.l;
+            let s4 = orient(a, b, q) / self.l;
             if ((s1 > depth && s2 < -depth) || (s1 < -depth && s2 > depth))
                 && ((s3 > depth && s4 < -depth) || (s3 < -depth && s4 > depth))
             {
                 return true;
             }
             let t = closest_param(p, a, b);
-            let c = P2::new(a.x + t * dx, a.y + t * dy);
+            let c = P2::new(a.x + t * self.dx, a.y + t * self.dy);
             if dist(c, p) <= depth {
                 ts.push(t);
             }
         }
+        false
     }
-    ts.sort_by(|u, v| cmp_f64(*u, *v));
-    for k in 1..ts.len() {
-        let (t0, t1) = (ts[k - 1], ts[k]);
-        if t1 > t0 || l2 == 0.0 {
-            let tm = 0.5 * (t0 + t1);
-            let m = P2::new(a.x + tm * dx, a.y + tm * dy);
-            if point_in_polygon(m, pts) && dist_point_boundary(m, pts) > depth {
-                return true;
+
+    /// After the edges: true when the midpoint of some piece between the sorted cuts (a cut seen
+    /// twice gives an empty piece, skipped) is `inside_deep`.
+    pub fn some_piece_inside(&self, ts: &mut [f64], inside_deep: impl Fn(P2) -> bool) -> bool {
+        ts.sort_by(|u, v| cmp_f64(*u, *v));
+        for k in 1..ts.len() {
+            let (t0, t1) = (ts[k - 1], ts[k]);
+            if t1 > t0 || self.l2 == 0.0 {
+                let tm = 0.5 * (t0 + t1);
+                if inside_deep(P2::new(self.a.x + tm * self.dx, self.a.y + tm * self.dy)) {
+                    return true;
+                }
+            }
+            if self.l2 == 0.0 {
+                break;
             }
         }
-        if l2 == 0.0 {
-            break;
-        }
+        false
     }
-    false
 }
 
 /// The first pair (i, j), i < j, of non-adjacent edges of the closed polygon that meet (edge i

@@ -53,9 +53,7 @@ impl Mover {
         self.shape
             .blocks_segment(ra, rb, radius, tol, &mut Vec::new())
     }
-}
 
-impl Mover {
     /// Is the obstacle there at time t (seconds)?
     pub fn present(&self, t: f64) -> bool {
         self.appears <= t && t < self.disappears
@@ -429,16 +427,20 @@ pub fn replan(
 mod tests {
     use super::*;
 
-    #[test]
-    fn the_robot_waits_for_a_crossing_square() {
-        let env = Environment::new([0.0, 0.0, 100.0, 100.0], vec![], 1.0).unwrap();
-        // A square crossing the line y = 50 at x = 50, coming up at 10 units/s from y = 10.
-        let m = Mover {
+    /// A square crossing the line y = 50 at x = 50, coming up at 10 units/s from y = 10.
+    fn crossing_square() -> Mover {
+        Mover {
             shape: Shape::rect(P2::new(45.0, 5.0), P2::new(55.0, 15.0)).unwrap(),
             velocity: P2::new(0.0, 10.0),
             appears: f64::NEG_INFINITY,
             disappears: f64::INFINITY,
-        };
+        }
+    }
+
+    #[test]
+    fn the_robot_waits_for_a_crossing_square() {
+        let env = Environment::new([0.0, 0.0, 100.0, 100.0], vec![], 1.0).unwrap();
+        let m = crossing_square();
         let path = [P2::new(10.0, 50.0), P2::new(90.0, 50.0)];
         let ms = std::slice::from_ref(&m);
         // At 10 units/s straight away the robot meets the square in the middle.
@@ -527,12 +529,7 @@ mod tests {
     #[test]
     fn with_traffic_the_fitness_costs_the_arrival() {
         let env = Environment::new([0.0, 0.0, 100.0, 100.0], vec![], 1.0).unwrap();
-        let m = Mover {
-            shape: Shape::rect(P2::new(45.0, 5.0), P2::new(55.0, 15.0)).unwrap(),
-            velocity: P2::new(0.0, 10.0),
-            appears: f64::NEG_INFINITY,
-            disappears: f64::INFINITY,
-        };
+        let m = crossing_square();
         let pace = Pace {
             speed: 10.0,
             wait_step: 0.1,

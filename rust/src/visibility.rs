@@ -116,48 +116,39 @@ fn search<'k>(
     let n = corners.len() + 2;
     // The node marks and the open list are kept per thread: a query then costs what it visits,
     // not the clearing of one entry per corner (a nested search gets fresh ones).
-    SEARCH.with(|cell| match cell.try_borrow_mut() {
-        Ok(mut scratch) => {
-            let SearchScratch {
-                nodes,
-                open,
-                cell_corners,
-            } = &mut *scratch;
-            nodes.reset(n);
-            open.clear();
-            search_with(
-                a,
-                b,
-                corners,
-                tangent_slack,
-                free,
-                halted,
-                known,
-                lazy_ends,
-                nearby,
-                nodes,
-                open,
-                cell_corners,
-            )
-        }
-        Err(_) => {
-            let mut nodes = Nodes::default();
-            nodes.reset(n);
-            search_with(
-                a,
-                b,
-                corners,
-                tangent_slack,
-                free,
-                halted,
-                known,
-                lazy_ends,
-                nearby,
-                &mut nodes,
-                &mut BinaryHeap::new(),
-                &mut Vec::new(),
-            )
-        }
+    SEARCH.with(|cell| {
+        let (mut guard, mut fresh);
+        let scratch: &mut SearchScratch = match cell.try_borrow_mut() {
+            Ok(g) => {
+                guard = g;
+                &mut guard
+            }
+            Err(_) => {
+                fresh = SearchScratch::default();
+                &mut fresh
+            }
+        };
+        let SearchScratch {
+            nodes,
+            open,
+            cell_corners,
+        } = scratch;
+        nodes.reset(n);
+        open.clear();
+        search_with(
+            a,
+            b,
+            corners,
+            tangent_slack,
+            free,
+            halted,
+            known,
+            lazy_ends,
+            nearby,
+            nodes,
+            open,
+            cell_corners,
+        )
     })
 }
 

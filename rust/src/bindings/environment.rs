@@ -214,13 +214,13 @@ pub fn swept_clearance(
     span: f64,
     radius: f64,
 ) -> PyResult<f64> {
-    let shape = obstacle.shape().map_err(|e| err(format!("obstacle {e}")))?;
-    let (v, a, b) = (fpt(velocity, "velocity")?, fpt(a, "a")?, fpt(b, "b")?);
-    if !(span.is_finite() && radius.is_finite()) {
-        return Err(err(format!(
-            "span and radius must be finite, got {span:?}, {radius:?}"
-        )));
-    }
+    let (shape, v, a, b) = swept_inputs(
+        &obstacle,
+        velocity,
+        a,
+        b,
+        &[("span", span), ("radius", radius)],
+    )?;
     Ok(sweep::swept_clearance(&shape, v, a, b, span, radius))
 }
 
@@ -237,12 +237,28 @@ pub fn swept_blocks(
     radius: f64,
     tol: f64,
 ) -> PyResult<bool> {
+    let (shape, v, a, b) = swept_inputs(
+        &obstacle,
+        velocity,
+        a,
+        b,
+        &[("span", span), ("radius", radius), ("tol", tol)],
+    )?;
+    Ok(sweep::swept_blocks(&shape, v, a, b, span, radius, tol))
+}
+
+/// The shape, velocity and ends of a swept test; ValueError naming what is not finite.
+fn swept_inputs(
+    obstacle: &ObstacleArg,
+    velocity: (f64, f64),
+    a: (f64, f64),
+    b: (f64, f64),
+    numbers: &[(&str, f64)],
+) -> PyResult<(crate::geometry::Shape, P2, P2, P2)> {
     let shape = obstacle.shape().map_err(|e| err(format!("obstacle {e}")))?;
     let (v, a, b) = (fpt(velocity, "velocity")?, fpt(a, "a")?, fpt(b, "b")?);
-    if !(span.is_finite() && radius.is_finite() && tol.is_finite()) {
-        return Err(err(format!(
-            "span, radius and tol must be finite, got {span:?}, {radius:?}, {tol:?}"
-        )));
+    if let Some((name, x)) = numbers.iter().find(|(_, x)| !x.is_finite()) {
+        return Err(err(format!("{name}: must be finite, got {x:?}")));
     }
-    Ok(sweep::swept_blocks(&shape, v, a, b, span, radius, tol))
+    Ok((shape, v, a, b))
 }
