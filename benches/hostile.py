@@ -62,6 +62,24 @@ CASES = {
         sc.core_environment()
         t = time.perf_counter(); r = g.plan(sc, method="ours", time_limit_s=0.1)
         print(r.status, "plan", round(time.perf_counter() - t, 3), "s")""",
+    "polygon of 5000 points, fresh, time_limit_s=0.1": """
+        import math
+        n = 5000
+        pts = [(100 + 50 * math.cos(2 * math.pi * k / n) * (1 + 0.3 * (k % 7) / 7),
+                100 + 50 * math.sin(2 * math.pi * k / n) * (1 + 0.3 * (k % 7) / 7)) for k in range(n)]
+        sc = g.Scenario((0, 0, 300, 300), (5, 5), (295, 295), [g.Polygon(pts)])
+        t = time.perf_counter(); r = g.plan(sc, time_limit_s=0.1)
+        print(r.status, r.feasible, "plan", round(time.perf_counter() - t, 3), "s")""",
+    "100 000 squares, fresh, ours, time_limit_s=0.1": """
+        import random
+        rnd = random.Random(1)
+        obs = []
+        for _ in range(100000):
+            x, y = rnd.uniform(0, 990), rnd.uniform(0, 990)
+            obs.append(g.Rect((x, y), (x + rnd.uniform(0.5, 2), y + rnd.uniform(0.5, 2))))
+        sc = g.Scenario((0, 0, 1000, 1000), (0.1, 0.1), (999.9, 999.9), obs)
+        t = time.perf_counter(); r = g.plan(sc, method="ours", time_limit_s=0.1)
+        print(r.status, "plan", round(time.perf_counter() - t, 3), "s (environment included)")""",
     "simulate dt=1e-6 horizon=1e6": """
         g.simulate(g.load_scenario(EX / "crossing.json"), dt=1e-6, horizon=1e6)""",
     "FIFO as a map image": """

@@ -1,6 +1,7 @@
 """Hostile input and long runs: clear errors, bounded resources, interruptible runs."""
 
 import json
+import math
 import os
 import subprocess
 import sys
@@ -84,6 +85,28 @@ def test_a_time_limit_ends_the_run_inside_a_generation(paper_example):
     # The traditional GA never converges: only the limit can stop it, and it reports so.
     r = gapath_rs.plan(paper_example, "traditional", 0, max_generations=10**6, time_limit_s=0.05)
     assert r.status in ("time_limit", "no_feasible_path") and r.generations < 10**6
+
+
+def test_a_time_limit_holds_while_the_environment_is_built():
+    # The limit passes before the first build of a large environment ends: the straight path,
+    # unchecked, status time_limit; nothing half-built is cached, so a later plan builds in full.
+    import json
+    import random
+
+    rnd = random.Random(2)
+    obs = []
+    for _ in range(20000):
+        x, y = rnd.uniform(0, 990), rnd.uniform(0, 990)
+        obs.append(gapath_rs.Rect((x, y), (x + 1.0, y + 1.0)))
+    sc = gapath_rs.Scenario((0, 0, 1000, 1000), (0.1, 0.1), (999.9, 999.9), obs)
+    r = gapath_rs.plan(sc, method="ours", time_limit_s=1e-6)
+    assert r.status == "time_limit" and not r.feasible and r.generations == 0
+    assert r.path.tolist() == [[0.1, 0.1], [999.9, 999.9]] and r.infeasible_segments == 1
+    assert math.isnan(r.cost) and json.loads(r.to_json())["cost"] is None
+    assert not sc._environments
+    from gapath_rs.backends import CORE
+
+    assert CORE.environment(sc).point_free(sc.start) and len(sc._environments) == 1
 
 
 def test_ctrl_c_interrupts_a_plan_and_the_interpreter_stays_usable():

@@ -28,13 +28,18 @@ class Backend:
     name = ""
 
     def environment(
-        self, scenario: Any, cfg: Any = None, traffic: Optional[Tuple[float, ...]] = None
+        self,
+        scenario: Any,
+        cfg: Any = None,
+        traffic: Optional[Tuple[float, ...]] = None,
+        time_limit_s: Optional[float] = None,
     ) -> Any:
         """The prepared workspace of ``scenario`` with the safety margin and preferred clearance of
         ``cfg`` (a Config; None: neither), built once per scenario and margins, cached on it.
         traffic: (t0, speed, wait_step, max_wait) to plan in time (seconds, units/s): the
         workspace holds the static obstacles, and its fitness costs a path by its earliest arrival
-        among the moving ones."""
+        among the moving ones. time_limit_s: a build that takes longer raises TimeoutError (the
+        core's; the reference builds in full), and nothing is cached."""
         margin = 0.0 if cfg is None else cfg.safety_margin
         preferred = 0.0 if cfg is None else cfg.preferred_clearance
         drive = (0.0, None, None) if cfg is None else drive_of(cfg)
@@ -44,11 +49,13 @@ class Backend:
         if env is None:
             check_environment_memory(scenario, cfg)
             if traffic is None:
-                env = self.build_environment(scenario, margin, preferred, drive)
+                env = self.build_environment(
+                    scenario, margin, preferred, drive, time_limit_s=time_limit_s
+                )
             else:
                 moving = (movers(scenario), *traffic)
                 env = self.build_environment(
-                    static_part(scenario), margin, preferred, drive, moving
+                    static_part(scenario), margin, preferred, drive, moving, time_limit_s
                 )
             cache[key] = env
         return env
@@ -60,9 +67,11 @@ class Backend:
         preferred: float,
         drive: Tuple = (0.0, None, None),
         traffic: Optional[Tuple] = None,
+        time_limit_s: Optional[float] = None,
     ) -> Any:
         """The environment; ``drive`` is (min_turn_radius, start_heading, goal_heading);
-        ``traffic`` is (movers, t0, speed, wait_step, max_wait)."""
+        ``traffic`` is (movers, t0, speed, wait_step, max_wait); past ``time_limit_s`` seconds
+        the core's build raises TimeoutError."""
         raise NotImplementedError
 
     def time_path(
@@ -232,7 +241,13 @@ class CoreBackend(Backend):
         return _core
 
     def build_environment(
-        self, scenario, safety_margin, preferred, drive=(0.0, None, None), traffic=None
+        self,
+        scenario,
+        safety_margin,
+        preferred,
+        drive=(0.0, None, None),
+        traffic=None,
+        time_limit_s=None,
     ):
         return self.core.Environment(
             list(scenario.bounds),
@@ -242,6 +257,7 @@ class CoreBackend(Backend):
             preferred,
             *drive,
             traffic,
+            time_limit_s,
         )
 
     def time_path(self, env, movers, path, t0, speed, wait_step, max_wait, iterations=0, seed=0):
@@ -305,7 +321,13 @@ class ReferenceBackend(Backend):
         return g.polygon(obstacle.points)
 
     def build_environment(
-        self, scenario, safety_margin, preferred, drive=(0.0, None, None), traffic=None
+        self,
+        scenario,
+        safety_margin,
+        preferred,
+        drive=(0.0, None, None),
+        traffic=None,
+        time_limit_s=None,
     ):
         from .reference.environment import Environment
         from .reference.timing import Traffic

@@ -3,7 +3,9 @@ a backend (``gapath_rs.backends``; the compiled core by default)."""
 
 from __future__ import annotations
 
+import dataclasses
 import numbers
+import time
 from typing import Any, List, Mapping, Optional, Sequence, Union
 
 import numpy as np
@@ -51,7 +53,9 @@ def plan(
         as infeasible, and method 'ours' also seeds the roadmap's routes around where the obstacles
         will be. The result's ``schedule`` is that timed path (a ``TimedPath``).
     Raises TypeError/ValueError naming the bad argument; an unreachable goal is not an error: the
-    result then has feasible=False and status 'no_feasible_path'.
+    result then has feasible=False and status 'no_feasible_path'. config.time_limit_s bounds the
+    environment's first build too (then the run gets what is left): a limit that passes while it
+    is built gives status 'time_limit' and the straight path, unchecked (``PlanResult.unplanned``).
     """
     scenario = check_scenario(scenario)
     method, seed = check_method(method), check_seed(seed)
@@ -60,9 +64,17 @@ def plan(
     cfg = Config.resolve(config, **overrides)
     b = check_backend(backend)
     traffic = traffic_of(cfg, 0.0) if timed else None
+    started = time.perf_counter()
     with scenario.named_errors():
-        env = b.environment(scenario, cfg, traffic)
-        r = b.run(env, scenario.start, scenario.goal, method, seed, cfg)
+        try:
+            env = b.environment(scenario, cfg, traffic, cfg.time_limit_s)
+        except TimeoutError:
+            return PlanResult.unplanned(scenario.start, scenario.goal, method, seed, cfg, started)
+        run_cfg = cfg
+        if cfg.time_limit_s is not None:  # what the build left of the limit
+            left = cfg.time_limit_s - (time.perf_counter() - started)
+            run_cfg = dataclasses.replace(cfg, time_limit_s=max(left, 1e-9))
+        r = b.run(env, scenario.start, scenario.goal, method, seed, run_cfg)
     result = drivable(PlanResult.from_run(r, method, seed, cfg), scenario, b)
     return scheduled(result, env, scenario, b, traffic) if timed else result
 

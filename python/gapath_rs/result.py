@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import time
 from dataclasses import dataclass
 from typing import Any, Dict, Optional
 
@@ -97,6 +98,40 @@ class PlanResult:
             seed_time_s=float(r.seed_time_s),
         )
 
+    @classmethod
+    def unplanned(
+        cls, start: Any, goal: Any, method: str, seed: int, config: Config, started: float
+    ) -> "PlanResult":
+        """A run whose time limit passed before its environment was built: the straight path from
+        start to goal, unchecked (feasible False, one infeasible segment counted, cost and
+        clearance NaN), no generation, status 'time_limit'; ``started``: its perf_counter start."""
+        path = np.array([start, goal], dtype=np.float64)
+        length = float(np.hypot(*(path[1] - path[0])))
+        empty = np.zeros(0)
+        return cls(
+            path=path,
+            length=length,
+            smoothness=0.0,
+            total_turning=0.0,
+            max_turn=0.0,
+            travel_time=length / config.max_speed,
+            feasible=False,
+            infeasible_segments=1,
+            clearance=math.nan,
+            cost=math.nan,
+            generations=0,
+            mutations=0,
+            best_history=empty,
+            mean_history=empty,
+            best_length_history=empty,
+            time_history=empty,
+            elapsed_s=time.perf_counter() - started,
+            method=method,
+            seed=seed,
+            status="time_limit",
+            config=config,
+        )
+
     def time_to_within(self, target_length: float) -> float:
         """Seconds until the run had a path at most ``target_length`` long (inf if never): the
         best of a generation, or method ours's roadmap seed as soon as it was known."""
@@ -120,7 +155,7 @@ class PlanResult:
             "max_turn": self.max_turn,
             "travel_time": self.travel_time,
             "clearance": self.clearance if math.isfinite(self.clearance) else None,
-            "cost": self.cost,
+            "cost": self.cost if math.isfinite(self.cost) else None,
             "generations": self.generations,
             "mutations": self.mutations,
             "elapsed_s": self.elapsed_s,

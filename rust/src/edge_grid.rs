@@ -221,6 +221,18 @@ impl EdgeGrid {
         })
     }
 
+    /// `geometry::dist_segment_polygon(a, b, pts) <= tol` (tol > 0; the contact test): a inside,
+    /// or an edge within tol.
+    pub fn segment_within(&self, a: P2, b: P2, pts: &[P2], tol: f64) -> bool {
+        if self.point_in_polygon(a, pts) {
+            return true;
+        }
+        let n = pts.len();
+        self.any_in_corridor(a, b, tol, |i| {
+            dist_segment_segment(a, b, pts[(i + n - 1) % n], pts[i]) <= tol
+        })
+    }
+
     /// `geometry::segment_enters_simple(a, b, pts, depth, ts)`, with the edges near the segment
     /// only: the same crossings, the same cut points (sorted), the same midpoint tests.
     pub fn segment_enters(&self, a: P2, b: P2, pts: &[P2], depth: f64, ts: &mut Vec<f64>) -> bool {
@@ -342,6 +354,11 @@ mod tests {
                     assert_eq!(
                         g.segment_nearer_than(a, b, &pts, need),
                         dist_segment_polygon(a, b, &pts) < need,
+                        "{a:?} {b:?} {need}"
+                    );
+                    assert_eq!(
+                        g.segment_within(a, b, &pts, need),
+                        dist_segment_polygon(a, b, &pts) <= need,
                         "{a:?} {b:?} {need}"
                     );
                 }

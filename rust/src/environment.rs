@@ -58,6 +58,12 @@ pub const ROADMAP_CACHE_MAX: usize = 20_000;
 /// Most pieces per segment of the clearance shortfall's quadrature.
 pub const SHORTFALL_MAX_PIECES: usize = 64;
 
+/// The error of an environment build cut short by its `halted` (see
+/// [`Environment::with_clearances_until`]).
+pub const BUILD_HALTED: &str = "the time limit passed while the environment was being built";
+/// A build asks `halted` once per this many obstacles.
+const HALT_EVERY: usize = 64;
+
 /// Obstacles whose inflated boxes overlap form one blob that detours go around; the blob of an
 /// obstacle is listed in breadth-first order from it, up to this many members.
 pub const BLOB_MAX: usize = 128;
@@ -196,6 +202,27 @@ impl Environment {
         safety_margin: f64,
         preferred_clearance: f64,
     ) -> Result<Environment, String> {
+        Environment::with_clearances_until(
+            bounds,
+            obstacles,
+            robot_radius,
+            safety_margin,
+            preferred_clearance,
+            &|| false,
+        )
+    }
+
+    /// [`Environment::with_clearances`], giving up with the error [`BUILD_HALTED`] as soon as
+    /// `halted` says so (asked every `HALT_EVERY` obstacles while corners and blobs are made: a
+    /// run's time limit).
+    pub fn with_clearances_until(
+        bounds: [f64; 4],
+        obstacles: Vec<Shape>,
+        robot_radius: f64,
+        safety_margin: f64,
+        preferred_clearance: f64,
+        halted: &dyn Fn() -> bool,
+    ) -> Result<Environment, String> {
         for (name, v) in [
             ("safety_margin", safety_margin),
             ("preferred_clearance", preferred_clearance),
@@ -273,20 +300,20 @@ impl Environment {
             edge_grids,
         };
         let e = radius + MARGIN_REL * diag;
-        let free_corners: Vec<Vec<Corner>> = env
-            .obstacles
-            .iter()
-            .enumerate()
-            .map(|(k, s)| {
-                if env.original[k] != k {
-                    return Vec::new();
-                }
+        let mut free_corners: Vec<Vec<Corner>> = Vec::with_capacity(env.obstacles.len());
+        for (k, s) in env.obstacles.iter().enumerate() {
+            if k % HALT_EVERY == 0 && halted() {
+                return Err(BUILD_HALTED.to_string());
+            }
+            free_corners.push(if env.original[k] != k {
+                Vec::new()
+            } else {
                 s.expanded_corners(e, radius > 0.0)
                     .into_iter()
                     .filter(|c| env.point_free(c.p))
                     .collect()
-            })
-            .collect();
+            });
+        }
         env.corner_start = std::iter::once(0)
             .chain(free_corners.iter().scan(0, |n, cs| {
                 *n += cs.len();
@@ -297,7 +324,9 @@ impl Environment {
         if env.corners.len() <= ROADMAP_CACHE_MAX {
             env.roadmap_edges = (0..env.corners.len()).map(|_| OnceLock::new()).collect();
         }
-        env.blobs = env.make_blobs();
+        env.blobs = env
+            .make_blobs(halted)
+            .ok_or_else(|| BUILD_HALTED.to_string())?;
         Ok(env)
     }
 
@@ -316,18 +345,20 @@ impl Environment {
 
     /// The blob of every obstacle: breadth-first over overlapping boxes (neighbours ascending), at
     /// most `BLOB_MAX` members.
-    fn make_blobs(&self) -> Vec<Vec<usize>> {
+    fn make_blobs(&self, halted: &dyn Fn() -> bool) -> Option<Vec<Vec<usize>>> {
         let n = self.obstacles.len();
         let is_original = |k: usize| self.original[k] == k;
-        let rings: Vec<Vec<usize>> = (0..n)
-            .map(|k| {
-                if is_original(k) {
-                    self.broad.overlapping(k, BLOB_MAX)
-                } else {
-                    Vec::new()
-                }
-            })
-            .collect();
+        let mut rings: Vec<Vec<usize>> = Vec::with_capacity(n);
+        for k in 0..n {
+            if k % HALT_EVERY == 0 && halted() {
+                return None;
+            }
+            rings.push(if is_original(k) {
+                self.broad.overlapping(k, BLOB_MAX)
+            } else {
+                Vec::new()
+            });
+        }
         let mut seen = vec![usize::MAX; n];
         let mut blobs: Vec<Vec<usize>> = (0..n)
             .map(|k| {
@@ -355,7 +386,7 @@ impl Environment {
                 blobs[k] = blobs[self.original[k]].clone();
             }
         }
-        blobs
+        Some(blobs)
     }
 
     /// The blob a detour around obstacle k goes around: k first, then the obstacles overlapping it,
@@ -457,6 +488,16 @@ impl Environment {
         }
     }
 
+    /// True when a→b comes within tol of obstacle k (`contact::near_segment`, through its edge
+    /// grid when it has one).
+    #[inline]
+    fn near_segment(&self, k: usize, a: P2, b: P2) -> bool {
+        match (&self.obstacles[k], &self.edge_grids[k]) {
+            (Shape::Simple { pts }, Some(g)) => g.segment_within(a, b, pts, self.tol),
+            (shape, _) => contact::near_segment(shape, a, b, self.tol),
+        }
+    }
+
     /// `obstacle_blocks` behind a bounding-box test (for loops over many obstacles).
     #[inline]
     pub fn obstacle_blocks_fast(&self, k: usize, a: P2, b: P2) -> bool {
@@ -505,7 +546,7 @@ impl Environment {
             if self.obstacle_blocks(k, a, b) {
                 return true;
             }
-            if !contacts.contains(&k) && contact::near_segment(&self.obstacles[k], a, b, self.tol) {
+            if !contacts.contains(&k) && self.near_segment(k, a, b) {
                 contacts.push(k);
             }
             false

@@ -59,6 +59,7 @@ class Environment:
                 float,
             ]
         ] = None,
+        time_limit_s: Optional[float] = None,
     ) -> "Environment": ...
     @property
     def tol(self) -> float: ...

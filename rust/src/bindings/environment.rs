@@ -4,9 +4,11 @@ use pyo3::prelude::*;
 
 use super::conversion::{err, fpt, fpts, guarded, pt, tuples, ObstacleArg, SignalWatch};
 use super::timing::{to_traffic, TrafficArg};
-use crate::environment::{Drive, Environment};
+use crate::environment::{Drive, Environment, BUILD_HALTED};
 use crate::geometry::P2;
 use crate::{fitness, sweep, visibility};
+use pyo3::exceptions::{PyTimeoutError, PyTypeError};
+use std::time::Instant;
 
 /// The workspace, built once (GIL released): bounds [xmin, ymin, xmax, ymax], obstacles (objects
 /// like `gapath_rs.Rect`, `Circle`, `Polygon`), robot radius; workspace units. With `traffic`
@@ -28,12 +30,12 @@ impl PyEnvironment {
 #[pymethods]
 impl PyEnvironment {
     #[new]
-    #[pyo3(signature = (bounds, obstacles, robot_radius, safety_margin=0.0, preferred_clearance=0.0, min_turn_radius=0.0, start_heading=None, goal_heading=None, traffic=None))]
+    #[pyo3(signature = (bounds, obstacles, robot_radius, safety_margin=0.0, preferred_clearance=0.0, min_turn_radius=0.0, start_heading=None, goal_heading=None, traffic=None, time_limit_s=None))]
     #[allow(clippy::too_many_arguments)] // mirrors the Python signature, argument for argument
     fn new(
         py: Python<'_>,
         bounds: [f64; 4],
-        obstacles: Vec<ObstacleArg>,
+        obstacles: &Bound<'_, PyAny>,
         robot_radius: f64,
         safety_margin: f64,
         preferred_clearance: f64,
@@ -41,29 +43,51 @@ impl PyEnvironment {
         start_heading: Option<f64>,
         goal_heading: Option<f64>,
         traffic: Option<TrafficArg>,
+        time_limit_s: Option<f64>,
     ) -> PyResult<Self> {
+        // With a time limit (seconds from this call) the build gives up with TimeoutError, in
+        // the conversion of the obstacles as in the core's build.
+        let started = Instant::now();
+        let over = || time_limit_s.is_some_and(|t| started.elapsed().as_secs_f64() >= t);
         let drive = Drive::new(min_turn_radius, start_heading, goal_heading).map_err(err)?;
         let traffic = traffic.as_ref().map(to_traffic).transpose()?;
+        let mut args: Vec<ObstacleArg> = Vec::new();
+        for (i, item) in obstacles.try_iter()?.enumerate() {
+            if i % 1024 == 0 && over() {
+                return Err(PyTimeoutError::new_err(BUILD_HALTED));
+            }
+            let o: ObstacleArg = item?
+                .extract()
+                .map_err(|e| PyTypeError::new_err(format!("obstacles[{i}]: {e}")))?;
+            args.push(o);
+        }
+        let watch = SignalWatch::new(py)?;
+        let halted = || over() || watch.check();
         let env = py.detach(|| {
             guarded("Environment", || {
-                let shapes = obstacles
+                let shapes = args
                     .iter()
                     .enumerate()
                     .map(|(i, o)| o.shape().map_err(|e| format!("obstacles[{i}] {e}")))
                     .collect::<Result<Vec<_>, _>>()?;
-                Environment::with_clearances(
+                Environment::with_clearances_until(
                     bounds,
                     shapes,
                     robot_radius,
                     safety_margin,
                     preferred_clearance,
+                    &halted,
                 )
                 .map(|e| e.with_drive(drive).with_traffic(traffic))
             })
         })?;
-        Ok(PyEnvironment {
-            env: env.map_err(err)?,
-        })
+        let env = watch.outcome(env)?;
+        match env {
+            Err(e) if e == BUILD_HALTED => Err(PyTimeoutError::new_err(BUILD_HALTED)),
+            env => Ok(PyEnvironment {
+                env: env.map_err(err)?,
+            }),
+        }
     }
 
     /// Grazing tolerance, workspace units.
