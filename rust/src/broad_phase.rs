@@ -4,9 +4,12 @@
 //!
 //! What runs: below `GRID_MIN_OBSTACLES` obstacles, a plain loop over the padded boxes. From there a
 //! uniform grid answers segment queries (walked from the segment's start, so the first blocking
-//! obstacle of a long segment is met after a few cells) and a parry `Bvh` answers box-overlap
-//! queries (the blobs) and segments that leave the grid. The parry shapes at the end serve the
-//! clearance's distance queries.
+//! obstacle of a long segment is met after a few cells) and box-overlap queries (the blobs: every
+//! box meeting a box shares a cell with it); a parry `Bvh`, built on first use, answers the
+//! segments that leave the grid. The parry shapes at the end serve the clearance's distance
+//! queries.
+
+use std::sync::OnceLock;
 
 use parry2d_f64::bounding_volume::Aabb;
 use parry2d_f64::math::{Pose2, Vector};
@@ -28,7 +31,9 @@ pub struct BroadPhase {
     /// The obstacles the queries report, ascending: all but exact duplicates of an earlier one
     /// (a duplicate blocks exactly what its original does). The grid and the tree hold these.
     pub ids: Vec<usize>,
-    pub(crate) bvh: Option<Bvh>,
+    /// The tree over the `ids`' padded boxes, built on first use (only segments with an end
+    /// outside the grid need it), when there is a grid.
+    bvh: OnceLock<Bvh>,
     pub(crate) grid: Option<Grid>,
 }
 
@@ -47,22 +52,33 @@ impl BroadPhase {
             })
             .collect();
         let big = ids.len() >= GRID_MIN_OBSTACLES;
-        let active: Vec<(P2, P2)> = ids.iter().map(|&k| fat[k]).collect();
-        let bvh = big.then(|| {
-            let leaves: Vec<Aabb> = active
-                .iter()
-                .map(|(lo, hi)| Aabb::new(Vector::new(lo.x, lo.y), Vector::new(hi.x, hi.y)))
-                .collect();
-            Bvh::from_leaves(BvhBuildStrategy::default(), &leaves)
+        let grid = big.then(|| {
+            let active: Vec<(P2, P2)> = ids.iter().map(|&k| fat[k]).collect();
+            Grid::new(&active, bounds)
         });
-        let grid = big.then(|| Grid::new(&active, bounds));
         BroadPhase {
             boxes,
             fat,
             ids,
-            bvh,
+            bvh: OnceLock::new(),
             grid,
         }
+    }
+
+    /// The tree over the padded boxes of `ids` (leaf i: `ids[i]`), when there is a grid.
+    pub(crate) fn bvh(&self) -> Option<&Bvh> {
+        self.grid.as_ref()?;
+        Some(self.bvh.get_or_init(|| {
+            let leaves: Vec<Aabb> = self
+                .ids
+                .iter()
+                .map(|&k| {
+                    let (lo, hi) = self.fat[k];
+                    Aabb::new(Vector::new(lo.x, lo.y), Vector::new(hi.x, hi.y))
+                })
+                .collect();
+            Bvh::from_leaves(BvhBuildStrategy::default(), &leaves)
+        }))
     }
 
     /// `segment_hits_box` against obstacle k's padded box.
@@ -127,16 +143,14 @@ impl BroadPhase {
             let (l, h) = self.fat[j];
             lo.x <= h.x && l.x <= hi.x && lo.y <= h.y && l.y <= hi.y
         };
-        let mut out: Vec<usize> = match &self.bvh {
-            Some(bvh) => {
-                let q = Aabb::new(Vector::new(lo.x, lo.y), Vector::new(hi.x, hi.y));
-                bvh.intersect_aabb(&q)
-                    .map(|i| self.ids[i as usize])
-                    .filter(|&j| meets(j))
-                    .collect()
-            }
-            None => self.ids.iter().copied().filter(|&j| meets(j)).collect(),
-        };
+        // The grid's cells over k's box hold every box that meets it (some more than once).
+        let mut out: Vec<usize> = Vec::new();
+        self.for_each_in_box(lo, hi, |j| out.push(j));
+        if self.grid.is_some() {
+            out.sort_unstable();
+            out.dedup();
+        }
+        out.retain(|&j| meets(j));
         if out.len() > limit {
             out.select_nth_unstable(limit);
             out.truncate(limit);
@@ -160,7 +174,7 @@ impl BroadPhase {
                 return h;
             }
         }
-        match &self.bvh {
+        match self.bvh() {
             Some(bvh) => {
                 let check = |node: &parry2d_f64::partitioning::BvhNode| {
                     let (lo, hi) = (node.mins(), node.maxs());

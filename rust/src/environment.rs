@@ -871,7 +871,7 @@ mod tests {
     fn bvh_and_linear_broad_phase_agree() {
         let obs = random_rects(200, 3);
         let with_tree = env_with(obs.clone(), 0.0);
-        assert!(with_tree.broad.bvh.is_some());
+        assert!(with_tree.broad.bvh().is_some());
         let mut s = Stream::new(4, 0, 0, 0);
         for _ in 0..2000 {
             let a = P2::new(s.range(0.0, 100.0), s.range(0.0, 100.0));
