@@ -12,6 +12,7 @@ and the compiled path never imports the reference.
 from __future__ import annotations
 
 import importlib
+import time
 from typing import Any, List, Optional, Sequence, Tuple
 
 Point = Tuple[float, float]
@@ -32,14 +33,15 @@ class Backend:
         scenario: Any,
         cfg: Any = None,
         traffic: Optional[Tuple[float, ...]] = None,
-        time_limit_s: Optional[float] = None,
+        deadline: Optional[float] = None,
     ) -> Any:
         """The prepared workspace of ``scenario`` with the safety margin and preferred clearance of
         ``cfg`` (a Config; None: neither), built once per scenario and margins, cached on it.
         traffic: (t0, speed, wait_step, max_wait) to plan in time (seconds, units/s): the
         workspace holds the static obstacles, and its fitness costs a path by its earliest arrival
-        among the moving ones. time_limit_s: a build that takes longer raises TimeoutError (the
-        core's; the reference builds in full), and nothing is cached."""
+        among the moving ones. deadline: a ``time.perf_counter()`` instant; a build still going
+        then raises TimeoutError (the core's; the reference builds in full), and nothing is
+        cached."""
         margin = 0.0 if cfg is None else cfg.safety_margin
         preferred = 0.0 if cfg is None else cfg.preferred_clearance
         drive = (0.0, None, None) if cfg is None else drive_of(cfg)
@@ -48,6 +50,7 @@ class Backend:
         env = cache.get(key)
         if env is None:
             check_environment_memory(scenario, cfg)
+            time_limit_s = None if deadline is None else max(deadline - time.perf_counter(), 1e-9)
             if traffic is None:
                 env = self.build_environment(
                     scenario, margin, preferred, drive, time_limit_s=time_limit_s

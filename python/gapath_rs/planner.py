@@ -57,6 +57,7 @@ def plan(
     environment's first build too (then the run gets what is left): a limit that passes while it
     is built gives status 'time_limit' and the straight path, unchecked (``PlanResult.unplanned``).
     """
+    started = time.perf_counter()
     scenario = check_scenario(scenario)
     method, seed = check_method(method), check_seed(seed)
     if not isinstance(timed, bool):
@@ -64,10 +65,10 @@ def plan(
     cfg = Config.resolve(config, **overrides)
     b = check_backend(backend)
     traffic = traffic_of(cfg, 0.0) if timed else None
-    started = time.perf_counter()
+    deadline = None if cfg.time_limit_s is None else started + cfg.time_limit_s
     with scenario.named_errors():
         try:
-            env = b.environment(scenario, cfg, traffic, cfg.time_limit_s)
+            env = b.environment(scenario, cfg, traffic, deadline)
         except TimeoutError:
             return PlanResult.unplanned(scenario.start, scenario.goal, method, seed, cfg, started)
         run_cfg = cfg

@@ -264,9 +264,20 @@ impl Environment {
                 return Err(format!("obstacles[{k}]: {problem}"));
             }
         }
+        // Between the phases too: none is long, but together they are (100 000 obstacles).
+        let stop = || halted().then(|| BUILD_HALTED.to_string());
+        if let Some(e) = stop() {
+            return Err(e);
+        }
         let original = originals(&obstacles);
         let ids: Vec<usize> = (0..obstacles.len()).filter(|&k| original[k] == k).collect();
+        if let Some(e) = stop() {
+            return Err(e);
+        }
         let broad = BroadPhase::new(&obstacles, bounds, radius + tol, ids);
+        if let Some(e) = stop() {
+            return Err(e);
+        }
         let parry_shapes = obstacles.iter().map(to_parry).collect();
         let edge_grids = obstacles
             .iter()
