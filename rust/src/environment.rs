@@ -26,24 +26,45 @@ pub const MARGIN_REL: f64 = 1e-6;
 /// For each shape, the index of the first one identical to it (±0 counted equal).
 fn originals(shapes: &[Shape]) -> Vec<usize> {
     use std::collections::HashMap;
-    let bits = |x: f64| (x + 0.0).to_bits(); // -0.0 + 0.0 is +0.0
-    let key = |s: &Shape| -> Vec<u64> {
-        let mut out = Vec::new();
-        match s {
-            Shape::Rect { min, max } => {
-                out.extend([0, bits(min.x), bits(min.y), bits(max.x), bits(max.y)])
-            }
-            Shape::Circle { center, radius } => {
-                out.extend([1, bits(center.x), bits(center.y), bits(*radius)])
-            }
-            Shape::Convex { pts, .. } | Shape::Simple { pts } => {
-                out.push(2);
-                out.extend(pts.iter().flat_map(|p| [bits(p.x), bits(p.y)]));
+    use std::hash::{BuildHasherDefault, Hasher};
+    /// A multiply-rotate hash (as rustc's FxHash): the keys are float bits, not adversarial
+    /// strings, and SipHash took 18 ms for 100 000 of them.
+    #[derive(Default)]
+    struct Fx(u64);
+    impl Hasher for Fx {
+        fn write(&mut self, bytes: &[u8]) {
+            for chunk in bytes.chunks(8) {
+                let mut w = [0u8; 8];
+                w[..chunk.len()].copy_from_slice(chunk);
+                self.write_u64(u64::from_le_bytes(w));
             }
         }
-        out
+        fn write_u64(&mut self, x: u64) {
+            self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+        }
+        fn finish(&self) -> u64 {
+            self.0
+        }
+    }
+    // Fixed-size keys for rectangles and discs: no allocation per obstacle (100 000 of them).
+    #[derive(Hash, PartialEq, Eq)]
+    enum Key {
+        Rect([u64; 4]),
+        Circle([u64; 3]),
+        Polygon(Vec<u64>),
+    }
+    let bits = |x: f64| (x + 0.0).to_bits(); // -0.0 + 0.0 is +0.0
+    let key = |s: &Shape| match s {
+        Shape::Rect { min, max } => Key::Rect([bits(min.x), bits(min.y), bits(max.x), bits(max.y)]),
+        Shape::Circle { center, radius } => {
+            Key::Circle([bits(center.x), bits(center.y), bits(*radius)])
+        }
+        Shape::Convex { pts, .. } | Shape::Simple { pts } => {
+            Key::Polygon(pts.iter().flat_map(|p| [bits(p.x), bits(p.y)]).collect())
+        }
     };
-    let mut first: HashMap<Vec<u64>, usize> = HashMap::with_capacity(shapes.len());
+    let mut first: HashMap<Key, usize, BuildHasherDefault<Fx>> =
+        HashMap::with_capacity_and_hasher(shapes.len(), Default::default());
     shapes
         .iter()
         .enumerate()
@@ -260,6 +281,9 @@ impl Environment {
             ));
         }
         for (k, shape) in obstacles.iter().enumerate() {
+            if k % HALT_EVERY == 0 && halted() {
+                return Err(BUILD_HALTED.to_string());
+            }
             if let Some(problem) = tolerance_problem(shape, tol) {
                 return Err(format!("obstacles[{k}]: {problem}"));
             }

@@ -65,11 +65,13 @@ impl PyEnvironment {
         let halted = || over() || watch.check();
         let env = py.detach(|| {
             guarded("Environment", || {
-                let shapes = args
-                    .iter()
-                    .enumerate()
-                    .map(|(i, o)| o.shape().map_err(|e| format!("obstacles[{i}] {e}")))
-                    .collect::<Result<Vec<_>, _>>()?;
+                let mut shapes = Vec::with_capacity(args.len());
+                for (i, o) in args.iter().enumerate() {
+                    if i % 1024 == 0 && halted() {
+                        return Err(BUILD_HALTED.to_string());
+                    }
+                    shapes.push(o.shape().map_err(|e| format!("obstacles[{i}] {e}"))?);
+                }
                 Environment::with_clearances_until(
                     bounds,
                     shapes,
