@@ -105,32 +105,58 @@ pub fn time_path(
     if path.windows(2).any(|w| !env.segment_free(w[0], w[1])) {
         return None;
     }
+    let mut s = Search::default();
+    schedule(env, movers, path, t0, (speed, wait_step, max_wait), &mut s).then(|| Timed {
+        path: path.to_vec(),
+        arrive: s.arrive,
+        depart: s.depart,
+    })
+}
+
+/// The buffers of one [`schedule`] search (reused per thread by the fitness).
+#[derive(Default)]
+struct Search {
+    failed: std::collections::HashSet<(usize, i64)>,
+    arrive: Vec<f64>,
+    depart: Vec<f64>,
+}
+
+thread_local! {
+    static SEARCH: std::cell::RefCell<Search> = std::cell::RefCell::new(Search::default());
+}
+
+/// The search of [`time_path`] along a path whose legs are free of the static obstacles (the
+/// caller knows): fills `s.arrive` / `s.depart`; false when no schedule exists.
+fn schedule(
+    env: &Environment,
+    movers: &[Mover],
+    path: &[P2],
+    t0: f64,
+    (speed, wait_step, max_wait): (f64, f64, f64),
+    s: &mut Search,
+) -> bool {
     let waits = (max_wait / wait_step).floor() as usize;
-    let mut failed = std::collections::HashSet::new();
-    let mut arrive = vec![t0];
-    let mut depart = Vec::with_capacity(path.len());
+    s.failed.clear();
+    s.arrive.clear();
+    s.arrive.push(t0);
+    s.depart.clear();
     let mut budget = LEG_BUDGET;
-    if go(
+    let found = go(
         env,
         movers,
         path,
         0,
         t0,
         (speed, wait_step, waits),
-        &mut failed,
+        &mut s.failed,
         &mut budget,
-        &mut arrive,
-        &mut depart,
-    ) {
-        depart.push(arrive[arrive.len() - 1]);
-        Some(Timed {
-            path: path.to_vec(),
-            arrive,
-            depart,
-        })
-    } else {
-        None
+        &mut s.arrive,
+        &mut s.depart,
+    );
+    if found {
+        s.depart.push(s.arrive[s.arrive.len() - 1]);
     }
+    found
 }
 
 /// The depth-first step of [`time_path`] at waypoint i, reached at time t.
@@ -280,21 +306,19 @@ pub struct Traffic {
 
 impl Traffic {
     /// The length term of a statically free `path` and whether it could not be timed: the
-    /// distance equivalent of its earliest arrival, or (its length, true).
+    /// distance equivalent of its earliest arrival, or (its length, true). No allocation: the
+    /// search's buffers are the thread's.
     pub fn arrival_length(&self, env: &Environment, path: &[P2], length: f64) -> (f64, bool) {
         let p = self.pace;
-        match time_path(
-            env,
-            &self.movers,
-            path,
-            self.t0,
-            p.speed,
-            p.wait_step,
-            p.max_wait,
-        ) {
-            Some(s) => ((s.arrival() - self.t0) * p.speed, false),
-            None => (length, true),
-        }
+        SEARCH.with(|cell| {
+            let s = &mut *cell.borrow_mut();
+            let pace = (p.speed, p.wait_step, p.max_wait);
+            if schedule(env, &self.movers, path, self.t0, pace, s) {
+                ((s.arrive[s.arrive.len() - 1] - self.t0) * p.speed, false)
+            } else {
+                (length, true)
+            }
+        })
     }
 }
 

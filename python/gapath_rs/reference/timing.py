@@ -73,6 +73,12 @@ def time_path(
     """(arrival times, departure times) per waypoint of the earliest schedule, or None."""
     if any(not env.segment_free(path[i], path[i + 1]) for i in range(len(path) - 1)):
         return None
+    return schedule(env, movers, path, t0, speed, wait_step, max_wait)
+
+
+def schedule(env, movers, path, t0, speed, wait_step, max_wait):
+    """The search of ``time_path`` along a path whose legs are free of the static obstacles (the
+    caller knows): (arrive, depart) or None."""
     waits = int(math.floor(max_wait / wait_step))
     failed: Set[Tuple[int, int]] = set()
     arrive = [t0]
@@ -160,10 +166,9 @@ class Traffic:
     max_wait: float
 
     def arrival_length(self, env, path, length: float) -> Tuple[float, bool]:
-        """(distance equivalent of the earliest arrival, False), or (length, True) untimed."""
-        found = time_path(
-            env, self.movers, path, self.t0, self.speed, self.wait_step, self.max_wait
-        )
+        """(distance equivalent of the earliest arrival, False), or (length, True) untimed; the
+        path is statically free (the fitness counted its infeasible segments first)."""
+        found = schedule(env, self.movers, path, self.t0, self.speed, self.wait_step, self.max_wait)
         if found is None:
             return length, True
         return (found[0][-1] - self.t0) * self.speed, False
