@@ -177,8 +177,9 @@ def test_goal_unreachable_reports_status():
     r = gapath_rs.plan(sc, seed=0, max_generations=50)
     assert time.perf_counter() - t0 < 30
     assert not r.feasible and r.status == "no_feasible_path"
+    # Stopped by its limit, the run says so (it did not prove anything), with feasible False.
     r2 = gapath_rs.plan(sc, seed=0, max_generations=10**6, time_limit_s=0.2)
-    assert not r2.feasible and r2.status == "no_feasible_path"
+    assert not r2.feasible and r2.status == "time_limit"
     assert r2.elapsed_s < 5
     # Ours: the roadmap is complete for a point robot among polygons, so its failure proves the goal
     # unreachable and the run ends at generation 0 (the reference agrees, run for run).

@@ -12,6 +12,7 @@ import gapath_rs.reference  # noqa: F401  (binds gapath_rs.reference)
 import numpy as np
 import pytest
 from conftest import EXAMPLES, ROOT, free_scenario, run_cli, scenarios
+from gapath_rs.backends import CORE, REFERENCE
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
@@ -65,8 +66,6 @@ def test_runs_that_would_exhaust_memory_are_refused(paper_example, options):
 def test_the_core_refuses_them_on_its_own(paper_example):
     from types import SimpleNamespace
 
-    from gapath_rs.backends import CORE
-
     big = SimpleNamespace(**{**gapath_rs.Config().to_dict(), "population_size": 10**9})
     env = CORE.environment(paper_example)
     with pytest.raises(ValueError, match="max_memory_bytes"):
@@ -81,10 +80,36 @@ def test_simulations_that_would_never_end_are_refused():
         gapath_rs.simulate(None)
 
 
+def test_a_wall_limit_stops_a_simulation_with_what_it_had(paper_example):
+    sc = gapath_rs.load_scenario(EXAMPLES / "crossing.json")
+    for timed in (False, True):
+        sim = gapath_rs.simulate(sc, dt=0.001, horizon=60, timed=timed, wall_limit_s=0.01)
+        # A slower machine only stops it earlier: the status and a partial run, whatever the speed.
+        assert sim.status == "time_limit" and not sim.reached_goal
+        assert sim.final_time < 60 and len(sim.trajectory) == round(sim.final_time / 0.001) + 1
+        assert len(sim.replans) >= 1 and not sim.collided
+    for bad in (0, -1.0, math.nan, "1", True):
+        with pytest.raises(ValueError, match="wall_limit_s"):
+            gapath_rs.simulate(sc, wall_limit_s=bad)
+
+
 def test_a_time_limit_ends_the_run_inside_a_generation(paper_example):
     # The traditional GA never converges: only the limit can stop it, and it reports so.
-    r = gapath_rs.plan(paper_example, "traditional", 0, max_generations=10**6, time_limit_s=0.05)
-    assert r.status in ("time_limit", "no_feasible_path") and r.generations < 10**6
+    # Feasible or not, a run the limit stopped says time_limit (not "no feasible path", which
+    # would read as an unreachable goal), on both backends.
+    for backend in (CORE, REFERENCE):
+        r = gapath_rs.plan(
+            paper_example,
+            "traditional",
+            0,
+            backend=backend,
+            max_generations=10**6,
+            time_limit_s=0.05,
+        )
+        assert r.status == "time_limit" and r.generations < 10**6
+    # A limit too short to find any path: time_limit, with feasible False.
+    r = gapath_rs.plan(paper_example, "proposed", 0, time_limit_s=1e-9)
+    assert r.status == "time_limit" and not r.feasible
 
 
 def test_a_time_limit_holds_while_the_environment_is_built():

@@ -113,11 +113,13 @@ def test_a_point_robot_waits_for_movers_and_its_collisions_are_seen():
 
 def _timed_cost_terms(sc, res, speed):
     """Eq. 1 of a plan in time from its parts: the length term is the distance driven by the
-    arrival (waits included), the turning term as usual."""
+    arrival (waits included), the turning term as usual (method ours: its weight scaled by the
+    query's shortest length over the diagonal, when shorter)."""
     x0, y0, x1, y1 = sc.bounds
     w = res.config.weights
     diag = math.hypot(x1 - x0, y1 - y0)
-    return w[0] * (res.schedule.arrival * speed / diag) + w[1] * (res.total_turning / math.pi)
+    w_turn = w[1] * min(1.0, res.seed_length / diag)
+    return w[0] * (res.schedule.arrival * speed / diag) + w_turn * (res.total_turning / math.pi)
 
 
 def test_planning_in_time_optimises_the_arrival_and_the_twins_agree():

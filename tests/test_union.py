@@ -2,6 +2,7 @@
 outside of the bounds, never its interior — for every method and for the roadmap, with obstacles that
 touch (shared edges, T-junctions, flush with the bounds, corner to corner), judged by shapely."""
 
+import json
 import math
 from pathlib import Path
 
@@ -246,6 +247,30 @@ def test_random_grid_queries_never_cross_a_wall(name, n_road, n_plan):
                 if r.feasible:
                     assert judge.path_ok(r.path), (method, pts[2 * k], pts[2 * k + 1])
     assert found > n_road // 2
+
+
+def test_proposed_drives_the_maze_s_long_corridors():
+    # The maze's shortest paths that turn at more than 32 corners: the paper's repair once had a
+    # fixed budget of 32 detour points per call and left them infeasible (22% of the queries).
+    grid = _map("maze512-32-0.map")
+    queries = maps.read_scen(MOVINGAI / "maze512-32-0.map.scen")
+    exact = json.loads((MOVINGAI / "maze512-32-0.anyangle.json").read_text())["queries"]
+    judge = WallJudge(
+        grid_region(grid.occupied, grid.bounds, grid.resolution, grid.y_down),
+        grid_pinches(grid.occupied, grid.bounds, grid.resolution, grid.y_down),
+    )
+    ws = gapath_rs.Workspace(grid)
+    long = [
+        k
+        for k, q in enumerate(queries)
+        if len(ws.roadmap_path(tuple(q["start"]), tuple(q["goal"]))) > 34
+    ]
+    assert len(long) >= 50
+    for k in long[::20]:
+        q = queries[k]
+        r = ws.plan(tuple(q["start"]), tuple(q["goal"]), method="proposed", seed=0)
+        assert r.feasible and judge.path_ok(r.path), k
+        assert exact[k]["length"] * (1 - 1e-4) <= r.length <= 1.05 * exact[k]["length"], k
 
 
 def test_issue_arena_query_goes_round_the_wall():

@@ -457,6 +457,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         timed=args.timed,
         switch_margin=args.switch_margin,
         replan_period=args.replan_period,
+        wall_limit_s=args.wall_limit,
         **options,
     )
     lat = [r["latency_s"] for r in sim.replans[1:]]
@@ -777,6 +778,13 @@ def build_parser() -> argparse.ArgumentParser:
         default=1.0,
         metavar="S",
         help="with --timed: seconds between re-evaluations of the route (default 1)",
+    )
+    m.add_argument(
+        "--wall-limit",
+        type=float,
+        metavar="S",
+        help="stop after S seconds of wall-clock time, planning included (status time_limit;"
+        " default: no limit)",
     )
     m.add_argument(
         "--animate", metavar="OUT.gif", help="write an animation of the run (needs Pillow)"

@@ -34,8 +34,9 @@ class PlanResult:
     seconds since the start at which it had it, before generation 0 was evaluated (inf for the
     paper's methods, or when there was no seed).
     elapsed_s: wall-clock seconds. status: why the run stopped, one of 'converged' (best met the
-    mean), 'stalled' (method 'ours': the best stopped improving), 'max_generations', 'time_limit', or
-    'no_feasible_path' (it ended without a feasible path). smooth: with config.min_turn_radius, the
+    mean), 'stalled' (method 'ours': the best stopped improving), 'max_generations', 'time_limit'
+    (``feasible`` says whether a path was found in time), or 'no_feasible_path' (it ended
+    otherwise, without a feasible path). smooth: with config.min_turn_radius, the
     path smoothed into lines and arcs (a ``gapath_rs.SmoothPath``; the GA's cost was its length),
     else None. schedule: planned in time (``plan(timed=True)``), the earliest schedule along the
     path among the moving obstacles (a ``gapath_rs.TimedPath``; None when there is none: then

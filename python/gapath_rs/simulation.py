@@ -10,6 +10,7 @@ test (and tolerance) as the planner's. The minimum clearance is measured the sam
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import sys
 import time
@@ -31,7 +32,8 @@ class SimulationResult:
     """trajectory: (n, 3) array of (t, x, y) at every step. replans: one dict per plan (time, reason,
     latency_s, feasible, status, length). min_clearance: smallest gap between the robot's disc and any
     obstacle over the run (negative when they overlapped). collided / collision_time. reached_goal.
-    status: 'reached', 'collision', 'trapped' (no feasible path when the run ended) or 'horizon'.
+    status: 'reached', 'collision', 'trapped' (no feasible path when the run ended), 'horizon', or
+    'time_limit' (``wall_limit_s`` passed: the trajectory is the part simulated by then).
     route_switches: how often a new route replaced the one being followed (a replan that keeps the
     route, or only its timing, is no switch). timed: whether the run planned in time (``timed=True``)."""
 
@@ -105,6 +107,22 @@ class _Run:
         self.replans: List[Dict[str, Any]] = []
         self.min_clear = math.inf
         self.t_hit: Optional[float] = None
+        self.deadline: Optional[float] = None  # perf_counter() instant of wall_limit_s
+        self.base_config = planner.config
+
+    def expired(self) -> bool:
+        """Has the simulation's wall-clock limit passed?"""
+        return self.deadline is not None and time.perf_counter() >= self.deadline
+
+    def bound_planner(self) -> None:
+        """Give the planner's next run at most what is left of the wall-clock limit."""
+        if self.deadline is None:
+            return
+        left = max(self.deadline - time.perf_counter(), 1e-9)
+        own = self.base_config.time_limit_s
+        self.planner.config = dataclasses.replace(
+            self.base_config, time_limit_s=left if own is None else min(own, left)
+        )
 
     def predicted(self, t: float, pos: Point) -> Scenario:
         """What to plan against at time t: every obstacle where it is now and, for those that move or
@@ -126,7 +144,7 @@ class _Run:
         """The planner's result from pos at time t against ``predicted`` (None: pos or the goal
         covered there)."""
         snap = self.predicted(t, pos)
-        env = self.backend.environment(snap, self.planner.config)
+        env = self.backend.environment(snap, self.planner.config, deadline=self.deadline)
         if not env.point_free(pos) or not env.point_free(self.scenario.goal):
             return None
         if initial and snap.obstacles == self.planner.scenario.obstacles:
@@ -136,7 +154,11 @@ class _Run:
     def plan(self, t: float, pos: Point, reason: str) -> Optional[List[Point]]:
         """Plan (or replan) from pos at time t; records it in ``replans``; None: no feasible path."""
         t0 = time.perf_counter()
-        res = self.replanned(t, pos, reason == "initial")
+        self.bound_planner()
+        try:
+            res = self.replanned(t, pos, reason == "initial")
+        except TimeoutError:  # the wall-clock limit passed while its environment was built
+            res = None
         self.replans.append(
             {
                 "time": t,
@@ -269,9 +291,13 @@ class _TimedRun(_Run):
         """The GA's plan in time from pos at time t (``plan(timed=True)``: its cost is the earliest
         arrival among the obstacles' known motion, at the simulation's speed), or None when it
         found no free path."""
+        self.bound_planner()
         cfg, b = self.planner.config, self.backend
         here = self.scenario.with_ends(start=pos)
-        env = b.environment(here, cfg, traffic_of(cfg, t, self.speed))
+        try:
+            env = b.environment(here, cfg, traffic_of(cfg, t, self.speed), self.deadline)
+        except TimeoutError:  # the wall-clock limit passed while it was built
+            return None
         if not env.point_free(pos):
             return None
         r = b.run(env, pos, here.goal, self.planner.method, self.planner.seed, cfg)
@@ -365,6 +391,9 @@ def _simulate_timed(run: _TimedRun, horizon: float, dt: float) -> SimulationResu
         if math.dist(pos, goal) <= 1e-9:
             status = "reached"
             break
+        if run.expired():
+            status = "time_limit"
+            break
         if run.schedule is None:
             run.plan_timed(t, pos, "blocked")
         elif t >= next_check - 1e-12:
@@ -401,6 +430,7 @@ def simulate(
     timed: bool = False,
     switch_margin: float = 0.1,
     replan_period: float = 1.0,
+    wall_limit_s: Optional[float] = None,
     **config: Any,
 ) -> SimulationResult:
     """Run the robot from start to goal. speed: units per second; dt: step in seconds; horizon: the most
@@ -414,8 +444,22 @@ def simulate(
     get the earliest schedule with waits (``gapath_rs.time_path``, every leg checked exactly), the
     earliest arrival is followed; every ``replan_period`` seconds the candidates are timed again,
     and a new route replaces the one followed only when it arrives earlier by ``switch_margin`` (a
-    fraction) of the remaining time, so the robot does not flip between sides of an obstacle."""
+    fraction) of the remaining time, so the robot does not flip between sides of an obstacle.
+
+    wall_limit_s: the most wall-clock seconds the whole simulation may take (None: no bound but
+    the step cap and each plan's ``time_limit_s``); every plan gets at most what is left of it, and
+    when it passes the simulation stops with status 'time_limit' and the trajectory so far."""
+    started = time.perf_counter()
     scenario = check_scenario(scenario)
+    if wall_limit_s is not None and (
+        isinstance(wall_limit_s, bool)
+        or not isinstance(wall_limit_s, (int, float))
+        or not (math.isfinite(wall_limit_s) and wall_limit_s > 0)
+    ):
+        raise ValueError(
+            f"wall_limit_s: must be a positive number of seconds, got {wall_limit_s!r}"
+        )
+    deadline = None if wall_limit_s is None else started + float(wall_limit_s)
     _check_timing(speed=speed, dt=dt, horizon=horizon, lookahead=lookahead)
     if not isinstance(timed, bool):
         raise TypeError(f"timed: expected True or False, got {type(timed).__name__}")
@@ -429,7 +473,12 @@ def simulate(
     backend = check_backend(backend)
     goal = scenario.goal
     planner = Planner(scenario.at_time(0.0), method=method, seed=seed, backend=backend, **config)
-    if not backend.environment(scenario.at_time(0.0), planner.config).point_free(scenario.start):
+    try:
+        start_env = backend.environment(planner.scenario, planner.config, deadline=deadline)
+    except TimeoutError:  # the limit passed before the first environment was built
+        run = _Run(scenario, speed, dt, lookahead, planner, backend)
+        return run.result([(0.0, *scenario.start)], "time_limit", False, 0.0, scenario.start)
+    if not start_env.point_free(scenario.start):
         raise ValueError("start: inside an obstacle at time 0")
     if timed:
         trun = _TimedRun(
@@ -442,8 +491,10 @@ def simulate(
             switch_margin=float(switch_margin),
             replan_period=float(replan_period),
         )
+        trun.deadline = deadline
         return _simulate_timed(trun, horizon, dt)
     run = _Run(scenario, speed, dt, lookahead, planner, backend)
+    run.deadline = deadline
     t = 0.0
     pos = scenario.start
     path = run.plan(0.0, pos, "initial")
@@ -454,6 +505,9 @@ def simulate(
     for _ in range(n_steps):
         if math.dist(pos, goal) <= 1e-9:
             status = "reached"
+            break
+        if run.expired():
+            status = "time_limit"
             break
         if path is None or not run.window_free(path, t):
             path = run.plan(t, pos, "blocked" if path is None else "lookahead")

@@ -82,6 +82,17 @@ pub const SHORTFALL_MAX_PIECES: usize = 64;
 /// The error of an environment build cut short by its `halted` (see
 /// [`Environment::with_clearances_until`]).
 pub const BUILD_HALTED: &str = "the time limit passed while the environment was being built";
+
+/// [`BUILD_HALTED`], after giving what a halted build had made to a thread of its own to free: a
+/// half-built environment of 100 000 obstacles takes tens of milliseconds to free, which would
+/// otherwise come after its time limit.
+pub fn give_up<T: Send + 'static>(built: T) -> String {
+    // Should the thread not start, the closure (and `built`) is freed here instead.
+    let _ = std::thread::Builder::new()
+        .name("gapath-free".into())
+        .spawn(move || drop(built));
+    BUILD_HALTED.to_string()
+}
 /// A build asks `halted` once per this many obstacles.
 const HALT_EVERY: usize = 64;
 
@@ -280,27 +291,26 @@ impl Environment {
                 "bounds: {bounds:?} span too much for floating point (diagonal {diag:?}, tolerance {tol:?})"
             ));
         }
-        for (k, shape) in obstacles.iter().enumerate() {
+        for k in 0..obstacles.len() {
             if k % HALT_EVERY == 0 && halted() {
-                return Err(BUILD_HALTED.to_string());
+                return Err(give_up(obstacles));
             }
-            if let Some(problem) = tolerance_problem(shape, tol) {
+            if let Some(problem) = tolerance_problem(&obstacles[k], tol) {
                 return Err(format!("obstacles[{k}]: {problem}"));
             }
         }
         // Between the phases too: none is long, but together they are (100 000 obstacles).
-        let stop = || halted().then(|| BUILD_HALTED.to_string());
-        if let Some(e) = stop() {
-            return Err(e);
+        if halted() {
+            return Err(give_up(obstacles));
         }
         let original = originals(&obstacles);
         let ids: Vec<usize> = (0..obstacles.len()).filter(|&k| original[k] == k).collect();
-        if let Some(e) = stop() {
-            return Err(e);
+        if halted() {
+            return Err(give_up((obstacles, original, ids)));
         }
         let broad = BroadPhase::new(&obstacles, bounds, radius + tol, ids);
-        if let Some(e) = stop() {
-            return Err(e);
+        if halted() {
+            return Err(give_up((obstacles, original, broad)));
         }
         let parry_shapes = obstacles.iter().map(to_parry).collect();
         let edge_grids = obstacles
@@ -336,14 +346,15 @@ impl Environment {
         };
         let e = radius + MARGIN_REL * diag;
         let mut free_corners: Vec<Vec<Corner>> = Vec::with_capacity(env.obstacles.len());
-        for (k, s) in env.obstacles.iter().enumerate() {
+        for k in 0..env.obstacles.len() {
             if k % HALT_EVERY == 0 && halted() {
-                return Err(BUILD_HALTED.to_string());
+                return Err(give_up((env, free_corners)));
             }
             free_corners.push(if env.original[k] != k {
                 Vec::new()
             } else {
-                s.expanded_corners(e, radius > 0.0)
+                env.obstacles[k]
+                    .expanded_corners(e, radius > 0.0)
                     .into_iter()
                     .filter(|c| env.point_free(c.p))
                     .collect()
@@ -359,9 +370,13 @@ impl Environment {
         if env.corners.len() <= ROADMAP_CACHE_MAX {
             env.roadmap_edges = (0..env.corners.len()).map(|_| OnceLock::new()).collect();
         }
-        env.blobs = env
-            .make_blobs(halted)
-            .ok_or_else(|| BUILD_HALTED.to_string())?;
+        if halted() {
+            return Err(give_up(env));
+        }
+        match env.make_blobs(halted) {
+            Ok(blobs) => env.blobs = blobs,
+            Err(rings) => return Err(give_up((env, rings))),
+        }
         Ok(env)
     }
 
@@ -379,14 +394,14 @@ impl Environment {
     }
 
     /// The blob of every obstacle: breadth-first over overlapping boxes (neighbours ascending), at
-    /// most `BLOB_MAX` members.
-    fn make_blobs(&self, halted: &dyn Fn() -> bool) -> Option<Vec<Vec<usize>>> {
+    /// most `BLOB_MAX` members. Err: halted, with what it had built (to be freed aside).
+    fn make_blobs(&self, halted: &dyn Fn() -> bool) -> Result<Vec<Vec<usize>>, Vec<Vec<usize>>> {
         let n = self.obstacles.len();
         let is_original = |k: usize| self.original[k] == k;
         let mut rings: Vec<Vec<usize>> = Vec::with_capacity(n);
         for k in 0..n {
             if k % HALT_EVERY == 0 && halted() {
-                return None;
+                return Err(rings);
             }
             rings.push(if is_original(k) {
                 self.broad.overlapping(k, BLOB_MAX)
@@ -395,33 +410,37 @@ impl Environment {
             });
         }
         let mut seen = vec![usize::MAX; n];
-        let mut blobs: Vec<Vec<usize>> = (0..n)
-            .map(|k| {
-                if !is_original(k) {
-                    return Vec::new(); // filled in below, from its original's
-                }
-                let mut order = vec![k];
-                seen[k] = k;
-                let mut head = 0;
-                while head < order.len() && order.len() < BLOB_MAX {
-                    let u = order[head];
-                    head += 1;
-                    for &v in &rings[u] {
-                        if seen[v] != k && order.len() < BLOB_MAX {
-                            seen[v] = k;
-                            order.push(v);
-                        }
+        let mut blobs: Vec<Vec<usize>> = Vec::with_capacity(n);
+        for k in 0..n {
+            if k % HALT_EVERY == 0 && halted() {
+                rings.append(&mut blobs);
+                return Err(rings);
+            }
+            if !is_original(k) {
+                blobs.push(Vec::new()); // filled in below, from its original's
+                continue;
+            }
+            let mut order = vec![k];
+            seen[k] = k;
+            let mut head = 0;
+            while head < order.len() && order.len() < BLOB_MAX {
+                let u = order[head];
+                head += 1;
+                for &v in &rings[u] {
+                    if seen[v] != k && order.len() < BLOB_MAX {
+                        seen[v] = k;
+                        order.push(v);
                     }
                 }
-                order
-            })
-            .collect();
+            }
+            blobs.push(order);
+        }
         for k in 0..n {
             if !is_original(k) {
                 blobs[k] = blobs[self.original[k]].clone();
             }
         }
-        Some(blobs)
+        Ok(blobs)
     }
 
     /// The blob a detour around obstacle k goes around: k first, then the obstacles overlapping it,

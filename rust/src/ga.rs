@@ -36,7 +36,9 @@ pub enum Status {
     TimeLimit,
     /// Stopped by its `interrupt` (Ctrl-C).
     Interrupted,
-    /// The run ended (for any of the reasons above) without a feasible path.
+    /// The run ended (converged, stalled or out of generations, or the goal proven unreachable)
+    /// without a feasible path. A run stopped by its time limit or interrupted keeps that status;
+    /// its `infeasible_segments` say whether its path is feasible.
     NoFeasiblePath,
 }
 
@@ -445,8 +447,24 @@ fn polish_in_time(
     }
 }
 
+/// Method ours's weights for a query whose shortest path (its seed) is `shortest` long, in a
+/// workspace of diagonal `diag`: the smoothness weight times shortest / diag when the query is
+/// shorter than the diagonal. Eq. 1 weighs length by λ/D, so on a short query of a large map its
+/// length term hardly moves and turning buys several percent of length; scaled, a radian of
+/// turning is worth the share of the query's length it is worth on a query as long as the
+/// diagonal. None: the weights as given.
+pub fn query_weights(weights: &[f64; 4], shortest: f64, diag: f64) -> Option<[f64; 4]> {
+    if !(shortest.is_finite() && shortest > 0.0 && shortest < diag) {
+        return None;
+    }
+    let mut w = *weights;
+    w[1] *= shortest / diag;
+    Some(w)
+}
+
 /// Runs the GA on `p` from a fresh population, or warm-started from `previous` (a former run's
-/// final population, see [`warm_population`]). The config must have been validated.
+/// final population, see [`warm_population`]). The config must have been validated. Method ours
+/// costs with [`query_weights`] once its seed is known.
 pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
     let Problem {
         env, method, cfg, ..
@@ -459,6 +477,23 @@ pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
         Some(s) => (canonical_length(s, env.tol), t0.elapsed().as_secs_f64()),
         None => (f64::INFINITY, f64::INFINITY),
     };
+    let query_scaled;
+    let query_problem;
+    let p = match query_weights(&cfg.weights, seed_length, env.diag) {
+        Some(weights) => {
+            query_scaled = Config {
+                weights,
+                ..cfg.clone()
+            };
+            query_problem = Problem {
+                cfg: &query_scaled,
+                ..*p
+            };
+            &query_problem
+        }
+        None => p,
+    };
+    let cfg = p.cfg;
     let mut pop = match previous {
         // Proven unreachable (method ours): nothing to breed, straight chromosomes to report.
         _ if unreachable => straight_population(p),
@@ -535,10 +570,12 @@ pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
     let mut path = Vec::with_capacity(best.path.len());
     canonicalize(&best.path, env.tol, &mut path);
     let infeasible = env.count_infeasible(&path);
-    let status = if infeasible > 0 {
-        Status::NoFeasiblePath
-    } else {
-        status
+    // Stopped by its limit or by Ctrl-C, a run says so even without a feasible path: it did not
+    // end its search, and `no_feasible_path` would read as "the goal cannot be reached".
+    let status = match status {
+        Status::TimeLimit | Status::Interrupted => status,
+        _ if infeasible > 0 => Status::NoFeasiblePath,
+        _ => status,
     };
     RunResult {
         length: path_length(&path),
@@ -603,6 +640,26 @@ mod tests {
             0.0,
         )
         .unwrap()
+    }
+
+    #[test]
+    fn ours_weighs_turning_at_the_query_s_scale() {
+        let w = [1.0, 0.02, 10.0, 1.0];
+        // A query half the diagonal long: turning weighs half; length, feasibility and clearance
+        // keep their weights.
+        assert_eq!(query_weights(&w, 50.0, 100.0), Some([1.0, 0.01, 10.0, 1.0]));
+        // As long as the diagonal or longer, or no seed: Eq. 1 as given.
+        for shortest in [100.0, 150.0, f64::INFINITY, f64::NAN, 0.0] {
+            assert_eq!(query_weights(&w, shortest, 100.0), None);
+        }
+        // The run costs with them: its best's cost is Eq. 1 under the scaled weights.
+        let e = env();
+        let cfg = Config::default();
+        let (s, g) = (P2::new(100.0, 100.0), P2::new(300.0, 300.0));
+        let r = run(&e, s, g, Method::Ours, &cfg, 3);
+        assert!(r.total_turning > 0.1 && r.seed_length < e.diag);
+        let scaled = query_weights(&cfg.weights, r.seed_length, e.diag).unwrap();
+        assert_eq!(r.cost, cost(&e, &scaled, &r.path));
     }
 
     #[test]

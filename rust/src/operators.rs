@@ -65,8 +65,18 @@ pub const POSITION_STEP_REL: f64 = 0.01;
 pub const POSITION_UPDATES: usize = 2;
 /// Resampling attempts for a gene inside an obstacle.
 pub const REPAIR_TRIES: usize = 8;
-/// Detour points obstacle-avoidance repair may insert into one chromosome per call.
+/// Detour points obstacle-avoidance repair may insert into one chromosome per call, at least (see
+/// [`detour_budget`]).
 pub const MAX_DETOUR_POINTS: usize = 32;
+
+/// Detour points one repair call may insert: `MAX_DETOUR_POINTS`, or the environment's corner
+/// count when larger. A shortest path visits each corner at most once, so a map whose shortest
+/// paths turn at many corners (a maze) is not left infeasible by the budget, and a repair that
+/// keeps inserting still stops.
+#[inline]
+pub fn detour_budget(env: &Environment) -> usize {
+    MAX_DETOUR_POINTS.max(env.corners().len())
+}
 
 fn random_point(env: &Environment, s: &mut Stream) -> P2 {
     let [x0, y0, x1, y1] = env.bounds;
@@ -135,10 +145,10 @@ pub fn visibility_chromosome(
 /// Makes an initial chromosome taut (Algorithm 1 step 5, "determine the feasible path"), from S to T:
 /// a point whose neighbours see each other is dropped (the limit case of the position update); a
 /// point whose neighbours' chord is blocked is replaced by the obstacle-avoidance detour of that chord
-/// (§III.B) when the detour is free and shorter. At most `MAX_DETOUR_POINTS` points are inserted.
+/// (§III.B) when the detour is free and shorter. At most `detour_budget` points are inserted.
 /// Stops where it is once `halted` says so (a run's time limit).
 pub fn tighten(env: &Environment, path: &mut Vec<P2>, how: Detours, halted: &dyn Fn() -> bool) {
-    let mut budget = MAX_DETOUR_POINTS;
+    let mut budget = detour_budget(env);
     let mut i = 1;
     while i + 1 < path.len() && !halted() {
         let (a, p, c) = (path[i - 1], path[i], path[i + 1]);
@@ -251,7 +261,7 @@ pub fn obstacle_avoidance(
     how: Detours,
     halted: &dyn Fn() -> bool,
 ) -> usize {
-    let mut budget = MAX_DETOUR_POINTS;
+    let mut budget = detour_budget(env);
     let mut inserted = 0;
     let mut i = 0;
     while i + 1 < path.len() && !halted() {
@@ -469,6 +479,29 @@ mod tests {
             0.0,
         )
         .unwrap()
+    }
+
+    #[test]
+    fn a_long_serpentine_is_repaired_in_one_call() {
+        // 20 walls open at alternate ends: the way through turns at 40 corners, more than
+        // MAX_DETOUR_POINTS; the budget is the environment's corner count.
+        let walls = (0..20)
+            .map(|k| {
+                let x = 10.0 + 10.0 * k as f64;
+                let (y0, y1) = if k % 2 == 0 {
+                    (0.0, 80.0)
+                } else {
+                    (20.0, 100.0)
+                };
+                Shape::rect(P2::new(x, y0), P2::new(x + 2.0, y1)).unwrap()
+            })
+            .collect();
+        let e = Environment::new([0.0, 0.0, 210.0, 100.0], walls, 0.0).unwrap();
+        assert!(detour_budget(&e) >= 40 && detour_budget(&e) == e.corners().len());
+        let mut path = vec![P2::new(5.0, 50.0), P2::new(205.0, 50.0)];
+        let inserted = obstacle_avoidance(&e, &mut path, Detours::Blob, &never);
+        assert!(inserted > MAX_DETOUR_POINTS, "{inserted}");
+        assert_eq!(e.count_infeasible(&path), 0);
     }
 
     #[test]

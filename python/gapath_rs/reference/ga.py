@@ -5,6 +5,7 @@ Twin: ``rust/src/ga.rs``.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass, field
@@ -269,6 +270,18 @@ def polish_in_time(env, traffic, best: Individual, cfg, seed: int) -> Individual
     return Individual(list(path), c) if c < best.cost else best
 
 
+def query_weights(weights, shortest: float, diag: float) -> Optional[Tuple[float, ...]]:
+    """Method ours's weights for a query whose shortest path (its seed) is ``shortest`` long, in a
+    workspace of diagonal ``diag``: the smoothness weight times shortest / diag when the query is
+    shorter than the diagonal. Eq. 1 weighs length by λ/D, so on a short query of a large map its
+    length term hardly moves and turning buys several percent of length. None: as given."""
+    if not (math.isfinite(shortest) and 0.0 < shortest < diag):
+        return None
+    w = list(weights)
+    w[1] *= shortest / diag
+    return tuple(w)
+
+
 def run(p: Problem, previous=None) -> RunResult:
     """The GA on ``p`` from a fresh population, or warm-started from ``previous`` (a former run's
     final population); the final population is ``result.population``."""
@@ -281,6 +294,10 @@ def run(p: Problem, previous=None) -> RunResult:
     if seeded:
         seed_length = path_length(canonical(seeded[0], env.tol))
         seed_time_s = time.perf_counter() - t0
+    weights = query_weights(cfg.weights, seed_length, env.diag)
+    if weights is not None:
+        cfg = dataclasses.replace(cfg, weights=weights)
+        p = dataclasses.replace(p, cfg=cfg)
     if unreachable:  # proven unreachable (method ours): nothing to breed
         pop = straight_population(p)
     elif previous:
@@ -342,7 +359,8 @@ def run(p: Problem, previous=None) -> RunResult:
         best_ind = polish_in_time(env, env.traffic, best_ind, cfg, p.seed)
     path = canonical(best_ind.path, env.tol)
     infeasible = env.count_infeasible(path)
-    if infeasible > 0:
+    # Stopped by its limit or by Ctrl-C, a run says so even without a feasible path.
+    if infeasible > 0 and status not in ("time_limit", "interrupted"):
         status = "no_feasible_path"
     return RunResult(
         path=path,

@@ -19,9 +19,17 @@ AROUND_REL = 0.02  # half-width of the square around an obstacle vertex (x diago
 POSITION_STEP_REL = 0.01  # |alpha|, |beta| of Eq. 8 at most (x diagonal)
 POSITION_UPDATES = 2
 REPAIR_TRIES = 8
-MAX_DETOUR_POINTS = 32
+MAX_DETOUR_POINTS = 32  # detour points one repair call may insert, at least (detour_budget)
 
 Path = List[Point]
+
+
+def detour_budget(env: Environment) -> int:
+    """Detour points one repair call may insert: MAX_DETOUR_POINTS, or the environment's corner
+    count when larger (a shortest path visits each corner at most once: a maze's long paths are
+    not left infeasible, and a repair that keeps inserting still stops)."""
+    return max(MAX_DETOUR_POINTS, len(env.corners))
+
 
 #: Where the repairs take a blocked segment's detour from (``Detours`` in Rust): the paper's blob
 #: graph (§III.B), or, for method ours, around a small blob (at most SMALL_BLOB members) the
@@ -108,7 +116,7 @@ def tighten(
     see each other (the limit case of the position update); replace a point whose neighbours' chord is
     blocked by the §III.B detour of that chord when the detour is free and shorter. Stops where it is
     once ``halted`` says so."""
-    budget = MAX_DETOUR_POINTS
+    budget = detour_budget(env)
     i = 1
     while i + 1 < len(path) and not halted():
         a, p, c = path[i - 1], path[i], path[i + 1]
@@ -189,7 +197,7 @@ def obstacle_avoidance(
 ) -> int:
     """§III.B: insert the Dijkstra detour around the blocking obstacle (``how``: BLOB, the paper's;
     ROADMAP, method ours) into each blocked segment (stopping where it is once ``halted`` says so)."""
-    budget = MAX_DETOUR_POINTS
+    budget = detour_budget(env)
     inserted = 0
     i = 0
     while i + 1 < len(path) and not halted():

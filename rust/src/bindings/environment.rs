@@ -4,7 +4,7 @@ use pyo3::prelude::*;
 
 use super::conversion::{err, fpt, fpts, guarded, pt, tuples, ObstacleArg, SignalWatch};
 use super::timing::{to_traffic, TrafficArg};
-use crate::environment::{Drive, Environment, BUILD_HALTED};
+use crate::environment::{give_up, Drive, Environment, BUILD_HALTED};
 use crate::geometry::P2;
 use crate::{fitness, sweep, visibility};
 use pyo3::exceptions::{PyTimeoutError, PyTypeError};
@@ -54,7 +54,7 @@ impl PyEnvironment {
         let mut args: Vec<ObstacleArg> = Vec::new();
         for (i, item) in obstacles.try_iter()?.enumerate() {
             if i % 1024 == 0 && over() {
-                return Err(PyTimeoutError::new_err(BUILD_HALTED));
+                return Err(PyTimeoutError::new_err(give_up(args)));
             }
             let o: ObstacleArg = item?
                 .extract()
@@ -66,12 +66,13 @@ impl PyEnvironment {
         let env = py.detach(|| {
             guarded("Environment", || {
                 let mut shapes = Vec::with_capacity(args.len());
-                for (i, o) in args.iter().enumerate() {
+                for i in 0..args.len() {
                     if i % 1024 == 0 && halted() {
-                        return Err(BUILD_HALTED.to_string());
+                        return Err(give_up((args, shapes)));
                     }
-                    shapes.push(o.shape().map_err(|e| format!("obstacles[{i}] {e}"))?);
+                    shapes.push(args[i].shape().map_err(|e| format!("obstacles[{i}] {e}"))?);
                 }
+                drop(args);
                 Environment::with_clearances_until(
                     bounds,
                     shapes,
