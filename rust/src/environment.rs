@@ -17,11 +17,19 @@ use crate::arc::Arc;
 use crate::broad_phase::{to_parry, BroadPhase, CornerGrid};
 use crate::contact;
 use crate::edge_grid::{EdgeGrid, EDGE_GRID_MIN};
-use crate::geometry::{dist, dist_segment_polygon, tolerance_problem, Corner, Shape, P2, TOL_REL};
+use crate::geometry::{
+    dist, dist_segment_polygon, tolerance_problem, Corner, Shape, P2, TANGENT_EPS, TOL_REL,
+};
+use crate::shadow::{self, Shadows};
 use crate::timing::Traffic;
 
 /// Detour vertices sit this far (relative to the workspace diagonal) outside the clearance boundary.
 pub const MARGIN_REL: f64 = 1e-6;
+/// Per rectangle, the rectangles straddling its contacts: `(starts, rects)`, rectangle k's being
+/// `rects[starts[k]..starts[k + 1]]` (see `Environment::bridges`).
+type Bridges = (Vec<usize>, Vec<(P2, P2)>);
+/// The most touching neighbours of an obstacle whose contacts cast shadows (`bridges`).
+const BRIDGES_MAX: usize = 64;
 
 /// For each shape, the index of the first one identical to it (±0 counted equal).
 fn originals(shapes: &[Shape]) -> Vec<usize> {
@@ -101,6 +109,8 @@ const HALT_EVERY: usize = 64;
 pub const BLOB_MAX: usize = 128;
 
 thread_local! {
+    /// Per obstacle, the stamp of the last `corner_edges` call that met it, and that stamp.
+    static OWNERS: RefCell<(Vec<u32>, u32)> = const { RefCell::new((Vec::new(), 0)) };
     static SCRATCH: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
     static UNION: RefCell<contact::Scratch> = RefCell::new(contact::Scratch::default());
 }
@@ -161,6 +171,8 @@ pub struct Environment {
     roadmap_edges: Vec<OnceLock<Box<[u32]>>>,
     /// The corners in grid cells, for the roadmap search's start (built on first use).
     corner_grid: OnceLock<CornerGrid>,
+    /// See [`Environment::bridges`].
+    bridges: OnceLock<Bridges>,
     /// Obstacle k's corners are `corners[corner_start[k]..corner_start[k + 1]]`.
     corner_start: Vec<usize>,
     /// Per obstacle, its blob in breadth-first order (itself first).
@@ -339,6 +351,7 @@ impl Environment {
             corners: Vec::new(),
             roadmap_edges: Vec::new(),
             corner_grid: OnceLock::new(),
+            bridges: OnceLock::new(),
             corner_start: Vec::new(),
             blobs: Vec::new(),
             parry_shapes,
@@ -697,21 +710,132 @@ impl Environment {
     /// (thread-safe) when the environment caches roadmap edges; `None` when it does not.
     pub fn roadmap_neighbours(&self, i: usize) -> Option<&[u32]> {
         let cell = self.roadmap_edges.get(i)?;
-        Some(cell.get_or_init(|| {
-            let (ci, slack) = (&self.corners[i], self.corner_slack());
-            (0..self.corners.len())
-                .filter(|&j| {
-                    let cj = &self.corners[j];
-                    let w = P2::new(cj.p.x - ci.p.x, cj.p.y - ci.p.y);
-                    let len = dist(ci.p, cj.p);
-                    j != i
-                        && ci.tangent(w, len, slack)
-                        && cj.tangent(w, len, slack)
-                        && self.segment_free(ci.p, cj.p)
-                })
-                .map(|j| j as u32)
-                .collect()
-        }))
+        Some(cell.get_or_init(|| self.corner_edges(i, true)))
+    }
+
+    /// Corner i's roadmap edges (ascending): the corners j that pass the tangent rule at both ends
+    /// and are seen from i. With `shadows`, they are looked for ring by ring of the corner grid
+    /// around i (`crate::shadow`): a corner hidden behind a convex obstacle nearer than it (one with
+    /// corners in the rings so far, or a rectangle straddling two that touch) is skipped without a
+    /// segment test, and the rings stop once those shadows, the directions the tangent rule
+    /// forbids and the bounds close every direction. The same edges as testing every corner.
+    fn corner_edges(&self, i: usize, shadows: bool) -> Box<[u32]> {
+        let (ci, slack) = (&self.corners[i], self.corner_slack());
+        let test = |j: usize, near: &Shadows| {
+            let cj = &self.corners[j];
+            let w = P2::new(cj.p.x - ci.p.x, cj.p.y - ci.p.y);
+            let len = dist(ci.p, cj.p);
+            j != i
+                && ci.tangent(w, len, slack)
+                && cj.tangent(w, len, slack)
+                && !near.hides(near.angle(cj.p), len)
+                && self.segment_free(ci.p, cj.p)
+        };
+        let mut near = Shadows::new(ci.p, self.bounds, self.tol);
+        if !shadows {
+            let all = (0..self.corners.len()).filter(|&j| test(j, &near));
+            return all.map(|j| j as u32).collect();
+        }
+        let grid = self.corner_grid();
+        // The tangent rule forbids the directions strictly inside the corner's wedge and its
+        // mirror, up to its angular slack at ring 2's distance (the nearest the rings stop at).
+        let shrink = 2.0 * (TANGENT_EPS + slack / grid.ring_distance(2).max(self.tol)) + 1e-9;
+        let (t1, t2) = (
+            shadow::pseudo_angle(ci.d1.x, ci.d1.y),
+            shadow::pseudo_angle(ci.d2.x, ci.d2.y),
+        );
+        let (m1, m2) = (
+            shadow::pseudo_angle(-ci.d1.x, -ci.d1.y),
+            shadow::pseudo_angle(-ci.d2.x, -ci.d2.y),
+        );
+        near.exclude(t1, t2, shrink);
+        near.exclude(t2, t1, shrink);
+        near.exclude(m1, m2, shrink);
+        near.exclude(m2, m1, shrink);
+        let bridges = self.bridges();
+        // The obstacles met so far: marked with this call's stamp (no clearing per call).
+        let (mut marks, stamp) = OWNERS.with(|o| {
+            let (marks, last) = &mut *o.borrow_mut();
+            let mut marks = std::mem::take(marks);
+            *last = last.wrapping_add(1);
+            if *last == 0 || marks.len() != self.obstacles.len() {
+                marks.clear();
+                marks.resize(self.obstacles.len(), 0);
+                *last = 1;
+            }
+            (marks, *last)
+        });
+        let (mut ring_corners, mut edges) = (Vec::new(), Vec::new());
+        for ring in 0.. {
+            if ring >= 2 && near.closed_beyond(grid.ring_distance(ring)) {
+                break;
+            }
+            ring_corners.clear();
+            if !grid.ring(ci.p, ring, &mut ring_corners) {
+                break;
+            }
+            let mut k = 0;
+            for &j in &ring_corners {
+                let j = j as usize;
+                // The owner of j: often the last one's (a cell holds an obstacle's corners).
+                if !(self.corner_start[k] <= j && j < self.corner_start[k + 1]) {
+                    k = self.corner_start.partition_point(|&s| s <= j) - 1;
+                }
+                if marks[k] != stamp {
+                    marks[k] = stamp;
+                    near.add(&self.obstacles[k]);
+                    for &(lo, hi) in &bridges.1[bridges.0[k]..bridges.0[k + 1]] {
+                        near.add_rect(lo, hi);
+                    }
+                }
+            }
+            edges.extend(ring_corners.iter().filter(|&&j| test(j as usize, &near)));
+        }
+        OWNERS.with(|o| o.borrow_mut().0 = marks);
+        edges.sort_unstable();
+        edges.into_boxed_slice()
+    }
+
+    /// For each rectangle k, `bridges.1[bridges.0[k]..bridges.0[k + 1]]`: the rectangles that
+    /// straddle its contacts with the rectangles it touches or overlaps. They lie in the union,
+    /// which blocks, so their shadows close the seams between the obstacles' own. Built on first
+    /// use.
+    fn bridges(&self) -> &Bridges {
+        self.bridges.get_or_init(|| {
+            let (mut starts, mut rects) = (vec![0], Vec::new());
+            for k in 0..self.obstacles.len() {
+                if let Shape::Rect { min: a0, max: a1 } = self.obstacles[k] {
+                    for m in self.broad.overlapping(k, BRIDGES_MAX) {
+                        let Shape::Rect { min: b0, max: b1 } = self.obstacles[m] else {
+                            continue;
+                        };
+                        let (ix0, ix1) = (a0.x.max(b0.x), a1.x.min(b1.x));
+                        let (iy0, iy1) = (a0.y.max(b0.y), a1.y.min(b1.y));
+                        if m == k || ix1 < ix0 || iy1 < iy0 {
+                            continue;
+                        }
+                        // Over the rows both cover, the union spans both x ranges (they meet);
+                        // over the columns both cover, both y ranges.
+                        if iy1 > iy0 {
+                            let (x0, x1) = (a0.x.min(b0.x), a1.x.max(b1.x));
+                            rects.push((P2::new(x0, iy0), P2::new(x1, iy1)));
+                        }
+                        if ix1 > ix0 {
+                            let (y0, y1) = (a0.y.min(b0.y), a1.y.max(b1.y));
+                            rects.push((P2::new(ix0, y0), P2::new(ix1, y1)));
+                        }
+                    }
+                }
+                starts.push(rects.len());
+            }
+            (starts, rects)
+        })
+    }
+
+    /// Corner i's roadmap edges with or without the shadows' shortcut (they must be equal).
+    #[cfg(test)]
+    pub(crate) fn corner_edges_with(&self, i: usize, shadows: bool) -> Box<[u32]> {
+        self.corner_edges(i, shadows)
     }
 
     /// The corners in the cells of a uniform grid (see `visibility::roadmap_path_until`).

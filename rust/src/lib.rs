@@ -16,6 +16,7 @@ pub mod metrics;
 pub mod nsga2;
 pub mod operators;
 pub mod rng;
+pub mod shadow;
 pub mod smoothing;
 pub mod sweep;
 pub mod timing;

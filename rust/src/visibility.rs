@@ -531,6 +531,7 @@ mod tests {
     use super::*;
     use crate::geometry::Shape;
     use crate::rng::Stream;
+    use std::f64::consts::PI;
 
     fn square_env() -> Environment {
         Environment::new(
@@ -623,6 +624,58 @@ mod tests {
         let best =
             (10.0f64 * 10.0 + 20.0 * 20.0).sqrt() + 30.0 + (10.0f64 * 10.0 + 30.0 * 30.0).sqrt();
         assert!((crate::metrics::path_length(&path) - best).abs() < 1e-3);
+    }
+
+    #[test]
+    fn corner_edges_with_shadows_are_those_of_every_pair() {
+        // Squares and walls, touching, overlapping, thin and grid-aligned (a map's cells), convex
+        // polygons and circles, with and without a radius: the shadows skip only segments the
+        // exact test blocks.
+        let mut st = Stream::new(5, 0, 0, 0);
+        for case in 0..6 {
+            let mut shapes: Vec<Shape> = Vec::new();
+            for _ in 0..[40, 300, 120, 200, 80, 150][case] {
+                let (x, y) = (st.range(0.0, 95.0), st.range(0.0, 95.0));
+                let shape = match case {
+                    // Whole cells of a 100 x 100 grid, many touching (a merged map).
+                    2 | 3 => {
+                        let (x, y) = (x.floor(), y.floor());
+                        let w = (st.range(1.0, if case == 2 { 12.0 } else { 3.0 })).floor();
+                        let h = (st.range(1.0, 4.0)).floor();
+                        Shape::rect(P2::new(x, y), P2::new(x + w, y + h))
+                    }
+                    4 => {
+                        let r = st.range(0.5, 3.0);
+                        let k = 3 + st.below(5);
+                        let pts: Vec<P2> = (0..k)
+                            .map(|j| {
+                                let t = 2.0 * PI * j as f64 / k as f64;
+                                P2::new(x + r * t.cos(), y + r * t.sin())
+                            })
+                            .collect();
+                        Shape::polygon(&pts)
+                    }
+                    5 if st.below(3) == 0 => Shape::circle(P2::new(x, y), st.range(0.3, 2.0)),
+                    _ => Shape::rect(
+                        P2::new(x, y),
+                        P2::new(x + st.range(0.01, 6.0), y + st.range(0.01, 6.0)),
+                    ),
+                };
+                shapes.push(shape.unwrap());
+            }
+            for r in [0.0, 0.3] {
+                let env = Environment::new([0.0, 0.0, 100.0, 100.0], shapes.clone(), r).unwrap();
+                let n = env.corners().len();
+                assert!(n > 50, "{case} {n}");
+                for i in 0..n {
+                    assert_eq!(
+                        env.corner_edges_with(i, true),
+                        env.corner_edges_with(i, false),
+                        "case {case}, radius {r}, corner {i}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]
