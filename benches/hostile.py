@@ -82,6 +82,10 @@ CASES = {
         print(r.status, "plan", round(time.perf_counter() - t, 3), "s (environment included)")""",
     "simulate dt=1e-6 horizon=1e6": """
         g.simulate(g.load_scenario(EX / "crossing.json"), dt=1e-6, horizon=1e6)""",
+    "simulate dt=1e-3 horizon=60, wall_limit_s=0.1": """
+        sc = g.load_scenario(EX / "crossing.json")
+        t = time.perf_counter(); sim = g.simulate(sc, dt=1e-3, horizon=60, wall_limit_s=0.1)
+        print(sim.status, "after", round(time.perf_counter() - t, 3), "s,", round(sim.final_time, 2), "s simulated")""",
     "FIFO as a map image": """
         os.mkfifo(TMP / "fifo.pgm")
         (TMP / "fifo.yaml").write_text("image: fifo.pgm\\n" + ROS)

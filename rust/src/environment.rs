@@ -7,6 +7,7 @@
 //! test of [`crate::contact`]. Clearances are measured with parry's distance queries.
 
 use std::cell::RefCell;
+use std::sync::atomic::{AtomicU32, Ordering::Relaxed};
 use std::sync::OnceLock;
 
 use parry2d_f64::math::{Pose2, Vector};
@@ -25,9 +26,11 @@ use crate::timing::Traffic;
 
 /// Detour vertices sit this far (relative to the workspace diagonal) outside the clearance boundary.
 pub const MARGIN_REL: f64 = 1e-6;
-/// Per rectangle, the rectangles straddling its contacts: `(starts, rects)`, rectangle k's being
-/// `rects[starts[k]..starts[k + 1]]` (see `Environment::bridges`).
-type Bridges = (Vec<usize>, Vec<(P2, P2)>);
+/// A rectangle as its lower-left and upper-right corners.
+type Box2 = (P2, P2);
+/// A corner's rings give way to the plain scan once they have visited 1 / OPEN_SHARE of the
+/// corners without closing (`Environment::corner_edges`).
+const OPEN_SHARE: usize = 4;
 /// The most touching neighbours of an obstacle whose contacts cast shadows (`bridges`).
 const BRIDGES_MAX: usize = 64;
 
@@ -171,8 +174,11 @@ pub struct Environment {
     roadmap_edges: Vec<OnceLock<Box<[u32]>>>,
     /// The corners in grid cells, for the roadmap search's start (built on first use).
     corner_grid: OnceLock<CornerGrid>,
-    /// See [`Environment::bridges`].
-    bridges: OnceLock<Bridges>,
+    /// Per obstacle, the rectangles straddling its contacts (see [`Environment::bridges`]; empty
+    /// when roadmap edges are not cached).
+    bridges: Vec<OnceLock<Box<[Box2]>>>,
+    /// How many corners' rings closed, and how many fell back to the plain scan (open space).
+    ring_outcomes: [AtomicU32; 2],
     /// Obstacle k's corners are `corners[corner_start[k]..corner_start[k + 1]]`.
     corner_start: Vec<usize>,
     /// Per obstacle, its blob in breadth-first order (itself first).
@@ -351,7 +357,8 @@ impl Environment {
             corners: Vec::new(),
             roadmap_edges: Vec::new(),
             corner_grid: OnceLock::new(),
-            bridges: OnceLock::new(),
+            bridges: Vec::new(),
+            ring_outcomes: [AtomicU32::new(0), AtomicU32::new(0)],
             corner_start: Vec::new(),
             blobs: Vec::new(),
             parry_shapes,
@@ -382,6 +389,7 @@ impl Environment {
         env.corners = free_corners.into_iter().flatten().collect();
         if env.corners.len() <= ROADMAP_CACHE_MAX {
             env.roadmap_edges = (0..env.corners.len()).map(|_| OnceLock::new()).collect();
+            env.bridges = (0..env.obstacles.len()).map(|_| OnceLock::new()).collect();
         }
         if halted() {
             return Err(give_up(env));
@@ -718,7 +726,9 @@ impl Environment {
     /// around i (`crate::shadow`): a corner hidden behind a convex obstacle nearer than it (one with
     /// corners in the rings so far, or a rectangle straddling two that touch) is skipped without a
     /// segment test, and the rings stop once those shadows, the directions the tangent rule
-    /// forbids and the bounds close every direction. The same edges as testing every corner.
+    /// forbids and the bounds close every direction. In open space, once the rings have visited
+    /// 1 / `OPEN_SHARE` of the corners, all are tested one by one. The same edges as testing every
+    /// corner.
     fn corner_edges(&self, i: usize, shadows: bool) -> Box<[u32]> {
         let (ci, slack) = (&self.corners[i], self.corner_slack());
         let test = |j: usize, near: &Shadows| {
@@ -732,7 +742,11 @@ impl Environment {
                 && self.segment_free(ci.p, cj.p)
         };
         let mut near = Shadows::new(ci.p, self.bounds, self.tol);
-        if !shadows {
+        // In open space the rings rarely close before most corners (a warehouse's aisles): once
+        // more corners have needed the plain scan than closed, the rest go to it directly.
+        let [closed, opened] = &self.ring_outcomes;
+        let open_space = opened.load(Relaxed) > closed.load(Relaxed) + 8;
+        if !shadows || open_space {
             let all = (0..self.corners.len()).filter(|&j| test(j, &near));
             return all.map(|j| j as u32).collect();
         }
@@ -752,7 +766,6 @@ impl Environment {
         near.exclude(t2, t1, shrink);
         near.exclude(m1, m2, shrink);
         near.exclude(m2, m1, shrink);
-        let bridges = self.bridges();
         // The obstacles met so far: marked with this call's stamp (no clearing per call).
         let (mut marks, stamp) = OWNERS.with(|o| {
             let (marks, last) = &mut *o.borrow_mut();
@@ -766,14 +779,26 @@ impl Environment {
             (marks, *last)
         });
         let (mut ring_corners, mut edges) = (Vec::new(), Vec::new());
+        let mut visited = 0;
         for ring in 0.. {
+            if visited > self.corners.len() / OPEN_SHARE {
+                // Open space: the rings would visit most corners anyway, each with its shadows.
+                // All are scanned plainly (the shadows so far still spare segment tests; those
+                // found twice are merged below).
+                opened.fetch_add(1, Relaxed);
+                let all = (0..self.corners.len()).filter(|&j| test(j, &near));
+                edges.extend(all.map(|j| j as u32));
+                break;
+            }
             if ring >= 2 && near.closed_beyond(grid.ring_distance(ring)) {
+                closed.fetch_add(1, Relaxed);
                 break;
             }
             ring_corners.clear();
             if !grid.ring(ci.p, ring, &mut ring_corners) {
                 break;
             }
+            visited += ring_corners.len();
             let mut k = 0;
             for &j in &ring_corners {
                 let j = j as usize;
@@ -784,7 +809,7 @@ impl Environment {
                 if marks[k] != stamp {
                     marks[k] = stamp;
                     near.add(&self.obstacles[k]);
-                    for &(lo, hi) in &bridges.1[bridges.0[k]..bridges.0[k + 1]] {
+                    for &(lo, hi) in self.bridges(k) {
                         near.add_rect(lo, hi);
                     }
                 }
@@ -793,42 +818,44 @@ impl Environment {
         }
         OWNERS.with(|o| o.borrow_mut().0 = marks);
         edges.sort_unstable();
+        edges.dedup();
         edges.into_boxed_slice()
     }
 
-    /// For each rectangle k, `bridges.1[bridges.0[k]..bridges.0[k + 1]]`: the rectangles that
-    /// straddle its contacts with the rectangles it touches or overlaps. They lie in the union,
-    /// which blocks, so their shadows close the seams between the obstacles' own. Built on first
-    /// use.
-    fn bridges(&self) -> &Bridges {
-        self.bridges.get_or_init(|| {
-            let (mut starts, mut rects) = (vec![0], Vec::new());
-            for k in 0..self.obstacles.len() {
-                if let Shape::Rect { min: a0, max: a1 } = self.obstacles[k] {
-                    for m in self.broad.overlapping(k, BRIDGES_MAX) {
-                        let Shape::Rect { min: b0, max: b1 } = self.obstacles[m] else {
-                            continue;
-                        };
-                        let (ix0, ix1) = (a0.x.max(b0.x), a1.x.min(b1.x));
-                        let (iy0, iy1) = (a0.y.max(b0.y), a1.y.min(b1.y));
-                        if m == k || ix1 < ix0 || iy1 < iy0 {
-                            continue;
-                        }
-                        // Over the rows both cover, the union spans both x ranges (they meet);
-                        // over the columns both cover, both y ranges.
-                        if iy1 > iy0 {
-                            let (x0, x1) = (a0.x.min(b0.x), a1.x.max(b1.x));
-                            rects.push((P2::new(x0, iy0), P2::new(x1, iy1)));
-                        }
-                        if ix1 > ix0 {
-                            let (y0, y1) = (a0.y.min(b0.y), a1.y.max(b1.y));
-                            rects.push((P2::new(ix0, y0), P2::new(ix1, y1)));
-                        }
-                    }
+    /// The rectangles that straddle rectangle k's contacts with the rectangles it touches or
+    /// overlaps. They lie in the union, which blocks, so their shadows close the seams between the
+    /// obstacles' own. Found on first use, obstacle by obstacle (a build-wide pass would be one
+    /// long uninterruptible step on 100 000 obstacles).
+    fn bridges(&self, k: usize) -> &[Box2] {
+        let Some(cell) = self.bridges.get(k) else {
+            return &[];
+        };
+        cell.get_or_init(|| {
+            let mut rects = Vec::new();
+            let Shape::Rect { min: a0, max: a1 } = self.obstacles[k] else {
+                return rects.into_boxed_slice();
+            };
+            for m in self.broad.overlapping(k, BRIDGES_MAX) {
+                let Shape::Rect { min: b0, max: b1 } = self.obstacles[m] else {
+                    continue;
+                };
+                let (ix0, ix1) = (a0.x.max(b0.x), a1.x.min(b1.x));
+                let (iy0, iy1) = (a0.y.max(b0.y), a1.y.min(b1.y));
+                if m == k || ix1 < ix0 || iy1 < iy0 {
+                    continue;
                 }
-                starts.push(rects.len());
+                // Over the rows both cover, the union spans both x ranges (they meet); over
+                // the columns both cover, both y ranges.
+                if iy1 > iy0 {
+                    let (x0, x1) = (a0.x.min(b0.x), a1.x.max(b1.x));
+                    rects.push((P2::new(x0, iy0), P2::new(x1, iy1)));
+                }
+                if ix1 > ix0 {
+                    let (y0, y1) = (a0.y.min(b0.y), a1.y.max(b1.y));
+                    rects.push((P2::new(ix0, y0), P2::new(ix1, y1)));
+                }
             }
-            (starts, rects)
+            rects.into_boxed_slice()
         })
     }
 

@@ -351,6 +351,11 @@ fn search_with<'k>(
             None if u == 0 && nearby.is_some() => relax(1, false), // corners: by rings, above
             None => {
                 for v in 1..n {
+                    // Without cached edges one node tries every corner: 400 000 of them take
+                    // milliseconds, so a time limit is asked within the node too.
+                    if v % 4096 == 0 && halted() {
+                        return None;
+                    }
                     relax(v, false);
                 }
             }
