@@ -25,7 +25,9 @@ class PlanResult:
     each leg at config.max_speed and turning on the spot at config.max_turn_rate.
     feasible: no segment enters an obstacle (or its safety margin) or leaves the bounds.
     infeasible_segments: how many do. clearance: smallest distance between the robot's disc and an
-    obstacle along the path (inf without obstacles). cost: Eq. 1, lower is better.
+    obstacle along the path (inf without obstacles). cost: Eq. 1, lower is better (method ours: with
+    its turning weight scaled to the query, see the README's "Turning weighed at the query's
+    scale").
     generations: generations bred (the initial population is generation 0). mutations: mutations
     applied. best_history, mean_history: best and mean cost of generations 0..generations;
     best_length_history: the best path's length per generation; time_history: seconds since the start
