@@ -273,6 +273,28 @@ def test_proposed_drives_the_maze_s_long_corridors():
         assert exact[k]["length"] * (1 - 1e-4) <= r.length <= 1.05 * exact[k]["length"], k
 
 
+def test_the_2000_map_s_paths_never_cross_a_wall():
+    # The large shared map: the roadmap (exact) and both GA methods on a sample of its queries,
+    # judged by the union of its cells, not the planner's rectangles.
+    grid = _map("random2000-20-s2.map")
+    queries = maps.read_scen(MOVINGAI / "random2000-20-s2.map.scen")
+    exact = json.loads((MOVINGAI / "random2000-20-s2.anyangle.json").read_text())["queries"]
+    judge = WallJudge(
+        grid_region(grid.occupied, grid.bounds, grid.resolution, grid.y_down),
+        grid_pinches(grid.occupied, grid.bounds, grid.resolution, grid.y_down),
+    )
+    ws = gapath_rs.Workspace(grid)
+    for k in range(0, 100, 25):
+        s, g, best = tuple(queries[k]["start"]), tuple(queries[k]["goal"]), exact[k]["length"]
+        road = ws.roadmap_path(s, g)
+        length = float(np.sum(np.hypot(*np.diff(road, axis=0).T)))
+        assert judge.path_ok(road) and best * (1 - 1e-4) <= length <= best * 1.0001, k
+        for method in ("proposed", "ours"):
+            r = ws.plan(s, g, method=method, seed=0)
+            assert r.feasible and judge.path_ok(r.path), (k, method)
+            assert best * (1 - 1e-4) <= r.length <= best * (1.02 if method == "ours" else 1.1)
+
+
 def test_issue_arena_query_goes_round_the_wall():
     grid = _map("arena.map")
     sc = grid.scenario((25, 34), (39, 34))
