@@ -4,11 +4,12 @@
 
 For each MovingAI map of ../shared/maps (arena, maze512-32-0, random2000-20-s2): the map load
 (parse + merge into rectangles), the preparation (``gapath_rs.Workspace``: environment, broad
-phase, corners), then on the prepared map every query of its .scen (or the first N): the roadmap
-query (core, then through the Python API) and its length / the exact any-angle length of
-``*.anyangle.json``, and each GA method's plan time, feasibility and length / exact. ROS depot: the
-five start/goal pairs of DEPOT_PAIRS with a 0.2 m robot. Prints a table (and the JSON with
-``--json``); progress on stderr.
+phase, corners) and, on a second workspace, every corner's edges at once
+(``Workspace.prepare_roadmap``, the core's threads); then, on the prepared map, every query of
+its .scen (or the first N): the roadmap query (core, then through the Python API) and its
+length / the exact any-angle length of ``*.anyangle.json``, and each GA method's plan time,
+feasibility and length / exact. ROS depot: the five start/goal pairs of DEPOT_PAIRS with a 0.2 m
+robot. Prints a table (and the JSON with ``--json``); progress on stderr.
 """
 
 import os
@@ -69,6 +70,11 @@ def movingai(root, name, methods, limit):
         "prepare_ms": 1e3 * t_prep,
         "queries": n,
     }
+    # The whole roadmap found at once, on a workspace of its own (the core's threads).
+    full = gapath_rs.Workspace(grid)
+    edges, t_full = clock(full.prepare_roadmap)
+    out["prepare_roadmap_ms"], out["roadmap_edges"] = 1e3 * t_full, edges
+    del full
     core_t, api_t, ratios = [], [], []
     for k in range(n):
         s, g = tuple(queries[k]["start"]), tuple(queries[k]["goal"])
@@ -154,6 +160,10 @@ def table(report, methods):
     row("queries", lambda v: str(v["queries"]))
     row("map load (parse + rectangles)", lambda v: f"{v['load_ms']:.1f} ms")
     row("prepare (Workspace)", lambda v: f"{v['prepare_ms']:.1f} ms")
+    row(
+        "every corner's edges at once (ws.prepare_roadmap(), optional)",
+        lambda v: f"{v['prepare_roadmap_ms']:.1f} ms ({v['roadmap_edges']} edges)",
+    )
     row(
         "roadmap query, core, first pass / cached (median)",
         lambda v: (

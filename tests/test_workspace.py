@@ -26,6 +26,31 @@ def test_queries_plan_like_fresh_scenarios_and_build_nothing(paper_example):
     assert [r.seed for r in many] == [1, 2, 3] and all(r.feasible for r in many)
 
 
+def test_a_roadmap_prepared_in_full_answers_as_one_filled_by_queries():
+    path = MOVINGAI / "maze512-32-0.map"
+    if not path.is_file():
+        pytest.skip(f"shared map not found: {path}")
+    grid = maps.load_movingai_map(path)
+    queries = maps.read_scen(MOVINGAI / "maze512-32-0.map.scen")[::40]
+    lazy, full = gapath_rs.Workspace(grid), gapath_rs.Workspace(grid)
+    edges = full.prepare_roadmap()
+    assert edges > 0 and edges % 2 == 0  # each edge is found from both of its corners
+    assert full.prepare_roadmap() == edges  # nothing left to find, the same count
+    for q in queries:
+        s, g = tuple(q["start"]), tuple(q["goal"])
+        assert np.array_equal(lazy.roadmap_path(s, g), full.roadmap_path(s, g))
+        a, b = lazy.plan(s, g, "ours", 1), full.plan(s, g, "ours", 1)
+        assert np.array_equal(a.path, b.path) and a.cost == b.cost
+    # Out of time: TimeoutError, and what was found stays (a later call completes it).
+    again = gapath_rs.Workspace(grid)
+    with pytest.raises(TimeoutError, match="prepare_roadmap"):
+        again.prepare_roadmap(time_limit_s=1e-9)
+    assert again.prepare_roadmap() == edges
+    with pytest.raises(ValueError, match="time_limit_s"):
+        again.prepare_roadmap(time_limit_s=0)
+    assert gapath_rs.Workspace(grid, backend=REFERENCE).prepare_roadmap() is None
+
+
 def test_the_reference_has_the_same_workspace(paper_example):
     a = gapath_rs.Workspace(paper_example).plan((60, 60), (440, 440), "proposed", 4)
     b = gapath_rs.Workspace(paper_example, backend=REFERENCE).plan(

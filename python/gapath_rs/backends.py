@@ -77,6 +77,12 @@ class Backend:
         the core's build raises TimeoutError."""
         raise NotImplementedError
 
+    def prepare_roadmap(self, env: Any, time_limit_s: Optional[float] = None) -> Optional[int]:
+        """Finds every corner's roadmap edges of ``env`` now (the core: in parallel, GIL released)
+        so that no later query has to: the number of edges, or None where nothing is cached (the
+        reference searches in full every time; an environment of over 20 000 corners)."""
+        return None
+
     def time_path(
         self,
         env: Any,
@@ -262,6 +268,9 @@ class CoreBackend(Backend):
             traffic,
             time_limit_s,
         )
+
+    def prepare_roadmap(self, env, time_limit_s=None):
+        return env.prepare_roadmap(time_limit_s)
 
     def time_path(self, env, movers, path, t0, speed, wait_step, max_wait, iterations=0, seed=0):
         pts = [tuple(map(float, p)) for p in path]

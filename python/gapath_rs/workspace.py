@@ -49,6 +49,26 @@ class Workspace:
         #: The prepared environment (of the workspace's own margins).
         self.environment = self.backend.environment(scenario, self.config)
 
+    def prepare_roadmap(self, time_limit_s: Optional[float] = None) -> Optional[int]:
+        """Finds every corner's roadmap edges now, on the core's threads (GIL released), so that no
+        later query computes any: on a large map the first queries otherwise pay for the edges of
+        the corners they settle (``random2000-20-s2``: about 5 ms each until the region is
+        cached, 0.3 ms after). Queries give the same answers either way. Returns the number of
+        edges (each counted at both ends), or None where nothing is cached (the reference
+        backend; more than 20 000 corners). time_limit_s: seconds, None for no limit; past it,
+        TimeoutError (what was found by then stays cached). Ctrl-C raises KeyboardInterrupt."""
+        if time_limit_s is not None and not (
+            isinstance(time_limit_s, (int, float))
+            and not isinstance(time_limit_s, bool)
+            and time_limit_s > 0
+        ):
+            raise ValueError(
+                f"time_limit_s: must be a positive number of seconds, got {time_limit_s!r}"
+            )
+        return self.backend.prepare_roadmap(
+            self.environment, None if time_limit_s is None else float(time_limit_s)
+        )
+
     def query(self, start: Sequence[float], goal: Sequence[float]) -> Scenario:
         """The scenario of one query: the workspace's, with these ends, sharing its preparation."""
         return self.scenario.with_ends(tuple(start), tuple(goal))

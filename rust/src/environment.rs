@@ -865,6 +865,28 @@ impl Environment {
         self.corner_edges(i, shadows)
     }
 
+    /// Finds every corner's roadmap edges now, in parallel (rayon), so that no later query has to;
+    /// the edges are those a query would find. The number of edges (each counted at both ends),
+    /// or `None` when the environment does not cache edges or `halted` said stop (what was found by
+    /// then stays cached).
+    pub fn prepare_roadmap(&self, halted: &(dyn Fn() -> bool + Sync)) -> Option<usize> {
+        use rayon::prelude::*;
+        if !self.caches_roadmap() {
+            return None;
+        }
+        (0..self.corners.len())
+            .into_par_iter()
+            .map(|i| {
+                if halted() {
+                    None
+                } else {
+                    self.roadmap_neighbours(i).map(|e| e.len())
+                }
+            })
+            .try_fold(|| 0usize, |n, e| e.map(|e| n + e))
+            .try_reduce(|| 0, |a, b| Some(a + b))
+    }
+
     /// The corners in the cells of a uniform grid (see `visibility::roadmap_path_until`).
     pub fn corner_grid(&self) -> &CornerGrid {
         self.corner_grid.get_or_init(|| {

@@ -160,6 +160,33 @@ impl PyEnvironment {
         watch.outcome(found.map(|d| tuples(&d)))
     }
 
+    /// Finds every corner's roadmap edges now, in parallel, GIL released: the number of edges, or
+    /// None when the environment does not cache them; TimeoutError past `time_limit_s` seconds
+    /// (what was found stays cached).
+    #[pyo3(signature = (time_limit_s=None))]
+    fn prepare_roadmap(
+        &self,
+        py: Python<'_>,
+        time_limit_s: Option<f64>,
+    ) -> PyResult<Option<usize>> {
+        let started = Instant::now();
+        let over = || time_limit_s.is_some_and(|t| started.elapsed().as_secs_f64() >= t);
+        let watch = SignalWatch::new(py)?;
+        let halted = || over() || watch.check();
+        let found = py.detach(|| {
+            guarded("Environment.prepare_roadmap", || {
+                self.env.prepare_roadmap(&halted)
+            })
+        })?;
+        let found = watch.outcome(found)?;
+        if found.is_none() && self.env.caches_roadmap() {
+            return Err(PyTimeoutError::new_err(
+                "prepare_roadmap: the time limit passed before every corner's edges were found",
+            ));
+        }
+        Ok(found)
+    }
+
     fn count_infeasible(&self, path: Vec<(f64, f64)>) -> PyResult<usize> {
         let p = fpts(&path, "path")?;
         guarded("Environment.count_infeasible", || {
