@@ -181,6 +181,8 @@ pub struct Environment {
     ring_outcomes: [AtomicU32; 2],
     /// Obstacle k's corners are `corners[corner_start[k]..corner_start[k + 1]]`.
     corner_start: Vec<usize>,
+    /// The obstacle of each corner.
+    corner_owner: Vec<u32>,
     /// Per obstacle, its blob in breadth-first order (itself first).
     blobs: Vec<Vec<usize>>,
     parry_shapes: Vec<Option<(Pose2, SharedShape)>>,
@@ -360,6 +362,7 @@ impl Environment {
             bridges: Vec::new(),
             ring_outcomes: [AtomicU32::new(0), AtomicU32::new(0)],
             corner_start: Vec::new(),
+            corner_owner: Vec::new(),
             blobs: Vec::new(),
             parry_shapes,
             edge_grids,
@@ -385,6 +388,9 @@ impl Environment {
                 *n += cs.len();
                 Some(*n)
             }))
+            .collect();
+        env.corner_owner = (free_corners.iter().enumerate())
+            .flat_map(|(k, cs)| std::iter::repeat(k as u32).take(cs.len()))
             .collect();
         env.corners = free_corners.into_iter().flatten().collect();
         if env.corners.len() <= ROADMAP_CACHE_MAX {
@@ -799,18 +805,15 @@ impl Environment {
                 break;
             }
             visited += ring_corners.len();
-            let mut k = 0;
             for &j in &ring_corners {
-                let j = j as usize;
-                // The owner of j: often the last one's (a cell holds an obstacle's corners).
-                if !(self.corner_start[k] <= j && j < self.corner_start[k + 1]) {
-                    k = self.corner_start.partition_point(|&s| s <= j) - 1;
-                }
+                let k = self.corner_owner[j as usize] as usize;
                 if marks[k] != stamp {
                     marks[k] = stamp;
-                    near.add(&self.obstacles[k]);
-                    for &(lo, hi) in self.bridges(k) {
-                        near.add_rect(lo, hi);
+                    // A hidden obstacle's seams are hidden too.
+                    if near.add(&self.obstacles[k]) {
+                        for &(lo, hi) in self.bridges(k) {
+                            near.add_rect(lo, hi);
+                        }
                     }
                 }
             }
