@@ -741,10 +741,11 @@ impl Environment {
             let cj = &self.corners[j];
             let w = P2::new(cj.p.x - ci.p.x, cj.p.y - ci.p.y);
             let len = dist(ci.p, cj.p);
+            // The shadow first: on a map it turns away most corners, for a bucket look-up.
             j != i
+                && !near.hides(cj.p, len)
                 && ci.tangent(w, len, slack)
                 && cj.tangent(w, len, slack)
-                && !near.hides(near.angle(cj.p), len)
                 && self.segment_free(ci.p, cj.p)
         };
         let mut near = Shadows::new(ci.p, self.bounds, self.tol);

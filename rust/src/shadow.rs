@@ -93,6 +93,8 @@ pub struct Shadows {
     margin: f64,
     /// Per bucket, the least `far` of the shadows covering all of it.
     buckets: Vec<f64>,
+    /// Shadows recorded.
+    shadows: usize,
     /// The workspace bounds: a ray leaves them after a known distance.
     bounds: [f64; 4],
     /// Shadows not yet in `covered` (their obstacles reach past the distances asked so far).
@@ -109,6 +111,7 @@ impl Shadows {
             p,
             margin: 10.0 * tol,
             buckets: vec![f64::INFINITY; BUCKETS],
+            shadows: 0,
             bounds,
             pending: Vec::new(),
             covered: Vec::new(),
@@ -123,6 +126,7 @@ impl Shadows {
 
     /// Records a shadow in the buckets it covers wholly, and for `closed_beyond`.
     fn push(&mut self, arc: Arc) {
+        self.shadows += 1;
         let buckets = &mut self.buckets;
         inner_buckets(&arc, |b| buckets[b] = buckets[b].min(arc.far));
         self.pending.push(arc);
@@ -302,11 +306,11 @@ impl Shadows {
         true
     }
 
-    /// True when the segment from the viewpoint to q, `len` long in direction `theta`, crosses an
-    /// obstacle whose shadow holds q.
+    /// True when the segment from the viewpoint to q, `len` long, crosses an obstacle whose shadow
+    /// holds q.
     #[inline]
-    pub fn hides(&self, theta: f64, len: f64) -> bool {
-        self.buckets[bucket(theta)] < len
+    pub fn hides(&self, q: P2, len: f64) -> bool {
+        self.shadows > 0 && self.buckets[bucket(self.angle(q))] < len
     }
 }
 
