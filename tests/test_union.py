@@ -249,17 +249,23 @@ def test_random_grid_queries_never_cross_a_wall(name, n_road, n_plan):
     assert found > n_road // 2
 
 
-def test_proposed_drives_the_maze_s_long_corridors():
-    # The maze's shortest paths that turn at more than 32 corners: the paper's repair once had a
-    # fixed budget of 32 detour points per call and left them infeasible (22% of the queries).
-    grid = _map("maze512-32-0.map")
-    queries = maps.read_scen(MOVINGAI / "maze512-32-0.map.scen")
-    exact = json.loads((MOVINGAI / "maze512-32-0.anyangle.json").read_text())["queries"]
+def _shared_map_queries(name):
+    """A shared MovingAI map: its queries, their exact lengths, a judge by the union of its cells
+    (and its pinches), and a Workspace on it."""
+    grid = _map(f"{name}.map")
+    queries = maps.read_scen(MOVINGAI / f"{name}.map.scen")
+    exact = json.loads((MOVINGAI / f"{name}.anyangle.json").read_text())["queries"]
     judge = WallJudge(
         grid_region(grid.occupied, grid.bounds, grid.resolution, grid.y_down),
         grid_pinches(grid.occupied, grid.bounds, grid.resolution, grid.y_down),
     )
-    ws = gapath_rs.Workspace(grid)
+    return queries, exact, judge, gapath_rs.Workspace(grid)
+
+
+def test_proposed_drives_the_maze_s_long_corridors():
+    # The maze's shortest paths that turn at more than 32 corners: the paper's repair once had a
+    # fixed budget of 32 detour points per call and left them infeasible (22% of the queries).
+    queries, exact, judge, ws = _shared_map_queries("maze512-32-0")
     long = [
         k
         for k, q in enumerate(queries)
@@ -276,14 +282,7 @@ def test_proposed_drives_the_maze_s_long_corridors():
 def test_the_2000_map_s_paths_never_cross_a_wall():
     # The large shared map: the roadmap (exact) and both GA methods on a sample of its queries,
     # judged by the union of its cells, not the planner's rectangles.
-    grid = _map("random2000-20-s2.map")
-    queries = maps.read_scen(MOVINGAI / "random2000-20-s2.map.scen")
-    exact = json.loads((MOVINGAI / "random2000-20-s2.anyangle.json").read_text())["queries"]
-    judge = WallJudge(
-        grid_region(grid.occupied, grid.bounds, grid.resolution, grid.y_down),
-        grid_pinches(grid.occupied, grid.bounds, grid.resolution, grid.y_down),
-    )
-    ws = gapath_rs.Workspace(grid)
+    queries, exact, judge, ws = _shared_map_queries("random2000-20-s2")
     for k in range(0, 100, 25):
         s, g, best = tuple(queries[k]["start"]), tuple(queries[k]["goal"]), exact[k]["length"]
         road = ws.roadmap_path(s, g)
