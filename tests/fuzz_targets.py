@@ -73,6 +73,11 @@ def core_environment(args):
     for kind, vals in shapes:
         obstacles.append(_obstacle(kind, vals))
     env = CORE.core.Environment(bounds, obstacles, radius)
+    # Every corner's edges at once, or a part of them (the rings' shadows; a limit that passes).
+    try:
+        env.prepare_roadmap(0.05)
+    except TimeoutError:
+        pass
     for a, b in segments:
         env.segment_free(a, b)
         env.clearance([a, b])
