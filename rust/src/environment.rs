@@ -26,6 +26,69 @@ use crate::timing::Traffic;
 
 /// Detour vertices sit this far (relative to the workspace diagonal) outside the clearance boundary.
 pub const MARGIN_REL: f64 = 1e-6;
+/// The shadows around a point, cast by the obstacles of the corners met ring by ring of the corner
+/// grid around it (each obstacle once, with its bridges; `crate::shadow`).
+pub struct RingShadows<'e> {
+    env: &'e Environment,
+    pub shadows: Shadows,
+    /// Per obstacle, `stamp` once met (a pooled vector: no clearing per use).
+    marks: Vec<u32>,
+    stamp: u32,
+}
+
+impl<'e> RingShadows<'e> {
+    /// No shadows yet around p.
+    pub fn new(env: &'e Environment, p: P2) -> Self {
+        let pooled = MARKS.with(|m| m.borrow_mut().pop());
+        let (mut marks, mut stamp, shadows) = match pooled {
+            Some((marks, stamp, old)) => {
+                (marks, stamp, Shadows::reuse(old, p, env.bounds, env.tol))
+            }
+            None => (Vec::new(), 0, Shadows::new(p, env.bounds, env.tol)),
+        };
+        stamp = stamp.wrapping_add(1);
+        if stamp == 0 || marks.len() != env.obstacles.len() {
+            marks.clear();
+            marks.resize(env.obstacles.len(), 0);
+            stamp = 1;
+        }
+        RingShadows {
+            env,
+            shadows,
+            marks,
+            stamp,
+        }
+    }
+
+    /// Adds the shadows of the obstacles of `corners` not met before (and of their bridges; none
+    /// for an obstacle wholly behind nearer shadows: its seams are hidden too).
+    pub fn meet(&mut self, corners: &[u32]) {
+        let env = self.env;
+        for &j in corners {
+            let k = env.corner_owner[j as usize] as usize;
+            if self.marks[k] != self.stamp {
+                self.marks[k] = self.stamp;
+                if self.shadows.add(&env.obstacles[k]) {
+                    for &(lo, hi) in env.bridges(k) {
+                        self.shadows.add_rect(lo, hi);
+                    }
+                }
+            }
+        }
+    }
+}
+
+impl Drop for RingShadows<'_> {
+    fn drop(&mut self) {
+        let marks = std::mem::take(&mut self.marks);
+        let shadows = std::mem::replace(&mut self.shadows, Shadows::empty());
+        MARKS.with(|m| m.borrow_mut().push((marks, self.stamp, shadows)));
+    }
+}
+
+/// Below this many corners a roadmap query's start gets no shadows: setting them up costs more
+/// than the few segment tests they would spare (a 45-obstacle arena's queries take 3 µs).
+const SHADOW_MIN_CORNERS: usize = 256;
 /// A rectangle as its lower-left and upper-right corners.
 type Box2 = (P2, P2);
 /// A corner's rings give way to the plain scan once they have visited 1 / OPEN_SHARE of the
@@ -112,8 +175,9 @@ const HALT_EVERY: usize = 64;
 pub const BLOB_MAX: usize = 128;
 
 thread_local! {
-    /// Per obstacle, the stamp of the last `corner_edges` call that met it, and that stamp.
-    static OWNERS: RefCell<(Vec<u32>, u32)> = const { RefCell::new((Vec::new(), 0)) };
+    /// Obstacle marks of `RingShadows` no longer in use, with their last stamps (nested uses,
+    /// a corner's edges found within a query, each get their own).
+    static MARKS: RefCell<Vec<(Vec<u32>, u32, Shadows)>> = const { RefCell::new(Vec::new()) };
     static SCRATCH: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
     static UNION: RefCell<contact::Scratch> = RefCell::new(contact::Scratch::default());
 }
@@ -748,13 +812,13 @@ impl Environment {
                 && cj.tangent(w, len, slack)
                 && self.segment_free(ci.p, cj.p)
         };
-        let mut near = Shadows::new(ci.p, self.bounds, self.tol);
+        let mut near = RingShadows::new(self, ci.p);
         // In open space the rings rarely close before most corners (a warehouse's aisles): once
         // more corners have needed the plain scan than closed, the rest go to it directly.
         let [closed, opened] = &self.ring_outcomes;
         let open_space = opened.load(Relaxed) > closed.load(Relaxed) + 8;
         if !shadows || open_space {
-            let all = (0..self.corners.len()).filter(|&j| test(j, &near));
+            let all = (0..self.corners.len()).filter(|&j| test(j, &near.shadows));
             return all.map(|j| j as u32).collect();
         }
         let grid = self.corner_grid();
@@ -769,22 +833,9 @@ impl Environment {
             shadow::pseudo_angle(-ci.d1.x, -ci.d1.y),
             shadow::pseudo_angle(-ci.d2.x, -ci.d2.y),
         );
-        near.exclude(t1, t2, shrink);
-        near.exclude(t2, t1, shrink);
-        near.exclude(m1, m2, shrink);
-        near.exclude(m2, m1, shrink);
-        // The obstacles met so far: marked with this call's stamp (no clearing per call).
-        let (mut marks, stamp) = OWNERS.with(|o| {
-            let (marks, last) = &mut *o.borrow_mut();
-            let mut marks = std::mem::take(marks);
-            *last = last.wrapping_add(1);
-            if *last == 0 || marks.len() != self.obstacles.len() {
-                marks.clear();
-                marks.resize(self.obstacles.len(), 0);
-                *last = 1;
-            }
-            (marks, *last)
-        });
+        for (from, to) in [(t1, t2), (t2, t1), (m1, m2), (m2, m1)] {
+            near.shadows.exclude(from, to, shrink);
+        }
         let (mut ring_corners, mut edges) = (Vec::new(), Vec::new());
         let mut visited = 0;
         for ring in 0.. {
@@ -793,11 +844,11 @@ impl Environment {
                 // All are scanned plainly (the shadows so far still spare segment tests; those
                 // found twice are merged below).
                 opened.fetch_add(1, Relaxed);
-                let all = (0..self.corners.len()).filter(|&j| test(j, &near));
+                let all = (0..self.corners.len()).filter(|&j| test(j, &near.shadows));
                 edges.extend(all.map(|j| j as u32));
                 break;
             }
-            if ring >= 2 && near.closed_beyond(grid.ring_distance(ring)) {
+            if ring >= 2 && near.shadows.closed_beyond(grid.ring_distance(ring)) {
                 closed.fetch_add(1, Relaxed);
                 break;
             }
@@ -806,21 +857,13 @@ impl Environment {
                 break;
             }
             visited += ring_corners.len();
-            for &j in &ring_corners {
-                let k = self.corner_owner[j as usize] as usize;
-                if marks[k] != stamp {
-                    marks[k] = stamp;
-                    // A hidden obstacle's seams are hidden too.
-                    if near.add(&self.obstacles[k]) {
-                        for &(lo, hi) in self.bridges(k) {
-                            near.add_rect(lo, hi);
-                        }
-                    }
-                }
-            }
-            edges.extend(ring_corners.iter().filter(|&&j| test(j as usize, &near)));
+            near.meet(&ring_corners);
+            edges.extend(
+                ring_corners
+                    .iter()
+                    .filter(|&&j| test(j as usize, &near.shadows)),
+            );
         }
-        OWNERS.with(|o| o.borrow_mut().0 = marks);
         edges.sort_unstable();
         edges.dedup();
         edges.into_boxed_slice()
@@ -889,6 +932,13 @@ impl Environment {
             })
             .try_fold(|| 0usize, |n, e| e.map(|e| n + e))
             .try_reduce(|| 0, |a, b| Some(a + b))
+    }
+
+    /// True when a roadmap query's start should cast shadows (`RingShadows`): a map-sized
+    /// environment, of `SHADOW_MIN_CORNERS` corners or more.
+    #[inline]
+    pub fn shades_queries(&self) -> bool {
+        self.corners.len() >= SHADOW_MIN_CORNERS
     }
 
     /// The corners in the cells of a uniform grid (see `visibility::roadmap_path_until`).

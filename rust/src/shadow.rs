@@ -118,6 +118,33 @@ impl Shadows {
         }
     }
 
+    /// A placeholder holding no buffers (nothing allocated).
+    pub const fn empty() -> Shadows {
+        Shadows {
+            p: P2::new(0.0, 0.0),
+            margin: 0.0,
+            buckets: Vec::new(),
+            shadows: 0,
+            bounds: [0.0; 4],
+            pending: Vec::new(),
+            covered: Vec::new(),
+        }
+    }
+
+    /// `Shadows::new` reusing the buffers of `old` (no allocation).
+    pub fn reuse(mut old: Shadows, p: P2, bounds: [f64; 4], tol: f64) -> Shadows {
+        old.buckets.fill(f64::INFINITY);
+        old.pending.clear();
+        old.covered.clear();
+        Shadows {
+            p,
+            margin: 10.0 * tol,
+            shadows: 0,
+            bounds,
+            ..old
+        }
+    }
+
     /// The direction of q from the viewpoint, a pseudo-angle (`pseudo_angle`).
     #[inline]
     pub fn angle(&self, q: P2) -> f64 {

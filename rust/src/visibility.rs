@@ -8,7 +8,7 @@ use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 use crate::broad_phase::CornerGrid;
-use crate::environment::Environment;
+use crate::environment::{Environment, RingShadows};
 use crate::geometry::{dist, Corner, P2};
 use crate::rng::Stream;
 
@@ -87,6 +87,7 @@ pub fn shortest_path(
         |_| None,
         false,
         None,
+        None,
     )
 }
 
@@ -112,6 +113,7 @@ fn search<'k>(
     known: impl Fn(usize) -> Option<&'k [u32]>,
     lazy_ends: bool,
     nearby: Option<&CornerGrid>,
+    shade: Option<&Environment>,
 ) -> Option<Vec<P2>> {
     let n = corners.len() + 2;
     // The node marks and the open list are kept per thread: a query then costs what it visits,
@@ -145,6 +147,7 @@ fn search<'k>(
             known,
             lazy_ends,
             nearby,
+            shade,
             nodes,
             open,
             cell_corners,
@@ -249,6 +252,7 @@ fn search_with<'k>(
     known: impl Fn(usize) -> Option<&'k [u32]>,
     lazy_ends: bool,
     nearby: Option<&CornerGrid>,
+    shade: Option<&Environment>,
     nodes: &mut Nodes,
     open: &mut BinaryHeap<Open>,
     cell_corners: &mut Vec<u32>,
@@ -264,6 +268,12 @@ fn search_with<'k>(
     let ab = dist(a, b);
     open.push(Open::new(ab, 0, false, 0));
     let (mut ring, mut rings_left) = (0usize, nearby.is_some());
+    // a's shadows, from the obstacles of the rings entered (`environment::RingShadows`): a corner
+    // they hide gets no entry (it would be popped only to fail its test), and once they close
+    // every direction the rings stop. The same entries succeed, in the same order.
+    let mut shadows = shade
+        .filter(|_| nearby.is_some())
+        .map(|env| RingShadows::new(env, a));
     loop {
         // a's edges, a ring of cells at a time, while they could hold the next entry to pop.
         while let (Some(g), true, true) = (nearby, rings_left, nodes.done(0)) {
@@ -273,9 +283,20 @@ fn search_with<'k>(
             if open.peek().is_some_and(|o: &Open| o.0 < bound) {
                 break;
             }
+            if ring >= 2 {
+                if let Some(sh) = shadows.as_mut() {
+                    if sh.shadows.closed_beyond(g.ring_distance(ring)) {
+                        rings_left = false;
+                        break;
+                    }
+                }
+            }
             cell_corners.clear();
             rings_left = g.ring(a, ring, cell_corners);
             ring += 1;
+            if let Some(sh) = shadows.as_mut() {
+                sh.meet(cell_corners);
+            }
             for &j in cell_corners.iter() {
                 let v = j as usize + 2;
                 if nodes.done(v) {
@@ -285,7 +306,10 @@ fn search_with<'k>(
                 let pv = corners[j as usize].p;
                 let len = dist(a, pv);
                 let nd = nodes.d(0) + len;
-                if nd < nodes.d(v) && tangent_ends(corners, tangent_slack, 0, v, a, pv, len) {
+                if nd < nodes.d(v)
+                    && !shadows.as_ref().is_some_and(|sh| sh.shadows.hides(pv, len))
+                    && tangent_ends(corners, tangent_slack, 0, v, a, pv, len)
+                {
                     open.push(Open::new(nd + dist(pv, b), v, true, 0));
                 }
             }
@@ -506,6 +530,7 @@ pub fn roadmap_path_until(
         |i| env.roadmap_neighbours(i),
         true,
         Some(env.corner_grid()),
+        Some(env).filter(|e| e.shades_queries()),
     )
 }
 
@@ -719,6 +744,7 @@ mod tests {
                         &never,
                         |_| None,
                         true,
+                        None,
                         None,
                     );
                     let got = roadmap_path(&env, a, b);
