@@ -271,9 +271,10 @@ fn search_with<'k>(
     // a's shadows, from the obstacles of the rings entered (`environment::RingShadows`): a corner
     // they hide gets no entry (it would be popped only to fail its test), and once they close
     // every direction the rings stop. The same entries succeed, in the same order.
-    let mut shadows = shade
-        .filter(|_| nearby.is_some())
-        .map(|env| RingShadows::new(env, a));
+    // They start at ring SHADE_FROM (the rings before it are met then): a short query (a repair's
+    // detour) ends sooner than they would pay.
+    let shade = shade.filter(|_| nearby.is_some());
+    let mut shadows: Option<RingShadows> = None;
     loop {
         // a's edges, a ring of cells at a time, while they could hold the next entry to pop.
         while let (Some(g), true, true) = (nearby, rings_left, nodes.done(0)) {
@@ -283,12 +284,19 @@ fn search_with<'k>(
             if open.peek().is_some_and(|o: &Open| o.0 < bound) {
                 break;
             }
-            if ring >= 2 {
-                if let Some(sh) = shadows.as_mut() {
-                    if sh.shadows.closed_beyond(g.ring_distance(ring)) {
-                        rings_left = false;
-                        break;
-                    }
+            if let (Some(env), None, SHADE_FROM) = (shade, &shadows, ring) {
+                let mut sh = RingShadows::new(env, a);
+                for r in 0..ring {
+                    cell_corners.clear();
+                    g.ring(a, r, cell_corners);
+                    sh.meet(cell_corners);
+                }
+                shadows = Some(sh);
+            }
+            if let Some(sh) = shadows.as_mut() {
+                if sh.shadows.closed_beyond(g.ring_distance(ring)) {
+                    rings_left = false;
+                    break;
                 }
             }
             cell_corners.clear();
@@ -533,6 +541,10 @@ pub fn roadmap_path_until(
         Some(env).filter(|e| e.shades_queries()),
     )
 }
+
+/// The ring of cells around a roadmap query's start from which its shadows are cast (see
+/// `search_with`); at least 2, where `CornerGrid::ring_distance` is positive.
+const SHADE_FROM: usize = 6;
 
 /// A `halted` that never halts.
 pub fn never() -> bool {
