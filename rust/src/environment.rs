@@ -812,15 +812,16 @@ impl Environment {
                 && cj.tangent(w, len, slack)
                 && self.segment_free(ci.p, cj.p)
         };
-        let mut near = RingShadows::new(self, ci.p);
         // In open space the rings rarely close before most corners (a warehouse's aisles): once
         // more corners have needed the plain scan than closed, the rest go to it directly.
         let [closed, opened] = &self.ring_outcomes;
         let open_space = opened.load(Relaxed) > closed.load(Relaxed) + 8;
         if !shadows || open_space {
-            let all = (0..self.corners.len()).filter(|&j| test(j, &near.shadows));
+            let none = Shadows::empty();
+            let all = (0..self.corners.len()).filter(|&j| test(j, &none));
             return all.map(|j| j as u32).collect();
         }
+        let mut near = RingShadows::new(self, ci.p);
         let grid = self.corner_grid();
         // The tangent rule forbids the directions strictly inside the corner's wedge and its
         // mirror, up to its angular slack at ring 2's distance (the nearest the rings stop at).

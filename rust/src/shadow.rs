@@ -207,39 +207,42 @@ impl Shadows {
                 k += 1;
             }
         }
-        // The gaps between the covered ranges must each lie where rays leave the bounds.
-        let exits = self.exits(dist);
+        // The gaps between the covered ranges must each lie where rays leave the bounds (found
+        // at the first gap: a closed circle needs no trigonometry).
+        let mut exits = None;
         let mut from = 0.0;
         for &(lo, hi) in self.covered.iter().chain(std::iter::once(&(4.0, 4.0))) {
-            if lo > from && !exits.iter().any(|e| e.holds(from, lo)) {
-                return false;
+            if lo > from {
+                let sides: &[Option<Arc>; 4] = exits.get_or_insert_with(|| self.exits(dist));
+                if !sides.iter().flatten().any(|e| e.holds(from, lo)) {
+                    return false;
+                }
             }
             from = f64::max(from, hi);
         }
         true
     }
 
-    /// The directions whose ray leaves the bounds before `dist` (each side's, narrowed).
-    fn exits(&self, dist: f64) -> Vec<Arc> {
+    /// The directions whose ray leaves the bounds before `dist`, one range per side (narrowed).
+    fn exits(&self, dist: f64) -> [Option<Arc>; 4] {
         let [x0, y0, x1, y1] = self.bounds;
         let p = self.p;
-        let mut out = Vec::new();
-        for (gap, (nx, ny)) in [
+        [
             (p.x - x0, (-1.0, 0.0)),
             (x1 - p.x, (1.0, 0.0)),
             (p.y - y0, (0.0, -1.0)),
             (y1 - p.y, (0.0, 1.0)),
-        ] {
+        ]
+        .map(|(gap, (nx, ny))| {
             // Within this angle of the side's normal, a ray meets the side before `dist`.
             let half = (gap.max(0.0) / dist).min(1.0).acos() - 1e-6;
-            if half > 0.0 {
+            (half > 0.0).then(|| {
                 let (c, s) = (half.cos(), half.sin());
                 let lo = pseudo_angle(nx * c + ny * s, ny * c - nx * s);
                 let hi = pseudo_angle(nx * c - ny * s, ny * c + nx * s);
-                out.push(Arc { lo, hi, far: 0.0 });
-            }
-        }
-        out
+                Arc { lo, hi, far: 0.0 }
+            })
+        })
     }
 
     /// Adds the shadow of `shape` when it is convex (a rectangle or a convex polygon), thick enough

@@ -268,11 +268,11 @@ fn search_with<'k>(
     let ab = dist(a, b);
     open.push(Open::new(ab, 0, false, 0));
     let (mut ring, mut rings_left) = (0usize, nearby.is_some());
-    // a's shadows, from the obstacles of the rings entered (`environment::RingShadows`): a corner
-    // they hide gets no entry (it would be popped only to fail its test), and once they close
-    // every direction the rings stop. The same entries succeed, in the same order.
-    // They start at ring SHADE_FROM (the rings before it are met then): a short query (a repair's
-    // detour) ends sooner than they would pay.
+    // a's shadows, from the obstacles of the rings entered (`environment::RingShadows`), cast
+    // from ring SHADE_FROM on (meeting the rings before it then; a repair's short query ends
+    // sooner than they would pay): a corner they hide gets no entry (it would be popped only to
+    // fail its test), and once they close every direction the rings stop. The same entries
+    // succeed, in the same order.
     let shade = shade.filter(|_| nearby.is_some());
     let mut shadows: Option<RingShadows> = None;
     loop {
