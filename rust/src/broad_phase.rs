@@ -335,8 +335,9 @@ impl Grid {
         let ny = (((y1 - y0) / cell).ceil() as usize).clamp(1, 1024);
         let inv = 1.0 / cell;
         let span = |lo: f64, hi: f64, o: f64, n: usize| {
-            let a = (((lo - o) * inv).floor().max(0.0) as usize).min(n - 1);
-            let b = (((hi - o) * inv).floor().max(0.0) as usize).min(n - 1);
+            // As in `cells_between`: `as` floors and clamps at 0.
+            let a = (((lo - o) * inv) as usize).min(n - 1);
+            let b = (((hi - o) * inv) as usize).min(n - 1);
             (a, b)
         };
         let mut counts = vec![0u32; nx * ny + 1];
@@ -381,8 +382,9 @@ impl Grid {
     /// to the grid.
     #[inline]
     fn cells_between(&self, lo: f64, hi: f64, o: f64, n: usize) -> (usize, usize) {
-        let a = (((lo - o) * self.inv_cell).floor().max(0.0) as usize).min(n - 1);
-        let b = (((hi - o) * self.inv_cell).floor().max(0.0) as usize).min(n - 1);
+        // `as` truncates and takes negatives and NaN to 0: floor-then-clamp, without a libm call.
+        let a = (((lo - o) * self.inv_cell) as usize).min(n - 1);
+        let b = (((hi - o) * self.inv_cell) as usize).min(n - 1);
         (a, b)
     }
 
@@ -424,7 +426,7 @@ impl Grid {
         {
             return None;
         }
-        let clampc = |v: f64, n: usize| (v.floor() as usize).min(n - 1);
+        let clampc = |v: f64, n: usize| (v as usize).min(n - 1);
         let (mut cx, mut cy) = (clampc(fx, self.nx), clampc(fy, self.ny));
         let (ex, ey) = (clampc(gx, self.nx), clampc(gy, self.ny));
         let (step_x, t_delta_x, mut t_max_x) = Self::axis(fx, gx - fx, cx);

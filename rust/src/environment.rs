@@ -86,6 +86,13 @@ impl Drop for RingShadows<'_> {
     }
 }
 
+/// A roadmap edge from a corner: the corner it leads to, and its length (workspace units).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Edge {
+    pub to: u32,
+    pub len: f64,
+}
+
 /// Below this many corners a roadmap query's start gets no shadows: setting them up costs more
 /// than the few segment tests they would spare (a 45-obstacle arena's queries take 3 µs).
 const SHADOW_MIN_CORNERS: usize = 256;
@@ -235,7 +242,7 @@ pub struct Environment {
     corners: Vec<Corner>,
     /// Roadmap edges, corner by corner, computed on first use and kept (`roadmap_neighbours`):
     /// only when there are at most `ROADMAP_CACHE_MAX` corners (memory grows with the edges).
-    roadmap_edges: Vec<OnceLock<Box<[u32]>>>,
+    roadmap_edges: Vec<OnceLock<Box<[Edge]>>>,
     /// The corners in grid cells, for the roadmap search's start (built on first use).
     corner_grid: OnceLock<CornerGrid>,
     /// Per obstacle, the rectangles straddling its contacts (see [`Environment::bridges`]; empty
@@ -783,12 +790,21 @@ impl Environment {
         !self.roadmap_edges.is_empty()
     }
 
-    /// The corners `j` (ascending) that corner `i` is joined to in the roadmap: the segment from `i`
-    /// to `j` is tangent to the obstacle at both corners and free. Computed on first use and kept
-    /// (thread-safe) when the environment caches roadmap edges; `None` when it does not.
-    pub fn roadmap_neighbours(&self, i: usize) -> Option<&[u32]> {
+    /// The corners `j` (ascending) that corner `i` is joined to in the roadmap, with the edges'
+    /// lengths: the segment from `i` to `j` is tangent to the obstacle at both corners and free.
+    /// Computed on first use and kept (thread-safe) when the environment caches roadmap edges;
+    /// `None` when it does not.
+    pub fn roadmap_neighbours(&self, i: usize) -> Option<&[Edge]> {
         let cell = self.roadmap_edges.get(i)?;
-        Some(cell.get_or_init(|| self.corner_edges(i, true)))
+        Some(cell.get_or_init(|| {
+            let p = self.corners[i].p;
+            // The length as a search computes it from i (`dist` is symmetric to the bit).
+            let edge = |&j: &u32| Edge {
+                to: j,
+                len: dist(p, self.corners[j as usize].p),
+            };
+            self.corner_edges(i, true).iter().map(edge).collect()
+        }))
     }
 
     /// Corner i's roadmap edges (ascending): the corners j that pass the tangent rule at both ends

@@ -50,9 +50,9 @@ fn wrap(a: f64) -> f64 {
     }
 }
 
-/// Buckets of direction (each 2π / 1024 wide): `Shadows::hides` asks a bucket instead of every
+/// Buckets of direction (each 2π / 512 wide; 1 024 made filling them a sixth of a maze query): `Shadows::hides` asks a bucket instead of every
 /// shadow.
-const BUCKETS: usize = 1024;
+const BUCKETS: usize = 512;
 
 /// The bucket of pseudo-angle t in [0, 4).
 #[inline]
@@ -71,17 +71,15 @@ impl Arc {
     }
 }
 
-/// The buckets wholly inside `arc`, passed to `f`.
+/// The buckets wholly inside `arc`, as at most two ranges of indices (it may wrap past bucket 0):
+/// plain slices, so that filling them is one vectorised pass each.
 #[inline]
-fn inner_buckets(arc: &Arc, mut f: impl FnMut(usize)) {
-    let (first, last) = (bucket(arc.lo) as isize, bucket(arc.hi) as isize);
-    let inside = if arc.lo <= arc.hi {
-        last - first - 1
+fn inner_buckets(arc: &Arc) -> [std::ops::Range<usize>; 2] {
+    let (first, last) = (bucket(arc.lo), bucket(arc.hi));
+    if arc.lo <= arc.hi {
+        [(first + 1).min(last)..last, 0..0]
     } else {
-        BUCKETS as isize - first - 1 + last
-    };
-    for step in 0..inside.max(0) {
-        f((first + 1 + step) as usize % BUCKETS);
+        [(first + 1).min(BUCKETS)..BUCKETS, 0..last]
     }
 }
 
@@ -154,8 +152,11 @@ impl Shadows {
     /// Records a shadow in the buckets it covers wholly, and for `closed_beyond`.
     fn push(&mut self, arc: Arc) {
         self.shadows += 1;
-        let buckets = &mut self.buckets;
-        inner_buckets(&arc, |b| buckets[b] = buckets[b].min(arc.far));
+        for range in inner_buckets(&arc) {
+            for x in &mut self.buckets[range] {
+                *x = x.min(arc.far);
+            }
+        }
         self.pending.push(arc);
     }
 
@@ -324,8 +325,15 @@ impl Shadows {
         }
         // Behind nearer shadows in every bucket it spans: it hides nothing they do not.
         let (first, last) = (bucket(wrap(a)), bucket(wrap(b)));
-        let span = (last + BUCKETS - first) % BUCKETS;
-        if (0..=span).all(|i| self.buckets[(first + i) % BUCKETS] < near) {
+        let spanned = if first <= last {
+            [first..last + 1, 0..0]
+        } else {
+            [first..BUCKETS, 0..last + 1]
+        };
+        if spanned
+            .into_iter()
+            .all(|r| self.buckets[r].iter().all(|&x| x < near))
+        {
             return false;
         }
         self.push(Arc {

@@ -8,7 +8,7 @@ use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 use crate::broad_phase::CornerGrid;
-use crate::environment::{Environment, RingShadows};
+use crate::environment::{Edge, Environment, RingShadows};
 use crate::geometry::{dist, Corner, P2};
 use crate::rng::Stream;
 
@@ -86,6 +86,7 @@ pub fn shortest_path(
         halted,
         |_| None,
         false,
+        false,
         None,
         None,
     )
@@ -102,6 +103,10 @@ pub fn shortest_path(
 /// once its smallest possible estimate (2·distance − |ab|) could be the next popped: the entries
 /// popped, and their order, are those of entering them all at once (ties included: a ring waits
 /// until every estimate it could hold is above the open list's smallest).
+///
+/// With `taut` (the global roadmap, whose nodes are every free corner), an edge that turns away
+/// from the obstacle of the corner it leaves is not relaxed ([`Taut`]): the same nodes settle
+/// with the same distances and parents.
 #[allow(clippy::too_many_arguments)]
 fn search<'k>(
     a: P2,
@@ -110,8 +115,9 @@ fn search<'k>(
     tangent_slack: Option<f64>,
     free: impl FnMut(P2, P2) -> bool,
     halted: &dyn Fn() -> bool,
-    known: impl Fn(usize) -> Option<&'k [u32]>,
+    known: impl Fn(usize) -> Option<&'k [Edge]>,
     lazy_ends: bool,
+    taut: bool,
     nearby: Option<&CornerGrid>,
     shade: Option<&Environment>,
 ) -> Option<Vec<P2>> {
@@ -134,6 +140,7 @@ fn search<'k>(
             nodes,
             open,
             cell_corners,
+            goal_corners,
         } = scratch;
         nodes.reset(n);
         open.clear();
@@ -146,56 +153,76 @@ fn search<'k>(
             halted,
             known,
             lazy_ends,
+            taut,
             nearby,
             shade,
             nodes,
             open,
             cell_corners,
+            goal_corners,
         )
     })
 }
 
 /// Per node of one search: the distance found, the node it came from and whether it is settled;
-/// a node not stamped with this search's generation has the initial values (∞, none, no).
+/// a node not stamped with this search's generation has the initial values (∞, none, no). One
+/// record per node: a relaxation reads one cache line, not one per field.
 #[derive(Default)]
 struct Nodes {
-    d: Vec<f64>,
-    prev: Vec<usize>,
-    done: Vec<bool>,
-    stamp: Vec<u32>,
+    nodes: Vec<Node>,
     generation: u32,
 }
+
+#[derive(Clone, Copy)]
+struct Node {
+    d: f64,
+    prev: u32,
+    /// The generation that last touched the node, shifted left once; the low bit: settled.
+    stamp: u32,
+}
+
+/// No node (the start's parent).
+const NONE: u32 = u32::MAX;
 
 impl Nodes {
     /// A new search over `n` nodes: every node back to its initial values.
     fn reset(&mut self, n: usize) {
-        if self.stamp.len() < n {
-            self.d.resize(n, f64::INFINITY);
-            self.prev.resize(n, usize::MAX);
-            self.done.resize(n, false);
-            self.stamp.resize(n, 0);
+        if self.nodes.len() < n {
+            let blank = Node {
+                d: f64::INFINITY,
+                prev: NONE,
+                stamp: 0,
+            };
+            self.nodes.resize(n, blank);
         }
-        self.generation = self.generation.wrapping_add(1);
-        if self.generation == 0 {
-            self.stamp.iter_mut().for_each(|x| *x = 0);
+        self.generation += 1;
+        // Generations live in the stamps' upper 31 bits: once they run out, every stamp is cleared.
+        if self.generation >= 1 << 31 {
+            self.nodes.iter_mut().for_each(|x| x.stamp = 0);
             self.generation = 1;
         }
     }
 
     #[inline]
+    fn fresh(&self, v: usize) -> bool {
+        self.nodes[v].stamp >> 1 == self.generation
+    }
+
+    #[inline]
     fn touch(&mut self, v: usize) {
-        if self.stamp[v] != self.generation {
-            self.stamp[v] = self.generation;
-            self.d[v] = f64::INFINITY;
-            self.prev[v] = usize::MAX;
-            self.done[v] = false;
+        if !self.fresh(v) {
+            self.nodes[v] = Node {
+                d: f64::INFINITY,
+                prev: NONE,
+                stamp: self.generation << 1,
+            };
         }
     }
 
     #[inline]
     fn d(&self, v: usize) -> f64 {
-        if self.stamp[v] == self.generation {
-            self.d[v]
+        if self.fresh(v) {
+            self.nodes[v].d
         } else {
             f64::INFINITY
         }
@@ -203,28 +230,33 @@ impl Nodes {
 
     #[inline]
     fn done(&self, v: usize) -> bool {
-        self.stamp[v] == self.generation && self.done[v]
+        self.nodes[v].stamp == (self.generation << 1 | 1)
     }
 
     #[inline]
     fn set(&mut self, v: usize, d: f64, prev: usize) {
         self.touch(v);
-        self.d[v] = d;
-        self.prev[v] = prev;
+        self.nodes[v].d = d;
+        self.nodes[v].prev = prev as u32;
     }
 
     #[inline]
     fn settle(&mut self, v: usize) {
         self.touch(v);
-        self.done[v] = true;
+        self.nodes[v].stamp |= 1;
     }
 
     #[inline]
     fn prev(&self, v: usize) -> usize {
-        if self.stamp[v] == self.generation {
-            self.prev[v]
+        let p = if self.fresh(v) {
+            self.nodes[v].prev
         } else {
+            NONE
+        };
+        if p == NONE {
             usize::MAX
+        } else {
+            p as usize
         }
     }
 }
@@ -234,6 +266,68 @@ struct SearchScratch {
     nodes: Nodes,
     open: BinaryHeap<Open>,
     cell_corners: Vec<u32>,
+    goal_corners: Vec<u32>,
+}
+
+/// The shadows around a roadmap query's goal b (`environment::RingShadows`), set up at the first
+/// edge to b that is asked about and met ring by ring of the corner grid only as far as the
+/// corners asked about (up to `GOAL_RINGS` rings, or until they close): an edge u→b they hide
+/// gets no entry, which would only be popped to fail its segment test (the same entries succeed,
+/// in the same order).
+struct GoalShadows<'e, 'c> {
+    env: Option<&'e Environment>,
+    grid: Option<&'e CornerGrid>,
+    b: P2,
+    shadows: Option<RingShadows<'e>>,
+    ring: usize,
+    cells: &'c mut Vec<u32>,
+}
+
+/// The most rings of cells around b whose obstacles cast [`GoalShadows`]: the nearest obstacles
+/// cast the widest shadows, and meeting far rings costs more than the tests they spare.
+const GOAL_RINGS: usize = 3;
+
+impl<'e, 'c> GoalShadows<'e, 'c> {
+    fn new(
+        env: Option<&'e Environment>,
+        grid: Option<&'e CornerGrid>,
+        b: P2,
+        cells: &'c mut Vec<u32>,
+    ) -> Self {
+        GoalShadows {
+            env,
+            grid: grid.filter(|_| env.is_some()),
+            b,
+            shadows: None,
+            ring: 0,
+            cells,
+        }
+    }
+
+    /// True when the shadows (met out to q's distance `len` from b) hide q from b.
+    #[inline]
+    fn hides(&mut self, q: P2, len: f64) -> bool {
+        let (Some(env), Some(grid)) = (self.env, self.grid) else {
+            return false;
+        };
+        let sh = self
+            .shadows
+            .get_or_insert_with(|| RingShadows::new(env, self.b));
+        while self.ring < GOAL_RINGS && grid.ring_distance(self.ring) < len {
+            if self.ring >= 2 && sh.shadows.closed_beyond(grid.ring_distance(self.ring)) {
+                self.ring = GOAL_RINGS;
+                break;
+            }
+            self.cells.clear();
+            if !grid.ring(self.b, self.ring, self.cells) {
+                self.ring = GOAL_RINGS;
+                break;
+            }
+            sh.meet(self.cells);
+            self.ring += 1;
+        }
+        sh.shadows.hides(q, len)
+    }
 }
 
 thread_local! {
@@ -249,13 +343,15 @@ fn search_with<'k>(
     tangent_slack: Option<f64>,
     mut free: impl FnMut(P2, P2) -> bool,
     halted: &dyn Fn() -> bool,
-    known: impl Fn(usize) -> Option<&'k [u32]>,
+    known: impl Fn(usize) -> Option<&'k [Edge]>,
     lazy_ends: bool,
+    taut: bool,
     nearby: Option<&CornerGrid>,
     shade: Option<&Environment>,
     nodes: &mut Nodes,
     open: &mut BinaryHeap<Open>,
     cell_corners: &mut Vec<u32>,
+    goal_corners: &mut Vec<u32>,
 ) -> Option<Vec<P2>> {
     let nearby = nearby.filter(|_| lazy_ends);
     let n = corners.len() + 2;
@@ -275,6 +371,7 @@ fn search_with<'k>(
     // succeed, in the same order.
     let shade = shade.filter(|_| nearby.is_some());
     let mut shadows: Option<RingShadows> = None;
+    let mut goal = GoalShadows::new(shade, nearby, b, goal_corners);
     loop {
         // a's edges, a ring of cells at a time, while they could hold the next entry to pop.
         while let (Some(g), true, true) = (nearby, rings_left, nodes.done(0)) {
@@ -330,6 +427,7 @@ fn search_with<'k>(
             continue;
         }
         if pending {
+            if u == 1 {}
             let (pp, pu) = (point(parent), point(u));
             if !free(pp, pu) {
                 continue;
@@ -347,22 +445,29 @@ fn search_with<'k>(
         }
         nodes.settle(u);
         let pu = point(u);
-        // Relaxes u→v; `tested`: v is one of u's known edges (tangent and free already).
-        let mut relax = |v: usize, tested: bool| {
+        let taut = (taut && u >= 2)
+            .then(|| Taut::at(corners, tangent_slack, u, point(nodes.prev(u)), pu))
+            .flatten();
+        // Relaxes u→v; `known`: the length of v's edge when it is one of u's known edges
+        // (tangent and free already).
+        let mut relax = |v: usize, known: Option<f64>| {
             if nodes.done(v) {
                 return;
             }
             let pv = point(v);
-            let len = dist(pu, pv);
+            let len = known.unwrap_or_else(|| dist(pu, pv));
             let nd = nodes.d(u) + len;
-            if nd >= nodes.d(v) {
+            if nd >= nodes.d(v) || taut.as_ref().is_some_and(|t| t.slack_turn(pu, pv, len)) {
                 return;
             }
-            if !tested {
+            if known.is_none() {
                 if !tangent_ends(corners, tangent_slack, u, v, pu, pv, len) {
                     return;
                 }
                 if lazy_ends && (u == 0 || v == 1) {
+                    if v == 1 && u != 0 && goal.hides(pu, len) {
+                        return; // its entry would only be popped to fail its test
+                    }
                     open.push(Open::new(nd + dist(pv, b), v, true, u));
                     return;
                 }
@@ -375,12 +480,12 @@ fn search_with<'k>(
         };
         match (u >= 2).then(|| known(u - 2)).flatten() {
             Some(list) => {
-                relax(1, false);
-                for &j in list {
-                    relax(j as usize + 2, true);
+                relax(1, None);
+                for e in list {
+                    relax(e.to as usize + 2, Some(e.len));
                 }
             }
-            None if u == 0 && nearby.is_some() => relax(1, false), // corners: by rings, above
+            None if u == 0 && nearby.is_some() => relax(1, None), // corners: by rings, above
             None => {
                 for v in 1..n {
                     // Without cached edges one node tries every corner: 400 000 of them take
@@ -388,7 +493,7 @@ fn search_with<'k>(
                     if v % 4096 == 0 && halted() {
                         return None;
                     }
-                    relax(v, false);
+                    relax(v, None);
                 }
             }
         }
@@ -404,6 +509,63 @@ fn search_with<'k>(
     }
     seq.reverse();
     Some(seq)
+}
+
+/// The taut-path rule at a settled corner u reached from p: a shortest path that bends at u bends
+/// around u's own obstacle (the union's convex corners are its members' corners), so an edge u→v
+/// turning the other way is never on one — a shorter path cuts inside the turn, through the
+/// corners there. Only a clear turn is pruned (by more than `TAUT_EPS` radians plus the tangent
+/// rule's slack), so that a pruned edge is longer than the best by far more than rounding: the
+/// search settles the same nodes with the same distances and parents, with fewer entries.
+struct Taut {
+    /// p→u, its length, and the side (+1 left, −1 right) of it where u's obstacle lies.
+    w: P2,
+    len: f64,
+    side: f64,
+    slack: f64,
+}
+
+/// The least turn (radians) the taut-path rule prunes (see [`Taut`]).
+const TAUT_EPS: f64 = 1e-6;
+
+impl Taut {
+    /// The rule at node u (a corner, reached from `pp`); `None` at a or b, without the tangent
+    /// rule (a detour's graph may lack the corners a shortcut needs), or when p→u runs along an
+    /// edge of u's obstacle (no side to bend around).
+    #[inline]
+    fn at(corners: &[Corner], slack: Option<f64>, u: usize, pp: P2, pu: P2) -> Option<Taut> {
+        let slack = slack?;
+        let c = corners.get(u.checked_sub(2)?)?;
+        let w = P2::new(pu.x - pp.x, pu.y - pp.y);
+        let len = dist(pp, pu);
+        let m = TAUT_EPS * len + slack;
+        // Which side of p→u each edge of the wedge is on, 0 when within m of the line.
+        let side = |d: P2| {
+            let s = w.x * d.y - w.y * d.x;
+            if s * s <= m * m * (d.x * d.x + d.y * d.y) {
+                0.0
+            } else {
+                s.signum()
+            }
+        };
+        let (s1, s2) = (side(c.d1), side(c.d2));
+        let side = if s1 != 0.0 { s1 } else { s2 };
+        // Both edges on one side (the tangent rule let p→u in; a side each would be no bend).
+        (side != 0.0 && s1 * s2 >= 0.0).then_some(Taut {
+            w,
+            len,
+            side,
+            slack,
+        })
+    }
+
+    /// True when u→v (of length `len`) turns away from u's obstacle, clearly: pruned.
+    #[inline]
+    fn slack_turn(&self, pu: P2, pv: P2, len: f64) -> bool {
+        let t = self.w.x * (pv.y - pu.y) - self.w.y * (pv.x - pu.x);
+        let m = TAUT_EPS * self.len * len + self.slack * (self.len + len);
+        t * self.side < 0.0 && t.abs() > m
+    }
 }
 
 /// The reduced graph's rule for the edge u→v of length `len` (nodes as in [`search`]): tangent to
@@ -537,6 +699,7 @@ pub fn roadmap_path_until(
         halted,
         |i| env.roadmap_neighbours(i),
         true,
+        true,
         Some(env.corner_grid()),
         Some(env).filter(|e| e.shades_queries()),
     )
@@ -668,6 +831,42 @@ mod tests {
         assert!((crate::metrics::path_length(&path) - best).abs() < 1e-3);
     }
 
+    /// A random field on [0, 100]²: squares and walls (case 0, 1), whole cells of a grid, many
+    /// touching (2, 3: a merged map), convex polygons (4), circles among rectangles (5).
+    fn random_field(st: &mut Stream, case: usize) -> Vec<Shape> {
+        let mut shapes: Vec<Shape> = Vec::new();
+        for _ in 0..[40, 300, 120, 200, 80, 150][case] {
+            let (x, y) = (st.range(0.0, 95.0), st.range(0.0, 95.0));
+            let shape = match case {
+                // Whole cells of a 100 x 100 grid, many touching (a merged map).
+                2 | 3 => {
+                    let (x, y) = (x.floor(), y.floor());
+                    let w = (st.range(1.0, if case == 2 { 12.0 } else { 3.0 })).floor();
+                    let h = (st.range(1.0, 4.0)).floor();
+                    Shape::rect(P2::new(x, y), P2::new(x + w, y + h))
+                }
+                4 => {
+                    let r = st.range(0.5, 3.0);
+                    let k = 3 + st.below(5);
+                    let pts: Vec<P2> = (0..k)
+                        .map(|j| {
+                            let t = 2.0 * PI * j as f64 / k as f64;
+                            P2::new(x + r * t.cos(), y + r * t.sin())
+                        })
+                        .collect();
+                    Shape::polygon(&pts)
+                }
+                5 if st.below(3) == 0 => Shape::circle(P2::new(x, y), st.range(0.3, 2.0)),
+                _ => Shape::rect(
+                    P2::new(x, y),
+                    P2::new(x + st.range(0.01, 6.0), y + st.range(0.01, 6.0)),
+                ),
+            };
+            shapes.push(shape.unwrap());
+        }
+        shapes
+    }
+
     #[test]
     fn corner_edges_with_shadows_are_those_of_every_pair() {
         // Squares and walls, touching, overlapping, thin and grid-aligned (a map's cells), convex
@@ -675,36 +874,7 @@ mod tests {
         // exact test blocks.
         let mut st = Stream::new(5, 0, 0, 0);
         for case in 0..6 {
-            let mut shapes: Vec<Shape> = Vec::new();
-            for _ in 0..[40, 300, 120, 200, 80, 150][case] {
-                let (x, y) = (st.range(0.0, 95.0), st.range(0.0, 95.0));
-                let shape = match case {
-                    // Whole cells of a 100 x 100 grid, many touching (a merged map).
-                    2 | 3 => {
-                        let (x, y) = (x.floor(), y.floor());
-                        let w = (st.range(1.0, if case == 2 { 12.0 } else { 3.0 })).floor();
-                        let h = (st.range(1.0, 4.0)).floor();
-                        Shape::rect(P2::new(x, y), P2::new(x + w, y + h))
-                    }
-                    4 => {
-                        let r = st.range(0.5, 3.0);
-                        let k = 3 + st.below(5);
-                        let pts: Vec<P2> = (0..k)
-                            .map(|j| {
-                                let t = 2.0 * PI * j as f64 / k as f64;
-                                P2::new(x + r * t.cos(), y + r * t.sin())
-                            })
-                            .collect();
-                        Shape::polygon(&pts)
-                    }
-                    5 if st.below(3) == 0 => Shape::circle(P2::new(x, y), st.range(0.3, 2.0)),
-                    _ => Shape::rect(
-                        P2::new(x, y),
-                        P2::new(x + st.range(0.01, 6.0), y + st.range(0.01, 6.0)),
-                    ),
-                };
-                shapes.push(shape.unwrap());
-            }
+            let shapes = random_field(&mut st, case);
             for r in [0.0, 0.3] {
                 let env = Environment::new([0.0, 0.0, 100.0, 100.0], shapes.clone(), r).unwrap();
                 let n = env.corners().len();
@@ -721,21 +891,25 @@ mod tests {
     }
 
     #[test]
-    fn cached_roadmap_edges_and_lazy_ends_give_the_same_paths() {
+    fn cached_roadmap_edges_lazy_ends_and_taut_turns_give_the_same_paths() {
         let mut st = Stream::new(21, 0, 0, 0);
-        // Few large squares, then many small ones (the start's edges entered by rings of cells).
-        for (count, side) in [(60, 9.0), (400, 3.0)] {
-            let shapes: Vec<Shape> = (0..count)
-                .map(|_| {
-                    let x = st.range(0.0, 90.0);
-                    let y = st.range(0.0, 90.0);
-                    Shape::rect(
-                        P2::new(x, y),
-                        P2::new(x + st.range(1.0, side), y + st.range(1.0, side)),
-                    )
-                    .unwrap()
-                })
-                .collect();
+        // Few large squares, then many small ones (the start's edges entered by rings of cells),
+        // then grid cells, many touching, convex polygons and circles (`random_field`).
+        let mut fields: Vec<Vec<Shape>> = [(60, 9.0), (400, 3.0)]
+            .iter()
+            .map(|&(count, side)| {
+                (0..count)
+                    .map(|_| {
+                        let x = st.range(0.0, 90.0);
+                        let y = st.range(0.0, 90.0);
+                        let (w, h) = (st.range(1.0, side), st.range(1.0, side));
+                        Shape::rect(P2::new(x, y), P2::new(x + w, y + h)).unwrap()
+                    })
+                    .collect()
+            })
+            .collect();
+        fields.extend((2..6).map(|case| random_field(&mut st, case)));
+        for shapes in fields {
             for r in [0.0, 0.4] {
                 let env = Environment::new([0.0, 0.0, 100.0, 100.0], shapes.clone(), r).unwrap();
                 assert!(env.caches_roadmap());
@@ -756,9 +930,12 @@ mod tests {
                         &never,
                         |_| None,
                         true,
+                        false,
                         None,
                         None,
                     );
+                    // With cached edges, the start's rings and shadows, the goal's shadows and
+                    // the taut-turn rule: the same path.
                     let got = roadmap_path(&env, a, b);
                     assert_eq!(got, full, "{a:?} {b:?}");
                     // Lazy ends change which edges are tested, not the shortest length.
