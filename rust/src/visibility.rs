@@ -427,7 +427,6 @@ fn search_with<'k>(
             continue;
         }
         if pending {
-            if u == 1 {}
             let (pp, pu) = (point(parent), point(u));
             if !free(pp, pu) {
                 continue;
