@@ -282,24 +282,31 @@ impl CornerGrid {
         let (cx, _) = g.cells_between(p.x, p.x, g.x0, g.nx);
         let (cy, _) = g.cells_between(p.y, p.y, g.y0, g.ny);
         let (cx, cy, k) = (cx as isize, cy as isize, k as isize);
+        let (nx, ny) = (g.nx as isize, g.ny as isize);
+        // The cells of one row from x0 to x1 (clipped to the grid) are contiguous in `items`.
+        let mut row = |gy: isize, x0: isize, x1: isize| {
+            let (x0, x1) = (x0.max(0), x1.min(nx - 1));
+            if gy < 0 || gy >= ny || x0 > x1 {
+                return false;
+            }
+            let base = gy as usize * g.nx;
+            let (s, e) = (
+                g.starts[base + x0 as usize],
+                g.starts[base + x1 as usize + 1],
+            );
+            out.extend_from_slice(&g.items[s as usize..e as usize]);
+            true
+        };
         let mut any = false;
         for gy in cy - k..=cy + k {
-            if gy < 0 || gy >= g.ny as isize {
-                continue;
-            }
-            let edge_row = gy == cy - k || gy == cy + k;
-            let mut gx = cx - k;
-            while gx <= cx + k {
-                if gx >= 0 && gx < g.nx as isize {
-                    any = true;
-                    out.extend_from_slice(g.cell_items(gx as usize, gy as usize));
-                }
+            if gy == cy - k || gy == cy + k {
+                any |= row(gy, cx - k, cx + k);
+            } else {
                 // Inner rows of the ring: only its two end cells.
-                gx = if edge_row || gx == cx + k {
-                    gx + 1
-                } else {
-                    cx + k
-                };
+                any |= row(gy, cx - k, cx - k);
+                if k > 0 {
+                    any |= row(gy, cx + k, cx + k);
+                }
             }
         }
         any
