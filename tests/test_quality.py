@@ -78,13 +78,13 @@ def test_ours_stops_when_the_best_stalls():
     # With its repairs detoured by the roadmap, ours mostly converges (best meets mean) at once;
     # on this scenario the mean keeps away from the best and the stall rule ends the run.
     sc = gapath_rs.load_scenario(
-        next(f for f in scenario_files("dense") if f.stem == "dense_n100_s7")
+        next(f for f in scenario_files("cluttered") if f.stem == "cluttered_n8_s9")
     )
-    r = gapath_rs.plan(sc, method="ours", seed=0)
+    r = gapath_rs.plan(sc, method="ours", seed=1)
     assert r.status == "stalled" and r.generations >= 10
     h = r.best_history
     assert h[-11] - h[-1] <= 1e-3 * abs(h[-1])  # no real progress over the last 10 generations
-    assert gapath_rs.plan(sc, method="proposed", seed=0).generations > r.generations
+    assert gapath_rs.plan(sc, method="proposed", seed=1).generations > r.generations
 
 
 def test_shapely_judge_rejects_a_colliding_path():

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from conftest import SHARED, blocked_region
 from gapath_rs import maps
+from gapath_rs.reference.ga import TRADE_MAX
 from helpers import WallJudge, grid_pinches, grid_region, random_grid_points
 from hypothesis import assume, given
 from hypothesis import strategies as st
@@ -282,8 +283,10 @@ def test_proposed_drives_the_maze_s_long_corridors():
 def test_the_2000_map_s_paths_never_cross_a_wall():
     # The large shared map: the roadmap (exact) and both GA methods on a sample of its queries,
     # judged by the union of its cells, not the planner's rectangles.
+    # Query 71 is where ours once traded 1.07% of length for 1.95 rad less turning: now it
+    # trades at most TRADE_MAX of its seed's length (`query_weights`).
     queries, exact, judge, ws = _shared_map_queries("random2000-20-s2")
-    for k in range(0, 100, 25):
+    for k in (0, 25, 50, 71, 75):
         s, g, best = tuple(queries[k]["start"]), tuple(queries[k]["goal"]), exact[k]["length"]
         road = ws.roadmap_path(s, g)
         length = float(np.sum(np.hypot(*np.diff(road, axis=0).T)))
@@ -291,7 +294,9 @@ def test_the_2000_map_s_paths_never_cross_a_wall():
         for method in ("proposed", "ours"):
             r = ws.plan(s, g, method=method, seed=0)
             assert r.feasible and judge.path_ok(r.path), (k, method)
-            assert best * (1 - 1e-4) <= r.length <= best * (1.02 if method == "ours" else 1.1)
+            assert best * (1 - 1e-4) <= r.length <= best * 1.1, (k, method)
+            if method == "ours":
+                assert r.length <= r.seed_length * (1 + TRADE_MAX), k
 
 
 def test_issue_arena_query_goes_round_the_wall():

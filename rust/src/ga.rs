@@ -2,6 +2,7 @@
 //!
 //! Twin: `gapath_rs.reference.ga`.
 
+use std::f64::consts::PI;
 use std::time::Instant;
 
 use rayon::prelude::*;
@@ -146,9 +147,14 @@ pub struct RunResult {
 
 /// The length of the canonical form of `path` (workspace units).
 fn canonical_length(path: &[P2], tol: f64) -> f64 {
+    canonical_length_turning(path, tol).0
+}
+
+/// The length and total turning (radians) of a path's canonical form.
+fn canonical_length_turning(path: &[P2], tol: f64) -> (f64, f64) {
     let mut c = Vec::with_capacity(path.len());
     canonicalize(path, tol, &mut c);
-    path_length(&c)
+    (path_length(&c), total_turning(&c))
 }
 
 /// Sorts the population best first: by cost, then by index (a fixed tie-break).
@@ -447,19 +453,41 @@ fn polish_in_time(
     }
 }
 
-/// Method ours's weights for a query whose shortest path (its seed) is `shortest` long, in a
-/// workspace of diagonal `diag`: the smoothness weight times shortest / diag when the query is
-/// shorter than the diagonal. Eq. 1 weighs length by λ/D, so on a short query of a large map its
-/// length term hardly moves and turning buys several percent of length; scaled, a radian of
-/// turning is worth the share of the query's length it is worth on a query as long as the
-/// diagonal. None: the weights as given.
-pub fn query_weights(weights: &[f64; 4], shortest: f64, diag: f64) -> Option<[f64; 4]> {
-    if !(shortest.is_finite() && shortest > 0.0 && shortest < diag) {
+/// The most length, as a share of the query's shortest, that ours trades for less turning (see
+/// [`query_weights`]).
+pub const TRADE_MAX: f64 = 0.005;
+
+/// Method ours's weights for a query whose shortest path (its seed) is `shortest` long and turns
+/// `turning` radians in all, in a workspace of diagonal `diag`:
+/// - the smoothness weight times shortest / diag when the query is shorter than the diagonal.
+///   Eq. 1 weighs length by λ/D, so on a short query of a large map its length term hardly moves
+///   and turning buys several percent of length; scaled, a radian of turning is worth the share of
+///   the query's length it is worth on a query as long as the diagonal;
+/// - and at most TRADE_MAX · π · λ · shortest / (D · turning): then even a path that does not turn
+///   at all costs more than the seed once it is TRADE_MAX longer than it, so ours's best (never
+///   worse than the seed) is at most that much longer than the shortest path.
+///
+/// None: the weights as given.
+pub fn query_weights(
+    weights: &[f64; 4],
+    shortest: f64,
+    turning: f64,
+    diag: f64,
+) -> Option<[f64; 4]> {
+    if !(shortest.is_finite() && shortest > 0.0) {
         return None;
     }
     let mut w = *weights;
-    w[1] *= shortest / diag;
-    Some(w)
+    if shortest < diag {
+        w[1] *= shortest / diag;
+    }
+    if w[0] > 0.0 && turning > 0.0 {
+        let cap = TRADE_MAX * PI * w[0] * shortest / (diag * turning);
+        if w[1] > cap {
+            w[1] = cap;
+        }
+    }
+    (w != *weights).then_some(w)
 }
 
 /// Runs the GA on `p` from a fresh population, or warm-started from `previous` (a former run's
@@ -473,13 +501,16 @@ pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
     let n = cfg.population_size;
     let elite = ELITE.min(n - 1);
     let (seeded, unreachable) = roadmap_seeds(p, t0);
-    let (seed_length, seed_time_s) = match seeded.first() {
-        Some(s) => (canonical_length(s, env.tol), t0.elapsed().as_secs_f64()),
-        None => (f64::INFINITY, f64::INFINITY),
+    let (seed_length, seed_turning, seed_time_s) = match seeded.first() {
+        Some(s) => {
+            let (length, turning) = canonical_length_turning(s, env.tol);
+            (length, turning, t0.elapsed().as_secs_f64())
+        }
+        None => (f64::INFINITY, 0.0, f64::INFINITY),
     };
     let query_scaled;
     let query_problem;
-    let p = match query_weights(&cfg.weights, seed_length, env.diag) {
+    let p = match query_weights(&cfg.weights, seed_length, seed_turning, env.diag) {
         Some(weights) => {
             query_scaled = Config {
                 weights,
@@ -605,6 +636,7 @@ pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
 mod tests {
     use super::*;
     use crate::geometry::Shape;
+    use crate::visibility::never;
 
     /// A fresh run (shadows `super::run`, which takes a `Problem`).
     fn run(
@@ -645,21 +677,92 @@ mod tests {
     #[test]
     fn ours_weighs_turning_at_the_query_s_scale() {
         let w = [1.0, 0.02, 10.0, 1.0];
-        // A query half the diagonal long: turning weighs half; length, feasibility and clearance
-        // keep their weights.
-        assert_eq!(query_weights(&w, 50.0, 100.0), Some([1.0, 0.01, 10.0, 1.0]));
-        // As long as the diagonal or longer, or no seed: Eq. 1 as given.
+        // A query half the diagonal long, straight: turning weighs half; length, feasibility and
+        // clearance keep their weights.
+        assert_eq!(
+            query_weights(&w, 50.0, 0.0, 100.0),
+            Some([1.0, 0.01, 10.0, 1.0])
+        );
+        // Turning π in all: capped at TRADE_MAX·π·λ·L*/(D·turning) = 0.0025.
+        let capped = query_weights(&w, 50.0, PI, 100.0).unwrap();
+        assert!((capped[1] - TRADE_MAX * 0.5).abs() < 1e-15, "{capped:?}");
+        assert_eq!([capped[0], capped[2], capped[3]], [1.0, 10.0, 1.0]);
+        // As long as the diagonal or longer and straight, or no seed: Eq. 1 as given.
         for shortest in [100.0, 150.0, f64::INFINITY, f64::NAN, 0.0] {
-            assert_eq!(query_weights(&w, shortest, 100.0), None);
+            assert_eq!(query_weights(&w, shortest, 0.0, 100.0), None);
         }
+        // Without a length weight there is nothing to cap against.
+        assert_eq!(
+            query_weights(&[0.0, 0.02, 10.0, 1.0], 150.0, PI, 100.0),
+            None
+        );
         // The run costs with them: its best's cost is Eq. 1 under the scaled weights.
         let e = env();
         let cfg = Config::default();
         let (s, g) = (P2::new(100.0, 100.0), P2::new(300.0, 300.0));
         let r = run(&e, s, g, Method::Ours, &cfg, 3);
         assert!(r.total_turning > 0.1 && r.seed_length < e.diag);
-        let scaled = query_weights(&cfg.weights, r.seed_length, e.diag).unwrap();
+        let mut seed = vec![s];
+        seed.extend(roadmap_path_until(&e, s, g, &never).unwrap());
+        seed.push(g);
+        let (length, turning) = canonical_length_turning(&seed, e.tol);
+        assert_eq!(length, r.seed_length);
+        let scaled = query_weights(&cfg.weights, length, turning, e.diag).unwrap();
         assert_eq!(r.cost, cost(&e, &scaled, &r.path));
+    }
+
+    #[test]
+    fn ours_trades_at_most_trade_max_of_the_shortest_length() {
+        // Weights that would buy much length for less turning (Eq. 1's λ/D on a large map): the
+        // cap still holds ours to TRADE_MAX over its seed.
+        let mut st = Stream::new(8, 0, 0, 0);
+        let squares = (0..80).map(|_| {
+            let (x, y) = (st.range(60.0, 430.0), st.range(60.0, 430.0));
+            Shape::rect(P2::new(x, y), P2::new(x + 12.0, y + 12.0)).unwrap()
+        });
+        let e = Environment::new([0.0, 0.0, 500.0, 500.0], squares.collect(), 0.0).unwrap();
+        let cfg = Config {
+            weights: [1.0, 20.0, 10.0, 1.0],
+            ..Config::default()
+        };
+        let mut traded = 0;
+        for (k, (s, g)) in [
+            ((20.0, 20.0), (480.0, 480.0)),
+            ((20.0, 250.0), (480.0, 260.0)),
+            ((250.0, 20.0), (240.0, 480.0)),
+            ((20.0, 480.0), (480.0, 20.0)),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let (s, g) = (P2::new(s.0, s.1), P2::new(g.0, g.1));
+            let r = run(&e, s, g, Method::Ours, &cfg, k as u64);
+            assert_eq!(r.infeasible_segments, 0);
+            assert!(
+                r.length <= (1.0 + TRADE_MAX) * r.seed_length,
+                "{k}: {} vs seed {}",
+                r.length,
+                r.seed_length
+            );
+            // The mechanism: a path that does not turn at all but is TRADE_MAX longer than the
+            // seed costs more than the seed under the capped weights, less without the cap.
+            let mut seed = vec![s];
+            seed.extend(roadmap_path_until(&e, s, g, &never).unwrap());
+            seed.push(g);
+            let (length, turning) = canonical_length_turning(&seed, e.tol);
+            let w = query_weights(&cfg.weights, length, turning, e.diag).unwrap();
+            let far = (1.0 + TRADE_MAX) * (1.0 + 1e-6) * length;
+            let eq1 = |w: &[f64; 4], l: f64, t: f64| crate::fitness::combine(w, l, t, 0, e.diag);
+            assert!(eq1(&w, far, 0.0) > eq1(&w, length, turning), "{k}");
+            assert_eq!(cost(&e, &w, &seed), eq1(&w, length, turning));
+            let mut uncapped = cfg.weights;
+            uncapped[1] *= length / e.diag;
+            if turning > 0.1 {
+                traded += 1;
+                assert!(eq1(&uncapped, far, 0.0) < eq1(&uncapped, length, turning), "{k}");
+            }
+        }
+        assert!(traded >= 2, "too few seeds turn to exercise the cap");
     }
 
     #[test]

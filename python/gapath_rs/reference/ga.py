@@ -270,16 +270,29 @@ def polish_in_time(env, traffic, best: Individual, cfg, seed: int) -> Individual
     return Individual(list(path), c) if c < best.cost else best
 
 
-def query_weights(weights, shortest: float, diag: float) -> Optional[Tuple[float, ...]]:
-    """Method ours's weights for a query whose shortest path (its seed) is ``shortest`` long, in a
-    workspace of diagonal ``diag``: the smoothness weight times shortest / diag when the query is
-    shorter than the diagonal. Eq. 1 weighs length by λ/D, so on a short query of a large map its
-    length term hardly moves and turning buys several percent of length. None: as given."""
-    if not (math.isfinite(shortest) and 0.0 < shortest < diag):
+#: The most length, as a share of the query's shortest, that ours trades for less turning.
+TRADE_MAX = 0.005
+
+
+def query_weights(
+    weights, shortest: float, turning: float, diag: float
+) -> Optional[Tuple[float, ...]]:
+    """Method ours's weights for a query whose shortest path (its seed) is ``shortest`` long and
+    turns ``turning`` radians, in a workspace of diagonal ``diag``: the smoothness weight times
+    shortest / diag when the query is shorter than the diagonal (Eq. 1 weighs length by λ/D, so on
+    a short query of a large map turning buys several percent of length), and at most
+    TRADE_MAX·π·λ·shortest / (D·turning), so that ours's best is at most TRADE_MAX longer than
+    the seed. None: as given."""
+    if not (math.isfinite(shortest) and shortest > 0.0):
         return None
     w = list(weights)
-    w[1] *= shortest / diag
-    return tuple(w)
+    if shortest < diag:
+        w[1] *= shortest / diag
+    if w[0] > 0.0 and turning > 0.0:
+        cap = TRADE_MAX * math.pi * w[0] * shortest / (diag * turning)
+        if w[1] > cap:
+            w[1] = cap
+    return tuple(w) if w != list(weights) else None
 
 
 def run(p: Problem, previous=None) -> RunResult:
@@ -290,11 +303,12 @@ def run(p: Problem, previous=None) -> RunResult:
     n = cfg.population_size
     elite = min(ELITE, n - 1)
     seeded, unreachable = roadmap_seeds(p, t0)
-    seed_length, seed_time_s = math.inf, math.inf
+    seed_length, seed_turning, seed_time_s = math.inf, 0.0, math.inf
     if seeded:
-        seed_length = path_length(canonical(seeded[0], env.tol))
+        seed_path = canonical(seeded[0], env.tol)
+        seed_length, seed_turning = path_length(seed_path), total_turning(seed_path)
         seed_time_s = time.perf_counter() - t0
-    weights = query_weights(cfg.weights, seed_length, env.diag)
+    weights = query_weights(cfg.weights, seed_length, seed_turning, env.diag)
     if weights is not None:
         cfg = dataclasses.replace(cfg, weights=weights)
         p = dataclasses.replace(p, cfg=cfg)
