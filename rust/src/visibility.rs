@@ -371,7 +371,10 @@ fn search_with<'k>(
     // succeed, in the same order.
     let shade = shade.filter(|_| nearby.is_some());
     let mut shadows: Option<RingShadows> = None;
-    let mut goal = GoalShadows::new(shade, nearby, b, goal_corners);
+    // The goal's shadows only on a query longer than the start's unshaded rings: a repair's
+    // short query ends before they would pay.
+    let far = nearby.is_some_and(|g| ab > g.ring_distance(SHADE_FROM));
+    let mut goal = GoalShadows::new(shade.filter(|_| far), nearby, b, goal_corners);
     loop {
         // a's edges, a ring of cells at a time, while they could hold the next entry to pop.
         while let (Some(g), true, true) = (nearby, rings_left, nodes.done(0)) {
