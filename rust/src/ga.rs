@@ -759,7 +759,10 @@ mod tests {
             uncapped[1] *= length / e.diag;
             if turning > 0.1 {
                 traded += 1;
-                assert!(eq1(&uncapped, far, 0.0) < eq1(&uncapped, length, turning), "{k}");
+                assert!(
+                    eq1(&uncapped, far, 0.0) < eq1(&uncapped, length, turning),
+                    "{k}"
+                );
             }
         }
         assert!(traded >= 2, "too few seeds turn to exercise the cap");
