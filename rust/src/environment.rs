@@ -7,7 +7,9 @@
 //! test of [`crate::contact`]. Clearances are measured with parry's distance queries.
 
 use std::cell::RefCell;
-use std::sync::atomic::{AtomicU32, Ordering::Relaxed};
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+use std::sync::atomic::{AtomicU32, AtomicU64, Ordering::Relaxed};
 use std::sync::OnceLock;
 
 use parry2d_f64::math::{Pose2, Vector};
@@ -104,29 +106,49 @@ const OPEN_SHARE: usize = 4;
 /// The most touching neighbours of an obstacle whose contacts cast shadows (`bridges`).
 const BRIDGES_MAX: usize = 64;
 
-/// For each shape, the index of the first one identical to it (±0 counted equal).
-fn originals(shapes: &[Shape]) -> Vec<usize> {
-    use std::collections::HashMap;
-    use std::hash::{BuildHasherDefault, Hasher};
-    /// A multiply-rotate hash (as rustc's FxHash): the keys are float bits, not adversarial
-    /// strings, and SipHash took 18 ms for 100 000 of them.
-    #[derive(Default)]
-    struct Fx(u64);
-    impl Hasher for Fx {
-        fn write(&mut self, bytes: &[u8]) {
-            for chunk in bytes.chunks(8) {
-                let mut w = [0u8; 8];
-                w[..chunk.len()].copy_from_slice(chunk);
-                self.write_u64(u64::from_le_bytes(w));
-            }
-        }
-        fn write_u64(&mut self, x: u64) {
-            self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-        }
-        fn finish(&self) -> u64 {
-            self.0
+/// A multiply-rotate hash (as rustc's FxHash): the keys are float bits, not adversarial strings,
+/// and SipHash took 18 ms for 100 000 of them.
+#[derive(Default)]
+pub(crate) struct Fx(u64);
+
+impl Hasher for Fx {
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut w = [0u8; 8];
+            w[..chunk.len()].copy_from_slice(chunk);
+            self.write_u64(u64::from_le_bytes(w));
         }
     }
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
+
+/// Segment tests met before on this thread (`Environment::segment_free_seen`): the environment's
+/// id and, per segment (its end points' bits), whether it was free.
+#[derive(Default)]
+struct SeenSegments {
+    env: u64,
+    free: HashMap<[u64; 4], bool, BuildHasherDefault<Fx>>,
+}
+
+/// The most segments `SeenSegments` keeps before starting afresh (under 1 MB a thread; a plan in
+/// the paper's scenarios tests about 3 000 segments).
+const SEEN_MAX: usize = 1 << 14;
+
+thread_local! {
+    static SEEN: RefCell<SeenSegments> = RefCell::new(SeenSegments::default());
+}
+
+/// A fresh id per environment built (never reused: a thread's `SeenSegments` cannot mistake one
+/// environment for another).
+static NEXT_ID: AtomicU64 = AtomicU64::new(1);
+
+/// For each shape, the index of the first one identical to it (±0 counted equal).
+fn originals(shapes: &[Shape]) -> Vec<usize> {
     // Fixed-size keys for rectangles and discs: no allocation per obstacle (100 000 of them).
     #[derive(Hash, PartialEq, Eq)]
     enum Key {
@@ -210,6 +232,8 @@ pub fn fmt_point(p: P2) -> String {
 
 /// Bounds, obstacles and robot radius, with the derived tolerance and the broad-phase tree.
 pub struct Environment {
+    /// Unique per environment built (see `segment_free_seen`).
+    id: u64,
     /// `[xmin, ymin, xmax, ymax]`.
     pub bounds: [f64; 4],
     pub obstacles: Vec<Shape>,
@@ -415,6 +439,7 @@ impl Environment {
             })
             .collect();
         let mut env = Environment {
+            id: NEXT_ID.fetch_add(1, Relaxed),
             bounds,
             obstacles,
             radius,
@@ -733,6 +758,41 @@ impl Environment {
                 .any(|s| matches!(s, Shape::Circle { .. }))
     }
 
+    /// This environment's id: unique among all environments built in the process (for results
+    /// remembered per environment, as [`Environment::segment_free_seen`] does).
+    #[inline]
+    pub fn id(&self) -> u64 {
+        self.id
+    }
+
+    /// [`Environment::segment_free`], remembered per thread: a GA tests the same segments again
+    /// and again (a child keeps most of its parents' genes; a repair, the evaluation and the
+    /// position update each test them), three in four of them in the paper's scenarios. The
+    /// answer is the same; a segment costs one hash look-up the second time.
+    pub fn segment_free_seen(&self, a: P2, b: P2) -> bool {
+        let key = [a.x.to_bits(), a.y.to_bits(), b.x.to_bits(), b.y.to_bits()];
+        let known = SEEN.with(|s| {
+            let s = &mut *s.borrow_mut();
+            if s.env != self.id {
+                s.env = self.id;
+                s.free.clear();
+            }
+            s.free.get(&key).copied()
+        });
+        if let Some(free) = known {
+            return free;
+        }
+        let free = self.segment_free(a, b);
+        SEEN.with(|s| {
+            let s = &mut *s.borrow_mut();
+            if s.free.len() >= SEEN_MAX {
+                s.free.clear();
+            }
+            s.free.insert(key, free);
+        });
+        free
+    }
+
     /// True when the robot fits at p.
     #[inline]
     pub fn point_free(&self, p: P2) -> bool {
@@ -981,7 +1041,7 @@ impl Environment {
     /// Number of segments of `path` the robot cannot traverse (the feasibility term of Eq. 1).
     pub fn count_infeasible(&self, path: &[P2]) -> usize {
         path.windows(2)
-            .filter(|w| !self.segment_free(w[0], w[1]))
+            .filter(|w| !self.segment_free_seen(w[0], w[1]))
             .count()
     }
 
@@ -1163,6 +1223,33 @@ mod tests {
                 Shape::rect(P2::new(x, y), P2::new(x + w, y + w)).unwrap()
             })
             .collect()
+    }
+
+    #[test]
+    fn remembered_segment_tests_are_each_environment_s_own() {
+        // Two environments in turn on one thread, the same segments asked of both, each twice:
+        // every answer is the environment's own test, never the other's remembered one.
+        let (one, two) = (
+            env_with(random_rects(60, 1), 0.0),
+            env_with(random_rects(60, 2), 0.5),
+        );
+        let mut s = Stream::new(4, 0, 0, 0);
+        let segs: Vec<(P2, P2)> = (0..300)
+            .map(|_| {
+                let a = P2::new(s.range(0.0, 100.0), s.range(0.0, 100.0));
+                (a, P2::new(s.range(0.0, 100.0), s.range(0.0, 100.0)))
+            })
+            .collect();
+        let mut differ = 0;
+        for _ in 0..2 {
+            for &(a, b) in &segs {
+                for env in [&one, &two] {
+                    assert_eq!(env.segment_free_seen(a, b), env.segment_free(a, b));
+                }
+                differ += usize::from(one.segment_free(a, b) != two.segment_free(a, b));
+            }
+        }
+        assert!(differ > 20, "the environments barely differ: {differ}");
     }
 
     #[test]

@@ -125,7 +125,7 @@ pub fn visibility_chromosome(
     let mut cur = start;
     let steps = s.below(n_max + 1);
     for _ in 0..steps {
-        if env.segment_free(cur, goal) || halted() {
+        if env.segment_free_seen(cur, goal) || halted() {
             break;
         }
         match visible_point(env, cur, s) {
@@ -152,7 +152,7 @@ pub fn tighten(env: &Environment, path: &mut Vec<P2>, how: Detours, halted: &dyn
     let mut i = 1;
     while i + 1 < path.len() && !halted() {
         let (a, p, c) = (path[i - 1], path[i], path[i + 1]);
-        if env.segment_free(a, c) {
+        if env.segment_free_seen(a, c) {
             path.remove(i);
             continue;
         }
@@ -162,7 +162,7 @@ pub fn tighten(env: &Environment, path: &mut Vec<P2>, how: Detours, halted: &dyn
                 let mut len = 0.0;
                 let mut free = true;
                 for &x in q.iter().chain(std::iter::once(&c)) {
-                    free = free && env.segment_free(prev, x);
+                    free = free && env.segment_free_seen(prev, x);
                     len += dist(prev, x);
                     prev = x;
                 }
@@ -266,7 +266,7 @@ pub fn obstacle_avoidance(
     let mut i = 0;
     while i + 1 < path.len() && !halted() {
         let (a, b) = (path[i], path[i + 1]);
-        if env.segment_free(a, b) {
+        if env.segment_free_seen(a, b) {
             i += 1;
             continue;
         }
@@ -295,7 +295,7 @@ impl Feasibility {
     pub fn of(env: &Environment, path: &[P2]) -> Self {
         let free: Vec<bool> = path
             .windows(2)
-            .map(|w| env.segment_free(w[0], w[1]))
+            .map(|w| env.segment_free_seen(w[0], w[1]))
             .collect();
         let blocked = free.iter().filter(|f| !**f).count();
         Feasibility { free, blocked }
@@ -328,8 +328,8 @@ fn try_gene(
 ) -> bool {
     let old = path[i];
     path[i] = q;
-    let nl = env.segment_free(path[i - 1], q);
-    let nr = env.segment_free(q, path[i + 1]);
+    let nl = env.segment_free_seen(path[i - 1], q);
+    let nr = env.segment_free_seen(q, path[i + 1]);
     let blocked = f.blocked - usize::from(!f.free[i - 1]) - usize::from(!f.free[i])
         + usize::from(!nl)
         + usize::from(!nr);
@@ -430,7 +430,7 @@ pub fn position_update_tracked(
         }
         let i = 1 + s.below(path.len() - 2);
         let (a, p, b) = (path[i - 1], path[i], path[i + 1]);
-        if env.segment_free(a, b) {
+        if env.segment_free_seen(a, b) {
             path.remove(i);
             let blocked = f.blocked - usize::from(!f.free[i - 1]) - usize::from(!f.free[i]);
             let c = Feasibility::cost(env, weights, path, blocked);

@@ -5,10 +5,11 @@
 
 use std::cell::RefCell;
 use std::cmp::Ordering;
-use std::collections::BinaryHeap;
+use std::collections::{BinaryHeap, HashMap};
+use std::hash::BuildHasherDefault;
 
 use crate::broad_phase::CornerGrid;
-use crate::environment::{Edge, Environment, RingShadows};
+use crate::environment::{Edge, Environment, Fx, RingShadows};
 use crate::geometry::{dist, Corner, P2};
 use crate::rng::Stream;
 
@@ -614,14 +615,62 @@ pub fn detour(
     free_detour(env, a, b, k, halted).map(|(q, _)| q)
 }
 
+/// A detour and whether it is free of every obstacle (see [`free_detour`]).
+type Detour = Option<(Vec<P2>, bool)>;
+
+/// Detours found before on this thread, per (a, b, obstacle) of one environment (its id): a GA
+/// asks for the same ones again and again (a child keeps its parents' blocked segments), about
+/// half of them in the paper's scenarios.
+#[derive(Default)]
+struct SeenDetours {
+    env: u64,
+    found: HashMap<[u64; 5], Detour, BuildHasherDefault<Fx>>,
+}
+
+/// The most detours `SeenDetours` keeps before starting afresh.
+const SEEN_DETOURS_MAX: usize = 1 << 12;
+
+thread_local! {
+    static SEEN_DETOURS: RefCell<SeenDetours> = RefCell::new(SeenDetours::default());
+}
+
 /// [`detour`], with whether the detour is free of every obstacle (false for the blob-only fallback).
-pub fn free_detour(
-    env: &Environment,
-    a: P2,
-    b: P2,
-    k: usize,
-    halted: &dyn Fn() -> bool,
-) -> Option<(Vec<P2>, bool)> {
+/// Remembered per thread: the same question gets the same answer without a search (one cut short
+/// by `halted` is not kept).
+pub fn free_detour(env: &Environment, a: P2, b: P2, k: usize, halted: &dyn Fn() -> bool) -> Detour {
+    let key = [
+        a.x.to_bits(),
+        a.y.to_bits(),
+        b.x.to_bits(),
+        b.y.to_bits(),
+        k as u64,
+    ];
+    let known = SEEN_DETOURS.with(|s| {
+        let s = &mut *s.borrow_mut();
+        if s.env != env.id() {
+            s.env = env.id();
+            s.found.clear();
+        }
+        s.found.get(&key).cloned()
+    });
+    if let Some(found) = known {
+        return found;
+    }
+    let found = search_detour(env, a, b, k, halted);
+    if !halted() {
+        SEEN_DETOURS.with(|s| {
+            let s = &mut *s.borrow_mut();
+            if s.found.len() >= SEEN_DETOURS_MAX {
+                s.found.clear();
+            }
+            s.found.insert(key, found.clone());
+        });
+    }
+    found
+}
+
+/// [`free_detour`] without the memory: the blob's visibility graphs, searched.
+fn search_detour(env: &Environment, a: P2, b: P2, k: usize, halted: &dyn Fn() -> bool) -> Detour {
     let blob = env.blob(k);
     let mut nodes: Vec<Corner> = Vec::new();
     // Membership mask for the broad-phase test, needed only once the group outgrows DIRECT_MEMBERS.
@@ -811,6 +860,39 @@ mod tests {
             }
         }
         assert!(compared >= 20, "only {compared} scenes compared");
+    }
+
+    #[test]
+    fn remembered_detours_are_those_searched() {
+        // The same detours asked twice of each of two environments in turn (one thread): the
+        // remembered answer is the search's, for that environment.
+        let mut st = Stream::new(12, 0, 0, 0);
+        let envs: Vec<Environment> = (0..2)
+            .map(|case| {
+                let shapes = random_field(&mut st, case);
+                Environment::new([0.0, 0.0, 100.0, 100.0], shapes, 0.0).unwrap()
+            })
+            .collect();
+        let mut asked = Vec::new();
+        for env in &envs {
+            for _ in 0..40 {
+                let a = P2::new(st.range(0.0, 100.0), st.range(0.0, 100.0));
+                let b = P2::new(st.range(0.0, 100.0), st.range(0.0, 100.0));
+                if let Some(k) = env.blocking_obstacle(a, b) {
+                    asked.push((a, b, k));
+                }
+            }
+        }
+        assert!(asked.len() > 20);
+        for _ in 0..2 {
+            for &(a, b, k) in &asked {
+                for env in &envs {
+                    let k = k.min(env.obstacles.len() - 1);
+                    let searched = search_detour(env, a, b, k, &never);
+                    assert_eq!(free_detour(env, a, b, k, &never), searched);
+                }
+            }
+        }
     }
 
     #[test]
