@@ -109,7 +109,7 @@ const BRIDGES_MAX: usize = 64;
 /// A multiply-rotate hash (as rustc's FxHash): the keys are float bits, not adversarial strings,
 /// and SipHash took 18 ms for 100 000 of them.
 #[derive(Default)]
-pub(crate) struct Fx(u64);
+struct Fx(u64);
 
 impl Hasher for Fx {
     fn write(&mut self, bytes: &[u8]) {
@@ -127,24 +127,59 @@ impl Hasher for Fx {
     }
 }
 
-/// Segment tests met before on this thread (`Environment::segment_free_seen`): the environment's
-/// id and, per segment (its end points' bits), whether it was free.
-#[derive(Default)]
-struct SeenSegments {
+/// Answers remembered on one thread for one environment at a time (its id, see
+/// [`Environment::id`]): asked about another environment, or once full, it starts afresh.
+pub(crate) struct Remembered<K, V> {
     env: u64,
-    free: HashMap<[u64; 4], bool, BuildHasherDefault<Fx>>,
+    max: usize,
+    known: HashMap<K, V, BuildHasherDefault<Fx>>,
 }
 
-/// The most segments `SeenSegments` keeps before starting afresh (under 1 MB a thread; a plan in
-/// the paper's scenarios tests about 3 000 segments).
+impl<K: std::hash::Hash + Eq, V: Clone> Remembered<K, V> {
+    /// An empty memory of at most `max` answers.
+    pub(crate) fn new(max: usize) -> Self {
+        Remembered {
+            env: 0,
+            max,
+            known: HashMap::default(),
+        }
+    }
+
+    /// Forgets everything unless it is about environment `env`.
+    fn about(&mut self, env: u64) {
+        if self.env != env {
+            self.env = env;
+            self.known.clear();
+        }
+    }
+
+    /// The answer remembered for `key` in environment `env`.
+    pub(crate) fn get(&mut self, env: u64, key: &K) -> Option<V> {
+        self.about(env);
+        self.known.get(key).cloned()
+    }
+
+    /// Remembers `value` for `key` in environment `env`.
+    pub(crate) fn put(&mut self, env: u64, key: K, value: V) {
+        self.about(env);
+        if self.known.len() >= self.max {
+            self.known.clear();
+        }
+        self.known.insert(key, value);
+    }
+}
+
+/// The most segment tests a thread remembers (under 1 MB; a plan in the paper's scenarios tests
+/// about 3 000 segments).
 const SEEN_MAX: usize = 1 << 14;
 
 thread_local! {
-    static SEEN: RefCell<SeenSegments> = RefCell::new(SeenSegments::default());
+    /// Segment tests met before (`Environment::segment_free_seen`), by their end points' bits.
+    static SEEN: RefCell<Remembered<[u64; 4], bool>> = RefCell::new(Remembered::new(SEEN_MAX));
 }
 
-/// A fresh id per environment built (never reused: a thread's `SeenSegments` cannot mistake one
-/// environment for another).
+/// A fresh id per environment built (never reused: a thread's `Remembered` answers cannot be
+/// mistaken for another environment's).
 static NEXT_ID: AtomicU64 = AtomicU64::new(1);
 
 /// For each shape, the index of the first one identical to it (±0 counted equal).
@@ -771,25 +806,11 @@ impl Environment {
     /// answer is the same; a segment costs one hash look-up the second time.
     pub fn segment_free_seen(&self, a: P2, b: P2) -> bool {
         let key = [a.x.to_bits(), a.y.to_bits(), b.x.to_bits(), b.y.to_bits()];
-        let known = SEEN.with(|s| {
-            let s = &mut *s.borrow_mut();
-            if s.env != self.id {
-                s.env = self.id;
-                s.free.clear();
-            }
-            s.free.get(&key).copied()
-        });
-        if let Some(free) = known {
+        if let Some(free) = SEEN.with(|s| s.borrow_mut().get(self.id, &key)) {
             return free;
         }
         let free = self.segment_free(a, b);
-        SEEN.with(|s| {
-            let s = &mut *s.borrow_mut();
-            if s.free.len() >= SEEN_MAX {
-                s.free.clear();
-            }
-            s.free.insert(key, free);
-        });
+        SEEN.with(|s| s.borrow_mut().put(self.id, key, free));
         free
     }
 

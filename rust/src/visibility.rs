@@ -5,11 +5,10 @@
 
 use std::cell::RefCell;
 use std::cmp::Ordering;
-use std::collections::{BinaryHeap, HashMap};
-use std::hash::BuildHasherDefault;
+use std::collections::BinaryHeap;
 
 use crate::broad_phase::CornerGrid;
-use crate::environment::{Edge, Environment, Fx, RingShadows};
+use crate::environment::{Edge, Environment, Remembered, RingShadows};
 use crate::geometry::{dist, Corner, P2};
 use crate::rng::Stream;
 
@@ -618,20 +617,14 @@ pub fn detour(
 /// A detour and whether it is free of every obstacle (see [`free_detour`]).
 type Detour = Option<(Vec<P2>, bool)>;
 
-/// Detours found before on this thread, per (a, b, obstacle) of one environment (its id): a GA
-/// asks for the same ones again and again (a child keeps its parents' blocked segments), about
-/// half of them in the paper's scenarios.
-#[derive(Default)]
-struct SeenDetours {
-    env: u64,
-    found: HashMap<[u64; 5], Detour, BuildHasherDefault<Fx>>,
-}
-
-/// The most detours `SeenDetours` keeps before starting afresh.
+/// The most detours a thread remembers (see [`free_detour`]).
 const SEEN_DETOURS_MAX: usize = 1 << 12;
 
 thread_local! {
-    static SEEN_DETOURS: RefCell<SeenDetours> = RefCell::new(SeenDetours::default());
+    /// Detours found before, per (a, b, obstacle): a GA asks for the same ones again and again (a
+    /// child keeps its parents' blocked segments), about half of them in the paper's scenarios.
+    static SEEN_DETOURS: RefCell<Remembered<[u64; 5], Detour>> =
+        RefCell::new(Remembered::new(SEEN_DETOURS_MAX));
 }
 
 /// [`detour`], with whether the detour is free of every obstacle (false for the blob-only fallback).
@@ -645,26 +638,12 @@ pub fn free_detour(env: &Environment, a: P2, b: P2, k: usize, halted: &dyn Fn() 
         b.y.to_bits(),
         k as u64,
     ];
-    let known = SEEN_DETOURS.with(|s| {
-        let s = &mut *s.borrow_mut();
-        if s.env != env.id() {
-            s.env = env.id();
-            s.found.clear();
-        }
-        s.found.get(&key).cloned()
-    });
-    if let Some(found) = known {
+    if let Some(found) = SEEN_DETOURS.with(|s| s.borrow_mut().get(env.id(), &key)) {
         return found;
     }
     let found = search_detour(env, a, b, k, halted);
     if !halted() {
-        SEEN_DETOURS.with(|s| {
-            let s = &mut *s.borrow_mut();
-            if s.found.len() >= SEEN_DETOURS_MAX {
-                s.found.clear();
-            }
-            s.found.insert(key, found.clone());
-        });
+        SEEN_DETOURS.with(|s| s.borrow_mut().put(env.id(), key, found.clone()));
     }
     found
 }
