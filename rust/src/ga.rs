@@ -145,15 +145,21 @@ pub struct RunResult {
     pub population: Vec<Vec<P2>>,
 }
 
+/// The canonical form of `path` (see `metrics::canonicalize`).
+fn canonical(path: &[P2], tol: f64) -> Vec<P2> {
+    let mut c = Vec::with_capacity(path.len());
+    canonicalize(path, tol, &mut c);
+    c
+}
+
 /// The length of the canonical form of `path` (workspace units).
 fn canonical_length(path: &[P2], tol: f64) -> f64 {
-    canonical_length_turning(path, tol).0
+    path_length(&canonical(path, tol))
 }
 
 /// The length and total turning (radians) of a path's canonical form.
 fn canonical_length_turning(path: &[P2], tol: f64) -> (f64, f64) {
-    let mut c = Vec::with_capacity(path.len());
-    canonicalize(path, tol, &mut c);
+    let c = canonical(path, tol);
     (path_length(&c), total_turning(&c))
 }
 
@@ -674,6 +680,15 @@ mod tests {
         .unwrap()
     }
 
+    /// Ours's seed from s to g (the roadmap's path), with its canonical length and turning.
+    fn seed_of(e: &Environment, s: P2, g: P2) -> (Vec<P2>, f64, f64) {
+        let mut seed = vec![s];
+        seed.extend(roadmap_path_until(e, s, g, &never).unwrap());
+        seed.push(g);
+        let (length, turning) = canonical_length_turning(&seed, e.tol);
+        (seed, length, turning)
+    }
+
     #[test]
     fn ours_weighs_turning_at_the_query_s_scale() {
         let w = [1.0, 0.02, 10.0, 1.0];
@@ -702,10 +717,7 @@ mod tests {
         let (s, g) = (P2::new(100.0, 100.0), P2::new(300.0, 300.0));
         let r = run(&e, s, g, Method::Ours, &cfg, 3);
         assert!(r.total_turning > 0.1 && r.seed_length < e.diag);
-        let mut seed = vec![s];
-        seed.extend(roadmap_path_until(&e, s, g, &never).unwrap());
-        seed.push(g);
-        let (length, turning) = canonical_length_turning(&seed, e.tol);
+        let (_, length, turning) = seed_of(&e, s, g);
         assert_eq!(length, r.seed_length);
         let scaled = query_weights(&cfg.weights, length, turning, e.diag).unwrap();
         assert_eq!(r.cost, cost(&e, &scaled, &r.path));
@@ -746,10 +758,7 @@ mod tests {
             );
             // The mechanism: a path that does not turn at all but is TRADE_MAX longer than the
             // seed costs more than the seed under the capped weights, less without the cap.
-            let mut seed = vec![s];
-            seed.extend(roadmap_path_until(&e, s, g, &never).unwrap());
-            seed.push(g);
-            let (length, turning) = canonical_length_turning(&seed, e.tol);
+            let (seed, length, turning) = seed_of(&e, s, g);
             let w = query_weights(&cfg.weights, length, turning, e.diag).unwrap();
             let far = (1.0 + TRADE_MAX) * (1.0 + 1e-6) * length;
             let eq1 = |w: &[f64; 4], l: f64, t: f64| crate::fitness::combine(w, l, t, 0, e.diag);

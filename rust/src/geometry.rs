@@ -743,19 +743,23 @@ impl Corner {
     /// pushed out by the margin), and two pushed-out corners of one edge line up only to rounding.
     #[inline]
     pub fn tangent(&self, w: P2, len: f64, slack: f64) -> bool {
-        // |w × d| ≤ (TANGENT_EPS + slack/|w|)·|w|·|d|, squared, without a square root.
         let m = TANGENT_EPS * len + slack;
-        let side = |d: P2| {
-            let s = w.x * d.y - w.y * d.x;
-            if s * s <= m * m * (d.x * d.x + d.y * d.y) {
-                0
-            } else if s > 0.0 {
-                1
-            } else {
-                -1
-            }
-        };
-        side(self.d1) * side(self.d2) >= 0
+        self.edge_side(w, self.d1, m) * self.edge_side(w, self.d2, m) >= 0
+    }
+
+    /// The side of the line along `w` (through the corner) that edge direction `d` points to: 1
+    /// left, −1 right, 0 when |w × d| ≤ m·|d| (on the line, up to m; m = angle·|w|).
+    #[inline]
+    pub fn edge_side(&self, w: P2, d: P2, m: f64) -> i32 {
+        // Squared, without a square root.
+        let s = w.x * d.y - w.y * d.x;
+        if s * s <= m * m * (d.x * d.x + d.y * d.y) {
+            0
+        } else if s > 0.0 {
+            1
+        } else {
+            -1
+        }
     }
 }
 

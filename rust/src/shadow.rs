@@ -50,8 +50,8 @@ fn wrap(a: f64) -> f64 {
     }
 }
 
-/// Buckets of direction (each 2π / 512 wide; 1 024 made filling them a sixth of a maze query): `Shadows::hides` asks a bucket instead of every
-/// shadow.
+/// Buckets of direction (each 2π / 512 wide): `Shadows::hides` asks a bucket instead of every
+/// shadow (1 024 of them made filling them a sixth of a maze query).
 const BUCKETS: usize = 512;
 
 /// The bucket of pseudo-angle t in [0, 4).

@@ -275,8 +275,8 @@ struct SearchScratch {
 /// gets no entry, which would only be popped to fail its segment test (the same entries succeed,
 /// in the same order).
 struct GoalShadows<'e, 'c> {
-    env: Option<&'e Environment>,
-    grid: Option<&'e CornerGrid>,
+    /// The environment and its corner grid; none: no shadows (every edge to b gets its entry).
+    on: Option<(&'e Environment, &'e CornerGrid)>,
     b: P2,
     shadows: Option<RingShadows<'e>>,
     ring: usize,
@@ -295,8 +295,7 @@ impl<'e, 'c> GoalShadows<'e, 'c> {
         cells: &'c mut Vec<u32>,
     ) -> Self {
         GoalShadows {
-            env,
-            grid: grid.filter(|_| env.is_some()),
+            on: env.zip(grid),
             b,
             shadows: None,
             ring: 0,
@@ -307,7 +306,7 @@ impl<'e, 'c> GoalShadows<'e, 'c> {
     /// True when the shadows (met out to q's distance `len` from b) hide q from b.
     #[inline]
     fn hides(&mut self, q: P2, len: f64) -> bool {
-        let (Some(env), Some(grid)) = (self.env, self.grid) else {
+        let Some((env, grid)) = self.on else {
             return false;
         };
         let sh = self
@@ -540,23 +539,15 @@ impl Taut {
         let c = corners.get(u.checked_sub(2)?)?;
         let w = P2::new(pu.x - pp.x, pu.y - pp.y);
         let len = dist(pp, pu);
+        // Which side of p→u each edge of the wedge is on, 0 when within the rule's angle of it.
         let m = TAUT_EPS * len + slack;
-        // Which side of p→u each edge of the wedge is on, 0 when within m of the line.
-        let side = |d: P2| {
-            let s = w.x * d.y - w.y * d.x;
-            if s * s <= m * m * (d.x * d.x + d.y * d.y) {
-                0.0
-            } else {
-                s.signum()
-            }
-        };
-        let (s1, s2) = (side(c.d1), side(c.d2));
-        let side = if s1 != 0.0 { s1 } else { s2 };
+        let (s1, s2) = (c.edge_side(w, c.d1, m), c.edge_side(w, c.d2, m));
+        let side = if s1 != 0 { s1 } else { s2 };
         // Both edges on one side (the tangent rule let p→u in; a side each would be no bend).
-        (side != 0.0 && s1 * s2 >= 0.0).then_some(Taut {
+        (side != 0 && s1 * s2 >= 0).then_some(Taut {
             w,
             len,
-            side,
+            side: f64::from(side),
             slack,
         })
     }
