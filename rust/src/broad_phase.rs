@@ -313,6 +313,124 @@ impl CornerGrid {
     }
 }
 
+/// A side of a ring of cells: its row (top, bottom) or column (left, right) index, and the span of
+/// cells along it.
+type SideSpan = (u8, isize, isize, isize);
+
+impl CornerGrid {
+    /// `ring`, restricted to the cells that directions in `open` (ascending ranges of
+    /// pseudo-angle in [0, 4], `shadow::pseudo_angle`) pass through from p: the corners of the
+    /// other cells lie in directions closed already. `spans` is scratch. The same return value.
+    pub fn ring_within(
+        &self,
+        p: P2,
+        k: usize,
+        open: &[(f64, f64)],
+        spans: &mut Vec<SideSpan>,
+        out: &mut Vec<u32>,
+    ) -> bool {
+        let g = &self.0;
+        let (cx, _) = g.cells_between(p.x, p.x, g.x0, g.nx);
+        let (cy, _) = g.cells_between(p.y, p.y, g.y0, g.ny);
+        let (cx, cy, k) = (cx as isize, cy as isize, k as isize);
+        let (nx, ny) = (g.nx as isize, g.ny as isize);
+        if cx - k < 0 && cx + k >= nx && cy - k < 0 && cy + k >= ny {
+            return false;
+        }
+        if k < 2 || open.len() > 2 * k as usize {
+            return self.ring(p, k as usize, out);
+        }
+        // The strip of cells at index i along an axis (origin o), relative to p's coordinate q; the
+        // grid's last cell reaches on (points past the grid's end are clamped into it).
+        let strip = |i: isize, o: f64, q: f64, n: isize| {
+            let lo = o + i as f64 * g.cell - q;
+            let hi = if i == n - 1 {
+                f64::INFINITY
+            } else {
+                lo + g.cell
+            };
+            (lo, hi)
+        };
+        // The cells along an axis that offsets `t` (relative to p's coordinate q) fall in,
+        // widened by one against rounding.
+        let cells = |t: [f64; 4], o: f64, q: f64| {
+            let (lo, hi) = t
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                    (a.min(v), b.max(v))
+                });
+            let first = ((q + lo - o) * g.inv_cell).floor().max(-1e9) as isize - 1;
+            let last = ((q + hi - o) * g.inv_cell).floor().min(1e9) as isize + 1;
+            (first, last)
+        };
+        // The offset along a side of the ray (num along it, den across it) where it is `at`
+        // across: a ray along the side (den 0) meets it at infinity, on num's side.
+        let along = |at: f64, num: f64, den: f64| {
+            if den != 0.0 {
+                at * (num / den)
+            } else {
+                num.signum() * f64::INFINITY
+            }
+        };
+        spans.clear();
+        for &(lo, hi) in open {
+            // A piece per quadrant: its rays leave the ring through two known sides.
+            let mut a = lo;
+            while a < hi {
+                let q = (a.floor() as usize).min(3);
+                let b = hi.min((q + 1) as f64);
+                let (u, v) = (crate::shadow::direction(a), crate::shadow::direction(b));
+                // Top (0) or bottom (1): the row's y strip; right (2) or left (3): the column's.
+                let (row, gy) = if q < 2 { (0, cy + k) } else { (1, cy - k) };
+                let (col, gx) = if q == 0 || q == 3 {
+                    (2, cx + k)
+                } else {
+                    (3, cx - k)
+                };
+                if (0..ny).contains(&gy) {
+                    let (y0, y1) = strip(gy, g.y0, p.y, ny);
+                    let t = [(y0, u), (y0, v), (y1, u), (y1, v)].map(|(y, d)| along(y, d.0, d.1));
+                    let (f, l) = cells(t, g.x0, p.x);
+                    spans.push((row, gy, f.max(cx - k), l.min(cx + k)));
+                }
+                if (0..nx).contains(&gx) {
+                    let (x0, x1) = strip(gx, g.x0, p.x, nx);
+                    let t = [(x0, u), (x0, v), (x1, u), (x1, v)].map(|(x, d)| along(x, d.1, d.0));
+                    let (f, l) = cells(t, g.y0, p.y);
+                    spans.push((col, gx, f.max(cy - k + 1), l.min(cy + k - 1)));
+                }
+                a = b;
+            }
+        }
+        spans.sort_unstable_by_key(|&(side, _, first, _)| (side, first));
+        let mut next = 0;
+        while next < spans.len() {
+            let (side, at, first, mut last) = spans[next];
+            next += 1;
+            while next < spans.len() && spans[next].0 == side && spans[next].2 <= last + 1 {
+                last = last.max(spans[next].3);
+                next += 1;
+            }
+            if side < 2 {
+                let (x0, x1) = (first.max(0), last.min(nx - 1));
+                if x0 <= x1 {
+                    let base = at as usize * g.nx;
+                    let (s, e) = (
+                        g.starts[base + x0 as usize],
+                        g.starts[base + x1 as usize + 1],
+                    );
+                    out.extend_from_slice(&g.items[s as usize..e as usize]);
+                }
+            } else {
+                for gy in first.max(0)..=last.min(ny - 1) {
+                    out.extend_from_slice(g.cell_items(at as usize, gy as usize));
+                }
+            }
+        }
+        true
+    }
+}
+
 pub(crate) struct Grid {
     x0: f64,
     y0: f64,
@@ -508,5 +626,65 @@ pub fn to_parry(shape: &Shape) -> Option<(Pose2, SharedShape)> {
                 .map(|c| (Pose2::IDENTITY, SharedShape::new(c)))
         }
         Shape::Simple { .. } => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::Stream;
+    use crate::shadow::pseudo_angle;
+
+    #[test]
+    fn a_ring_within_open_directions_holds_its_corners_in_them() {
+        let mut st = Stream::new(9, 0, 0, 0);
+        for case in 0..40 {
+            // Clustered or spread points, some on cell lines, in a square or a strip.
+            let (w, h) = if case % 2 == 0 { (100.0, 100.0) } else { (300.0, 40.0) };
+            let n = 200 + 50 * (case % 5);
+            let points: Vec<P2> = (0..n)
+                .map(|i| {
+                    let (x, y) = (st.range(0.0, w), st.range(0.0, h));
+                    if i % 7 == 0 {
+                        P2::new(x.round(), y.round())
+                    } else {
+                        P2::new(x, y)
+                    }
+                })
+                .collect();
+            let grid = CornerGrid::new(&points, [0.0, 0.0, w, h]);
+            let (mut all, mut some, mut spans) = (Vec::new(), Vec::new(), Vec::new());
+            for _ in 0..20 {
+                let p = P2::new(st.range(0.0, w), st.range(0.0, h));
+                // Open ranges: a few random gaps, or all directions.
+                let mut cuts: Vec<f64> = (0..2 * (st.range(0.0, 4.0) as usize))
+                    .map(|_| st.range(0.0, 4.0))
+                    .collect();
+                cuts.sort_by(f64::total_cmp);
+                let open: Vec<(f64, f64)> = if cuts.is_empty() {
+                    vec![(0.0, 4.0)]
+                } else {
+                    cuts.chunks(2).map(|c| (c[0], c[1])).collect()
+                };
+                for k in 0..40 {
+                    all.clear();
+                    some.clear();
+                    let any = grid.ring(p, k, &mut all);
+                    assert_eq!(grid.ring_within(p, k, &open, &mut spans, &mut some), any);
+                    let mut sorted = some.clone();
+                    sorted.sort_unstable();
+                    sorted.dedup();
+                    assert_eq!(sorted.len(), some.len(), "case {case}: a corner twice");
+                    assert!(some.iter().all(|j| all.contains(j)), "case {case}: not in the ring");
+                    for &j in &all {
+                        let q = points[j as usize];
+                        let t = pseudo_angle(q.x - p.x, q.y - p.y);
+                        if q != p && open.iter().any(|&(lo, hi)| lo <= t && t <= hi) {
+                            assert!(some.contains(&j), "case {case}, ring {k}: {q:?} from {p:?}");
+                        }
+                    }
+                }
+            }
+        }
     }
 }

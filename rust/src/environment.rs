@@ -88,6 +88,16 @@ impl Drop for RingShadows<'_> {
     }
 }
 
+/// A corner's roadmap edges in three runs, each ascending: those with the corner's obstacle on
+/// their right, on both sides (along it), on their left.
+struct CornerEdges {
+    edges: Box<[Edge]>,
+    /// Where the edges on both sides start…
+    both: u32,
+    /// …and those on the left only.
+    left: u32,
+}
+
 /// A roadmap edge from a corner: the corner it leads to, and its length (workspace units).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Edge {
@@ -301,7 +311,7 @@ pub struct Environment {
     corners: Vec<Corner>,
     /// Roadmap edges, corner by corner, computed on first use and kept (`roadmap_neighbours`):
     /// only when there are at most `ROADMAP_CACHE_MAX` corners (memory grows with the edges).
-    roadmap_edges: Vec<OnceLock<Box<[Edge]>>>,
+    roadmap_edges: Vec<OnceLock<CornerEdges>>,
     /// The corners in grid cells, for the roadmap search's start (built on first use).
     corner_grid: OnceLock<CornerGrid>,
     /// Per obstacle, the rectangles straddling its contacts (see [`Environment::bridges`]; empty
@@ -871,21 +881,47 @@ impl Environment {
         !self.roadmap_edges.is_empty()
     }
 
-    /// The corners `j` (ascending) that corner `i` is joined to in the roadmap, with the edges'
-    /// lengths: the segment from `i` to `j` is tangent to the obstacle at both corners and free.
-    /// Computed on first use and kept (thread-safe) when the environment caches roadmap edges;
-    /// `None` when it does not.
-    pub fn roadmap_neighbours(&self, i: usize) -> Option<&[Edge]> {
-        let cell = self.roadmap_edges.get(i)?;
-        Some(cell.get_or_init(|| {
-            let p = self.corners[i].p;
-            // The length as a search computes it from i (`dist` is symmetric to the bit).
-            let edge = |&j: &u32| Edge {
-                to: j,
-                len: dist(p, self.corners[j as usize].p),
-            };
-            self.corner_edges(i, true).iter().map(edge).collect()
-        }))
+    /// The corners `j` that corner `i` is joined to in the roadmap with its obstacle on `side` of
+    /// the edge (1 left, −1 right, `Corner::side`; an edge along the obstacle counts on both),
+    /// with the edges' lengths: the segment from `i` to `j` is tangent to the obstacle at both
+    /// corners and free. A search that reaches i needs one side (`visibility`'s taut rule).
+    /// Computed on first use, both sides at once (a side alone costs most of both: its rings
+    /// reach as far), and kept (thread-safe) when the environment caches roadmap edges; `None`
+    /// when it does not.
+    pub fn roadmap_neighbours(&self, i: usize, side: i32) -> Option<&[Edge]> {
+        let found = self
+            .roadmap_edges
+            .get(i)?
+            .get_or_init(|| self.find_edges(i));
+        let (both, left) = (found.both as usize, found.left as usize);
+        Some(if side > 0 {
+            &found.edges[both..]
+        } else {
+            &found.edges[..left]
+        })
+    }
+
+    /// Corner i's roadmap edges, by side: right only, both, left only.
+    fn find_edges(&self, i: usize) -> CornerEdges {
+        let (ci, slack) = (&self.corners[i], self.corner_slack());
+        let mut sided: Vec<(i32, Edge)> = (self.corner_edges(i, true).iter())
+            .map(|&j| {
+                let q = self.corners[j as usize].p;
+                let w = P2::new(q.x - ci.p.x, q.y - ci.p.y);
+                // The length as a search computes it from i (`dist` is symmetric to the bit).
+                let len = dist(ci.p, q);
+                (ci.side(w, len, slack), Edge { to: j, len })
+            })
+            .collect();
+        // Stable: ascending within each side.
+        sided.sort_by_key(|&(side, _)| side);
+        let count = |s: i32| sided.iter().filter(|e| e.0 == s).count() as u32;
+        let (right, both) = (count(-1), count(0));
+        CornerEdges {
+            edges: sided.into_iter().map(|(_, e)| e).collect(),
+            both: right,
+            left: right + both,
+        }
     }
 
     /// Corner i's roadmap edges (ascending): the corners j that pass the tangent rule at both ends
@@ -893,7 +929,8 @@ impl Environment {
     /// around i (`crate::shadow`): a corner hidden behind a convex obstacle nearer than it (one with
     /// corners in the rings so far, or a rectangle straddling two that touch) is skipped without a
     /// segment test, and the rings stop once those shadows, the directions the tangent rule
-    /// forbids and the bounds close every direction. In open space, once the rings have visited
+    /// forbids and the bounds close every direction; a ring's cells in directions closed already
+    /// are not visited. In open space, once the rings have visited
     /// 1 / `OPEN_SHARE` of the corners, all are tested one by one. The same edges as testing every
     /// corner.
     fn corner_edges(&self, i: usize, shadows: bool) -> Box<[u32]> {
@@ -935,6 +972,7 @@ impl Environment {
             near.shadows.exclude(from, to, shrink);
         }
         let (mut ring_corners, mut edges) = (Vec::new(), Vec::new());
+        let (mut open, mut spans) = (Vec::new(), Vec::new());
         let mut visited = 0;
         for ring in 0.. {
             if visited > self.corners.len() / OPEN_SHARE {
@@ -951,7 +989,9 @@ impl Environment {
                 break;
             }
             ring_corners.clear();
-            if !grid.ring(ci.p, ring, &mut ring_corners) {
+            // Only the cells in directions still open (`covered` is as of `closed_beyond`).
+            near.shadows.open(&mut open);
+            if !grid.ring_within(ci.p, ring, &open, &mut spans, &mut ring_corners) {
                 break;
             }
             visited += ring_corners.len();
@@ -1019,15 +1059,10 @@ impl Environment {
         if !self.caches_roadmap() {
             return None;
         }
+        let corner = |i: usize| self.roadmap_edges[i].get_or_init(|| self.find_edges(i));
         (0..self.corners.len())
             .into_par_iter()
-            .map(|i| {
-                if halted() {
-                    None
-                } else {
-                    self.roadmap_neighbours(i).map(|e| e.len())
-                }
-            })
+            .map(|i| (!halted()).then(|| corner(i).edges.len()))
             .try_fold(|| 0usize, |n, e| e.map(|e| n + e))
             .try_reduce(|| 0, |a, b| Some(a + b))
     }

@@ -747,6 +747,18 @@ impl Corner {
         self.edge_side(w, self.d1, m) * self.edge_side(w, self.d2, m) >= 0
     }
 
+    /// For a tangent line along `w` (see [`Corner::tangent`], same `len` and `slack`), the side of
+    /// it (1 left, −1 right) where the corner's obstacle lies; 0 when both edges count as on it.
+    /// A shortest path that bends here keeps the obstacle on one side going in and coming out.
+    #[inline]
+    pub fn side(&self, w: P2, len: f64, slack: f64) -> i32 {
+        let m = TANGENT_EPS * len + slack;
+        match self.edge_side(w, self.d1, m) {
+            0 => self.edge_side(w, self.d2, m),
+            s => s,
+        }
+    }
+
     /// The side of the line along `w` (through the corner) that edge direction `d` points to: 1
     /// left, −1 right, 0 when |w × d| ≤ m·|d| (on the line, up to m; m = angle·|w|).
     #[inline]

@@ -38,6 +38,20 @@ pub fn pseudo_angle(dx: f64, dy: f64) -> f64 {
     }
 }
 
+/// A direction of pseudo-angle a in [0, 4] (`pseudo_angle`'s inverse, |dx| + |dy| = 1).
+#[inline]
+pub fn direction(a: f64) -> (f64, f64) {
+    if a <= 1.0 {
+        (1.0 - a, a)
+    } else if a <= 2.0 {
+        (1.0 - a, 2.0 - a)
+    } else if a <= 3.0 {
+        (a - 3.0, 2.0 - a)
+    } else {
+        (a - 3.0, a - 4.0)
+    }
+}
+
 /// A pseudo-angle brought into [0, 4) (for one within 4 of it).
 #[inline]
 fn wrap(a: f64) -> f64 {
@@ -342,6 +356,22 @@ impl Shadows {
             far,
         });
         true
+    }
+
+    /// The directions not covered as of the last `closed_beyond(dist)` (nothing there at `dist` or
+    /// farther is seen otherwise): ascending ranges [lo, hi] of pseudo-angle in [0, 4], into `out`.
+    pub fn open(&self, out: &mut Vec<(f64, f64)>) {
+        out.clear();
+        let mut from = 0.0;
+        for &(lo, hi) in &self.covered {
+            if lo > from {
+                out.push((from, lo));
+            }
+            from = f64::max(from, hi);
+        }
+        if from < 4.0 {
+            out.push((from, 4.0));
+        }
     }
 
     /// True when the segment from the viewpoint to q, `len` long, crosses an obstacle whose shadow

@@ -84,7 +84,7 @@ pub fn shortest_path(
         tangent_slack,
         free,
         halted,
-        |_| None,
+        |_, _| None,
         false,
         false,
         None,
@@ -92,9 +92,10 @@ pub fn shortest_path(
     )
 }
 
-/// [`shortest_path`], where `known(i)` may give corner i's edges, found before (ascending; see
-/// `Environment::roadmap_neighbours`): a settled corner with known edges relaxes only those (and
-/// the edge to b), without testing them again. The relaxations, and so the path, are the same.
+/// [`shortest_path`], where `known(i, side)` may give corner i's edges with its obstacle on
+/// `side`, found before (ascending; see `Environment::roadmap_neighbours`): a settled corner with
+/// known edges relaxes only those (and the edge to b), without testing them again. The
+/// relaxations, and so the path, are the same.
 ///
 /// With `lazy_ends` (the global roadmap), the edges from a and those to b are tested only when
 /// their entry is popped (lazy A*: the path stays a shortest one): a's edges to thousands of corners
@@ -105,8 +106,9 @@ pub fn shortest_path(
 /// until every estimate it could hold is above the open list's smallest).
 ///
 /// With `taut` (the global roadmap, whose nodes are every free corner), an edge that turns away
-/// from the obstacle of the corner it leaves is not relaxed ([`Taut`]): the same nodes settle
-/// with the same distances and parents.
+/// from the obstacle of the corner it leaves is not relaxed ([`Taut`]), nor one with that
+/// obstacle on its other side (it doubles back: a path that does not touch the corner is
+/// shorter): the same nodes settle with the same distances and parents.
 #[allow(clippy::too_many_arguments)]
 fn search<'k>(
     a: P2,
@@ -115,7 +117,7 @@ fn search<'k>(
     tangent_slack: Option<f64>,
     free: impl FnMut(P2, P2) -> bool,
     halted: &dyn Fn() -> bool,
-    known: impl Fn(usize) -> Option<&'k [Edge]>,
+    known: impl Fn(usize, i32) -> Option<&'k [Edge]>,
     lazy_ends: bool,
     taut: bool,
     nearby: Option<&CornerGrid>,
@@ -342,7 +344,7 @@ fn search_with<'k>(
     tangent_slack: Option<f64>,
     mut free: impl FnMut(P2, P2) -> bool,
     halted: &dyn Fn() -> bool,
-    known: impl Fn(usize) -> Option<&'k [Edge]>,
+    known: impl Fn(usize, i32) -> Option<&'k [Edge]>,
     lazy_ends: bool,
     taut: bool,
     nearby: Option<&CornerGrid>,
@@ -479,10 +481,18 @@ fn search_with<'k>(
             nodes.set(v, nd, u);
             open.push(Open::new(nd + dist(pv, b), v, false, 0));
         };
-        match (u >= 2).then(|| known(u - 2)).flatten() {
+        // Bending at u, a shortest path keeps u's obstacle on the side it came in with: only
+        // the edges with it there (with no bend to follow, both sides').
+        let sides: &[i32] = match &taut {
+            Some(t) if t.side > 0.0 => &[1],
+            Some(_) => &[-1],
+            None => &[-1, 1],
+        };
+        match (u >= 2).then(|| known(u - 2, sides[0])).flatten() {
             Some(list) => {
                 relax(1, None);
-                for e in list {
+                let rest = sides[1..].iter().filter_map(|&s| known(u - 2, s));
+                for e in std::iter::once(list).chain(rest).flatten() {
                     relax(e.to as usize + 2, Some(e.len));
                 }
             }
@@ -718,7 +728,7 @@ pub fn roadmap_path_until(
         Some(env.corner_slack()),
         |p, q| env.segment_free(p, q),
         halted,
-        |i| env.roadmap_neighbours(i),
+        |i, side| env.roadmap_neighbours(i, side),
         true,
         true,
         Some(env.corner_grid()),
@@ -982,7 +992,7 @@ mod tests {
                         slack,
                         free,
                         &never,
-                        |_| None,
+                        |_, _| None,
                         true,
                         false,
                         None,
