@@ -640,7 +640,11 @@ mod tests {
         let mut st = Stream::new(9, 0, 0, 0);
         for case in 0..40 {
             // Clustered or spread points, some on cell lines, in a square or a strip.
-            let (w, h) = if case % 2 == 0 { (100.0, 100.0) } else { (300.0, 40.0) };
+            let (w, h) = if case % 2 == 0 {
+                (100.0, 100.0)
+            } else {
+                (300.0, 40.0)
+            };
             let n = 200 + 50 * (case % 5);
             let points: Vec<P2> = (0..n)
                 .map(|i| {
@@ -675,7 +679,10 @@ mod tests {
                     sorted.sort_unstable();
                     sorted.dedup();
                     assert_eq!(sorted.len(), some.len(), "case {case}: a corner twice");
-                    assert!(some.iter().all(|j| all.contains(j)), "case {case}: not in the ring");
+                    assert!(
+                        some.iter().all(|j| all.contains(j)),
+                        "case {case}: not in the ring"
+                    );
                     for &j in &all {
                         let q = points[j as usize];
                         let t = pseudo_angle(q.x - p.x, q.y - p.y);
