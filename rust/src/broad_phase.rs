@@ -313,22 +313,20 @@ impl CornerGrid {
     }
 }
 
-/// A side of a ring of cells: its row (top, bottom) or column (left, right) index, and the span of
-/// cells along it.
+/// A side of a ring of cells (0 top, 1 bottom, 2 right, 3 left), its row or column index, and the
+/// span of cells along it.
 type SideSpan = (u8, isize, isize, isize);
+
+thread_local! {
+    /// `CornerGrid::ring_within`'s spans (a pooled vector: no allocation per ring).
+    static SPANS: std::cell::RefCell<Vec<SideSpan>> = const { std::cell::RefCell::new(Vec::new()) };
+}
 
 impl CornerGrid {
     /// `ring`, restricted to the cells that directions in `open` (ascending ranges of
     /// pseudo-angle in [0, 4], `shadow::pseudo_angle`) pass through from p: the corners of the
-    /// other cells lie in directions closed already. `spans` is scratch. The same return value.
-    pub fn ring_within(
-        &self,
-        p: P2,
-        k: usize,
-        open: &[(f64, f64)],
-        spans: &mut Vec<SideSpan>,
-        out: &mut Vec<u32>,
-    ) -> bool {
+    /// other cells lie in directions closed already. The same return value.
+    pub fn ring_within(&self, p: P2, k: usize, open: &[(f64, f64)], out: &mut Vec<u32>) -> bool {
         let g = &self.0;
         let (cx, _) = g.cells_between(p.x, p.x, g.x0, g.nx);
         let (cy, _) = g.cells_between(p.y, p.y, g.y0, g.ny);
@@ -340,6 +338,24 @@ impl CornerGrid {
         if k < 2 || open.len() > 2 * k as usize {
             return self.ring(p, k as usize, out);
         }
+        SPANS.with_borrow_mut(|spans| self.spans_within(p, k, open, spans, out));
+        true
+    }
+
+    /// `ring_within`'s work for a ring with sides in the grid.
+    fn spans_within(
+        &self,
+        p: P2,
+        k: isize,
+        open: &[(f64, f64)],
+        spans: &mut Vec<SideSpan>,
+        out: &mut Vec<u32>,
+    ) {
+        let g = &self.0;
+        let (cx, _) = g.cells_between(p.x, p.x, g.x0, g.nx);
+        let (cy, _) = g.cells_between(p.y, p.y, g.y0, g.ny);
+        let (cx, cy) = (cx as isize, cy as isize);
+        let (nx, ny) = (g.nx as isize, g.ny as isize);
         // The strip of cells at index i along an axis (origin o), relative to p's coordinate q; the
         // grid's last cell reaches on (points past the grid's end are clamped into it).
         let strip = |i: isize, o: f64, q: f64, n: isize| {
@@ -351,25 +367,25 @@ impl CornerGrid {
             };
             (lo, hi)
         };
-        // The cells along an axis that offsets `t` (relative to p's coordinate q) fall in,
-        // widened by one against rounding.
-        let cells = |t: [f64; 4], o: f64, q: f64| {
-            let (lo, hi) = t
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-                    (a.min(v), b.max(v))
-                });
-            let first = ((q + lo - o) * g.inv_cell).floor().max(-1e9) as isize - 1;
-            let last = ((q + hi - o) * g.inv_cell).floor().min(1e9) as isize + 1;
+        // The cells along an axis where rays of slopes r0, r1 (along over across) cross the strip
+        // a0..a1 across it (relative to p, whose coordinate along is q), widened by one against
+        // rounding (`as` truncates: below the grid's origin it only widens more).
+        let cells = |a0: f64, a1: f64, r0: f64, r1: f64, o: f64, q: f64| {
+            let t = [a0 * r0, a0 * r1, a1 * r0, a1 * r1]; // NaN (∞·0) is skipped by min and max
+            let lo = t.iter().fold(f64::INFINITY, |m, &v| m.min(v));
+            let hi = t.iter().fold(f64::NEG_INFINITY, |m, &v| m.max(v));
+            let first = ((q + lo - o) * g.inv_cell).clamp(-1e9, 1e9) as isize - 1;
+            let last = ((q + hi - o) * g.inv_cell).clamp(-1e9, 1e9) as isize + 1;
             (first, last)
         };
-        // The offset along a side of the ray (num along it, den across it) where it is `at`
-        // across: a ray along the side (den 0) meets it at infinity, on num's side.
-        let along = |at: f64, num: f64, den: f64| {
-            if den != 0.0 {
-                at * (num / den)
+        // A ray's slope along a side over across it, toward the side (`toward` ±1, the sign
+        // of the strip's offset): a ray along the side (across 0) meets it at infinity on its
+        // own side along, whichever way the strip lies.
+        let slope = |along: f64, across: f64, toward: f64| {
+            if across != 0.0 {
+                along / across
             } else {
-                num.signum() * f64::INFINITY
+                along.signum() * toward * f64::INFINITY
             }
         };
         spans.clear();
@@ -377,26 +393,30 @@ impl CornerGrid {
             // A piece per quadrant: its rays leave the ring through two known sides.
             let mut a = lo;
             while a < hi {
-                let q = (a.floor() as usize).min(3);
+                let q = (a as usize).min(3);
                 let b = hi.min((q + 1) as f64);
                 let (u, v) = (crate::shadow::direction(a), crate::shadow::direction(b));
                 // Top (0) or bottom (1): the row's y strip; right (2) or left (3): the column's.
-                let (row, gy) = if q < 2 { (0, cy + k) } else { (1, cy - k) };
-                let (col, gx) = if q == 0 || q == 3 {
-                    (2, cx + k)
+                let (row, gy, up) = if q < 2 {
+                    (0, cy + k, 1.0)
                 } else {
-                    (3, cx - k)
+                    (1, cy - k, -1.0)
+                };
+                let (col, gx, right) = if q == 0 || q == 3 {
+                    (2, cx + k, 1.0)
+                } else {
+                    (3, cx - k, -1.0)
                 };
                 if (0..ny).contains(&gy) {
                     let (y0, y1) = strip(gy, g.y0, p.y, ny);
-                    let t = [(y0, u), (y0, v), (y1, u), (y1, v)].map(|(y, d)| along(y, d.0, d.1));
-                    let (f, l) = cells(t, g.x0, p.x);
+                    let (ru, rv) = (slope(u.0, u.1, up), slope(v.0, v.1, up));
+                    let (f, l) = cells(y0, y1, ru, rv, g.x0, p.x);
                     spans.push((row, gy, f.max(cx - k), l.min(cx + k)));
                 }
                 if (0..nx).contains(&gx) {
                     let (x0, x1) = strip(gx, g.x0, p.x, nx);
-                    let t = [(x0, u), (x0, v), (x1, u), (x1, v)].map(|(x, d)| along(x, d.1, d.0));
-                    let (f, l) = cells(t, g.y0, p.y);
+                    let (ru, rv) = (slope(u.1, u.0, right), slope(v.1, v.0, right));
+                    let (f, l) = cells(x0, x1, ru, rv, g.y0, p.y);
                     spans.push((col, gx, f.max(cy - k + 1), l.min(cy + k - 1)));
                 }
                 a = b;
@@ -427,7 +447,6 @@ impl CornerGrid {
                 }
             }
         }
-        true
     }
 }
 
@@ -657,7 +676,7 @@ mod tests {
                 })
                 .collect();
             let grid = CornerGrid::new(&points, [0.0, 0.0, w, h]);
-            let (mut all, mut some, mut spans) = (Vec::new(), Vec::new(), Vec::new());
+            let (mut all, mut some) = (Vec::new(), Vec::new());
             for _ in 0..20 {
                 let p = P2::new(st.range(0.0, w), st.range(0.0, h));
                 // Open ranges: a few random gaps, or all directions.
@@ -674,7 +693,7 @@ mod tests {
                     all.clear();
                     some.clear();
                     let any = grid.ring(p, k, &mut all);
-                    assert_eq!(grid.ring_within(p, k, &open, &mut spans, &mut some), any);
+                    assert_eq!(grid.ring_within(p, k, &open, &mut some), any);
                     let mut sorted = some.clone();
                     sorted.sort_unstable();
                     sorted.dedup();

@@ -972,7 +972,6 @@ impl Environment {
             near.shadows.exclude(from, to, shrink);
         }
         let (mut ring_corners, mut edges) = (Vec::new(), Vec::new());
-        let (mut open, mut spans) = (Vec::new(), Vec::new());
         let mut visited = 0;
         for ring in 0.. {
             if visited > self.corners.len() / OPEN_SHARE {
@@ -990,8 +989,7 @@ impl Environment {
             }
             ring_corners.clear();
             // Only the cells in directions still open (`covered` is as of `closed_beyond`).
-            near.shadows.open(&mut open);
-            if !grid.ring_within(ci.p, ring, &open, &mut spans, &mut ring_corners) {
+            if !grid.ring_within(ci.p, ring, near.shadows.open(), &mut ring_corners) {
                 break;
             }
             visited += ring_corners.len();

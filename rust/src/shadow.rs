@@ -114,6 +114,8 @@ pub struct Shadows {
     /// The directions covered (shadows of obstacles nearer than the distance last asked, and the
     /// excluded ranges): disjoint ranges [lo, hi] of pseudo-angle in [0, 4), ascending.
     covered: Vec<(f64, f64)>,
+    /// The gaps between `covered`'s ranges (`open`'s buffer).
+    gaps: Vec<(f64, f64)>,
 }
 
 impl Shadows {
@@ -127,6 +129,7 @@ impl Shadows {
             bounds,
             pending: Vec::new(),
             covered: Vec::new(),
+            gaps: Vec::new(),
         }
     }
 
@@ -140,6 +143,7 @@ impl Shadows {
             bounds: [0.0; 4],
             pending: Vec::new(),
             covered: Vec::new(),
+            gaps: Vec::new(),
         }
     }
 
@@ -359,8 +363,9 @@ impl Shadows {
     }
 
     /// The directions not covered as of the last `closed_beyond(dist)` (nothing there at `dist` or
-    /// farther is seen otherwise): ascending ranges [lo, hi] of pseudo-angle in [0, 4], into `out`.
-    pub fn open(&self, out: &mut Vec<(f64, f64)>) {
+    /// farther is seen otherwise): ascending ranges [lo, hi] of pseudo-angle in [0, 4].
+    pub fn open(&mut self) -> &[(f64, f64)] {
+        let out = &mut self.gaps;
         out.clear();
         let mut from = 0.0;
         for &(lo, hi) in &self.covered {
@@ -372,6 +377,7 @@ impl Shadows {
         if from < 4.0 {
             out.push((from, 4.0));
         }
+        out
     }
 
     /// True when the segment from the viewpoint to q, `len` long, crosses an obstacle whose shadow

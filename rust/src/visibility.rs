@@ -401,7 +401,11 @@ fn search_with<'k>(
                 }
             }
             cell_corners.clear();
-            rings_left = g.ring(a, ring, cell_corners);
+            // With shadows, only the ring's cells in directions still open.
+            rings_left = match shadows.as_mut() {
+                Some(sh) => g.ring_within(a, ring, sh.shadows.open(), cell_corners),
+                None => g.ring(a, ring, cell_corners),
+            };
             ring += 1;
             if let Some(sh) = shadows.as_mut() {
                 sh.meet(cell_corners);
