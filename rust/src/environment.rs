@@ -98,6 +98,20 @@ struct CornerEdges {
     left: u32,
 }
 
+impl CornerEdges {
+    /// True when one of the edges leads to corner j.
+    fn holds(&self, j: u32) -> bool {
+        let (both, left) = (self.both as usize, self.left as usize);
+        let runs = [
+            &self.edges[..both],
+            &self.edges[both..left],
+            &self.edges[left..],
+        ];
+        runs.iter()
+            .any(|r| r.binary_search_by_key(&j, |e| e.to).is_ok())
+    }
+}
+
 /// A roadmap edge from a corner: the corner it leads to, and its length (workspace units).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Edge {
@@ -944,7 +958,13 @@ impl Environment {
                 && !near.hides(cj.p, len)
                 && ci.tangent(w, len, slack)
                 && cj.tangent(w, len, slack)
-                && self.segment_free(ci.p, cj.p)
+                && match self.roadmap_edges.get(j).and_then(OnceLock::get) {
+                    // j's edges, found already: the same test, asked from the other end.
+                    Some(found) => found.holds(i as u32),
+                    // Asked lower index first, as from j (it tests the same from either end).
+                    None if j < i => self.segment_free(cj.p, ci.p),
+                    None => self.segment_free(ci.p, cj.p),
+                }
         };
         // In open space the rings rarely close before most corners (a warehouse's aisles): once
         // more corners have needed the plain scan than closed, the rest go to it directly.

@@ -196,8 +196,8 @@ impl Shadows {
         if i == j {
             c.insert(i, (lo, hi));
         } else {
-            let merged = (c[i].0.min(lo), c[j - 1].1.max(hi));
-            c.splice(i..j, std::iter::once(merged));
+            c[i] = (c[i].0.min(lo), c[j - 1].1.max(hi));
+            c.drain(i + 1..j);
         }
     }
 
@@ -253,13 +253,17 @@ impl Shadows {
             (y1 - p.y, (0.0, 1.0)),
         ]
         .map(|(gap, (nx, ny))| {
-            // Within this angle of the side's normal, a ray meets the side before `dist`.
-            let half = (gap.max(0.0) / dist).min(1.0).acos() - 1e-6;
-            (half > 0.0).then(|| {
-                let (c, s) = (half.cos(), half.sin());
-                let lo = pseudo_angle(nx * c + ny * s, ny * c - nx * s);
-                let hi = pseudo_angle(nx * c - ny * s, ny * c + nx * s);
-                Arc { lo, hi, far: 0.0 }
+            // Within the angle of cosine c of the side's normal, a ray meets the side before
+            // `dist`: its edges are the normal turned by that angle each way (no trigonometry),
+            // narrowed by 1e-6 of pseudo-angle (at least 1e-6 rad).
+            let c = (gap.max(0.0) / dist).min(1.0);
+            let s = (1.0 - c * c).sqrt();
+            let lo = pseudo_angle(nx * c + ny * s, ny * c - nx * s);
+            let hi = pseudo_angle(nx * c - ny * s, ny * c + nx * s);
+            (wrap(hi - lo + 4.0) > 2e-6).then(|| Arc {
+                lo: wrap(lo + 1e-6),
+                hi: wrap(hi - 1e-6),
+                far: 0.0,
             })
         })
     }
