@@ -259,13 +259,32 @@ fn segment_hits_box(a: P2, b: P2, lo: P2, hi: P2) -> bool {
 /// explores every subtree whose box the segment crosses.
 /// The roadmap's corners in the cells of a uniform grid, walked ring by ring around a point: the
 /// global search inserts the start's edges a ring at a time, only as far as they could matter.
-pub struct CornerGrid(Grid);
+pub struct CornerGrid(Grid, Columns);
+
+/// A grid's items column by column (CSR, cells bottom to top in each column): a column's run of
+/// cells is one slice, as a row's is in the grid itself.
+struct Columns {
+    starts: Vec<u32>,
+    items: Vec<u32>,
+}
 
 impl CornerGrid {
     /// A grid of about one corner per cell over `bounds` (and the points).
     pub fn new(points: &[P2], bounds: [f64; 4]) -> CornerGrid {
         let boxes: Vec<(P2, P2)> = points.iter().map(|&p| (p, p)).collect();
-        CornerGrid(Grid::new(&boxes, bounds))
+        let g = Grid::new(&boxes, bounds);
+        let mut columns = Columns {
+            starts: Vec::with_capacity(g.nx * g.ny + 1),
+            items: Vec::with_capacity(g.items.len()),
+        };
+        columns.starts.push(0);
+        for cx in 0..g.nx {
+            for cy in 0..g.ny {
+                columns.items.extend_from_slice(g.cell_items(cx, cy));
+                columns.starts.push(columns.items.len() as u32);
+            }
+        }
+        CornerGrid(g, columns)
     }
 
     /// Every point of ring `k` (the cells at Chebyshev distance k from p's cell) is at least this
@@ -442,8 +461,14 @@ impl CornerGrid {
                     out.extend_from_slice(&g.items[s as usize..e as usize]);
                 }
             } else {
-                for gy in first.max(0)..=last.min(ny - 1) {
-                    out.extend_from_slice(g.cell_items(at as usize, gy as usize));
+                let (y0, y1) = (first.max(0), last.min(ny - 1));
+                if y0 <= y1 {
+                    let (c, base) = (&self.1, at as usize * g.ny);
+                    let (s, e) = (
+                        c.starts[base + y0 as usize],
+                        c.starts[base + y1 as usize + 1],
+                    );
+                    out.extend_from_slice(&c.items[s as usize..e as usize]);
                 }
             }
         }
