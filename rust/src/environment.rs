@@ -917,8 +917,13 @@ impl Environment {
 
     /// Corner i's roadmap edges, by side: right only, both, left only.
     fn find_edges(&self, i: usize) -> CornerEdges {
+        self.by_side(i, &self.corner_edges(i, true, false))
+    }
+
+    /// Corner i's edges to the corners `js` (ascending), by side.
+    fn by_side(&self, i: usize, js: &[u32]) -> CornerEdges {
         let (ci, slack) = (&self.corners[i], self.corner_slack());
-        let mut sided: Vec<(i32, Edge)> = (self.corner_edges(i, true).iter())
+        let mut sided: Vec<(i32, Edge)> = (js.iter())
             .map(|&j| {
                 let q = self.corners[j as usize].p;
                 let w = P2::new(q.x - ci.p.x, q.y - ci.p.y);
@@ -947,7 +952,7 @@ impl Environment {
     /// are not visited. In open space, once the rings have visited
     /// 1 / `OPEN_SHARE` of the corners, all are tested one by one. The same edges as testing every
     /// corner.
-    fn corner_edges(&self, i: usize, shadows: bool) -> Box<[u32]> {
+    fn corner_edges(&self, i: usize, shadows: bool, forward: bool) -> Box<[u32]> {
         let (ci, slack) = (&self.corners[i], self.corner_slack());
         let test = |j: usize, near: &Shadows| {
             let cj = &self.corners[j];
@@ -955,6 +960,7 @@ impl Environment {
             let len = dist(ci.p, cj.p);
             // The shadow first: on a map it turns away most corners, for a bucket look-up.
             j != i
+                && (!forward || self.corner_after(j, i))
                 && !near.hides(cj.p, len)
                 && ci.tangent(w, len, slack)
                 && cj.tangent(w, len, slack)
@@ -990,6 +996,12 @@ impl Environment {
         );
         for (from, to) in [(t1, t2), (t2, t1), (m1, m2), (m2, m1)] {
             near.shadows.exclude(from, to, shrink);
+        }
+        if forward {
+            // No corner after i lies strictly left of it: the two quarter-turns of that
+            // half-plane, overlapping at its middle.
+            near.shadows.exclude(1.0, 2.0 + 2.0 * shrink, shrink);
+            near.shadows.exclude(2.0 - 2.0 * shrink, 3.0, shrink);
         }
         let (mut ring_corners, mut edges) = (Vec::new(), Vec::new());
         let mut visited = 0;
@@ -1062,27 +1074,65 @@ impl Environment {
         })
     }
 
-    /// Corner i's roadmap edges with or without the shadows' shortcut (they must be equal).
+    /// Corner i's roadmap edges with or without the shadows' shortcut (they must be equal), or
+    /// only those to the corners after it.
     #[cfg(test)]
-    pub(crate) fn corner_edges_with(&self, i: usize, shadows: bool) -> Box<[u32]> {
-        self.corner_edges(i, shadows)
+    pub(crate) fn corner_edges_with(&self, i: usize, shadows: bool, forward: bool) -> Box<[u32]> {
+        self.corner_edges(i, shadows, forward)
+    }
+
+    /// True when corner j comes after corner i from left to right (x, then y, then index): a
+    /// total order in which the corners after i lie in its right half-plane, up to its edge.
+    #[inline]
+    fn corner_after(&self, j: usize, i: usize) -> bool {
+        let (p, q) = (self.corners[i].p, self.corners[j].p);
+        q.x > p.x || (q.x == p.x && (q.y > p.y || (q.y == p.y && j > i)))
     }
 
     /// Finds every corner's roadmap edges now, in parallel (rayon), so that no later query has to;
-    /// the edges are those a query would find. The number of edges (each counted at both ends),
-    /// or `None` when the environment does not cache edges or `halted` said stop (what was found by
-    /// then stays cached).
+    /// the edges are those a query would find. Each edge is found once, from its end that comes
+    /// first from left to right (`corner_after`): a corner looks only into its right half-plane,
+    /// whose rings close sooner. The number of edges (each counted at both ends), or `None` when
+    /// the environment does not cache edges or `halted` said stop (the edges of corners that
+    /// queries found before stay cached; none of this call's).
     pub fn prepare_roadmap(&self, halted: &(dyn Fn() -> bool + Sync)) -> Option<usize> {
         use rayon::prelude::*;
         if !self.caches_roadmap() {
             return None;
         }
-        let corner = |i: usize| self.roadmap_edges[i].get_or_init(|| self.find_edges(i));
-        (0..self.corners.len())
+        let n = self.corners.len();
+        let forward: Vec<Box<[u32]>> = (0..n)
             .into_par_iter()
-            .map(|i| (!halted()).then(|| corner(i).edges.len()))
-            .try_fold(|| 0usize, |n, e| e.map(|e| n + e))
-            .try_reduce(|| 0, |a, b| Some(a + b))
+            .map(|i| match self.roadmap_edges[i].get() {
+                _ if halted() => None,
+                Some(found) => {
+                    let after = found.edges.iter().map(|e| e.to);
+                    let mut js: Vec<u32> = after
+                        .filter(|&j| self.corner_after(j as usize, i))
+                        .collect();
+                    js.sort_unstable();
+                    js.dedup();
+                    Some(js.into_boxed_slice())
+                }
+                None => Some(self.corner_edges(i, true, true)),
+            })
+            .collect::<Option<_>>()?;
+        let mut all: Vec<Vec<u32>> = forward
+            .iter()
+            .map(|f| Vec::with_capacity(2 * f.len()))
+            .collect();
+        for (i, f) in forward.iter().enumerate() {
+            for &j in f.iter() {
+                all[i].push(j);
+                all[j as usize].push(i as u32);
+            }
+        }
+        let count = all.iter().map(Vec::len).sum();
+        all.into_par_iter().enumerate().for_each(|(i, mut js)| {
+            js.sort_unstable();
+            self.roadmap_edges[i].get_or_init(|| self.by_side(i, &js));
+        });
+        Some(count)
     }
 
     /// True when a roadmap query's start should cast shadows (`RingShadows`): a map-sized

@@ -948,12 +948,39 @@ mod tests {
                 let n = env.corners().len();
                 assert!(n > 50, "{case} {n}");
                 for i in 0..n {
+                    let all = env.corner_edges_with(i, false, false);
                     assert_eq!(
-                        env.corner_edges_with(i, true),
-                        env.corner_edges_with(i, false),
+                        env.corner_edges_with(i, true, false),
+                        all,
                         "case {case}, radius {r}, corner {i}"
                     );
+                    // Only the corners after i: the shadows and the half-plane keep them all.
+                    assert_eq!(
+                        env.corner_edges_with(i, true, true),
+                        env.corner_edges_with(i, false, true),
+                        "case {case}, radius {r}, corner {i}, forward"
+                    );
                 }
+                // All at once, each edge found from one end, after a few corners found lazily
+                // (whose lists are reused): the same lists, side by side.
+                let lazy = Environment::new([0.0, 0.0, 100.0, 100.0], shapes.clone(), r).unwrap();
+                let eager = Environment::new([0.0, 0.0, 100.0, 100.0], shapes.clone(), r).unwrap();
+                for i in (0..n).step_by(7) {
+                    eager.roadmap_neighbours(i, 1);
+                }
+                let count = eager.prepare_roadmap(&|| false).unwrap();
+                let mut total = 0;
+                for i in 0..n {
+                    total += env.corner_edges_with(i, false, false).len();
+                    for side in [-1, 1] {
+                        assert_eq!(
+                            eager.roadmap_neighbours(i, side),
+                            lazy.roadmap_neighbours(i, side),
+                            "case {case}, radius {r}, corner {i}, side {side}"
+                        );
+                    }
+                }
+                assert_eq!(count, total, "case {case}, radius {r}");
             }
         }
     }
