@@ -29,7 +29,7 @@ use crate::timing::Traffic;
 /// Detour vertices sit this far (relative to the workspace diagonal) outside the clearance boundary.
 pub const MARGIN_REL: f64 = 1e-6;
 /// The shadows around a point, cast by the obstacles of the corners met ring by ring of the corner
-/// grid around it (each obstacle once, with its bridges; `crate::shadow`).
+/// grid around it (each obstacle once; `crate::shadow`).
 pub struct RingShadows<'e> {
     env: &'e Environment,
     pub shadows: Shadows,
@@ -62,19 +62,16 @@ impl<'e> RingShadows<'e> {
         }
     }
 
-    /// Adds the shadows of the obstacles of `corners` not met before (and of their bridges; none
-    /// for an obstacle wholly behind nearer shadows: its seams are hidden too).
+    /// Adds the shadows of the obstacles of `corners` not met before. (The seams between touching
+    /// obstacles stay open: shadows of the rectangles straddling them closed the rings sooner,
+    /// but cost more than that saved once a ring's closed cells are skipped.)
     pub fn meet(&mut self, corners: &[u32]) {
         let env = self.env;
         for &j in corners {
             let k = env.corner_owner[j as usize] as usize;
             if self.marks[k] != self.stamp {
                 self.marks[k] = self.stamp;
-                if self.shadows.add(&env.obstacles[k]) {
-                    for &(lo, hi) in env.bridges(k) {
-                        self.shadows.add_rect(lo, hi);
-                    }
-                }
+                self.shadows.add(&env.obstacles[k]);
             }
         }
     }
@@ -122,13 +119,9 @@ pub struct Edge {
 /// Below this many corners a roadmap query's start gets no shadows: setting them up costs more
 /// than the few segment tests they would spare (a 45-obstacle arena's queries take 3 µs).
 const SHADOW_MIN_CORNERS: usize = 256;
-/// A rectangle as its lower-left and upper-right corners.
-type Box2 = (P2, P2);
 /// A corner's rings give way to the plain scan once they have visited 1 / OPEN_SHARE of the
 /// corners without closing (`Environment::corner_edges`).
 const OPEN_SHARE: usize = 4;
-/// The most touching neighbours of an obstacle whose contacts cast shadows (`bridges`).
-const BRIDGES_MAX: usize = 64;
 
 /// A multiply-rotate hash (as rustc's FxHash): the keys are float bits, not adversarial strings,
 /// and SipHash took 18 ms for 100 000 of them.
@@ -328,9 +321,6 @@ pub struct Environment {
     roadmap_edges: Vec<OnceLock<CornerEdges>>,
     /// The corners in grid cells, for the roadmap search's start (built on first use).
     corner_grid: OnceLock<CornerGrid>,
-    /// Per obstacle, the rectangles straddling its contacts (see [`Environment::bridges`]; empty
-    /// when roadmap edges are not cached).
-    bridges: Vec<OnceLock<Box<[Box2]>>>,
     /// How many corners' rings closed, and how many fell back to the plain scan (open space).
     ring_outcomes: [AtomicU32; 2],
     /// Obstacle k's corners are `corners[corner_start[k]..corner_start[k + 1]]`.
@@ -514,7 +504,6 @@ impl Environment {
             corners: Vec::new(),
             roadmap_edges: Vec::new(),
             corner_grid: OnceLock::new(),
-            bridges: Vec::new(),
             ring_outcomes: [AtomicU32::new(0), AtomicU32::new(0)],
             corner_start: Vec::new(),
             corner_owner: Vec::new(),
@@ -550,7 +539,6 @@ impl Environment {
         env.corners = free_corners.into_iter().flatten().collect();
         if env.corners.len() <= ROADMAP_CACHE_MAX {
             env.roadmap_edges = (0..env.corners.len()).map(|_| OnceLock::new()).collect();
-            env.bridges = (0..env.obstacles.len()).map(|_| OnceLock::new()).collect();
         }
         if halted() {
             return Err(give_up(env));
@@ -946,8 +934,7 @@ impl Environment {
     /// Corner i's roadmap edges (ascending): the corners j that pass the tangent rule at both ends
     /// and are seen from i. With `shadows`, they are looked for ring by ring of the corner grid
     /// around i (`crate::shadow`): a corner hidden behind a convex obstacle nearer than it (one with
-    /// corners in the rings so far, or a rectangle straddling two that touch) is skipped without a
-    /// segment test, and the rings stop once those shadows, the directions the tangent rule
+    /// corners in the rings so far) is skipped without a segment test, and the rings stop once those shadows, the directions the tangent rule
     /// forbids and the bounds close every direction; a ring's cells in directions closed already
     /// are not visited. In open space, once the rings have visited
     /// 1 / `OPEN_SHARE` of the corners, all are tested one by one. The same edges as testing every
@@ -1035,43 +1022,6 @@ impl Environment {
         edges.sort_unstable();
         edges.dedup();
         edges.into_boxed_slice()
-    }
-
-    /// The rectangles that straddle rectangle k's contacts with the rectangles it touches or
-    /// overlaps. They lie in the union, which blocks, so their shadows close the seams between the
-    /// obstacles' own. Found on first use, obstacle by obstacle (a build-wide pass would be one
-    /// long uninterruptible step on 100 000 obstacles).
-    fn bridges(&self, k: usize) -> &[Box2] {
-        let Some(cell) = self.bridges.get(k) else {
-            return &[];
-        };
-        cell.get_or_init(|| {
-            let mut rects = Vec::new();
-            let Shape::Rect { min: a0, max: a1 } = self.obstacles[k] else {
-                return rects.into_boxed_slice();
-            };
-            for m in self.broad.overlapping(k, BRIDGES_MAX) {
-                let Shape::Rect { min: b0, max: b1 } = self.obstacles[m] else {
-                    continue;
-                };
-                let (ix0, ix1) = (a0.x.max(b0.x), a1.x.min(b1.x));
-                let (iy0, iy1) = (a0.y.max(b0.y), a1.y.min(b1.y));
-                if m == k || ix1 < ix0 || iy1 < iy0 {
-                    continue;
-                }
-                // Over the rows both cover, the union spans both x ranges (they meet); over
-                // the columns both cover, both y ranges.
-                if iy1 > iy0 {
-                    let (x0, x1) = (a0.x.min(b0.x), a1.x.max(b1.x));
-                    rects.push((P2::new(x0, iy0), P2::new(x1, iy1)));
-                }
-                if ix1 > ix0 {
-                    let (y0, y1) = (a0.y.min(b0.y), a1.y.max(b1.y));
-                    rects.push((P2::new(ix0, y0), P2::new(ix1, y1)));
-                }
-            }
-            rects.into_boxed_slice()
-        })
     }
 
     /// Corner i's roadmap edges with or without the shadows' shortcut (they must be equal), or

@@ -269,9 +269,9 @@ impl Shadows {
     }
 
     /// Adds the shadow of `shape` when it is convex (a rectangle or a convex polygon), thick enough
-    /// and far enough from the viewpoint for its shadow to be certain; otherwise nothing. False
-    /// when the shape lies wholly in the shadows of nearer obstacles.
-    pub fn add(&mut self, shape: &Shape) -> bool {
+    /// and far enough from the viewpoint for its shadow to be certain, and not wholly in the
+    /// shadows of nearer obstacles; otherwise nothing.
+    pub fn add(&mut self, shape: &Shape) {
         match shape {
             Shape::Rect { min, max } => self.add_rect(*min, *max),
             Shape::Convex { pts, .. } if inradius(shape) >= 10.0 * self.margin => {
@@ -293,21 +293,18 @@ impl Shadows {
                         far2 = far2.max((q.x - self.p.x).powi(2) + (q.y - self.p.y).powi(2));
                     }
                     let near = box_distance(self.p, lo, hi);
-                    return self.add_span(base + a, base + b, near, far2.sqrt());
+                    self.add_span(base + a, base + b, near, far2.sqrt());
                 }
-                true
             }
-            _ => true,
+            _ => {}
         }
     }
 
-    /// Adds the shadow of the rectangle [lo, hi] (an obstacle, or a part of the union of touching
-    /// ones), when it is thick and far enough; false when the rectangle lies wholly in the
-    /// shadows of nearer obstacles (it adds nothing).
-    pub fn add_rect(&mut self, lo: P2, hi: P2) -> bool {
+    /// Adds the shadow of the rectangle [lo, hi], when it is thick and far enough (see `add`).
+    fn add_rect(&mut self, lo: P2, hi: P2) {
         let near = box_distance(self.p, lo, hi);
         if (hi.x - lo.x).min(hi.y - lo.y) < 10.0 * self.margin || near <= self.margin {
-            return true;
+            return;
         }
         let p = self.p;
         // The two vertices that bound the rectangle's directions, by where p lies around it.
@@ -336,14 +333,14 @@ impl Shadows {
         self.add_span(a, a + wrap(b - a), near, (fx * fx + fy * fy).sqrt())
     }
 
-    /// The shadow of pseudo-angles a..b (b > a) of an obstacle between `near` and `far` of p;
-    /// false when the obstacle itself lies wholly in nearer shadows.
-    fn add_span(&mut self, a: f64, b: f64, near: f64, far: f64) -> bool {
+    /// The shadow of pseudo-angles a..b (b > a) of an obstacle between `near` and `far` of p,
+    /// unless the obstacle itself lies wholly in nearer shadows (it would hide nothing more).
+    fn add_span(&mut self, a: f64, b: f64, near: f64, far: f64) {
         // Inside by an angle whose offset at the obstacle's nearest point is twice the margin: a
         // pseudo-angle moves by at most 1 per radian, so d of it is at least d radians.
         let d = 2.0 * (self.margin / near) + 1e-9;
         if b - a <= 2.0 * d || b - a >= 2.0 {
-            return true;
+            return;
         }
         // Behind nearer shadows in every bucket it spans: it hides nothing they do not.
         let (first, last) = (bucket(wrap(a)), bucket(wrap(b)));
@@ -356,14 +353,13 @@ impl Shadows {
             .into_iter()
             .all(|r| self.buckets[r].iter().all(|&x| x < near))
         {
-            return false;
+            return;
         }
         self.push(Arc {
             lo: wrap(a + d),
             hi: wrap(b - d),
             far,
         });
-        true
     }
 
     /// The directions not covered as of the last `closed_beyond(dist)` (nothing there at `dist` or
