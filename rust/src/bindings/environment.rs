@@ -162,7 +162,7 @@ impl PyEnvironment {
 
     /// Finds every corner's roadmap edges now, in parallel, GIL released: the number of edges, or
     /// None when the environment does not cache them; TimeoutError past `time_limit_s` seconds
-    /// (what was found stays cached).
+    /// (the edges earlier queries found stay cached; none of this call's).
     #[pyo3(signature = (time_limit_s=None))]
     fn prepare_roadmap(
         &self,
