@@ -52,8 +52,8 @@ class Workspace:
     def prepare_roadmap(self, time_limit_s: Optional[float] = None) -> Optional[int]:
         """Finds every corner's roadmap edges now, on the core's threads (GIL released), so that no
         later query computes any: on a large map the first queries otherwise pay for the edges of
-        the corners they settle (``random2000-20-s2``: about 1 ms each until the region is
-        cached, 0.16 ms after; this takes about 0.1 s there on 2 threads). Queries give the same
+        the corners they settle (``random2000-20-s2``: 0.7-1.2 ms each until the region is
+        cached, 0.09-0.13 ms after; this takes 0.06-0.1 s there on 2 threads). Queries give the same
         answers either way. Returns the number of edges (each counted at both ends), or None
         where nothing is cached (the reference backend; more than 20 000 corners). time_limit_s:
         seconds, None for no limit; past it, TimeoutError (the edges that earlier queries found
