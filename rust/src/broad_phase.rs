@@ -264,8 +264,19 @@ pub struct CornerGrid(Grid, Columns);
 /// A grid's items column by column (CSR, cells bottom to top in each column): a column's run of
 /// cells is one slice, as a row's is in the grid itself.
 struct Columns {
+    ny: usize,
     starts: Vec<u32>,
     items: Vec<u32>,
+}
+
+impl Columns {
+    /// The items of cells y0..=y1 of column gx.
+    #[inline]
+    fn run(&self, gx: usize, y0: usize, y1: usize) -> &[u32] {
+        let base = gx * self.ny;
+        let (s, e) = (self.starts[base + y0], self.starts[base + y1 + 1]);
+        &self.items[s as usize..e as usize]
+    }
 }
 
 impl CornerGrid {
@@ -274,6 +285,7 @@ impl CornerGrid {
         let boxes: Vec<(P2, P2)> = points.iter().map(|&p| (p, p)).collect();
         let g = Grid::new(&boxes, bounds);
         let mut columns = Columns {
+            ny: g.ny,
             starts: Vec::with_capacity(g.nx * g.ny + 1),
             items: Vec::with_capacity(g.items.len()),
         };
@@ -298,22 +310,15 @@ impl CornerGrid {
     /// the grid (so do all later ones).
     pub fn ring(&self, p: P2, k: usize, out: &mut Vec<u32>) -> bool {
         let g = &self.0;
-        let (cx, _) = g.cells_between(p.x, p.x, g.x0, g.nx);
-        let (cy, _) = g.cells_between(p.y, p.y, g.y0, g.ny);
-        let (cx, cy, k) = (cx as isize, cy as isize, k as isize);
+        let ((cx, cy), k) = (self.centre(p), k as isize);
         let (nx, ny) = (g.nx as isize, g.ny as isize);
-        // The cells of one row from x0 to x1 (clipped to the grid) are contiguous in `items`.
+        // The cells of one row from x0 to x1 (clipped to the grid).
         let mut row = |gy: isize, x0: isize, x1: isize| {
             let (x0, x1) = (x0.max(0), x1.min(nx - 1));
             if gy < 0 || gy >= ny || x0 > x1 {
                 return false;
             }
-            let base = gy as usize * g.nx;
-            let (s, e) = (
-                g.starts[base + x0 as usize],
-                g.starts[base + x1 as usize + 1],
-            );
-            out.extend_from_slice(&g.items[s as usize..e as usize]);
+            out.extend_from_slice(g.row_run(gy as usize, x0 as usize, x1 as usize));
             true
         };
         let mut any = false;
@@ -347,9 +352,7 @@ impl CornerGrid {
     /// other cells lie in directions closed already. The same return value.
     pub fn ring_within(&self, p: P2, k: usize, open: &[(f64, f64)], out: &mut Vec<u32>) -> bool {
         let g = &self.0;
-        let (cx, _) = g.cells_between(p.x, p.x, g.x0, g.nx);
-        let (cy, _) = g.cells_between(p.y, p.y, g.y0, g.ny);
-        let (cx, cy, k) = (cx as isize, cy as isize, k as isize);
+        let ((cx, cy), k) = (self.centre(p), k as isize);
         let (nx, ny) = (g.nx as isize, g.ny as isize);
         if cx - k < 0 && cx + k >= nx && cy - k < 0 && cy + k >= ny {
             return false;
@@ -357,23 +360,30 @@ impl CornerGrid {
         if k < 2 || open.len() > 2 * k as usize {
             return self.ring(p, k as usize, out);
         }
-        SPANS.with_borrow_mut(|spans| self.spans_within(p, k, open, spans, out));
+        SPANS.with_borrow_mut(|spans| self.spans_within(p, (cx, cy), k, open, spans, out));
         true
     }
 
-    /// `ring_within`'s work for a ring with sides in the grid.
+    /// The cell of p, clamped to the grid (the centre of its rings).
+    #[inline]
+    fn centre(&self, p: P2) -> (isize, isize) {
+        let g = &self.0;
+        let (cx, _) = g.cells_between(p.x, p.x, g.x0, g.nx);
+        let (cy, _) = g.cells_between(p.y, p.y, g.y0, g.ny);
+        (cx as isize, cy as isize)
+    }
+
+    /// `ring_within`'s work for ring k around p (in cell `centre`), with sides in the grid.
     fn spans_within(
         &self,
         p: P2,
+        (cx, cy): (isize, isize),
         k: isize,
         open: &[(f64, f64)],
         spans: &mut Vec<SideSpan>,
         out: &mut Vec<u32>,
     ) {
         let g = &self.0;
-        let (cx, _) = g.cells_between(p.x, p.x, g.x0, g.nx);
-        let (cy, _) = g.cells_between(p.y, p.y, g.y0, g.ny);
-        let (cx, cy) = (cx as isize, cy as isize);
         let (nx, ny) = (g.nx as isize, g.ny as isize);
         // The strip of cells at index i along an axis (origin o), relative to p's coordinate q; the
         // grid's last cell reaches on (points past the grid's end are clamped into it).
@@ -450,26 +460,14 @@ impl CornerGrid {
                 last = last.max(spans[next].3);
                 next += 1;
             }
-            if side < 2 {
-                let (x0, x1) = (first.max(0), last.min(nx - 1));
-                if x0 <= x1 {
-                    let base = at as usize * g.nx;
-                    let (s, e) = (
-                        g.starts[base + x0 as usize],
-                        g.starts[base + x1 as usize + 1],
-                    );
-                    out.extend_from_slice(&g.items[s as usize..e as usize]);
-                }
-            } else {
-                let (y0, y1) = (first.max(0), last.min(ny - 1));
-                if y0 <= y1 {
-                    let (c, base) = (&self.1, at as usize * g.ny);
-                    let (s, e) = (
-                        c.starts[base + y0 as usize],
-                        c.starts[base + y1 as usize + 1],
-                    );
-                    out.extend_from_slice(&c.items[s as usize..e as usize]);
-                }
+            let (first, last) = (first.max(0), last.min(if side < 2 { nx } else { ny } - 1));
+            if first <= last {
+                let (at, first, last) = (at as usize, first as usize, last as usize);
+                out.extend_from_slice(if side < 2 {
+                    g.row_run(at, first, last)
+                } else {
+                    self.1.run(at, first, last)
+                });
             }
         }
     }
@@ -557,10 +555,17 @@ impl Grid {
         (a, b)
     }
 
+    /// The items of cells x0..=x1 of row gy (contiguous in `items`).
+    #[inline]
+    fn row_run(&self, gy: usize, x0: usize, x1: usize) -> &[u32] {
+        let base = gy * self.nx;
+        let (s, e) = (self.starts[base + x0], self.starts[base + x1 + 1]);
+        &self.items[s as usize..e as usize]
+    }
+
     #[inline]
     fn cell_items(&self, cx: usize, cy: usize) -> &[u32] {
-        let c = cy * self.nx + cx;
-        &self.items[self.starts[c] as usize..self.starts[c + 1] as usize]
+        self.row_run(cy, cx, cx)
     }
 
     /// One axis of the cell walk from grid coordinate `f` moving by `d` (in cells) out of cell `c`: the

@@ -932,13 +932,14 @@ impl Environment {
     }
 
     /// Corner i's roadmap edges (ascending): the corners j that pass the tangent rule at both ends
-    /// and are seen from i. With `shadows`, they are looked for ring by ring of the corner grid
-    /// around i (`crate::shadow`): a corner hidden behind a convex obstacle nearer than it (one with
-    /// corners in the rings so far) is skipped without a segment test, and the rings stop once those shadows, the directions the tangent rule
-    /// forbids and the bounds close every direction; a ring's cells in directions closed already
-    /// are not visited. In open space, once the rings have visited
-    /// 1 / `OPEN_SHARE` of the corners, all are tested one by one. The same edges as testing every
-    /// corner.
+    /// and are seen from i; with `forward`, only those after i (`corner_after`). With `shadows`,
+    /// they are looked for ring by ring of the corner grid around i (`crate::shadow`): a corner
+    /// hidden behind a convex obstacle nearer than it (one with corners in the rings so far) is
+    /// skipped without a segment test, a ring's cells in directions closed already are not
+    /// visited, and the rings stop once those shadows, the directions the tangent rule (and
+    /// `forward`) forbids and the bounds close every direction. In open space, once the rings have
+    /// visited 1 / `OPEN_SHARE` of the corners, all are tested one by one. The same edges as
+    /// testing every corner.
     fn corner_edges(&self, i: usize, shadows: bool, forward: bool) -> Box<[u32]> {
         let (ci, slack) = (&self.corners[i], self.corner_slack());
         let test = |j: usize, near: &Shadows| {
@@ -1056,12 +1057,12 @@ impl Environment {
             .map(|i| match self.roadmap_edges[i].get() {
                 _ if halted() => None,
                 Some(found) => {
+                    // Each edge once, in three ascending runs.
                     let after = found.edges.iter().map(|e| e.to);
                     let mut js: Vec<u32> = after
                         .filter(|&j| self.corner_after(j as usize, i))
                         .collect();
                     js.sort_unstable();
-                    js.dedup();
                     Some(js.into_boxed_slice())
                 }
                 None => Some(self.corner_edges(i, true, true)),

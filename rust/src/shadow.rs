@@ -227,17 +227,13 @@ impl Shadows {
             }
         }
         // The gaps between the covered ranges must each lie where rays leave the bounds (found
-        // at the first gap: a closed circle needs no trigonometry).
+        // at the first gap: a closed circle needs none).
         let mut exits = None;
-        let mut from = 0.0;
-        for &(lo, hi) in self.covered.iter().chain(std::iter::once(&(4.0, 4.0))) {
-            if lo > from {
-                let sides: &[Option<Arc>; 4] = exits.get_or_insert_with(|| self.exits(dist));
-                if !sides.iter().flatten().any(|e| e.holds(from, lo)) {
-                    return false;
-                }
+        for (from, to) in gaps_between(&self.covered) {
+            let sides: &[Option<Arc>; 4] = exits.get_or_insert_with(|| self.exits(dist));
+            if !sides.iter().flatten().any(|e| e.holds(from, to)) {
+                return false;
             }
-            from = f64::max(from, hi);
         }
         true
     }
@@ -365,19 +361,9 @@ impl Shadows {
     /// The directions not covered as of the last `closed_beyond(dist)` (nothing there at `dist` or
     /// farther is seen otherwise): ascending ranges [lo, hi] of pseudo-angle in [0, 4].
     pub fn open(&mut self) -> &[(f64, f64)] {
-        let out = &mut self.gaps;
-        out.clear();
-        let mut from = 0.0;
-        for &(lo, hi) in &self.covered {
-            if lo > from {
-                out.push((from, lo));
-            }
-            from = f64::max(from, hi);
-        }
-        if from < 4.0 {
-            out.push((from, 4.0));
-        }
-        out
+        self.gaps.clear();
+        self.gaps.extend(gaps_between(&self.covered));
+        &self.gaps
     }
 
     /// True when the segment from the viewpoint to q, `len` long, crosses an obstacle whose shadow
@@ -386,6 +372,18 @@ impl Shadows {
     pub fn hides(&self, q: P2, len: f64) -> bool {
         self.shadows > 0 && self.buckets[bucket(self.angle(q))] < len
     }
+}
+
+/// The ranges of pseudo-angle in [0, 4] between the disjoint ascending ranges `covered`,
+/// ascending.
+fn gaps_between(covered: &[(f64, f64)]) -> impl Iterator<Item = (f64, f64)> + '_ {
+    let mut from = 0.0;
+    let ends = covered.iter().chain(std::iter::once(&(4.0, 4.0)));
+    ends.filter_map(move |&(lo, hi)| {
+        let gap = (lo > from).then_some((from, lo));
+        from = f64::max(from, hi);
+        gap
+    })
 }
 
 /// The distance from p to the box [lo, hi] (0 inside).

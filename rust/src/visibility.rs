@@ -947,8 +947,10 @@ mod tests {
                 let env = Environment::new([0.0, 0.0, 100.0, 100.0], shapes.clone(), r).unwrap();
                 let n = env.corners().len();
                 assert!(n > 50, "{case} {n}");
+                let mut total = 0;
                 for i in 0..n {
                     let all = env.corner_edges_with(i, false, false);
+                    total += all.len();
                     assert_eq!(
                         env.corner_edges_with(i, true, false),
                         all,
@@ -969,9 +971,7 @@ mod tests {
                     eager.roadmap_neighbours(i, 1);
                 }
                 let count = eager.prepare_roadmap(&|| false).unwrap();
-                let mut total = 0;
                 for i in 0..n {
-                    total += env.corner_edges_with(i, false, false).len();
                     for side in [-1, 1] {
                         assert_eq!(
                             eager.roadmap_neighbours(i, side),
