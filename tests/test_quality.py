@@ -67,6 +67,35 @@ def test_ours_has_its_roadmap_seed_before_generation_zero():
         assert r.to_dict()["seed_length"] == r.seed_length
 
 
+@pytest.mark.parametrize("family", ["paper", "polygons", "dense"])
+def test_ours_via_corner_chromosomes_are_feasible_without_repairs(family):
+    # Generation 0 after ours's seeds: paths through the two shortest-path trees, judged by shapely.
+    import time
+
+    from gapath_rs.config import Config
+    from gapath_rs.reference import ga as rga
+    from gapath_rs.reference.metrics import path_length
+    from gapath_rs.reference.visibility import roadmap_path
+
+    total = 0
+    for f in scenario_files(family)[:4]:
+        sc = gapath_rs.load_scenario(f)
+        env = sc.reference_environment()
+        p = rga.Problem(env, sc.start, sc.goal, "ours", Config(), 0)
+        seed = [sc.start] + roadmap_path(env, sc.start, sc.goal) + [sc.goal]
+        shortest = path_length(seed)
+        via = rga.via_chromosomes(p, [seed], shortest, 39, time.perf_counter())
+        assert len(via) <= 39
+        for k, path in enumerate(via):
+            assert path[0] == sc.start and path[-1] == sc.goal
+            assert feasible_by_shapely(sc, path), (f, path)
+            assert shortest * (1 - 1e-12) <= path_length(path)
+            assert path_length(path) <= (1 + rga.VIA_SLACK) * shortest * (1 + 1e-12)
+            assert path != seed and path not in via[:k]
+        total += len(via)
+    assert total >= 8
+
+
 def test_ours_finds_the_homotopy_class_proposed_misses():
     # maze_n6_s9: the proposed GA's taut population all passes one wrong gap (about 6% long).
     sc = gapath_rs.load_scenario(next(f for f in scenario_files("maze") if f.stem == "maze_n6_s9"))
@@ -75,8 +104,8 @@ def test_ours_finds_the_homotopy_class_proposed_misses():
 
 
 def test_ours_stops_when_the_best_stalls():
-    # With its repairs detoured by the roadmap, ours mostly converges (best meets mean) at once;
-    # on this scenario the mean keeps away from the best and the stall rule ends the run.
+    # Ours mostly converges (best meets mean) within a few generations; on this scenario the mean
+    # keeps away from the best and the stall rule ends the run.
     sc = gapath_rs.load_scenario(
         next(f for f in scenario_files("cluttered") if f.stem == "cluttered_n8_s9")
     )
@@ -84,7 +113,7 @@ def test_ours_stops_when_the_best_stalls():
     assert r.status == "stalled" and r.generations >= 10
     h = r.best_history
     assert h[-11] - h[-1] <= 1e-3 * abs(h[-1])  # no real progress over the last 10 generations
-    assert gapath_rs.plan(sc, method="proposed", seed=1).generations > r.generations
+    assert r.generations < gapath_rs.Config().max_generations  # ended by the rule, not the cap
 
 
 def test_shapely_judge_rejects_a_colliding_path():

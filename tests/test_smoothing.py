@@ -138,7 +138,9 @@ def test_plan_with_a_radius_costs_the_drivable_path_and_agrees_with_the_referenc
     sc = _scenario("cluttered", 4)
     R = 0.05 * _side(sc)
     r = gapath_rs.plan(sc, "ours", 1, min_turn_radius=R)
-    assert r.smooth is not None and r.smooth.drivable and r.smooth.length >= r.length
+    assert r.smooth is not None and r.smooth.drivable
+    # Arcs may cut a corner that the GA's polyline rounds wide, never below the shortest path.
+    assert r.smooth.length >= r.seed_length * (1 - 1e-9)
     assert gapath_rs.plan(sc, "ours", 1).smooth is None
     cfg = dict(population_size=8, max_generations=4, min_turn_radius=R, start_heading=1.0)
     for method in ("proposed", "ours"):

@@ -15,7 +15,7 @@ use crate::metrics::{canonicalize, max_turn, path_length, smoothness, total_turn
 use crate::operators::*;
 use crate::rng::{streams, Stream};
 use crate::timing;
-use crate::visibility::roadmap_path_until;
+use crate::visibility::{roadmap_path_until, roadmap_tree};
 
 /// Best individuals copied unchanged into the next generation.
 pub const ELITE: usize = 2;
@@ -179,7 +179,61 @@ pub fn mean_cost(pop: &[Individual]) -> f64 {
     s / pop.len() as f64
 }
 
+/// The most length, as a share of the seed's, of one of ours's via-corner chromosomes.
+pub const VIA_SLACK: f64 = 0.1;
+
+/// How many corners per individual each of ours's shortest-path trees settles past its far end.
+pub const VIA_EXTRA: usize = 2;
+
+/// Method ours's generation 0 after its seeds (not the paper's): the via-corner chromosomes
+/// [S, tree path to v, v, tree path from v, T] for the corners v settled in the shortest-path trees
+/// from both ends ([`roadmap_tree`], grown to the ellipse d(S, v) + d(v, T) ≤ (1 + VIA_SLACK) · the
+/// seed's length `shortest`, and `VIA_EXTRA` corners per individual past the far end), shortest
+/// first (ties: the lower corner), each once and none a seed, at most `count`. Every edge is a
+/// roadmap edge: feasible without repairs. Empty when halted.
+pub fn via_chromosomes(
+    p: &Problem,
+    seeded: &[Vec<P2>],
+    shortest: f64,
+    count: usize,
+    started: Instant,
+) -> Vec<Vec<P2>> {
+    let (env, start, goal) = (p.env, p.start, p.goal);
+    let halted = || p.halted(started);
+    let bound = (1.0 + VIA_SLACK) * shortest;
+    let extra = VIA_EXTRA * p.cfg.population_size;
+    let (Some(from_s), Some(from_t)) = (
+        roadmap_tree(env, start, goal, bound, extra, &halted),
+        roadmap_tree(env, goal, start, bound, extra, &halted),
+    ) else {
+        return Vec::new();
+    };
+    let mut via: Vec<(f64, u32)> = (from_s.settled.iter())
+        .filter_map(|&(j, ds, _)| Some((ds + from_t.distance(j)?, j)))
+        .filter(|&(length, _)| length <= bound)
+        .collect();
+    via.sort_by(|x, y| cmp_f64(x.0, y.0).then(x.1.cmp(&y.1)));
+    let mut out: Vec<Vec<P2>> = Vec::new();
+    for (_, j) in via {
+        if out.len() >= count {
+            break;
+        }
+        let mut path = vec![start];
+        path.extend(from_s.path_to(env, j));
+        let mut back = from_t.path_to(env, j);
+        back.pop(); // v itself, already in
+        path.extend(back.into_iter().rev());
+        path.push(goal);
+        if !seeded.contains(&path) && !out.contains(&path) {
+            out.push(path);
+        }
+    }
+    out
+}
+
 /// The initial population (generation 0), individual i drawing from stream (seed, 0, i, INIT).
+/// Method ours puts its roadmap seeds first, then its via-corner chromosomes in turn (visibility
+/// chromosomes when there are none).
 pub fn initial_population(p: &Problem, seeded: &[Vec<P2>], started: Instant) -> Vec<Individual> {
     let Problem {
         env,
@@ -191,10 +245,18 @@ pub fn initial_population(p: &Problem, seeded: &[Vec<P2>], started: Instant) -> 
         ..
     } = *p;
     let halted = || p.halted(started);
+    let via = match seeded.first() {
+        Some(first) => {
+            let count = cfg.population_size - seeded.len().min(cfg.population_size);
+            via_chromosomes(p, seeded, path_length(first), count, started)
+        }
+        None => Vec::new(),
+    };
     let make = |i: usize| {
         let mut s = Stream::new(seed, 0, i as u64, streams::INIT);
         let path = match seeded.get(i) {
             Some(path) => path.clone(),
+            None if !via.is_empty() => via[(i - seeded.len()) % via.len()].clone(),
             // Out of time: the straight chromosome costs nothing to build (repairs come later).
             None if p.halted(started) => vec![start, goal],
             _ if method == Method::Traditional => {
@@ -687,6 +749,69 @@ mod tests {
         seed.push(g);
         let (length, turning) = canonical_length_turning(&seed, e.tol);
         (seed, length, turning)
+    }
+
+    #[test]
+    fn ours_generation_zero_is_via_corner_chromosomes_feasible_without_repairs() {
+        // A lattice of squares, rows offset: many routes within VIA_SLACK of the shortest.
+        let squares = (0..16).map(|k| {
+            let (i, j) = ((k % 4) as f64, (k / 4) as f64);
+            let lo = P2::new(60.0 + 100.0 * i + 25.0 * j, 60.0 + 100.0 * j);
+            Shape::rect(lo, P2::new(lo.x + 45.0, lo.y + 45.0)).unwrap()
+        });
+        let e = Environment::new([0.0, 0.0, 500.0, 500.0], squares.collect(), 0.0).unwrap();
+        let cfg = Config {
+            max_generations: 0,
+            ..Config::default()
+        };
+        let mut checked = 0;
+        for (s, g) in [
+            (P2::new(20.0, 20.0), P2::new(480.0, 480.0)),
+            (P2::new(130.0, 20.0), P2::new(300.0, 490.0)),
+            (P2::new(10.0, 300.0), P2::new(490.0, 310.0)),
+        ] {
+            let p = Problem {
+                env: &e,
+                start: s,
+                goal: g,
+                method: Method::Ours,
+                cfg: &cfg,
+                seed: 0,
+                interrupt: None,
+            };
+            let (seeded, _) = roadmap_seeds(&p, Instant::now());
+            let shortest = path_length(&seeded[0]);
+            let n = cfg.population_size - seeded.len();
+            let via = via_chromosomes(&p, &seeded, shortest, n, Instant::now());
+            assert!(via.len() <= n);
+            if via.is_empty() {
+                continue; // no other route within VIA_SLACK: generation 0 is walks, as proposed's
+            }
+            for (k, path) in via.iter().enumerate() {
+                assert_eq!((path[0], *path.last().unwrap()), (s, g));
+                assert_eq!(e.count_infeasible(path), 0, "{path:?}");
+                let length = path_length(path);
+                assert!(length <= (1.0 + VIA_SLACK) * shortest * (1.0 + 1e-12));
+                assert!(length >= shortest * (1.0 - 1e-12));
+                assert!(!seeded.contains(path) && !via[..k].contains(path));
+                if k > 0 {
+                    // Shortest first (the lengths summed from either end, to rounding).
+                    assert!(path_length(&via[k - 1]) <= length * (1.0 + 1e-12));
+                }
+            }
+            // Generation 0: the seeds, then the via chromosomes in turn.
+            let r = super::run(&p, None);
+            assert_eq!(r.generations, 0);
+            for (i, path) in r.population.iter().enumerate() {
+                let want = match seeded.get(i) {
+                    Some(seed) => seed,
+                    None => &via[(i - seeded.len()) % via.len()],
+                };
+                assert_eq!(path, want);
+            }
+            checked += via.len();
+        }
+        assert!(checked >= 20, "{checked} via chromosomes");
     }
 
     #[test]

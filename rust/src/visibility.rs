@@ -89,6 +89,7 @@ pub fn shortest_path(
         false,
         None,
         None,
+        None,
     )
 }
 
@@ -122,6 +123,7 @@ fn search<'k>(
     taut: bool,
     nearby: Option<&CornerGrid>,
     shade: Option<&Environment>,
+    grow: Option<&mut Grow>,
 ) -> Option<Vec<P2>> {
     let n = corners.len() + 2;
     // The node marks and the open list are kept per thread: a query then costs what it visits,
@@ -158,6 +160,7 @@ fn search<'k>(
             taut,
             nearby,
             shade,
+            grow,
             nodes,
             open,
             cell_corners,
@@ -349,6 +352,7 @@ fn search_with<'k>(
     taut: bool,
     nearby: Option<&CornerGrid>,
     shade: Option<&Environment>,
+    mut grow: Option<&mut Grow>,
     nodes: &mut Nodes,
     open: &mut BinaryHeap<Open>,
     cell_corners: &mut Vec<u32>,
@@ -430,6 +434,9 @@ fn search_with<'k>(
         let Some(entry) = open.pop() else {
             break;
         };
+        if grow.as_ref().is_some_and(|t| entry.0 > t.bound) {
+            break; // every node left is farther than the tree's bound
+        }
         let (u, pending, parent) = entry.parts();
         if nodes.done(u) {
             continue;
@@ -445,12 +452,35 @@ fn search_with<'k>(
             }
         }
         if u == 1 {
-            break;
+            match grow.as_mut() {
+                None => break,
+                Some(t) => {
+                    // Grown past b: b is a leaf (not a corner), the search goes on.
+                    t.reached = true;
+                    nodes.settle(1);
+                    if t.extra == 0 {
+                        break;
+                    }
+                    continue;
+                }
+            }
         }
         if halted() {
             return None;
         }
         nodes.settle(u);
+        if let Some(t) = grow.as_mut() {
+            if u >= 2 {
+                t.settled
+                    .push((u as u32 - 2, nodes.d(u), nodes.prev(u) as u32));
+                if t.reached {
+                    t.after += 1;
+                    if t.after >= t.extra {
+                        break;
+                    }
+                }
+            }
+        }
         let pu = point(u);
         let taut = (taut && u >= 2)
             .then(|| Taut::at(corners, tangent_slack, u, point(nodes.prev(u)), pu))
@@ -470,6 +500,13 @@ fn search_with<'k>(
             if known.is_none() {
                 if !tangent_ends(corners, tangent_slack, u, v, pu, pv, len) {
                     return;
+                }
+                if v >= 2
+                    && taut
+                        .as_ref()
+                        .is_some_and(|t| t.doubles_back(&corners[u - 2], pu, pv, len))
+                {
+                    return; // what a cached list's side leaves out (`Environment::roadmap_neighbours`)
                 }
                 if lazy_ends && (u == 0 || v == 1) {
                     if v == 1 && u != 0 && goal.hides(pu, len) {
@@ -564,6 +601,15 @@ impl Taut {
             side: f64::from(side),
             slack,
         })
+    }
+
+    /// True when u→v (of length `len`, v a corner) has u's obstacle `cu` on its other side than
+    /// p→u had it: it doubles back (a path that does not touch u is shorter).
+    #[inline]
+    fn doubles_back(&self, cu: &Corner, pu: P2, pv: P2, len: f64) -> bool {
+        let w = P2::new(pv.x - pu.x, pv.y - pu.y);
+        let s = cu.side(w, len, self.slack);
+        s != 0 && f64::from(s) != self.side
     }
 
     /// True when u→v (of length `len`) turns away from u's obstacle, clearly: pruned.
@@ -737,7 +783,98 @@ pub fn roadmap_path_until(
         true,
         Some(env.corner_grid()),
         Some(env).filter(|e| e.shades_queries()),
+        None,
     )
+}
+
+/// A roadmap search grown past its goal into a shortest-path tree (see [`roadmap_tree`]).
+struct Grow {
+    /// The largest estimate (distance from a + straight distance to b) a node may settle at.
+    bound: f64,
+    /// How many corners may settle once b has.
+    extra: usize,
+    reached: bool,
+    after: usize,
+    /// (corner, distance from a, node it came from: 0 is a, then corners + 2), in settling order.
+    settled: Vec<(u32, f64, u32)>,
+}
+
+/// The shortest-path tree from a on the global roadmap, as far as a search toward b settles it: the
+/// search of [`roadmap_path`] goes on past b, settling every corner v with d(a, v) + |vb| ≤ `bound`
+/// (length units), in the same order, until `extra` corners have settled after b. Each settled
+/// corner's distance is the shortest from a (a consistent estimate); `None` when b cannot be
+/// reached or `halted` said stop.
+pub fn roadmap_tree(
+    env: &Environment,
+    a: P2,
+    b: P2,
+    bound: f64,
+    extra: usize,
+    halted: &dyn Fn() -> bool,
+) -> Option<Tree> {
+    let mut grow = Grow {
+        bound,
+        extra,
+        reached: false,
+        after: 0,
+        settled: Vec::new(),
+    };
+    search(
+        a,
+        b,
+        env.corners(),
+        Some(env.corner_slack()),
+        |p, q| env.segment_free(p, q),
+        halted,
+        |i, side| env.roadmap_neighbours(i, side),
+        true,
+        true,
+        Some(env.corner_grid()),
+        Some(env).filter(|e| e.shades_queries()),
+        Some(&mut grow),
+    )?;
+    let at = grow
+        .settled
+        .iter()
+        .enumerate()
+        .map(|(k, &(j, ..))| (j, k))
+        .collect();
+    Some(Tree {
+        settled: grow.settled,
+        at,
+    })
+}
+
+/// The corners a [`roadmap_tree`] settled, with their shortest distances from its root.
+pub struct Tree {
+    /// (corner, distance from the root, node it came from: 0 is the root, then corners + 2), in
+    /// settling order.
+    pub settled: Vec<(u32, f64, u32)>,
+    at: std::collections::HashMap<u32, usize>,
+}
+
+impl Tree {
+    /// Corner j's distance from the root, if it settled.
+    pub fn distance(&self, j: u32) -> Option<f64> {
+        self.at.get(&j).map(|&k| self.settled[k].1)
+    }
+
+    /// The points of the tree's path from the root to corner j (which settled), root excluded,
+    /// j included.
+    pub fn path_to(&self, env: &Environment, j: u32) -> Vec<P2> {
+        let mut seq = Vec::new();
+        let mut k = self.at[&j];
+        loop {
+            let (c, _, prev) = self.settled[k];
+            seq.push(env.corners()[c as usize].p);
+            if prev == 0 {
+                break;
+            }
+            k = self.at[&(prev - 2)];
+        }
+        seq.reverse();
+        seq
+    }
 }
 
 /// The ring of cells around a roadmap query's start from which its shadows are cast (see
@@ -1028,6 +1165,7 @@ mod tests {
                         false,
                         None,
                         None,
+                        None,
                     );
                     // With cached edges, the start's rings and shadows, the goal's shadows and
                     // the taut-turn rule: the same path.
@@ -1052,5 +1190,81 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn roadmap_trees_are_those_of_a_plain_search() {
+        // Cached edges (by side), the start's rings and shadows, the goal's shadows: the same
+        // corners settle, in the same order, with the same distances and parents as relaxing
+        // every corner with the taut rule alone; and a tree's path to b is the roadmap's path.
+        let mut st = Stream::new(11, 0, 0, 0);
+        let mut fields: Vec<Vec<Shape>> = (0..3).map(|_| random_field(&mut st, 0)).collect();
+        fields.extend((1..6).map(|case| random_field(&mut st, case)));
+        // A few obstacles, where a corner is often reached only past another that it doubles
+        // back around.
+        for k in 1..12 {
+            let mut shapes = random_field(&mut st, 0);
+            shapes.truncate(k % 4 + 1);
+            fields.push(shapes);
+        }
+        let mut grown = 0;
+        for shapes in fields {
+            for r in [0.0, 0.4] {
+                let env = Environment::new([0.0, 0.0, 100.0, 100.0], shapes.clone(), r).unwrap();
+                for _ in 0..30 {
+                    let a = P2::new(st.range(0.0, 100.0), st.range(0.0, 100.0));
+                    let b = P2::new(st.range(0.0, 100.0), st.range(0.0, 100.0));
+                    if !(env.point_free(a) && env.point_free(b)) {
+                        continue;
+                    }
+                    let Some(inner) = roadmap_path(&env, a, b) else {
+                        continue;
+                    };
+                    let mut shortest = vec![a];
+                    shortest.extend(inner);
+                    shortest.push(b);
+                    let extra = st.below(60);
+                    let bound = crate::metrics::path_length(&shortest) * (1.0 + st.range(0.0, 0.3));
+                    let tree = roadmap_tree(&env, a, b, bound, extra, &never);
+                    let mut plain = Grow {
+                        bound,
+                        extra,
+                        reached: false,
+                        after: 0,
+                        settled: Vec::new(),
+                    };
+                    let path = search(
+                        a,
+                        b,
+                        env.corners(),
+                        Some(env.corner_slack()),
+                        |p, q| env.segment_free(p, q),
+                        &never,
+                        |_, _| None,
+                        true,
+                        true,
+                        None,
+                        None,
+                        Some(&mut plain),
+                    );
+                    assert_eq!(path.as_deref(), Some(&shortest[1..shortest.len() - 1]));
+                    let tree = tree.unwrap();
+                    assert_eq!(tree.settled, plain.settled, "{a:?} {b:?}");
+                    grown += usize::from(plain.after > 0);
+                    for &(j, d, _) in &tree.settled {
+                        // The distance is the tree path's length, summed from the root.
+                        let mut at = a;
+                        let mut length = 0.0;
+                        for q in tree.path_to(&env, j) {
+                            length += dist(at, q);
+                            at = q;
+                        }
+                        assert_eq!(length, d);
+                        assert!(d + dist(at, b) <= bound);
+                    }
+                }
+            }
+        }
+        assert!(grown > 50, "{grown} trees grew past b");
     }
 }

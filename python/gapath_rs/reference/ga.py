@@ -38,7 +38,7 @@ from .timing import (
     snapshot_routes,
     time_path,
 )
-from .visibility import roadmap_path
+from .visibility import roadmap_path, roadmap_tree
 
 ELITE = 2
 #: Method ours also stops once the best cost improved by no more than stop_tolerance (relative) over
@@ -173,16 +173,66 @@ def straight_population(p: Problem) -> List[Individual]:
     return [Individual(list(path), c) for _ in range(p.cfg.population_size)]
 
 
+#: The most length, as a share of the seed's, of one of ours's via-corner chromosomes.
+VIA_SLACK = 0.1
+#: How many corners per individual each of ours's shortest-path trees settles past its far end.
+VIA_EXTRA = 2
+
+
+def via_chromosomes(
+    p: Problem, seeded: List[List[Point]], shortest: float, count: int, started: float
+) -> List[List[Point]]:
+    """Method ours's generation 0 after its seeds (not the paper's): the via-corner chromosomes
+    [S, tree path to v, v, tree path from v, T] for the corners v settled in the shortest-path trees
+    from both ends (``roadmap_tree``, grown to the ellipse d(S, v) + d(v, T) <= (1 + VIA_SLACK) *
+    the seed's length ``shortest``, and VIA_EXTRA corners per individual past the far end), shortest
+    first (ties: the lower corner), each once and none a seed, at most ``count``. Every edge is a
+    roadmap edge: feasible without repairs. Empty when halted."""
+    env, start, goal = p.env, p.start, p.goal
+
+    def halted() -> bool:
+        return p.halted(started)
+
+    bound = (1.0 + VIA_SLACK) * shortest
+    extra = VIA_EXTRA * p.cfg.population_size
+    from_s = roadmap_tree(env, start, goal, bound, extra, halted)
+    from_t = roadmap_tree(env, goal, start, bound, extra, halted)
+    if from_s is None or from_t is None:
+        return []
+    via = []
+    for j, ds, _ in from_s.settled:
+        dt = from_t.distance(j)
+        if dt is not None and ds + dt <= bound:
+            via.append((ds + dt, j))
+    via.sort()
+    out: List[List[Point]] = []
+    for _, j in via:
+        if len(out) >= count:
+            break
+        back = from_t.path_to(j)[:-1]  # v itself, already in
+        path = [start] + from_s.path_to(j) + back[::-1] + [goal]
+        if path not in seeded and path not in out:
+            out.append(path)
+    return out
+
+
 def initial_population(p: Problem, seeded: List[List[Point]], started: float) -> List[Individual]:
     """Generation 0, individual i drawing from stream (seed, 0, i, INIT): random chromosomes for the
-    traditional GA, visibility chromosomes (Alg. 1 step 2) otherwise; method ours puts the roadmap
-    seeds in place of the first individuals."""
+    traditional GA, visibility chromosomes (Alg. 1 step 2) otherwise; method ours puts its roadmap
+    seeds in place of the first individuals, then its via-corner chromosomes in turn (visibility
+    chromosomes when there are none)."""
     env, start, goal, method, cfg, seed = p.env, p.start, p.goal, p.method, p.cfg, p.seed
+    via = []
+    if seeded:
+        count = cfg.population_size - min(len(seeded), cfg.population_size)
+        via = via_chromosomes(p, seeded, path_length(seeded[0]), count, started)
     pop = []
     for i in range(cfg.population_size):
         s = rng.Stream(seed, 0, i, rng.INIT)
         if i < len(seeded):
             path = list(seeded[i])
+        elif via:
+            path = list(via[(i - len(seeded)) % len(via)])
         elif p.halted(started):
             path = [start, goal]  # out of time: the straight chromosome costs nothing to build
         elif method == "traditional":

@@ -293,14 +293,23 @@ class Corner:
         bitangent rule); within TANGENT_EPS + slack / |w| radians of an edge counts as along it (a
         segment's other end may sit up to ``slack`` off the edge's line)."""
         m = TANGENT_EPS * length + slack  # |w x d| <= (eps + slack/|w|) |w| |d|, squared
+        return edge_side(w, self.d1, m) * edge_side(w, self.d2, m) >= 0
 
-        def side(d: Point) -> int:
-            s = w[0] * d[1] - w[1] * d[0]
-            if s * s <= m * m * (d[0] * d[0] + d[1] * d[1]):
-                return 0  # along the edge, up to rounding
-            return 1 if s > 0.0 else -1
+    def side(self, w: Point, length: float, slack: float) -> int:
+        """For a tangent line along ``w`` (same ``length`` and ``slack`` as ``tangent``), the side of
+        it (1 left, -1 right) where the corner's obstacle lies; 0 when both edges count as on it."""
+        m = TANGENT_EPS * length + slack
+        s = edge_side(w, self.d1, m)
+        return edge_side(w, self.d2, m) if s == 0 else s
 
-        return side(self.d1) * side(self.d2) >= 0
+
+def edge_side(w: Point, d: Point, m: float) -> int:
+    """The side of the line along ``w`` that direction ``d`` points to: 1 left, -1 right, 0 when
+    |w x d| <= m |d| (on the line, up to m; m = angle * |w|)."""
+    s = w[0] * d[1] - w[1] * d[0]
+    if s * s <= m * m * (d[0] * d[0] + d[1] * d[1]):
+        return 0  # along the edge, up to rounding
+    return 1 if s > 0.0 else -1
 
 
 class Rect(Shape):
