@@ -233,7 +233,7 @@ pub fn via_chromosomes(
 
 /// The initial population (generation 0), individual i drawing from stream (seed, 0, i, INIT).
 /// Method ours puts its roadmap seeds first, then its via-corner chromosomes in turn (visibility
-/// chromosomes when there are none).
+/// chromosomes when there are none, or when the shortest path is the straight line).
 pub fn initial_population(p: &Problem, seeded: &[Vec<P2>], started: Instant) -> Vec<Individual> {
     let Problem {
         env,
@@ -246,6 +246,8 @@ pub fn initial_population(p: &Problem, seeded: &[Vec<P2>], started: Instant) -> 
     } = *p;
     let halted = || p.halted(started);
     let via = match seeded.first() {
+        // The straight line: the shortest path, and no other turns less; nothing to trade for.
+        Some(first) if first.len() == 2 => Vec::new(),
         Some(first) => {
             let count = cfg.population_size - seeded.len().min(cfg.population_size);
             via_chromosomes(p, seeded, path_length(first), count, started)

@@ -220,10 +220,11 @@ def initial_population(p: Problem, seeded: List[List[Point]], started: float) ->
     """Generation 0, individual i drawing from stream (seed, 0, i, INIT): random chromosomes for the
     traditional GA, visibility chromosomes (Alg. 1 step 2) otherwise; method ours puts its roadmap
     seeds in place of the first individuals, then its via-corner chromosomes in turn (visibility
-    chromosomes when there are none)."""
+    chromosomes when there are none, or when the shortest path is the straight line)."""
     env, start, goal, method, cfg, seed = p.env, p.start, p.goal, p.method, p.cfg, p.seed
     via = []
-    if seeded:
+    # The straight line is the shortest path, and no other turns less: nothing to trade for.
+    if seeded and len(seeded[0]) > 2:
         count = cfg.population_size - min(len(seeded), cfg.population_size)
         via = via_chromosomes(p, seeded, path_length(seeded[0]), count, started)
     pop = []
