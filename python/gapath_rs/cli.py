@@ -497,7 +497,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
 METHOD_HELP = (
     "proposed (default): the paper's improved GA; traditional: its baseline GA; ours: the proposed"
-    " GA seeded with the exact roadmap path (the shortest paths)"
+    " GA seeded with the exact roadmap path (the shortest paths) and routes near it"
 )
 PLAN_EXAMPLES = """examples (examples/ of a checkout; `gapath examples` says where pip put them):
   gapath plan examples/paper_n5.json --plot out/path.png

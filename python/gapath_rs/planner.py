@@ -38,7 +38,8 @@ def plan(
     """Plan a path from ``scenario.start`` to ``scenario.goal`` with the GA (Rust core, GIL released).
 
     method: 'proposed' (the paper's improved GA), 'traditional' (its baseline) or 'ours' (the
-        proposed GA seeded with the global roadmap's shortest path, with a stall stop; see README).
+        proposed GA seeded with the global roadmap's shortest path and routes through its corners
+        near it, with a stall stop; see README).
     seed: integer in [0, 2**64); the same seed and config give the same result on any thread count.
     config / overrides: a Config or mapping and/or keyword options (population_size, max_generations,
         crossover_rate, mutation_rate, n_waypoints, weights, time_limit_s, stop_tolerance, max_speed,

@@ -452,33 +452,19 @@ fn search_with<'k>(
             }
         }
         if u == 1 {
-            match grow.as_mut() {
-                None => break,
-                Some(t) => {
-                    // Grown past b: b is a leaf (not a corner), the search goes on.
-                    t.reached = true;
-                    nodes.settle(1);
-                    if t.extra == 0 {
-                        break;
-                    }
-                    continue;
-                }
+            if grow.as_mut().map_or(true, |t| t.reach_goal()) {
+                break;
             }
+            nodes.settle(1); // grown past b: b is a leaf (not a corner), the search goes on
+            continue;
         }
         if halted() {
             return None;
         }
         nodes.settle(u);
-        if let Some(t) = grow.as_mut() {
-            if u >= 2 {
-                t.settled
-                    .push((u as u32 - 2, nodes.d(u), nodes.prev(u) as u32));
-                if t.reached {
-                    t.after += 1;
-                    if t.after >= t.extra {
-                        break;
-                    }
-                }
+        if let (Some(t), true) = (grow.as_mut(), u >= 2) {
+            if t.settle(u as u32 - 2, nodes.d(u), nodes.prev(u) as u32) {
+                break;
             }
         }
         let pu = point(u);
@@ -797,6 +783,23 @@ struct Grow {
     after: usize,
     /// (corner, distance from a, node it came from: 0 is a, then corners + 2), in settling order.
     settled: Vec<(u32, f64, u32)>,
+}
+
+impl Grow {
+    /// b has settled; true when the search stops there (no corner may settle after it).
+    fn reach_goal(&mut self) -> bool {
+        self.reached = true;
+        self.extra == 0
+    }
+
+    /// Corner j has settled at distance d from node prev; true when the search stops.
+    fn settle(&mut self, j: u32, d: f64, prev: u32) -> bool {
+        self.settled.push((j, d, prev));
+        if self.reached {
+            self.after += 1;
+        }
+        self.reached && self.after >= self.extra
+    }
 }
 
 /// The shortest-path tree from a on the global roadmap, as far as a search toward b settles it: the
