@@ -104,6 +104,7 @@ def test_cli_plans_every_query_of_a_scen_file(tmp_path):
     )
     assert out.returncode == 0, out.stderr
     assert "feasible     160 of 160" in out.stdout
+    assert "roadmap      723 edges, every corner's found up front" in out.stdout
     import json
 
     assert len(json.loads((tmp_path / "all.json").read_text())) == 160

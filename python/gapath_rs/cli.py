@@ -13,6 +13,7 @@ import json
 import math
 import os
 import sys
+import time
 from pathlib import Path
 from typing import Any, Dict, Optional, Sequence
 
@@ -210,6 +211,10 @@ def _plan_all_queries(args: argparse.Namespace, options: Dict[str, Any]) -> int:
     )
     grid = maps.load_movingai_map(map_path)
     ws = Workspace(grid, robot_radius=args.robot_radius, config=options)
+    # Many queries on one map: every corner's edges at once (all cores) beat each query's own.
+    t0 = time.perf_counter()
+    edges = ws.prepare_roadmap()
+    t_roadmap = time.perf_counter() - t0
     rows = []
     for k, q in enumerate(queries):
         r = ws.plan(q["start"], q["goal"], method=args.method, seed=args.seed)
@@ -219,6 +224,9 @@ def _plan_all_queries(args: argparse.Namespace, options: Dict[str, Any]) -> int:
         r.length / q["optimal_length"] for _, q, r in rows if r.feasible and q["optimal_length"]
     ]
     print(f"map          {map_path}  ({len(grid.obstacles)} obstacles)")
+    if edges is not None:
+        found = f"{edges // 2} edges, every corner's found up front"  # counted at both ends
+        print(f"roadmap      {found} in {t_roadmap * 1e3:.1f} ms")
     print(f"queries      {len(rows)}  method {args.method}  seed {args.seed}")
     print(f"feasible     {sum(r.feasible for _, _, r in rows)} of {len(rows)}")
     if ratios:
