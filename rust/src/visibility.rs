@@ -756,6 +756,17 @@ pub fn roadmap_path_until(
     b: P2,
     halted: &dyn Fn() -> bool,
 ) -> Option<Vec<P2>> {
+    roadmap_search(env, a, b, halted, None)
+}
+
+/// The roadmap's search from a to b, grown past b with `grow`.
+fn roadmap_search(
+    env: &Environment,
+    a: P2,
+    b: P2,
+    halted: &dyn Fn() -> bool,
+    grow: Option<&mut Grow>,
+) -> Option<Vec<P2>> {
     // With the environment's cached corner edges, a corner is expanded by its list.
     search(
         a,
@@ -769,7 +780,7 @@ pub fn roadmap_path_until(
         true,
         Some(env.corner_grid()),
         Some(env).filter(|e| e.shades_queries()),
-        None,
+        grow,
     )
 }
 
@@ -786,6 +797,16 @@ struct Grow {
 }
 
 impl Grow {
+    fn new(bound: f64, extra: usize) -> Grow {
+        Grow {
+            bound,
+            extra,
+            reached: false,
+            after: 0,
+            settled: Vec::new(),
+        }
+    }
+
     /// b has settled; true when the search stops there (no corner may settle after it).
     fn reach_goal(&mut self) -> bool {
         self.reached = true;
@@ -815,27 +836,8 @@ pub fn roadmap_tree(
     extra: usize,
     halted: &dyn Fn() -> bool,
 ) -> Option<Tree> {
-    let mut grow = Grow {
-        bound,
-        extra,
-        reached: false,
-        after: 0,
-        settled: Vec::new(),
-    };
-    search(
-        a,
-        b,
-        env.corners(),
-        Some(env.corner_slack()),
-        |p, q| env.segment_free(p, q),
-        halted,
-        |i, side| env.roadmap_neighbours(i, side),
-        true,
-        true,
-        Some(env.corner_grid()),
-        Some(env).filter(|e| e.shades_queries()),
-        Some(&mut grow),
-    )?;
+    let mut grow = Grow::new(bound, extra);
+    roadmap_search(env, a, b, halted, Some(&mut grow))?;
     let at = grow
         .settled
         .iter()
@@ -1229,13 +1231,7 @@ mod tests {
                     let extra = st.below(60);
                     let bound = crate::metrics::path_length(&shortest) * (1.0 + st.range(0.0, 0.3));
                     let tree = roadmap_tree(&env, a, b, bound, extra, &never);
-                    let mut plain = Grow {
-                        bound,
-                        extra,
-                        reached: false,
-                        after: 0,
-                        settled: Vec::new(),
-                    };
+                    let mut plain = Grow::new(bound, extra);
                     let path = search(
                         a,
                         b,
