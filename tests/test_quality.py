@@ -84,7 +84,7 @@ def test_ours_via_corner_chromosomes_are_feasible_without_repairs(family):
         p = rga.Problem(env, sc.start, sc.goal, "ours", Config(), 0)
         seed = [sc.start] + roadmap_path(env, sc.start, sc.goal) + [sc.goal]
         shortest = path_length(seed)
-        via = rga.via_chromosomes(p, [seed], shortest, 39, time.perf_counter())
+        via = rga.via_chromosomes(p, [seed], time.perf_counter())
         assert len(via) <= 39
         for k, path in enumerate(via):
             assert path[0] == sc.start and path[-1] == sc.goal

@@ -188,19 +188,19 @@ pub const VIA_EXTRA: usize = 2;
 /// Method ours's generation 0 after its seeds (not the paper's): the via-corner chromosomes
 /// [S, tree path to v, v, tree path from v, T] for the corners v settled in the shortest-path trees
 /// from both ends ([`roadmap_tree`], grown to the ellipse d(S, v) + d(v, T) ≤ (1 + VIA_SLACK) · the
-/// seed's length `shortest`, and `VIA_EXTRA` corners per individual past the far end), shortest
-/// first (ties: the lower corner), each once and none a seed, at most `count`. Every edge is a
-/// roadmap edge: feasible without repairs. Empty when halted.
-pub fn via_chromosomes(
-    p: &Problem,
-    seeded: &[Vec<P2>],
-    shortest: f64,
-    count: usize,
-    started: Instant,
-) -> Vec<Vec<P2>> {
+/// length of the first seed, the shortest path, and `VIA_EXTRA` corners per individual past the
+/// far end), shortest first (ties: the lower corner), each once and none a seed, one per
+/// individual left at most. Every edge is a roadmap edge: feasible without repairs. Empty without
+/// seeds, when halted, or when the shortest path is the straight line (no other turns less:
+/// nothing to trade for).
+pub fn via_chromosomes(p: &Problem, seeded: &[Vec<P2>], started: Instant) -> Vec<Vec<P2>> {
     let (env, start, goal) = (p.env, p.start, p.goal);
+    let Some(shortest) = seeded.first().filter(|s| s.len() > 2) else {
+        return Vec::new();
+    };
+    let count = p.cfg.population_size.saturating_sub(seeded.len());
     let halted = || p.halted(started);
-    let bound = (1.0 + VIA_SLACK) * shortest;
+    let bound = (1.0 + VIA_SLACK) * path_length(shortest);
     let extra = VIA_EXTRA * p.cfg.population_size;
     let (Some(from_s), Some(from_t)) = (
         roadmap_tree(env, start, goal, bound, extra, &halted),
@@ -245,15 +245,7 @@ pub fn initial_population(p: &Problem, seeded: &[Vec<P2>], started: Instant) -> 
         ..
     } = *p;
     let halted = || p.halted(started);
-    let via = match seeded.first() {
-        // The straight line: the shortest path, and no other turns less; nothing to trade for.
-        Some(first) if first.len() == 2 => Vec::new(),
-        Some(first) => {
-            let count = cfg.population_size - seeded.len().min(cfg.population_size);
-            via_chromosomes(p, seeded, path_length(first), count, started)
-        }
-        None => Vec::new(),
-    };
+    let via = via_chromosomes(p, seeded, started);
     let make = |i: usize| {
         let mut s = Stream::new(seed, 0, i as u64, streams::INIT);
         let path = match seeded.get(i) {
@@ -784,7 +776,7 @@ mod tests {
             let (seeded, _) = roadmap_seeds(&p, Instant::now());
             let shortest = path_length(&seeded[0]);
             let n = cfg.population_size - seeded.len();
-            let via = via_chromosomes(&p, &seeded, shortest, n, Instant::now());
+            let via = via_chromosomes(&p, &seeded, Instant::now());
             assert!(via.len() <= n);
             if via.is_empty() {
                 continue; // no other route within VIA_SLACK: generation 0 is walks, as proposed's

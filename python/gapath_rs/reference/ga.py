@@ -179,21 +179,24 @@ VIA_SLACK = 0.1
 VIA_EXTRA = 2
 
 
-def via_chromosomes(
-    p: Problem, seeded: List[List[Point]], shortest: float, count: int, started: float
-) -> List[List[Point]]:
+def via_chromosomes(p: Problem, seeded: List[List[Point]], started: float) -> List[List[Point]]:
     """Method ours's generation 0 after its seeds (not the paper's): the via-corner chromosomes
     [S, tree path to v, v, tree path from v, T] for the corners v settled in the shortest-path trees
     from both ends (``roadmap_tree``, grown to the ellipse d(S, v) + d(v, T) <= (1 + VIA_SLACK) *
-    the seed's length ``shortest``, and VIA_EXTRA corners per individual past the far end), shortest
-    first (ties: the lower corner), each once and none a seed, at most ``count``. Every edge is a
-    roadmap edge: feasible without repairs. Empty when halted."""
+    the length of the first seed, the shortest path, and VIA_EXTRA corners per individual past the
+    far end), shortest first (ties: the lower corner), each once and none a seed, one per
+    individual left at most. Every edge is a roadmap edge: feasible without repairs. Empty without
+    seeds, when halted, or when the shortest path is the straight line (no other turns less:
+    nothing to trade for)."""
     env, start, goal = p.env, p.start, p.goal
+    if not seeded or len(seeded[0]) <= 2:
+        return []
+    count = max(p.cfg.population_size - len(seeded), 0)
 
     def halted() -> bool:
         return p.halted(started)
 
-    bound = (1.0 + VIA_SLACK) * shortest
+    bound = (1.0 + VIA_SLACK) * path_length(seeded[0])
     extra = VIA_EXTRA * p.cfg.population_size
     from_s = roadmap_tree(env, start, goal, bound, extra, halted)
     from_t = roadmap_tree(env, goal, start, bound, extra, halted)
@@ -222,11 +225,7 @@ def initial_population(p: Problem, seeded: List[List[Point]], started: float) ->
     seeds in place of the first individuals, then its via-corner chromosomes in turn (visibility
     chromosomes when there are none, or when the shortest path is the straight line)."""
     env, start, goal, method, cfg, seed = p.env, p.start, p.goal, p.method, p.cfg, p.seed
-    via = []
-    # The straight line is the shortest path, and no other turns less: nothing to trade for.
-    if seeded and len(seeded[0]) > 2:
-        count = cfg.population_size - min(len(seeded), cfg.population_size)
-        via = via_chromosomes(p, seeded, path_length(seeded[0]), count, started)
+    via = via_chromosomes(p, seeded, started)
     pop = []
     for i in range(cfg.population_size):
         s = rng.Stream(seed, 0, i, rng.INIT)
