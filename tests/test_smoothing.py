@@ -205,3 +205,63 @@ def test_cli_plans_a_drivable_path_with_headings(tmp_path):
     assert (tmp_path / "p.png").stat().st_size > 10_000
     bad = run_cli("plan", str(f), "--start-heading", "90")
     assert bad.returncode == 2 and "needs min_turn_radius" in bad.stderr
+
+
+def _g1_by_positions(s, start_heading, goal_heading, step):
+    """Dense-sampling judge of G1 from positions alone (not the pieces' own headings): the
+    direction between consecutive samples turns by at most step / R between them, the first and
+    last directions are the headings asked for; True when it holds."""
+    rows = s.sample(step)[:, :2]
+    d = np.diff(rows, axis=0)
+    d = d[np.hypot(d[:, 0], d[:, 1]) > 1e-9 * step]
+    h = np.arctan2(d[:, 1], d[:, 0])
+    limit = step / s.min_turn_radius * 1.01 + 1e-6
+    turns = np.abs(np.angle(np.exp(1j * np.diff(h))))
+    ok = len(turns) == 0 or turns.max() <= limit
+    for want, got in ((start_heading, h[0]), (goal_heading, h[-1])):
+        if want is not None:
+            ok &= abs(np.angle(np.exp(1j * (got - want)))) <= limit
+    return bool(ok)
+
+
+@settings(max_examples=80, deadline=None)
+@given(
+    family=st.sampled_from(["paper", "cluttered", "polygons"]),
+    k=st.integers(0, 9),
+    rel=st.floats(0.02, 0.12),
+    headings=st.sampled_from(["both", "start", "goal", "none"]),
+    hs=st.floats(-math.pi, math.pi),
+    hg=st.floats(-math.pi, math.pi),
+    waypoints=st.sampled_from([None, 0, 1, 2]),
+    seed=st.integers(0, 1000),
+)
+def test_drivable_paths_are_g1_with_and_without_headings(
+    family, k, rel, headings, hs, hg, waypoints, seed
+):
+    """Every joint of a path reported drivable is tangent, and it leaves and reaches the headings
+    given: with both headings, one and none, on two-point lines, a random waypoint or two, and the
+    roadmap's path among obstacles."""
+    sc = _scenario(family, k)
+    rng = np.random.default_rng(seed)
+    if waypoints is None:
+        path = gapath_rs.roadmap_path(sc)
+    else:
+        env = sc.core_environment()
+        path = [sc.start]
+        for _ in range(100 * waypoints):
+            if len(path) > waypoints:
+                break
+            p = tuple(rng.uniform(sc.bounds[:2], sc.bounds[2:]))
+            if env.segment_free(path[-1], p):
+                path.append(p)
+        path.append(sc.goal)
+        if not all(env.segment_free(a, b) for a, b in zip(path, path[1:])):
+            return
+    sh = hs if headings in ("both", "start") else None
+    gh = hg if headings in ("both", "goal") else None
+    r = rel * _side(sc)
+    for backend in (CORE, REFERENCE):
+        s = gapath_rs.smooth(sc, path, r, start_heading=sh, goal_heading=gh, backend=backend)
+        if s.drivable:
+            assert _g1_by_positions(s, sh, gh, 0.002 * r), (backend, s.pieces)
+            _judge(sc, s)

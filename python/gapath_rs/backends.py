@@ -187,6 +187,20 @@ class Backend:
         tol, where the clearance is 0?"""
         raise NotImplementedError
 
+    def union_blocks(
+        self,
+        env: Any,
+        movers: Sequence[Tuple[Any, Point, Optional[float], Optional[float]]],
+        a: Point,
+        b: Point,
+        t: float,
+        span: float,
+    ) -> bool:
+        """Point robot: does a -> b over [t, t + span] (a = b: standing still) pass, at some
+        instant, through the interior of the union of the movers touching it, ``env``'s static
+        obstacles and the outside of its bounds (a wall of touching movers)?"""
+        raise NotImplementedError
+
     @property
     def testing(self) -> Any:
         """The cross-check entry points: run_operator, rng_draws, path_length, path_smoothness."""
@@ -310,6 +324,9 @@ class CoreBackend(Backend):
 
     def swept_blocks(self, obstacle, velocity, a, b, span, radius, tol):
         return self.core.swept_blocks(obstacle, velocity, a, b, span, radius, tol)
+
+    def union_blocks(self, env, movers, a, b, t, span):
+        return self.core.union_blocks(env, list(movers), a, b, t, span)
 
     @property
     def testing(self):
@@ -455,6 +472,11 @@ class ReferenceBackend(Backend):
         from .reference.sweep import swept_blocks
 
         return swept_blocks(self.shape(obstacle), velocity, a, b, span, radius, tol)
+
+    def union_blocks(self, env, movers, a, b, t, span):
+        from .reference import timing
+
+        return env.point_robot() and timing.union_blocks(env, self.movers(movers), a, b, t, span)
 
     @property
     def testing(self):

@@ -5,7 +5,9 @@ becomes infeasible, it replans from where it stands (``Planner.replan``, warm-st
 Collisions are checked exactly between steps: over a step (or the part of it between two waypoints)
 robot and obstacle both move linearly, so in the obstacle's frame the robot sweeps a segment, and the
 disc hits the obstacle iff that segment comes closer than the robot radius — the same closed-form
-test (and tolerance) as the planner's. The minimum clearance is measured the same way.
+test (and tolerance) as the planner's. A point robot is also judged against the union of what it
+touches (a wall of touching movers, a mover flush with a wall): the planner's union rule, in the
+frames of the movers. The minimum clearance is measured the same way.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
-from .backends import CORE, Backend, check_backend
+from .backends import CORE, Backend, check_backend, movers, static_part
 from .planner import check_scenario, traffic_of
 from .replanning import Planner
 from .scenario import Scenario
@@ -109,6 +111,7 @@ class _Run:
         self.t_hit: Optional[float] = None
         self.deadline: Optional[float] = None  # perf_counter() instant of wall_limit_s
         self.base_config = planner.config
+        self.static_env: Any = None  # the static obstacles alone, for the union test
 
     def expired(self) -> bool:
         """Has the simulation's wall-clock limit passed?"""
@@ -217,7 +220,18 @@ class _Run:
                 )
                 if hit and not collided:
                     collided, self.t_hit = True, tau
+            if not collided and self.union_blocks(a, b, tau, span):
+                collided, self.t_hit = True, tau
         return collided
+
+    def union_blocks(self, a: Point, b: Point, tau: float, span: float) -> bool:
+        """A point robot touching a mover: is it inside the union of what it touches over the
+        piece (a wall of touching movers, a mover flush with a wall or the frame)?"""
+        if self.r > self.tol or not self.scenario.dynamic:
+            return False
+        if self.static_env is None:
+            self.static_env = self.backend.environment(static_part(self.scenario))
+        return self.backend.union_blocks(self.static_env, movers(self.scenario), a, b, tau, span)
 
     def result(self, traj, status: str, collided: bool, t: float, pos: Point, **extra: Any):
         """The SimulationResult of a run that ended at time t at pos."""

@@ -333,42 +333,80 @@ pub fn union_covers(
     tol: f64,
     scratch: &mut Scratch,
 ) -> bool {
+    let contacts = std::mem::take(&mut scratch.contacts);
+    let covered = covers_in_frames(
+        contacts.len(),
+        |i| (&shapes[contacts[i]], a, b),
+        |_, _| true,
+        bounds,
+        (a, b),
+        &[],
+        tol,
+        scratch,
+    );
+    scratch.contacts = contacts;
+    covered
+}
+
+/// The union test of [`union_covers`] when the contacts move: contact i is `contact(i)` = its
+/// shape and the robot's segment in that shape's frame (where the robot sweeps a − v·t → b −
+/// v·(t + span) for an obstacle at velocity v); `present(i, τ)` says whether it is there at the
+/// leg's fraction τ (where it is not, it is left out). Each frame's segment is linear in the one
+/// parameter τ of the leg, so the contact events of every frame, with `instants` (the fractions
+/// where an obstacle appears or disappears), cut the leg into pieces on which every contact's set
+/// of edges within `tol` is constant; a piece is blocked when the tangent cones at its midpoint
+/// cover every direction. `robot` is the leg in the world (the bounds' frame); when it and every
+/// frame's segment are single points, the one instant is tested.
+#[allow(clippy::too_many_arguments)] // the contacts, their presence, the frame and the scratch
+pub fn covers_in_frames<'s>(
+    n: usize,
+    contact: impl Fn(usize) -> (&'s Shape, P2, P2),
+    present: impl Fn(usize, f64) -> bool,
+    bounds: [f64; 4],
+    (a, b): (P2, P2),
+    instants: &[f64],
+    tol: f64,
+    scratch: &mut Scratch,
+) -> bool {
     let frame = frame_halfplanes(bounds);
     let f = |n: P2, off: f64, p: P2| n.x * p.x + n.y * p.y - off;
     let near_frame = frame
         .iter()
         .filter(|(n, off)| f(*n, *off, a).min(f(*n, *off, b)) <= tol)
         .count();
-    if scratch.contacts.len() + near_frame < 2 {
+    if n + near_frame < 2 {
         return false; // one convex or simple obstacle alone is decided by its own test
     }
     let ts = &mut scratch.ts;
     ts.clear();
     ts.push(0.0);
     ts.push(1.0);
-    let degenerate = a == b;
+    let degenerate = a == b && instants.is_empty() && (0..n).all(|i| contact(i).1 == contact(i).2);
     if !degenerate {
-        for &k in &scratch.contacts {
-            contact_events(&shapes[k], a, b, tol, ts);
+        for i in 0..n {
+            let (shape, ca, cb) = contact(i);
+            contact_events(shape, ca, cb, tol, ts);
         }
         for (n, off) in &frame {
             halfplane_events(f(*n, *off, a), f(*n, *off, b), tol, ts);
         }
+        ts.extend(instants.iter().filter(|&&t| t > 0.0 && t < 1.0));
         ts.sort_by(|u, v| cmp_f64(*u, *v));
     }
-    let (dx, dy) = (b.x - a.x, b.y - a.y);
     for i in 1..ts.len() {
         let (t0, t1) = (ts[i - 1], ts[i]);
         if t1 <= t0 {
             continue;
         }
         let tm = if degenerate { 0.0 } else { 0.5 * (t0 + t1) };
-        let m = P2::new(a.x + tm * dx, a.y + tm * dy);
         let cones = &mut scratch.cones;
         cones.clear();
-        for &k in &scratch.contacts {
-            tangent_cones(&shapes[k], m, tol, cones);
+        for k in (0..n).filter(|&k| present(k, tm)) {
+            let (shape, ca, cb) = contact(k);
+            let m = P2::new(ca.x + tm * (cb.x - ca.x), ca.y + tm * (cb.y - ca.y));
+            tangent_cones(shape, m, tol, cones);
         }
+        let m = P2::new(a.x + tm * (b.x - a.x), a.y + tm * (b.y - a.y));
         for (n, off) in &frame {
             let v = f(*n, *off, m);
             if v >= -tol && v <= tol {

@@ -739,7 +739,7 @@ impl Environment {
     /// True when a point robot is tested against the union of the obstacles (`crate::contact`); a
     /// robot radius above the tolerance inflates touching obstacles into overlapping ones instead.
     #[inline]
-    fn point_robot(&self) -> bool {
+    pub fn point_robot(&self) -> bool {
         self.radius <= self.tol
     }
 
@@ -764,7 +764,7 @@ impl Environment {
 
     /// Point robot: true when an obstacle blocks a→b on its own; otherwise `contacts` gets (once each,
     /// ascending) the obstacles within `tol` of the segment.
-    fn collect_contacts(&self, a: P2, b: P2, contacts: &mut Vec<usize>) -> bool {
+    pub fn collect_contacts(&self, a: P2, b: P2, contacts: &mut Vec<usize>) -> bool {
         contacts.clear();
         let blocked = self.broad.any_candidate(a, b, |k| {
             if self.obstacle_blocks(k, a, b) {

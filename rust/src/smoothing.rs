@@ -29,6 +29,8 @@ use crate::metrics::{canonicalize, turning_angle};
 pub const PUSHES: [f64; 3] = [1.0, 2.0, 4.0];
 /// Waypoints after the start (before the goal) a heading's connection may aim for.
 pub const HEADING_REACH: usize = 3;
+/// Headings at a joint of two pieces closer than this (radians) are tangent (G1).
+pub const G1_TOL: f64 = 1e-9;
 /// Turning angles closer than this to π (a reversal) cannot be filleted.
 pub const MAX_TURN: f64 = PI - 1e-9;
 
@@ -177,9 +179,43 @@ fn fillets(
     (out, failed)
 }
 
+/// The start and goal poses whose arcs join the polyline's ends: the first leg leaves `path[0]`
+/// (the start arc's end) towards `path[1]`, the arc aimed at it; the last likewise.
+#[derive(Clone, Copy, Debug, Default)]
+struct Ends {
+    head: Option<(P2, f64)>,
+    tail: Option<(P2, f64)>,
+}
+
+impl Ends {
+    /// Corner i of an n-point polyline moved to q: the new first and last points (the ends of the
+    /// arcs aimed at q again, where i is the one an arc aims at), or `None` when an arc cannot
+    /// reach q.
+    fn reaim(
+        &self,
+        env: &Environment,
+        i: usize,
+        n: usize,
+        q: P2,
+        r: f64,
+    ) -> Option<[Option<P2>; 2]> {
+        let end = |pose: Option<(P2, f64)>, back: f64, aimed: bool| match pose {
+            Some((p, h)) if aimed => turn_to(env, p, h + back, q, r)
+                .filter(|(_, g)| dist(*g, q) > env.tol)
+                .map(|(_, g)| Some(g)),
+            _ => Some(None),
+        };
+        Some([
+            end(self.head, 0.0, i == 1)?,
+            end(self.tail, PI, i + 2 == n)?,
+        ])
+    }
+}
+
 /// The first of [`PUSHES`] that moves corner i of `path` outward along its bisector so that its
 /// legs are free and fewer corners fail than `failing`, with the corners then failing; `None`
-/// when none does.
+/// when none does. A corner that a heading's arc aims at (`ends`) takes that arc with it: the
+/// arc is aimed at the pushed corner again, so the polyline's end moves too.
 fn push_out(
     env: &Environment,
     path: &[P2],
@@ -187,6 +223,7 @@ fn push_out(
     r: f64,
     sharp: &[bool],
     failing: usize,
+    ends: Ends,
 ) -> Option<(Vec<P2>, usize)> {
     let (a, p, b) = (path[i - 1], path[i], path[i + 1]);
     let (l_in, l_out) = (dist(a, p), dist(p, b));
@@ -200,14 +237,25 @@ fn push_out(
     let theta = turning_angle(a, p, b);
     // Where the fillet's middle would lie inside the corner, plus the clearance it must keep.
     let base = r * (1.0 / (0.5 * theta).cos() - 1.0) + env.radius + MARGIN_REL * env.diag;
+    let n = path.len();
     for k in PUSHES {
         let d = k * base;
         let q = P2::new(p.x + d * wx / wl, p.y + d * wy / wl);
+        let Some([head, tail]) = ends.reaim(env, i, n, q, r) else {
+            continue;
+        };
+        let (a, b) = (head.unwrap_or(a), tail.unwrap_or(b));
         if !(env.segment_free(a, q) && env.segment_free(q, b)) {
             continue;
         }
         let mut moved = path.to_vec();
         moved[i] = q;
+        if let Some(g) = head {
+            moved[0] = g;
+        }
+        if let Some(g) = tail {
+            moved[n - 1] = g;
+        }
         let (_, failed) = fillets(env, &moved, r, sharp);
         if failed.len() < failing {
             return Some((moved, failed.len()));
@@ -232,6 +280,7 @@ fn merge(
     r: f64,
     sharp: &[bool],
     failing: usize,
+    ends: Ends,
 ) -> Option<(Vec<P2>, Vec<bool>, usize)> {
     let n = path.len();
     let cross = |a: P2, b: P2, c: P2| (b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x);
@@ -271,7 +320,7 @@ fn merge(
             flags.extend_from_slice(&sharp[e + 1..]);
             let (_, failed) = fillets(env, &moved, r, &flags);
             let candidate = if failed.contains(&s) {
-                push_out(env, &moved, s, r, &flags, failed.len())
+                push_out(env, &moved, s, r, &flags, failed.len(), ends)
             } else {
                 Some((moved, failed.len()))
             };
@@ -321,6 +370,64 @@ pub fn turn_to(env: &Environment, p: P2, h: f64, q: P2, r: f64) -> Option<(Arc, 
     best.map(|(_, arc, g)| (arc, g))
 }
 
+/// The shortest free Dubins CSC connection from the pose (p, hp) to the pose (q, hq) (headings in
+/// radians): an arc of radius r on either side of p, the line tangent to it and to an arc of
+/// radius r on either side of q, then that arc (LSL, RSR, LSR, RSL). `None` when none is free.
+pub fn csc(env: &Environment, p: P2, hp: f64, q: P2, hq: f64, r: f64) -> Option<(Arc, Arc)> {
+    let mut best: Option<(f64, Arc, Arc)> = None;
+    for (s1, s2) in [(1.0, 1.0), (-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0)] {
+        let Some((a1, a2)) = csc_word(p, hp, q, hq, r, s1, s2) else {
+            continue;
+        };
+        let (g1, g2) = (a1.end_point(), a2.start_point());
+        let total = a1.length() + dist(g1, g2) + a2.length();
+        if best.as_ref().map_or(true, |(t, _, _)| total < *t)
+            && env.arc_free(&a1)
+            && env.segment_free(g1, g2)
+            && env.arc_free(&a2)
+        {
+            best = Some((total, a1, a2));
+        }
+    }
+    best.map(|(_, a1, a2)| (a1, a2))
+}
+
+/// One CSC word: turning sides `s1` at p and `s2` at q (+1 left, −1 right); `None` when its
+/// tangent does not exist (opposite sides with the circles closer than 2r, or coincident
+/// circles).
+fn csc_word(p: P2, hp: f64, q: P2, hq: f64, r: f64, s1: f64, s2: f64) -> Option<(Arc, Arc)> {
+    let c1 = P2::new(p.x - s1 * r * hp.sin(), p.y + s1 * r * hp.cos());
+    let c2 = P2::new(q.x - s2 * r * hq.sin(), q.y + s2 * r * hq.cos());
+    let d = dist(c1, c2);
+    let theta = (c2.y - c1.y).atan2(c2.x - c1.x);
+    // The line's heading: along the centres for an outer tangent, tilted for an inner one.
+    let phi = if s1 == s2 {
+        if d <= 0.0 {
+            return None;
+        }
+        theta
+    } else {
+        if d < 2.0 * r {
+            return None;
+        }
+        theta + s1 * (2.0 * r / d).asin()
+    };
+    // The tangent points: r from each centre, on the right of travel for a left turn.
+    let t1 = P2::new(c1.x + s1 * r * phi.sin(), c1.y - s1 * r * phi.cos());
+    let t2 = P2::new(c2.x + s2 * r * phi.sin(), c2.y - s2 * r * phi.cos());
+    let arc = |c: P2, from: P2, to: P2, s: f64| {
+        let start = (from.y - c.y).atan2(from.x - c.x);
+        let end = (to.y - c.y).atan2(to.x - c.x);
+        Arc {
+            center: c,
+            radius: r,
+            start,
+            sweep: s * (s * (end - start)).rem_euclid(2.0 * PI),
+        }
+    };
+    Some((arc(c1, p, t1, s1), arc(c2, t2, q, s2)))
+}
+
 /// The arc leaving `poly[0]` with heading `h` towards the next waypoint, or (when it lies inside
 /// both turning circles, or the way is blocked) one of the few after it ([`HEADING_REACH`]); the
 /// waypoints passed over are dropped and the arc's end becomes the polyline's start. `None` (the
@@ -336,10 +443,13 @@ fn start_turn(env: &Environment, poly: &mut Vec<P2>, h: f64, r: f64) -> Option<A
 }
 
 /// The arc reaching the polyline's last point with heading `h` from a previous waypoint (the
-/// mirror of [`start_turn`]: planned backwards from the goal, against its heading).
-fn goal_turn(env: &Environment, poly: &mut Vec<P2>, h: f64, r: f64) -> Option<Arc> {
+/// mirror of [`start_turn`]: planned backwards from the goal, against its heading), at index
+/// `first` or later (1 when the start's arc ends at `poly[0]`: aiming there would move the end of
+/// the line that arc is tangent to).
+fn goal_turn(env: &Environment, poly: &mut Vec<P2>, h: f64, r: f64, first: usize) -> Option<Arc> {
     let n = poly.len();
-    let (k, (arc, g)) = (1..n.min(1 + HEADING_REACH)).find_map(|k| {
+    let reach = n.min(1 + HEADING_REACH).min(n - first);
+    let (k, (arc, g)) = (1..reach).find_map(|k| {
         let q = poly[n - 1 - k];
         turn_to(env, poly[n - 1], h + PI, q, r)
             .filter(|(_, g)| dist(*g, q) > env.tol)
@@ -361,7 +471,7 @@ fn reversed(a: Arc) -> Arc {
 /// The local detours of [`smooth`] on `poly`: while a corner fails, push it out or merge it with
 /// its neighbours, else keep it sharp. `fewest`: take whichever of the two leaves fewer corners
 /// failing (ties: the push); otherwise the push whenever it helps, the merge only when it does not.
-fn detours(env: &Environment, mut poly: Vec<P2>, r: f64, fewest: bool) -> Detoured {
+fn detours(env: &Environment, mut poly: Vec<P2>, r: f64, fewest: bool, ends: Ends) -> Detoured {
     let n = poly.len();
     let mut sharp = vec![false; n];
     let (mut pushed, mut merged) = (0, 0);
@@ -372,9 +482,9 @@ fn detours(env: &Environment, mut poly: Vec<P2>, r: f64, fewest: bool) -> Detour
             done = Some((fs, failed));
             break;
         };
-        let push = push_out(env, &poly, i, r, &sharp, failed.len());
+        let push = push_out(env, &poly, i, r, &sharp, failed.len(), ends);
         let join = if fewest || push.is_none() {
-            merge(env, &poly, i, r, &sharp, failed.len())
+            merge(env, &poly, i, r, &sharp, failed.len(), ends)
         } else {
             None
         };
@@ -455,6 +565,63 @@ pub fn drive_cost(
     )
 }
 
+/// The start and goal headings' connections to `poly` (changed in place: the arcs' ends replace
+/// the waypoints they pass over): the start's arc, the goal's, which failed (1 start, 2 goal) and
+/// the poses they leave from. With both headings and no waypoint left between the two arcs to aim
+/// at, the Dubins CSC connection.
+fn heading_arcs(
+    env: &Environment,
+    poly: &mut Vec<P2>,
+    r: f64,
+    start_heading: Option<f64>,
+    goal_heading: Option<f64>,
+) -> (Option<Arc>, Option<Arc>, u8, Ends) {
+    let (s0, t0) = (poly[0], poly[poly.len() - 1]);
+    let mut head = start_heading.and_then(|h| start_turn(env, poly, h, r));
+    let mut failed = u8::from(start_heading.is_some() && head.is_none());
+    let tail = goal_heading.and_then(|h| {
+        let c = goal_turn(env, poly, h, r, usize::from(head.is_some()));
+        if c.is_some() {
+            return c;
+        }
+        let (a1, a2) = csc(env, s0, start_heading.filter(|_| head.is_some())?, t0, h, r)?;
+        head = Some(a1);
+        *poly = vec![a1.end_point(), a2.start_point()];
+        Some(a2)
+    });
+    failed |= 2 * u8::from(goal_heading.is_some() && tail.is_none());
+    let ends = Ends {
+        head: start_heading.filter(|_| head.is_some()).map(|h| (s0, h)),
+        tail: goal_heading.filter(|_| tail.is_some()).map(|h| (t0, h)),
+    };
+    (head, tail, failed, ends)
+}
+
+/// The heading arcs after the detours: where a push moved the corner an arc aims at, the arc
+/// aimed at it again (as the push did; `None` if it no longer can).
+fn reaimed(
+    env: &Environment,
+    poly: &[P2],
+    r: f64,
+    (head, tail): (Option<Arc>, Option<Arc>),
+    ends: Ends,
+) -> (Option<Arc>, Option<Arc>) {
+    let n = poly.len();
+    let head = match (head, ends.head) {
+        (Some(arc), Some((p, h))) if arc.end_point() != poly[0] => {
+            turn_to(env, p, h, poly[1], r).map(|(arc, _)| arc)
+        }
+        (arc, _) => arc,
+    };
+    let tail = match (tail, ends.tail) {
+        (Some(arc), Some((p, h))) if arc.start_point() != poly[n - 1] => {
+            turn_to(env, p, h + PI, poly[n - 2], r).map(|(arc, _)| reversed(arc))
+        }
+        (arc, _) => arc,
+    };
+    (head, tail)
+}
+
 /// [`smooth`], testing every piece at the end when `check`.
 fn solve(
     env: &Environment,
@@ -466,17 +633,8 @@ fn solve(
 ) -> Smooth {
     let mut poly = Vec::with_capacity(path.len());
     canonicalize(path, env.tol, &mut poly);
-    let mut heading_failed = 0u8;
-    let head = start_heading.and_then(|h| {
-        let c = start_turn(env, &mut poly, h, r);
-        heading_failed |= u8::from(c.is_none());
-        c
-    });
-    let tail = goal_heading.and_then(|h| {
-        let c = goal_turn(env, &mut poly, h, r);
-        heading_failed |= 2 * u8::from(c.is_none());
-        c
-    });
+    let (head, tail, mut heading_failed, ends) =
+        heading_arcs(env, &mut poly, r, start_heading, goal_heading);
     // Two policies for the local detours: pushes first; where that leaves a turn on the spot, also
     // the fewest-failing one, and the result with fewer turns on the spot is kept (ties: the
     // shorter, then the first).
@@ -487,11 +645,11 @@ fn solve(
         fs,
         failed,
     } = {
-        let a = detours(env, poly.clone(), r, false);
+        let a = detours(env, poly.clone(), r, false, ends);
         if a.failed.is_empty() {
             a
         } else {
-            let b = detours(env, poly, r, true);
+            let b = detours(env, poly, r, true, ends);
             let (la, lb) = (drawn_length(&a.poly, &a.fs), drawn_length(&b.poly, &b.fs));
             if b.failed.len() < a.failed.len() || (b.failed.len() == a.failed.len() && lb < la) {
                 b
@@ -501,6 +659,9 @@ fn solve(
         }
     };
     let n = poly.len();
+    let (head, tail) = reaimed(env, &poly, r, (head, tail), ends);
+    heading_failed |= u8::from(start_heading.is_some() && head.is_none())
+        | (2 * u8::from(goal_heading.is_some() && tail.is_none()));
     let mut pieces = Vec::with_capacity(2 * n + 2);
     let line = |pieces: &mut Vec<Piece>, a: P2, b: P2| {
         if dist(a, b) > env.tol {
@@ -525,6 +686,7 @@ fn solve(
     if let Some(arc) = tail {
         pieces.push(Piece::Arc(arc));
     }
+    let spot_turns = with_kinks(&pieces, &poly, failed);
     // The lines lie on free legs and the arcs were checked when placed; only a blocked input (or
     // none of that asked for: the fitness's own call) needs the pieces tested.
     let feasible = !check
@@ -535,12 +697,50 @@ fn solve(
     Smooth {
         pieces,
         path: poly,
-        spot_turns: failed,
+        spot_turns,
         pushed,
         merged,
         feasible,
         heading_failed,
     }
+}
+
+/// The heading of travel (radians) where a piece starts and where it ends.
+fn end_headings(p: &Piece) -> (f64, f64) {
+    match p {
+        Piece::Line { a, b } => {
+            let h = heading(*a, *b);
+            (h, h)
+        }
+        Piece::Arc(arc) => (
+            arc.heading_at(arc.start),
+            arc.heading_at(arc.start + arc.sweep),
+        ),
+    }
+}
+
+/// `failed` (the corners kept sharp) with every other joint of the pieces where the heading
+/// jumps by more than [`G1_TOL`]: the pieces are built tangent, so such a joint would be a turn
+/// on the spot that nothing else reports (it is reported as one, at the nearest waypoint).
+fn with_kinks(pieces: &[Piece], poly: &[P2], mut failed: Vec<usize>) -> Vec<usize> {
+    for w in pieces.windows(2) {
+        let jump = crate::arc::turn(end_headings(&w[0]).1, end_headings(&w[1]).0).abs();
+        if jump <= G1_TOL {
+            continue;
+        }
+        let at = match w[0] {
+            Piece::Line { b, .. } => b,
+            Piece::Arc(arc) => arc.end_point(),
+        };
+        let nearest = (0..poly.len())
+            .min_by(|&i, &j| dist(poly[i], at).total_cmp(&dist(poly[j], at)))
+            .unwrap_or(0);
+        if !failed.contains(&nearest) {
+            failed.push(nearest);
+        }
+    }
+    failed.sort_unstable();
+    failed
 }
 
 /// Points every `step` (units) along the pieces, with the heading of travel there (radians):

@@ -36,9 +36,7 @@ impl Mover {
         if t + span < self.appears || t >= self.disappears {
             return false;
         }
-        let v = self.velocity;
-        let ra = P2::new(a.x - v.x * t, a.y - v.y * t);
-        let rb = P2::new(b.x - v.x * (t + span), b.y - v.y * (t + span));
+        let (ra, rb) = self.frame(a, b, t, span);
         let (lo, hi) = self.shape.aabb();
         let dx = (lo.x - ra.x.max(rb.x)).max(ra.x.min(rb.x) - hi.x).max(0.0);
         let dy = (lo.y - ra.y.max(rb.y)).max(ra.y.min(rb.y) - hi.y).max(0.0);
@@ -52,6 +50,16 @@ impl Mover {
         }
         self.shape
             .blocks_segment(ra, rb, radius, tol, &mut Vec::new())
+    }
+
+    /// The robot's segment a → b over [t, t + span] in this obstacle's frame (where the
+    /// obstacle stays at its time-0 place): a − v·t → b − v·(t + span).
+    pub fn frame(&self, a: P2, b: P2, t: f64, span: f64) -> (P2, P2) {
+        let v = self.velocity;
+        (
+            P2::new(a.x - v.x * t, a.y - v.y * t),
+            P2::new(b.x - v.x * (t + span), b.y - v.y * (t + span)),
+        )
     }
 
     /// Is the obstacle there at time t (seconds)?
@@ -83,11 +91,83 @@ impl Timed {
 }
 
 /// True when the disc (radius `env.radius`) stays clear of every mover during a → b over
-/// [t, t + span] (a = b: waiting), by the tolerance policy of the segments.
+/// [t, t + span] (a = b: waiting), by the tolerance policy of the segments: each mover alone, then
+/// (a point robot) the union of the movers, the static obstacles and the outside of the bounds
+/// that it touches ([`union_blocks`]).
 pub fn leg_free(env: &Environment, movers: &[Mover], a: P2, b: P2, t: f64, span: f64) -> bool {
     movers
         .iter()
         .all(|m| !m.blocks(a, b, t, span, env.radius, env.tol))
+        && !(env.point_robot() && union_blocks(env, movers, a, b, t, span))
+}
+
+/// The contacts of one [`union_blocks`] test, reused per thread.
+#[derive(Default)]
+struct Touching {
+    statics: Vec<usize>,
+    /// (mover, the robot's segment in its frame).
+    movers: Vec<(usize, P2, P2)>,
+    instants: Vec<f64>,
+    union: crate::contact::Scratch,
+}
+
+thread_local! {
+    static TOUCHING: std::cell::RefCell<Touching> = std::cell::RefCell::new(Touching::default());
+}
+
+/// Point robot, a → b over [t, t + span] entering no obstacle alone: does it pass, at some
+/// instant, through the interior of the union of what is there then — movers within `tol` of it
+/// (each in its own frame), static obstacles and the outside of the bounds (a wall of touching
+/// movers, a mover flush with a wall or the frame)? Without a mover touching the leg the static
+/// test (`Environment::segment_free`) has decided already.
+pub fn union_blocks(env: &Environment, movers: &[Mover], a: P2, b: P2, t: f64, span: f64) -> bool {
+    TOUCHING.with(|cell| {
+        let s = &mut *cell.borrow_mut();
+        s.movers.clear();
+        s.instants.clear();
+        for (k, m) in movers.iter().enumerate() {
+            if t + span < m.appears || t >= m.disappears {
+                continue;
+            }
+            let (ra, rb) = m.frame(a, b, t, span);
+            if crate::contact::near_segment(&m.shape, ra, rb, env.tol) {
+                s.movers.push((k, ra, rb));
+                if span > 0.0 {
+                    for edge in [m.appears, m.disappears] {
+                        s.instants.push((edge - t) / span);
+                    }
+                }
+            }
+        }
+        if s.movers.is_empty() {
+            return false;
+        }
+        if env.collect_contacts(a, b, &mut s.statics) {
+            return true; // a static obstacle blocks it alone (callers test that first)
+        }
+        let ns = s.statics.len();
+        let (statics, touching) = (&s.statics, &s.movers);
+        let contact = |i: usize| {
+            if i < ns {
+                (&env.obstacles[statics[i]], a, b)
+            } else {
+                let (k, ra, rb) = touching[i - ns];
+                (&movers[k].shape, ra, rb)
+            }
+        };
+        let present =
+            |i: usize, tau: f64| i < ns || movers[touching[i - ns].0].present(t + tau * span);
+        crate::contact::covers_in_frames(
+            ns + touching.len(),
+            contact,
+            present,
+            env.bounds,
+            (a, b),
+            &s.instants,
+            env.tol,
+            &mut s.union,
+        )
+    })
 }
 
 /// The earliest schedule along `path` from time `t0` at `speed` (units per second), waiting up to
@@ -365,12 +445,9 @@ pub fn snapshot_routes(
         // The static shortest route, where no mover there blocks it, is that snapshot's shortest
         // too (obstacles added cannot shorten a path): nothing new to find.
         if let Some(r) = &base {
-            let clear = r.windows(2).all(|w| {
-                movers
-                    .iter()
-                    .filter(|m| m.present(tk))
-                    .all(|m| !m.blocks(w[0], w[1], tk, 0.0, env.radius, env.tol))
-            });
+            let clear = r
+                .windows(2)
+                .all(|w| leg_free(env, movers, w[0], w[1], tk, 0.0));
             if clear {
                 continue;
             }

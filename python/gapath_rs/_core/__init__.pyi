@@ -26,6 +26,7 @@ __all__ = [
     "testing",
     "time_path",
     "timed_replan",
+    "union_blocks",
 ]
 
 _Point: TypeAlias = Tuple[float, float]
@@ -256,6 +257,14 @@ def time_path(
     iterations: int = 0,
     seed: int = 0,
 ) -> Optional[Tuple[List[_Point], List[float], List[float]]]: ...
+def union_blocks(
+    env: Environment,
+    movers: Sequence[Tuple[_Obstacle, _Point, Optional[float], Optional[float]]],
+    a: _Point,
+    b: _Point,
+    t: float,
+    span: float,
+) -> bool: ...
 def timed_replan(
     env: Environment,
     movers: Sequence[Tuple[_Obstacle, _Point, Optional[float], Optional[float]]],

@@ -12,7 +12,7 @@ import math
 from dataclasses import dataclass, field
 from typing import List, Optional, Sequence, Tuple, Union
 
-from .arc import Arc, heading, rem_euclid
+from .arc import Arc, heading, rem_euclid, turn
 from .environment import MARGIN_REL, Environment
 from .geometry import Point, dist
 from .metrics import canonical, turning_angle
@@ -21,6 +21,8 @@ PUSHES = (1.0, 2.0, 4.0)
 #: Waypoints after the start (before the goal) a heading's connection may aim for.
 HEADING_REACH = 3
 MAX_TURN = math.pi - 1e-9
+#: Headings at a joint of two pieces closer than this (radians) are tangent (G1).
+G1_TOL = 1e-9
 
 
 @dataclass(frozen=True)
@@ -119,9 +121,26 @@ def fillets(env: Environment, path: Sequence[Point], r: float, sharp: Sequence[b
     return out, failed
 
 
-def push_out(env, path, i, r, sharp, failing):
+def reaim(env, ends, i: int, n: int, q: Point, r: float):
+    """Corner i moved to q: the new (first, last) points where a heading's arc (ends: (start pose,
+    goal pose), None for none) is aimed at i, aimed at q again (None for an end it leaves alone);
+    None when an arc cannot reach q."""
+    out = []
+    for pose, back, aimed in ((ends[0], 0.0, i == 1), (ends[1], math.pi, i + 2 == n)):
+        if pose is None or not aimed:
+            out.append(None)
+            continue
+        t = turn_to(env, pose[0], pose[1] + back, q, r)
+        if t is None or not dist(t[1], q) > env.tol:
+            return None
+        out.append(t[1])
+    return out
+
+
+def push_out(env, path, i, r, sharp, failing, ends=(None, None)):
     """The first of PUSHES moving corner i outward along its bisector with free legs and fewer
-    failing corners than ``failing``: (path, failing count), or None."""
+    failing corners than ``failing``: (path, failing count), or None. A corner a heading's arc aims
+    at takes the arc with it (re-aimed, the polyline's end moved)."""
     a, p, b = path[i - 1], path[i], path[i + 1]
     l_in, l_out = dist(a, p), dist(p, b)
     ux, uy = (p[0] - a[0]) / l_in, (p[1] - a[1]) / l_in
@@ -132,13 +151,25 @@ def push_out(env, path, i, r, sharp, failing):
         return None
     theta = turning_angle(a, p, b)
     base = r * (1.0 / math.cos(0.5 * theta) - 1.0) + env.radius + MARGIN_REL * env.diag
+    n = len(path)
     for k in PUSHES:
         d = k * base
         q = (p[0] + d * wx / wl, p[1] + d * wy / wl)
-        if not (env.segment_free(a, q) and env.segment_free(q, b)):
+        moved_ends = reaim(env, ends, i, n, q, r)
+        if moved_ends is None:
+            continue
+        head, tail = moved_ends
+        if not (
+            env.segment_free(a if head is None else head, q)
+            and env.segment_free(q, b if tail is None else tail)
+        ):
             continue
         moved = list(path)
         moved[i] = q
+        if head is not None:
+            moved[0] = head
+        if tail is not None:
+            moved[n - 1] = tail
         _, failed = fillets(env, moved, r, sharp)
         if len(failed) < failing:
             return moved, len(failed)
@@ -148,7 +179,7 @@ def push_out(env, path, i, r, sharp, failing):
 MAX_MERGE = 8
 
 
-def merge(env, path, i, r, sharp, failing):
+def merge(env, path, i, r, sharp, failing, ends=(None, None)):
     """The run of corners s..e (s = i - 1 or i, all turning the same way) that, replaced by the
     meeting point X of the legs into s and out of e (X pushed out if its own fillet fails), leaves
     free legs and the fewest failing corners, fewer than ``failing`` (ties: the first found):
@@ -180,7 +211,7 @@ def merge(env, path, i, r, sharp, failing):
             flags = list(sharp[:s]) + [False] + list(sharp[e + 1 :])
             _, failed = fillets(env, moved, r, flags)
             if s in failed:
-                candidate = push_out(env, moved, s, r, flags, len(failed))
+                candidate = push_out(env, moved, s, r, flags, len(failed), ends)
             else:
                 candidate = (moved, len(failed))
             if candidate is not None and candidate[1] < (failing if best is None else best[2]):
@@ -222,10 +253,11 @@ def start_turn(env, poly: List[Point], h: float, r: float) -> Optional[Arc]:
     return None
 
 
-def goal_turn(env, poly: List[Point], h: float, r: float) -> Optional[Arc]:
-    """The mirror of start_turn at the goal: planned backwards from it, against its heading."""
+def goal_turn(env, poly: List[Point], h: float, r: float, first: int = 0) -> Optional[Arc]:
+    """The mirror of start_turn at the goal: planned backwards from it, against its heading, aiming
+    at index ``first`` or later."""
     n = len(poly)
-    for k in range(1, min(n, 1 + HEADING_REACH)):
+    for k in range(1, min(n, 1 + HEADING_REACH, n - first)):
         q = poly[n - 1 - k]
         t = turn_to(env, poly[n - 1], h + math.pi, q, r)
         if t is not None and dist(t[1], q) > env.tol:
@@ -234,11 +266,57 @@ def goal_turn(env, poly: List[Point], h: float, r: float) -> Optional[Arc]:
     return None
 
 
+def csc(env, p: Point, hp: float, q: Point, hq: float, r: float):
+    """The shortest free Dubins CSC connection (LSL, RSR, LSR, RSL) from pose (p, hp) to (q, hq):
+    (first arc, last arc), or None."""
+    best = None
+    for s1, s2 in ((1.0, 1.0), (-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0)):
+        w = csc_word(p, hp, q, hq, r, s1, s2)
+        if w is None:
+            continue
+        a1, a2 = w
+        g1, g2 = a1.end_point(), a2.start_point()
+        total = a1.length() + dist(g1, g2) + a2.length()
+        if (
+            (best is None or total < best[0])
+            and env.arc_free(a1)
+            and env.segment_free(g1, g2)
+            and env.arc_free(a2)
+        ):
+            best = (total, a1, a2)
+    return None if best is None else (best[1], best[2])
+
+
+def csc_word(p, hp, q, hq, r, s1, s2):
+    """One CSC word, sides s1 at p and s2 at q (+1 left): (arc, arc), or None without a tangent."""
+    c1 = (p[0] - s1 * r * math.sin(hp), p[1] + s1 * r * math.cos(hp))
+    c2 = (q[0] - s2 * r * math.sin(hq), q[1] + s2 * r * math.cos(hq))
+    d = dist(c1, c2)
+    theta = math.atan2(c2[1] - c1[1], c2[0] - c1[0])
+    if s1 == s2:
+        if d <= 0.0:
+            return None
+        phi = theta
+    else:
+        if d < 2.0 * r:
+            return None
+        phi = theta + s1 * math.asin(2.0 * r / d)
+    t1 = (c1[0] + s1 * r * math.sin(phi), c1[1] - s1 * r * math.cos(phi))
+    t2 = (c2[0] + s2 * r * math.sin(phi), c2[1] - s2 * r * math.cos(phi))
+
+    def arc(c, frm, to, s):
+        start = math.atan2(frm[1] - c[1], frm[0] - c[0])
+        end = math.atan2(to[1] - c[1], to[0] - c[0])
+        return Arc(c, r, start, s * rem_euclid(s * (end - start), 2.0 * math.pi))
+
+    return arc(c1, p, t1, s1), arc(c2, t2, q, s2)
+
+
 def reversed_arc(a: Arc) -> Arc:
     return Arc(a.center, a.radius, a.start + a.sweep, -a.sweep)
 
 
-def detours(env, poly, r, fewest):
+def detours(env, poly, r, fewest, ends=(None, None)):
     """While a corner fails: push it out or merge it with its neighbours, else keep it sharp.
     ``fewest``: whichever leaves fewer failing (ties: the push); else the push whenever it helps.
     Returns (polyline, pushes, merges, final fillets, failing corners)."""
@@ -252,8 +330,8 @@ def detours(env, poly, r, fewest):
             done = (fs, failed)
             break
         i = failed[0]
-        push = push_out(env, poly, i, r, sharp, len(failed))
-        m = merge(env, poly, i, r, sharp, len(failed)) if fewest or push is None else None
+        push = push_out(env, poly, i, r, sharp, len(failed), ends)
+        m = merge(env, poly, i, r, sharp, len(failed), ends) if fewest or push is None else None
         if push is not None and (m is None or push[1] <= m[2]):
             poly = push[0]
             pushed += 1
@@ -297,28 +375,61 @@ def drive_cost(env, path, r, start_heading=None, goal_heading=None) -> Tuple[flo
     return s.length(), len(s.spot_turns) + bin(s.heading_failed).count("1")
 
 
-def solve(env, path, r, start_heading, goal_heading, check) -> Smooth:
-    """``smooth``, testing every piece at the end when ``check``."""
-    poly = canonical(path, env.tol)
+def heading_arcs(env, poly, r, start_heading, goal_heading):
+    """The headings' connections to ``poly`` (in place): (start arc, goal arc, failed bits, ends);
+    with both headings and no waypoint left between the arcs to aim at, the Dubins CSC."""
     heading_failed = 0
     head = tail = None
+    s0, t0 = poly[0], poly[-1]
     if start_heading is not None:
         head = start_turn(env, poly, start_heading, r)
         heading_failed |= 1 if head is None else 0
     if goal_heading is not None:
-        tail = goal_turn(env, poly, goal_heading, r)
+        tail = goal_turn(env, poly, goal_heading, r, 1 if head is not None else 0)
+        if tail is None and head is not None:
+            c = csc(env, s0, start_heading, t0, goal_heading, r)
+            if c is not None:
+                head, tail = c
+                poly[:] = [head.end_point(), tail.start_point()]
         heading_failed |= 2 if tail is None else 0
+    ends = (
+        (s0, start_heading) if head is not None else None,
+        (t0, goal_heading) if tail is not None else None,
+    )
+    return head, tail, heading_failed, ends
+
+
+def reaimed(env, poly, r, head, tail, ends):
+    """The heading arcs after the detours, aimed again where a push moved the corner they aim at."""
+    n = len(poly)
+    if head is not None and head.end_point() != poly[0]:
+        t = turn_to(env, ends[0][0], ends[0][1], poly[1], r)
+        head = None if t is None else t[0]
+    if tail is not None and tail.start_point() != poly[n - 1]:
+        t = turn_to(env, ends[1][0], ends[1][1] + math.pi, poly[n - 2], r)
+        tail = None if t is None else reversed_arc(t[0])
+    return head, tail
+
+
+def solve(env, path, r, start_heading, goal_heading, check) -> Smooth:
+    """``smooth``, testing every piece at the end when ``check``."""
+    poly = canonical(path, env.tol)
+    head, tail, heading_failed, ends = heading_arcs(env, poly, r, start_heading, goal_heading)
     # Two policies for the local detours: pushes first; where that leaves a turn on the spot, also
     # the fewest-failing one, and the result with fewer turns on the spot is kept (ties: the
     # shorter, then the first).
-    d = detours(env, list(poly), r, False)
+    d = detours(env, list(poly), r, False, ends)
     if d[4]:
-        db = detours(env, poly, r, True)
+        db = detours(env, poly, r, True, ends)
         la, lb = drawn_length(d[0], d[3]), drawn_length(db[0], db[3])
         if len(db[4]) < len(d[4]) or (len(db[4]) == len(d[4]) and lb < la):
             d = db
     poly, pushed, merged, fs, failed = d
     n = len(poly)
+    head, tail = reaimed(env, poly, r, head, tail, ends)
+    heading_failed |= (1 if start_heading is not None and head is None else 0) | (
+        2 if goal_heading is not None and tail is None else 0
+    )
     pieces: List[Piece] = []
 
     def line(a: Point, b: Point) -> None:
@@ -342,7 +453,30 @@ def solve(env, path, r, start_heading, goal_heading, check) -> Smooth:
     feasible = not check or all(
         env.segment_free(p.a, p.b) if isinstance(p, Line) else env.arc_free(p) for p in pieces
     )
+    failed = with_kinks(pieces, poly, failed)
     return Smooth(pieces, poly, failed, pushed, merged, feasible, heading_failed)
+
+
+def end_headings(p: Piece) -> Tuple[float, float]:
+    """The heading of travel where a piece starts and where it ends."""
+    if isinstance(p, Line):
+        h = heading(p.a, p.b)
+        return h, h
+    return p.heading_at(p.start), p.heading_at(p.start + p.sweep)
+
+
+def with_kinks(pieces: Sequence[Piece], poly: Sequence[Point], failed: List[int]) -> List[int]:
+    """``failed`` with every other joint where the heading jumps by more than G1_TOL (at the
+    nearest waypoint): the pieces are built tangent, so such a joint is an unreported spot turn."""
+    failed = list(failed)
+    for p, q in zip(pieces, pieces[1:]):
+        if abs(turn(end_headings(p)[1], end_headings(q)[0])) <= G1_TOL:
+            continue
+        at = p.b if isinstance(p, Line) else p.end_point()
+        nearest = min(range(len(poly)), key=lambda i: dist(poly[i], at))
+        if nearest not in failed:
+            failed.append(nearest)
+    return sorted(failed)
 
 
 def sample(pieces: Sequence[Piece], step: float) -> List[Tuple[float, float, float]]:

@@ -11,6 +11,7 @@ import math
 from dataclasses import dataclass
 from typing import List, Optional, Sequence, Set, Tuple
 
+from . import contact
 from .environment import Environment
 from .geometry import Point, dist
 from .operators import MUTATION_STEP_REL
@@ -35,9 +36,7 @@ class Mover:
         policy), in the obstacle's frame? Boxes apart by the clearance needed decide first."""
         if t + span < self.appears or t >= self.disappears:
             return False
-        vx, vy = self.velocity
-        ra = (a[0] - vx * t, a[1] - vy * t)
-        rb = (b[0] - vx * (t + span), b[1] - vy * (t + span))
+        ra, rb = self.frame(a, b, t, span)
         lo, hi = self.shape.aabb()
         dx = max(max(lo[0] - max(ra[0], rb[0]), min(ra[0], rb[0]) - hi[0]), 0.0)
         dy = max(max(lo[1] - max(ra[1], rb[1]), min(ra[1], rb[1]) - hi[1]), 0.0)
@@ -49,6 +48,11 @@ class Mover:
             return False
         return self.shape.blocks_segment(ra, rb, radius, tol)
 
+    def frame(self, a: Point, b: Point, t: float, span: float) -> Tuple[Point, Point]:
+        """The robot's segment a -> b over [t, t + span] in this obstacle's frame."""
+        vx, vy = self.velocity
+        return (a[0] - vx * t, a[1] - vy * t), (b[0] - vx * (t + span), b[1] - vy * (t + span))
+
     def present(self, t: float) -> bool:
         return self.appears <= t < self.disappears
 
@@ -58,7 +62,40 @@ class Mover:
 
 
 def leg_free(env: Environment, movers: Sequence[Mover], a, b, t: float, span: float) -> bool:
-    return not any(m.blocks(a, b, t, span, env.radius, env.tol) for m in movers)
+    """Each mover alone, then (a point robot) the union of what the leg touches (``union_blocks``)."""
+    if any(m.blocks(a, b, t, span, env.radius, env.tol) for m in movers):
+        return False
+    return not (env.point_robot() and union_blocks(env, movers, a, b, t, span))
+
+
+def union_blocks(env: Environment, movers: Sequence[Mover], a, b, t: float, span: float) -> bool:
+    """Point robot: does a -> b over [t, t + span] pass, at some instant, through the interior of the
+    union of the movers within tol of it (each in its frame), the static obstacles and the outside
+    of the bounds? Without a mover touching the leg the static test has decided already."""
+    touching = []
+    instants: List[float] = []
+    for m in movers:
+        if t + span < m.appears or t >= m.disappears:
+            continue
+        ra, rb = m.frame(a, b, t, span)
+        if contact.near_segment(m.shape, ra, rb, env.tol):
+            touching.append((m, ra, rb))
+            if span > 0.0:
+                instants.extend((edge - t) / span for edge in (m.appears, m.disappears))
+    if not touching:
+        return False
+    statics = env.collect_contacts(a, b)
+    if statics is None:
+        return True  # a static obstacle blocks it alone (callers test that first)
+    framed = [(env.obstacles[k], a, b) for k in statics] + [
+        (m.shape, ra, rb) for m, ra, rb in touching
+    ]
+    ns = len(statics)
+
+    def present(i: int, tau: float) -> bool:
+        return i < ns or touching[i - ns][0].present(t + tau * span)
+
+    return contact.covers_in_frames(framed, present, env.bounds, a, b, instants, env.tol)
 
 
 def time_path(
@@ -199,11 +236,8 @@ def snapshot_routes(env, movers, pos, goal, t, step, horizon) -> List[List[Point
     for k in range(int(math.floor(horizon / step)) + 1):
         tk = t + float(k) * step
         # Movers leaving the static shortest route free cannot give a shorter one.
-        if base is not None and not any(
-            m.blocks(base[i], base[i + 1], tk, 0.0, env.radius, env.tol)
-            for i in range(len(base) - 1)
-            for m in movers
-            if m.present(tk)
+        if base is not None and all(
+            leg_free(env, movers, base[i], base[i + 1], tk, 0.0) for i in range(len(base) - 1)
         ):
             continue
         shapes = list(env.obstacles) + [m.at(tk) for m in movers if m.present(tk)]

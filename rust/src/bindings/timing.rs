@@ -59,6 +59,36 @@ pub fn time_path(
     Ok(found.map(|t| (tuples(&t.path), t.arrive, t.depart)))
 }
 
+/// Point robot (`env`'s radius within its tolerance): does the leg a → b over [t, t + span]
+/// (seconds; a = b: standing still) pass through the interior of the union of the `movers`
+/// touching it, `env`'s static obstacles and the outside of its bounds, at some instant? (Each
+/// obstacle alone is `swept_blocks`; false for a disc robot, whose distance test sees touching
+/// obstacles.)
+#[pyfunction]
+pub fn union_blocks(
+    py: Python<'_>,
+    env: &PyEnvironment,
+    movers: Vec<MoverArg>,
+    a: (f64, f64),
+    b: (f64, f64),
+    t: f64,
+    span: f64,
+) -> PyResult<bool> {
+    let (a, b) = (fpt(a, "a")?, fpt(b, "b")?);
+    if !(t.is_finite() && span.is_finite() && span >= 0.0) {
+        return Err(err(format!(
+            "t and span: need finite seconds with span >= 0, got {t}, {span}"
+        )));
+    }
+    let movers = to_movers(&movers)?;
+    let e = &env.env;
+    py.detach(|| {
+        guarded("union_blocks", || {
+            e.point_robot() && timing::union_blocks(e, &movers, a, b, t, span)
+        })
+    })
+}
+
 /// The movers from their Python form; errors name the mover.
 pub fn to_movers(movers: &[MoverArg]) -> PyResult<Vec<Mover>> {
     movers
