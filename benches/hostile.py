@@ -44,6 +44,26 @@ CASES = {
         obs = [g.Rect((40, 40), (60, 60))] * 20000
         sc = g.Scenario((0, 0, 100, 100), (5, 5), (95, 95), obs)
         r = g.plan(sc, method="ours"); print(r.status, r.feasible)""",
+    "2 500 mutually overlapping rectangles, time_limit_s=0.5": """
+        import random
+        rng = random.Random(1)
+        obs = []
+        for _ in range(2500):
+            x, y = rng.uniform(1, 40), rng.uniform(1, 40)
+            obs.append(g.Rect((x, y), (x + rng.uniform(50, 58), y + rng.uniform(50, 58))))
+        sc = g.Scenario((0, 0, 100, 100), (0.5, 0.5), (99.5, 99.5), obs)
+        t = time.perf_counter(); r = g.plan(sc, method="proposed", time_limit_s=0.5)
+        print(r.status, "plan", round(time.perf_counter() - t, 3), "s (environment included)")""",
+    "timed plan through a wall of touching movers": """
+        wall = [g.Rect((45, 0), (55, 50), appears_at=0.0), g.Rect((45, 50), (55, 100), appears_at=0.0)]
+        sc = g.Scenario((0, 0, 100, 100), (10, 50), (90, 50), wall)
+        print("time_path", g.time_path(sc, [(10, 50), (90, 50)], 10.0))
+        print("plan", g.plan(sc, timed=True, method="ours", max_speed=10.0).status)
+        s = g.simulate(sc, speed=10, dt=0.1, horizon=20, timed=True); print("simulate", s.status)""",
+    "drivable with both headings, two points": """
+        sc = g.Scenario((0, 0, 100, 100), (10, 50), (90, 50), [])
+        s = g.smooth(sc, [(10, 50), (90, 50)], 10.0, start_heading=1.5, goal_heading=-2.0)
+        print("drivable", s.drivable, "pieces", "".join(p[0][0] for p in s.pieces))""",
     "polygon of 5000 points": """
         import math
         n = 5000

@@ -306,3 +306,31 @@ def test_twenty_thousand_copies_of_one_rectangle_plan_like_one():
     single = sc.replace(obstacles=(one,))
     assert np.array_equal(gapath_rs.roadmap_path(sc), gapath_rs.roadmap_path(single))
     assert np.array_equal(gapath_rs.plan(sc, "ours").path, gapath_rs.plan(single, "ours").path)
+
+
+def test_mutually_overlapping_rectangles_build_in_bounded_memory():
+    # 2 500 distinct rectangles, each overlapping nearly every other (the campaign's case took 59 s
+    # and 5.8 GB): in a child capped at 1 GiB of address space, every method plans and answers.
+    code = textwrap.dedent(
+        """
+        import random, resource
+        resource.setrlimit(resource.RLIMIT_AS, (2**30, 2**30))
+        import gapath_rs as g
+        rng = random.Random(1)
+        obs = []
+        for _ in range(2500):
+            x, y = rng.uniform(1, 40), rng.uniform(1, 40)
+            obs.append(g.Rect((x, y), (x + rng.uniform(50, 58), y + rng.uniform(50, 58))))
+        sc = g.Scenario((0, 0, 100, 100), (0.5, 0.5), (99.5, 99.5), obs)
+        for m in ("traditional", "proposed", "ours"):
+            print(m, g.plan(sc, method=m, time_limit_s=0.5).status)
+        print(g.roadmap_path(sc) is not None)
+        """
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=300
+    )
+    assert out.returncode == 0, out.stdout + out.stderr[-2000:]
+    lines = out.stdout.split("\n")
+    assert lines[-2] == "True", out.stdout
+    assert {ln.split()[1] for ln in lines[:3]} <= {"converged", "time_limit", "no_feasible_path"}

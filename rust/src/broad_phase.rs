@@ -143,12 +143,17 @@ impl BroadPhase {
             let (l, h) = self.fat[j];
             lo.x <= h.x && l.x <= hi.x && lo.y <= h.y && l.y <= hi.y
         };
-        // The grid's cells over k's box hold every box that meets it (some more than once).
+        // The grid's cells over k's box hold every box that meets it (some more than once); where
+        // they hold more entries than there are obstacles (boxes overlapping far and wide), one
+        // pass over the obstacles is cheaper and keeps `out` at most n long.
         let mut out: Vec<usize> = Vec::new();
-        self.for_each_in_box(lo, hi, |j| out.push(j));
-        if self.grid.is_some() {
-            out.sort_unstable();
-            out.dedup();
+        match &self.grid {
+            Some(g) if g.entries_in_box(lo, hi) <= self.ids.len() => {
+                self.for_each_in_box(lo, hi, |j| out.push(j));
+                out.sort_unstable();
+                out.dedup();
+            }
+            _ => out.extend_from_slice(&self.ids),
         }
         out.retain(|&j| meets(j));
         if out.len() > limit {
@@ -156,6 +161,7 @@ impl BroadPhase {
             out.truncate(limit);
         }
         out.sort_unstable();
+        out.shrink_to_fit(); // kept per obstacle: no slack
         out
     }
 
@@ -473,6 +479,20 @@ impl CornerGrid {
     }
 }
 
+/// Grid entries allowed per box (and in all, at least [`GRID_ENTRIES_MIN`]) before the cells are
+/// made coarser.
+pub const GRID_ENTRIES_PER_BOX: usize = 64;
+pub const GRID_ENTRIES_MIN: usize = 1 << 20;
+
+/// The cells [first, last] of one grid axis (origin `o`, `n` cells of 1/`inv`) that [lo, hi]
+/// overlaps: `as` floors and clamps at 0, as in `Grid::cells_between`.
+#[inline]
+fn grid_span(lo: f64, hi: f64, o: f64, n: usize, inv: f64) -> (usize, usize) {
+    let a = (((lo - o) * inv) as usize).min(n - 1);
+    let b = (((hi - o) * inv) as usize).min(n - 1);
+    (a, b)
+}
+
 pub(crate) struct Grid {
     x0: f64,
     y0: f64,
@@ -494,19 +514,31 @@ impl Grid {
             x1 = x1.max(hi.x);
             y1 = y1.max(hi.y);
         }
-        // About one cell per obstacle, at most 1024 per side.
-        let cell = (((x1 - x0) * (y1 - y0)) / boxes.len().max(1) as f64)
+        // About one cell per obstacle, at most 1024 per side; cells twice as wide while the
+        // entries would exceed GRID_ENTRIES_PER_BOX a box (boxes overlapping far and wide: 2 500
+        // that cover most of the map would otherwise fill a million cells each).
+        let mut cell = (((x1 - x0) * (y1 - y0)) / boxes.len().max(1) as f64)
             .sqrt()
             .max((x1 - x0).max(y1 - y0) / 1024.0);
-        let nx = (((x1 - x0) / cell).ceil() as usize).clamp(1, 1024);
-        let ny = (((y1 - y0) / cell).ceil() as usize).clamp(1, 1024);
-        let inv = 1.0 / cell;
-        let span = |lo: f64, hi: f64, o: f64, n: usize| {
-            // As in `cells_between`: `as` floors and clamps at 0.
-            let a = (((lo - o) * inv) as usize).min(n - 1);
-            let b = (((hi - o) * inv) as usize).min(n - 1);
-            (a, b)
+        let budget = GRID_ENTRIES_PER_BOX * boxes.len() + GRID_ENTRIES_MIN;
+        let (nx, ny, inv) = loop {
+            let nx = (((x1 - x0) / cell).ceil() as usize).clamp(1, 1024);
+            let ny = (((y1 - y0) / cell).ceil() as usize).clamp(1, 1024);
+            let inv = 1.0 / cell;
+            let entries: usize = boxes
+                .iter()
+                .map(|(lo, hi)| {
+                    let (ax, bx) = grid_span(lo.x, hi.x, x0, nx, inv);
+                    let (ay, by) = grid_span(lo.y, hi.y, y0, ny, inv);
+                    (bx - ax + 1) * (by - ay + 1)
+                })
+                .sum();
+            if entries <= budget || nx * ny == 1 {
+                break (nx, ny, inv);
+            }
+            cell *= 2.0;
         };
+        let span = |lo: f64, hi: f64, o: f64, n: usize| grid_span(lo, hi, o, n, inv);
         let mut counts = vec![0u32; nx * ny + 1];
         for (lo, hi) in boxes {
             let (ax, bx) = span(lo.x, hi.x, x0, nx);
@@ -561,6 +593,13 @@ impl Grid {
         let base = gy * self.nx;
         let (s, e) = (self.starts[base + x0], self.starts[base + x1 + 1]);
         &self.items[s as usize..e as usize]
+    }
+
+    /// How many entries the cells over the box [lo, hi] hold (an obstacle once per cell).
+    fn entries_in_box(&self, lo: P2, hi: P2) -> usize {
+        let (cx0, cx1) = self.cells_between(lo.x, hi.x, self.x0, self.nx);
+        let (cy0, cy1) = self.cells_between(lo.y, hi.y, self.y0, self.ny);
+        (cy0..=cy1).map(|cy| self.row_run(cy, cx0, cx1).len()).sum()
     }
 
     #[inline]
