@@ -334,3 +334,86 @@ def test_mutually_overlapping_rectangles_build_in_bounded_memory():
     lines = out.stdout.split("\n")
     assert lines[-2] == "True", out.stdout
     assert {ln.split()[1] for ln in lines[:3]} <= {"converged", "time_limit", "no_feasible_path"}
+
+
+@pytest.fixture(scope="module")
+def squares():
+    """100 000 small squares on a 1000 x 1000 map (the campaign's large map)."""
+    import random
+
+    rnd = random.Random(1)
+    obs = []
+    for _ in range(100000):
+        x, y = rnd.uniform(0, 990), rnd.uniform(0, 990)
+        obs.append(gapath_rs.Rect((x, y), (x + rnd.uniform(0.5, 2), y + rnd.uniform(0.5, 2))))
+    return obs
+
+
+def _big(obstacles):
+    return gapath_rs.Scenario((0, 0, 1000, 1000), (0.1, 0.1), (999.9, 999.9), obstacles)
+
+
+def test_long_calls_on_a_large_map_honour_their_time_limit(squares):
+    sc = _big(squares)
+    # A fresh map: the limit passes while the environment is built.
+    with pytest.raises(TimeoutError, match=r"roadmap_path: the time limit of 0.01 s passed"):
+        gapath_rs.roadmap_path(sc, time_limit_s=0.01)
+    assert gapath_rs.pareto(_big(squares), time_limit_s=0.01).status == "time_limit"
+    env = sc.core_environment()
+    # Built: the search itself is stopped (it takes minutes on this map).
+    with pytest.raises(TimeoutError, match="roadmap_path: the time limit of 0.2 s passed"):
+        gapath_rs.roadmap_path(sc, time_limit_s=0.2)
+    rng = np.random.default_rng(0)
+    path = [sc.start]
+    while len(path) < 300:
+        p = tuple(rng.uniform(0, 1000, 2))
+        if env.segment_free(path[-1], p):
+            path.append(p)
+    with pytest.raises(TimeoutError, match="smooth: the time limit of 0.001 s passed"):
+        gapath_rs.smooth(sc, path, 5.0, time_limit_s=0.001)
+    assert gapath_rs.smooth(sc, path, 5.0).feasible  # and without a limit it ends
+    sim = gapath_rs.simulate(sc, wall_limit_s=0.05)
+    assert sim.status == "time_limit"
+
+
+def test_time_path_honours_its_limit_and_refines_until_it():
+    sc = gapath_rs.load_scenario(EXAMPLES / "crossing.json")
+    long = np.linspace(sc.start, sc.goal, 100000)
+    with pytest.raises(TimeoutError, match="time_path: the time limit of 0.001 s passed"):
+        gapath_rs.time_path(sc, long, 10.0, time_limit_s=0.001)
+    found = gapath_rs.time_path(sc, long, 10.0)  # a budget of four waits a leg: found
+    assert found is not None and len(found.arrive) == 100000
+    # Refining stops at the limit with the best schedule so far (valid, no later than the first).
+    first = gapath_rs.time_path(sc, [sc.start, sc.goal], 10.0)
+    r = gapath_rs.time_path(sc, [sc.start, sc.goal], 10.0, refine=10**6, time_limit_s=0.2)
+    assert r.arrival <= first.arrival
+
+
+@pytest.mark.parametrize("call", ["plan_many", "time_path"])
+def test_ctrl_c_stops_batches_and_schedules(call):
+    body = {
+        "plan_many": 'gapath_rs.plan_many([sc] * 8, "traditional", seeds=range(8), max_generations=10**6)',
+        "time_path": "gapath_rs.time_path(sc, [sc.start, sc.goal], 10.0, refine=10**6)",
+    }[call]
+    code = textwrap.dedent(
+        f"""
+        import os, signal, threading, time, gapath_rs
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+        sc = gapath_rs.load_scenario({str(EXAMPLES / "crossing.json")!r})
+        threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+        t = time.perf_counter()
+        try:
+            {body}
+            print("finished")
+        except KeyboardInterrupt:
+            print("interrupted", time.perf_counter() - t - 0.3)
+        """
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=300
+    )
+    words = out.stdout.split()
+    assert words[0] == "interrupted", out.stdout + out.stderr
+    # Acted on at the next check, not when the batch ends (that was 12.8 s after the signal); the
+    # bound is loose on purpose (a shared machine), the benchmark measures it.
+    assert float(words[1]) < 5.0, out.stdout

@@ -94,10 +94,12 @@ class Backend:
         max_wait: float,
         iterations: int = 0,
         seed: int = 0,
+        time_limit_s: Optional[float] = None,
     ) -> Optional[Tuple[List[Point], List[float], List[float]]]:
         """(path, arrival times, departure times) of the earliest schedule among ``movers``
         ((obstacle at time 0, velocity, appears_at, disappears_at)), refined on its arrival by
-        ``iterations`` tries, or None."""
+        ``iterations`` tries, or None; TimeoutError when ``time_limit_s`` passes before the
+        schedule is found (the refinement stops with the best so far)."""
         raise NotImplementedError
 
     def timed_replan(
@@ -126,8 +128,10 @@ class Backend:
         radius: float,
         start_heading: Optional[float],
         goal_heading: Optional[float],
+        time_limit_s: Optional[float] = None,
     ) -> Any:
-        """The smoothed path (a record with the fields of ``_core.Smooth``)."""
+        """The smoothed path (a record with the fields of ``_core.Smooth``); TimeoutError past
+        ``time_limit_s`` seconds."""
         raise NotImplementedError
 
     def run(
@@ -141,9 +145,11 @@ class Backend:
         before any run."""
         raise NotImplementedError
 
-    def roadmap_path(self, env: Any, start: Point, goal: Point) -> Optional[List[Point]]:
+    def roadmap_path(
+        self, env: Any, start: Point, goal: Point, time_limit_s: Optional[float] = None
+    ) -> Optional[List[Point]]:
         """The corners of the global roadmap's shortest path from start to goal (None: unreachable)."""
-        return env.roadmap_path(start, goal)
+        return env.roadmap_path(start, goal, time_limit_s)
 
     def pareto(
         self,
@@ -286,10 +292,22 @@ class CoreBackend(Backend):
     def prepare_roadmap(self, env, time_limit_s=None):
         return env.prepare_roadmap(time_limit_s)
 
-    def time_path(self, env, movers, path, t0, speed, wait_step, max_wait, iterations=0, seed=0):
+    def time_path(
+        self,
+        env,
+        movers,
+        path,
+        t0,
+        speed,
+        wait_step,
+        max_wait,
+        iterations=0,
+        seed=0,
+        time_limit_s=None,
+    ):
         pts = [tuple(map(float, p)) for p in path]
         return self.core.time_path(
-            env, list(movers), pts, t0, speed, wait_step, max_wait, iterations, seed
+            env, list(movers), pts, t0, speed, wait_step, max_wait, iterations, seed, time_limit_s
         )
 
     def timed_replan(
@@ -300,10 +318,9 @@ class CoreBackend(Backend):
             env, list(movers), pos, goal, t0, speed, wait_step, max_wait, step, horizon, routes
         )
 
-    def smooth(self, env, path, radius, start_heading, goal_heading):
-        return self.core.smooth(
-            env, [tuple(map(float, p)) for p in path], radius, start_heading, goal_heading
-        )
+    def smooth(self, env, path, radius, start_heading, goal_heading, time_limit_s=None):
+        pts = [tuple(map(float, p)) for p in path]
+        return self.core.smooth(env, pts, radius, start_heading, goal_heading, time_limit_s)
 
     def run(self, env, start, goal, method, seed, cfg, population=None):
         return self.core.plan(env, start, goal, method, seed, cfg, population)
@@ -406,8 +423,22 @@ class ReferenceBackend(Backend):
         )
         return count, best
 
-    def time_path(self, env, movers, path, t0, speed, wait_step, max_wait, iterations=0, seed=0):
+    def time_path(
+        self,
+        env,
+        movers,
+        path,
+        t0,
+        speed,
+        wait_step,
+        max_wait,
+        iterations=0,
+        seed=0,
+        time_limit_s=None,
+    ):
         from .reference import timing
+
+        # The oracle searches in full: its time limit is not checked.
 
         ms = self.movers(movers)
         pts = [tuple(map(float, p)) for p in path]
@@ -417,8 +448,10 @@ class ReferenceBackend(Backend):
         args = (t0, speed, wait_step, max_wait, iterations, seed)
         return timing.refine(env, ms, pts, found[0], found[1], *args)
 
-    def smooth(self, env, path, radius, start_heading, goal_heading):
+    def smooth(self, env, path, radius, start_heading, goal_heading, time_limit_s=None):
         from .reference import smoothing
+
+        # The oracle smooths in full: its time limit is not checked.
 
         pts = [tuple(map(float, p)) for p in path]
         return ReferenceSmooth(smoothing.smooth(env, pts, radius, start_heading, goal_heading), env)
@@ -441,8 +474,10 @@ class ReferenceBackend(Backend):
                     raise ValueError(f"scenarios[{i}]: {e}") from None
         return [ga.run(ga.Problem(e, s, g, method, cfg, seed)) for e, s, g, seed in tasks]
 
-    def roadmap_path(self, env, start, goal):
+    def roadmap_path(self, env, start, goal, time_limit_s=None):
         from .reference.visibility import roadmap_path
+
+        # The oracle searches in full: its time limit is not checked.
 
         return roadmap_path(env, start, goal)
 

@@ -13,6 +13,8 @@ METHODS = ("proposed", "traditional", "ours")
 #: Genes a chromosome may carry beyond n_waypoints: its two ends and one repair's detour points
 #: (MAX_DETOUR_POINTS of the operators modules).
 _EXTRA_GENES = 2 + 32
+#: Bytes NSGA-II keeps per population member beyond its chromosome.
+PARETO_BYTES_PER_MEMBER = 512
 #: The clearance weight given to a 3-number ``weights`` (the paper's three terms).
 _DEFAULT_CLEARANCE_WEIGHT = 1.0
 
@@ -110,6 +112,22 @@ class Config:
         histories (32 bytes a generation). The twin of ``Config::memory_estimate`` in Rust."""
         genes = self.population_size * (self.n_waypoints + _EXTRA_GENES)
         return 3 * 16 * genes + 32 * (self.max_generations + 1)
+
+    def pareto_memory_estimate(self) -> int:
+        """``memory_estimate`` plus what NSGA-II's survival keeps per member of its pool (512 bytes:
+        the records, ranks, orders and fronts). The twin of ``Config::pareto_memory_estimate``."""
+        return self.memory_estimate() + PARETO_BYTES_PER_MEMBER * self.population_size
+
+    def check_pareto_memory(self) -> None:
+        """ValueError when ``pareto_memory_estimate`` is above ``max_memory_bytes``."""
+        need = self.pareto_memory_estimate()
+        if need > self.max_memory_bytes:
+            raise ValueError(
+                f"max_memory_bytes: a multi-objective run with population_size"
+                f" {self.population_size} and n_waypoints {self.n_waypoints} needs about {need}"
+                f" bytes (estimate), above max_memory_bytes {self.max_memory_bytes};"
+                " lower those options or raise max_memory_bytes"
+            )
 
     def check_memory(self) -> None:
         """ValueError when ``memory_estimate`` is above ``max_memory_bytes``."""

@@ -9,8 +9,10 @@ obstacle or the workspace's edge and C the clearance cap (-1: at least C everywh
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
+import time
 from dataclasses import dataclass
 from typing import Any, Dict, Iterator, Optional, Sequence, Tuple
 
@@ -131,6 +133,27 @@ class ParetoResult:
             evaluations=int(r.evaluations),
             elapsed_s=float(r.elapsed_s),
             status=str(r.status),
+            seed=seed,
+            config=config,
+        )
+
+    @classmethod
+    def unplanned(
+        cls, objectives: Sequence[str], seed: int, config: Config, started: float
+    ) -> "ParetoResult":
+        """The result of a run whose time limit passed while its environment was built: an empty
+        front, no generation, status 'time_limit'."""
+        return cls(
+            front=(),
+            objectives=tuple(objectives),
+            shortest_length=math.nan,
+            clearance_cap=math.nan,
+            hypervolume_history=np.zeros(0),
+            time_history=np.zeros(0),
+            generations=0,
+            evaluations=0,
+            elapsed_s=time.perf_counter() - started,
+            status="time_limit",
             seed=seed,
             config=config,
         )
@@ -315,7 +338,8 @@ def pareto(
     config / overrides: as for ``plan``; population_size defaults to 100 here (unless a Config is
         given), max_generations bounds the generations, stop_tolerance the stall stop (the
         hypervolume grew by at most that fraction over 20 generations), n_waypoints the interior
-        waypoints an insertion may reach; safety_margin is kept by every path.
+        waypoints an insertion may reach; safety_margin is kept by every path; time_limit_s counts
+        the environment's first build too (a limit passing there: an empty front, 'time_limit').
     clearance_cap: C, the clearance beyond which more does not count (workspace units; None: 10% of
         the workspace's shorter side).
     clearance_levels: the shortest paths keeping clearances c_max*j/levels (j = 1..levels) are
@@ -329,10 +353,20 @@ def pareto(
     cap = _check_cap(clearance_cap)
     levels = _check_levels(clearance_levels)
     cfg = _config(config, overrides)
+    cfg.check_pareto_memory()
     b = check_backend(backend)
+    started = time.perf_counter()
+    limit = cfg.time_limit_s
     with scenario.named_errors():
-        env = b.environment(scenario, cfg)
-        r = b.pareto(env, scenario.start, scenario.goal, seed, cfg, names, cap, levels)
+        try:
+            env = b.environment(scenario, cfg, deadline=None if limit is None else started + limit)
+        except TimeoutError:  # the limit passed while the environment was built: no front
+            return ParetoResult.unplanned(names, seed, cfg, started)
+        run_cfg = cfg
+        if limit is not None:  # what the build left of the limit
+            left = max(limit - (time.perf_counter() - started), 1e-9)
+            run_cfg = dataclasses.replace(cfg, time_limit_s=left)
+        r = b.pareto(env, scenario.start, scenario.goal, seed, run_cfg, names, cap, levels)
     return ParetoResult.from_run(r, env, names, seed, cfg)
 
 

@@ -77,8 +77,8 @@ def plan(
             left = cfg.time_limit_s - (time.perf_counter() - started)
             run_cfg = dataclasses.replace(cfg, time_limit_s=max(left, 1e-9))
         r = b.run(env, scenario.start, scenario.goal, method, seed, run_cfg)
-    result = drivable(PlanResult.from_run(r, method, seed, cfg), scenario, b)
-    return scheduled(result, env, scenario, b, traffic) if timed else result
+    result = drivable(PlanResult.from_run(r, method, seed, cfg), scenario, b, started)
+    return scheduled(result, env, scenario, b, traffic, started) if timed else result
 
 
 def traffic_of(cfg: Config, t0: float, speed: Optional[float] = None) -> tuple:
@@ -87,12 +87,29 @@ def traffic_of(cfg: Config, t0: float, speed: Optional[float] = None) -> tuple:
     return (float(t0), float(cfg.max_speed if speed is None else speed), WAIT_STEP, MAX_WAIT)
 
 
-def scheduled(result: PlanResult, env: Any, scenario: Scenario, b: Backend, traffic) -> PlanResult:
+def scheduled(
+    result: PlanResult,
+    env: Any,
+    scenario: Scenario,
+    b: Backend,
+    traffic,
+    started: Optional[float] = None,
+) -> PlanResult:
     """``result`` with the schedule its cost was of (``traffic``: see ``traffic_of``); a path
-    that cannot be timed is not feasible."""
+    that cannot be timed is not feasible. Within what is left of the config's time limit since
+    ``started``: a limit that passes first leaves no schedule, not feasible, status 'time_limit'."""
     t0, speed, wait_step, max_wait = traffic
     pts = [tuple(map(float, p)) for p in result.path]
-    found = b.time_path(env, movers(scenario), pts, t0, speed, wait_step, max_wait)
+    left = result.config.time_limit_s
+    if left is not None and started is not None:
+        left = max(left - (time.perf_counter() - started), 1e-9)
+    try:
+        found = b.time_path(
+            env, movers(scenario), pts, t0, speed, wait_step, max_wait, time_limit_s=left
+        )
+    except TimeoutError:
+        result.schedule, result.feasible, result.status = None, False, "time_limit"
+        return result
     result.schedule = None if found is None else of_record(found, speed)
     if found is None and result.feasible:
         result.feasible = False
@@ -133,21 +150,32 @@ def plan_many(
     ]
 
 
-def drivable(result: PlanResult, scenario: Scenario, backend: Backend) -> PlanResult:
-    """``result`` with its smoothed path when the config has a turning radius (what its cost was)."""
+def drivable(
+    result: PlanResult, scenario: Scenario, backend: Backend, started: Optional[float] = None
+) -> PlanResult:
+    """``result`` with its smoothed path when the config has a turning radius (what its cost was),
+    within what is left of the config's time limit since ``started`` (a ``perf_counter`` instant):
+    a limit that passes while it is smoothed leaves ``smooth`` None and status 'time_limit'."""
     cfg = result.config
     if cfg.min_turn_radius > 0.0:
         from .smoothing import smooth
 
-        result.smooth = smooth(
-            scenario,
-            result.path,
-            cfg.min_turn_radius,
-            cfg.start_heading,
-            cfg.goal_heading,
-            backend=backend,
-            config=cfg,
-        )
+        left = cfg.time_limit_s
+        if left is not None and started is not None:
+            left = max(left - (time.perf_counter() - started), 1e-9)
+        try:
+            result.smooth = smooth(
+                scenario,
+                result.path,
+                cfg.min_turn_radius,
+                cfg.start_heading,
+                cfg.goal_heading,
+                backend=backend,
+                config=dataclasses.replace(cfg, time_limit_s=left),
+            )
+        except TimeoutError:
+            result.smooth = None
+            result.status = "time_limit"
     return result
 
 
@@ -165,15 +193,26 @@ def roadmap_path(
     be reached. Exact for a point robot among rectangles and polygons up to the push-out; circles are
     approximated by a circumscribed 16-gon (at most 0.26% longer around them); with a robot radius it
     is conservative at corners (see the README). Of the options (as for ``plan``), ``safety_margin``
-    applies: the path keeps it from every obstacle. Raises ValueError for a start or goal that is
-    outside the bounds or inside an obstacle (or its margin).
+    applies: the path keeps it from every obstacle, and ``time_limit_s`` (seconds, the
+    environment's first build included): past it, TimeoutError (the core; the reference searches
+    in full). Raises ValueError for a start or goal that is outside the bounds or inside an
+    obstacle (or its margin); Ctrl-C stops the search (KeyboardInterrupt).
     """
+    started = time.perf_counter()
     scenario = check_scenario(scenario)
     cfg = Config.resolve(config, **overrides)
     b = check_backend(backend)
-    with scenario.named_errors():
-        env = b.environment(scenario, cfg)
-        env.check_endpoint(scenario.start, "start")
-        env.check_endpoint(scenario.goal, "goal")
-    inner = b.roadmap_path(env, scenario.start, scenario.goal)
+    limit = cfg.time_limit_s
+    try:
+        with scenario.named_errors():
+            env = b.environment(scenario, cfg, deadline=None if limit is None else started + limit)
+            env.check_endpoint(scenario.start, "start")
+            env.check_endpoint(scenario.goal, "goal")
+        left = None if limit is None else max(limit - (time.perf_counter() - started), 1e-9)
+        inner = b.roadmap_path(env, scenario.start, scenario.goal, left)
+    except TimeoutError:
+        raise TimeoutError(
+            f"roadmap_path: the time limit of {limit:g} s passed before the search ended"
+            f" (environment build included)"
+        ) from None
     return None if inner is None else np.array([scenario.start, *inner, scenario.goal], dtype=float)

@@ -40,7 +40,8 @@ class PlanResult:
     (``feasible`` says whether a path was found in time), or 'no_feasible_path' (it ended
     otherwise, without a feasible path). smooth: with config.min_turn_radius, the
     path smoothed into lines and arcs (a ``gapath_rs.SmoothPath``; the GA's cost was its length),
-    else None. schedule: planned in time (``plan(timed=True)``), the earliest schedule along the
+    else None (also when the time limit passed before it was smoothed: status 'time_limit').
+    schedule: planned in time (``plan(timed=True)``), the earliest schedule along the
     path among the moving obstacles (a ``gapath_rs.TimedPath``; None when there is none: then
     feasible is False), else None.
     """

@@ -303,8 +303,11 @@ class Scenario:
 
     def at_time(self, t: float) -> "Scenario":
         """The static scenario at time t (seconds): moving obstacles where they are then, only those
-        present then; no reference (it is for the scenario as given)."""
-        obs = tuple(o.moved(t) for o in self.obstacles if o.present(t))
+        present then; no reference (it is for the scenario as given). A scenario without moving
+        obstacles is its own snapshot (itself, with its prepared environments)."""
+        if not self.dynamic:
+            return self
+        obs = tuple(o.moved(t) if o.moving else o for o in self.obstacles if o.present(t))
         return self.replace(obstacles=obs)
 
     def replace(self, **changes: Any) -> "Scenario":

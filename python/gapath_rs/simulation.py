@@ -111,7 +111,7 @@ class _Run:
         self.t_hit: Optional[float] = None
         self.deadline: Optional[float] = None  # perf_counter() instant of wall_limit_s
         self.base_config = planner.config
-        self.static_env: Any = None  # the static obstacles alone, for the union test
+        self.union_env: Any = None  # the static obstacles alone (no margins), for the union test
 
     def expired(self) -> bool:
         """Has the simulation's wall-clock limit passed?"""
@@ -181,7 +181,12 @@ class _Run:
         """Is the path's next ``lookahead`` seconds free now, at t + lookahead/2 and t + lookahead?"""
         ahead = _truncate(path, self.speed * self.lookahead)
         for tt in (t, t + 0.5 * self.lookahead, t + self.lookahead):
-            env = self.backend.environment(self.scenario.at_time(tt), self.planner.config)
+            try:
+                env = self.backend.environment(
+                    self.scenario.at_time(tt), self.planner.config, deadline=self.deadline
+                )
+            except TimeoutError:  # the wall-clock limit passed: nothing verified, no step taken
+                return False
             if any(not env.segment_free(a, b) for a, b in zip(ahead, ahead[1:])):
                 return False
         return True
@@ -229,9 +234,9 @@ class _Run:
         piece (a wall of touching movers, a mover flush with a wall or the frame)?"""
         if self.r > self.tol or not self.scenario.dynamic:
             return False
-        if self.static_env is None:
-            self.static_env = self.backend.environment(static_part(self.scenario))
-        return self.backend.union_blocks(self.static_env, movers(self.scenario), a, b, tau, span)
+        if self.union_env is None:
+            self.union_env = self.backend.environment(static_part(self.scenario))
+        return self.backend.union_blocks(self.union_env, movers(self.scenario), a, b, tau, span)
 
     def result(self, traj, status: str, collided: bool, t: float, pos: Point, **extra: Any):
         """The SimulationResult of a run that ended at time t at pos."""

@@ -176,7 +176,9 @@ def smooth(
     reaching the goal with ``goal_heading`` (radians, counter-clockwise from +x), every piece keeping
     the robot's disc (robot_radius + safety_margin) out of the obstacles, checked exactly. Corners
     where no fillet fits are pushed outward; those that still do not are kept sharp and reported
-    (``spot_turns``; ``drivable`` is then False). Of the options, safety_margin applies."""
+    (``spot_turns``; ``drivable`` is then False). Of the options, safety_margin applies, and
+    time_limit_s (seconds): past it, TimeoutError (the core; the reference smooths in full); Ctrl-C
+    stops it (KeyboardInterrupt)."""
     from .planner import check_scenario
 
     scenario = check_scenario(scenario)
@@ -197,7 +199,7 @@ def smooth(
             scenario,
             Config.resolve(cfg, min_turn_radius=0.0, start_heading=None, goal_heading=None),
         )
-        s = b.smooth(env, [tuple(p) for p in a.tolist()], radius, sh, gh)
+        s = b.smooth(env, [tuple(p) for p in a.tolist()], radius, sh, gh, cfg.time_limit_s)
     return SmoothPath.from_record(s, radius)
 
 

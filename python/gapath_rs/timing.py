@@ -94,7 +94,9 @@ def time_path(
     obstacles and of the moving ones along their known motion, checked exactly. ``refine``: that
     many tries of a local search on the arrival time (a waypoint moved, inserted or dropped, kept
     when the schedule arrives earlier; deterministic for a ``seed``), so the path itself may change.
-    None when no schedule exists within those waits."""
+    None when no schedule exists within those waits. config.time_limit_s (seconds): past it before
+    a schedule is found, TimeoutError; past it while refining, the best schedule so far (the
+    core; the reference searches in full). Ctrl-C stops it (KeyboardInterrupt)."""
     from .planner import check_scenario
 
     scenario = check_scenario(scenario)
@@ -127,6 +129,7 @@ def time_path(
             float(max_wait),
             _count(refine, "refine"),
             check_seed(seed),
+            cfg.time_limit_s,
         )
     if found is None:
         return None

@@ -104,6 +104,39 @@ impl Default for Config {
     }
 }
 
+/// Bytes NSGA-II keeps per population member beyond its chromosome (see
+/// [`Config::pareto_memory_estimate`]).
+pub const PARETO_BYTES_PER_MEMBER: u64 = 512;
+
+/// Ok when `bytes` more can be had now: at most what the system reports available (memory and
+/// swap, Linux's `/proc/meminfo`; elsewhere not checked) and a reservation of that size succeeds.
+/// A run past it would end the process on its first failed allocation (Rust aborts there), so
+/// this is asked before allocating, whatever `max_memory_bytes` allows.
+pub fn affordable(bytes: u64) -> Result<(), String> {
+    if let Some(free) = available_bytes() {
+        if bytes > free {
+            return Err(format!(
+                "needs about {bytes} bytes (estimate), more than the {free} this machine has available"
+            ));
+        }
+    }
+    let n = usize::try_from(bytes).map_err(|_| format!("needs about {bytes} bytes"))?;
+    Vec::<u8>::new()
+        .try_reserve_exact(n)
+        .map_err(|_| format!("needs about {bytes} bytes (estimate), which cannot be allocated"))
+}
+
+/// MemAvailable + SwapFree of `/proc/meminfo`, bytes (None where it cannot be read).
+fn available_bytes() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let field = |name: &str| -> Option<u64> {
+        let line = text.lines().find(|l| l.starts_with(name))?;
+        let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+        Some(kb.saturating_mul(1024))
+    };
+    Some(field("MemAvailable:")?.saturating_add(field("SwapFree:").unwrap_or(0)))
+}
+
 impl Config {
     /// Bytes a run needs at most, roughly: three populations of the longest chromosomes (each gene
     /// 16 bytes) and the histories (32 bytes a generation). Saturates instead of overflowing.
@@ -113,6 +146,27 @@ impl Config {
         48u64
             .saturating_mul(genes)
             .saturating_add(32u64.saturating_mul(self.max_generations as u64 + 1))
+    }
+
+    /// [`Config::memory_estimate`] plus what NSGA-II's survival holds per member of its pool of
+    /// parents and children ([`PARETO_BYTES_PER_MEMBER`]: the records, their ranks, orders and
+    /// fronts). Saturates instead of overflowing.
+    pub fn pareto_memory_estimate(&self) -> u64 {
+        self.memory_estimate()
+            .saturating_add(PARETO_BYTES_PER_MEMBER.saturating_mul(self.population_size as u64))
+    }
+
+    /// An error naming the estimate unless a multi-objective run of this config fits
+    /// `max_memory_bytes` (the fields are checked by [`Config::validate`]).
+    pub fn validate_pareto(&self) -> Result<(), String> {
+        let need = self.pareto_memory_estimate();
+        if need > self.max_memory_bytes {
+            return Err(format!(
+                "max_memory_bytes: a multi-objective run with population_size {} and n_waypoints {} needs about {need} bytes (estimate), above max_memory_bytes {}; lower those options or raise max_memory_bytes",
+                self.population_size, self.n_waypoints, self.max_memory_bytes
+            ));
+        }
+        Ok(())
     }
 
     /// Checks every field; the error names the field.

@@ -1199,6 +1199,35 @@ impl Environment {
         }
     }
 
+    /// The smallest of `best` and `dist(obstacle)` (a distance, workspace units) over the obstacles
+    /// whose bounding box lies nearer the box [lo, hi] than `best` + tol: those farther cannot be
+    /// nearer, even by a rounding error, so the minimum is that of every obstacle (all of them are
+    /// visited while `best` is infinite).
+    pub fn nearest_to_box(
+        &self,
+        lo: P2,
+        hi: P2,
+        mut best: f64,
+        dist: impl Fn(&Shape) -> f64,
+    ) -> f64 {
+        let (finite, reach) = (best.is_finite(), best + self.tol);
+        let visit = |k: usize| {
+            if self.broad.box_gap(k, lo, hi) < best + self.tol {
+                best = best.min(dist(&self.obstacles[k]));
+            }
+        };
+        if finite {
+            self.broad.for_each_in_box(
+                P2::new(lo.x - reach, lo.y - reach),
+                P2::new(hi.x + reach, hi.y + reach),
+                visit,
+            );
+        } else {
+            self.broad.ids.iter().copied().for_each(visit);
+        }
+        best
+    }
+
     /// The clearance of the robot's disc along `path` from obstacles *and the bounds*, capped at
     /// `cap` (workspace units): the smallest of `cap`, the centre line's distance to each obstacle
     /// (`Shape::distance_to_segment`, the twin's formula) and each waypoint's distance to the

@@ -239,8 +239,70 @@ pub fn dominates(a: &Scored, ia: usize, b: &Scored, ib: usize, objectives: &[usi
     better || ia < ib
 }
 
-/// The fronts of `pool` (fast non-dominated sorting), each ascending by index.
+/// The fronts of `pool`, each ascending by index: the fronts of fast non-dominated sorting
+/// ([`plain_fronts`]), found by the efficient non-dominated sort's sequential search (Zhang et
+/// al., 2015) in O(n) memory where the plain sort keeps every dominated pair (O(n²): a pool of
+/// millions would not fit). Members are taken in an order no later member dominates an earlier
+/// one in (violation, the objectives, index); each joins the first front none of whose members
+/// dominates it, which is its rank (dominance is transitive, so the fronts that hold a dominator
+/// are the first few: a binary search finds it, as in the sort's BS variant).
 pub fn non_dominated_fronts(pool: &[Scored], objectives: &[usize]) -> Vec<Vec<usize>> {
+    fronts_until(pool, objectives, &|| false).unwrap_or_default()
+}
+
+/// Dominance tests between two asks of `halted` in [`fronts_until`].
+const HALT_TESTS: usize = 1 << 16;
+
+/// [`non_dominated_fronts`], asking `halted` every [`HALT_TESTS`] dominance tests: `None` once it
+/// says so (a pool of millions in one front takes 10¹² tests).
+pub fn fronts_until(
+    pool: &[Scored],
+    objectives: &[usize],
+    halted: &dyn Fn() -> bool,
+) -> Option<Vec<Vec<usize>>> {
+    let mut order: Vec<usize> = (0..pool.len()).collect();
+    order.sort_by(|&a, &b| {
+        let (x, y) = (&pool[a], &pool[b]);
+        let mut o = x.violation.cmp(&y.violation);
+        for &m in objectives {
+            o = o.then(cmp_f64(x.f[m], y.f[m]));
+        }
+        o.then(a.cmp(&b))
+    });
+    let mut fronts: Vec<Vec<usize>> = Vec::new();
+    let tests = std::cell::Cell::new(0usize);
+    let mut next_ask = HALT_TESTS;
+    for &i in &order {
+        let dominated = |f: &Vec<usize>| {
+            f.iter()
+                .rev() // the latest members resemble i most: a dominator is met sooner
+                .any(|&j| {
+                    tests.set(tests.get() + 1);
+                    dominates(&pool[j], j, &pool[i], i, objectives)
+                })
+        };
+        let k = fronts.partition_point(dominated);
+        match fronts.get_mut(k) {
+            Some(f) => f.push(i),
+            None => fronts.push(vec![i]),
+        }
+        if tests.get() >= next_ask {
+            if halted() {
+                return None;
+            }
+            next_ask = tests.get() + HALT_TESTS;
+        }
+    }
+    for f in &mut fronts {
+        f.sort_unstable();
+    }
+    Some(fronts)
+}
+
+/// Fast non-dominated sorting (Deb et al., 2002) as written: every dominated pair kept. The
+/// definition [`non_dominated_fronts`] is tested against.
+#[cfg(test)]
+pub fn plain_fronts(pool: &[Scored], objectives: &[usize]) -> Vec<Vec<usize>> {
     let n = pool.len();
     let mut dominated: Vec<Vec<usize>> = vec![Vec::new(); n];
     let mut count = vec![0usize; n];
@@ -295,10 +357,15 @@ pub fn crowding_distance(pool: &[Scored], front: &[usize], objectives: &[usize])
 
 /// NSGA-II's survival: the first `n` of `pool` by front, the last front cut by crowding distance
 /// (larger first, then lower index). Returns the survivors' indices with their front rank and
-/// crowding distance, best front first.
-pub fn select(pool: &[Scored], n: usize, objectives: &[usize]) -> Vec<(usize, usize, f64)> {
+/// crowding distance, best front first. `None` when `halted` says so while the fronts are sorted.
+pub fn select(
+    pool: &[Scored],
+    n: usize,
+    objectives: &[usize],
+    halted: &dyn Fn() -> bool,
+) -> Option<Vec<(usize, usize, f64)>> {
     let mut out = Vec::with_capacity(n);
-    for (rank, front) in non_dominated_fronts(pool, objectives).iter().enumerate() {
+    for (rank, front) in fronts_until(pool, objectives, halted)?.iter().enumerate() {
         if out.len() >= n {
             break;
         }
@@ -311,7 +378,7 @@ pub fn select(pool: &[Scored], n: usize, objectives: &[usize]) -> Vec<(usize, us
         }
         out.extend(members.into_iter().map(|t| (front[t], rank, d[t])));
     }
-    out
+    Some(out)
 }
 
 /// A binary tournament: two draws, the lower front rank wins, then the larger crowding distance,
@@ -658,11 +725,12 @@ pub fn run(p: &ParetoProblem) -> ParetoRun {
     // The length objective's unit; a start at the goal has no length to divide by.
     let shortest = path_length(&seeded[0]).max(env.tol);
     let halted = || p.halted(t0);
+    // Past the limit no more members are made: the population is the seeds and those made by then.
     let make = |i: usize| {
         let mut s = Stream::new(p.seed, 0, i as u64, streams::INIT);
         let path = match seeded.get(i) {
             Some(path) => path.clone(),
-            None if p.halted(t0) => vec![p.start, p.goal],
+            None if p.halted(t0) => return None,
             None => visibility_chromosome(
                 env,
                 p.start,
@@ -673,15 +741,20 @@ pub fn run(p: &ParetoProblem) -> ParetoRun {
                 &halted,
             ),
         };
-        score(env, path, shortest, cap)
+        Some(score(env, path, shortest, cap))
     };
     let mut pop: Vec<Scored> = if parallel(n / 2) {
-        (0..n).into_par_iter().map(make).collect()
+        let made: Vec<Option<Scored>> = (0..n).into_par_iter().map(make).collect();
+        made.into_iter().flatten().collect()
     } else {
-        (0..n).map(make).collect()
+        (0..n).map_while(make).collect()
     };
-    let mut evaluations = n;
-    let order = select(&pop, n, objectives);
+    let mut evaluations = pop.len();
+    // Halted while sorting generation 0: the seeds alone (a few exact paths) are sorted instead.
+    let order = select(&pop, n, objectives, &halted).unwrap_or_else(|| {
+        pop.truncate(seeded.len().min(n));
+        select(&pop, n, objectives, &|| false).unwrap_or_default()
+    });
     pop = order.iter().map(|r| pop[r.0].clone()).collect();
     let mut ranks: Vec<(usize, usize, f64)> = order
         .iter()
@@ -726,7 +799,17 @@ pub fn run(p: &ParetoProblem) -> ParetoRun {
             evaluations += c.len();
             pool.extend(c);
         }
-        let order = select(&pool, n, objectives);
+        let Some(order) = select(&pool, n, objectives, &halted) else {
+            // Halted while sorting: the last generation (the pool's first n) stands, ranked.
+            pool.truncate(n);
+            pop = pool;
+            gen -= 1;
+            break if p.interrupt.is_some_and(|f| f()) {
+                ParetoStatus::Interrupted
+            } else {
+                ParetoStatus::TimeLimit
+            };
+        };
         pop = order.iter().map(|r| pool[r.0].clone()).collect();
         ranks = order
             .iter()
@@ -775,6 +858,30 @@ pub fn run(p: &ParetoProblem) -> ParetoRun {
 mod tests {
     use super::*;
     use crate::geometry::Shape;
+
+    #[test]
+    fn sequential_search_gives_the_fronts_of_fast_non_dominated_sorting() {
+        let mut s = Stream::new(7, 0, 0, 0);
+        for trial in 0..300 {
+            let n = 1 + s.below(60);
+            // Coarse values: many ties and exact duplicates; some infeasible members.
+            let levels = 1 + s.below(6);
+            let pool: Vec<Scored> = (0..n)
+                .map(|_| Scored {
+                    path: Vec::new(),
+                    f: [0, 1, 2].map(|_| s.below(levels) as f64),
+                    violation: if s.below(4) == 0 { s.below(3) } else { 0 },
+                })
+                .collect();
+            for objectives in [&[0usize, 1, 2][..], &[0, 2], &[1]] {
+                assert_eq!(
+                    non_dominated_fronts(&pool, objectives),
+                    plain_fronts(&pool, objectives),
+                    "trial {trial}"
+                );
+            }
+        }
+    }
 
     fn env() -> Environment {
         Environment::new(

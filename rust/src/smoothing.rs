@@ -96,19 +96,24 @@ impl Smooth {
     }
 
     /// Smallest distance from the robot's disc to an obstacle along the pieces (units; +inf
-    /// without obstacles), closed form.
+    /// without obstacles), closed form: the obstacles near each piece (the broad phase), which
+    /// give the minimum over all of them.
     pub fn clearance(&self, env: &Environment) -> f64 {
         let mut best = f64::INFINITY;
         for p in &self.pieces {
-            for shape in &env.obstacles {
-                let d = match p {
-                    Piece::Line { a, b } => shape.distance_to_segment(*a, *b),
-                    Piece::Arc(arc) => arc.distance_to_shape(shape),
-                };
-                best = best.min(d - env.robot_radius);
-            }
+            best = match p {
+                Piece::Line { a, b } => {
+                    let lo = P2::new(a.x.min(b.x), a.y.min(b.y));
+                    let hi = P2::new(a.x.max(b.x), a.y.max(b.y));
+                    env.nearest_to_box(lo, hi, best, |s| s.distance_to_segment(*a, *b))
+                }
+                Piece::Arc(arc) => {
+                    let (lo, hi) = arc.bbox();
+                    env.nearest_to_box(lo, hi, best, |s| arc.distance_to_shape(s))
+                }
+            };
         }
-        best
+        best - env.robot_radius
     }
 }
 
@@ -158,12 +163,16 @@ fn fillets(
     path: &[P2],
     r: f64,
     sharp: &[bool],
+    halted: &dyn Fn() -> bool,
 ) -> (Vec<Option<Fillet>>, Vec<usize>) {
     let n = path.len();
     let mut out = vec![None; n];
     let mut failed = Vec::new();
     let mut used = 0.0;
     for i in 1..n.saturating_sub(1) {
+        if i % HALT_EVERY == 0 && halted() {
+            break; // what it found is not used: the smoothing gives up
+        }
         let straight = turning_angle(path[i - 1], path[i], path[i + 1]) == 0.0;
         let f = if sharp[i] || straight {
             None
@@ -180,14 +189,16 @@ fn fillets(
 }
 
 /// The start and goal poses whose arcs join the polyline's ends: the first leg leaves `path[0]`
-/// (the start arc's end) towards `path[1]`, the arc aimed at it; the last likewise.
-#[derive(Clone, Copy, Debug, Default)]
-struct Ends {
+/// (the start arc's end) towards `path[1]`, the arc aimed at it; the last likewise. With them, the
+/// check that stops the detours (a time limit, Ctrl-C).
+#[derive(Clone, Copy)]
+struct Ends<'h> {
     head: Option<(P2, f64)>,
     tail: Option<(P2, f64)>,
+    halted: &'h dyn Fn() -> bool,
 }
 
-impl Ends {
+impl Ends<'_> {
     /// Corner i of an n-point polyline moved to q: the new first and last points (the ends of the
     /// arcs aimed at q again, where i is the one an arc aims at), or `None` when an arc cannot
     /// reach q.
@@ -223,7 +234,7 @@ fn push_out(
     r: f64,
     sharp: &[bool],
     failing: usize,
-    ends: Ends,
+    ends: Ends<'_>,
 ) -> Option<(Vec<P2>, usize)> {
     let (a, p, b) = (path[i - 1], path[i], path[i + 1]);
     let (l_in, l_out) = (dist(a, p), dist(p, b));
@@ -256,7 +267,7 @@ fn push_out(
         if let Some(g) = tail {
             moved[n - 1] = g;
         }
-        let (_, failed) = fillets(env, &moved, r, sharp);
+        let (_, failed) = fillets(env, &moved, r, sharp, ends.halted);
         if failed.len() < failing {
             return Some((moved, failed.len()));
         }
@@ -280,7 +291,7 @@ fn merge(
     r: f64,
     sharp: &[bool],
     failing: usize,
-    ends: Ends,
+    ends: Ends<'_>,
 ) -> Option<(Vec<P2>, Vec<bool>, usize)> {
     let n = path.len();
     let cross = |a: P2, b: P2, c: P2| (b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x);
@@ -318,7 +329,7 @@ fn merge(
             let mut flags = sharp[..s].to_vec();
             flags.push(false);
             flags.extend_from_slice(&sharp[e + 1..]);
-            let (_, failed) = fillets(env, &moved, r, &flags);
+            let (_, failed) = fillets(env, &moved, r, &flags, ends.halted);
             let candidate = if failed.contains(&s) {
                 push_out(env, &moved, s, r, &flags, failed.len(), ends)
             } else {
@@ -471,13 +482,16 @@ fn reversed(a: Arc) -> Arc {
 /// The local detours of [`smooth`] on `poly`: while a corner fails, push it out or merge it with
 /// its neighbours, else keep it sharp. `fewest`: take whichever of the two leaves fewer corners
 /// failing (ties: the push); otherwise the push whenever it helps, the merge only when it does not.
-fn detours(env: &Environment, mut poly: Vec<P2>, r: f64, fewest: bool, ends: Ends) -> Detoured {
+fn detours(env: &Environment, mut poly: Vec<P2>, r: f64, fewest: bool, ends: Ends<'_>) -> Detoured {
     let n = poly.len();
     let mut sharp = vec![false; n];
     let (mut pushed, mut merged) = (0, 0);
     let mut done = None;
     for _ in 0..2 * n + 2 {
-        let (fs, failed) = fillets(env, &poly, r, &sharp);
+        if (ends.halted)() {
+            break;
+        }
+        let (fs, failed) = fillets(env, &poly, r, &sharp, ends.halted);
         let Some(&i) = failed.first() else {
             done = Some((fs, failed));
             break;
@@ -501,7 +515,7 @@ fn detours(env: &Environment, mut poly: Vec<P2>, r: f64, fewest: bool, ends: End
             _ => sharp[i] = true,
         }
     }
-    let (fs, failed) = done.unwrap_or_else(|| fillets(env, &poly, r, &sharp));
+    let (fs, failed) = done.unwrap_or_else(|| fillets(env, &poly, r, &sharp, ends.halted));
     Detoured {
         poly,
         pushed,
@@ -546,7 +560,27 @@ pub fn smooth(
     start_heading: Option<f64>,
     goal_heading: Option<f64>,
 ) -> Smooth {
-    solve(env, path, r, start_heading, goal_heading, true)
+    solve(env, path, r, (start_heading, goal_heading), true, &never)
+}
+
+/// [`smooth`], asking `halted` (a time limit, Ctrl-C) between its detours and every
+/// [`HALT_EVERY`] corners: `None` once it says so.
+pub fn smooth_until(
+    env: &Environment,
+    path: &[P2],
+    r: f64,
+    headings: (Option<f64>, Option<f64>),
+    halted: &dyn Fn() -> bool,
+) -> Option<Smooth> {
+    let s = solve(env, path, r, headings, true, halted);
+    (!halted()).then_some(s)
+}
+
+/// Corners filleted between two asks of the halting check.
+pub const HALT_EVERY: usize = 64;
+
+fn never() -> bool {
+    false
 }
 
 /// What the fitness needs of [`smooth`]: the smoothed length and the corners and headings that
@@ -558,7 +592,7 @@ pub fn drive_cost(
     start_heading: Option<f64>,
     goal_heading: Option<f64>,
 ) -> (f64, usize) {
-    let s = solve(env, path, r, start_heading, goal_heading, false);
+    let s = solve(env, path, r, (start_heading, goal_heading), false, &never);
     (
         s.length(),
         s.spot_turns.len() + s.heading_failed.count_ones() as usize,
@@ -569,13 +603,13 @@ pub fn drive_cost(
 /// the waypoints they pass over): the start's arc, the goal's, which failed (1 start, 2 goal) and
 /// the poses they leave from. With both headings and no waypoint left between the two arcs to aim
 /// at, the Dubins CSC connection.
-fn heading_arcs(
+fn heading_arcs<'h>(
     env: &Environment,
     poly: &mut Vec<P2>,
     r: f64,
-    start_heading: Option<f64>,
-    goal_heading: Option<f64>,
-) -> (Option<Arc>, Option<Arc>, u8, Ends) {
+    (start_heading, goal_heading): (Option<f64>, Option<f64>),
+    halted: &'h dyn Fn() -> bool,
+) -> (Option<Arc>, Option<Arc>, u8, Ends<'h>) {
     let (s0, t0) = (poly[0], poly[poly.len() - 1]);
     let mut head = start_heading.and_then(|h| start_turn(env, poly, h, r));
     let mut failed = u8::from(start_heading.is_some() && head.is_none());
@@ -593,6 +627,7 @@ fn heading_arcs(
     let ends = Ends {
         head: start_heading.filter(|_| head.is_some()).map(|h| (s0, h)),
         tail: goal_heading.filter(|_| tail.is_some()).map(|h| (t0, h)),
+        halted,
     };
     (head, tail, failed, ends)
 }
@@ -604,7 +639,7 @@ fn reaimed(
     poly: &[P2],
     r: f64,
     (head, tail): (Option<Arc>, Option<Arc>),
-    ends: Ends,
+    ends: Ends<'_>,
 ) -> (Option<Arc>, Option<Arc>) {
     let n = poly.len();
     let head = match (head, ends.head) {
@@ -627,14 +662,14 @@ fn solve(
     env: &Environment,
     path: &[P2],
     r: f64,
-    start_heading: Option<f64>,
-    goal_heading: Option<f64>,
+    (start_heading, goal_heading): (Option<f64>, Option<f64>),
     check: bool,
+    halted: &dyn Fn() -> bool,
 ) -> Smooth {
     let mut poly = Vec::with_capacity(path.len());
     canonicalize(path, env.tol, &mut poly);
     let (head, tail, mut heading_failed, ends) =
-        heading_arcs(env, &mut poly, r, start_heading, goal_heading);
+        heading_arcs(env, &mut poly, r, (start_heading, goal_heading), halted);
     // Two policies for the local detours: pushes first; where that leaves a turn on the spot, also
     // the fewest-failing one, and the result with fewer turns on the spot is kept (ties: the
     // shorter, then the first).

@@ -8,7 +8,7 @@
 //! longest wait) are tried in order, the first whose wait and next leg are free is followed, and a
 //! dead end makes the previous waypoint try its next wait. States that failed once (waypoint,
 //! arrival time in steps of Δ) are not tried again, and the search gives up after
-//! [`LEG_BUDGET`] waits tried.
+//! [`leg_budget`] waits tried.
 
 use crate::environment::Environment;
 use crate::geometry::{dist, Shape, P2};
@@ -182,15 +182,47 @@ pub fn time_path(
     wait_step: f64,
     max_wait: f64,
 ) -> Option<Timed> {
-    if path.windows(2).any(|w| !env.segment_free(w[0], w[1])) {
-        return None;
+    let pace = Pace {
+        speed,
+        wait_step,
+        max_wait,
+    };
+    time_path_until(env, movers, path, t0, pace, &never).flatten()
+}
+
+/// [`time_path`], asking `halted` (a time limit, Ctrl-C) every [`HALT_EVERY`] legs tested and
+/// waits tried: `None` once it says so, else the schedule found or not.
+pub fn time_path_until(
+    env: &Environment,
+    movers: &[Mover],
+    path: &[P2],
+    t0: f64,
+    pace: Pace,
+    halted: &dyn Fn() -> bool,
+) -> Option<Option<Timed>> {
+    for (i, w) in path.windows(2).enumerate() {
+        if i % HALT_EVERY == 0 && halted() {
+            return None;
+        }
+        if !env.segment_free(w[0], w[1]) {
+            return Some(None);
+        }
     }
     let mut s = Search::default();
-    schedule(env, movers, path, t0, (speed, wait_step, max_wait), &mut s).then(|| Timed {
+    let p = (pace.speed, pace.wait_step, pace.max_wait);
+    let found = schedule_until(env, movers, path, t0, p, &mut s, halted)?;
+    Some(found.then(|| Timed {
         path: path.to_vec(),
         arrive: s.arrive,
         depart: s.depart,
-    })
+    }))
+}
+
+/// Legs (or waits) tried between two asks of the halting check.
+pub const HALT_EVERY: usize = 256;
+
+fn never() -> bool {
+    false
 }
 
 /// The buffers of one [`schedule`] search (reused per thread by the fitness).
@@ -212,94 +244,125 @@ fn schedule(
     movers: &[Mover],
     path: &[P2],
     t0: f64,
-    (speed, wait_step, max_wait): (f64, f64, f64),
+    pace: (f64, f64, f64),
     s: &mut Search,
 ) -> bool {
+    schedule_until(env, movers, path, t0, pace, s, &never).unwrap_or(false)
+}
+
+/// [`schedule`], `None` once `halted` says so (asked every [`HALT_EVERY`] waits tried).
+fn schedule_until(
+    env: &Environment,
+    movers: &[Mover],
+    path: &[P2],
+    t0: f64,
+    (speed, wait_step, max_wait): (f64, f64, f64),
+    s: &mut Search,
+    halted: &dyn Fn() -> bool,
+) -> Option<bool> {
     let waits = (max_wait / wait_step).floor() as usize;
     s.failed.clear();
     s.arrive.clear();
     s.arrive.push(t0);
     s.depart.clear();
-    let mut budget = LEG_BUDGET;
-    let found = go(
-        env,
-        movers,
-        path,
-        0,
-        t0,
-        (speed, wait_step, waits),
-        &mut s.failed,
-        &mut budget,
-        &mut s.arrive,
-        &mut s.depart,
-    );
+    let found = depth_first(env, movers, path, t0, (speed, wait_step, waits), s, halted)?;
     if found {
         s.depart.push(s.arrive[s.arrive.len() - 1]);
     }
-    found
+    Some(found)
 }
 
-/// The depth-first step of [`time_path`] at waypoint i, reached at time t.
-#[allow(clippy::too_many_arguments)] // the search's state, threaded through the recursion
-fn go(
+/// One waypoint of the search's stack: reached at `t`, the next wait to try `k`.
+struct Frame {
+    i: usize,
+    t: f64,
+    k: usize,
+}
+
+/// The depth-first search of [`time_path`] from waypoint 0 at `t0`, with an explicit stack (a
+/// path of 100 000 waypoints would overflow the thread's): at each waypoint, the waits 0, Δ, 2Δ,
+/// … in order, the first whose wait and next leg are free followed; a waypoint whose waits are
+/// all tried is a failed state (waypoint, arrival in steps of Δ), not tried again; the search
+/// ends after [`leg_budget`] waits tried (no schedule). `None`: halted.
+fn depth_first(
     env: &Environment,
     movers: &[Mover],
     path: &[P2],
-    i: usize,
-    t: f64,
+    t0: f64,
     (speed, step, waits): (f64, f64, usize),
-    failed: &mut std::collections::HashSet<(usize, i64)>,
-    budget: &mut usize,
-    arrive: &mut Vec<f64>,
-    depart: &mut Vec<f64>,
-) -> bool {
-    if i + 1 == path.len() {
-        return true;
+    s: &mut Search,
+    halted: &dyn Fn() -> bool,
+) -> Option<bool> {
+    let last = path.len() - 1;
+    let key = |i: usize, t: f64| (i, (t / step).floor() as i64);
+    if last == 0 {
+        return Some(true);
     }
-    let key = (i, (t / step).floor() as i64);
-    if failed.contains(&key) {
-        return false;
+    if s.failed.contains(&key(0, t0)) {
+        return Some(false);
     }
-    let (a, b) = (path[i], path[i + 1]);
-    let span = dist(a, b) / speed;
-    for k in 0..=waits {
-        if *budget == 0 {
-            return false; // out of tests: no schedule (a count, so the same on every machine)
-        }
-        *budget -= 1;
-        let w = k as f64 * step;
-        if !leg_free(env, movers, a, a, t, w) {
-            break; // a longer wait contains this one
-        }
-        let leave = t + w;
-        if leg_free(env, movers, a, b, leave, span) {
-            depart.push(leave);
-            arrive.push(leave + span);
-            if go(
-                env,
-                movers,
-                path,
-                i + 1,
-                leave + span,
-                (speed, step, waits),
-                failed,
-                budget,
-                arrive,
-                depart,
-            ) {
-                return true;
+    let mut stack = vec![Frame { i: 0, t: t0, k: 0 }];
+    let mut budget = leg_budget(path.len());
+    while let Some(f) = stack.last_mut() {
+        let (i, t) = (f.i, f.t);
+        let (a, b) = (path[i], path[i + 1]);
+        let mut entered = false;
+        while f.k <= waits {
+            if budget == 0 {
+                return Some(false); // out of tests: no schedule (a count, so the same on every machine)
             }
-            depart.pop();
-            arrive.pop();
+            budget -= 1;
+            if budget % HALT_EVERY == 0 && halted() {
+                return None;
+            }
+            let w = f.k as f64 * step;
+            f.k += 1;
+            if !leg_free(env, movers, a, a, t, w) {
+                f.k = waits + 1; // a longer wait contains this one
+                break;
+            }
+            let leave = t + w;
+            let span = dist(a, b) / speed;
+            if leg_free(env, movers, a, b, leave, span) {
+                let next = leave + span;
+                if i + 1 == last {
+                    s.depart.push(leave);
+                    s.arrive.push(next);
+                    return Some(true);
+                }
+                if !s.failed.contains(&key(i + 1, next)) {
+                    s.depart.push(leave);
+                    s.arrive.push(next);
+                    entered = true;
+                    break;
+                }
+            }
+        }
+        if entered {
+            let (i, t) = (i + 1, s.arrive[s.arrive.len() - 1]);
+            stack.push(Frame { i, t, k: 0 });
+            continue;
+        }
+        // Every wait here tried: a failed state; back to the previous waypoint's next wait.
+        s.failed.insert(key(i, t));
+        stack.pop();
+        if !stack.is_empty() {
+            s.depart.pop();
+            s.arrive.pop();
         }
     }
-    failed.insert(key);
-    false
+    Some(false)
 }
 
 /// Waits tried by one [`time_path`] search at most, over all its waypoints: beyond, it reports no
-/// schedule (a long path among many movers would otherwise try every wait at every waypoint).
+/// schedule (a long path among many movers would otherwise try every wait at every waypoint);
+/// four a leg on paths of over 5 000 legs ([`leg_budget`]).
 pub const LEG_BUDGET: usize = 20_000;
+
+/// The waits a search along `n` waypoints may try: [`LEG_BUDGET`], or four a leg when more.
+pub fn leg_budget(n: usize) -> usize {
+    LEG_BUDGET.max(4 * n.saturating_sub(1))
+}
 /// Tries of [`refine`] on the best path of a plan in time (method ours).
 pub const POLISH_TRIES: usize = 200;
 /// Interior waypoints a refined path may reach.
@@ -325,10 +388,37 @@ pub fn refine(
     iterations: usize,
     seed: u64,
 ) -> Timed {
+    let pace = Pace {
+        speed,
+        wait_step,
+        max_wait,
+    };
+    refine_until(env, movers, timed, t0, pace, (iterations, seed), &never)
+}
+
+/// [`refine`], stopping with the best schedule so far once `halted` says so (asked before each
+/// try and within its timing).
+pub fn refine_until(
+    env: &Environment,
+    movers: &[Mover],
+    timed: Timed,
+    t0: f64,
+    pace: Pace,
+    (iterations, seed): (usize, u64),
+    halted: &dyn Fn() -> bool,
+) -> Timed {
+    let Pace {
+        speed,
+        wait_step,
+        max_wait,
+    } = pace;
     let mut s = Stream::new(seed, 0, 0, streams::TIMING);
     let h = MUTATION_STEP_REL * env.diag;
     let mut best = timed;
     for _ in 0..iterations {
+        if halted() {
+            break;
+        }
         let mut path = best.path.clone();
         let n = path.len();
         let kind = s.below(3);
@@ -347,7 +437,12 @@ pub fn refine(
         } else {
             continue;
         }
-        if let Some(t) = time_path(env, movers, &path, t0, speed, wait_step, max_wait) {
+        let pace = Pace {
+            speed,
+            wait_step,
+            max_wait,
+        };
+        if let Some(Some(t)) = time_path_until(env, movers, &path, t0, pace, halted) {
             if t.arrival() < best.arrival() {
                 best = t;
             }

@@ -120,7 +120,7 @@ def schedule(env, movers, path, t0, speed, wait_step, max_wait):
     failed: Set[Tuple[int, int]] = set()
     arrive = [t0]
     depart: List[float] = []
-    budget = [LEG_BUDGET]
+    budget = [max(LEG_BUDGET, 4 * (len(path) - 1))]
 
     def go(i: int, t: float) -> bool:
         if i + 1 == len(path):

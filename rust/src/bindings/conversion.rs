@@ -5,7 +5,7 @@ use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
 
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyRuntimeError, PyTimeoutError, PyValueError};
 use pyo3::prelude::*;
 
 use crate::config::Method;
@@ -13,6 +13,48 @@ use crate::geometry::{Shape, P2};
 
 pub fn err(msg: String) -> PyErr {
     PyValueError::new_err(msg)
+}
+
+/// A call's time limit (seconds from its start; None: none).
+pub struct Deadline {
+    started: Instant,
+    limit: Option<f64>,
+}
+
+impl Deadline {
+    pub fn new(limit: Option<f64>) -> Self {
+        Deadline {
+            started: Instant::now(),
+            limit,
+        }
+    }
+
+    /// Has the limit passed?
+    pub fn passed(&self) -> bool {
+        self.limit
+            .is_some_and(|t| self.started.elapsed().as_secs_f64() >= t)
+    }
+
+    /// The TimeoutError of `entry` stopped by this limit.
+    pub fn error(&self, entry: &str) -> PyErr {
+        PyTimeoutError::new_err(format!(
+            "{entry}: the time limit of {} s passed before it finished",
+            self.limit.unwrap_or_default()
+        ))
+    }
+}
+
+/// How often [`SignalWatch::run`] runs the signal handlers, milliseconds.
+pub const WATCH_PERIOD_MS: u64 = 10;
+
+/// ValueError unless a time limit is None or a positive number of seconds.
+pub fn check_limit(time_limit_s: Option<f64>) -> PyResult<()> {
+    match time_limit_s {
+        Some(t) if t.is_nan() || t <= 0.0 => Err(err(format!(
+            "time_limit_s: must be a positive number of seconds, got {t}"
+        ))),
+        _ => Ok(()),
+    }
 }
 
 /// Where the last panic happened (file:line), recorded by the hook of [`quiet_panics`].
@@ -177,12 +219,37 @@ impl SignalWatch {
             return false;
         }
         self.last_us.store(now, Ordering::Relaxed);
+        self.signalled()
+    }
+
+    /// Runs the signal handlers now (the caller's thread, the GIL taken for it): true, and the
+    /// exception kept, when one raised.
+    fn signalled(&self) -> bool {
         if let Err(e) = Python::attach(|py| py.check_signals()) {
             *self.error.lock().unwrap_or_else(|p| p.into_inner()) = Some(e);
             self.raised.store(true, Ordering::Relaxed);
             return true;
         }
         false
+    }
+
+    /// Runs `work` (GIL released) on a helper thread while the calling thread runs the signal
+    /// handlers every [`WATCH_PERIOD_MS`]: work fanned out to the thread pool never runs on the
+    /// caller's thread, where [`SignalWatch::check`] looks, so without this a Ctrl-C would wait
+    /// for the whole batch. Once a handler raises, every `check` says so, on any thread.
+    pub fn run<T: Send>(&self, py: Python<'_>, work: impl FnOnce() -> T + Send) -> T {
+        py.detach(|| {
+            std::thread::scope(|s| {
+                let h = s.spawn(work);
+                while !h.is_finished() {
+                    std::thread::sleep(std::time::Duration::from_millis(WATCH_PERIOD_MS));
+                    if self.main && !self.raised.load(Ordering::Relaxed) {
+                        self.signalled();
+                    }
+                }
+                h.join().unwrap_or_else(|e| std::panic::resume_unwind(e))
+            })
+        })
     }
 
     /// `value`, or the exception a signal handler raised meanwhile.

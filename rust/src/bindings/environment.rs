@@ -2,7 +2,9 @@
 
 use pyo3::prelude::*;
 
-use super::conversion::{err, fpt, fpts, guarded, pt, tuples, ObstacleArg, SignalWatch};
+use super::conversion::{
+    check_limit, err, fpt, fpts, guarded, pt, tuples, Deadline, ObstacleArg, SignalWatch,
+};
 use super::timing::{to_traffic, TrafficArg};
 use crate::environment::{give_up, Drive, Environment, BUILD_HALTED};
 use crate::geometry::P2;
@@ -143,21 +145,28 @@ impl PyEnvironment {
         Ok(found.map(|d| tuples(&d)))
     }
 
+    #[pyo3(signature = (a, b, time_limit_s=None))]
     fn roadmap_path(
         &self,
         py: Python<'_>,
         a: (f64, f64),
         b: (f64, f64),
+        time_limit_s: Option<f64>,
     ) -> PyResult<Option<Vec<(f64, f64)>>> {
         let (a, b) = (fpt(a, "a")?, fpt(b, "b")?);
-        let watch = SignalWatch::new(py)?;
-        let interrupt = || watch.check();
+        check_limit(time_limit_s)?;
+        let (over, watch) = (Deadline::new(time_limit_s), SignalWatch::new(py)?);
+        let halted = || over.passed() || watch.check();
         let found = py.detach(|| {
             guarded("Environment.roadmap_path", || {
-                visibility::roadmap_path_until(&self.env, a, b, &interrupt)
+                visibility::roadmap_path_until(&self.env, a, b, &halted)
             })
         })?;
-        watch.outcome(found.map(|d| tuples(&d)))
+        let found = watch.outcome(found)?;
+        if found.is_none() && over.passed() {
+            return Err(over.error("roadmap_path"));
+        }
+        Ok(found.map(|d| tuples(&d)))
     }
 
     /// Finds every corner's roadmap edges now, in parallel, GIL released: the number of edges, or
@@ -173,7 +182,7 @@ impl PyEnvironment {
         let over = || time_limit_s.is_some_and(|t| started.elapsed().as_secs_f64() >= t);
         let watch = SignalWatch::new(py)?;
         let halted = || over() || watch.check();
-        let found = py.detach(|| {
+        let found = watch.run(py, || {
             guarded("Environment.prepare_roadmap", || {
                 self.env.prepare_roadmap(&halted)
             })

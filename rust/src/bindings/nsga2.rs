@@ -1,6 +1,7 @@
 //! Multi-objective runs: `pareto`, its result `ParetoRun` and the members of its front, and
 //! `pareto_objectives` (the objective values of given paths).
 
+use pyo3::exceptions::PyMemoryError;
 use pyo3::prelude::*;
 
 use super::conversion::{err, fpts, guarded, pt, tuples, SignalWatch};
@@ -115,6 +116,13 @@ pub fn pareto(
     clearance_levels: usize,
 ) -> PyResult<PyParetoRun> {
     config.validate().map_err(err)?;
+    config.validate_pareto().map_err(err)?;
+    crate::config::affordable(config.pareto_memory_estimate()).map_err(|e| {
+        PyMemoryError::new_err(format!(
+            "a multi-objective run with population_size {}: {e}",
+            config.population_size
+        ))
+    })?;
     let e = &env.env;
     let options =
         ParetoOptions::new(&objectives, clearance_cap, clearance_levels, e.bounds).map_err(err)?;

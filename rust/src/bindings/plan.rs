@@ -1,5 +1,6 @@
 //! Runs of the GA: `plan`, `plan_many`, their result `Run` and the opaque `Population`.
 
+use pyo3::exceptions::PyMemoryError;
 use pyo3::prelude::*;
 
 use super::conversion::{err, guarded, pt, tuples, MethodArg, SignalWatch};
@@ -123,6 +124,12 @@ impl PyPopulation {
 
 fn validated(config: Config) -> PyResult<Config> {
     config.validate().map_err(err)?;
+    crate::config::affordable(config.memory_estimate()).map_err(|e| {
+        PyMemoryError::new_err(format!(
+            "a run with population_size {}: {e}",
+            config.population_size
+        ))
+    })?;
     Ok(config)
 }
 
@@ -196,7 +203,8 @@ pub fn plan_many(
     }
     let watch = SignalWatch::new(py)?;
     let interrupt = || watch.check();
-    let runs: Vec<RunResult> = py.detach(|| {
+    // On a helper thread, this one watching for Ctrl-C: each task stops at its next check.
+    let runs: Vec<RunResult> = watch.run(py, || {
         guarded("plan_many", || {
             tasks
                 .par_iter()

@@ -2,7 +2,7 @@
 
 use pyo3::prelude::*;
 
-use super::conversion::{err, fpts, guarded, tuples};
+use super::conversion::{check_limit, err, fpts, guarded, tuples, Deadline, SignalWatch};
 use super::environment::PyEnvironment;
 use crate::environment::Drive;
 use crate::smoothing::{self, Piece, Smooth};
@@ -76,9 +76,10 @@ impl PySmooth {
 }
 
 /// Smooths `path` on `env` into lines and arcs of radius at least `min_turn_radius` (> 0), with
-/// optional start and goal headings (radians); GIL released.
+/// optional start and goal headings (radians); GIL released. TimeoutError past `time_limit_s`
+/// seconds, KeyboardInterrupt on Ctrl-C.
 #[pyfunction]
-#[pyo3(signature = (env, path, min_turn_radius, start_heading=None, goal_heading=None))]
+#[pyo3(signature = (env, path, min_turn_radius, start_heading=None, goal_heading=None, time_limit_s=None))]
 pub fn smooth(
     py: Python<'_>,
     env: &PyEnvironment,
@@ -86,6 +87,7 @@ pub fn smooth(
     min_turn_radius: f64,
     start_heading: Option<f64>,
     goal_heading: Option<f64>,
+    time_limit_s: Option<f64>,
 ) -> PyResult<PySmooth> {
     let p = fpts(&path, "path")?;
     if p.len() < 2 {
@@ -100,12 +102,18 @@ pub fn smooth(
         )));
     }
     Drive::new(min_turn_radius, start_heading, goal_heading).map_err(err)?;
+    check_limit(time_limit_s)?;
     let e = &env.env;
-    py.detach(|| {
+    let (over, watch) = (Deadline::new(time_limit_s), SignalWatch::new(py)?);
+    let halted = || over.passed() || watch.check();
+    let found = py.detach(|| {
         guarded("smooth", || {
-            let s = smoothing::smooth(e, &p, min_turn_radius, start_heading, goal_heading);
-            let clearance = s.clearance(e);
-            PySmooth { s, clearance }
+            let headings = (start_heading, goal_heading);
+            smoothing::smooth_until(e, &p, min_turn_radius, headings, &halted).map(|s| {
+                let clearance = s.clearance(e);
+                PySmooth { s, clearance }
+            })
         })
-    })
+    })?;
+    watch.outcome(found)?.ok_or_else(|| over.error("smooth"))
 }

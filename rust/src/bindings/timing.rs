@@ -2,7 +2,9 @@
 
 use pyo3::prelude::*;
 
-use super::conversion::{err, fpt, fpts, guarded, tuples, ObstacleArg};
+use super::conversion::{
+    check_limit, err, fpt, fpts, guarded, tuples, Deadline, ObstacleArg, SignalWatch,
+};
 use super::environment::PyEnvironment;
 use crate::timing::{self, Mover};
 
@@ -20,7 +22,7 @@ type TimedTuple = (Vec<(f64, f64)>, Vec<f64>, Vec<f64>);
 /// and of the `movers`, then refined on its arrival by `iterations` tries (stream `seed`):
 /// (path, arrival times, departure times) per waypoint, or None.
 #[pyfunction]
-#[pyo3(signature = (env, movers, path, t0, speed, wait_step, max_wait, iterations=0, seed=0))]
+#[pyo3(signature = (env, movers, path, t0, speed, wait_step, max_wait, iterations=0, seed=0, time_limit_s=None))]
 #[allow(clippy::too_many_arguments)] // mirrors the Python signature, argument for argument
 pub fn time_path(
     py: Python<'_>,
@@ -33,6 +35,7 @@ pub fn time_path(
     max_wait: f64,
     iterations: usize,
     seed: u64,
+    time_limit_s: Option<f64>,
 ) -> PyResult<Option<TimedTuple>> {
     let p = fpts(&path, "path")?;
     if p.len() < 2 {
@@ -47,15 +50,28 @@ pub fn time_path(
     if iterations > 1_000_000 {
         return Err(err(format!("iterations: at most 10^6, got {iterations}")));
     }
+    check_limit(time_limit_s)?;
+    let (over, watch) = (Deadline::new(time_limit_s), SignalWatch::new(py)?);
+    let halted = || over.passed() || watch.check();
+    let pace = timing::Pace {
+        speed,
+        wait_step,
+        max_wait,
+    };
     let found = py.detach(|| {
         guarded("time_path", || {
-            timing::time_path(e, &movers, &p, t0, speed, wait_step, max_wait).map(|t| {
-                timing::refine(
-                    e, &movers, t, t0, speed, wait_step, max_wait, iterations, seed,
-                )
+            // The schedule's search halted: no answer; the refinement halted: the best so far.
+            timing::time_path_until(e, &movers, &p, t0, pace, &halted).map(|found| {
+                found.map(|t| {
+                    let tries = (iterations, seed);
+                    timing::refine_until(e, &movers, t, t0, pace, tries, &halted)
+                })
             })
         })
     })?;
+    let found = watch
+        .outcome(found)?
+        .ok_or_else(|| over.error("time_path"))?;
     Ok(found.map(|t| (tuples(&t.path), t.arrive, t.depart)))
 }
 
