@@ -417,3 +417,120 @@ def test_ctrl_c_stops_batches_and_schedules(call):
     # Acted on at the next check, not when the batch ends (that was 12.8 s after the signal); the
     # bound is loose on purpose (a shared machine), the benchmark measures it.
     assert float(words[1]) < 5.0, out.stdout
+
+
+BIG = 10**400  # an integer Python holds exactly and no float can
+
+
+def _overflow_calls():
+    sc = gapath_rs.load_scenario(EXAMPLES / "paper_n5.json")
+    cro = gapath_rs.load_scenario(EXAMPLES / "crossing.json")
+    path = [sc.start, sc.goal]
+    ends = [cro.start, cro.goal]
+    yield "time_limit_s", lambda: gapath_rs.plan(sc, time_limit_s=BIG)
+    yield "weights", lambda: gapath_rs.plan(sc, weights=(BIG, 1, 1))
+    for name in (
+        "safety_margin",
+        "preferred_clearance",
+        "min_turn_radius",
+        "max_speed",
+        "stop_tolerance",
+        "crossover_rate",
+    ):
+        yield name, lambda name=name: gapath_rs.plan(sc, **{name: BIG})
+    yield "start_heading", lambda: gapath_rs.plan(sc, min_turn_radius=1, start_heading=BIG)
+    yield "max_memory_bytes", lambda: gapath_rs.plan(sc, max_memory_bytes=BIG)
+    yield "clearance_cap", lambda: gapath_rs.pareto(sc, clearance_cap=BIG)
+    yield "min_turn_radius", lambda: gapath_rs.smooth(sc, path, BIG)
+    yield "start_heading", lambda: gapath_rs.smooth(sc, path, 5, start_heading=BIG)
+    yield "path", lambda: gapath_rs.smooth(sc, [[0, 0], [BIG, 1]], 5)
+    yield "speed", lambda: gapath_rs.time_path(cro, ends, BIG)
+    yield "t0", lambda: gapath_rs.time_path(cro, ends, 1, t0=BIG)
+    yield "wait_step", lambda: gapath_rs.time_path(cro, ends, 1, wait_step=BIG)
+    yield "max_wait", lambda: gapath_rs.time_path(cro, ends, 1, max_wait=BIG)
+    yield "path", lambda: gapath_rs.time_path(cro, [cro.start, (BIG, 0)], 1)
+    for name in ("speed", "dt", "horizon", "wall_limit_s"):
+        yield name, lambda name=name: gapath_rs.simulate(cro, **{name: BIG})
+    yield "time_limit_s", lambda: gapath_rs.roadmap_path(sc, time_limit_s=BIG)
+    yield "resolution", lambda: gapath_rs.maps.load_image_map(EXAMPLES / "depot.pgm", BIG)
+    yield (
+        "origin",
+        lambda: gapath_rs.maps.load_image_map(EXAMPLES / "depot.pgm", 0.05, origin=(BIG, 0)),
+    )
+
+
+@pytest.mark.parametrize("field, call", list(_overflow_calls()))
+def test_numbers_too_large_for_a_float_are_value_errors_naming_the_field(field, call):
+    with pytest.raises(ValueError, match=field) as e:
+        call()
+    assert len(str(e.value)) < 300
+
+
+@pytest.mark.parametrize(
+    "options, match",
+    [
+        (dict(weights={1: 1, 2: 2, 3: 3}), "weights: expected 3 or 4 numbers"),
+        (dict(min_turn_radius=5e-324), "min_turn_radius: 5e-324 is too small"),
+        (dict(min_turn_radius=1.0, start_heading=90), r"start_heading: 90 rad is more than a full"),
+        (dict(max_memory_bytes=2**64), "max_memory_bytes: expected a positive integer below"),
+    ],
+)
+def test_options_that_used_to_pass_unnoticed_are_refused(paper_example, options, match):
+    with pytest.raises(ValueError, match=match):
+        gapath_rs.plan(paper_example, **options)
+
+
+def test_low_campaign_items_are_refused(tmp_path, paper_example):
+    from gapath_rs.experiment import run_experiment
+
+    with pytest.raises(ValueError, match="n: at most"):
+        CORE.testing.rng_draws(0, 0, 0, 0, 2**40)
+    with pytest.raises(ValueError, match="seeds: expected an integer >= 1"):
+        run_experiment([paper_example], -3)
+    with pytest.raises(TypeError, match="methods: expected a sequence of method names"):
+        run_experiment([paper_example], 1, methods="ours")
+    with pytest.raises(ValueError, match="negate: expected True or False, got 'no'"):
+        gapath_rs.maps.load_image_map(EXAMPLES / "depot.pgm", 0.05, negate="no")
+    for argv in (["--jobs", "-1"], ["--scenario-seed", "-1"]):
+        out = run_cli("experiment", *argv, cwd=ROOT)
+        assert out.returncode == 2 and "must be at least 0" in out.stderr, out.stderr
+        assert "Traceback" not in out.stderr
+
+
+def test_sweeps_refuse_what_would_hang_or_run_nothing(tmp_path):
+    from gapath_rs.distributed import run_sweep
+
+    sc = gapath_rs.load_scenario(EXAMPLES / "paper_n5.json")
+    with pytest.raises(ValueError, match="seeds: a count must be at least 1"):
+        run_sweep([sc], -3)
+    with pytest.raises(TypeError, match="methods: expected a sequence"):
+        run_sweep([sc], 1, methods="ours")
+    fifo = tmp_path / "fifo.jsonl"
+    os.mkfifo(fifo)
+    with pytest.raises(ValueError, match="is not a regular file"):
+        run_sweep([sc], 1, out=fifo)
+
+
+def test_a_resumed_sweep_reruns_records_with_garbage_fields(tmp_path):
+    from gapath_rs.distributed import run_sweep
+
+    sc = gapath_rs.load_scenario(EXAMPLES / "paper_n5.json")
+    out = tmp_path / "sweep.jsonl"
+    first = run_sweep([sc], 2, methods=["ours"], out=out)
+    lines = out.read_text().splitlines()
+    bad = json.loads(lines[1])
+    bad["length"] = "garbage"
+    lines[1] = json.dumps(bad)
+    out.write_text("\n".join(lines) + "\n")
+    with pytest.warns(UserWarning, match=r"sweep.jsonl: skipped 1 line.*line 2, field 'length'"):
+        again = run_sweep([sc], 2, methods=["ours"], out=out)
+    assert [r["length"] for r in again] == [r["length"] for r in first]
+
+
+def test_a_checkerboard_map_counts_its_pinch_plugs_against_the_cap(tmp_path):
+    from PIL import Image
+
+    a = ((np.indices((1000, 1000)).sum(axis=0) % 2) * 255).astype("uint8")
+    Image.fromarray(a).save(tmp_path / "checker.png")
+    with pytest.raises(ValueError, match=r"plugs at diagonal pinches, more than 500000 obstacles"):
+        gapath_rs.maps.load_image_map(tmp_path / "checker.png", 0.05)

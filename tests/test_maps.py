@@ -278,6 +278,21 @@ def test_small_ros_maps(tmp_path, fmt, img):
         ),
         ("image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0.3]\n", "rotated map"),
         ("image: [m.pgm\n", "malformed YAML"),
+        # A billion-laughs alias bomb in the one field a string is read from: refused unexpanded.
+        (
+            "a: &a [x, x, x, x, x, x, x, x, x]\n"
+            + "".join(
+                f"{q}: &{q} [" + ", ".join(["*" + p] * 9) + "]\n"
+                for p, q in zip("abcdefgh", "bcdefghi")
+            )
+            + "image: *i\nresolution: 0.5\norigin: [0, 0, 0]\n",
+            r"image: expected a file name, got \[\[",
+        ),
+        (
+            "image: m.pgm\nresolution: 1" + "0" * 400 + "\norigin: [0, 0, 0]\n",
+            "resolution: must be",
+        ),
+        ("image: m.pgm\nresolution: 0.5\norigin: [1" + "0" * 400 + ", 0, 0]\n", "origin: expected"),
     ],
 )
 def test_bad_ros_maps(tmp_path, yaml_text, match):

@@ -26,6 +26,24 @@ from .workspace import Workspace
 
 __version__ = "0.1.0"
 
+#: Submodules loaded on first attribute access (PEP 562), as numpy and scipy do: ``gapath_rs.maps``
+#: works after ``import gapath_rs`` without slowing that import (they pull in PyYAML, matplotlib,
+#: Dask or the reference).
+_LAZY = ("maps", "plot", "reference", "distributed", "experiment", "cli")
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        import importlib
+
+        return importlib.import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted([*globals(), *_LAZY])
+
+
 __all__ = [
     "Config",
     "PlanResult",

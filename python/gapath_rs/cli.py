@@ -171,6 +171,17 @@ def _positive_int(text: str) -> int:
     return v
 
 
+def _natural(text: str) -> int:
+    """argparse type: an integer >= 0."""
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}") from None
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"must be at least 0, got {v}")
+    return v
+
+
 def _plan_options(args: argparse.Namespace) -> Dict[str, Any]:
     """The options of ``gapath plan``: the config file's, then the flags'."""
     options = load_config(args.config)
@@ -192,7 +203,8 @@ def _plan_options(args: argparse.Namespace) -> Dict[str, Any]:
     ):  # degrees on the command line, radians in the API
         v = getattr(args, name)
         if v is not None:
-            options[name] = math.radians(v)
+            # Any number of degrees is a direction: 450 is 90 (the API refuses over a full turn).
+            options[name] = math.radians(math.remainder(v, 360.0) if math.isfinite(v) else v)
     return options
 
 
@@ -829,7 +841,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     e.add_argument(
         "--jobs",
-        type=int,
+        type=_natural,
         default=0,
         metavar="N",
         help="runs in parallel (default: the number of cores)",
@@ -844,7 +856,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     e.add_argument(
         "--scenario-seed",
-        type=int,
+        type=_natural,
         default=0,
         metavar="N",
         help="seed of the built-in scenarios (default 0)",

@@ -7,6 +7,7 @@ import numbers
 from dataclasses import asdict, dataclass, fields
 from typing import Any, Dict, Mapping, Optional, Tuple, Union
 
+from ._check import real
 from ._text import short_repr as _short
 
 METHODS = ("proposed", "traditional", "ours")
@@ -70,8 +71,10 @@ class Config:
         for name, low in (("population_size", 2), ("max_generations", 0), ("n_waypoints", 0)):
             object.__setattr__(self, name, _count(getattr(self, name), name, low))
         v = self.max_memory_bytes
-        if isinstance(v, bool) or not isinstance(v, numbers.Integral) or v < 1:
-            raise ValueError(f"max_memory_bytes: expected a positive integer, got {_short(v)}")
+        if isinstance(v, bool) or not isinstance(v, numbers.Integral) or not 1 <= v < 2**64:
+            raise ValueError(
+                f"max_memory_bytes: expected a positive integer below 2**64, got {_short(v)}"
+            )
         object.__setattr__(self, "max_memory_bytes", int(v))
         for name in ("crossover_rate", "mutation_rate"):
             v = _real(getattr(self, name), name)
@@ -91,6 +94,7 @@ class Config:
             if v < low or (v == low and not closed):
                 raise ValueError(f"{name}: must be {'>=' if closed else '>'} {low:g}, got {v}")
             object.__setattr__(self, name, v)
+        check_turn_radius(self.min_turn_radius, "min_turn_radius")
         object.__setattr__(self, "weights", _weights(self.weights))
         if self.time_limit_s is not None:
             t = _real(self.time_limit_s, "time_limit_s")
@@ -100,7 +104,7 @@ class Config:
         for name in ("start_heading", "goal_heading"):
             h = getattr(self, name)
             if h is not None:
-                h = _real(h, name)
+                h = check_heading(h, name)
                 if self.min_turn_radius == 0.0:
                     raise ValueError(f"{name}: needs min_turn_radius > 0")
                 object.__setattr__(self, name, h)
@@ -187,7 +191,9 @@ def _count(v: Any, name: str, low: int) -> int:
 
 
 def _weights(w: Any) -> Tuple[float, float, float, float]:
-    if isinstance(w, (str, bytes)) or not hasattr(w, "__len__") or len(w) not in (3, 4):
+    # A mapping or set has a length too, but no order: {1: 1, 2: 2, 3: 3} is not three weights.
+    ordered = hasattr(w, "__getitem__") and not isinstance(w, (str, bytes, Mapping))
+    if not ordered or not hasattr(w, "__len__") or len(w) not in (3, 4):
         raise ValueError(
             "weights: expected 3 or 4 numbers (length, smoothness, infeasibility[, clearance]),"
             f" got {_short(w)}"
@@ -201,12 +207,25 @@ def _weights(w: Any) -> Tuple[float, float, float, float]:
 
 
 def _real(v: Any, name: str) -> float:
-    if isinstance(v, bool) or not isinstance(v, numbers.Real):
-        raise TypeError(f"{name}: expected a number, got {type(v).__name__} {_short(v)}")
-    x = float(v)
-    if not math.isfinite(x):
-        raise ValueError(f"{name}: must be finite, got {x}")
-    return x
+    return real(v, name)
+
+
+def check_heading(h: Any, name: str) -> float:
+    """A heading in radians: a finite number of at most a full turn (a value above 2 pi is most
+    likely degrees)."""
+    h = real(h, name)
+    if abs(h) > 2 * math.pi:
+        raise ValueError(
+            f"{name}: {h:g} rad is more than a full turn; headings are in radians"
+            f" (math.radians({h:g}) = {math.radians(h):.6g})"
+        )
+    return h
+
+
+def check_turn_radius(r: float, name: str) -> None:
+    """ValueError when a positive turning radius is so small that its curvature 1/R overflows."""
+    if r > 0.0 and not math.isfinite(1.0 / r):
+        raise ValueError(f"{name}: {r} is too small: its curvature 1/R is not a finite number")
 
 
 _DEFAULT = Config()

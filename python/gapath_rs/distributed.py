@@ -22,7 +22,8 @@ import json
 import os
 from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
-from .config import Config
+from ._text import short_repr
+from .config import Config, check_method, check_seed
 from .scenario import Scenario
 
 TIMING_FIELDS = ("time_s", "wall_s")
@@ -159,37 +160,102 @@ def _batches(
     return todo, order
 
 
+_NUMBER = (int, float)
+_MAYBE_NUMBER = (int, float, type(None))
+#: The fields of a run's record and the types each may hold (JSON's null for NaN-free absences).
+_RECORD_FIELDS: Dict[str, tuple] = {
+    "config_id": (str,),
+    "scenario": (str,),
+    "n_obstacles": (int,),
+    "method": (str,),
+    "seed": (int,),
+    "feasible": (bool,),
+    "length": _NUMBER,
+    "shortest_length": _MAYBE_NUMBER,
+    "length_ratio": _MAYBE_NUMBER,
+    "smoothness": _NUMBER,
+    "total_turning": _NUMBER,
+    "max_turn": _NUMBER,
+    "travel_time": _NUMBER,
+    "generations": (int,),
+    "mutations": (int,),
+    "best_fitness": _NUMBER,
+    "mean_fitness": _NUMBER,
+    "time_s": _NUMBER,
+    "wall_s": _NUMBER,
+    "status": (str,),
+}
+#: Those of a refused run's record (``error_record``).
+_ERROR_FIELDS = ("config_id", "scenario", "method", "seed", "feasible", "status")
+
+
+def _check_output(path: Union[str, "os.PathLike[str]"]) -> None:
+    """ValueError unless ``path`` is a regular file or not there yet (a FIFO would block the sweep
+    forever, a directory cannot be appended to)."""
+    import stat
+
+    try:
+        mode = os.stat(path).st_mode
+    except FileNotFoundError:
+        return
+    if not stat.S_ISREG(mode):
+        raise ValueError(
+            f"out: {os.fspath(path)} is not a regular file (records are appended to one)"
+        )
+
+
+def record_problem(r: Any) -> Optional[str]:
+    """Why ``r`` is not a record of this version (None when it is): checked field by field, so a
+    line with garbage values is run again rather than taken as a result."""
+    if not isinstance(r, dict):
+        return "not a JSON object"
+    if r.get("version") != RECORD_VERSION:
+        return f"not a version-{RECORD_VERSION} record"
+    if not isinstance(r.get("key"), str):
+        return "no key"
+    names = _ERROR_FIELDS if r.get("status") == "error" else tuple(_RECORD_FIELDS)
+    for name in names:
+        v = r.get(name)
+        kinds = _RECORD_FIELDS[name]
+        # A bool is an int to isinstance: only "feasible" may hold one.
+        if not isinstance(v, kinds) or (isinstance(v, bool) and bool not in kinds):
+            return f"field {name!r} holds {short_repr(v)}"
+    if r.get("status") == "error" and not isinstance(r.get("error"), str):
+        return "field 'error' is not a message"
+    return None
+
+
 def read_records(path: Union[str, "os.PathLike[str]"]) -> Dict[str, Dict[str, Any]]:
     """The records already in a JSON-lines file. A line that is not a record of this version (cut
-    short by a crash, foreign, corrupt, not UTF-8, an older version) is skipped, and the skipped
-    lines are reported in one warning."""
+    short by a crash, foreign, corrupt, not UTF-8, an older version, a field of the wrong type) is
+    skipped, so its run is done again, and the skipped lines are reported in one warning naming the
+    file, the first line and why."""
     import warnings
 
     out: Dict[str, Dict[str, Any]] = {}
     if not os.path.exists(path):
         return out
+    _check_output(path)
     skipped: List[int] = []
+    first_why = ""
     with open(path, "rb") as f:
         for n, raw in enumerate(f, start=1):
             if not raw.strip():
                 continue
             try:
                 r = json.loads(raw.decode("utf-8"))
+                why = record_problem(r)
             except (UnicodeDecodeError, ValueError, RecursionError):
-                r = None
-            if not (
-                isinstance(r, dict)
-                and r.get("version") == RECORD_VERSION
-                and isinstance(r.get("key"), str)
-                and isinstance(r.get("status"), str)
-            ):
+                why = "not JSON"
+            if why is not None:
                 skipped.append(n)
+                first_why = first_why or why
                 continue
             out.setdefault(r["key"], r)
     if skipped:
         warnings.warn(
             f"{os.fspath(path)}: skipped {len(skipped)} line(s) that are not version-{RECORD_VERSION}"
-            f" records (first: line {skipped[0]})",
+            f" records, run again (first: line {skipped[0]}, {first_why})",
             stacklevel=2,
         )
     return out
@@ -218,7 +284,20 @@ def run_sweep(
         raise ValueError(
             "scenarios: every scenario needs a distinct, non-empty name (records are keyed by it)"
         )
-    seed_list = list(range(seeds)) if isinstance(seeds, int) else [int(s) for s in seeds]
+    if isinstance(seeds, int) and not isinstance(seeds, bool):
+        if seeds < 1:
+            raise ValueError(f"seeds: a count must be at least 1 (seeds 0..seeds-1), got {seeds}")
+        seed_list = list(range(seeds))
+    else:
+        seed_list = [check_seed(s) for s in seeds]
+        if not seed_list:
+            raise ValueError("seeds: the list is empty: no run to do")
+    if isinstance(methods, str):
+        raise TypeError(f"methods: expected a sequence of method names, got the string {methods!r}")
+    for m in methods:
+        check_method(m)
+    if out is not None:
+        _check_output(out)
     if isinstance(configs, (Config, Mapping)) or configs is None:
         cfgs = [_config_dict(configs)]
     else:

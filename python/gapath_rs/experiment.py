@@ -12,7 +12,7 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any, Callable, Dict, List, Optional, Sequence
 
-from .config import Config
+from .config import Config, check_method
 from .planner import plan
 from .reference.rng import Stream
 from .scenario import Rect, Scenario
@@ -129,6 +129,12 @@ def run_experiment(
 ) -> List[Dict[str, Any]]:
     """Every method on every scenario with seeds 0..seeds-1; records in input order whatever ``jobs``
     (planner threads; the GIL is released while planning). ``progress(done, total)`` after each run."""
+    if isinstance(seeds, bool) or not isinstance(seeds, int) or seeds < 1:
+        raise ValueError(f"seeds: expected an integer >= 1 (seeds 0..seeds-1), got {seeds!r}")
+    if isinstance(methods, str):
+        raise TypeError(f"methods: expected a sequence of method names, got the string {methods!r}")
+    for m in methods:
+        check_method(m)
     cfg = config or Config()
     tasks = [(sc, m, k) for sc in scenarios for m in methods for k in range(seeds)]
     out: List[Optional[Dict[str, Any]]] = [None] * len(tasks)

@@ -21,6 +21,7 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
+from ._check import finite
 from ._files import check_pixels, read_bytes, read_text
 from ._text import short_repr as _short
 from .scenario import Rect, Scenario
@@ -71,11 +72,15 @@ def merge_cells(occupied: np.ndarray) -> List[Tuple[int, int, int, int]]:
 def pinch_points(occupied: np.ndarray) -> List[Tuple[int, int]]:
     """Grid corners (row, col) where two blocked cells touch diagonally and the other two cells of
     the 2x2 block are free: the blocked cells meet in one point, with no passage between them."""
+    return [(int(r) + 1, int(k) + 1) for r, k in zip(*np.nonzero(_pinch_mask(occupied)))]
+
+
+def _pinch_mask(occupied: np.ndarray) -> np.ndarray:
+    """Per interior grid corner (rows - 1, cols - 1): is it a diagonal pinch?"""
     occ = np.asarray(occupied, dtype=bool)
     a, b = occ[:-1, :-1], occ[1:, 1:]  # upper-left, lower-right of each 2x2 block
     c, d = occ[:-1, 1:], occ[1:, :-1]  # upper-right, lower-left
-    pinch = (a & b & ~c & ~d) | (c & d & ~a & ~b)
-    return [(int(r) + 1, int(k) + 1) for r, k in zip(*np.nonzero(pinch))]
+    return (a & b & ~c & ~d) | (c & d & ~a & ~b)
 
 
 @dataclass
@@ -96,6 +101,14 @@ class OccupancyMap:
                 cells = merge_cells(self.occupied)
             except ValueError as e:
                 raise ValueError(f"{self.source}: {e}") from None
+            # The cap counts every obstacle made: the plugs too (a checkerboard is all pinches).
+            pinches = int(np.count_nonzero(_pinch_mask(self.occupied)))
+            if len(cells) + pinches > MAX_OBSTACLES:
+                raise ValueError(
+                    f"{self.source}: the map makes {len(cells)} rectangles and {pinches} plugs at"
+                    f" diagonal pinches, more than {MAX_OBSTACLES} obstacles; a map this"
+                    " fragmented is refused"
+                )
             rects = [self.cell_box(r0, c0, r1, c1) for r0, c0, r1, c1 in cells]
             self.obstacles = tuple(rects + self.pinch_plugs())
 
@@ -406,6 +419,8 @@ def load_image_map(
     p = os.fspath(image_path)
     if isinstance(origin, (str, bytes)) or not hasattr(origin, "__len__") or len(origin) != 2:
         raise ValueError(f"{p}: origin: expected (x, y), got {_short(origin)}")
+    if negate not in (0, 1) or not isinstance(negate, (bool, int)):
+        raise ValueError(f"{p}: negate: expected True or False, got {_short(negate)}")
     fields = {
         "image": os.path.abspath(p),
         "resolution": resolution,
@@ -425,11 +440,7 @@ def _map_from_fields(
         if key not in d:
             raise ValueError(f"{p}: {key}: missing")
     res = d["resolution"]
-    if (
-        isinstance(res, bool)
-        or not isinstance(res, (int, float))
-        or not (res > 0 and math.isfinite(res))
-    ):
+    if isinstance(res, bool) or not isinstance(res, (int, float)) or not (res > 0 and finite(res)):
         raise ValueError(f"{p}: resolution: must be a positive number, got {_short(res)}")
     if res < 1e-9:
         raise ValueError(f"{p}: resolution: {res!r} m per cell is too small to compute with")
@@ -438,8 +449,7 @@ def _map_from_fields(
         isinstance(origin, list)
         and len(origin) == 3
         and all(
-            isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
-            for v in origin
+            isinstance(v, (int, float)) and not isinstance(v, bool) and finite(v) for v in origin
         )
     ):
         raise ValueError(f"{p}: origin: expected [x, y, yaw] numbers, got {_short(origin)}")
@@ -460,7 +470,9 @@ def _map_from_fields(
     mode = d.get("mode", "trinary")
     if mode not in ("trinary", "scale", "raw"):
         raise ValueError(f"{p}: mode: must be trinary, scale or raw, got {_short(mode)}")
-    img_path = str(d["image"])
+    if not isinstance(d["image"], str):  # a list (an alias bomb, say) is never expanded
+        raise ValueError(f"{p}: image: expected a file name, got {_short(d['image'])}")
+    img_path = d["image"]
     if not os.path.isabs(img_path):
         img_path = os.path.join(base_dir, img_path)
     if not os.path.exists(img_path):

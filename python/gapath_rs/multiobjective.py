@@ -18,6 +18,7 @@ from typing import Any, Dict, Iterator, Optional, Sequence, Tuple
 
 import numpy as np
 
+from ._check import real
 from .backends import CORE, Backend, check_backend
 from .config import Config, check_seed
 from .planner import ConfigArg, check_scenario
@@ -295,9 +296,10 @@ def _check_cap(cap: Any) -> Optional[float]:
         return None
     if isinstance(cap, bool) or not isinstance(cap, (int, float)):
         raise TypeError(f"clearance_cap: expected a number or None, got {type(cap).__name__}")
-    if not (math.isfinite(cap) and cap > 0):
-        raise ValueError(f"clearance_cap: must be finite and > 0 (workspace units), got {cap}")
-    return float(cap)
+    c = real(cap, "clearance_cap")
+    if not c > 0:
+        raise ValueError(f"clearance_cap: must be finite and > 0 (workspace units), got {c}")
+    return c
 
 
 def _check_levels(levels: Any) -> int:

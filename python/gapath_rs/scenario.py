@@ -8,13 +8,12 @@ from __future__ import annotations
 
 import copy
 import json
-import math
-import numbers
 import os
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any, Dict, Iterator, Mapping, Optional, Tuple, Union
 
+from ._check import real
 from ._files import read_text
 from ._text import num as _num
 from ._text import point as _pt
@@ -27,15 +26,7 @@ _FIELDS = ("name", "bounds", "start", "goal", "robot_radius", "obstacles", "refe
 
 
 def _number(value: Any, where: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise TypeError(f"{where}: expected a number, got {type(value).__name__} {_short(value)}")
-    try:
-        x = float(value)
-    except OverflowError:
-        raise ValueError(f"{where}: too large for a float, got {_short(value)}") from None
-    if not math.isfinite(x):
-        raise ValueError(f"{where}: must be finite, got {x}")
-    return x
+    return real(value, where)
 
 
 def _point(value: Any, where: str) -> Point:

@@ -21,6 +21,8 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
+from ._check import finite
+from ._text import short_repr as _short
 from .backends import CORE, Backend, check_backend, movers, static_part
 from .planner import check_scenario, traffic_of
 from .replanning import Planner
@@ -84,8 +86,8 @@ MAX_STEPS = 1_000_000
 
 def _check_timing(**values: float) -> None:
     for name, v in values.items():
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
-            raise ValueError(f"{name}: must be a positive number, got {v!r}")
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not finite(v) or v <= 0:
+            raise ValueError(f"{name}: must be a positive number, got {_short(v)}")
     steps = values["horizon"] / values["dt"]
     if steps > MAX_STEPS:
         raise ValueError(
@@ -473,10 +475,10 @@ def simulate(
     if wall_limit_s is not None and (
         isinstance(wall_limit_s, bool)
         or not isinstance(wall_limit_s, (int, float))
-        or not (math.isfinite(wall_limit_s) and wall_limit_s > 0)
+        or not (finite(wall_limit_s) and wall_limit_s > 0)
     ):
         raise ValueError(
-            f"wall_limit_s: must be a positive number of seconds, got {wall_limit_s!r}"
+            f"wall_limit_s: must be a positive number of seconds, got {_short(wall_limit_s)}"
         )
     deadline = None if wall_limit_s is None else started + float(wall_limit_s)
     _check_timing(speed=speed, dt=dt, horizon=horizon, lookahead=lookahead)

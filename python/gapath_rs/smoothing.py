@@ -11,8 +11,9 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
+from ._check import points, real
 from .backends import CORE, Backend, check_backend
-from .config import Config
+from .config import Config, check_heading, check_turn_radius
 from .scenario import Scenario
 
 #: A piece: ("line", (ax, ay), (bx, by)) or ("arc", (cx, cy), radius, start, sweep) (radians;
@@ -144,11 +145,11 @@ class SmoothPath:
 
 
 def _radius(v: Any) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)):
-        raise TypeError(f"min_turn_radius: expected a number, got {type(v).__name__}")
-    if not (math.isfinite(v) and v > 0):
-        raise ValueError(f"min_turn_radius: must be finite and > 0 (workspace units), got {v}")
-    return float(v)
+    r = real(v, "min_turn_radius")
+    if not r > 0:
+        raise ValueError(f"min_turn_radius: must be finite and > 0 (workspace units), got {r}")
+    check_turn_radius(r, "min_turn_radius")
+    return r
 
 
 def _heading(v: Any, name: str) -> Optional[float]:
@@ -156,9 +157,7 @@ def _heading(v: Any, name: str) -> Optional[float]:
         return None
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         raise TypeError(f"{name}: expected an angle in radians or None, got {type(v).__name__}")
-    if not math.isfinite(v):
-        raise ValueError(f"{name}: must be a finite angle in radians, got {v}")
-    return float(v)
+    return check_heading(v, name)
 
 
 def smooth(
@@ -187,7 +186,7 @@ def smooth(
     gh = _heading(goal_heading, "goal_heading")
     if hasattr(path, "path") and hasattr(path, "feasible"):
         path = path.path
-    a = np.asarray(path, dtype=np.float64)
+    a = points(path, "path")
     if a.ndim != 2 or a.shape[1] != 2 or len(a) < 2:
         raise ValueError(f"path: expected an (n >= 2, 2) array of points, got shape {a.shape}")
     if not np.isfinite(a).all():

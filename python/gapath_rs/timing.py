@@ -5,12 +5,13 @@ schedule). See ``rust/src/timing.rs`` for the search."""
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any, Dict, Optional, Tuple
 
 import numpy as np
 
+from ._check import finite, points, real
+from ._text import short_repr
 from .backends import CORE, Backend, check_backend, movers, static_part
 from .config import Config, check_seed
 from .scenario import Scenario
@@ -69,9 +70,10 @@ class TimedPath:
 def _positive(v: Any, name: str) -> float:
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         raise TypeError(f"{name}: expected a number, got {type(v).__name__}")
-    if not (math.isfinite(v) and v > 0):
-        raise ValueError(f"{name}: must be finite and > 0, got {v}")
-    return float(v)
+    x = real(v, name)
+    if not x > 0:
+        raise ValueError(f"{name}: must be finite and > 0, got {x}")
+    return x
 
 
 def time_path(
@@ -105,14 +107,14 @@ def time_path(
     if (
         isinstance(max_wait, bool)
         or not isinstance(max_wait, (int, float))
-        or not (math.isfinite(max_wait) and max_wait >= 0)
+        or not (finite(max_wait) and max_wait >= 0)
     ):
-        raise ValueError(f"max_wait: must be finite and >= 0, got {max_wait!r}")
-    if isinstance(t0, bool) or not isinstance(t0, (int, float)) or not math.isfinite(t0):
-        raise ValueError(f"t0: must be a finite time in seconds, got {t0!r}")
+        raise ValueError(f"max_wait: must be finite and >= 0, got {short_repr(max_wait)}")
+    if isinstance(t0, bool) or not isinstance(t0, (int, float)) or not finite(t0):
+        raise ValueError(f"t0: must be a finite time in seconds, got {short_repr(t0)}")
     if hasattr(path, "path") and hasattr(path, "feasible"):
         path = path.path
-    a = np.asarray(path, dtype=np.float64)
+    a = points(path, "path")
     if a.ndim != 2 or a.shape[1] != 2 or len(a) < 2 or not np.isfinite(a).all():
         raise ValueError(f"path: expected an (n >= 2, 2) array of finite points, got {a.shape}")
     cfg = Config.resolve(config, **overrides)

@@ -356,6 +356,11 @@ impl Drive {
                 "min_turn_radius: must be finite and >= 0 (workspace units), got {radius}"
             ));
         }
+        if radius > 0.0 && !(1.0 / radius).is_finite() {
+            return Err(format!(
+                "min_turn_radius: {radius} is too small: its curvature 1/R is not a finite number"
+            ));
+        }
         for (name, h) in [
             ("start_heading", start_heading),
             ("goal_heading", goal_heading),
@@ -364,6 +369,11 @@ impl Drive {
                 if !h.is_finite() {
                     return Err(format!(
                         "{name}: must be a finite angle in radians, got {h}"
+                    ));
+                }
+                if h.abs() > std::f64::consts::TAU {
+                    return Err(format!(
+                        "{name}: {h} rad is more than a full turn; headings are in radians (degrees × π/180)"
                     ));
                 }
                 if radius == 0.0 {

@@ -50,10 +50,22 @@ fn path_smoothness(path: Vec<(f64, f64)>) -> f64 {
 }
 
 #[pyfunction]
-fn rng_draws(seed: u64, generation: u64, individual: u64, stream: u64, n: usize) -> Vec<f64> {
+fn rng_draws(
+    seed: u64,
+    generation: u64,
+    individual: u64,
+    stream: u64,
+    n: usize,
+) -> PyResult<Vec<f64>> {
+    if n > MAX_DRAWS {
+        return Err(err(format!("n: at most {MAX_DRAWS} draws, got {n}")));
+    }
     let mut s = Stream::new(seed, generation, individual, stream);
-    (0..n).map(|_| s.uniform()).collect()
+    Ok((0..n).map(|_| s.uniform()).collect())
 }
+
+/// The most draws `rng_draws` hands back at once (80 MB of floats).
+const MAX_DRAWS: usize = 10_000_000;
 
 /// Runs one operator on `path` with the stream (seed, generation, individual, stream); returns
 /// (path, cost, count) where cost and count are those the operator reports (else 0).
