@@ -236,6 +236,72 @@ planning_args = st.tuples(
 )
 
 
+def timed_touching(args):
+    """Planning in time among walls of touching grid-snapped pieces (static, moving together or
+    alone, appearing): every schedule found never enters the union of what is there at any
+    instant (the dense judge of tests/helpers.py)."""
+    from helpers import crosses_a_wall
+
+    pieces, pts, speed = args
+    obstacles = [gapath_rs.Rect(lo, hi, **motion) for lo, hi, motion in pieces]
+    sc = gapath_rs.Scenario((0, 0, 100, 100), pts[0], pts[-1], obstacles)
+    t = gapath_rs.time_path(sc, pts, speed, max_wait=5.0, wait_step=0.25)
+    assert t is None or not crosses_a_wall(sc, t, step=0.05), (pieces, pts, speed)
+
+
+def smoothing_headings(args):
+    """Smoothing with both headings, one or none, among obstacles: a path reported drivable is
+    G1 and leaves and reaches the headings given (positions judged densely)."""
+    from helpers import g1_by_positions
+
+    boxes, pts, r, sh, gh = args
+    obstacles = [gapath_rs.Rect((x, y), (x + w, y + h)) for x, y, w, h in boxes]
+    sc = gapath_rs.Scenario((0, 0, 100, 100), pts[0], pts[-1], obstacles)
+    s = gapath_rs.smooth(sc, pts, r, start_heading=sh, goal_heading=gh)
+    if s.drivable:
+        assert g1_by_positions(s, sh, gh, 0.002 * r), (boxes, pts, r, sh, gh)
+
+
+_motion = st.one_of(
+    st.just({}),
+    st.sampled_from([(0.0, 1.0), (0.0, -1.0), (1.0, 0.0), (-2.0, 0.0)]).map(
+        lambda v: {"velocity": v}
+    ),
+    st.sampled_from([0.0, 1.0, 3.0]).map(lambda t: {"appears_at": t}),
+)
+_lattice = st.integers(0, 10).map(lambda k: 10.0 * k)
+
+
+@st.composite
+def _wall(draw):
+    x = draw(st.sampled_from([30.0, 40.0, 50.0, 60.0]))
+    cuts = sorted(set(draw(st.lists(st.integers(1, 9), min_size=1, max_size=4))))
+    ys = [0.0] + [10.0 * c for c in cuts] + [100.0]
+    shared = draw(_motion)
+    pieces = [
+        ((x, lo), (x + 10.0, hi), shared if draw(st.booleans()) else draw(_motion))
+        for lo, hi in zip(ys, ys[1:])
+    ]
+    pts = [(10.0, draw(_lattice))]
+    for _ in range(draw(st.integers(0, 2))):
+        pts.append((draw(st.sampled_from([x, x + 5.0, x + 10.0])), draw(_lattice)))
+    pts.append((90.0, draw(_lattice)))
+    return pieces, pts, draw(st.floats(2.0, 20.0))
+
+
+_heading = st.none() | st.floats(-math.pi, math.pi)
+smoothing_args = st.tuples(
+    st.lists(
+        st.tuples(st.floats(5, 80), st.floats(5, 80), st.floats(1, 15), st.floats(1, 15)),
+        max_size=3,
+    ),
+    st.lists(st.tuples(st.floats(1, 99), st.floats(1, 99)), min_size=2, max_size=4),
+    st.floats(1.0, 15.0),
+    _heading,
+    _heading,
+)
+
+
 def text_bytes(header: bytes):
     """Bytes near a format: its header, then mutated text."""
     return st.builds(
@@ -260,6 +326,8 @@ TARGETS = {
     "config_dict": (config_dict, config_like),
     "core_environment": (core_environment, core_args),
     "core_planning": (core_planning, planning_args),
+    "timed_touching": (timed_touching, _wall()),
+    "smoothing_headings": (smoothing_headings, smoothing_args),
 }
 
 

@@ -3,7 +3,10 @@ the tests and ``benches/walls.py``."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+import shapely
 from shapely import STRtree
 from shapely.geometry import LineString, Point, box
 from shapely.ops import unary_union
@@ -105,3 +108,63 @@ def aligned_grid_pairs(occ: np.ndarray, n: int, rng: np.random.Generator):
         i, j = rng.choice(len(line), 2, replace=False)
         out += [line[int(i)], line[int(j)]]
     return out
+
+
+#: The judge's probe offset: beyond the planner's tolerance (1e-9 of the diagonal, 1.4e-7 here).
+EPS = 1e-6
+
+
+def interior_at(sc, xs, ys, ts):
+    """Per sample (x, y at time t): is the point inside the interior of the union of the obstacles
+    present then and the outside of the bounds? A point is interior when each of its four probes
+    (±EPS, ±EPS) lies in a closed obstacle (moved to time t) or outside the bounds: exact for
+    axis-aligned rectangles with edges farther apart than EPS."""
+    x0, y0, x1, y1 = sc.bounds
+    inside = np.zeros(len(xs), dtype=bool)
+    for dx in (-EPS, EPS):
+        for dy in (-EPS, EPS):
+            px, py = xs + dx, ys + dy
+            covered = (px < x0) | (px > x1) | (py < y0) | (py > y1)
+            for o in sc.obstacles:
+                vx, vy = o.velocity
+                there = np.ones(len(ts), dtype=bool)
+                if o.appears_at is not None:
+                    there &= ts >= o.appears_at
+                if o.disappears_at is not None:
+                    there &= ts < o.disappears_at
+                # In the obstacle's frame it stays where it is at time 0.
+                geom = shapely.box(*o.min, *o.max)
+                covered |= there & shapely.intersects_xy(geom, px - vx * ts, py - vy * ts)
+            inside = covered if (dx, dy) == (-EPS, -EPS) else inside & covered
+    return inside
+
+
+def crosses_a_wall(sc, timed, step=0.01):
+    """Does the timed path pass through the union's interior at any instant every ``step`` units of
+    travel (and at each waypoint while it waits)?"""
+    t_end = timed.arrival
+    n = max(int(math.ceil(t_end * timed.speed / step)), 2)
+    ts = np.concatenate([np.linspace(timed.arrive[0], t_end, n), timed.arrive, timed.depart])
+    pos = np.array([timed.position(float(t)) for t in ts])
+    return bool(interior_at(sc, pos[:, 0], pos[:, 1], ts).any())
+
+
+def g1_by_positions(s, start_heading, goal_heading, step, noise=1e-6):
+    """Dense-sampling judge of G1 from positions alone (not the pieces' own headings): the
+    direction between consecutive samples turns by at most step / R between them, the first and
+    last directions are the headings asked for; True when it holds. Moves shorter than ``noise``
+    (units) have no direction to judge: pieces meet to within the planner's tolerance (1e-9 of
+    the diagonal), and a line shorter than that is left out."""
+    rows = s.sample(step)[:, :2]
+    d = np.diff(rows, axis=0)
+    d = d[np.hypot(d[:, 0], d[:, 1]) > noise]
+    if len(d) == 0:  # no length (start at the goal): no direction to judge, no heading to meet
+        return start_heading is None and goal_heading is None or len(s.pieces) == 0
+    h = np.arctan2(d[:, 1], d[:, 0])
+    limit = step / s.min_turn_radius * 1.01 + 1e-6
+    turns = np.abs(np.angle(np.exp(1j * np.diff(h))))
+    ok = len(turns) == 0 or turns.max() <= limit
+    for want, got in ((start_heading, h[0]), (goal_heading, h[-1])):
+        if want is not None:
+            ok &= abs(np.angle(np.exp(1j * (got - want)))) <= limit
+    return bool(ok)

@@ -70,9 +70,8 @@ print(sorted(m for m in sys.modules if m.startswith("gapath_rs.reference")))
     )
     lines = out.stdout.strip().splitlines()
     assert lines[0] == "[]", out.stdout + out.stderr
-    # A polygon is validated (simple, not self-intersecting) by the shared check in
-    # reference.geometry, the one module the scenario layer borrows; no planner module comes along.
-    assert lines[1] == "['gapath_rs.reference', 'gapath_rs.reference.geometry']", out.stdout
+    # A polygon is validated (simple, not self-intersecting) by the core too.
+    assert lines[1] == "[]", out.stdout
 
 
 @given(

@@ -8,49 +8,12 @@ import math
 import gapath_rs
 import numpy as np
 import pytest
-import shapely
 from gapath_rs.backends import CORE, REFERENCE
+from helpers import crosses_a_wall, interior_at
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 BOUNDS = (0.0, 0.0, 100.0, 100.0)
-#: The judge's probe offset: beyond the planner's tolerance (1e-9 of the diagonal, 1.4e-7 here).
-EPS = 1e-6
-
-
-def interior_at(sc, xs, ys, ts):
-    """Per sample (x, y at time t): is the point inside the interior of the union of the obstacles
-    present then and the outside of the bounds? A point is interior when each of its four probes
-    (±EPS, ±EPS) lies in a closed obstacle (moved to time t) or outside the bounds: exact for
-    axis-aligned rectangles with edges farther apart than EPS."""
-    x0, y0, x1, y1 = sc.bounds
-    inside = np.zeros(len(xs), dtype=bool)
-    for dx in (-EPS, EPS):
-        for dy in (-EPS, EPS):
-            px, py = xs + dx, ys + dy
-            covered = (px < x0) | (px > x1) | (py < y0) | (py > y1)
-            for o in sc.obstacles:
-                vx, vy = o.velocity
-                there = np.ones(len(ts), dtype=bool)
-                if o.appears_at is not None:
-                    there &= ts >= o.appears_at
-                if o.disappears_at is not None:
-                    there &= ts < o.disappears_at
-                # In the obstacle's frame it stays where it is at time 0.
-                geom = shapely.box(*o.min, *o.max)
-                covered |= there & shapely.intersects_xy(geom, px - vx * ts, py - vy * ts)
-            inside = covered if (dx, dy) == (-EPS, -EPS) else inside & covered
-    return inside
-
-
-def crosses_a_wall(sc, timed, step=0.01):
-    """Does the timed path pass through the union's interior at any instant every ``step`` units of
-    travel (and at each waypoint while it waits)?"""
-    t_end = timed.arrival
-    n = max(int(math.ceil(t_end * timed.speed / step)), 2)
-    ts = np.concatenate([np.linspace(timed.arrive[0], t_end, n), timed.arrive, timed.depart])
-    pos = np.array([timed.position(float(t)) for t in ts])
-    return bool(interior_at(sc, pos[:, 0], pos[:, 1], ts).any())
 
 
 def rect(lo, hi, **motion):

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from conftest import run_cli, scenario_files, shapely_obstacles
 from gapath_rs.backends import CORE, REFERENCE
+from helpers import g1_by_positions
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from shapely import points as spoints
@@ -207,23 +208,6 @@ def test_cli_plans_a_drivable_path_with_headings(tmp_path):
     assert bad.returncode == 2 and "needs min_turn_radius" in bad.stderr
 
 
-def _g1_by_positions(s, start_heading, goal_heading, step):
-    """Dense-sampling judge of G1 from positions alone (not the pieces' own headings): the
-    direction between consecutive samples turns by at most step / R between them, the first and
-    last directions are the headings asked for; True when it holds."""
-    rows = s.sample(step)[:, :2]
-    d = np.diff(rows, axis=0)
-    d = d[np.hypot(d[:, 0], d[:, 1]) > 1e-9 * step]
-    h = np.arctan2(d[:, 1], d[:, 0])
-    limit = step / s.min_turn_radius * 1.01 + 1e-6
-    turns = np.abs(np.angle(np.exp(1j * np.diff(h))))
-    ok = len(turns) == 0 or turns.max() <= limit
-    for want, got in ((start_heading, h[0]), (goal_heading, h[-1])):
-        if want is not None:
-            ok &= abs(np.angle(np.exp(1j * (got - want)))) <= limit
-    return bool(ok)
-
-
 @settings(max_examples=80, deadline=None)
 @given(
     family=st.sampled_from(["paper", "cluttered", "polygons"]),
@@ -263,5 +247,5 @@ def test_drivable_paths_are_g1_with_and_without_headings(
     for backend in (CORE, REFERENCE):
         s = gapath_rs.smooth(sc, path, r, start_heading=sh, goal_heading=gh, backend=backend)
         if s.drivable:
-            assert _g1_by_positions(s, sh, gh, 0.002 * r), (backend, s.pieces)
+            assert g1_by_positions(s, sh, gh, 0.002 * r), (backend, s.pieces)
             _judge(sc, s)

@@ -11,7 +11,7 @@ import json
 import os
 from contextlib import contextmanager
 from dataclasses import dataclass, field
-from typing import Any, Dict, Iterator, Mapping, Optional, Tuple, Union
+from typing import Any, Dict, Iterator, Mapping, Optional, Sequence, Tuple, Union
 
 from ._check import real
 from ._files import read_text
@@ -27,6 +27,18 @@ _FIELDS = ("name", "bounds", "start", "goal", "robot_radius", "obstacles", "refe
 
 def _number(value: Any, where: str) -> float:
     return real(value, where)
+
+
+def _polygon_problem(pts: Sequence[Point]) -> Optional[str]:
+    """What is wrong with a polygon's points, or None: the core's check (its edge sweep, GIL
+    released); without a compiled core, the reference's (the same checks, in Python)."""
+    try:
+        from . import _core
+    except ImportError:  # a source checkout without a build: the oracle's twin
+        from .reference.geometry import polygon_problem
+
+        return polygon_problem(pts)
+    return _core.polygon_problem(list(pts))
 
 
 def _point(value: Any, where: str) -> Point:
@@ -183,10 +195,7 @@ class Polygon(_Motion):
         if isinstance(self.points, (str, bytes)) or not hasattr(self.points, "__len__"):
             raise TypeError(f"points: expected a list of [x, y], got {_short(self.points)}")
         pts = tuple(_point(p, f"points[{i}]") for i, p in enumerate(self.points))
-        # Imported here: gapath_rs.reference binds the public API, which imports this module.
-        from .reference.geometry import polygon_problem
-
-        problem = polygon_problem(pts)
+        problem = _polygon_problem(pts)
         if problem is not None:
             raise ValueError(f"polygon: {problem}")
         object.__setattr__(self, "points", pts)

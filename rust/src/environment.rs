@@ -530,11 +530,21 @@ impl Environment {
             free_corners.push(if env.original[k] != k {
                 Vec::new()
             } else {
-                env.obstacles[k]
+                // One polygon of 100 000 points has as many corners: the clock is asked among them.
+                let mut kept = Vec::new();
+                for (i, c) in env.obstacles[k]
                     .expanded_corners(e, radius > 0.0)
                     .into_iter()
-                    .filter(|c| env.point_free(c.p))
-                    .collect()
+                    .enumerate()
+                {
+                    if i % (16 * HALT_EVERY) == 16 * HALT_EVERY - 1 && halted() {
+                        return Err(give_up((env, free_corners)));
+                    }
+                    if env.point_free(c.p) {
+                        kept.push(c);
+                    }
+                }
+                kept
             });
         }
         env.corner_start = std::iter::once(0)

@@ -20,6 +20,7 @@ __all__ = [
     "pareto_objectives",
     "plan",
     "plan_many",
+    "polygon_problem",
     "smooth",
     "swept_blocks",
     "swept_clearance",
@@ -261,6 +262,7 @@ def time_path(
     seed: int = 0,
     time_limit_s: Optional[float] = None,
 ) -> Optional[Tuple[List[_Point], List[float], List[float]]]: ...
+def polygon_problem(points: Sequence[_Point]) -> Optional[str]: ...
 def union_blocks(
     env: Environment,
     movers: Sequence[Tuple[_Obstacle, _Point, Optional[float], Optional[float]]],

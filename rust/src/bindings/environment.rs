@@ -7,7 +7,7 @@ use super::conversion::{
 };
 use super::timing::{to_traffic, TrafficArg};
 use crate::environment::{give_up, Drive, Environment, BUILD_HALTED};
-use crate::geometry::P2;
+use crate::geometry::{Shape, P2};
 use crate::{fitness, sweep, visibility};
 use pyo3::exceptions::{PyTimeoutError, PyTypeError};
 use std::time::Instant;
@@ -264,6 +264,16 @@ impl PyEnvironment {
         })?;
         Ok(costs.into_pyarray(py))
     }
+}
+
+/// What is wrong with a polygon's points (fewer than 3, one repeated by the next, self-
+/// intersecting, zero area), or None: the checks of `Shape::polygon` (its edge sweep in n log n),
+/// GIL released. The points must be finite (the caller checked them).
+#[pyfunction]
+pub fn polygon_problem(py: Python<'_>, points: Vec<(f64, f64)>) -> PyResult<Option<String>> {
+    let pts = fpts(&points, "points")?;
+    let found = py.detach(|| guarded("polygon_problem", || Shape::polygon(&pts).err()))?;
+    Ok(found.map(|e| e.trim_start_matches("polygon: ").to_string()))
 }
 
 /// Clearance of the robot's disc moving from a to b during `span` seconds against `obstacle` (where
