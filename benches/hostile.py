@@ -100,6 +100,82 @@ CASES = {
         sc = g.Scenario((0, 0, 1000, 1000), (0.1, 0.1), (999.9, 999.9), obs)
         t = time.perf_counter(); r = g.plan(sc, method="ours", time_limit_s=0.1)
         print(r.status, "plan", round(time.perf_counter() - t, 3), "s (environment included)")""",
+    "100 000 squares: roadmap_path, pareto, simulate, smooth under limits": """
+        import random
+        rnd = random.Random(1)
+        obs = []
+        for _ in range(100000):
+            x, y = rnd.uniform(0, 990), rnd.uniform(0, 990)
+            obs.append(g.Rect((x, y), (x + rnd.uniform(0.5, 2), y + rnd.uniform(0.5, 2))))
+        sc = g.Scenario((0, 0, 1000, 1000), (0.1, 0.1), (999.9, 999.9), obs)
+        t = time.perf_counter()
+        try:
+            g.roadmap_path(sc, time_limit_s=0.1)
+        except TimeoutError:
+            print("roadmap_path(0.1) fresh: TimeoutError after", round(time.perf_counter() - t, 3), "s")
+        t = time.perf_counter(); r = g.pareto(sc.replace(), time_limit_s=0.1)
+        print("pareto(0.1) fresh:", r.status, round(time.perf_counter() - t, 3), "s")
+        env = sc.core_environment()
+        t = time.perf_counter()
+        try:
+            g.roadmap_path(sc, time_limit_s=0.2)
+        except TimeoutError:
+            print("roadmap_path(0.2) built: TimeoutError after", round(time.perf_counter() - t, 3), "s")
+        t = time.perf_counter(); s = g.simulate(sc, wall_limit_s=0.2)
+        print("simulate(wall 0.2):", s.status, round(time.perf_counter() - t, 3), "s")
+        import numpy as np
+        rng = np.random.default_rng(0); path = [sc.start]
+        while len(path) < 300:
+            p = tuple(rng.uniform(0, 1000, 2))
+            if env.segment_free(path[-1], p): path.append(p)
+        t = time.perf_counter(); s = g.smooth(sc, path, 5.0)
+        print("smooth 300 points:", s.feasible, round(time.perf_counter() - t, 3), "s")""",
+    "time_path of 100 000 points, time_limit_s=0.05 / none": """
+        import numpy as np
+        sc = g.load_scenario(EX / "crossing.json"); p = np.linspace(sc.start, sc.goal, 100000)
+        t = time.perf_counter()
+        try:
+            g.time_path(sc, p, 10.0, time_limit_s=0.05)
+        except TimeoutError:
+            print("TimeoutError after", round(time.perf_counter() - t, 3), "s")
+        t = time.perf_counter(); r = g.time_path(sc, p, 10.0)
+        print("found", r is not None, "in", round(time.perf_counter() - t, 3), "s")""",
+    "Ctrl-C during plan_many": """
+        import signal, threading
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+        sc = g.load_scenario(EX / "crossing.json")
+        threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+        t = time.perf_counter()
+        try:
+            g.plan_many([sc] * 8, "traditional", seeds=range(8), max_generations=10**6)
+        except KeyboardInterrupt:
+            print("KeyboardInterrupt", round(1e3 * (time.perf_counter() - t - 0.5), 1), "ms after the signal")""",
+    "pareto population 1 500 000, time_limit_s=0.5": """
+        sc = g.load_scenario(EX / "paper_n5.json")
+        t = time.perf_counter(); r = g.pareto(sc, population_size=1_500_000, time_limit_s=0.5)
+        print(r.status, len(r.front), "members", round(time.perf_counter() - t, 3), "s")""",
+    "plan population 10**8, max_memory_bytes=2**62": """
+        sc = g.load_scenario(EX / "paper_n5.json")
+        try:
+            g.plan(sc, population_size=10**8, max_memory_bytes=2**62)
+        except MemoryError as e:
+            print("MemoryError:", str(e)[:100])""",
+    "time_limit_s=10**400": """
+        g.plan(g.load_scenario(EX / "paper_n5.json"), time_limit_s=10**400)""",
+    "checkerboard PNG 1000 x 1000 (pinch plugs)": """
+        import numpy as np
+        from PIL import Image
+        a = ((np.indices((1000, 1000)).sum(axis=0) % 2) * 255).astype("uint8")
+        Image.fromarray(a).save(TMP / "checker1000.png")
+        (TMP / "checker1000.yaml").write_text("image: checker1000.png\\n" + ROS)
+        from gapath_rs import maps; maps.load_ros_map(TMP / "checker1000.yaml")""",
+    "YAML alias bomb in image: alone": """
+        y = 'a: &a ["x","x","x","x","x","x","x","x","x"]\\n'
+        for i, (p, q) in enumerate(zip("abcdefgh", "bcdefghi")):
+            y += f'{q}: &{q} [' + ','.join(['*' + p] * 9) + ']\\n'
+        y += 'image: *i\\n' + ROS
+        (TMP / "laughs2.yaml").write_text(y)
+        from gapath_rs import maps; maps.load_ros_map(TMP / "laughs2.yaml")""",
     "simulate dt=1e-6 horizon=1e6": """
         g.simulate(g.load_scenario(EX / "crossing.json"), dt=1e-6, horizon=1e6)""",
     "simulate dt=1e-3 horizon=60, wall_limit_s=0.1": """
