@@ -130,12 +130,13 @@ CASES = {
             if env.segment_free(path[-1], p): path.append(p)
         t = time.perf_counter(); s = g.smooth(sc, path, 5.0)
         print("smooth 300 points:", s.feasible, round(time.perf_counter() - t, 3), "s")""",
-    "time_path of 100 000 points, time_limit_s=0.05 / none": """
+    "time_path of 100 000 points, time_limit_s=0.01 / none": """
         import numpy as np
         sc = g.load_scenario(EX / "crossing.json"); p = np.linspace(sc.start, sc.goal, 100000)
         t = time.perf_counter()
         try:
-            g.time_path(sc, p, 10.0, time_limit_s=0.05)
+            g.time_path(sc, p, 10.0, time_limit_s=0.01)
+            print("found within 0.01 s")
         except TimeoutError:
             print("TimeoutError after", round(time.perf_counter() - t, 3), "s")
         t = time.perf_counter(); r = g.time_path(sc, p, 10.0)

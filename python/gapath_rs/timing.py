@@ -5,6 +5,7 @@ schedule). See ``rust/src/timing.rs`` for the search."""
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 from typing import Any, Dict, Optional, Tuple
 
@@ -101,6 +102,8 @@ def time_path(
     core; the reference searches in full). Ctrl-C stops it (KeyboardInterrupt)."""
     from .planner import check_scenario
 
+    started = time.perf_counter()
+
     scenario = check_scenario(scenario)
     speed = _positive(speed, "speed")
     wait_step = _positive(wait_step, "wait_step")
@@ -131,7 +134,7 @@ def time_path(
             float(max_wait),
             _count(refine, "refine"),
             check_seed(seed),
-            cfg.time_limit_s,
+            _left(cfg.time_limit_s, started),
         )
     if found is None:
         return None
@@ -147,6 +150,11 @@ def of_record(found: Any, speed: float) -> TimedPath:
         np.asarray(depart, dtype=float),
         speed,
     )
+
+
+def _left(limit: Optional[float], started: float) -> Optional[float]:
+    """What is left of a time limit (seconds) since ``started`` (a ``perf_counter`` instant)."""
+    return None if limit is None else max(limit - (time.perf_counter() - started), 1e-9)
 
 
 def _count(v: Any, name: str) -> int:
