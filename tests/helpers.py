@@ -158,8 +158,10 @@ def g1_by_positions(s, start_heading, goal_heading, step, noise=1e-6):
     rows = s.sample(step)[:, :2]
     d = np.diff(rows, axis=0)
     d = d[np.hypot(d[:, 0], d[:, 1]) > noise]
-    if len(d) == 0:  # no length (start at the goal): no direction to judge, no heading to meet
-        return start_heading is None and goal_heading is None or len(s.pieces) == 0
+    if len(d) == 0:  # no length (start at the goal): the two headings, if both given, agree
+        if start_heading is None or goal_heading is None:
+            return True
+        return abs(np.angle(np.exp(1j * (goal_heading - start_heading)))) <= 1e-9
     h = np.arctan2(d[:, 1], d[:, 0])
     limit = step / s.min_turn_radius * 1.01 + 1e-6
     turns = np.abs(np.angle(np.exp(1j * np.diff(h))))

@@ -247,3 +247,13 @@ def test_roadmap_path_api(paper_example):
         gapath_rs.roadmap_path(inside)
     with pytest.raises(TypeError, match="scenario"):
         gapath_rs.roadmap_path("examples/paper_n5.json")
+
+
+def test_a_scenario_prints_on_one_short_line():
+    from conftest import EXAMPLES
+
+    grid = gapath_rs.maps.load_movingai_map(EXAMPLES / "arena.map")
+    text = repr(grid.scenario((1.5, 1.5), (40.5, 40.5)))
+    assert len(text) < 300 and "45 Rect" in text, text
+    crossing = repr(gapath_rs.load_scenario(EXAMPLES / "crossing.json"))
+    assert "(1 moving)" in crossing and "robot_radius=1" in crossing, crossing

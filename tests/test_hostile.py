@@ -379,7 +379,7 @@ def test_long_calls_on_a_large_map_honour_their_time_limit(squares):
 def test_time_path_honours_its_limit_and_refines_until_it():
     sc = gapath_rs.load_scenario(EXAMPLES / "crossing.json")
     long = np.linspace(sc.start, sc.goal, 100000)
-    with pytest.raises(TimeoutError, match="time_path: the time limit of 0.001 s passed"):
+    with pytest.raises(TimeoutError, match="time_path: the time limit of 0.001 s passed before a schedule"):
         gapath_rs.time_path(sc, long, 10.0, time_limit_s=0.001)
     found = gapath_rs.time_path(sc, long, 10.0)  # a budget of four waits a leg: found
     assert found is not None and len(found.arrive) == 100000
@@ -534,3 +534,26 @@ def test_a_checkerboard_map_counts_its_pinch_plugs_against_the_cap(tmp_path):
     Image.fromarray(a).save(tmp_path / "checker.png")
     with pytest.raises(ValueError, match=r"plugs at diagonal pinches, more than 500000 obstacles"):
         gapath_rs.maps.load_image_map(tmp_path / "checker.png", 0.05)
+
+
+def test_runs_and_environments_beyond_the_machine_are_memory_errors(paper_example):
+    from types import SimpleNamespace
+
+    from gapath_rs.backends import check_environment_memory
+
+    with pytest.raises(MemoryError, match="more than the .* this machine has available"):
+        gapath_rs.plan(paper_example, population_size=10**8, max_memory_bytes=2**62)
+    with pytest.raises(MemoryError, match="a multi-objective run with population_size"):
+        gapath_rs.pareto(paper_example, population_size=10**8, max_memory_bytes=2**62)
+
+    class Many:  # ten billion obstacles, as far as the estimate can tell
+        def __len__(self):
+            return 10**10
+
+        def __iter__(self):
+            return iter(())
+
+    big = SimpleNamespace(obstacles=Many())
+    with pytest.raises(MemoryError, match="the environment of 10000000000 obstacles"):
+        check_environment_memory(big, gapath_rs.Config(max_memory_bytes=2**62))
+    check_environment_memory(paper_example, None)  # an ordinary one passes

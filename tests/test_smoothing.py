@@ -249,3 +249,19 @@ def test_drivable_paths_are_g1_with_and_without_headings(
         if s.drivable:
             assert g1_by_positions(s, sh, gh, 0.002 * r), (backend, s.pieces)
             _judge(sc, s)
+
+
+def test_sampled_poses_are_distinct_and_end_at_the_goal_pose():
+    sc = _scenario("paper", 1)
+    s = gapath_rs.smooth(sc, gapath_rs.roadmap_path(sc), 20.0, start_heading=1.5, goal_heading=-0.5)
+    rows = s.sample(0.5)
+    d = np.hypot(*np.diff(rows[:, :2], axis=0).T)
+    assert np.all(d > 0), "a pose repeated at a piece joint"
+    assert rows[-1, :2] == pytest.approx(sc.goal) and math.cos(rows[-1, 2] + 0.5) == pytest.approx(
+        1
+    )
+    # A turn on the spot keeps its two rows: same place, two headings.
+    back = gapath_rs.smooth(sc, [(100, 100), (200, 100), (100, 100.0001)], 5.0)
+    r = back.sample(1.0)
+    at = np.nonzero(np.hypot(r[:, 0] - 200, r[:, 1] - 100) < 1e-9)[0]
+    assert len(at) == 2 and abs(r[at[0], 2] - r[at[1], 2]) > 3.0

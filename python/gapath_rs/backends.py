@@ -256,6 +256,12 @@ def check_environment_memory(scenario: Any, cfg: Any) -> None:
             f"max_memory_bytes: the environment of {len(scenario.obstacles)} obstacles needs about"
             f" {need} bytes (estimate), above max_memory_bytes {cap}"
         )
+    try:
+        from ._core import check_affordable
+    except ImportError:  # no compiled core: nothing to ask
+        return
+    # Whatever the cap allows, never more than the machine has free (an abort, not an error).
+    check_affordable(need, f"the environment of {len(scenario.obstacles)} obstacles")
 
 
 class CoreBackend(Backend):

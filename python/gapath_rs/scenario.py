@@ -240,7 +240,7 @@ def obstacle_from_dict(d: Any, where: str) -> Obstacle:
         raise type(e)(f"{where}.{e}") from None
 
 
-@dataclass
+@dataclass(repr=False)
 class Scenario:
     """A planning problem. ``bounds`` is [xmin, ymin, xmax, ymax]; ``start``/``goal`` are the robot's
     centre; ``robot_radius`` (>= 0) the clearance every path keeps; ``reference`` the optional exact
@@ -295,6 +295,23 @@ class Scenario:
                     f"{name}: {_pt(p)} is outside the bounds [{', '.join(map(_num, b))}]"
                     f" (robot radius {_num(r)})"
                 )
+
+    def __repr__(self) -> str:
+        """A one-line summary (a map's scenario has hundreds of thousands of obstacles: they are
+        counted by kind, not listed)."""
+        kinds: Dict[str, int] = {}
+        for o in self.obstacles:
+            kinds[type(o).__name__] = kinds.get(type(o).__name__, 0) + 1
+        moving = sum(1 for o in self.obstacles if o.moving)
+        counts = ", ".join(f"{n} {k}" for k, n in sorted(kinds.items())) or "none"
+        name = f"{self.name[:60]!r}, " if self.name else ""
+        r = (
+            f"Scenario({name}bounds={_pt(self.bounds[:2])}-{_pt(self.bounds[2:])},"
+            f" start={_pt(self.start)}, goal={_pt(self.goal)}, obstacles: {counts}"
+            f"{f' ({moving} moving)' if moving else ''}"
+            f"{f', robot_radius={_num(self.robot_radius)}' if self.robot_radius else ''})"
+        )
+        return r if len(r) <= 300 else r[:296] + "...)"
 
     @property
     def dynamic(self) -> bool:

@@ -82,7 +82,8 @@ class SmoothPath:
 
     def sample(self, step: float) -> np.ndarray:
         """Points every ``step`` (units, > 0) along the pieces with the heading of travel: a float64
-        array (n, 3) of x, y, heading (radians); each piece's ends are included, so a turn on the
+        array (n, 3) of x, y, heading (radians), consecutive rows distinct, the first the start
+        pose and the last the goal pose; each piece's ends are included once, so a turn on the
         spot shows as two rows at one place with different headings."""
         if isinstance(step, bool) or not isinstance(step, (int, float)):
             raise TypeError(f"step: expected a number, got {type(step).__name__}")
@@ -106,7 +107,12 @@ class SmoothPath:
             return np.zeros((0, 3))
         out = np.vstack(rows)
         out[:, 2] = np.angle(np.exp(1j * out[:, 2]))  # headings in (-pi, pi]
-        return out
+        # A piece starts where the previous ends: that pose once (finite differences stay finite).
+        scale = max(1.0, float(np.abs(out[:, :2]).max()))
+        same = np.all(np.abs(np.diff(out[:, :2], axis=0)) <= 1e-12 * scale, axis=1) & (
+            np.abs(np.angle(np.exp(1j * np.diff(out[:, 2])))) <= 1e-9
+        )
+        return out[np.concatenate(([True], ~same))]
 
     def to_dict(self) -> Dict[str, Any]:
         """A JSON-ready dict (inf curvature or clearance become null)."""

@@ -122,20 +122,28 @@ def time_path(
         raise ValueError(f"path: expected an (n >= 2, 2) array of finite points, got {a.shape}")
     cfg = Config.resolve(config, **overrides)
     b = check_backend(backend)
-    with scenario.named_errors():
-        env = b.environment(static_part(scenario), cfg)
-        found = b.time_path(
-            env,
-            movers(scenario),
-            [tuple(p) for p in a.tolist()],
-            float(t0),
-            speed,
-            wait_step,
-            float(max_wait),
-            _count(refine, "refine"),
-            check_seed(seed),
-            _left(cfg.time_limit_s, started),
-        )
+    tries, seed = _count(refine, "refine"), check_seed(seed)
+    pts = [tuple(p) for p in a.tolist()]
+    try:
+        with scenario.named_errors():
+            env = b.environment(static_part(scenario), cfg)
+            left = _left(cfg.time_limit_s, started)
+            found = b.time_path(
+                env,
+                movers(scenario),
+                pts,
+                float(t0),
+                speed,
+                wait_step,
+                float(max_wait),
+                tries,
+                seed,
+                left,
+            )
+    except TimeoutError:
+        raise TimeoutError(
+            f"time_path: the time limit of {cfg.time_limit_s:g} s passed before a schedule was found"
+        ) from None
     if found is None:
         return None
     return of_record(found, speed)

@@ -16,7 +16,11 @@
 //! drivable by a differential-drive robot, not by a car, and says so (`max_curvature` is
 //! infinite). With a start (goal) heading, the path leaves S (enters T) along an arc of radius R
 //! from (to) that heading, then a straight line to the next (from the previous) waypoint: a
-//! Dubins-style CS (SC) connection, the shorter free turning side.
+//! Dubins-style CS (SC) connection, the shorter free turning side; the goal's never aims at the
+//! start arc's end, and with both headings and no waypoint left between them the two poses are
+//! joined by the shortest free Dubins CSC word. A corner a heading's arc aims at takes the arc
+//! with it when pushed. Every joint is then checked: one whose heading jumps by more than
+//! [`G1_TOL`] is a reported turn on the spot, so a path called drivable is G1.
 
 use std::f64::consts::PI;
 

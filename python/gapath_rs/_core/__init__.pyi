@@ -16,6 +16,7 @@ __all__ = [
     "Run",
     "Smooth",
     "TOL_REL",
+    "check_affordable",
     "pareto",
     "pareto_objectives",
     "plan",
@@ -263,6 +264,7 @@ def time_path(
     time_limit_s: Optional[float] = None,
 ) -> Optional[Tuple[List[_Point], List[float], List[float]]]: ...
 def polygon_problem(points: Sequence[_Point]) -> Optional[str]: ...
+def check_affordable(bytes: int, what: str) -> None: ...
 def union_blocks(
     env: Environment,
     movers: Sequence[Tuple[_Obstacle, _Point, Optional[float], Optional[float]]],

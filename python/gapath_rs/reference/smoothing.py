@@ -3,7 +3,8 @@ tangent-continuous (G1), every piece checked exactly against the obstacles.
 
 Twin: ``rust/src/smoothing.rs`` (whose module documentation gives the method: fillets shared left
 to right, corners pushed outward along their bisector where a fillet does not fit or is blocked,
-the rest kept sharp as turns on the spot; CS / SC connections for start and goal headings).
+the rest kept sharp as turns on the spot; CS / SC connections for start and goal headings, a
+Dubins CSC word where both meet, and the G1 check of every joint).
 """
 
 from __future__ import annotations

@@ -9,7 +9,7 @@ use super::timing::{to_traffic, TrafficArg};
 use crate::environment::{give_up, Drive, Environment, BUILD_HALTED};
 use crate::geometry::{Shape, P2};
 use crate::{fitness, sweep, visibility};
-use pyo3::exceptions::{PyTimeoutError, PyTypeError};
+use pyo3::exceptions::{PyMemoryError, PyTimeoutError, PyTypeError};
 use std::time::Instant;
 
 /// The workspace, built once (GIL released): bounds [xmin, ymin, xmax, ymax], obstacles (objects
@@ -264,6 +264,13 @@ impl PyEnvironment {
         })?;
         Ok(costs.into_pyarray(py))
     }
+}
+
+/// MemoryError unless `bytes` more can be had now (`crate::config::affordable`: the machine's free
+/// memory, a reservation); `what` names what needs them.
+#[pyfunction]
+pub fn check_affordable(bytes: u64, what: &str) -> PyResult<()> {
+    crate::config::affordable(bytes).map_err(|e| PyMemoryError::new_err(format!("{what}: {e}")))
 }
 
 /// What is wrong with a polygon's points (fewer than 3, one repeated by the next, self-

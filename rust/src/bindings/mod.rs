@@ -40,6 +40,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(timing::union_blocks, m)?)?;
     m.add_function(wrap_pyfunction!(environment::swept_clearance, m)?)?;
     m.add_function(wrap_pyfunction!(environment::polygon_problem, m)?)?;
+    m.add_function(wrap_pyfunction!(environment::check_affordable, m)?)?;
     m.add_function(wrap_pyfunction!(environment::swept_blocks, m)?)?;
     m.add("TOL_REL", crate::geometry::TOL_REL)?;
     testing::register(m)?;
