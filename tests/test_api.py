@@ -257,3 +257,19 @@ def test_a_scenario_prints_on_one_short_line():
     assert len(text) < 300 and "45 Rect" in text, text
     crossing = repr(gapath_rs.load_scenario(EXAMPLES / "crossing.json"))
     assert "(1 moving)" in crossing and "robot_radius=1" in crossing, crossing
+
+
+def test_plan_many_reports_progress_and_gives_the_same_runs():
+    from conftest import EXAMPLES
+
+    sc = gapath_rs.load_scenario(EXAMPLES / "paper_n5.json")
+    scenarios = [sc] * 20
+    seen = []
+    with_progress = gapath_rs.plan_many(
+        scenarios, "ours", seeds=list(range(20)), progress=lambda d, t: seen.append((d, t))
+    )
+    plain = gapath_rs.plan_many(scenarios, "ours", seeds=list(range(20)))
+    assert [r.path.tolist() for r in with_progress] == [r.path.tolist() for r in plain]
+    assert seen[-1] == (20, 20) and all(a[0] < b[0] for a, b in zip(seen, seen[1:]))
+    with pytest.raises(TypeError, match="progress: expected True, False or a callable"):
+        gapath_rs.plan_many(scenarios, progress="yes")

@@ -379,7 +379,9 @@ def test_long_calls_on_a_large_map_honour_their_time_limit(squares):
 def test_time_path_honours_its_limit_and_refines_until_it():
     sc = gapath_rs.load_scenario(EXAMPLES / "crossing.json")
     long = np.linspace(sc.start, sc.goal, 100000)
-    with pytest.raises(TimeoutError, match="time_path: the time limit of 0.001 s passed before a schedule"):
+    with pytest.raises(
+        TimeoutError, match="time_path: the time limit of 0.001 s passed before a schedule"
+    ):
         gapath_rs.time_path(sc, long, 10.0, time_limit_s=0.001)
     found = gapath_rs.time_path(sc, long, 10.0)  # a budget of four waits a leg: found
     assert found is not None and len(found.arrive) == 100000

@@ -5,8 +5,9 @@ from __future__ import annotations
 
 import dataclasses
 import numbers
+import os
 import time
-from typing import Any, List, Mapping, Optional, Sequence, Union
+from typing import Any, Callable, List, Mapping, Optional, Sequence, Union
 
 import numpy as np
 
@@ -123,12 +124,16 @@ def plan_many(
     seeds: Union[int, Sequence[int]] = 0,
     config: ConfigArg = None,
     backend: Backend = CORE,
+    progress: Union[bool, Callable[[int, int], Any]] = False,
     **overrides: Any,
 ) -> List[PlanResult]:
     """Plan many scenarios (in parallel on the Rust core's threads, GIL released); results in input
     order, each identical to ``plan(scenarios[i], method, seeds[i], ...)``.
 
-    seeds: one seed for all, or one per scenario. The other options are those of ``plan``.
+    seeds: one seed for all, or one per scenario. progress: ``True`` for a bar on stderr (tqdm,
+    the ``cli`` extra), or a callable ``progress(done, total)``; with either, the scenarios are
+    planned in batches of a few per core, each call after a batch. The other options are those of
+    ``plan``.
     """
     scenarios = [check_scenario(sc, f"scenarios[{i}]") for i, sc in enumerate(scenarios)]
     if isinstance(seeds, numbers.Integral) and not isinstance(seeds, bool):
@@ -143,11 +148,51 @@ def plan_many(
     cfg = Config.resolve(config, **overrides)
     b = check_backend(backend)
     tasks = [(b.environment(sc, cfg), sc.start, sc.goal, s) for sc, s in zip(scenarios, seed_list)]
-    runs = b.run_many(tasks, method, cfg)
+    runs = _run_batches(b, tasks, method, cfg, _progress_callback(progress, len(tasks)))
     return [
         drivable(PlanResult.from_run(r, method, s, cfg), sc, b)
         for r, s, sc in zip(runs, seed_list, scenarios)
     ]
+
+
+def _progress_callback(progress: Any, total: int) -> Optional[Callable[[int, int], Any]]:
+    """The ``progress(done, total)`` to call, from ``plan_many``'s argument (None: none)."""
+    if progress is False or progress is None:
+        return None
+    if progress is True:
+        try:
+            from tqdm import tqdm
+        except ImportError:  # pragma: no cover - depends on the installation
+            raise ImportError("progress=True needs tqdm: pip install 'gapath_rs[cli]'") from None
+        bar = tqdm(total=total, unit="plan")
+
+        def update(done: int, _total: int) -> None:
+            bar.update(done - bar.n)
+            if done == _total:
+                bar.close()
+
+        return update
+    if not callable(progress):
+        raise TypeError(
+            f"progress: expected True, False or a callable, got {type(progress).__name__}"
+        )
+    return progress
+
+
+def _run_batches(
+    b: Backend, tasks: List[Any], method: str, cfg: Config, progress: Any
+) -> List[Any]:
+    """``b.run_many`` over ``tasks``, in batches of 4 a core when there is a progress callback."""
+    if progress is None:
+        return b.run_many(tasks, method, cfg)
+    size = 4 * (os.cpu_count() or 1)
+    runs: List[Any] = []
+    for k in range(0, len(tasks), size):
+        runs.extend(b.run_many(tasks[k : k + size], method, cfg))
+        progress(len(runs), len(tasks))
+    if not tasks:
+        progress(0, 0)
+    return runs
 
 
 def drivable(
