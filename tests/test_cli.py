@@ -58,8 +58,10 @@ def test_plan_with_config_files(tmp_path):
             "--json",
             str(o),
         )
-        assert p.returncode == 0, p.stderr
-        outs.append(json.loads(o.read_text()))
+        # Three generations of a tiny traditional GA need not find a feasible path: exit 1 then.
+        r = json.loads(o.read_text())
+        assert p.returncode == (0 if r["feasible"] else 1), p.stderr
+        outs.append(r)
     assert outs[0]["config"]["population_size"] == 8 and outs[0]["generations"] <= 3
     assert outs[0]["path"] == outs[1]["path"]
 
@@ -292,3 +294,28 @@ def test_help_gives_every_default_and_a_lower_bound_message():
         assert "default" in text[i : i + 200], flag
     p = run("plan", str(EXAMPLES / "paper_n5.json"), "--population-size", "-3")
     assert p.returncode == 2 and "population_size: must be at least 2, got -3" in p.stderr
+
+
+def test_plan_exit_status_and_movers_are_said(tmp_path):
+    # Found: 0. A wall with no way through: 1. A limit that passes first: 4.
+    assert run("plan", str(EXAMPLES / "paper_n5.json"), "--method", "ours").returncode == 0
+    wall = {
+        "bounds": [0, 0, 100, 100],
+        "start": [10, 50],
+        "goal": [90, 50],
+        "obstacles": [{"type": "rect", "min": [45, 0], "max": [55, 100]}],
+    }
+    (tmp_path / "wall.json").write_text(json.dumps(wall))
+    p = run("plan", str(tmp_path / "wall.json"), "--method", "ours")
+    assert p.returncode == 1, p.stdout + p.stderr
+    late = run(
+        "plan", str(EXAMPLES / "paper_n5.json"), "--method", "traditional", "--time-limit", "1e-6"
+    )
+    assert late.returncode == 4, late.stdout + late.stderr
+    # Moving obstacles are planned in time by default; --static says what it leaves out.
+    timed = run("plan", str(EXAMPLES / "crossing.json"), "--max-speed", "10")
+    assert timed.returncode == 0 and "arrival" in timed.stdout, timed.stdout
+    static = run("plan", str(EXAMPLES / "crossing.json"), "--static")
+    assert "planned around where they are at t = 0 only" in static.stdout, static.stdout
+    both = run("plan", str(EXAMPLES / "crossing.json"), "--static", "--timed")
+    assert both.returncode == 2 and "choose one" in both.stderr

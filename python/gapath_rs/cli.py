@@ -337,9 +337,20 @@ def cmd_plan(args: argparse.Namespace) -> int:
     options = _plan_options(args)
     if args.timed and not sc.dynamic:
         raise UsageError("--timed: the scenario has no moving obstacles to plan around")
-    r = plan(sc, method=args.method, seed=args.seed, config=options, timed=args.timed)
+    if args.timed and args.static:
+        raise UsageError("--timed and --static: choose one")
+    # Known motion is planned in time unless told otherwise: a static plan among movers would
+    # report a path feasible that meets them later.
+    timed = sc.dynamic and not args.static
+    r = plan(sc, method=args.method, seed=args.seed, config=options, timed=timed)
     unit = grid.unit if grid is not None else "units"
-    print("\n".join(_plan_report(sc, r, unit, args.timed)))
+    print("\n".join(_plan_report(sc, r, unit, timed)))
+    if sc.dynamic and args.static:
+        movers = sum(1 for o in sc.obstacles if o.moving)
+        print(
+            f"movers       {movers} moving obstacle(s) planned around where they are at t = 0"
+            " only (--static): the path may meet them later"
+        )
     if args.json:
         d = r.to_dict()
         d["scenario"] = sc.name
@@ -355,7 +366,19 @@ def cmd_plan(args: argparse.Namespace) -> int:
             plot_result(sc, r, ax=a1)
         plot_fitness(r, ax=a2)
         save_figure(fig, str(_output(args.plot)))
-    return 0
+    return plan_exit_code(r)
+
+
+#: Exit codes of ``gapath plan``: a feasible path found, none found (the run ended on its own),
+#: none found before the time limit; bad input is 2, an internal error 3, Ctrl-C 130.
+EXIT_FOUND, EXIT_NO_PATH, EXIT_TIME_LIMIT = 0, 1, 4
+
+
+def plan_exit_code(r: Any) -> int:
+    """``gapath plan``'s exit status for a result (see ``EXIT_FOUND`` and the others)."""
+    if r.feasible:
+        return EXIT_FOUND
+    return EXIT_TIME_LIMIT if r.status == "time_limit" else EXIT_NO_PATH
 
 
 def _sweep_records(args: argparse.Namespace, scenarios, methods, cfg, out: Path) -> list:
@@ -526,6 +549,10 @@ PLAN_EXAMPLES = """examples (examples/ of a checkout; `gapath examples` says whe
   gapath plan --map floor.png --resolution 0.05 --start 1 1 --goal 9 4
   gapath plan --scen examples/arena.map.scen --query 7 --method ours
   gapath plan --scen examples/arena.map.scen --all-queries --method ours
+
+exit status: 0 a feasible path found, 1 none found, 4 the time limit passed before one was found,
+2 bad input, 3 an internal error, 130 interrupted. A scenario with moving obstacles is planned in
+time (--timed) unless --static is given.
 """
 
 
@@ -747,7 +774,14 @@ def build_parser() -> argparse.ArgumentParser:
         "--timed",
         action="store_true",
         help="plan in time among the scenario's moving obstacles: cost the earliest arrival at"
-        " --max-speed, waits included, and print the schedule (default: off)",
+        " --max-speed, waits included, and print the schedule (the default when the scenario has"
+        " moving obstacles)",
+    )
+    p.add_argument(
+        "--static",
+        action="store_true",
+        help="plan around the moving obstacles where they are at t = 0 only, not in time (the"
+        " path may meet them later; said so in the report)",
     )
     p.add_argument(
         "--plot", metavar="OUT.png", help="write a figure of the path and the fitness curves"
