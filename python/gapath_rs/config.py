@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import numbers
+import time
 from dataclasses import asdict, dataclass, fields
 from typing import Any, Dict, Mapping, Optional, Tuple, Union
 
@@ -133,6 +135,13 @@ class Config:
                 " lower those options or raise max_memory_bytes"
             )
 
+    def left_since(self, started: Optional[float]) -> "Config":
+        """This config with what is left of its time limit since ``started`` (a
+        ``time.perf_counter()`` instant): the part of a call that comes after its first steps."""
+        if self.time_limit_s is None or started is None:
+            return self
+        return dataclasses.replace(self, time_limit_s=time_left(self.time_limit_s, started))
+
     def check_memory(self) -> None:
         """ValueError when ``memory_estimate`` is above ``max_memory_bytes``."""
         need = self.memory_estimate()
@@ -206,8 +215,15 @@ def _weights(w: Any) -> Tuple[float, float, float, float]:
     return ws  # type: ignore[return-value]
 
 
-def _real(v: Any, name: str) -> float:
-    return real(v, name)
+_real = real
+
+
+def time_left(limit: Optional[float], started: Optional[float]) -> Optional[float]:
+    """What is left of a time limit (seconds) since ``started`` (a ``time.perf_counter()``
+    instant), at least 1e-9 s; the limit itself without a start, None without a limit."""
+    if limit is None or started is None:
+        return limit
+    return max(limit - (time.perf_counter() - started), 1e-9)
 
 
 def check_heading(h: Any, name: str) -> float:

@@ -9,7 +9,6 @@ obstacle or the workspace's edge and C the clearance cap (-1: at least C everywh
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import math
 import time
@@ -364,10 +363,7 @@ def pareto(
             env = b.environment(scenario, cfg, deadline=None if limit is None else started + limit)
         except TimeoutError:  # the limit passed while the environment was built: no front
             return ParetoResult.unplanned(names, seed, cfg, started)
-        run_cfg = cfg
-        if limit is not None:  # what the build left of the limit
-            left = max(limit - (time.perf_counter() - started), 1e-9)
-            run_cfg = dataclasses.replace(cfg, time_limit_s=left)
+        run_cfg = cfg.left_since(started)  # what the build left of the limit
         r = b.pareto(env, scenario.start, scenario.goal, seed, run_cfg, names, cap, levels)
     return ParetoResult.from_run(r, env, names, seed, cfg)
 

@@ -3,7 +3,6 @@ a backend (``gapath_rs.backends``; the compiled core by default)."""
 
 from __future__ import annotations
 
-import dataclasses
 import numbers
 import os
 import time
@@ -12,7 +11,7 @@ from typing import Any, Callable, List, Mapping, Optional, Sequence, Union
 import numpy as np
 
 from .backends import CORE, Backend, check_backend, movers
-from .config import Config, check_method, check_seed
+from .config import Config, check_method, check_seed, time_left
 from .result import PlanResult
 from .scenario import Scenario
 from .timing import MAX_WAIT, WAIT_STEP, of_record
@@ -73,11 +72,8 @@ def plan(
             env = b.environment(scenario, cfg, traffic, deadline)
         except TimeoutError:
             return PlanResult.unplanned(scenario.start, scenario.goal, method, seed, cfg, started)
-        run_cfg = cfg
-        if cfg.time_limit_s is not None:  # what the build left of the limit
-            left = cfg.time_limit_s - (time.perf_counter() - started)
-            run_cfg = dataclasses.replace(cfg, time_limit_s=max(left, 1e-9))
-        r = b.run(env, scenario.start, scenario.goal, method, seed, run_cfg)
+        # The run gets what the build left of the limit.
+        r = b.run(env, scenario.start, scenario.goal, method, seed, cfg.left_since(started))
     result = drivable(PlanResult.from_run(r, method, seed, cfg), scenario, b, started)
     return scheduled(result, env, scenario, b, traffic, started) if timed else result
 
@@ -101,9 +97,7 @@ def scheduled(
     ``started``: a limit that passes first leaves no schedule, not feasible, status 'time_limit'."""
     t0, speed, wait_step, max_wait = traffic
     pts = [tuple(map(float, p)) for p in result.path]
-    left = result.config.time_limit_s
-    if left is not None and started is not None:
-        left = max(left - (time.perf_counter() - started), 1e-9)
+    left = time_left(result.config.time_limit_s, started)
     try:
         found = b.time_path(
             env, movers(scenario), pts, t0, speed, wait_step, max_wait, time_limit_s=left
@@ -205,9 +199,6 @@ def drivable(
     if cfg.min_turn_radius > 0.0:
         from .smoothing import smooth
 
-        left = cfg.time_limit_s
-        if left is not None and started is not None:
-            left = max(left - (time.perf_counter() - started), 1e-9)
         try:
             result.smooth = smooth(
                 scenario,
@@ -216,7 +207,7 @@ def drivable(
                 cfg.start_heading,
                 cfg.goal_heading,
                 backend=backend,
-                config=dataclasses.replace(cfg, time_limit_s=left),
+                config=cfg.left_since(started),
             )
         except TimeoutError:
             result.smooth = None
@@ -253,8 +244,7 @@ def roadmap_path(
             env = b.environment(scenario, cfg, deadline=None if limit is None else started + limit)
             env.check_endpoint(scenario.start, "start")
             env.check_endpoint(scenario.goal, "goal")
-        left = None if limit is None else max(limit - (time.perf_counter() - started), 1e-9)
-        inner = b.roadmap_path(env, scenario.start, scenario.goal, left)
+        inner = b.roadmap_path(env, scenario.start, scenario.goal, time_left(limit, started))
     except TimeoutError:
         raise TimeoutError(
             f"roadmap_path: the time limit of {limit:g} s passed before the search ended"

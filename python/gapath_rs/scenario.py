@@ -25,8 +25,7 @@ Point = Tuple[float, float]
 _FIELDS = ("name", "bounds", "start", "goal", "robot_radius", "obstacles", "reference")
 
 
-def _number(value: Any, where: str) -> float:
-    return real(value, where)
+_number = real
 
 
 def _polygon_problem(pts: Sequence[Point]) -> Optional[str]:

@@ -113,7 +113,8 @@ class _Run:
         self.t_hit: Optional[float] = None
         self.deadline: Optional[float] = None  # perf_counter() instant of wall_limit_s
         self.base_config = planner.config
-        self.union_env: Any = None  # the static obstacles alone (no margins), for the union test
+        # The static obstacles alone (no margins) and the movers, for the union test; () if none.
+        self.union: Any = None
 
     def expired(self) -> bool:
         """Has the simulation's wall-clock limit passed?"""
@@ -234,11 +235,14 @@ class _Run:
     def union_blocks(self, a: Point, b: Point, tau: float, span: float) -> bool:
         """A point robot touching a mover: is it inside the union of what it touches over the
         piece (a wall of touching movers, a mover flush with a wall or the frame)?"""
-        if self.r > self.tol or not self.scenario.dynamic:
+        if self.union is None:  # asked once a run: a disc robot or no mover needs no union test
+            needed = self.r <= self.tol and self.scenario.dynamic
+            env = self.backend.environment(static_part(self.scenario)) if needed else None
+            self.union = (env, movers(self.scenario)) if needed else ()
+        if not self.union:
             return False
-        if self.union_env is None:
-            self.union_env = self.backend.environment(static_part(self.scenario))
-        return self.backend.union_blocks(self.union_env, movers(self.scenario), a, b, tau, span)
+        env, ms = self.union
+        return self.backend.union_blocks(env, ms, a, b, tau, span)
 
     def result(self, traj, status: str, collided: bool, t: float, pos: Point, **extra: Any):
         """The SimulationResult of a run that ended at time t at pos."""

@@ -14,7 +14,7 @@ import numpy as np
 from ._check import finite, points, real
 from ._text import short_repr
 from .backends import CORE, Backend, check_backend, movers, static_part
-from .config import Config, check_seed
+from .config import Config, check_seed, time_left
 from .scenario import Scenario
 
 #: Waits are tried in steps of this many seconds unless told otherwise.
@@ -127,7 +127,7 @@ def time_path(
     try:
         with scenario.named_errors():
             env = b.environment(static_part(scenario), cfg)
-            left = _left(cfg.time_limit_s, started)
+            left = time_left(cfg.time_limit_s, started)
             found = b.time_path(
                 env,
                 movers(scenario),
@@ -158,11 +158,6 @@ def of_record(found: Any, speed: float) -> TimedPath:
         np.asarray(depart, dtype=float),
         speed,
     )
-
-
-def _left(limit: Optional[float], started: float) -> Optional[float]:
-    """What is left of a time limit (seconds) since ``started`` (a ``perf_counter`` instant)."""
-    return None if limit is None else max(limit - (time.perf_counter() - started), 1e-9)
 
 
 def _count(v: Any, name: str) -> int:

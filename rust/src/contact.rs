@@ -381,7 +381,12 @@ pub fn covers_in_frames<'s>(
     ts.clear();
     ts.push(0.0);
     ts.push(1.0);
-    let degenerate = a == b && instants.is_empty() && (0..n).all(|i| contact(i).1 == contact(i).2);
+    let degenerate = a == b
+        && instants.is_empty()
+        && (0..n).all(|i| {
+            let (_, ca, cb) = contact(i);
+            ca == cb
+        });
     if !degenerate {
         for i in 0..n {
             let (shape, ca, cb) = contact(i);

@@ -564,7 +564,7 @@ pub fn smooth(
     start_heading: Option<f64>,
     goal_heading: Option<f64>,
 ) -> Smooth {
-    solve(env, path, r, (start_heading, goal_heading), true, &never)
+    solve(env, path, r, (start_heading, goal_heading), true, &|| false)
 }
 
 /// [`smooth`], asking `halted` (a time limit, Ctrl-C) between its detours and every
@@ -583,10 +583,6 @@ pub fn smooth_until(
 /// Corners filleted between two asks of the halting check.
 pub const HALT_EVERY: usize = 64;
 
-fn never() -> bool {
-    false
-}
-
 /// What the fitness needs of [`smooth`]: the smoothed length and the corners and headings that
 /// could not be met (the same pieces; the pieces are not tested again, `feasible` is not set).
 pub fn drive_cost(
@@ -596,7 +592,9 @@ pub fn drive_cost(
     start_heading: Option<f64>,
     goal_heading: Option<f64>,
 ) -> (f64, usize) {
-    let s = solve(env, path, r, (start_heading, goal_heading), false, &never);
+    let s = solve(env, path, r, (start_heading, goal_heading), false, &|| {
+        false
+    });
     (
         s.length(),
         s.spot_turns.len() + s.heading_failed.count_ones() as usize,

@@ -14,7 +14,7 @@ use crate::environment::Environment;
 use crate::geometry::{dist, Shape, P2};
 use crate::operators::MUTATION_STEP_REL;
 use crate::rng::{streams, Stream};
-use crate::visibility::roadmap_path;
+use crate::visibility::{never, roadmap_path};
 
 /// An obstacle in motion: its shape at time 0, its velocity (units per second) and the window
 /// [`appears`, `disappears`) in which it is there (seconds; ±inf: always).
@@ -209,8 +209,7 @@ pub fn time_path_until(
         }
     }
     let mut s = Search::default();
-    let p = (pace.speed, pace.wait_step, pace.max_wait);
-    let found = schedule_until(env, movers, path, t0, p, &mut s, halted)?;
+    let found = schedule_until(env, movers, path, t0, pace, &mut s, halted)?;
     Some(found.then(|| Timed {
         path: path.to_vec(),
         arrive: s.arrive,
@@ -220,10 +219,6 @@ pub fn time_path_until(
 
 /// Legs (or waits) tried between two asks of the halting check.
 pub const HALT_EVERY: usize = 256;
-
-fn never() -> bool {
-    false
-}
 
 /// The buffers of one [`schedule`] search (reused per thread by the fitness).
 #[derive(Default)]
@@ -244,7 +239,7 @@ fn schedule(
     movers: &[Mover],
     path: &[P2],
     t0: f64,
-    pace: (f64, f64, f64),
+    pace: Pace,
     s: &mut Search,
 ) -> bool {
     schedule_until(env, movers, path, t0, pace, s, &never).unwrap_or(false)
@@ -256,10 +251,15 @@ fn schedule_until(
     movers: &[Mover],
     path: &[P2],
     t0: f64,
-    (speed, wait_step, max_wait): (f64, f64, f64),
+    pace: Pace,
     s: &mut Search,
     halted: &dyn Fn() -> bool,
 ) -> Option<bool> {
+    let Pace {
+        speed,
+        wait_step,
+        max_wait,
+    } = pace;
     let waits = (max_wait / wait_step).floor() as usize;
     s.failed.clear();
     s.arrive.clear();
@@ -306,6 +306,7 @@ fn depth_first(
     while let Some(f) = stack.last_mut() {
         let (i, t) = (f.i, f.t);
         let (a, b) = (path[i], path[i + 1]);
+        let span = dist(a, b) / speed;
         let mut entered = false;
         while f.k <= waits {
             if budget == 0 {
@@ -322,7 +323,6 @@ fn depth_first(
                 break;
             }
             let leave = t + w;
-            let span = dist(a, b) / speed;
             if leg_free(env, movers, a, b, leave, span) {
                 let next = leave + span;
                 if i + 1 == last {
@@ -407,11 +407,6 @@ pub fn refine_until(
     (iterations, seed): (usize, u64),
     halted: &dyn Fn() -> bool,
 ) -> Timed {
-    let Pace {
-        speed,
-        wait_step,
-        max_wait,
-    } = pace;
     let mut s = Stream::new(seed, 0, 0, streams::TIMING);
     let h = MUTATION_STEP_REL * env.diag;
     let mut best = timed;
@@ -437,11 +432,6 @@ pub fn refine_until(
         } else {
             continue;
         }
-        let pace = Pace {
-            speed,
-            wait_step,
-            max_wait,
-        };
         if let Some(Some(t)) = time_path_until(env, movers, &path, t0, pace, halted) {
             if t.arrival() < best.arrival() {
                 best = t;
@@ -487,8 +477,7 @@ impl Traffic {
         let p = self.pace;
         SEARCH.with(|cell| {
             let s = &mut *cell.borrow_mut();
-            let pace = (p.speed, p.wait_step, p.max_wait);
-            if schedule(env, &self.movers, path, self.t0, pace, s) {
+            if schedule(env, &self.movers, path, self.t0, p, s) {
                 ((s.arrive[s.arrive.len() - 1] - self.t0) * p.speed, false)
             } else {
                 (length, true)

@@ -10,7 +10,6 @@ use crate::environment::{give_up, Drive, Environment, BUILD_HALTED};
 use crate::geometry::{Shape, P2};
 use crate::{fitness, sweep, visibility};
 use pyo3::exceptions::{PyMemoryError, PyTimeoutError, PyTypeError};
-use std::time::Instant;
 
 /// The workspace, built once (GIL released): bounds [xmin, ymin, xmax, ymax], obstacles (objects
 /// like `gapath_rs.Rect`, `Circle`, `Polygon`), robot radius; workspace units. With `traffic`
@@ -49,8 +48,8 @@ impl PyEnvironment {
     ) -> PyResult<Self> {
         // With a time limit (seconds from this call) the build gives up with TimeoutError, in
         // the conversion of the obstacles as in the core's build.
-        let started = Instant::now();
-        let over = || time_limit_s.is_some_and(|t| started.elapsed().as_secs_f64() >= t);
+        let deadline = Deadline::new(time_limit_s);
+        let over = || deadline.passed();
         let drive = Drive::new(min_turn_radius, start_heading, goal_heading).map_err(err)?;
         let traffic = traffic.as_ref().map(to_traffic).transpose()?;
         let mut args: Vec<ObstacleArg> = Vec::new();
@@ -178,10 +177,8 @@ impl PyEnvironment {
         py: Python<'_>,
         time_limit_s: Option<f64>,
     ) -> PyResult<Option<usize>> {
-        let started = Instant::now();
-        let over = || time_limit_s.is_some_and(|t| started.elapsed().as_secs_f64() >= t);
-        let watch = SignalWatch::new(py)?;
-        let halted = || over() || watch.check();
+        let (over, watch) = (Deadline::new(time_limit_s), SignalWatch::new(py)?);
+        let halted = || over.passed() || watch.check();
         let found = watch.run(py, || {
             guarded("Environment.prepare_roadmap", || {
                 self.env.prepare_roadmap(&halted)
