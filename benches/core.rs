@@ -1,4 +1,5 @@
-//! Criterion benchmarks of the core: population fitness evaluation, segment checks, operators, whole plans.
+//! Criterion benchmarks of the core: population fitness evaluation, segment checks, operators, whole plans,
+//! the grid-map engine.
 //! Run with `cargo bench` (release profile). Environments are generated here, seeded, so no files are needed.
 
 use std::hint::black_box;
@@ -167,11 +168,75 @@ fn whole_plans(c: &mut Criterion) {
     g.finish();
 }
 
+/// A start and a goal, cell units.
+type Query = ((f64, f64), (f64, f64));
+
+/// A 768×768 grid of random blocked rectangles (1–24 cells a side, about 30% blocked) and 200
+/// queries between random free cell corners.
+fn grid_map() -> (gapath_rs::grid::Grid, Vec<bool>, Vec<Query>) {
+    let n = 768;
+    let mut s = Stream::new(11, 0, 0, 97);
+    let mut cells = vec![false; n * n];
+    while cells.iter().filter(|&&b| b).count() < n * n * 3 / 10 {
+        let (w, h) = (1 + s.below(24), 1 + s.below(24));
+        let (x, y) = (s.below(n - w), s.below(n - h));
+        for r in y..y + h {
+            cells[r * n + x..r * n + x + w].fill(true);
+        }
+    }
+    let grid = gapath_rs::grid::Grid::new(n, n, &cells).unwrap();
+    let mut free = || loop {
+        let (x, y) = (s.below(n), s.below(n));
+        if !cells[y * n + x] {
+            return (x as f64, y as f64);
+        }
+    };
+    let qs = (0..200).map(|_| (free(), free())).collect();
+    (grid, cells, qs)
+}
+
+fn grid_queries(c: &mut Criterion) {
+    let mut g = c.benchmark_group("grid");
+    g.sample_size(10);
+    let (grid, cells, qs) = grid_map();
+    g.bench_function("new", |b| {
+        b.iter(|| gapath_rs::grid::Grid::new(768, 768, black_box(&cells)).unwrap())
+    });
+    g.bench_function("prepare", |b| {
+        b.iter(|| {
+            let fresh = gapath_rs::grid::Grid::new(768, 768, &cells).unwrap();
+            fresh.prepare(&|| false)
+        })
+    });
+    g.bench_function("first 200 queries, fresh", |b| {
+        b.iter(|| {
+            let fresh = gapath_rs::grid::Grid::new(768, 768, &cells).unwrap();
+            qs.iter()
+                .filter(|(a, z)| matches!(fresh.shortest(*a, *z, &|| false), Ok(Some(_))))
+                .count()
+        })
+    });
+    grid.prepare(&|| false);
+    g.throughput(Throughput::Elements(qs.len() as u64));
+    g.bench_function("200 queries, prepared", |b| {
+        b.iter(|| {
+            qs.iter()
+                .filter(|(a, z)| matches!(grid.shortest(*a, *z, &|| false), Ok(Some(_))))
+                .count()
+        })
+    });
+    g.bench_function("200 queries, batch", |b| {
+        b.iter(|| grid.shortest_many(&qs, &|| false).unwrap().len())
+    });
+    g.finish();
+}
+
 criterion_group!(
     benches,
     population_fitness,
     segment_checks,
     operator_benches,
-    whole_plans
+    whole_plans,
+    grid_queries
 );
 criterion_main!(benches);

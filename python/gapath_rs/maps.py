@@ -16,12 +16,12 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from ._check import finite
+from ._check import finite, real
 from ._files import check_pixels, read_bytes, read_text
 from ._text import short_repr as _short
 from .scenario import Rect, Scenario
@@ -94,6 +94,7 @@ class OccupancyMap:
     y_down: bool  # MovingAI: row r is y in [r, r+1]; ROS: row 0 is the top
     source: str
     obstacles: Tuple[Rect, ...] = ()
+    _grid: Any = field(default=None, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if not self.obstacles:
@@ -155,6 +156,48 @@ class OccupancyMap:
             raise ValueError(f"{self.source}: {e}") from None
         sc.source = self.source
         return sc
+
+    def grid(self) -> Any:
+        """The map's exact grid engine (``gapath_rs.grid.GridMap``, built on first use and kept):
+        shortest paths of a point robot by the GPPC rules, in cell units (x the column, y the row
+        of ``occupied``)."""
+        if self._grid is None:
+            from .grid import GridMap
+
+            self._grid = GridMap(self.occupied)
+        return self._grid
+
+    def to_cells(self, p: Sequence[float], what: str = "point") -> Tuple[float, float]:
+        """World point p in the grid engine's cell units (the identity on a MovingAI map)."""
+        x0, y0, _, y1 = self.bounds
+        if not (isinstance(p, (tuple, list, np.ndarray)) and len(p) == 2):
+            raise TypeError(f"{what}: expected a point (x, y), got {_short(p)}")
+        x, y = real(p[0], f"{what}[0]"), real(p[1], f"{what}[1]")
+        res = self.resolution
+        return ((x - x0) / res, (y - y0) / res if self.y_down else (y1 - y) / res)
+
+    def to_world(self, cells: np.ndarray) -> np.ndarray:
+        """Points (n, 2) in cell units back in world coordinates."""
+        x0, y0, _, y1 = self.bounds
+        res = self.resolution
+        c = np.asarray(cells, dtype=float).reshape(-1, 2)
+        ys = y0 + c[:, 1] * res if self.y_down else y1 - c[:, 1] * res
+        return np.stack([x0 + c[:, 0] * res, ys], axis=1)
+
+    def shortest_path(
+        self, start: Sequence[float], goal: Sequence[float], time_limit_s: Optional[float] = None
+    ) -> Optional[np.ndarray]:
+        """The exact shortest path of a point robot from start to goal (world coordinates) by the
+        GPPC rules: an (n, 2) array (one point when start == goal), or None when none exists.
+        ValueError naming the point when one is outside the map or in a blocked cell."""
+        found = self.grid().shortest_path(
+            self.to_cells(start, "start"), self.to_cells(goal, "goal"), time_limit_s=time_limit_s
+        )
+        if found is None:
+            return None
+        out = self.to_world(found.points)
+        out[0], out[-1] = start, goal  # the ends exactly as given
+        return out
 
     @property
     def unit(self) -> str:

@@ -225,14 +225,15 @@ def roadmap_path(
     population with): the reduced visibility graph of every obstacle's convex corners, pushed out by
     the robot radius plus 1e-6 of the diagonal, searched by A* (Rust, GIL released).
 
-    Returns a float64 array (n, 2) from start to goal (workspace units), or None when the goal cannot
-    be reached. Exact for a point robot among rectangles and polygons up to the push-out; circles are
-    approximated by a circumscribed 16-gon (at most 0.26% longer around them); with a robot radius it
-    is conservative at corners (see the README). Of the options (as for ``plan``), ``safety_margin``
-    applies: the path keeps it from every obstacle, and ``time_limit_s`` (seconds, the
-    environment's first build included): past it, TimeoutError (the core; the reference searches
-    in full). Raises ValueError for a start or goal that is outside the bounds or inside an
-    obstacle (or its margin); Ctrl-C stops the search (KeyboardInterrupt).
+    Returns a float64 array (n, 2) from start to goal (workspace units; the one point ``[start]``
+    when start == goal), or None when the goal cannot be reached. Exact for a point robot among
+    rectangles and polygons up to the push-out; circles are approximated by a circumscribed
+    16-gon (at most 0.26% longer around them); with a robot radius it is conservative at corners
+    (see the README). Of the options (as for ``plan``), ``safety_margin`` applies: the path keeps
+    it from every obstacle, and ``time_limit_s`` (seconds, the environment's first build
+    included): past it, TimeoutError (the core; the reference searches in full). Raises
+    ValueError for a start or goal that is outside the bounds or inside an obstacle (or its
+    margin); Ctrl-C stops the search (KeyboardInterrupt).
     """
     started = time.perf_counter()
     scenario = check_scenario(scenario)
@@ -250,4 +251,8 @@ def roadmap_path(
             f"roadmap_path: the time limit of {limit:g} s passed before the search ended"
             f" (environment build included)"
         ) from None
-    return None if inner is None else np.array([scenario.start, *inner, scenario.goal], dtype=float)
+    if inner is None:
+        return None
+    if scenario.start == scenario.goal:
+        return np.array([scenario.start], dtype=float)  # the one-point path, length 0
+    return np.array([scenario.start, *inner, scenario.goal], dtype=float)

@@ -76,6 +76,8 @@ class PlanResult:
     def from_run(cls, r: Any, method: str, seed: int, config: Config) -> "PlanResult":
         """From a backend's run record (attributes named as the fields here)."""
         path = np.asarray(r.path, dtype=np.float64).reshape(-1, 2)
+        if len(path) > 1 and float(r.length) == 0.0 and bool(np.all(path == path[0])):
+            path = path[:1]  # start == goal: the one-point path, as every entry point gives it
         return cls(
             path=path,
             length=float(r.length),

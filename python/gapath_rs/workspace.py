@@ -35,6 +35,8 @@ class Workspace:
         backend: Backend = CORE,
         **overrides: Any,
     ) -> None:
+        #: The occupancy map it was made from, if any (its point-robot queries use the grid engine).
+        self.map = source if hasattr(source, "occupied") and hasattr(source, "grid") else None
         if hasattr(source, "occupied") and hasattr(source, "scenario"):
             x0, y0, x1, y1 = source.bounds
             centre = (0.5 * (x0 + x1), 0.5 * (y0 + y1))  # the ends are given per query
@@ -79,7 +81,17 @@ class Workspace:
         return Config.resolve(base, **overrides) if overrides else base
 
     def roadmap_path(self, start: Sequence[float], goal: Sequence[float]) -> Optional[np.ndarray]:
-        """``gapath_rs.roadmap_path`` from start to goal on the prepared workspace."""
+        """``gapath_rs.roadmap_path`` from start to goal on the prepared workspace. On an occupancy
+        map, for a point robot without a safety margin, the exact grid engine answers instead
+        (``OccupancyMap.shortest_path``: the GPPC rules, corners exact, starts on double corners
+        accepted)."""
+        if (
+            self.map is not None
+            and self.scenario.robot_radius == 0
+            and self.config.safety_margin == 0
+            and self.backend is CORE
+        ):
+            return self.map.shortest_path(start, goal, time_limit_s=self.config.time_limit_s)
         return roadmap_path(self.query(start, goal), self.backend, self.config)
 
     def plan(

@@ -11,6 +11,7 @@ pub mod environment;
 pub mod fitness;
 pub mod ga;
 pub mod geometry;
+pub mod grid;
 pub mod hypervolume;
 pub mod metrics;
 pub mod nsga2;

@@ -10,6 +10,7 @@ from . import testing as testing
 
 __all__ = [
     "Environment",
+    "Grid",
     "ParetoMember",
     "ParetoRun",
     "Population",
@@ -38,6 +39,30 @@ _Obstacle: TypeAlias = Any
 _Config: TypeAlias = Any
 
 TOL_REL: float
+
+@final
+class Grid:
+    """An occupancy grid, ``blocked`` a (rows, cols) bool array; cell units, GPPC rules."""
+
+    def __new__(cls, blocked: npt.NDArray[np.bool_]) -> Grid: ...
+    @property
+    def size(self) -> Tuple[int, int]: ...
+    @property
+    def corners(self) -> int: ...
+    @property
+    def edges_found(self) -> int: ...
+    def check_point(self, p: _Point, what: str = "point") -> None: ...
+    def segment_free(self, a: _Point, b: _Point) -> bool: ...
+    def prepare(self, time_limit_s: Optional[float] = None) -> int: ...
+    def shortest_path(
+        self, start: _Point, goal: _Point, time_limit_s: Optional[float] = None
+    ) -> Optional[Tuple[npt.NDArray[np.float64], float]]: ...
+    def shortest_paths(
+        self,
+        starts: npt.NDArray[np.float64],
+        goals: npt.NDArray[np.float64],
+        time_limit_s: Optional[float] = None,
+    ) -> Tuple[npt.NDArray[np.float64], List[Optional[npt.NDArray[np.float64]]]]: ...
 
 @final
 class Environment:

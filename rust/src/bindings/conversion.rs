@@ -171,13 +171,12 @@ impl<'a, 'py> FromPyObject<'a, 'py> for MethodArg {
     }
 }
 
-/// Ctrl-C while the GIL is released: every 20 ms at most, the calling thread, when it is Python's
-/// main thread (the only one signal handlers run in), asks Python whether a signal arrived; the
-/// run's other threads read the flag it raises. The handler's exception (`KeyboardInterrupt`) is
+/// Ctrl-C while the GIL is released: every 20 ms at most, the calling thread asks Python whether a
+/// signal arrived (off Python's main thread, where no handler runs, Python answers no at once);
+/// the run's other threads read the flag it raises. The handler's exception (`KeyboardInterrupt`) is
 /// kept and raised when the run has wound down.
 pub struct SignalWatch {
     caller: std::thread::ThreadId,
-    main: bool,
     origin: Instant,
     last_us: AtomicU64,
     raised: AtomicBool,
@@ -187,14 +186,10 @@ pub struct SignalWatch {
 }
 
 impl SignalWatch {
-    pub fn new(py: Python<'_>) -> PyResult<Self> {
-        let threading = py.import("threading")?;
-        let main = threading
-            .call_method0("current_thread")?
-            .is(&threading.call_method0("main_thread")?);
+    // No Python call here: a short query should not pay for asking which thread it is on.
+    pub fn new(_py: Python<'_>) -> PyResult<Self> {
         Ok(SignalWatch {
             caller: std::thread::current().id(),
-            main,
             origin: Instant::now(),
             last_us: AtomicU64::new(0),
             raised: AtomicBool::new(false),
@@ -211,7 +206,7 @@ impl SignalWatch {
         if self.calls.fetch_add(1, Ordering::Relaxed) % 32 != 0 {
             return false;
         }
-        if !self.main || std::thread::current().id() != self.caller {
+        if std::thread::current().id() != self.caller {
             return false;
         }
         let now = self.origin.elapsed().as_micros() as u64;
@@ -240,10 +235,18 @@ impl SignalWatch {
     pub fn run<T: Send>(&self, py: Python<'_>, work: impl FnOnce() -> T + Send) -> T {
         py.detach(|| {
             std::thread::scope(|s| {
-                let h = s.spawn(work);
-                while !h.is_finished() {
-                    std::thread::sleep(std::time::Duration::from_millis(WATCH_PERIOD_MS));
-                    if self.main && !self.raised.load(Ordering::Relaxed) {
+                // The helper says when it is done, so a short batch does not wait out a period.
+                let (done, finished) = std::sync::mpsc::channel::<()>();
+                let h = s.spawn(move || {
+                    let out = work();
+                    let _ = done.send(());
+                    out
+                });
+                let period = std::time::Duration::from_millis(WATCH_PERIOD_MS);
+                while let Err(std::sync::mpsc::RecvTimeoutError::Timeout) =
+                    finished.recv_timeout(period)
+                {
+                    if !self.raised.load(Ordering::Relaxed) {
                         self.signalled();
                     }
                 }

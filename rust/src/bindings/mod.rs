@@ -3,6 +3,7 @@
 //!
 //! * `conversion`: points, obstacles, methods and results between Python and the crate;
 //! * `environment`: the prepared workspace (`Environment`) and its queries;
+//! * `grid`: the grid-map engine (`Grid`): exact shortest paths by the GPPC rules, batched;
 //! * `plan`: runs of the GA (`plan`, `plan_many`), their results (`Run`) and the opaque
 //!   `Population` a replan continues from;
 //! * `nsga2`: multi-objective runs (`pareto`), their result `ParetoRun` and its members, and
@@ -15,6 +16,7 @@ use pyo3::prelude::*;
 
 mod conversion;
 mod environment;
+mod grid;
 mod nsga2;
 mod plan;
 mod smoothing;
@@ -25,6 +27,7 @@ mod timing;
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     conversion::quiet_panics();
     m.add_class::<environment::PyEnvironment>()?;
+    m.add_class::<grid::PyGrid>()?;
     m.add_class::<plan::PyRun>()?;
     m.add_class::<plan::PyPopulation>()?;
     m.add_function(wrap_pyfunction!(plan::plan, m)?)?;

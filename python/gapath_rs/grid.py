@@ -1,0 +1,167 @@
+"""Exact any-angle shortest paths of a point robot on an occupancy grid, by the rules of the GPPC
+any-angle track (the field's benchmark for this problem), one query or thousands at once.
+
+The plane: cell (x, y) is the square [x, x+1] x [y, y+1], cell units, x the column and y the row
+of the ``occupied`` array (row 0 first, as in a MovingAI file, y growing downwards); outside the
+grid counts as blocked. A path may touch blocked cells but not enter them, may run along an edge
+unless both its cells are blocked, and may not cross a *double corner* (a lattice point whose two
+blocked cells touch only diagonally). A start or goal on a double corner leaves or is reached
+through the quadrant of its own cell (x, y) only; one whose own cell is blocked is refused. Paths
+turn exactly at cell corners, so lengths are exact to rounding (1e-15 relative).
+
+start == goal gives the one-point path ``[start]`` and length 0 (GPPC writes it as the empty
+path; ``benches/gppc.py`` does).
+
+Example::
+
+    import numpy as np
+    from gapath_rs.grid import GridMap
+
+    occupied = np.zeros((8, 8), dtype=bool)
+    occupied[2:6, 3] = True  # a wall
+    grid = GridMap(occupied)
+    found = grid.shortest_path((1, 4), (6, 4))
+    assert found is not None and abs(found.length - (1 + 2 * 8**0.5)) < 1e-12
+"""
+
+from __future__ import annotations
+
+from typing import Any, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from ._check import points, real
+
+Point = Tuple[float, float]
+_PLAIN = (float, int)  # exactly these types (a bool is not a coordinate)
+
+
+class GridPath:
+    """A shortest path on a grid: ``points`` an (n, 2) float array (start first, goal last; one
+    point when start == goal) and its ``length`` in cell units."""
+
+    __slots__ = ("length", "points")
+
+    def __init__(self, points: np.ndarray, length: float) -> None:
+        self.points = points
+        self.length = length
+
+    def __repr__(self) -> str:
+        return f"GridPath({len(self.points)} points, length {self.length!r})"
+
+
+def _core() -> Any:
+    from . import _core as core  # the compiled engine; this module has no pure-Python twin
+
+    return core
+
+
+def _limit(time_limit_s: Optional[float]) -> Optional[float]:
+    if time_limit_s is None:
+        return None
+    t = real(time_limit_s, "time_limit_s")
+    if not t > 0:
+        raise ValueError(f"time_limit_s: must be a positive number of seconds, got {t!r}")
+    return t
+
+
+def _point(p: Any, what: str) -> Point:
+    if type(p) is tuple and len(p) == 2 and type(p[0]) in _PLAIN and type(p[1]) in _PLAIN:
+        return (float(p[0]), float(p[1]))  # the common case, without the checks' cost
+    try:
+        x, y = p
+    except (TypeError, ValueError):
+        raise TypeError(f"{what}: expected a point (x, y), got {p!r}") from None
+    return (real(x, f"{what}[0]"), real(y, f"{what}[1]"))
+
+
+def _points(a: Any, what: str) -> np.ndarray:
+    arr = points(a, what)
+    if arr.ndim != 2 or arr.shape[1] != 2:
+        raise ValueError(f"{what}: expected an array of shape (n, 2), got shape {arr.shape}")
+    return np.ascontiguousarray(arr)
+
+
+class GridMap:
+    """An occupancy grid prepared for shortest-path queries.
+
+    occupied: a 2-D array (rows, cols), true where a cell is blocked (any array numpy turns into
+    bool: a MovingAI map's ``OccupancyMap.occupied``, a costmap thresholded by the caller).
+    Building takes a few milliseconds a million cells; each corner's edges are found on first
+    use and kept (``prepare`` finds them all now). Thread-safe; queries release the GIL.
+    """
+
+    def __init__(self, occupied: Any) -> None:
+        arr = np.asarray(occupied)
+        if arr.ndim != 2:
+            raise ValueError(f"occupied: expected a 2-D array (rows, cols), got shape {arr.shape}")
+        if arr.dtype != bool:
+            if not (np.issubdtype(arr.dtype, np.number) or arr.dtype == object):
+                raise TypeError(f"occupied: expected a boolean array, got dtype {arr.dtype}")
+            arr = arr.astype(bool)
+        self._grid = _core().Grid(np.ascontiguousarray(arr))
+        self.occupied = arr
+
+    @property
+    def size(self) -> Tuple[int, int]:
+        """(width, height) in cells."""
+        w, h = self._grid.size
+        return (int(w), int(h))
+
+    @property
+    def corners(self) -> int:
+        """The number of convex cell corners (the points shortest paths turn at)."""
+        return int(self._grid.corners)
+
+    def check_point(self, p: Sequence[float], what: str = "point") -> None:
+        """ValueError naming ``what`` unless ``p`` is a legal query point (in the map, not in a
+        blocked cell, not on a double corner whose own cell is blocked)."""
+        self._grid.check_point(_point(p, what), what)
+
+    def segment_free(self, a: Sequence[float], b: Sequence[float]) -> bool:
+        """Is the straight segment from ``a`` to ``b`` free by the rules above? Exact when both
+        are lattice points (or have coordinates that are multiples of a power of two)."""
+        return bool(self._grid.segment_free(_point(a, "a"), _point(b, "b")))
+
+    def prepare(self, time_limit_s: Optional[float] = None) -> int:
+        """Finds every corner's edges now, on the core's threads (GIL released); returns how many
+        (each counted at both ends). Queries give the same answers either way; prepared, none
+        pays for edges. TimeoutError past ``time_limit_s`` seconds (the edges found stay)."""
+        return int(self._grid.prepare(_limit(time_limit_s)))
+
+    def shortest_path(
+        self,
+        start: Sequence[float],
+        goal: Sequence[float],
+        time_limit_s: Optional[float] = None,
+    ) -> Optional[GridPath]:
+        """The shortest path from ``start`` to ``goal`` (cell units), or None when the goal cannot
+        be reached. ValueError naming the point when one is illegal; TimeoutError past
+        ``time_limit_s`` seconds; Ctrl-C raises KeyboardInterrupt."""
+        a, b = _point(start, "start"), _point(goal, "goal")
+        found = self._grid.shortest_path(a, b, _limit(time_limit_s))
+        if found is None:
+            return None
+        pts, length = found
+        return GridPath(points=pts, length=float(length))
+
+    def shortest_paths(
+        self,
+        starts: Any,
+        goals: Any,
+        time_limit_s: Optional[float] = None,
+    ) -> Tuple[np.ndarray, List[Optional[np.ndarray]]]:
+        """Many queries at once, in parallel on the core's threads with the GIL released:
+        ``starts`` and ``goals`` arrays of shape (n, 2). Returns the lengths (a float array, NaN
+        where no path exists) and the paths ((k, 2) arrays, None where none exists), in order.
+        ValueError naming the first illegal point (``starts[i]``); TimeoutError past
+        ``time_limit_s`` seconds for the whole batch."""
+        a, b = _points(starts, "starts"), _points(goals, "goals")
+        if len(a) != len(b):
+            raise ValueError(f"starts and goals: {len(a)} starts but {len(b)} goals")
+        lengths, paths = self._grid.shortest_paths(a, b, _limit(time_limit_s))
+        return lengths, list(paths)
+
+    def __repr__(self) -> str:
+        w, h = self.size
+        return f"GridMap({w} x {h} cells, {self.corners} corners)"

@@ -1,0 +1,194 @@
+//! The grid-map engine, as `gapath_rs._core.Grid`: exact any-angle shortest paths by the GPPC
+//! rules, one query or a batch (GIL released, rayon across queries).
+
+use numpy::{IntoPyArray, PyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+
+use super::conversion::{check_limit, err, guarded, Deadline, SignalWatch};
+use crate::grid::{Found, Grid, PointError, Pt};
+
+/// An occupancy grid prepared for queries: `blocked` a (rows, cols) bool array, row y is cell
+/// row y (cell (x, y) is the square [x, x+1] × [y, y+1], cell units).
+#[pyclass(name = "Grid", module = "gapath_rs._core", frozen)]
+pub struct PyGrid {
+    grid: Grid,
+}
+
+fn explain(what: &str, p: Pt, e: PointError) -> PyErr {
+    let why = match e {
+        PointError::NotFinite => "coordinates must be finite",
+        PointError::OutOfBounds => "lies outside the map",
+        PointError::Blocked => "lies inside a blocked cell (or on an edge or point closed on every side)",
+        PointError::OffDoubleCorner => {
+            "lies on a double corner whose own cell (x, y) is blocked (the GPPC rules allow no path from it)"
+        }
+    };
+    err(format!("{what} ({:?}, {:?}): {why}", p.0, p.1))
+}
+
+impl PyGrid {
+    fn check(&self, what: &str, p: Pt) -> PyResult<Pt> {
+        self.grid.check_point(p).map_err(|e| explain(what, p, e))?;
+        Ok(p)
+    }
+
+    fn points(&self, what: &str, a: &PyReadonlyArray2<'_, f64>) -> PyResult<Vec<Pt>> {
+        let shape = a.shape();
+        if shape.len() != 2 || shape[1] != 2 {
+            return Err(err(format!(
+                "{what}: expected an array of shape (n, 2), got {shape:?}"
+            )));
+        }
+        let v = a.as_array();
+        (0..shape[0])
+            .map(|i| self.check(&format!("{what}[{i}]"), (v[[i, 0]], v[[i, 1]])))
+            .collect()
+    }
+}
+
+fn path_array<'py>(py: Python<'py>, f: &Found) -> Bound<'py, numpy::PyArray2<f64>> {
+    let flat: Vec<f64> = f.path.iter().flat_map(|p| [p.0, p.1]).collect();
+    numpy::ndarray::Array2::from_shape_vec((f.path.len(), 2), flat)
+        .expect("two coordinates a point")
+        .into_pyarray(py)
+}
+
+#[pymethods]
+impl PyGrid {
+    #[new]
+    fn new(py: Python<'_>, blocked: PyReadonlyArray2<'_, bool>) -> PyResult<Self> {
+        let shape = blocked.shape().to_vec();
+        let cells: Vec<bool> = blocked.as_array().iter().copied().collect();
+        let grid = py
+            .detach(|| guarded("Grid", || Grid::new(shape[1], shape[0], &cells)))?
+            .map_err(|e| err(format!("blocked: {e}")))?;
+        Ok(PyGrid { grid })
+    }
+
+    /// (width, height), cells.
+    #[getter]
+    fn size(&self) -> (usize, usize) {
+        self.grid.size()
+    }
+
+    /// The number of convex corners (the vertices paths turn at).
+    #[getter]
+    fn corners(&self) -> usize {
+        self.grid.corner_count()
+    }
+
+    /// The number of edges found so far (each counted at both ends).
+    #[getter]
+    fn edges_found(&self) -> usize {
+        self.grid.edges_found()
+    }
+
+    /// ValueError naming `what` unless `p` is a legal query point.
+    #[pyo3(signature = (p, what="point"))]
+    fn check_point(&self, p: (f64, f64), what: &str) -> PyResult<()> {
+        self.check(what, p).map(|_| ())
+    }
+
+    /// Is the segment from `a` to `b` free by the GPPC rules (the ends' own restrictions aside)?
+    fn segment_free(&self, a: (f64, f64), b: (f64, f64)) -> PyResult<bool> {
+        for (w, p) in [("a", a), ("b", b)] {
+            if !(p.0.is_finite() && p.1.is_finite()) {
+                return Err(explain(w, p, PointError::NotFinite));
+            }
+        }
+        Ok(self.grid.segment_free(a, b))
+    }
+
+    /// Finds every corner's edges now (GIL released, all threads): the number of edges. Past
+    /// `time_limit_s` seconds, TimeoutError (the edges found stay).
+    #[pyo3(signature = (time_limit_s=None))]
+    fn prepare(&self, py: Python<'_>, time_limit_s: Option<f64>) -> PyResult<usize> {
+        check_limit(time_limit_s)?;
+        let (over, watch) = (Deadline::new(time_limit_s), SignalWatch::new(py)?);
+        let halted = || over.passed() || watch.check();
+        let grid = &self.grid;
+        let n = watch.run(py, || guarded("Grid.prepare", || grid.prepare(&halted)))?;
+        let n = watch.outcome(n)?;
+        n.ok_or_else(|| over.error("Grid.prepare"))
+    }
+
+    /// The shortest path from `start` to `goal`: (points as an (n, 2) array, length), or None
+    /// when there is none. start == goal gives the one-point path and length 0.
+    #[pyo3(signature = (start, goal, time_limit_s=None))]
+    fn shortest_path<'py>(
+        &self,
+        py: Python<'py>,
+        start: (f64, f64),
+        goal: (f64, f64),
+        time_limit_s: Option<f64>,
+    ) -> PyResult<Option<(Bound<'py, numpy::PyArray2<f64>>, f64)>> {
+        let (a, b) = (self.check("start", start)?, self.check("goal", goal)?);
+        check_limit(time_limit_s)?;
+        let (over, watch) = (Deadline::new(time_limit_s), SignalWatch::new(py)?);
+        let halted = || over.passed() || watch.check();
+        let grid = &self.grid;
+        let found = py.detach(|| guarded("Grid.shortest_path", || grid.shortest(a, b, &halted)))?;
+        match watch.outcome(found)? {
+            Ok(f) => Ok(f.map(|f| (path_array(py, &f), f.length))),
+            Err(_) => Err(over.error("Grid.shortest_path")),
+        }
+    }
+
+    /// Many queries at once (GIL released, rayon across queries): `starts` and `goals` (n, 2)
+    /// arrays; returns (lengths, a float64 array with NaN where no path exists; paths, a list of
+    /// (k, 2) arrays or None).
+    #[pyo3(signature = (starts, goals, time_limit_s=None))]
+    #[allow(clippy::type_complexity)] // a pair of what Python gets back
+    fn shortest_paths<'py>(
+        &self,
+        py: Python<'py>,
+        starts: PyReadonlyArray2<'py, f64>,
+        goals: PyReadonlyArray2<'py, f64>,
+        time_limit_s: Option<f64>,
+    ) -> PyResult<(
+        Bound<'py, PyArray1<f64>>,
+        Vec<Option<Bound<'py, numpy::PyArray2<f64>>>>,
+    )> {
+        let (a, b) = (
+            self.points("starts", &starts)?,
+            self.points("goals", &goals)?,
+        );
+        if a.len() != b.len() {
+            return Err(err(format!(
+                "starts and goals: {} starts but {} goals",
+                a.len(),
+                b.len()
+            )));
+        }
+        check_limit(time_limit_s)?;
+        let queries: Vec<(Pt, Pt)> = a.into_iter().zip(b).collect();
+        let (over, watch) = (Deadline::new(time_limit_s), SignalWatch::new(py)?);
+        let halted = || over.passed() || watch.check();
+        let grid = &self.grid;
+        let found = watch.run(py, || {
+            guarded("Grid.shortest_paths", || {
+                grid.shortest_many(&queries, &halted)
+            })
+        })?;
+        let found = watch
+            .outcome(found)?
+            .map_err(|_| over.error("Grid.shortest_paths"))?;
+        let lengths: Vec<f64> = found
+            .iter()
+            .map(|f| f.as_ref().map_or(f64::NAN, |f| f.length))
+            .collect();
+        let paths = found
+            .iter()
+            .map(|f| f.as_ref().map(|f| path_array(py, f)))
+            .collect();
+        Ok((lengths.into_pyarray(py), paths))
+    }
+
+    fn __repr__(&self) -> String {
+        let (w, h) = self.grid.size();
+        format!(
+            "Grid({w} x {h} cells, {} corners)",
+            self.grid.corner_count()
+        )
+    }
+}
