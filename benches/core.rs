@@ -216,7 +216,7 @@ fn grid_queries(c: &mut Criterion) {
                 .count()
         })
     });
-    grid.prepare(&|| false);
+    grid.prepare(&|| false).unwrap();
     g.throughput(Throughput::Elements(qs.len() as u64));
     g.bench_function("200 queries, prepared", |b| {
         b.iter(|| {

@@ -52,7 +52,6 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import argparse
 import json
 import math
-import resource
 import statistics
 import subprocess
 import sys
@@ -253,8 +252,9 @@ def load_occ(map_path):
 
 
 def worker_gapath(map_path, scen_path, out_path):
-    base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     from gapath_rs.grid import GridMap
+
+    base = vm_hwm_mb()
 
     occ = load_occ(map_path)
     qs = read_gppc_scen(scen_path)
@@ -282,7 +282,7 @@ def worker_gapath(map_path, scen_path, out_path):
     t = time.perf_counter_ns()
     grid.shortest_paths(starts, goals)
     batch_ns = (time.perf_counter_ns() - t) / max(1, len(qs))
-    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    peak = vm_hwm_mb()
     Path(out_path).write_text(
         json.dumps(
             {
@@ -294,8 +294,8 @@ def worker_gapath(map_path, scen_path, out_path):
                 "batch_ns": batch_ns,
                 "lengths": lengths,
                 "paths": paths,
-                "peak_mb": peak / 1024,
-                "engine_mb": (peak - base) / 1024,
+                "peak_mb": peak,
+                "engine_mb": peak - base,
             }
         )
     )
@@ -329,8 +329,20 @@ def run_self(*args, timeout=ENTRY_TIMEOUT_S):
 # Entries
 
 
+def vm_hwm_mb(pid="self"):
+    """A process's peak resident memory (VmHWM), MB: it starts anew at exec, unlike ru_maxrss,
+    which a child inherits from the forked parent."""
+    try:
+        for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) / 1024
+    except OSError:
+        pass
+    return 0.0
+
+
 def run_child(cmd, cwd, timeout):
-    """Run cmd in cwd: (wall seconds, peak RSS in MB, return code)."""
+    """Run cmd in cwd: (wall seconds, peak resident MB by polling VmHWM, return code)."""
     # Entries that ship shared libraries (Polyanya's fade2d) find them on the library path.
     libs = sorted({str(f.parent) for f in Path(cwd).rglob("*.so")})
     env = dict(os.environ, LD_LIBRARY_PATH=":".join([*libs, os.environ.get("LD_LIBRARY_PATH", "")]))
@@ -338,18 +350,27 @@ def run_child(cmd, cwd, timeout):
     p = subprocess.Popen(
         cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env
     )
-    deadline = t0 + timeout
-    while True:
-        pid, status, usage = os.wait4(p.pid, os.WNOHANG)
-        if pid:
-            break
-        if time.perf_counter() > deadline:
+    peak = 0.0
+    while p.poll() is None:
+        peak = max(peak, vm_hwm_mb(p.pid))
+        if time.perf_counter() > t0 + timeout:
             p.kill()
-            pid, status, usage = os.wait4(p.pid, 0)
-            return time.perf_counter() - t0, usage.ru_maxrss / 1024, -9
-        time.sleep(0.005)
-    p.returncode = os.waitstatus_to_exitcode(status)
-    return time.perf_counter() - t0, usage.ru_maxrss / 1024, p.returncode
+            p.wait()
+            return time.perf_counter() - t0, peak, -9
+        time.sleep(0.002)
+    return time.perf_counter() - t0, peak, p.returncode
+
+
+def pmap_rss_mb(info):
+    """The largest RSS of the harness's run.info (`pmap -x` totals, after its setup and at its
+    end): GPPC's own memory measure."""
+    best = 0.0
+    if info.exists():
+        for line in info.read_text().splitlines():
+            f = line.split()
+            if len(f) >= 4 and f[0] == "total":
+                best = max(best, int(f[3]) / 1024)
+    return best
 
 
 def run_entry(entry, map_path, scen_path, do_pre, timeout=ENTRY_TIMEOUT_S):
@@ -366,10 +387,10 @@ def run_entry(entry, map_path, scen_path, do_pre, timeout=ENTRY_TIMEOUT_S):
             pre_rc=rc,
             storage_mb=sum(f.stat().st_size for f in mine if f.is_file()) / 2**20,
         )
-    for f in ("result.csv", "run.stdout"):
+    for f in ("result.csv", "run.stdout", "run.info"):
         (entry / f).unlink(missing_ok=True)
     wall, peak, rc = run_child(["./run", "-check", str(map_path), str(scen_path)], entry, timeout)
-    out.update(run_s=wall, peak_mb=peak, rc=rc)
+    out.update(run_s=wall, peak_mb=max(peak, pmap_rss_mb(entry / "run.info")), rc=rc)
     if rc != 0 or not (entry / "result.csv").exists():
         return out
     rows = (entry / "result.csv").read_text().splitlines()[1:]
@@ -448,6 +469,8 @@ def main():
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--maps", default=",".join((*SHARED_MAPS, "AcrosstheCape", *GENERATED)))
     ap.add_argument("--json", type=Path, help="write the results here")
+    ap.add_argument("--markdown", type=Path, help="write the tables here, in Markdown")
+    ap.add_argument("--from-json", type=Path, help="print (and --markdown) a saved run's tables")
     ap.add_argument("--only", help="the entries to run, comma-separated (default: every one built)")
     ap.add_argument(
         "--entry-timeout", type=float, default=ENTRY_TIMEOUT_S, help="seconds per entry call"
@@ -466,6 +489,12 @@ def main():
         return build(args.build.resolve())
     if args.write_scen:
         return write_shared_scen()
+    if args.from_json:
+        report = json.loads(args.from_json.read_text())
+        print_tables(report)
+        if args.markdown:
+            args.markdown.write_text(markdown(report))
+        return None
     entries_dir = args.entries.resolve() if args.entries else None
     entries = built_entries(entries_dir)
     if args.only:
@@ -495,6 +524,8 @@ def main():
     print_tables(report)
     if args.json:
         args.json.write_text(json.dumps(report, indent=1) + "\n")
+    if args.markdown:
+        args.markdown.write_text(markdown(report))
 
 
 def finish(results, the_maps, entries_dir, work):
@@ -559,6 +590,7 @@ def finish(results, the_maps, entries_dir, work):
             pre_s=statistics.median(o["build_s"] for o in ours),
             storage_mb=0.0,
             peak_mb=max(o["peak_mb"] for o in ours),
+            engine_mb=max(o["engine_mb"] for o in ours),
         )
         rows["gapath_rs prepared"] = dict(
             base,
@@ -640,6 +672,48 @@ def print_tables(report):
                 f" median {r['fresh_median']:.2f}x, fresh mean {r['fresh_mean']:.2f}x, batch"
                 f" {r['batch_mean']:.2f}x"
             )
+
+
+def markdown(report):
+    """The tables of a run, one per map, in Markdown (the docs page pastes them)."""
+    out = []
+    for name, m in report["maps"].items():
+        out.append(f"#### {name} ({m['size'][0]}×{m['size'][1]}, {m['queries']} queries)\n")
+        out.append(
+            "| runner | solved | optimal | valid (GPPC / ours) | mean µs | median µs | p90 µs |"
+            " preparation s | storage MB | peak RAM MB |"
+        )
+        out.append("|---|---|---|---|---|---|---|---|---|---|")
+        for runner, row in m["rows"].items():
+            if "error" in row:
+                out.append(f"| {runner} | {row['error']} | | | | | | | | |")
+                continue
+
+            def f(key, fmt):
+                v = row.get(key)
+                return format(v, fmt) if v is not None else "–"
+
+            valid = f"{f('valid_gppc', 'd')} / {f('valid_own_judge', 'd')}"
+            ram = f("peak_mb", ".0f")
+            if row.get("engine_mb") is not None:
+                ram += f" ({row['engine_mb']:.0f} engine)"  # the rest is the Python interpreter
+            out.append(
+                f"| {runner} | {f('solved', 'd')} | {f('optimal', 'd')} | {valid} |"
+                f" {f('mean_us', '.1f')} | {f('median_us', '.1f')} | {f('p90_us', '.1f')} |"
+                f" {f('pre_s', '.3f')} | {f('storage_mb', '.1f')} | {ram} |"
+            )
+        if m["ratios"]:
+            out.append(
+                "\n| gapath_rs ÷ entry | prepared, median | fresh, median | fresh, mean | batch |"
+            )
+            out.append("|---|---|---|---|---|")
+            for runner, r in m["ratios"].items():
+                out.append(
+                    f"| {runner} | {r['prepared_median']:.2f} | {r['fresh_median']:.2f} |"
+                    f" {r['fresh_mean']:.2f} | {r['batch_mean']:.2f} |"
+                )
+        out.append("")
+    return "\n".join(out) + "\n"
 
 
 if __name__ == "__main__":

@@ -126,7 +126,9 @@ class GridMap:
     def prepare(self, time_limit_s: Optional[float] = None) -> int:
         """Finds every corner's edges now, on the core's threads (GIL released); returns how many
         (each counted at both ends). Queries give the same answers either way; prepared, none
-        pays for edges. TimeoutError past ``time_limit_s`` seconds (the edges found stay)."""
+        pays for edges. TimeoutError past ``time_limit_s`` seconds (the edges found stay);
+        MemoryError when they would not fit in this machine's memory (estimated first from a
+        sample of corners: a map of scattered single cells can have millions of corners)."""
         return int(self._grid.prepare(_limit(time_limit_s)))
 
     def shortest_path(

@@ -32,16 +32,35 @@ pub type Pt = (f64, f64);
 /// The largest side a grid may have, cells (keeps every product exact in f64).
 pub const MAX_SIDE: usize = 1 << 20;
 
+/// Corners whose edges `prepare` finds first, to estimate the memory of all of them.
+const PREPARE_SAMPLE: u32 = 64;
+
+/// Bytes an edge takes: its end (u32), direction and length (f64 each).
+const EDGE_BYTES: f64 = 20.0;
+
 /// How many settled nodes between two looks at `halted`.
 const HALT_EVERY: usize = 256;
 
 /// Widening of the float ranges that only pick candidates (exact tests decide).
 const PICK_EPS: f64 = 1e-7;
 
-/// The first search's bound, times the straight distance (plus 2 cells), and the factor each
-/// later one grows by: most shortest paths on maps are within a few percent of straight.
-const FIRST_BOUND: f64 = 1.0;
-const GROW_BOUND: f64 = 1.2;
+/// How a query widens its ellipses: the first bound, times the straight distance (plus 2
+/// cells), the factor each later one grows by, and how many pruned searches come before an
+/// unpruned one (most shortest paths on open maps are within a few percent of straight, those
+/// of mazes many times longer).
+#[derive(Clone, Copy, Debug)]
+struct Widening {
+    first: f64,
+    grow: f64,
+    pruned_tries: usize,
+}
+
+// Chosen by timing the GPPC bench's nine maps (open, maze, rooms, warehouse, random) each way.
+const WIDENING: Widening = Widening {
+    first: 1.02,
+    grow: 2.0,
+    pruned_tries: 1,
+};
 
 #[derive(Clone, Copy, Debug)]
 struct Corner {
@@ -765,10 +784,20 @@ impl Grid {
         }
     }
 
-    /// Finds every corner's edges now, in parallel: the number of edges (each counted at both
-    /// ends), or None when `halted` said stop first (the edges found so far are kept).
-    pub fn prepare(&self, halted: &(dyn Fn() -> bool + Sync)) -> Option<usize> {
+    /// Finds every corner's edges now, in parallel: Ok(the number of edges, each counted at both
+    /// ends), Ok(None) when `halted` said stop first (the edges found so far are kept), Err when
+    /// the edges would not fit in this machine's memory (estimated from a sample of corners).
+    pub fn prepare(&self, halted: &(dyn Fn() -> bool + Sync)) -> Result<Option<usize>, String> {
         let n = self.corners.len() as u32;
+        if n == 0 {
+            return Ok(Some(0));
+        }
+        let step = (n / PREPARE_SAMPLE).max(1);
+        let sample: Vec<u32> = (0..n).step_by(step as usize).collect();
+        let found: usize = sample.par_iter().map(|&c| self.edges_of(c).to.len()).sum();
+        let per_corner = found as f64 / sample.len() as f64;
+        let bytes = (per_corner * n as f64 * EDGE_BYTES * 1.5) as u64 + n as u64 * 64;
+        crate::config::affordable(bytes).map_err(|e| format!("the edges of {n} corners: {e}"))?;
         let stop = std::sync::atomic::AtomicBool::new(false);
         (0..n).into_par_iter().with_min_len(64).for_each(|c| {
             if stop.load(std::sync::atomic::Ordering::Relaxed) {
@@ -781,14 +810,9 @@ impl Grid {
             self.edges_of(c);
         });
         if stop.into_inner() {
-            return None;
+            return Ok(None);
         }
-        Some(
-            self.edges
-                .iter()
-                .map(|e| e.get().map_or(0, |v| v.to.len()))
-                .sum(),
-        )
+        Ok(Some(self.edges_found()))
     }
 
     /// The number of edges found so far (each counted at both ends).
@@ -838,7 +862,7 @@ impl Grid {
             }));
         }
         let mut s = self.take_scratch();
-        let found = self.search(a, b, &mut s, halted);
+        let found = self.search(a, b, &mut s, halted, WIDENING);
         self.give_scratch(s);
         found
     }
@@ -853,35 +877,53 @@ impl Grid {
         self.taut_end(c, d) && self.end_allows(b, (-d.0, -d.1)) && self.segment_free(q, b)
     }
 
-    /// A* over the corners from `a` to `b` (not in sight of each other), first within an
-    /// ellipse a little longer than the straight line, then wider ones: a path no longer than
-    /// the bound has every corner inside, so the first path found within its bound is the
-    /// shortest; a search that cut nothing off is complete.
+    /// A* over the corners from `a` to `b` (not in sight of each other), within ellipses of
+    /// growing bounds: a path no longer than a bound has all its corners inside, so a search
+    /// pruned to the ellipse finds the shortest path when it is no longer than the bound, and a
+    /// search that cut nothing off is complete.
     fn search(
         &self,
         a: Pt,
         b: Pt,
         s: &mut Scratch,
         halted: &dyn Fn() -> bool,
+        w: Widening,
     ) -> Result<Option<Found>, Halted> {
-        let mut bound = dist(a, b) * FIRST_BOUND + 2.0;
-        loop {
+        // Near-straight paths are settled by searches pruned to growing ellipses.
+        let mut bound = dist(a, b) * w.first + 2.0;
+        for _ in 0..w.pruned_tries {
             let e = Ellipse::new(a, b, bound);
-            let (found, complete) = self.search_within(a, b, &e, bound, s, halted)?;
+            let (found, complete) = self.search_within(a, b, Some(&e), bound, s, halted)?;
             match found {
-                Some(f) if f.length <= bound => return Ok(Some(f)),
-                _ if complete => return Ok(found),
-                _ => bound *= GROW_BOUND,
+                Some(f) => return Ok(Some(f)),
+                None if complete => return Ok(None),
+                None => bound *= w.grow,
             }
+        }
+        // Then one search unpruned from the start's corners in the last ellipse: its length L
+        // bounds the shortest, whose corners lie in the ellipse of bound L.
+        let e = Ellipse::new(a, b, bound);
+        let (found, complete) = self.search_within(a, b, Some(&e), f64::INFINITY, s, halted)?;
+        match found {
+            Some(f) if f.length <= bound || complete => Ok(Some(f)),
+            Some(f) => {
+                let last = f.length * (1.0 + 1e-9);
+                let e = Ellipse::new(a, b, last);
+                let (better, _) = self.search_within(a, b, Some(&e), last, s, halted)?;
+                Ok(better.filter(|g| g.length < f.length).or(Some(f)))
+            }
+            None if complete => Ok(None),
+            None => Ok(self.search_within(a, b, None, f64::INFINITY, s, halted)?.0),
         }
     }
 
-    /// One A* within ellipse `e` (nodes past `bound` dropped): (the path, no cut made).
+    /// One A* from the start's corners within ellipse `e` (all of them without one), nodes past
+    /// `bound` dropped: (the path, whether nothing was cut off).
     fn search_within(
         &self,
         a: Pt,
         b: Pt,
-        e: &Ellipse,
+        e: Option<&Ellipse>,
         bound: f64,
         s: &mut Scratch,
         halted: &dyn Fn() -> bool,
@@ -890,7 +932,7 @@ impl Grid {
         let mut vis = std::mem::take(&mut s.visible);
         const START: u32 = u32::MAX;
         let mut open = BinaryHeap::new();
-        let mut cut = self.visible_within(a, Some(e), &mut vis);
+        let mut cut = self.visible_within(a, e, &mut vis);
         for &c in &vis {
             let q = self.point(c);
             let d = (q.0 - a.0, q.1 - a.1);
@@ -1168,7 +1210,7 @@ mod tests {
             .map(|&(a, b)| g.shortest(a, b, &|| false).unwrap())
             .collect();
         let h = Grid::new(24, 20, &cells).unwrap();
-        assert!(h.prepare(&|| false).unwrap() > 0);
+        assert!(h.prepare(&|| false).unwrap().unwrap() > 0);
         assert_eq!(h.shortest_many(&qs, &|| false).unwrap(), lazy);
     }
 

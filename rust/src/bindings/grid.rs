@@ -2,6 +2,7 @@
 //! rules, one query or a batch (GIL released, rayon across queries).
 
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::exceptions::PyMemoryError;
 use pyo3::prelude::*;
 
 use super::conversion::{check_limit, err, guarded, Deadline, SignalWatch};
@@ -100,7 +101,8 @@ impl PyGrid {
     }
 
     /// Finds every corner's edges now (GIL released, all threads): the number of edges. Past
-    /// `time_limit_s` seconds, TimeoutError (the edges found stay).
+    /// `time_limit_s` seconds, TimeoutError (the edges found stay); MemoryError when they would
+    /// not fit in memory (estimated from a sample of corners first).
     #[pyo3(signature = (time_limit_s=None))]
     fn prepare(&self, py: Python<'_>, time_limit_s: Option<f64>) -> PyResult<usize> {
         check_limit(time_limit_s)?;
@@ -108,7 +110,7 @@ impl PyGrid {
         let halted = || over.passed() || watch.check();
         let grid = &self.grid;
         let n = watch.run(py, || guarded("Grid.prepare", || grid.prepare(&halted)))?;
-        let n = watch.outcome(n)?;
+        let n = watch.outcome(n)?.map_err(PyMemoryError::new_err)?;
         n.ok_or_else(|| over.error("Grid.prepare"))
     }
 
