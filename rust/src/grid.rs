@@ -171,6 +171,8 @@ pub struct Grid {
     // Free runs [a, b) of each row: runs[row_runs[y]..row_runs[y + 1]].
     row_runs: Vec<u32>,
     runs: Vec<(i32, i32)>,
+    // Per run, how many following rows (towards y + 1, then towards y - 1) have the same run.
+    repeats: [Vec<u32>; 2],
     // Corners of each lattice line y (0..=h) sorted by x: corners[line_start[y]..line_start[y + 1]].
     line_start: Vec<u32>,
     corners: Vec<Corner>,
@@ -307,6 +309,7 @@ impl Grid {
             blocked: pad,
             row_runs: Vec::with_capacity(h + 1),
             runs: Vec::new(),
+            repeats: [Vec::new(), Vec::new()],
             line_start: Vec::with_capacity(h + 2),
             corners: Vec::new(),
             edges: Vec::new(),
@@ -328,6 +331,7 @@ impl Grid {
             }
         }
         g.row_runs.push(g.runs.len() as u32);
+        g.repeats = [g.count_repeats(1), g.count_repeats(-1)];
         for y in 0..=hi {
             g.line_start.push(g.corners.len() as u32);
             for x in 0..=wi {
@@ -339,6 +343,30 @@ impl Grid {
         g.line_start.push(g.corners.len() as u32);
         g.edges = (0..g.corners.len()).map(|_| OnceLock::new()).collect();
         Ok(g)
+    }
+
+    /// Per run, how many rows after its own (in direction `step`) have the same run.
+    fn count_repeats(&self, step: i32) -> Vec<u32> {
+        let mut out = vec![0u32; self.runs.len()];
+        let rows: Vec<i32> = if step > 0 {
+            (0..self.h).rev().collect()
+        } else {
+            (0..self.h).collect()
+        };
+        for y in rows {
+            let (next, base) = (y + step, self.row_runs[y as usize] as usize);
+            if next < 0 || next >= self.h {
+                continue;
+            }
+            let other = self.row(next);
+            let nbase = self.row_runs[next as usize] as usize;
+            for (i, r) in self.row(y).iter().enumerate() {
+                if let Ok(j) = other.binary_search(r) {
+                    out[base + i] = out[nbase + j] + 1;
+                }
+            }
+        }
+        out
     }
 
     /// Width and height, cells.
@@ -601,6 +629,7 @@ impl Grid {
         let row_of = |t: i32| if up { t } else { -t - 1 };
         let line_of = |t: i32| if up { t } else { -t };
         let top = if up { self.h } else { 0 };
+        let repeats = &self.repeats[usize::from(!up)];
         let r0 = pt.floor() as i32;
         let first = row_of(r0);
         let (lo, hi) = if is_int(px) {
@@ -617,69 +646,62 @@ impl Grid {
                 None => return false,
             }
         };
-        let mut t = r0 + 1;
-        let d1 = t as f64 - pt;
-        let mut wedges = vec![Wedge {
-            left: Slope {
-                num: lo as f64 - px,
-                den: d1,
+        let d1 = (r0 + 1) as f64 - pt;
+        let slope = |num: f64, den: f64| Slope { num, den };
+        // Each wedge with the line it is free up to, depth first: a wedge inside a run that the
+        // next rows repeat jumps over them (no corner lies on their lines inside such a run).
+        let mut stack = vec![(
+            Wedge {
+                left: slope(lo as f64 - px, d1),
+                right: slope(hi as f64 - px, d1),
             },
-            right: Slope {
-                num: hi as f64 - px,
-                den: d1,
-            },
-        }];
-        let mut next = Vec::new();
+            r0 + 1,
+        )];
         let mut cut = false;
-        loop {
+        while let Some((w, t)) = stack.pop() {
             let line = line_of(t);
             let dt = t as f64 - pt;
-            self.collect(px, dt, line, &wedges, out);
-            if line_of(t) == top || wedges.is_empty() {
-                return cut;
+            self.collect(px, dt, line, std::slice::from_ref(&w), out);
+            if line == top {
+                continue;
             }
-            let runs = self.row(row_of(t));
+            let row = row_of(t);
+            let runs = self.row(row);
+            let base = self.row_runs[row as usize] as usize;
             let dt1 = dt + 1.0;
-            next.clear();
-            // The ellipse's range on the next line (None: it misses it), once per row.
-            let keep = within.map(|e| e.span(line_of(t + 1) as f64));
-            for w in &wedges {
-                let (l0, l1) = (px + w.left.at(dt), px + w.left.at(dt1));
-                let (h0, h1) = (px + w.right.at(dt), px + w.right.at(dt1));
-                let (lo, hi) = (l0.min(l1) - PICK_EPS, h0.max(h1) + PICK_EPS);
-                let mut i = runs.partition_point(|&(_, b)| (b as f64) < lo);
-                while i < runs.len() && (runs[i].0 as f64) <= hi {
-                    let (a, b) = runs[i];
-                    i += 1;
-                    let (a, b) = (a as f64 - px, b as f64 - px);
-                    let left = w
-                        .left
-                        .max(Slope { num: a, den: dt })
-                        .max(Slope { num: a, den: dt1 });
-                    let right = w
-                        .right
-                        .min(Slope { num: b, den: dt })
-                        .min(Slope { num: b, den: dt1 });
-                    if !left.le(right) {
-                        continue;
-                    }
-                    // A single ray through a double corner is closed there.
-                    if left.same(right) && self.ray_hits_double(px, pt, left, t, line) {
-                        continue;
-                    }
-                    if let Some(span) = keep {
-                        let (xl, xr) = (px + left.at(dt1), px + right.at(dt1));
-                        if !span.is_some_and(|(lo, hi)| xr >= lo && xl <= hi) {
-                            cut = true;
-                            continue;
-                        }
-                    }
-                    next.push(Wedge { left, right });
+            let (l0, l1) = (px + w.left.at(dt), px + w.left.at(dt1));
+            let (h0, h1) = (px + w.right.at(dt), px + w.right.at(dt1));
+            let (lo, hi) = (l0.min(l1) - PICK_EPS, h0.max(h1) + PICK_EPS);
+            let mut i = runs.partition_point(|&(_, b)| (b as f64) < lo);
+            while i < runs.len() && (runs[i].0 as f64) <= hi {
+                let (a, b) = runs[i];
+                let same = repeats[base + i] as i32;
+                i += 1;
+                let (a, b) = (a as f64 - px, b as f64 - px);
+                // Free through this run from line t to the far line of its repeats.
+                let far = dt1 + same as f64;
+                let left = w.left.max(slope(a, dt)).max(slope(a, far));
+                let right = w.right.min(slope(b, dt)).min(slope(b, far));
+                if !left.le(right) {
+                    continue;
                 }
+                // A single ray through a double corner is closed there.
+                if left.same(right) && self.ray_hits_double(px, pt, left, t, line) {
+                    continue;
+                }
+                let t_far = t + 1 + same;
+                if let Some(e) = within {
+                    let (xl, xr) = (px + left.at(far), px + right.at(far));
+                    let span = e.span(line_of(t_far) as f64);
+                    if !span.is_some_and(|(lo, hi)| xr >= lo && xl <= hi) {
+                        cut = true;
+                        continue;
+                    }
+                }
+                stack.push((Wedge { left, right }, t_far));
             }
-            std::mem::swap(&mut wedges, &mut next);
-            t += 1;
         }
+        cut
     }
 
     /// Does the ray of `slope` from the scan's point cross a double corner on line `t` (grid
@@ -1052,6 +1074,38 @@ mod tests {
         let mut s = Stream::new(seed, 0, 0, 0);
         let cells: Vec<bool> = (0..w * h).map(|_| s.uniform() < fill).collect();
         (Grid::new(w, h, &cells).unwrap(), cells)
+    }
+
+    /// Rectangles of blocked cells: rows that repeat, as in rooms, mazes and warehouses.
+    fn rect_grid(w: usize, h: usize, n: usize, seed: u64) -> Grid {
+        let mut s = Stream::new(seed, 0, 0, 5);
+        let mut cells = vec![false; w * h];
+        for _ in 0..n {
+            let (rw, rh) = (1 + s.below(5), 1 + s.below(8));
+            let (x, y) = (s.below(w - rw + 1), s.below(h - rh + 1));
+            for r in y..y + rh {
+                cells[r * w + x..r * w + x + rw].fill(true);
+            }
+        }
+        Grid::new(w, h, &cells).unwrap()
+    }
+
+    #[test]
+    fn the_scan_jumps_over_repeated_rows_and_sees_the_same() {
+        for seed in 0..30u64 {
+            let g = rect_grid(22, 18, 6 + seed as usize % 5, seed);
+            assert!(g.repeats.iter().any(|r| r.iter().any(|&k| k > 2)));
+            for p in lattice_points(&g) {
+                let mut got = Vec::new();
+                g.visible(p, &mut got);
+                got.retain(|&c| g.point(c) != p);
+                got.sort_unstable();
+                let n = got.len();
+                got.dedup();
+                assert_eq!(n, got.len(), "duplicates from {p:?}");
+                assert_eq!(got, plain_visible(&g, p), "seed {seed}, from {p:?}");
+            }
+        }
     }
 
     /// The plain computation: every lattice point (legal ones) tested against every other.
