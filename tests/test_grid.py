@@ -253,7 +253,7 @@ def test_occupancy_maps_and_workspaces_use_the_grid_engine(tmp_path):
     ws = gapath_rs.Workspace(grid_map)
     assert np.array_equal(ws.roadmap_path((2, 2), (1, 1)), path)
     assert np.array_equal(ws.roadmap_path((1, 1), (1, 1)), [[1.0, 1.0]])
-    with pytest.raises(ValueError, match=r"start \(2\.5, 1\.5\): lies inside a blocked cell"):
+    with pytest.raises(ValueError, match=r"start \(2\.5, 1\.5\) cells: lies inside a blocked cell"):
         grid_map.shortest_path((2.5, 1.5), (0, 0))
 
 
@@ -273,3 +273,8 @@ def test_ros_maps_convert_between_metres_and_cells(tmp_path):
     assert float(np.sum(np.hypot(*np.diff(path, axis=0).T))) == pytest.approx(0.5 * want, rel=1e-12)
     with pytest.raises(TypeError, match="goal: expected a point"):
         m.shortest_path((11.0, 21.5), 3)
+    lengths, paths = m.shortest_paths([(11.0, 21.5), (10.5, 20.5)], [(13.5, 21.5), (10.5, 20.5)])
+    assert np.array_equal(paths[0], path) and lengths[0] == pytest.approx(0.5 * want, rel=1e-12)
+    assert lengths[1] == 0.0 and paths[1].shape == (1, 2)
+    with pytest.raises(ValueError, match=r"t: goals\[0\] \(18\.0, 21\.5\) m: lies outside the map"):
+        m.shortest_paths([(11.0, 21.5)], [(18.0, 21.5)])

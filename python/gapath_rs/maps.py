@@ -184,20 +184,59 @@ class OccupancyMap:
         ys = y0 + c[:, 1] * res if self.y_down else y1 - c[:, 1] * res
         return np.stack([x0 + c[:, 0] * res, ys], axis=1)
 
+    def _cells_checked(self, p: Any, what: str) -> Tuple[float, float]:
+        """``to_cells(p)``, with a ValueError naming the world point when the grid refuses it."""
+        c = self.to_cells(p, what)
+        try:
+            self.grid().check_point(c, what)
+        except ValueError as e:
+            why = str(e).split("): ", 1)[-1]
+            raise ValueError(
+                f"{self.source}: {what} ({float(p[0])!r}, {float(p[1])!r}) {self.unit}: {why}"
+            ) from None
+        return c
+
     def shortest_path(
         self, start: Sequence[float], goal: Sequence[float], time_limit_s: Optional[float] = None
     ) -> Optional[np.ndarray]:
         """The exact shortest path of a point robot from start to goal (world coordinates) by the
         GPPC rules: an (n, 2) array (one point when start == goal), or None when none exists.
         ValueError naming the point when one is outside the map or in a blocked cell."""
-        found = self.grid().shortest_path(
-            self.to_cells(start, "start"), self.to_cells(goal, "goal"), time_limit_s=time_limit_s
-        )
+        a, b = self._cells_checked(start, "start"), self._cells_checked(goal, "goal")
+        found = self.grid().shortest_path(a, b, time_limit_s=time_limit_s)
         if found is None:
             return None
         out = self.to_world(found.points)
         out[0], out[-1] = start, goal  # the ends exactly as given
         return out
+
+    def shortest_paths(
+        self, starts: Any, goals: Any, time_limit_s: Optional[float] = None
+    ) -> Tuple[np.ndarray, List[Optional[np.ndarray]]]:
+        """Many queries at once (world coordinates, arrays of shape (n, 2)), in parallel with the
+        GIL released: the lengths (world units, NaN where no path exists) and the paths."""
+        a, b = np.asarray(starts, dtype=float), np.asarray(goals, dtype=float)
+        for what, arr in (("starts", a), ("goals", b)):
+            if arr.ndim != 2 or arr.shape[1] != 2:
+                raise ValueError(
+                    f"{what}: expected an array of shape (n, 2), got shape {arr.shape}"
+                )
+        cells = [
+            np.array([self._cells_checked(p, f"{w}[{i}]") for i, p in enumerate(arr)]).reshape(
+                -1, 2
+            )
+            for w, arr in (("starts", a), ("goals", b))
+        ]
+        lengths, paths = self.grid().shortest_paths(cells[0], cells[1], time_limit_s=time_limit_s)
+        out: List[Optional[np.ndarray]] = []
+        for k, p in enumerate(paths):
+            if p is None:
+                out.append(None)
+                continue
+            w = self.to_world(p)
+            w[0], w[-1] = a[k], b[k]  # the ends exactly as given
+            out.append(w)
+        return lengths * self.resolution, out
 
     @property
     def unit(self) -> str:
