@@ -62,17 +62,22 @@ def _judged(occ, grid, a, b):
     assert float(np.sum(np.hypot(seg[:, 0], seg[:, 1]))) == pytest.approx(got.length, rel=1e-12)
 
 
+def _judge_draws(occ, data, starts, goals, both_ways=False, n=4):
+    """Queries drawn from these starts and goals, each judged (and reversed, with both_ways)."""
+    grid = GridMap(occ)
+    for _ in range(n):
+        a, b = data.draw(st.sampled_from(starts)), data.draw(st.sampled_from(goals))
+        _judged(occ, grid, a, b)
+        if both_ways:
+            _judged(occ, grid, b, a)
+
+
 @settings(max_examples=60, deadline=None)
 @given(small_maps, st.data())
 def test_lengths_are_those_of_the_judges_visibility_graph(occ, data):
     pts = lattice(occ)
-    if not pts:
-        return
-    grid = GridMap(occ)
-    for _ in range(4):
-        a = data.draw(st.sampled_from(pts))
-        b = data.draw(st.sampled_from(pts))
-        _judged(occ, grid, a, b)
+    if pts:
+        _judge_draws(occ, data, pts, pts)
 
 
 @settings(max_examples=40, deadline=None)
@@ -85,12 +90,7 @@ def test_double_corner_ends_leave_through_their_own_cell(occ, data):
     pts = lattice(occ)
     if not dcs:
         return
-    grid = GridMap(occ)
-    for _ in range(3):
-        a = data.draw(st.sampled_from(dcs))
-        b = data.draw(st.sampled_from(pts))
-        _judged(occ, grid, a, b)
-        _judged(occ, grid, b, a)
+    _judge_draws(occ, data, dcs, pts, both_ways=True)
 
 
 @settings(max_examples=60, deadline=None)

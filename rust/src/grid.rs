@@ -1076,6 +1076,18 @@ mod tests {
         (Grid::new(w, h, &cells).unwrap(), cells)
     }
 
+    /// The scan from `p` finds each corner once, and exactly those every segment test sees.
+    fn assert_sees_as_plain(g: &Grid, p: Pt, seed: u64) {
+        let mut got = Vec::new();
+        g.visible(p, &mut got);
+        got.retain(|&c| g.point(c) != p);
+        got.sort_unstable();
+        let n = got.len();
+        got.dedup();
+        assert_eq!(n, got.len(), "duplicates from {p:?}");
+        assert_eq!(got, plain_visible(g, p), "seed {seed}, from {p:?}");
+    }
+
     /// Rectangles of blocked cells: rows that repeat, as in rooms, mazes and warehouses.
     fn rect_grid(w: usize, h: usize, n: usize, seed: u64) -> Grid {
         let mut s = Stream::new(seed, 0, 0, 5);
@@ -1096,14 +1108,7 @@ mod tests {
             let g = rect_grid(22, 18, 6 + seed as usize % 5, seed);
             assert!(g.repeats.iter().any(|r| r.iter().any(|&k| k > 2)));
             for p in lattice_points(&g) {
-                let mut got = Vec::new();
-                g.visible(p, &mut got);
-                got.retain(|&c| g.point(c) != p);
-                got.sort_unstable();
-                let n = got.len();
-                got.dedup();
-                assert_eq!(n, got.len(), "duplicates from {p:?}");
-                assert_eq!(got, plain_visible(&g, p), "seed {seed}, from {p:?}");
+                assert_sees_as_plain(&g, p, seed);
             }
         }
     }
@@ -1198,14 +1203,7 @@ mod tests {
                 }
             }
             for &p in &pts {
-                let mut got = Vec::new();
-                g.visible(p, &mut got);
-                got.retain(|&c| g.point(c) != p);
-                got.sort_unstable();
-                let n = got.len();
-                got.dedup();
-                assert_eq!(n, got.len(), "duplicates from {p:?}");
-                assert_eq!(got, plain_visible(&g, p), "seed {seed}, from {p:?}");
+                assert_sees_as_plain(&g, p, seed);
             }
         }
     }
