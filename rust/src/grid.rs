@@ -187,6 +187,27 @@ struct Edges {
     length: Box<[f64]>,
 }
 
+/// Why a grid cannot be built.
+#[derive(Debug, Clone, PartialEq)]
+pub enum GridError {
+    /// Its size or cells are wrong.
+    Invalid(String),
+    /// It would not fit in this machine's memory.
+    Memory(String),
+}
+
+impl std::fmt::Display for GridError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            GridError::Invalid(m) | GridError::Memory(m) => f.write_str(m),
+        }
+    }
+}
+
+/// Bytes a corner takes in the grid (its edges' slot) and in one search's memory.
+const CORNER_BYTES: u64 = 64;
+const SCRATCH_BYTES: u64 = 20;
+
 /// Why a query point is refused.
 #[derive(Debug, Clone, PartialEq)]
 pub enum PointError {
@@ -284,19 +305,24 @@ fn is_int(v: f64) -> bool {
 
 impl Grid {
     /// A grid of `w` × `h` cells, `blocked[y * w + x]` true where cell (x, y) is blocked.
-    pub fn new(w: usize, h: usize, blocked: &[bool]) -> Result<Grid, String> {
+    pub fn new(w: usize, h: usize, blocked: &[bool]) -> Result<Grid, GridError> {
         if w == 0 || h == 0 || w > MAX_SIDE || h > MAX_SIDE {
-            return Err(format!(
+            return Err(GridError::Invalid(format!(
                 "the grid must have 1 to {MAX_SIDE} cells a side, got {w} x {h}"
-            ));
+            )));
         }
         if blocked.len() != w * h {
-            return Err(format!(
+            return Err(GridError::Invalid(format!(
                 "the grid has {} cells, not {w} x {h}",
                 blocked.len()
-            ));
+            )));
         }
         let stride = w + 2;
+        let memory = |bytes: u64| {
+            crate::config::affordable(bytes)
+                .map_err(|e| GridError::Memory(format!("a grid of {w} x {h} cells {e}")))
+        };
+        memory((stride * (h + 2)) as u64)?;
         let mut pad = vec![true; stride * (h + 2)];
         for y in 0..h {
             pad[(y + 1) * stride + 1..(y + 1) * stride + 1 + w]
@@ -336,10 +362,23 @@ impl Grid {
             g.line_start.push(g.corners.len() as u32);
             for x in 0..=wi {
                 if let Some((qx, qy)) = g.convex(x, y) {
+                    if g.corners.len() == g.corners.capacity() {
+                        // A map of scattered cells has about one corner a cell: grow by asking.
+                        let more = g.corners.len().max(1024);
+                        g.corners.try_reserve(more).map_err(|_| {
+                            GridError::Memory(format!(
+                                "a grid of {w} x {h} cells: its corners cannot be allocated"
+                            ))
+                        })?;
+                    }
                     g.corners.push(Corner { x, y, qx, qy });
                 }
             }
         }
+        // Then, before anything else per corner: its edges' slot and a search's memory a thread.
+        let threads = rayon::current_num_threads() as u64 + 1;
+        let count = g.corners.len() as u64;
+        memory(count * (CORNER_BYTES + SCRATCH_BYTES * threads))?;
         g.line_start.push(g.corners.len() as u32);
         g.edges = (0..g.corners.len()).map(|_| OnceLock::new()).collect();
         Ok(g)

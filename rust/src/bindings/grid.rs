@@ -6,7 +6,7 @@ use pyo3::exceptions::PyMemoryError;
 use pyo3::prelude::*;
 
 use super::conversion::{check_limit, err, guarded, Deadline, SignalWatch};
-use crate::grid::{Found, Grid, PointError, Pt};
+use crate::grid::{Found, Grid, GridError, PointError, Pt};
 
 /// An occupancy grid prepared for queries: `blocked` a (rows, cols) bool array, row y is cell
 /// row y (cell (x, y) is the square [x, x+1] × [y, y+1], cell units).
@@ -62,7 +62,10 @@ impl PyGrid {
         let cells: Vec<bool> = blocked.as_array().iter().copied().collect();
         let grid = py
             .detach(|| guarded("Grid", || Grid::new(shape[1], shape[0], &cells)))?
-            .map_err(|e| err(format!("blocked: {e}")))?;
+            .map_err(|e| match e {
+                GridError::Invalid(m) => err(format!("blocked: {m}")),
+                GridError::Memory(m) => PyMemoryError::new_err(format!("blocked: {m}")),
+            })?;
         Ok(PyGrid { grid })
     }
 
