@@ -278,3 +278,34 @@ def test_ros_maps_convert_between_metres_and_cells(tmp_path):
     assert lengths[1] == 0.0 and paths[1].shape == (1, 2)
     with pytest.raises(ValueError, match=r"t: goals\[0\] \(18\.0, 21\.5\) m: lies outside the map"):
         m.shortest_paths([(11.0, 21.5)], [(18.0, 21.5)])
+
+
+def test_cli_shortest(tmp_path):
+    from conftest import run_cli
+
+    out = tmp_path / "arena.json"
+    scen = MOVINGAI / "arena.map.scen"
+    p = run_cli("shortest", "--scen", str(scen), "--json", str(out))
+    assert p.returncode == 0, p.stderr
+    got = json.loads(out.read_text())
+    want = json.loads((MOVINGAI / "arena.anyangle.json").read_text())["queries"]
+    assert got["unit"] == "cells" and len(got["queries"]) == len(want) == 160
+    occ = maps.load_movingai_map(MOVINGAI / "arena.map").occupied
+    for q, w in zip(got["queries"], want):
+        assert q["length"] == pytest.approx(w["length"], rel=1e-4, abs=1e-4)
+        assert len(q["path"]) == 1 or path_valid(occ, q["path"])[0]
+    p = run_cli(
+        "shortest", "--map", str(MOVINGAI / "arena.map"), "--start", "1", "3", "--goal", "3", "1"
+    )
+    assert p.returncode == 0 and "length 3.414213562 cells" in p.stdout, p.stderr
+    p = run_cli(
+        "shortest", "--map", str(MOVINGAI / "arena.map"), "--start", "1", "3", "--goal", "90", "1"
+    )
+    assert p.returncode == 2 and "goal (90.0, 1.0) cells: lies outside the map" in p.stderr
+    p = run_cli("shortest", "--map", str(MOVINGAI / "arena.map"), "--start", "1", "3")
+    assert p.returncode == 2 and "give --start X Y and --goal X Y" in p.stderr
+    # A goal walled in: exit status 1.
+    m = tmp_path / "walled.map"
+    m.write_text("type octile\nheight 3\nwidth 3\nmap\n...\n.@@\n.@.\n")
+    p = run_cli("shortest", "--map", str(m), "--start", "0", "0", "--goal", "2.5", "2.5")
+    assert p.returncode == 1 and "no path" in p.stdout, p.stderr

@@ -627,6 +627,75 @@ def cmd_examples(args: argparse.Namespace) -> int:
     return 0
 
 
+SHORTEST_EXAMPLES = """examples:
+  gapath shortest --map examples/arena.map --start 1 3 --goal 3 1
+  gapath shortest --map examples/depot.yaml --start 3.3 0.7 --goal 26.65 14.8 --json out/path.json
+  gapath shortest --scen examples/arena.map.scen --json out/arena.json   # every query, in parallel
+
+exact shortest paths of a point robot by the GPPC any-angle rules (gapath_rs.grid); coordinates
+are the map's (cells for MovingAI, metres for ROS and images). exit status: 0 every path found,
+1 a goal cannot be reached, 4 the time limit passed, 2 bad input."""
+
+
+def _polyline(p: Any) -> float:
+    """The length of a path given as an (n, 2) array."""
+    import numpy as np
+
+    return float(np.sum(np.hypot(*np.diff(np.asarray(p, dtype=float), axis=0).T)))
+
+
+def cmd_shortest(args: argparse.Namespace) -> int:
+    import json
+
+    import numpy as np
+
+    from . import maps
+
+    if args.scen:
+        if args.start is not None or args.goal is not None:
+            raise UsageError("give --start and --goal, or --scen, not both")
+        queries = maps.read_scen(args.scen)
+        if not queries:
+            raise UsageError(f"{args.scen}: no queries")
+        if args.map is None:  # the map is looked up beside the .scen
+            args.map = os.path.join(os.path.dirname(args.scen), os.path.basename(queries[0]["map"]))
+        starts = [q["start"] for q in queries]
+        goals = [q["goal"] for q in queries]
+    elif args.start is None or args.goal is None:
+        raise UsageError("give --start X Y and --goal X Y, or --scen FILE")
+    else:
+        starts, goals = [tuple(args.start)], [tuple(args.goal)]
+    if args.map is None:
+        raise UsageError("give the map: --map FILE")
+    grid = _load_map(args)
+    try:
+        if args.scen:
+            lengths, paths = grid.shortest_paths(starts, goals, time_limit_s=args.time_limit)
+        else:  # one query: its errors name "start" and "goal"
+            one = grid.shortest_path(starts[0], goals[0], time_limit_s=args.time_limit)
+            paths = [one]
+            lengths = np.array([np.nan if one is None else _polyline(one)])
+    except TimeoutError as e:
+        print(f"gapath: {e}", file=sys.stderr)
+        return EXIT_TIME_LIMIT
+    unit = grid.unit
+    for k, (s, g, n) in enumerate(zip(starts, goals, lengths)):
+        what = "no path" if np.isnan(n) else f"length {n:.9f} {unit}, {len(paths[k])} points"
+        print(f"{k}\t({s[0]:g}, {s[1]:g}) -> ({g[0]:g}, {g[1]:g})\t{what}")
+    if args.json:
+        out = [
+            {
+                "start": list(map(float, s)),
+                "goal": list(map(float, g)),
+                "length": None if np.isnan(n) else float(n),
+                "path": None if p is None else p.tolist(),
+            }
+            for s, g, n, p in zip(starts, goals, lengths, paths)
+        ]
+        _output(args.json).write_text(json.dumps({"unit": unit, "queries": out}, indent=1) + "\n")
+    return EXIT_NO_PATH if any(np.isnan(lengths)) else EXIT_FOUND
+
+
 def _need_matplotlib(what: str) -> None:
     """UsageError before a long run when the figures it would end with cannot be drawn."""
     try:
@@ -981,6 +1050,22 @@ def build_parser() -> argparse.ArgumentParser:
     )
     f.add_argument("--json", metavar="OUT.json", help="write the front and its history as JSON")
     f.set_defaults(func=cmd_pareto)
+
+    q = sub.add_parser(
+        "shortest",
+        help="exact shortest paths on a grid map (GPPC rules): one query or every query of a .scen",
+        epilog=SHORTEST_EXAMPLES,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    q.add_argument("--map", help="a MovingAI .map, a ROS .yaml, or an image with --resolution")
+    q.add_argument("--scen", help="a MovingAI .scen: every query (the map is looked up beside it)")
+    q.add_argument("--start", nargs=2, type=float, metavar=("X", "Y"))
+    q.add_argument("--goal", nargs=2, type=float, metavar=("X", "Y"))
+    q.add_argument("--resolution", type=float, help="metres per pixel of an image map")
+    q.add_argument("--origin", nargs=2, type=float, metavar=("X", "Y"), help="of an image map")
+    q.add_argument("--time-limit", type=float, metavar="S", help="seconds for all the queries")
+    q.add_argument("--json", metavar="OUT.json", help="write the lengths and paths as JSON")
+    q.set_defaults(func=cmd_shortest)
 
     x = sub.add_parser(
         "examples", help="print the paths of the sample scenarios and maps installed with gapath_rs"
