@@ -47,20 +47,10 @@ const PICK_EPS: f64 = 1e-7;
 /// How a query widens its ellipses: the first bound, times the straight distance (plus 2
 /// cells), the factor each later one grows by, and how many pruned searches come before an
 /// unpruned one (most shortest paths on open maps are within a few percent of straight, those
-/// of mazes many times longer).
-#[derive(Clone, Copy, Debug)]
-struct Widening {
-    first: f64,
-    grow: f64,
-    pruned_tries: usize,
-}
-
-// Chosen by timing the GPPC bench's nine maps (open, maze, rooms, warehouse, random) each way.
-const WIDENING: Widening = Widening {
-    first: 1.02,
-    grow: 2.0,
-    pruned_tries: 1,
-};
+/// of mazes many times longer). Chosen by timing the GPPC bench's nine maps each way.
+const FIRST_BOUND: f64 = 1.02;
+const GROW_BOUND: f64 = 2.0;
+const PRUNED_TRIES: usize = 1;
 
 #[derive(Clone, Copy, Debug)]
 struct Corner {
@@ -154,11 +144,6 @@ impl Ellipse {
         let r = disc.sqrt();
         let (x0, x1) = ((-qb - r) / (2.0 * qa), (-qb + r) / (2.0 * qa));
         Some((self.c.0 + x0 - PICK_EPS, self.c.0 + x1 + PICK_EPS))
-    }
-
-    fn holds(&self, p: Pt) -> bool {
-        self.span(p.1)
-            .is_some_and(|(lo, hi)| lo <= p.0 && p.0 <= hi)
     }
 }
 
@@ -641,6 +626,8 @@ impl Grid {
         } else {
             p.0.ceil() as i32 - 1
         };
+        // The line stays the same: the ellipse's range on it is asked once.
+        let span = within.map(|e| e.span(y as f64));
         loop {
             if self.cell(u, y - 1) && self.cell(u, y) {
                 return false;
@@ -649,8 +636,10 @@ impl Grid {
             if x < 0 || x > self.w || self.double_corner(x, y) {
                 return false;
             }
-            if within.is_some_and(|e| !e.holds((x as f64, y as f64))) {
-                return true;
+            if let Some(span) = span {
+                if !span.is_some_and(|(lo, hi)| lo <= x as f64 && x as f64 <= hi) {
+                    return true;
+                }
             }
             let c = &self.corners[ids.clone()];
             if let Ok(i) = c.binary_search_by(|k| k.x.cmp(&x)) {
@@ -923,7 +912,7 @@ impl Grid {
             }));
         }
         let mut s = self.take_scratch();
-        let found = self.search(a, b, &mut s, halted, WIDENING);
+        let found = self.search(a, b, &mut s, halted);
         self.give_scratch(s);
         found
     }
@@ -948,17 +937,16 @@ impl Grid {
         b: Pt,
         s: &mut Scratch,
         halted: &dyn Fn() -> bool,
-        w: Widening,
     ) -> Result<Option<Found>, Halted> {
         // Near-straight paths are settled by searches pruned to growing ellipses.
-        let mut bound = dist(a, b) * w.first + 2.0;
-        for _ in 0..w.pruned_tries {
+        let mut bound = dist(a, b) * FIRST_BOUND + 2.0;
+        for _ in 0..PRUNED_TRIES {
             let e = Ellipse::new(a, b, bound);
             let (found, complete) = self.search_within(a, b, Some(&e), bound, s, halted)?;
             match found {
                 Some(f) => return Ok(Some(f)),
                 None if complete => return Ok(None),
-                None => bound *= w.grow,
+                None => bound *= GROW_BOUND,
             }
         }
         // Then one search unpruned from the start's corners in the last ellipse: its length L
