@@ -12,9 +12,9 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any, Callable, Dict, List, Optional, Sequence
 
+from ._core import Stream
 from .config import Config, check_method
 from .planner import plan
-from .reference.rng import Stream
 from .scenario import Rect, Scenario
 from .shortest import shortest_path
 

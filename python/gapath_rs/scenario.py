@@ -30,13 +30,9 @@ _number = real
 
 def _polygon_problem(pts: Sequence[Point]) -> Optional[str]:
     """What is wrong with a polygon's points, or None: the core's check (its edge sweep, GIL
-    released); without a compiled core, the reference's (the same checks, in Python)."""
-    try:
-        from . import _core
-    except ImportError:  # a source checkout without a build: the oracle's twin
-        from .reference.geometry import polygon_problem
+    released)."""
+    from . import _core  # lazily: the scenario module loads before the extension is needed
 
-        return polygon_problem(pts)
     return _core.polygon_problem(list(pts))
 
 

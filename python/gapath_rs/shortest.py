@@ -1,7 +1,7 @@
 """Exact Euclidean shortest paths for polygonal obstacles (a plain visibility graph + Dijkstra).
 
 Used to give generated scenarios their ``reference.shortest_length``; the feasibility test is the
-planner's own (reference geometry, the same tolerance policy). Circles are not polygonal: scenarios
+planner's own (the core's segment test, the same tolerance policy). Circles are not polygonal: scenarios
 with circles are rejected rather than answered approximately.
 """
 
@@ -10,8 +10,17 @@ from __future__ import annotations
 import math
 from typing import Callable, List, Optional, Tuple
 
-from .reference.geometry import Point, dist
 from .scenario import Circle, Polygon, Rect, Scenario
+
+Point = Tuple[float, float]
+
+
+def dist(a: Point, b: Point) -> float:
+    """Euclidean distance, as the planner computes it (Eq. 4; not math.dist, whose last bit may
+    differ)."""
+    dx = b[0] - a[0]
+    dy = b[1] - a[1]
+    return math.sqrt(dx * dx + dy * dy)
 
 
 def dijkstra(
@@ -63,7 +72,7 @@ def shortest_path(scenario: Scenario) -> Optional[Tuple[float, List[Point]]]:
     unreachable. Raises ValueError for circles or a robot radius (the graph is exact only without)."""
     if scenario.robot_radius != 0.0:
         raise ValueError("shortest_path: exact only for a point robot (robot_radius 0)")
-    env = scenario.reference_environment()
+    env = scenario.core_environment()
     corners: List[Point] = []
     for o in scenario.obstacles:
         if isinstance(o, Circle):

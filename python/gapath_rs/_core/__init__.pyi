@@ -16,6 +16,7 @@ __all__ = [
     "Population",
     "Run",
     "Smooth",
+    "Stream",
     "TOL_REL",
     "check_affordable",
     "pareto",
@@ -39,6 +40,15 @@ _Obstacle: TypeAlias = Any
 _Config: TypeAlias = Any
 
 TOL_REL: float
+
+@final
+class Stream:
+    """A random stream keyed by (seed, generation, individual, stream)."""
+
+    def __new__(cls, seed: int, generation: int, individual: int, stream: int) -> Stream: ...
+    def uniform(self) -> float: ...
+    def range(self, lo: float, hi: float) -> float: ...
+    def below(self, n: int) -> int: ...
 
 @final
 class Grid:

@@ -3,6 +3,7 @@
 //!
 //! * `conversion`: points, obstacles, methods and results between Python and the crate;
 //! * `environment`: the prepared workspace (`Environment`) and its queries;
+//! * `rng`: the random stream (`Stream`) the experiment's scenario generator draws from;
 //! * `grid`: the grid-map engine (`Grid`): exact shortest paths by the GPPC rules, batched;
 //! * `plan`: runs of the GA (`plan`, `plan_many`), their results (`Run`) and the opaque
 //!   `Population` a replan continues from;
@@ -19,6 +20,7 @@ mod environment;
 mod grid;
 mod nsga2;
 mod plan;
+mod rng;
 mod smoothing;
 mod testing;
 mod timing;
@@ -28,6 +30,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     conversion::quiet_panics();
     m.add_class::<environment::PyEnvironment>()?;
     m.add_class::<grid::PyGrid>()?;
+    m.add_class::<rng::PyStream>()?;
     m.add_class::<plan::PyRun>()?;
     m.add_class::<plan::PyPopulation>()?;
     m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
