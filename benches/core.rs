@@ -1,5 +1,5 @@
 //! Criterion benchmarks of the core: population fitness evaluation, segment checks, operators, whole plans,
-//! the grid-map engine.
+//! the grid-map engine, the robot's side (poses, the costmap's band).
 //! Run with `cargo bench` (release profile). Environments are generated here, seeded, so no files are needed.
 
 use std::hint::black_box;
@@ -231,12 +231,59 @@ fn grid_queries(c: &mut Criterion) {
     g.finish();
 }
 
+/// A 1 000-waypoint zigzag as lines and 0.5-radius arcs (1 m legs), and a 2000² cost grid with
+/// 20% obstacles, inscribed and band cells.
+fn robot_side(c: &mut Criterion) {
+    use gapath_rs::arc::Arc;
+    use gapath_rs::poses::{of_pieces, Sampling};
+    use gapath_rs::smoothing::Piece;
+    let mut g = c.benchmark_group("robot");
+    let mut pieces = Vec::new();
+    for k in 0..1000 {
+        let x = k as f64;
+        pieces.push(Piece::Line {
+            a: P2::new(x, 0.0),
+            b: P2::new(x + 0.8, 0.0),
+        });
+        pieces.push(Piece::Arc(Arc {
+            center: P2::new(x + 0.8, 0.5),
+            radius: 0.5,
+            start: -std::f64::consts::FRAC_PI_2,
+            sweep: 0.4,
+        }));
+    }
+    let s = Sampling {
+        step: Some(0.05),
+        speed: 1.0,
+        turn_rate: f64::INFINITY,
+        t0: 0.0,
+    };
+    g.bench_function("poses of 2000 pieces at 0.05", |b| {
+        b.iter(|| of_pieces(black_box(&pieces), &s).unwrap().len())
+    });
+    let mut st = Stream::new(3, 0, 0, 0);
+    let costs: Vec<u8> = (0..2000 * 2000)
+        .map(|_| match st.below(10) {
+            0 | 1 => 254,
+            2 => 253,
+            3 | 4 => 1 + st.below(252) as u8,
+            _ => 0,
+        })
+        .collect();
+    g.sample_size(10);
+    g.bench_function("band reach of a 2000x2000 cost grid", |b| {
+        b.iter(|| gapath_rs::distance::band_reach(black_box(&costs), 2000, 2000))
+    });
+    g.finish();
+}
+
 criterion_group!(
     benches,
     population_fitness,
     segment_checks,
     operator_benches,
     whole_plans,
-    grid_queries
+    grid_queries,
+    robot_side
 );
 criterion_main!(benches);

@@ -9,13 +9,14 @@ problem and exit with status 2, without a traceback.
 from __future__ import annotations
 
 import argparse
+import io
 import json
 import math
 import os
 import sys
 import time
 from pathlib import Path
-from typing import Any, Callable, Dict, Optional, Sequence
+from typing import Any, Callable, Dict, Optional, Sequence, Tuple
 
 from . import __version__
 from ._files import read_bytes
@@ -143,11 +144,40 @@ def _plan_scenario(args: argparse.Namespace):
     return sc, None
 
 
+def _bag_source(spec: str) -> Optional[Tuple[str, Optional[str]]]:
+    """(file, topic) when --map names a bag or MCAP file (``FILE[:/TOPIC]``), else None."""
+
+    def is_bag(p: str) -> bool:
+        return p.lower().endswith((".mcap", ".bag")) or os.path.isdir(p)
+
+    if ":/" in spec:
+        left, topic = spec.split(":/", 1)
+        if is_bag(left):
+            return left, "/" + topic
+    return (spec, None) if is_bag(spec) else None
+
+
 def _load_map(args: argparse.Namespace):
-    """The map of --map: a ROS .yaml, a plain image with --resolution (and --origin), or a MovingAI
-    .map."""
+    """The map of --map: a ROS .yaml, a plain image with --resolution (and --origin), a MovingAI
+    .map, a numpy .npy grid with --resolution, or an OccupancyGrid in a bag or MCAP file
+    (``FILE[:/TOPIC]``); --costmap reads the last two as nav2 cost grids."""
     from . import maps
 
+    bag = _bag_source(args.map)
+    if bag is not None:
+        if args.resolution is not None or args.origin is not None:
+            raise UsageError(f"--resolution/--origin: {args.map} carries its own scale and origin")
+        from . import ros
+
+        return ros.read_occupancy_grid(bag[0], bag[1], costmap=getattr(args, "costmap", False))
+    if args.map.lower().endswith(".npy"):
+        if args.resolution is None:
+            raise UsageError("--map FILE.npy needs --resolution (world units per cell)")
+        arr = _load_npy(args.map)
+        load = maps.from_costmap if getattr(args, "costmap", False) else maps.from_array
+        return load(arr, args.resolution, args.origin or (0.0, 0.0), name=args.map)
+    if getattr(args, "costmap", False):
+        raise UsageError("--costmap is for a bag, an MCAP file or a .npy grid given as --map")
     is_yaml = args.map.lower().endswith((".yaml", ".yml"))
     if args.resolution is None:
         if args.origin is not None:
@@ -158,6 +188,35 @@ def _load_map(args: argparse.Namespace):
             f"--resolution is for a plain image given as --map; {args.map} carries its own scale"
         )
     return maps.load_image_map(args.map, args.resolution, args.origin or (0.0, 0.0))
+
+
+def _load_npy(path: str) -> Any:
+    """A numpy grid from a .npy file (no pickled objects)."""
+    import numpy as np
+
+    data = read_bytes(path)  # a regular file, not too large
+    try:
+        return np.load(io.BytesIO(data), allow_pickle=False)
+    except ValueError as e:
+        raise UsageError(f"{path}: not a numpy array file: {e}") from None
+
+
+def _write_out(path: str, r: Any, grid: Any, step: Optional[float], frame_id: str) -> None:
+    """--out: the plan's poses as CSV or JSON, or a nav_msgs/Path in an MCAP file or a bag folder."""
+    from . import poses as P
+
+    low = path.lower()
+    if step is None and grid is not None:
+        step = grid.resolution  # one pose per cell: what a controller following the path expects
+    if low.endswith(".csv"):
+        P.to_csv(r.poses(step), _output(path))
+    elif low.endswith(".json"):
+        unit = grid.unit if grid is not None else "units"
+        P.to_json(r.poses(step), _output(path), frame_id=frame_id, unit=unit)
+    else:
+        from . import ros
+
+        ros.write_path(_output(path), r, frame_id=frame_id, step=step)
 
 
 def _int_at_least(lo: int, what: str) -> Callable[[str], int]:
@@ -332,6 +391,9 @@ def cmd_plan(args: argparse.Namespace) -> int:
         return _plan_all_queries(args, _plan_options(args))
     sc, grid = _plan_scenario(args)
     options = _plan_options(args)
+    asked = getattr(grid, "preferred_clearance", 0.0)
+    if asked > 0 and "preferred_clearance" not in options:
+        options["preferred_clearance"] = asked  # the costmap's inflation band
     if args.timed and not sc.dynamic:
         raise UsageError("--timed: the scenario has no moving obstacles to plan around")
     if args.timed and args.static:
@@ -352,6 +414,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
         d = r.to_dict()
         d["scenario"] = sc.name
         _output(args.json).write_text(json.dumps(d, indent=1))
+    if args.out:
+        _write_out(args.out, r, grid, args.out_step, args.frame_id)
     if args.plot:
         from .plot import _pyplot, plot_fitness, plot_map, plot_result, save_figure
 
@@ -546,6 +610,8 @@ PLAN_EXAMPLES = """examples (examples/ of a checkout; `gapath examples` says whe
   gapath plan --map floor.png --resolution 0.05 --start 1 1 --goal 9 4
   gapath plan --scen examples/arena.map.scen --query 7 --method ours
   gapath plan --scen examples/arena.map.scen --all-queries --method ours
+  gapath plan --map examples/depot.yaml --start 1 1 --goal 28 14 --out out/plan.csv
+  gapath plan --map maps.mcap:/costmap --costmap --start 1 1 --goal 28 14 --out out/plan.mcap
 
 exit status: 0 a feasible path found, 1 none found, 4 the time limit passed before one was found,
 2 bad input, 3 an internal error, 130 interrupted. A scenario with moving obstacles is planned in
@@ -853,6 +919,28 @@ def build_parser() -> argparse.ArgumentParser:
         "--plot", metavar="OUT.png", help="write a figure of the path and the fitness curves"
     )
     p.add_argument("--json", metavar="OUT.json", help="write the full result as JSON")
+    p.add_argument(
+        "--out",
+        metavar="FILE",
+        help="write the plan's time-stamped poses (t, x, y, heading): .csv, .json, or a"
+        " nav_msgs/Path in FILE.mcap or a new rosbag2 folder (needs gapath_rs[ros])",
+    )
+    p.add_argument(
+        "--out-step",
+        type=float,
+        metavar="D",
+        help="longest gap between poses in --out (map units; default: the map's cell, else the"
+        " path's vertices only)",
+    )
+    p.add_argument(
+        "--frame-id", default="map", help="frame_id of --out's messages and JSON (default map)"
+    )
+    p.add_argument(
+        "--costmap",
+        action="store_true",
+        help="read --map (a bag, MCAP file or .npy grid) as a nav2 costmap: lethal and inscribed"
+        " cells are obstacles, the inflation band sets --preferred-clearance",
+    )
     p.set_defaults(func=cmd_plan)
 
     m = sub.add_parser(

@@ -10,17 +10,22 @@ Conventions:
   image's first row is the top of the map; pixel (row i, column j) covers
   [x0 + j*res, x0 + (j+1)*res] x [y0 + (H-1-i)*res, y0 + (H-i)*res]. Unknown cells are obstacles
   unless ``unknown_is_free=True``.
+- Arrays (``from_array``, ``from_costmap``, ``from_occupancy_grid``): the ROS convention, with the
+  array's row 0 the top of the map (``first_row="top"``, as an image) or its bottom
+  (``first_row="bottom"``, as ``nav_msgs/OccupancyGrid.data`` and most numpy grids indexed [y, x]).
 """
 
 from __future__ import annotations
 
 import math
 import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
+from . import costmap as _costmap
 from ._check import finite, real
 from ._files import check_pixels, read_bytes, read_text
 from ._text import short_repr as _short
@@ -94,6 +99,9 @@ class OccupancyMap:
     y_down: bool  # MovingAI: row r is y in [r, r+1]; ROS: row 0 is the top
     source: str
     obstacles: Tuple[Rect, ...] = ()
+    #: The clearance (world units) a costmap's inflation asks for (0 for other maps); a
+    #: ``Workspace`` on the map uses it as its default ``preferred_clearance``.
+    preferred_clearance: float = 0.0
     _grid: Any = field(default=None, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -149,7 +157,7 @@ class OccupancyMap:
                 goal=tuple(goal),
                 obstacles=self.obstacles,
                 robot_radius=robot_radius,
-                name=name or os.path.basename(self.source),
+                name=name or _display_name(self.source),
                 reference=reference,
             )
         except ValueError as e:
@@ -237,6 +245,18 @@ class OccupancyMap:
             w[0], w[-1] = a[k], b[k]  # the ends exactly as given
             out.append(w)
         return lengths * self.resolution, out
+
+    def to_costmap(
+        self,
+        inscribed_radius: float,
+        inflation_radius: float,
+        cost_scaling_factor: float = _costmap.COST_SCALING_FACTOR,
+    ) -> np.ndarray:
+        """The map as a nav2 cost grid (uint8, rows as ``occupied``) by nav2's inflation rule: see
+        ``gapath_rs.costmap.inflate`` (radii in world units)."""
+        return _costmap.inflate(
+            self.occupied, self.resolution, inscribed_radius, inflation_radius, cost_scaling_factor
+        )
 
     @property
     def unit(self) -> str:
@@ -577,3 +597,154 @@ def _map_from_fields(
         y_down=False,
         source=p,
     )
+
+
+def _display_name(source: str) -> str:
+    """A map's short name: its file's, and the topic of a bag (``maps.mcap:/costmap``)."""
+    file, sep, topic = source.partition(":/")
+    return os.path.basename(file) + (sep + topic if sep else "")
+
+
+def _grid_array(a: Any, what: str) -> np.ndarray:
+    """A 2-D, non-empty numpy array of at most MAX_PIXELS cells; TypeError/ValueError naming what."""
+    if not isinstance(a, (np.ndarray, list, tuple)):
+        raise TypeError(f"{what}: expected a 2-D array, got {type(a).__name__}")
+    arr = np.asarray(a)
+    if arr.ndim != 2 or arr.size == 0:
+        raise ValueError(
+            f"{what}: expected a non-empty 2-D array (rows, cols), got shape {arr.shape}"
+        )
+    check_pixels(what, arr.shape[0], arr.shape[1])
+    if arr.dtype.kind not in "biuf":
+        raise TypeError(f"{what}: expected numbers or booleans, got dtype {arr.dtype}")
+    if arr.dtype.kind == "f" and not np.all(np.isfinite(arr)):
+        raise ValueError(f"{what}: every cell must be finite")
+    return arr
+
+
+def _array_map(
+    blocked: np.ndarray,
+    resolution: Any,
+    origin: Any,
+    first_row: str,
+    source: str,
+    preferred_clearance: float = 0.0,
+) -> OccupancyMap:
+    """The map of a boolean grid whose row 0 is ``first_row`` ('top' or 'bottom')."""
+    if isinstance(resolution, bool) or not isinstance(resolution, (int, float, np.floating)):
+        raise TypeError(f"{source}: resolution: expected a number, got {_short(resolution)}")
+    if not (finite(resolution) and resolution > 0):
+        raise ValueError(f"{source}: resolution: must be a positive number, got {resolution!r}")
+    if resolution < 1e-9:
+        raise ValueError(
+            f"{source}: resolution: {resolution!r} per cell is too small to compute with"
+        )
+    if isinstance(origin, (str, bytes)) or not hasattr(origin, "__len__") or len(origin) != 2:
+        raise ValueError(f"{source}: origin: expected (x, y), got {_short(origin)}")
+    x0, y0 = (real(v, f"{source}: origin[{i}]") for i, v in enumerate(origin))
+    if first_row not in ("top", "bottom"):
+        raise ValueError(
+            f"{source}: first_row: expected 'top' or 'bottom', got {_short(first_row)}"
+        )
+    occ = np.ascontiguousarray(blocked[::-1] if first_row == "bottom" else blocked)
+    h, w = occ.shape
+    res = float(resolution)
+    return OccupancyMap(
+        occupied=occ,
+        bounds=(x0, y0, x0 + w * res, y0 + h * res),
+        resolution=res,
+        y_down=False,
+        source=source,
+        preferred_clearance=preferred_clearance,
+    )
+
+
+def from_array(
+    occupied: Any,
+    resolution: float = 1.0,
+    origin: Sequence[float] = (0.0, 0.0),
+    first_row: str = "top",
+    name: str = "array",
+) -> OccupancyMap:
+    """A map from a numpy occupancy grid (True or 1: blocked; False or 0: free), in the ROS
+    convention: ``resolution`` world units (m) per cell, ``origin`` the (x, y) of the map's
+    lower-left corner, ``first_row`` whether row 0 is the map's top (as an image) or its bottom
+    (as ``OccupancyGrid.data`` or a grid indexed [y, x]). Costs: ``from_costmap``; OccupancyGrid
+    values -1..100: ``from_occupancy_grid``."""
+    arr = _grid_array(occupied, name)
+    if arr.dtype.kind != "b" and not np.isin(arr, (0, 1)).all():
+        raise ValueError(
+            f"{name}: expected booleans or 0/1 cells, got values in {arr.min()!r}..{arr.max()!r};"
+            " for a nav2 cost grid use from_costmap, for OccupancyGrid values from_occupancy_grid"
+        )
+    return _array_map(arr.astype(bool), resolution, origin, first_row, name)
+
+
+def from_costmap(
+    cost: Any,
+    resolution: float,
+    origin: Sequence[float] = (0.0, 0.0),
+    first_row: str = "top",
+    unknown_is_free: bool = False,
+    preferred_clearance: Optional[float] = None,
+    name: str = "costmap",
+) -> OccupancyMap:
+    """A map from a nav2 cost grid (0 free, 1..252 inflation, 253 inscribed, 254 lethal, 255
+    unknown; see ``gapath_rs.costmap``): lethal and inscribed cells are obstacles, so plan with a
+    point robot (the grid holds the robot's radius); unknown cells too unless ``unknown_is_free``.
+    The map's ``preferred_clearance`` is the inflation band's width (``costmap.band_clearance``)
+    unless given (say ``inflation_radius - inscribed_radius`` of the nav2 parameters)."""
+    arr = _grid_array(cost, name)
+    if (
+        arr.dtype.kind == "b"
+        or arr.min() < 0
+        or arr.max() > 255
+        or (arr.dtype.kind == "f" and not np.all(arr == np.round(arr)))
+    ):
+        raise ValueError(f"{name}: expected integer costs in 0..255 (nav2), got {arr.dtype} values")
+    c = arr if arr.dtype == np.uint8 else arr.astype(np.uint8)
+    blocked = c >= _costmap.INSCRIBED
+    if unknown_is_free:
+        blocked &= c != _costmap.UNKNOWN
+    if preferred_clearance is not None:
+        pc = real(preferred_clearance, f"{name}: preferred_clearance")
+        if not (finite(pc) and pc >= 0):
+            raise ValueError(f"{name}: preferred_clearance: must be finite and >= 0, got {pc!r}")
+        m = _array_map(blocked, resolution, origin, first_row, name)
+        m.preferred_clearance = pc
+        return m
+    # The band's reach is measured (in the core, without the GIL) while the cells are merged.
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        reach = pool.submit(_costmap.band_reach_cells, c)
+        m = _array_map(blocked, resolution, origin, first_row, name)
+        m.preferred_clearance = _costmap.clearance_of_reach(reach.result(), m.resolution)
+    return m
+
+
+def from_occupancy_grid(
+    values: Any,
+    resolution: float,
+    origin: Sequence[float] = (0.0, 0.0),
+    first_row: str = "bottom",
+    occupied_thresh: float = 0.65,
+    free_thresh: float = 0.196,
+    unknown_is_free: bool = False,
+    name: str = "occupancy grid",
+) -> OccupancyMap:
+    """A map from ``nav_msgs/OccupancyGrid`` values (-1 unknown, 0..100 the probability of being
+    occupied, in percent), read as map_server reads an image: occupied above ``occupied_thresh``,
+    free below ``free_thresh``, unknown between (an obstacle unless ``unknown_is_free``). Row 0
+    is the bottom of the map, as in the message, unless ``first_row="top"``."""
+    arr = _grid_array(values, name)
+    if arr.min() < -1 or arr.max() > 100:
+        raise ValueError(f"{name}: expected values in -1..100, got {arr.min()!r}..{arr.max()!r}")
+    if arr.dtype.kind in "bf" and not np.all(arr == np.round(arr)):
+        raise ValueError(f"{name}: expected integer values -1..100 (percent), got {arr.dtype}")
+    for key, v in (("occupied_thresh", occupied_thresh), ("free_thresh", free_thresh)):
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0.0 <= v <= 1.0:
+            raise ValueError(f"{name}: {key}: must be in [0, 1], got {_short(v)}")
+    # Integer cells against the thresholds in percent: v > x is v > floor(x), v < x is v < ceil(x).
+    occupied = arr > math.floor(100.0 * occupied_thresh)
+    free = (arr >= 0) & (arr < math.ceil(100.0 * free_thresh))
+    blocked = occupied if unknown_is_free else ~free
+    return _array_map(blocked, resolution, origin, first_row, name)

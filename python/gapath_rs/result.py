@@ -10,6 +10,7 @@ from typing import Any, Dict, Optional
 
 import numpy as np
 
+from . import poses as _poses
 from .config import Config
 
 
@@ -146,6 +147,26 @@ class PlanResult:
         if self.seed_length <= target_length:
             t = min(t, self.seed_time_s)
         return t
+
+    def poses(self, step: Optional[float] = None) -> np.ndarray:
+        """Time-stamped poses of the planned motion: a float64 array (n, 4) of t, x, y, heading
+        (seconds from the start, workspace units, radians in (-pi, pi]), consecutive rows
+        distinct, the first the start pose and the last the goal pose (see ``gapath_rs.poses``).
+        step: the longest gap between rows along a leg or piece (units; None: the vertices and
+        piece ends only). The motion: the ``schedule`` when planned in time (its waits as two rows
+        at one place), else the ``smooth`` path at config.max_speed, else the polyline driven as
+        ``travel_time`` counts it (each leg at config.max_speed, turning on the spot at
+        config.max_turn_rate: two rows at one place with different headings)."""
+        if self.schedule is not None:
+            return self.schedule.poses(step)
+        cfg = self.config
+        if self.smooth is not None:
+            return self.smooth.poses(step, cfg.max_speed, cfg.max_turn_rate)
+        if len(self.path) == 1:
+            _poses.check_step(step)
+            h = cfg.start_heading if cfg.start_heading is not None else 0.0
+            return _poses.single(self.path[0], 0.0, float(np.angle(np.exp(1j * h))))
+        return _poses.of_polyline(self.path, step, cfg.max_speed, cfg.max_turn_rate)
 
     def to_dict(self) -> Dict[str, Any]:
         """A JSON-ready dict (inf clearance becomes null)."""

@@ -6,11 +6,12 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import dataclass
-from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+from dataclasses import dataclass, field
+from typing import Any, Dict, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
+from . import poses as _poses
 from ._check import points, real
 from .backends import CORE, Backend, check_backend
 from .config import Config, check_heading, check_turn_radius
@@ -50,6 +51,11 @@ class SmoothPath:
     heading_failed: str
     feasible: bool
     min_turn_radius: float
+    _table: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        # The pieces as one table, once: sampling poses is then one vectorised pass.
+        object.__setattr__(self, "_table", _poses.piece_table(self.pieces))
 
     @classmethod
     def from_record(cls, s: Any, radius: float) -> "SmoothPath":
@@ -85,34 +91,23 @@ class SmoothPath:
         array (n, 3) of x, y, heading (radians), consecutive rows distinct, the first the start
         pose and the last the goal pose; each piece's ends are included once, so a turn on the
         spot shows as two rows at one place with different headings."""
-        if isinstance(step, bool) or not isinstance(step, (int, float)):
-            raise TypeError(f"step: expected a number, got {type(step).__name__}")
-        if not (math.isfinite(step) and step > 0):
-            raise ValueError(f"step: must be finite and > 0 (workspace units), got {step}")
-        rows: List[np.ndarray] = []
-        for p in self.pieces:
-            if p[0] == "line":
-                (ax, ay), (bx, by) = p[1], p[2]
-                m = max(int(math.ceil(math.hypot(bx - ax, by - ay) / step)), 1)
-                t = np.linspace(0.0, 1.0, m + 1)
-                h = np.full_like(t, math.atan2(by - ay, bx - ax))
-                rows.append(np.column_stack([ax + t * (bx - ax), ay + t * (by - ay), h]))
-            else:
-                (cx, cy), r, a0, sw = p[1], p[2], p[3], p[4]
-                m = max(int(math.ceil(r * abs(sw) / step)), 1)
-                ang = a0 + np.linspace(0.0, 1.0, m + 1) * sw
-                h = ang + (math.pi / 2 if sw >= 0 else -math.pi / 2)
-                rows.append(np.column_stack([cx + r * np.cos(ang), cy + r * np.sin(ang), h]))
-        if not rows:
-            return np.zeros((0, 3))
-        out = np.vstack(rows)
-        out[:, 2] = np.angle(np.exp(1j * out[:, 2]))  # headings in (-pi, pi]
-        # A piece starts where the previous ends: that pose once (finite differences stay finite).
-        scale = max(1.0, float(np.abs(out[:, :2]).max()))
-        same = np.all(np.abs(np.diff(out[:, :2], axis=0)) <= 1e-12 * scale, axis=1) & (
-            np.abs(np.angle(np.exp(1j * np.diff(out[:, 2])))) <= 1e-9
-        )
-        return out[np.concatenate(([True], ~same))]
+        if step is None:
+            raise TypeError("step: expected a number, got NoneType")
+        return self.poses(step)[:, 1:]
+
+    def poses(
+        self,
+        step: Optional[float] = None,
+        speed: float = 1.0,
+        turn_rate: float = math.inf,
+        t0: float = 0.0,
+    ) -> np.ndarray:
+        """Time-stamped poses along the pieces: a float64 array (n, 4) of t, x, y, heading
+        (seconds, units, radians in (-pi, pi]), consecutive rows distinct, the last the goal pose.
+        step: the longest gap between rows along a piece (units; None: the pieces' ends only).
+        speed: units per second along every piece; turn_rate: radians per second of a turn on
+        the spot at a corner kept sharp (inf: at once); t0: the start's time (s)."""
+        return _poses.of_pieces(self._table, step, speed, turn_rate, t0)
 
     def to_dict(self) -> Dict[str, Any]:
         """A JSON-ready dict (inf curvature or clearance become null)."""

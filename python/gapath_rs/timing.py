@@ -11,6 +11,7 @@ from typing import Any, Dict, Optional, Tuple
 
 import numpy as np
 
+from . import poses as _poses
 from ._check import finite, points, real
 from ._text import short_repr
 from .backends import CORE, Backend, check_backend, movers, static_part
@@ -57,6 +58,13 @@ class TimedPath:
                 p = self.path[i] + f * (self.path[i + 1] - self.path[i])
                 return (float(p[0]), float(p[1]))
         return (float(self.path[-1, 0]), float(self.path[-1, 1]))
+
+    def poses(self, step: Optional[float] = None) -> np.ndarray:
+        """Time-stamped poses of the schedule: a float64 array (n, 4) of t, x, y, heading (seconds,
+        units, radians in (-pi, pi]), consecutive rows distinct, the last the goal pose. Each leg
+        is sampled every ``step`` units at most (None: its ends only); a wait shows as two rows at
+        one place (its arrival and its departure), a turn as two rows with different headings."""
+        return _poses.of_schedule(self.path, self.arrive, self.depart, step)
 
     def to_dict(self) -> Dict[str, Any]:
         return {

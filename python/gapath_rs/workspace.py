@@ -23,7 +23,9 @@ class Workspace:
     units), prepared for many queries.
 
     config / overrides: the options every query starts from (a query may override them; a new
-    ``safety_margin`` or ``preferred_clearance`` prepares, once, the environment it needs).
+    ``safety_margin`` or ``preferred_clearance`` prepares, once, the environment it needs). On a
+    map read from a costmap, ``preferred_clearance`` defaults to the map's (its inflation band)
+    unless ``config`` is a ``Config`` or names it.
     backend: ``gapath_rs.backends.CORE`` (default) or ``REFERENCE``.
     """
 
@@ -46,6 +48,11 @@ class Workspace:
             if robot_radius is not None:
                 scenario = scenario.replace(robot_radius=robot_radius)
         self.scenario = scenario
+        # A costmap's inflation asks for a clearance: the default unless the caller chose one.
+        asked = getattr(self.map, "preferred_clearance", 0.0)
+        chose = isinstance(config, Config) or "preferred_clearance" in (config or {})
+        if asked > 0 and not chose and "preferred_clearance" not in overrides:
+            overrides["preferred_clearance"] = asked
         self.config = Config.resolve(config, **overrides)
         self.backend = check_backend(backend)
         #: The prepared environment (of the workspace's own margins).

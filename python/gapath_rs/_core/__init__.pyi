@@ -18,12 +18,17 @@ __all__ = [
     "Smooth",
     "Stream",
     "TOL_REL",
+    "band_reach",
+    "cell_distances",
     "check_affordable",
     "pareto",
     "pareto_objectives",
     "plan",
     "plan_many",
     "polygon_problem",
+    "poses_of_pieces",
+    "poses_of_polyline",
+    "poses_of_schedule",
     "smooth",
     "swept_blocks",
     "swept_clearance",
@@ -298,7 +303,29 @@ def time_path(
     seed: int = 0,
     time_limit_s: Optional[float] = None,
 ) -> Optional[Tuple[List[_Point], List[float], List[float]]]: ...
+def band_reach(costs: npt.NDArray[np.uint8]) -> float: ...
+def cell_distances(marked: npt.NDArray[np.bool_]) -> npt.NDArray[np.float64]: ...
 def polygon_problem(points: Sequence[_Point]) -> Optional[str]: ...
+def poses_of_pieces(
+    table: npt.NDArray[np.float64],
+    step: Optional[float],
+    speed: float,
+    turn_rate: float,
+    t0: float,
+) -> npt.NDArray[np.float64]: ...
+def poses_of_polyline(
+    path: npt.NDArray[np.float64],
+    step: Optional[float],
+    speed: float,
+    turn_rate: float,
+    t0: float,
+) -> npt.NDArray[np.float64]: ...
+def poses_of_schedule(
+    path: npt.NDArray[np.float64],
+    arrive: npt.NDArray[np.float64],
+    depart: npt.NDArray[np.float64],
+    step: Optional[float],
+) -> npt.NDArray[np.float64]: ...
 def check_affordable(bytes: int, what: str) -> None: ...
 def union_blocks(
     env: Environment,

@@ -4,11 +4,14 @@
 //! * `conversion`: points, obstacles, methods and results between Python and the crate;
 //! * `environment`: the prepared workspace (`Environment`) and its queries;
 //! * `rng`: the random stream (`Stream`) the experiment's scenario generator draws from;
+//! * `distance`: the grid distance transform (`cell_distances`, `band_reach`) costmaps are measured
+//!   by;
 //! * `grid`: the grid-map engine (`Grid`): exact shortest paths by the GPPC rules, batched;
 //! * `plan`: runs of the GA (`plan`, `plan_many`), their results (`Run`) and the opaque
 //!   `Population` a replan continues from;
 //! * `nsga2`: multi-objective runs (`pareto`), their result `ParetoRun` and its members, and
 //!   `pareto_objectives`;
+//! * `poses`: time-stamped poses along a motion (`poses_of_pieces`, `_of_polyline`, `_of_schedule`);
 //! * `smoothing`: drivable paths (`smooth`) and their result `Smooth`;
 //! * `timing`: timed paths among moving obstacles (`time_path`, `timed_replan`);
 //! * `testing`: entry points for the cross-checks against the reference (`_core.testing`).
@@ -16,10 +19,12 @@
 use pyo3::prelude::*;
 
 mod conversion;
+mod distance;
 mod environment;
 mod grid;
 mod nsga2;
 mod plan;
+mod poses;
 mod rng;
 mod smoothing;
 mod testing;
@@ -30,6 +35,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     conversion::quiet_panics();
     m.add_class::<environment::PyEnvironment>()?;
     m.add_class::<grid::PyGrid>()?;
+    m.add_function(wrap_pyfunction!(distance::cell_distances, m)?)?;
+    m.add_function(wrap_pyfunction!(distance::band_reach, m)?)?;
     m.add_class::<rng::PyStream>()?;
     m.add_class::<plan::PyRun>()?;
     m.add_class::<plan::PyPopulation>()?;
@@ -39,6 +46,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<nsga2::PyMember>()?;
     m.add_function(wrap_pyfunction!(nsga2::pareto, m)?)?;
     m.add_function(wrap_pyfunction!(nsga2::pareto_objectives, m)?)?;
+    m.add_function(wrap_pyfunction!(poses::poses_of_pieces, m)?)?;
+    m.add_function(wrap_pyfunction!(poses::poses_of_polyline, m)?)?;
+    m.add_function(wrap_pyfunction!(poses::poses_of_schedule, m)?)?;
     m.add_class::<smoothing::PySmooth>()?;
     m.add_function(wrap_pyfunction!(smoothing::smooth, m)?)?;
     m.add_function(wrap_pyfunction!(timing::time_path, m)?)?;
