@@ -93,7 +93,7 @@ fn operator_benches(c: &mut Criterion) {
                 10,
                 &mut Stream::new(0, 0, k, 1),
                 operators::Detours::Blob,
-                &gapath_rs::visibility::never,
+                &gapath_rs::config::never,
             )
         })
     });
@@ -105,7 +105,7 @@ fn operator_benches(c: &mut Criterion) {
         g.bench_function(name, |b| {
             b.iter(|| {
                 let mut p = base.clone();
-                operators::obstacle_avoidance(&env, &mut p, how, &gapath_rs::visibility::never)
+                operators::obstacle_avoidance(&env, &mut p, how, &gapath_rs::config::never)
             })
         });
     }

@@ -20,8 +20,8 @@ import numpy as np
 from ._check import real
 from .backends import CORE, Backend, check_backend
 from .config import Config, check_seed
-from .planner import ConfigArg, check_scenario
-from .scenario import Scenario
+from .planner import ConfigArg
+from .scenario import Scenario, check_scenario
 
 OBJECTIVES = ("length", "smoothness", "clearance")
 #: The hypervolume's reference point per objective, and the ideal point its normalisation box

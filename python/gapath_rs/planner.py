@@ -13,17 +13,11 @@ import numpy as np
 from .backends import CORE, Backend, check_backend, movers
 from .config import Config, check_method, check_seed, time_left
 from .result import PlanResult
-from .scenario import Scenario
+from .scenario import Scenario, check_scenario
+from .smoothing import drivable
 from .timing import MAX_WAIT, WAIT_STEP, of_record
 
 ConfigArg = Optional[Union[Config, Mapping[str, Any]]]
-
-
-def check_scenario(scenario: Any, where: str = "scenario") -> Scenario:
-    """``scenario`` if it is a Scenario, else TypeError naming ``where``."""
-    if not isinstance(scenario, Scenario):
-        raise TypeError(f"{where}: expected a gapath_rs.Scenario, got {type(scenario).__name__}")
-    return scenario
 
 
 def plan(
@@ -187,32 +181,6 @@ def _run_batches(
     if not tasks:
         progress(0, 0)
     return runs
-
-
-def drivable(
-    result: PlanResult, scenario: Scenario, backend: Backend, started: Optional[float] = None
-) -> PlanResult:
-    """``result`` with its smoothed path when the config has a turning radius (what its cost was),
-    within what is left of the config's time limit since ``started`` (a ``perf_counter`` instant):
-    a limit that passes while it is smoothed leaves ``smooth`` None and status 'time_limit'."""
-    cfg = result.config
-    if cfg.min_turn_radius > 0.0:
-        from .smoothing import smooth
-
-        try:
-            result.smooth = smooth(
-                scenario,
-                result.path,
-                cfg.min_turn_radius,
-                cfg.start_heading,
-                cfg.goal_heading,
-                backend=backend,
-                config=cfg.left_since(started),
-            )
-        except TimeoutError:
-            result.smooth = None
-            result.status = "time_limit"
-    return result
 
 
 def roadmap_path(

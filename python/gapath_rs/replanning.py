@@ -14,9 +14,9 @@ from typing import Any, Mapping, Optional, Sequence, Union
 
 from .backends import CORE, Backend, check_backend
 from .config import Config, check_method, check_seed
-from .planner import check_scenario, drivable
 from .result import PlanResult
-from .scenario import Obstacle, Scenario, obstacle_from_dict
+from .scenario import Obstacle, Scenario, check_scenario, obstacle_from_dict
+from .smoothing import drivable
 
 GOLDEN = 0x9E3779B97F4A7C15
 MASK = (1 << 64) - 1

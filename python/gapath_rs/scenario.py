@@ -457,3 +457,10 @@ def load_scenario(path: Union[str, os.PathLike]) -> Scenario:
     if not sc.name:
         sc.name = os.path.splitext(os.path.basename(p))[0]
     return sc
+
+
+def check_scenario(scenario: Any, where: str = "scenario") -> Scenario:
+    """``scenario`` if it is a Scenario, else TypeError naming ``where``."""
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"{where}: expected a gapath_rs.Scenario, got {type(scenario).__name__}")
+    return scenario

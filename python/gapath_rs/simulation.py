@@ -24,9 +24,9 @@ import numpy as np
 from ._check import finite
 from ._text import short_repr as _short
 from .backends import CORE, Backend, check_backend, movers, static_part
-from .planner import check_scenario, traffic_of
+from .planner import traffic_of
 from .replanning import Planner
-from .scenario import Scenario
+from .scenario import Scenario, check_scenario
 
 Point = Tuple[float, float]
 

@@ -15,7 +15,8 @@ from . import poses as _poses
 from ._check import points, real
 from .backends import CORE, Backend, check_backend
 from .config import Config, check_heading, check_turn_radius
-from .scenario import Scenario
+from .result import PlanResult
+from .scenario import Scenario, check_scenario
 
 #: A piece: ("line", (ax, ay), (bx, by)) or ("arc", (cx, cy), radius, start, sweep) (radians;
 #: sweep > 0 counter-clockwise).
@@ -179,8 +180,6 @@ def smooth(
     (``spot_turns``; ``drivable`` is then False). Of the options, safety_margin applies, and
     time_limit_s (seconds): past it, TimeoutError (the core; the reference smooths in full); Ctrl-C
     stops it (KeyboardInterrupt)."""
-    from .planner import check_scenario
-
     scenario = check_scenario(scenario)
     radius = _radius(min_turn_radius)
     sh = _heading(start_heading, "start_heading")
@@ -204,3 +203,27 @@ def smooth(
 
 
 __all__ = ["SmoothPath", "smooth"]
+
+
+def drivable(
+    result: PlanResult, scenario: Scenario, backend: Backend, started: Optional[float] = None
+) -> PlanResult:
+    """``result`` with its smoothed path when the config has a turning radius (what its cost was),
+    within what is left of the config's time limit since ``started`` (a ``perf_counter`` instant):
+    a limit that passes while it is smoothed leaves ``smooth`` None and status 'time_limit'."""
+    cfg = result.config
+    if cfg.min_turn_radius > 0.0:
+        try:
+            result.smooth = smooth(
+                scenario,
+                result.path,
+                cfg.min_turn_radius,
+                cfg.start_heading,
+                cfg.goal_heading,
+                backend=backend,
+                config=cfg.left_since(started),
+            )
+        except TimeoutError:
+            result.smooth = None
+            result.status = "time_limit"
+    return result

@@ -16,7 +16,7 @@ from ._check import finite, points, real
 from ._text import short_repr
 from .backends import CORE, Backend, check_backend, movers, static_part
 from .config import Config, check_seed, time_left
-from .scenario import Scenario
+from .scenario import Scenario, check_scenario
 
 #: Waits are tried in steps of this many seconds unless told otherwise.
 WAIT_STEP = 0.1
@@ -108,8 +108,6 @@ def time_path(
     None when no schedule exists within those waits. config.time_limit_s (seconds): past it before
     a schedule is found, TimeoutError; past it while refining, the best schedule so far (the
     core; the reference searches in full). Ctrl-C stops it (KeyboardInterrupt)."""
-    from .planner import check_scenario
-
     started = time.perf_counter()
 
     scenario = check_scenario(scenario)

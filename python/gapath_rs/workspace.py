@@ -11,9 +11,9 @@ import numpy as np
 
 from .backends import CORE, Backend, check_backend
 from .config import Config
-from .planner import check_scenario, plan, plan_many, roadmap_path
+from .planner import plan, plan_many, roadmap_path
 from .result import PlanResult
-from .scenario import Scenario
+from .scenario import Scenario, check_scenario
 
 Point = Tuple[float, float]
 

@@ -141,7 +141,7 @@ impl Config {
     /// Bytes a run needs at most, roughly: three populations of the longest chromosomes (each gene
     /// 16 bytes) and the histories (32 bytes a generation). Saturates instead of overflowing.
     pub fn memory_estimate(&self) -> u64 {
-        let extra = 2 + crate::operators::MAX_DETOUR_POINTS as u64;
+        let extra = 2 + MAX_DETOUR_POINTS as u64;
         let genes = (self.population_size as u64).saturating_mul(self.n_waypoints as u64 + extra);
         48u64
             .saturating_mul(genes)
@@ -212,11 +212,7 @@ impl Config {
                 return Err(format!("{name}: must be finite and >= 0, got {v}"));
             }
         }
-        crate::environment::Drive::new(
-            self.min_turn_radius,
-            self.start_heading,
-            self.goal_heading,
-        )?;
+        Drive::new(self.min_turn_radius, self.start_heading, self.goal_heading)?;
         let need = self.memory_estimate();
         if need > self.max_memory_bytes {
             return Err(format!(
@@ -231,5 +227,68 @@ impl Config {
             ));
         }
         Ok(())
+    }
+}
+
+/// A `halted` that never halts: what a search without a time limit is given.
+pub fn never() -> bool {
+    false
+}
+
+/// Detour points obstacle-avoidance repair may insert into one chromosome per call, at least
+/// (`operators::detour_budget`; the memory estimate counts them).
+pub const MAX_DETOUR_POINTS: usize = 32;
+
+/// A car-like robot's constraints for the fitness: the smallest turning radius (workspace units)
+/// and the optional headings at start and goal (radians).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Drive {
+    pub radius: f64,
+    pub start_heading: Option<f64>,
+    pub goal_heading: Option<f64>,
+}
+
+impl Drive {
+    /// The drive for `radius` (0: none) and the headings; errors name the option.
+    pub fn new(
+        radius: f64,
+        start_heading: Option<f64>,
+        goal_heading: Option<f64>,
+    ) -> Result<Option<Drive>, String> {
+        if !(radius.is_finite() && radius >= 0.0) {
+            return Err(format!(
+                "min_turn_radius: must be finite and >= 0 (workspace units), got {radius}"
+            ));
+        }
+        if radius > 0.0 && !(1.0 / radius).is_finite() {
+            return Err(format!(
+                "min_turn_radius: {radius} is too small: its curvature 1/R is not a finite number"
+            ));
+        }
+        for (name, h) in [
+            ("start_heading", start_heading),
+            ("goal_heading", goal_heading),
+        ] {
+            if let Some(h) = h {
+                if !h.is_finite() {
+                    return Err(format!(
+                        "{name}: must be a finite angle in radians, got {h}"
+                    ));
+                }
+                if h.abs() > std::f64::consts::TAU {
+                    return Err(format!(
+                        "{name}: {h} rad is more than a full turn; headings are in radians (degrees × π/180)"
+                    ));
+                }
+                if radius == 0.0 {
+                    return Err(format!("{name}: needs min_turn_radius > 0"));
+                }
+            }
+        }
+        Ok((radius > 0.0).then_some(Drive {
+            radius,
+            start_heading,
+            goal_heading,
+        }))
     }
 }

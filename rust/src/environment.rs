@@ -18,13 +18,14 @@ use parry2d_f64::shape::{Segment, SharedShape};
 
 use crate::arc::Arc;
 use crate::broad_phase::{to_parry, BroadPhase, CornerGrid};
+use crate::config::Drive;
 use crate::contact;
 use crate::edge_grid::{EdgeGrid, EDGE_GRID_MIN};
 use crate::geometry::{
     dist, dist_segment_polygon, tolerance_problem, Corner, Shape, P2, TANGENT_EPS, TOL_REL,
 };
+use crate::motion::Traffic;
 use crate::shadow::{self, Shadows};
-use crate::timing::Traffic;
 
 /// Detour vertices sit this far (relative to the workspace diagonal) outside the clearance boundary.
 pub const MARGIN_REL: f64 = 1e-6;
@@ -301,7 +302,7 @@ pub struct Environment {
     /// see `crate::smoothing` (`None`: the polyline).
     pub drive: Option<Drive>,
     /// Planning in time: the moving obstacles' known motion and the robot's pace; the fitness then
-    /// costs a path by its earliest arrival (see `crate::timing::Traffic`; `None`: by length).
+    /// costs a path by its earliest arrival (see `crate::motion::Traffic`; `None`: by length).
     pub traffic: Option<Box<Traffic>>,
     /// Workspace diagonal, the length scale of every relative constant.
     pub diag: f64,
@@ -333,60 +334,6 @@ pub struct Environment {
     /// Per obstacle, the grid over its edges when it is a simple polygon of at least
     /// `EDGE_GRID_MIN` points (its segment tests then visit the edges near the segment only).
     edge_grids: Vec<Option<EdgeGrid>>,
-}
-
-/// A car-like robot's constraints for the fitness: the smallest turning radius (workspace units)
-/// and the optional headings at start and goal (radians).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Drive {
-    pub radius: f64,
-    pub start_heading: Option<f64>,
-    pub goal_heading: Option<f64>,
-}
-
-impl Drive {
-    /// The drive for `radius` (0: none) and the headings; errors name the option.
-    pub fn new(
-        radius: f64,
-        start_heading: Option<f64>,
-        goal_heading: Option<f64>,
-    ) -> Result<Option<Drive>, String> {
-        if !(radius.is_finite() && radius >= 0.0) {
-            return Err(format!(
-                "min_turn_radius: must be finite and >= 0 (workspace units), got {radius}"
-            ));
-        }
-        if radius > 0.0 && !(1.0 / radius).is_finite() {
-            return Err(format!(
-                "min_turn_radius: {radius} is too small: its curvature 1/R is not a finite number"
-            ));
-        }
-        for (name, h) in [
-            ("start_heading", start_heading),
-            ("goal_heading", goal_heading),
-        ] {
-            if let Some(h) = h {
-                if !h.is_finite() {
-                    return Err(format!(
-                        "{name}: must be a finite angle in radians, got {h}"
-                    ));
-                }
-                if h.abs() > std::f64::consts::TAU {
-                    return Err(format!(
-                        "{name}: {h} rad is more than a full turn; headings are in radians (degrees × π/180)"
-                    ));
-                }
-                if radius == 0.0 {
-                    return Err(format!("{name}: needs min_turn_radius > 0"));
-                }
-            }
-        }
-        Ok((radius > 0.0).then_some(Drive {
-            radius,
-            start_heading,
-            goal_heading,
-        }))
-    }
 }
 
 impl Environment {

@@ -476,13 +476,13 @@ pub fn breed_pair(
 /// passes behind a mover; small moves tried one at a time do that.
 fn polish_in_time(
     env: &Environment,
-    traffic: &timing::Traffic,
+    traffic: &crate::motion::Traffic,
     best: Individual,
     cfg: &Config,
     seed: u64,
 ) -> Individual {
     let pace = traffic.pace;
-    let Some(timed) = timing::time_path(
+    let Some(timed) = crate::schedule::time_path(
         env,
         &traffic.movers,
         &best.path,
@@ -697,8 +697,8 @@ pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::config::never;
     use crate::geometry::Shape;
-    use crate::visibility::never;
 
     /// A fresh run (shadows `super::run`, which takes a `Problem`).
     fn run(

@@ -66,8 +66,8 @@ pub const POSITION_UPDATES: usize = 2;
 /// Resampling attempts for a gene inside an obstacle.
 pub const REPAIR_TRIES: usize = 8;
 /// Detour points obstacle-avoidance repair may insert into one chromosome per call, at least (see
-/// [`detour_budget`]).
-pub const MAX_DETOUR_POINTS: usize = 32;
+/// [`detour_budget`]; defined in `config`, whose memory estimate counts them).
+pub use crate::config::MAX_DETOUR_POINTS;
 
 /// Detour points one repair call may insert: `MAX_DETOUR_POINTS`, or the environment's corner
 /// count when larger. A shortest path visits each corner at most once, so a map whose shortest
@@ -468,9 +468,9 @@ pub fn position_update_tracked(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::config::never;
     use crate::fitness::cost;
     use crate::geometry::Shape;
-    use crate::visibility::never;
 
     fn env() -> Environment {
         Environment::new(

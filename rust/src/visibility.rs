@@ -8,6 +8,7 @@ use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 use crate::broad_phase::CornerGrid;
+use crate::config::never;
 use crate::environment::{Edge, Environment, Remembered, RingShadows};
 use crate::geometry::{dist, Corner, P2};
 use crate::rng::Stream;
@@ -885,11 +886,6 @@ impl Tree {
 /// The ring of cells around a roadmap query's start from which its shadows are cast (see
 /// `search_with`); at least 2, where `CornerGrid::ring_distance` is positive.
 const SHADE_FROM: usize = 6;
-
-/// A `halted` that never halts.
-pub fn never() -> bool {
-    false
-}
 
 /// A random point of the visible space of `origin` (a point the robot reaches from it in a straight
 /// line): the first of up to `VISIBLE_TRIES` uniform draws in the bounds that is visible. `None` when

@@ -6,7 +6,8 @@ use super::conversion::{
     check_limit, err, fpt, fpts, guarded, pt, tuples, Deadline, ObstacleArg, SignalWatch,
 };
 use super::timing::{to_traffic, TrafficArg};
-use crate::environment::{give_up, Drive, Environment, BUILD_HALTED};
+use crate::config::Drive;
+use crate::environment::{give_up, Environment, BUILD_HALTED};
 use crate::geometry::{Shape, P2};
 use crate::{fitness, sweep, visibility};
 use pyo3::exceptions::{PyMemoryError, PyTimeoutError, PyTypeError};
@@ -139,7 +140,7 @@ impl PyEnvironment {
         let k = self.obstacle_index(k)?;
         let (a, b) = (fpt(a, "a")?, fpt(b, "b")?);
         let found = guarded("Environment.detour", || {
-            visibility::detour(&self.env, a, b, k, &visibility::never)
+            visibility::detour(&self.env, a, b, k, &crate::config::never)
         })?;
         Ok(found.map(|d| tuples(&d)))
     }

@@ -6,7 +6,7 @@ use pyo3::prelude::*;
 use super::conversion::{err, guarded, pt, tuples, MethodArg, SignalWatch};
 use super::environment::PyEnvironment;
 use crate::config::Config;
-use crate::environment::Drive;
+use crate::config::Drive;
 use crate::ga::{self, Problem, RunResult};
 use crate::geometry::P2;
 

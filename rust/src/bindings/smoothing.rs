@@ -4,7 +4,7 @@ use pyo3::prelude::*;
 
 use super::conversion::{check_limit, err, fpts, guarded, tuples, Deadline, SignalWatch};
 use super::environment::PyEnvironment;
-use crate::environment::Drive;
+use crate::config::Drive;
 use crate::smoothing::{self, Piece, Smooth};
 
 /// A smoothed path (see `gapath_rs.SmoothPath`, built from it): lengths in workspace units,

@@ -7,8 +7,8 @@ use pyo3::prelude::*;
 
 use super::conversion::{err, guarded, pt, pts, tuples};
 use super::environment::PyEnvironment;
+use crate::config::never;
 use crate::rng::Stream;
-use crate::visibility::never;
 use crate::{fitness, metrics, operators};
 
 /// What `run_operator` returns: the path, its cost and the operator's count.

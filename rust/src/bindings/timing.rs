@@ -6,7 +6,9 @@ use super::conversion::{
     check_limit, err, fpt, fpts, guarded, tuples, Deadline, ObstacleArg, SignalWatch,
 };
 use super::environment::PyEnvironment;
-use crate::timing::{self, Mover};
+use crate::motion::{Mover, Pace, Traffic};
+use crate::schedule;
+use crate::timing;
 
 /// One moving obstacle: the obstacle where it is at time 0, its velocity, and its presence window
 /// (None: always).
@@ -53,7 +55,7 @@ pub fn time_path(
     check_limit(time_limit_s)?;
     let (over, watch) = (Deadline::new(time_limit_s), SignalWatch::new(py)?);
     let halted = || over.passed() || watch.check();
-    let pace = timing::Pace {
+    let pace = Pace {
         speed,
         wait_step,
         max_wait,
@@ -61,7 +63,7 @@ pub fn time_path(
     let found = py.detach(|| {
         guarded("time_path", || {
             // The schedule's search halted: no answer; the refinement halted: the best so far.
-            timing::time_path_until(e, &movers, &p, t0, pace, &halted).map(|found| {
+            schedule::time_path_until(e, &movers, &p, t0, pace, &halted).map(|found| {
                 found.map(|t| {
                     let tries = (iterations, seed);
                     timing::refine_until(e, &movers, t, t0, pace, tries, &halted)
@@ -100,7 +102,7 @@ pub fn union_blocks(
     let e = &env.env;
     py.detach(|| {
         guarded("union_blocks", || {
-            e.point_robot() && timing::union_blocks(e, &movers, a, b, t, span)
+            e.point_robot() && schedule::union_blocks(e, &movers, a, b, t, span)
         })
     })
 }
@@ -188,7 +190,7 @@ pub fn timed_replan(
     let movers = to_movers(&movers)?;
     let e = &env.env;
     let snaps = timing::Snapshots { step, horizon };
-    let pace = timing::Pace {
+    let pace = Pace {
         speed,
         wait_step,
         max_wait,
@@ -202,13 +204,13 @@ pub fn timed_replan(
 }
 
 /// The traffic of a plan in time from its Python form; errors name the field.
-pub fn to_traffic(arg: &TrafficArg) -> PyResult<timing::Traffic> {
+pub fn to_traffic(arg: &TrafficArg) -> PyResult<Traffic> {
     let (movers, t0, speed, wait_step, max_wait) = arg;
     check_pace(*t0, *speed, *wait_step, *max_wait)?;
-    Ok(timing::Traffic {
+    Ok(Traffic {
         movers: to_movers(movers)?,
         t0: *t0,
-        pace: timing::Pace {
+        pace: Pace {
             speed: *speed,
             wait_step: *wait_step,
             max_wait: *max_wait,
