@@ -19,8 +19,8 @@ from gapath_rs import maps
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from helpers import grid_region  # noqa: E402
-from maps import DEPOT_PAIRS, SHARED  # noqa: E402
+from helpers import grid_region
+from maps import DEPOT_PAIRS, SHARED
 
 ROBOT = 0.2
 

@@ -36,7 +36,7 @@ import numpy as np
 from gapath_rs.backends import CORE
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _progress import progress  # noqa: E402
+from _progress import progress
 
 SCENARIOS = Path(__file__).resolve().parents[1].parent / "shared" / "scenarios" / "public"
 SPEED = 40.0

@@ -13,9 +13,9 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from fuzz_targets import TARGETS, check  # noqa: E402
-from hypothesis import HealthCheck, given, settings  # noqa: E402
-from hypothesis.errors import Unsatisfiable  # noqa: E402
+from fuzz_targets import TARGETS, check
+from hypothesis import HealthCheck, given, settings
+from hypothesis.errors import Unsatisfiable
 
 CORPUS = Path(__file__).resolve().parents[1] / "tests" / "fuzz_corpus"
 

@@ -35,7 +35,7 @@ import numpy as np
 from gapath_rs.backends import CORE
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _progress import progress  # noqa: E402
+from _progress import progress
 
 SCENARIOS = Path(__file__).resolve().parents[1].parent / "shared" / "scenarios" / "public"
 REF = np.array([1.3, 3.0, 0.0])

@@ -30,7 +30,7 @@ import gapath_rs
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _progress import progress  # noqa: E402
+from _progress import progress
 
 SCENARIOS = Path(__file__).resolve().parents[1].parent / "shared" / "scenarios" / "public"
 

@@ -1,6 +1,8 @@
 """Shared fixtures: the scenarios of ../shared, hypothesis profiles, random-scenario strategies."""
 
+import inspect
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -144,3 +146,22 @@ def union_depth_verdict(region, line, deep=1e-6, shallow=1e-8, gap=1e-6):
     ):
         return "free"
     return None
+
+
+#: What a test that holds the Rust core against its pure-Python twin names in its code: the
+#: REFERENCE backend, the reference package (``reference.x``, not ``sc.reference``) or the core's
+#: cross-check entry points.
+TWIN_CODE = re.compile(r"REFERENCE|gapath_rs\.reference|(?<![\w.])reference\.|_core\.testing")
+
+
+def pytest_collection_modifyitems(config, items):
+    """Mark the twin-agreement tests ``twin`` (by what their code names), so that a developer can
+    run the rest quickly: ``pytest -m "not twin"`` (CI runs all)."""
+    for item in items:
+        fn = getattr(item, "function", None)
+        try:
+            code = inspect.getsource(fn) if fn is not None else ""
+        except (OSError, TypeError):
+            continue
+        if TWIN_CODE.search(code):
+            item.add_marker(pytest.mark.twin)

@@ -10,9 +10,9 @@ import threading
 import pytest
 
 pytest.importorskip("dask.distributed")
-from dask.distributed import Client, LocalCluster  # noqa: E402
-from gapath_rs.distributed import read_records, run_sweep, same_record  # noqa: E402
-from gapath_rs.experiment import builtin_scenarios  # noqa: E402
+from dask.distributed import Client, LocalCluster
+from gapath_rs.distributed import read_records, run_sweep, same_record
+from gapath_rs.experiment import builtin_scenarios
 
 CFG = {"max_generations": 25, "population_size": 16}
 

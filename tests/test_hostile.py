@@ -8,7 +8,7 @@ import sys
 import textwrap
 
 import gapath_rs
-import gapath_rs.reference  # noqa: F401  (binds gapath_rs.reference)
+import gapath_rs.reference
 import numpy as np
 import pytest
 from conftest import EXAMPLES, ROOT, free_scenario, run_cli, scenarios

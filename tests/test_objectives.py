@@ -4,7 +4,7 @@ preferred clearance (both backends)."""
 import math
 
 import gapath_rs
-import gapath_rs.reference  # noqa: F401  (binds gapath_rs.reference)
+import gapath_rs.reference
 import numpy as np
 import pytest
 from conftest import coord, scenario_files, scenarios, shapely_obstacles

@@ -3,10 +3,10 @@
 import matplotlib
 
 matplotlib.use("Agg")
-import gapath_rs  # noqa: E402
-import matplotlib.pyplot as plt  # noqa: E402
-from conftest import EXAMPLES  # noqa: E402
-from gapath_rs.plot import plot_fitness, plot_result  # noqa: E402
+import gapath_rs
+import matplotlib.pyplot as plt
+from conftest import EXAMPLES
+from gapath_rs.plot import plot_fitness, plot_result
 
 
 def test_plot_into_axes(paper_example, tmp_path):

@@ -1,7 +1,7 @@
 """gapath_rs.Workspace: prepared once, queried many times, the same runs as unprepared plans."""
 
 import gapath_rs
-import gapath_rs.reference  # noqa: F401  (binds gapath_rs.reference)
+import gapath_rs.reference
 import numpy as np
 import pytest
 from conftest import ROOT, SHARED, run_cli

@@ -13,7 +13,6 @@ timing. The start is the request's ``start`` (``use_start``); without it, a node
 robot up in tf (left out here to keep the example short).
 """
 
-# ruff: noqa: I001 - linted as examples/ and as the package's own folder, it sorts two ways.
 import math
 
 import numpy as np
