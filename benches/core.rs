@@ -4,7 +4,7 @@
 
 use std::hint::black_box;
 
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion, Throughput};
 use gapath_rs::config::{Config, Method};
 use gapath_rs::environment::Environment;
 use gapath_rs::fitness::cost;
@@ -231,6 +231,87 @@ fn grid_queries(c: &mut Criterion) {
     g.finish();
 }
 
+/// What is tuned by hand: the roadmap query cold (a fresh environment's first) and with every
+/// edge cached, `prepare_roadmap`, one NSGA-II generation, `smooth` and `time_path`.
+fn tuned(c: &mut Criterion) {
+    use gapath_rs::motion::Mover;
+    use gapath_rs::nsga2::{ParetoOptions, ParetoProblem, OBJECTIVES};
+    let mut g = c.benchmark_group("tuned");
+    g.sample_size(10);
+    let (s0, t) = (P2::new(5.0, 5.0), P2::new(495.0, 495.0));
+    g.bench_function("roadmap query, cold (300 squares)", |b| {
+        b.iter_batched(
+            || squares(300, 7),
+            |env| gapath_rs::visibility::roadmap_path(&env, s0, t),
+            BatchSize::LargeInput,
+        )
+    });
+    g.bench_function("prepare_roadmap (300 squares)", |b| {
+        b.iter_batched(
+            || squares(300, 7),
+            |env| env.prepare_roadmap(&gapath_rs::config::never),
+            BatchSize::LargeInput,
+        )
+    });
+    let env = squares(300, 7);
+    env.prepare_roadmap(&gapath_rs::config::never);
+    g.bench_function("roadmap query, cached (300 squares)", |b| {
+        b.iter(|| gapath_rs::visibility::roadmap_path(&env, s0, t))
+    });
+    let env = squares(100, 7);
+    let cfg = Config {
+        max_generations: 1,
+        ..Config::default()
+    };
+    let names: Vec<String> = OBJECTIVES.iter().map(|s| s.to_string()).collect();
+    let options = ParetoOptions::new(&names, None, 4, [0.0, 0.0, 500.0, 500.0]).unwrap();
+    g.bench_function("NSGA-II, one generation (100 squares)", |b| {
+        let p = ParetoProblem {
+            env: &env,
+            start: s0,
+            goal: t,
+            cfg: &cfg,
+            options: &options,
+            seed: 0,
+            interrupt: None,
+        };
+        b.iter(|| gapath_rs::nsga2::run(&p).front.len())
+    });
+    let route = gapath_rs::visibility::roadmap_path(&env, s0, t).unwrap();
+    g.bench_function("smooth, R 5 (100 squares)", |b| {
+        b.iter(|| gapath_rs::smoothing::smooth(&env, black_box(&route), 5.0, None, None).length())
+    });
+    let free = Environment::new([0.0, 0.0, 500.0, 500.0], Vec::new(), 0.0).unwrap();
+    // Squares rising across the diagonal, each reaching it about when the robot does (20 u/s).
+    let movers: Vec<Mover> = (0..20)
+        .map(|k| {
+            let x = 25.0 * k as f64;
+            Mover {
+                shape: Shape::rect(P2::new(x, x - 40.0), P2::new(x + 10.0, x - 30.0)).unwrap(),
+                velocity: P2::new(0.0, 40.0 / (1.0 + 1.77 * k as f64)),
+                appears: f64::NEG_INFINITY,
+                disappears: f64::INFINITY,
+            }
+        })
+        .collect();
+    let diagonal = [s0, P2::new(250.0, 240.0), t];
+    g.bench_function("time_path, 20 movers", |b| {
+        b.iter(|| {
+            gapath_rs::schedule::time_path(
+                &free,
+                &movers,
+                black_box(&diagonal),
+                0.0,
+                20.0,
+                0.1,
+                20.0,
+            )
+            .map(|s| s.arrival())
+        })
+    });
+    g.finish();
+}
+
 /// A 1 000-waypoint zigzag as lines and 0.5-radius arcs (1 m legs), and a 2000² cost grid with
 /// 20% obstacles, inscribed and band cells.
 fn robot_side(c: &mut Criterion) {
@@ -284,6 +365,7 @@ criterion_group!(
     operator_benches,
     whole_plans,
     grid_queries,
+    tuned,
     robot_side
 );
 criterion_main!(benches);

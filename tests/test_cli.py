@@ -124,8 +124,10 @@ def test_experiment_tiny(tmp_path):
     assert p.returncode == 0, p.stderr
     runs = json.loads((out / "runs.json").read_text())
     assert len(runs) == 3 * 2 * 2  # 3 obstacle counts x 2 methods x 2 seeds
-    t1 = list(csv.DictReader(open(out / "table1.csv")))
-    t2 = list(csv.DictReader(open(out / "table2.csv")))
+    t1, t2 = (
+        list(csv.DictReader((out / f).read_text().splitlines()))
+        for f in ("table1.csv", "table2.csv")
+    )
     assert [r["method"] for r in t1] == ["traditional", "proposed"]
     for col in (
         "time_s",
@@ -198,7 +200,7 @@ def test_experiment_on_a_directory(tmp_path):
         "traditional,proposed,ours",
     )
     assert p.returncode == 0, p.stderr
-    t1 = list(csv.DictReader(open(out / "table1.csv")))
+    t1 = list(csv.DictReader((out / "table1.csv").read_text().splitlines()))
     assert [r["method"] for r in t1] == ["traditional", "proposed", "ours"]
     assert float(t1[2]["length_ratio_max"]) <= 1.01
     for bad in ("proposed,best", "ours,ours", ","):

@@ -84,11 +84,14 @@ def test_resume_half_written_sweep(scenarios, tmp_path):
         "\n".join(lines[: len(lines) // 2]) + "\n" + lines[len(lines) // 2][:25]
     )  # a cut-off last line
     calls = []
-    resumed = run_sweep(
-        scenarios, 2, CFG, out=half, batch_size=4, progress=lambda d, t: calls.append((d, t))
-    )
+    # The cut line is reported, on the resume and on every later read of the file.
+    with pytest.warns(UserWarning, match="skipped 1 line"):
+        resumed = run_sweep(
+            scenarios, 2, CFG, out=half, batch_size=4, progress=lambda d, t: calls.append((d, t))
+        )
     assert all(same_record(a, b) for a, b in zip(complete, resumed))
-    keys = list(read_records(half))
+    with pytest.warns(UserWarning, match="skipped 1 line"):
+        keys = list(read_records(half))
     counts = collections.Counter(
         json.loads(line)["key"]
         for line in half.read_text().splitlines()
@@ -99,7 +102,8 @@ def test_resume_half_written_sweep(scenarios, tmp_path):
     missing = len(complete) - len(lines) // 2
     assert calls and all(t == missing for _, t in calls) and calls[-1][0] == missing
     again = []
-    run_sweep(scenarios, 2, CFG, out=half, progress=lambda d, t: again.append(d))
+    with pytest.warns(UserWarning, match="skipped 1 line"):
+        run_sweep(scenarios, 2, CFG, out=half, progress=lambda d, t: again.append(d))
     assert again == []  # nothing left to run
 
 

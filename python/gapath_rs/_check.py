@@ -6,11 +6,16 @@ from __future__ import annotations
 
 import math
 import numbers
-from typing import Any
+from typing import Any, Tuple
 
 import numpy as np
 
 from ._text import short_repr
+
+
+def pair(p: Any) -> Tuple[float, float]:
+    """A point's two coordinates as floats (no check: the caller's values are numbers)."""
+    return (float(p[0]), float(p[1]))
 
 
 def finite(value: Any) -> bool:

@@ -479,7 +479,7 @@ def _sweep_records(args: argparse.Namespace, scenarios, methods, cfg, out: Path)
         )
     records = [r for r in records if r.get("status") != "error"]
     # The figures need whole results: replan their few runs here (the planner is deterministic).
-    firsts = {}
+    firsts: Dict[int, Any] = {}
     for sc in scenarios:
         firsts.setdefault(len(sc.obstacles), sc)
     by = {(r["scenario"], r["method"], r["seed"]): r for r in records}

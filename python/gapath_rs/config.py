@@ -192,6 +192,7 @@ def _count(v: Any, name: str, low: int) -> int:
     """An integer option in [low, 2**32) (the core's counters are 32-bit)."""
     if isinstance(v, bool) or not isinstance(v, numbers.Integral):
         raise TypeError(f"{name}: expected an integer, got {type(v).__name__} {_short(v)}")
+    v = int(v)
     if v < low:
         raise ValueError(f"{name}: must be at least {low}, got {v}")
     if v >= 2**32:

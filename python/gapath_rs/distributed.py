@@ -289,7 +289,7 @@ def run_sweep(
             raise ValueError(f"seeds: a count must be at least 1 (seeds 0..seeds-1), got {seeds}")
         seed_list = list(range(seeds))
     else:
-        seed_list = [check_seed(s) for s in seeds]
+        seed_list = [check_seed(s) for s in seeds]  # type: ignore[union-attr]
         if not seed_list:
             raise ValueError("seeds: the list is empty: no run to do")
     if isinstance(methods, str):
@@ -307,7 +307,7 @@ def run_sweep(
     have = read_records(out) if out is not None else {}
     todo, order = _batches(scenarios, seed_list, cfgs, methods, batch_size, set(have))
     sink = open(out, "a", encoding="utf-8") if out is not None else None
-    if sink is not None and sink.tell() > 0:
+    if out is not None and sink is not None and sink.tell() > 0:
         with open(out, "rb") as f:
             f.seek(-1, os.SEEK_END)
             if f.read(1) != b"\n":

@@ -43,7 +43,7 @@ def paper_scenario(n_obstacles: int, index: int, seed: int = 0) -> Scenario:
         i = s.below(4)
         j = (i + 1 + s.below(3)) % 4
         start, goal = MAIN_POINTS[names[i]], MAIN_POINTS[names[j]]
-        obs = []
+        obs: List[Rect] = []
         while len(obs) < n_obstacles:
             side = s.range(40.0, 90.0)
             x = s.range(0.0, 500.0 - side)

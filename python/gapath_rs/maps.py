@@ -26,7 +26,7 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from . import costmap as _costmap
-from ._check import finite, real
+from ._check import finite, pair, real
 from ._files import check_pixels, read_bytes, read_text
 from ._text import short_repr as _short
 from .scenario import Rect, Scenario
@@ -153,8 +153,8 @@ class OccupancyMap:
         try:
             sc = Scenario(
                 bounds=self.bounds,
-                start=tuple(start),
-                goal=tuple(goal),
+                start=pair(start),
+                goal=pair(goal),
                 obstacles=self.obstacles,
                 robot_radius=robot_radius,
                 name=name or _display_name(self.source),
@@ -339,17 +339,17 @@ def load_movingai_map(map_path: PathLike) -> OccupancyMap:
             raise ValueError(f"{p}: line {i + 2 + r}: expected {w} cells (width), got {len(row)}")
     # One lookup over all cells (vectorised: a 2000 x 2000 map parses in milliseconds).
     cells = np.frombuffer("".join(grid).encode("latin-1", "replace"), dtype=np.uint8).reshape(h, w)
-    kind = np.full(256, 2, dtype=np.uint8)  # 0 free, 1 blocked, 2 unknown character
-    kind[[ord(ch) for ch in MOVINGAI_FREE]] = 0
-    kind[[ord(ch) for ch in MOVINGAI_BLOCKED]] = 1
-    k = kind[cells]
+    lut = np.full(256, 2, dtype=np.uint8)  # 0 free, 1 blocked, 2 unknown character
+    lut[[ord(ch) for ch in MOVINGAI_FREE]] = 0
+    lut[[ord(ch) for ch in MOVINGAI_BLOCKED]] = 1
+    k = lut[cells]
     bad = np.argwhere(k == 2)
     if len(bad):
         r, c = (int(v) for v in bad[0])
         raise ValueError(
             f"{p}: line {i + 2 + r}, column {c + 1}: unknown cell character {grid[r][c]!r}"
         )
-    occ = k == 1
+    occ: np.ndarray = np.asarray(k == 1)
     return OccupancyMap(
         occupied=occ, bounds=(0.0, 0.0, float(w), float(h)), resolution=1.0, y_down=True, source=p
     )
@@ -362,7 +362,7 @@ def read_scen(scen_path: PathLike) -> List[Dict[str, Any]]:
     lines = read_text(p).splitlines()
     if not lines or lines[0].split() != ["version", "1"] and lines[0].split() != ["version", "1.0"]:
         raise ValueError(f"{p}: line 1: expected 'version 1'")
-    out = []
+    out: List[Dict[str, Any]] = []
     for n, line in enumerate(lines[1:], start=2):
         if not line.strip():
             continue

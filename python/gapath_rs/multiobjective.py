@@ -113,7 +113,7 @@ class ParetoResult:
             front.append(
                 ParetoPath(
                     path=path,
-                    objectives=tuple(float(v) for v in m.objectives),
+                    objectives=tuple(float(v) for v in m.objectives),  # type: ignore[arg-type]
                     length=float(m.length),
                     smoothness=float(m.smoothness),
                     total_turning=float(m.total_turning),

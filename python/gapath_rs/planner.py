@@ -10,6 +10,7 @@ from typing import Any, Callable, List, Mapping, Optional, Sequence, Union
 
 import numpy as np
 
+from ._check import pair
 from .backends import CORE, Backend, check_backend, movers
 from .config import Config, check_method, check_seed, time_left
 from .result import PlanResult
@@ -90,7 +91,7 @@ def scheduled(
     that cannot be timed is not feasible. Within what is left of the config's time limit since
     ``started``: a limit that passes first leaves no schedule, not feasible, status 'time_limit'."""
     t0, speed, wait_step, max_wait = traffic
-    pts = [tuple(map(float, p)) for p in result.path]
+    pts = [pair(p) for p in result.path]
     left = time_left(result.config.time_limit_s, started)
     try:
         found = b.time_path(
@@ -127,7 +128,7 @@ def plan_many(
     if isinstance(seeds, numbers.Integral) and not isinstance(seeds, bool):
         seed_list = [check_seed(seeds)] * len(scenarios)
     else:
-        seed_list = [check_seed(s) for s in seeds]
+        seed_list = [check_seed(s) for s in seeds]  # type: ignore[union-attr]
         if len(seed_list) != len(scenarios):
             raise ValueError(
                 f"seeds: expected one per scenario ({len(scenarios)}), got {len(seed_list)}"

@@ -51,6 +51,7 @@ def plot_scenario(
     )
     few = len(scenario.obstacles) <= 12
     for k, o in enumerate(scenario.obstacles):
+        patch: Any
         if isinstance(o, Rect):
             patch = patches.Rectangle(o.min, o.max[0] - o.min[0], o.max[1] - o.min[1])
             c = (0.5 * (o.min[0] + o.max[0]), 0.5 * (o.min[1] + o.max[1]))

@@ -169,9 +169,9 @@ def _write(file: PathLike, topic: str, msgtype: str, msg: Any, ns: int, storage:
     if os.path.exists(p):
         raise ValueError(f"{p}: exists; a rosbag2 folder is written new (remove it first)")
     plugin = StoragePlugin.MCAP if storage == "mcap" else StoragePlugin.SQLITE3
-    with Writer(p, version=9, storage_plugin=plugin) as w:
-        conn = w.add_connection(topic, msgtype, typestore=ts)
-        w.write(conn, ns, data)
+    with Writer(p, version=9, storage_plugin=plugin) as bag:
+        conn = bag.add_connection(topic, msgtype, typestore=ts)
+        bag.write(conn, ns, data)
 
 
 def write_path(
@@ -224,10 +224,13 @@ def _messages(file: PathLike, msgtype: str, topic: Optional[str]) -> Iterator[Tu
         try:
             with open(p, "rb") as f:
                 reader = make_reader(f)
-                channels = reader.get_summary()
-                names = _pick(p, channels_of_mcap(channels), msgtype, topic)
+                summary = reader.get_summary()
+                names = _pick(p, types_of_mcap(summary), msgtype, topic)
                 for schema, channel, message in reader.iter_messages(topics=names):
-                    found.append((channel.topic, ts.deserialize_cdr(message.data, schema.name)))
+                    name = (
+                        schema.name if schema is not None else types_of_mcap(summary)[channel.topic]
+                    )
+                    found.append((channel.topic, ts.deserialize_cdr(message.data, name)))
         except McapError as e:
             raise ValueError(f"{p}: not a readable MCAP file: {e}") from None
         yield from found
@@ -235,16 +238,16 @@ def _messages(file: PathLike, msgtype: str, topic: Optional[str]) -> Iterator[Tu
     from rosbags.highlevel import AnyReader, AnyReaderError
 
     try:
-        with AnyReader([Path(p)], default_typestore=ts) as reader:
-            names = _pick(p, {c.topic: c.msgtype for c in reader.connections}, msgtype, topic)
-            conns = [c for c in reader.connections if c.topic in names]
-            for conn, _, raw in reader.messages(connections=conns):
-                yield conn.topic, reader.deserialize(raw, conn.msgtype)
+        with AnyReader([Path(p)], default_typestore=ts) as bag:
+            names = _pick(p, {c.topic: c.msgtype for c in bag.connections}, msgtype, topic)
+            conns = [c for c in bag.connections if c.topic in names]
+            for conn, _, raw in bag.messages(connections=conns):
+                yield conn.topic, bag.deserialize(raw, conn.msgtype)
     except AnyReaderError as e:
         raise ValueError(f"{p}: not a readable bag: {e}") from None
 
 
-def channels_of_mcap(summary: Any) -> dict:
+def types_of_mcap(summary: Any) -> dict:
     """topic -> message type of an MCAP file's summary."""
     if summary is None:
         return {}

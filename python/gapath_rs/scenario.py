@@ -324,7 +324,7 @@ class Scenario:
 
     def replace(self, **changes: Any) -> "Scenario":
         """A copy with some fields changed (start, goal, obstacles, robot_radius, ...); no reference."""
-        d = dict(
+        d: Dict[str, Any] = dict(
             bounds=self.bounds,
             start=self.start,
             goal=self.goal,

@@ -21,7 +21,7 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
-from ._check import finite
+from ._check import finite, pair
 from ._text import short_repr as _short
 from .backends import CORE, Backend, check_backend, movers, static_part
 from .planner import traffic_of
@@ -178,7 +178,7 @@ class _Run:
         )
         if res is None or not res.feasible:
             return None
-        return [tuple(map(float, p)) for p in res.path]
+        return [pair(p) for p in res.path]
 
     def window_free(self, path: List[Point], t: float) -> bool:
         """Is the path's next ``lookahead`` seconds free now, at t + lookahead/2 and t + lookahead?"""
@@ -303,14 +303,14 @@ class _TimedRun(_Run):
         self.movers = movers(self.scenario)
         self.static = static_part(self.scenario)
         self.static_env = self.backend.environment(self.static, self.planner.config)
-        self.schedule = None  # the TimedPath being followed
+        self.schedule: Any = None  # the TimedPath being followed
         self.switches = 0
         self.last_check = 0.0
 
     def rest(self, t: float, pos: Point) -> List[Point]:
         """The rest of the route followed, from pos at time t (its waypoints not yet reached)."""
         s = self.schedule
-        return [pos] + [tuple(map(float, p)) for p, a in zip(s.path, s.arrive) if a > t]
+        return [pos] + [pair(p) for p, a in zip(s.path, s.arrive) if a > t]
 
     def ga_route(self, t: float, pos: Point) -> Optional[List[Point]]:
         """The GA's plan in time from pos at time t (``plan(timed=True)``: its cost is the earliest
@@ -328,7 +328,7 @@ class _TimedRun(_Run):
         r = b.run(env, pos, here.goal, self.planner.method, self.planner.seed, cfg)
         if int(r.infeasible_segments) > 0:
             return None
-        return [tuple(map(float, p)) for p in r.path]
+        return [pair(p) for p in r.path]
 
     def earliest(self, t: float, pos: Point, extra: List[List[Point]]):
         """The earliest schedule among the roadmap's snapshot routes and ``extra`` (one core
@@ -355,7 +355,7 @@ class _TimedRun(_Run):
         GA replans too at the start, when blocked, and when those give no schedule."""
         t0 = time.perf_counter()
         current = self.schedule
-        extra = [] if current is None else [self.rest(t, pos)]
+        extra: List[List[Point]] = [] if current is None else [self.rest(t, pos)]
         ga = None if reason == "periodic" else self.ga_route(t, pos)
         count, best = self.earliest(t, pos, extra + ([] if ga is None else [ga]))
         if best is None and reason == "periodic":
@@ -368,11 +368,11 @@ class _TimedRun(_Run):
             remaining = max(current.arrival - t, 0.0)
             keep = best.arrival >= current.arrival - self.switch_margin * remaining
         if not keep and best is not None:  # adopted: its arrival refined (waypoints moved, ...)
-            best = self.timed([tuple(map(float, p)) for p in best.path], t, REFINE_ITERATIONS)
+            best = self.timed([pair(p) for p in best.path], t, REFINE_ITERATIONS)
         if not keep:
             if best is not None and current is not None:
                 if (
-                    _route_distance(self.rest(t, pos), [tuple(map(float, p)) for p in best.path])
+                    _route_distance(self.rest(t, pos), [pair(p) for p in best.path])
                     > 0.01 * self.diag
                 ):
                     self.switches += 1

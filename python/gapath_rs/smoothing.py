@@ -7,7 +7,7 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass, field
-from typing import Any, Dict, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -60,7 +60,7 @@ class SmoothPath:
 
     @classmethod
     def from_record(cls, s: Any, radius: float) -> "SmoothPath":
-        pieces = []
+        pieces: List[Piece] = []
         for p in s.pieces:
             if p[0] == "line":
                 pieces.append(("line", tuple(map(float, p[1])), tuple(map(float, p[2]))))

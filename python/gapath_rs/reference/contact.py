@@ -220,10 +220,10 @@ def tangent_cones(shape: Shape, p: Point, tol: float, cones: List[Cone]) -> None
         normals, offsets = _halfplanes_of(shape)
         active = []
         for n, off in zip(normals, offsets):
-            v = _f(n, off, p)
-            if v > tol:
+            f = _f(n, off, p)
+            if f > tol:
                 return  # farther than tol from this edge's half-plane: not a contact at p
-            if v >= -tol:
+            if f >= -tol:
                 active.append(n)
         cones.append(tuple(active))
 

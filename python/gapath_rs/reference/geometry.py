@@ -224,6 +224,10 @@ class Shape:
         """Distance from segment a->b to this shape (0 when they meet), closed form."""
         raise NotImplementedError
 
+    def translated(self, dx: float, dy: float) -> "Shape":
+        """The same shape moved by (dx, dy)."""
+        raise NotImplementedError
+
     def expanded_corners(self, e: float, rounded: bool) -> List["Corner"]:
         """Detour vertices: the convex corners pushed out by ``e`` (circles: a circumscribed
         16-gon), each with the directions of the two edges at that corner (for the tangency test).

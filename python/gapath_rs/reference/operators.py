@@ -50,7 +50,7 @@ def detour_of(
         return None if k is None else detour(env, a, b, k, halted)
     # Ours: a small blob's own detour when it is free, else the roadmap's path, else the blob's.
     small = k is not None and len(env.blobs[k]) <= SMALL_BLOB
-    local = free_detour(env, a, b, k, halted) if small else None
+    local = free_detour(env, a, b, k, halted) if small and k is not None else None
     if local is not None and local[1]:
         return local[0]
     if env.point_free(a) and env.point_free(b):

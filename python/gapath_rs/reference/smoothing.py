@@ -126,7 +126,7 @@ def reaim(env, ends, i: int, n: int, q: Point, r: float):
     """Corner i moved to q: the new (first, last) points where a heading's arc (ends: (start pose,
     goal pose), None for none) is aimed at i, aimed at q again (None for an end it leaves alone);
     None when an arc cannot reach q."""
-    out = []
+    out: list = []
     for pose, back, aimed in ((ends[0], 0.0, i == 1), (ends[1], math.pi, i + 2 == n)):
         if pose is None or not aimed:
             out.append(None)

@@ -13,7 +13,7 @@ from typing import List, Optional, Sequence, Set, Tuple
 
 from . import contact
 from .environment import Environment
-from .geometry import Point, dist
+from .geometry import Point, Shape, dist
 from .operators import MUTATION_STEP_REL
 from .rng import TIMING, Stream
 from .visibility import roadmap_path
@@ -26,7 +26,7 @@ LEG_BUDGET = 20_000
 class Mover:
     """An obstacle's shape at time 0, its velocity and its presence window [appears, disappears)."""
 
-    shape: object
+    shape: Shape
     velocity: Point
     appears: float = -math.inf
     disappears: float = math.inf
