@@ -336,6 +336,52 @@ pub struct Environment {
     edge_grids: Vec<Option<EdgeGrid>>,
 }
 
+/// The checks of a workspace's bounds, robot radius and margins (errors name the field): its
+/// diagonal and its tolerance (`TOL_REL` of the diagonal).
+fn check_workspace(
+    bounds: [f64; 4],
+    robot_radius: f64,
+    safety_margin: f64,
+    preferred_clearance: f64,
+) -> Result<(f64, f64), String> {
+    for (name, v) in [
+        ("safety_margin", safety_margin),
+        ("preferred_clearance", preferred_clearance),
+    ] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(format!("{name}: must be finite and >= 0, got {v}"));
+        }
+    }
+    if bounds.iter().any(|v| !v.is_finite()) {
+        return Err(format!("bounds: must be finite, got {bounds:?}"));
+    }
+    if !(bounds[2] > bounds[0] && bounds[3] > bounds[1]) {
+        return Err(format!(
+            "bounds: need xmax > xmin and ymax > ymin, got {bounds:?}"
+        ));
+    }
+    if !(robot_radius.is_finite() && robot_radius >= 0.0) {
+        return Err(format!(
+            "robot_radius: must be finite and >= 0, got {robot_radius}"
+        ));
+    }
+    let w = bounds[2] - bounds[0];
+    let h = bounds[3] - bounds[1];
+    if 2.0 * robot_radius >= w.min(h) {
+        return Err(format!(
+            "robot_radius: {robot_radius} does not fit in the bounds {bounds:?}"
+        ));
+    }
+    let diag = (w * w + h * h).sqrt();
+    let tol = TOL_REL * diag;
+    if !(diag.is_finite() && tol > 0.0) {
+        return Err(format!(
+                "bounds: {bounds:?} span too much for floating point (diagonal {diag:?}, tolerance {tol:?})"
+            ));
+    }
+    Ok((diag, tol))
+}
+
 impl Environment {
     /// Builds the environment for a robot of `radius` without margins; errors name what is wrong.
     pub fn new(
@@ -376,42 +422,9 @@ impl Environment {
         preferred_clearance: f64,
         halted: &dyn Fn() -> bool,
     ) -> Result<Environment, String> {
-        for (name, v) in [
-            ("safety_margin", safety_margin),
-            ("preferred_clearance", preferred_clearance),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!("{name}: must be finite and >= 0, got {v}"));
-            }
-        }
+        let (diag, tol) =
+            check_workspace(bounds, robot_radius, safety_margin, preferred_clearance)?;
         let radius = robot_radius + safety_margin;
-        if bounds.iter().any(|v| !v.is_finite()) {
-            return Err(format!("bounds: must be finite, got {bounds:?}"));
-        }
-        if !(bounds[2] > bounds[0] && bounds[3] > bounds[1]) {
-            return Err(format!(
-                "bounds: need xmax > xmin and ymax > ymin, got {bounds:?}"
-            ));
-        }
-        if !(robot_radius.is_finite() && robot_radius >= 0.0) {
-            return Err(format!(
-                "robot_radius: must be finite and >= 0, got {robot_radius}"
-            ));
-        }
-        let w = bounds[2] - bounds[0];
-        let h = bounds[3] - bounds[1];
-        if 2.0 * robot_radius >= w.min(h) {
-            return Err(format!(
-                "robot_radius: {robot_radius} does not fit in the bounds {bounds:?}"
-            ));
-        }
-        let diag = (w * w + h * h).sqrt();
-        let tol = TOL_REL * diag;
-        if !(diag.is_finite() && tol > 0.0) {
-            return Err(format!(
-                "bounds: {bounds:?} span too much for floating point (diagonal {diag:?}, tolerance {tol:?})"
-            ));
-        }
         for k in 0..obstacles.len() {
             if k % HALT_EVERY == 0 && halted() {
                 return Err(give_up(obstacles));
@@ -444,7 +457,7 @@ impl Environment {
                 _ => None,
             })
             .collect();
-        let mut env = Environment {
+        let env = Environment {
             id: NEXT_ID.fetch_add(1, Relaxed),
             bounds,
             obstacles,
@@ -468,45 +481,7 @@ impl Environment {
             parry_shapes,
             edge_grids,
         };
-        let e = radius + MARGIN_REL * diag;
-        let mut free_corners: Vec<Vec<Corner>> = Vec::with_capacity(env.obstacles.len());
-        for k in 0..env.obstacles.len() {
-            if k % HALT_EVERY == 0 && halted() {
-                return Err(give_up((env, free_corners)));
-            }
-            free_corners.push(if env.original[k] != k {
-                Vec::new()
-            } else {
-                // One polygon of 100 000 points has as many corners: the clock is asked among them.
-                let mut kept = Vec::new();
-                for (i, c) in env.obstacles[k]
-                    .expanded_corners(e, radius > 0.0)
-                    .into_iter()
-                    .enumerate()
-                {
-                    if i % (16 * HALT_EVERY) == 16 * HALT_EVERY - 1 && halted() {
-                        return Err(give_up((env, free_corners)));
-                    }
-                    if env.point_free(c.p) {
-                        kept.push(c);
-                    }
-                }
-                kept
-            });
-        }
-        env.corner_start = std::iter::once(0)
-            .chain(free_corners.iter().scan(0, |n, cs| {
-                *n += cs.len();
-                Some(*n)
-            }))
-            .collect();
-        env.corner_owner = (free_corners.iter().enumerate())
-            .flat_map(|(k, cs)| std::iter::repeat(k as u32).take(cs.len()))
-            .collect();
-        env.corners = free_corners.into_iter().flatten().collect();
-        if env.corners.len() <= ROADMAP_CACHE_MAX {
-            env.roadmap_edges = (0..env.corners.len()).map(|_| OnceLock::new()).collect();
-        }
+        let mut env = env.with_free_corners(halted)?;
         if halted() {
             return Err(give_up(env));
         }
@@ -515,6 +490,52 @@ impl Environment {
             Err(rings) => return Err(give_up((env, rings))),
         }
         Ok(env)
+    }
+
+    /// This environment with its free expanded corners (and a cache slot for each one's roadmap
+    /// edges when they are few enough), or the time limit's error.
+    fn with_free_corners(mut self, halted: &dyn Fn() -> bool) -> Result<Environment, String> {
+        let radius = self.radius;
+        let e = radius + MARGIN_REL * self.diag;
+        let mut free_corners: Vec<Vec<Corner>> = Vec::with_capacity(self.obstacles.len());
+        for k in 0..self.obstacles.len() {
+            if k % HALT_EVERY == 0 && halted() {
+                return Err(give_up((self, free_corners)));
+            }
+            free_corners.push(if self.original[k] != k {
+                Vec::new()
+            } else {
+                // One polygon of 100 000 points has as many corners: the clock is asked among them.
+                let mut kept = Vec::new();
+                for (i, c) in self.obstacles[k]
+                    .expanded_corners(e, radius > 0.0)
+                    .into_iter()
+                    .enumerate()
+                {
+                    if i % (16 * HALT_EVERY) == 16 * HALT_EVERY - 1 && halted() {
+                        return Err(give_up((self, free_corners)));
+                    }
+                    if self.point_free(c.p) {
+                        kept.push(c);
+                    }
+                }
+                kept
+            });
+        }
+        self.corner_start = std::iter::once(0)
+            .chain(free_corners.iter().scan(0, |n, cs| {
+                *n += cs.len();
+                Some(*n)
+            }))
+            .collect();
+        self.corner_owner = (free_corners.iter().enumerate())
+            .flat_map(|(k, cs)| std::iter::repeat(k as u32).take(cs.len()))
+            .collect();
+        self.corners = free_corners.into_iter().flatten().collect();
+        if self.corners.len() <= ROADMAP_CACHE_MAX {
+            self.roadmap_edges = (0..self.corners.len()).map(|_| OnceLock::new()).collect();
+        }
+        Ok(self)
     }
 
     /// This environment with `traffic` (the fitness then costs a path by its earliest arrival among

@@ -552,6 +552,57 @@ pub fn query_weights(
     (w != *weights).then_some(w)
 }
 
+/// Why a run stops before breeding generation `gen + 1` other than by converging: a proven
+/// unreachable goal, the generation limit, Ctrl-C or the time limit (in that order).
+fn limit_reached(p: &Problem, unreachable: bool, gen: usize, t0: Instant) -> Option<Status> {
+    let cfg = p.cfg;
+    if unreachable {
+        Some(Status::NoFeasiblePath)
+    } else if gen >= cfg.max_generations {
+        Some(Status::MaxGenerations)
+    } else if p.interrupted() {
+        Some(Status::Interrupted)
+    } else if cfg
+        .time_limit_s
+        .is_some_and(|t| t0.elapsed().as_secs_f64() >= t)
+    {
+        Some(Status::TimeLimit)
+    } else {
+        None
+    }
+}
+
+/// Generation `gen`: the `elite` best of `pop` (ranked by `order`) kept, the rest bred pair by
+/// pair (in parallel past `PAR_MIN_PAIRS`, each pair from its own streams), and the mutations
+/// it applied.
+fn next_generation(
+    p: &Problem,
+    pop: &[Individual],
+    order: &[usize],
+    elite: usize,
+    gen: usize,
+    t0: Instant,
+) -> (Vec<Individual>, usize) {
+    let n_children = p.cfg.population_size - elite;
+    let n_pairs = n_children.div_ceil(2);
+    let breed = |k: usize| {
+        let one = 2 * k + 1 == n_children;
+        breed_pair(p, pop, order, gen as u64, k as u64, one, t0)
+    };
+    let bred: Vec<(Vec<Individual>, usize)> = if parallel(n_pairs, PAR_MIN_PAIRS) {
+        (0..n_pairs).into_par_iter().map(breed).collect()
+    } else {
+        (0..n_pairs).map(breed).collect()
+    };
+    let mut next: Vec<Individual> = order[..elite].iter().map(|&i| pop[i].clone()).collect();
+    let mut mutations = 0;
+    for (children, m) in bred {
+        mutations += m;
+        next.extend(children);
+    }
+    (next, mutations)
+}
+
 /// Runs the GA on `p` from a fresh population, or warm-started from `previous` (a former run's
 /// final population, see [`warm_population`]). The config must have been validated. Method ours
 /// costs with [`query_weights`] once its seed is known.
@@ -607,51 +658,23 @@ pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
         mean_history.push(mean);
         best_length_history.push(canonical_length(&pop[order[0]].path, env.tol));
         time_history.push(t0.elapsed().as_secs_f64());
+        let feasible = || env.count_infeasible(&pop[order[0]].path) == 0;
+        let stalled = method == Method::Ours
+            && gen >= STALL_GENERATIONS
+            && best_history[gen - STALL_GENERATIONS] - best <= cfg.stop_tolerance * best.abs();
         // "A solution is found when the best fitness meets the average": only a feasible best is one.
-        if mean - best <= cfg.stop_tolerance * best.abs()
-            && env.count_infeasible(&pop[order[0]].path) == 0
-        {
+        if mean - best <= cfg.stop_tolerance * best.abs() && feasible() {
             break (order, Status::Converged);
         }
-        if method == Method::Ours
-            && gen >= STALL_GENERATIONS
-            && best_history[gen - STALL_GENERATIONS] - best <= cfg.stop_tolerance * best.abs()
-            && env.count_infeasible(&pop[order[0]].path) == 0
-        {
+        if stalled && feasible() {
             break (order, Status::Stalled);
         }
-        if unreachable {
-            break (order, Status::NoFeasiblePath);
-        }
-        if gen >= cfg.max_generations {
-            break (order, Status::MaxGenerations);
-        }
-        if p.interrupted() {
-            break (order, Status::Interrupted);
-        }
-        if cfg
-            .time_limit_s
-            .is_some_and(|t| t0.elapsed().as_secs_f64() >= t)
-        {
-            break (order, Status::TimeLimit);
+        if let Some(status) = limit_reached(p, unreachable, gen, t0) {
+            break (order, status);
         }
         gen += 1;
-        let n_children = n - elite;
-        let n_pairs = n_children.div_ceil(2);
-        let breed = |k: usize| {
-            let one = 2 * k + 1 == n_children;
-            breed_pair(p, &pop, &order, gen as u64, k as u64, one, t0)
-        };
-        let bred: Vec<(Vec<Individual>, usize)> = if parallel(n_pairs, PAR_MIN_PAIRS) {
-            (0..n_pairs).into_par_iter().map(breed).collect()
-        } else {
-            (0..n_pairs).map(breed).collect()
-        };
-        let mut next: Vec<Individual> = order[..elite].iter().map(|&i| pop[i].clone()).collect();
-        for (children, m) in bred {
-            mutations += m;
-            next.extend(children);
-        }
+        let (next, m) = next_generation(p, &pop, &order, elite, gen, t0);
+        mutations += m;
         pop = next;
     };
     let mut best = pop[order[0]].clone();

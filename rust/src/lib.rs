@@ -1,7 +1,8 @@
 //! gapath_rs: genetic-algorithm path planning for mobile robots in 2D workspaces with obstacles.
 //!
-//! The modules mirror `gapath_rs.reference` one for one; none of them knows about Python
+//! The paper's planner mirrors `gapath_rs.reference` module for module; none of them knows about Python
 //! (the PyO3 bindings live in `bindings`, compiled only with the `python` feature).
+#![warn(clippy::too_many_lines)]
 pub mod arc;
 pub mod broad_phase;
 pub mod config;

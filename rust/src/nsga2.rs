@@ -694,6 +694,69 @@ fn parallel(items: usize) -> bool {
     items >= PAR_MIN_PAIRS && rayon::current_num_threads() > 1
 }
 
+/// Generation 0: the seeds, then visibility chromosomes (each from its own stream), scored. Past
+/// the time limit no more members are made: the population is the seeds and those made by then.
+fn initial_population(
+    p: &ParetoProblem,
+    seeded: &[Vec<P2>],
+    shortest: f64,
+    t0: Instant,
+) -> Vec<Scored> {
+    let (env, cfg) = (p.env, p.cfg);
+    let (n, cap) = (cfg.population_size, p.options.clearance_cap);
+    let halted = || p.halted(t0);
+    let make = |i: usize| {
+        let mut s = Stream::new(p.seed, 0, i as u64, streams::INIT);
+        let path = match seeded.get(i) {
+            Some(path) => path.clone(),
+            None if p.halted(t0) => return None,
+            None => visibility_chromosome(
+                env,
+                p.start,
+                p.goal,
+                cfg.n_waypoints,
+                &mut s,
+                Detours::Roadmap,
+                &halted,
+            ),
+        };
+        Some(score(env, path, shortest, cap))
+    };
+    if parallel(n / 2) {
+        let made: Vec<Option<Scored>> = (0..n).into_par_iter().map(make).collect();
+        made.into_iter().flatten().collect()
+    } else {
+        (0..n).map_while(make).collect()
+    }
+}
+
+/// The feasible members of the first front (`ranks`: index, rank, crowding), sorted by their
+/// objectives, with their metrics.
+fn feasible_front(env: &Environment, pop: &[Scored], ranks: &[(usize, usize, f64)]) -> Vec<Member> {
+    let mut front: Vec<&Scored> = ranks
+        .iter()
+        .filter(|r| r.1 == 0 && pop[r.0].violation == 0)
+        .map(|r| &pop[r.0])
+        .collect();
+    front.sort_by(|a, b| {
+        cmp_f64(a.f[0], b.f[0])
+            .then(cmp_f64(a.f[1], b.f[1]))
+            .then(cmp_f64(a.f[2], b.f[2]))
+    });
+    front
+        .into_iter()
+        .map(|m| Member {
+            f: m.f,
+            length: path_length(&m.path),
+            smoothness: smoothness(&m.path),
+            total_turning: total_turning(&m.path),
+            max_turn: max_turn(&m.path),
+            clearance: env.clearance_capped(&m.path, f64::INFINITY),
+            path: m.path.clone(),
+        })
+        .collect()
+}
+
 /// Runs NSGA-II on `p` (the config must have been validated).
 pub fn run(p: &ParetoProblem) -> ParetoRun {
     let (env, cfg) = (p.env, p.cfg);
@@ -725,30 +788,7 @@ pub fn run(p: &ParetoProblem) -> ParetoRun {
     // The length objective's unit; a start at the goal has no length to divide by.
     let shortest = path_length(&seeded[0]).max(env.tol);
     let halted = || p.halted(t0);
-    // Past the limit no more members are made: the population is the seeds and those made by then.
-    let make = |i: usize| {
-        let mut s = Stream::new(p.seed, 0, i as u64, streams::INIT);
-        let path = match seeded.get(i) {
-            Some(path) => path.clone(),
-            None if p.halted(t0) => return None,
-            None => visibility_chromosome(
-                env,
-                p.start,
-                p.goal,
-                cfg.n_waypoints,
-                &mut s,
-                Detours::Roadmap,
-                &halted,
-            ),
-        };
-        Some(score(env, path, shortest, cap))
-    };
-    let mut pop: Vec<Scored> = if parallel(n / 2) {
-        let made: Vec<Option<Scored>> = (0..n).into_par_iter().map(make).collect();
-        made.into_iter().flatten().collect()
-    } else {
-        (0..n).map_while(make).collect()
-    };
+    let mut pop = initial_population(p, &seeded, shortest, t0);
     let mut evaluations = pop.len();
     // Halted while sorting generation 0: the seeds alone (a few exact paths) are sorted instead.
     let order = select(&pop, n, objectives, &halted).unwrap_or_else(|| {
@@ -819,30 +859,8 @@ pub fn run(p: &ParetoProblem) -> ParetoRun {
         hypervolume_history.push(front_hypervolume(&pop, &ranks, objectives));
         time_history.push(t0.elapsed().as_secs_f64());
     };
-    let mut front: Vec<&Scored> = ranks
-        .iter()
-        .filter(|r| r.1 == 0 && pop[r.0].violation == 0)
-        .map(|r| &pop[r.0])
-        .collect();
-    front.sort_by(|a, b| {
-        cmp_f64(a.f[0], b.f[0])
-            .then(cmp_f64(a.f[1], b.f[1]))
-            .then(cmp_f64(a.f[2], b.f[2]))
-    });
-    let front = front
-        .into_iter()
-        .map(|m| Member {
-            f: m.f,
-            length: path_length(&m.path),
-            smoothness: smoothness(&m.path),
-            total_turning: total_turning(&m.path),
-            max_turn: max_turn(&m.path),
-            clearance: env.clearance_capped(&m.path, f64::INFINITY),
-            path: m.path.clone(),
-        })
-        .collect();
     ParetoRun {
-        front,
+        front: feasible_front(env, &pop, &ranks),
         shortest_length: path_length(&seeded[0]),
         clearance_cap: cap,
         hypervolume_history,

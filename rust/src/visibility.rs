@@ -191,6 +191,22 @@ struct Node {
 const NONE: u32 = u32::MAX;
 
 impl Nodes {
+    /// The interior points of the path found to the goal (node 1) back from it by the parents
+    /// (`point`: node -> its point); None when the goal was not reached.
+    fn path_to_goal(&self, point: impl Fn(usize) -> P2) -> Option<Vec<P2>> {
+        if self.d(1) == f64::INFINITY {
+            return None;
+        }
+        let mut seq = Vec::new();
+        let mut i = self.prev(1);
+        while i != 0 {
+            seq.push(point(i));
+            i = self.prev(i);
+        }
+        seq.reverse();
+        Some(seq)
+    }
+
     /// A new search over `n` nodes: every node back to its initial values.
     fn reset(&mut self, n: usize) {
         if self.nodes.len() < n {
@@ -369,68 +385,30 @@ fn search_with<'k>(
     nodes.set(0, 0.0, usize::MAX);
     let ab = dist(a, b);
     open.push(Open::new(ab, 0, false, 0));
-    let (mut ring, mut rings_left) = (0usize, nearby.is_some());
-    // a's shadows, from the obstacles of the rings entered (`environment::RingShadows`), cast
-    // from ring SHADE_FROM on (meeting the rings before it then; a repair's short query ends
-    // sooner than they would pay): a corner they hide gets no entry (it would be popped only to
-    // fail its test), and once they close every direction the rings stop. The same entries
-    // succeed, in the same order.
+    // a's shadows, from the obstacles of the rings entered, cast from ring SHADE_FROM on
+    // (`StartRings`); the same entries succeed, in the same order.
     let shade = shade.filter(|_| nearby.is_some());
-    let mut shadows: Option<RingShadows> = None;
     // The goal's shadows only on a query longer than the start's unshaded rings: a repair's
     // short query ends before they would pay.
     let far = nearby.is_some_and(|g| ab > g.ring_distance(SHADE_FROM));
     let mut goal = GoalShadows::new(shade.filter(|_| far), nearby, b, goal_corners);
+    let q = Query {
+        a,
+        b,
+        ab,
+        corners,
+        tangent_slack,
+    };
+    let mut rings = nearby.map(|grid| StartRings {
+        grid,
+        shade,
+        shadows: None,
+        ring: 0,
+        left: true,
+    });
     loop {
-        // a's edges, a ring of cells at a time, while they could hold the next entry to pop.
-        while let (Some(g), true, true) = (nearby, rings_left, nodes.done(0)) {
-            let bound = 2.0 * g.ring_distance(ring) - ab;
-            // A hair below the bound, against the rounding of the estimates it bounds.
-            let bound = bound - 1e-12 * (bound.abs() + ab);
-            if open.peek().is_some_and(|o: &Open| o.0 < bound) {
-                break;
-            }
-            if let (Some(env), None, SHADE_FROM) = (shade, &shadows, ring) {
-                let mut sh = RingShadows::new(env, a);
-                for r in 0..ring {
-                    cell_corners.clear();
-                    g.ring(a, r, cell_corners);
-                    sh.meet(cell_corners);
-                }
-                shadows = Some(sh);
-            }
-            if let Some(sh) = shadows.as_mut() {
-                if sh.shadows.closed_beyond(g.ring_distance(ring)) {
-                    rings_left = false;
-                    break;
-                }
-            }
-            cell_corners.clear();
-            // With shadows, only the ring's cells in directions still open.
-            rings_left = match shadows.as_mut() {
-                Some(sh) => g.ring_within(a, ring, sh.shadows.open(), cell_corners),
-                None => g.ring(a, ring, cell_corners),
-            };
-            ring += 1;
-            if let Some(sh) = shadows.as_mut() {
-                sh.meet(cell_corners);
-            }
-            for &j in cell_corners.iter() {
-                let v = j as usize + 2;
-                if nodes.done(v) {
-                    continue;
-                }
-                // What relaxing 0→v does with lazy ends: a pending entry, its edge untested.
-                let pv = corners[j as usize].p;
-                let len = dist(a, pv);
-                let nd = nodes.d(0) + len;
-                if nd < nodes.d(v)
-                    && !shadows.as_ref().is_some_and(|sh| sh.shadows.hides(pv, len))
-                    && tangent_ends(corners, tangent_slack, 0, v, a, pv, len)
-                {
-                    open.push(Open::new(nd + dist(pv, b), v, true, 0));
-                }
-            }
+        if let Some(r) = rings.as_mut() {
+            r.enter(&q, nodes, open, cell_corners);
         }
         let Some(entry) = open.pop() else {
             break;
@@ -511,43 +489,140 @@ fn search_with<'k>(
         };
         // Bending at u, a shortest path keeps u's obstacle on the side it came in with: only
         // the edges with it there (with no bend to follow, both sides').
-        let sides: &[i32] = match &taut {
-            Some(t) if t.side > 0.0 => &[1],
-            Some(_) => &[-1],
-            None => &[-1, 1],
-        };
-        match (u >= 2).then(|| known(u - 2, sides[0])).flatten() {
-            Some(list) => {
-                relax(1, None);
-                let rest = sides[1..].iter().filter_map(|&s| known(u - 2, s));
-                for e in std::iter::once(list).chain(rest).flatten() {
-                    relax(e.to as usize + 2, Some(e.len));
+        let side = taut.as_ref().map(|t| if t.side > 0.0 { 1 } else { -1 });
+        let by_rings = u == 0 && nearby.is_some(); // a's corners: by rings, above
+        if !relax_edges(u, n, side, by_rings, &known, halted, &mut relax) {
+            return None;
+        }
+    }
+    nodes.path_to_goal(point)
+}
+
+/// Relaxes node u's edges with `relax(v, known length)`: the goal and u's known (cached) edges on
+/// the `side` a shortest path may leave by (both without one), else every node but a, unless
+/// `by_rings` (a's corners come by rings). False when `halted` says so among the nodes (without
+/// cached edges one node tries every corner: 400 000 of them take milliseconds).
+fn relax_edges<'k>(
+    u: usize,
+    n: usize,
+    side: Option<i32>,
+    by_rings: bool,
+    known: &impl Fn(usize, i32) -> Option<&'k [Edge]>,
+    halted: &dyn Fn() -> bool,
+    relax: &mut impl FnMut(usize, Option<f64>),
+) -> bool {
+    let sides: &[i32] = match side {
+        Some(1) => &[1],
+        Some(_) => &[-1],
+        None => &[-1, 1],
+    };
+    match (u >= 2).then(|| known(u - 2, sides[0])).flatten() {
+        Some(list) => {
+            relax(1, None);
+            let rest = sides[1..].iter().filter_map(|&s| known(u - 2, s));
+            for e in std::iter::once(list).chain(rest).flatten() {
+                relax(e.to as usize + 2, Some(e.len));
+            }
+        }
+        None if by_rings => relax(1, None),
+        None => {
+            for v in 1..n {
+                if v % 4096 == 0 && halted() {
+                    return false;
+                }
+                relax(v, None);
+            }
+        }
+    }
+    true
+}
+
+/// What a roadmap query's parts share: its ends, their distance and the corners.
+struct Query<'c> {
+    a: P2,
+    b: P2,
+    ab: f64,
+    corners: &'c [Corner],
+    tangent_slack: Option<f64>,
+}
+
+/// The start a's edges with lazy ends, entered a ring of cells of the corner grid at a time while
+/// a ring could hold the next entry to pop, each corner of it an entry pending its segment test.
+/// From ring `SHADE_FROM` on (meeting the rings before it then; a repair's short query ends sooner
+/// than they would pay), a's shadows from the obstacles of the rings entered
+/// (`environment::RingShadows`) give a corner they hide no entry (it would be popped only to fail
+/// its test), and once they close every direction the rings stop.
+struct StartRings<'g, 'e> {
+    grid: &'g CornerGrid,
+    shade: Option<&'e Environment>,
+    shadows: Option<RingShadows<'e>>,
+    ring: usize,
+    left: bool,
+}
+
+impl StartRings<'_, '_> {
+    /// Enters the rings that could hold the next entry to pop (while a is settled).
+    fn enter(
+        &mut self,
+        q: &Query,
+        nodes: &mut Nodes,
+        open: &mut BinaryHeap<Open>,
+        cells: &mut Vec<u32>,
+    ) {
+        let g = self.grid;
+        while self.left && nodes.done(0) {
+            let bound = 2.0 * g.ring_distance(self.ring) - q.ab;
+            // A hair below the bound, against the rounding of the estimates it bounds.
+            let bound = bound - 1e-12 * (bound.abs() + q.ab);
+            if open.peek().is_some_and(|o: &Open| o.0 < bound) {
+                break;
+            }
+            if let (Some(env), None, SHADE_FROM) = (self.shade, &self.shadows, self.ring) {
+                let mut sh = RingShadows::new(env, q.a);
+                for r in 0..self.ring {
+                    cells.clear();
+                    g.ring(q.a, r, cells);
+                    sh.meet(cells);
+                }
+                self.shadows = Some(sh);
+            }
+            if let Some(sh) = self.shadows.as_mut() {
+                if sh.shadows.closed_beyond(g.ring_distance(self.ring)) {
+                    self.left = false;
+                    break;
                 }
             }
-            None if u == 0 && nearby.is_some() => relax(1, None), // corners: by rings, above
-            None => {
-                for v in 1..n {
-                    // Without cached edges one node tries every corner: 400 000 of them take
-                    // milliseconds, so a time limit is asked within the node too.
-                    if v % 4096 == 0 && halted() {
-                        return None;
-                    }
-                    relax(v, None);
+            cells.clear();
+            // With shadows, only the ring's cells in directions still open.
+            self.left = match self.shadows.as_mut() {
+                Some(sh) => g.ring_within(q.a, self.ring, sh.shadows.open(), cells),
+                None => g.ring(q.a, self.ring, cells),
+            };
+            self.ring += 1;
+            if let Some(sh) = self.shadows.as_mut() {
+                sh.meet(cells);
+            }
+            for &j in cells.iter() {
+                let v = j as usize + 2;
+                if nodes.done(v) {
+                    continue;
+                }
+                // What relaxing 0→v does with lazy ends: a pending entry, its edge untested.
+                let pv = q.corners[j as usize].p;
+                let len = dist(q.a, pv);
+                let nd = nodes.d(0) + len;
+                if nd < nodes.d(v)
+                    && !self
+                        .shadows
+                        .as_ref()
+                        .is_some_and(|sh| sh.shadows.hides(pv, len))
+                    && tangent_ends(q.corners, q.tangent_slack, 0, v, q.a, pv, len)
+                {
+                    open.push(Open::new(nd + dist(pv, q.b), v, true, 0));
                 }
             }
         }
     }
-    if nodes.d(1) == f64::INFINITY {
-        return None;
-    }
-    let mut seq = Vec::new();
-    let mut i = nodes.prev(1);
-    while i != 0 {
-        seq.push(point(i));
-        i = nodes.prev(i);
-    }
-    seq.reverse();
-    Some(seq)
 }
 
 /// The taut-path rule at a settled corner u reached from p: a shortest path that bends at u bends
