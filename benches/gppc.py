@@ -101,20 +101,7 @@ def generate(name):
     if name.startswith("random512-"):
         return rng.random((512, 512)) < int(name.split("-")[1]) / 100
     if name == "rooms256":
-        occ = np.zeros((256, 256), dtype=bool)
-        for k in range(0, 256, 16):
-            occ[k, :] = True
-            occ[:, k] = True
-        for r in range(0, 256, 16):
-            for c in range(0, 256, 16):
-                for side in range(2):
-                    if rng.random() < 0.8:
-                        off = int(rng.integers(2, 12))
-                        if side == 0 and r > 0:
-                            occ[r, c + off : c + off + 3] = False
-                        elif side == 1 and c > 0:
-                            occ[r + off : r + off + 3, c] = False
-        return occ
+        return _rooms(rng)
     if name == "maze256-4":
         return _maze(64, 4, rng)
     if name == "warehouse320":
@@ -124,6 +111,24 @@ def generate(name):
                 occ[r : r + 4, c : c + 24] = True
         return occ
     raise ValueError(name)
+
+
+def _rooms(rng):
+    """256 x 256 cells of 16 x 16 rooms, most walls with a door 3 cells wide."""
+    occ = np.zeros((256, 256), dtype=bool)
+    for k in range(0, 256, 16):
+        occ[k, :] = True
+        occ[:, k] = True
+    for r in range(0, 256, 16):
+        for c in range(0, 256, 16):
+            for side in range(2):
+                if rng.random() < 0.8:
+                    off = int(rng.integers(2, 12))
+                    if side == 0 and r > 0:
+                        occ[r, c + off : c + off + 3] = False
+                    elif side == 1 and c > 0:
+                        occ[r + off : r + off + 3, c] = False
+    return occ
 
 
 def _maze(n, corridor, rng):
@@ -463,6 +468,29 @@ def judge_paths(occ, qs, paths):
     return out
 
 
+def run_rounds(args, the_maps, entries, entries_dir, work):
+    """Every runner on every map, ``args.rounds`` times, interleaved (each round starts one runner
+    later): per map, per runner, its rounds' raw results."""
+    results = {}
+    for rnd in range(args.rounds):
+        for mi, (name, mpath, spath) in enumerate(the_maps):
+            res = results.setdefault(name, {"runners": {}})
+            runners = ["gapath_rs"] + [e.name for e in entries]
+            shift = (rnd + mi) % len(runners)
+            for runner in runners[shift:] + runners[:shift]:
+                print(f"round {rnd + 1}/{args.rounds} {name}: {runner}", file=sys.stderr)
+                r = res["runners"].setdefault(runner, {"rounds": []})
+                if runner == "gapath_rs":
+                    out = work / f"{name}.gapath.json"
+                    run_self("--worker-gapath", mpath, spath, out)
+                    r["rounds"].append(json.loads(out.read_text()))
+                else:
+                    entry = entries_dir / "entries" / runner
+                    # -pre once per map (GPPC's way: its index stays on disk), -check each round.
+                    r["rounds"].append(run_entry(entry, mpath, spath, rnd == 0, args.entry_timeout))
+    return results
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--entries", type=Path, help="folder with startkit/ and entries/ built")
@@ -503,29 +531,26 @@ def main():
     work.mkdir(parents=True, exist_ok=True)
     names = set(args.maps.split(","))
     the_maps = prepare_maps(work.resolve(), entries_dir, names)
-    results = {}
-    for rnd in range(args.rounds):
-        for mi, (name, mpath, spath) in enumerate(the_maps):
-            res = results.setdefault(name, {"runners": {}})
-            runners = ["gapath_rs"] + [e.name for e in entries]
-            shift = (rnd + mi) % len(runners)
-            for runner in runners[shift:] + runners[:shift]:
-                print(f"round {rnd + 1}/{args.rounds} {name}: {runner}", file=sys.stderr)
-                r = res["runners"].setdefault(runner, {"rounds": []})
-                if runner == "gapath_rs":
-                    out = work / f"{name}.gapath.json"
-                    run_self("--worker-gapath", mpath, spath, out)
-                    r["rounds"].append(json.loads(out.read_text()))
-                else:
-                    entry = entries_dir / "entries" / runner
-                    # -pre once per map (GPPC's way: its index stays on disk), -check each round.
-                    r["rounds"].append(run_entry(entry, mpath, spath, rnd == 0, args.entry_timeout))
+    results = run_rounds(args, the_maps, entries, entries_dir, work)
     report = finish(results, the_maps, entries_dir, work)
     print_tables(report)
     if args.json:
         args.json.write_text(json.dumps(report, indent=1) + "\n")
     if args.markdown:
         args.markdown.write_text(markdown(report))
+
+
+def best_known(qs, runs):
+    """Per query, the shortest length known: the .scen's, or any runner's last round's (an
+    entry's only where its path was valid)."""
+    best = [q[2] if q[2] > 0 else math.inf for q in qs]
+    for runner, r in runs.items():
+        last = r["rounds"][-1]
+        valid = last.get("valid") or [False] * len(qs)
+        for k, v in enumerate(last.get("lengths") or []):
+            if v and v > 0 and (runner == "gapath_rs" or valid[k]):
+                best[k] = min(best[k], v)
+    return best
 
 
 def finish(results, the_maps, entries_dir, work):
@@ -538,16 +563,7 @@ def finish(results, the_maps, entries_dir, work):
         ours = runs["gapath_rs"]["rounds"]
         paths = ours[-1]["paths"]
         lengths = ours[-1]["lengths"]
-        best = [q[2] if q[2] > 0 else math.inf for q in qs]
-        for runner, r in runs.items():
-            last = r["rounds"][-1]
-            for k, v in enumerate(last.get("lengths") or []):
-                if (
-                    v
-                    and v > 0
-                    and (runner == "gapath_rs" or (last.get("valid") or [False] * len(qs))[k])
-                ):
-                    best[k] = min(best[k], v)
+        best = best_known(qs, runs)
         ok_ours = judge_paths(occ, qs, paths)
         if entries_dir is not None:
             pfile = work / f"{name}.paths.json"

@@ -55,6 +55,20 @@ def _integral(v: Fraction) -> bool:
     return v.denominator == 1
 
 
+def _piece_blocked(occ: np.ndarray, m: Pt) -> bool:
+    """Is the piece of a segment between two grid crossings, whose midpoint is m, blocked: inside
+    a blocked cell, or along an edge both of whose cells are blocked?"""
+    ix, iy = _integral(m[0]), _integral(m[1])
+    fx, fy = math.floor(m[0]), math.floor(m[1])
+    if not ix and not iy:
+        return blocked(occ, fx, fy)
+    if ix and not iy:
+        return blocked(occ, fx - 1, fy) and blocked(occ, fx, fy)
+    if iy and not ix:
+        return blocked(occ, fx, fy - 1) and blocked(occ, fx, fy)
+    return False
+
+
 def segment_free(occ: np.ndarray, a: Sequence[float], b: Sequence[float]) -> bool:
     """Is the open segment a-b free by the rules (its ends' quadrant rules aside)?"""
     pa, pb = _exact(a), _exact(b)
@@ -71,17 +85,8 @@ def segment_free(occ: np.ndarray, a: Sequence[float], b: Sequence[float]) -> boo
     at = [(pa[0] + t * d[0], pa[1] + t * d[1]) for t in order]
     for i in range(len(order) - 1):
         m = ((at[i][0] + at[i + 1][0]) / 2, (at[i][1] + at[i + 1][1]) / 2)
-        ix, iy = _integral(m[0]), _integral(m[1])
-        fx, fy = math.floor(m[0]), math.floor(m[1])
-        if not ix and not iy:
-            if blocked(occ, fx, fy):
-                return False
-        elif ix and not iy:
-            if blocked(occ, fx - 1, fy) and blocked(occ, fx, fy):
-                return False
-        elif iy and not ix:
-            if blocked(occ, fx, fy - 1) and blocked(occ, fx, fy):
-                return False
+        if _piece_blocked(occ, m):
+            return False
     for p in at[1:-1]:
         if _integral(p[0]) and _integral(p[1]) and is_double_corner(occ, int(p[0]), int(p[1])):
             return False

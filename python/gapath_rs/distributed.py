@@ -279,39 +279,10 @@ def run_sweep(
     or None (run here). ``out``: a JSON-lines file appended to as results arrive; runs already in it are
     not run again. ``progress(done, total)`` is called as each task (batch) finishes, counting runs
     (the runs still to do, not those found in ``out``)."""
-    names = [sc.name for sc in scenarios]
-    if len(set(names)) != len(names) or not all(names):
-        raise ValueError(
-            "scenarios: every scenario needs a distinct, non-empty name (records are keyed by it)"
-        )
-    if isinstance(seeds, int) and not isinstance(seeds, bool):
-        if seeds < 1:
-            raise ValueError(f"seeds: a count must be at least 1 (seeds 0..seeds-1), got {seeds}")
-        seed_list = list(range(seeds))
-    else:
-        seed_list = [check_seed(s) for s in seeds]  # type: ignore[union-attr]
-        if not seed_list:
-            raise ValueError("seeds: the list is empty: no run to do")
-    if isinstance(methods, str):
-        raise TypeError(f"methods: expected a sequence of method names, got the string {methods!r}")
-    for m in methods:
-        check_method(m)
-    if out is not None:
-        _check_output(out)
-    if isinstance(configs, (Config, Mapping)) or configs is None:
-        cfgs = [_config_dict(configs)]
-    else:
-        cfgs = [_config_dict(c) for c in configs]
-    if batch_size < 1:
-        raise ValueError(f"batch_size: must be at least 1, got {batch_size}")
+    seed_list, cfgs = _sweep_arguments(scenarios, seeds, configs, methods, batch_size, out)
     have = read_records(out) if out is not None else {}
     todo, order = _batches(scenarios, seed_list, cfgs, methods, batch_size, set(have))
-    sink = open(out, "a", encoding="utf-8") if out is not None else None
-    if out is not None and sink is not None and sink.tell() > 0:
-        with open(out, "rb") as f:
-            f.seek(-1, os.SEEK_END)
-            if f.read(1) != b"\n":
-                sink.write("\n")  # end a line cut short by a crash before appending
+    sink = _open_sink(out)
     done = 0
     total = sum(len(batch[3]) for batch in todo)
 
@@ -326,13 +297,17 @@ def run_sweep(
             sink.flush()
             os.fsync(sink.fileno())
 
+    def finished(records: Iterable[Dict[str, Any]], runs: int) -> None:
+        nonlocal done
+        keep(records)
+        done += runs
+        if progress:
+            progress(done, total)
+
     try:
         if client is None:
             for batch in todo:
-                keep(plan_batch(*batch))
-                done += len(batch[3])
-                if progress:
-                    progress(done, total)
+                finished(plan_batch(*batch), len(batch[3]))
         else:
             from dask.distributed import as_completed
 
@@ -341,14 +316,54 @@ def run_sweep(
             ]
             sizes = {fut.key: len(batch[3]) for fut, batch in zip(futures, todo)}
             for fut in as_completed(futures):
-                keep(fut.result())
-                done += sizes[fut.key]
-                if progress:
-                    progress(done, total)
+                finished(fut.result(), sizes[fut.key])
     finally:
         if sink is not None:
             sink.close()
     return [have[k] for k in order]
+
+
+def _sweep_arguments(scenarios, seeds, configs, methods, batch_size, out) -> Tuple[List[int], list]:
+    """``run_sweep``'s arguments checked: the seeds as a list and the configs as dicts."""
+    names = [sc.name for sc in scenarios]
+    if len(set(names)) != len(names) or not all(names):
+        raise ValueError(
+            "scenarios: every scenario needs a distinct, non-empty name (records are keyed by it)"
+        )
+    if isinstance(seeds, int) and not isinstance(seeds, bool):
+        if seeds < 1:
+            raise ValueError(f"seeds: a count must be at least 1 (seeds 0..seeds-1), got {seeds}")
+        seed_list = list(range(seeds))
+    else:
+        seed_list = [check_seed(s) for s in seeds]
+        if not seed_list:
+            raise ValueError("seeds: the list is empty: no run to do")
+    if isinstance(methods, str):
+        raise TypeError(f"methods: expected a sequence of method names, got the string {methods!r}")
+    for m in methods:
+        check_method(m)
+    if out is not None:
+        _check_output(out)
+    if isinstance(configs, (Config, Mapping)) or configs is None:
+        cfgs = [_config_dict(configs)]
+    else:
+        cfgs = [_config_dict(c) for c in configs]
+    if batch_size < 1:
+        raise ValueError(f"batch_size: must be at least 1, got {batch_size}")
+    return seed_list, cfgs
+
+
+def _open_sink(out: Any) -> Any:
+    """The records file opened to append (None without one), a line cut short by a crash ended."""
+    if out is None:
+        return None
+    sink = open(out, "a", encoding="utf-8")
+    if sink.tell() > 0:
+        with open(out, "rb") as f:
+            f.seek(-1, os.SEEK_END)
+            if f.read(1) != b"\n":
+                sink.write("\n")  # end a line cut short by a crash before appending
+    return sink
 
 
 def make_client(scheduler: str) -> Any:

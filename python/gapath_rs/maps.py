@@ -293,18 +293,8 @@ def _image_kind(data: bytes) -> str:
     return next((name for magic, name in _IMAGE_MAGIC if data.startswith(magic)), "")
 
 
-def load_movingai_map(map_path: PathLike) -> OccupancyMap:
-    """Read a MovingAI ``.map`` file; errors name the file and the line."""
-    p = os.fspath(map_path)
-    data = read_bytes(p)
-    kind = _image_kind(data)
-    if kind:
-        raise ValueError(
-            f"{p}: this is a {kind} image, not a MovingAI .map (text starting 'type octile'): give"
-            " its ROS map_server .yaml, or the image itself with its resolution"
-            " (maps.load_image_map(path, resolution); gapath plan --map IMAGE --resolution R)"
-        )
-    lines = data.decode("ascii", "replace").splitlines()
+def _movingai_header(p: str, lines: List[str]) -> Tuple[int, int, int]:
+    """A .map's header: (height, width, the index of its 'map' line); errors name the line."""
     header: Dict[str, str] = {}
     i = 0
     while i < len(lines) and lines[i].strip() != "map":
@@ -329,6 +319,22 @@ def load_movingai_map(map_path: PathLike) -> OccupancyMap:
     if h <= 0 or w <= 0:
         raise ValueError(f"{p}: header: height and width must be positive, got {h} x {w}")
     check_pixels(p, h, w)
+    return h, w, i
+
+
+def load_movingai_map(map_path: PathLike) -> OccupancyMap:
+    """Read a MovingAI ``.map`` file; errors name the file and the line."""
+    p = os.fspath(map_path)
+    data = read_bytes(p)
+    kind = _image_kind(data)
+    if kind:
+        raise ValueError(
+            f"{p}: this is a {kind} image, not a MovingAI .map (text starting 'type octile'): give"
+            " its ROS map_server .yaml, or the image itself with its resolution"
+            " (maps.load_image_map(path, resolution); gapath plan --map IMAGE --resolution R)"
+        )
+    lines = data.decode("ascii", "replace").splitlines()
+    h, w, i = _movingai_header(p, lines)
     grid = lines[i + 1 :]
     while grid and not grid[-1].strip():
         grid.pop()
@@ -435,12 +441,8 @@ def _read_yaml(p: str) -> Dict[str, Any]:
     return d
 
 
-def read_pgm(path: str) -> np.ndarray:
-    """A P5 (binary) or P2 (ASCII) PGM image as a (rows, cols) array of grey levels 0..maxval scaled to 0..255."""
-    data = read_bytes(path)
-    magic = data[:2]
-    if magic not in (b"P5", b"P2"):
-        raise ValueError(f"{path}: not a PGM image (magic {_short(magic)}, expected P5 or P2)")
+def _pgm_header(path: str, data: bytes) -> Tuple[List[bytes], int]:
+    """A PGM's three header fields (width, height, maxval), comments skipped, and where they end."""
     fields: List[bytes] = []
     pos = 2
     while len(fields) < 3:
@@ -456,6 +458,16 @@ def read_pgm(path: str) -> np.ndarray:
         if start == pos:
             raise ValueError(f"{path}: truncated PGM header")
         fields.append(data[start:pos])
+    return fields, pos
+
+
+def read_pgm(path: str) -> np.ndarray:
+    """A P5 (binary) or P2 (ASCII) PGM image as a (rows, cols) array of grey levels 0..maxval scaled to 0..255."""
+    data = read_bytes(path)
+    magic = data[:2]
+    if magic not in (b"P5", b"P2"):
+        raise ValueError(f"{path}: not a PGM image (magic {_short(magic)}, expected P5 or P2)")
+    fields, pos = _pgm_header(path, data)
     try:
         w, h, maxval = (int(x) for x in fields)
     except ValueError:
@@ -534,10 +546,8 @@ def load_image_map(
     return _map_from_fields(fields, p, os.path.dirname(p), unknown_is_free)
 
 
-def _map_from_fields(
-    d: Dict[str, Any], p: str, base_dir: str, unknown_is_free: bool
-) -> OccupancyMap:
-    """The map of map_server fields ``d`` (from the file ``p``; a relative image is under base_dir)."""
+def _scale_fields(d: Dict[str, Any], p: str) -> Tuple[float, List[float]]:
+    """The map_server fields that place a map, checked: its resolution and origin [x, y, yaw]."""
     for key in ("image", "resolution", "origin"):
         if key not in d:
             raise ValueError(f"{p}: {key}: missing")
@@ -559,6 +569,14 @@ def _map_from_fields(
         raise ValueError(
             f"{p}: origin: a rotated map (yaw {origin[2]}) is not supported; obstacles are axis-aligned"
         )
+    return res, origin
+
+
+def _map_from_fields(
+    d: Dict[str, Any], p: str, base_dir: str, unknown_is_free: bool
+) -> OccupancyMap:
+    """The map of map_server fields ``d`` (from the file ``p``; a relative image is under base_dir)."""
+    res, origin = _scale_fields(d, p)
     occ_t = d.get("occupied_thresh", 0.65)
     free_t = d.get("free_thresh", 0.196)
     for name, v in (("occupied_thresh", occ_t), ("free_thresh", free_t)):

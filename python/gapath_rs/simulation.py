@@ -476,27 +476,11 @@ def simulate(
     when it passes the simulation stops with status 'time_limit' and the trajectory so far."""
     started = time.perf_counter()
     scenario = check_scenario(scenario)
-    if wall_limit_s is not None and (
-        isinstance(wall_limit_s, bool)
-        or not isinstance(wall_limit_s, (int, float))
-        or not (finite(wall_limit_s) and wall_limit_s > 0)
-    ):
-        raise ValueError(
-            f"wall_limit_s: must be a positive number of seconds, got {_short(wall_limit_s)}"
-        )
+    _check_simulation(
+        wall_limit_s, speed, dt, horizon, lookahead, timed, replan_period, switch_margin
+    )
     deadline = None if wall_limit_s is None else started + float(wall_limit_s)
-    _check_timing(speed=speed, dt=dt, horizon=horizon, lookahead=lookahead)
-    if not isinstance(timed, bool):
-        raise TypeError(f"timed: expected True or False, got {type(timed).__name__}")
-    _check_timing(replan_period=replan_period, horizon=horizon, dt=dt)
-    if (
-        isinstance(switch_margin, bool)
-        or not isinstance(switch_margin, (int, float))
-        or not (0.0 <= switch_margin < 1.0)
-    ):
-        raise ValueError(f"switch_margin: must be a fraction in [0, 1), got {switch_margin!r}")
     backend = check_backend(backend)
-    goal = scenario.goal
     planner = Planner(scenario.at_time(0.0), method=method, seed=seed, backend=backend, **config)
     try:
         start_env = backend.environment(planner.scenario, planner.config, deadline=deadline)
@@ -520,6 +504,39 @@ def simulate(
         return _simulate_timed(trun, horizon, dt)
     run = _Run(scenario, speed, dt, lookahead, planner, backend)
     run.deadline = deadline
+    return _simulate_static(run, scenario, speed, dt, horizon)
+
+
+def _check_simulation(
+    wall_limit_s, speed, dt, horizon, lookahead, timed, replan_period, switch_margin
+) -> None:
+    """``simulate``'s settings checked (errors name the argument)."""
+    if wall_limit_s is not None and (
+        isinstance(wall_limit_s, bool)
+        or not isinstance(wall_limit_s, (int, float))
+        or not (finite(wall_limit_s) and wall_limit_s > 0)
+    ):
+        raise ValueError(
+            f"wall_limit_s: must be a positive number of seconds, got {_short(wall_limit_s)}"
+        )
+    _check_timing(speed=speed, dt=dt, horizon=horizon, lookahead=lookahead)
+    if not isinstance(timed, bool):
+        raise TypeError(f"timed: expected True or False, got {type(timed).__name__}")
+    _check_timing(replan_period=replan_period, horizon=horizon, dt=dt)
+    if (
+        isinstance(switch_margin, bool)
+        or not isinstance(switch_margin, (int, float))
+        or not (0.0 <= switch_margin < 1.0)
+    ):
+        raise ValueError(f"switch_margin: must be a fraction in [0, 1), got {switch_margin!r}")
+
+
+def _simulate_static(
+    run: "_Run", scenario: Scenario, speed: float, dt: float, horizon: float
+) -> SimulationResult:
+    """The robot following its path, replanned when it is blocked within the lookahead, step by
+    step until it reaches the goal, collides, runs out of time or of horizon."""
+    goal = scenario.goal
     t = 0.0
     pos = scenario.start
     path = run.plan(0.0, pos, "initial")

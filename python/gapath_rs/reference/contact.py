@@ -242,6 +242,22 @@ def union_covers(
     return covers_in_frames(framed, lambda i, tau: True, bounds, a, b, (), tol)
 
 
+def _cones_at(framed, present, frame, a: Point, b: Point, tm: float, tol: float) -> List[Cone]:
+    """The tangent cones at the leg's fraction tm: of each contact there (in its frame) and of the
+    bounds' half-planes the robot is within tol of."""
+    cones: List[Cone] = []
+    for k, (shape, ca, cb) in enumerate(framed):
+        if present(k, tm):
+            m = (ca[0] + tm * (cb[0] - ca[0]), ca[1] + tm * (cb[1] - ca[1]))
+            tangent_cones(shape, m, tol, cones)
+    m = (a[0] + tm * (b[0] - a[0]), a[1] + tm * (b[1] - a[1]))
+    for n, off in frame:
+        v = _f(n, off, m)
+        if -tol <= v <= tol:
+            cones.append((n,))
+    return cones
+
+
 def covers_in_frames(
     framed: Sequence[Tuple[Shape, Point, Point]],
     present,
@@ -274,17 +290,7 @@ def covers_in_frames(
         if t1 <= t0:
             continue
         tm = 0.0 if degenerate else 0.5 * (t0 + t1)
-        cones: List[Cone] = []
-        for k, (shape, ca, cb) in enumerate(framed):
-            if present(k, tm):
-                m = (ca[0] + tm * (cb[0] - ca[0]), ca[1] + tm * (cb[1] - ca[1]))
-                tangent_cones(shape, m, tol, cones)
-        m = (a[0] + tm * (b[0] - a[0]), a[1] + tm * (b[1] - a[1]))
-        for n, off in frame:
-            v = _f(n, off, m)
-            if -tol <= v <= tol:
-                cones.append((n,))
-        if cover_all(cones):
+        if cover_all(_cones_at(framed, present, frame, a, b, tm, tol)):
             return True
         if degenerate:
             break

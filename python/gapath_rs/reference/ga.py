@@ -345,6 +345,37 @@ def query_weights(
     return tuple(w) if w != list(weights) else None
 
 
+def limit_reached(p: Problem, unreachable: bool, gen: int, t0: float) -> Optional[str]:
+    """Why a run stops before breeding generation gen + 1 other than by converging: a proven
+    unreachable goal, the generation limit, Ctrl-C or the time limit (in that order)."""
+    cfg = p.cfg
+    if unreachable:
+        return "no_feasible_path"
+    if gen >= cfg.max_generations:
+        return "max_generations"
+    if p.interrupted():
+        return "interrupted"
+    if cfg.time_limit_s is not None and time.perf_counter() - t0 >= cfg.time_limit_s:
+        return "time_limit"
+    return None
+
+
+def next_generation(
+    p: Problem, pop: List[Individual], order: List[int], elite: int, gen: int, t0: float
+) -> Tuple[List[Individual], int]:
+    """Generation gen: the elite best of pop (ranked by order) kept, the rest bred pair by pair,
+    and the mutations it applied."""
+    n_children = p.cfg.population_size - elite
+    n_pairs = (n_children + 1) // 2
+    nxt = [Individual(list(pop[i].path), pop[i].cost) for i in order[:elite]]
+    mutations = 0
+    for k in range(n_pairs):
+        children, m = breed_pair(p, pop, order, gen, k, 2 * k + 1 == n_children, t0)
+        mutations += m
+        nxt.extend(children)
+    return nxt, mutations
+
+
 def run(p: Problem, previous=None) -> RunResult:
     """The GA on ``p`` from a fresh population, or warm-started from ``previous`` (a former run's
     final population); the final population is ``result.population``."""
@@ -397,27 +428,13 @@ def run(p: Problem, previous=None) -> RunResult:
         ):
             status = "stalled"
             break
-        if unreachable:
-            status = "no_feasible_path"
-            break
-        if gen >= cfg.max_generations:
-            status = "max_generations"
-            break
-        if p.interrupted():
-            status = "interrupted"
-            break
-        if cfg.time_limit_s is not None and time.perf_counter() - t0 >= cfg.time_limit_s:
-            status = "time_limit"
+        stop = limit_reached(p, unreachable, gen, t0)
+        if stop is not None:
+            status = stop
             break
         gen += 1
-        n_children = n - elite
-        n_pairs = (n_children + 1) // 2
-        nxt = [Individual(list(pop[i].path), pop[i].cost) for i in order[:elite]]
-        for k in range(n_pairs):
-            children, m = breed_pair(p, pop, order, gen, k, 2 * k + 1 == n_children, t0)
-            mutations += m
-            nxt.extend(children)
-        pop = nxt
+        pop, m = next_generation(p, pop, order, elite, gen, t0)
+        mutations += m
     best_ind = pop[order[0]]
     if p.method == "ours" and env.traffic is not None and not p.halted(t0):
         best_ind = polish_in_time(env, env.traffic, best_ind, cfg, p.seed)

@@ -452,6 +452,44 @@ def _ranks(order: Sequence[Tuple[int, int, float]]) -> List[Rank]:
     return [(i, r[1], r[2]) for i, r in enumerate(order)]
 
 
+def initial_population(p: ParetoProblem, seeded, shortest: float, t0: float) -> List[Scored]:
+    """Generation 0: the seeds, then visibility chromosomes (each from its own stream), scored."""
+    env, cfg = p.env, p.cfg
+
+    def halted() -> bool:
+        return p.halted(t0)
+
+    pop: List[Scored] = []
+    for i in range(cfg.population_size):
+        s = rng.Stream(p.seed, 0, i, rng.INIT)
+        if i < len(seeded):
+            path = list(seeded[i])
+        elif p.halted(t0):
+            path = [p.start, p.goal]
+        else:
+            path = visibility_chromosome(env, p.start, p.goal, cfg.n_waypoints, s, ROADMAP, halted)
+        pop.append(score(env, path, shortest, p.clearance_cap))
+    return pop
+
+
+def feasible_front(env, pop: List[Scored], ranks) -> List[Member]:
+    """The feasible members of the first front, sorted by their objectives, with their metrics."""
+    front = [pop[i] for i, rank, _ in ranks if rank == 0 and pop[i].violation == 0]
+    front.sort(key=lambda m: m.f)
+    return [
+        Member(
+            m.path,
+            m.f,
+            path_length(m.path),
+            smoothness(m.path),
+            total_turning(m.path),
+            max_turn(m.path),
+            env.clearance_capped(m.path, math.inf),
+        )
+        for m in front
+    ]
+
+
 def run(p: ParetoProblem) -> ParetoRun:
     """NSGA-II on ``p`` (the config validated)."""
     env, cfg, objectives, cap = p.env, p.cfg, p.objectives, p.clearance_cap
@@ -470,19 +508,7 @@ def run(p: ParetoProblem) -> ParetoRun:
         return ParetoRun([], 0.0, cap, [0.0], [elapsed()], 0, 0, elapsed(), status)
     shortest = max(path_length(seeded[0]), env.tol)
 
-    def halted() -> bool:
-        return p.halted(t0)
-
-    pop: List[Scored] = []
-    for i in range(n):
-        s = rng.Stream(p.seed, 0, i, rng.INIT)
-        if i < len(seeded):
-            path = list(seeded[i])
-        elif p.halted(t0):
-            path = [p.start, p.goal]
-        else:
-            path = visibility_chromosome(env, p.start, p.goal, cfg.n_waypoints, s, ROADMAP, halted)
-        pop.append(score(env, path, shortest, cap))
+    pop = initial_population(p, seeded, shortest, t0)
     evaluations = n
     order = select(pop, n, objectives)
     pop = [pop[r[0]] for r in order]
@@ -517,22 +543,8 @@ def run(p: ParetoProblem) -> ParetoRun:
         ranks = _ranks(order)
         hv_history.append(front_hypervolume(pop, ranks, objectives))
         time_history.append(elapsed())
-    front = [pop[i] for i, rank, _ in ranks if rank == 0 and pop[i].violation == 0]
-    front.sort(key=lambda m: m.f)
-    members = [
-        Member(
-            m.path,
-            m.f,
-            path_length(m.path),
-            smoothness(m.path),
-            total_turning(m.path),
-            max_turn(m.path),
-            env.clearance_capped(m.path, math.inf),
-        )
-        for m in front
-    ]
     return ParetoRun(
-        members,
+        feasible_front(env, pop, ranks),
         path_length(seeded[0]),
         cap,
         hv_history,
