@@ -62,6 +62,16 @@ def _times(t0: Any) -> float:
     return float(t0)
 
 
+def _motion(step: Any, speed: Any, turn_rate: Any, t0: Any) -> tuple:
+    """A motion's sampling arguments checked: (step or None, speed, turn rate, t0)."""
+    return (
+        check_step(step),
+        _positive(speed, "speed", "units per second"),
+        _positive(turn_rate, "turn_rate", "radians per second", allow_inf=True),
+        _times(t0),
+    )
+
+
 def of_polyline(
     path: np.ndarray,
     step: Optional[float] = None,
@@ -71,11 +81,9 @@ def of_polyline(
 ) -> np.ndarray:
     """Poses along a polyline (n, 2) driven leg by leg at ``speed`` (units/s), turning on the spot
     at each waypoint at ``turn_rate`` (rad/s; inf: at once), from time ``t0`` (s)."""
-    step = check_step(step)
-    speed = _positive(speed, "speed", "units per second")
-    turn_rate = _positive(turn_rate, "turn_rate", "radians per second", allow_inf=True)
+    args = _motion(step, speed, turn_rate, t0)
     p = np.ascontiguousarray(path, dtype=np.float64).reshape(-1, 2)
-    return _core.poses_of_polyline(p, step, speed, turn_rate, _times(t0))
+    return _core.poses_of_polyline(p, *args)
 
 
 def of_schedule(
@@ -117,11 +125,9 @@ def of_pieces(
 ) -> np.ndarray:
     """Poses along lines and arcs (a ``piece_table``) driven at ``speed`` (units/s), a turn on the
     spot between two pieces (a sharp corner) at ``turn_rate`` (rad/s; inf: at once)."""
-    step = check_step(step)
-    speed = _positive(speed, "speed", "units per second")
-    turn_rate = _positive(turn_rate, "turn_rate", "radians per second", allow_inf=True)
+    args = _motion(step, speed, turn_rate, t0)
     t = np.ascontiguousarray(table, dtype=np.float64).reshape(-1, PIECE_COLUMNS)
-    return _core.poses_of_pieces(t, step, speed, turn_rate, _times(t0))
+    return _core.poses_of_pieces(t, *args)
 
 
 def check_poses(poses: Any, what: str = "poses") -> np.ndarray:
