@@ -39,7 +39,7 @@ def paper_scenario(n_obstacles: int, index: int, seed: int = 0) -> Scenario:
     blocked, the target reachable; with its exact shortest length as ``reference``."""
     s = Stream(seed, n_obstacles, index, STREAM_SCENARIO)
     names = sorted(MAIN_POINTS)
-    for attempt in range(1000):
+    for _attempt in range(1000):
         i = s.below(4)
         j = (i + 1 + s.below(3)) % 4
         start, goal = MAIN_POINTS[names[i]], MAIN_POINTS[names[j]]
