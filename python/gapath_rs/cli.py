@@ -786,8 +786,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scenario", nargs="?", help="scenario JSON file (the format of the README)")
     p.add_argument(
         "--map",
-        help="a MovingAI .map, a ROS map_server .yaml, or an occupancy image (PGM, PNG, ...) with"
-        " --resolution",
+        help="a MovingAI .map, a ROS map_server .yaml, an occupancy image (PGM, PNG, ...) or a"
+        " numpy .npy grid with --resolution, or an OccupancyGrid in FILE.mcap[:/TOPIC] or a"
+        " rosbag2 folder[:/TOPIC] (gapath_rs[ros])",
     )
     p.add_argument(
         "--resolution",
@@ -1142,7 +1143,11 @@ def build_parser() -> argparse.ArgumentParser:
         epilog=SHORTEST_EXAMPLES,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    q.add_argument("--map", help="a MovingAI .map, a ROS .yaml, or an image with --resolution")
+    q.add_argument(
+        "--map",
+        help="a MovingAI .map, a ROS .yaml, an image or .npy grid with --resolution, or an"
+        " OccupancyGrid in FILE.mcap[:/TOPIC] or a bag folder[:/TOPIC]",
+    )
     q.add_argument("--scen", help="a MovingAI .scen: every query (the map is looked up beside it)")
     q.add_argument("--start", nargs=2, type=float, metavar=("X", "Y"))
     q.add_argument("--goal", nargs=2, type=float, metavar=("X", "Y"))
