@@ -21,6 +21,7 @@ from typing import IO, Any, Optional, Sequence, Union
 import numpy as np
 
 from . import _core
+from ._check import real
 
 #: The columns of a poses array, in order.
 COLUMNS = ("t", "x", "y", "heading")
@@ -32,34 +33,24 @@ def check_step(step: Any) -> Optional[float]:
     """``step`` as a float (> 0, finite), or None (only the path's own vertices and piece ends)."""
     if step is None:
         return None
-    if isinstance(step, bool) or not isinstance(step, (int, float, np.floating, np.integer)):
-        raise TypeError(f"step: expected a number or None, got {type(step).__name__}")
-    step = float(step)
-    if not (math.isfinite(step) and step > 0):
-        raise ValueError(f"step: must be finite and > 0 (workspace units), got {step}")
-    return step
+    s = real(step, "step")
+    if not s > 0:
+        raise ValueError(f"step: must be finite and > 0 (workspace units), got {s}")
+    return s
 
 
 def _positive(v: Any, name: str, unit: str, allow_inf: bool = False) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)):
-        raise TypeError(f"{name}: expected a number, got {type(v).__name__}")
-    v = float(v)
-    if not (v > 0 and (allow_inf or math.isfinite(v))):
-        raise ValueError(f"{name}: must be > 0 ({unit}), got {v}")
-    return v
+    if allow_inf and isinstance(v, (float, np.floating)) and v == math.inf:
+        return math.inf
+    x = real(v, name)
+    if not x > 0:
+        raise ValueError(f"{name}: must be > 0 ({unit}), got {x}")
+    return x
 
 
 def single(point: Sequence[float], t: float = 0.0, heading: float = 0.0) -> np.ndarray:
     """The one pose of a path that does not move (start == goal)."""
     return np.array([[t, float(point[0]), float(point[1]), heading]], dtype=np.float64)
-
-
-def _times(t0: Any) -> float:
-    if isinstance(t0, bool) or not isinstance(t0, (int, float, np.floating, np.integer)):
-        raise TypeError(f"t0: expected seconds (a number), got {type(t0).__name__}")
-    if not math.isfinite(t0):
-        raise ValueError(f"t0: must be finite seconds, got {t0!r}")
-    return float(t0)
 
 
 def _motion(step: Any, speed: Any, turn_rate: Any, t0: Any) -> tuple:
@@ -68,7 +59,7 @@ def _motion(step: Any, speed: Any, turn_rate: Any, t0: Any) -> tuple:
         check_step(step),
         _positive(speed, "speed", "units per second"),
         _positive(turn_rate, "turn_rate", "radians per second", allow_inf=True),
-        _times(t0),
+        real(t0, "t0"),
     )
 
 

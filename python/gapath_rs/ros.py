@@ -26,6 +26,7 @@ import numpy as np
 from . import costmap as _costmap
 from . import maps as _maps
 from . import poses as _poses
+from ._check import real
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -50,10 +51,8 @@ def _typestore() -> Any:
 
 def _ns(stamp: Any, what: str = "stamp") -> int:
     """Seconds (a number >= 0) as integer nanoseconds."""
-    if isinstance(stamp, bool) or not isinstance(stamp, (int, float, np.floating, np.integer)):
-        raise TypeError(f"{what}: expected seconds (a number), got {type(stamp).__name__}")
-    s = float(stamp)
-    if not (math.isfinite(s) and 0 <= s < 2**63 / 1e9):
+    s = real(stamp, what)
+    if not 0 <= s < 2**63 / 1e9:
         raise ValueError(f"{what}: must be finite seconds >= 0, got {s!r}")
     whole = math.floor(s)  # apart: seconds since 1970 times 1e9 would round to 256 ns
     return int(whole) * 10**9 + int(round((s - whole) * 1e9))
