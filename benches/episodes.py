@@ -16,7 +16,7 @@ nearest cells. The lattice's directions make T* up to about 5% longer than the t
 T / T* below 1 is possible; T / T_lb uses the true lower bound T_lb = exact shortest length /
 speed (the static roadmap, moving obstacles ignored).
 
-Variants: "space-only" is simulate(method="ours") as it was (replanning against the obstacles now
+Variants: "space-only" is simulate(method="ours", timed=False) (replanning against the obstacles now
 and where they will be over the look-ahead window); "timed" is simulate(method="ours",
 timed=True). Reported per variant: episodes reached among those the oracle solves, collisions,
 median and p90 of T / T* and T / T_lb, replans and route switches per episode, and the median

@@ -1,4 +1,4 @@
-"""The Pareto front of length x smoothness x clearance: gapath_rs.pareto against pymoo's NSGA-II.
+"""The Pareto front of length x turning x clearance: gapath_rs.pareto against pymoo's NSGA-II.
 
     python benches/pareto.py [--seeds 3] [--families paper,cluttered] [--json docs/pareto.json]
 

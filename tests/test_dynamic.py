@@ -93,7 +93,7 @@ def test_collision_between_sampled_instants_is_caught():
         obstacles=[bar],
         robot_radius=0.5,
     )
-    sim = gapath_rs.simulate(sc, speed=260, dt=0.1, horizon=2, lookahead=0.01)
+    sim = gapath_rs.simulate(sc, speed=260, dt=0.1, horizon=2, lookahead=0.01, timed=False)
     # The robot (x = 1 + 260 t) passes the bar's column during t in [0.150, 0.158]; the bar covers the
     # robot's line during t in [0.1445, 0.1555]. At the sampled instants 0.1 and 0.2 they are far apart.
     assert sim.collided and 0.1 <= sim.collision_time <= 0.2

@@ -1,4 +1,4 @@
-"""gapath_rs.pareto: the Pareto front of length x smoothness x clearance. Dominance, feasibility
+"""gapath_rs.pareto: the Pareto front of length x turning x clearance. Dominance, feasibility
 (judged by shapely), the objectives' definitions and invariances, the hypervolume, determinism
 across thread counts, agreement with the reference, pick(), bad input and the CLI."""
 
@@ -193,7 +193,7 @@ def test_reference_gives_the_same_front_on_shared_scenarios(family):
 @given(
     sc=scenarios(max_obstacles=4),
     seed=st.integers(0, 2**64 - 1),
-    objectives=st.sampled_from([("length", "smoothness", "clearance"), ("clearance", "length")]),
+    objectives=st.sampled_from([("length", "turning", "clearance"), ("clearance", "length")]),
     margin=st.sampled_from([0.0, 1.0]),
 )
 def test_reference_gives_the_same_front_on_random_scenarios(sc, seed, objectives, margin):
@@ -298,7 +298,7 @@ def test_cli_prints_the_front_and_writes_json_and_figure(tmp_path):
     assert out.returncode == 0, out.stderr
     assert "hypervolume" in out.stdout and "<- knee" in out.stdout
     d = json.loads((tmp_path / "front.json").read_text())
-    assert d["front"] and d["objectives"] == ["length", "smoothness", "clearance"]
+    assert d["front"] and d["objectives"] == ["length", "turning", "clearance"]
     assert (tmp_path / "front.png").stat().st_size > 10_000
     bad = run_cli("pareto", str(f), "--objectives", "length,speed")
     assert bad.returncode == 2 and "unknown objective 'speed'" in bad.stderr

@@ -5,6 +5,8 @@ import matplotlib
 matplotlib.use("Agg")
 import gapath_rs
 import matplotlib.pyplot as plt
+import numpy as np
+import pytest
 from conftest import EXAMPLES
 from gapath_rs.plot import plot_fitness, plot_result
 
@@ -46,7 +48,7 @@ def test_figures_say_what_they_show(paper_example):
     from gapath_rs.plot import plot_scenario
 
     ax = plot_scenario(paper_example)
-    assert ax.get_xlabel() == "x (workspace units)" and ax.get_ylabel() == "y (workspace units)"
+    assert ax.get_xlabel() == "x (units)" and ax.get_ylabel() == "y (units)"
     assert {ln.get_label() for ln in ax.lines} == {"start", "goal"}
     assert not ax.texts  # obstacle-centre labels are off by default (they overlapped)
     plt.close(ax.figure)
@@ -151,3 +153,43 @@ def test_every_figure_kind_is_labelled_named_and_inside(tmp_path):
     draw_frame(dyn, sim, len(sim.trajectory) - 1, ax)
     assert ax.get_title().endswith(sim.status)
     plt.close(fig)
+
+
+def test_units_come_from_the_map_and_legends_sit_beside_it():
+    from gapath_rs import maps
+
+    depot = maps.load_ros_map(EXAMPLES / "depot.yaml")
+    sc = depot.scenario((3.3, 0.7), (29.65, 14.5), robot_radius=0.2)
+    ax = plot_result(sc, gapath_rs.plan(sc, "ours", max_generations=3))
+    assert ax.get_xlabel() == "x (m)" and "m, mean turning" in ax.get_title()
+    fig = ax.figure
+    fig.canvas.draw()
+    box = ax.get_legend().get_window_extent()
+    assert box.x0 >= ax.get_window_extent().x1  # right of the map: it covers none of it
+    plt.close(fig)
+
+
+def test_frames_draw_the_movers_and_where_they_will_be(tmp_path):
+    from gapath_rs.simulation import GHOSTS_S, MOVER_COLOUR, animate, draw_frame, simulate
+    from matplotlib.colors import to_rgba
+    from PIL import Image
+
+    dyn = gapath_rs.load_scenario(EXAMPLES / "crossing.json")
+    sim = simulate(dyn, speed=10, dt=0.5, horizon=30)
+    fig, ax = plt.subplots()
+    draw_frame(dyn, sim, 1, ax)
+    orange = [p for p in ax.patches if p.get_edgecolor()[:3] == to_rgba(MOVER_COLOUR)[:3]]
+    filled = [p for p in orange if p.get_fill()]
+    assert len(filled) == 1 and len(orange) == 1 + len(GHOSTS_S)  # now, and 1, 2, 3 s ahead
+    t = sim.trajectory[1, 0]
+    (mover,) = [o for o in dyn.obstacles if o.moving]
+    assert tuple(filled[0].get_xy()) == pytest.approx(mover.moved(t).min)
+    assert {"moving obstacle", "where it will be in 1, 2, 3 s"} <= check_axes(ax)
+    plt.close(fig)
+    animate(dyn, sim, str(tmp_path / "run.gif"))
+    with Image.open(tmp_path / "run.gif") as gif:
+        assert gif.n_frames == len(sim.trajectory)
+        gif.seek(gif.n_frames // 2)
+        rgb = np.asarray(gif.convert("RGB")).reshape(-1, 3).astype(int)
+    want = np.array([int(MOVER_COLOUR[i : i + 2], 16) for i in (1, 3, 5)])
+    assert (np.abs(rgb - want).sum(axis=1) < 60).any(), "the mover is in the frame"

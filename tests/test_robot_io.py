@@ -10,16 +10,13 @@ loader.
 
 import json
 import math
-import re
-import subprocess
-import sys
 from pathlib import Path
 
 import gapath_rs
 import numpy as np
 import pytest
 import shapely
-from conftest import EXAMPLES, ROOT
+from conftest import EXAMPLES
 from conftest import run_cli as run
 from gapath_rs import costmap, maps, poses
 from hypothesis import given
@@ -508,19 +505,3 @@ def test_cli_writes_poses_and_paths_and_reads_bags(tmp_path):
     assert p.returncode == 2 and "--costmap" in p.stderr
     p = run("plan", "--map", f"{tmp_path / 'maps.mcap'}:/nope", *ends)
     assert p.returncode == 2 and "no topic '/nope'" in p.stderr
-
-
-def test_the_guide_blocks_run_each_alone(tmp_path):
-    """Every Python block of docs/robot.md, each in a fresh interpreter, in a folder with the
-    checkout's examples/ as a reader's clone has."""
-    text = (ROOT / "docs" / "robot.md").read_text(encoding="utf-8")
-    blocks = [
-        b for lang, b in re.findall(r"```(\w+)\n(.*?)```", text, flags=re.S) if lang == "python"
-    ]
-    assert len(blocks) >= 2
-    (tmp_path / "examples").symlink_to(EXAMPLES.resolve())
-    for i, code in enumerate(blocks):
-        p = subprocess.run(
-            [sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=300
-        )
-        assert p.returncode == 0, (i, p.stderr[-2000:])

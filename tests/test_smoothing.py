@@ -192,9 +192,9 @@ def test_cli_plans_a_drivable_path_with_headings(tmp_path):
         "ours",
         "--min-turn-radius",
         "25",
-        "--start-heading",
+        "--start-heading-deg",
         "90",
-        "--goal-heading",
+        "--goal-heading-deg",
         "0",
         "--plot",
         str(tmp_path / "p.png"),
@@ -204,7 +204,7 @@ def test_cli_plans_a_drivable_path_with_headings(tmp_path):
     assert out.returncode == 0, out.stderr
     assert "arcs of radius >= 25" in out.stdout and ": drivable" in out.stdout
     assert (tmp_path / "p.png").stat().st_size > 10_000
-    bad = run_cli("plan", str(f), "--start-heading", "90")
+    bad = run_cli("plan", str(f), "--start-heading-deg", "90")
     assert bad.returncode == 2 and "needs min_turn_radius" in bad.stderr
 
 

@@ -79,7 +79,7 @@ def test_schedules_are_free_at_every_instant_and_the_twins_agree(vy, y0, t0, see
 
 def test_planning_in_time_reaches_the_crossing_goal_sooner_and_keeps_its_route():
     sc = _crossing()
-    old = gapath_rs.simulate(sc, speed=10, dt=0.1)
+    old = gapath_rs.simulate(sc, speed=10, dt=0.1, timed=False)
     new = gapath_rs.simulate(sc, speed=10, dt=0.1, timed=True)
     assert new.status == "reached" and not new.collided and new.min_clearance > 0
     assert new.final_time <= 9.0 < old.final_time
@@ -124,7 +124,7 @@ def _timed_cost_terms(sc, res, speed):
 
 def test_planning_in_time_optimises_the_arrival_and_the_twins_agree():
     sc = _crossing()
-    space = gapath_rs.plan(sc, method="ours", max_speed=10.0)
+    space = gapath_rs.plan(sc, method="ours", max_speed=10.0, timed=False)
     space_arrival = gapath_rs.time_path(sc, space.path, 10.0).arrival
     for method in ("ours", "proposed"):
         a = gapath_rs.plan(sc, method=method, seed=3, timed=True, max_speed=10.0)

@@ -10,7 +10,7 @@ import sys
 import zipfile
 
 import pytest
-from conftest import ROOT
+from conftest import EXAMPLES, ROOT
 
 pytestmark = pytest.mark.slow
 
@@ -52,9 +52,12 @@ def test_the_release_wheel_installs_and_runs_without_rust(tmp_path):
     path = f"{venv / 'bin'}:/usr/bin:/bin"
     assert shutil.which("cargo", path=path) is None and shutil.which("rustc", path=path) is None
     env = {"PATH": path, "HOME": str(tmp_path), "MPLBACKEND": "Agg"}
-    quick = re.search(r'python -c "(.*?)"\n', (ROOT / "README.md").read_text()).group(1)
-    out = run([str(py), "-c", quick], env=env, cwd=tmp_path).stdout
-    assert "feasible True" in out, out
+    # The README's quick start, with the installed examples in a reader's examples/ folder.
+    readme = (ROOT / "README.md").read_text()
+    quick = re.search(r"## Quick start.*?```python\n(.*?)```\n\n```text\n(.*?)```", readme, re.S)
+    (tmp_path / "examples").symlink_to(EXAMPLES.resolve())
+    out = run([str(py), "-c", quick.group(1)], env=env, cwd=tmp_path).stdout
+    assert out == quick.group(2), out
     sample = run([str(venv / "bin" / "gapath"), "examples"], env=env).stdout.split()[0]
     assert sample.startswith(str(venv))
     out = run(

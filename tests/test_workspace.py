@@ -34,7 +34,8 @@ def test_a_roadmap_prepared_in_full_answers_as_one_filled_by_queries():
     queries = maps.read_scen(MOVINGAI / "maze512-32-0.map.scen")[::40]
     lazy, full = gapath_rs.Workspace(grid), gapath_rs.Workspace(grid)
     edges = full.prepare_roadmap()
-    assert edges > 0 and edges % 2 == 0  # each edge is found from both of its corners
+    # Each pair of corners once: the core finds each edge from both of its corners.
+    assert edges > 0 and CORE.prepare_roadmap(full.environment, None) == 2 * edges
     assert full.prepare_roadmap() == edges  # nothing left to find, the same count
     for q in queries:
         s, g = tuple(q["start"]), tuple(q["goal"])

@@ -293,7 +293,7 @@ def _plan_all_queries(args: argparse.Namespace, options: Dict[str, Any]) -> int:
     ]
     print(f"map          {map_path}  ({len(grid.obstacles)} obstacles)")
     if edges is not None:
-        found = f"{edges // 2} edges, every corner's found up front"  # counted at both ends
+        found = f"{edges} edges, every corner's found up front"
         print(f"roadmap      {found} in {t_roadmap * 1e3:.1f} ms")
     print(f"queries      {len(rows)}  method {args.method}  seed {args.seed}")
     print(f"feasible     {sum(r.feasible for _, _, r in rows)} of {len(rows)}")
@@ -327,26 +327,43 @@ def _plan_report(sc, r, unit: str, timed: bool = False) -> list:
         versus = f"  (a point robot's shortest is {sl:.3f}: a lower bound only)"
     else:
         versus = f"  (shortest {sl:.3f}, ratio {r.length / sl:.4f})"
-    margin = r.config.safety_margin
+    margin, preferred = r.config.safety_margin, r.config.preferred_clearance
     return [
         f"scenario     {sc.name}  ({len(sc.obstacles)} obstacles)",
         f"method       {r.method}  seed {r.seed}",
         f"feasible     {r.feasible}  ({r.status})",
         f"length       {r.length:.3f} {unit}{versus}",
         f"robot        radius {sc.robot_radius:g} {unit}"
-        + (f", safety margin {margin:g} {unit}" if margin else ""),
+        + (f", safety margin {margin:g} {unit}" if margin else "")
+        + (f", preferred clearance {preferred:g} {unit}" if preferred else ""),
         f"smoothness   {r.smoothness:.4f} rad  ({r.smoothness * 57.29577951308232:.2f} deg)"
         " mean turning angle",
         f"turning      {r.total_turning:.4f} rad in all, largest {r.max_turn:.4f} rad",
         f"travel time  {r.travel_time:.3f} s  (at {r.config.max_speed:g} {unit}/s,"
         f" {r.config.max_turn_rate:g} rad/s on the spot)",
         f"clearance    {r.clearance:.6g} {unit}  (from the robot's disc to the nearest obstacle)",
+        *_graze_warning(sc, r, unit),
         *_drivable_report(r, unit),
         *_schedule_report(r, timed),
         f"generations  {r.generations}",
         f"mutations    {r.mutations}",
         f"waypoints    {len(r.path)}",
         f"time         {r.elapsed_s * 1e3:.2f} ms",
+    ]
+
+
+#: ``gapath plan`` warns when a disc robot's path keeps less than this fraction of its radius.
+GRAZE_FRACTION = 0.1
+
+
+def _graze_warning(sc, r, unit: str) -> list:
+    """A warning line when the path all but touches an obstacle (see ``GRAZE_FRACTION``)."""
+    if not (r.feasible and sc.robot_radius > 0 and r.clearance < GRAZE_FRACTION * sc.robot_radius):
+        return []
+    return [
+        f"warning      the clearance is below {GRAZE_FRACTION:.0%} of the robot's radius: the path"
+        f" grazes an obstacle; ask for a band with --preferred-clearance D (soft) or"
+        f" --safety-margin D (hard), in {unit}"
     ]
 
 
@@ -391,9 +408,6 @@ def cmd_plan(args: argparse.Namespace) -> int:
         return _plan_all_queries(args, _plan_options(args))
     sc, grid = _plan_scenario(args)
     options = _plan_options(args)
-    asked = getattr(grid, "preferred_clearance", 0.0)
-    if asked > 0 and "preferred_clearance" not in options:
-        options["preferred_clearance"] = asked  # the costmap's inflation band
     if args.timed and not sc.dynamic:
         raise UsageError("--timed: the scenario has no moving obstacles to plan around")
     if args.timed and args.static:
@@ -417,17 +431,30 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if args.out:
         _write_out(args.out, r, grid, args.out_step, args.frame_id)
     if args.plot:
-        from .plot import _pyplot, plot_fitness, plot_map, plot_result, save_figure
-
-        plt = _pyplot()
-        fig, (a1, a2) = plt.subplots(1, 2, figsize=(12, 5.4))
-        if grid is not None:
-            plot_map(grid, r, ax=a1, robot_radius=sc.robot_radius)
-        else:
-            plot_result(sc, r, ax=a1)
-        plot_fitness(r, ax=a2)
-        save_figure(fig, str(_output(args.plot)))
+        _plot_plan(args, sc, r, grid)
+    elif args.plot_history:
+        raise UsageError("--plot-history: give --plot OUT.png too")
     return plan_exit_code(r)
+
+
+def _plot_plan(args: argparse.Namespace, sc: Any, r: Any, grid: Any) -> None:
+    """``gapath plan --plot``: the path on its map, and the cost curves with --plot-history."""
+    from .plot import _pyplot, plot_fitness, plot_map, plot_result, save_figure
+
+    plt = _pyplot()
+    if args.plot_history:
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=(13, 5.4), width_ratios=(3, 2))
+        plot_fitness(r, ax=a2)
+    elif grid is not None:  # the map's own shape, the legend beside it
+        rows, cols = grid.occupied.shape
+        fig, a1 = plt.subplots(figsize=(10.0, max(3.5, 7.4 * rows / max(cols, 1) + 1.0)))
+    else:
+        fig, a1 = plt.subplots(figsize=(8.5, 5.8))
+    if grid is not None:
+        plot_map(grid, r, ax=a1, robot_radius=sc.robot_radius)
+    else:
+        plot_result(sc, r, ax=a1)
+    save_figure(fig, str(_output(args.plot)))
 
 
 #: Exit codes of ``gapath plan``: a feasible path found, none found (the run ended on its own),
@@ -550,6 +577,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         _need_matplotlib("--animate")
     sc = load_scenario(args.scenario)
     options = load_config(args.config)
+    if args.timed and args.static:
+        raise UsageError("--timed and --static: choose one")
     sim = simulate(
         sc,
         speed=args.speed,
@@ -558,7 +587,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         lookahead=args.lookahead,
         method=args.method,
         seed=args.seed,
-        timed=args.timed,
+        timed=False if args.static else (True if args.timed else None),
         switch_margin=args.switch_margin,
         replan_period=args.replan_period,
         wall_limit_s=args.wall_limit,
@@ -596,7 +625,9 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         _output(args.json).write_text(json.dumps(d, indent=1))
     if args.animate:
         animate(sc, sim, str(_output(args.animate)), progress=True)
-    return 0
+    if sim.status == "reached":
+        return EXIT_FOUND
+    return EXIT_TIME_LIMIT if sim.status == "time_limit" else EXIT_NO_PATH
 
 
 METHOD_HELP = (
@@ -881,15 +912,15 @@ def build_parser() -> argparse.ArgumentParser:
         " (workspace units; default 0: off)",
     )
     p.add_argument(
-        "--start-heading",
+        "--start-heading-deg",
         dest="start_heading",
         type=float,
         metavar="DEG",
         help="with --min-turn-radius: leave the start with this heading (degrees, counter-clockwise"
-        " from +x; default: any)",
+        " from +x; the API's start_heading is in radians; default: any)",
     )
     p.add_argument(
-        "--goal-heading",
+        "--goal-heading-deg",
         dest="goal_heading",
         type=float,
         metavar="DEG",
@@ -916,8 +947,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="plan around the moving obstacles where they are at t = 0 only, not in time (the"
         " path may meet them later; said so in the report)",
     )
+    p.add_argument("--plot", metavar="OUT.png", help="write a figure of the path on its map")
     p.add_argument(
-        "--plot", metavar="OUT.png", help="write a figure of the path and the fitness curves"
+        "--plot-history",
+        action="store_true",
+        help="with --plot: add a panel of the GA's cost per generation",
     )
     p.add_argument("--json", metavar="OUT.json", help="write the full result as JSON")
     p.add_argument(
@@ -945,7 +979,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_plan)
 
     m = sub.add_parser(
-        "simulate", help="follow the path in a dynamic scenario, replanning when it becomes blocked"
+        "simulate",
+        help="follow the path in a dynamic scenario, replanning when it becomes blocked",
+        description="Drive the robot from start to goal among the moving obstacles, in time by"
+        " default, every step checked exactly. exit status: 0 the goal reached, 1 not reached"
+        " (collision, trapped, or the horizon), 4 the wall-clock limit passed, 2 bad input.",
     )
     m.add_argument(
         "scenario",
@@ -970,8 +1008,14 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument(
         "--timed",
         action="store_true",
-        help="plan in time with the obstacles' known motion: wait, or go behind, instead of"
-        " replanning in space (default: off)",
+        help="plan in time with the obstacles' known motion: wait, or go behind (the default"
+        " when the scenario has moving obstacles)",
+    )
+    m.add_argument(
+        "--static",
+        action="store_true",
+        help="replan in space only, against where the obstacles are and will be within the"
+        " look-ahead, instead of planning in time",
     )
     m.add_argument(
         "--switch-margin",
@@ -1075,8 +1119,9 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("scenario", help="scenario JSON file (the format of the README)")
     f.add_argument(
         "--objectives",
-        default="length,smoothness,clearance",
-        help="comma-separated objectives to minimise (default length,smoothness,clearance)",
+        default="length,turning,clearance",
+        help="comma-separated objectives to minimise: length (÷ shortest), turning (total"
+        " turning ÷ pi), clearance (default length,turning,clearance)",
     )
     f.add_argument("--seed", type=int, default=0, help="random seed, in [0, 2**64) (default 0)")
     f.add_argument("--config", metavar="FILE", help="TOML or JSON file of options")

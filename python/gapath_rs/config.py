@@ -182,6 +182,27 @@ class Config:
                 )
         return cls(**{**base, **overrides})
 
+    @classmethod
+    def resolve_for(
+        cls,
+        scenario: Any,
+        config: Union["Config", Mapping[str, Any], None] = None,
+        **overrides: Any,
+    ) -> "Config":
+        """``resolve`` for planning on ``scenario``: a scenario made from an occupancy map carries
+        the clearance its map asks for (``Scenario.map_clearance``: a costmap's inflation band, or
+        the robot's radius), which becomes ``preferred_clearance`` unless ``config`` is a
+        ``Config`` or ``config`` or ``overrides`` name one."""
+        asked = getattr(scenario, "map_clearance", 0.0)
+        chose = (
+            isinstance(config, Config)
+            or "preferred_clearance" in overrides
+            or (isinstance(config, Mapping) and "preferred_clearance" in config)
+        )
+        if asked > 0 and not chose:
+            overrides = {**overrides, "preferred_clearance": asked}
+        return cls.resolve(config, **overrides)
+
     def to_dict(self) -> Dict[str, Any]:
         d = asdict(self)
         d["weights"] = list(self.weights)

@@ -42,6 +42,12 @@ MOVINGAI_BLOCKED = set("@OTSW")
 
 #: The most rectangles a map may merge into (the planner's environment takes about 2.5 KB each).
 MAX_OBSTACLES = 500_000
+#: A disc robot on a map that is not a costmap keeps, softly, this many radii of clearance by
+#: default (its ``preferred_clearance``), as nav2's inflation layer does out of the box: nav2's
+#: defaults (a 0.22 m robot, 0.55 m inflation) ask for a band of 1.5 radii at a cost that decays
+#: exponentially; our term is linear in the shortfall, and one radius centres a path in aisles of
+#: up to four radii without detours. Name ``preferred_clearance`` (0 for none) to choose otherwise.
+INFLATION_PER_RADIUS = 1.0
 
 
 def merge_cells(occupied: np.ndarray) -> List[Tuple[int, int, int, int]]:
@@ -99,8 +105,8 @@ class OccupancyMap:
     y_down: bool  # MovingAI: row r is y in [r, r+1]; ROS: row 0 is the top
     source: str
     obstacles: Tuple[Rect, ...] = ()
-    #: The clearance (world units) a costmap's inflation asks for (0 for other maps); a
-    #: ``Workspace`` on the map uses it as its default ``preferred_clearance``.
+    #: The clearance (world units) a costmap's inflation asks for (0 for other maps): the
+    #: default ``preferred_clearance`` of plans on the map (see ``INFLATION_PER_RADIUS``).
     preferred_clearance: float = 0.0
     _grid: Any = field(default=None, init=False, repr=False, compare=False)
 
@@ -162,7 +168,12 @@ class OccupancyMap:
             )
         except ValueError as e:
             raise ValueError(f"{self.source}: {e}") from None
-        sc.source = self.source
+        sc.source, sc.unit = self.source, self.unit
+        # A robot on a map gets a band to keep, as nav2's inflation layer gives it by default.
+        if self.preferred_clearance > 0:
+            sc.map_clearance = self.preferred_clearance
+        elif robot_radius > 0:
+            sc.map_clearance = INFLATION_PER_RADIUS * float(robot_radius)
         return sc
 
     def grid(self) -> Any:

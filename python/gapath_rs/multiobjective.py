@@ -1,8 +1,8 @@
-"""Multi-objective planning: the Pareto front of length x smoothness x clearance (NSGA-II over the
+"""Multi-objective planning: the Pareto front of length x turning x clearance (NSGA-II over the
 paper's chromosomes and repairs), written once for both backends.
 
 The objectives, all minimised, are dimensionless: ``length`` is the path's length divided by the
-roadmap's shortest length (1 is the shortest), ``smoothness`` its total turning divided by pi, and
+roadmap's shortest length (1 is the shortest), ``turning`` its total turning divided by pi, and
 ``clearance`` -min(clearance, C) / C, where clearance is the robot's disc's smallest distance to an
 obstacle or the workspace's edge and C the clearance cap (-1: at least C everywhere).
 """
@@ -23,7 +23,7 @@ from .config import Config, check_seed
 from .planner import ConfigArg
 from .scenario import Scenario, check_scenario
 
-OBJECTIVES = ("length", "smoothness", "clearance")
+OBJECTIVES = ("length", "turning", "clearance")
 #: The hypervolume's reference point per objective, and the ideal point its normalisation box
 #: starts from (see ``ParetoResult.hypervolume``).
 REFERENCE_POINT = (1.3, 3.0, 0.0)
@@ -263,6 +263,11 @@ class ParetoResult:
 def _objective_index(name: Any, where: str) -> int:
     if not isinstance(name, str):
         raise TypeError(f"{where}: objective names are strings, got {type(name).__name__}")
+    if name == "smoothness":
+        raise ValueError(
+            f"{where}: 'smoothness' is the mean turning angle (PlanResult.smoothness); the"
+            " objective of turning is 'turning' (total turning / pi)"
+        )
     if name not in OBJECTIVES:
         raise ValueError(
             f"{where}: unknown objective {name!r}; expected some of {', '.join(OBJECTIVES)}"
@@ -329,10 +334,10 @@ def pareto(
     backend: Backend = CORE,
     **overrides: Any,
 ) -> ParetoResult:
-    """The Pareto front of feasible paths from start to goal trading length, smoothness and clearance
+    """The Pareto front of feasible paths from start to goal trading length, turning and clearance
     (NSGA-II with the paper's operators and repairs; Rust core, rayon, GIL released).
 
-    objectives: a non-empty subset of ('length', 'smoothness', 'clearance'), all minimised (see the
+    objectives: a non-empty subset of ('length', 'turning', 'clearance'), all minimised (see the
         module's docstring for their definitions).
     seed: integer in [0, 2**64); the same seed and config give the same front on any thread count,
         and the reference backend gives the same front.

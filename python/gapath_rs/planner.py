@@ -14,7 +14,7 @@ from ._check import pair
 from .backends import CORE, Backend, check_backend, movers
 from .config import Config, check_method, check_seed, time_left
 from .result import PlanResult
-from .scenario import Scenario, check_scenario
+from .scenario import Scenario, check_scenario, movers_of
 from .smoothing import drivable
 from .timing import MAX_WAIT, WAIT_STEP, of_record
 
@@ -27,7 +27,7 @@ def plan(
     seed: int = 0,
     config: ConfigArg = None,
     backend: Backend = CORE,
-    timed: bool = False,
+    timed: Optional[bool] = None,
     **overrides: Any,
 ) -> PlanResult:
     """Plan a path from ``scenario.start`` to ``scenario.goal`` with the GA (Rust core, GIL released).
@@ -43,7 +43,10 @@ def plan(
         result's ``smooth`` holds it (``gapath_rs.smooth``).
     backend: ``gapath_rs.backends.CORE`` (default) or ``REFERENCE`` (the pure-Python oracle; same
         runs, slower).
-    timed: plan in time among the scenario's moving obstacles (their known motion from time 0):
+    timed: plan in time among the scenario's moving obstacles (their known motion from time 0);
+        None (the default): when the scenario has any, so that no plan is reported feasible
+        that meets a mover later. False plans around them where they are at t = 0 and says so
+        (``PlanResult.movers_left_out``). With timed,
         the cost's length term becomes the distance the robot drives at config.max_speed until its
         earliest arrival, waits included (``gapath_rs.time_path``), a path with no schedule counts
         as infeasible, and method 'ours' also seeds the roadmap's routes around where the obstacles
@@ -56,9 +59,11 @@ def plan(
     started = time.perf_counter()
     scenario = check_scenario(scenario)
     method, seed = check_method(method), check_seed(seed)
+    if timed is None:
+        timed = scenario.dynamic
     if not isinstance(timed, bool):
-        raise TypeError(f"timed: expected True or False, got {type(timed).__name__}")
-    cfg = Config.resolve(config, **overrides)
+        raise TypeError(f"timed: expected True, False or None, got {type(timed).__name__}")
+    cfg = Config.resolve_for(scenario, config, **overrides)
     b = check_backend(backend)
     traffic = traffic_of(cfg, 0.0) if timed else None
     deadline = None if cfg.time_limit_s is None else started + cfg.time_limit_s
@@ -70,7 +75,10 @@ def plan(
         # The run gets what the build left of the limit.
         r = b.run(env, scenario.start, scenario.goal, method, seed, cfg.left_since(started))
     result = drivable(PlanResult.from_run(r, method, seed, cfg), scenario, b, started)
-    return scheduled(result, env, scenario, b, traffic, started) if timed else result
+    if timed:
+        return scheduled(result, env, scenario, b, traffic, started)
+    result.movers_left_out = movers_of(scenario)
+    return result
 
 
 def traffic_of(cfg: Config, t0: float, speed: Optional[float] = None) -> tuple:
@@ -134,14 +142,30 @@ def plan_many(
                 f"seeds: expected one per scenario ({len(scenarios)}), got {len(seed_list)}"
             )
     method = check_method(method)
-    cfg = Config.resolve(config, **overrides)
+    cfgs = [Config.resolve_for(sc, config, **overrides) for sc in scenarios]
     b = check_backend(backend)
-    tasks = [(b.environment(sc, cfg), sc.start, sc.goal, s) for sc, s in zip(scenarios, seed_list)]
-    runs = _run_batches(b, tasks, method, cfg, _progress_callback(progress, len(tasks)))
-    return [
-        drivable(PlanResult.from_run(r, method, s, cfg), sc, b)
-        for r, s, sc in zip(runs, seed_list, scenarios)
-    ]
+    report = _progress_callback(progress, len(scenarios))
+    results: List[Any] = [None] * len(scenarios)
+    done = 0
+    # Scenarios of maps may default to different clearances: one batch per config.
+    for cfg in dict.fromkeys(cfgs):
+        idx = [i for i, c in enumerate(cfgs) if c == cfg]
+        tasks = [
+            (b.environment(scenarios[i], cfg), *_ends(scenarios[i]), seed_list[i]) for i in idx
+        ]
+        runs = _run_batches(b, tasks, method, cfg, report, done, len(scenarios))
+        done += len(runs)
+        for i, r in zip(idx, runs):
+            res = drivable(PlanResult.from_run(r, method, seed_list[i], cfg), scenarios[i], b)
+            res.movers_left_out = movers_of(scenarios[i])  # plan_many plans in space only
+            results[i] = res
+    if report is not None and not scenarios:
+        report(0, 0)
+    return results
+
+
+def _ends(sc: Scenario) -> tuple:
+    return sc.start, sc.goal
 
 
 def _progress_callback(progress: Any, total: int) -> Optional[Callable[[int, int], Any]]:
@@ -169,18 +193,17 @@ def _progress_callback(progress: Any, total: int) -> Optional[Callable[[int, int
 
 
 def _run_batches(
-    b: Backend, tasks: List[Any], method: str, cfg: Config, progress: Any
+    b: Backend, tasks: List[Any], method: str, cfg: Config, progress: Any, done: int, total: int
 ) -> List[Any]:
-    """``b.run_many`` over ``tasks``, in batches of 4 a core when there is a progress callback."""
+    """``b.run_many`` over ``tasks``, in batches of 4 a core when there is a progress callback
+    (called with ``done`` + the runs so far, of ``total``)."""
     if progress is None:
         return b.run_many(tasks, method, cfg)
     size = 4 * (os.cpu_count() or 1)
     runs: List[Any] = []
     for k in range(0, len(tasks), size):
         runs.extend(b.run_many(tasks[k : k + size], method, cfg))
-        progress(len(runs), len(tasks))
-    if not tasks:
-        progress(0, 0)
+        progress(done + len(runs), total)
     return runs
 
 

@@ -35,11 +35,26 @@ def _pyplot() -> Any:
     return plt
 
 
+def obstacle_patch(o: Any) -> Tuple[Any, Tuple[float, float]]:
+    """A matplotlib patch of obstacle ``o`` where it is (no colours set), and its centre."""
+    from matplotlib import patches
+
+    if isinstance(o, Rect):
+        c = (0.5 * (o.min[0] + o.max[0]), 0.5 * (o.min[1] + o.max[1]))
+        return patches.Rectangle(o.min, o.max[0] - o.min[0], o.max[1] - o.min[1]), c
+    if isinstance(o, Circle):
+        return patches.Circle(o.center, o.radius), o.center
+    assert isinstance(o, Polygon)
+    n = len(o.points)
+    c = (sum(p[0] for p in o.points) / n, sum(p[1] for p in o.points) / n)
+    return patches.Polygon(o.points, closed=True), c
+
+
 def plot_scenario(
     scenario: Scenario, ax: Optional[Any] = None, label_centres: bool = False, ends: bool = True
 ) -> Any:
     """Draw the bounds and obstacles (blue; with ``label_centres``, their centres as in the paper's
-    figures), the start (square) and goal (star) when ``ends``, axes in workspace units."""
+    figures), the start (square) and goal (star) when ``ends``, axes in the scenario's unit."""
     plt = _pyplot()
     from matplotlib import patches
 
@@ -51,20 +66,7 @@ def plot_scenario(
     )
     few = len(scenario.obstacles) <= 12
     for k, o in enumerate(scenario.obstacles):
-        patch: Any
-        if isinstance(o, Rect):
-            patch = patches.Rectangle(o.min, o.max[0] - o.min[0], o.max[1] - o.min[1])
-            c = (0.5 * (o.min[0] + o.max[0]), 0.5 * (o.min[1] + o.max[1]))
-        elif isinstance(o, Circle):
-            patch = patches.Circle(o.center, o.radius)
-            c = o.center
-        else:
-            assert isinstance(o, Polygon)
-            patch = patches.Polygon(o.points, closed=True)
-            c = (
-                sum(p[0] for p in o.points) / len(o.points),
-                sum(p[1] for p in o.points) / len(o.points),
-            )
+        patch, c = obstacle_patch(o)
         patch.set_facecolor("#4a74c9")
         patch.set_edgecolor("#24418a")
         patch.set_alpha(0.85)
@@ -80,9 +82,25 @@ def plot_scenario(
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
     ax.set_aspect("equal")
-    ax.set_xlabel("x (workspace units)")
-    ax.set_ylabel("y (workspace units)")
+    unit = getattr(scenario, "unit", "units")
+    ax.set_xlabel(f"x ({unit})")
+    ax.set_ylabel(f"y ({unit})")
     return ax
+
+
+def outside_legend(ax: Any, handles: Any = None, labels: Any = None) -> None:
+    """The legend beside the axes, right of the map, so that it covers none of it."""
+    if handles is None:
+        handles, labels = ax.get_legend_handles_labels()
+    ax.legend(
+        handles,
+        labels,
+        fontsize=7,
+        loc="upper left",
+        bbox_to_anchor=(1.02, 1.0),
+        borderaxespad=0.0,
+        frameon=False,
+    )
 
 
 def plot_result(
@@ -134,13 +152,17 @@ def plot_result(
     _end_labels(ax, p[0], p[-1])
     if title is None:
         status = "feasible" if result.feasible else "INFEASIBLE"
-        title = f"{result.method}: length {result.length:.1f}, smoothness {result.smoothness:.3f} rad, {status}"
+        unit = getattr(scenario, "unit", "units")
+        title = (
+            f"{result.method}: length {result.length:.1f} {unit}, mean turning"
+            f" {result.smoothness:.3f} rad, {status}"
+        )
         if drive is not None:
             ok = "drivable" if drive.drivable else "NOT drivable"
             title += f"\nsmoothed: length {drive.length:.1f}, {ok}"
     ax.set_title(title, fontsize=9)
     if legend:
-        ax.legend(fontsize=7, loc="best", framealpha=0.85)
+        outside_legend(ax)
     return ax
 
 
@@ -185,7 +207,7 @@ def plot_smooth(
         fontsize=9,
     )
     if legend:
-        ax.legend(fontsize=7, loc="best", framealpha=0.85)
+        outside_legend(ax)
     return ax
 
 
@@ -326,12 +348,8 @@ def plot_map(
     from matplotlib.patches import Patch
 
     handles, labels = ax.get_legend_handles_labels()
-    ax.legend(
-        handles + [Patch(color="#5a5a5a", label="blocked cell")],
-        labels + ["blocked cell"],
-        fontsize=7,
-        loc="best",
-        framealpha=0.85,
+    outside_legend(
+        ax, handles + [Patch(color="#5a5a5a", label="blocked cell")], labels + ["blocked cell"]
     )
     ax.set_aspect("equal")
     return ax
@@ -391,7 +409,7 @@ def plot_front(
     ax_map, ax_c, ax_t = axes
     plot_scenario(scenario, ax_map, ends=False)
     members = list(front)
-    unit = "units"
+    unit = getattr(scenario, "unit", "units")
     if not members:
         ax_map.set_title(f"no feasible path ({front.status})", fontsize=9)
         for ax, y in ((ax_c, "clearance"), (ax_t, "total turning, deg")):
@@ -424,7 +442,7 @@ def plot_front(
     ax_map.plot(*k[0], marker="s", color="black", markersize=7, zorder=5, ls="", label="start S")
     ax_map.plot(*k[-1], marker="*", color="black", markersize=11, zorder=5, ls="", label="target T")
     _end_labels(ax_map, k[0], k[-1])
-    ax_map.legend(fontsize=7, loc="best", framealpha=0.85)
+    ax_map.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.0, -0.12), ncol=2, frameon=False)
     ax_map.set_title(
         f"{len(members)} paths on the front; highlighted: length ×{highlight.length_ratio:.4f},"
         f" clearance {highlight.clearance:.3g} {unit}",
@@ -436,7 +454,7 @@ def plot_front(
             ax_c,
             [m.clearance for m in members],
             highlight.clearance,
-            "clearance (robot's disc), units",
+            f"clearance (robot's disc), {unit}",
         ),
         (
             ax_t,
@@ -472,6 +490,8 @@ def plot_front(
 
 
 def save_figure(fig: Any, path: str) -> None:
+    """Write ``fig`` to ``path`` (its format from the suffix; missing folders are made) and close it."""
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     _pyplot().close(fig)

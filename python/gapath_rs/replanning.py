@@ -15,7 +15,7 @@ from typing import Any, Mapping, Optional, Sequence, Union
 from .backends import CORE, Backend, check_backend
 from .config import Config, check_method, check_seed
 from .result import PlanResult
-from .scenario import Obstacle, Scenario, check_scenario, obstacle_from_dict
+from .scenario import Obstacle, Scenario, check_scenario, movers_of, obstacle_from_dict
 from .smoothing import drivable
 
 GOLDEN = 0x9E3779B97F4A7C15
@@ -42,9 +42,11 @@ class Planner:
     ) -> None:
         scenario = check_scenario(scenario)
         self.scenario = scenario.at_time(0.0) if scenario.dynamic else scenario
+        #: The moving obstacles planned around where they are at t = 0 (see ``movers_left_out``).
+        self._movers = movers_of(scenario)
         self.method = check_method(method)
         self.seed = check_seed(seed)
-        self.config = Config.resolve(config, **overrides)
+        self.config = Config.resolve_for(scenario, config, **overrides)
         self.backend = check_backend(backend)
         self.calls = 0
         self.population: Any = None
@@ -71,6 +73,7 @@ class Planner:
         self.scenario = scenario
         self.population = r.population
         self.last = drivable(PlanResult.from_run(r, self.method, seed, self.config), scenario, b)
+        self.last.movers_left_out = max(self._movers, movers_of(scenario))
         return self.last
 
     def plan(self) -> PlanResult:
@@ -97,6 +100,7 @@ class Planner:
         if goal is not None:
             changes["goal"] = tuple(goal)
         if "obstacles" in changes:
+            self._movers = 0  # the new list's own movers are counted in the run
             scenario = self.scenario.replace(**changes)
         elif changes:  # only the ends moved: the prepared environment is reused
             scenario = self.scenario.with_ends(changes.get("start"), changes.get("goal"))

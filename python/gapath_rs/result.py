@@ -45,6 +45,9 @@ class PlanResult:
     schedule: planned in time (``plan(timed=True)``), the earliest schedule along the
     path among the moving obstacles (a ``gapath_rs.TimedPath``; None when there is none: then
     feasible is False), else None.
+    movers_left_out: how many moving obstacles the plan did not plan in time, but around where
+    they are at t = 0 only (``plan(timed=False)``, ``plan_many``, ``Workspace.plan`` on a scenario
+    that moves): ``feasible`` then says nothing about meeting them later. 0 otherwise.
     """
 
     path: np.ndarray
@@ -72,6 +75,7 @@ class PlanResult:
     schedule: Optional[Any] = None
     seed_length: float = math.inf
     seed_time_s: float = math.inf
+    movers_left_out: int = 0
 
     @classmethod
     def from_run(cls, r: Any, method: str, seed: int, config: Config) -> "PlanResult":
@@ -196,6 +200,7 @@ class PlanResult:
             "config": self.config.to_dict(),
             "smooth": None if self.smooth is None else self.smooth.to_dict(),
             "schedule": None if self.schedule is None else self.schedule.to_dict(),
+            "movers_left_out": self.movers_left_out,
         }
 
     def to_json(self) -> str:

@@ -251,6 +251,11 @@ class Scenario:
     #: The file the scenario was read from ("" when built in code): errors found when planning
     #: (a start inside an obstacle) name it. Copies made by ``replace`` keep it.
     source: str = field(default="", init=False, repr=False, compare=False)
+    #: The preferred clearance (workspace units) the scenario's occupancy map asks for: the
+    #: default ``preferred_clearance`` of a plan on it (``Config.resolve_for``); 0 for others.
+    map_clearance: float = field(default=0.0, init=False, repr=False, compare=False)
+    #: The unit of its coordinates, for figures and reports: 'cells' or 'm' on maps.
+    unit: str = field(default="units", init=False, repr=False, compare=False)
     #: Prepared environments by backend name (``gapath_rs.backends``), built on first use.
     _environments: Dict[str, Any] = field(
         default_factory=dict, init=False, repr=False, compare=False
@@ -336,7 +341,7 @@ class Scenario:
         d.update(changes)
         with self.named_errors():
             copy = Scenario(**d)
-        copy.source = self.source
+        copy.source, copy.map_clearance, copy.unit = self.source, self.map_clearance, self.unit
         return copy
 
     def with_ends(
@@ -438,6 +443,11 @@ class Scenario:
     def reference_environment(self) -> Any:
         """The pure-Python environment of the reference (``backends.REFERENCE``; built once, cached)."""
         return REFERENCE.environment(self)
+
+
+def movers_of(scenario: Scenario) -> int:
+    """How many of the scenario's obstacles move, appear or disappear."""
+    return sum(1 for o in scenario.obstacles if o.moving)
 
 
 def load_scenario(path: Union[str, os.PathLike]) -> Scenario:

@@ -452,7 +452,7 @@ def simulate(
     method: str = "proposed",
     seed: int = 0,
     backend: Backend = CORE,
-    timed: bool = False,
+    timed: Optional[bool] = None,
     switch_margin: float = 0.1,
     replan_period: float = 1.0,
     wall_limit_s: Optional[float] = None,
@@ -463,7 +463,8 @@ def simulate(
     obstacles now and where they will be ``lookahead`` seconds later). method, seed, backend and the
     other keywords (planner options) are those of ``gapath_rs.plan``.
 
-    timed: plan in time with the obstacles' known motion: candidate routes (the roadmap's paths
+    timed: plan in time with the obstacles' known motion (None, the default: when the scenario
+    has moving obstacles; False: the space-only replanner below): candidate routes (the roadmap's paths
     around the obstacles where they will be every 0.5 s over the next 8 s, the rest of the route
     followed, and at the start or when blocked the GA's plan in time, ``plan(timed=True)``) each
     get the earliest schedule with waits (``gapath_rs.time_path``, every leg checked exactly), the
@@ -476,6 +477,8 @@ def simulate(
     when it passes the simulation stops with status 'time_limit' and the trajectory so far."""
     started = time.perf_counter()
     scenario = check_scenario(scenario)
+    if timed is None:
+        timed = scenario.dynamic
     _check_simulation(
         wall_limit_s, speed, dt, horizon, lookahead, timed, replan_period, switch_margin
     )
@@ -572,40 +575,111 @@ def _simulate_static(
     return run.result(traj, status, collided, t, pos)
 
 
-def draw_frame(scenario: Scenario, sim: SimulationResult, k: int, ax: Any) -> Any:
-    """Step ``k`` of a simulation into ``ax``: the obstacles where they are then, the trajectory so
-    far, the plan being followed (the latest replan's path), the robot's disc to scale and the time;
-    the outcome only on the last step (a frame must not give the end away). Returns the axes."""
-    from matplotlib import patches
+#: Seconds ahead at which ``draw_frame`` outlines where each moving obstacle will be.
+GHOSTS_S = (1.0, 2.0, 3.0)
+MOVER_COLOUR = "#e07b00"
 
-    from .plot import plot_scenario
 
-    traj = sim.trajectory
-    width = scenario.bounds[2] - scenario.bounds[0]
-    r = scenario.robot_radius
-    t = traj[k, 0]
-    plot_scenario(scenario.at_time(t), ax, label_centres=False, ends=False)
-    current = next(
-        (rp.get("path") for rp in reversed(sim.replans) if rp["time"] <= t + 1e-12), None
-    )
-    if current is not None:
-        c = np.asarray(current)
-        ax.plot(c[:, 0], c[:, 1], "--", color="#7f7f7f", lw=1.2, label="current plan")
-    ax.plot(traj[: k + 1, 1], traj[: k + 1, 2], "-", color="#1f77b4", label="driven so far")
-    last = k == len(traj) - 1
-    ax.add_patch(
-        patches.Circle(
-            (traj[k, 1], traj[k, 2]),
+class _Frames:
+    """The artists of an animation's frames: the bounds, fixed obstacles, ends and legend drawn
+    once; the movers (with faint outlines of where they will be, ``GHOSTS_S``), the trajectory,
+    the plan, the robot and the title updated per step."""
+
+    def __init__(self, scenario: Scenario, sim: SimulationResult, ax: Any) -> None:
+        from matplotlib import patches
+        from matplotlib.lines import Line2D
+
+        from .plot import outside_legend, plot_scenario
+
+        self.scenario, self.sim, self.ax = scenario, sim, ax
+        self.animated = False
+        self.movers = [o for o in scenario.obstacles if o.moving]
+        fixed = scenario.replace(obstacles=tuple(o for o in scenario.obstacles if not o.moving))
+        plot_scenario(fixed, ax, ends=False)
+        ax.plot(*scenario.start, marker="s", color="black", ms=7, ls="", label="start")
+        ax.plot(*scenario.goal, marker="*", color="black", ms=11, ls="", label="goal")
+        (self.plan,) = ax.plot([], [], "--", color="#7f7f7f", lw=1.2, label="current plan")
+        (self.driven,) = ax.plot([], [], "-", color="#1f77b4", label="driven so far")
+        r = scenario.robot_radius
+        width = scenario.bounds[2] - scenario.bounds[0]
+        self.robot = patches.Circle(
+            scenario.start,
             max(r, 0.005 * width),  # a point robot is drawn as a small disc
-            color="#d62728" if sim.collided and last else "#2ca02c",
+            zorder=6,
+            color="#2ca02c",
             label=f"robot (radius {r:g})" if r > 0 else "robot (a point, drawn enlarged)",
         )
-    )
-    ax.plot(*scenario.start, marker="s", color="black", ms=7, ls="", label="start")
-    ax.plot(*scenario.goal, marker="*", color="black", ms=11, ls="", label="goal")
-    outcome = f"  {sim.status}" if last else ""
-    ax.set_title(f"t = {t:.1f} s of {sim.final_time:.1f} s{outcome}", fontsize=9)
-    ax.legend(fontsize=7, loc="upper left", framealpha=0.85)
+        ax.add_patch(self.robot)
+        self.moving: List[Any] = []
+        handles, labels = ax.get_legend_handles_labels()
+        if self.movers:
+            ahead = ", ".join(f"{g:g}" for g in GHOSTS_S)
+            handles += [
+                patches.Patch(color=MOVER_COLOUR, alpha=0.85),
+                Line2D([], [], color=MOVER_COLOUR, ls="--", lw=1.0, alpha=0.6),
+            ]
+            labels += ["moving obstacle", f"where it will be in {ahead} s"]
+        outside_legend(ax, handles, labels)
+
+    def _add_mover(self, o: Any, ghost: int) -> None:
+        from .plot import obstacle_patch
+
+        patch, _ = obstacle_patch(o)
+        if ghost:
+            patch.set_fill(False)
+            patch.set_edgecolor(MOVER_COLOUR)
+            patch.set_linestyle("--")
+            patch.set_linewidth(1.0)
+            patch.set_alpha(0.7 - 0.18 * ghost)
+        else:
+            patch.set_facecolor(MOVER_COLOUR)
+            patch.set_edgecolor(MOVER_COLOUR)
+            patch.set_alpha(0.85)
+        patch.set_zorder(2)
+        patch.set_label("_nolegend_")  # the legend names movers and their outlines once
+        patch.set_animated(self.animated)
+        self.ax.add_patch(patch)
+        self.moving.append(patch)
+
+    def draw(self, k: int) -> None:
+        traj, sim = self.sim.trajectory, self.sim
+        t = float(traj[k, 0])
+        for patch in self.moving:
+            patch.remove()
+        self.moving = []
+        for o in self.movers:
+            for g, ahead in enumerate((0.0, *GHOSTS_S)):
+                if o.present(t + ahead):
+                    self._add_mover(o.moved(t + ahead), g)
+        current = next(
+            (rp.get("path") for rp in reversed(sim.replans) if rp["time"] <= t + 1e-12), None
+        )
+        c = np.asarray(current) if current is not None else np.empty((0, 2))
+        self.plan.set_data(c[:, 0], c[:, 1])
+        self.driven.set_data(traj[: k + 1, 1], traj[: k + 1, 2])
+        last = k == len(traj) - 1
+        self.robot.center = (traj[k, 1], traj[k, 2])
+        self.robot.set_color("#d62728" if sim.collided and last else "#2ca02c")
+        outcome = f"  {sim.status}" if last else ""
+        self.ax.set_title(f"t = {t:.1f} s of {sim.final_time:.1f} s{outcome}", fontsize=9)
+
+    def animate(self) -> List[Any]:
+        """Mark the per-step artists animated (left out of a full draw, for blitting); returns
+        them, the title included."""
+        self.animated = True
+        moving = [self.plan, self.driven, self.robot, self.ax.title]
+        for a in moving:
+            a.set_animated(True)
+        return moving
+
+
+def draw_frame(scenario: Scenario, sim: SimulationResult, k: int, ax: Any) -> Any:
+    """Step ``k`` of a simulation into ``ax``: the obstacles where they are then (the moving ones
+    in orange, with dashed outlines of where they will be ``GHOSTS_S`` seconds later), the
+    trajectory so far, the plan being followed (the latest replan's path), the robot's disc to
+    scale and the time; the outcome only on the last step (a frame must not give the end away).
+    Returns the axes."""
+    _Frames(scenario, sim, ax).draw(k)
     return ax
 
 
@@ -617,33 +691,40 @@ def animate(
     max_frames: int = 200,
     progress: bool = False,
 ) -> None:
-    """Write the run as an animated GIF (matplotlib + Pillow), one ``draw_frame`` per frame (at most
-    ``max_frames``, evenly spaced over the steps). ``progress`` prints a progress bar on stderr
-    while the frames are written."""
-    from matplotlib import animation
+    """Write the run as an animated GIF (matplotlib + Pillow): the frames of ``draw_frame`` (at
+    most ``max_frames``, evenly spaced over the steps), drawn by updating one figure's moving
+    parts and written by Pillow. ``progress`` prints a progress bar on stderr."""
+    from PIL import Image
 
     from .plot import _pyplot
 
     plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(6, 6))
+    fig, ax = plt.subplots(figsize=(7.6, 5.6), dpi=80)
     traj = sim.trajectory
     idx = np.unique(np.linspace(0, len(traj) - 1, min(max_frames, len(traj))).astype(int))
-
-    def frame(k: int):
-        ax.clear()
-        draw_frame(scenario, sim, k, ax)
-        return []
-
-    def report(i: int, n: int) -> None:
-        done = i + 1
-        bar = "#" * (30 * done // n)
-        sys.stderr.write(f"\rwriting {path}: [{bar:<30}] {done}/{n} frames")
-        if done == n:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
-
-    anim = animation.FuncAnimation(fig, frame, frames=list(idx), blit=False)
-    anim.save(
-        path, writer=animation.PillowWriter(fps=fps), progress_callback=report if progress else None
-    )
+    frames = _Frames(scenario, sim, ax)
+    ax.set_title("t = 0.0 s", fontsize=9)  # the title's room, for the layout
+    fig.tight_layout()
+    moving = frames.animate()
+    canvas = fig.canvas
+    canvas.draw()  # everything that does not change, once
+    background = canvas.copy_from_bbox(fig.bbox)
+    images = []
+    for i, k in enumerate(idx):
+        frames.draw(int(k))
+        canvas.restore_region(background)
+        for a in [*frames.moving, *moving]:
+            ax.draw_artist(a)
+        rgba = np.asarray(canvas.buffer_rgba())
+        images.append(
+            Image.fromarray(rgba[:, :, :3]).quantize(colors=64, method=Image.Quantize.FASTOCTREE)
+        )
+        if progress:
+            done, n = i + 1, len(idx)
+            sys.stderr.write(f"\rwriting {path}: [{'#' * (30 * done // n):<30}] {done}/{n} frames")
+            sys.stderr.write("\n" if done == n else "")
+            sys.stderr.flush()
     plt.close(fig)
+    images[0].save(
+        path, save_all=True, append_images=images[1:], duration=round(1000 / fps), loop=0
+    )

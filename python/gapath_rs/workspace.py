@@ -24,8 +24,8 @@ class Workspace:
 
     config / overrides: the options every query starts from (a query may override them; a new
     ``safety_margin`` or ``preferred_clearance`` prepares, once, the environment it needs). On a
-    map read from a costmap, ``preferred_clearance`` defaults to the map's (its inflation band)
-    unless ``config`` is a ``Config`` or names it.
+    map, ``preferred_clearance`` defaults to what the map asks for (a costmap's inflation band,
+    else ``maps.INFLATION_PER_RADIUS`` robot radii) unless ``config`` is a ``Config`` or names it.
     backend: ``gapath_rs.backends.CORE`` (default) or ``REFERENCE``.
     """
 
@@ -48,12 +48,8 @@ class Workspace:
             if robot_radius is not None:
                 scenario = scenario.replace(robot_radius=robot_radius)
         self.scenario = scenario
-        # A costmap's inflation asks for a clearance: the default unless the caller chose one.
-        asked = getattr(self.map, "preferred_clearance", 0.0)
-        chose = isinstance(config, Config) or "preferred_clearance" in (config or {})
-        if asked > 0 and not chose and "preferred_clearance" not in overrides:
-            overrides["preferred_clearance"] = asked
-        self.config = Config.resolve(config, **overrides)
+        # A map asks for a clearance (its inflation band, or the robot's radius) unless chosen.
+        self.config = Config.resolve_for(scenario, config, **overrides)
         self.backend = check_backend(backend)
         #: The prepared environment (of the workspace's own margins).
         self.environment = self.backend.environment(scenario, self.config)
@@ -63,7 +59,7 @@ class Workspace:
         later query computes any: on a large map the first queries otherwise pay for the edges of
         the corners they settle (``random2000-20-s2``: 0.7-1.2 ms each until the region is
         cached, 0.09-0.13 ms after; this takes 0.06-0.1 s there on 2 threads). Queries give the same
-        answers either way. Returns the number of edges (each counted at both ends), or None
+        answers either way. Returns the number of edges (each pair of corners once), or None
         where nothing is cached (the reference backend; more than 20 000 corners). time_limit_s:
         seconds, None for no limit; past it, TimeoutError (the edges that earlier queries found
         stay cached; this call keeps none). Ctrl-C raises KeyboardInterrupt."""
@@ -75,9 +71,10 @@ class Workspace:
             raise ValueError(
                 f"time_limit_s: must be a positive number of seconds, got {time_limit_s!r}"
             )
-        return self.backend.prepare_roadmap(
+        directed = self.backend.prepare_roadmap(
             self.environment, None if time_limit_s is None else float(time_limit_s)
         )
+        return None if directed is None else directed // 2  # the core counts both ends
 
     def query(self, start: Sequence[float], goal: Sequence[float]) -> Scenario:
         """The scenario of one query: the workspace's, with these ends, sharing its preparation."""

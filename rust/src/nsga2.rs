@@ -1,11 +1,11 @@
-//! Multi-objective planning: the Pareto front of length × smoothness × clearance, by NSGA-II
+//! Multi-objective planning: the Pareto front of length × turning × clearance, by NSGA-II
 //! (Deb et al. 2002: non-dominated sorting, crowding distance, binary tournaments, parents and
 //! children competing for survival) over the paper's chromosomes, with its repairs as variation.
 //!
 //! Twin: `gapath_rs.reference.nsga2`.
 //!
 //! Objectives, all minimised, on the canonical path: `length` ÷ the roadmap's shortest length,
-//! total `smoothness` (turning) ÷ π, and −min(`clearance`, C) / C with the clearance measured from
+//! total `turning` ÷ π, and −min(`clearance`, C) / C with the clearance measured from
 //! obstacles and the bounds ([`Environment::clearance_capped`]). Constraint: the number of
 //! infeasible segments (feasible paths dominate infeasible ones, fewer infeasible segments
 //! dominate more). The initial population holds the roadmap's shortest path and the shortest paths
@@ -30,7 +30,7 @@ use crate::rng::{streams, Stream};
 use crate::visibility::roadmap_path_until;
 
 /// The objectives by name, in the order of [`Scored::f`].
-pub const OBJECTIVES: [&str; 3] = ["length", "smoothness", "clearance"];
+pub const OBJECTIVES: [&str; 3] = ["length", "turning", "clearance"];
 /// The hypervolume's reference point, per objective (1.3 × the shortest length, 3π of turning, no
 /// clearance).
 pub const REFERENCE_POINT: [f64; 3] = [1.3, 3.0, 0.0];

@@ -1,4 +1,4 @@
-"""Multi-objective planning: the Pareto front of length x smoothness x clearance, by NSGA-II
+"""Multi-objective planning: the Pareto front of length x turning x clearance, by NSGA-II
 (Deb et al. 2002: non-dominated sorting, crowding distance, binary tournaments, parents and
 children competing for survival) over the paper's chromosomes, with its repairs as variation.
 
@@ -33,7 +33,7 @@ from .operators import (
 )
 from .visibility import roadmap_path
 
-OBJECTIVES = ("length", "smoothness", "clearance")
+OBJECTIVES = ("length", "turning", "clearance")
 #: The hypervolume's reference point and the ideal point it is normalised against.
 REFERENCE_POINT = (1.3, 3.0, 0.0)
 IDEAL_POINT = (1.0, 0.0, -1.0)

@@ -99,7 +99,7 @@ impl PyParetoRun {
 }
 
 /// Runs NSGA-II from start to goal on `env` (GIL released). `objectives`: names from
-/// "length", "smoothness", "clearance"; `clearance_cap` in workspace units (None: 10% of the
+/// "length", "turning", "clearance"; `clearance_cap` in workspace units (None: 10% of the
 /// shorter side); `clearance_levels` seeded.
 #[pyfunction]
 #[pyo3(signature = (env, start, goal, seed, config, objectives, clearance_cap, clearance_levels))]

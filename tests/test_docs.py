@@ -1,0 +1,72 @@
+"""The README and docs/*.md as a reader meets them: every Python block run alone, in a fresh
+interpreter, from a folder laid out as a checkout's root (examples/ in it), its printed output
+compared with the ```text block under it; every runnable ``gapath`` line of the shell blocks run;
+every ``$ gapath ...`` transcript run and compared (times by their label only). Regenerate the
+outputs with ``python docs/make_figures.py``."""
+
+import os
+import shlex
+import subprocess
+import sys
+
+import pytest
+from conftest import EXAMPLES, ROOT, run_cli
+
+sys.path.insert(0, str(ROOT / "docs"))
+import blocks as doc
+
+PY = doc.python_blocks()
+SHELL = doc.shell_commands()
+TRANSCRIPTS = doc.transcripts()
+
+
+def workdir(tmp_path):
+    """A fresh folder with the checkout's examples/ in it, as a reader's clone has."""
+    (tmp_path / "examples").symlink_to(EXAMPLES.resolve())
+    return tmp_path
+
+
+def test_the_pages_have_what_these_tests_run():
+    readme = [b for b in PY if b.page.name == "README.md"]
+    assert len(readme) >= 6 and sum(b.output is not None for b in readme) >= 5
+    assert len(SHELL) >= 10 and TRANSCRIPTS
+    assert len((ROOT / "README.md").read_text(encoding="utf-8").splitlines()) <= 400
+
+
+def test_a_block_with_wrong_output_is_caught():
+    """The comparison is not vacuous: a changed digit in an output fails it."""
+    b = next(b for b in PY if b.output)
+    wrong = b.output.replace(b.output.strip()[0], "X", 1)
+    assert doc.comparable(wrong) != doc.comparable(b.output)
+
+
+@pytest.mark.parametrize("block", PY, ids=[b.where for b in PY])
+def test_python_block_runs_alone(tmp_path, block):
+    p = subprocess.run(
+        [sys.executable, "-c", block.code],
+        cwd=workdir(tmp_path),
+        capture_output=True,
+        text=True,
+        env=dict(os.environ, MPLBACKEND="Agg"),
+        timeout=600,
+    )
+    assert p.returncode == 0, (block.where, p.stderr[-3000:])
+    if block.output is not None:
+        assert doc.comparable(p.stdout) == doc.comparable(block.output), (
+            f"{block.where}: the output shown is not what the block prints now "
+            "(python docs/make_figures.py rewrites it)"
+        )
+
+
+@pytest.mark.parametrize("command", [c for _, c in SHELL], ids=[b.where for b, _ in SHELL])
+def test_shell_command_runs_as_pasted(tmp_path, command):
+    p = run_cli(*shlex.split(command)[1:], cwd=workdir(tmp_path), timeout=600)
+    assert p.returncode == 0, (command, p.stderr[-2000:])
+
+
+@pytest.mark.parametrize("block", TRANSCRIPTS, ids=[b.where for b in TRANSCRIPTS])
+def test_transcript_is_what_the_command_prints(tmp_path, block):
+    command, _, shown = block.code.partition("\n")
+    p = run_cli(*shlex.split(command[2:])[1:], cwd=workdir(tmp_path), timeout=600)
+    assert p.returncode == 0, (command, p.stderr[-2000:])
+    assert doc.comparable(p.stdout) == doc.comparable(shown), block.where
