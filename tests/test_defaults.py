@@ -123,3 +123,26 @@ def test_plot_history_is_asked_for(tmp_path):
         assert b.size[0] > a.size[0] * 1.3  # the cost panel beside the map only when asked
     bad = run_cli("plan", f, "--plot-history")
     assert bad.returncode == 2 and "--plot" in bad.stderr
+
+
+def test_all_queries_report_their_clearance_and_exit_1_when_one_fails(tmp_path):
+    # A 7 x 5 map with a walled-in cell at (5, 2): the second query cannot be reached.
+    rows = [".......", ".@..@@@", ".@..@.@", "....@@@", "......."]
+    (tmp_path / "m.map").write_text(
+        "type octile\nheight 5\nwidth 7\nmap\n" + "\n".join(rows) + "\n"
+    )
+    scen = ["version 1"]
+    for sx, sy, gx, gy in ((0.5, 0.5, 3.5, 4.5), (0.5, 0.5, 5.5, 2.5)):
+        scen.append(f"0\tm.map\t7\t5\t{sx}\t{sy}\t{gx}\t{gy}\t5.0")
+    (tmp_path / "m.map.scen").write_text("\n".join(scen) + "\n")
+    out = run_cli(
+        "plan", "--scen", str(tmp_path / "m.map.scen"), "--all-queries", "--method", "ours"
+    )
+    assert out.returncode == 1, (out.stdout, out.stderr)
+    assert "feasible     1 of 2" in out.stdout and "clearance    smallest" in out.stdout
+    # A disc robot along the walls, no band: the report warns.
+    (tmp_path / "one.map.scen").write_text("\n".join(scen[:2]) + "\n")  # its map: m.map
+    args = ["plan", "--scen", str(tmp_path / "one.map.scen"), "--all-queries", "--method", "ours"]
+    graze = run_cli(*args, "--robot-radius", "0.25", "--preferred-clearance", "0")
+    assert graze.returncode == 0, graze.stderr
+    assert "1 of 1 paths keep less than 10% of the robot's radius" in graze.stdout

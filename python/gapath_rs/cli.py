@@ -16,7 +16,7 @@ import os
 import sys
 import time
 from pathlib import Path
-from typing import Any, Callable, Dict, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 from . import __version__
 from ._files import read_bytes
@@ -307,13 +307,35 @@ def _plan_all_queries(args: argparse.Namespace, options: Dict[str, Any]) -> int:
             f"plan time    median {statistics.median(times) * 1e3:.2f} ms,"
             f" p90 {times[int(0.9 * (len(times) - 1))] * 1e3:.2f} ms"
         )
+    print("\n".join(_clearance_summary([r for _, _, r in rows], ws.scenario, grid.unit)))
     if args.json:
         out = [
             dict(r.to_dict(), query=k, start=list(q["start"]), goal=list(q["goal"]))
             for k, q, r in rows
         ]
         _output(args.json).write_text(json.dumps(out, indent=1))
-    return 0
+    return EXIT_FOUND if all(r.feasible for _, _, r in rows) else EXIT_NO_PATH
+
+
+def _clearance_summary(results: List[Any], sc: Any, unit: str) -> List[str]:
+    """The clearance lines of a many-query report: its smallest and median, and how many paths
+    graze (below ``GRAZE_FRACTION`` of the robot's radius)."""
+    import statistics
+
+    found = sorted(r.clearance for r in results if r.feasible)
+    if not found:
+        return []
+    lines = [
+        f"clearance    smallest {found[0]:.4g} {unit}, median {statistics.median(found):.4g} {unit}"
+        f"  (robot radius {sc.robot_radius:g} {unit})"
+    ]
+    grazing = sum(c < GRAZE_FRACTION * sc.robot_radius for c in found)
+    if grazing:
+        lines.append(
+            f"warning      {grazing} of {len(found)} paths keep less than {GRAZE_FRACTION:.0%} of"
+            " the robot's radius: ask for a band with --preferred-clearance D or --safety-margin D"
+        )
+    return lines
 
 
 def _plan_report(sc, r, unit: str, timed: bool = False) -> list:
@@ -901,7 +923,9 @@ def build_parser() -> argparse.ArgumentParser:
         dest="preferred_clearance",
         type=float,
         metavar="D",
-        help="penalise clearance below D along the path (workspace units; soft; default 0: off)",
+        help="penalise clearance below D along the path (workspace units; soft; default 0: off,"
+        " except on a map with --robot-radius: one radius, or a costmap's inflation band;"
+        " 0 turns it off)",
     )
     p.add_argument(
         "--min-turn-radius",
