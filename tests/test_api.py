@@ -273,3 +273,21 @@ def test_plan_many_reports_progress_and_gives_the_same_runs():
     assert seen[-1] == (20, 20) and all(a[0] < b[0] for a, b in zip(seen, seen[1:]))
     with pytest.raises(TypeError, match="progress: expected True, False or a callable"):
         gapath_rs.plan_many(scenarios, progress="yes")
+
+
+def test_submodules_load_on_first_use_and_not_before():
+    """``import gapath_rs`` pulls in none of the heavy optional modules; each submodule is reachable
+    as an attribute (PEP 562), as in numpy and scipy."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, gapath_rs\n"
+        "heavy = ('matplotlib', 'yaml', 'dask', 'gapath_rs.maps', 'gapath_rs.reference')\n"
+        "assert not [m for m in heavy if m in sys.modules], [m for m in heavy if m in sys.modules]\n"
+        "for name in ('maps', 'plot', 'reference', 'distributed', 'experiment'):\n"
+        "    assert getattr(gapath_rs, name).__name__ == 'gapath_rs.' + name\n"
+        "assert 'maps' in dir(gapath_rs)\n"
+    )
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
