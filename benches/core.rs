@@ -358,6 +358,37 @@ fn robot_side(c: &mut Criterion) {
     g.finish();
 }
 
+/// One steering query, Dubins and Reeds–Shepp, over 1 024 random pose pairs (per call: / 1 024).
+fn steering_calls(c: &mut Criterion) {
+    use gapath_rs::steering::{dubins, reeds_shepp, Pose};
+    let mut st = Stream::new(9, 0, 0, 0);
+    let mut pose = || Pose {
+        x: 20.0 * st.uniform(),
+        y: 20.0 * st.uniform(),
+        theta: std::f64::consts::TAU * st.uniform() - std::f64::consts::PI,
+    };
+    let pairs: Vec<(Pose, Pose)> = (0..1024).map(|_| (pose(), pose())).collect();
+    let mut g = c.benchmark_group("steering");
+    g.throughput(Throughput::Elements(pairs.len() as u64));
+    g.bench_function("dubins, 1024 calls", |b| {
+        b.iter(|| {
+            pairs
+                .iter()
+                .map(|&(p, q)| dubins(black_box(p), q, 1.0).length())
+                .sum::<f64>()
+        })
+    });
+    g.bench_function("reeds_shepp, 1024 calls", |b| {
+        b.iter(|| {
+            pairs
+                .iter()
+                .map(|&(p, q)| reeds_shepp(black_box(p), q, 1.0).length())
+                .sum::<f64>()
+        })
+    });
+    g.finish();
+}
+
 criterion_group!(
     benches,
     population_fitness,
@@ -366,6 +397,7 @@ criterion_group!(
     whole_plans,
     grid_queries,
     tuned,
-    robot_side
+    robot_side,
+    steering_calls
 );
 criterion_main!(benches);

@@ -29,7 +29,7 @@ __version__ = "0.1.0"
 #: Submodules loaded on first attribute access (PEP 562), as numpy and scipy do: ``gapath_rs.maps``
 #: works after ``import gapath_rs`` without slowing that import (they pull in PyYAML, matplotlib,
 #: Dask or the reference).
-_LAZY = ("maps", "plot", "reference", "distributed", "experiment", "cli")
+_LAZY = ("maps", "plot", "reference", "distributed", "experiment", "cli", "steering")
 
 
 def __getattr__(name: str):

@@ -24,6 +24,7 @@ pub mod rng;
 pub mod schedule;
 pub mod shadow;
 pub mod smoothing;
+pub mod steering;
 pub mod sweep;
 pub mod timing;
 pub mod visibility;

@@ -30,6 +30,9 @@ __all__ = [
     "poses_of_polyline",
     "poses_of_schedule",
     "smooth",
+    "steer",
+    "steer_lengths",
+    "steer_sample",
     "swept_blocks",
     "swept_clearance",
     "testing",
@@ -306,6 +309,25 @@ def time_path(
 def band_reach(costs: npt.NDArray[np.uint8]) -> float: ...
 def cell_distances(marked: npt.NDArray[np.bool_]) -> npt.NDArray[np.float64]: ...
 def polygon_problem(points: Sequence[_Point]) -> Optional[str]: ...
+def steer(
+    kind: str,
+    start: Tuple[float, float, float],
+    goal: Tuple[float, float, float],
+    radius: float,
+) -> Tuple[List[Tuple[str, float]], float]: ...
+def steer_sample(
+    kind: str,
+    start: Tuple[float, float, float],
+    goal: Tuple[float, float, float],
+    radius: float,
+    step: float,
+) -> npt.NDArray[np.float64]: ...
+def steer_lengths(
+    kind: str,
+    starts: npt.NDArray[np.float64],
+    goals: npt.NDArray[np.float64],
+    radius: float,
+) -> npt.NDArray[np.float64]: ...
 def poses_of_pieces(
     table: npt.NDArray[np.float64],
     step: Optional[float],

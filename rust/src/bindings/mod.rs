@@ -13,6 +13,8 @@
 //!   `pareto_objectives`;
 //! * `poses`: time-stamped poses along a motion (`poses_of_pieces`, `_of_polyline`, `_of_schedule`);
 //! * `smoothing`: drivable paths (`smooth`) and their result `Smooth`;
+//! * `steering`: Dubins and Reeds–Shepp paths between poses (`steer`, `steer_sample`,
+//!   `steer_lengths`);
 //! * `timing`: timed paths among moving obstacles (`time_path`, `timed_replan`);
 //! * `testing`: entry points for the cross-checks against the reference (`_core.testing`).
 
@@ -27,6 +29,7 @@ mod plan;
 mod poses;
 mod rng;
 mod smoothing;
+mod steering;
 mod testing;
 mod timing;
 
@@ -51,6 +54,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(poses::poses_of_schedule, m)?)?;
     m.add_class::<smoothing::PySmooth>()?;
     m.add_function(wrap_pyfunction!(smoothing::smooth, m)?)?;
+    m.add_function(wrap_pyfunction!(steering::steer, m)?)?;
+    m.add_function(wrap_pyfunction!(steering::steer_sample, m)?)?;
+    m.add_function(wrap_pyfunction!(steering::steer_lengths, m)?)?;
     m.add_function(wrap_pyfunction!(timing::time_path, m)?)?;
     m.add_function(wrap_pyfunction!(timing::timed_replan, m)?)?;
     m.add_function(wrap_pyfunction!(timing::union_blocks, m)?)?;
