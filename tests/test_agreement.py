@@ -194,3 +194,14 @@ def test_ours_runs_identical_on_a_dense_scenario():
     sc = gapath_rs.load_scenario(scenario_files("dense")[10])
     cfg = dict(population_size=10, max_generations=12)
     _same_run(gapath_rs.plan(sc, "ours", 1, **cfg), reference.plan(sc, "ours", 1, **cfg))
+
+
+def test_ours_second_seed_is_the_same_from_a_kept_workspace(paper_example):
+    """The workspace with the preferred clearance as a margin is built once and kept by the core
+    (its roadmap edges cached across plans): plans on a prepared workspace are still the
+    reference's, which builds it afresh each time."""
+    cfg = dict(SMALL, preferred_clearance=8.0)
+    ws = gapath_rs.Workspace(paper_example, **cfg)
+    for seed, (s, g) in enumerate([((60, 60), (440, 440)), ((440, 60), (60, 440))] * 2):
+        sc = paper_example.with_ends(s, g)
+        _same_run(ws.plan(s, g, "ours", seed), reference.plan(sc, "ours", seed, **cfg))

@@ -194,6 +194,9 @@ const SEEN_MAX: usize = 1 << 14;
 thread_local! {
     /// Segment tests met before (`Environment::segment_free_seen`), by their end points' bits.
     static SEEN: RefCell<Remembered<[u64; 4], bool>> = RefCell::new(Remembered::new(SEEN_MAX));
+    /// Segments' clearance shortfalls met before (`Environment::segment_shortfall_seen`).
+    static SHORTFALL_SEEN: RefCell<Remembered<[u64; 4], f64>> =
+        RefCell::new(Remembered::new(SEEN_MAX));
 }
 
 /// A fresh id per environment built (never reused: a thread's `Remembered` answers cannot be
@@ -322,6 +325,9 @@ pub struct Environment {
     roadmap_edges: Vec<OnceLock<CornerEdges>>,
     /// The corners in grid cells, for the roadmap search's start (built on first use).
     corner_grid: OnceLock<CornerGrid>,
+    /// This workspace with `preferred_clearance` as a hard margin (method ours's second seed),
+    /// built on first use and kept, so its roadmap edges are cached across plans (`wide`).
+    wide: OnceLock<Option<Box<Environment>>>,
     /// How many corners' rings closed, and how many fell back to the plain scan (open space).
     ring_outcomes: [AtomicU32; 2],
     /// Obstacle k's corners are `corners[corner_start[k]..corner_start[k + 1]]`.
@@ -474,6 +480,7 @@ impl Environment {
             corners: Vec::new(),
             roadmap_edges: Vec::new(),
             corner_grid: OnceLock::new(),
+            wide: OnceLock::new(),
             ring_outcomes: [AtomicU32::new(0), AtomicU32::new(0)],
             corner_start: Vec::new(),
             corner_owner: Vec::new(),
@@ -1257,6 +1264,26 @@ impl Environment {
         best
     }
 
+    /// This workspace keeping `preferred_clearance` as a hard margin (no drive, no traffic), built
+    /// on the first call and kept; None when that workspace cannot be built. The same as
+    /// `Environment::with_clearances(bounds, obstacles, robot_radius, preferred_clearance, 0)`
+    /// each time, and its roadmap's edges stay cached.
+    pub fn wide(&self) -> Option<&Environment> {
+        self.wide
+            .get_or_init(|| {
+                Environment::with_clearances(
+                    self.bounds,
+                    self.obstacles.clone(),
+                    self.robot_radius,
+                    self.preferred_clearance,
+                    0.0,
+                )
+                .ok()
+                .map(Box::new)
+            })
+            .as_deref()
+    }
+
     /// How far below `preferred_clearance` the robot's disc comes at p: preferred_clearance minus
     /// the smallest clearance (centre distance minus the robot radius) of an obstacle there, or 0.
     pub fn shortfall_at(&self, p: P2) -> f64 {
@@ -1281,17 +1308,35 @@ impl Environment {
         }
         let mut s = 0.0;
         for w in path.windows(2) {
-            let (a, b) = (w[0], w[1]);
-            let len = dist(a, b);
-            let m = ((len / (0.5 * self.preferred_clearance)).ceil() as usize)
-                .clamp(1, SHORTFALL_MAX_PIECES);
-            let h = len / m as f64;
-            for j in 0..m {
-                let t = (j as f64 + 0.5) / m as f64;
-                let p = P2::new(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y));
-                s += h * self.shortfall_at(p);
-            }
+            s += self.segment_shortfall_seen(w[0], w[1]);
         }
+        s
+    }
+
+    /// One segment's term of `clearance_shortfall`: its pieces' midpoint terms summed in order.
+    pub fn segment_shortfall(&self, a: P2, b: P2) -> f64 {
+        let len = dist(a, b);
+        let m = ((len / (0.5 * self.preferred_clearance)).ceil() as usize)
+            .clamp(1, SHORTFALL_MAX_PIECES);
+        let h = len / m as f64;
+        let mut s = 0.0;
+        for j in 0..m {
+            let t = (j as f64 + 0.5) / m as f64;
+            let p = P2::new(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y));
+            s += h * self.shortfall_at(p);
+        }
+        s
+    }
+
+    /// [`Environment::segment_shortfall`], remembered per thread as the segment tests are (a
+    /// child keeps most of its parents' segments): the same value, one look-up the second time.
+    pub fn segment_shortfall_seen(&self, a: P2, b: P2) -> f64 {
+        let key = [a.x.to_bits(), a.y.to_bits(), b.x.to_bits(), b.y.to_bits()];
+        if let Some(s) = SHORTFALL_SEEN.with(|m| m.borrow_mut().get(self.id, &key)) {
+            return s;
+        }
+        let s = self.segment_shortfall(a, b);
+        SHORTFALL_SEEN.with(|m| m.borrow_mut().put(self.id, key, s));
         s
     }
 }
@@ -1342,6 +1387,36 @@ mod tests {
             }
         }
         assert!(differ > 20, "the environments barely differ: {differ}");
+    }
+
+    #[test]
+    fn remembered_shortfalls_are_each_environment_s_own() {
+        // The same segments asked of two environments in turn, each twice: every remembered
+        // shortfall is the environment's own plain sum, to the bit.
+        let b = [0.0, 0.0, 100.0, 100.0];
+        let one = Environment::with_clearances(b, random_rects(60, 1), 0.5, 0.0, 3.0).unwrap();
+        let two = Environment::with_clearances(b, random_rects(60, 2), 0.0, 0.0, 5.0).unwrap();
+        let mut s = Stream::new(5, 0, 0, 0);
+        let segs: Vec<(P2, P2)> = (0..300)
+            .map(|_| {
+                let a = P2::new(s.range(0.0, 100.0), s.range(0.0, 100.0));
+                (a, P2::new(s.range(0.0, 100.0), s.range(0.0, 100.0)))
+            })
+            .collect();
+        let mut positive = 0;
+        for _ in 0..2 {
+            for &(a, b) in &segs {
+                for env in [&one, &two] {
+                    let plain = env.segment_shortfall(a, b);
+                    assert_eq!(env.segment_shortfall_seen(a, b).to_bits(), plain.to_bits());
+                    positive += usize::from(plain > 0.0);
+                }
+            }
+        }
+        assert!(
+            positive > 100,
+            "too few segments come near an obstacle: {positive}"
+        );
     }
 
     #[test]

@@ -318,17 +318,10 @@ pub fn roadmap_seeds(p: &Problem, started: Instant) -> (Vec<Vec<P2>>, bool) {
     }
     let pc = env.preferred_clearance;
     if pc > env.safety_margin && p.cfg.population_size > 1 {
-        let wide = Environment::with_clearances(
-            env.bounds,
-            env.obstacles.clone(),
-            env.robot_radius,
-            pc,
-            0.0,
-        );
-        if let Some(corners) = wide
-            .ok()
+        if let Some(corners) = env
+            .wide()
             .filter(|w| w.point_free(start) && w.point_free(goal))
-            .and_then(|w| roadmap_path_until(&w, start, goal, &halted))
+            .and_then(|w| roadmap_path_until(w, start, goal, &halted))
         {
             seeds.push(chromosome(corners));
         }
@@ -863,6 +856,37 @@ mod tests {
         assert_eq!(length, r.seed_length);
         let scaled = query_weights(&cfg.weights, length, turning, e.diag).unwrap();
         assert_eq!(r.cost, cost(&e, &scaled, &r.path));
+    }
+
+    #[test]
+    fn the_kept_wide_workspace_answers_as_a_fresh_one() {
+        // Ours's second seed reads `Environment::wide`, built once and kept with its edge cache:
+        // every query answers as on a workspace built afresh for it (the plain computation).
+        let mut st = Stream::new(11, 0, 0, 0);
+        let squares: Vec<Shape> = (0..60)
+            .map(|_| {
+                let (x, y) = (st.range(40.0, 440.0), st.range(40.0, 440.0));
+                Shape::rect(P2::new(x, y), P2::new(x + 15.0, y + 15.0)).unwrap()
+            })
+            .collect();
+        let b = [0.0, 0.0, 500.0, 500.0];
+        let e = Environment::with_clearances(b, squares.clone(), 2.0, 0.0, 6.0).unwrap();
+        let kept = e.wide().unwrap();
+        assert!(std::ptr::eq(kept, e.wide().unwrap())); // built once
+        for _ in 0..40 {
+            let s = P2::new(st.range(5.0, 495.0), st.range(5.0, 495.0));
+            let g = P2::new(st.range(5.0, 495.0), st.range(5.0, 495.0));
+            if !(kept.point_free(s) && kept.point_free(g)) {
+                continue;
+            }
+            let fresh = Environment::with_clearances(b, squares.clone(), 2.0, 6.0, 0.0).unwrap();
+            let a = roadmap_path_until(kept, s, g, &never);
+            assert_eq!(
+                a,
+                roadmap_path_until(&fresh, s, g, &never),
+                "{s:?} -> {g:?}"
+            );
+        }
     }
 
     #[test]

@@ -398,8 +398,10 @@ class Environment:
                 SHORTFALL_MAX_PIECES, max(1, math.ceil(length / (0.5 * self.preferred_clearance)))
             )
             h = length / float(m)
+            seg = 0.0  # each segment's pieces summed, then the segments (the core remembers them)
             for j in range(m):
                 t = (float(j) + 0.5) / float(m)
                 p = (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]))
-                s += h * self.shortfall_at(p)
+                seg += h * self.shortfall_at(p)
+            s += seg
         return s
