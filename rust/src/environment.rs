@@ -171,6 +171,17 @@ impl<K: std::hash::Hash + Eq, V: Clone> Remembered<K, V> {
         }
     }
 
+    /// The answer remembered for a key borrowed as `key` (a slice for a `Vec` key: no
+    /// allocation to ask) in environment `env`.
+    pub(crate) fn get_by<Q>(&mut self, env: u64, key: &Q) -> Option<V>
+    where
+        K: std::borrow::Borrow<Q>,
+        Q: std::hash::Hash + Eq + ?Sized,
+    {
+        self.about(env);
+        self.known.get(key).cloned()
+    }
+
     /// The answer remembered for `key` in environment `env`.
     pub(crate) fn get(&mut self, env: u64, key: &K) -> Option<V> {
         self.about(env);

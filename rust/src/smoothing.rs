@@ -25,9 +25,10 @@
 use std::f64::consts::PI;
 
 use crate::arc::{heading, Arc};
-use crate::environment::{Environment, MARGIN_REL};
+use crate::environment::{Environment, Remembered, MARGIN_REL};
 use crate::geometry::{dist, P2};
 use crate::metrics::{canonicalize, turning_angle};
+use std::cell::RefCell;
 
 /// Push-outs tried per corner, as multiples of the first.
 pub const PUSHES: [f64; 3] = [1.0, 2.0, 4.0];
@@ -592,6 +593,45 @@ pub fn drive_cost(
     start_heading: Option<f64>,
     goal_heading: Option<f64>,
 ) -> (f64, usize) {
+    // A GA asks about the same paths again and again (elites, children equal to a parent):
+    // remembered per thread, by the path's and the drive's bits.
+    DRIVE_KEY.with(|k| {
+        let mut k = k.borrow_mut();
+        k.clear();
+        k.push(r.to_bits());
+        for h in [start_heading, goal_heading] {
+            k.extend(h.map_or([0, 0], |h| [1, h.to_bits()]));
+        }
+        k.extend(path.iter().flat_map(|p| [p.x.to_bits(), p.y.to_bits()]));
+        if let Some(v) = DRIVEN.with(|m| m.borrow_mut().get_by(env.id(), k.as_slice())) {
+            return v;
+        }
+        let v = drive_cost_plain(env, path, r, start_heading, goal_heading);
+        DRIVEN.with(|m| m.borrow_mut().put(env.id(), k.clone(), v));
+        v
+    })
+}
+
+/// The most drive costs a thread remembers (a few hundred bytes each).
+const DRIVEN_MAX: usize = 1 << 12;
+
+thread_local! {
+    /// Drive costs met before (`drive_cost`), keyed by the radius, headings and path bits.
+    static DRIVEN: RefCell<Remembered<Vec<u64>, (f64, usize)>> =
+        RefCell::new(Remembered::new(DRIVEN_MAX));
+    /// The key being asked about (reused: asking allocates nothing).
+    static DRIVE_KEY: RefCell<Vec<u64>> = const { RefCell::new(Vec::new()) };
+}
+
+/// [`drive_cost`] computed afresh: the smoothing's length and its turns on the spot and missed
+/// headings.
+pub fn drive_cost_plain(
+    env: &Environment,
+    path: &[P2],
+    r: f64,
+    start_heading: Option<f64>,
+    goal_heading: Option<f64>,
+) -> (f64, usize) {
     let s = solve(env, path, r, (start_heading, goal_heading), false, &|| {
         false
     });
@@ -817,6 +857,47 @@ mod tests {
             0.0,
         )
         .unwrap()
+    }
+
+    #[test]
+    fn remembered_drive_costs_are_the_plain_ones() {
+        // The same paths asked of two environments in turn, twice each, with and without
+        // headings: every remembered cost is the environment's own plain smoothing, to the bit.
+        use crate::rng::Stream;
+        let squares = |seed: u64| {
+            let mut st = Stream::new(seed, 0, 0, 0);
+            (0..25)
+                .map(|_| {
+                    let (x, y) = (st.range(10.0, 85.0), st.range(10.0, 85.0));
+                    Shape::rect(P2::new(x, y), P2::new(x + 6.0, y + 6.0)).unwrap()
+                })
+                .collect::<Vec<_>>()
+        };
+        let b = [0.0, 0.0, 100.0, 100.0];
+        let one = Environment::new(b, squares(1), 0.0).unwrap();
+        let two = Environment::new(b, squares(2), 1.0).unwrap();
+        let mut st = Stream::new(7, 0, 0, 0);
+        let paths: Vec<Vec<P2>> = (0..60)
+            .map(|_| {
+                (0..5)
+                    .map(|_| P2::new(st.range(2.0, 98.0), st.range(2.0, 98.0)))
+                    .collect()
+            })
+            .collect();
+        let mut failing = 0;
+        for _ in 0..2 {
+            for p in &paths {
+                for env in [&one, &two] {
+                    for h in [None, Some(0.5)] {
+                        let plain = drive_cost_plain(env, p, 4.0, h, h);
+                        let kept = drive_cost(env, p, 4.0, h, h);
+                        assert_eq!((kept.0.to_bits(), kept.1), (plain.0.to_bits(), plain.1));
+                        failing += usize::from(plain.1 > 0);
+                    }
+                }
+            }
+        }
+        assert!(failing > 0, "no path had a corner to keep sharp");
     }
 
     #[test]
