@@ -61,12 +61,17 @@ impl Arc {
 
     /// Distance from p to the arc.
     pub fn distance_to_point(&self, p: P2) -> f64 {
+        self.distance_to_point_ends(p, self.start_point(), self.end_point())
+    }
+
+    /// `distance_to_point` with the arc's end points given (computed once by the caller).
+    fn distance_to_point_ends(&self, p: P2, s: P2, e: P2) -> f64 {
         let (dx, dy) = (p.x - self.center.x, p.y - self.center.y);
         let d = (dx * dx + dy * dy).sqrt();
         if d > 0.0 && self.contains_angle(dy.atan2(dx)) {
             return (d - self.radius).abs();
         }
-        dist(p, self.start_point()).min(dist(p, self.end_point()))
+        dist(p, s).min(dist(p, e))
     }
 
     /// True when the segment a→b meets the arc.
@@ -102,23 +107,12 @@ impl Arc {
         if self.meets_segment(a, b) {
             return 0.0;
         }
-        let mut best = self
-            .distance_to_point(a)
-            .min(self.distance_to_point(b))
-            .min(dist_point_segment(self.start_point(), a, b))
-            .min(dist_point_segment(self.end_point(), a, b));
-        let (dx, dy) = (b.x - a.x, b.y - a.y);
-        let l2 = dx * dx + dy * dy;
-        if l2 > 0.0 {
-            let t =
-                (((self.center.x - a.x) * dx + (self.center.y - a.y) * dy) / l2).clamp(0.0, 1.0);
-            let (qx, qy) = (a.x + t * dx - self.center.x, a.y + t * dy - self.center.y);
-            let d = (qx * qx + qy * qy).sqrt();
-            if d > self.radius && self.contains_angle(qy.atan2(qx)) {
-                best = best.min(d - self.radius);
-            }
-        }
-        best
+        let (s, e) = (self.start_point(), self.end_point());
+        self.distance_to_point_ends(a, s, e)
+            .min(self.distance_to_point_ends(b, s, e))
+            .min(dist_point_segment(s, a, b))
+            .min(dist_point_segment(e, a, b))
+            .min(self.interior_gap(a, b))
     }
 
     /// Distance from the arc to `shape` (0 when they meet or the arc lies inside it).
@@ -133,7 +127,55 @@ impl Arc {
         }
     }
 
+    /// The least of `distance_to_segment` over the polygon's edges (0 when the arc starts
+    /// inside), with the arc's ends computed once and each vertex's distance once: the same
+    /// candidates, so the same minimum (a Rust test compares it with the edge-by-edge loop).
     fn distance_to_polygon(&self, pts: &[P2]) -> f64 {
+        let (s, e) = (self.start_point(), self.end_point());
+        if point_in_polygon(s, pts) {
+            return 0.0;
+        }
+        let mut j = pts.len() - 1;
+        for i in 0..pts.len() {
+            if self.meets_segment(pts[j], pts[i]) {
+                return 0.0;
+            }
+            j = i;
+        }
+        let mut best = f64::INFINITY;
+        let mut j = pts.len() - 1;
+        for i in 0..pts.len() {
+            let (a, b) = (pts[j], pts[i]);
+            best = best
+                .min(self.distance_to_point_ends(b, s, e))
+                .min(dist_point_segment(s, a, b))
+                .min(dist_point_segment(e, a, b))
+                .min(self.interior_gap(a, b));
+            j = i;
+        }
+        best
+    }
+
+    /// Where the point of a→b nearest the centre lies outside the circle within the swept range,
+    /// its distance to the circle (the only interior critical point of the distance), else inf.
+    fn interior_gap(&self, a: P2, b: P2) -> f64 {
+        let (dx, dy) = (b.x - a.x, b.y - a.y);
+        let l2 = dx * dx + dy * dy;
+        if l2 > 0.0 {
+            let t =
+                (((self.center.x - a.x) * dx + (self.center.y - a.y) * dy) / l2).clamp(0.0, 1.0);
+            let (qx, qy) = (a.x + t * dx - self.center.x, a.y + t * dy - self.center.y);
+            let d = (qx * qx + qy * qy).sqrt();
+            if d > self.radius && self.contains_angle(qy.atan2(qx)) {
+                return d - self.radius;
+            }
+        }
+        f64::INFINITY
+    }
+
+    /// The edge-by-edge computation `distance_to_polygon` replaces (kept for its test).
+    #[cfg(test)]
+    fn distance_to_polygon_plain(&self, pts: &[P2]) -> f64 {
         if point_in_polygon(self.start_point(), pts) {
             return 0.0;
         }
@@ -195,6 +237,35 @@ mod tests {
         (0..=4000)
             .map(|k| f(arc.at(arc.start + arc.sweep * k as f64 / 4000.0)))
             .fold(f64::INFINITY, f64::min)
+    }
+
+    #[test]
+    fn polygon_distance_is_the_edge_by_edge_minimum_to_the_bit() {
+        let mut s = Stream::new(2, 0, 0, 0);
+        let mut met = 0;
+        for _ in 0..20_000 {
+            let arc = Arc {
+                center: P2::new(s.range(-5.0, 5.0), s.range(-5.0, 5.0)),
+                radius: s.range(0.2, 4.0),
+                start: s.range(-PI, PI),
+                sweep: s.range(-PI, PI),
+            };
+            let (cx, cy, w) = (s.range(-6.0, 6.0), s.range(-6.0, 6.0), s.range(0.1, 3.0));
+            let n = 3 + s.below(5);
+            let pts: Vec<P2> = (0..n)
+                .map(|k| {
+                    let a = TAU * k as f64 / n as f64;
+                    P2::new(cx + w * a.cos(), cy + w * a.sin())
+                })
+                .collect();
+            let (fast, plain) = (
+                arc.distance_to_polygon(&pts),
+                arc.distance_to_polygon_plain(&pts),
+            );
+            assert_eq!(fast.to_bits(), plain.to_bits(), "{arc:?} {pts:?}");
+            met += usize::from(plain == 0.0);
+        }
+        assert!(met > 1000 && met < 19_000, "{met}");
     }
 
     #[test]

@@ -261,7 +261,7 @@ fn push_out(
             continue;
         };
         let (a, b) = (head.unwrap_or(a), tail.unwrap_or(b));
-        if !(env.segment_free(a, q) && env.segment_free(q, b)) {
+        if !(env.segment_free_seen(a, q) && env.segment_free_seen(q, b)) {
             continue;
         }
         let mut moved = path.to_vec();
@@ -325,7 +325,7 @@ fn merge(
                 continue;
             }
             let x = P2::new(a.x + t * u.x, a.y + t * u.y);
-            if !(env.segment_free(a, x) && env.segment_free(x, b)) {
+            if !(env.segment_free_seen(a, x) && env.segment_free_seen(x, b)) {
                 continue;
             }
             let mut moved = path[..s].to_vec();
@@ -377,7 +377,7 @@ pub fn turn_to(env: &Environment, p: P2, h: f64, q: P2, r: f64) -> Option<(Arc, 
         let g = arc.end_point();
         let total = arc.length() + dist(g, q);
         if env.arc_free(&arc)
-            && env.segment_free(g, q)
+            && env.segment_free_seen(g, q)
             && best.as_ref().map_or(true, |(t, _, _)| total < *t)
         {
             best = Some((total, arc, g));
@@ -399,7 +399,7 @@ pub fn csc(env: &Environment, p: P2, hp: f64, q: P2, hq: f64, r: f64) -> Option<
         let total = a1.length() + dist(g1, g2) + a2.length();
         if best.as_ref().map_or(true, |(t, _, _)| total < *t)
             && env.arc_free(&a1)
-            && env.segment_free(g1, g2)
+            && env.segment_free_seen(g1, g2)
             && env.arc_free(&a2)
         {
             best = Some((total, a1, a2));
@@ -768,7 +768,7 @@ fn solve(
     // none of that asked for: the fitness's own call) needs the pieces tested.
     let feasible = !check
         || pieces.iter().all(|p| match p {
-            Piece::Line { a, b } => env.segment_free(*a, *b),
+            Piece::Line { a, b } => env.segment_free_seen(*a, *b),
             Piece::Arc(arc) => env.arc_free(arc),
         });
     Smooth {
