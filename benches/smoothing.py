@@ -2,7 +2,7 @@
 smoothings judged by shapely, and (optionally) OMPL's Dubins RRT* on the same poses.
 
     python benches/smoothing.py [--families paper,cluttered,polygons] [--random 10000] [--ompl]
-                                [--json docs/smoothing.json]
+                                [--depot SEEDS] [--json docs/smoothing.json]
 
 R = 5% of the workspace's shorter side. Per scenario of each family:
 - "smooth ours": the path of method ours (no radius) smoothed: drivable (feasible, no turn on the
@@ -232,13 +232,56 @@ def random_smoothings(n, seed=0):
     return counts
 
 
+def depot_rows(seeds):
+    """``plan(method="ours", min_turn_radius=0.5)`` on the ROS depot map with a 0.2 m robot (its
+    default band of clearance), free headings and east -> north headings, on the start/goal pairs
+    of benches/maps.py, each with ``seeds`` seeds on one prepared workspace (first calls only: no
+    plan repeats another): median plan time and how many drivable."""
+    from gapath_rs import maps
+    from maps import DEPOT_PAIRS
+
+    root = Path(__file__).resolve().parents[1] / "examples"
+    ws = gapath_rs.Workspace(maps.load_ros_map(root / "depot.yaml"), robot_radius=0.2)
+    lines = ["| depot pair | headings | drivable | plan ms, median (max) |", "|---|---|---|---|"]
+    rows = []
+    for name, (s, g) in DEPOT_PAIRS.items():
+        for label, h in (
+            ("free", {}),
+            ("east -> north", dict(start_heading=0.0, goal_heading=math.pi / 2)),
+        ):
+            times, ok = [], 0
+            for seed in range(seeds):
+                t0 = time.perf_counter()
+                r = ws.plan(s, g, method="ours", seed=100 + seed, min_turn_radius=0.5, **h)
+                times.append(time.perf_counter() - t0)
+                ok += bool(r.smooth is not None and r.smooth.drivable)
+            rows.append(dict(pair=name, headings=label, drivable=ok, runs=seeds, plan_s=times))
+            lines.append(
+                f"| {name} | {label} | {ok}/{seeds} | {1e3 * statistics.median(times):.1f}"
+                f" ({1e3 * max(times):.1f}) |"
+            )
+    print("\n".join(lines))
+    return rows
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--families", default="paper,cluttered,polygons")
     ap.add_argument("--random", type=int, default=10000, help="random smoothings (default 10000)")
     ap.add_argument("--ompl", action="store_true", help="add OMPL's Dubins RRT* (1 s per scenario)")
     ap.add_argument("--json", help="write the figures here")
+    ap.add_argument(
+        "--depot",
+        type=int,
+        default=0,
+        metavar="SEEDS",
+        help="add the depot map, SEEDS plans a pair",
+    )
     args = ap.parse_args(argv)
+    if args.depot:
+        depot = depot_rows(args.depot)
+        if not args.families:
+            return
     rows = []
     for fam in args.families.split(","):
         rows += family_rows(fam, args.ompl)
@@ -277,7 +320,7 @@ def main(argv=None):
             )
         out.append(line + " |")
     print("\n".join(out))
-    summary = {"rows": rows}
+    summary = {"rows": rows, "depot": depot if args.depot else []}
     if args.random:
         c = random_smoothings(args.random)
         summary["random"] = c

@@ -205,6 +205,8 @@ const SEEN_MAX: usize = 1 << 14;
 thread_local! {
     /// Segment tests met before (`Environment::segment_free_seen`), by their end points' bits.
     static SEEN: RefCell<Remembered<[u64; 4], bool>> = RefCell::new(Remembered::new(SEEN_MAX));
+    /// Arc tests met before (`Environment::arc_free_seen`), by the arc's bits.
+    static ARCS_SEEN: RefCell<Remembered<[u64; 5], bool>> = RefCell::new(Remembered::new(SEEN_MAX));
     /// Segments' clearance shortfalls met before (`Environment::segment_shortfall_seen`).
     static SHORTFALL_SEEN: RefCell<Remembered<[u64; 4], f64>> =
         RefCell::new(Remembered::new(SEEN_MAX));
@@ -1195,6 +1197,24 @@ impl Environment {
         free
     }
 
+    /// [`Environment::arc_free`], remembered per thread: the smoothing fillets the same corners
+    /// of a child's path as of its parents'. The same answer; one look-up the second time.
+    pub fn arc_free_seen(&self, arc: &Arc) -> bool {
+        let key = [
+            arc.center.x.to_bits(),
+            arc.center.y.to_bits(),
+            arc.radius.to_bits(),
+            arc.start.to_bits(),
+            arc.sweep.to_bits(),
+        ];
+        if let Some(free) = ARCS_SEEN.with(|s| s.borrow_mut().get(self.id, &key)) {
+            return free;
+        }
+        let free = self.arc_free(arc);
+        ARCS_SEEN.with(|s| s.borrow_mut().put(self.id, key, free));
+        free
+    }
+
     /// The distance an arc must keep from every obstacle (see [`Environment::arc_free`]).
     #[inline]
     pub fn arc_limit(&self) -> f64 {
@@ -1395,6 +1415,33 @@ mod tests {
                     assert_eq!(env.segment_free_seen(a, b), env.segment_free(a, b));
                 }
                 differ += usize::from(one.segment_free(a, b) != two.segment_free(a, b));
+            }
+        }
+        assert!(differ > 20, "the environments barely differ: {differ}");
+    }
+
+    #[test]
+    fn remembered_arc_tests_are_each_environment_s_own() {
+        let (one, two) = (
+            env_with(random_rects(60, 1), 0.0),
+            env_with(random_rects(60, 2), 0.5),
+        );
+        let mut s = Stream::new(6, 0, 0, 0);
+        let arcs: Vec<Arc> = (0..300)
+            .map(|_| Arc {
+                center: P2::new(s.range(5.0, 95.0), s.range(5.0, 95.0)),
+                radius: s.range(0.5, 4.0),
+                start: s.range(-3.0, 3.0),
+                sweep: s.range(-3.0, 3.0),
+            })
+            .collect();
+        let mut differ = 0;
+        for _ in 0..2 {
+            for arc in &arcs {
+                for env in [&one, &two] {
+                    assert_eq!(env.arc_free_seen(arc), env.arc_free(arc));
+                }
+                differ += usize::from(one.arc_free(arc) != two.arc_free(arc));
             }
         }
         assert!(differ > 20, "the environments barely differ: {differ}");

@@ -157,7 +157,7 @@ fn fillet(env: &Environment, path: &[P2], i: usize, r: f64, used: f64) -> Option
         start,
         sweep: if left { theta } else { -theta },
     };
-    env.arc_free(&arc).then_some(Fillet { arc, take })
+    env.arc_free_seen(&arc).then_some(Fillet { arc, take })
 }
 
 /// Per interior corner, its fillet (`None`: kept sharp, or straight), left to right: a corner's
@@ -376,7 +376,7 @@ pub fn turn_to(env: &Environment, p: P2, h: f64, q: P2, r: f64) -> Option<(Arc, 
         };
         let g = arc.end_point();
         let total = arc.length() + dist(g, q);
-        if env.arc_free(&arc)
+        if env.arc_free_seen(&arc)
             && env.segment_free_seen(g, q)
             && best.as_ref().map_or(true, |(t, _, _)| total < *t)
         {
@@ -398,9 +398,9 @@ pub fn csc(env: &Environment, p: P2, hp: f64, q: P2, hq: f64, r: f64) -> Option<
         let (g1, g2) = (a1.end_point(), a2.start_point());
         let total = a1.length() + dist(g1, g2) + a2.length();
         if best.as_ref().map_or(true, |(t, _, _)| total < *t)
-            && env.arc_free(&a1)
+            && env.arc_free_seen(&a1)
             && env.segment_free_seen(g1, g2)
-            && env.arc_free(&a2)
+            && env.arc_free_seen(&a2)
         {
             best = Some((total, a1, a2));
         }
@@ -769,7 +769,7 @@ fn solve(
     let feasible = !check
         || pieces.iter().all(|p| match p {
             Piece::Line { a, b } => env.segment_free_seen(*a, *b),
-            Piece::Arc(arc) => env.arc_free(arc),
+            Piece::Arc(arc) => env.arc_free_seen(arc),
         });
     Smooth {
         pieces,
