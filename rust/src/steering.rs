@@ -750,6 +750,36 @@ mod tests {
     }
 
     #[test]
+    fn dubins_curves_ccc_cases() {
+        // The CCC cases of the Dubins-Curves library's tests (AndrewWalker/Dubins-Curves):
+        // 1 radius ahead, same heading, RLR exists (and ends at the goal); 10 radii ahead, LRL
+        // does not (the circles are too far apart for a middle arc).
+        let o = Pose {
+            x: 0.0,
+            y: 0.0,
+            theta: 0.0,
+        };
+        let near = Pose { x: 1.0, ..o };
+        let rlr = dubins_word(o, near, 1.0, 4).expect("RLR exists one radius ahead");
+        assert_eq!(rlr.word(false), "RLR");
+        assert!(same_pose(rlr.pose_at(o, rlr.length()), near, 1e-12));
+        assert!(dubins_word(o, Pose { x: 10.0, ..o }, 1.0, 5).is_none());
+        assert!((dubins(o, near, 1.0).length() - 1.0).abs() < 1e-12); // straight is shortest
+                                                                      // A goal close behind, turned around: the shortest forward path is a CCC loop.
+        let behind = Pose {
+            x: -0.5,
+            y: 0.0,
+            theta: PI,
+        };
+        let d = dubins(o, behind, 1.0);
+        let csc = (0..4)
+            .filter_map(|w| dubins_word(o, behind, 1.0, w))
+            .map(|p| p.length());
+        assert!(d.length() <= csc.fold(f64::INFINITY, f64::min));
+        assert!(same_pose(d.pose_at(o, d.length()), behind, 1e-9));
+    }
+
+    #[test]
     fn samples_are_distinct_end_at_the_goal_and_advance() {
         let mut out = Vec::new();
         for k in 0..500 {
