@@ -71,6 +71,9 @@ def test_moving_obstacles_are_planned_in_time_unless_told_and_said_so():
     assert json.loads(static.to_json())["movers_left_out"] == 1
     assert gapath_rs.plan_many([crossing])[0].movers_left_out == 1
     assert gapath_rs.Planner(crossing).plan().movers_left_out == 1
+    ws = gapath_rs.Workspace(crossing, max_speed=10.0)
+    assert ws.plan(crossing.start, crossing.goal, "ours").schedule is not None
+    assert ws.plan(crossing.start, crossing.goal, "ours", timed=False).movers_left_out == 1
     assert gapath_rs.simulate(crossing, speed=10, dt=0.1).timed
     assert not gapath_rs.simulate(crossing, speed=10, dt=0.1, timed=False).timed
     plain = gapath_rs.load_scenario(EXAMPLES / "paper_n5.json")

@@ -46,8 +46,8 @@ class PlanResult:
     path among the moving obstacles (a ``gapath_rs.TimedPath``; None when there is none: then
     feasible is False), else None.
     movers_left_out: how many moving obstacles the plan did not plan in time, but around where
-    they are at t = 0 only (``plan(timed=False)``, ``plan_many``, ``Workspace.plan`` on a scenario
-    that moves): ``feasible`` then says nothing about meeting them later. 0 otherwise.
+    they are at t = 0 only (``plan(timed=False)``, ``plan_many``, ``Planner`` on a scenario that
+    moves): ``feasible`` then says nothing about meeting them later. 0 otherwise.
     """
 
     path: np.ndarray

@@ -105,11 +105,13 @@ class Workspace:
         method: str = "proposed",
         seed: int = 0,
         config: Optional[Union[Config, Mapping[str, Any]]] = None,
+        timed: Optional[bool] = None,
         **overrides: Any,
     ) -> PlanResult:
-        """``gapath_rs.plan`` from start to goal on the prepared workspace."""
+        """``gapath_rs.plan`` from start to goal on the prepared workspace (``timed`` as there: in
+        time among the moving obstacles by default when the workspace has any)."""
         cfg = self._config(config, overrides)
-        return plan(self.query(start, goal), method, seed, cfg, self.backend)
+        return plan(self.query(start, goal), method, seed, cfg, self.backend, timed)
 
     def plan_many(
         self,
