@@ -260,6 +260,15 @@ def check_heading(h: Any, name: str) -> float:
     return h
 
 
+def positive_radius(v: Any, name: str) -> float:
+    """A turning radius: a finite number > 0 whose curvature 1/R is finite (errors name it)."""
+    r = real(v, name)
+    if not r > 0:
+        raise ValueError(f"{name}: must be finite and > 0 (workspace units), got {r}")
+    check_turn_radius(r, name)
+    return r
+
+
 def check_turn_radius(r: float, name: str) -> None:
     """ValueError when a positive turning radius is so small that its curvature 1/R overflows."""
     if r > 0.0 and not math.isfinite(1.0 / r):

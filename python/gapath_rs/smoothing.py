@@ -12,9 +12,9 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from . import poses as _poses
-from ._check import points, real
+from ._check import points
 from .backends import CORE, Backend, check_backend
-from .config import Config, check_heading, check_turn_radius
+from .config import Config, check_heading, positive_radius
 from .result import PlanResult
 from .scenario import Scenario, check_scenario
 
@@ -147,11 +147,7 @@ class SmoothPath:
 
 
 def _radius(v: Any) -> float:
-    r = real(v, "min_turn_radius")
-    if not r > 0:
-        raise ValueError(f"min_turn_radius: must be finite and > 0 (workspace units), got {r}")
-    check_turn_radius(r, "min_turn_radius")
-    return r
+    return positive_radius(v, "min_turn_radius")
 
 
 def _heading(v: Any, name: str) -> Optional[float]:

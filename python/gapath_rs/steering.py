@@ -23,7 +23,7 @@ import numpy as np
 
 from . import _core
 from ._check import real
-from .config import check_heading, check_turn_radius
+from .config import check_heading, positive_radius
 
 Pose = Tuple[float, float, float]
 KINDS = ("dubins", "reeds_shepp")
@@ -38,11 +38,7 @@ def _pose(p: Any, name: str) -> Pose:
 
 
 def _radius(r: Any) -> float:
-    r = real(r, "radius")
-    if not r > 0.0:
-        raise ValueError(f"radius: must be > 0, got {r}")
-    check_turn_radius(r, "radius")
-    return r
+    return positive_radius(r, "radius")
 
 
 @dataclass(frozen=True)

@@ -11,6 +11,16 @@ use pyo3::prelude::*;
 use crate::config::Method;
 use crate::geometry::{Shape, P2};
 
+/// Rows of four numbers (poses) as a numpy (n, 4) float64 array.
+pub fn rows4<'py>(py: Python<'py>, rows: Vec<[f64; 4]>) -> Bound<'py, numpy::PyArray2<f64>> {
+    use numpy::IntoPyArray;
+    let n = rows.len();
+    let flat: Vec<f64> = rows.into_iter().flatten().collect();
+    numpy::ndarray::Array2::from_shape_vec((n, 4), flat)
+        .expect("four columns a row")
+        .into_pyarray(py)
+}
+
 pub fn err(msg: String) -> PyErr {
     PyValueError::new_err(msg)
 }

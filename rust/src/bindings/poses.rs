@@ -1,10 +1,10 @@
 //! Time-stamped poses, as `_core.poses_of_pieces`, `_core.poses_of_polyline` and
 //! `_core.poses_of_schedule`: numpy tables in, a (n, 4) array of t, x, y, heading out.
 
-use numpy::{IntoPyArray, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
-use super::conversion::err;
+use super::conversion::{err, rows4};
 use crate::arc::Arc;
 use crate::geometry::P2;
 use crate::poses::{self, Pose, PosesError, Sampling, MAX_POSES};
@@ -45,11 +45,7 @@ fn out<'py>(
             "step: would make {n:.3e} poses, more than the {MAX_POSES} one call makes; take a larger step"
         )),
     })?;
-    let n = rows.len();
-    let flat: Vec<f64> = rows.into_iter().flatten().collect();
-    Ok(numpy::ndarray::Array2::from_shape_vec((n, 4), flat)
-        .expect("four columns a pose")
-        .into_pyarray(py))
+    Ok(rows4(py, rows))
 }
 
 /// Poses along lines and arcs: `table` (m, 7) rows of kind (0 line, 1 arc) then a line's ax, ay,

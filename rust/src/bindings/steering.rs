@@ -5,7 +5,7 @@ use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMet
 use pyo3::prelude::*;
 use rayon::prelude::*;
 
-use super::conversion::err;
+use super::conversion::{err, rows4};
 use crate::steering::{self, Pose, SteerPath};
 
 /// The most poses one `steer_sample` call makes.
@@ -75,11 +75,7 @@ pub fn steer_sample<'py>(
     }
     let mut rows = Vec::new();
     steering::sample(&p, a, b, step, &mut rows);
-    let n = rows.len();
-    let flat: Vec<f64> = rows.into_iter().flatten().collect();
-    Ok(numpy::ndarray::Array2::from_shape_vec((n, 4), flat)
-        .expect("four columns a pose")
-        .into_pyarray(py))
+    Ok(rows4(py, rows))
 }
 
 /// The lengths of many queries at once: `starts` and `goals` (n, 3) arrays, one `radius`; GIL
