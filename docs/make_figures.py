@@ -48,6 +48,23 @@ def _run_gapath(command: str) -> str:
     return p.stdout
 
 
+def _experiment() -> None:
+    """The paper's experiment (docs/experiment.md): its figures and tables' JSON from one run of
+    ``gapath experiment`` with all three methods (a minute or two); the page's tables are the
+    run's table1.md and table2.md, pasted by hand (the page comments on them)."""
+    import shutil
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        _run_gapath(f"gapath experiment --methods traditional,proposed,ours --out {tmp} --quiet")
+        for name in ("fig_n5.png", "fig_n8.png", "fig_n10.png"):
+            shutil.copy(Path(tmp) / name, ROOT / "docs" / name)
+        shutil.copy(Path(tmp) / "tables.json", ROOT / "docs" / "experiment_tables.json")
+        print("docs/fig_n*.png, docs/experiment_tables.json: written; the run's tables:")
+        for name in ("table1.md", "table2.md"):
+            print((Path(tmp) / name).read_text(encoding="utf-8"))
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--check", action="store_true", help="write nothing; exit 1 if stale")
@@ -80,6 +97,7 @@ def main() -> int:
         for figure, command in FIGURES:
             _run_gapath(command)
             print(f"{figure}: written")
+        _experiment()
     return 1 if (args.check and stale) else 0
 
 
