@@ -151,7 +151,8 @@ def plan_many(
     for cfg in dict.fromkeys(cfgs):
         idx = [i for i, c in enumerate(cfgs) if c == cfg]
         tasks = [
-            (b.environment(scenarios[i], cfg), *_ends(scenarios[i]), seed_list[i]) for i in idx
+            (b.environment(scenarios[i], cfg), scenarios[i].start, scenarios[i].goal, seed_list[i])
+            for i in idx
         ]
         runs = _run_batches(b, tasks, method, cfg, report, done, len(scenarios))
         done += len(runs)
@@ -162,10 +163,6 @@ def plan_many(
     if report is not None and not scenarios:
         report(0, 0)
     return results
-
-
-def _ends(sc: Scenario) -> tuple:
-    return sc.start, sc.goal
 
 
 def _progress_callback(progress: Any, total: int) -> Optional[Callable[[int, int], Any]]:

@@ -82,7 +82,7 @@ def plot_scenario(
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
     ax.set_aspect("equal")
-    unit = getattr(scenario, "unit", "units")
+    unit = scenario.unit
     ax.set_xlabel(f"x ({unit})")
     ax.set_ylabel(f"y ({unit})")
     return ax
@@ -152,7 +152,7 @@ def plot_result(
     _end_labels(ax, p[0], p[-1])
     if title is None:
         status = "feasible" if result.feasible else "INFEASIBLE"
-        unit = getattr(scenario, "unit", "units")
+        unit = scenario.unit
         title = (
             f"{result.method}: length {result.length:.1f} {unit}, mean turning"
             f" {result.smoothness:.3f} rad, {status}"
@@ -409,7 +409,7 @@ def plot_front(
     ax_map, ax_c, ax_t = axes
     plot_scenario(scenario, ax_map, ends=False)
     members = list(front)
-    unit = getattr(scenario, "unit", "units")
+    unit = scenario.unit
     if not members:
         ax_map.set_title(f"no feasible path ({front.status})", fontsize=9)
         for ax, y in ((ax_c, "clearance"), (ax_t, "total turning, deg")):

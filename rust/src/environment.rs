@@ -198,6 +198,22 @@ impl<K: std::hash::Hash + Eq, V: Clone> Remembered<K, V> {
     }
 }
 
+/// `compute()`, remembered in the thread's `memo` for environment `env` under `key`: the value
+/// kept the first time, one look-up after (the `*_seen` queries).
+fn remembered<K: std::hash::Hash + Eq, V: Clone>(
+    memo: &'static std::thread::LocalKey<RefCell<Remembered<K, V>>>,
+    env: u64,
+    key: K,
+    compute: impl FnOnce() -> V,
+) -> V {
+    if let Some(v) = memo.with(|m| m.borrow_mut().get(env, &key)) {
+        return v;
+    }
+    let v = compute();
+    memo.with(|m| m.borrow_mut().put(env, key, v.clone()));
+    v
+}
+
 /// The most segment tests a thread remembers (under 1 MB; a plan in the paper's scenarios tests
 /// about 3 000 segments).
 const SEEN_MAX: usize = 1 << 14;
@@ -826,12 +842,7 @@ impl Environment {
     /// answer is the same; a segment costs one hash look-up the second time.
     pub fn segment_free_seen(&self, a: P2, b: P2) -> bool {
         let key = [a.x.to_bits(), a.y.to_bits(), b.x.to_bits(), b.y.to_bits()];
-        if let Some(free) = SEEN.with(|s| s.borrow_mut().get(self.id, &key)) {
-            return free;
-        }
-        let free = self.segment_free(a, b);
-        SEEN.with(|s| s.borrow_mut().put(self.id, key, free));
-        free
+        remembered(&SEEN, self.id, key, || self.segment_free(a, b))
     }
 
     /// True when the robot fits at p.
@@ -1207,12 +1218,7 @@ impl Environment {
             arc.start.to_bits(),
             arc.sweep.to_bits(),
         ];
-        if let Some(free) = ARCS_SEEN.with(|s| s.borrow_mut().get(self.id, &key)) {
-            return free;
-        }
-        let free = self.arc_free(arc);
-        ARCS_SEEN.with(|s| s.borrow_mut().put(self.id, key, free));
-        free
+        remembered(&ARCS_SEEN, self.id, key, || self.arc_free(arc))
     }
 
     /// The distance an arc must keep from every obstacle (see [`Environment::arc_free`]).
@@ -1363,12 +1369,9 @@ impl Environment {
     /// child keeps most of its parents' segments): the same value, one look-up the second time.
     pub fn segment_shortfall_seen(&self, a: P2, b: P2) -> f64 {
         let key = [a.x.to_bits(), a.y.to_bits(), b.x.to_bits(), b.y.to_bits()];
-        if let Some(s) = SHORTFALL_SEEN.with(|m| m.borrow_mut().get(self.id, &key)) {
-            return s;
-        }
-        let s = self.segment_shortfall(a, b);
-        SHORTFALL_SEEN.with(|m| m.borrow_mut().put(self.id, key, s));
-        s
+        remembered(&SHORTFALL_SEEN, self.id, key, || {
+            self.segment_shortfall(a, b)
+        })
     }
 }
 

@@ -95,13 +95,17 @@ impl SteerPath {
 
     /// How many times the gear changes between consecutive segments of nonzero length.
     pub fn gear_changes(&self) -> usize {
-        let signs: Vec<bool> = self
+        let mut gears = self
             .segments()
             .iter()
             .filter(|s| s.length != 0.0)
-            .map(|s| s.length < 0.0)
-            .collect();
-        signs.windows(2).filter(|w| w[0] != w[1]).count()
+            .map(|s| s.length < 0.0);
+        let Some(mut last) = gears.next() else {
+            return 0;
+        };
+        gears
+            .filter(|&g| std::mem::replace(&mut last, g) != g)
+            .count()
     }
 
     /// The pose after driving `s` world units along the path from `start` (clamped to the path).

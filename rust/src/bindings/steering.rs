@@ -19,15 +19,23 @@ fn pose(p: (f64, f64, f64)) -> Pose {
     }
 }
 
-fn path_of(kind: &str, a: Pose, b: Pose, radius: f64) -> PyResult<SteerPath> {
-    steering::check(a, b, radius).map_err(err)?;
+type Steer = fn(Pose, Pose, f64) -> SteerPath;
+
+/// The steering function a `kind` names.
+fn steer_of(kind: &str) -> PyResult<Steer> {
     match kind {
-        "dubins" => Ok(steering::dubins(a, b, radius)),
-        "reeds_shepp" => Ok(steering::reeds_shepp(a, b, radius)),
+        "dubins" => Ok(steering::dubins),
+        "reeds_shepp" => Ok(steering::reeds_shepp),
         _ => Err(err(format!(
             "kind: expected 'dubins' or 'reeds_shepp', got {kind:?}"
         ))),
     }
+}
+
+fn path_of(kind: &str, a: Pose, b: Pose, radius: f64) -> PyResult<SteerPath> {
+    let f = steer_of(kind)?;
+    steering::check(a, b, radius).map_err(err)?;
+    Ok(f(a, b, radius))
 }
 
 /// The shortest path of `kind` ('dubins' or 'reeds_shepp') from `start` to `goal` (x, y, heading
@@ -94,6 +102,7 @@ pub fn steer_lengths<'py>(
             "starts, goals: expected two arrays of one shape (n, 3), got {sa:?} and {sb:?}"
         )));
     }
+    let f = steer_of(kind)?;
     let (a, b) = (starts.as_array(), goals.as_array());
     let queries: Vec<(Pose, Pose)> = (0..a.nrows())
         .map(|i| {
@@ -106,25 +115,10 @@ pub fn steer_lengths<'py>(
     for (i, &(p, q)) in queries.iter().enumerate() {
         steering::check(p, q, radius).map_err(|e| err(format!("query {i}: {e}")))?;
     }
-    let reverse = match kind {
-        "dubins" => false,
-        "reeds_shepp" => true,
-        _ => {
-            return Err(err(format!(
-                "kind: expected 'dubins' or 'reeds_shepp', got {kind:?}"
-            )))
-        }
-    };
     let lengths: Vec<f64> = py.detach(|| {
         queries
             .par_iter()
-            .map(|&(p, q)| {
-                if reverse {
-                    steering::reeds_shepp(p, q, radius).length()
-                } else {
-                    steering::dubins(p, q, radius).length()
-                }
-            })
+            .map(|&(p, q)| f(p, q, radius).length())
             .collect()
     });
     Ok(lengths.into_pyarray(py))
