@@ -229,8 +229,8 @@ def drive_of(cfg: Any) -> Tuple[float, Optional[float], Optional[float]]:
 
 def movers(scenario: Any) -> List[Tuple[Any, Tuple[float, float], Any, Any]]:
     """The scenario's moving (or appearing) obstacles as (obstacle at time 0, velocity, appears_at,
-    disappears_at)."""
-    return [(o, o.velocity, o.appears_at, o.disappears_at) for o in scenario.obstacles if o.moving]
+    disappears_at): one per constant-velocity piece of each (``pieces``)."""
+    return [p for o in scenario.obstacles if o.moving for p in o.pieces()]
 
 
 def static_part(scenario: Any) -> Any:

@@ -1011,7 +1011,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     m.add_argument(
         "scenario",
-        help="scenario JSON file (obstacles may have velocity, appears_at, disappears_at)",
+        help="scenario JSON file (obstacles may move: velocity, appears_at, disappears_at, or a trajectory)",
     )
     m.add_argument(
         "--speed", type=float, default=10.0, help="robot speed, units per second (default 10)"

@@ -8,10 +8,11 @@ from __future__ import annotations
 
 import copy
 import json
+import bisect
 import os
 from contextlib import contextmanager
 from dataclasses import dataclass, field
-from typing import Any, Dict, Iterator, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, Union, cast
 
 from ._check import real
 from ._files import read_text
@@ -65,13 +66,49 @@ def _reference(value: Any) -> Optional[Dict[str, Any]]:
     return ref
 
 
+#: What a trajectory's obstacle does before its first and after its last point: ``"stay"`` there
+#: or be ``"absent"``.
+PRESENCE = ("stay", "absent")
+
+
+def _trajectory(value: Any) -> Tuple[Tuple[float, float, float], ...]:
+    """A trajectory's rows (t, x, y), checked: at least two, finite, times strictly increasing."""
+    if isinstance(value, (str, bytes, Mapping)) or not hasattr(value, "__len__"):
+        raise TypeError(f"trajectory: expected rows [t, x, y], got {_short(value)}")
+    rows = []
+    for i, row in enumerate(value):
+        if isinstance(row, (str, bytes, Mapping)) or not hasattr(row, "__len__") or len(row) != 3:
+            raise ValueError(f"trajectory[{i}]: expected [t, x, y], got {_short(row)}")
+        rows.append(tuple(_number(v, f"trajectory[{i}][{k}]") for k, v in enumerate(row)))
+    if len(rows) < 2:
+        raise ValueError(f"trajectory: needs at least 2 points [t, x, y], got {len(rows)}")
+    for i in range(1, len(rows)):
+        if not rows[i][0] > rows[i - 1][0]:
+            raise ValueError(
+                f"trajectory[{i}]: times must increase, got {_num(rows[i][0])} after"
+                f" {_num(rows[i - 1][0])}"
+            )
+    return tuple(rows)  # type: ignore[return-value]
+
+
 class _Motion:
-    """Optional motion of an obstacle: ``velocity`` (units per second) and a presence window
-    [``appears_at``, ``disappears_at``) in seconds (None: always)."""
+    """Optional motion of an obstacle, one of two kinds:
+
+    - ``velocity`` (units per second) and a presence window [``appears_at``, ``disappears_at``)
+      in seconds (None: always);
+    - a piecewise-linear ``trajectory`` of rows (t, x, y) (seconds, units; a list or an (n, 3)
+      array, times increasing): the obstacle as given is where it is at the first row's time and
+      moves with the point (x, y) at constant velocity between rows, so (x, y) may be any point
+      of it (a disc's centre, a corner). ``before`` and ``after`` say what it does before the
+      first and after the last row: ``"stay"`` there (the default) or be ``"absent"``.
+    """
 
     velocity: Point
     appears_at: Optional[float]
     disappears_at: Optional[float]
+    trajectory: Optional[Tuple[Tuple[float, float, float], ...]]
+    before: str
+    after: str
 
     def _check_motion(self) -> None:
         object.__setattr__(self, "velocity", _point(self.velocity, "velocity"))
@@ -87,6 +124,24 @@ class _Motion:
             raise ValueError(
                 f"disappears_at: {self.disappears_at} must be after appears_at {self.appears_at}"
             )
+        for name in ("before", "after"):
+            if getattr(self, name) not in PRESENCE:
+                raise ValueError(
+                    f"{name}: expected 'stay' or 'absent', got {_short(getattr(self, name))}"
+                )
+        if self.trajectory is None:
+            if (self.before, self.after) != ("stay", "stay"):
+                raise ValueError("before/after: only an obstacle with a trajectory has them")
+            return
+        object.__setattr__(self, "trajectory", _trajectory(self.trajectory))
+        if (
+            self.velocity != (0.0, 0.0)
+            or self.appears_at is not None
+            or self.disappears_at is not None
+        ):
+            raise ValueError(
+                "trajectory: give either a trajectory or velocity/appears_at/disappears_at, not both"
+            )
 
     @property
     def moving(self) -> bool:
@@ -94,13 +149,61 @@ class _Motion:
             self.velocity != (0.0, 0.0)
             or self.appears_at is not None
             or self.disappears_at is not None
+            or self.trajectory is not None
         )
 
     def present(self, t: float) -> bool:
         """Is the obstacle there at time t (seconds)?"""
+        tr = self.trajectory
+        if tr is not None:
+            return (t >= tr[0][0] or self.before == "stay") and (
+                t < tr[-1][0] or self.after == "stay"
+            )
         return (self.appears_at is None or t >= self.appears_at) and (
             self.disappears_at is None or t < self.disappears_at
         )
+
+    def offset(self, t: float) -> Point:
+        """How far the obstacle has moved from where it is given by time t (units)."""
+        tr = self.trajectory
+        if tr is None:
+            return (self.velocity[0] * t, self.velocity[1] * t)
+        x0, y0 = tr[0][1], tr[0][2]
+        if t <= tr[0][0]:
+            return (0.0, 0.0)
+        if t >= tr[-1][0]:
+            return (tr[-1][1] - x0, tr[-1][2] - y0)
+        k = bisect.bisect_right([r[0] for r in tr], t) - 1
+        (ta, xa, ya), (tb, xb, yb) = tr[k], tr[k + 1]
+        f = (t - ta) / (tb - ta)
+        return (xa + (xb - xa) * f - x0, ya + (yb - ya) * f - y0)
+
+    def moved(self, t: float) -> "Obstacle":
+        """The static obstacle where this one is at time t."""
+        return self.shifted(*self.offset(t))
+
+    def shifted(self, dx: float, dy: float) -> "Obstacle":
+        raise NotImplementedError  # each shape says how it moves
+
+    def pieces(self) -> List[Tuple["Obstacle", Point, Optional[float], Optional[float]]]:
+        """The motion as constant-velocity pieces: (static obstacle at time 0, velocity,
+        appears_at, disappears_at) each, the windows [appears_at, disappears_at) in seconds
+        (None: unbounded). A trajectory gives one per row pair, plus one standing still before
+        the first row and one after the last when the obstacle stays there."""
+        tr = self.trajectory
+        if tr is None:  # the obstacle itself: the cores read its shape, not its motion
+            return [(cast("Obstacle", self), self.velocity, self.appears_at, self.disappears_at)]
+        x0, y0 = tr[0][1], tr[0][2]
+        out: List[Tuple[Obstacle, Point, Optional[float], Optional[float]]] = []
+        if self.before == "stay":
+            out.append((self.shifted(0.0, 0.0), (0.0, 0.0), None, tr[0][0]))
+        for (ta, xa, ya), (tb, xb, yb) in zip(tr, tr[1:]):
+            v = ((xb - xa) / (tb - ta), (yb - ya) / (tb - ta))
+            out.append((self.shifted(xa - x0 - v[0] * ta, ya - y0 - v[1] * ta), v, ta, tb))
+        if self.after == "stay":
+            end = (tr[-1][1] - x0, tr[-1][2] - y0)
+            out.append((self.shifted(*end), (0.0, 0.0), tr[-1][0], None))
+        return out
 
     def _motion_dict(self) -> Dict[str, Any]:
         d: Dict[str, Any] = {}
@@ -110,6 +213,11 @@ class _Motion:
             d["appears_at"] = self.appears_at
         if self.disappears_at is not None:
             d["disappears_at"] = self.disappears_at
+        if self.trajectory is not None:
+            d["trajectory"] = [list(r) for r in self.trajectory]
+            for name in ("before", "after"):
+                if getattr(self, name) != "stay":
+                    d[name] = getattr(self, name)
         return d
 
 
@@ -122,6 +230,9 @@ class Rect(_Motion):
     velocity: Point = (0.0, 0.0)
     appears_at: Optional[float] = None
     disappears_at: Optional[float] = None
+    trajectory: Optional[Tuple[Tuple[float, float, float], ...]] = None
+    before: str = "stay"
+    after: str = "stay"
 
     def __post_init__(self) -> None:
         lo = _point(self.min, "min")
@@ -134,9 +245,8 @@ class Rect(_Motion):
         object.__setattr__(self, "max", hi)
         self._check_motion()
 
-    def moved(self, t: float) -> "Rect":
-        """The static rectangle where this one is at time t."""
-        dx, dy = self.velocity[0] * t, self.velocity[1] * t
+    def shifted(self, dx: float, dy: float) -> "Rect":
+        """The static rectangle moved by (dx, dy)."""
         return Rect((self.min[0] + dx, self.min[1] + dy), (self.max[0] + dx, self.max[1] + dy))
 
     def to_dict(self) -> Dict[str, Any]:
@@ -152,6 +262,9 @@ class Circle(_Motion):
     velocity: Point = (0.0, 0.0)
     appears_at: Optional[float] = None
     disappears_at: Optional[float] = None
+    trajectory: Optional[Tuple[Tuple[float, float, float], ...]] = None
+    before: str = "stay"
+    after: str = "stay"
 
     def __post_init__(self) -> None:
         c = _point(self.center, "center")
@@ -162,11 +275,9 @@ class Circle(_Motion):
         object.__setattr__(self, "radius", r)
         self._check_motion()
 
-    def moved(self, t: float) -> "Circle":
-        return Circle(
-            (self.center[0] + self.velocity[0] * t, self.center[1] + self.velocity[1] * t),
-            self.radius,
-        )
+    def shifted(self, dx: float, dy: float) -> "Circle":
+        """The static disc moved by (dx, dy)."""
+        return Circle((self.center[0] + dx, self.center[1] + dy), self.radius)
 
     def to_dict(self) -> Dict[str, Any]:
         return {
@@ -185,6 +296,9 @@ class Polygon(_Motion):
     velocity: Point = (0.0, 0.0)
     appears_at: Optional[float] = None
     disappears_at: Optional[float] = None
+    trajectory: Optional[Tuple[Tuple[float, float, float], ...]] = None
+    before: str = "stay"
+    after: str = "stay"
 
     def __post_init__(self) -> None:
         if isinstance(self.points, (str, bytes)) or not hasattr(self.points, "__len__"):
@@ -196,8 +310,8 @@ class Polygon(_Motion):
         object.__setattr__(self, "points", pts)
         self._check_motion()
 
-    def moved(self, t: float) -> "Polygon":
-        dx, dy = self.velocity[0] * t, self.velocity[1] * t
+    def shifted(self, dx: float, dy: float) -> "Polygon":
+        """The static polygon moved by (dx, dy)."""
         return Polygon(tuple((x + dx, y + dy) for x, y in self.points))
 
     def to_dict(self) -> Dict[str, Any]:
@@ -218,8 +332,9 @@ def obstacle_from_dict(d: Any, where: str) -> Obstacle:
             f"{where}.type: unknown obstacle type {_short(kind)}; expected 'rect', 'circle' or 'polygon'"
         )
     extra = set(d) - set(keys[kind]) - {"type"}
-    motion = {k: d[k] for k in ("velocity", "appears_at", "disappears_at") if k in d}
-    allowed_extra = {"velocity", "appears_at", "disappears_at", "name", "id"}
+    motion_keys = ("velocity", "appears_at", "disappears_at", "trajectory", "before", "after")
+    motion = {k: d[k] for k in motion_keys if k in d}
+    allowed_extra = {*motion_keys, "name", "id"}
     if extra - allowed_extra:
         raise ValueError(f"{where}: unknown field(s) {sorted(extra - allowed_extra)} for a {kind}")
     for k in keys[kind]:

@@ -96,6 +96,27 @@ def _check_timing(**values: float) -> None:
         )
 
 
+def window_part(
+    a: Point, b: Point, t: float, span: float, appears: Optional[float], disappears: Optional[float]
+) -> Optional[Tuple[Point, Point, float, float]]:
+    """The part of the robot's piece a -> b over [t, t + span] (seconds) inside the closed window
+    [appears, disappears] (None: unbounded), or None when they do not meet."""
+    lo = t if appears is None else max(t, appears)
+    hi = t + span if disappears is None else min(t + span, disappears)
+    if hi < lo or (disappears is not None and t >= disappears):
+        return None
+    if lo <= t and hi >= t + span:
+        return a, b, t, span
+    if span <= 0.0:
+        return a, b, lo, hi - lo
+
+    def at(tau: float) -> Point:
+        f = (tau - t) / span
+        return (a[0] + (b[0] - a[0]) * f, a[1] + (b[1] - a[1]) * f)
+
+    return at(lo), at(hi), lo, hi - lo
+
+
 class _Run:
     """One simulation's state: the scenario, the planner and what has happened so far."""
 
@@ -115,6 +136,8 @@ class _Run:
         self.base_config = planner.config
         # The static obstacles alone (no margins) and the movers, for the union test; () if none.
         self.union: Any = None
+        # Every obstacle as constant-velocity pieces (a static one: one piece standing still).
+        self.motions = [p for o in scenario.obstacles for p in o.pieces()]
 
     def expired(self) -> bool:
         """Has the simulation's wall-clock limit passed?"""
@@ -212,24 +235,26 @@ class _Run:
         """The exact swept test of each (a, b, start, span) piece (a = b: standing still) against
         each obstacle's motion; updates the minimum clearance; True at the first collision."""
         collided = False
-        for a, b, tau, span in pieces:
-            for o in self.scenario.obstacles:
-                if not (o.present(tau) or o.present(tau + span)):
+        for a0, b0, tau0, span0 in pieces:
+            for o, v, appears, disappears in self.motions:
+                part = window_part(a0, b0, tau0, span0, appears, disappears)
+                if part is None:
                     continue
-                m = o.moved(tau)
-                d = self.backend.swept_clearance(m, o.velocity, a, b, span, self.r)
+                a, b, tau, span = part
+                m = o if v == (0.0, 0.0) else o.shifted(v[0] * tau, v[1] * tau)
+                d = self.backend.swept_clearance(m, v, a, b, span, self.r)
                 self.min_clear = min(self.min_clear, d)
                 # A point robot's clearance is 0 wherever it meets the obstacle: inside or not,
                 # the segments' policy decides (deeper than tol).
                 hit = d < -self.tol or (
                     self.r <= self.tol
                     and d <= 0.0
-                    and self.backend.swept_blocks(m, o.velocity, a, b, span, self.r, self.tol)
+                    and self.backend.swept_blocks(m, v, a, b, span, self.r, self.tol)
                 )
                 if hit and not collided:
                     collided, self.t_hit = True, tau
-            if not collided and self.union_blocks(a, b, tau, span):
-                collided, self.t_hit = True, tau
+            if not collided and self.union_blocks(a0, b0, tau0, span0):
+                collided, self.t_hit = True, tau0
         return collided
 
     def union_blocks(self, a: Point, b: Point, tau: float, span: float) -> bool:

@@ -36,6 +36,7 @@ class Mover:
         policy), in the obstacle's frame? Boxes apart by the clearance needed decide first."""
         if t + span < self.appears or t >= self.disappears:
             return False
+        a, b, t, span = self.window_part(a, b, t, span)
         ra, rb = self.frame(a, b, t, span)
         lo, hi = self.shape.aabb()
         dx = max(max(lo[0] - max(ra[0], rb[0]), min(ra[0], rb[0]) - hi[0]), 0.0)
@@ -47,6 +48,22 @@ class Mover:
         elif dx > 0.0 or dy > 0.0:
             return False
         return self.shape.blocks_segment(ra, rb, radius, tol)
+
+    def window_part(
+        self, a: Point, b: Point, t: float, span: float
+    ) -> Tuple[Point, Point, float, float]:
+        """The part of the leg inside the window's closure (a leg inside it: as it is)."""
+        lo, hi = max(t, self.appears), min(t + span, self.disappears)
+        if lo <= t and hi >= t + span:
+            return a, b, t, span
+
+        def at(tau: float) -> Point:
+            if span > 0.0:
+                f = (tau - t) / span
+                return (a[0] + (b[0] - a[0]) * f, a[1] + (b[1] - a[1]) * f)
+            return a
+
+        return at(lo), at(hi), lo, hi - lo
 
     def frame(self, a: Point, b: Point, t: float, span: float) -> Tuple[Point, Point]:
         """The robot's segment a -> b over [t, t + span] in this obstacle's frame."""

@@ -1,0 +1,238 @@
+"""Obstacles on piecewise-linear trajectories: the format, the pieces the cores get, and every
+timed result judged by an independent closed-form disc–disc test over each pair of pieces (the
+robot's legs and waits against the trajectories' rows, not against the pieces the code made)."""
+
+from __future__ import annotations
+
+import math
+
+import gapath_rs
+import numpy as np
+import pytest
+from gapath_rs.scenario import Circle, Polygon, Rect, Scenario, obstacle_from_dict
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from shapely.geometry import Point as SPoint
+from shapely.geometry import Polygon as SPolygon
+
+
+def robot_pieces(timed):
+    """The schedule as (t_from, t_to, position at t_from, velocity): waits and legs."""
+    out = []
+    p, arrive, depart = timed.path, timed.arrive, timed.depart
+    for i in range(len(p)):
+        if depart[i] > arrive[i]:
+            out.append((arrive[i], depart[i], p[i], np.zeros(2)))
+        if i + 1 < len(p):
+            span = arrive[i + 1] - depart[i]
+            v = (p[i + 1] - p[i]) / span if span > 0 else np.zeros(2)
+            out.append((depart[i], arrive[i + 1], p[i], v))
+    return out
+
+
+def trajectory_pieces(rows, before, after, horizon):
+    """A trajectory's pieces as (t_from, t_to, position at t_from, velocity), from its rows."""
+    rows = np.asarray(rows, float)
+    out = []
+    if before == "stay":
+        out.append((-math.inf, rows[0, 0], rows[0, 1:], np.zeros(2)))
+    for a, b in zip(rows, rows[1:]):
+        out.append((a[0], b[0], a[1:], (b[1:] - a[1:]) / (b[0] - a[0])))
+    if after == "stay":
+        out.append((rows[-1, 0], horizon, rows[-1, 1:], np.zeros(2)))
+    return out
+
+
+def closest_approach(p, q):
+    """The least distance between two linear motions over their common time (inf: none):
+    the minimum of a quadratic in t, in closed form."""
+    lo, hi = max(p[0], q[0]), min(p[1], q[1])
+    if lo > hi:
+        return math.inf
+    def at(m, t):  # a standing piece from -inf: its place, without inf * 0
+        return m[2] if not m[3].any() else m[2] + m[3] * (t - m[0])
+
+    d0 = at(p, lo) - at(q, lo)
+    w = p[3] - q[3]
+    ww = float(w @ w)
+    s = 0.0 if ww == 0.0 else min(max(-float(d0 @ w) / ww, 0.0), hi - lo)
+    return float(np.hypot(*(d0 + w * s)))
+
+
+def judge_discs(timed, robot_radius, discs, tol=1e-9):
+    """The least gap (distance − radii) between the robot and any disc mover over the schedule;
+    discs: (radius, rows, before, after). Negative beyond tol: a collision."""
+    horizon = timed.arrival + 1.0
+    gap = math.inf
+    for rp in robot_pieces(timed):
+        for radius, rows, before, after in discs:
+            for mp in trajectory_pieces(rows, before, after, horizon):
+                gap = min(gap, closest_approach(rp, mp) - robot_radius - radius)
+    return gap
+
+
+def test_a_trajectory_is_checked_and_named_in_errors():
+    ok = [[0, 1, 1], [1, 2, 1]]
+    with pytest.raises(ValueError, match="at least 2 points"):
+        Circle((1, 1), 0.5, trajectory=[[0, 1, 1]])
+    with pytest.raises(ValueError, match=r"trajectory\[1\]: times must increase"):
+        Circle((1, 1), 0.5, trajectory=[[0, 1, 1], [0, 2, 1]])
+    with pytest.raises(ValueError, match=r"trajectory\[0\]: expected \[t, x, y\]"):
+        Circle((1, 1), 0.5, trajectory=[[0, 1], [1, 2, 1]])
+    with pytest.raises(ValueError, match=r"trajectory\[1\]\[2\]"):
+        Circle((1, 1), 0.5, trajectory=[[0, 1, 1], [1, 2, math.nan]])
+    with pytest.raises(ValueError, match="not both"):
+        Circle((1, 1), 0.5, velocity=(1, 0), trajectory=ok)
+    with pytest.raises(ValueError, match="after: expected 'stay' or 'absent'"):
+        Circle((1, 1), 0.5, trajectory=ok, after="gone")
+    with pytest.raises(ValueError, match="only an obstacle with a trajectory"):
+        Circle((1, 1), 0.5, before="absent")
+    with pytest.raises(ValueError, match=r"obstacles\[0\].trajectory"):
+        Scenario.from_dict(
+            {
+                "bounds": [0, 0, 5, 5],
+                "start": [0.5, 0.5],
+                "goal": [4, 4],
+                "obstacles": [{"type": "circle", "center": [2, 2], "radius": 1, "trajectory": 3}],
+            }
+        )
+
+
+def test_a_trajectory_round_trips_through_json_and_takes_numpy_rows():
+    rows = np.array([[0.0, 2.0, 2.0], [1.5, 3.0, 2.5], [4.0, 3.0, 0.5]])
+    for o in (
+        Circle((2, 2), 0.5, trajectory=rows, before="absent"),
+        Rect((1.5, 1.5), (2.5, 2.5), trajectory=rows, after="absent"),
+        Polygon(((2, 2), (3, 2), (2, 3)), trajectory=rows),
+    ):
+        back = obstacle_from_dict(o.to_dict(), "o")
+        assert back == o and back.moving
+        assert o.trajectory == tuple(map(tuple, rows.tolist()))
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.lists(
+        st.tuples(st.floats(0.1, 3.0), st.floats(-5, 5), st.floats(-5, 5)), min_size=1, max_size=5
+    ),
+    st.sampled_from(["stay", "absent"]),
+    st.sampled_from(["stay", "absent"]),
+    st.floats(-2.0, 14.0),
+)
+def test_the_pieces_are_where_the_trajectory_is(steps, before, after, t):
+    """Each constant-velocity piece the cores get puts the obstacle where ``moved`` does, and
+    exactly one piece is there whenever the obstacle is present."""
+    rows, tt, x, y = [(0.0, 1.0, 2.0)], 0.0, 1.0, 2.0
+    for dt, dx, dy in steps:
+        tt, x, y = tt + dt, x + dx, y + dy
+        rows.append((tt, x, y))
+    c = Circle((1.0, 2.0), 0.5, trajectory=rows, before=before, after=after)
+    live = [p for p in c.pieces() if (p[2] is None or t >= p[2]) and (p[3] is None or t < p[3])]
+    assert len(live) == (1 if c.present(t) else 0)
+    for o, v, _, _ in live:
+        want = c.moved(t).center
+        got = (o.center[0] + v[0] * t, o.center[1] + v[1] * t)
+        assert math.dist(want, got) <= 1e-9 * (1 + abs(t)) * 10
+
+
+def test_a_piece_blocks_only_within_its_window():
+    """A mover that moves towards the leg for half a second and then stops must not be checked
+    as if it kept moving: extrapolated, it would cross the robot's disc at t ≈ 2.2 s."""
+    c = Circle((3.0, 9.0), 1.0, trajectory=[[0.0, 3.0, 9.0], [0.5, 3.0, 8.0]])
+    sc = Scenario(bounds=(0, 0, 10, 10), start=(0.5, 5), goal=(9.5, 5), obstacles=(c,))
+    t = gapath_rs.time_path(sc, [(0.5, 5), (9.5, 5)], speed=1.0)
+    assert t is not None and float(t.waits.max()) == 0.0 and t.arrival == pytest.approx(9.0)
+    assert judge_discs(t, 0.0, [(1.0, c.trajectory, "stay", "stay")]) > 0
+
+
+def test_a_robot_waits_for_a_trajectory_and_no_longer_than_a_step_more():
+    """A cart stands on the corridor until t = 3 s, then leaves along it and off it: the robot
+    waits about 3 s (one wait step of slack), not for the cart's extrapolated motion."""
+    rows = [[0.0, 5.0, 5.0], [3.0, 5.0, 5.0], [4.0, 5.0, 9.0]]
+    c = Circle((5.0, 5.0), 1.0, trajectory=rows)
+    sc = Scenario(bounds=(0, 0, 10, 10), start=(2.0, 5), goal=(8.0, 5), obstacles=(c,))
+    t = gapath_rs.time_path(sc, [(2.0, 5), (8.0, 5)], speed=2.0)
+    assert t is not None
+    assert judge_discs(t, 0.0, [(1.0, rows, "stay", "stay")]) > -1e-9
+    # Free once the cart is more than 1 away from the robot: it must not wait for much more.
+    assert t.arrival <= 3.0 + 3.0 + 0.2
+
+
+def _discs_scene(draw_rows, radius):
+    movers = []
+    for rows, before, after, r in draw_rows:
+        movers.append(
+            Circle((rows[0][1], rows[0][2]), r, trajectory=rows, before=before, after=after)
+        )
+    return Scenario(
+        bounds=(0, 0, 12, 12),
+        start=(1, 6),
+        goal=(11, 6),
+        obstacles=tuple(movers),
+        robot_radius=radius,
+    )
+
+
+_row = st.tuples(st.floats(0.5, 3.0), st.floats(1.0, 11.0), st.floats(1.0, 11.0))
+_mover = st.tuples(
+    st.lists(_row, min_size=2, max_size=4),
+    st.sampled_from(["stay", "absent"]),
+    st.sampled_from(["stay", "absent"]),
+    st.floats(0.3, 1.0),
+)
+
+
+def _rows(steps):
+    rows, t = [], 0.0
+    for dt, x, y in steps:
+        rows.append((t, x, y))
+        t += dt
+    return rows
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.lists(_mover, min_size=1, max_size=5), st.sampled_from([0.0, 0.3]), st.integers(0, 9))
+def test_timed_plans_among_trajectories_never_collide_by_the_closed_form(movers, radius, seed):
+    """Every feasible timed plan (and its straight-line schedule) keeps the robot's disc apart
+    from every trajectory's disc at every instant, by the closed-form closest approach."""
+    spec = [(_rows(steps), b, a, r) for steps, b, a, r in movers]
+    sc = _discs_scene(spec, radius)
+    discs = [(r, rows, b, a) for rows, b, a, r in spec]
+    try:
+        res = gapath_rs.plan(sc, method="ours", seed=seed, timed=True, max_generations=30)
+    except ValueError:  # the start or goal covered when the robot is there: refused
+        return
+    if res.feasible:
+        assert judge_discs(res.schedule, radius, discs) > -1e-9
+    t = gapath_rs.time_path(sc, [sc.start, sc.goal], speed=1.0)
+    if t is not None:
+        assert judge_discs(t, radius, discs) > -1e-9
+
+
+def test_a_polygon_on_a_trajectory_is_never_entered_by_dense_sampling():
+    """A triangle sweeping across the corridor and back: the point robot's schedule never puts it
+    inside the triangle at any of 20 000 sampled instants (shapely)."""
+    tri = ((4.0, 1.0), (6.0, 1.0), (5.0, 3.0))
+    rows = [[0.0, 5.0, 1.0], [2.0, 5.0, 6.0], [4.0, 5.0, 1.0], [6.0, 5.0, 6.0]]
+    p = Polygon(tri, trajectory=rows)
+    sc = Scenario(bounds=(0, 0, 10, 10), start=(0.5, 5.0), goal=(9.5, 5.0), obstacles=(p,))
+    res = gapath_rs.plan(sc, method="ours", seed=3, timed=True)
+    assert res.feasible
+    s = res.schedule
+    for t in np.linspace(0.0, s.arrival, 20_000):
+        dx, dy = p.offset(t)
+        shape = SPolygon([(x + dx, y + dy) for x, y in tri])
+        assert shape.exterior.distance(SPoint(s.position(t))) < 1e-9 or not shape.contains(
+            SPoint(s.position(t))
+        )
+
+
+def test_simulate_follows_trajectories_and_sees_their_collisions():
+    """The simulation judges a robot that ignores the movers (static planning) against the
+    trajectory, and one that plans in time gets through."""
+    rows = [[0.0, 5.0, 0.5], [4.0, 5.0, 9.5], [8.0, 5.0, 0.5]]
+    c = Circle((5.0, 0.5), 1.0, trajectory=rows)
+    sc = Scenario(bounds=(0, 0, 10, 10), start=(0.5, 5.0), goal=(9.5, 5.0), obstacles=(c,))
+    blind = gapath_rs.simulate(sc, speed=2.0, lookahead=0.1, timed=False)
+    timed = gapath_rs.simulate(sc, speed=2.0)
+    assert blind.collided and not timed.collided and timed.reached_goal
