@@ -49,6 +49,7 @@ def closest_approach(p, q):
     lo, hi = max(p[0], q[0]), min(p[1], q[1])
     if lo > hi:
         return math.inf
+
     def at(m, t):  # a standing piece from -inf: its place, without inf * 0
         return m[2] if not m[3].any() else m[2] + m[3] * (t - m[0])
 

@@ -6,9 +6,9 @@ built; errors name the field. The values given are copied, never modified.
 
 from __future__ import annotations
 
+import bisect
 import copy
 import json
-import bisect
 import os
 from contextlib import contextmanager
 from dataclasses import dataclass, field
