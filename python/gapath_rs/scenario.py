@@ -75,11 +75,12 @@ def _trajectory(value: Any) -> Tuple[Tuple[float, float, float], ...]:
     """A trajectory's rows (t, x, y), checked: at least two, finite, times strictly increasing."""
     if isinstance(value, (str, bytes, Mapping)) or not hasattr(value, "__len__"):
         raise TypeError(f"trajectory: expected rows [t, x, y], got {_short(value)}")
-    rows = []
+    rows: List[Tuple[float, float, float]] = []
     for i, row in enumerate(value):
         if isinstance(row, (str, bytes, Mapping)) or not hasattr(row, "__len__") or len(row) != 3:
             raise ValueError(f"trajectory[{i}]: expected [t, x, y], got {_short(row)}")
-        rows.append(tuple(_number(v, f"trajectory[{i}][{k}]") for k, v in enumerate(row)))
+        t, x, y = (_number(v, f"trajectory[{i}][{k}]") for k, v in enumerate(row))
+        rows.append((t, x, y))
     if len(rows) < 2:
         raise ValueError(f"trajectory: needs at least 2 points [t, x, y], got {len(rows)}")
     for i in range(1, len(rows)):
@@ -88,7 +89,7 @@ def _trajectory(value: Any) -> Tuple[Tuple[float, float, float], ...]:
                 f"trajectory[{i}]: times must increase, got {_num(rows[i][0])} after"
                 f" {_num(rows[i - 1][0])}"
             )
-    return tuple(rows)  # type: ignore[return-value]
+    return tuple(rows)
 
 
 class _Motion:
