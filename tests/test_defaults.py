@@ -69,8 +69,10 @@ def test_moving_obstacles_are_planned_in_time_unless_told_and_said_so():
     static = gapath_rs.plan(crossing, "ours", 0, timed=False)
     assert static.schedule is None and static.movers_left_out == 1
     assert json.loads(static.to_json())["movers_left_out"] == 1
-    assert gapath_rs.plan_many([crossing])[0].movers_left_out == 1
-    assert gapath_rs.Planner(crossing).plan().movers_left_out == 1
+    assert gapath_rs.plan_many([crossing], timed=False)[0].movers_left_out == 1
+    assert gapath_rs.plan_many([crossing], max_speed=10.0)[0].schedule is not None
+    assert gapath_rs.Planner(crossing, timed=False).plan().movers_left_out == 1
+    assert gapath_rs.Planner(crossing, max_speed=10.0).plan().schedule is not None
     ws = gapath_rs.Workspace(crossing, max_speed=10.0)
     assert ws.plan(crossing.start, crossing.goal, "ours").schedule is not None
     assert ws.plan(crossing.start, crossing.goal, "ours", timed=False).movers_left_out == 1

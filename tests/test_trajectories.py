@@ -237,3 +237,42 @@ def test_simulate_follows_trajectories_and_sees_their_collisions():
     blind = gapath_rs.simulate(sc, speed=2.0, lookahead=0.1, timed=False)
     timed = gapath_rs.simulate(sc, speed=2.0)
     assert blind.collided and not timed.collided and timed.reached_goal
+
+
+def _cart_scene():
+    rows = [[0.0, 5.0, 0.5], [4.0, 5.0, 9.5], [8.0, 5.0, 0.5]]
+    c = Circle((5.0, 0.5), 1.0, trajectory=rows)
+    sc = Scenario(
+        bounds=(0, 0, 10, 10), start=(0.5, 5.0), goal=(9.5, 5.0), obstacles=(c,), robot_radius=0.2
+    )
+    return sc, [(1.0, rows, "stay", "stay")]
+
+
+def test_plan_many_and_planner_plan_in_time_as_plan_does():
+    """``timed=`` in every entry point gives what ``plan`` gives, schedule included."""
+    sc, discs = _cart_scene()
+    one = gapath_rs.plan(sc, "ours", 4, timed=True, max_speed=2.0)
+    many = gapath_rs.plan_many([sc, sc], "ours", [4, 5], timed=True, max_speed=2.0)
+    first = gapath_rs.Planner(sc, "ours", 4, max_speed=2.0).plan()
+    ws = gapath_rs.Workspace(sc, max_speed=2.0).plan_many([(sc.start, sc.goal)], "ours", 4)
+    for r in (many[0], first, ws[0]):
+        assert np.array_equal(r.path, one.path) and r.cost == one.cost
+        assert np.array_equal(r.schedule.arrive, one.schedule.arrive)
+    for r in (one, many[1]):
+        assert r.feasible and judge_discs(r.schedule, 0.2, discs) > -1e-9
+
+
+def test_a_planner_in_time_replans_from_where_and_when_the_robot_is():
+    """A replan at t = 3 s from a point on the way: its schedule starts at 3 s and, judged in
+    closed form, misses the cart from then on; a planner in space refuses a time."""
+    sc, discs = _cart_scene()
+    pl = gapath_rs.Planner(sc, "ours", 1, max_speed=2.0)
+    pl.plan()
+    again = pl.replan(start=(3.0, 6.5), t=3.0)
+    assert again.feasible and again.schedule.depart[0] >= 3.0
+    assert tuple(again.schedule.path[0]) == (3.0, 6.5)
+    assert judge_discs(again.schedule, 0.2, discs) > -1e-9
+    with pytest.raises(ValueError, match="only a Planner in time"):
+        gapath_rs.Planner(sc, timed=False).replan(t=1.0)
+    with pytest.raises(TypeError, match="timed"):
+        gapath_rs.plan_many([sc], timed="yes")

@@ -59,10 +59,7 @@ def plan(
     started = time.perf_counter()
     scenario = check_scenario(scenario)
     method, seed = check_method(method), check_seed(seed)
-    if timed is None:
-        timed = scenario.dynamic
-    if not isinstance(timed, bool):
-        raise TypeError(f"timed: expected True, False or None, got {type(timed).__name__}")
+    timed = check_timed(timed, scenario)
     cfg = Config.resolve_for(scenario, config, **overrides)
     b = check_backend(backend)
     traffic = traffic_of(cfg, 0.0) if timed else None
@@ -79,6 +76,16 @@ def plan(
         return scheduled(result, env, scenario, b, traffic, started)
     result.movers_left_out = movers_of(scenario)
     return result
+
+
+def check_timed(timed: Any, scenario: Scenario) -> bool:
+    """Whether to plan ``scenario`` in time: ``timed``, or (None) whether anything in it moves;
+    TypeError unless True, False or None."""
+    if timed is None:
+        return scenario.dynamic
+    if not isinstance(timed, bool):
+        raise TypeError(f"timed: expected True, False or None, got {type(timed).__name__}")
+    return timed
 
 
 def traffic_of(cfg: Config, t0: float, speed: Optional[float] = None) -> tuple:
@@ -122,14 +129,16 @@ def plan_many(
     config: ConfigArg = None,
     backend: Backend = CORE,
     progress: Union[bool, Callable[[int, int], Any]] = False,
+    timed: Optional[bool] = None,
     **overrides: Any,
 ) -> List[PlanResult]:
     """Plan many scenarios (in parallel on the Rust core's threads, GIL released); results in input
-    order, each identical to ``plan(scenarios[i], method, seeds[i], ...)``.
+    order, each identical to ``plan(scenarios[i], method, seeds[i], ..., timed=timed)``.
 
     seeds: one seed for all, or one per scenario. progress: ``True`` for a bar on stderr (tqdm,
     the ``cli`` extra), or a callable ``progress(done, total)``; with either, the scenarios are
-    planned in batches of a few per core, each call after a batch. The other options are those of
+    planned in batches of a few per core, each call after a batch. timed: as for ``plan``, per
+    scenario (None: in time those with moving obstacles). The other options are those of
     ``plan``.
     """
     scenarios = [check_scenario(sc, f"scenarios[{i}]") for i, sc in enumerate(scenarios)]
@@ -142,6 +151,7 @@ def plan_many(
                 f"seeds: expected one per scenario ({len(scenarios)}), got {len(seed_list)}"
             )
     method = check_method(method)
+    timed_list = [check_timed(timed, sc) for sc in scenarios]
     cfgs = [Config.resolve_for(sc, config, **overrides) for sc in scenarios]
     b = check_backend(backend)
     report = _progress_callback(progress, len(scenarios))
@@ -150,15 +160,19 @@ def plan_many(
     # Scenarios of maps may default to different clearances: one batch per config.
     for cfg in dict.fromkeys(cfgs):
         idx = [i for i, c in enumerate(cfgs) if c == cfg]
+        traffic = [traffic_of(cfg, 0.0) if timed_list[i] else None for i in idx]
+        envs = [b.environment(scenarios[i], cfg, tr) for i, tr in zip(idx, traffic)]
         tasks = [
-            (b.environment(scenarios[i], cfg), scenarios[i].start, scenarios[i].goal, seed_list[i])
-            for i in idx
+            (env, scenarios[i].start, scenarios[i].goal, seed_list[i]) for i, env in zip(idx, envs)
         ]
         runs = _run_batches(b, tasks, method, cfg, report, done, len(scenarios))
         done += len(runs)
-        for i, r in zip(idx, runs):
+        for i, r, env, tr in zip(idx, runs, envs, traffic):
             res = drivable(PlanResult.from_run(r, method, seed_list[i], cfg), scenarios[i], b)
-            res.movers_left_out = movers_of(scenarios[i])  # plan_many plans in space only
+            if tr is None:
+                res.movers_left_out = movers_of(scenarios[i])
+            else:
+                res = scheduled(res, env, scenarios[i], b, tr)
             results[i] = res
     if report is not None and not scenarios:
         report(0, 0)

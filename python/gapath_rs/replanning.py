@@ -12,8 +12,10 @@ from __future__ import annotations
 
 from typing import Any, Mapping, Optional, Sequence, Union
 
+from ._check import real
 from .backends import CORE, Backend, check_backend
 from .config import Config, check_method, check_seed
+from .planner import check_timed, scheduled, traffic_of
 from .result import PlanResult
 from .scenario import Obstacle, Scenario, check_scenario, movers_of, obstacle_from_dict
 from .smoothing import drivable
@@ -26,9 +28,12 @@ class Planner:
     """A planner that keeps its population between calls (Rust core by default; GIL released while
     planning).
 
-    scenario: the problem (a dynamic scenario is taken at time 0). method, seed, config/options,
-    backend: as for ``gapath_rs.plan``. ``last`` is the last result, ``scenario`` the problem it
-    solved.
+    scenario: the problem. method, seed, config/options, backend, timed: as for
+    ``gapath_rs.plan``: in time (None, the default: when anything in the scenario moves) each
+    plan is costed by its arrival among the movers' known motion, from the time the robot is at
+    its start (0 s, then ``replan``'s ``t``), and its result has the ``schedule``; in space, a
+    dynamic scenario is taken at time 0. ``last`` is the last result, ``scenario`` the problem
+    it solved.
     """
 
     def __init__(
@@ -38,12 +43,17 @@ class Planner:
         seed: int = 0,
         config: Optional[Union[Config, Mapping[str, Any]]] = None,
         backend: Backend = CORE,
+        timed: Optional[bool] = None,
         **overrides: Any,
     ) -> None:
         scenario = check_scenario(scenario)
-        self.scenario = scenario.at_time(0.0) if scenario.dynamic else scenario
+        self.timed = check_timed(timed, scenario)
+        in_space = scenario.dynamic and not self.timed
+        self.scenario = scenario.at_time(0.0) if in_space else scenario
         #: The moving obstacles planned around where they are at t = 0 (see ``movers_left_out``).
-        self._movers = movers_of(scenario)
+        self._movers = movers_of(scenario) if in_space else 0
+        #: When the robot is at the scenario's start (seconds; plans in time start then).
+        self.t = 0.0
         self.method = check_method(method)
         self.seed = check_seed(seed)
         self.config = Config.resolve_for(scenario, config, **overrides)
@@ -59,9 +69,11 @@ class Planner:
         seed = self._seed()
         b = self.backend
         previous = self.population if warm and self.population else None
+        traffic = traffic_of(self.config, self.t) if self.timed else None
         with scenario.named_errors():
+            env = b.environment(scenario, self.config, traffic)
             r = b.run(
-                b.environment(scenario, self.config),
+                env,
                 scenario.start,
                 scenario.goal,
                 self.method,
@@ -72,9 +84,13 @@ class Planner:
         self.calls += 1
         self.scenario = scenario
         self.population = r.population
-        self.last = drivable(PlanResult.from_run(r, self.method, seed, self.config), scenario, b)
-        self.last.movers_left_out = max(self._movers, movers_of(scenario))
-        return self.last
+        result = drivable(PlanResult.from_run(r, self.method, seed, self.config), scenario, b)
+        if traffic is None:
+            result.movers_left_out = max(self._movers, movers_of(scenario))
+        else:
+            result = scheduled(result, env, scenario, b, traffic)
+        self.last = result
+        return result
 
     def plan(self) -> PlanResult:
         """Plan from scratch on the current scenario."""
@@ -86,9 +102,16 @@ class Planner:
         start: Optional[Sequence[float]] = None,
         goal: Optional[Sequence[float]] = None,
         warm: bool = True,
+        t: Optional[float] = None,
     ) -> PlanResult:
         """Plan again after a change: new ``obstacles`` (the whole list), a new ``start`` (where the robot
-        now is) and/or ``goal``; warm-started from the last population unless ``warm=False``."""
+        now is) and/or ``goal``; warm-started from the last population unless ``warm=False``.
+        t: the time (seconds) at which the robot is at the start, for a planner in time (None:
+        the last call's); ValueError when given to one in space."""
+        if t is not None:
+            if not self.timed:
+                raise ValueError("t: only a Planner in time (timed=True) takes the time")
+            self.t = real(t, "t")
         changes: dict = {}
         if obstacles is not None:
             changes["obstacles"] = tuple(

@@ -119,12 +119,14 @@ class Workspace:
         method: str = "proposed",
         seeds: Union[int, Sequence[int]] = 0,
         config: Optional[Union[Config, Mapping[str, Any]]] = None,
+        timed: Optional[bool] = None,
         **overrides: Any,
     ) -> List[PlanResult]:
-        """``gapath_rs.plan_many`` over (start, goal) queries, in parallel on the core's threads."""
+        """``gapath_rs.plan_many`` over (start, goal) queries, in parallel on the core's threads
+        (``timed`` as for ``plan``)."""
         cfg = self._config(config, overrides)
         scs = [self.query(s, g) for s, g in queries]
-        return plan_many(scs, method, seeds, cfg, self.backend)
+        return plan_many(scs, method, seeds, cfg, self.backend, timed=timed)
 
     def __repr__(self) -> str:
         return (
