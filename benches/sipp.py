@@ -261,22 +261,18 @@ def run_tosipp(binary: str, xml: str, timeout: float):
 
 
 def scenario_of(inst, radius: float = RADIUS) -> gapath_rs.Scenario:
+    """The instance for gapath_rs: the map as its merged rectangles (``maps.from_array``, cell
+    (x, y) the unit square centred on (x, y)) and each mover a disc on its trajectory."""
+    from gapath_rs import maps
+
     g = inst["grid"]
-    obstacles = [
-        gapath_rs.Rect((x - 0.5, y - 0.5), (x + 0.5, y + 0.5))
-        for y, x in zip(*np.nonzero(g.blocked))
-    ]
-    for m in inst["movers"]:
-        rows = rows_of(m) if len(m) > 1 else [(0.0, *m[0]), (1.0, *m[0])]
-        obstacles.append(gapath_rs.Circle(m[0], RADIUS, trajectory=rows))
+    grid_map = maps.from_array(g.blocked, origin=(-0.5, -0.5), first_row="bottom")
     (s, t) = inst["agent"]
-    return gapath_rs.Scenario(
-        bounds=(-0.5, -0.5, g.w - 0.5, g.h - 0.5),
-        start=s,
-        goal=t,
-        obstacles=tuple(obstacles),
-        robot_radius=radius,
-    )
+    sc = grid_map.scenario(s, t, robot_radius=radius)
+    movers = [
+        gapath_rs.Circle(m[0], RADIUS, trajectory=rows_of(m)) for m in inst["movers"]
+    ]
+    return sc.replace(obstacles=tuple(sc.obstacles) + tuple(movers))
 
 
 def run_ours(inst, time_limit: float, seed: int, radius: float):
@@ -291,6 +287,26 @@ def run_ours(inst, time_limit: float, seed: int, radius: float):
     if not res.feasible or s is None:
         return False, wall, None, res.status
     return True, wall, (s.path, s.arrive, s.depart), res.status
+
+
+def run_earliest(inst, time_limit: float, radius: float, corners: bool = True):
+    """``gapath_rs.earliest_path`` through every free cell centre (the points TO-AA-SIPP may
+    turn and wait at) and with ``corners`` the roadmap's corners too: (found, wall time in s,
+    schedule or None, status)."""
+    sc = scenario_of(inst, radius)
+    g = inst["grid"]
+    centres = np.array([(x, y) for y, x in zip(*np.nonzero(~g.blocked))], float)
+    t0 = time.perf_counter()
+    try:
+        s = gapath_rs.earliest_path(
+            sc, speed=SPEED, extra=centres, corners=corners, time_limit_s=time_limit
+        )
+    except TimeoutError:
+        return False, time.perf_counter() - t0, None, "time_limit"
+    wall = time.perf_counter() - t0
+    if s is None:
+        return False, wall, None, "no_path"
+    return True, wall, (s.path, s.arrive, s.depart), "found"
 
 
 def pieces_of(schedule):
@@ -379,12 +395,19 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         help="the radius gapath_rs plans and is judged with (TO-AA-SIPP: always 0.5)",
     )
     ap.add_argument("--json", help="write the table and every instance's figures here")
+    ap.add_argument(
+        "--planners",
+        default="earliest,ours",
+        help="gapath_rs planners: earliest (earliest_path through corners and cell centres),"
+        " centres (through the cell centres alone) and/or ours (the GA in time)",
+    )
     args = ap.parse_args(argv)
     if args.build:
         print(build(args.build))
         return 0
     rng = np.random.default_rng(args.seed)
-    table = []
+    planners = [p for p in args.planners.split(",") if p]
+    table: List[dict] = []
     with tempfile.TemporaryDirectory() as tmp:
         for n in [int(v) for v in args.movers.split(",")]:
             rows = []
@@ -401,16 +424,20 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                     if found:
                         mg, sg = judge(inst, sched)
                         row["tosipp"].update(arrival=float(sched[1][-1]), gap=mg, wall_gap=sg)
-                found, wall, sched, status = run_ours(
-                    inst, args.time_limit, len(rows), args.ours_radius
-                )
-                row["ours"] = {"found": found, "time_s": wall, "status": status}
-                if found:
-                    mg, sg = judge(inst, sched, args.ours_radius)
-                    row["ours"].update(arrival=float(sched[1][-1]), gap=mg, wall_gap=sg)
+                for name in planners:
+                    limit, r = args.time_limit, args.ours_radius
+                    if name == "ours":
+                        found, wall, sched, status = run_ours(inst, limit, len(rows), r)
+                    else:
+                        corners = name == "earliest"
+                        found, wall, sched, status = run_earliest(inst, limit, r, corners)
+                    row[name] = {"found": found, "time_s": wall, "status": status}
+                    if found:
+                        mg, sg = judge(inst, sched, args.ours_radius)
+                        row[name].update(arrival=float(sched[1][-1]), gap=mg, wall_gap=sg)
                 rows.append(row)
                 print(json.dumps(row), file=sys.stderr, flush=True)
-            table.append(summary(n, rows))
+            table.extend(summary(n, rows, planners))
     print_table(table)
     if args.json:
         with open(args.json, "w") as f:
@@ -418,60 +445,64 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     return 0
 
 
-def summary(n: int, rows: List[dict]) -> dict:
-    """One setting's line: solved, arrivals against TO-AA-SIPP's, times, collisions."""
-    ours = [r["ours"] for r in rows]
-    out = {
-        "movers": n,
-        "instances": len(rows),
-        "ours_solved": sum(o["found"] for o in ours),
-        "ours_time_median_s": median([o["time_s"] for o in ours]),
-        "ours_collisions": sum(
-            1 for o in ours if o["found"] and min(o["gap"], o["wall_gap"]) < -1e-9
-        ),
-    }
-    if "tosipp" in rows[0]:
-        to = [r["tosipp"] for r in rows]
-        both = [r for r in rows if r["tosipp"]["found"] and r["ours"]["found"]]
-        ratio = [r["ours"]["arrival"] / r["tosipp"]["arrival"] for r in both]
-        out.update(
-            tosipp_solved=sum(t["found"] for t in to),
-            solved_where_tosipp=sum(1 for r in rows if r["tosipp"]["found"] and r["ours"]["found"]),
-            tosipp_time_median_s=median([t["time_s"] for t in to]),
-            arrival_ratio_median=median(ratio),
-            arrival_ratio_max=max(ratio, default=math.nan),
-            within_1pct=sum(1 for x in ratio if x <= 1.01),
-            tosipp_collisions=sum(
-                1 for t in to if t["found"] and min(t["gap"], t["wall_gap"]) < -1e-5
+def summary(n: int, rows: List[dict], planners: List[str]) -> List[dict]:
+    """One line per planner of one setting: solved, arrivals against TO-AA-SIPP's, the median
+    planning time (and its ratio to TO-AA-SIPP's), collisions by the judge."""
+    out = []
+    tosipp = "tosipp" in rows[0]
+    names = (["tosipp"] if tosipp else []) + planners
+    for name in names:
+        runs = [r[name] for r in rows]
+        tol = 1e-5 if name == "tosipp" else 1e-9  # its times are written as 32-bit floats
+        line = {
+            "movers": n,
+            "planner": name,
+            "instances": len(rows),
+            "solved": sum(o["found"] for o in runs),
+            "time_median_s": median([o["time_s"] for o in runs]),
+            "collisions": sum(
+                1 for o in runs if o["found"] and min(o["gap"], o["wall_gap"]) < -tol
             ),
-        )
-        out["time_ratio"] = out["ours_time_median_s"] / out["tosipp_time_median_s"]
+        }
+        if tosipp:
+            both = [r for r in rows if r["tosipp"]["found"] and r[name]["found"]]
+            ratio = [r[name]["arrival"] / r["tosipp"]["arrival"] for r in both]
+            line.update(
+                solved_where_tosipp=len(both),
+                tosipp_solved=sum(r["tosipp"]["found"] for r in rows),
+                arrival_ratio_median=median(ratio),
+                arrival_ratio_max=max(ratio, default=math.nan),
+                within_1pct=sum(1 for x in ratio if x <= 1.01),
+                time_ratio=line["time_median_s"] / median([r["tosipp"]["time_s"] for r in rows]),
+            )
+        out.append(line)
     return out
 
 
 def print_table(table: List[dict]) -> None:
+    """The table, one line per setting and planner (markdown)."""
     if "tosipp_solved" in table[0]:
         print(
-            "| movers | solved TO-AA-SIPP / ours where it solves | arrival ÷ TO-AA-SIPP, median / max"
-            " | within 1% | time median TO-AA-SIPP / ours | ÷ | collisions TO-AA-SIPP / ours |"
+            "| movers | planner | solved (where TO-AA-SIPP solves) | arrival ÷ TO-AA-SIPP,"
+            " median / max | within 1% | planning time, median | ÷ TO-AA-SIPP | collisions |"
         )
-        print("|---|---|---|---|---|---|---|")
+        print("|---|---|---|---|---|---|---|---|")
         for t in table:
             both = t["solved_where_tosipp"]
             print(
-                f"| {t['movers']} | {t['tosipp_solved']}/{t['instances']} / {both}/{t['tosipp_solved']}"
+                f"| {t['movers']} | {t['planner']} | {t['solved']}/{t['instances']}"
+                f" ({both}/{t['tosipp_solved']})"
                 f" | {t['arrival_ratio_median']:.4f} / {t['arrival_ratio_max']:.4f}"
-                f" | {t['within_1pct']}/{both}"
-                f" | {1e3 * t['tosipp_time_median_s']:.1f} ms / {1e3 * t['ours_time_median_s']:.0f} ms"
-                f" | {t['time_ratio']:.0f}× | {t['tosipp_collisions']} / {t['ours_collisions']} |"
-            )  # fmt: skip
+                f" | {t['within_1pct']}/{both} | {1e3 * t['time_median_s']:.2f} ms"
+                f" | {t['time_ratio']:.2f} | {t['collisions']} |"
+            )
     else:
-        print("| movers | solved | time median | collisions |")
-        print("|---|---|---|---|")
+        print("| movers | planner | solved | planning time, median | collisions |")
+        print("|---|---|---|---|---|")
         for t in table:
             print(
-                f"| {t['movers']} | {t['ours_solved']}/{t['instances']}"
-                f" | {1e3 * t['ours_time_median_s']:.0f} ms | {t['ours_collisions']} |"
+                f"| {t['movers']} | {t['planner']} | {t['solved']}/{t['instances']}"
+                f" | {1e3 * t['time_median_s']:.2f} ms | {t['collisions']} |"
             )
 
 

@@ -12,8 +12,10 @@ import pytest
 from gapath_rs.scenario import Circle, Polygon, Rect, Scenario, obstacle_from_dict
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from shapely.geometry import LineString
 from shapely.geometry import Point as SPoint
 from shapely.geometry import Polygon as SPolygon
+from shapely.geometry import box as shapely_box
 
 
 def robot_pieces(timed):
@@ -276,3 +278,115 @@ def test_a_planner_in_time_replans_from_where_and_when_the_robot_is():
         gapath_rs.Planner(sc, timed=False).replan(t=1.0)
     with pytest.raises(TypeError, match="timed"):
         gapath_rs.plan_many([sc], timed="yes")
+
+
+# earliest_path (safe intervals, exact waits): judged by the closed form and by brute force.
+
+
+def _earliest_departure_by_brute_force(sc, discs, speed, step=1e-4, until=20.0):
+    """The earliest departure from the start, on the straight leg to the goal, that the
+    closed-form judge accepts (a scan in steps of ``step`` s)."""
+    a, b = np.array(sc.start, float), np.array(sc.goal, float)
+    span = float(np.hypot(*(b - a))) / speed
+    for tau in np.arange(0.0, until, step):
+        t = gapath_rs.TimedPath(
+            np.array([a, b]), np.array([0.0, tau + span]), np.array([tau, tau + span]), speed
+        )
+        if judge_discs(t, sc.robot_radius, discs) >= 0.0:
+            return tau
+    return None
+
+
+def test_earliest_path_waits_exactly_as_long_as_needed():
+    """One leg, a cart that stands on it until 3 s and then drives off: the departure is the
+    brute-force earliest to 1e-4 s (time_path's wait steps lose up to 0.1 s)."""
+    rows = [[0.0, 5.0, 5.0], [3.0, 5.0, 5.0], [4.0, 5.0, 9.0]]
+    c = Circle((5.0, 5.0), 1.0, trajectory=rows)
+    sc = Scenario(bounds=(0, 0, 10, 10), start=(2.0, 5), goal=(8.0, 5), obstacles=(c,))
+    discs = [(1.0, rows, "stay", "stay")]
+    e = gapath_rs.earliest_path(sc, speed=2.0)
+    want = _earliest_departure_by_brute_force(sc, discs, 2.0)
+    assert e is not None and len(e.path) == 2
+    assert judge_discs(e, 0.0, discs) >= -1e-12
+    assert want - 1e-4 <= e.depart[0] <= want + 1e-9
+    stepped = gapath_rs.time_path(sc, [sc.start, sc.goal], speed=2.0)
+    assert e.arrival <= stepped.arrival
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(_mover, min_size=1, max_size=6), st.sampled_from([0.0, 0.3]))
+def test_earliest_paths_never_collide_and_beat_the_stepped_schedule(movers, radius):
+    """Among random trajectories and a wall with a gap: every earliest path misses every disc
+    by the closed form and every wall by shapely, is no sooner than the straight line allows,
+    and arrives no later than time_path's stepped waits on the same straight leg."""
+    spec = [(_rows(steps), b, a, r) for steps, b, a, r in movers]
+    sc = _discs_scene(spec, radius)
+    wall = (Rect((5.5, 0.0), (6.5, 5.0)), Rect((5.5, 7.0), (6.5, 12.0)))
+    walled = sc.replace(obstacles=sc.obstacles + wall)
+    discs = [(r, rows, b, a) for rows, b, a, r in spec]
+    for scene in (sc, walled):
+        try:
+            e = gapath_rs.earliest_path(scene, speed=1.0)
+        except ValueError:  # the start or goal covered: refused by the environment
+            continue
+        if e is None:
+            continue
+        assert judge_discs(e, radius, discs) >= -1e-12
+        for p, q in zip(e.path, e.path[1:]):
+            leg = LineString([p, q])
+            assert all(leg.distance(box_of(w)) >= radius - 1e-9 for w in wall if scene is walled)
+        assert e.arrival >= math.dist(sc.start, sc.goal) - 1e-9
+    straight = gapath_rs.earliest_path(sc, speed=1.0, corners=False)
+    stepped = gapath_rs.time_path(sc, [sc.start, sc.goal], speed=1.0)
+    if stepped is not None:
+        assert straight is not None and straight.arrival <= stepped.arrival + 1e-9
+
+
+def box_of(r):
+    return shapely_box(r.min[0], r.min[1], r.max[0], r.max[1])
+
+
+def test_earliest_path_keeps_a_point_robot_out_of_moving_polygons_by_sampling():
+    """Rectangles and a non-convex polygon on trajectories, a point robot: 20 000 instants,
+    never strictly inside one (shapely)."""
+    u = (
+        (0.0, 0.0),
+        (2.0, 0.0),
+        (2.0, 2.0),
+        (1.5, 2.0),
+        (1.5, 0.5),
+        (0.5, 0.5),
+        (0.5, 2.0),
+        (0.0, 2.0),
+    )
+    movers = (
+        Polygon(u, trajectory=[[0.0, 0.0, 0.0], [3.0, 4.0, 3.0], [6.0, 8.0, 0.0]]),
+        Rect((6.0, 8.0), (7.0, 9.0), trajectory=[[0.0, 6.0, 8.0], [5.0, 6.0, 1.0]]),
+    )
+    sc = Scenario(bounds=(0, 0, 10, 10), start=(0.5, 5.0), goal=(9.5, 5.0), obstacles=movers)
+    e = gapath_rs.earliest_path(sc, speed=1.5)
+    assert e is not None
+    for t in np.linspace(0.0, e.arrival, 20_000):
+        p = SPoint(e.position(t))
+        for m in movers:
+            dx, dy = m.offset(t)
+            pts = [(x + dx, y + dy) for x, y in m.points] if isinstance(m, Polygon) else [
+                (m.min[0] + dx, m.min[1] + dy), (m.max[0] + dx, m.min[1] + dy),
+                (m.max[0] + dx, m.max[1] + dy), (m.min[0] + dx, m.max[1] + dy),
+            ]  # fmt: skip
+            shape = SPolygon(pts)
+            assert not shape.contains(p) or shape.exterior.distance(p) < 1e-9
+
+
+def test_earliest_path_refuses_bad_input_by_name():
+    sc, _ = _cart_scene()
+    with pytest.raises(ValueError, match="speed"):
+        gapath_rs.earliest_path(sc, speed=0.0)
+    with pytest.raises(ValueError, match="extra"):
+        gapath_rs.earliest_path(sc, speed=1.0, extra=[[1.0, 2.0, 3.0]])
+    with pytest.raises(TypeError, match="corners"):
+        gapath_rs.earliest_path(sc, speed=1.0, corners="no")
+    with pytest.raises(ValueError, match="horizon"):
+        gapath_rs.earliest_path(sc, speed=1.0, horizon=-1.0)
+    with pytest.raises(ValueError, match="t0"):
+        gapath_rs.earliest_path(sc, speed=1.0, t0=math.inf)

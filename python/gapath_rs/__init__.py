@@ -21,7 +21,7 @@ from .result import PlanResult
 from .scenario import Circle, Polygon, Rect, Scenario, load_scenario
 from .simulation import SimulationResult, simulate
 from .smoothing import SmoothPath, smooth
-from .timing import TimedPath, time_path
+from .timing import TimedPath, earliest_path, time_path
 from .workspace import Workspace
 
 __version__ = "0.1.0"
@@ -63,6 +63,7 @@ __all__ = [
     "simulate",
     "smooth",
     "time_path",
+    "earliest_path",
     "TimedPath",
     "SmoothPath",
     "SimulationResult",

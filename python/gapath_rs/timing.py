@@ -5,12 +5,14 @@ schedule). See ``rust/src/timing.rs`` for the search."""
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 from typing import Any, Dict, Optional, Tuple
 
 import numpy as np
 
+from . import _core
 from . import poses as _poses
 from ._check import finite, points, real
 from ._text import short_repr
@@ -155,6 +157,71 @@ def time_path(
     return of_record(found, speed)
 
 
+def earliest_path(
+    scenario: Scenario,
+    speed: float,
+    t0: float = 0.0,
+    extra: Any = None,
+    corners: bool = True,
+    horizon: Optional[float] = None,
+    config: Any = None,
+    **overrides: Any,
+) -> Optional[TimedPath]:
+    """The earliest arrival at the goal: a timed path from the start, left at ``t0`` (seconds),
+    driving straight legs at ``speed`` (units per second) between the roadmap's corners (unless
+    ``corners`` is False) and the free points of ``extra`` (an (m, 2) array: a grid's cell
+    centres, say), waiting wherever it pays, among the scenario's moving obstacles (safe-interval path planning, SIPP, with
+    exact waits). Optimal among such paths (waits only at those points); every wait and leg
+    keeps the robot's disc (plus safety_margin) clear of the static obstacles and of the movers
+    along their known motion, checked exactly; a point robot is kept off the movers by the
+    tolerance (1e-9 of the diagonal). None when no such path arrives within ``horizon`` seconds
+    of t0 (None: 100 times the diagonal's driving time). The core only (no twin: judged in tests
+    by closed forms). config.time_limit_s: past it, TimeoutError; Ctrl-C stops it."""
+    started = time.perf_counter()
+    scenario = check_scenario(scenario)
+    speed = _positive(speed, "speed")
+    if isinstance(t0, bool) or not isinstance(t0, (int, float)) or not finite(t0):
+        raise ValueError(f"t0: must be a finite time in seconds, got {short_repr(t0)}")
+    pts: list = []
+    if extra is not None:
+        e = points(extra, "extra")
+        if e.size and (e.ndim != 2 or e.shape[1] != 2 or not np.isfinite(e).all()):
+            raise ValueError(f"extra: expected an (m, 2) array of finite points, got {e.shape}")
+        pts = [tuple(p) for p in e.reshape(-1, 2).tolist()]
+    b = scenario.bounds
+    if horizon is None:
+        horizon = 100.0 * math.hypot(b[2] - b[0], b[3] - b[1]) / speed
+    horizon = _positive(horizon, "horizon")
+    cfg = Config.resolve(config, **overrides)
+    try:
+        with scenario.named_errors():
+            env = CORE.environment(static_part(scenario), cfg)
+            left = time_left(cfg.time_limit_s, started)
+            found = _core.earliest_path(
+                env,
+                movers(scenario),
+                scenario.start,
+                scenario.goal,
+                pts,
+                _flag(corners, "corners"),
+                float(t0),
+                speed,
+                horizon,
+                left,
+            )
+    except TimeoutError:
+        raise TimeoutError(
+            f"earliest_path: the time limit of {cfg.time_limit_s:g} s passed before a path was found"
+        ) from None
+    return None if found is None else of_record(found, speed)
+
+
+def _flag(v: Any, name: str) -> bool:
+    if not isinstance(v, bool):
+        raise TypeError(f"{name}: expected True or False, got {type(v).__name__}")
+    return v
+
+
 def of_record(found: Any, speed: float) -> TimedPath:
     """A TimedPath from a backend's (path, arrive, depart)."""
     path, arrive, depart = found
@@ -172,4 +239,4 @@ def _count(v: Any, name: str) -> int:
     return v
 
 
-__all__ = ["TimedPath", "time_path", "movers", "static_part"]
+__all__ = ["TimedPath", "earliest_path", "time_path", "movers", "static_part"]

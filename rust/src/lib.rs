@@ -23,6 +23,7 @@ pub mod poses;
 pub mod rng;
 pub mod schedule;
 pub mod shadow;
+pub mod sipp;
 pub mod smoothing;
 pub mod steering;
 pub mod sweep;

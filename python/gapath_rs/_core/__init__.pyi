@@ -21,6 +21,7 @@ __all__ = [
     "band_reach",
     "cell_distances",
     "check_affordable",
+    "earliest_path",
     "pareto",
     "pareto_objectives",
     "plan",
@@ -304,6 +305,18 @@ def time_path(
     max_wait: float,
     iterations: int = 0,
     seed: int = 0,
+    time_limit_s: Optional[float] = None,
+) -> Optional[Tuple[List[_Point], List[float], List[float]]]: ...
+def earliest_path(
+    env: Environment,
+    movers: Sequence[Tuple[_Obstacle, _Point, Optional[float], Optional[float]]],
+    start: _Point,
+    goal: _Point,
+    extra: Sequence[_Point],
+    corners: bool,
+    t0: float,
+    speed: float,
+    horizon: float,
     time_limit_s: Optional[float] = None,
 ) -> Optional[Tuple[List[_Point], List[float], List[float]]]: ...
 def band_reach(costs: npt.NDArray[np.uint8]) -> float: ...

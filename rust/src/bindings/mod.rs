@@ -15,7 +15,7 @@
 //! * `smoothing`: drivable paths (`smooth`) and their result `Smooth`;
 //! * `steering`: Dubins and Reeds–Shepp paths between poses (`steer`, `steer_sample`,
 //!   `steer_lengths`);
-//! * `timing`: timed paths among moving obstacles (`time_path`, `timed_replan`);
+//! * `timing`: timed paths among moving obstacles (`time_path`, `earliest_path`, `timed_replan`);
 //! * `testing`: entry points for the cross-checks against the reference (`_core.testing`).
 
 use pyo3::prelude::*;
@@ -58,6 +58,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(steering::steer_sample, m)?)?;
     m.add_function(wrap_pyfunction!(steering::steer_lengths, m)?)?;
     m.add_function(wrap_pyfunction!(timing::time_path, m)?)?;
+    m.add_function(wrap_pyfunction!(timing::earliest_path, m)?)?;
     m.add_function(wrap_pyfunction!(timing::timed_replan, m)?)?;
     m.add_function(wrap_pyfunction!(timing::union_blocks, m)?)?;
     m.add_function(wrap_pyfunction!(environment::swept_clearance, m)?)?;

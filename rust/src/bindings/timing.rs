@@ -77,6 +77,54 @@ pub fn time_path(
     Ok(found.map(|t| (tuples(&t.path), t.arrive, t.depart)))
 }
 
+/// The earliest timed path from `start` at `t0` to `goal` at `speed` (units/s) among the
+/// `movers`, through the free `extra` points and (with `corners`) `env`'s corners, waiting
+/// wherever it pays (exact
+/// waits: safe intervals), arriving within `horizon` s of `t0`: (path, arrival times, departure
+/// times), or None when there is none.
+#[pyfunction]
+#[pyo3(signature = (env, movers, start, goal, extra, corners, t0, speed, horizon, time_limit_s=None))]
+#[allow(clippy::too_many_arguments)] // mirrors the Python signature, argument for argument
+pub fn earliest_path(
+    py: Python<'_>,
+    env: &PyEnvironment,
+    movers: Vec<MoverArg>,
+    start: (f64, f64),
+    goal: (f64, f64),
+    extra: Vec<(f64, f64)>,
+    corners: bool,
+    t0: f64,
+    speed: f64,
+    horizon: f64,
+    time_limit_s: Option<f64>,
+) -> PyResult<Option<TimedTuple>> {
+    let (a, b) = (fpt(start, "start")?, fpt(goal, "goal")?);
+    let extra = fpts(&extra, "extra")?;
+    check_pace(t0, speed, 1.0, 0.0)?;
+    if !(horizon.is_finite() && horizon > 0.0) {
+        return Err(err(format!(
+            "horizon: must be finite and > 0 s, got {horizon}"
+        )));
+    }
+    let movers = to_movers(&movers)?;
+    let e = &env.env;
+    e.check_endpoint(a, "start").map_err(err)?;
+    e.check_endpoint(b, "goal").map_err(err)?;
+    check_limit(time_limit_s)?;
+    let (over, watch) = (Deadline::new(time_limit_s), SignalWatch::new(py)?);
+    let halted = || over.passed() || watch.check();
+    let found = py.detach(|| {
+        guarded("earliest_path", || {
+            let points = (&extra[..], corners);
+            crate::sipp::earliest(e, &movers, a, b, points, t0, speed, horizon, &halted)
+        })
+    })?;
+    let found = watch
+        .outcome(found)?
+        .ok_or_else(|| over.error("earliest_path"))?;
+    Ok(found.map(|t| (tuples(&t.path), t.arrive, t.depart)))
+}
+
 /// Point robot (`env`'s radius within its tolerance): does the leg a → b over [t, t + span]
 /// (seconds; a = b: standing still) pass through the interior of the union of the `movers`
 /// touching it, `env`'s static obstacles and the outside of its bounds, at some instant? (Each
