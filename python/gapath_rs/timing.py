@@ -170,8 +170,9 @@ def earliest_path(
     """The earliest arrival at the goal: a timed path from the start, left at ``t0`` (seconds),
     driving straight legs at ``speed`` (units per second) between the roadmap's corners (unless
     ``corners`` is False) and the free points of ``extra`` (an (m, 2) array: a grid's cell
-    centres, say), waiting wherever it pays, among the scenario's moving obstacles (safe-interval path planning, SIPP, with
-    exact waits). Optimal among such paths (waits only at those points); every wait and leg
+    centres, say), waiting wherever it pays, among the scenario's moving obstacles
+    (safe-interval path planning, SIPP, with exact waits). Optimal among such paths (legs
+    between those points, waits only at them, to 1e-12 relative); every wait and leg
     keeps the robot's disc (plus safety_margin) clear of the static obstacles and of the movers
     along their known motion, checked exactly; a point robot is kept off the movers by the
     tolerance (1e-9 of the diagonal). None when no such path arrives within ``horizon`` seconds
