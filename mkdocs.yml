@@ -63,5 +63,6 @@ nav:
       - Pareto fronts: bench-pareto.md
       - Drivable paths: bench-smoothing.md
       - Moving obstacles: bench-dynamic.md
+      - Planning in time vs TO-AA-SIPP: bench-sipp.md
       - Sweeps: bench-sweep.md
       - Robustness: bench-robustness.md

@@ -157,6 +157,97 @@ impl Piece {
     }
 }
 
+/// The pieces by where they can be: a uniform grid of buckets over the workspace, each piece in
+/// the buckets its box over its whole window (padded by the clearance needed) covers; a piece
+/// whose window is unbounded while it moves can be anywhere.
+struct Buckets {
+    origin: P2,
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    cells: Vec<Vec<u32>>,
+    anywhere: Vec<u32>,
+    /// Per piece, the query that listed it last (so each is listed once a query).
+    stamp: Vec<u32>,
+    query: u32,
+}
+
+/// Buckets per side of the grid over the workspace.
+const BUCKETS_PER_SIDE: usize = 32;
+
+impl Buckets {
+    fn new(bounds: [f64; 4], pieces: &[Piece], pad: f64) -> Buckets {
+        let (w, h) = (bounds[2] - bounds[0], bounds[3] - bounds[1]);
+        let cell = w.max(h) / BUCKETS_PER_SIDE as f64;
+        let nx = ((w / cell).ceil() as usize).max(1);
+        let ny = ((h / cell).ceil() as usize).max(1);
+        let mut b = Buckets {
+            origin: P2::new(bounds[0], bounds[1]),
+            cell,
+            nx,
+            ny,
+            cells: vec![Vec::new(); nx * ny],
+            anywhere: Vec::new(),
+            stamp: vec![u32::MAX; pieces.len()],
+            query: 0,
+        };
+        for (i, p) in pieces.iter().enumerate() {
+            let v = p.m.velocity;
+            let (ta, tb) = (p.m.appears, p.m.disappears);
+            let still = v.x == 0.0 && v.y == 0.0;
+            if !still && !(ta.is_finite() && tb.is_finite()) {
+                b.anywhere.push(i as u32);
+                continue;
+            }
+            let (ta, tb) = if still { (0.0, 0.0) } else { (ta, tb) };
+            let lo = P2::new(
+                p.lo.x + (v.x * ta).min(v.x * tb) - pad,
+                p.lo.y + (v.y * ta).min(v.y * tb) - pad,
+            );
+            let hi = P2::new(
+                p.hi.x + (v.x * ta).max(v.x * tb) + pad,
+                p.hi.y + (v.y * ta).max(v.y * tb) + pad,
+            );
+            let ((x0, y0), (x1, y1)) = (b.index(lo), b.index(hi));
+            for y in y0..=y1 {
+                for x in x0..=x1 {
+                    b.cells[y * b.nx + x].push(i as u32);
+                }
+            }
+        }
+        b
+    }
+
+    /// The bucket of point p, clamped to the grid.
+    fn index(&self, p: P2) -> (usize, usize) {
+        let f =
+            |v: f64, o: f64, n: usize| (((v - o) / self.cell).floor().max(0.0) as usize).min(n - 1);
+        (
+            f(p.x, self.origin.x, self.nx),
+            f(p.y, self.origin.y, self.ny),
+        )
+    }
+
+    /// The pieces that may come near the box [lo, hi], each once, into `out`.
+    fn near(&mut self, lo: P2, hi: P2, out: &mut Vec<u32>) {
+        out.clear();
+        self.query = self.query.wrapping_add(1);
+        out.extend_from_slice(&self.anywhere);
+        let ((x0, y0), (x1, y1)) = (self.index(lo), self.index(hi));
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                for &i in &self.cells[y * self.nx + x] {
+                    if self.stamp[i as usize] != self.query {
+                        self.stamp[i as usize] = self.query;
+                        out.push(i);
+                    }
+                }
+            }
+        }
+        out.sort_unstable(); // the pieces in their order: the same intervals, the same sums
+    }
+}
+
 /// (clearance, time) pairs, the smaller clearance kept.
 trait MinBy {
     fn min_by_clearance(self, other: Self) -> Self;
@@ -220,6 +311,8 @@ pub struct Sipp<'e> {
     need: f64,
     /// The latest time the search considers (seconds): no wait or arrival beyond it.
     horizon: f64,
+    buckets: Buckets,
+    near: Vec<u32>,
     verts: Vec<P2>,
     safe: Vec<Option<Vec<(f64, f64)>>>,
     /// Per vertex, the legs to every vertex: 0 not asked, 1 free, 2 blocked.
@@ -260,10 +353,13 @@ impl<'e> Sipp<'e> {
             env.radius
         };
         let n = verts.len();
+        let pieces: Vec<Piece> = movers.iter().map(Piece::of).collect();
         Sipp {
             env,
             movers,
-            pieces: movers.iter().map(Piece::of).collect(),
+            buckets: Buckets::new(env.bounds, &pieces, need),
+            near: Vec::new(),
+            pieces,
             speed,
             need,
             horizon,
@@ -278,8 +374,11 @@ impl<'e> Sipp<'e> {
     fn safe(&mut self, v: usize, t0: f64) -> &[(f64, f64)] {
         if self.safe[v].is_none() {
             let p = self.verts[v];
-            let mut bad: Vec<(f64, f64)> = (self.pieces.iter())
-                .filter_map(|m| m.blocked(p, p, 0.0, t0, self.horizon, self.need))
+            self.buckets.near(p, p, &mut self.near);
+            let mut bad: Vec<(f64, f64)> = (self.near.iter())
+                .filter_map(|&i| {
+                    self.pieces[i as usize].blocked(p, p, 0.0, t0, self.horizon, self.need)
+                })
                 .collect();
             bad.sort_by(|x, y| cmp_f64(x.0, y.0));
             let mut out = Vec::new();
@@ -313,8 +412,13 @@ impl<'e> Sipp<'e> {
     /// The pieces' blocked departures on the leg a → b (`span` s) within [lo, hi], ascending.
     fn collect_blocked(&mut self, a: P2, b: P2, span: f64, lo: f64, hi: f64) {
         self.blocked.clear();
-        for m in &self.pieces {
-            if let Some(iv) = m.blocked(a, b, span, lo, hi, self.need) {
+        let (bl, bh) = (
+            P2::new(a.x.min(b.x), a.y.min(b.y)),
+            P2::new(a.x.max(b.x), a.y.max(b.y)),
+        );
+        self.buckets.near(bl, bh, &mut self.near);
+        for &i in &self.near {
+            if let Some(iv) = self.pieces[i as usize].blocked(a, b, span, lo, hi, self.need) {
                 self.blocked.push(iv);
             }
         }
@@ -389,6 +493,7 @@ impl<'e> Sipp<'e> {
         let mut open = BinaryHeap::new();
         open.push(Open(t0 + h(self.verts[0]), 0));
         let mut closed = vec![false];
+        let mut goal_best = f64::INFINITY;
         let mut expanded = 0usize;
         while let Some(Open(_, id)) = open.pop() {
             if closed[id as usize] {
@@ -408,6 +513,10 @@ impl<'e> Sipp<'e> {
             for w in 0..self.verts.len() as u32 {
                 let b = self.verts[w as usize];
                 let span = dist(a, b) / self.speed;
+                // No leg through w can arrive before the goal's best arrival so far.
+                if g + span + h(b) >= goal_best {
+                    continue;
+                }
                 // A vertex's safe intervals cost more than a segment test: asked once it is seen.
                 if w as usize == v || (self.safe[w as usize].is_none() && !self.sees(v, w as usize))
                 {
@@ -449,6 +558,9 @@ impl<'e> Sipp<'e> {
                         closed.push(false);
                         best.insert(key, j);
                         open.push(Open(arrive + h(b), j));
+                        if w == 1 {
+                            goal_best = goal_best.min(arrive);
+                        }
                     }
                 }
             }
