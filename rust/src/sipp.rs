@@ -313,7 +313,11 @@ pub struct Sipp<'e> {
     horizon: f64,
     buckets: Buckets,
     near: Vec<u32>,
+    cands: Vec<u32>,
+    /// The vertices: the start, the goal, the environment's corners (`corners` of them), then the
+    /// extra points.
     verts: Vec<P2>,
+    corners: usize,
     safe: Vec<Option<Vec<(f64, f64)>>>,
     /// Per vertex, the legs to every vertex: 0 not asked, 1 free, 2 blocked.
     seen: Vec<Option<Vec<u8>>>,
@@ -341,9 +345,8 @@ impl<'e> Sipp<'e> {
         horizon: f64,
     ) -> Self {
         let mut verts = vec![start, goal];
-        if corners {
-            verts.extend(env.corners().iter().map(|c| c.p));
-        }
+        let corners = if corners { env.corners().len() } else { 0 };
+        verts.extend(env.corners()[..corners].iter().map(|c| c.p));
         verts.extend(extra.iter().filter(|&&p| env.point_free(p)));
         // The full clearance (the exact test allows tol less): departures at an interval's end
         // touch a mover, never enter it. A point robot is kept off the movers by tol.
@@ -359,7 +362,9 @@ impl<'e> Sipp<'e> {
             movers,
             buckets: Buckets::new(env.bounds, &pieces, need),
             near: Vec::new(),
+            cands: Vec::new(),
             pieces,
+            corners,
             speed,
             need,
             horizon,
@@ -395,6 +400,58 @@ impl<'e> Sipp<'e> {
             self.safe[v] = Some(out);
         }
         self.safe[v].as_deref().unwrap_or(&[])
+    }
+
+    /// The vertices a leg from v may lead to, ascending. A corner is entered and left only along
+    /// lines tangent to its obstacle there (the roadmap's rule: a path bends at a corner to wrap
+    /// it); corner to corner, the roadmap's own edges (tangent at both ends, free: marked seen).
+    /// Waits happen anywhere on the path, corners included.
+    fn candidates(&mut self, v: usize, out: &mut Vec<u32>) {
+        out.clear();
+        let (env, n, nc) = (self.env, self.verts.len(), self.corners);
+        let slack = env.corner_slack();
+        let p = self.verts[v];
+        let tangent_at = |ci: usize, q: P2| {
+            let c = &env.corners()[ci];
+            let w = P2::new(q.x - c.p.x, q.y - c.p.y);
+            c.tangent(w, dist(c.p, q), slack)
+        };
+        let others = (0..2).chain(2 + nc..n).filter(|&w| w != v);
+        if (2..2 + nc).contains(&v) {
+            let ci = v - 2;
+            out.extend(
+                others
+                    .filter(|&w| tangent_at(ci, self.verts[w]))
+                    .map(|w| w as u32),
+            );
+            match (
+                env.roadmap_neighbours(ci, 1),
+                env.roadmap_neighbours(ci, -1),
+            ) {
+                (Some(left), Some(right)) => {
+                    let row = self.seen[v].get_or_insert_with(|| vec![0; n]);
+                    for e in left.iter().chain(right) {
+                        row[e.to as usize + 2] = 1;
+                        out.push(e.to + 2);
+                    }
+                }
+                _ => out.extend(
+                    (0..nc)
+                        .filter(|&j| j != ci && tangent_at(ci, self.verts[j + 2]))
+                        .filter(|&j| tangent_at(j, p))
+                        .map(|j| (j + 2) as u32),
+                ),
+            }
+        } else {
+            out.extend(others.map(|w| w as u32));
+            out.extend(
+                (0..nc)
+                    .filter(|&j| tangent_at(j, p))
+                    .map(|j| (j + 2) as u32),
+            );
+        }
+        out.sort_unstable();
+        out.dedup();
     }
 
     /// Is the leg v → w statically free? Asked lazily (most legs a search could take cannot
@@ -510,7 +567,9 @@ impl<'e> Sipp<'e> {
             }
             let end = self.interval_end(v, g, t0);
             let a = self.verts[v];
-            for w in 0..self.verts.len() as u32 {
+            let mut cands = std::mem::take(&mut self.cands);
+            self.candidates(v, &mut cands);
+            for &w in &cands {
                 let b = self.verts[w as usize];
                 let span = dist(a, b) / self.speed;
                 // No leg through w can arrive before the goal's best arrival so far.
@@ -564,6 +623,7 @@ impl<'e> Sipp<'e> {
                     }
                 }
             }
+            self.cands = cands;
         }
         Some(None)
     }
