@@ -195,7 +195,7 @@ impl Buckets {
             let v = p.m.velocity;
             let (ta, tb) = (p.m.appears, p.m.disappears);
             let still = v.x == 0.0 && v.y == 0.0;
-            if !still && !(ta.is_finite() && tb.is_finite()) {
+            if !(still || ta.is_finite() && tb.is_finite()) {
                 b.anywhere.push(i as u32);
                 continue;
             }
