@@ -9,6 +9,7 @@ import math
 import gapath_rs
 import numpy as np
 import pytest
+from conftest import EXAMPLES
 from gapath_rs.scenario import Circle, Polygon, Rect, Scenario, obstacle_from_dict
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -390,3 +391,16 @@ def test_earliest_path_refuses_bad_input_by_name():
         gapath_rs.earliest_path(sc, speed=1.0, horizon=-1.0)
     with pytest.raises(ValueError, match="t0"):
         gapath_rs.earliest_path(sc, speed=1.0, t0=math.inf)
+
+
+def test_a_plan_in_time_cut_by_its_limit_keeps_its_best_schedule():
+    """The GA uses its whole limit and still reports the best path's schedule: a share of the
+    limit is kept for timing it (it used to find the limit passed and report no schedule)."""
+    sc = gapath_rs.load_scenario(EXAMPLES / "carts.json")
+    r = gapath_rs.plan(
+        sc, "ours", 0, max_speed=2.0, time_limit_s=0.03, max_generations=10**6, stop_tolerance=0
+    )
+    assert r.status == "time_limit" and r.feasible and r.schedule is not None
+    carts = [o for o in sc.obstacles if o.trajectory is not None and isinstance(o, Circle)]
+    discs = [(c.radius, c.trajectory, c.before, c.after) for c in carts]
+    assert judge_discs(r.schedule, sc.robot_radius, discs) >= -1e-9

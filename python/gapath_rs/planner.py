@@ -3,6 +3,7 @@ a backend (``gapath_rs.backends``; the compiled core by default)."""
 
 from __future__ import annotations
 
+import dataclasses
 import numbers
 import os
 import time
@@ -69,13 +70,22 @@ def plan(
             env = b.environment(scenario, cfg, traffic, deadline)
         except TimeoutError:
             return PlanResult.unplanned(scenario.start, scenario.goal, method, seed, cfg, started)
-        # The run gets what the build left of the limit.
-        r = b.run(env, scenario.start, scenario.goal, method, seed, cfg.left_since(started))
+        # The run gets what the build left of the limit, in time less a share for timing its
+        # best path (the result's schedule), which would otherwise find the limit passed.
+        run_cfg = cfg.left_since(started)
+        if timed and cfg.time_limit_s is not None and run_cfg.time_limit_s is not None:
+            left = run_cfg.time_limit_s - SCHEDULE_SHARE * cfg.time_limit_s
+            run_cfg = dataclasses.replace(run_cfg, time_limit_s=max(left, 1e-9))
+        r = b.run(env, scenario.start, scenario.goal, method, seed, run_cfg)
     result = drivable(PlanResult.from_run(r, method, seed, cfg), scenario, b, started)
     if timed:
         return scheduled(result, env, scenario, b, traffic, started)
     result.movers_left_out = movers_of(scenario)
     return result
+
+
+#: The share of a plan's time limit kept, planning in time, for timing the best path found.
+SCHEDULE_SHARE = 0.05
 
 
 def check_timed(timed: Any, scenario: Scenario) -> bool:

@@ -298,7 +298,14 @@ pub fn roadmap_seeds(p: &Problem, started: Instant) -> (Vec<Vec<P2>>, bool) {
     };
     let mut seeds = vec![chromosome(shortest)];
     if let Some(traffic) = &env.traffic {
-        // Planning in time: the roadmap's routes around where the movers will be (behind them).
+        // Planning in time: the earliest arrival through the roadmap's corners (safe intervals,
+        // exact waits), as a route the GA times as it times every path; then the roadmap's
+        // routes around where the movers will be (behind them).
+        if let Some(route) = timed_seed(env, traffic, start, goal, &halted) {
+            if p.cfg.population_size > 1 && !seeds.contains(&route) {
+                seeds.push(route);
+            }
+        }
         let routes = timing::snapshot_routes(
             env,
             &traffic.movers,
@@ -462,6 +469,35 @@ pub fn breed_pair(
     }
     (children, mutations)
 }
+
+/// The route of [`crate::sipp`]'s earliest arrival from start to goal through the roadmap's
+/// corners, within [`SEED_EXPANSIONS`] states and [`SEED_HORIZON_DIAGS`] diagonals' driving time;
+/// `None` when it finds none by then (or `halted` says stop).
+fn timed_seed(
+    env: &Environment,
+    traffic: &crate::motion::Traffic,
+    start: P2,
+    goal: P2,
+    halted: &dyn Fn() -> bool,
+) -> Option<Vec<P2>> {
+    let speed = traffic.pace.speed;
+    let horizon = traffic.t0 + SEED_HORIZON_DIAGS * env.diag / speed;
+    let mut search = crate::sipp::Sipp::new(
+        env,
+        &traffic.movers,
+        (start, goal),
+        (&[], true),
+        speed,
+        horizon,
+    );
+    search.max_expansions = SEED_EXPANSIONS;
+    search.search(traffic.t0, halted).flatten().map(|t| t.path)
+}
+
+/// States the timed seed's search expands at most (a plan in time must not wait on it).
+pub const SEED_EXPANSIONS: usize = 20_000;
+/// The timed seed's horizon: this many times the diagonal's driving time after the start.
+pub const SEED_HORIZON_DIAGS: f64 = 20.0;
 
 /// Method ours, planning in time: the best individual after [`timing::POLISH_TRIES`] tries of the
 /// timing's local search on its arrival (`timing::refine`, stream (seed, 0, 0, TIMING)), kept

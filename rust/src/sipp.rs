@@ -314,6 +314,8 @@ pub struct Sipp<'e> {
     buckets: Buckets,
     near: Vec<u32>,
     cands: Vec<u32>,
+    /// The most states a search expands before it reports no path (`usize::MAX`: no bound).
+    pub max_expansions: usize,
     /// The vertices: the start, the goal, the environment's corners (`corners` of them), then the
     /// extra points.
     verts: Vec<P2>,
@@ -363,6 +365,7 @@ impl<'e> Sipp<'e> {
             buckets: Buckets::new(env.bounds, &pieces, need),
             near: Vec::new(),
             cands: Vec::new(),
+            max_expansions: usize::MAX,
             pieces,
             corners,
             speed,
@@ -560,6 +563,9 @@ impl<'e> Sipp<'e> {
             expanded += 1;
             if expanded % HALT_EVERY == 0 && halted() {
                 return None;
+            }
+            if expanded > self.max_expansions {
+                return Some(None);
             }
             let (v, g) = (states[id as usize].v as usize, states[id as usize].g);
             if v == 1 {

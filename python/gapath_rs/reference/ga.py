@@ -1,6 +1,8 @@
 """The generation loop, the stopping rule and the run's statistics (Algorithm 1, steps 5-7).
 
-Twin: ``rust/src/ga.rs``.
+Twin: ``rust/src/ga.rs``, except where method ours plans in time: the core also seeds it with
+the earliest arrival of its safe-interval search (``rust/src/sipp.rs``, no twin), so timed runs
+of method ours are judged (closed-form and sampled clearance in time), not compared.
 """
 
 from __future__ import annotations
@@ -131,7 +133,8 @@ def roadmap_seeds(p: Problem, started: float) -> Tuple[List[List[Point]], bool]:
     the environment has a preferred clearance above its safety margin, of the shortest path that
     keeps that clearance as a margin. Empty for the paper's methods, or when T cannot be reached.
     The flag is true when the roadmap proves T unreachable (no path, not cut short, and the roadmap
-    is complete here: ``Environment.roadmap_complete``)."""
+    is complete here: ``Environment.roadmap_complete``). In time, the roadmap's routes around the
+    movers' snapshots (the core adds its safe-interval seed before them, which this twin lacks)."""
     env, start, goal = p.env, p.start, p.goal
     if p.method != "ours":
         return [], False
