@@ -730,15 +730,9 @@ mod tests {
     use super::*;
     use crate::rng::Stream;
 
-    /// Random pieces (discs, rectangles, a non-convex polygon as its hull) and legs: every
-    /// departure at which the exact swept test blocks lies in the piece's interval (a scan of
-    /// 10 s in steps of 1 ms).
-    #[test]
-    fn the_intervals_hold_every_departure_the_exact_test_blocks() {
-        let mut s = Stream::new(7, 0, 0, 0);
-        let mut u = |lo: f64, hi: f64| lo + (hi - lo) * s.uniform();
-        let (radius, tol) = (0.3, 1e-9);
-        let u_shape = [
+    /// A U of side 2 (non-convex: its hull is its box).
+    fn u_polygon() -> [P2; 8] {
+        [
             P2::new(0.0, 0.0),
             P2::new(2.0, 0.0),
             P2::new(2.0, 2.0),
@@ -747,7 +741,18 @@ mod tests {
             P2::new(0.5, 0.5),
             P2::new(0.5, 2.0),
             P2::new(0.0, 2.0),
-        ];
+        ]
+    }
+
+    /// Random pieces (discs, rectangles, a non-convex polygon as its hull) and legs: every
+    /// departure at which the exact swept test blocks lies in the piece's interval (a scan of
+    /// 10 s in steps of 1 ms).
+    #[test]
+    fn the_intervals_hold_every_departure_the_exact_test_blocks() {
+        let mut s = Stream::new(7, 0, 0, 0);
+        let mut u = |lo: f64, hi: f64| lo + (hi - lo) * s.uniform();
+        let (radius, tol) = (0.3, 1e-9);
+        let u_shape = u_polygon();
         let mut checked = 0;
         for case in 0..300 {
             let c = P2::new(u(0.0, 10.0), u(0.0, 10.0));
@@ -805,16 +810,7 @@ mod tests {
 
     #[test]
     fn the_hull_of_a_u_is_its_box() {
-        let pts = [
-            P2::new(0.0, 0.0),
-            P2::new(2.0, 0.0),
-            P2::new(2.0, 2.0),
-            P2::new(1.5, 2.0),
-            P2::new(1.5, 0.5),
-            P2::new(0.5, 0.5),
-            P2::new(0.5, 2.0),
-            P2::new(0.0, 2.0),
-        ];
+        let pts = u_polygon();
         let h = hull(&pts);
         assert_eq!(h.len(), 4);
         for p in [P2::new(0.0, 0.0), P2::new(2.0, 2.0)] {
