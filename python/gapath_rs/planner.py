@@ -70,11 +70,15 @@ def plan(
             env = b.environment(scenario, cfg, traffic, deadline)
         except TimeoutError:
             return PlanResult.unplanned(scenario.start, scenario.goal, method, seed, cfg, started)
-        # The run gets what the build left of the limit, in time less a share for timing its
-        # best path (the result's schedule), which would otherwise find the limit passed.
+        # The run gets what the build left of the limit, less a share for smoothing or timing
+        # its best path (the result's drivable path, its schedule) when it has those to do,
+        # which would otherwise find the limit passed.
         run_cfg = cfg.left_since(started)
-        if timed and cfg.time_limit_s is not None and run_cfg.time_limit_s is not None:
-            left = run_cfg.time_limit_s - SCHEDULE_SHARE * cfg.time_limit_s
+        finish = timed or cfg.min_turn_radius > 0.0
+        if finish and cfg.time_limit_s is not None and run_cfg.time_limit_s is not None:
+            limit = cfg.time_limit_s
+            keep = max(FINISH_SHARE * limit, min(0.25 * limit, FINISH_MIN_S))
+            left = run_cfg.time_limit_s - keep
             run_cfg = dataclasses.replace(run_cfg, time_limit_s=max(left, 1e-9))
         r = b.run(env, scenario.start, scenario.goal, method, seed, run_cfg)
     result = drivable(PlanResult.from_run(r, method, seed, cfg), scenario, b, started)
@@ -84,8 +88,10 @@ def plan(
     return result
 
 
-#: The share of a plan's time limit kept, planning in time, for timing the best path found.
-SCHEDULE_SHARE = 0.05
+#: The share of a plan's time limit kept for smoothing (a turning radius) or timing (in time) the
+#: best path found, and at least this many seconds of it (at most a quarter).
+FINISH_SHARE = 0.05
+FINISH_MIN_S = 0.005
 
 
 def check_timed(timed: Any, scenario: Scenario) -> bool:
