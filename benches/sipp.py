@@ -138,10 +138,17 @@ def pulled(g: Grid, cells: List[Cell]) -> List[Cell]:
     return out
 
 
-def instance(rng: np.random.Generator, size: int, density: float, n_movers: int):
-    """A map, the agent's start and goal, and the movers' polylines (cells), or None when the
-    draw gives no room for them."""
-    blocked = rng.random((size, size)) < density
+def instance(
+    rng: np.random.Generator,
+    size: int,
+    density: float,
+    n_movers: int,
+    fixed: Optional[np.ndarray] = None,
+):
+    """A map (``fixed``'s blocked cells, or a random one), the agent's start and goal, and the
+    movers' polylines (cells), or None when the draw gives no room for them."""
+    blocked = fixed if fixed is not None else rng.random((size, size)) < density
+    size = max(blocked.shape)
     g = Grid(blocked)
     free = [(int(x), int(y)) for y, x in zip(*np.nonzero(~blocked))]
     order = rng.permutation(len(free))
@@ -269,9 +276,7 @@ def scenario_of(inst, radius: float = RADIUS) -> gapath_rs.Scenario:
     grid_map = maps.from_array(g.blocked, origin=(-0.5, -0.5), first_row="bottom")
     (s, t) = inst["agent"]
     sc = grid_map.scenario(s, t, robot_radius=radius)
-    movers = [
-        gapath_rs.Circle(m[0], RADIUS, trajectory=rows_of(m)) for m in inst["movers"]
-    ]
+    movers = [gapath_rs.Circle(m[0], RADIUS, trajectory=rows_of(m)) for m in inst["movers"]]
     return sc.replace(obstacles=tuple(sc.obstacles) + tuple(movers))
 
 
@@ -386,6 +391,10 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("--instances", type=int, default=20, help="instances per setting")
     ap.add_argument("--size", type=int, default=32, help="map side, cells")
     ap.add_argument("--density", type=float, default=0.2, help="blocked fraction")
+    ap.add_argument(
+        "--map",
+        help="a MovingAI .map to use instead of random ones (the DAO arena: examples/arena.map)",
+    )
     ap.add_argument("--time-limit", type=float, default=10.0, help="seconds per plan, both")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument(
@@ -407,12 +416,18 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         return 0
     rng = np.random.default_rng(args.seed)
     planners = [p for p in args.planners.split(",") if p]
+    fixed = None
+    if args.map:
+        from gapath_rs import maps
+
+        # Row y of the grid is y = row index (cell centres on integers), as TO-AA-SIPP reads it.
+        fixed = maps.load_movingai_map(args.map).occupied.astype(bool)
     table: List[dict] = []
     with tempfile.TemporaryDirectory() as tmp:
         for n in [int(v) for v in args.movers.split(",")]:
             rows = []
             while len(rows) < args.instances:
-                inst = instance(rng, args.size, args.density, n)
+                inst = instance(rng, args.size, args.density, n, fixed)
                 if inst is None:
                     continue
                 row = {"movers": n}
