@@ -234,8 +234,19 @@ def movers(scenario: Any) -> List[Tuple[Any, Tuple[float, float], Any, Any]]:
 
 
 def static_part(scenario: Any) -> Any:
-    """The scenario without its moving (or appearing) obstacles."""
-    return scenario.replace(obstacles=tuple(o for o in scenario.obstacles if not o.moving))
+    """The scenario without its moving (or appearing) obstacles, made once and kept beside its
+    environments (so that its own environments are built once too). For its environments only:
+    copies that share them (``Scenario.with_ends``) share it, start and goal included."""
+    cache = scenario._environments
+    static = cache.get(STATIC_PART)
+    if static is None:
+        static = scenario.replace(obstacles=tuple(o for o in scenario.obstacles if not o.moving))
+        cache[STATIC_PART] = static
+    return static
+
+
+#: The key of a scenario's static part among its cached environments.
+STATIC_PART = ("static part",)
 
 
 def environment_estimate(scenario: Any) -> int:
