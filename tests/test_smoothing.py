@@ -265,3 +265,30 @@ def test_sampled_poses_are_distinct_and_end_at_the_goal_pose():
     r = back.sample(1.0)
     at = np.nonzero(np.hypot(r[:, 0] - 200, r[:, 1] - 100) < 1e-9)[0]
     assert len(at) == 2 and abs(r[at[0], 2] - r[at[1], 2]) > 3.0
+
+
+def test_free_headings_are_searched_where_a_fixed_pair_drives_the_path():
+    """Over the paper, cluttered and polygons families at R = 5% of the side: a plan with free
+    headings is drivable wherever one of 64 fixed heading pairs (every 45 degrees) drives its
+    path; when its own free smoothing did not, the headings found are in its config and its
+    smoothed path leaves and reaches the ends with them (judged by the samples)."""
+    headings = [k * math.pi / 4 for k in range(8)]
+    searched = 0
+    for family in ("paper", "cluttered", "polygons"):
+        for f in scenario_files(family):
+            sc = gapath_rs.load_scenario(f)
+            radius = 0.05 * _side(sc)
+            r = gapath_rs.plan(sc, method="ours", seed=0, min_turn_radius=radius)
+            free = gapath_rs.smooth(sc, r.path, radius)
+            if r.smooth.drivable:
+                if not free.drivable:  # the search found the headings
+                    searched += 1
+                    h0, h1 = r.config.start_heading, r.config.goal_heading
+                    rows = r.smooth.sample(0.001 * _side(sc))
+                    assert math.cos(rows[0, 2] - h0) == pytest.approx(1.0, abs=1e-12)
+                    assert math.cos(rows[-1, 2] - h1) == pytest.approx(1.0, abs=1e-12)
+                    _judge(sc, r.smooth)
+                continue
+            pairs = [(a, b) for a in headings for b in headings]
+            assert not any(gapath_rs.smooth(sc, r.path, radius, a, b).drivable for a, b in pairs), f
+    assert searched >= 1  # the families hold such a plan (cluttered_n5_s7 today)

@@ -4,6 +4,7 @@ a backend (``gapath_rs.backends``; the compiled core by default)."""
 from __future__ import annotations
 
 import dataclasses
+import math
 import numbers
 import os
 import time
@@ -16,7 +17,7 @@ from .backends import CORE, Backend, check_backend, movers
 from .config import Config, check_method, check_seed, time_left
 from .result import PlanResult
 from .scenario import Scenario, check_scenario, movers_of
-from .smoothing import drivable
+from .smoothing import drivable, smooth
 from .timing import MAX_WAIT, WAIT_STEP, of_record
 
 ConfigArg = Optional[Union[Config, Mapping[str, Any]]]
@@ -83,8 +84,68 @@ def plan(
         r = b.run(env, scenario.start, scenario.goal, method, seed, run_cfg)
     result = drivable(PlanResult.from_run(r, method, seed, cfg), scenario, b, started)
     if timed:
-        return scheduled(result, env, scenario, b, traffic, started)
-    result.movers_left_out = movers_of(scenario)
+        result = scheduled(result, env, scenario, b, traffic, started)
+    else:
+        result.movers_left_out = movers_of(scenario)
+    return with_free_headings(result, scenario, b, started)
+
+
+#: The headings tried at a free end of a drivable plan: every 45 degrees, nearest first to the
+#: direction in which its path leaves the start (or reaches the goal).
+HEADING_STEPS = 8
+#: Heading pairs tried at most (the most promising first): a path no pair drives costs a
+#: smoothing each.
+HEADING_PAIRS = 24
+
+
+def heading_pairs(path: np.ndarray, start_heading: Optional[float], goal_heading: Optional[float]):
+    """The (start, goal) headings to try for a path with a free end, most promising first: a
+    free end's candidates every 360/HEADING_STEPS degrees, nearest first to its leg's direction."""
+
+    def options(given: Optional[float], a: np.ndarray, b: np.ndarray) -> List[float]:
+        if given is not None:
+            return [given]
+        d = math.atan2(float(b[1] - a[1]), float(b[0] - a[0]))
+        step = 2.0 * math.pi / HEADING_STEPS
+        ks = sorted(
+            range(-(HEADING_STEPS // 2) + 1, HEADING_STEPS // 2 + 1), key=lambda k: (abs(k), k)
+        )
+        return [math.remainder(d + k * step, 2.0 * math.pi) for k in ks]
+
+    starts = options(start_heading, path[0], path[1])
+    goals = options(goal_heading, path[-2], path[-1])
+    pairs = [(i + j, i, hs, hg) for i, hs in enumerate(starts) for j, hg in enumerate(goals)]
+    return [(hs, hg) for _, _, hs, hg in sorted(pairs)]
+
+
+def with_free_headings(
+    result: PlanResult, scenario: Scenario, b: Backend, started: Optional[float] = None
+) -> PlanResult:
+    """A drivable plan whose free headings (start_heading or goal_heading None) left it not
+    drivable: its path smoothed with the first HEADING_PAIRS heading pairs (``heading_pairs``),
+    the shortest drivable one kept, and the result's config then names the headings its smoothed path has (a free
+    heading is one the planner may choose). Within what is left of the time limit; unchanged
+    when no pair drives it."""
+    cfg = result.config
+    free = cfg.start_heading is None or cfg.goal_heading is None
+    if cfg.min_turn_radius <= 0.0 or not free or not result.feasible or result.smooth is None:
+        return result
+    if result.smooth.drivable:
+        return result
+    found = None
+    try:
+        pairs = heading_pairs(result.path, cfg.start_heading, cfg.goal_heading)
+        for hs, hg in pairs[:HEADING_PAIRS]:
+            s = smooth(
+                scenario, result.path, cfg.min_turn_radius, hs, hg, b, cfg.left_since(started)
+            )
+            if s.drivable and (found is None or s.length < found[2].length):
+                found = (hs, hg, s)
+    except TimeoutError:
+        pass  # the pairs smoothed by then
+    if found is not None:
+        result.smooth = found[2]
+        result.config = dataclasses.replace(cfg, start_heading=found[0], goal_heading=found[1])
     return result
 
 
@@ -189,7 +250,7 @@ def plan_many(
                 res.movers_left_out = movers_of(scenarios[i])
             else:
                 res = scheduled(res, env, scenarios[i], b, tr)
-            results[i] = res
+            results[i] = with_free_headings(res, scenarios[i], b)
     if report is not None and not scenarios:
         report(0, 0)
     return results
