@@ -1,6 +1,8 @@
 //! Safe-interval path planning (SIPP) among movers with exact waits: the earliest arrival when
 //! the robot drives straight legs at its top speed between the roadmap's corners (with the start,
-//! the goal and any extra points) and may wait at any of them.
+//! the goal and any extra points) and may wait at any of them. A corner is entered and left
+//! along lines tangent to its obstacle (the roadmap's rule), corner to corner along the
+//! roadmap's own edges; the other points are joined to every point they see.
 //!
 //! The times at which one mover piece meets a wait or a leg form one interval (the robot's
 //! clearance to a convex shape, as a function of its departure, is convex: a partial minimum of a
