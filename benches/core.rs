@@ -389,6 +389,66 @@ fn steering_calls(c: &mut Criterion) {
     g.finish();
 }
 
+/// Safe intervals: the earliest arrival among 16 discs on random three-row trajectories, on
+/// 20 squares, through the corners alone and with a 16 x 16 lattice of extra points.
+fn safe_intervals(c: &mut Criterion) {
+    use gapath_rs::motion::Mover;
+    let env = squares(20, 3);
+    let mut st = Stream::new(11, 0, 0, 0);
+    let mut movers = Vec::new();
+    for _ in 0..16 {
+        let mut p = P2::new(st.range(0.0, 500.0), st.range(0.0, 500.0));
+        let mut t = 0.0;
+        for _ in 0..2 {
+            let q = P2::new(st.range(0.0, 500.0), st.range(0.0, 500.0));
+            let span = st.range(5.0, 20.0);
+            let v = P2::new((q.x - p.x) / span, (q.y - p.y) / span);
+            let at0 = P2::new(p.x - v.x * t, p.y - v.y * t);
+            movers.push(Mover {
+                shape: Shape::circle(at0, 12.0).unwrap(),
+                velocity: v,
+                appears: t,
+                disappears: t + span,
+            });
+            (p, t) = (q, t + span);
+        }
+    }
+    let free = |mut p: P2| {
+        while !env.point_free(p) {
+            p.x += 1.0;
+        }
+        p
+    };
+    let (a, b) = (free(P2::new(5.0, 250.0)), free(P2::new(480.0, 260.0)));
+    let lattice: Vec<P2> = (0..256)
+        .map(|k| P2::new(15.0 + 31.0 * (k % 16) as f64, 15.0 + 31.0 * (k / 16) as f64))
+        .collect();
+    let mut g = c.benchmark_group("sipp");
+    for (name, extra) in [
+        ("corners", &lattice[..0]),
+        ("corners + 256 points", &lattice[..]),
+    ] {
+        g.bench_function(name, |bench| {
+            bench.iter(|| {
+                gapath_rs::sipp::earliest(
+                    &env,
+                    &movers,
+                    a,
+                    b,
+                    (extra, true),
+                    0.0,
+                    20.0,
+                    1e4,
+                    &|| false,
+                )
+                .flatten()
+                .map(|t| t.arrival())
+            })
+        });
+    }
+    g.finish();
+}
+
 criterion_group!(
     benches,
     population_fitness,
@@ -398,6 +458,7 @@ criterion_group!(
     grid_queries,
     tuned,
     robot_side,
-    steering_calls
+    steering_calls,
+    safe_intervals
 );
 criterion_main!(benches);
