@@ -391,6 +391,8 @@ def test_earliest_path_refuses_bad_input_by_name():
         gapath_rs.earliest_path(sc, speed=1.0, horizon=-1.0)
     with pytest.raises(ValueError, match="t0"):
         gapath_rs.earliest_path(sc, speed=1.0, t0=math.inf)
+    with pytest.raises(ValueError, match="extra: at most 20000 points"):
+        gapath_rs.earliest_path(sc, speed=1.0, extra=np.full((20_001, 2), 5.0))
 
 
 def test_a_plan_in_time_cut_by_its_limit_keeps_its_best_schedule():

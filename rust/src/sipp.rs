@@ -26,6 +26,11 @@ const GOLDEN_STEPS: usize = 90;
 const BISECT_STEPS: usize = 64;
 /// Nudges tried past a departure the exact test refuses (each 10× the last, from 1e-9 relative).
 const NUDGES: usize = 4;
+/// Extra points a search takes at most: each expanded point keeps a byte per point (which it
+/// sees), so their square bounds the memory.
+pub const MAX_POINTS: usize = 20_000;
+/// The most bytes of remembered segment tests a search keeps.
+const SEEN_BYTES: usize = 256 << 20;
 /// States expanded between two asks of the halting check.
 const HALT_EVERY: usize = 64;
 
@@ -325,6 +330,9 @@ pub struct Sipp<'e> {
     safe: Vec<Option<Vec<(f64, f64)>>>,
     /// Per vertex, the legs to every vertex: 0 not asked, 1 free, 2 blocked.
     seen: Vec<Option<Vec<u8>>>,
+    seen_bytes: usize,
+    /// The most bytes of remembered segment tests ([`SEEN_BYTES`]; a test may lower it).
+    seen_budget: usize,
     blocked: Vec<(f64, f64)>,
 }
 
@@ -376,6 +384,8 @@ impl<'e> Sipp<'e> {
             verts,
             safe: (0..n).map(|_| None).collect(),
             seen: (0..n).map(|_| None).collect(),
+            seen_bytes: 0,
+            seen_budget: SEEN_BYTES,
             blocked: Vec::new(),
         }
     }
@@ -434,11 +444,13 @@ impl<'e> Sipp<'e> {
                 env.roadmap_neighbours(ci, -1),
             ) {
                 (Some(left), Some(right)) => {
-                    let row = self.seen[v].get_or_insert_with(|| vec![0; n]);
-                    for e in left.iter().chain(right) {
-                        row[e.to as usize + 2] = 1;
-                        out.push(e.to + 2);
+                    let edges: Vec<u32> = left.iter().chain(right).map(|e| e.to + 2).collect();
+                    if let Some(row) = self.row(v) {
+                        for &w in &edges {
+                            row[w as usize] = 1;
+                        }
                     }
+                    out.extend(edges);
                 }
                 _ => out.extend(
                     (0..nc)
@@ -462,13 +474,28 @@ impl<'e> Sipp<'e> {
     /// Is the leg v → w statically free? Asked lazily (most legs a search could take cannot
     /// improve on what it has found) and remembered per expanded vertex.
     fn sees(&mut self, v: usize, w: usize) -> bool {
-        let n = self.verts.len();
-        let row = self.seen[v].get_or_insert_with(|| vec![0; n]);
+        let (env, a, b) = (self.env, self.verts[v], self.verts[w]);
+        let Some(row) = self.row(v) else {
+            return env.segment_free(a, b);
+        };
         if row[w] == 0 {
-            let free = self.env.segment_free(self.verts[v], self.verts[w]);
-            row[w] = if free { 1 } else { 2 };
+            row[w] = if env.segment_free(a, b) { 1 } else { 2 };
         }
         row[w] == 1
+    }
+
+    /// Vertex v's row of remembered segment tests, made on first use while the rows stay within
+    /// its budget (past that, tests are not remembered: the same answers, more tests).
+    fn row(&mut self, v: usize) -> Option<&mut Vec<u8>> {
+        let n = self.verts.len();
+        if self.seen[v].is_none() {
+            if self.seen_bytes + n > self.seen_budget {
+                return None;
+            }
+            self.seen_bytes += n;
+            self.seen[v] = Some(vec![0; n]);
+        }
+        self.seen[v].as_mut()
     }
 
     /// The pieces' blocked departures on the leg a → b (`span` s) within [lo, hi], ascending.
@@ -808,6 +835,35 @@ mod tests {
             checked > 10_000,
             "too few blocked departures to say anything: {checked}"
         );
+    }
+
+    /// Segment tests remembered or not (a search past its memory budget): the same path.
+    #[test]
+    fn forgetting_segment_tests_changes_no_answer() {
+        let obstacles = (0..12)
+            .map(|k| {
+                let (x, y) = (1.0 + 1.5 * (k % 4) as f64, 1.0 + 2.5 * (k / 4) as f64);
+                Shape::rect(P2::new(x, y), P2::new(x + 0.8, y + 1.2)).unwrap()
+            })
+            .collect();
+        let env = Environment::new([0.0, 0.0, 8.0, 8.0], obstacles, 0.1).unwrap();
+        let movers: Vec<Mover> = (0..6)
+            .map(|k| Mover {
+                shape: Shape::circle(P2::new(0.5 + k as f64, 0.3), 0.3).unwrap(),
+                velocity: P2::new(0.0, 0.8),
+                appears: 0.0,
+                disappears: 10.0,
+            })
+            .collect();
+        let (a, b) = (P2::new(0.3, 4.0), P2::new(7.7, 4.2));
+        let run = |budget: usize| {
+            let mut s = Sipp::new(&env, &movers, (a, b), (&[], true), 1.0, 100.0);
+            s.seen_budget = budget;
+            s.search(0.0, &|| false).flatten()
+        };
+        let (kept, forgot) = (run(SEEN_BYTES), run(0));
+        assert!(kept.is_some());
+        assert_eq!(kept, forgot);
     }
 
     #[test]

@@ -100,6 +100,13 @@ pub fn earliest_path(
 ) -> PyResult<Option<TimedTuple>> {
     let (a, b) = (fpt(start, "start")?, fpt(goal, "goal")?);
     let extra = fpts(&extra, "extra")?;
+    if extra.len() > crate::sipp::MAX_POINTS {
+        return Err(err(format!(
+            "extra: at most {} points, got {} (each expanded point keeps a row of every other)",
+            crate::sipp::MAX_POINTS,
+            extra.len()
+        )));
+    }
     check_pace(t0, speed, 1.0, 0.0)?;
     if !(horizon.is_finite() && horizon > 0.0) {
         return Err(err(format!(
