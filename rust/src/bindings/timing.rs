@@ -79,9 +79,8 @@ pub fn time_path(
 
 /// The earliest timed path from `start` at `t0` to `goal` at `speed` (units/s) among the
 /// `movers`, through the free `extra` points and (with `corners`) `env`'s corners, waiting
-/// wherever it pays (exact
-/// waits: safe intervals), arriving within `horizon` s of `t0`: (path, arrival times, departure
-/// times), or None when there is none.
+/// wherever it pays (exact waits: safe intervals), arriving within `horizon` s of `t0`: (path,
+/// arrival times, departure times), or None when there is none.
 #[pyfunction]
 #[pyo3(signature = (env, movers, start, goal, extra, corners, t0, speed, horizon, time_limit_s=None))]
 #[allow(clippy::too_many_arguments)] // mirrors the Python signature, argument for argument
