@@ -22,6 +22,17 @@ from .timing import MAX_WAIT, WAIT_STEP, of_record
 
 ConfigArg = Optional[Union[Config, Mapping[str, Any]]]
 
+#: The share of a plan's time limit kept for smoothing (a turning radius) or timing (in time) the
+#: best path found, and at least this many seconds of it (at most a quarter).
+FINISH_SHARE = 0.05
+FINISH_MIN_S = 0.005
+#: The headings tried at a free end of a drivable plan: every 45 degrees, nearest first to the
+#: direction in which its path leaves the start (or reaches the goal).
+HEADING_STEPS = 8
+#: Heading pairs tried at most (the most promising first): a path no pair drives costs a
+#: smoothing each.
+HEADING_PAIRS = 24
+
 
 def plan(
     scenario: Scenario,
@@ -71,31 +82,39 @@ def plan(
             env = b.environment(scenario, cfg, traffic, deadline)
         except TimeoutError:
             return PlanResult.unplanned(scenario.start, scenario.goal, method, seed, cfg, started)
-        # The run gets what the build left of the limit, less a share for smoothing or timing
-        # its best path (the result's drivable path, its schedule) when it has those to do,
-        # which would otherwise find the limit passed.
-        run_cfg = cfg.left_since(started)
-        finish = timed or cfg.min_turn_radius > 0.0
-        if finish and cfg.time_limit_s is not None and run_cfg.time_limit_s is not None:
-            limit = cfg.time_limit_s
-            keep = max(FINISH_SHARE * limit, min(0.25 * limit, FINISH_MIN_S))
-            left = run_cfg.time_limit_s - keep
-            run_cfg = dataclasses.replace(run_cfg, time_limit_s=max(left, 1e-9))
-        r = b.run(env, scenario.start, scenario.goal, method, seed, run_cfg)
-    result = drivable(PlanResult.from_run(r, method, seed, cfg), scenario, b, started)
-    if timed:
+        r = b.run(env, scenario.start, scenario.goal, method, seed, run_config(cfg, started, timed))
+    result = PlanResult.from_run(r, method, seed, cfg)
+    return finished(result, scenario, b, env, traffic, started)
+
+
+def run_config(cfg: Config, started: float, timed: bool) -> Config:
+    """The GA's config: what the build left of the limit, less a share for smoothing or timing
+    its best path (the result's drivable path, its schedule) when it has those to do, which
+    would otherwise find the limit passed."""
+    run_cfg = cfg.left_since(started)
+    finish = timed or cfg.min_turn_radius > 0.0
+    if not finish or cfg.time_limit_s is None or run_cfg.time_limit_s is None:
+        return run_cfg
+    keep = max(FINISH_SHARE * cfg.time_limit_s, min(0.25 * cfg.time_limit_s, FINISH_MIN_S))
+    return dataclasses.replace(run_cfg, time_limit_s=max(run_cfg.time_limit_s - keep, 1e-9))
+
+
+def finished(
+    result: PlanResult,
+    scenario: Scenario,
+    b: Backend,
+    env: Any,
+    traffic: Optional[tuple],
+    started: Optional[float] = None,
+) -> PlanResult:
+    """A GA's result with what ``plan`` adds: its drivable path (a turning radius; free headings
+    searched), and in time its schedule (``traffic``), else the count of movers it left out."""
+    result = drivable(result, scenario, b, started)
+    if traffic is not None:
         result = scheduled(result, env, scenario, b, traffic, started)
     else:
         result.movers_left_out = movers_of(scenario)
     return with_free_headings(result, scenario, b, started)
-
-
-#: The headings tried at a free end of a drivable plan: every 45 degrees, nearest first to the
-#: direction in which its path leaves the start (or reaches the goal).
-HEADING_STEPS = 8
-#: Heading pairs tried at most (the most promising first): a path no pair drives costs a
-#: smoothing each.
-HEADING_PAIRS = 24
 
 
 def heading_pairs(path: np.ndarray, start_heading: Optional[float], goal_heading: Optional[float]):
@@ -123,9 +142,9 @@ def with_free_headings(
 ) -> PlanResult:
     """A drivable plan whose free headings (start_heading or goal_heading None) left it not
     drivable: its path smoothed with the first HEADING_PAIRS heading pairs (``heading_pairs``),
-    the shortest drivable one kept, and the result's config then names the headings its smoothed path has (a free
-    heading is one the planner may choose). Within what is left of the time limit; unchanged
-    when no pair drives it."""
+    the shortest drivable one kept; the result's config then names the headings its smoothed
+    path has (a free heading is the planner's to choose). Within what is left of the time
+    limit; unchanged when no pair drives it."""
     cfg = result.config
     free = cfg.start_heading is None or cfg.goal_heading is None
     if cfg.min_turn_radius <= 0.0 or not free or not result.feasible or result.smooth is None:
@@ -147,12 +166,6 @@ def with_free_headings(
         result.smooth = found[2]
         result.config = dataclasses.replace(cfg, start_heading=found[0], goal_heading=found[1])
     return result
-
-
-#: The share of a plan's time limit kept for smoothing (a turning radius) or timing (in time) the
-#: best path found, and at least this many seconds of it (at most a quarter).
-FINISH_SHARE = 0.05
-FINISH_MIN_S = 0.005
 
 
 def check_timed(timed: Any, scenario: Scenario) -> bool:
@@ -245,12 +258,8 @@ def plan_many(
         runs = _run_batches(b, tasks, method, cfg, report, done, len(scenarios))
         done += len(runs)
         for i, r, env, tr in zip(idx, runs, envs, traffic):
-            res = drivable(PlanResult.from_run(r, method, seed_list[i], cfg), scenarios[i], b)
-            if tr is None:
-                res.movers_left_out = movers_of(scenarios[i])
-            else:
-                res = scheduled(res, env, scenarios[i], b, tr)
-            results[i] = with_free_headings(res, scenarios[i], b)
+            res = PlanResult.from_run(r, method, seed_list[i], cfg)
+            results[i] = finished(res, scenarios[i], b, env, tr)
     if report is not None and not scenarios:
         report(0, 0)
     return results

@@ -9,6 +9,7 @@ from __future__ import annotations
 import bisect
 import copy
 import json
+import math
 import os
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -174,7 +175,7 @@ class _Motion:
             return (0.0, 0.0)
         if t >= tr[-1][0]:
             return (tr[-1][1] - x0, tr[-1][2] - y0)
-        k = bisect.bisect_right([r[0] for r in tr], t) - 1
+        k = bisect.bisect_right(tr, (t, math.inf, math.inf)) - 1  # rows order by time first
         (ta, xa, ya), (tb, xb, yb) = tr[k], tr[k + 1]
         f = (t - ta) / (tb - ta)
         return (xa + (xb - xa) * f - x0, ya + (yb - ya) * f - y0)

@@ -121,8 +121,7 @@ def time_path(
         or not (finite(max_wait) and max_wait >= 0)
     ):
         raise ValueError(f"max_wait: must be finite and >= 0, got {short_repr(max_wait)}")
-    if isinstance(t0, bool) or not isinstance(t0, (int, float)) or not finite(t0):
-        raise ValueError(f"t0: must be a finite time in seconds, got {short_repr(t0)}")
+    t0 = _seconds(t0, "t0")
     if hasattr(path, "path") and hasattr(path, "feasible"):
         path = path.path
     a = points(path, "path")
@@ -140,7 +139,7 @@ def time_path(
                 env,
                 movers(scenario),
                 pts,
-                float(t0),
+                t0,
                 speed,
                 wait_step,
                 float(max_wait),
@@ -181,8 +180,7 @@ def earliest_path(
     started = time.perf_counter()
     scenario = check_scenario(scenario)
     speed = _positive(speed, "speed")
-    if isinstance(t0, bool) or not isinstance(t0, (int, float)) or not finite(t0):
-        raise ValueError(f"t0: must be a finite time in seconds, got {short_repr(t0)}")
+    t0 = _seconds(t0, "t0")
     pts: list = []
     if extra is not None:
         e = points(extra, "extra")
@@ -205,7 +203,7 @@ def earliest_path(
                 scenario.goal,
                 pts,
                 _flag(corners, "corners"),
-                float(t0),
+                t0,
                 speed,
                 horizon,
                 left,
@@ -215,6 +213,13 @@ def earliest_path(
             f"earliest_path: the time limit of {cfg.time_limit_s:g} s passed before a path was found"
         ) from None
     return None if found is None else of_record(found, speed)
+
+
+def _seconds(v: Any, name: str) -> float:
+    """A finite time in seconds (ValueError naming ``name`` otherwise)."""
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not finite(v):
+        raise ValueError(f"{name}: must be a finite time in seconds, got {short_repr(v)}")
+    return float(v)
 
 
 def _flag(v: Any, name: str) -> bool:

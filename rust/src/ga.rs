@@ -301,9 +301,11 @@ pub fn roadmap_seeds(p: &Problem, started: Instant) -> (Vec<Vec<P2>>, bool) {
         // Planning in time: the earliest arrival through the roadmap's corners (safe intervals,
         // exact waits), as a route the GA times as it times every path; then the roadmap's
         // routes around where the movers will be (behind them).
-        if let Some(route) = timed_seed(env, traffic, start, goal, &halted) {
-            if p.cfg.population_size > 1 && !seeds.contains(&route) {
-                seeds.push(route);
+        if p.cfg.population_size > 1 {
+            if let Some(route) = timed_seed(env, traffic, start, goal, &halted) {
+                if !seeds.contains(&route) {
+                    seeds.push(route);
+                }
             }
         }
         let routes = timing::snapshot_routes(

@@ -81,7 +81,8 @@ impl Piece {
         let g = 0.5 * (5f64.sqrt() - 1.0);
         let (mut p, mut q) = (x1 - g * (x1 - x0), x0 + g * (x1 - x0));
         let (mut cp, mut cq) = (c(p), c(q));
-        let mut best = (c(dlo), dlo).min_by_clearance((c(dhi), dhi));
+        let (c_lo, c_hi) = (c(dlo), c(dhi));
+        let mut best = (c_lo, dlo).min_by_clearance((c_hi, dhi));
         // The clearance changes at most this fast with the departure (the frame's ends move at
         // the robot's and the piece's speeds): a bracket whose ends keep need + lip · width
         // holds no departure nearer than need.
@@ -109,12 +110,12 @@ impl Piece {
         if cmin >= need {
             return None;
         }
-        let t1 = if c(dlo) < need {
+        let t1 = if c_lo < need {
             dlo
         } else {
             bisect(dlo, at, |t| c(t) >= need)
         };
-        let t2 = if c(dhi) < need {
+        let t2 = if c_hi < need {
             dhi
         } else {
             bisect(dhi, at, |t| c(t) >= need)
@@ -142,9 +143,8 @@ impl Piece {
             P2::new(a.x.min(b.x), a.y.min(b.y)),
             P2::new(a.x.max(b.x), a.y.max(b.y)),
         );
-        let gx = (sl.x - lh.x).max(ll.x - sh.x).max(0.0);
-        let gy = (sl.y - lh.y).max(ll.y - sh.y).max(0.0);
-        if gx.is_finite() && gy.is_finite() && gx * gx + gy * gy >= need * need {
+        let gap2 = box_gap2((sl, sh), (ll, lh));
+        if gap2.is_finite() && gap2 >= need * need {
             return false;
         }
         let pts = [
@@ -158,10 +158,16 @@ impl Piece {
             bl = P2::new(bl.x.min(p.x), bl.y.min(p.y));
             bh = P2::new(bh.x.max(p.x), bh.y.max(p.y));
         }
-        let dx = (self.lo.x - bh.x).max(bl.x - self.hi.x).max(0.0);
-        let dy = (self.lo.y - bh.y).max(bl.y - self.hi.y).max(0.0);
-        dx * dx + dy * dy < need * need || !(dx.is_finite() && dy.is_finite())
+        let gap2 = box_gap2((self.lo, self.hi), (bl, bh));
+        gap2 < need * need || !gap2.is_finite()
     }
+}
+
+/// The squared gap between two boxes (lo, hi) (0 when they meet; NaN or inf from unbounded ones).
+fn box_gap2((alo, ahi): (P2, P2), (blo, bhi): (P2, P2)) -> f64 {
+    let dx = (alo.x - bhi.x).max(blo.x - ahi.x).max(0.0);
+    let dy = (alo.y - bhi.y).max(blo.y - ahi.y).max(0.0);
+    dx * dx + dy * dy
 }
 
 /// The pieces by where they can be: a uniform grid of buckets over the workspace, each piece in
@@ -327,7 +333,9 @@ pub struct Sipp<'e> {
     /// extra points.
     verts: Vec<P2>,
     corners: usize,
-    safe: Vec<Option<Vec<(f64, f64)>>>,
+    /// Per vertex, where its safe intervals lie in `intervals` (computed on first use).
+    safe: Vec<Option<(u32, u32)>>,
+    intervals: Vec<(f64, f64)>,
     /// Per vertex, the legs to every vertex: 0 not asked, 1 free, 2 blocked.
     seen: Vec<Option<Vec<u8>>>,
     seen_bytes: usize,
@@ -382,7 +390,8 @@ impl<'e> Sipp<'e> {
             need,
             horizon,
             verts,
-            safe: (0..n).map(|_| None).collect(),
+            safe: vec![None; n],
+            intervals: Vec::new(),
             seen: (0..n).map(|_| None).collect(),
             seen_bytes: 0,
             seen_budget: SEEN_BYTES,
@@ -390,8 +399,9 @@ impl<'e> Sipp<'e> {
         }
     }
 
-    /// Vertex v's safe intervals from `t0` to the horizon: [start, end] each, ascending.
-    fn safe(&mut self, v: usize, t0: f64) -> &[(f64, f64)] {
+    /// Where vertex v's safe intervals from `t0` to the horizon lie in `intervals`: [start, end]
+    /// each, ascending.
+    fn safe(&mut self, v: usize, t0: f64) -> std::ops::Range<usize> {
         if self.safe[v].is_none() {
             let p = self.verts[v];
             self.buckets.near(p, p, &mut self.near);
@@ -401,20 +411,21 @@ impl<'e> Sipp<'e> {
                 })
                 .collect();
             bad.sort_by(|x, y| cmp_f64(x.0, y.0));
-            let mut out = Vec::new();
+            let first = self.intervals.len() as u32;
             let mut from = t0;
             for (b1, b2) in bad {
                 if b1 > from {
-                    out.push((from, b1));
+                    self.intervals.push((from, b1));
                 }
                 from = from.max(b2);
             }
             if from <= self.horizon {
-                out.push((from, self.horizon));
+                self.intervals.push((from, self.horizon));
             }
-            self.safe[v] = Some(out);
+            self.safe[v] = Some((first, self.intervals.len() as u32));
         }
-        self.safe[v].as_deref().unwrap_or(&[])
+        let (first, end) = self.safe[v].unwrap_or((0, 0));
+        first as usize..end as usize
     }
 
     /// The vertices a leg from v may lead to, ascending. A corner is entered and left only along
@@ -568,7 +579,8 @@ impl<'e> Sipp<'e> {
         let goal = self.verts[1];
         let speed = self.speed;
         let h = move |p: P2| dist(p, goal) / speed;
-        let first = self.safe(0, t0).first().copied();
+        let starts = self.safe(0, t0);
+        let first = self.intervals[starts].first().copied();
         if !matches!(first, Some((s, _)) if s <= t0) {
             return Some(None); // a mover covers the start at t0
         }
@@ -616,17 +628,18 @@ impl<'e> Sipp<'e> {
                 {
                     continue;
                 }
-                let intervals = self.safe(w as usize, t0).to_vec();
+                let range = self.safe(w as usize, t0);
                 // Only the intervals this leg could reach earlier than found so far are tried.
                 let reach =
                     |k: usize, iv| improves(&best, &states, &closed, (w, k as u32), iv, g + span);
-                if !intervals.iter().enumerate().any(|(k, &iv)| reach(k, iv))
+                if !(self.intervals[range.clone()].iter().enumerate()).any(|(k, &iv)| reach(k, iv))
                     || !self.sees(v, w as usize)
                 {
                     continue;
                 }
                 self.collect_blocked(a, b, span, g, end);
-                for (k, &(s, e)) in intervals.iter().enumerate() {
+                for (k, i) in range.enumerate() {
+                    let (s, e) = self.intervals[i];
                     let (lo, hi) = (g.max(s - span), end.min(e - span));
                     if lo > hi
                         || !improves(&best, &states, &closed, (w, k as u32), (s, e), g + span)
@@ -665,7 +678,8 @@ impl<'e> Sipp<'e> {
 
     /// The end of the safe interval of vertex v that holds time g.
     fn interval_end(&mut self, v: usize, g: f64, t0: f64) -> f64 {
-        (self.safe(v, t0).iter())
+        let range = self.safe(v, t0);
+        (self.intervals[range].iter())
             .find(|&&(s, e)| s <= g && g <= e)
             .map_or(g, |iv| iv.1)
     }
