@@ -232,36 +232,83 @@ def random_smoothings(n, seed=0):
     return counts
 
 
-def depot_rows(seeds):
+def depot_rows(seeds, footprint=None):
     """``plan(method="ours", min_turn_radius=0.5)`` on the ROS depot map with a 0.2 m robot (its
     default band of clearance), free headings and east -> north headings, on the start/goal pairs
     of benches/maps.py, each with ``seeds`` seeds on one prepared workspace (first calls only: no
-    plan repeats another): median plan time and how many drivable."""
+    plan repeats another): median plan time and how many drivable. With ``footprint`` (a
+    ``gapath_rs.Footprint``) the plans check its swept area, and every drivable one is judged by
+    shapely at poses every 5 mm."""
     from gapath_rs import maps
     from maps import DEPOT_PAIRS
 
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+    from footprint_judge import footprint_hits
+
     root = Path(__file__).resolve().parents[1] / "examples"
     ws = gapath_rs.Workspace(maps.load_ros_map(root / "depot.yaml"), robot_radius=0.2)
-    lines = ["| depot pair | headings | drivable | plan ms, median (max) |", "|---|---|---|---|"]
+    judged = "" if footprint is None else " poses hitting by shapely |"
+    lines = [
+        f"| depot pair | headings | drivable | plan ms, median (max) |{judged}",
+        "|---|---|---|---|",
+    ]
+    if footprint is not None:
+        lines[1] += "---|"
     rows = []
     for name, (s, g) in DEPOT_PAIRS.items():
         for label, h in (
             ("free", {}),
             ("east -> north", dict(start_heading=0.0, goal_heading=math.pi / 2)),
         ):
-            times, ok = [], 0
+            times, ok, hits = [], 0, 0
             for seed in range(seeds):
                 t0 = time.perf_counter()
-                r = ws.plan(s, g, method="ours", seed=100 + seed, min_turn_radius=0.5, **h)
+                fp = {} if footprint is None else {"footprint": footprint}
+                r = ws.plan(s, g, method="ours", seed=100 + seed, min_turn_radius=0.5, **h, **fp)
                 times.append(time.perf_counter() - t0)
                 ok += bool(r.smooth is not None and r.smooth.drivable)
-            rows.append(dict(pair=name, headings=label, drivable=ok, runs=seeds, plan_s=times))
+                if footprint is not None and r.smooth is not None and r.smooth.drivable:
+                    hits += footprint_hits(ws.query(s, g), footprint, r.smooth, step=0.005)
+            rows.append(
+                dict(pair=name, headings=label, drivable=ok, runs=seeds, plan_s=times, hits=hits)
+            )
             lines.append(
                 f"| {name} | {label} | {ok}/{seeds} | {1e3 * statistics.median(times):.1f}"
-                f" ({1e3 * max(times):.1f}) |"
+                f" ({1e3 * max(times):.1f}) |" + ("" if footprint is None else f" {hits} |")
             )
     print("\n".join(lines))
     return rows
+
+
+def footprint_cases(n, samples=200):
+    """``n`` random footprint motions (lines, arcs, turns on the spot among rectangles, discs and
+    polygons; tests/footprint_judge.py) judged by shapely at ``samples`` poses each: how many the
+    samples disagree with, and the exact test's median time per call (µs)."""
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+    from footprint_judge import BOUNDS, exact_free, random_case, sampled_verdict
+    from gapath_rs import _core
+
+    rng = np.random.default_rng(2026)
+    counts = {"cases": n, "free": 0, "disagree": 0, "samples": samples}
+    times = []
+    for case in range(n):
+        fp, obstacles, kind, args = random_case(rng, case)
+        env = _core.Environment(list(BOUNDS), obstacles, 0.0, footprint=list(fp.points))
+        t0 = time.perf_counter()
+        exact_free(env, kind, args)
+        times.append(time.perf_counter() - t0)
+        free, agreed = sampled_verdict(env, kind, args, fp, obstacles, samples)
+        counts["free"] += free
+        counts["disagree"] += not agreed
+        if case % 1000 == 0:
+            progress("footprint cases", case, n)
+    counts["median_us"] = 1e6 * statistics.median(times)
+    print(
+        f"footprint cases: {n} ({counts['free']} free), disagreeing with {samples} sampled poses:"
+        f" {counts['disagree']}; exact test median {counts['median_us']:.1f} µs a call (through"
+        " Python)"
+    )
+    return counts
 
 
 def main(argv=None):
@@ -271,6 +318,13 @@ def main(argv=None):
     ap.add_argument("--ompl", action="store_true", help="add OMPL's Dubins RRT* (1 s per scenario)")
     ap.add_argument("--json", help="write the figures here")
     ap.add_argument(
+        "--footprints",
+        type=int,
+        default=0,
+        metavar="N",
+        help="add N random footprint motions judged by shapely, and the depot with a rectangle",
+    )
+    ap.add_argument(
         "--depot",
         type=int,
         default=0,
@@ -278,10 +332,18 @@ def main(argv=None):
         help="add the depot map, SEEDS plans a pair",
     )
     args = ap.parse_args(argv)
+    extra = {}
+    if args.footprints:
+        extra["footprint_cases"] = footprint_cases(args.footprints)
+        # A 0.6 x 0.4 m robot, its rear axle 0.2 m in: the 0.2 m disc fits inside it.
+        car = gapath_rs.Footprint.rect(0.6, 0.4, 0.2)
+        extra["depot_footprint"] = depot_rows(max(args.depot, 1), footprint=car)
     if args.depot:
         depot = depot_rows(args.depot)
-        if not args.families:
-            return
+    if not args.families:
+        if args.json:
+            Path(args.json).write_text(json.dumps(extra, indent=1))
+        return
     rows = []
     for fam in args.families.split(","):
         rows += family_rows(fam, args.ompl)
@@ -320,7 +382,7 @@ def main(argv=None):
             )
         out.append(line + " |")
     print("\n".join(out))
-    summary = {"rows": rows, "depot": depot if args.depot else []}
+    summary = {"rows": rows, "depot": depot if args.depot else [], **extra}
     if args.random:
         c = random_smoothings(args.random)
         summary["random"] = c

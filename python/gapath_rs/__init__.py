@@ -14,6 +14,7 @@ and friends): the same API and the same runs.
 
 from . import backends, examples
 from .config import Config
+from .footprint import Footprint
 from .multiobjective import ParetoPath, ParetoResult, pareto, path_objectives
 from .planner import plan, plan_many, roadmap_path
 from .replanning import Planner
@@ -46,6 +47,7 @@ def __dir__():
 
 __all__ = [
     "Config",
+    "Footprint",
     "PlanResult",
     "Scenario",
     "Rect",

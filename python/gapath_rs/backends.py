@@ -44,7 +44,7 @@ class Backend:
         cached."""
         margin = 0.0 if cfg is None else cfg.safety_margin
         preferred = 0.0 if cfg is None else cfg.preferred_clearance
-        drive = (0.0, None, None) if cfg is None else drive_of(cfg)
+        drive = (0.0, None, None, None) if cfg is None else drive_of(cfg)
         key = (self.name, margin, preferred, drive, traffic)
         cache = scenario._environments
         env = cache.get(key)
@@ -68,11 +68,12 @@ class Backend:
         scenario: Any,
         safety_margin: float,
         preferred: float,
-        drive: Tuple = (0.0, None, None),
+        drive: Tuple = (0.0, None, None, None),
         traffic: Optional[Tuple] = None,
         time_limit_s: Optional[float] = None,
     ) -> Any:
-        """The environment; ``drive`` is (min_turn_radius, start_heading, goal_heading);
+        """The environment; ``drive`` is (min_turn_radius, start_heading, goal_heading,
+        footprint points or None);
         ``traffic`` is (movers, t0, speed, wait_step, max_wait); past ``time_limit_s`` seconds
         the core's build raises TimeoutError."""
         raise NotImplementedError
@@ -222,9 +223,10 @@ BYTES_PER_OBSTACLE = 2560
 BYTES_PER_POINT = 64
 
 
-def drive_of(cfg: Any) -> Tuple[float, Optional[float], Optional[float]]:
-    """(min_turn_radius, start_heading, goal_heading) of a Config."""
-    return (cfg.min_turn_radius, cfg.start_heading, cfg.goal_heading)
+def drive_of(cfg: Any) -> Tuple[float, Optional[float], Optional[float], Optional[tuple]]:
+    """(min_turn_radius, start_heading, goal_heading, footprint points or None) of a Config."""
+    fp = None if cfg.footprint is None else cfg.footprint.points
+    return (cfg.min_turn_radius, cfg.start_heading, cfg.goal_heading, fp)
 
 
 def movers(scenario: Any) -> List[Tuple[Any, Tuple[float, float], Any, Any]]:
@@ -291,7 +293,7 @@ class CoreBackend(Backend):
         scenario,
         safety_margin,
         preferred,
-        drive=(0.0, None, None),
+        drive=(0.0, None, None, None),
         traffic=None,
         time_limit_s=None,
     ):
@@ -301,9 +303,10 @@ class CoreBackend(Backend):
             scenario.robot_radius,
             safety_margin,
             preferred,
-            *drive,
+            *drive[:3],
             traffic,
             time_limit_s,
+            drive[3] if len(drive) > 3 else None,
         )
 
     def prepare_roadmap(self, env, time_limit_s=None):
@@ -388,16 +391,21 @@ class ReferenceBackend(Backend):
         scenario,
         safety_margin,
         preferred,
-        drive=(0.0, None, None),
+        drive=(0.0, None, None, None),
         traffic=None,
         time_limit_s=None,
     ):
+        if len(drive) > 3 and drive[3] is not None:
+            raise ValueError(
+                "footprint: the reference backend has none (it is the oracle of the paper's"
+                " disc robot); use backend=CORE"
+            )
         from .reference.environment import Environment
         from .reference.timing import Traffic
 
         shapes = [self.shape(o) for o in scenario.obstacles]
         env = Environment(scenario.bounds, shapes, scenario.robot_radius, safety_margin, preferred)
-        env.drive = drive if drive[0] > 0.0 else None
+        env.drive = drive[:3] if drive[0] > 0.0 else None
         if traffic is not None:
             ms, t0, speed, wait_step, max_wait = traffic
             env.traffic = Traffic(tuple(self.movers(ms)), t0, speed, wait_step, max_wait)

@@ -261,7 +261,22 @@ def _plan_options(args: argparse.Namespace) -> Dict[str, Any]:
         if v is not None:
             # Any number of degrees is a direction: 450 is 90 (the API refuses over a full turn).
             options[name] = math.radians(math.remainder(v, 360.0) if math.isfinite(v) else v)
+    if args.footprint is not None:
+        options["footprint"] = args.footprint
     return options
+
+
+def _footprint_arg(text: str) -> Dict[str, float]:
+    """``--footprint L,W[,OFFSET]``: a rectangle's length, width and rear-axle offset."""
+    try:
+        v = [float(x) for x in text.split(",")]
+    except ValueError:
+        v = []
+    if len(v) not in (2, 3):
+        raise argparse.ArgumentTypeError(
+            f"expected LENGTH,WIDTH or LENGTH,WIDTH,REAR_AXLE_OFFSET (numbers), got {text!r}"
+        )
+    return dict(zip(("length", "width", "rear_axle_offset"), v))
 
 
 def _plan_all_queries(args: argparse.Namespace, options: Dict[str, Any]) -> int:
@@ -411,15 +426,27 @@ def _drivable_report(r, unit: str) -> list:
         verdict = "drivable"
     elif not s.feasible:
         verdict = "NOT drivable: a piece is blocked"
+        if r.config.footprint is not None:
+            verdict += " (by the footprint's swept area, or a turn on the spot it cannot make)"
     else:
         where = ", ".join(f"({x:.4g}, {y:.4g})" for x, y in s.path[list(s.spot_turns)])
         heading = f"; the {s.heading_failed} heading is not met" if s.heading_failed else ""
         verdict = f"NOT drivable by a car: turns on the spot at {where or 'the ends'}{heading}"
+    fp = r.config.footprint
+    footprint = (
+        []
+        if fp is None
+        else [
+            f"             footprint of {len(fp.points)} corners, reach {fp.reach:.4g} {unit}: its swept"
+            " area checked along every piece"
+        ]
+    )
     return [
         f"drivable     {s.length:.3f} {unit} of lines and arcs of radius >= {s.min_turn_radius:g}"
         f" {unit}: {verdict}",
         f"             {len(s.pieces)} pieces, {s.pushed} corners pushed outward, clearance"
         f" {s.clearance:.6g} {unit}",
+        *footprint,
     ]
 
 
@@ -949,6 +976,14 @@ def build_parser() -> argparse.ArgumentParser:
         type=float,
         metavar="DEG",
         help="with --min-turn-radius: reach the goal with this heading (degrees; default: any)",
+    )
+    p.add_argument(
+        "--footprint",
+        type=_footprint_arg,
+        metavar="L,W[,OFF]",
+        help="with --min-turn-radius: a rectangular robot L long and W wide, its back edge OFF"
+        " behind the path's point (units; default 0); the drivable path is checked with the area"
+        " it sweeps (default: the disc of --robot-radius alone)",
     )
     p.add_argument(
         "--max-speed",

@@ -11,6 +11,7 @@ from typing import Any, Dict, Mapping, Optional, Tuple, Union
 
 from ._check import real
 from ._text import short_repr as _short
+from .footprint import Footprint
 
 METHODS = ("proposed", "traditional", "ours")
 #: Genes a chromosome may carry beyond n_waypoints: its two ends and one repair's detour points
@@ -50,6 +51,10 @@ class Config:
         infeasible segment), and the result carries the smoothed path (workspace units; 0: off).
     start_heading, goal_heading: with min_turn_radius, the headings (radians) the path must leave
         the start and reach the goal with, or None.
+    footprint: with min_turn_radius, the robot's outline (``gapath_rs.Footprint``; a mapping
+        with points, or length, width and rear_axle_offset, will do): the smoothed path's lines,
+        arcs and turns on the spot are checked with the area it sweeps, exactly, and the fitness
+        counts each one blocked as an infeasible segment. None: the disc alone.
     """
 
     population_size: int = 40
@@ -68,6 +73,7 @@ class Config:
     min_turn_radius: float = 0.0
     start_heading: Optional[float] = None
     goal_heading: Optional[float] = None
+    footprint: Optional[Footprint] = None
 
     def __post_init__(self) -> None:
         for name, low in (("population_size", 2), ("max_generations", 0), ("n_waypoints", 0)):
@@ -103,6 +109,11 @@ class Config:
             if t <= 0.0:
                 raise ValueError(f"time_limit_s: must be positive, got {t}")
             object.__setattr__(self, "time_limit_s", t)
+        self._check_drive()
+        self.check_memory()
+
+    def _check_drive(self) -> None:
+        """The headings and the footprint, which need a turning radius."""
         for name in ("start_heading", "goal_heading"):
             h = getattr(self, name)
             if h is not None:
@@ -110,7 +121,11 @@ class Config:
                 if self.min_turn_radius == 0.0:
                     raise ValueError(f"{name}: needs min_turn_radius > 0")
                 object.__setattr__(self, name, h)
-        self.check_memory()
+        object.__setattr__(self, "footprint", Footprint.of(self.footprint))
+        if self.footprint is not None and self.min_turn_radius == 0.0:
+            raise ValueError(
+                "footprint: needs min_turn_radius > 0 (it is checked along the smoothed path)"
+            )
 
     def memory_estimate(self) -> int:
         """Bytes a run needs at most, roughly: three populations of the longest chromosomes (two

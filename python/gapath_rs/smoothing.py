@@ -175,7 +175,9 @@ def smooth(
     where no fillet fits are pushed outward; those that still do not are kept sharp and reported
     (``spot_turns``; ``drivable`` is then False). Of the options, safety_margin applies, and
     time_limit_s (seconds): past it, TimeoutError (the core; the reference smooths in full); Ctrl-C
-    stops it (KeyboardInterrupt)."""
+    stops it (KeyboardInterrupt). With the option footprint (``gapath_rs.Footprint``), each line,
+    arc and turn on the spot is also checked with the area the footprint sweeps; one it cannot
+    make leaves ``feasible`` False."""
     scenario = check_scenario(scenario)
     radius = _radius(min_turn_radius)
     sh = _heading(start_heading, "start_heading")
@@ -187,12 +189,14 @@ def smooth(
         raise ValueError(f"path: expected an (n >= 2, 2) array of points, got shape {a.shape}")
     if not np.isfinite(a).all():
         raise ValueError("path: coordinates must be finite")
-    cfg = Config.resolve(config, **overrides)
+    cfg = Config.resolve(config, min_turn_radius=radius, **overrides)
     b = check_backend(backend)
     with scenario.named_errors():
+        # The fitness's drive does not matter here; a footprint needs its radius to be valid.
+        keep = radius if cfg.footprint is not None else 0.0
         env = b.environment(
             scenario,
-            Config.resolve(cfg, min_turn_radius=0.0, start_heading=None, goal_heading=None),
+            Config.resolve(cfg, min_turn_radius=keep, start_heading=None, goal_heading=None),
         )
         s = b.smooth(env, [tuple(p) for p in a.tolist()], radius, sh, gh, cfg.time_limit_s)
     return SmoothPath.from_record(s, radius)

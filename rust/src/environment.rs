@@ -16,11 +16,12 @@ use parry2d_f64::math::{Pose2, Vector};
 use parry2d_f64::query;
 use parry2d_f64::shape::{Segment, SharedShape};
 
-use crate::arc::Arc;
+use crate::arc::{heading, Arc};
 use crate::broad_phase::{to_parry, BroadPhase, CornerGrid};
 use crate::config::Drive;
 use crate::contact;
 use crate::edge_grid::{EdgeGrid, EDGE_GRID_MIN};
+use crate::footprint::{sweep_meets, swept_box, Footprint, Placed, Sweep};
 use crate::geometry::{
     dist, dist_segment_polygon, tolerance_problem, Corner, Shape, P2, TANGENT_EPS, TOL_REL,
 };
@@ -221,6 +222,8 @@ const SEEN_MAX: usize = 1 << 14;
 thread_local! {
     /// Segment tests met before (`Environment::segment_free_seen`), by their end points' bits.
     static SEEN: RefCell<Remembered<[u64; 4], bool>> = RefCell::new(Remembered::new(SEEN_MAX));
+    /// Footprint line tests met before (`Environment::footprint_line_free_seen`), by the ends' bits.
+    static LINES_SEEN: RefCell<Remembered<[u64; 4], bool>> = RefCell::new(Remembered::new(SEEN_MAX));
     /// Arc tests met before (`Environment::arc_free_seen`), by the arc's bits.
     static ARCS_SEEN: RefCell<Remembered<[u64; 5], bool>> = RefCell::new(Remembered::new(SEEN_MAX));
     /// Segments' clearance shortfalls met before (`Environment::segment_shortfall_seen`).
@@ -333,6 +336,9 @@ pub struct Environment {
     /// Drivable paths: the fitness costs the smoothed path of this turning radius (and headings),
     /// see `crate::smoothing` (`None`: the polyline).
     pub drive: Option<Drive>,
+    /// The robot's footprint, inset by `tol` (touching allowed), checked along the drivable
+    /// pieces beside the disc (`crate::footprint`; `None`: the disc alone).
+    pub footprint: Option<Footprint>,
     /// Planning in time: the moving obstacles' known motion and the robot's pace; the fitness then
     /// costs a path by its earliest arrival (see `crate::motion::Traffic`; `None`: by length).
     pub traffic: Option<Box<Traffic>>,
@@ -501,6 +507,7 @@ impl Environment {
             safety_margin,
             preferred_clearance,
             drive: None,
+            footprint: None,
             traffic: None,
             diag,
             tol,
@@ -585,6 +592,86 @@ impl Environment {
     pub fn with_drive(mut self, drive: Option<Drive>) -> Self {
         self.drive = drive;
         self
+    }
+
+    /// This environment with the robot's `footprint` (robot frame), kept inset by `tol`.
+    pub fn with_footprint(mut self, footprint: Option<Footprint>) -> Self {
+        self.footprint = footprint.map(|f| f.inset(self.tol));
+        self
+    }
+
+    /// True when the footprint (if any) placed as `f0` may move by `sweep`: its swept area in the
+    /// bounds and meeting no obstacle (exact, `crate::footprint`).
+    fn footprint_sweep_free(&self, f0: &Placed, sweep: Sweep) -> bool {
+        let (lo, hi) = swept_box(f0, sweep);
+        let b = self.bounds;
+        if !(lo.x >= b[0] && lo.y >= b[1] && hi.x <= b[2] && hi.y <= b[3]) {
+            return false;
+        }
+        let mut free = true;
+        self.broad.for_each_in_box(lo, hi, |k| {
+            // The padded boxes hold their obstacles: one apart from the swept box cannot meet it.
+            if free
+                && self.broad.box_gap(k, lo, hi) <= 0.0
+                && sweep_meets(&self.obstacles[k], f0, sweep)
+            {
+                free = false;
+            }
+        });
+        free
+    }
+
+    /// True when the footprint (if any) can drive forward along a→b, heading a→b.
+    pub fn footprint_line_free(&self, a: P2, b: P2) -> bool {
+        match &self.footprint {
+            Some(f) if a != b => self.footprint_sweep_free(
+                &f.placed(a, heading(a, b)),
+                Sweep::Line {
+                    d: P2::new(b.x - a.x, b.y - a.y),
+                },
+            ),
+            Some(f) => self.footprint_pose_free(a, 0.0, f),
+            None => true,
+        }
+    }
+
+    fn footprint_pose_free(&self, p: P2, h: f64, f: &Footprint) -> bool {
+        self.footprint_sweep_free(
+            &f.placed(p, h),
+            Sweep::Line {
+                d: P2::new(0.0, 0.0),
+            },
+        )
+    }
+
+    /// True when the footprint (if any) can drive along `arc`, heading along it.
+    pub fn footprint_arc_free(&self, arc: &Arc) -> bool {
+        self.footprint.as_ref().map_or(true, |f| {
+            self.footprint_sweep_free(
+                &f.placed(arc.start_point(), arc.heading_at(arc.start)),
+                Sweep::Turn {
+                    c: arc.center,
+                    phi: arc.sweep,
+                },
+            )
+        })
+    }
+
+    /// True when the footprint (if any) can turn on the spot at p from heading `h` by `dh` radians.
+    pub fn footprint_turn_free(&self, p: P2, h: f64, dh: f64) -> bool {
+        self.footprint.as_ref().map_or(true, |f| {
+            self.footprint_sweep_free(&f.placed(p, h), Sweep::Turn { c: p, phi: dh })
+        })
+    }
+
+    /// [`Environment::footprint_line_free`], remembered per thread (the smoothing of a child's
+    /// path drives most of its parents' lines again).
+    pub fn footprint_line_free_seen(&self, a: P2, b: P2) -> bool {
+        if self.footprint.is_none() {
+            return true;
+        }
+        let key = [a.x.to_bits(), a.y.to_bits(), b.x.to_bits(), b.y.to_bits()];
+        remembered(&LINES_SEEN, self.id, key, || self.footprint_line_free(a, b))
     }
 
     /// The blob of every obstacle: breadth-first over overlapping boxes (neighbours ascending), at
@@ -1186,7 +1273,7 @@ impl Environment {
     /// exact bounding box) and, by the segments' tolerance policy, never nearer an obstacle than
     /// radius − tol (a point robot: nearer than tol, a conservative reading of "entering deeper
     /// than tol", as arcs have no union test). Exact: closed-form arc distances
-    /// ([`Arc::distance_to_shape`]), no sampling.
+    /// ([`Arc::distance_to_shape`]), no sampling. With a footprint, its swept area too.
     pub fn arc_free(&self, arc: &Arc) -> bool {
         let (lo, hi) = arc.bbox();
         if !(self.in_bounds(lo) && self.in_bounds(hi)) {
@@ -1205,7 +1292,7 @@ impl Environment {
                 free = false;
             }
         });
-        free
+        free && self.footprint_arc_free(arc)
     }
 
     /// [`Environment::arc_free`], remembered per thread: the smoothing fillets the same corners

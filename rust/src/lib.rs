@@ -11,6 +11,7 @@ pub mod distance;
 pub mod edge_grid;
 pub mod environment;
 pub mod fitness;
+pub mod footprint;
 pub mod ga;
 pub mod geometry;
 pub mod grid;

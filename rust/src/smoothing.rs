@@ -47,6 +47,20 @@ pub enum Piece {
 }
 
 impl Piece {
+    pub fn start(&self) -> P2 {
+        match self {
+            Piece::Line { a, .. } => *a,
+            Piece::Arc(arc) => arc.start_point(),
+        }
+    }
+
+    pub fn end(&self) -> P2 {
+        match self {
+            Piece::Line { b, .. } => *b,
+            Piece::Arc(arc) => arc.end_point(),
+        }
+    }
+
     pub fn length(&self) -> f64 {
         match self {
             Piece::Line { a, b } => dist(*a, *b),
@@ -75,6 +89,9 @@ pub struct Smooth {
     /// 1: the start heading could not be met, 2: the goal heading, 3: both (the path then starts
     /// or ends with a turn on the spot there). 0: met, or none given.
     pub heading_failed: u8,
+    /// With a footprint: the lines and turns on the spot its swept area cannot make (then not
+    /// `feasible`); 0 without one.
+    pub footprint_blocked: usize,
 }
 
 impl Smooth {
@@ -637,7 +654,7 @@ pub fn drive_cost_plain(
     });
     (
         s.length(),
-        s.spot_turns.len() + s.heading_failed.count_ones() as usize,
+        s.spot_turns.len() + s.heading_failed.count_ones() as usize + s.footprint_blocked,
     )
 }
 
@@ -764,13 +781,15 @@ fn solve(
         pieces.push(Piece::Arc(arc));
     }
     let spot_turns = with_kinks(&pieces, &poly, failed);
+    let footprint_blocked = footprint_blocked(env, &pieces, (start_heading, goal_heading));
     // The lines lie on free legs and the arcs were checked when placed; only a blocked input (or
     // none of that asked for: the fitness's own call) needs the pieces tested.
     let feasible = !check
-        || pieces.iter().all(|p| match p {
-            Piece::Line { a, b } => env.segment_free_seen(*a, *b),
-            Piece::Arc(arc) => env.arc_free_seen(arc),
-        });
+        || (footprint_blocked == 0
+            && pieces.iter().all(|p| match p {
+                Piece::Line { a, b } => env.segment_free_seen(*a, *b),
+                Piece::Arc(arc) => env.arc_free_seen(arc),
+            }));
     Smooth {
         pieces,
         path: poly,
@@ -779,7 +798,45 @@ fn solve(
         merged,
         feasible,
         heading_failed,
+        footprint_blocked,
     }
+}
+
+/// With a footprint, how many of the lines it cannot drive and of the turns on the spot it cannot
+/// make (at joints whose heading jumps, at S and T where a heading given is not met); the arcs
+/// were tested with it when placed. 0 without a footprint.
+fn footprint_blocked(
+    env: &Environment,
+    pieces: &[Piece],
+    (start_heading, goal_heading): (Option<f64>, Option<f64>),
+) -> usize {
+    let (Some(_), Some(first), Some(last)) = (&env.footprint, pieces.first(), pieces.last()) else {
+        return 0;
+    };
+    let blocked_turn = |p: P2, h0: f64, h1: f64| {
+        let dh = crate::arc::turn(h0, h1);
+        dh.abs() > G1_TOL && !env.footprint_turn_free(p, h0, dh)
+    };
+    let mut n = 0;
+    for p in pieces {
+        if let Piece::Line { a, b } = p {
+            n += usize::from(!env.footprint_line_free_seen(*a, *b));
+        }
+    }
+    for w in pieces.windows(2) {
+        n += usize::from(blocked_turn(
+            w[0].end(),
+            end_headings(&w[0]).1,
+            end_headings(&w[1]).0,
+        ));
+    }
+    if let Some(h) = start_heading {
+        n += usize::from(blocked_turn(first.start(), h, end_headings(first).0));
+    }
+    if let Some(h) = goal_heading {
+        n += usize::from(blocked_turn(last.end(), end_headings(last).1, h));
+    }
+    n
 }
 
 /// The heading of travel (radians) where a piece starts and where it ends.

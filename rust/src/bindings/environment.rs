@@ -8,6 +8,7 @@ use super::conversion::{
 use super::timing::{to_traffic, TrafficArg};
 use crate::config::Drive;
 use crate::environment::{give_up, Environment, BUILD_HALTED};
+use crate::footprint::Footprint;
 use crate::geometry::{Shape, P2};
 use crate::{fitness, sweep, visibility};
 use pyo3::exceptions::{PyMemoryError, PyTimeoutError, PyTypeError};
@@ -32,7 +33,7 @@ impl PyEnvironment {
 #[pymethods]
 impl PyEnvironment {
     #[new]
-    #[pyo3(signature = (bounds, obstacles, robot_radius, safety_margin=0.0, preferred_clearance=0.0, min_turn_radius=0.0, start_heading=None, goal_heading=None, traffic=None, time_limit_s=None))]
+    #[pyo3(signature = (bounds, obstacles, robot_radius, safety_margin=0.0, preferred_clearance=0.0, min_turn_radius=0.0, start_heading=None, goal_heading=None, traffic=None, time_limit_s=None, footprint=None))]
     #[allow(clippy::too_many_arguments)] // mirrors the Python signature, argument for argument
     fn new(
         py: Python<'_>,
@@ -46,6 +47,7 @@ impl PyEnvironment {
         goal_heading: Option<f64>,
         traffic: Option<TrafficArg>,
         time_limit_s: Option<f64>,
+        footprint: Option<Vec<(f64, f64)>>,
     ) -> PyResult<Self> {
         // With a time limit (seconds from this call) the build gives up with TimeoutError, in
         // the conversion of the obstacles as in the core's build.
@@ -53,6 +55,9 @@ impl PyEnvironment {
         let over = || deadline.passed();
         let drive = Drive::new(min_turn_radius, start_heading, goal_heading).map_err(err)?;
         let traffic = traffic.as_ref().map(to_traffic).transpose()?;
+        let footprint = footprint
+            .map(|f| Footprint::new(&fpts(&f, "footprint")?).map_err(err))
+            .transpose()?;
         let mut args: Vec<ObstacleArg> = Vec::new();
         for (i, item) in obstacles.try_iter()?.enumerate() {
             if i % 1024 == 0 && over() {
@@ -83,7 +88,11 @@ impl PyEnvironment {
                     preferred_clearance,
                     &halted,
                 )
-                .map(|e| e.with_drive(drive).with_traffic(traffic))
+                .map(|e| {
+                    e.with_drive(drive)
+                        .with_traffic(traffic)
+                        .with_footprint(footprint)
+                })
             })
         })?;
         let env = watch.outcome(env)?;
@@ -113,6 +122,49 @@ impl PyEnvironment {
 
     fn segment_free(&self, a: (f64, f64), b: (f64, f64)) -> PyResult<bool> {
         Ok(self.env.segment_free(fpt(a, "a")?, fpt(b, "b")?))
+    }
+
+    /// True when the footprint (if any) drives forward along a→b, heading a→b.
+    fn footprint_line_free(&self, a: (f64, f64), b: (f64, f64)) -> PyResult<bool> {
+        Ok(self.env.footprint_line_free(fpt(a, "a")?, fpt(b, "b")?))
+    }
+
+    /// True when the footprint (if any) drives along the arc (centre, radius, start angle, sweep;
+    /// radians, sweep > 0 counter-clockwise), heading along it.
+    fn footprint_arc_free(
+        &self,
+        center: (f64, f64),
+        radius: f64,
+        start: f64,
+        sweep: f64,
+    ) -> PyResult<bool> {
+        let c = fpt(center, "center")?;
+        for (name, v) in [("radius", radius), ("start", start), ("sweep", sweep)] {
+            if !v.is_finite() {
+                return Err(err(format!("{name}: must be finite, got {v}")));
+            }
+        }
+        if radius < 0.0 || sweep.abs() > std::f64::consts::TAU {
+            return Err(err(format!(
+                "arc: needs radius >= 0 and |sweep| <= 2 pi, got {radius} and {sweep}"
+            )));
+        }
+        Ok(self.env.footprint_arc_free(&crate::arc::Arc {
+            center: c,
+            radius,
+            start,
+            sweep,
+        }))
+    }
+
+    /// True when the footprint (if any) turns on the spot at p from `heading` by `turn` radians.
+    fn footprint_turn_free(&self, p: (f64, f64), heading: f64, turn: f64) -> PyResult<bool> {
+        if !(heading.is_finite() && turn.is_finite() && turn.abs() <= std::f64::consts::TAU) {
+            return Err(err(format!(
+                "heading, turn: need finite angles and |turn| <= 2 pi, got {heading} and {turn}"
+            )));
+        }
+        Ok(self.env.footprint_turn_free(fpt(p, "p")?, heading, turn))
     }
 
     fn point_free(&self, p: (f64, f64)) -> PyResult<bool> {
