@@ -125,6 +125,8 @@ def plot_result(
     ax.plot(p[:, 0], p[:, 1], color="#2ca02c", zorder=3, label="path", **style)
     if drive is not None:
         draw_smooth(ax, drive)
+        if result.config.footprint is not None:
+            draw_footprints(ax, drive, result.config.footprint)
     for k, (a, b) in enumerate(blocked_segments(scenario, result)):  # only those, in red
         label = "infeasible segment" if k == 0 else "_nolegend_"
         ax.plot([a[0], b[0]], [a[1], b[1]], "-", color="#d62728", lw=2.6, zorder=3.5, label=label)
@@ -187,14 +189,21 @@ def draw_smooth(ax: Any, smooth: Any) -> None:
 
 
 def plot_smooth(
-    scenario: Scenario, smooth: Any, ax: Optional[Any] = None, legend: bool = True
+    scenario: Scenario,
+    smooth: Any,
+    ax: Optional[Any] = None,
+    legend: bool = True,
+    footprint: Any = None,
 ) -> Any:
     """Draw the scenario and a ``SmoothPath``: its lines and arcs, the polyline it follows (dotted),
-    the turns on the spot, start S and target T. Returns the axes."""
+    the turns on the spot, start S and target T, and with a ``Footprint`` its outline at poses
+    along the way. Returns the axes."""
     ax = plot_scenario(scenario, ax, ends=False)
     p = smooth.path
     ax.plot(p[:, 0], p[:, 1], ":", color="#2ca02c", lw=1.0, zorder=3, label="polyline followed")
     draw_smooth(ax, smooth)
+    if footprint is not None:
+        draw_footprints(ax, smooth, footprint)
     rows = smooth.sample(max(smooth.length, 1e-9))
     ax.plot(*rows[0, :2], marker="s", color="black", markersize=7, zorder=5, ls="", label="start S")
     ax.plot(
@@ -227,6 +236,25 @@ def _end_labels(ax: Any, start: Any, goal: Any) -> None:
             weight="bold",
             zorder=6,
             annotation_clip=True,
+        )
+
+
+def draw_footprints(ax: Any, smooth: Any, footprint: Any, count: int = 24) -> None:
+    """The footprint's outline at about ``count`` poses along a SmoothPath, ends included."""
+    from matplotlib import patches
+
+    rows = smooth.sample(max(smooth.length / count, 1e-9))
+    for k, (x, y, h) in enumerate(rows):
+        ax.add_patch(
+            patches.Polygon(
+                footprint.at(x, y, h),
+                closed=True,
+                fill=False,
+                edgecolor="#555555",
+                lw=0.6,
+                zorder=4.4,
+                label="footprint" if k == 0 else "_nolegend_",
+            )
         )
 
 
