@@ -340,7 +340,7 @@ fn robot_side(c: &mut Criterion) {
         t0: 0.0,
     };
     g.bench_function("poses of 2000 pieces at 0.05", |b| {
-        b.iter(|| of_pieces(black_box(&pieces), &s).unwrap().len())
+        b.iter(|| of_pieces(black_box(&pieces), &[], &s).unwrap().len())
     });
     let mut st = Stream::new(3, 0, 0, 0);
     let costs: Vec<u8> = (0..2000 * 2000)

@@ -2,7 +2,8 @@
 smoothings judged by shapely, and (optionally) OMPL's Dubins RRT* on the same poses.
 
     python benches/smoothing.py [--families paper,cluttered,polygons] [--random 10000] [--ompl]
-                                [--depot SEEDS] [--json docs/smoothing.json]
+                                [--depot SEEDS] [--reversing SEEDS] [--footprints N]
+                                [--json docs/smoothing.json]
 
 R = 5% of the workspace's shorter side. Per scenario of each family:
 - "smooth ours": the path of method ours (no radius) smoothed: drivable (feasible, no turn on the
@@ -16,6 +17,10 @@ Random smoothings: roadmap paths between random free points of the shared scenar
 waypoints jittered, random R in [1%, 10%] of the side; every piece of each result judged by shapely
 at points every 0.2% of the side (the exact test must never be more permissive than the samples),
 every arc's radius against R, and G1 continuity at the joints.
+--reversing: plan(reverse=True) on examples/bay.json and kerb.json (with --ompl, OMPL's RRT* on a
+Reeds–Shepp space from the same poses). --footprints N: N random footprint motions judged by
+shapely at sampled poses, and the depot with a 0.6 x 0.4 m rectangle (every drivable plan's poses
+judged too).
 """
 
 import argparse
@@ -147,13 +152,15 @@ def family_rows(fam, ompl):
     return rows
 
 
-def run_ompl(sc, R, h):
+def run_ompl(sc, R, h, goal_h=None, space_kind="dubins", seconds=1.0):
+    """OMPL's RRT* on a Dubins (or Reeds–Shepp) state space of radius R from (start, h) to
+    (goal, goal_h or h), ``seconds`` of planning, simplified, judged at dense states."""
     from gapath_rs.backends import CORE
     from ompl import base as ob
     from ompl import geometric as og
 
     env = CORE.environment(sc)
-    space = ob.DubinsStateSpace(R)
+    space = ob.DubinsStateSpace(R) if space_kind == "dubins" else ob.ReedsSheppStateSpace(R)
     b = ob.RealVectorBounds(2)
     x0, y0, x1, y1 = sc.bounds
     b.setLow(0, x0)
@@ -166,13 +173,13 @@ def run_ompl(sc, R, h):
     si = ss.getSpaceInformation()
     si.setStateValidityCheckingResolution(0.002)
     start, goal = space.allocState(), space.allocState()
-    for st, p in ((start, sc.start), (goal, sc.goal)):
+    for st, p, yaw in ((start, sc.start, h), (goal, sc.goal, h if goal_h is None else goal_h)):
         st.setX(p[0])
         st.setY(p[1])
-        st.setYaw(h)
+        st.setYaw(yaw)
     ss.setStartAndGoalStates(start, goal)
     ss.setPlanner(og.RRTstar(si))
-    ok = bool(ss.solve(1.0)) and ss.haveExactSolutionPath()
+    ok = bool(ss.solve(seconds)) and ss.haveExactSolutionPath()
     if not ok:
         return dict(ompl_found=False, ompl_length=math.inf)
     ss.simplifySolution()
@@ -311,12 +318,81 @@ def footprint_cases(n, samples=200):
     return counts
 
 
+#: The reversing scenes (examples/) and their start and goal headings.
+REVERSING = {"bay": (0.0, -math.pi / 2), "kerb": (0.0, 0.0)}
+
+
+def reversing_rows(seeds, ompl):
+    """``plan(method="ours", min_turn_radius=1, reverse=True)`` on the reversing scenes with
+    ``seeds`` seeds: drivable, median plan time, length, gear changes, backward length; the
+    forward-only plan's verdict; with ``ompl``, RRT* on OMPL's Reeds–Shepp space (1 s,
+    simplified) from the same poses, and ours ÷ its length."""
+    lines = [
+        "| scene | forward only: drivable | reverse: drivable | plan ms, median | length |"
+        " gear changes | backward length |"
+        + (" OMPL RS RRT* 1 s: found, length, ours ÷ OMPL |" if ompl else ""),
+        "|---|---|---|---|---|---|---|" + ("---|" if ompl else ""),
+    ]
+    rows = []
+    for name, (sh, gh) in REVERSING.items():
+        sc = gapath_rs.load_scenario(gapath_rs.examples.path(f"{name}.json"))
+        drive = dict(min_turn_radius=1.0, start_heading=sh, goal_heading=gh)
+        fwd = gapath_rs.plan(sc, method="ours", seed=0, **drive).smooth
+        times, found = [], []
+        for seed in range(seeds):
+            t0 = time.perf_counter()
+            r = gapath_rs.plan(sc, method="ours", seed=seed, reverse=True, **drive)
+            times.append(time.perf_counter() - t0)
+            found.append(r.smooth)
+        best = min((s for s in found if s.drivable), key=lambda s: s.length, default=None)
+        row = dict(
+            scene=name,
+            forward_drivable=fwd.drivable,
+            drivable=sum(s.drivable for s in found),
+            runs=seeds,
+            plan_s=times,
+            length=None if best is None else best.length,
+            gear_changes=None if best is None else best.gear_changes,
+            reverse_length=None if best is None else best.reverse_length,
+        )
+        line = (
+            f"| {name} | {fwd.drivable} | {row['drivable']}/{seeds} |"
+            f" {1e3 * statistics.median(times):.1f} |"
+            + (
+                " - | - | - |"
+                if best is None
+                else f" {best.length:.3f} | {best.gear_changes} | {best.reverse_length:.3f} |"
+            )
+        )
+        if ompl:
+            o = run_ompl(sc, 1.0, sh, gh, "reeds_shepp")
+            row.update(o)
+            ratio = best.length / o["ompl_length"] if best is not None and o["ompl_found"] else None
+            line += (
+                f" {o['ompl_found']} ({o.get('ompl_blocked_states', 0)} states blocked),"
+                f" {o['ompl_length']:.3f}, {ratio:.4f} |"
+                if ratio
+                else f" {o['ompl_found']}, - |"
+            )
+        rows.append(row)
+        lines.append(line)
+    print("\n".join(lines))
+    return rows
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--families", default="paper,cluttered,polygons")
     ap.add_argument("--random", type=int, default=10000, help="random smoothings (default 10000)")
     ap.add_argument("--ompl", action="store_true", help="add OMPL's Dubins RRT* (1 s per scenario)")
     ap.add_argument("--json", help="write the figures here")
+    ap.add_argument(
+        "--reversing",
+        type=int,
+        default=0,
+        metavar="SEEDS",
+        help="add the reversing scenes (examples/bay.json, kerb.json), SEEDS plans each",
+    )
     ap.add_argument(
         "--footprints",
         type=int,
@@ -333,6 +409,8 @@ def main(argv=None):
     )
     args = ap.parse_args(argv)
     extra = {}
+    if args.reversing:
+        extra["reversing"] = reversing_rows(args.reversing, args.ompl)
     if args.footprints:
         extra["footprint_cases"] = footprint_cases(args.footprints)
         # A 0.6 x 0.4 m robot, its rear axle 0.2 m in: the 0.2 m disc fits inside it.

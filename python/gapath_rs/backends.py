@@ -44,7 +44,7 @@ class Backend:
         cached."""
         margin = 0.0 if cfg is None else cfg.safety_margin
         preferred = 0.0 if cfg is None else cfg.preferred_clearance
-        drive = (0.0, None, None, None) if cfg is None else drive_of(cfg)
+        drive = (0.0, None, None, None, None) if cfg is None else drive_of(cfg)
         key = (self.name, margin, preferred, drive, traffic)
         cache = scenario._environments
         env = cache.get(key)
@@ -130,9 +130,11 @@ class Backend:
         start_heading: Optional[float],
         goal_heading: Optional[float],
         time_limit_s: Optional[float] = None,
+        reverse: Optional[Tuple[float, float, float]] = None,
     ) -> Any:
         """The smoothed path (a record with the fields of ``_core.Smooth``); TimeoutError past
-        ``time_limit_s`` seconds."""
+        ``time_limit_s`` seconds. reverse: (penalty, gear change cost, min reverse length) to
+        let the car drive backward (``Config.reversing``)."""
         raise NotImplementedError
 
     def run(
@@ -223,10 +225,11 @@ BYTES_PER_OBSTACLE = 2560
 BYTES_PER_POINT = 64
 
 
-def drive_of(cfg: Any) -> Tuple[float, Optional[float], Optional[float], Optional[tuple]]:
-    """(min_turn_radius, start_heading, goal_heading, footprint points or None) of a Config."""
+def drive_of(cfg: Any) -> Tuple[Any, ...]:
+    """(min_turn_radius, start_heading, goal_heading, footprint points or None, reversing or
+    None) of a Config."""
     fp = None if cfg.footprint is None else cfg.footprint.points
-    return (cfg.min_turn_radius, cfg.start_heading, cfg.goal_heading, fp)
+    return (cfg.min_turn_radius, cfg.start_heading, cfg.goal_heading, fp, cfg.reversing())
 
 
 def movers(scenario: Any) -> List[Tuple[Any, Tuple[float, float], Any, Any]]:
@@ -307,6 +310,7 @@ class CoreBackend(Backend):
             traffic,
             time_limit_s,
             drive[3] if len(drive) > 3 else None,
+            drive[4] if len(drive) > 4 else None,
         )
 
     def prepare_roadmap(self, env, time_limit_s=None):
@@ -338,9 +342,13 @@ class CoreBackend(Backend):
             env, list(movers), pos, goal, t0, speed, wait_step, max_wait, step, horizon, routes
         )
 
-    def smooth(self, env, path, radius, start_heading, goal_heading, time_limit_s=None):
+    def smooth(
+        self, env, path, radius, start_heading, goal_heading, time_limit_s=None, reverse=None
+    ):
         pts = [tuple(map(float, p)) for p in path]
-        return self.core.smooth(env, pts, radius, start_heading, goal_heading, time_limit_s)
+        return self.core.smooth(
+            env, pts, radius, start_heading, goal_heading, time_limit_s, reverse
+        )
 
     def run(self, env, start, goal, method, seed, cfg, population=None):
         return self.core.plan(env, start, goal, method, seed, cfg, population)
@@ -395,11 +403,12 @@ class ReferenceBackend(Backend):
         traffic=None,
         time_limit_s=None,
     ):
-        if len(drive) > 3 and drive[3] is not None:
-            raise ValueError(
-                "footprint: the reference backend has none (it is the oracle of the paper's"
-                " disc robot); use backend=CORE"
-            )
+        for k, name in ((3, "footprint"), (4, "reverse")):
+            if len(drive) > k and drive[k] is not None:
+                raise ValueError(
+                    f"{name}: the reference backend has none (it is the oracle of the paper's"
+                    " forward disc robot); use backend=CORE"
+                )
         from .reference.environment import Environment
         from .reference.timing import Traffic
 
@@ -473,9 +482,16 @@ class ReferenceBackend(Backend):
         args = (t0, speed, wait_step, max_wait, iterations, seed)
         return timing.refine(env, ms, pts, found[0], found[1], *args)
 
-    def smooth(self, env, path, radius, start_heading, goal_heading, time_limit_s=None):
+    def smooth(
+        self, env, path, radius, start_heading, goal_heading, time_limit_s=None, reverse=None
+    ):
         from .reference import smoothing
 
+        if reverse is not None:
+            raise ValueError(
+                "reverse: the reference backend has none (it is the oracle of the paper's forward"
+                " disc robot); use backend=CORE"
+            )
         # The oracle smooths in full: its time limit is not checked.
 
         pts = [tuple(map(float, p)) for p in path]
@@ -555,6 +571,7 @@ class ReferenceSmooth:
             else ("line", p.a, p.b)
             for p in s.pieces
         ]
+        self.gears = [1] * len(self.pieces)
         self.path = list(s.path)
         self.spot_turns = list(s.spot_turns)
         self.pushed = s.pushed

@@ -55,6 +55,13 @@ class Config:
         with points, or length, width and rear_axle_offset, will do): the smoothed path's lines,
         arcs and turns on the spot are checked with the area it sweeps, exactly, and the fitness
         counts each one blocked as an infeasible segment. None: the disc alone.
+    reverse: with min_turn_radius, a car that may drive backward: where the forward smoothing
+        would turn on the spot or miss a heading, the cheapest free Reeds–Shepp connection takes
+        its place (the core only).
+    reverse_penalty: each unit driven backward costs this many (>= 1).
+    gear_change_cost: each change of gear costs this many units (>= 0; None: one
+        min_turn_radius).
+    min_reverse_length: no backward run shorter than this (units, >= 0).
     """
 
     population_size: int = 40
@@ -74,6 +81,10 @@ class Config:
     start_heading: Optional[float] = None
     goal_heading: Optional[float] = None
     footprint: Optional[Footprint] = None
+    reverse: bool = False
+    reverse_penalty: float = 2.0
+    gear_change_cost: Optional[float] = None
+    min_reverse_length: float = 0.0
 
     def __post_init__(self) -> None:
         for name, low in (("population_size", 2), ("max_generations", 0), ("n_waypoints", 0)):
@@ -126,6 +137,29 @@ class Config:
             raise ValueError(
                 "footprint: needs min_turn_radius > 0 (it is checked along the smoothed path)"
             )
+        if not isinstance(self.reverse, bool):
+            raise TypeError(f"reverse: expected True or False, got {type(self.reverse).__name__}")
+        if self.reverse and self.min_turn_radius == 0.0:
+            raise ValueError("reverse: needs min_turn_radius > 0")
+        penalty = _real(self.reverse_penalty, "reverse_penalty")
+        if penalty < 1.0:
+            raise ValueError(f"reverse_penalty: must be >= 1, got {penalty}")
+        object.__setattr__(self, "reverse_penalty", penalty)
+        for name in ("gear_change_cost", "min_reverse_length"):
+            v = getattr(self, name)
+            if v is not None or name == "min_reverse_length":
+                v = _real(v, name)
+                if v < 0.0:
+                    raise ValueError(f"{name}: must be >= 0 (workspace units), got {v}")
+                object.__setattr__(self, name, v)
+
+    def reversing(self) -> Optional[Tuple[float, float, float]]:
+        """(reverse_penalty, gear change cost in units, min_reverse_length) when reversing, else
+        None: what the core's smoothing takes."""
+        if not self.reverse:
+            return None
+        change = self.min_turn_radius if self.gear_change_cost is None else self.gear_change_cost
+        return (self.reverse_penalty, change, self.min_reverse_length)
 
     def memory_estimate(self) -> int:
         """Bytes a run needs at most, roughly: three populations of the longest chromosomes (two

@@ -171,16 +171,42 @@ def plot_result(
 def draw_smooth(ax: Any, smooth: Any) -> None:
     """A ``SmoothPath``: its lines and arcs (one colour, arcs drawn as arcs), the corners kept sharp
     (turns on the spot) marked."""
-    rows = smooth.sample(max(smooth.length / 2000.0, 1e-9))
-    ax.plot(
-        rows[:, 0],
-        rows[:, 1],
-        "-",
-        color="#9467bd",
-        lw=2.0,
-        zorder=3.6,
-        label=f"drivable path (arcs of radius >= {smooth.min_turn_radius:g})",
-    )
+    gears = tuple(getattr(smooth, "gears", ())) or (1,) * len(smooth.pieces)
+    if all(g > 0 for g in gears):
+        rows = smooth.sample(max(smooth.length / 2000.0, 1e-9))
+        ax.plot(
+            rows[:, 0],
+            rows[:, 1],
+            "-",
+            color="#9467bd",
+            lw=2.0,
+            zorder=3.6,
+            label=f"drivable path (arcs of radius >= {smooth.min_turn_radius:g})",
+        )
+    else:
+        from . import poses
+
+        # Piece by piece: backward pieces dashed, in another colour.
+        table = poses.piece_table(smooth.pieces, gears)
+        step = max(smooth.length / 2000.0, 1e-9)
+        drawn = set()
+        for k, g in enumerate(gears):
+            xy = poses.of_pieces(table[k : k + 1], step)[:, 1:3]
+            label = (
+                f"drivable path, forward (arcs of radius >= {smooth.min_turn_radius:g})"
+                if g > 0
+                else "driven backward"
+            )
+            ax.plot(
+                xy[:, 0],
+                xy[:, 1],
+                "-" if g > 0 else "--",
+                color="#9467bd" if g > 0 else "#ff7f0e",
+                lw=2.0,
+                zorder=3.6,
+                label=label if g not in drawn else "_nolegend_",
+            )
+            drawn.add(g)
     if smooth.spot_turns:
         q = smooth.path[list(smooth.spot_turns)]
         ax.plot(

@@ -90,20 +90,22 @@ def of_schedule(
 
 
 #: Columns of a piece table: kind (0 line, 1 arc), then a line's ax, ay, bx, by or an arc's cx, cy,
-#: radius, start angle, sweep; then the piece's length.
-PIECE_COLUMNS = 7
+#: radius, start angle, sweep; then the piece's length and its gear (+1 forward, -1 backward).
+PIECE_COLUMNS = 8
 
 
-def piece_table(pieces: Sequence[Any]) -> np.ndarray:
-    """``SmoothPath.pieces`` as a float64 table (m, 7) (see ``PIECE_COLUMNS``), made once per path."""
+def piece_table(pieces: Sequence[Any], gears: Sequence[int] = ()) -> np.ndarray:
+    """``SmoothPath.pieces`` (and their gears; none: all forward) as a float64 table (m, 8) (see
+    ``PIECE_COLUMNS``), made once per path."""
     t = np.zeros((len(pieces), PIECE_COLUMNS))
     for k, p in enumerate(pieces):
+        gear = float(gears[k]) if k < len(gears) else 1.0
         if p[0] == "line":
             (ax, ay), (bx, by) = p[1], p[2]
-            t[k] = (0.0, ax, ay, bx, by, 0.0, math.hypot(bx - ax, by - ay))
+            t[k] = (0.0, ax, ay, bx, by, 0.0, math.hypot(bx - ax, by - ay), gear)
         else:
             (cx, cy), r, a0, sw = p[1], p[2], p[3], p[4]
-            t[k] = (1.0, cx, cy, r, a0, sw, r * abs(sw))
+            t[k] = (1.0, cx, cy, r, a0, sw, r * abs(sw), gear)
     return t
 
 

@@ -52,11 +52,14 @@ class SmoothPath:
     heading_failed: str
     feasible: bool
     min_turn_radius: float
+    gears: Tuple[int, ...] = ()
     _table: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
+        if not self.gears:
+            object.__setattr__(self, "gears", (1,) * len(self.pieces))
         # The pieces as one table, once: sampling poses is then one vectorised pass.
-        object.__setattr__(self, "_table", _poses.piece_table(self.pieces))
+        object.__setattr__(self, "_table", _poses.piece_table(self.pieces, self.gears))
 
     @classmethod
     def from_record(cls, s: Any, radius: float) -> "SmoothPath":
@@ -81,11 +84,22 @@ class SmoothPath:
             heading_failed=failed,
             feasible=bool(s.feasible),
             min_turn_radius=float(radius),
+            gears=tuple(int(g) for g in s.gears),
         )
 
     @property
     def drivable(self) -> bool:
         return self.feasible and not self.spot_turns and not self.heading_failed
+
+    @property
+    def gear_changes(self) -> int:
+        """How many times the car changes between forward and backward."""
+        return sum(a != b for a, b in zip(self.gears, self.gears[1:]))
+
+    @property
+    def reverse_length(self) -> float:
+        """The length driven backward (units)."""
+        return float(sum(t[6] for t, g in zip(self._table, self.gears) if g < 0))
 
     def sample(self, step: float) -> np.ndarray:
         """Points every ``step`` (units, > 0) along the pieces with the heading of travel: a float64
@@ -127,9 +141,11 @@ class SmoothPath:
             "heading_failed": self.heading_failed,
             "pushed": self.pushed,
             "merged": self.merged,
+            "gear_changes": self.gear_changes,
+            "reverse_length": self.reverse_length,
             "path": self.path.tolist(),
             "pieces": [
-                {"type": "line", "a": list(p[1]), "b": list(p[2])}
+                {"type": "line", "a": list(p[1]), "b": list(p[2]), "gear": g}
                 if p[0] == "line"
                 else {
                     "type": "arc",
@@ -137,8 +153,9 @@ class SmoothPath:
                     "radius": p[2],
                     "start": p[3],
                     "sweep": p[4],
+                    "gear": g,
                 }
-                for p in self.pieces
+                for p, g in zip(self.pieces, self.gears)
             ],
         }
 
@@ -196,9 +213,12 @@ def smooth(
         keep = radius if cfg.footprint is not None else 0.0
         env = b.environment(
             scenario,
-            Config.resolve(cfg, min_turn_radius=keep, start_heading=None, goal_heading=None),
+            Config.resolve(
+                cfg, min_turn_radius=keep, start_heading=None, goal_heading=None, reverse=False
+            ),
         )
-        s = b.smooth(env, [tuple(p) for p in a.tolist()], radius, sh, gh, cfg.time_limit_s)
+        pts = [tuple(p) for p in a.tolist()]
+        s = b.smooth(env, pts, radius, sh, gh, cfg.time_limit_s, cfg.reversing())
     return SmoothPath.from_record(s, radius)
 
 

@@ -212,6 +212,50 @@ impl Arc {
     }
 }
 
+/// A piece of a drivable path.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Piece {
+    Line { a: P2, b: P2 },
+    Arc(Arc),
+}
+
+impl Piece {
+    pub fn start(&self) -> P2 {
+        match self {
+            Piece::Line { a, .. } => *a,
+            Piece::Arc(arc) => arc.start_point(),
+        }
+    }
+
+    pub fn end(&self) -> P2 {
+        match self {
+            Piece::Line { b, .. } => *b,
+            Piece::Arc(arc) => arc.end_point(),
+        }
+    }
+
+    pub fn length(&self) -> f64 {
+        match self {
+            Piece::Line { a, b } => dist(*a, *b),
+            Piece::Arc(arc) => arc.length(),
+        }
+    }
+
+    /// The heading of travel (radians) where the piece starts and where it ends.
+    pub fn headings(&self) -> (f64, f64) {
+        match self {
+            Piece::Line { a, b } => {
+                let h = heading(*a, *b);
+                (h, h)
+            }
+            Piece::Arc(arc) => (
+                arc.heading_at(arc.start),
+                arc.heading_at(arc.start + arc.sweep),
+            ),
+        }
+    }
+}
+
 /// The heading (radians, in (−π, π]) of the direction a→b.
 #[inline]
 pub fn heading(a: P2, b: P2) -> f64 {

@@ -246,6 +246,43 @@ pub struct Drive {
     pub radius: f64,
     pub start_heading: Option<f64>,
     pub goal_heading: Option<f64>,
+    /// Reversing allowed (a car's Reeds–Shepp connections where forward ones fail), or None.
+    pub reverse: Option<Reverse>,
+}
+
+/// What reversing costs: each unit driven backward counts `penalty` units (≥ 1), each gear change
+/// `change` units (≥ 0), and no backward run may be shorter than `min_length` units (≥ 0).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reverse {
+    pub penalty: f64,
+    pub change: f64,
+    pub min_length: f64,
+}
+
+impl Reverse {
+    /// Errors name the option.
+    pub fn new(penalty: f64, change: f64, min_length: f64) -> Result<Reverse, String> {
+        if !(penalty.is_finite() && penalty >= 1.0) {
+            return Err(format!(
+                "reverse_penalty: must be finite and >= 1, got {penalty}"
+            ));
+        }
+        for (name, v) in [
+            ("gear_change_cost", change),
+            ("min_reverse_length", min_length),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!(
+                    "{name}: must be finite and >= 0 (workspace units), got {v}"
+                ));
+            }
+        }
+        Ok(Reverse {
+            penalty,
+            change,
+            min_length,
+        })
+    }
 }
 
 impl Drive {
@@ -289,6 +326,13 @@ impl Drive {
             radius,
             start_heading,
             goal_heading,
+            reverse: None,
         }))
+    }
+
+    /// This drive with reversing (`None`: forward only).
+    pub fn with_reverse(mut self, reverse: Option<Reverse>) -> Drive {
+        self.reverse = reverse;
+        self
     }
 }

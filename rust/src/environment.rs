@@ -16,7 +16,7 @@ use parry2d_f64::math::{Pose2, Vector};
 use parry2d_f64::query;
 use parry2d_f64::shape::{Segment, SharedShape};
 
-use crate::arc::{heading, Arc};
+use crate::arc::{heading, Arc, Piece};
 use crate::broad_phase::{to_parry, BroadPhase, CornerGrid};
 use crate::config::Drive;
 use crate::contact;
@@ -27,6 +27,7 @@ use crate::geometry::{
 };
 use crate::motion::Traffic;
 use crate::shadow::{self, Shadows};
+use std::f64::consts::PI;
 
 /// Detour vertices sit this far (relative to the workspace diagonal) outside the clearance boundary.
 pub const MARGIN_REL: f64 = 1e-6;
@@ -1275,6 +1276,11 @@ impl Environment {
     /// than tol", as arcs have no union test). Exact: closed-form arc distances
     /// ([`Arc::distance_to_shape`]), no sampling. With a footprint, its swept area too.
     pub fn arc_free(&self, arc: &Arc) -> bool {
+        self.arc_disc_free(arc) && self.footprint_arc_free(arc)
+    }
+
+    /// [`Environment::arc_free`] for the robot's disc alone (no footprint).
+    pub fn arc_disc_free(&self, arc: &Arc) -> bool {
         let (lo, hi) = arc.bbox();
         if !(self.in_bounds(lo) && self.in_bounds(hi)) {
             return false;
@@ -1292,7 +1298,40 @@ impl Environment {
                 free = false;
             }
         });
-        free && self.footprint_arc_free(arc)
+        free
+    }
+
+    /// True when the robot drives `piece` with its disc and footprint (if any) clear, backward
+    /// when `reverse` (the robot then faces against the direction of travel).
+    pub fn piece_free(&self, piece: &Piece, reverse: bool) -> bool {
+        match piece {
+            Piece::Line { a, b } => {
+                self.segment_free_seen(*a, *b)
+                    && self.footprint.as_ref().map_or(true, |f| {
+                        let h = heading(*a, *b) + if reverse { PI } else { 0.0 };
+                        *a == *b
+                            || self.footprint_sweep_free(
+                                &f.placed(*a, h),
+                                Sweep::Line {
+                                    d: P2::new(b.x - a.x, b.y - a.y),
+                                },
+                            )
+                    })
+            }
+            Piece::Arc(arc) => {
+                self.arc_disc_free(arc)
+                    && self.footprint.as_ref().map_or(true, |f| {
+                        let h = arc.heading_at(arc.start) + if reverse { PI } else { 0.0 };
+                        self.footprint_sweep_free(
+                            &f.placed(arc.start_point(), h),
+                            Sweep::Turn {
+                                c: arc.center,
+                                phi: arc.sweep,
+                            },
+                        )
+                    })
+            }
+        }
     }
 
     /// [`Environment::arc_free`], remembered per thread: the smoothing fillets the same corners

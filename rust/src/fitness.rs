@@ -40,7 +40,14 @@ pub fn cost(env: &Environment, weights: &[f64; 4], path: &[P2]) -> f64 {
 #[inline]
 pub fn terms(env: &Environment, weights: &[f64; 4], path: &[P2], infeasible: usize) -> f64 {
     let (mut length, undrivable) = match env.drive {
-        Some(d) => drive_cost(env, path, d.radius, d.start_heading, d.goal_heading),
+        Some(d) => drive_cost(
+            env,
+            path,
+            d.radius,
+            d.start_heading,
+            d.goal_heading,
+            d.reverse,
+        ),
         None => (path_length(path), 0),
     };
     let mut untimed = 0;

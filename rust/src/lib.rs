@@ -21,6 +21,7 @@ pub mod motion;
 pub mod nsga2;
 pub mod operators;
 pub mod poses;
+pub mod reversing;
 pub mod rng;
 pub mod schedule;
 pub mod shadow;

@@ -99,27 +99,25 @@ pub fn wrap(mut h: f64) -> f64 {
     h
 }
 
-fn heading_in(p: &Piece) -> f64 {
-    match p {
-        Piece::Line { a, b } => (b.y - a.y).atan2(b.x - a.x),
-        Piece::Arc(arc) => arc.heading_at(arc.start),
-    }
-}
-
-fn heading_out(p: &Piece) -> f64 {
-    match p {
-        Piece::Line { .. } => heading_in(p),
-        Piece::Arc(arc) => arc.heading_at(arc.start + arc.sweep),
-    }
+/// The robot's heading where piece k starts and ends: of travel, turned around when it is
+/// driven backward (`gears[k] < 0`; missing gears: forward).
+fn headings(pieces: &[&Piece], gears: &[i8], k: usize) -> (f64, f64) {
+    let (a, b) = pieces[k].headings();
+    let back = if gears.get(k).is_some_and(|&g| g < 0) {
+        PI
+    } else {
+        0.0
+    };
+    (a + back, b + back)
 }
 
 /// Rows `j = 0..m` (and `m` itself when `with_end`) of an arc from time `t`, `dt` per row.
-fn arc_rows(arc: &Arc, m: f64, with_end: bool, t: f64, dt: f64, out: &mut Vec<Pose>) {
+fn arc_rows(arc: &Arc, back: f64, m: f64, with_end: bool, t: f64, dt: f64, out: &mut Vec<Pose>) {
     let n = m as usize;
     let d = arc.sweep / m;
     let (ds, dc) = d.sin_cos();
     let (mut s, mut c) = arc.start.sin_cos();
-    let h0 = arc.heading_at(arc.start);
+    let h0 = arc.heading_at(arc.start) + back;
     for j in 0..n {
         let jf = j as f64;
         out.push([
@@ -137,8 +135,16 @@ fn arc_rows(arc: &Arc, m: f64, with_end: bool, t: f64, dt: f64, out: &mut Vec<Po
     }
 }
 
-fn line_rows(a: P2, b: P2, m: f64, with_end: bool, t: f64, dt: f64, out: &mut Vec<Pose>) {
-    let h = wrap((b.y - a.y).atan2(b.x - a.x)); // atan2 gives -π for (-1, -0.0)
+fn line_rows(
+    (a, b): (P2, P2),
+    back: f64,
+    m: f64,
+    with_end: bool,
+    t: f64,
+    dt: f64,
+    out: &mut Vec<Pose>,
+) {
+    let h = wrap((b.y - a.y).atan2(b.x - a.x) + back); // atan2 gives -π for (-1, -0.0)
     let n = m as usize;
     for j in 0..n {
         let f = j as f64 / m;
@@ -163,9 +169,10 @@ fn reserve(total: f64, out: &mut Vec<Pose>) -> Result<(), PosesError> {
 }
 
 /// Poses along lines and arcs driven at `s.speed`, turning on the spot at `s.turn_rate` where
-/// the heading jumps between two pieces (two rows at one place). Pieces of no length add none;
-/// the last row is the end of the last piece.
-pub fn of_pieces(pieces: &[Piece], s: &Sampling) -> Result<Vec<Pose>, PosesError> {
+/// the heading jumps between two pieces (two rows at one place). `gears[k] < 0`: piece k is
+/// driven backward, the robot facing against its direction (none given: all forward). Pieces of
+/// no length add none; the last row is the end of the last piece.
+pub fn of_pieces(pieces: &[Piece], gears: &[i8], s: &Sampling) -> Result<Vec<Pose>, PosesError> {
     s.check()?;
     // A piece shorter than rounding (an arc of sweep 1e-16 where a heading is met already) would
     // only repeat a position: it is left out.
@@ -176,27 +183,33 @@ pub fn of_pieces(pieces: &[Piece], s: &Sampling) -> Result<Vec<Pose>, PosesError
         };
         m.max(e)
     });
-    let live: Vec<&Piece> = pieces
+    let keep: Vec<usize> = (0..pieces.len())
+        .filter(|&k| pieces[k].length() > SHORTEST_REL * scale)
+        .collect();
+    let live: Vec<&Piece> = keep.iter().map(|&k| &pieces[k]).collect();
+    let live_gears: Vec<i8> = keep
         .iter()
-        .filter(|p| p.length() > SHORTEST_REL * scale)
+        .map(|&k| gears.get(k).copied().unwrap_or(1))
         .collect();
     let mut out = Vec::new();
     let total: f64 = live.iter().map(|p| s.count(p.length()) + 1.0).sum();
     reserve(total, &mut out)?;
     let mut t = s.t0;
     for (k, p) in live.iter().enumerate() {
-        let turn = live
-            .get(k + 1)
-            .map(|q| wrap(heading_in(q) - heading_out(p)).abs())
-            .unwrap_or(0.0);
+        let turn = if k + 1 < live.len() {
+            wrap(headings(&live, &live_gears, k + 1).0 - headings(&live, &live_gears, k).1).abs()
+        } else {
+            0.0
+        };
         // The end is the next piece's start: a row of its own only before a turn and at the goal.
         let with_end = k + 1 == live.len() || turn > SAME_HEADING;
         let length = p.length();
         let m = s.count(length);
         let dt = length / s.speed / m;
+        let back = if live_gears[k] < 0 { PI } else { 0.0 };
         match p {
-            Piece::Line { a, b } => line_rows(*a, *b, m, with_end, t, dt, &mut out),
-            Piece::Arc(arc) => arc_rows(arc, m, with_end, t, dt, &mut out),
+            Piece::Line { a, b } => line_rows((*a, *b), back, m, with_end, t, dt, &mut out),
+            Piece::Arc(arc) => arc_rows(arc, back, m, with_end, t, dt, &mut out),
         }
         t += length / s.speed;
         if turn > SAME_HEADING && s.turn_rate.is_finite() {
@@ -213,7 +226,7 @@ pub fn of_polyline(path: &[P2], s: &Sampling) -> Result<Vec<Pose>, PosesError> {
         .windows(2)
         .map(|w| Piece::Line { a: w[0], b: w[1] })
         .collect();
-    let out = of_pieces(&pieces, s)?;
+    let out = of_pieces(&pieces, &[], s)?;
     if out.is_empty() {
         return match path.first() {
             Some(p) => Ok(vec![[s.t0, p.x, p.y, 0.0]]),
@@ -285,11 +298,19 @@ pub fn of_schedule(
                     b: path[k + 1],
                 };
                 depart[j] > t_to
-                    || wrap(heading_in(&piece(j)) - heading_in(&piece(k))).abs() > SAME_HEADING
+                    || wrap(piece(j).headings().0 - piece(k).headings().0).abs() > SAME_HEADING
             }
         };
         let m = s.count(dist(a, b));
-        line_rows(a, b, m, with_end, t_from, (t_to - t_from) / m, &mut out);
+        line_rows(
+            (a, b),
+            0.0,
+            m,
+            with_end,
+            t_from,
+            (t_to - t_from) / m,
+            &mut out,
+        );
     }
     Ok(out)
 }
@@ -315,7 +336,7 @@ mod tests {
             start: 0.3,
             sweep: -2.9,
         };
-        let rows = of_pieces(&[Piece::Arc(arc)], &sampling(Some(1e-3))).unwrap();
+        let rows = of_pieces(&[Piece::Arc(arc)], &[], &sampling(Some(1e-3))).unwrap();
         for (j, r) in rows.iter().enumerate() {
             let a = arc.start + arc.sweep * j as f64 / (rows.len() - 1) as f64;
             let p = arc.at(a);

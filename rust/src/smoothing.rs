@@ -24,10 +24,12 @@
 
 use std::f64::consts::PI;
 
-use crate::arc::{heading, Arc};
+use crate::arc::{heading, turn, Arc};
+use crate::config::Reverse;
 use crate::environment::{Environment, Remembered, MARGIN_REL};
 use crate::geometry::{dist, P2};
 use crate::metrics::{canonicalize, turning_angle};
+use crate::reversing::{mend_breaks, robot_headings};
 use std::cell::RefCell;
 
 /// Push-outs tried per corner, as multiples of the first.
@@ -39,41 +41,15 @@ pub const G1_TOL: f64 = 1e-9;
 /// Turning angles closer than this to π (a reversal) cannot be filleted.
 pub const MAX_TURN: f64 = PI - 1e-9;
 
-/// A piece of a drivable path.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Piece {
-    Line { a: P2, b: P2 },
-    Arc(Arc),
-}
-
-impl Piece {
-    pub fn start(&self) -> P2 {
-        match self {
-            Piece::Line { a, .. } => *a,
-            Piece::Arc(arc) => arc.start_point(),
-        }
-    }
-
-    pub fn end(&self) -> P2 {
-        match self {
-            Piece::Line { b, .. } => *b,
-            Piece::Arc(arc) => arc.end_point(),
-        }
-    }
-
-    pub fn length(&self) -> f64 {
-        match self {
-            Piece::Line { a, b } => dist(*a, *b),
-            Piece::Arc(arc) => arc.length(),
-        }
-    }
-}
+pub use crate::arc::Piece;
 
 /// The outcome of [`smooth`].
 #[derive(Clone, Debug)]
 pub struct Smooth {
     /// Lines and arcs from start to goal, each starting where the previous ends.
     pub pieces: Vec<Piece>,
+    /// Per piece, +1 driven forward or -1 backward (all +1 without reversing).
+    pub gears: Vec<i8>,
     /// The polyline the pieces follow: the input's canonical form with its pushed corners (and,
     /// with headings, the ends of the start and goal arcs in place of S and T).
     pub path: Vec<P2>,
@@ -95,6 +71,28 @@ pub struct Smooth {
 }
 
 impl Smooth {
+    /// The length, or with reversing its cost: backward length × the penalty, plus each gear
+    /// change's cost (see [`Reverse`]).
+    pub fn cost(&self, reverse: Option<&Reverse>) -> f64 {
+        match reverse {
+            None => self.length(),
+            Some(rev) => {
+                let geared: Vec<(Piece, i8)> = self
+                    .pieces
+                    .iter()
+                    .copied()
+                    .zip(self.gears.iter().copied())
+                    .collect();
+                crate::reversing::cost(&geared, rev)
+            }
+        }
+    }
+
+    /// How many times the gear changes along the pieces.
+    pub fn gear_changes(&self) -> usize {
+        self.gears.windows(2).filter(|w| w[0] != w[1]).count()
+    }
+
     pub fn length(&self) -> f64 {
         let mut s = 0.0;
         for p in &self.pieces {
@@ -582,7 +580,15 @@ pub fn smooth(
     start_heading: Option<f64>,
     goal_heading: Option<f64>,
 ) -> Smooth {
-    solve(env, path, r, (start_heading, goal_heading), true, &|| false)
+    solve(
+        env,
+        path,
+        r,
+        (start_heading, goal_heading),
+        None,
+        true,
+        &|| false,
+    )
 }
 
 /// [`smooth`], asking `halted` (a time limit, Ctrl-C) between its detours and every
@@ -592,9 +598,10 @@ pub fn smooth_until(
     path: &[P2],
     r: f64,
     headings: (Option<f64>, Option<f64>),
+    reverse: Option<Reverse>,
     halted: &dyn Fn() -> bool,
 ) -> Option<Smooth> {
-    let s = solve(env, path, r, headings, true, halted);
+    let s = solve(env, path, r, headings, reverse, true, halted);
     (!halted()).then_some(s)
 }
 
@@ -609,6 +616,7 @@ pub fn drive_cost(
     r: f64,
     start_heading: Option<f64>,
     goal_heading: Option<f64>,
+    reverse: Option<Reverse>,
 ) -> (f64, usize) {
     // A GA asks about the same paths again and again (elites, children equal to a parent):
     // remembered per thread, by the path's and the drive's bits.
@@ -619,11 +627,14 @@ pub fn drive_cost(
         for h in [start_heading, goal_heading] {
             k.extend(h.map_or([0, 0], |h| [1, h.to_bits()]));
         }
+        if let Some(rev) = reverse {
+            k.extend([rev.penalty, rev.change, rev.min_length].map(f64::to_bits));
+        }
         k.extend(path.iter().flat_map(|p| [p.x.to_bits(), p.y.to_bits()]));
         if let Some(v) = DRIVEN.with(|m| m.borrow_mut().get_by(env.id(), k.as_slice())) {
             return v;
         }
-        let v = drive_cost_plain(env, path, r, start_heading, goal_heading);
+        let v = drive_cost_plain(env, path, r, start_heading, goal_heading, reverse);
         DRIVEN.with(|m| m.borrow_mut().put(env.id(), k.clone(), v));
         v
     })
@@ -648,12 +659,19 @@ pub fn drive_cost_plain(
     r: f64,
     start_heading: Option<f64>,
     goal_heading: Option<f64>,
+    reverse: Option<Reverse>,
 ) -> (f64, usize) {
-    let s = solve(env, path, r, (start_heading, goal_heading), false, &|| {
-        false
-    });
+    let s = solve(
+        env,
+        path,
+        r,
+        (start_heading, goal_heading),
+        reverse,
+        false,
+        &|| false,
+    );
     (
-        s.length(),
+        s.cost(reverse.as_ref()),
         s.spot_turns.len() + s.heading_failed.count_ones() as usize + s.footprint_blocked,
     )
 }
@@ -722,6 +740,7 @@ fn solve(
     path: &[P2],
     r: f64,
     (start_heading, goal_heading): (Option<f64>, Option<f64>),
+    reverse: Option<Reverse>,
     check: bool,
     halted: &dyn Fn() -> bool,
 ) -> Smooth {
@@ -780,18 +799,37 @@ fn solve(
     if let Some(arc) = tail {
         pieces.push(Piece::Arc(arc));
     }
-    let spot_turns = with_kinks(&pieces, &poly, failed);
-    let footprint_blocked = footprint_blocked(env, &pieces, (start_heading, goal_heading));
-    // The lines lie on free legs and the arcs were checked when placed; only a blocked input (or
-    // none of that asked for: the fitness's own call) needs the pieces tested.
+    let headings = (start_heading, goal_heading);
+    let (pieces, gears, spot_turns) = match reverse {
+        None => {
+            let spot_turns = with_kinks(&pieces, &[], &poly, failed);
+            let gears = vec![1; pieces.len()];
+            (pieces, gears, spot_turns)
+        }
+        Some(rev) => {
+            // Every break left (a failed corner is one) gets a chance to be mended by reversing.
+            let geared = pieces.into_iter().map(|p| (p, 1)).collect();
+            let geared = mend_breaks(env, geared, r, &rev, headings);
+            let (pieces, gears): (Vec<Piece>, Vec<i8>) = geared.into_iter().unzip();
+            heading_failed = ends_missed(&pieces, &gears, headings);
+            let spot_turns = with_kinks(&pieces, &gears, &poly, Vec::new());
+            (pieces, gears, spot_turns)
+        }
+    };
+    let footprint_blocked = footprint_blocked(env, &pieces, &gears, headings);
+    // The lines lie on free legs and the arcs were checked when placed (backward pieces too);
+    // only a blocked input (or none of that asked for: the fitness's own call) needs the pieces
+    // tested.
     let feasible = !check
         || (footprint_blocked == 0
-            && pieces.iter().all(|p| match p {
+            && pieces.iter().zip(&gears).all(|(p, &g)| match p {
+                _ if g < 0 => env.piece_free(p, true),
                 Piece::Line { a, b } => env.segment_free_seen(*a, *b),
                 Piece::Arc(arc) => env.arc_free_seen(arc),
             }));
     Smooth {
         pieces,
+        gears,
         path: poly,
         spot_turns,
         pushed,
@@ -802,70 +840,71 @@ fn solve(
     }
 }
 
+/// The heading of the robot (radians) where piece k starts and ends: of travel, turned around
+/// when it is driven backward (`gears[k] < 0`; no gears: all forward).
+fn robot_end_headings(pieces: &[Piece], gears: &[i8], k: usize) -> (f64, f64) {
+    robot_headings(&(pieces[k], gears.get(k).copied().unwrap_or(1)))
+}
+
+/// Which headings asked for the pieces miss at S (1) and T (2).
+fn ends_missed(pieces: &[Piece], gears: &[i8], (sh, gh): (Option<f64>, Option<f64>)) -> u8 {
+    let Some(n) = pieces.len().checked_sub(1) else {
+        return 0;
+    };
+    let off = |h: Option<f64>, at: f64| h.is_some_and(|h| turn(h, at).abs() > G1_TOL);
+    u8::from(off(sh, robot_end_headings(pieces, gears, 0).0))
+        | (2 * u8::from(off(gh, robot_end_headings(pieces, gears, n).1)))
+}
+
 /// With a footprint, how many of the lines it cannot drive and of the turns on the spot it cannot
 /// make (at joints whose heading jumps, at S and T where a heading given is not met); the arcs
 /// were tested with it when placed. 0 without a footprint.
 fn footprint_blocked(
     env: &Environment,
     pieces: &[Piece],
+    gears: &[i8],
     (start_heading, goal_heading): (Option<f64>, Option<f64>),
 ) -> usize {
-    let (Some(_), Some(first), Some(last)) = (&env.footprint, pieces.first(), pieces.last()) else {
+    let (Some(_), Some(n)) = (&env.footprint, pieces.len().checked_sub(1)) else {
         return 0;
     };
     let blocked_turn = |p: P2, h0: f64, h1: f64| {
-        let dh = crate::arc::turn(h0, h1);
+        let dh = turn(h0, h1);
         dh.abs() > G1_TOL && !env.footprint_turn_free(p, h0, dh)
     };
-    let mut n = 0;
-    for p in pieces {
-        if let Piece::Line { a, b } = p {
-            n += usize::from(!env.footprint_line_free_seen(*a, *b));
+    let heads = |k: usize| robot_end_headings(pieces, gears, k);
+    let mut blocked = 0;
+    for (p, &g) in pieces.iter().zip(gears) {
+        // Backward pieces were tested with the footprint where they were placed.
+        if let (Piece::Line { a, b }, 1) = (p, g) {
+            blocked += usize::from(!env.footprint_line_free_seen(*a, *b));
         }
     }
-    for w in pieces.windows(2) {
-        n += usize::from(blocked_turn(
-            w[0].end(),
-            end_headings(&w[0]).1,
-            end_headings(&w[1]).0,
-        ));
+    for (k, p) in pieces.iter().enumerate().skip(1) {
+        blocked += usize::from(blocked_turn(p.start(), heads(k - 1).1, heads(k).0));
     }
     if let Some(h) = start_heading {
-        n += usize::from(blocked_turn(first.start(), h, end_headings(first).0));
+        blocked += usize::from(blocked_turn(pieces[0].start(), h, heads(0).0));
     }
     if let Some(h) = goal_heading {
-        n += usize::from(blocked_turn(last.end(), end_headings(last).1, h));
+        blocked += usize::from(blocked_turn(pieces[n].end(), heads(n).1, h));
     }
-    n
-}
-
-/// The heading of travel (radians) where a piece starts and where it ends.
-fn end_headings(p: &Piece) -> (f64, f64) {
-    match p {
-        Piece::Line { a, b } => {
-            let h = heading(*a, *b);
-            (h, h)
-        }
-        Piece::Arc(arc) => (
-            arc.heading_at(arc.start),
-            arc.heading_at(arc.start + arc.sweep),
-        ),
-    }
+    blocked
 }
 
 /// `failed` (the corners kept sharp) with every other joint of the pieces where the heading
 /// jumps by more than [`G1_TOL`]: the pieces are built tangent, so such a joint would be a turn
 /// on the spot that nothing else reports (it is reported as one, at the nearest waypoint).
-fn with_kinks(pieces: &[Piece], poly: &[P2], mut failed: Vec<usize>) -> Vec<usize> {
-    for w in pieces.windows(2) {
-        let jump = crate::arc::turn(end_headings(&w[0]).1, end_headings(&w[1]).0).abs();
-        if jump <= G1_TOL {
+fn with_kinks(pieces: &[Piece], gears: &[i8], poly: &[P2], mut failed: Vec<usize>) -> Vec<usize> {
+    for k in 1..pieces.len() {
+        let jump = turn(
+            robot_end_headings(pieces, gears, k - 1).1,
+            robot_end_headings(pieces, gears, k).0,
+        );
+        if jump.abs() <= G1_TOL {
             continue;
         }
-        let at = match w[0] {
-            Piece::Line { b, .. } => b,
-            Piece::Arc(arc) => arc.end_point(),
-        };
+        let at = pieces[k - 1].end();
         let nearest = (0..poly.len())
             .min_by(|&i, &j| dist(poly[i], at).total_cmp(&dist(poly[j], at)))
             .unwrap_or(0);
@@ -946,8 +985,8 @@ mod tests {
             for p in &paths {
                 for env in [&one, &two] {
                     for h in [None, Some(0.5)] {
-                        let plain = drive_cost_plain(env, p, 4.0, h, h);
-                        let kept = drive_cost(env, p, 4.0, h, h);
+                        let plain = drive_cost_plain(env, p, 4.0, h, h, None);
+                        let kept = drive_cost(env, p, 4.0, h, h, None);
                         assert_eq!((kept.0.to_bits(), kept.1), (plain.0.to_bits(), plain.1));
                         failing += usize::from(plain.1 > 0);
                     }

@@ -541,7 +541,7 @@ const FAMILIES: [Family; 8] = {
 /// A family tried in the four symmetric forms (time-flip: every length negated; reflection: left
 /// and right swapped), and with `backward` the four again from the goal's side (the goal's frame:
 /// the word and its lengths reversed).
-fn try_family(best: &mut Best, x: f64, y: f64, phi: f64, f: &Family) {
+fn try_family(offer: &mut dyn FnMut(&[Turn], &[f64]), x: f64, y: f64, phi: f64, f: &Family) {
     let n = f.word.len();
     let (mut w, mut l) = ([Turn::Straight; 5], [0.0; 5]);
     let (xb, yb) = (x * phi.cos() + y * phi.sin(), x * phi.sin() - y * phi.cos());
@@ -564,7 +564,7 @@ fn try_family(best: &mut Best, x: f64, y: f64, phi: f64, f: &Family) {
                 };
                 l[k] = if flip { -lens[src] } else { lens[src] };
             }
-            best.offer(&w[..n], &l[..n]);
+            offer(&w[..n], &l[..n]);
         }
     }
 }
@@ -590,12 +590,28 @@ pub fn reeds_shepp(a: Pose, b: Pose, radius: f64) -> SteerPath {
         n: 0,
     };
     for f in &FAMILIES {
-        try_family(&mut best, x, y, phi, f);
+        try_family(&mut |w, l| best.offer(w, l), x, y, phi, f);
     }
     if best.n == 0 {
         return dubins(a, b, radius); // not reached for finite input; a forward path always exists
     }
     SteerPath::new(&best.turns[..best.n], &best.lens[..best.n], radius)
+}
+
+/// Every Reeds–Shepp candidate from `a` to `b` (each family's solution in each of its symmetric
+/// forms), into `out` (cleared first): a planner picks the shortest one that is free.
+pub fn reeds_shepp_all(a: Pose, b: Pose, radius: f64, out: &mut Vec<SteerPath>) {
+    out.clear();
+    let (x, y, phi) = local(a, b, radius);
+    for f in &FAMILIES {
+        try_family(
+            &mut |w, l| out.push(SteerPath::new(w, l, radius)),
+            x,
+            y,
+            phi,
+            f,
+        );
+    }
 }
 
 /// Heading in (-pi, pi].

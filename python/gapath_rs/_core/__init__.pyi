@@ -108,6 +108,7 @@ class Environment:
         ] = None,
         time_limit_s: Optional[float] = None,
         footprint: Optional[Sequence[_Point]] = None,
+        reverse: Optional[Tuple[float, float, float]] = None,
     ) -> "Environment": ...
     def footprint_line_free(self, a: _Point, b: _Point) -> bool: ...
     def footprint_arc_free(
@@ -275,6 +276,8 @@ class Smooth:
     @property
     def pieces(self) -> List[Tuple[Any, ...]]: ...
     @property
+    def gears(self) -> List[int]: ...
+    @property
     def path(self) -> List[_Point]: ...
     @property
     def spot_turns(self) -> List[int]: ...
@@ -300,6 +303,7 @@ def smooth(
     start_heading: Optional[float] = None,
     goal_heading: Optional[float] = None,
     time_limit_s: Optional[float] = None,
+    reverse: Optional[Tuple[float, float, float]] = None,
 ) -> Smooth: ...
 def time_path(
     env: Environment,

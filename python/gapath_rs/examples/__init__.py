@@ -3,6 +3,9 @@
 ``path(name)`` is the installed file's path, e.g. ``gapath_rs.examples.path("paper_n5.json")``:
 - ``paper_n5.json``, ``cluttered_n10.json``: two shared scenarios, with their exact shortest lengths;
 - ``crossing.json``, ``door.json``: dynamic scenarios (a moving square; a door that closes);
+- ``carts.json``: carts on piecewise-linear trajectories;
+- ``bay.json``, ``kerb.json``: reversing scenes (a dead end to back into, facing out: goal heading
+  -pi/2; a gap between two parked cars along a kerb: start and goal heading 0);
 - ``arena.map`` + ``arena.map.scen``: a MovingAI grid map (49 x 49 cells) and its 160 queries;
 - ``depot.yaml`` + ``depot.pgm``: a ROS map_server map (604 x 307 pixels of 0.05 m).
 """

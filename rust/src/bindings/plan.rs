@@ -137,7 +137,9 @@ fn validated(config: Config) -> PyResult<Config> {
 /// reads them from the environment).
 fn same_drive(env: &crate::Environment, cfg: &Config) -> Result<(), String> {
     let drive = Drive::new(cfg.min_turn_radius, cfg.start_heading, cfg.goal_heading)?;
-    if drive != env.drive {
+    // Reversing, like the footprint, belongs to the environment: compared without it.
+    let forward = |d: Option<Drive>| d.map(|d| d.with_reverse(None));
+    if forward(drive) != forward(env.drive) {
         return Err(format!(
             "min_turn_radius: the environment was built for {:?}, the config asks for {drive:?}; build it with the config's min_turn_radius and headings",
             env.drive

@@ -60,7 +60,16 @@ pub fn poses_of_pieces<'py>(
     turn_rate: f64,
     t0: f64,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let v = self::table(&table, "table", 7)?;
+    // A table's 8th column, where it has one, is each piece's gear (-1: driven backward).
+    let cols = if table.shape().get(1) == Some(&8) {
+        8
+    } else {
+        7
+    };
+    let v = self::table(&table, "table", cols)?;
+    let gears: Vec<i8> = (0..v.nrows())
+        .map(|i| if cols == 8 && v[[i, 7]] < 0.0 { -1 } else { 1 })
+        .collect();
     let mut pieces = Vec::with_capacity(v.nrows());
     for i in 0..v.nrows() {
         let r = v.row(i);
@@ -88,7 +97,7 @@ pub fn poses_of_pieces<'py>(
         turn_rate,
         t0,
     };
-    let rows = py.detach(|| poses::of_pieces(&pieces, &s));
+    let rows = py.detach(|| poses::of_pieces(&pieces, &gears, &s));
     out(py, rows)
 }
 

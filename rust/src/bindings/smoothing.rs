@@ -4,7 +4,7 @@ use pyo3::prelude::*;
 
 use super::conversion::{check_limit, err, fpts, guarded, tuples, Deadline, SignalWatch};
 use super::environment::PyEnvironment;
-use crate::config::Drive;
+use crate::config::{Drive, Reverse};
 use crate::smoothing::{self, Piece, Smooth};
 
 /// A smoothed path (see `gapath_rs.SmoothPath`, built from it): lengths in workspace units,
@@ -36,6 +36,11 @@ impl PySmooth {
                 ),
             })
             .collect()
+    }
+    /// Per piece, +1 forward or -1 backward.
+    #[getter]
+    fn gears(&self) -> Vec<i8> {
+        self.s.gears.clone()
     }
     #[getter]
     fn path(&self) -> Vec<(f64, f64)> {
@@ -79,7 +84,8 @@ impl PySmooth {
 /// optional start and goal headings (radians); GIL released. TimeoutError past `time_limit_s`
 /// seconds, KeyboardInterrupt on Ctrl-C.
 #[pyfunction]
-#[pyo3(signature = (env, path, min_turn_radius, start_heading=None, goal_heading=None, time_limit_s=None))]
+#[pyo3(signature = (env, path, min_turn_radius, start_heading=None, goal_heading=None, time_limit_s=None, reverse=None))]
+#[allow(clippy::too_many_arguments)] // mirrors the Python signature, argument for argument
 pub fn smooth(
     py: Python<'_>,
     env: &PyEnvironment,
@@ -88,6 +94,7 @@ pub fn smooth(
     start_heading: Option<f64>,
     goal_heading: Option<f64>,
     time_limit_s: Option<f64>,
+    reverse: Option<(f64, f64, f64)>,
 ) -> PyResult<PySmooth> {
     let p = fpts(&path, "path")?;
     if p.len() < 2 {
@@ -102,6 +109,9 @@ pub fn smooth(
         )));
     }
     Drive::new(min_turn_radius, start_heading, goal_heading).map_err(err)?;
+    let reverse = reverse
+        .map(|(p, c, m)| Reverse::new(p, c, m).map_err(err))
+        .transpose()?;
     check_limit(time_limit_s)?;
     let e = &env.env;
     let (over, watch) = (Deadline::new(time_limit_s), SignalWatch::new(py)?);
@@ -109,7 +119,7 @@ pub fn smooth(
     let found = py.detach(|| {
         guarded("smooth", || {
             let headings = (start_heading, goal_heading);
-            smoothing::smooth_until(e, &p, min_turn_radius, headings, &halted).map(|s| {
+            smoothing::smooth_until(e, &p, min_turn_radius, headings, reverse, &halted).map(|s| {
                 let clearance = s.clearance(e);
                 PySmooth { s, clearance }
             })

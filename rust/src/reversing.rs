@@ -1,0 +1,488 @@
+//! Reversing for a car: where a drivable path would turn on the spot (a joint whose heading
+//! jumps) or miss the heading asked at the start or the goal, the cheapest free Reeds–Shepp
+//! connection between a pose before the break and one after it takes the place of what lies
+//! between, backward pieces and gear changes included.
+//!
+//! No twin: reversing is not the paper's planner; tests/test_reversing.py judges the paths it
+//! gives (sampled poses: positions, headings, curvature, the direction of motion, clearance).
+//!
+//! Candidates: the poses at the break, and poses back along the line before it and ahead along
+//! the line after it by R, 2R, 4R and the whole line; every Reeds–Shepp word between each pair
+//! (`steering::reeds_shepp_all`). They are tried cheapest first, by the cost the path then has
+//! (backward length × the penalty, plus each gear change's cost, less the line cut away), and the
+//! first whose pieces are all free (the exact disc and footprint tests) is kept.
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use crate::arc::{turn, Arc, Piece};
+use crate::config::Reverse;
+use crate::environment::Environment;
+use crate::geometry::{dist, P2};
+use crate::steering::{reeds_shepp_all, Pose, SteerPath, Turn};
+
+/// Headings closer than this (radians) are one: no break between them.
+pub const SAME_HEADING: f64 = 1e-9;
+/// How far back and ahead along a line a connection may start or end, in turning radii.
+const REACH: [f64; 3] = [1.0, 2.0, 4.0];
+
+/// A piece driven forward (+1) or backward (-1).
+pub type Geared = (Piece, i8);
+
+/// The robot's heading (radians) where a geared piece starts and ends: the heading of travel,
+/// turned around when backward.
+pub fn robot_headings(&(p, g): &Geared) -> (f64, f64) {
+    let (a, b) = p.headings();
+    if g < 0 {
+        (a + PI, b + PI)
+    } else {
+        (a, b)
+    }
+}
+
+/// The cost of a path: its length, each backward unit counted `penalty` times, and each gear
+/// change `change` units.
+pub fn cost(pieces: &[Geared], rev: &Reverse) -> f64 {
+    let mut c = 0.0;
+    for (k, &(p, g)) in pieces.iter().enumerate() {
+        c += p.length() * if g < 0 { rev.penalty } else { 1.0 };
+        if k > 0 && pieces[k - 1].1 != g {
+            c += rev.change;
+        }
+    }
+    c
+}
+
+/// The pieces of a Reeds–Shepp path from pose `a` (a world path: lengths in radii × radius).
+pub fn steer_pieces(path: &SteerPath, a: Pose, out: &mut Vec<Geared>) {
+    let r = path.radius;
+    let mut p = a;
+    for seg in path.segments() {
+        if seg.length == 0.0 {
+            continue;
+        }
+        let gear = if seg.length < 0.0 { -1 } else { 1 };
+        let (s, c) = p.theta.sin_cos();
+        let here = P2::new(p.x, p.y);
+        let piece = match seg.turn {
+            Turn::Straight => Piece::Line {
+                a: here,
+                b: P2::new(p.x + r * seg.length * c, p.y + r * seg.length * s),
+            },
+            Turn::Left => Piece::Arc(Arc {
+                center: P2::new(p.x - r * s, p.y + r * c),
+                radius: r,
+                start: p.theta - FRAC_PI_2,
+                sweep: seg.length,
+            }),
+            Turn::Right => Piece::Arc(Arc {
+                center: P2::new(p.x + r * s, p.y - r * c),
+                radius: r,
+                start: p.theta + FRAC_PI_2,
+                sweep: -seg.length,
+            }),
+        };
+        out.push((piece, gear));
+        let end = piece.end();
+        p = Pose {
+            x: end.x,
+            y: end.y,
+            theta: p.theta
+                + match seg.turn {
+                    Turn::Straight => 0.0,
+                    Turn::Left => seg.length,
+                    Turn::Right => -seg.length,
+                },
+        };
+    }
+}
+
+/// True when every backward run of the pieces is at least `min_length` long.
+fn long_enough(pieces: &[Geared], min_length: f64) -> bool {
+    let mut run = 0.0;
+    for &(p, g) in pieces {
+        if g < 0 {
+            run += p.length();
+        } else {
+            if run > 0.0 && run < min_length {
+                return false;
+            }
+            run = 0.0;
+        }
+    }
+    run == 0.0 || run >= min_length
+}
+
+/// A pose a connection may start from (or end at): on piece `piece` at `at` units from its
+/// start, and the cost of the path it cuts away between there and the break.
+#[derive(Clone, Copy, Debug)]
+struct Anchor {
+    pose: Pose,
+    piece: usize,
+    at: f64,
+    cut: f64,
+    /// A straight piece between the anchor and the path's end pose (S or T), when the anchor is
+    /// a staging pose ahead of or behind it.
+    stage: Option<Geared>,
+}
+
+/// Pieces a connection may reach back (or ahead) over from a break.
+const PIECES_BACK: usize = 3;
+
+/// The pose on piece `k` at `at` units from its start (heading: the robot's).
+fn pose_on(pieces: &[Geared], k: usize, at: f64) -> Pose {
+    let (p, g) = pieces[k];
+    let len = p.length();
+    let f = if len > 0.0 {
+        (at / len).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let back = if g < 0 { PI } else { 0.0 };
+    let (q, h) = match p {
+        Piece::Line { a, b } => (
+            P2::new(a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)),
+            p.headings().0,
+        ),
+        Piece::Arc(arc) => {
+            let ang = arc.start + f * arc.sweep;
+            (arc.at(ang), arc.heading_at(ang))
+        }
+    };
+    Pose {
+        x: q.x,
+        y: q.y,
+        theta: h + back,
+    }
+}
+
+/// Anchors before the break at joint `k` (`back`: on pieces k-1, k-2, ...) or after it (on
+/// pieces k, k+1, ...): the joint itself, each piece's far end, and along a forward line R, 2R
+/// and 4R from its near end; at most [`PIECES_BACK`] pieces away.
+fn anchors(pieces: &[Geared], k: usize, r: f64, rev: &Reverse, back: bool, out: &mut Vec<Anchor>) {
+    out.clear();
+    let mut cut = 0.0;
+    for step in 0..PIECES_BACK {
+        let i = if back {
+            match k.checked_sub(step + 1) {
+                Some(i) => i,
+                None => break,
+            }
+        } else if k + step < pieces.len() {
+            k + step
+        } else {
+            break;
+        };
+        let (p, g) = pieces[i];
+        let len = p.length();
+        let near = if back { len } else { 0.0 };
+        if step == 0 {
+            out.push(Anchor {
+                pose: pose_on(pieces, i, near),
+                piece: i,
+                at: near,
+                cut,
+                stage: None,
+            });
+        }
+        let per = if g < 0 { rev.penalty } else { 1.0 };
+        if let (Piece::Line { .. }, 1) = (p, g) {
+            for d in REACH.iter().map(|m| m * r).filter(|&d| d < len) {
+                let at = if back { len - d } else { d };
+                out.push(Anchor {
+                    pose: pose_on(pieces, i, at),
+                    piece: i,
+                    at,
+                    cut: cut + d * per,
+                    stage: None,
+                });
+            }
+        }
+        cut += len * per;
+        let far = if back { 0.0 } else { len };
+        out.push(Anchor {
+            pose: pose_on(pieces, i, far),
+            piece: i,
+            at: far,
+            cut,
+            stage: None,
+        });
+    }
+}
+
+/// The end pose `end` (S when `start`, else T) and staging poses straight ahead of and behind it
+/// by R, 2R and 4R: a car backs into a bay (or out of it) along a straight line. Each staging
+/// anchor carries that line, driven toward T (its cost is the connection's: it cuts nothing).
+fn end_anchors(end: Pose, piece: usize, at: f64, r: f64, start: bool) -> Vec<Anchor> {
+    let mut out = vec![Anchor {
+        pose: end,
+        piece,
+        at,
+        cut: 0.0,
+        stage: None,
+    }];
+    let (s, c) = end.theta.sin_cos();
+    let e = P2::new(end.x, end.y);
+    for d in REACH.iter().map(|m| m * r) {
+        for side in [1.0, -1.0] {
+            let q = P2::new(end.x + side * d * c, end.y + side * d * s);
+            // Toward T: from S out to q, or from q in to T; backward where it runs against the
+            // heading.
+            let (a, b) = if start { (e, q) } else { (q, e) };
+            let along = (b.x - a.x) * c + (b.y - a.y) * s;
+            let gear = if along < 0.0 { -1 } else { 1 };
+            out.push(Anchor {
+                pose: Pose {
+                    x: q.x,
+                    y: q.y,
+                    theta: end.theta,
+                },
+                piece,
+                at,
+                cut: 0.0,
+                stage: Some((Piece::Line { a, b }, gear)),
+            });
+        }
+    }
+    out
+}
+
+/// One break mended: the cheapest free connection from one of `starts` to one of `ends`, with
+/// the two anchors it joins.
+fn mend(
+    env: &Environment,
+    r: f64,
+    rev: &Reverse,
+    starts: &[Anchor],
+    ends: &[Anchor],
+) -> Option<(Vec<Geared>, Anchor, Anchor)> {
+    let mut tried: Vec<(f64, usize, usize, SteerPath)> = Vec::new();
+    let mut all = Vec::new();
+    let mut pieces = Vec::new();
+    for (i, s) in starts.iter().enumerate() {
+        for (j, e) in ends.iter().enumerate() {
+            reeds_shepp_all(s.pose, e.pose, r, &mut all);
+            for path in &all {
+                pieces.clear();
+                pieces.extend(s.stage);
+                steer_pieces(path, s.pose, &mut pieces);
+                pieces.extend(e.stage);
+                if !long_enough(&pieces, rev.min_length) {
+                    continue;
+                }
+                tried.push((cost(&pieces, rev) - s.cut - e.cut, i, j, *path));
+            }
+        }
+    }
+    tried.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for (_, i, j, path) in tried {
+        pieces.clear();
+        pieces.extend(starts[i].stage);
+        steer_pieces(&path, starts[i].pose, &mut pieces);
+        let end = pieces.last().map(|p| p.0.end());
+        // The connection must end where it was aimed (rounding aside), and be free.
+        let e = ends[j].pose;
+        if end.is_some_and(|q| dist(q, P2::new(e.x, e.y)) > 1e3 * env.tol) {
+            continue;
+        }
+        pieces.extend(ends[j].stage);
+        if pieces.iter().all(|(p, g)| env.piece_free(p, *g < 0)) {
+            return Some((pieces, starts[i], ends[j]));
+        }
+    }
+    None
+}
+
+/// Piece k cut to its part from `from` to `to` units along it (a line or an arc); None when
+/// nothing of it is left.
+fn part(piece: Geared, from: f64, to: f64) -> Option<Geared> {
+    let (p, g) = piece;
+    let len = p.length();
+    // (Also where the bounds are infinite: an anchor at the goal.)
+    let left = to.min(len) - from;
+    if left.is_nan() || left <= 1e-12 * (1.0 + len) {
+        return None;
+    }
+    if from <= 0.0 && to >= len {
+        return Some(piece);
+    }
+    let (f0, f1) = (from / len, to / len);
+    Some(match p {
+        Piece::Line { a, b } => (
+            Piece::Line {
+                a: P2::new(a.x + f0 * (b.x - a.x), a.y + f0 * (b.y - a.y)),
+                b: P2::new(a.x + f1 * (b.x - a.x), a.y + f1 * (b.y - a.y)),
+            },
+            g,
+        ),
+        Piece::Arc(arc) => (
+            Piece::Arc(Arc {
+                start: arc.start + f0 * arc.sweep,
+                sweep: (f1 - f0) * arc.sweep,
+                ..arc
+            }),
+            g,
+        ),
+    })
+}
+
+/// The pieces with the path between anchors `a` and `b` replaced by `conn`.
+fn spliced(pieces: &[Geared], a: &Anchor, b: &Anchor, conn: Vec<Geared>) -> Vec<Geared> {
+    let mut out: Vec<Geared> = pieces[..a.piece].to_vec();
+    out.extend(part(pieces[a.piece], 0.0, a.at));
+    out.extend(conn);
+    out.extend(part(pieces[b.piece], b.at, f64::INFINITY));
+    out.extend_from_slice(&pieces[b.piece + 1..]);
+    out
+}
+
+/// The pieces with their breaks mended where a free connection exists (see the module): at
+/// every joint whose robot heading jumps, and at S and T where `headings` asks for one the path
+/// does not have. Breaks no connection mends stay.
+pub fn mend_breaks(
+    env: &Environment,
+    mut pieces: Vec<Geared>,
+    r: f64,
+    rev: &Reverse,
+    (start_heading, goal_heading): (Option<f64>, Option<f64>),
+) -> Vec<Geared> {
+    let (mut starts, mut ends) = (Vec::new(), Vec::new());
+    if let (Some(h), Some(first)) = (start_heading, pieces.first().copied()) {
+        if turn(h, robot_headings(&first).0).abs() > SAME_HEADING {
+            let s = first.0.start();
+            let at_start = end_anchors(
+                Pose {
+                    x: s.x,
+                    y: s.y,
+                    theta: h,
+                },
+                0,
+                0.0,
+                r,
+                true,
+            );
+            anchors(&pieces, 0, r, rev, false, &mut ends);
+            if let Some((conn, a, b)) = mend(env, r, rev, &at_start, &ends) {
+                pieces = spliced(&pieces, &a, &b, conn);
+            }
+        }
+    }
+    let mut k = 1;
+    while k < pieces.len() {
+        let (before, after) = (pieces[k - 1], pieces[k]);
+        if turn(robot_headings(&before).1, robot_headings(&after).0).abs() <= SAME_HEADING {
+            k += 1;
+            continue;
+        }
+        anchors(&pieces, k, r, rev, true, &mut starts);
+        anchors(&pieces, k, r, rev, false, &mut ends);
+        match mend(env, r, rev, &starts, &ends) {
+            Some((conn, a, b)) => {
+                // Go on after the connection: what follows it is the old path, already seen.
+                let n = conn.len();
+                let kept = a.piece + usize::from(part(pieces[a.piece], 0.0, a.at).is_some());
+                pieces = spliced(&pieces, &a, &b, conn);
+                k = kept + n;
+            }
+            None => k += 1,
+        }
+    }
+    if let (Some(h), Some(last)) = (goal_heading, pieces.last().copied()) {
+        if turn(robot_headings(&last).1, h).abs() > SAME_HEADING {
+            let n = pieces.len();
+            let t = last.0.end();
+            let at_goal = end_anchors(
+                Pose {
+                    x: t.x,
+                    y: t.y,
+                    theta: h,
+                },
+                n - 1,
+                f64::INFINITY,
+                r,
+                false,
+            );
+            anchors(&pieces, n, r, rev, true, &mut starts);
+            if let Some((conn, a, b)) = mend(env, r, rev, &starts, &at_goal) {
+                pieces = spliced(&pieces, &a, &b, conn);
+            }
+        }
+    }
+    pieces
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::Stream;
+    use crate::steering::reeds_shepp;
+
+    /// Every candidate's pieces start at the start pose, join with continuous robot headings,
+    /// and end at the goal pose; the shortest is the one `reeds_shepp` gives.
+    #[test]
+    fn steering_pieces_join_and_end_at_the_goal() {
+        let mut s = Stream::new(3, 0, 0, 0);
+        let (mut all, mut pieces) = (Vec::new(), Vec::new());
+        for _ in 0..2000 {
+            let a = Pose {
+                x: s.range(-5.0, 5.0),
+                y: s.range(-5.0, 5.0),
+                theta: s.range(-PI, PI),
+            };
+            let b = Pose {
+                x: s.range(-5.0, 5.0),
+                y: s.range(-5.0, 5.0),
+                theta: s.range(-PI, PI),
+            };
+            let r = s.range(0.3, 2.0);
+            reeds_shepp_all(a, b, r, &mut all);
+            assert!(!all.is_empty());
+            let best = all.iter().map(|p| p.length()).fold(f64::INFINITY, f64::min);
+            assert!((best - reeds_shepp(a, b, r).length()).abs() < 1e-9 * (1.0 + best));
+            for path in &all {
+                pieces.clear();
+                steer_pieces(path, a, &mut pieces);
+                let first = pieces[0].0.start();
+                assert!(dist(first, P2::new(a.x, a.y)) < 1e-9);
+                assert!(turn(robot_headings(&pieces[0]).0, a.theta).abs() < 1e-9);
+                for w in pieces.windows(2) {
+                    assert!(dist(w[0].0.end(), w[1].0.start()) < 1e-9);
+                    let jump = turn(robot_headings(&w[0]).1, robot_headings(&w[1]).0);
+                    assert!(jump.abs() < 1e-9, "{path:?}");
+                }
+                let (last, h) = (
+                    pieces.last().unwrap(),
+                    robot_headings(pieces.last().unwrap()).1,
+                );
+                assert!(dist(last.0.end(), P2::new(b.x, b.y)) < 1e-8 * (1.0 + path.length()));
+                assert!(turn(h, b.theta).abs() < 1e-8, "{path:?}");
+                assert!(
+                    (pieces.iter().map(|p| p.0.length()).sum::<f64>() - path.length()).abs()
+                        < 1e-9 * (1.0 + path.length())
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn short_backward_runs_are_refused() {
+        let line = |x: f64, g: i8| {
+            (
+                Piece::Line {
+                    a: P2::new(0.0, 0.0),
+                    b: P2::new(x, 0.0),
+                },
+                g,
+            )
+        };
+        let pieces = [
+            line(2.0, 1),
+            line(0.2, -1),
+            line(0.4, -1),
+            line(1.0, 1),
+            line(0.7, -1),
+        ];
+        assert!(long_enough(&pieces, 0.6));
+        assert!(!long_enough(&pieces, 0.61));
+        assert!(!long_enough(&pieces[..4], 0.61) && long_enough(&pieces[..4], 0.6));
+    }
+}
