@@ -147,7 +147,9 @@ def sampled_verdict(env, kind, args, fp, obstacles, samples):
     samples' spacing (and 1e-6) comes that near one."""
     from conftest import shapely_obstacles
 
-    outer = box(*BOUNDS).exterior.buffer(1.0, join_style="mitre").difference(box(*BOUNDS))
+    # Everything outside the bounds (far enough to hold any motion here) is blocked.
+    x0, y0, x1, y1 = BOUNDS
+    outer = box(x0 - 100, y0 - 100, x1 + 100, y1 + 100).difference(box(*BOUNDS))
     walls = shapely.unary_union(
         shapely_obstacles(gapath_rs.Scenario(BOUNDS, (0.5, 0.5), (9.5, 9.5), tuple(obstacles)))
         + [outer]

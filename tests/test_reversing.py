@@ -23,7 +23,7 @@ def bay():
 
 
 def kerb():
-    """A gap 2.4 long between two parked cars along a kerb (y = 1); the goal in the gap, facing
+    """A gap 2.2 long between two parked cars along a kerb (y = 1); the goal in the gap, facing
     east as the road does."""
     return gapath_rs.load_scenario(examples.path("kerb.json")), (0.0, 0.0)
 
