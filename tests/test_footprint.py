@@ -64,6 +64,10 @@ def test_a_car_turns_into_a_1_1_m_aisle_and_not_where_it_cannot():
     assert found.smooth.drivable
     assert footprint_hits(corridor(1.1), CAR, found.smooth) == 0
     assert not no_placement_at_45_degrees(corridor(1.1), CAR)
+    # With the disc as wide as the car, its paths leave room for the sides: 0.95 m will do.
+    tight = dataclasses.replace(corridor(0.95), robot_radius=CAR.half_width)
+    r = gapath_rs.plan(tight, method="ours", seed=1, footprint=CAR, **DRIVE)
+    assert r.smooth.drivable and footprint_hits(tight, CAR, r.smooth) == 0
     # At 0.7 m the car cannot turn at all, and the plan says so.
     assert no_placement_at_45_degrees(corridor(0.7), CAR)
     narrow = gapath_rs.plan(corridor(0.7), method="ours", seed=1, footprint=CAR, **DRIVE)
@@ -167,7 +171,7 @@ def test_footprint_inputs_are_checked():
 
 def test_footprint_geometry():
     assert CAR.inscribed_radius == pytest.approx(0.2)
-    assert CAR.reach == pytest.approx(math.hypot(0.7, 0.31))
+    assert CAR.reach == pytest.approx(math.hypot(0.7, 0.31)) and CAR.half_width == 0.31
     clockwise = Footprint.polygon([(0, 0), (0, 1), (1, 1), (1, 0)])
     assert SPolygon(clockwise.points).exterior.is_ccw
     at = CAR.at(1.0, 2.0, math.pi / 2)

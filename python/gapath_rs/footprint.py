@@ -35,8 +35,10 @@ class Footprint:
     With ``footprint=`` and ``min_turn_radius`` a plan's smoothed path is checked with the area
     the polygon sweeps along each line, arc and turn on the spot, exactly (closed forms, not
     sampled poses); touching an obstacle is allowed, entering it is not. The robot's disc
-    (``robot_radius`` about the origin) is still what the path search keeps clear: set it to
-    ``inscribed_radius`` at most, so that the disc never refuses what the footprint allows.
+    (``robot_radius`` about the origin) is still what the path search keeps clear: at
+    ``inscribed_radius`` it never refuses a pose the footprint allows; at ``half_width`` the
+    search's paths keep the sides clear, which finds tight turns the footprint needs (it may then
+    refuse a pose where the disc overhangs the footprint's back or front).
     """
 
     points: Tuple[Tuple[float, float], ...]
@@ -97,6 +99,12 @@ class Footprint:
             side = (d[0] * (0.0 - a[1]) - d[1] * (0.0 - a[0])) / math.hypot(d[0], d[1])
             best = min(best, side)
         return max(best, 0.0)
+
+    @property
+    def half_width(self) -> float:
+        """The footprint's farthest reach to either side of the path (units): as the disc's
+        radius, it keeps the search's paths where the sides fit (see ``Footprint``)."""
+        return max(abs(y) for _, y in self.points)
 
     @property
     def reach(self) -> float:

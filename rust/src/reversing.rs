@@ -251,7 +251,7 @@ fn end_anchors(end: Pose, piece: usize, at: f64, r: f64, start: bool) -> Vec<Anc
 fn mend(
     env: &Environment,
     r: f64,
-    rev: &Reverse,
+    (rev, forward_only): (&Reverse, bool),
     starts: &[Anchor],
     ends: &[Anchor],
 ) -> Option<(Vec<Geared>, Anchor, Anchor)> {
@@ -266,7 +266,8 @@ fn mend(
                 pieces.extend(s.stage);
                 steer_pieces(path, s.pose, &mut pieces);
                 pieces.extend(e.stage);
-                if !long_enough(&pieces, rev.min_length) {
+                let backward = pieces.iter().any(|p| p.1 < 0);
+                if (forward_only && backward) || !long_enough(&pieces, rev.min_length) {
                     continue;
                 }
                 tried.push((cost(&pieces, rev) - s.cut - e.cut, i, j, *path));
@@ -335,47 +336,68 @@ fn spliced(pieces: &[Geared], a: &Anchor, b: &Anchor, conn: Vec<Geared>) -> Vec<
     out
 }
 
+/// What a forward-only mend costs: the length alone.
+const FORWARD: Reverse = Reverse {
+    penalty: 1.0,
+    change: 0.0,
+    min_length: 0.0,
+};
+
 /// The pieces with their breaks mended where a free connection exists (see the module): at
-/// every joint whose robot heading jumps, and at S and T where `headings` asks for one the path
-/// does not have. Breaks no connection mends stay.
+/// every joint whose robot heading jumps, at S and T where `headings` asks for one the path does
+/// not have, and (with a footprint) around every piece the footprint cannot drive. `rev`: how
+/// reversing costs; None: forward connections only. Breaks no connection mends stay.
 pub fn mend_breaks(
     env: &Environment,
     mut pieces: Vec<Geared>,
     r: f64,
-    rev: &Reverse,
+    rev: Option<&Reverse>,
     (start_heading, goal_heading): (Option<f64>, Option<f64>),
 ) -> Vec<Geared> {
+    let cost = (rev.unwrap_or(&FORWARD), rev.is_none());
     let (mut starts, mut ends) = (Vec::new(), Vec::new());
+    let pose = |p: P2, theta: f64| Pose {
+        x: p.x,
+        y: p.y,
+        theta,
+    };
     if let (Some(h), Some(first)) = (start_heading, pieces.first().copied()) {
         if turn(h, robot_headings(&first).0).abs() > SAME_HEADING {
-            let s = first.0.start();
-            let at_start = end_anchors(
-                Pose {
-                    x: s.x,
-                    y: s.y,
-                    theta: h,
-                },
-                0,
-                0.0,
-                r,
-                true,
-            );
-            anchors(&pieces, 0, r, rev, false, &mut ends);
-            if let Some((conn, a, b)) = mend(env, r, rev, &at_start, &ends) {
+            let at_start = end_anchors(pose(first.0.start(), h), 0, 0.0, r, true);
+            anchors(&pieces, 0, r, cost.0, false, &mut ends);
+            if let Some((conn, a, b)) = mend(env, r, cost, &at_start, &ends) {
                 pieces = spliced(&pieces, &a, &b, conn);
             }
         }
     }
-    let mut k = 1;
+    let footprint = env.footprint.is_some();
+    let mut k = 0;
     while k < pieces.len() {
-        let (before, after) = (pieces[k - 1], pieces[k]);
-        if turn(robot_headings(&before).1, robot_headings(&after).0).abs() <= SAME_HEADING {
+        let kinked = k > 0
+            && turn(robot_headings(&pieces[k - 1]).1, robot_headings(&pieces[k]).0).abs()
+                > SAME_HEADING;
+        // A piece the footprint cannot drive: the connection spans it (from before it to after).
+        let blocked = footprint && !env.piece_free(&pieces[k].0, pieces[k].1 < 0);
+        if !(kinked || blocked) {
             k += 1;
             continue;
         }
-        anchors(&pieces, k, r, rev, true, &mut starts);
-        anchors(&pieces, k, r, rev, false, &mut ends);
-        match mend(env, r, rev, &starts, &ends) {
+        let after = k + usize::from(blocked);
+        if k == 0 {
+            let s = pieces[0];
+            let h = start_heading.unwrap_or(robot_headings(&s).0);
+            starts = end_anchors(pose(s.0.start(), h), 0, 0.0, r, true);
+        } else {
+            anchors(&pieces, k, r, cost.0, true, &mut starts);
+        }
+        if after >= pieces.len() {
+            let t = pieces[pieces.len() - 1];
+            let h = goal_heading.unwrap_or(robot_headings(&t).1);
+            ends = end_anchors(pose(t.0.end(), h), pieces.len() - 1, f64::INFINITY, r, false);
+        } else {
+            anchors(&pieces, after, r, cost.0, false, &mut ends);
+        }
+        match mend(env, r, cost, &starts, &ends) {
             Some((conn, a, b)) => {
                 // Go on after the connection: what follows it is the old path, already seen.
                 let n = conn.len();
@@ -389,20 +411,9 @@ pub fn mend_breaks(
     if let (Some(h), Some(last)) = (goal_heading, pieces.last().copied()) {
         if turn(robot_headings(&last).1, h).abs() > SAME_HEADING {
             let n = pieces.len();
-            let t = last.0.end();
-            let at_goal = end_anchors(
-                Pose {
-                    x: t.x,
-                    y: t.y,
-                    theta: h,
-                },
-                n - 1,
-                f64::INFINITY,
-                r,
-                false,
-            );
-            anchors(&pieces, n, r, rev, true, &mut starts);
-            if let Some((conn, a, b)) = mend(env, r, rev, &starts, &at_goal) {
+            let at_goal = end_anchors(pose(last.0.end(), h), n - 1, f64::INFINITY, r, false);
+            anchors(&pieces, n, r, cost.0, true, &mut starts);
+            if let Some((conn, a, b)) = mend(env, r, cost, &starts, &at_goal) {
                 pieces = spliced(&pieces, &a, &b, conn);
             }
         }

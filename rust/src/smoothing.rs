@@ -800,16 +800,18 @@ fn solve(
         pieces.push(Piece::Arc(arc));
     }
     let headings = (start_heading, goal_heading);
-    let (pieces, gears, spot_turns) = match reverse {
-        None => {
+    // The paper's smoothing (the twin's) is forward with the disc; a footprint or reversing
+    // (neither the paper's) lets every break left be mended by a connection: a failed corner,
+    // a missed heading, a piece the footprint cannot drive.
+    let (pieces, gears, spot_turns) = match (reverse, env.footprint.is_some()) {
+        (None, false) => {
             let spot_turns = with_kinks(&pieces, &[], &poly, failed);
             let gears = vec![1; pieces.len()];
             (pieces, gears, spot_turns)
         }
-        Some(rev) => {
-            // Every break left (a failed corner is one) gets a chance to be mended by reversing.
+        (rev, _) => {
             let geared = pieces.into_iter().map(|p| (p, 1)).collect();
-            let geared = mend_breaks(env, geared, r, &rev, headings);
+            let geared = mend_breaks(env, geared, r, rev.as_ref(), headings);
             let (pieces, gears): (Vec<Piece>, Vec<i8>) = geared.into_iter().unzip();
             heading_failed = ends_missed(&pieces, &gears, headings);
             let spot_turns = with_kinks(&pieces, &gears, &poly, Vec::new());
