@@ -374,7 +374,11 @@ pub fn mend_breaks(
     let mut k = 0;
     while k < pieces.len() {
         let kinked = k > 0
-            && turn(robot_headings(&pieces[k - 1]).1, robot_headings(&pieces[k]).0).abs()
+            && turn(
+                robot_headings(&pieces[k - 1]).1,
+                robot_headings(&pieces[k]).0,
+            )
+            .abs()
                 > SAME_HEADING;
         // A piece the footprint cannot drive: the connection spans it (from before it to after).
         let blocked = footprint && !env.piece_free(&pieces[k].0, pieces[k].1 < 0);
@@ -393,7 +397,13 @@ pub fn mend_breaks(
         if after >= pieces.len() {
             let t = pieces[pieces.len() - 1];
             let h = goal_heading.unwrap_or(robot_headings(&t).1);
-            ends = end_anchors(pose(t.0.end(), h), pieces.len() - 1, f64::INFINITY, r, false);
+            ends = end_anchors(
+                pose(t.0.end(), h),
+                pieces.len() - 1,
+                f64::INFINITY,
+                r,
+                false,
+            );
         } else {
             anchors(&pieces, after, r, cost.0, false, &mut ends);
         }
