@@ -604,6 +604,30 @@ impl Environment {
     /// True when the footprint (if any) placed as `f0` may move by `sweep`: its swept area in the
     /// bounds and meeting no obstacle (exact, `crate::footprint`).
     fn footprint_sweep_free(&self, f0: &Placed, sweep: Sweep) -> bool {
+        // A long translation in pieces of about the footprint's size: their boxes hold far fewer
+        // obstacles than the whole line's box, and together they sweep the same area.
+        if let Sweep::Line { d } = sweep {
+            let (lo, hi) = swept_box(
+                f0,
+                Sweep::Line {
+                    d: P2::new(0.0, 0.0),
+                },
+            );
+            let size = (hi.x - lo.x).max(hi.y - lo.y);
+            let n = ((d.x.abs().max(d.y.abs()) / size).ceil() as usize).clamp(1, 1 << 16);
+            if n > 1 {
+                let step = P2::new(d.x / n as f64, d.y / n as f64);
+                return (0..n).all(|i| {
+                    let at = f0.shifted(P2::new(step.x * i as f64, step.y * i as f64));
+                    self.footprint_box_free(&at, Sweep::Line { d: step })
+                });
+            }
+        }
+        self.footprint_box_free(f0, sweep)
+    }
+
+    /// [`Environment::footprint_sweep_free`] over the obstacles in the swept area's box.
+    fn footprint_box_free(&self, f0: &Placed, sweep: Sweep) -> bool {
         let (lo, hi) = swept_box(f0, sweep);
         let b = self.bounds;
         if !(lo.x >= b[0] && lo.y >= b[1] && hi.x <= b[2] && hi.y <= b[3]) {

@@ -46,7 +46,8 @@ impl Placed {
         &self.pts[..self.n]
     }
 
-    fn shifted(&self, d: P2) -> Placed {
+    /// This placement translated by d.
+    pub fn shifted(&self, d: P2) -> Placed {
         let mut out = *self;
         for p in &mut out.pts[..self.n] {
             *p = P2::new(p.x + d.x, p.y + d.y);

@@ -125,6 +125,11 @@ struct Anchor {
     stage: Option<Geared>,
 }
 
+/// Candidates tested per break, cheapest first.
+pub const MEND_TRIES: usize = 64;
+/// Candidates tried between two asks of the halting check.
+const HALT_EVERY: usize = 64;
+
 /// Pieces a connection may reach back (or ahead) over from a break.
 const PIECES_BACK: usize = 3;
 
@@ -252,8 +257,8 @@ fn mend(
     env: &Environment,
     r: f64,
     (rev, forward_only): (&Reverse, bool),
-    starts: &[Anchor],
-    ends: &[Anchor],
+    (starts, ends): (&[Anchor], &[Anchor]),
+    halted: &dyn Fn() -> bool,
 ) -> Option<(Vec<Geared>, Anchor, Anchor)> {
     let mut tried: Vec<(f64, usize, usize, SteerPath)> = Vec::new();
     let mut all = Vec::new();
@@ -275,7 +280,12 @@ fn mend(
         }
     }
     tried.sort_by(|a, b| a.0.total_cmp(&b.0));
-    for (_, i, j, path) in tried {
+    // The cheapest few only: a break none of them mends is left (most breaks a GA's early
+    // paths have cannot be mended, and testing every candidate would cost the fitness dearly).
+    for (n, (_, i, j, path)) in tried.into_iter().take(MEND_TRIES).enumerate() {
+        if n % HALT_EVERY == HALT_EVERY - 1 && halted() {
+            return None;
+        }
         pieces.clear();
         pieces.extend(starts[i].stage);
         steer_pieces(&path, starts[i].pose, &mut pieces);
@@ -346,13 +356,15 @@ const FORWARD: Reverse = Reverse {
 /// The pieces with their breaks mended where a free connection exists (see the module): at
 /// every joint whose robot heading jumps, at S and T where `headings` asks for one the path does
 /// not have, and (with a footprint) around every piece the footprint cannot drive. `rev`: how
-/// reversing costs; None: forward connections only. Breaks no connection mends stay.
+/// reversing costs; None: forward connections only. Breaks no connection mends stay, and so do
+/// those left once `halted` says so (the caller then gives up the smoothing).
 pub fn mend_breaks(
     env: &Environment,
     mut pieces: Vec<Geared>,
     r: f64,
     rev: Option<&Reverse>,
     (start_heading, goal_heading): (Option<f64>, Option<f64>),
+    halted: &dyn Fn() -> bool,
 ) -> Vec<Geared> {
     let cost = (rev.unwrap_or(&FORWARD), rev.is_none());
     let (mut starts, mut ends) = (Vec::new(), Vec::new());
@@ -365,14 +377,14 @@ pub fn mend_breaks(
         if turn(h, robot_headings(&first).0).abs() > SAME_HEADING {
             let at_start = end_anchors(pose(first.0.start(), h), 0, 0.0, r, true);
             anchors(&pieces, 0, r, cost.0, false, &mut ends);
-            if let Some((conn, a, b)) = mend(env, r, cost, &at_start, &ends) {
+            if let Some((conn, a, b)) = mend(env, r, cost, (&at_start, &ends), halted) {
                 pieces = spliced(&pieces, &a, &b, conn);
             }
         }
     }
     let footprint = env.footprint.is_some();
     let mut k = 0;
-    while k < pieces.len() {
+    while k < pieces.len() && !halted() {
         let kinked = k > 0
             && turn(
                 robot_headings(&pieces[k - 1]).1,
@@ -407,7 +419,7 @@ pub fn mend_breaks(
         } else {
             anchors(&pieces, after, r, cost.0, false, &mut ends);
         }
-        match mend(env, r, cost, &starts, &ends) {
+        match mend(env, r, cost, (&starts, &ends), halted) {
             Some((conn, a, b)) => {
                 // Go on after the connection: what follows it is the old path, already seen.
                 let n = conn.len();
@@ -423,7 +435,7 @@ pub fn mend_breaks(
             let n = pieces.len();
             let at_goal = end_anchors(pose(last.0.end(), h), n - 1, f64::INFINITY, r, false);
             anchors(&pieces, n, r, cost.0, true, &mut starts);
-            if let Some((conn, a, b)) = mend(env, r, cost, &starts, &at_goal) {
+            if let Some((conn, a, b)) = mend(env, r, cost, (&starts, &at_goal), halted) {
                 pieces = spliced(&pieces, &a, &b, conn);
             }
         }

@@ -811,7 +811,7 @@ fn solve(
         }
         (rev, _) => {
             let geared = pieces.into_iter().map(|p| (p, 1)).collect();
-            let geared = mend_breaks(env, geared, r, rev.as_ref(), headings);
+            let geared = mend_breaks(env, geared, r, rev.as_ref(), headings, halted);
             let (pieces, gears): (Vec<Piece>, Vec<i8>) = geared.into_iter().unzip();
             heading_failed = ends_missed(&pieces, &gears, headings);
             let spot_turns = with_kinks(&pieces, &gears, &poly, Vec::new());
