@@ -125,7 +125,9 @@ struct Anchor {
     stage: Option<Geared>,
 }
 
-/// Candidates tested per break, cheapest first.
+/// Candidates the fitness tests per break, cheapest first: most breaks of a GA's early paths
+/// cannot be mended, and testing every candidate there would cost each evaluation dearly (the
+/// result's own smoothing tests them all).
 pub const MEND_TRIES: usize = 64;
 /// Candidates tried between two asks of the halting check.
 const HALT_EVERY: usize = 64;
@@ -258,7 +260,7 @@ fn mend(
     r: f64,
     (rev, forward_only): (&Reverse, bool),
     (starts, ends): (&[Anchor], &[Anchor]),
-    halted: &dyn Fn() -> bool,
+    (tries, halted): (usize, &dyn Fn() -> bool),
 ) -> Option<(Vec<Geared>, Anchor, Anchor)> {
     let mut tried: Vec<(f64, usize, usize, SteerPath)> = Vec::new();
     let mut all = Vec::new();
@@ -280,9 +282,7 @@ fn mend(
         }
     }
     tried.sort_by(|a, b| a.0.total_cmp(&b.0));
-    // The cheapest few only: a break none of them mends is left (most breaks a GA's early
-    // paths have cannot be mended, and testing every candidate would cost the fitness dearly).
-    for (n, (_, i, j, path)) in tried.into_iter().take(MEND_TRIES).enumerate() {
+    for (n, (_, i, j, path)) in tried.into_iter().take(tries).enumerate() {
         if n % HALT_EVERY == HALT_EVERY - 1 && halted() {
             return None;
         }
@@ -356,7 +356,8 @@ const FORWARD: Reverse = Reverse {
 /// The pieces with their breaks mended where a free connection exists (see the module): at
 /// every joint whose robot heading jumps, at S and T where `headings` asks for one the path does
 /// not have, and (with a footprint) around every piece the footprint cannot drive. `rev`: how
-/// reversing costs; None: forward connections only. Breaks no connection mends stay, and so do
+/// reversing costs; None: forward connections only. `tries`: candidates tested per break,
+/// cheapest first. Breaks no connection mends stay, and so do
 /// those left once `halted` says so (the caller then gives up the smoothing).
 pub fn mend_breaks(
     env: &Environment,
@@ -364,7 +365,7 @@ pub fn mend_breaks(
     r: f64,
     rev: Option<&Reverse>,
     (start_heading, goal_heading): (Option<f64>, Option<f64>),
-    halted: &dyn Fn() -> bool,
+    (tries, halted): (usize, &dyn Fn() -> bool),
 ) -> Vec<Geared> {
     let cost = (rev.unwrap_or(&FORWARD), rev.is_none());
     let (mut starts, mut ends) = (Vec::new(), Vec::new());
@@ -377,7 +378,7 @@ pub fn mend_breaks(
         if turn(h, robot_headings(&first).0).abs() > SAME_HEADING {
             let at_start = end_anchors(pose(first.0.start(), h), 0, 0.0, r, true);
             anchors(&pieces, 0, r, cost.0, false, &mut ends);
-            if let Some((conn, a, b)) = mend(env, r, cost, (&at_start, &ends), halted) {
+            if let Some((conn, a, b)) = mend(env, r, cost, (&at_start, &ends), (tries, halted)) {
                 pieces = spliced(&pieces, &a, &b, conn);
             }
         }
@@ -419,7 +420,7 @@ pub fn mend_breaks(
         } else {
             anchors(&pieces, after, r, cost.0, false, &mut ends);
         }
-        match mend(env, r, cost, (&starts, &ends), halted) {
+        match mend(env, r, cost, (&starts, &ends), (tries, halted)) {
             Some((conn, a, b)) => {
                 // Go on after the connection: what follows it is the old path, already seen.
                 let n = conn.len();
@@ -435,7 +436,7 @@ pub fn mend_breaks(
             let n = pieces.len();
             let at_goal = end_anchors(pose(last.0.end(), h), n - 1, f64::INFINITY, r, false);
             anchors(&pieces, n, r, cost.0, true, &mut starts);
-            if let Some((conn, a, b)) = mend(env, r, cost, (&starts, &at_goal), halted) {
+            if let Some((conn, a, b)) = mend(env, r, cost, (&starts, &at_goal), (tries, halted)) {
                 pieces = spliced(&pieces, &a, &b, conn);
             }
         }
