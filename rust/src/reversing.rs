@@ -42,14 +42,44 @@ pub fn robot_headings(&(p, g): &Geared) -> (f64, f64) {
 /// The cost of a path: its length, each backward unit counted `penalty` times, and each gear
 /// change `change` units.
 pub fn cost(pieces: &[Geared], rev: &Reverse) -> f64 {
-    let mut c = 0.0;
-    for (k, &(p, g)) in pieces.iter().enumerate() {
-        c += p.length() * if g < 0 { rev.penalty } else { 1.0 };
-        if k > 0 && pieces[k - 1].1 != g {
+    runs_cost(pieces.iter().map(|(p, g)| (p.length(), *g)), rev)
+}
+
+/// [`cost`] of (length, gear) runs.
+fn runs_cost(runs: impl Iterator<Item = (f64, i8)>, rev: &Reverse) -> f64 {
+    let (mut c, mut last) = (0.0, None);
+    for (len, g) in runs {
+        c += len * if g < 0 { rev.penalty } else { 1.0 };
+        if last.is_some_and(|l| l != g) {
             c += rev.change;
         }
+        last = Some(g);
     }
     c
+}
+
+/// The (length, gear) runs of a connection: the start's staging line, the path's segments of
+/// nonzero length, the end's staging line (no trigonometry: a candidate is costed before its
+/// pieces are built).
+fn connection_runs(
+    path: &SteerPath,
+    (s, e): (Option<Geared>, Option<Geared>),
+) -> impl Iterator<Item = (f64, i8)> + '_ {
+    let stage = |x: Option<Geared>| x.map(|(p, g)| (p.length(), g));
+    stage(s)
+        .into_iter()
+        .chain(
+            path.segments()
+                .iter()
+                .filter(|seg| seg.length != 0.0)
+                .map(|seg| {
+                    (
+                        seg.length.abs() * path.radius,
+                        if seg.length < 0.0 { -1 } else { 1 },
+                    )
+                }),
+        )
+        .chain(stage(e))
 }
 
 /// The pieces of a Reeds–Shepp path from pose `a` (a world path: lengths in radii × radius).
@@ -97,11 +127,17 @@ pub fn steer_pieces(path: &SteerPath, a: Pose, out: &mut Vec<Geared>) {
 }
 
 /// True when every backward run of the pieces is at least `min_length` long.
+#[cfg(test)]
 fn long_enough(pieces: &[Geared], min_length: f64) -> bool {
+    runs_long_enough(pieces.iter().map(|(p, g)| (p.length(), *g)), min_length)
+}
+
+/// [`long_enough`] of (length, gear) runs.
+fn runs_long_enough(runs: impl Iterator<Item = (f64, i8)>, min_length: f64) -> bool {
     let mut run = 0.0;
-    for &(p, g) in pieces {
+    for (len, g) in runs {
         if g < 0 {
-            run += p.length();
+            run += len;
         } else {
             if run > 0.0 && run < min_length {
                 return false;
@@ -125,15 +161,28 @@ struct Anchor {
     stage: Option<Geared>,
 }
 
-/// Candidates the fitness tests per break, cheapest first: most breaks of a GA's early paths
-/// cannot be mended, and testing every candidate there would cost each evaluation dearly (the
-/// result's own smoothing tests them all).
-pub const MEND_TRIES: usize = 64;
 /// Candidates tried between two asks of the halting check.
 const HALT_EVERY: usize = 64;
 
-/// Pieces a connection may reach back (or ahead) over from a break.
-const PIECES_BACK: usize = 3;
+/// How hard a mend tries: the pieces a connection may reach back (or ahead) over from a break,
+/// and the candidates tested per break, cheapest first.
+#[derive(Clone, Copy, Debug)]
+pub struct Effort {
+    pub pieces: usize,
+    pub tries: usize,
+}
+
+/// The result's smoothing: three pieces either side, 512 candidates.
+pub const THOROUGH: Effort = Effort {
+    pieces: 3,
+    tries: 512,
+};
+/// The fitness's: the pieces either side of the break, 8 candidates (most breaks of a GA's
+/// early paths cannot be mended, and every evaluation would pay for the search).
+pub const QUICK: Effort = Effort {
+    pieces: 1,
+    tries: 8,
+};
 
 /// The pose on piece `k` at `at` units from its start (heading: the robot's).
 fn pose_on(pieces: &[Geared], k: usize, at: f64) -> Pose {
@@ -164,11 +213,18 @@ fn pose_on(pieces: &[Geared], k: usize, at: f64) -> Pose {
 
 /// Anchors before the break at joint `k` (`back`: on pieces k-1, k-2, ...) or after it (on
 /// pieces k, k+1, ...): the joint itself, each piece's far end, and along a forward line R, 2R
-/// and 4R from its near end; at most [`PIECES_BACK`] pieces away.
-fn anchors(pieces: &[Geared], k: usize, r: f64, rev: &Reverse, back: bool, out: &mut Vec<Anchor>) {
+/// and 4R from its near end; at most `reach` pieces away.
+fn anchors(
+    pieces: &[Geared],
+    k: usize,
+    r: f64,
+    (rev, reach): (&Reverse, usize),
+    back: bool,
+    out: &mut Vec<Anchor>,
+) {
     out.clear();
     let mut cut = 0.0;
-    for step in 0..PIECES_BACK {
+    for step in 0..reach {
         let i = if back {
             match k.checked_sub(step + 1) {
                 Some(i) => i,
@@ -269,15 +325,12 @@ fn mend(
         for (j, e) in ends.iter().enumerate() {
             reeds_shepp_all(s.pose, e.pose, r, &mut all);
             for path in &all {
-                pieces.clear();
-                pieces.extend(s.stage);
-                steer_pieces(path, s.pose, &mut pieces);
-                pieces.extend(e.stage);
-                let backward = pieces.iter().any(|p| p.1 < 0);
-                if (forward_only && backward) || !long_enough(&pieces, rev.min_length) {
+                let runs = || connection_runs(path, (s.stage, e.stage));
+                let backward = runs().any(|(_, g)| g < 0);
+                if (forward_only && backward) || !runs_long_enough(runs(), rev.min_length) {
                     continue;
                 }
-                tried.push((cost(&pieces, rev) - s.cut - e.cut, i, j, *path));
+                tried.push((runs_cost(runs(), rev) - s.cut - e.cut, i, j, *path));
             }
         }
     }
@@ -356,8 +409,7 @@ const FORWARD: Reverse = Reverse {
 /// The pieces with their breaks mended where a free connection exists (see the module): at
 /// every joint whose robot heading jumps, at S and T where `headings` asks for one the path does
 /// not have, and (with a footprint) around every piece the footprint cannot drive. `rev`: how
-/// reversing costs; None: forward connections only. `tries`: candidates tested per break,
-/// cheapest first. Breaks no connection mends stay, and so do
+/// reversing costs; None: forward connections only. `effort`: how far and how many candidates. Breaks no connection mends stay, and so do
 /// those left once `halted` says so (the caller then gives up the smoothing).
 pub fn mend_breaks(
     env: &Environment,
@@ -365,8 +417,9 @@ pub fn mend_breaks(
     r: f64,
     rev: Option<&Reverse>,
     (start_heading, goal_heading): (Option<f64>, Option<f64>),
-    (tries, halted): (usize, &dyn Fn() -> bool),
+    (effort, halted): (Effort, &dyn Fn() -> bool),
 ) -> Vec<Geared> {
+    let tries = effort.tries;
     let cost = (rev.unwrap_or(&FORWARD), rev.is_none());
     let (mut starts, mut ends) = (Vec::new(), Vec::new());
     let pose = |p: P2, theta: f64| Pose {
@@ -377,7 +430,7 @@ pub fn mend_breaks(
     if let (Some(h), Some(first)) = (start_heading, pieces.first().copied()) {
         if turn(h, robot_headings(&first).0).abs() > SAME_HEADING {
             let at_start = end_anchors(pose(first.0.start(), h), 0, 0.0, r, true);
-            anchors(&pieces, 0, r, cost.0, false, &mut ends);
+            anchors(&pieces, 0, r, (cost.0, effort.pieces), false, &mut ends);
             if let Some((conn, a, b)) = mend(env, r, cost, (&at_start, &ends), (tries, halted)) {
                 pieces = spliced(&pieces, &a, &b, conn);
             }
@@ -405,7 +458,7 @@ pub fn mend_breaks(
             let h = start_heading.unwrap_or(robot_headings(&s).0);
             starts = end_anchors(pose(s.0.start(), h), 0, 0.0, r, true);
         } else {
-            anchors(&pieces, k, r, cost.0, true, &mut starts);
+            anchors(&pieces, k, r, (cost.0, effort.pieces), true, &mut starts);
         }
         if after >= pieces.len() {
             let t = pieces[pieces.len() - 1];
@@ -418,7 +471,7 @@ pub fn mend_breaks(
                 false,
             );
         } else {
-            anchors(&pieces, after, r, cost.0, false, &mut ends);
+            anchors(&pieces, after, r, (cost.0, effort.pieces), false, &mut ends);
         }
         match mend(env, r, cost, (&starts, &ends), (tries, halted)) {
             Some((conn, a, b)) => {
@@ -435,7 +488,7 @@ pub fn mend_breaks(
         if turn(robot_headings(&last).1, h).abs() > SAME_HEADING {
             let n = pieces.len();
             let at_goal = end_anchors(pose(last.0.end(), h), n - 1, f64::INFINITY, r, false);
-            anchors(&pieces, n, r, cost.0, true, &mut starts);
+            anchors(&pieces, n, r, (cost.0, effort.pieces), true, &mut starts);
             if let Some((conn, a, b)) = mend(env, r, cost, (&starts, &at_goal), (tries, halted)) {
                 pieces = spliced(&pieces, &a, &b, conn);
             }

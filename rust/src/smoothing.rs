@@ -29,7 +29,7 @@ use crate::config::Reverse;
 use crate::environment::{Environment, Remembered, MARGIN_REL};
 use crate::geometry::{dist, P2};
 use crate::metrics::{canonicalize, turning_angle};
-use crate::reversing::{mend_breaks, robot_headings, MEND_TRIES};
+use crate::reversing::{mend_breaks, robot_headings, QUICK, THOROUGH};
 use std::cell::RefCell;
 
 /// Push-outs tried per corner, as multiples of the first.
@@ -811,9 +811,9 @@ fn solve(
         }
         (rev, _) => {
             let geared = pieces.into_iter().map(|p| (p, 1)).collect();
-            // The fitness (not `check`) tests the cheapest connections only.
-            let tries = if check { usize::MAX } else { MEND_TRIES };
-            let geared = mend_breaks(env, geared, r, rev.as_ref(), headings, (tries, halted));
+            // The fitness (not `check`) looks near each break only.
+            let effort = if check { THOROUGH } else { QUICK };
+            let geared = mend_breaks(env, geared, r, rev.as_ref(), headings, (effort, halted));
             let (pieces, gears): (Vec<Piece>, Vec<i8>) = geared.into_iter().unzip();
             heading_failed = ends_missed(&pieces, &gears, headings);
             let spot_turns = with_kinks(&pieces, &gears, &poly, Vec::new());
