@@ -2,13 +2,14 @@
 poses alone: positions and headings continuous, every step along the heading (forward or back),
 turning no tighter than R, the disc and the footprint clear by shapely, the ends the poses asked."""
 
+import json
 import math
 
 import gapath_rs
 import numpy as np
 import pytest
 import shapely
-from conftest import shapely_obstacles
+from conftest import run_cli, shapely_obstacles
 from footprint_judge import footprint_hits
 from gapath_rs import Footprint, examples
 from gapath_rs.backends import REFERENCE
@@ -134,3 +135,26 @@ def test_reversing_inputs_are_checked():
     with pytest.raises(ValueError, match="reverse: the reference"):
         gapath_rs.plan(sc, backend=REFERENCE, min_turn_radius=R, reverse=True)
     assert gapath_rs.Config(min_turn_radius=2.0, reverse=True).reversing() == (2.0, 2.0, 0.0)
+
+
+def test_cli_reverses_into_the_bay(tmp_path):
+    out = tmp_path / "r.json"
+    done = run_cli(
+        "plan",
+        examples.path("bay.json"),
+        "--method",
+        "ours",
+        "--min-turn-radius",
+        "1",
+        "--start-heading-deg",
+        "0",
+        "--goal-heading-deg",
+        "-90",
+        "--reverse",
+        "--json",
+        str(out),
+    )
+    assert done.returncode == 0, done.stderr
+    assert "1 gear changes" in done.stdout and "drivable" in done.stdout
+    r = json.loads(out.read_text())
+    assert r["smooth"]["drivable"] and r["config"]["reverse"] is True

@@ -263,6 +263,8 @@ def _plan_options(args: argparse.Namespace) -> Dict[str, Any]:
             options[name] = math.radians(math.remainder(v, 360.0) if math.isfinite(v) else v)
     if args.footprint is not None:
         options["footprint"] = args.footprint
+    if args.reverse:
+        options["reverse"] = True
     return options
 
 
@@ -432,6 +434,13 @@ def _drivable_report(r, unit: str) -> list:
         where = ", ".join(f"({x:.4g}, {y:.4g})" for x, y in s.path[list(s.spot_turns)])
         heading = f"; the {s.heading_failed} heading is not met" if s.heading_failed else ""
         verdict = f"NOT drivable by a car: turns on the spot at {where or 'the ends'}{heading}"
+    gears = (
+        [
+            f"             {s.gear_changes} gear changes, {s.reverse_length:.6g} {unit} driven backward"
+        ]
+        if r.config.reverse
+        else []
+    )
     fp = r.config.footprint
     footprint = (
         []
@@ -446,6 +455,7 @@ def _drivable_report(r, unit: str) -> list:
         f" {unit}: {verdict}",
         f"             {len(s.pieces)} pieces, {s.pushed} corners pushed outward, clearance"
         f" {s.clearance:.6g} {unit}",
+        *gears,
         *footprint,
     ]
 
@@ -984,6 +994,12 @@ def build_parser() -> argparse.ArgumentParser:
         help="with --min-turn-radius: a rectangular robot L long and W wide, its back edge OFF"
         " behind the path's point (units; default 0); the drivable path is checked with the area"
         " it sweeps (default: the disc of --robot-radius alone)",
+    )
+    p.add_argument(
+        "--reverse",
+        action="store_true",
+        help="with --min-turn-radius: a car that may drive backward (Reeds-Shepp connections where"
+        " forward ones fail; reverse_penalty and the rest from --config)",
     )
     p.add_argument(
         "--max-speed",
