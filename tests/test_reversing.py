@@ -155,6 +155,8 @@ def test_cli_reverses_into_the_bay(tmp_path):
         str(out),
     )
     assert done.returncode == 0, done.stderr
-    assert "1 gear changes" in done.stdout and "drivable" in done.stdout
+    assert (
+        "1 gear change, 2.80506 units driven backward" in done.stdout and "drivable" in done.stdout
+    )
     r = json.loads(out.read_text())
     assert r["smooth"]["drivable"] and r["config"]["reverse"] is True

@@ -436,7 +436,8 @@ def _drivable_report(r, unit: str) -> list:
         verdict = f"NOT drivable by a car: turns on the spot at {where or 'the ends'}{heading}"
     gears = (
         [
-            f"             {s.gear_changes} gear changes, {s.reverse_length:.6g} {unit} driven backward"
+            f"             {s.gear_changes} gear change{'' if s.gear_changes == 1 else 's'},"
+            f" {s.reverse_length:.6g} {unit} driven backward"
         ]
         if r.config.reverse
         else []
