@@ -4,25 +4,16 @@ path's lines, arcs and turns on the spot (the compiled core; see ``rust/src/foot
 from __future__ import annotations
 
 import math
-import numbers
 from dataclasses import dataclass
 from typing import Any, Mapping, Optional, Tuple
 
 import numpy as np
 
+from ._check import real as _real
 from ._text import short_repr
 
 #: The most vertices a footprint may have (the core places a copy on the stack).
 MAX_VERTICES = 32
-
-
-def _real(v: Any, name: str) -> float:
-    if isinstance(v, bool) or not isinstance(v, numbers.Real):
-        raise TypeError(f"{name}: expected a number, got {type(v).__name__}")
-    x = float(v)
-    if not math.isfinite(x):
-        raise ValueError(f"{name}: must be finite, got {x}")
-    return x
 
 
 @dataclass(frozen=True)

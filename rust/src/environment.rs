@@ -646,40 +646,50 @@ impl Environment {
         free
     }
 
-    /// True when the footprint (if any) can drive forward along a→b, heading a→b.
+    /// True when the footprint (if any) can drive forward along a→b, heading a→b (a = b: stand
+    /// there, heading +x).
     pub fn footprint_line_free(&self, a: P2, b: P2) -> bool {
         match &self.footprint {
-            Some(f) if a != b => self.footprint_sweep_free(
-                &f.placed(a, heading(a, b)),
+            Some(f) if a == b => self.footprint_sweep_free(
+                &f.placed(a, 0.0),
                 Sweep::Line {
-                    d: P2::new(b.x - a.x, b.y - a.y),
+                    d: P2::new(0.0, 0.0),
                 },
             ),
-            Some(f) => self.footprint_pose_free(a, 0.0, f),
-            None => true,
+            _ => self.footprint_piece_free(&Piece::Line { a, b }, false),
         }
-    }
-
-    fn footprint_pose_free(&self, p: P2, h: f64, f: &Footprint) -> bool {
-        self.footprint_sweep_free(
-            &f.placed(p, h),
-            Sweep::Line {
-                d: P2::new(0.0, 0.0),
-            },
-        )
     }
 
     /// True when the footprint (if any) can drive along `arc`, heading along it.
     pub fn footprint_arc_free(&self, arc: &Arc) -> bool {
-        self.footprint.as_ref().map_or(true, |f| {
-            self.footprint_sweep_free(
-                &f.placed(arc.start_point(), arc.heading_at(arc.start)),
+        self.footprint_piece_free(&Piece::Arc(*arc), false)
+    }
+
+    /// True when the footprint (if any) sweeps `piece` clear, facing its direction of travel, or
+    /// against it when `reverse` (a line of no length: free).
+    fn footprint_piece_free(&self, piece: &Piece, reverse: bool) -> bool {
+        let Some(f) = &self.footprint else {
+            return true;
+        };
+        let back = if reverse { PI } else { 0.0 };
+        match piece {
+            Piece::Line { a, b } => {
+                *a == *b
+                    || self.footprint_sweep_free(
+                        &f.placed(*a, heading(*a, *b) + back),
+                        Sweep::Line {
+                            d: P2::new(b.x - a.x, b.y - a.y),
+                        },
+                    )
+            }
+            Piece::Arc(arc) => self.footprint_sweep_free(
+                &f.placed(arc.start_point(), arc.heading_at(arc.start) + back),
                 Sweep::Turn {
                     c: arc.center,
                     phi: arc.sweep,
                 },
-            )
-        })
+            ),
+        }
     }
 
     /// True when the footprint (if any) can turn on the spot at p from heading `h` by `dh` radians.
@@ -1328,34 +1338,10 @@ impl Environment {
     /// True when the robot drives `piece` with its disc and footprint (if any) clear, backward
     /// when `reverse` (the robot then faces against the direction of travel).
     pub fn piece_free(&self, piece: &Piece, reverse: bool) -> bool {
-        match piece {
-            Piece::Line { a, b } => {
-                self.segment_free_seen(*a, *b)
-                    && self.footprint.as_ref().map_or(true, |f| {
-                        let h = heading(*a, *b) + if reverse { PI } else { 0.0 };
-                        *a == *b
-                            || self.footprint_sweep_free(
-                                &f.placed(*a, h),
-                                Sweep::Line {
-                                    d: P2::new(b.x - a.x, b.y - a.y),
-                                },
-                            )
-                    })
-            }
-            Piece::Arc(arc) => {
-                self.arc_disc_free(arc)
-                    && self.footprint.as_ref().map_or(true, |f| {
-                        let h = arc.heading_at(arc.start) + if reverse { PI } else { 0.0 };
-                        self.footprint_sweep_free(
-                            &f.placed(arc.start_point(), h),
-                            Sweep::Turn {
-                                c: arc.center,
-                                phi: arc.sweep,
-                            },
-                        )
-                    })
-            }
-        }
+        (match piece {
+            Piece::Line { a, b } => self.segment_free_seen(*a, *b),
+            Piece::Arc(arc) => self.arc_disc_free(arc),
+        }) && self.footprint_piece_free(piece, reverse)
     }
 
     /// [`Environment::arc_free`], remembered per thread: the smoothing fillets the same corners

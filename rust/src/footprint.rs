@@ -17,8 +17,6 @@
 //! backwards (q − t·d, or q rotated back by up to φ) meets the footprint's start. Touching is
 //! allowed by testing the footprint inset by the workspace's tolerance.
 
-use std::f64::consts::TAU;
-
 use crate::arc::Arc;
 use crate::geometry::{
     dist, dist_point_segment, dist_segment_polygon, point_in_polygon, Shape, P2,
@@ -139,13 +137,6 @@ impl Footprint {
             })
             .collect();
         Footprint { pts }
-    }
-
-    /// The largest distance from the robot's origin to the footprint (its swing radius).
-    pub fn reach(&self) -> f64 {
-        self.pts
-            .iter()
-            .fold(0.0_f64, |m, p| m.max((p.x * p.x + p.y * p.y).sqrt()))
     }
 
     /// The footprint at pose (p, heading h radians).
@@ -367,20 +358,11 @@ fn outside_annulus(shape: &Shape, pts: &[P2], c: P2) -> bool {
     box_near > far || box_far < near
 }
 
-/// The signed rotation (radians, |·| ≤ π) from heading `h0` to `h1`, the shorter way.
-pub fn shorter_turn(h0: f64, h1: f64) -> f64 {
-    let d = (h1 - h0).rem_euclid(TAU);
-    if d > std::f64::consts::PI {
-        d - TAU
-    } else {
-        d
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::rng::Stream;
+    use std::f64::consts::TAU;
 
     fn rect(l: f64, w: f64, off: f64) -> Footprint {
         Footprint::new(&[

@@ -6,11 +6,13 @@
 //! No twin: reversing is not the paper's planner; tests/test_reversing.py judges the paths it
 //! gives (sampled poses: positions, headings, curvature, the direction of motion, clearance).
 //!
-//! Candidates: the poses at the break, and poses back along the line before it and ahead along
-//! the line after it by R, 2R, 4R and the whole line; every Reeds–Shepp word between each pair
+//! Candidates: poses on the pieces either side of the break (the break itself, each piece's far
+//! end, and along a forward line R, 2R and 4R from its near end), at S and T the end pose and
+//! staging poses straight ahead of and behind it; every Reeds–Shepp word between each pair
 //! (`steering::reeds_shepp_all`). They are tried cheapest first, by the cost the path then has
-//! (backward length × the penalty, plus each gear change's cost, less the line cut away), and the
-//! first whose pieces are all free (the exact disc and footprint tests) is kept.
+//! (backward length × the penalty, plus each gear change's cost, less the path cut away), and the
+//! first whose pieces are all free (the exact disc and footprint tests) is kept. With a
+//! footprint, a piece it cannot drive is a break too; without reversing, only forward words.
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -39,14 +41,9 @@ pub fn robot_headings(&(p, g): &Geared) -> (f64, f64) {
     }
 }
 
-/// The cost of a path: its length, each backward unit counted `penalty` times, and each gear
-/// change `change` units.
-pub fn cost(pieces: &[Geared], rev: &Reverse) -> f64 {
-    runs_cost(pieces.iter().map(|(p, g)| (p.length(), *g)), rev)
-}
-
-/// [`cost`] of (length, gear) runs.
-fn runs_cost(runs: impl Iterator<Item = (f64, i8)>, rev: &Reverse) -> f64 {
+/// The cost of a path given as (length, gear) runs: its length, each backward unit counted
+/// `penalty` times, and each gear change `change` units.
+pub fn runs_cost(runs: impl Iterator<Item = (f64, i8)>, rev: &Reverse) -> f64 {
     let (mut c, mut last) = (0.0, None);
     for (len, g) in runs {
         c += len * if g < 0 { rev.penalty } else { 1.0 };
@@ -409,7 +406,8 @@ const FORWARD: Reverse = Reverse {
 /// The pieces with their breaks mended where a free connection exists (see the module): at
 /// every joint whose robot heading jumps, at S and T where `headings` asks for one the path does
 /// not have, and (with a footprint) around every piece the footprint cannot drive. `rev`: how
-/// reversing costs; None: forward connections only. `effort`: how far and how many candidates. Breaks no connection mends stay, and so do
+/// reversing costs; None: forward connections only. `effort`: how far and how many candidates.
+/// Breaks no connection mends stay, and so do
 /// those left once `halted` says so (the caller then gives up the smoothing).
 pub fn mend_breaks(
     env: &Environment,
@@ -427,27 +425,22 @@ pub fn mend_breaks(
         y: p.y,
         theta,
     };
-    if let (Some(h), Some(first)) = (start_heading, pieces.first().copied()) {
-        if turn(h, robot_headings(&first).0).abs() > SAME_HEADING {
-            let at_start = end_anchors(pose(first.0.start(), h), 0, 0.0, r, true);
-            anchors(&pieces, 0, r, (cost.0, effort.pieces), false, &mut ends);
-            if let Some((conn, a, b)) = mend(env, r, cost, (&at_start, &ends), (tries, halted)) {
-                pieces = spliced(&pieces, &a, &b, conn);
-            }
-        }
-    }
+    let off = |asked: Option<f64>, h: f64| asked.is_some_and(|a| turn(a, h).abs() > SAME_HEADING);
     let footprint = env.footprint.is_some();
+    // Joint k is where piece k starts: 0 is S, pieces.len() is T.
     let mut k = 0;
-    while k < pieces.len() && !halted() {
-        let kinked = k > 0
-            && turn(
-                robot_headings(&pieces[k - 1]).1,
+    while k <= pieces.len() && !pieces.is_empty() && !halted() {
+        let n = pieces.len();
+        let kinked = match k {
+            0 => off(start_heading, robot_headings(&pieces[0]).0),
+            _ if k == n => off(goal_heading, robot_headings(&pieces[n - 1]).1),
+            _ => off(
+                Some(robot_headings(&pieces[k - 1]).1),
                 robot_headings(&pieces[k]).0,
-            )
-            .abs()
-                > SAME_HEADING;
+            ),
+        };
         // A piece the footprint cannot drive: the connection spans it (from before it to after).
-        let blocked = footprint && !env.piece_free(&pieces[k].0, pieces[k].1 < 0);
+        let blocked = k < n && footprint && !env.piece_free(&pieces[k].0, pieces[k].1 < 0);
         if !(kinked || blocked) {
             k += 1;
             continue;
@@ -460,38 +453,21 @@ pub fn mend_breaks(
         } else {
             anchors(&pieces, k, r, (cost.0, effort.pieces), true, &mut starts);
         }
-        if after >= pieces.len() {
-            let t = pieces[pieces.len() - 1];
+        if after >= n {
+            let t = pieces[n - 1];
             let h = goal_heading.unwrap_or(robot_headings(&t).1);
-            ends = end_anchors(
-                pose(t.0.end(), h),
-                pieces.len() - 1,
-                f64::INFINITY,
-                r,
-                false,
-            );
+            ends = end_anchors(pose(t.0.end(), h), n - 1, f64::INFINITY, r, false);
         } else {
             anchors(&pieces, after, r, (cost.0, effort.pieces), false, &mut ends);
         }
         match mend(env, r, cost, (&starts, &ends), (tries, halted)) {
             Some((conn, a, b)) => {
                 // Go on after the connection: what follows it is the old path, already seen.
-                let n = conn.len();
                 let kept = a.piece + usize::from(part(pieces[a.piece], 0.0, a.at).is_some());
+                k = kept + conn.len();
                 pieces = spliced(&pieces, &a, &b, conn);
-                k = kept + n;
             }
             None => k += 1,
-        }
-    }
-    if let (Some(h), Some(last)) = (goal_heading, pieces.last().copied()) {
-        if turn(robot_headings(&last).1, h).abs() > SAME_HEADING {
-            let n = pieces.len();
-            let at_goal = end_anchors(pose(last.0.end(), h), n - 1, f64::INFINITY, r, false);
-            anchors(&pieces, n, r, (cost.0, effort.pieces), true, &mut starts);
-            if let Some((conn, a, b)) = mend(env, r, cost, (&starts, &at_goal), (tries, halted)) {
-                pieces = spliced(&pieces, &a, &b, conn);
-            }
         }
     }
     pieces

@@ -29,7 +29,7 @@ use crate::config::Reverse;
 use crate::environment::{Environment, Remembered, MARGIN_REL};
 use crate::geometry::{dist, P2};
 use crate::metrics::{canonicalize, turning_angle};
-use crate::reversing::{mend_breaks, robot_headings, QUICK, THOROUGH};
+use crate::reversing::{mend_breaks, robot_headings, runs_cost, QUICK, THOROUGH};
 use std::cell::RefCell;
 
 /// Push-outs tried per corner, as multiples of the first.
@@ -76,15 +76,13 @@ impl Smooth {
     pub fn cost(&self, reverse: Option<&Reverse>) -> f64 {
         match reverse {
             None => self.length(),
-            Some(rev) => {
-                let geared: Vec<(Piece, i8)> = self
-                    .pieces
+            Some(rev) => runs_cost(
+                self.pieces
                     .iter()
-                    .copied()
-                    .zip(self.gears.iter().copied())
-                    .collect();
-                crate::reversing::cost(&geared, rev)
-            }
+                    .zip(&self.gears)
+                    .map(|(p, &g)| (p.length(), g)),
+                rev,
+            ),
         }
     }
 
