@@ -324,56 +324,79 @@ REVERSING = {"bay": (0.0, -math.pi / 2), "kerb": (0.0, 0.0)}
 
 def reversing_rows(seeds, ompl):
     """``plan(method="ours", min_turn_radius=1, reverse=True)`` on the reversing scenes with
-    ``seeds`` seeds: drivable, median plan time, length, gear changes, backward length; the
-    forward-only plan's verdict; with ``ompl``, RRT* on OMPL's Reeds–Shepp space (1 s,
-    simplified) from the same poses, and ours ÷ its length."""
+    ``seeds`` seeds: drivable, median plan time, median length (gear changes and backward length
+    of the median plan); the forward-only plan's verdict; with ``ompl``, RRT* on OMPL's
+    Reeds–Shepp space (1 s, simplified) from the same poses, ``seeds`` runs, and ours ÷ its
+    length (medians; OMPL minimises length, so ours is also given with reverse_penalty 1)."""
     lines = [
-        "| scene | forward only: drivable | reverse: drivable | plan ms, median | length |"
+        "| scene | forward only: drivable | reverse: drivable | plan ms, median | length, median |"
         " gear changes | backward length |"
-        + (" OMPL RS RRT* 1 s: found, length, ours ÷ OMPL |" if ompl else ""),
-        "|---|---|---|---|---|---|---|" + ("---|" if ompl else ""),
+        + (
+            " length, penalty 1 | OMPL RS RRT* 1 s: found, length median (min–max) |"
+            " ours ÷ OMPL (penalty 2 / 1) |"
+            if ompl
+            else ""
+        ),
+        "|---|---|---|---|---|---|---|" + ("---|---|---|" if ompl else ""),
     ]
     rows = []
     for name, (sh, gh) in REVERSING.items():
         sc = gapath_rs.load_scenario(gapath_rs.examples.path(f"{name}.json"))
         drive = dict(min_turn_radius=1.0, start_heading=sh, goal_heading=gh)
         fwd = gapath_rs.plan(sc, method="ours", seed=0, **drive).smooth
-        times, found = [], []
+        times, found, level = [], [], []
         for seed in range(seeds):
             t0 = time.perf_counter()
             r = gapath_rs.plan(sc, method="ours", seed=seed, reverse=True, **drive)
             times.append(time.perf_counter() - t0)
             found.append(r.smooth)
-        best = min((s for s in found if s.drivable), key=lambda s: s.length, default=None)
+            if ompl:
+                flat = gapath_rs.plan(
+                    sc, method="ours", seed=seed, reverse=True, reverse_penalty=1.0, **drive
+                ).smooth
+                level.append(flat.length if flat.drivable else math.inf)
+        driven = sorted((s for s in found if s.drivable), key=lambda s: s.length)
+        mid = driven[(len(driven) - 1) // 2] if driven else None
         row = dict(
             scene=name,
             forward_drivable=fwd.drivable,
-            drivable=sum(s.drivable for s in found),
+            drivable=len(driven),
             runs=seeds,
             plan_s=times,
-            length=None if best is None else best.length,
-            gear_changes=None if best is None else best.gear_changes,
-            reverse_length=None if best is None else best.reverse_length,
+            lengths=[s.length if s.drivable else None for s in found],
+            length=None if mid is None else statistics.median(s.length for s in driven),
+            gear_changes=None if mid is None else mid.gear_changes,
+            reverse_length=None if mid is None else mid.reverse_length,
         )
         line = (
             f"| {name} | {fwd.drivable} | {row['drivable']}/{seeds} |"
             f" {1e3 * statistics.median(times):.1f} |"
             + (
                 " - | - | - |"
-                if best is None
-                else f" {best.length:.3f} | {best.gear_changes} | {best.reverse_length:.3f} |"
+                if mid is None
+                else f" {row['length']:.3f} | {mid.gear_changes} | {mid.reverse_length:.3f} |"
             )
         )
         if ompl:
-            o = run_ompl(sc, 1.0, sh, gh, "reeds_shepp")
-            row.update(o)
-            ratio = best.length / o["ompl_length"] if best is not None and o["ompl_found"] else None
-            line += (
-                f" {o['ompl_found']} ({o.get('ompl_blocked_states', 0)} states blocked),"
-                f" {o['ompl_length']:.3f}, {ratio:.4f} |"
-                if ratio
-                else f" {o['ompl_found']}, - |"
+            runs = [run_ompl(sc, 1.0, sh, gh, "reeds_shepp") for _ in range(seeds)]
+            got = [o["ompl_length"] for o in runs if o["ompl_found"]]
+            row.update(
+                ompl_found=len(got),
+                ompl_lengths=got,
+                ompl_length=statistics.median(got) if got else None,
+                ompl_blocked_states=sum(o.get("ompl_blocked_states", 0) for o in runs),
+                length_penalty_1=statistics.median(level),
             )
+            if got and mid is not None:
+                line += (
+                    f" {row['length_penalty_1']:.3f} | {len(got)}/{seeds}"
+                    f" ({row['ompl_blocked_states']} states blocked),"
+                    f" {row['ompl_length']:.3f} ({min(got):.3f}–{max(got):.3f}) |"
+                    f" {row['length'] / row['ompl_length']:.4f} /"
+                    f" {row['length_penalty_1'] / row['ompl_length']:.4f} |"
+                )
+            else:
+                line += f" - | {len(got)}/{seeds} | - |"
         rows.append(row)
         lines.append(line)
     print("\n".join(lines))

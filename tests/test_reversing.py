@@ -87,6 +87,13 @@ def test_the_penalty_and_the_shortest_backward_run_are_kept():
     assert dear.reverse_length <= cheap.reverse_length + 1e-9
     # Each backward run at least 2.5 long (or none at all).
     s = gapath_rs.plan(sc, method="ours", seed=0, min_reverse_length=2.5, **drive).smooth
+    assert all(x >= 2.5 - 1e-9 for x in backward_runs(s))
+    too_long = gapath_rs.plan(sc, method="ours", seed=0, min_reverse_length=50.0, **drive).smooth
+    assert too_long.reverse_length == 0.0 and not too_long.drivable
+
+
+def backward_runs(s):
+    """The lengths of a SmoothPath's backward runs, from its pieces."""
     runs, run = [], 0.0
     for p, g in zip(s.pieces, s.gears):
         length = p[2] * abs(p[4]) if p[0] == "arc" else math.dist(p[1], p[2])
@@ -95,10 +102,19 @@ def test_the_penalty_and_the_shortest_backward_run_are_kept():
         elif run:
             runs.append(run)
             run = 0.0
-    runs += [run] if run else []
-    assert all(x >= 2.5 - 1e-9 for x in runs)
-    too_long = gapath_rs.plan(sc, method="ours", seed=0, min_reverse_length=50.0, **drive).smooth
-    assert too_long.reverse_length == 0.0 and not too_long.drivable
+    return runs + ([run] if run else [])
+
+
+@pytest.mark.parametrize("least", [0.0, 0.25, 0.5])
+@pytest.mark.parametrize("scene", [bay, kerb])
+def test_every_seed_drives_with_the_backward_runs_asked(scene, least):
+    sc, (sh, gh) = scene()
+    drive = dict(min_turn_radius=R, start_heading=sh, goal_heading=gh, reverse=True)
+    for seed in range(3):
+        s = gapath_rs.plan(sc, method="ours", seed=seed, min_reverse_length=least, **drive).smooth
+        assert s.drivable, (seed, s.spot_turns, s.heading_failed)
+        assert judge(sc, s, (sh, gh)) == s.gear_changes >= 1
+        assert all(x >= least - 1e-9 for x in backward_runs(s))
 
 
 def test_sampled_poses_face_the_right_way_backward():
@@ -114,10 +130,14 @@ def test_sampled_poses_face_the_right_way_backward():
     ).smooth
     poses = s.poses(0.01, speed=2.0)  # t, x, y, heading
     assert np.all(np.diff(poses[:, 0]) > 0)
-    # The last metre into the bay is driven backward: the car faces south while moving north.
+    # The last metre into the bay is driven backward: each step runs against the heading (the
+    # car faces south-ish while moving north), and it ends facing south.
     tail = poses[poses[:, 2] > 5.0]
-    assert np.allclose(np.cos(tail[:, 3]), 0.0, atol=1e-6) and np.all(np.sin(tail[:, 3]) < 0)
+    step = np.diff(tail[:, 1:3], axis=0)
+    facing = np.stack([np.cos(tail[:-1, 3]), np.sin(tail[:-1, 3])], axis=1)
+    assert np.all(np.einsum("ij,ij->i", step, facing) < 0) and np.all(np.sin(tail[:, 3]) < 0)
     assert np.all(np.diff(tail[:, 2]) > 0)
+    assert abs(math.remainder(tail[-1, 3] + math.pi / 2, 2 * math.pi)) < 1e-9
     d = s.to_dict()
     assert d["gear_changes"] == s.gear_changes and {p["gear"] for p in d["pieces"]} == {1, -1}
 
@@ -155,8 +175,12 @@ def test_cli_reverses_into_the_bay(tmp_path):
         str(out),
     )
     assert done.returncode == 0, done.stderr
-    assert (
-        "1 gear change, 2.80506 units driven backward" in done.stdout and "drivable" in done.stdout
-    )
     r = json.loads(out.read_text())
     assert r["smooth"]["drivable"] and r["config"]["reverse"] is True
+    back = sum(
+        math.dist(p["a"], p["b"]) if p["type"] == "line" else p["radius"] * abs(p["sweep"])
+        for p in r["smooth"]["pieces"]
+        if p["gear"] < 0
+    )
+    assert f"1 gear change, {back:.6g} units driven backward" in done.stdout
+    assert "drivable" in done.stdout

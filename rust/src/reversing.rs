@@ -13,6 +13,9 @@
 //! (backward length × the penalty, plus each gear change's cost, less the path cut away), and the
 //! first whose pieces are all free (the exact disc and footprint tests) is kept. With a
 //! footprint, a piece it cannot drive is a break too; without reversing, only forward words.
+//!
+//! The result's smoothing then moves each cusp ([`refine_cusps`]): the anchors lie on a grid of
+//! poses, while a car's best manoeuvre may have its cusp anywhere.
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -77,6 +80,18 @@ fn connection_runs(
                 }),
         )
         .chain(stage(e))
+}
+
+/// Segments shorter than this (radii) make a connection a candidate no more: a line's heading
+/// is told from its ends, and those of a line this short are too near to tell it to 1e-9.
+const SHORTEST_SEGMENT: f64 = 1e-6;
+
+/// Whether a Reeds–Shepp path has a segment of nonzero length under [`SHORTEST_SEGMENT`] (the
+/// same manoeuvre without it is another word's).
+fn has_sliver(path: &SteerPath) -> bool {
+    path.segments()
+        .iter()
+        .any(|s| s.length != 0.0 && s.length.abs() < SHORTEST_SEGMENT)
 }
 
 /// The pieces of a Reeds–Shepp path from pose `a` (a world path: lengths in radii × radius).
@@ -167,18 +182,22 @@ const HALT_EVERY: usize = 64;
 pub struct Effort {
     pub pieces: usize,
     pub tries: usize,
+    /// Whether each cusp left is then moved by a local search (see [`refine_cusps`]).
+    pub refine: bool,
 }
 
 /// The result's smoothing: three pieces either side, 512 candidates.
 pub const THOROUGH: Effort = Effort {
     pieces: 3,
     tries: 512,
+    refine: true,
 };
 /// The fitness's: the pieces either side of the break, 8 candidates (most breaks of a GA's
 /// early paths cannot be mended, and every evaluation would pay for the search).
 pub const QUICK: Effort = Effort {
     pieces: 1,
     tries: 8,
+    refine: false,
 };
 
 /// The pose on piece `k` at `at` units from its start (heading: the robot's).
@@ -324,7 +343,10 @@ fn mend(
             for path in &all {
                 let runs = || connection_runs(path, (s.stage, e.stage));
                 let backward = runs().any(|(_, g)| g < 0);
-                if (forward_only && backward) || !runs_long_enough(runs(), rev.min_length) {
+                if (forward_only && backward)
+                    || !runs_long_enough(runs(), rev.min_length)
+                    || has_sliver(path)
+                {
                     continue;
                 }
                 tried.push((runs_cost(runs(), rev) - s.cut - e.cut, i, j, *path));
@@ -366,7 +388,7 @@ fn part(piece: Geared, from: f64, to: f64) -> Option<Geared> {
     if from <= 0.0 && to >= len {
         return Some(piece);
     }
-    let (f0, f1) = (from / len, to / len);
+    let (f0, f1) = (from.max(0.0) / len, to.min(len) / len);
     Some(match p {
         Piece::Line { a, b } => (
             Piece::Line {
@@ -470,6 +492,227 @@ pub fn mend_breaks(
             None => k += 1,
         }
     }
+    if effort.refine && !halted() {
+        pieces = refine_cusps(env, pieces, r, cost, (start_heading, goal_heading), halted);
+    }
+    pieces
+}
+
+/// Candidates tried per connection of a moved cusp, cheapest first.
+const VIA_TRIES: usize = 16;
+/// The cusp search's first steps (in turning radii, and radians) and its last position step.
+const VIA_STEP: f64 = 0.5;
+const VIA_LAST: f64 = 1e-4;
+/// Cusps moved at most this many times per path (each move lowers its cost).
+const VIA_ROUNDS: usize = 8;
+/// The pieces either side of a cusp its connections may replace.
+const VIA_WINDOWS: [usize; 3] = [1, 2, 3];
+/// Where the cusp searches start: at the cusp and this far ahead of it (radii, negative: behind).
+const VIA_SHIFTS: [f64; 5] = [0.0, 0.5, -0.5, 1.0, -1.0];
+
+/// The pose at joint `j` (where piece j starts; `pieces.len()`: where the last ends), with the
+/// heading asked at S or T where one is.
+fn joint_pose(pieces: &[Geared], j: usize, (sh, gh): (Option<f64>, Option<f64>)) -> Pose {
+    let n = pieces.len();
+    let (mut p, asked) = if j < n {
+        (pose_on(pieces, j, 0.0), if j == 0 { sh } else { None })
+    } else {
+        (pose_on(pieces, n - 1, f64::INFINITY), gh)
+    };
+    if let Some(h) = asked {
+        p.theta = h;
+    }
+    p
+}
+
+/// The cheapest free Reeds–Shepp connection from `a` to `b` (of the `VIA_TRIES` cheapest, under
+/// the reversing cost) costing less than `under`, appended to `out`; its cost, or None.
+fn cheapest_free(
+    env: &Environment,
+    (a, b, r): (Pose, Pose, f64),
+    (rev, forward_only): (&Reverse, bool),
+    under: f64,
+    (all, out): (&mut Vec<SteerPath>, &mut Vec<Geared>),
+) -> Option<f64> {
+    reeds_shepp_all(a, b, r, all);
+    let mut costed: Vec<(f64, usize)> = Vec::with_capacity(all.len());
+    for (i, path) in all.iter().enumerate() {
+        let runs = || connection_runs(path, (None, None));
+        let backward = runs().any(|(_, g)| g < 0);
+        let c = runs_cost(runs(), rev);
+        if c < under && !(forward_only && backward) && !has_sliver(path) {
+            costed.push((c, i));
+        }
+    }
+    costed.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let keep = out.len();
+    for &(c, i) in costed.iter().take(VIA_TRIES) {
+        out.truncate(keep);
+        steer_pieces(&all[i], a, out);
+        let aimed = out[keep..]
+            .last()
+            .is_some_and(|q| dist(q.0.end(), P2::new(b.x, b.y)) <= 1e3 * env.tol);
+        if aimed && out[keep..].iter().all(|(p, g)| env.piece_free(p, *g < 0)) {
+            return Some(c);
+        }
+    }
+    out.truncate(keep);
+    None
+}
+
+/// The whole path's cost and whether its backward runs are long enough.
+fn path_cost(pieces: &[Geared], rev: &Reverse) -> Option<f64> {
+    let runs = || pieces.iter().map(|(p, g)| (p.length(), *g));
+    runs_long_enough(runs(), rev.min_length).then(|| runs_cost(runs(), rev))
+}
+
+/// A cusp's local problem: the path kept up to `cut[0]` units before joint `a` and from
+/// `cut[1]` units after joint `b`, joined by two connections through a via pose.
+struct Via<'p> {
+    pieces: &'p [Geared],
+    a: usize,
+    b: usize,
+    headings: (Option<f64>, Option<f64>),
+}
+
+impl Via<'_> {
+    /// The kept prefix (appended to `out`) and the pose it ends at; None when `cut` reaches past
+    /// the piece before joint `a` (or is negative, or there is none to cut).
+    fn prefix(&self, cut: f64, out: &mut Vec<Geared>) -> Option<Pose> {
+        if cut == 0.0 {
+            out.extend_from_slice(&self.pieces[..self.a]);
+            return Some(joint_pose(self.pieces, self.a, self.headings));
+        }
+        let k = self.a.checked_sub(1)?;
+        let len = self.pieces[k].0.length();
+        if !(0.0..len).contains(&cut) {
+            return None;
+        }
+        out.extend_from_slice(&self.pieces[..k]);
+        out.extend(part(self.pieces[k], 0.0, len - cut));
+        Some(pose_on(self.pieces, k, len - cut))
+    }
+
+    /// The pose the kept suffix starts at, `cut` units into piece b; None as for `prefix`.
+    fn suffix_pose(&self, cut: f64) -> Option<Pose> {
+        if cut == 0.0 {
+            return Some(joint_pose(self.pieces, self.b, self.headings));
+        }
+        let piece = self.pieces.get(self.b)?;
+        (0.0..piece.0.length())
+            .contains(&cut)
+            .then(|| pose_on(self.pieces, self.b, cut))
+    }
+
+    /// The kept suffix appended to `out`.
+    fn suffix(&self, cut: f64, out: &mut Vec<Geared>) {
+        if let Some(&piece) = self.pieces.get(self.b) {
+            out.extend(part(piece, cut, f64::INFINITY));
+            out.extend_from_slice(&self.pieces[self.b + 1..]);
+        }
+    }
+}
+
+/// Each cusp (a joint where the gear changes) moved to where the path costs least: the path
+/// from up to three pieces before it to up to three after is replaced by two free Reeds–Shepp
+/// connections through a via pose. A compass search moves the via pose in x, y and heading and
+/// the two ends along their pieces (steps halved from half a radius, and half a radian, down to
+/// 1e-4). The mend's anchors lie on a grid of poses; a car's best manoeuvre has its cusp anywhere.
+fn refine_cusps(
+    env: &Environment,
+    mut pieces: Vec<Geared>,
+    r: f64,
+    (rev, forward_only): (&Reverse, bool),
+    headings: (Option<f64>, Option<f64>),
+    halted: &dyn Fn() -> bool,
+) -> Vec<Geared> {
+    let (mut all, mut trial) = (Vec::new(), Vec::new());
+    let (mut k, mut rounds) = (1, 0);
+    while k < pieces.len() && rounds < VIA_ROUNDS && !halted() {
+        if pieces[k - 1].1 == pieces[k].1 {
+            k += 1;
+            continue;
+        }
+        let mut best = (path_cost(&pieces, rev).unwrap_or(f64::INFINITY), None);
+        let n = pieces.len();
+        // One, two and three pieces either side (fewer near S or T: those met once).
+        let mut windows = VIA_WINDOWS
+            .map(|w| (k.saturating_sub(w), (k + w).min(n)))
+            .to_vec();
+        windows.dedup();
+        for (a, b) in windows {
+            let via = Via {
+                pieces: &pieces,
+                a,
+                b,
+                headings,
+            };
+            // x, y (radii), heading (radians), the cuts before a and after b (radii).
+            let mut try_via = |v: [f64; 5], best: &mut (f64, Option<Vec<Geared>>)| -> bool {
+                trial.clear();
+                let m = Pose {
+                    x: v[0],
+                    y: v[1],
+                    theta: v[2],
+                };
+                let (Some(pa), Some(pb)) = (via.prefix(v[3], &mut trial), via.suffix_pose(v[4]))
+                else {
+                    return false;
+                };
+                let ends = [(pa, m), (m, pb)];
+                for (p, q) in ends {
+                    // What the path so far costs bounds what a connection may.
+                    let spent = runs_cost(trial.iter().map(|(p, g)| (p.length(), *g)), rev);
+                    let c = cheapest_free(
+                        env,
+                        (p, q, r),
+                        (rev, forward_only),
+                        best.0 - spent,
+                        (&mut all, &mut trial),
+                    );
+                    if c.is_none() {
+                        return false;
+                    }
+                }
+                via.suffix(v[4], &mut trial);
+                match path_cost(&trial, rev) {
+                    Some(c) if c < best.0 - 1e-12 * (1.0 + c) => {
+                        *best = (c, Some(trial.clone()));
+                        true
+                    }
+                    _ => false,
+                }
+            };
+            // From the cusp and from points ahead of and behind it along its heading: the
+            // cost has a local minimum for each way round a wall's corner.
+            let m = joint_pose(&pieces, k, (None, None));
+            let (sn, cs) = m.theta.sin_cos();
+            for shift in VIA_SHIFTS.map(|d| d * r) {
+                let mut at = [m.x + shift * cs, m.y + shift * sn, m.theta, 0.0, 0.0];
+                let mut step = VIA_STEP;
+                while step >= VIA_LAST && !halted() {
+                    let scale = [r, r, 1.0, r, r];
+                    let moved = (0..10).find_map(|d| {
+                        let mut v = at;
+                        v[d / 2] += if d % 2 == 0 { step } else { -step } * scale[d / 2];
+                        try_via(v, &mut best).then_some(v)
+                    });
+                    match moved {
+                        Some(v) => at = v,
+                        None => step *= 0.5,
+                    }
+                }
+            }
+        }
+        match best.1 {
+            Some(better) => {
+                pieces = better;
+                // Look again from the start: the cusps have moved.
+                (k, rounds) = (1, rounds + 1);
+            }
+            None => k += 1,
+        }
+    }
     pieces
 }
 
@@ -524,6 +767,101 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// A piece cut from a point to its end (the far bound infinite, as for an anchor at T) keeps
+    /// its end point exactly where it was.
+    #[test]
+    fn parts_to_the_end_keep_the_end() {
+        let line = (
+            Piece::Line {
+                a: P2::new(0.0, 0.0),
+                b: P2::new(3.0, 4.0),
+            },
+            1,
+        );
+        let arc = (
+            Piece::Arc(Arc {
+                center: P2::new(0.0, 0.0),
+                radius: 2.0,
+                start: 0.0,
+                sweep: 1.0,
+            }),
+            -1,
+        );
+        for piece in [line, arc] {
+            let (p, g) = part(piece, 0.5, f64::INFINITY).unwrap();
+            assert!(dist(p.end(), piece.0.end()) < 1e-12 && g == piece.1);
+            assert!((p.length() - (piece.0.length() - 0.5)).abs() < 1e-12);
+            assert!(part(piece, 0.5, 0.5).is_none());
+        }
+    }
+
+    /// A bay to back into (walls either side of x in [bx, bx + 1.2], y >= 4) from a pose
+    /// south-west of it: a straight path S to T, its breaks mended, with and without the cusp
+    /// search. Moved cusps never cost more, keep the path joined and its end poses, and are free.
+    #[test]
+    fn moved_cusps_cost_less_and_keep_the_path_joined() {
+        use crate::geometry::Shape;
+        let mut s = Stream::new(5, 0, 0, 0);
+        let rev = Reverse::new(2.0, 1.0, 0.0).unwrap();
+        let (mut better, mut mended, mut least) = (0, 0, f64::INFINITY);
+        for _ in 0..30 {
+            let bx = s.range(4.0, 5.0);
+            let wall = |x0: f64, x1: f64, y0: f64| Shape::rect(P2::new(x0, y0), P2::new(x1, 10.0));
+            let obstacles = vec![
+                wall(0.0, bx, 4.0).unwrap(),
+                wall(bx + 1.2, 10.0, 4.0).unwrap(),
+                wall(bx, bx + 1.2, 7.0).unwrap(),
+            ];
+            let env = Environment::new([0.0, 0.0, 10.0, 10.0], obstacles, 0.3).unwrap();
+            let (a, t) = (
+                P2::new(s.range(0.8, 2.0), s.range(1.5, 2.5)),
+                P2::new(bx + 0.6, 6.0),
+            );
+            let (sh, gh) = (s.range(-0.3, 0.3), -FRAC_PI_2);
+            let turn_at = P2::new(t.x, s.range(2.5, 3.5));
+            let straight = vec![
+                (Piece::Line { a, b: turn_at }, 1),
+                (Piece::Line { a: turn_at, b: t }, 1),
+            ];
+            let ends = (Some(sh), Some(gh));
+            let run = |refine| {
+                let effort = Effort { refine, ..THOROUGH };
+                mend_breaks(
+                    &env,
+                    straight.clone(),
+                    1.0,
+                    Some(&rev),
+                    ends,
+                    (effort, &|| false),
+                )
+            };
+            let (before, after) = (run(false), run(true));
+            let cost = |p: &[Geared]| path_cost(p, &rev).unwrap();
+            let last = before.last().unwrap();
+            if turn(robot_headings(last).1, gh).abs() > 1e-6 {
+                continue; // no mend found: nothing to move
+            }
+            mended += 1;
+            assert!(cost(&after) <= cost(&before) + 1e-12);
+            better += usize::from(cost(&after) < cost(&before) - 1e-6);
+            least = least.min(cost(&before) - cost(&after));
+            assert!(dist(after[0].0.start(), a) < 1e-9);
+            assert!(turn(robot_headings(&after[0]).0, sh).abs() < 1e-9);
+            let last = after.last().unwrap();
+            assert!(dist(last.0.end(), t) < 1e-6 && turn(robot_headings(last).1, gh).abs() < 1e-6);
+            for w in after.windows(2) {
+                assert!(dist(w[0].0.end(), w[1].0.start()) < 1e-6);
+                assert!(turn(robot_headings(&w[0]).1, robot_headings(&w[1]).0).abs() < 1e-6);
+            }
+            assert!(after.iter().all(|(p, g)| env.piece_free(p, *g < 0)));
+        }
+        // (All 30 are mended, and the cusp search takes 0.21 units off each at the least.)
+        assert!(
+            mended >= 25 && better >= 25 && least > 0.1,
+            "{mended} mended, {better} better, by {least} at the least"
+        );
     }
 
     #[test]
