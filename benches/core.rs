@@ -162,7 +162,7 @@ fn whole_plans(c: &mut Criterion) {
             });
         }
         g.bench_function(BenchmarkId::new("roadmap_path", n_obs), |b| {
-            b.iter(|| gapath_rs::visibility::roadmap_path(&env, s0, t))
+            b.iter(|| gapath_rs::roadmap::roadmap_path(&env, s0, t))
         });
     }
     g.finish();
@@ -242,7 +242,7 @@ fn tuned(c: &mut Criterion) {
     g.bench_function("roadmap query, cold (300 squares)", |b| {
         b.iter_batched(
             || squares(300, 7),
-            |env| gapath_rs::visibility::roadmap_path(&env, s0, t),
+            |env| gapath_rs::roadmap::roadmap_path(&env, s0, t),
             BatchSize::LargeInput,
         )
     });
@@ -256,7 +256,7 @@ fn tuned(c: &mut Criterion) {
     let env = squares(300, 7);
     env.prepare_roadmap(&gapath_rs::config::never);
     g.bench_function("roadmap query, cached (300 squares)", |b| {
-        b.iter(|| gapath_rs::visibility::roadmap_path(&env, s0, t))
+        b.iter(|| gapath_rs::roadmap::roadmap_path(&env, s0, t))
     });
     let env = squares(100, 7);
     let cfg = Config {
@@ -277,7 +277,7 @@ fn tuned(c: &mut Criterion) {
         };
         b.iter(|| gapath_rs::nsga2::run(&p).front.len())
     });
-    let route = gapath_rs::visibility::roadmap_path(&env, s0, t).unwrap();
+    let route = gapath_rs::roadmap::roadmap_path(&env, s0, t).unwrap();
     g.bench_function("smooth, R 5 (100 squares)", |b| {
         b.iter(|| gapath_rs::smoothing::smooth(&env, black_box(&route), 5.0, None, None).length())
     });

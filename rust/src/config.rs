@@ -10,7 +10,7 @@ pub enum Method {
     /// Adds the visibility-based initial population, gene repair, shortest-path point mutation, the
     /// position update of Eq. 7–8 and obstacle-avoidance repair (paper §III).
     Proposed,
-    /// Ours: the proposed GA with the global roadmap's shortest path (`visibility::roadmap_path`)
+    /// Ours: the proposed GA with the global roadmap's shortest path (`roadmap::roadmap_path`)
     /// seeded into the initial population, so no homotopy class is missed.
     Ours,
 }

@@ -14,8 +14,8 @@ use crate::geometry::{cmp_f64, P2};
 use crate::metrics::{canonicalize, max_turn, path_length, smoothness, total_turning, travel_time};
 use crate::operators::*;
 use crate::rng::{streams, Stream};
+use crate::roadmap::{roadmap_path_until, roadmap_tree};
 use crate::timing;
-use crate::visibility::{roadmap_path_until, roadmap_tree};
 
 /// Best individuals copied unchanged into the next generation.
 pub const ELITE: usize = 2;

@@ -27,7 +27,7 @@ use crate::operators::{
     MUTATION_STEP_REL, POSITION_STEP_REL,
 };
 use crate::rng::{streams, Stream};
-use crate::visibility::roadmap_path_until;
+use crate::roadmap::roadmap_path_until;
 
 /// The objectives by name, in the order of [`Scored::f`].
 pub const OBJECTIVES: [&str; 3] = ["length", "turning", "clearance"];

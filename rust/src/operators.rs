@@ -8,7 +8,8 @@ use crate::fitness::{cost, terms};
 use crate::geometry::{cmp_f64, dist, P2};
 use crate::metrics::is_canonical;
 use crate::rng::Stream;
-use crate::visibility::{detour, free_detour, roadmap_path_until, visible_point};
+use crate::roadmap::roadmap_path_until;
+use crate::visibility::{detour, free_detour, visible_point};
 
 /// Where the repairs take a blocked segment's detour from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -26,8 +26,9 @@ use std::f64::consts::PI;
 
 use crate::arc::{heading, turn, Arc};
 use crate::config::Reverse;
-use crate::environment::{Environment, Remembered, MARGIN_REL};
+use crate::environment::{Environment, MARGIN_REL};
 use crate::geometry::{dist, P2};
+use crate::memo::Remembered;
 use crate::metrics::{canonicalize, turning_angle};
 use crate::reversing::{mend_breaks, robot_headings, runs_cost, QUICK, THOROUGH};
 use std::cell::RefCell;

@@ -10,8 +10,8 @@ use crate::geometry::P2;
 use crate::motion::{Mover, Pace};
 use crate::operators::MUTATION_STEP_REL;
 use crate::rng::{streams, Stream};
+use crate::roadmap::roadmap_path;
 use crate::schedule::{leg_free, time_path, time_path_until, Timed};
-use crate::visibility::roadmap_path;
 
 /// Tries of [`refine`] on the best path of a plan in time (method ours).
 pub const POLISH_TRIES: usize = 200;

@@ -1,7 +1,7 @@
 """Visible space, the visibility graphs (the blob's local one, Algorithm 1 steps 3-4, §III.B; the global
 roadmap of method ours) and their A*-guided Dijkstra.
 
-Twin: ``rust/src/visibility.rs``.
+Twin: ``rust/src/visibility.rs`` (the blob graph) and ``rust/src/roadmap.rs`` (the roadmap and its search).
 """
 
 from __future__ import annotations

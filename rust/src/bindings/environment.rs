@@ -219,7 +219,7 @@ impl PyEnvironment {
         let halted = || over.passed() || watch.check();
         let found = py.detach(|| {
             guarded("Environment.roadmap_path", || {
-                visibility::roadmap_path_until(&self.env, a, b, &halted)
+                crate::roadmap::roadmap_path_until(&self.env, a, b, &halted)
             })
         })?;
         let found = watch.outcome(found)?;
