@@ -115,7 +115,7 @@ def test_detours_agree_and_avoid_the_blocking_obstacle(sc):
 
 @given(scenarios())
 def test_roadmap_paths_agree_and_are_free(sc):
-    from gapath_rs.reference.visibility import roadmap_path
+    from gapath_rs.reference.roadmap import roadmap_path
 
     core, ref = sc.core_environment(), sc.reference_environment()
     a, b = sc.start, sc.goal

@@ -75,7 +75,7 @@ def test_ours_via_corner_chromosomes_are_feasible_without_repairs(family):
     from gapath_rs.config import Config
     from gapath_rs.reference import ga as rga
     from gapath_rs.reference.metrics import path_length
-    from gapath_rs.reference.visibility import roadmap_path
+    from gapath_rs.reference.roadmap import roadmap_path
 
     total = 0
     for f in scenario_files(family)[:4]:

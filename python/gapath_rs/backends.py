@@ -516,7 +516,7 @@ class ReferenceBackend(Backend):
         return [ga.run(ga.Problem(e, s, g, method, cfg, seed)) for e, s, g, seed in tasks]
 
     def roadmap_path(self, env, start, goal, time_limit_s=None):
-        from .reference.visibility import roadmap_path
+        from .reference.roadmap import roadmap_path
 
         # The oracle searches in full: its time limit is not checked.
 

@@ -1,5 +1,8 @@
 //! Answers remembered per thread for one environment at a time: the `*_seen` queries, the
 //! drive costs and the detours a GA asks about again and again.
+//!
+//! Twin none (a cache): each remembered query is proved equal to its plain computation by a
+//! Rust test beside it (`environment`, `smoothing`, `visibility`).
 
 use std::cell::RefCell;
 use std::collections::HashMap;

@@ -4,7 +4,7 @@
 //! Dijkstra that searches it (and, with the blob's corners, the paper's local graph of
 //! `visibility`), and the shortest-path trees grown past a query's goal.
 //!
-//! Twin: `gapath_rs.reference.visibility` (the plain search: edges tested one by one). The
+//! Twin: `gapath_rs.reference.roadmap` (the plain search: edges tested one by one). The
 //! shortcuts here (shadows, cached and prepared edges, lazy ends, the taut rule, rings of cells)
 //! are each proved by a Rust test below to give what the plain computation gives.
 

@@ -6,7 +6,8 @@ public API bound to the reference backend (``gapath_rs.backends.REFERENCE``): th
 and results as ``gapath_rs.plan`` and the same run for the same seed and config.
 
 Modules, each the twin of the Rust module of the same name (``rust/src``): rng, geometry, contact,
-environment, metrics (Eq. 3-6), fitness (Eq. 1), visibility (Alg. 1, §III.B), operators (§II.A,
+environment, metrics (Eq. 3-6), fitness (Eq. 1), roadmap (the search and ours's roadmap),
+visibility (Alg. 1, §III.B), operators (§II.A,
 §III), ga (Alg. 1), hypervolume and nsga2 (the Pareto front), sweep (moving obstacles); testing is
 the twin of ``_core.testing``. None of them imports anything outside this package.
 """

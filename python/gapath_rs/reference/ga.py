@@ -32,6 +32,7 @@ from .operators import (
     uniform_mutation,
     visibility_chromosome,
 )
+from .roadmap import roadmap_path, roadmap_tree
 from .timing import (
     POLISH_TRIES,
     SNAPSHOT_HORIZON,
@@ -40,7 +41,6 @@ from .timing import (
     snapshot_routes,
     time_path,
 )
-from .visibility import roadmap_path, roadmap_tree
 
 ELITE = 2
 #: Method ours also stops once the best cost improved by no more than stop_tolerance (relative) over

@@ -31,7 +31,7 @@ from .operators import (
     repair_genes,
     visibility_chromosome,
 )
-from .visibility import roadmap_path
+from .roadmap import roadmap_path
 
 OBJECTIVES = ("length", "turning", "clearance")
 #: The hypervolume's reference point and the ideal point it is normalised against.

@@ -12,7 +12,8 @@ from .environment import Environment
 from .fitness import cost
 from .geometry import Point, dist
 from .rng import Stream
-from .visibility import detour, free_detour, never, roadmap_path, visible_point
+from .roadmap import never, roadmap_path
+from .visibility import detour, free_detour, visible_point
 
 MUTATION_STEP_REL = 0.05  # neighbourhood half-width of a uniform mutation (x diagonal)
 AROUND_REL = 0.02  # half-width of the square around an obstacle vertex (x diagonal)

@@ -16,7 +16,7 @@ from .environment import Environment
 from .geometry import Point, Shape, dist
 from .operators import MUTATION_STEP_REL
 from .rng import TIMING, Stream
-from .visibility import roadmap_path
+from .roadmap import roadmap_path
 
 #: Waits tried by one ``time_path`` search at most (then: no schedule).
 LEG_BUDGET = 20_000
