@@ -1,6 +1,7 @@
-"""gapath_rs.pareto: the Pareto front of length x turning x clearance. Dominance, feasibility
-(judged by shapely), the objectives' definitions and invariances, the hypervolume, determinism
-across thread counts, agreement with the reference, pick(), bad input and the CLI."""
+"""gapath_rs.pareto: the Pareto front of length x turning x clearance. NSGA-II is not the paper's
+planner, so it has no twin: its fronts are judged here by dominance, feasibility and clearance
+(shapely), the objectives recomputed (numpy), the hypervolume (pymoo's), determinism across thread
+counts; then pick(), bad input and the CLI."""
 
 import itertools
 import json
@@ -10,14 +11,13 @@ import subprocess
 import sys
 
 import gapath_rs
-import gapath_rs.reference as reference
 import numpy as np
 import pytest
 from conftest import free_scenario, run_cli, scenario_files, scenarios, shapely_obstacles
-from gapath_rs.reference.hypervolume import hypervolume
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
-from shapely.geometry import LineString, box
+from pymoo.indicators.hv import HV
+from shapely.geometry import LineString, Point, box
 from shapely.ops import unary_union
 
 SMALL = dict(population_size=12, max_generations=6)
@@ -121,38 +121,106 @@ def test_objectives_ignore_duplicate_and_collinear_waypoints(fronts, i, t, mode)
     assert tuple(a[:3]) == pytest.approx(m.objectives, rel=1e-12, abs=1e-15)
 
 
-def test_hypervolume_agrees_with_inclusion_exclusion():
-    rng = np.random.default_rng(3)
-    ref = (1.3, 3.0, 0.0)
-    for n in range(1, 8):
-        pts = np.column_stack(
-            [rng.uniform(1, 1.4, n), rng.uniform(0, 3.2, n), rng.uniform(-1, 0.1, n)]
+#: The hypervolume's reference point and ideal point per objective (multiobjective.py).
+REF = dict(zip(gapath_rs.multiobjective.OBJECTIVES, gapath_rs.multiobjective.REFERENCE_POINT))
+IDEAL = dict(zip(gapath_rs.multiobjective.OBJECTIVES, gapath_rs.multiobjective.IDEAL_POINT))
+
+
+def _pymoo_hypervolume(res):
+    """The front's normalised hypervolume by pymoo (an independent implementation)."""
+    ref = np.array([REF[o] for o in res.objectives])
+    scale = float(np.prod([REF[o] - IDEAL[o] for o in res.objectives]))
+    F = res.objective_matrix()
+    return float(HV(ref_point=ref)(F)) / scale if len(F) else 0.0
+
+
+def _exact_hypervolume(F, ref):
+    """Inclusion-exclusion over every subset of the points (small fronts only)."""
+    total = 0.0
+    for k in range(1, len(F) + 1):
+        for sub in itertools.combinations(F, k):
+            corner = np.max(sub, axis=0)
+            total += (-1) ** (k + 1) * float(np.prod(np.clip(np.asarray(ref) - corner, 0, None)))
+    return total
+
+
+def test_the_hypervolume_is_pymoos_and_inclusion_exclusions(fronts):
+    for sc, res in fronts:
+        assert res.hypervolume == pytest.approx(_pymoo_hypervolume(res), rel=1e-12), sc.name
+        assert res.hypervolume_history[-1] == res.hypervolume
+    sc = _scenario("paper", 2)
+    for objectives in (("length", "clearance"), ("clearance", "turning", "length")):
+        res = gapath_rs.pareto(sc, objectives=objectives, seed=1, **SMALL)
+        F = res.objective_matrix()[:10]
+        ref = [REF[o] for o in objectives]
+        scale = float(np.prod([REF[o] - IDEAL[o] for o in objectives]))
+        full = _pymoo_hypervolume(res)
+        assert res.hypervolume == pytest.approx(full, rel=1e-12)
+        assert float(HV(ref_point=np.array(ref))(F)) / scale == pytest.approx(
+            _exact_hypervolume(F, ref) / scale, rel=1e-12, abs=1e-15
         )
-        exact = 0.0
-        for k in range(1, n + 1):
-            for sub in itertools.combinations(pts, k):
-                corner = np.max(sub, axis=0)
-                vol = float(np.prod(np.clip(np.array(ref) - corner, 0, None)))
-                exact += (-1) ** (k + 1) * vol
-        assert hypervolume(pts.tolist(), ref) == pytest.approx(exact, rel=1e-12, abs=1e-15)
-        for d in (1, 2):
-            got = hypervolume(pts.tolist(), ref[:d])
-            sub = pts[:, :d]
-            exact_d = sum(
-                (-1) ** (k + 1)
-                * float(np.prod(np.clip(np.array(ref[:d]) - np.max(s, axis=0), 0, None)))
-                for k in range(1, n + 1)
-                for s in itertools.combinations(sub, k)
-            )
-            assert got == pytest.approx(exact_d, rel=1e-12, abs=1e-15)
 
 
-def test_core_hypervolume_is_the_references_of_its_front(fronts):
-    for _, res in fronts:
-        F = res.objective_matrix()
-        ref = (1.3, 3.0, 0.0)
-        scale = 1.0 * (1.3 - 1.0) * (3.0 - 0.0) * (0.0 - -1.0)  # the core's product, in its order
-        assert res.hypervolume == hypervolume(F.tolist(), ref) / scale
+def _judge_front(sc, res, margin=0.0):
+    """What a front must be, judged without the planner's code: mutually non-dominated, every
+    member clear by shapely of the obstacles (robot radius + margin) and of the bounds (robot
+    radius: the margin is kept from obstacles), its three objectives those numpy and shapely
+    compute, its hypervolume pymoo's."""
+    F = res.objective_matrix()
+    for i, j in itertools.permutations(range(len(F)), 2):
+        assert not _dominates(F[i], F[j]), (sc.name, F[i], F[j])
+    cap = res.clearance_cap
+    for m in res:
+        p = m.path
+        assert np.allclose(p[0], sc.start) and np.allclose(p[-1], sc.goal)
+        clear = _shapely_clearance(sc, p)
+        walls = unary_union(shapely_obstacles(sc))
+        off = LineString(p).distance(walls) - sc.robot_radius if not walls.is_empty else math.inf
+        assert m.feasible and clear >= -1e-6 and off >= margin - 1e-6, (sc.name, clear, off)
+        length = float(np.sum(np.hypot(*np.diff(p, axis=0).T)))
+        d = np.diff(p, axis=0)
+        h = np.arctan2(d[:, 1], d[:, 0])
+        turning = float(np.sum(np.abs(np.remainder(np.diff(h) + np.pi, 2 * np.pi) - np.pi)))
+        want = dict(
+            length=length / res.shortest_length,
+            turning=turning / math.pi,
+            clearance=-min(clear, cap) / cap,
+        )
+        for o, got in zip(gapath_rs.multiobjective.OBJECTIVES, m.objectives):
+            assert got == pytest.approx(want[o], rel=1e-9, abs=1e-6), (sc.name, o)
+    assert res.hypervolume == pytest.approx(_pymoo_hypervolume(res), rel=1e-12, abs=1e-15)
+
+
+@pytest.mark.parametrize("family", ["paper", "cluttered", "polygons", "maze"])
+def test_fronts_on_shared_scenarios_are_judged_sound(family):
+    sc = _scenario(family, 1)
+    res = gapath_rs.pareto(sc, seed=2, **SMALL)
+    assert len(res) >= 1 and res.status in ("stalled", "max_generations")
+    _judge_front(sc, res)
+    # The same seed gives the same front.
+    again = gapath_rs.pareto(sc, seed=2, **SMALL)
+    assert np.array_equal(again.objective_matrix(), res.objective_matrix())
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    sc=scenarios(max_obstacles=4),
+    seed=st.integers(0, 2**64 - 1),
+    objectives=st.sampled_from([("length", "turning", "clearance"), ("clearance", "length")]),
+    margin=st.sampled_from([0.0, 1.0]),
+)
+def test_fronts_on_random_scenarios_are_judged_sound(sc, seed, objectives, margin):
+    assume(free_scenario(sc))
+    cfg = dict(population_size=8, max_generations=4, clearance_levels=3, safety_margin=margin)
+    try:
+        res = gapath_rs.pareto(sc, objectives, seed, **cfg)
+    except ValueError as e:  # an end within the margin of an obstacle or the bounds
+        assert margin > 0 and ("start" in str(e) or "goal" in str(e)), e
+        walls = unary_union(shapely_obstacles(sc))
+        near = min(walls.distance(Point(sc.start)), walls.distance(Point(sc.goal)))
+        assert near <= sc.robot_radius + margin + 1e-6
+        return
+    _judge_front(sc, res, margin)
 
 
 def test_same_front_on_one_and_two_threads():
@@ -171,42 +239,6 @@ def test_same_front_on_one_and_two_threads():
         assert p.returncode == 0, p.stderr
         outs.append(json.loads(p.stdout))
     assert outs[0] == outs[1]
-
-
-def _same_front(a, b):
-    assert np.array_equal(a.hypervolume_history, b.hypervolume_history)
-    assert (a.generations, a.evaluations, a.status) == (b.generations, b.evaluations, b.status)
-    assert len(a) == len(b)
-    for x, y in zip(a, b):
-        assert np.array_equal(x.path, y.path)
-        assert x.objectives == y.objectives
-        assert (x.length, x.total_turning, x.clearance) == (y.length, y.total_turning, y.clearance)
-
-
-@pytest.mark.parametrize("family", ["paper", "cluttered", "polygons", "maze"])
-def test_reference_gives_the_same_front_on_shared_scenarios(family):
-    sc = _scenario(family, 1)
-    _same_front(gapath_rs.pareto(sc, seed=2, **SMALL), reference.pareto(sc, seed=2, **SMALL))
-
-
-@settings(max_examples=25)
-@given(
-    sc=scenarios(max_obstacles=4),
-    seed=st.integers(0, 2**64 - 1),
-    objectives=st.sampled_from([("length", "turning", "clearance"), ("clearance", "length")]),
-    margin=st.sampled_from([0.0, 1.0]),
-)
-def test_reference_gives_the_same_front_on_random_scenarios(sc, seed, objectives, margin):
-    assume(free_scenario(sc))
-    cfg = dict(population_size=8, max_generations=4, clearance_levels=3, safety_margin=margin)
-    try:
-        a = gapath_rs.pareto(sc, objectives, seed, **cfg)
-    except ValueError as e:  # an end inside the margin: the same refusal
-        with pytest.raises(ValueError) as f:
-            reference.pareto(sc, objectives, seed, **cfg)
-        assert str(f.value) == str(e)
-        return
-    _same_front(a, reference.pareto(sc, objectives, seed, **cfg))
 
 
 def test_fewer_objectives_give_a_front_in_those():
@@ -273,6 +305,24 @@ def test_bad_input_names_the_option(kwargs, exc, match):
     for backend in (gapath_rs.backends.CORE, gapath_rs.backends.REFERENCE):
         with pytest.raises(exc, match=match):
             gapath_rs.pareto(sc, backend=backend, **kwargs)
+
+
+def test_clearance_beyond_the_cap_counts_as_the_cap():
+    # An empty square: the straight path keeps 20 from the bounds, twice the cap (10).
+    sc = gapath_rs.Scenario(bounds=(0, 0, 100, 100), obstacles=[], start=(20, 50), goal=(80, 50))
+    ((length, turning, clearance, bad),) = gapath_rs.path_objectives(sc, [[sc.start, sc.goal]])
+    assert (length, turning, clearance, bad) == (1.0, 0.0, -1.0, 0)
+    half = gapath_rs.path_objectives(sc, [[sc.start, sc.goal]], clearance_cap=40.0)
+    assert half[0][2] == -0.5
+
+
+def test_the_reference_backend_has_no_pareto_search():
+    sc = _scenario()
+    ref = gapath_rs.backends.REFERENCE
+    with pytest.raises(ValueError, match="backend: the reference backend has no Pareto search"):
+        gapath_rs.pareto(sc, backend=ref, **SMALL)
+    with pytest.raises(ValueError, match="backend: the reference backend has no Pareto search"):
+        gapath_rs.path_objectives(sc, [[sc.start, sc.goal]], backend=ref)
 
 
 def test_path_objectives_rejects_bad_paths():

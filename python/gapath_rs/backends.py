@@ -378,6 +378,15 @@ class CoreBackend(Backend):
         return importlib.import_module("gapath_rs._core.testing")
 
 
+#: Why the reference backend refuses the Pareto search: NSGA-II is not the paper's planner, so
+#: its fronts are judged (dominance, shapely, pymoo's hypervolume: tests/test_pareto.py), not
+#: twinned.
+NO_PARETO = (
+    "backend: the reference backend has no Pareto search (it is the oracle of the paper's"
+    " planner); use backend=CORE"
+)
+
+
 class ReferenceBackend(Backend):
     """The pure-Python reference: one run after another, slow, written to be read."""
 
@@ -523,21 +532,10 @@ class ReferenceBackend(Backend):
         return roadmap_path(env, start, goal)
 
     def pareto(self, env, start, goal, seed, cfg, objectives, clearance_cap, clearance_levels):
-        from .reference import nsga2 as moo
-
-        idx, cap, levels = moo.options(objectives, clearance_cap, clearance_levels, env.bounds)
-        env.check_endpoint(start, "start")
-        env.check_endpoint(goal, "goal")
-        return moo.run(moo.ParetoProblem(env, start, goal, cfg, idx, cap, levels, seed))
+        raise ValueError(NO_PARETO)
 
     def pareto_objectives(self, env, paths, shortest, cap):
-        from .reference import nsga2 as moo
-
-        out = []
-        for p in paths:
-            s = moo.score(env, [tuple(map(float, q)) for q in p], shortest, cap)
-            out.append((*s.f, s.violation))
-        return out
+        raise ValueError(NO_PARETO)
 
     def swept_clearance(self, obstacle, velocity, a, b, span, radius):
         from .reference.sweep import swept_clearance

@@ -1,5 +1,6 @@
 """Multi-objective planning: the Pareto front of length x turning x clearance (NSGA-II over the
-paper's chromosomes and repairs), written once for both backends.
+paper's chromosomes and repairs), on the compiled core: the reference backend, the oracle of the
+paper's planner, has none (a ValueError), and tests/test_pareto.py judges the fronts.
 
 The objectives, all minimised, are dimensionless: ``length`` is the path's length divided by the
 roadmap's shortest length (1 is the shortest), ``turning`` its total turning divided by pi, and
@@ -339,8 +340,8 @@ def pareto(
 
     objectives: a non-empty subset of ('length', 'turning', 'clearance'), all minimised (see the
         module's docstring for their definitions).
-    seed: integer in [0, 2**64); the same seed and config give the same front on any thread count,
-        and the reference backend gives the same front.
+    seed: integer in [0, 2**64); the same seed and config give the same front on any thread
+        count.
     config / overrides: as for ``plan``; population_size defaults to 100 here (unless a Config is
         given), max_generations bounds the generations, stop_tolerance the stall stop (the
         hypervolume grew by at most that fraction over 20 generations), n_waypoints the interior
@@ -351,6 +352,7 @@ def pareto(
     clearance_levels: the shortest paths keeping clearances c_max*j/levels (j = 1..levels) are
         seeded, each an exact roadmap query; c_max is the largest clearance a path can keep, up to
         C and the start's and goal's own clearance (found by bisection, 12 more queries).
+    backend: CORE (the reference backend has no Pareto search: ValueError).
     Returns a ParetoResult; an unreachable goal gives an empty front and status 'no_feasible_path'.
     """
     scenario = check_scenario(scenario)

@@ -1,8 +1,8 @@
 //! The hypervolume indicator of a set of objective vectors (all minimised), in 1 to 3 dimensions,
 //! exact: the volume dominated by the set and bounded by a reference point.
 //!
-//! Twin: `gapath_rs.reference.hypervolume`. Both add the same terms in the same order, so they
-//! agree to the last bit.
+//! Twin none: judged against pymoo's hypervolume and inclusion–exclusion (`tests/test_pareto.py`)
+//! and by the boxes below.
 
 use crate::geometry::cmp_f64;
 

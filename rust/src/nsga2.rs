@@ -2,7 +2,8 @@
 //! (Deb et al. 2002: non-dominated sorting, crowding distance, binary tournaments, parents and
 //! children competing for survival) over the paper's chromosomes, with its repairs as variation.
 //!
-//! Twin: `gapath_rs.reference.nsga2`.
+//! Twin none: not the paper's planner. `tests/test_pareto.py` judges its fronts (dominance,
+//! shapely's clearance, the objectives recomputed, pymoo's hypervolume).
 //!
 //! Objectives, all minimised, on the canonical path: `length` ÷ the roadmap's shortest length,
 //! total `turning` ÷ π, and −min(`clearance`, C) / C with the clearance measured from

@@ -1,15 +1,16 @@
 """The pure-Python reference planner: the test oracle, written to read like the paper.
 
-``gapath_rs.reference.plan`` (and ``plan_many``, ``roadmap_path``, ``pareto``, ``Planner``,
-``simulate``) is the
-public API bound to the reference backend (``gapath_rs.backends.REFERENCE``): the same signatures
-and results as ``gapath_rs.plan`` and the same run for the same seed and config.
+``gapath_rs.reference.plan`` (and ``plan_many``, ``roadmap_path``, ``Planner``, ``simulate``)
+is the public API bound to the reference backend (``gapath_rs.backends.REFERENCE``): the same
+signatures and results as ``gapath_rs.plan`` and the same run for the same seed and config.
+What is not the paper's planner (the Pareto front, footprints, reversing) it refuses: those are
+judged by independent judges, not twinned.
 
-Modules, each the twin of the Rust module of the same name (``rust/src``): rng, geometry, contact,
-environment, metrics (Eq. 3-6), fitness (Eq. 1), roadmap (the search and ours's roadmap),
-visibility (Alg. 1, §III.B), operators (§II.A,
-§III), ga (Alg. 1), hypervolume and nsga2 (the Pareto front), sweep (moving obstacles); testing is
-the twin of ``_core.testing``. None of them imports anything outside this package.
+Modules, each the twin of the Rust module of the same name (``rust/src``): rng, geometry,
+contact, environment, metrics (Eq. 3-6), fitness (Eq. 1), roadmap (the search and ours's
+roadmap), visibility (Alg. 1, §III.B), operators (§II.A, §III), ga (Alg. 1), sweep (moving
+obstacles); testing is the twin of ``_core.testing``. None of them imports anything outside
+this package.
 """
 
 from __future__ import annotations
@@ -17,14 +18,13 @@ from __future__ import annotations
 import functools
 
 from ..backends import REFERENCE
-from ..multiobjective import pareto as _pareto
 from ..planner import plan as _plan
 from ..planner import plan_many as _plan_many
 from ..planner import roadmap_path as _roadmap_path
 from ..replanning import Planner as _Planner
 from ..simulation import simulate as _simulate
 
-__all__ = ["plan", "plan_many", "roadmap_path", "pareto", "Planner", "simulate", "BACKEND"]
+__all__ = ["plan", "plan_many", "roadmap_path", "Planner", "simulate", "BACKEND"]
 
 BACKEND = REFERENCE
 
@@ -39,7 +39,6 @@ def _bind(f):
 plan = _bind(_plan)
 plan_many = _bind(_plan_many)
 roadmap_path = _bind(_roadmap_path)
-pareto = _bind(_pareto)
 simulate = _bind(_simulate)
 
 
