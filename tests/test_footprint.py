@@ -157,7 +157,7 @@ def test_footprint_inputs_are_checked():
         gapath_rs.Config(footprint=CAR)
     with pytest.raises(ValueError, match="footprint: a mapping"):
         gapath_rs.Config(min_turn_radius=1.0, footprint={"len": 1})
-    with pytest.raises(ValueError, match="footprint: the reference"):
+    with pytest.raises(ValueError, match="min_turn_radius: the reference backend has no drivable"):
         gapath_rs.plan(corridor(1.5), backend=REFERENCE, footprint=CAR, **DRIVE)
     with pytest.raises(ValueError, match="footprint"):
         _core.Environment([0, 0, 1, 1], [], 0.0, footprint=[(0, 0), (1, 0), (2, 0)])

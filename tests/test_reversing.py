@@ -152,7 +152,7 @@ def test_reversing_inputs_are_checked():
     with pytest.raises(TypeError, match="reverse"):
         gapath_rs.Config(min_turn_radius=1.0, reverse="yes")
     sc, (sh, gh) = bay()
-    with pytest.raises(ValueError, match="reverse: the reference"):
+    with pytest.raises(ValueError, match="min_turn_radius: the reference backend has no drivable"):
         gapath_rs.plan(sc, backend=REFERENCE, min_turn_radius=R, reverse=True)
     assert gapath_rs.Config(min_turn_radius=2.0, reverse=True).reversing() == (2.0, 2.0, 0.0)
 

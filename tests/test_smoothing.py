@@ -1,17 +1,17 @@
 """gapath_rs.smooth and plan(min_turn_radius=R): lines and arcs of radius >= R, G1, never nearer an
 obstacle than the exact test allows (judged by shapely at dense samples), turns on the spot
-reported, headings met, the reference giving the same pieces and runs, and bad input named."""
+reported, headings met, fillets where closed forms put them, and bad input named. The smoothing is
+not the paper's planner: it has no twin (the reference backend refuses it), these judges hold it."""
 
 import math
 
 import gapath_rs
-import gapath_rs.reference as reference
 import numpy as np
 import pytest
 from conftest import run_cli, scenario_files, shapely_obstacles
 from gapath_rs.backends import CORE, REFERENCE
 from helpers import g1_by_positions
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from shapely import points as spoints
 from shapely.ops import unary_union
@@ -123,31 +123,62 @@ def test_headings_are_met():
     _judge(sc, s)
 
 
-@pytest.mark.parametrize("family", ["paper", "cluttered", "polygons"])
-def test_reference_gives_the_same_pieces(family):
-    for k in (0, 5):
-        sc = _scenario(family, k)
-        p = gapath_rs.roadmap_path(sc)
-        for kw in ({}, {"start_heading": 0.3, "goal_heading": -2.0}):
-            a = gapath_rs.smooth(sc, p, 0.05 * _side(sc), **kw)
-            b = gapath_rs.smooth(sc, p, 0.05 * _side(sc), backend=REFERENCE, **kw)
-            assert a.pieces == b.pieces and a.spot_turns == b.spot_turns
-            assert (a.length, a.clearance, a.pushed) == (b.length, b.clearance, b.pushed)
+@settings(max_examples=60)
+@given(
+    n=st.integers(0, 4),
+    R=st.floats(0.5, 4.0),
+    seed=st.integers(0, 10_000),
+)
+def test_fillets_are_where_closed_forms_put_them(n, R, seed):
+    """Where every corner gets its fillet (none pushed, merged or kept sharp), each is an arc of
+    radius R turning the corner's angle t, tangent to both legs R tan(t/2) from the corner, and
+    the length is the polyline's less 2R tan(t/2) - R t per corner."""
+    sc = gapath_rs.Scenario(
+        bounds=(0, 0, 100, 100),
+        obstacles=[gapath_rs.Rect((90, 90), (95, 95))],
+        start=(10, 10),
+        goal=(80, 70),
+    )
+    rng = np.random.default_rng(seed)
+    p = np.vstack([sc.start, rng.uniform(10, 85, (n, 2)), sc.goal])
+    s = gapath_rs.smooth(sc, p, R)
+    assume(s.feasible and not (s.pushed or s.merged or s.spot_turns))
+    d = np.diff(p, axis=0)
+    h = np.arctan2(d[:, 1], d[:, 0])
+    t = np.remainder(np.diff(h) + np.pi, 2 * np.pi) - np.pi
+    corners = [i for i in range(len(t)) if abs(t[i]) > 1e-12]
+    arcs = [q for q in s.pieces if q[0] == "arc"]
+    assert len(arcs) == len(corners)
+    for i, (_, centre, radius, start, sweep) in zip(corners, arcs):
+        assert radius == pytest.approx(R, rel=1e-12) and sweep == pytest.approx(t[i], rel=1e-9)
+        tangent = R * math.tan(abs(t[i]) / 2)
+        a = np.asarray(centre) + radius * np.array([math.cos(start), math.sin(start)])
+        u = d[i] / np.hypot(*d[i])
+        assert a == pytest.approx(p[i + 1] - tangent * u, abs=1e-9)
+    length = np.sum(np.hypot(*d.T)) - np.sum(2 * R * np.tan(np.abs(t) / 2) - R * np.abs(t))
+    assert s.length == pytest.approx(length, rel=1e-12)
+    _judge(sc, s)
 
 
-def test_plan_with_a_radius_costs_the_drivable_path_and_agrees_with_the_reference():
+def test_plan_with_a_radius_costs_the_drivable_path():
     sc = _scenario("cluttered", 4)
     R = 0.05 * _side(sc)
     r = gapath_rs.plan(sc, "ours", 1, min_turn_radius=R)
     assert r.smooth is not None and r.smooth.drivable
+    _judge(sc, r.smooth)
     # Arcs may cut a corner that the GA's polyline rounds wide, never below the shortest path.
     assert r.smooth.length >= r.seed_length * (1 - 1e-9)
     assert gapath_rs.plan(sc, "ours", 1).smooth is None
     cfg = dict(population_size=8, max_generations=4, min_turn_radius=R, start_heading=1.0)
     for method in ("proposed", "ours"):
-        a, b = gapath_rs.plan(sc, method, 2, **cfg), reference.plan(sc, method, 2, **cfg)
-        assert np.array_equal(a.path, b.path) and np.array_equal(a.best_history, b.best_history)
-        assert a.smooth.pieces == b.smooth.pieces
+        a = gapath_rs.plan(sc, method, 2, **cfg)
+        # The result's smoothing is that of its path, with the headings asked.
+        again = gapath_rs.smooth(sc, a.path, R, start_heading=1.0)
+        assert a.smooth.pieces == again.pieces and a.smooth.length == again.length
+        if a.smooth.drivable:
+            _judge(sc, a.smooth)
+    with pytest.raises(ValueError, match="min_turn_radius: the reference backend has no drivable"):
+        gapath_rs.plan(sc, "ours", 1, min_turn_radius=R, backend=REFERENCE)
     d = r.to_dict()
     assert d["smooth"]["drivable"] and d["smooth"]["pieces"][0]["type"] in ("line", "arc")
 
@@ -166,9 +197,8 @@ def test_plan_with_a_radius_costs_the_drivable_path_and_agrees_with_the_referenc
 )
 def test_bad_smoothing_input_names_the_option(kwargs, exc, match):
     sc = _scenario()
-    for backend in (CORE, REFERENCE):
-        with pytest.raises(exc, match=match):
-            gapath_rs.smooth(sc, [sc.start, sc.goal], backend=backend, **kwargs)
+    with pytest.raises(exc, match=match):
+        gapath_rs.smooth(sc, [sc.start, sc.goal], backend=CORE, **kwargs)
 
 
 def test_bad_plan_options_name_the_option():
@@ -244,11 +274,10 @@ def test_drivable_paths_are_g1_with_and_without_headings(
     sh = hs if headings in ("both", "start") else None
     gh = hg if headings in ("both", "goal") else None
     r = rel * _side(sc)
-    for backend in (CORE, REFERENCE):
-        s = gapath_rs.smooth(sc, path, r, start_heading=sh, goal_heading=gh, backend=backend)
-        if s.drivable:
-            assert g1_by_positions(s, sh, gh, 0.002 * r), (backend, s.pieces)
-            _judge(sc, s)
+    s = gapath_rs.smooth(sc, path, r, start_heading=sh, goal_heading=gh)
+    if s.drivable:
+        assert g1_by_positions(s, sh, gh, 0.002 * r), s.pieces
+        _judge(sc, s)
 
 
 def test_sampled_poses_are_distinct_and_end_at_the_goal_pose():

@@ -387,6 +387,15 @@ NO_PARETO = (
 )
 
 
+#: Why the reference backend refuses drivable paths: the paper's robot follows the polyline, so
+#: the smoothing (fillets, Dubins and Reeds-Shepp connections, footprints, reversing) is judged
+#: (shapely's samples, curvature, G1, closed-form lengths: tests/test_smoothing.py), not twinned.
+NO_DRIVE = (
+    "min_turn_radius: the reference backend has no drivable paths (it is the oracle of the"
+    " paper's planner, whose robot follows the polyline); use backend=CORE"
+)
+
+
 class ReferenceBackend(Backend):
     """The pure-Python reference: one run after another, slow, written to be read."""
 
@@ -412,18 +421,13 @@ class ReferenceBackend(Backend):
         traffic=None,
         time_limit_s=None,
     ):
-        for k, name in ((3, "footprint"), (4, "reverse")):
-            if len(drive) > k and drive[k] is not None:
-                raise ValueError(
-                    f"{name}: the reference backend has none (it is the oracle of the paper's"
-                    " forward disc robot); use backend=CORE"
-                )
+        if drive[0] > 0.0:
+            raise ValueError(NO_DRIVE)
         from .reference.environment import Environment
         from .reference.timing import Traffic
 
         shapes = [self.shape(o) for o in scenario.obstacles]
         env = Environment(scenario.bounds, shapes, scenario.robot_radius, safety_margin, preferred)
-        env.drive = drive[:3] if drive[0] > 0.0 else None
         if traffic is not None:
             ms, t0, speed, wait_step, max_wait = traffic
             env.traffic = Traffic(tuple(self.movers(ms)), t0, speed, wait_step, max_wait)
@@ -494,17 +498,7 @@ class ReferenceBackend(Backend):
     def smooth(
         self, env, path, radius, start_heading, goal_heading, time_limit_s=None, reverse=None
     ):
-        from .reference import smoothing
-
-        if reverse is not None:
-            raise ValueError(
-                "reverse: the reference backend has none (it is the oracle of the paper's forward"
-                " disc robot); use backend=CORE"
-            )
-        # The oracle smooths in full: its time limit is not checked.
-
-        pts = [tuple(map(float, p)) for p in path]
-        return ReferenceSmooth(smoothing.smooth(env, pts, radius, start_heading, goal_heading), env)
+        raise ValueError(NO_DRIVE)
 
     def run(self, env, start, goal, method, seed, cfg, population=None):
         from .reference import ga
@@ -555,30 +549,6 @@ class ReferenceBackend(Backend):
     @property
     def testing(self):
         return importlib.import_module("gapath_rs.reference.testing")
-
-
-class ReferenceSmooth:
-    """The reference's smoothed path with the fields of ``_core.Smooth``."""
-
-    def __init__(self, s: Any, env: Any) -> None:
-        from .reference.arc import Arc
-
-        self.pieces = [
-            ("arc", p.center, p.radius, p.start, p.sweep)
-            if isinstance(p, Arc)
-            else ("line", p.a, p.b)
-            for p in s.pieces
-        ]
-        self.gears = [1] * len(self.pieces)
-        self.path = list(s.path)
-        self.spot_turns = list(s.spot_turns)
-        self.pushed = s.pushed
-        self.merged = s.merged
-        self.feasible = s.feasible
-        self.heading_failed = s.heading_failed
-        self.length = s.length()
-        self.max_curvature = s.max_curvature()
-        self.clearance = s.clearance(env)
 
 
 CORE: Backend = CoreBackend()

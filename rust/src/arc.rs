@@ -1,7 +1,7 @@
 //! Circular arcs and their exact distances to points, segments and the obstacle shapes (closed
 //! form, no sampling): what the curvature-bounded smoothing checks its fillets with.
 //!
-//! Twin: `gapath_rs.reference.arc`.
+//! Twin none: the distances are held against dense samples by the tests below.
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 

@@ -2,7 +2,8 @@
 //! tangent-continuous (G1), every piece checked exactly against the obstacles
 //! ([`Environment::arc_free`], [`Environment::segment_free`]).
 //!
-//! Twin: `gapath_rs.reference.smoothing`.
+//! Twin none (not the paper's planner): `tests/test_smoothing.py` judges it by shapely's dense
+//! samples, the curvature and G1 at every joint, the headings, and the fillets' closed forms.
 //!
 //! Each corner is filleted with an arc of radius R tangent to both legs (it needs R·tan(θ/2) of
 //! each leg, θ the turning angle; the legs are shared left to right). A fillet that does not fit

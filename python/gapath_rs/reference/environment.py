@@ -118,8 +118,6 @@ class Environment:
                 f"robot_radius: {self.robot_radius} does not fit in the bounds {list(self.bounds)}"
             )
         self.obstacles = obstacles
-        #: (min_turn_radius, start_heading, goal_heading) when the fitness costs smoothed paths.
-        self.drive = None
         #: Planning in time: a ``timing.Traffic`` (movers, t0, pace); the fitness then costs a
         #: path by its earliest arrival.
         self.traffic = None
@@ -343,20 +341,6 @@ class Environment:
             for s in self.obstacles:
                 best = min(best, s.distance_to_segment(path[i], path[i + 1]) - self.robot_radius)
         return best
-
-    def arc_free(self, arc) -> bool:
-        """True when the robot can drive along ``arc``: its bounding box in bounds and no obstacle
-        nearer than ``arc_limit()`` (closed-form arc distances)."""
-        lo, hi = arc.bbox()
-        if not (self.in_bounds(lo) and self.in_bounds(hi)):
-            return False
-        limit = self.arc_limit()
-        return all(arc.distance_to_shape(s) >= limit for s in self.obstacles)
-
-    def arc_limit(self) -> float:
-        """The distance an arc must keep from every obstacle: radius - tol (a point robot: tol, a
-        conservative reading of "entering deeper than tol", as arcs have no union test)."""
-        return self.tol if self.point_robot() else self.radius - self.tol
 
     def clearance_capped(self, path: Sequence[Point], cap: float) -> float:
         """The clearance of the robot's disc along the path from obstacles *and the bounds*, capped

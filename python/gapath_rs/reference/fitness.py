@@ -11,7 +11,6 @@ from typing import List, Sequence
 from .environment import Environment
 from .geometry import Point
 from .metrics import canonical, path_length, total_turning
-from .smoothing import drive_cost
 
 
 def combine(
@@ -30,18 +29,14 @@ def terms(
 ) -> float:
     """Eq. 1 of a canonical path whose infeasible segments are known, plus the clearance term
     w_clear * shortfall / (preferred_clearance * D) when the environment has a preferred clearance.
-    With a drive (min_turn_radius), the smoothed path's length, and each corner kept sharp (or
-    heading not met) counted as an infeasible segment. With traffic (planning in time), a free
+    With traffic (planning in time), a free
     path's length is (earliest arrival - t0) * speed, and one with no schedule counts one more
     infeasible segment."""
-    length, undrivable = path_length(path), 0
-    if env.drive is not None:
-        length, undrivable = drive_cost(env, path, *env.drive)
-    untimed = 0
-    if env.traffic is not None and infeasible + undrivable == 0:
+    length, untimed = path_length(path), 0
+    if env.traffic is not None and infeasible == 0:
         length, failed = env.traffic.arrival_length(env, path, length)
         untimed = 1 if failed else 0
-    c = combine(weights, length, total_turning(path), infeasible + undrivable + untimed, env.diag)
+    c = combine(weights, length, total_turning(path), infeasible + untimed, env.diag)
     if env.preferred_clearance > 0.0:
         return c + weights[3] * (
             env.clearance_shortfall(path) / (env.preferred_clearance * env.diag)
