@@ -7,10 +7,12 @@ import gapath_rs
 import gapath_rs.reference as reference
 import numpy as np
 import pytest
-from conftest import EXAMPLES, ROOT, coord, obstacles
+from conftest import EXAMPLES, ROOT, coord, obstacles, shapely_obstacles
 from gapath_rs.backends import CORE, REFERENCE
 from hypothesis import given
 from hypothesis import strategies as st
+from shapely.geometry import LineString
+from shapely.geometry import Point as SPoint
 
 SMALL = dict(population_size=12, max_generations=8)
 
@@ -82,12 +84,19 @@ print(sorted(m for m in sys.modules if m.startswith("gapath_rs.reference")))
     span=st.floats(0, 2),
     radius=st.floats(0, 3),
 )
-def test_swept_clearance_identical(obstacle, velocity, a, b, span, radius):
+def test_swept_clearance_is_the_closest_approach(obstacle, velocity, a, b, span, radius):
+    """The robot's disc moving a -> b while the obstacle moves at ``velocity`` for ``span`` s: in
+    the obstacle's frame the robot runs the segment a -> b - velocity * span, so the clearance is
+    shapely's distance from that segment to the obstacle (a circle's in closed form) less the
+    radius; the reference backend has no moving obstacles."""
     got = CORE.swept_clearance(obstacle, velocity, a, b, span, radius)
-    assert got == REFERENCE.swept_clearance(obstacle, velocity, a, b, span, radius)
-    # Independent check: sampled instants never come closer than the swept clearance.
-    shape = REFERENCE.shape(obstacle)
-    for f in np.linspace(0.0, 1.0, 11):
-        robot = (a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]))
-        here = (robot[0] - f * velocity[0] * span, robot[1] - f * velocity[1] * span)
-        assert shape.distance_to_segment(here, here) - radius >= got - 1e-9
+    end = (b[0] - velocity[0] * span, b[1] - velocity[1] * span)
+    seg = SPoint(a) if a == end else LineString([a, end])
+    if isinstance(obstacle, gapath_rs.Circle):
+        d = max(seg.distance(SPoint(obstacle.center)) - obstacle.radius, 0.0)
+    else:
+        sc = gapath_rs.Scenario((-1e3, -1e3, 1e3, 1e3), (0, 0), (1, 1), [obstacle])
+        d = seg.distance(shapely_obstacles(sc)[0])
+    assert got == pytest.approx(d - radius, abs=1e-9 * (1 + abs(d)))
+    with pytest.raises(ValueError, match="reference backend has no moving obstacles"):
+        REFERENCE.swept_clearance(obstacle, velocity, a, b, span, radius)

@@ -121,14 +121,18 @@ def test_door_that_closes_with_no_way_round_traps_the_robot():
 
 
 def test_simulation_core_and_reference_agree():
+    # Replanning in space on each snapshot: the paper's planner on static obstacles, so the twin
+    # plans the same (the run is judged by the core's swept tests either way); in time, it has none.
     sc = gapath_rs.load_scenario(EXAMPLES / "crossing.json")
-    a = gapath_rs.simulate(sc, speed=10, dt=0.2, horizon=6, **SMALL)
-    b = reference.simulate(sc, speed=10, dt=0.2, horizon=6, **SMALL)
+    a = gapath_rs.simulate(sc, speed=10, dt=0.2, horizon=6, timed=False, **SMALL)
+    b = reference.simulate(sc, speed=10, dt=0.2, horizon=6, timed=False, **SMALL)
     assert np.array_equal(a.trajectory, b.trajectory)
     assert [(r["time"], r["reason"], r["feasible"], r["length"]) for r in a.replans] == [
         (r["time"], r["reason"], r["feasible"], r["length"]) for r in b.replans
     ]
     assert a.status == b.status and a.min_clearance == b.min_clearance
+    with pytest.raises(ValueError, match="reference backend has no moving obstacles"):
+        reference.simulate(sc, speed=10, dt=0.2, horizon=6, **SMALL)
 
 
 @pytest.mark.parametrize(

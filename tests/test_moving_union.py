@@ -93,11 +93,12 @@ def test_the_judge_sees_the_straight_run_through_the_wall(name, sc, path):
     assert speed > 0
 
 
-@pytest.mark.parametrize("backend", [CORE, REFERENCE], ids=["core", "reference"])
 @pytest.mark.parametrize("name,sc,path", CASES, ids=IDS)
-def test_no_schedule_runs_through_a_wall_of_touching_obstacles(name, sc, path, backend):
-    t = gapath_rs.time_path(sc, path, _speed(path), backend=backend)
+def test_no_schedule_runs_through_a_wall_of_touching_obstacles(name, sc, path):
+    t = gapath_rs.time_path(sc, path, _speed(path))
     assert t is None or not crosses_a_wall(sc, t), (name, t)
+    with pytest.raises(ValueError, match="reference backend has no moving obstacles"):
+        gapath_rs.time_path(sc, path, _speed(path), backend=REFERENCE)
 
 
 @pytest.mark.parametrize("name,sc,path", CASES, ids=IDS)
@@ -161,15 +162,11 @@ def wall_scene(draw):
 
 @settings(max_examples=60, deadline=None)
 @given(wall_scene(), st.floats(2.0, 20.0))
-def test_random_walls_of_touching_movers_are_never_crossed_and_the_twins_agree(scene, speed):
+def test_random_walls_of_touching_movers_are_never_crossed(scene, speed):
     sc, pts = scene
     try:
         core = gapath_rs.time_path(sc, pts, speed, max_wait=5.0, wait_step=0.25)
     except ValueError:
         return  # a waypoint inside a static piece
-    ref = gapath_rs.time_path(sc, pts, speed, max_wait=5.0, wait_step=0.25, backend=REFERENCE)
-    if core is None or ref is None:
-        assert core is None and ref is None
-        return
-    assert np.array_equal(core.arrive, ref.arrive) and np.array_equal(core.depart, ref.depart)
-    assert not crosses_a_wall(sc, core), (sc.obstacles, pts, core)
+    if core is not None:
+        assert not crosses_a_wall(sc, core), (sc.obstacles, pts, core)

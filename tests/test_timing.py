@@ -1,7 +1,8 @@
 """Timed paths among moving obstacles (gapath_rs.time_path) and planning in time
-(simulate(timed=True)): schedules that are free when checked densely in time, waits where a
-crossing needs them, the reference giving the same schedule, route switches held back by the
-switch margin, and bad input named."""
+(simulate(timed=True)): schedules that are free when checked densely in time by shapely, waits
+where a crossing needs them, never sooner than the top speed allows, route switches held back by
+the switch margin, and bad input named. Moving obstacles are not the paper's: no twin (the
+reference backend refuses them), these judges hold the core."""
 
 import math
 
@@ -53,7 +54,7 @@ def test_the_robot_waits_for_the_crossing_square():
     t0=st.floats(0.0, 3.0),
     seed=st.integers(0, 100),
 )
-def test_schedules_are_free_at_every_instant_and_the_twins_agree(vy, y0, t0, seed):
+def test_schedules_are_free_at_every_instant_and_no_faster_than_the_top_speed(vy, y0, t0, seed):
     sc = gapath_rs.Scenario(
         (0, 0, 100, 100),
         (10, 50),
@@ -64,17 +65,18 @@ def test_schedules_are_free_at_every_instant_and_the_twins_agree(vy, y0, t0, see
         ],
         robot_radius=1.0,
     )
-    a = gapath_rs.time_path(sc, [sc.start, (50, 60), sc.goal], 10.0, t0=t0, refine=30, seed=seed)
-    b = gapath_rs.time_path(
-        sc, [sc.start, (50, 60), sc.goal], 10.0, t0=t0, refine=30, seed=seed, backend=REFERENCE
-    )
-    assert (a is None) == (b is None)
+    route = [sc.start, (50, 60), sc.goal]
+    plain = gapath_rs.time_path(sc, route, 10.0, t0=t0)
+    a = gapath_rs.time_path(sc, route, 10.0, t0=t0, refine=30, seed=seed)
+    assert (a is None) == (plain is None)
     if a is None:
         return
-    assert np.array_equal(a.path, b.path) and np.array_equal(a.arrive, b.arrive)
-    assert np.array_equal(a.depart, b.depart)
-    assert np.all(a.depart >= a.arrive - 1e-12) and a.arrive[0] == t0
-    assert _dense_clearance(sc, a, step=0.01) >= -1e-6
+    assert a.arrival <= plain.arrival  # the refinement keeps what is sooner
+    for t in (a, plain):
+        assert np.all(t.depart >= t.arrive - 1e-12) and t.arrive[0] == t0
+        legs = np.hypot(*np.diff(t.path, axis=0).T)
+        assert np.all(t.arrive[1:] - t.depart[:-1] >= legs / 10.0 * (1 - 1e-12))
+        assert _dense_clearance(sc, t, step=0.01) >= -1e-6
 
 
 def test_planning_in_time_reaches_the_crossing_goal_sooner_and_keeps_its_route():
@@ -85,18 +87,16 @@ def test_planning_in_time_reaches_the_crossing_goal_sooner_and_keeps_its_route()
     assert new.final_time <= 9.0 < old.final_time
     assert new.timed and new.route_switches == 0
     assert all("arrival" in r for r in new.replans)
-    # The same run on the reference backend.
-    ref = gapath_rs.simulate(sc, speed=10, dt=0.1, timed=True, backend=REFERENCE)
-    assert np.array_equal(ref.trajectory, new.trajectory)
+    with pytest.raises(ValueError, match="reference backend has no moving obstacles"):
+        gapath_rs.simulate(sc, speed=10, dt=0.1, timed=True, backend=REFERENCE)
 
 
 def test_a_point_robot_waits_for_movers_and_its_collisions_are_seen():
     # A point robot's clearance is 0 wherever it meets an obstacle: inside or not, the segments'
     # policy (deeper than tol) must decide, as for static obstacles.
     sc = _crossing().replace(robot_radius=0.0)
-    for backend in (CORE, REFERENCE):
-        t = gapath_rs.time_path(sc, [sc.start, sc.goal], 10.0, backend=backend)
-        assert t.waits[0] > 0.5 and _dense_clearance(sc, t) >= -1e-6
+    t = gapath_rs.time_path(sc, [sc.start, sc.goal], 10.0)
+    assert t.waits[0] > 0.5 and _dense_clearance(sc, t) >= -1e-6
     # A square running at the robot faster than it can get away: a collision either way.
     for r in (0.0, 1.0):
         ram = gapath_rs.Scenario(
@@ -106,9 +106,8 @@ def test_a_point_robot_waits_for_movers_and_its_collisions_are_seen():
             [gapath_rs.Rect((60, 40), (80, 60), velocity=(-60.0, 0.0))],
             robot_radius=r,
         )
-        for backend in (CORE, REFERENCE):
-            res = gapath_rs.simulate(ram, speed=1.0, dt=0.1, horizon=3.0, backend=backend)
-            assert res.collided and res.status == "collision", (r, backend)
+        res = gapath_rs.simulate(ram, speed=1.0, dt=0.1, horizon=3.0)
+        assert res.collided and res.status == "collision", r
 
 
 def _timed_cost_terms(sc, res, speed):
@@ -122,18 +121,14 @@ def _timed_cost_terms(sc, res, speed):
     return w[0] * (res.schedule.arrival * speed / diag) + w_turn * (res.total_turning / math.pi)
 
 
-def test_planning_in_time_optimises_the_arrival_and_the_twins_agree():
-    """The paper's method agrees with its twin in time; ours (whose core seeds it with the safe
-    intervals' earliest arrival, which the twin lacks) is judged by sampling."""
+def test_planning_in_time_optimises_the_arrival():
+    """Each method's plan in time is costed by its arrival (Eq. 1 from its parts) and free when
+    sampled densely."""
     sc = _crossing()
     space = gapath_rs.plan(sc, method="ours", max_speed=10.0, timed=False)
     space_arrival = gapath_rs.time_path(sc, space.path, 10.0).arrival
     for method in ("ours", "proposed"):
         a = gapath_rs.plan(sc, method=method, seed=3, timed=True, max_speed=10.0)
-        if method == "proposed":
-            b = gapath_rs.reference.plan(sc, method=method, seed=3, timed=True, max_speed=10.0)
-            assert np.array_equal(a.path, b.path) and a.cost == b.cost
-            assert np.array_equal(a.schedule.arrive, b.schedule.arrive)
         assert a.feasible and a.cost == pytest.approx(_timed_cost_terms(sc, a, 10.0), rel=1e-12)
         assert _dense_clearance(sc, a.schedule, step=0.01) >= -1e-6
     # Ours goes behind the square instead of waiting for it on the straight line.
@@ -163,7 +158,7 @@ def test_the_timed_cost_ignores_duplicate_and_collinear_waypoints():
     x=st.floats(10.0, 60.0),
     t=st.floats(0.0, 2.0),
 )
-def test_a_replan_in_time_is_the_same_on_both_backends(vy, y0, x, t):
+def test_a_replan_in_time_is_free_and_no_later_than_the_routes_it_was_given(vy, y0, x, t):
     sc = gapath_rs.Scenario(
         (0, 0, 100, 100),
         (10, 50),
@@ -178,18 +173,24 @@ def test_a_replan_in_time_is_the_same_on_both_backends(vy, y0, x, t):
     from gapath_rs.backends import movers
 
     pos = (x, 50.0)
-    got = []
-    for b in (CORE, REFERENCE):
-        env = b.environment(gapath_rs.backends.static_part(sc))
-        extra = [[pos, (60.0, 70.0), sc.goal]]
-        got.append(
-            b.timed_replan(env, movers(sc), pos, sc.goal, t, 10.0, 0.1, 20.0, 0.5, 8.0, extra)
-        )
-    (na, fa), (nb, fb) = got
-    assert na == nb and (fa is None) == (fb is None)
-    if fa is not None:
-        assert [tuple(p) for p in fa[0]] == [tuple(p) for p in fb[0]]
-        assert list(fa[1]) == list(fb[1]) and list(fa[2]) == list(fb[2])
+    env = CORE.environment(gapath_rs.backends.static_part(sc))
+    extra = [[pos, (60.0, 70.0), sc.goal]]
+    count, found = CORE.timed_replan(
+        env, movers(sc), pos, sc.goal, t, 10.0, 0.1, 20.0, 0.5, 8.0, extra
+    )
+    assert count >= 1
+    given_route = gapath_rs.time_path(sc.replace(start=pos), extra[0], 10.0, t0=t)
+    assert found is not None or given_route is None
+    if found is None:
+        return
+    path, arrive, depart = (np.asarray(v, float) for v in found)
+    assert np.allclose(path[0], pos) and np.allclose(path[-1], sc.goal) and arrive[0] == t
+    if given_route is not None:
+        assert arrive[-1] <= given_route.arrival + 1e-9
+    timed = gapath_rs.TimedPath(path, arrive, depart, 10.0)
+    assert _dense_clearance(sc, timed, step=0.01) >= -1e-6
+    with pytest.raises(ValueError, match="reference backend has no moving obstacles"):
+        REFERENCE.timed_replan(env, movers(sc), pos, sc.goal, t, 10.0, 0.1, 20.0, 0.5, 8.0, extra)
 
 
 def test_the_switch_margin_holds_back_small_improvements():
@@ -225,9 +226,8 @@ def test_the_switch_margin_holds_back_small_improvements():
 )
 def test_bad_timing_input_names_the_option(kwargs, match):
     sc = _crossing()
-    for backend in (CORE, REFERENCE):
-        with pytest.raises(ValueError, match=match):
-            gapath_rs.time_path(sc, [sc.start, sc.goal], backend=backend, **kwargs)
+    with pytest.raises(ValueError, match=match):
+        gapath_rs.time_path(sc, [sc.start, sc.goal], **kwargs)
 
 
 def test_bad_simulation_options_name_the_option():

@@ -396,6 +396,15 @@ NO_DRIVE = (
 )
 
 
+#: Why the reference backend refuses moving obstacles: the paper's obstacles stand still, so
+#: planning in time, schedules and swept tests are judged (closed-form closest approach, sampled
+#: space-time clearance: tests/test_timing.py, test_trajectories.py), not twinned.
+NO_TIME = (
+    "scenario: the reference backend has no moving obstacles (it is the oracle of the paper's"
+    " planner, among static ones); use backend=CORE"
+)
+
+
 class ReferenceBackend(Backend):
     """The pure-Python reference: one run after another, slow, written to be read."""
 
@@ -423,77 +432,20 @@ class ReferenceBackend(Backend):
     ):
         if drive[0] > 0.0:
             raise ValueError(NO_DRIVE)
+        if traffic is not None:
+            raise ValueError(NO_TIME)
         from .reference.environment import Environment
-        from .reference.timing import Traffic
 
         shapes = [self.shape(o) for o in scenario.obstacles]
-        env = Environment(scenario.bounds, shapes, scenario.robot_radius, safety_margin, preferred)
-        if traffic is not None:
-            ms, t0, speed, wait_step, max_wait = traffic
-            env.traffic = Traffic(tuple(self.movers(ms)), t0, speed, wait_step, max_wait)
-        return env
-
-    def movers(self, movers):
-        """The reference's movers from (obstacle at time 0, velocity, appears_at, disappears_at)."""
-        import math
-
-        from .reference import timing
-
-        return [
-            timing.Mover(
-                self.shape(o),
-                tuple(map(float, v)),
-                -math.inf if a is None else float(a),
-                math.inf if d is None else float(d),
-            )
-            for o, v, a, d in movers
-        ]
+        return Environment(scenario.bounds, shapes, scenario.robot_radius, safety_margin, preferred)
 
     def timed_replan(
         self, env, movers, pos, goal, t0, speed, wait_step, max_wait, step, horizon, extra
     ):
-        from .reference import timing
+        raise ValueError(NO_TIME)
 
-        routes = [[tuple(map(float, p)) for p in r] for r in extra]
-        count, best = timing.replan(
-            env,
-            self.movers(movers),
-            tuple(map(float, pos)),
-            tuple(map(float, goal)),
-            t0,
-            speed,
-            wait_step,
-            max_wait,
-            step,
-            horizon,
-            routes,
-        )
-        return count, best
-
-    def time_path(
-        self,
-        env,
-        movers,
-        path,
-        t0,
-        speed,
-        wait_step,
-        max_wait,
-        iterations=0,
-        seed=0,
-        time_limit_s=None,
-    ):
-        from .reference import timing
-
-        # The oracle searches in full: its time limit is not checked.
-
-        ms = self.movers(movers)
-        pts = [tuple(map(float, p)) for p in path]
-        found = timing.time_path(env, ms, pts, t0, speed, wait_step, max_wait)
-        if found is None:
-            return None
-        args = (t0, speed, wait_step, max_wait, iterations, seed)
-        return timing.refine(env, ms, pts, found[0], found[1], *args)
+    def time_path(self, env, movers, path, t0, speed, wait_step, max_wait, *args, **kw):
+        raise ValueError(NO_TIME)
 
     def smooth(
         self, env, path, radius, start_heading, goal_heading, time_limit_s=None, reverse=None
@@ -532,19 +484,13 @@ class ReferenceBackend(Backend):
         raise ValueError(NO_PARETO)
 
     def swept_clearance(self, obstacle, velocity, a, b, span, radius):
-        from .reference.sweep import swept_clearance
-
-        return swept_clearance(self.shape(obstacle), velocity, a, b, span, radius)
+        raise ValueError(NO_TIME)
 
     def swept_blocks(self, obstacle, velocity, a, b, span, radius, tol):
-        from .reference.sweep import swept_blocks
-
-        return swept_blocks(self.shape(obstacle), velocity, a, b, span, radius, tol)
+        raise ValueError(NO_TIME)
 
     def union_blocks(self, env, movers, a, b, t, span):
-        from .reference import timing
-
-        return env.point_robot() and timing.union_blocks(env, self.movers(movers), a, b, t, span)
+        raise ValueError(NO_TIME)
 
     @property
     def testing(self):

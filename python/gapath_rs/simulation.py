@@ -28,6 +28,10 @@ from .planner import traffic_of
 from .replanning import Planner
 from .scenario import Scenario, check_scenario
 
+#: Whichever backend plans, a run is judged by the core's exact swept tests: moving obstacles are
+#: not the paper's, so the reference has none (it plans each replan's static snapshot).
+SWEPT = CORE
+
 Point = Tuple[float, float]
 
 
@@ -163,7 +167,7 @@ class _Run:
             for o in self.scenario.obstacles:
                 if o.moving and o.present(tt):
                     m = o.moved(tt)
-                    if self.backend.swept_clearance(m, (0.0, 0.0), pos, pos, 0.0, 0.0) >= (
+                    if SWEPT.swept_clearance(m, (0.0, 0.0), pos, pos, 0.0, 0.0) >= (
                         self.r + self.tol
                     ):
                         obs.append(m)
@@ -242,14 +246,14 @@ class _Run:
                     continue
                 a, b, tau, span = part
                 m = o if v == (0.0, 0.0) else o.shifted(v[0] * tau, v[1] * tau)
-                d = self.backend.swept_clearance(m, v, a, b, span, self.r)
+                d = SWEPT.swept_clearance(m, v, a, b, span, self.r)
                 self.min_clear = min(self.min_clear, d)
                 # A point robot's clearance is 0 wherever it meets the obstacle: inside or not,
                 # the segments' policy decides (deeper than tol).
                 hit = d < -self.tol or (
                     self.r <= self.tol
                     and d <= 0.0
-                    and self.backend.swept_blocks(m, v, a, b, span, self.r, self.tol)
+                    and SWEPT.swept_blocks(m, v, a, b, span, self.r, self.tol)
                 )
                 if hit and not collided:
                     collided, self.t_hit = True, tau
@@ -262,12 +266,12 @@ class _Run:
         piece (a wall of touching movers, a mover flush with a wall or the frame)?"""
         if self.union is None:  # asked once a run: a disc robot or no mover needs no union test
             needed = self.r <= self.tol and self.scenario.dynamic
-            env = self.backend.environment(static_part(self.scenario)) if needed else None
+            env = SWEPT.environment(static_part(self.scenario)) if needed else None
             self.union = (env, movers(self.scenario)) if needed else ()
         if not self.union:
             return False
         env, ms = self.union
-        return self.backend.union_blocks(env, ms, a, b, tau, span)
+        return SWEPT.union_blocks(env, ms, a, b, tau, span)
 
     def result(self, traj, status: str, collided: bool, t: float, pos: Point, **extra: Any):
         """The SimulationResult of a run that ended at time t at pos."""

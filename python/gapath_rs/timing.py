@@ -1,7 +1,8 @@
 """Timed paths among moving obstacles: when the robot reaches and leaves each waypoint of a path,
 driving each leg at its top speed and waiting where an obstacle's known motion requires, every leg
-and every wait checked exactly against that motion (Rust core; the reference twin gives the same
-schedule). See ``rust/src/timing.rs`` for the search."""
+and every wait checked exactly against that motion (Rust core; the reference backend, the
+oracle of the paper's planner among static obstacles, refuses moving ones). See
+``rust/src/timing.rs`` for the search."""
 
 from __future__ import annotations
 
@@ -108,8 +109,8 @@ def time_path(
     many tries of a local search on the arrival time (a waypoint moved, inserted or dropped, kept
     when the schedule arrives earlier; deterministic for a ``seed``), so the path itself may change.
     None when no schedule exists within those waits. config.time_limit_s (seconds): past it before
-    a schedule is found, TimeoutError; past it while refining, the best schedule so far (the
-    core; the reference searches in full). Ctrl-C stops it (KeyboardInterrupt)."""
+    a schedule is found, TimeoutError; past it while refining, the best schedule so far.
+    Ctrl-C stops it (KeyboardInterrupt)."""
     started = time.perf_counter()
 
     scenario = check_scenario(scenario)

@@ -2,7 +2,9 @@
 //! blocks the robot's disc on a leg, exactly), the robot's pace, and the traffic a plan in time
 //! costs a path against. Below the environment, which holds the traffic for the fitness.
 //!
-//! Twin: `gapath_rs.reference.timing` (with `schedule` and `timing`).
+//! Twin none (moving obstacles are not the paper's): judged by closed-form closest approach and
+//! sampled space-time clearance (`tests/test_timing.py`, `test_moving_union.py`,
+//! `test_trajectories.py`, `test_backends.py`).
 
 use crate::geometry::{Shape, P2};
 

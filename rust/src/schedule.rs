@@ -2,7 +2,9 @@
 //! leg at its top speed and may wait at any waypoint, every leg and every wait checked exactly
 //! against the obstacles' known motion (the swept test of [`crate::sweep`]).
 //!
-//! Twin: `gapath_rs.reference.timing` (with `motion` and `timing`).
+//! Twin none (moving obstacles are not the paper's): judged by closed-form closest approach and
+//! sampled space-time clearance (`tests/test_timing.py`, `test_moving_union.py`,
+//! `test_trajectories.py`, `test_backends.py`).
 //!
 //! The search is depth first over the waypoints: at each, the waits 0, Δ, 2Δ, … (up to the
 //! longest wait) are tried in order, the first whose wait and next leg are free is followed, and a

@@ -1,6 +1,8 @@
 //! Swept collision tests against moving obstacles (what `simulate` checks between its steps).
 //!
-//! Twin: `gapath_rs.reference.sweep`.
+//! Twin none (moving obstacles are not the paper's): judged by closed-form closest approach and
+//! sampled space-time clearance (`tests/test_timing.py`, `test_moving_union.py`,
+//! `test_trajectories.py`, `test_backends.py`).
 //!
 //! Over one step the robot and an obstacle both move linearly, so in the obstacle's frame the robot
 //! sweeps a segment, and its disc meets the obstacle iff that segment comes closer than the robot's

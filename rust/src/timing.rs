@@ -2,7 +2,9 @@
 //! ([`refine`]), the roadmap's routes around the movers' snapshots, and the earliest of them
 //! ([`earliest`], [`replan`]).
 //!
-//! Twin: `gapath_rs.reference.timing` (with `motion` and `schedule`).
+//! Twin none (moving obstacles are not the paper's): judged by closed-form closest approach and
+//! sampled space-time clearance (`tests/test_timing.py`, `test_moving_union.py`,
+//! `test_trajectories.py`, `test_backends.py`).
 
 use crate::config::never;
 use crate::environment::Environment;

@@ -3,13 +3,14 @@
 ``gapath_rs.reference.plan`` (and ``plan_many``, ``roadmap_path``, ``Planner``, ``simulate``)
 is the public API bound to the reference backend (``gapath_rs.backends.REFERENCE``): the same
 signatures and results as ``gapath_rs.plan`` and the same run for the same seed and config.
-What is not the paper's planner (drivable paths, footprints, reversing, the Pareto front) it
-refuses with a ValueError: those are judged by independent judges, not twinned.
+What is not the paper's planner (drivable paths, footprints, reversing, the Pareto front,
+moving obstacles) it refuses with a ValueError: those are judged by independent judges, not
+twinned.
 
 Modules, each the twin of the Rust module of the same name (``rust/src``): rng, geometry,
 contact, environment, metrics (Eq. 3-6), fitness (Eq. 1), roadmap (the search and ours's
-roadmap), visibility (Alg. 1, §III.B), operators (§II.A, §III), ga (Alg. 1), sweep (moving
-obstacles); testing is the twin of ``_core.testing``. None of them imports anything outside
+roadmap), visibility (Alg. 1, §III.B), operators (§II.A, §III), ga (Alg. 1); testing is the
+twin of ``_core.testing``. None of them imports anything outside
 this package.
 """
 

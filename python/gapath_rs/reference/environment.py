@@ -118,9 +118,6 @@ class Environment:
                 f"robot_radius: {self.robot_radius} does not fit in the bounds {list(self.bounds)}"
             )
         self.obstacles = obstacles
-        #: Planning in time: a ``timing.Traffic`` (movers, t0, pace); the fitness then costs a
-        #: path by its earliest arrival.
-        self.traffic = None
         self.radius = radius
         self.diag = math.sqrt(w * w + h * h)
         self.tol = TOL_REL * self.diag

@@ -29,14 +29,8 @@ def terms(
 ) -> float:
     """Eq. 1 of a canonical path whose infeasible segments are known, plus the clearance term
     w_clear * shortfall / (preferred_clearance * D) when the environment has a preferred clearance.
-    With traffic (planning in time), a free
-    path's length is (earliest arrival - t0) * speed, and one with no schedule counts one more
-    infeasible segment."""
-    length, untimed = path_length(path), 0
-    if env.traffic is not None and infeasible == 0:
-        length, failed = env.traffic.arrival_length(env, path, length)
-        untimed = 1 if failed else 0
-    c = combine(weights, length, total_turning(path), infeasible + untimed, env.diag)
+    (The core also costs drivable paths and paths in time; neither is the paper's.)"""
+    c = combine(weights, path_length(path), total_turning(path), infeasible, env.diag)
     if env.preferred_clearance > 0.0:
         return c + weights[3] * (
             env.clearance_shortfall(path) / (env.preferred_clearance * env.diag)

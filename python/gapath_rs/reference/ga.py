@@ -33,14 +33,6 @@ from .operators import (
     visibility_chromosome,
 )
 from .roadmap import roadmap_path, roadmap_tree
-from .timing import (
-    POLISH_TRIES,
-    SNAPSHOT_HORIZON,
-    SNAPSHOT_STEP,
-    refine,
-    snapshot_routes,
-    time_path,
-)
 
 ELITE = 2
 #: Method ours also stops once the best cost improved by no more than stop_tolerance (relative) over
@@ -133,8 +125,7 @@ def roadmap_seeds(p: Problem, started: float) -> Tuple[List[List[Point]], bool]:
     the environment has a preferred clearance above its safety margin, of the shortest path that
     keeps that clearance as a margin. Empty for the paper's methods, or when T cannot be reached.
     The flag is true when the roadmap proves T unreachable (no path, not cut short, and the roadmap
-    is complete here: ``Environment.roadmap_complete``). In time, the roadmap's routes around the
-    movers' snapshots (the core adds its safe-interval seed before them, which this twin lacks)."""
+    is complete here: ``Environment.roadmap_complete``)."""
     env, start, goal = p.env, p.start, p.goal
     if p.method != "ours":
         return [], False
@@ -146,15 +137,6 @@ def roadmap_seeds(p: Problem, started: float) -> Tuple[List[List[Point]], bool]:
     if shortest is None:
         return [], not halted() and env.roadmap_complete()
     seeds = [[start] + shortest + [goal]]
-    if env.traffic is not None:  # in time: the roadmap's routes around the movers' snapshots
-        tr = env.traffic
-        for r in snapshot_routes(
-            env, tr.movers, start, goal, tr.t0, SNAPSHOT_STEP, SNAPSHOT_HORIZON
-        ):
-            if len(seeds) >= max(p.cfg.population_size - 1, 0):
-                break
-            if r not in seeds:
-                seeds.append(r)
     pc = env.preferred_clearance
     if pc > env.safety_margin and p.cfg.population_size > 1:
         try:
@@ -306,23 +288,6 @@ def breed_pair(
     return children, mutations
 
 
-def polish_in_time(env, traffic, best: Individual, cfg, seed: int) -> Individual:
-    """Method ours in time: POLISH_TRIES tries of the timing's local search on the best path's
-    arrival, kept when its cost is lower."""
-    found = time_path(
-        env, traffic.movers, best.path, traffic.t0, traffic.speed, traffic.wait_step,
-        traffic.max_wait,
-    )  # fmt: skip
-    if found is None:
-        return best
-    path, _, _ = refine(
-        env, traffic.movers, best.path, found[0], found[1], traffic.t0, traffic.speed,
-        traffic.wait_step, traffic.max_wait, POLISH_TRIES, seed,
-    )  # fmt: skip
-    c = cost(env, cfg.weights, path)
-    return Individual(list(path), c) if c < best.cost else best
-
-
 #: The most length, as a share of the query's shortest, that ours trades for less turning.
 TRADE_MAX = 0.005
 
@@ -439,8 +404,6 @@ def run(p: Problem, previous=None) -> RunResult:
         pop, m = next_generation(p, pop, order, elite, gen, t0)
         mutations += m
     best_ind = pop[order[0]]
-    if p.method == "ours" and env.traffic is not None and not p.halted(t0):
-        best_ind = polish_in_time(env, env.traffic, best_ind, cfg, p.seed)
     path = canonical(best_ind.path, env.tol)
     infeasible = env.count_infeasible(path)
     # Stopped by its limit or by Ctrl-C, a run says so even without a feasible path.

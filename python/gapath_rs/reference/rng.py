@@ -13,7 +13,7 @@ GOLDEN = 0x9E3779B97F4A7C15
 INIT = 1
 #: Stream of the breeding of one pair of children, keyed by pair.
 BREED = 2
-#: Stream of the refinement of a timed path's arrival (``timing.refine``).
+#: Stream of the refinement of a timed path's arrival (the core's ``timing::refine``).
 TIMING = 3
 
 
