@@ -339,22 +339,6 @@ class Environment:
                 best = min(best, s.distance_to_segment(path[i], path[i + 1]) - self.robot_radius)
         return best
 
-    def clearance_capped(self, path: Sequence[Point], cap: float) -> float:
-        """The clearance of the robot's disc along the path from obstacles *and the bounds*, capped
-        at ``cap`` (units): the smallest of cap, the centre line's distance to each obstacle and each
-        waypoint's distance to the bounds' edges, each minus the robot radius. A one-point path is
-        the point's clearance. The multi-objective planner's clearance objective."""
-        r = self.robot_radius
-        x0, y0, x1, y1 = self.bounds
-        best = cap
-        for p in path:
-            best = min(best, min(p[0] - x0, x1 - p[0], p[1] - y0, y1 - p[1]) - r)
-        pairs = [(path[0], path[0])] if len(path) == 1 else list(zip(path, path[1:]))
-        for a, b in pairs:
-            for s in self.obstacles:
-                best = min(best, s.distance_to_segment(a, b) - r)
-        return best
-
     def shortfall_at(self, p: Point) -> float:
         """How far below ``preferred_clearance`` the robot's disc comes at p (0 when it does not)."""
         pc = self.preferred_clearance

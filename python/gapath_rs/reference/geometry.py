@@ -224,10 +224,6 @@ class Shape:
         """Distance from segment a->b to this shape (0 when they meet), closed form."""
         raise NotImplementedError
 
-    def translated(self, dx: float, dy: float) -> "Shape":
-        """The same shape moved by (dx, dy)."""
-        raise NotImplementedError
-
     def expanded_corners(self, e: float, rounded: bool) -> List["Corner"]:
         """Detour vertices: the convex corners pushed out by ``e`` (circles: a circumscribed
         16-gon), each with the directions of the two edges at that corner (for the tangency test).
@@ -327,10 +323,6 @@ class Rect(Shape):
         self.offsets = (-lo[0], hi[0], -lo[1], hi[1])
         self.corners = [lo, (hi[0], lo[1]), hi, (lo[0], hi[1])]
 
-    def translated(self, dx: float, dy: float) -> "Rect":
-        """This rectangle moved by (dx, dy)."""
-        return Rect((self.lo[0] + dx, self.lo[1] + dy), (self.hi[0] + dx, self.hi[1] + dy))
-
     def aabb(self):
         return self.lo, self.hi
 
@@ -363,10 +355,6 @@ class Circle(Shape):
         self.center = center
         self.radius = radius
 
-    def translated(self, dx: float, dy: float) -> "Circle":
-        """This disc moved by (dx, dy)."""
-        return Circle((self.center[0] + dx, self.center[1] + dy), self.radius)
-
     def aabb(self):
         c, r = self.center, self.radius
         return (c[0] - r, c[1] - r), (c[0] + r, c[1] + r)
@@ -397,11 +385,6 @@ class _Polygon(Shape):
 
     def __init__(self, pts: List[Point]) -> None:
         self.pts = pts
-
-    def translated(self, dx: float, dy: float) -> "_Polygon":
-        """This polygon moved by (dx, dy), of the same kind (a convex one's half-planes recomputed
-        from the moved points)."""
-        return type(self)([(x + dx, y + dy) for x, y in self.pts])
 
     def aabb(self):
         xs = [p[0] for p in self.pts]
