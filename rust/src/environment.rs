@@ -4,7 +4,8 @@
 //!
 //! Collision queries ask [`crate::broad_phase`] for the obstacles whose padded boxes a segment meets,
 //! then decide with the closed-form tests of [`crate::geometry`] and, for a point robot, the union
-//! test of [`crate::contact`]. Clearances are measured with parry's distance queries.
+//! test of [`crate::contact`]. The clearance queries are in [`crate::clearance`], the tests of
+//! driven pieces (arcs, footprints) in [`crate::driving`], the roadmap in [`crate::roadmap`].
 
 use std::cell::RefCell;
 use std::collections::HashMap;
@@ -12,20 +13,17 @@ use std::hash::BuildHasherDefault;
 use std::sync::atomic::{AtomicU32, AtomicU64, Ordering::Relaxed};
 use std::sync::OnceLock;
 
-use parry2d_f64::math::{Pose2, Vector};
-use parry2d_f64::query;
-use parry2d_f64::shape::{Segment, SharedShape};
+use parry2d_f64::math::Pose2;
+use parry2d_f64::shape::SharedShape;
 
-use crate::arc::{heading, Arc, Piece};
 use crate::broad_phase::{to_parry, BroadPhase, CornerGrid};
 use crate::config::Drive;
 use crate::contact;
 use crate::edge_grid::{EdgeGrid, EDGE_GRID_MIN};
-use crate::footprint::{sweep_meets, swept_box, Footprint, Placed, Sweep};
-use crate::geometry::{dist, dist_segment_polygon, tolerance_problem, Corner, Shape, P2, TOL_REL};
+use crate::footprint::Footprint;
+use crate::geometry::{tolerance_problem, Corner, Shape, P2, TOL_REL};
 use crate::memo::{remembered, Fx, Remembered};
 use crate::motion::Traffic;
-use std::f64::consts::PI;
 
 /// Detour vertices sit this far (relative to the workspace diagonal) outside the clearance boundary.
 pub const MARGIN_REL: f64 = 1e-6;
@@ -62,18 +60,11 @@ pub struct Edge {
 
 /// The most segment tests a thread remembers (under 1 MB; a plan in the paper's scenarios tests
 /// about 3 000 segments).
-const SEEN_MAX: usize = 1 << 14;
+pub(crate) const SEEN_MAX: usize = 1 << 14;
 
 thread_local! {
     /// Segment tests met before (`Environment::segment_free_seen`), by their end points' bits.
     static SEEN: RefCell<Remembered<[u64; 4], bool>> = RefCell::new(Remembered::new(SEEN_MAX));
-    /// Footprint line tests met before (`Environment::footprint_line_free_seen`), by the ends' bits.
-    static LINES_SEEN: RefCell<Remembered<[u64; 4], bool>> = RefCell::new(Remembered::new(SEEN_MAX));
-    /// Arc tests met before (`Environment::arc_free_seen`), by the arc's bits.
-    static ARCS_SEEN: RefCell<Remembered<[u64; 5], bool>> = RefCell::new(Remembered::new(SEEN_MAX));
-    /// Segments' clearance shortfalls met before (`Environment::segment_shortfall_seen`).
-    static SHORTFALL_SEEN: RefCell<Remembered<[u64; 4], f64>> =
-        RefCell::new(Remembered::new(SEEN_MAX));
 }
 
 /// A fresh id per environment built (never reused: a thread's `Remembered` answers cannot be
@@ -189,7 +180,7 @@ pub struct Environment {
     /// Grazing tolerance `TOL_REL * diag`.
     pub tol: f64,
     /// The obstacles' boxes padded by radius + tol, with the grid and tree over them.
-    broad: BroadPhase,
+    pub(crate) broad: BroadPhase,
     /// For each obstacle, the first one identical to it (itself unless it repeats an earlier one).
     /// Repeats block exactly what their original does: the broad phase leaves them out, and they
     /// have no corners of their own.
@@ -213,7 +204,7 @@ pub struct Environment {
     pub(crate) corner_owner: Vec<u32>,
     /// Per obstacle, its blob in breadth-first order (itself first).
     blobs: Vec<Vec<usize>>,
-    parry_shapes: Vec<Option<(Pose2, SharedShape)>>,
+    pub(crate) parry_shapes: Vec<Option<(Pose2, SharedShape)>>,
     /// Per obstacle, the grid over its edges when it is a simple polygon of at least
     /// `EDGE_GRID_MIN` points (its segment tests then visit the edges near the segment only).
     edge_grids: Vec<Option<EdgeGrid>>,
@@ -442,116 +433,6 @@ impl Environment {
         self
     }
 
-    /// True when the footprint (if any) placed as `f0` may move by `sweep`: its swept area in the
-    /// bounds and meeting no obstacle (exact, `crate::footprint`).
-    fn footprint_sweep_free(&self, f0: &Placed, sweep: Sweep) -> bool {
-        // A long translation in pieces of about the footprint's size: their boxes hold far fewer
-        // obstacles than the whole line's box, and together they sweep the same area.
-        if let Sweep::Line { d } = sweep {
-            let (lo, hi) = swept_box(
-                f0,
-                Sweep::Line {
-                    d: P2::new(0.0, 0.0),
-                },
-            );
-            let size = (hi.x - lo.x).max(hi.y - lo.y);
-            let n = ((d.x.abs().max(d.y.abs()) / size).ceil() as usize).clamp(1, 1 << 16);
-            if n > 1 {
-                let step = P2::new(d.x / n as f64, d.y / n as f64);
-                return (0..n).all(|i| {
-                    let at = f0.shifted(P2::new(step.x * i as f64, step.y * i as f64));
-                    self.footprint_box_free(&at, Sweep::Line { d: step })
-                });
-            }
-        }
-        self.footprint_box_free(f0, sweep)
-    }
-
-    /// [`Environment::footprint_sweep_free`] over the obstacles in the swept area's box.
-    fn footprint_box_free(&self, f0: &Placed, sweep: Sweep) -> bool {
-        let (lo, hi) = swept_box(f0, sweep);
-        let b = self.bounds;
-        if !(lo.x >= b[0] && lo.y >= b[1] && hi.x <= b[2] && hi.y <= b[3]) {
-            return false;
-        }
-        let mut free = true;
-        self.broad.for_each_in_box(lo, hi, |k| {
-            // The padded boxes hold their obstacles: one apart from the swept box cannot meet it.
-            if free
-                && self.broad.box_gap(k, lo, hi) <= 0.0
-                && sweep_meets(&self.obstacles[k], f0, sweep)
-            {
-                free = false;
-            }
-        });
-        free
-    }
-
-    /// True when the footprint (if any) can drive forward along a→b, heading a→b (a = b: stand
-    /// there, heading +x).
-    pub fn footprint_line_free(&self, a: P2, b: P2) -> bool {
-        match &self.footprint {
-            Some(f) if a == b => self.footprint_sweep_free(
-                &f.placed(a, 0.0),
-                Sweep::Line {
-                    d: P2::new(0.0, 0.0),
-                },
-            ),
-            _ => self.footprint_piece_free(&Piece::Line { a, b }, false),
-        }
-    }
-
-    /// True when the footprint (if any) can drive along `arc`, heading along it.
-    pub fn footprint_arc_free(&self, arc: &Arc) -> bool {
-        self.footprint_piece_free(&Piece::Arc(*arc), false)
-    }
-
-    /// True when the footprint (if any) sweeps `piece` clear, facing its direction of travel, or
-    /// against it when `reverse` (a line of no length: free).
-    fn footprint_piece_free(&self, piece: &Piece, reverse: bool) -> bool {
-        let Some(f) = &self.footprint else {
-            return true;
-        };
-        let back = if reverse { PI } else { 0.0 };
-        match piece {
-            Piece::Line { a, b } => {
-                *a == *b
-                    || self.footprint_sweep_free(
-                        &f.placed(*a, heading(*a, *b) + back),
-                        Sweep::Line {
-                            d: P2::new(b.x - a.x, b.y - a.y),
-                        },
-                    )
-            }
-            Piece::Arc(arc) => self.footprint_sweep_free(
-                &f.placed(arc.start_point(), arc.heading_at(arc.start) + back),
-                Sweep::Turn {
-                    c: arc.center,
-                    phi: arc.sweep,
-                },
-            ),
-        }
-    }
-
-    /// True when the footprint (if any) can turn on the spot at p from heading `h` by `dh` radians.
-    pub fn footprint_turn_free(&self, p: P2, h: f64, dh: f64) -> bool {
-        self.footprint.as_ref().map_or(true, |f| {
-            self.footprint_sweep_free(&f.placed(p, h), Sweep::Turn { c: p, phi: dh })
-        })
-    }
-
-    /// [`Environment::footprint_line_free`], remembered per thread (the smoothing of a child's
-    /// path drives most of its parents' lines again).
-    pub fn footprint_line_free_seen(&self, a: P2, b: P2) -> bool {
-        if self.footprint.is_none() {
-            return true;
-        }
-        let key = [a.x.to_bits(), a.y.to_bits(), b.x.to_bits(), b.y.to_bits()];
-        remembered(&LINES_SEEN, self.id, key, || self.footprint_line_free(a, b))
-    }
-
-    /// The blob of every obstacle: breadth-first over overlapping boxes (neighbours ascending), at
-    /// most `BLOB_MAX` members. Err: halted, with what it had built (to be freed aside).
     fn make_blobs(&self, halted: &dyn Fn() -> bool) -> Result<Vec<Vec<usize>>, Vec<Vec<usize>>> {
         let n = self.obstacles.len();
         let is_original = |k: usize| self.original[k] == k;
@@ -880,182 +761,6 @@ impl Environment {
             .count()
     }
 
-    /// Smallest distance between the robot's disc along `path` and any obstacle (parry distance
-    /// queries), i.e. centre-line distance minus the robot radius (not the margin); +inf without
-    /// obstacles.
-    pub fn clearance(&self, path: &[P2]) -> f64 {
-        let r = self.robot_radius;
-        let mut best = f64::INFINITY;
-        for w in path.windows(2) {
-            let lo = P2::new(w[0].x.min(w[1].x), w[0].y.min(w[1].y));
-            let hi = P2::new(w[0].x.max(w[1].x), w[0].y.max(w[1].y));
-            let known = best;
-            let seg = Segment::new(Vector::new(w[0].x, w[0].y), Vector::new(w[1].x, w[1].y));
-            // Obstacles whose box is farther than the best so far cannot lower it: skipping them
-            // leaves the minimum unchanged, and the grid finds the rest near the segment.
-            let mut visit = |k: usize| {
-                if self.broad.box_gap(k, lo, hi) - r >= best {
-                    return;
-                }
-                let shape = &self.obstacles[k];
-                let d = match &self.parry_shapes[k] {
-                    Some((pose, s)) => query::distance(&Pose2::IDENTITY, &seg, pose, s.as_ref())
-                        .map(|q| q.distance)
-                        .unwrap_or_else(|_| shape.distance_to_segment(w[0], w[1])),
-                    None => match shape {
-                        Shape::Simple { pts } => dist_segment_polygon(w[0], w[1], pts),
-                        _ => shape.distance_to_segment(w[0], w[1]),
-                    },
-                };
-                best = best.min(d - r);
-            };
-            if known.is_finite() {
-                let reach = known + r + self.tol;
-                self.broad.for_each_in_box(
-                    P2::new(lo.x - reach, lo.y - reach),
-                    P2::new(hi.x + reach, hi.y + reach),
-                    &mut visit,
-                );
-            } else {
-                self.broad.ids.iter().copied().for_each(&mut visit);
-            }
-        }
-        best
-    }
-
-    /// True when the robot can drive along `arc` (the smoothing's fillets): in bounds (the arc's
-    /// exact bounding box) and, by the segments' tolerance policy, never nearer an obstacle than
-    /// radius − tol (a point robot: nearer than tol, a conservative reading of "entering deeper
-    /// than tol", as arcs have no union test). Exact: closed-form arc distances
-    /// ([`Arc::distance_to_shape`]), no sampling. With a footprint, its swept area too.
-    pub fn arc_free(&self, arc: &Arc) -> bool {
-        self.arc_disc_free(arc) && self.footprint_arc_free(arc)
-    }
-
-    /// [`Environment::arc_free`] for the robot's disc alone (no footprint).
-    pub fn arc_disc_free(&self, arc: &Arc) -> bool {
-        let (lo, hi) = arc.bbox();
-        if !(self.in_bounds(lo) && self.in_bounds(hi)) {
-            return false;
-        }
-        let limit = self.arc_limit();
-        let mut free = true;
-        // The padded boxes reach radius + tol ≥ limit beyond each obstacle: the arc's own box finds
-        // every obstacle that could be too near.
-        self.broad.for_each_in_box(lo, hi, |k| {
-            // `- tol`: an obstacle skipped is farther than the limit even after rounding.
-            if free
-                && self.broad.box_gap(k, lo, hi) - self.tol < limit
-                && arc.distance_to_shape(&self.obstacles[k]) < limit
-            {
-                free = false;
-            }
-        });
-        free
-    }
-
-    /// True when the robot drives `piece` with its disc and footprint (if any) clear, backward
-    /// when `reverse` (the robot then faces against the direction of travel).
-    pub fn piece_free(&self, piece: &Piece, reverse: bool) -> bool {
-        (match piece {
-            Piece::Line { a, b } => self.segment_free_seen(*a, *b),
-            Piece::Arc(arc) => self.arc_disc_free(arc),
-        }) && self.footprint_piece_free(piece, reverse)
-    }
-
-    /// [`Environment::arc_free`], remembered per thread: the smoothing fillets the same corners
-    /// of a child's path as of its parents'. The same answer; one look-up the second time.
-    pub fn arc_free_seen(&self, arc: &Arc) -> bool {
-        let key = [
-            arc.center.x.to_bits(),
-            arc.center.y.to_bits(),
-            arc.radius.to_bits(),
-            arc.start.to_bits(),
-            arc.sweep.to_bits(),
-        ];
-        remembered(&ARCS_SEEN, self.id, key, || self.arc_free(arc))
-    }
-
-    /// The distance an arc must keep from every obstacle (see [`Environment::arc_free`]).
-    #[inline]
-    pub fn arc_limit(&self) -> f64 {
-        if self.point_robot() {
-            self.tol
-        } else {
-            self.radius - self.tol
-        }
-    }
-
-    /// The smallest of `best` and `dist(obstacle)` (a distance, workspace units) over the obstacles
-    /// whose bounding box lies nearer the box [lo, hi] than `best` + tol: those farther cannot be
-    /// nearer, even by a rounding error, so the minimum is that of every obstacle (all of them are
-    /// visited while `best` is infinite).
-    pub fn nearest_to_box(
-        &self,
-        lo: P2,
-        hi: P2,
-        mut best: f64,
-        dist: impl Fn(&Shape) -> f64,
-    ) -> f64 {
-        let (finite, reach) = (best.is_finite(), best + self.tol);
-        let visit = |k: usize| {
-            if self.broad.box_gap(k, lo, hi) < best + self.tol {
-                best = best.min(dist(&self.obstacles[k]));
-            }
-        };
-        if finite {
-            self.broad.for_each_in_box(
-                P2::new(lo.x - reach, lo.y - reach),
-                P2::new(hi.x + reach, hi.y + reach),
-                visit,
-            );
-        } else {
-            self.broad.ids.iter().copied().for_each(visit);
-        }
-        best
-    }
-
-    /// The clearance of the robot's disc along `path` from obstacles *and the bounds*, capped at
-    /// `cap` (workspace units): the smallest of `cap`, the centre line's distance to each obstacle
-    /// (`Shape::distance_to_segment`, the twin's formula) and each waypoint's distance to the
-    /// bounds' edges (a segment is nearest an edge at one of its ends), each minus the robot radius.
-    /// Obstacles whose box is farther than that (plus `tol`) are not visited. A one-point path
-    /// is the point's clearance. The multi-objective planner's clearance objective.
-    pub fn clearance_capped(&self, path: &[P2], cap: f64) -> f64 {
-        let r = self.robot_radius;
-        let [x0, y0, x1, y1] = self.bounds;
-        let mut best = cap;
-        for p in path {
-            best = best.min((p.x - x0).min(x1 - p.x).min(p.y - y0).min(y1 - p.y) - r);
-        }
-        let mut segment = |a: P2, b: P2| {
-            let lo = P2::new(a.x.min(b.x), a.y.min(b.y));
-            let hi = P2::new(a.x.max(b.x), a.y.max(b.y));
-            let reach = best + r + self.tol;
-            let visit = |k: usize| {
-                // `+ tol`: an obstacle skipped can lower nothing, even by a rounding error, so
-                // the twin's plain loop over every obstacle gets the same minimum.
-                if self.broad.box_gap(k, lo, hi) - r < best + self.tol {
-                    best = best.min(self.obstacles[k].distance_to_segment(a, b) - r);
-                }
-            };
-            if reach.is_finite() {
-                self.broad.for_each_in_box(
-                    P2::new(lo.x - reach, lo.y - reach),
-                    P2::new(hi.x + reach, hi.y + reach),
-                    visit,
-                );
-            } else {
-                self.broad.ids.iter().copied().for_each(visit);
-            }
-        };
-        match path {
-            [p] => segment(*p, *p),
-            _ => path.windows(2).for_each(|w| segment(w[0], w[1])),
-        }
-        best
-    }
-
     /// This workspace keeping `preferred_clearance` as a hard margin (no drive, no traffic), built
     /// on the first call and kept; None when that workspace cannot be built. The same as
     /// `Environment::with_clearances(bounds, obstacles, robot_radius, preferred_clearance, 0)`
@@ -1075,71 +780,21 @@ impl Environment {
             })
             .as_deref()
     }
-
-    /// How far below `preferred_clearance` the robot's disc comes at p: preferred_clearance minus
-    /// the smallest clearance (centre distance minus the robot radius) of an obstacle there, or 0.
-    pub fn shortfall_at(&self, p: P2) -> f64 {
-        let pc = self.preferred_clearance;
-        let reach = self.robot_radius + pc;
-        let mut c = pc;
-        // The minimum does not depend on the order or on repeats: the grid's candidates will do.
-        self.broad.for_each_near(p, reach, |k| {
-            if self.broad.box_dist2(k, p) < reach * reach {
-                c = c.min(self.obstacles[k].distance_to_segment(p, p) - self.robot_radius);
-            }
-        });
-        pc - c
-    }
-
-    /// The clearance shortfall integrated along `path` (workspace units²): on each segment, the
-    /// midpoint rule over `ceil(length / (preferred_clearance / 2))` equal pieces (1 to
-    /// `SHORTFALL_MAX_PIECES`). 0 when `preferred_clearance` is 0.
-    pub fn clearance_shortfall(&self, path: &[P2]) -> f64 {
-        if self.preferred_clearance <= 0.0 {
-            return 0.0;
-        }
-        let mut s = 0.0;
-        for w in path.windows(2) {
-            s += self.segment_shortfall_seen(w[0], w[1]);
-        }
-        s
-    }
-
-    /// One segment's term of `clearance_shortfall`: its pieces' midpoint terms summed in order.
-    pub fn segment_shortfall(&self, a: P2, b: P2) -> f64 {
-        let len = dist(a, b);
-        let m = ((len / (0.5 * self.preferred_clearance)).ceil() as usize)
-            .clamp(1, SHORTFALL_MAX_PIECES);
-        let h = len / m as f64;
-        let mut s = 0.0;
-        for j in 0..m {
-            let t = (j as f64 + 0.5) / m as f64;
-            let p = P2::new(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y));
-            s += h * self.shortfall_at(p);
-        }
-        s
-    }
-
-    /// [`Environment::segment_shortfall`], remembered per thread as the segment tests are (a
-    /// child keeps most of its parents' segments): the same value, one look-up the second time.
-    pub fn segment_shortfall_seen(&self, a: P2, b: P2) -> f64 {
-        let key = [a.x.to_bits(), a.y.to_bits(), b.x.to_bits(), b.y.to_bits()];
-        remembered(&SHORTFALL_SEEN, self.id, key, || {
-            self.segment_shortfall(a, b)
-        })
-    }
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::rng::Stream;
+    use parry2d_f64::math::Vector;
+    use parry2d_f64::query;
+    use parry2d_f64::shape::Segment;
 
-    fn env_with(obstacles: Vec<Shape>, r: f64) -> Environment {
+    pub(crate) fn env_with(obstacles: Vec<Shape>, r: f64) -> Environment {
         Environment::new([0.0, 0.0, 100.0, 100.0], obstacles, r).unwrap()
     }
 
-    fn random_rects(n: usize, seed: u64) -> Vec<Shape> {
+    pub(crate) fn random_rects(n: usize, seed: u64) -> Vec<Shape> {
         let mut s = Stream::new(seed, 0, 0, 9);
         (0..n)
             .map(|_| {
@@ -1176,63 +831,6 @@ mod tests {
             }
         }
         assert!(differ > 20, "the environments barely differ: {differ}");
-    }
-
-    #[test]
-    fn remembered_arc_tests_are_each_environment_s_own() {
-        let (one, two) = (
-            env_with(random_rects(60, 1), 0.0),
-            env_with(random_rects(60, 2), 0.5),
-        );
-        let mut s = Stream::new(6, 0, 0, 0);
-        let arcs: Vec<Arc> = (0..300)
-            .map(|_| Arc {
-                center: P2::new(s.range(5.0, 95.0), s.range(5.0, 95.0)),
-                radius: s.range(0.5, 4.0),
-                start: s.range(-3.0, 3.0),
-                sweep: s.range(-3.0, 3.0),
-            })
-            .collect();
-        let mut differ = 0;
-        for _ in 0..2 {
-            for arc in &arcs {
-                for env in [&one, &two] {
-                    assert_eq!(env.arc_free_seen(arc), env.arc_free(arc));
-                }
-                differ += usize::from(one.arc_free(arc) != two.arc_free(arc));
-            }
-        }
-        assert!(differ > 20, "the environments barely differ: {differ}");
-    }
-
-    #[test]
-    fn remembered_shortfalls_are_each_environment_s_own() {
-        // The same segments asked of two environments in turn, each twice: every remembered
-        // shortfall is the environment's own plain sum, to the bit.
-        let b = [0.0, 0.0, 100.0, 100.0];
-        let one = Environment::with_clearances(b, random_rects(60, 1), 0.5, 0.0, 3.0).unwrap();
-        let two = Environment::with_clearances(b, random_rects(60, 2), 0.0, 0.0, 5.0).unwrap();
-        let mut s = Stream::new(5, 0, 0, 0);
-        let segs: Vec<(P2, P2)> = (0..300)
-            .map(|_| {
-                let a = P2::new(s.range(0.0, 100.0), s.range(0.0, 100.0));
-                (a, P2::new(s.range(0.0, 100.0), s.range(0.0, 100.0)))
-            })
-            .collect();
-        let mut positive = 0;
-        for _ in 0..2 {
-            for &(a, b) in &segs {
-                for env in [&one, &two] {
-                    let plain = env.segment_shortfall(a, b);
-                    assert_eq!(env.segment_shortfall_seen(a, b).to_bits(), plain.to_bits());
-                    positive += usize::from(plain > 0.0);
-                }
-            }
-        }
-        assert!(
-            positive > 100,
-            "too few segments come near an obstacle: {positive}"
-        );
     }
 
     #[test]
@@ -1326,46 +924,6 @@ mod tests {
                 }
             }
             assert!(checked > 5000);
-        }
-    }
-
-    #[test]
-    fn pruned_clearance_matches_every_obstacle() {
-        let obs = random_rects(400, 13);
-        let env = env_with(obs, 0.3);
-        let mut s = Stream::new(14, 0, 0, 0);
-        for _ in 0..200 {
-            let path: Vec<P2> = (0..4)
-                .map(|_| P2::new(s.range(0.0, 100.0), s.range(0.0, 100.0)))
-                .collect();
-            let mut brute = f64::INFINITY;
-            for w in path.windows(2) {
-                let seg = Segment::new(Vector::new(w[0].x, w[0].y), Vector::new(w[1].x, w[1].y));
-                for (pose, sh) in env.parry_shapes.iter().flatten() {
-                    let d = query::distance(&Pose2::IDENTITY, &seg, pose, sh.as_ref())
-                        .unwrap()
-                        .distance;
-                    brute = brute.min(d - 0.3);
-                }
-            }
-            assert_eq!(env.clearance(&path), brute);
-        }
-    }
-
-    #[test]
-    fn shortfall_on_the_grid_matches_the_plain_loop() {
-        let obs = random_rects(300, 11);
-        let env =
-            Environment::with_clearances([0.0, 0.0, 100.0, 100.0], obs, 0.5, 0.0, 3.0).unwrap();
-        assert!(env.broad.grid.is_some());
-        let mut s = Stream::new(12, 0, 0, 0);
-        for _ in 0..3000 {
-            let p = P2::new(s.range(0.0, 100.0), s.range(0.0, 100.0));
-            let mut c = env.preferred_clearance;
-            for shape in &env.obstacles {
-                c = c.min(shape.distance_to_segment(p, p) - env.robot_radius);
-            }
-            assert_eq!(env.shortfall_at(p), env.preferred_clearance - c, "{p:?}");
         }
     }
 

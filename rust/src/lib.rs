@@ -5,9 +5,11 @@
 #![warn(clippy::too_many_lines)]
 pub mod arc;
 pub mod broad_phase;
+pub mod clearance;
 pub mod config;
 pub mod contact;
 pub mod distance;
+pub mod driving;
 pub mod edge_grid;
 pub mod environment;
 pub mod fitness;
