@@ -153,17 +153,11 @@ pub fn shortest_path(
     halted: &dyn Fn() -> bool,
 ) -> Option<Vec<P2>> {
     search(
-        a,
-        b,
-        corners,
-        tangent_slack,
+        Query::new(a, b, corners, tangent_slack),
         free,
         halted,
         |_, _| None,
-        false,
-        false,
-        None,
-        None,
+        Shortcuts::default(),
         None,
     )
 }
@@ -185,22 +179,15 @@ pub fn shortest_path(
 /// from the obstacle of the corner it leaves is not relaxed ([`Taut`]), nor one with that
 /// obstacle on its other side (it doubles back: a path that does not touch the corner is
 /// shorter): the same nodes settle with the same distances and parents.
-#[allow(clippy::too_many_arguments)]
 fn search<'k>(
-    a: P2,
-    b: P2,
-    corners: &[Corner],
-    tangent_slack: Option<f64>,
+    q: Query,
     free: impl FnMut(P2, P2) -> bool,
     halted: &dyn Fn() -> bool,
     known: impl Fn(usize, i32) -> Option<&'k [Edge]>,
-    lazy_ends: bool,
-    taut: bool,
-    nearby: Option<&CornerGrid>,
-    shade: Option<&Environment>,
+    shortcuts: Shortcuts,
     grow: Option<&mut Grow>,
 ) -> Option<Vec<P2>> {
-    let n = corners.len() + 2;
+    let n = q.corners.len() + 2;
     // The node marks and the open list are kept per thread: a query then costs what it visits,
     // not the clearing of one entry per corner (a nested search gets fresh ones).
     SEARCH.with(|cell| {
@@ -215,32 +202,9 @@ fn search<'k>(
                 &mut fresh
             }
         };
-        let SearchScratch {
-            nodes,
-            open,
-            cell_corners,
-            goal_corners,
-        } = scratch;
-        nodes.reset(n);
-        open.clear();
-        search_with(
-            a,
-            b,
-            corners,
-            tangent_slack,
-            free,
-            halted,
-            known,
-            lazy_ends,
-            taut,
-            nearby,
-            shade,
-            grow,
-            nodes,
-            open,
-            cell_corners,
-            goal_corners,
-        )
+        scratch.nodes.reset(n);
+        scratch.open.clear();
+        search_with(q, free, halted, known, shortcuts, grow, scratch)
     })
 }
 
@@ -430,26 +394,20 @@ thread_local! {
 }
 
 /// [`search`] with its scratch.
-#[allow(clippy::too_many_arguments)]
 fn search_with<'k>(
-    a: P2,
-    b: P2,
-    corners: &[Corner],
-    tangent_slack: Option<f64>,
+    q: Query,
     mut free: impl FnMut(P2, P2) -> bool,
     halted: &dyn Fn() -> bool,
     known: impl Fn(usize, i32) -> Option<&'k [Edge]>,
-    lazy_ends: bool,
-    taut: bool,
-    nearby: Option<&CornerGrid>,
-    shade: Option<&Environment>,
+    shortcuts: Shortcuts,
     mut grow: Option<&mut Grow>,
-    nodes: &mut Nodes,
-    open: &mut BinaryHeap<Open>,
-    cell_corners: &mut Vec<u32>,
-    goal_corners: &mut Vec<u32>,
+    scratch: &mut SearchScratch,
 ) -> Option<Vec<P2>> {
-    let nearby = nearby.filter(|_| lazy_ends);
+    let (a, b, ab, corners, tangent_slack) = (q.a, q.b, q.ab, q.corners, q.tangent_slack);
+    let (lazy_ends, taut, shade) = (shortcuts.lazy_ends, shortcuts.taut, shortcuts.shade);
+    let (nodes, open) = (&mut scratch.nodes, &mut scratch.open);
+    let (cell_corners, goal_corners) = (&mut scratch.cell_corners, &mut scratch.goal_corners);
+    let nearby = shortcuts.nearby.filter(|_| lazy_ends);
     let n = corners.len() + 2;
     let point = |i: usize| match i {
         0 => a,
@@ -457,7 +415,6 @@ fn search_with<'k>(
         _ => corners[i - 2].p,
     };
     nodes.set(0, 0.0, usize::MAX);
-    let ab = dist(a, b);
     open.push(Open::new(ab, 0, false, 0));
     // a's shadows, from the obstacles of the rings entered, cast from ring SHADE_FROM on
     // (`StartRings`); the same entries succeed, in the same order.
@@ -466,13 +423,6 @@ fn search_with<'k>(
     // short query ends before they would pay.
     let far = nearby.is_some_and(|g| ab > g.ring_distance(SHADE_FROM));
     let mut goal = GoalShadows::new(shade.filter(|_| far), nearby, b, goal_corners);
-    let q = Query {
-        a,
-        b,
-        ab,
-        corners,
-        tangent_slack,
-    };
     let mut rings = nearby.map(|grid| StartRings {
         grid,
         shade,
@@ -611,13 +561,36 @@ fn relax_edges<'k>(
     true
 }
 
-/// What a roadmap query's parts share: its ends, their distance and the corners.
+/// What a search runs on: a, b and the corners (nodes 0, 1, 2…), their distance, and the
+/// tangent rule's slack (None: every pair of nodes may be joined).
+#[derive(Clone, Copy)]
 struct Query<'c> {
     a: P2,
     b: P2,
     ab: f64,
     corners: &'c [Corner],
     tangent_slack: Option<f64>,
+}
+
+impl<'c> Query<'c> {
+    fn new(a: P2, b: P2, corners: &'c [Corner], tangent_slack: Option<f64>) -> Self {
+        Query {
+            a,
+            b,
+            ab: dist(a, b),
+            corners,
+            tangent_slack,
+        }
+    }
+}
+
+/// The shortcuts a search may take (see [`search`]); none for the paper's blob graph.
+#[derive(Clone, Copy, Default)]
+struct Shortcuts<'e> {
+    lazy_ends: bool,
+    taut: bool,
+    nearby: Option<&'e CornerGrid>,
+    shade: Option<&'e Environment>,
 }
 
 /// The start a's edges with lazy ends, entered a ring of cells of the corner grid at a time while
@@ -804,18 +777,18 @@ fn roadmap_search(
     grow: Option<&mut Grow>,
 ) -> Option<Vec<P2>> {
     // With the environment's cached corner edges, a corner is expanded by its list.
+    let shortcuts = Shortcuts {
+        lazy_ends: true,
+        taut: true,
+        nearby: Some(env.corner_grid()),
+        shade: Some(env).filter(|e| e.shades_queries()),
+    };
     search(
-        a,
-        b,
-        env.corners(),
-        Some(env.corner_slack()),
+        Query::new(a, b, env.corners(), Some(env.corner_slack())),
         |p, q| env.segment_free(p, q),
         halted,
         |i, side| env.roadmap_neighbours(i, side),
-        true,
-        true,
-        Some(env.corner_grid()),
-        Some(env).filter(|e| e.shades_queries()),
+        shortcuts,
         grow,
     )
 }
@@ -1269,18 +1242,16 @@ pub(crate) mod tests {
                     }
                     let slack = Some(env.corner_slack());
                     let free = |p, q| env.segment_free(p, q);
+                    let lazy = Shortcuts {
+                        lazy_ends: true,
+                        ..Shortcuts::default()
+                    };
                     let full = search(
-                        a,
-                        b,
-                        env.corners(),
-                        slack,
+                        Query::new(a, b, env.corners(), slack),
                         free,
                         &never,
                         |_, _| None,
-                        true,
-                        false,
-                        None,
-                        None,
+                        lazy,
                         None,
                     );
                     // With cached edges, the start's rings and shadows, the goal's shadows and
@@ -1343,18 +1314,17 @@ pub(crate) mod tests {
                     let bound = crate::metrics::path_length(&shortest) * (1.0 + st.range(0.0, 0.3));
                     let tree = roadmap_tree(&env, a, b, bound, extra, &never);
                     let mut plain = Grow::new(bound, extra);
+                    let plain_search = Shortcuts {
+                        lazy_ends: true,
+                        taut: true,
+                        ..Shortcuts::default()
+                    };
                     let path = search(
-                        a,
-                        b,
-                        env.corners(),
-                        Some(env.corner_slack()),
+                        Query::new(a, b, env.corners(), Some(env.corner_slack())),
                         |p, q| env.segment_free(p, q),
                         &never,
                         |_, _| None,
-                        true,
-                        true,
-                        None,
-                        None,
+                        plain_search,
                         Some(&mut plain),
                     );
                     assert_eq!(path.as_deref(), Some(&shortest[1..shortest.len() - 1]));
