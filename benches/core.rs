@@ -433,12 +433,9 @@ fn safe_intervals(c: &mut Criterion) {
                 gapath_rs::sipp::earliest(
                     &env,
                     &movers,
-                    a,
-                    b,
+                    (a, b),
                     (extra, true),
-                    0.0,
-                    20.0,
-                    1e4,
+                    (0.0, 20.0, 1e4),
                     &|| false,
                 )
                 .flatten()

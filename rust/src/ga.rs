@@ -529,11 +529,8 @@ fn polish_in_time(
         &traffic.movers,
         timed,
         traffic.t0,
-        pace.speed,
-        pace.wait_step,
-        pace.max_wait,
-        timing::POLISH_TRIES,
-        seed,
+        pace,
+        (timing::POLISH_TRIES, seed),
     );
     let c = cost(env, &cfg.weights, &refined.path);
     if c < best.cost {

@@ -752,16 +752,12 @@ impl Ord for Open {
 /// `movers`, through the free `extra` points and (with `corners`) the environment's corners,
 /// waiting wherever it pays, no later than `t0 + horizon` s: `Some(None)` when none, `None` once
 /// `halted` says so.
-#[allow(clippy::too_many_arguments)] // the query, its pace and its bounds
 pub fn earliest(
     env: &Environment,
     movers: &[Mover],
-    start: P2,
-    goal: P2,
+    (start, goal): (P2, P2),
     points: (&[P2], bool),
-    t0: f64,
-    speed: f64,
-    horizon: f64,
+    (t0, speed, horizon): (f64, f64, f64),
     halted: &dyn Fn() -> bool,
 ) -> Option<Option<Timed>> {
     let mut s = Sipp::new(env, movers, (start, goal), points, speed, t0 + horizon);

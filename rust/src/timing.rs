@@ -28,23 +28,14 @@ pub const MIN_STEP_SCALE: f64 = 0.01;
 /// point mutation), a waypoint inserted near the middle of a leg (up to
 /// [`MAX_REFINED_WAYPOINTS`]), or one dropped — kept when its schedule ([`time_path`]) arrives
 /// earlier. Draws from the stream (seed, 0, 0, TIMING): the same result on any machine.
-#[allow(clippy::too_many_arguments)] // the schedule's settings, as time_path takes them
 pub fn refine(
     env: &Environment,
     movers: &[Mover],
     timed: Timed,
     t0: f64,
-    speed: f64,
-    wait_step: f64,
-    max_wait: f64,
-    iterations: usize,
-    seed: u64,
+    pace: Pace,
+    (iterations, seed): (usize, u64),
 ) -> Timed {
-    let pace = Pace {
-        speed,
-        wait_step,
-        max_wait,
-    };
     refine_until(env, movers, timed, t0, pace, (iterations, seed), &never)
 }
 
@@ -202,12 +193,10 @@ pub fn earliest(
 /// One replan in time: the [`snapshot_routes`], then the `extra` routes not among them (e.g.
 /// the rest of the route followed, a GA's plan), and the [`earliest`] schedule of them all; with
 /// the number of routes timed.
-#[allow(clippy::too_many_arguments)] // the replan's inputs, as the simulation holds them
 pub fn replan(
     env: &Environment,
     movers: &[Mover],
-    pos: P2,
-    goal: P2,
+    (pos, goal): (P2, P2),
     t: f64,
     snaps: Snapshots,
     pace: Pace,
@@ -253,7 +242,12 @@ mod tests {
         assert!(leg_free(&env, ms, path[0], path[1], t.depart[0], 8.0));
         assert!((t.arrival() - (t.depart[0] + 8.0)).abs() < 1e-12);
         // Refinement never arrives later, and finds the way behind the square: earlier than waiting.
-        let better = refine(&env, ms, t.clone(), 0.0, 10.0, 0.1, 20.0, 300, 1);
+        let pace = Pace {
+            speed: 10.0,
+            wait_step: 0.1,
+            max_wait: 20.0,
+        };
+        let better = refine(&env, ms, t.clone(), 0.0, pace, (300, 1));
         assert!(
             better.arrival() < t.arrival(),
             "{} {}",

@@ -122,7 +122,7 @@ pub fn earliest_path(
     let found = py.detach(|| {
         guarded("earliest_path", || {
             let points = (&extra[..], corners);
-            crate::sipp::earliest(e, &movers, a, b, points, t0, speed, horizon, &halted)
+            crate::sipp::earliest(e, &movers, (a, b), points, (t0, speed, horizon), &halted)
         })
     })?;
     let found = watch
@@ -251,7 +251,7 @@ pub fn timed_replan(
     };
     let (count, found) = py.detach(|| {
         guarded("timed_replan", || {
-            timing::replan(e, &movers, pos, goal, t0, snaps, pace, &extra)
+            timing::replan(e, &movers, (pos, goal), t0, snaps, pace, &extra)
         })
     })?;
     Ok((count, found.map(|t| (tuples(&t.path), t.arrive, t.depart))))
