@@ -54,8 +54,9 @@ def plan(
         max_turn_rate, safety_margin, preferred_clearance, min_turn_radius, start_heading,
         goal_heading; see ``Config``). With min_turn_radius, the cost is the smoothed path's and the
         result's ``smooth`` holds it (``gapath_rs.smooth``).
-    backend: ``gapath_rs.backends.CORE`` (default) or ``REFERENCE`` (the pure-Python oracle; same
-        runs, slower).
+    backend: ``gapath_rs.backends.CORE`` (default) or ``REFERENCE`` (the pure-Python oracle of
+        the paper's planner: the same runs, slower; it refuses min_turn_radius, footprints and
+        planning in time with a ValueError).
     timed: plan in time among the scenario's moving obstacles (their known motion from time 0);
         None (the default): when the scenario has any, so that no plan is reported feasible
         that meets a mover later. False plans around them where they are at t = 0 and says so

@@ -51,16 +51,7 @@ impl Environment {
                 };
                 best = best.min(d - r);
             };
-            if known.is_finite() {
-                let reach = known + r + self.tol;
-                self.broad.for_each_in_box(
-                    P2::new(lo.x - reach, lo.y - reach),
-                    P2::new(hi.x + reach, hi.y + reach),
-                    &mut visit,
-                );
-            } else {
-                self.broad.ids.iter().copied().for_each(&mut visit);
-            }
+            self.for_each_within(lo, hi, known + r + self.tol, &mut visit);
         }
         best
     }
@@ -82,7 +73,14 @@ impl Environment {
                 best = best.min(dist(&self.obstacles[k]));
             }
         };
-        if finite {
+        self.for_each_within(lo, hi, if finite { reach } else { f64::INFINITY }, visit);
+        best
+    }
+
+    /// Visits the obstacles whose padded boxes meet the box [lo, hi] grown by `reach` (units):
+    /// every obstacle when `reach` is infinite.
+    fn for_each_within(&self, lo: P2, hi: P2, reach: f64, visit: impl FnMut(usize)) {
+        if reach.is_finite() {
             self.broad.for_each_in_box(
                 P2::new(lo.x - reach, lo.y - reach),
                 P2::new(hi.x + reach, hi.y + reach),
@@ -91,7 +89,6 @@ impl Environment {
         } else {
             self.broad.ids.iter().copied().for_each(visit);
         }
-        best
     }
 
     /// The clearance of the robot's disc along `path` from obstacles *and the bounds*, capped at
@@ -118,15 +115,7 @@ impl Environment {
                     best = best.min(self.obstacles[k].distance_to_segment(a, b) - r);
                 }
             };
-            if reach.is_finite() {
-                self.broad.for_each_in_box(
-                    P2::new(lo.x - reach, lo.y - reach),
-                    P2::new(hi.x + reach, hi.y + reach),
-                    visit,
-                );
-            } else {
-                self.broad.ids.iter().copied().for_each(visit);
-            }
+            self.for_each_within(lo, hi, reach, visit);
         };
         match path {
             [p] => segment(*p, *p),
