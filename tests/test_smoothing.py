@@ -3,7 +3,9 @@ obstacle than the exact test allows (judged by shapely at dense samples), turns 
 reported, headings met, fillets where closed forms put them, and bad input named. The smoothing is
 not the paper's planner: it has no twin (the reference backend refuses it), these judges hold it."""
 
+import dataclasses
 import math
+import time
 
 import gapath_rs
 import numpy as np
@@ -181,6 +183,30 @@ def test_plan_with_a_radius_costs_the_drivable_path():
         gapath_rs.plan(sc, "ours", 1, min_turn_radius=R, backend=REFERENCE)
     d = r.to_dict()
     assert d["smooth"]["drivable"] and d["smooth"]["pieces"][0]["type"] in ("line", "arc")
+
+
+def test_a_plan_past_its_time_limit_keeps_its_best_drivable_path():
+    """A limit that passes while the result is smoothed leaves the path smoothed as the fitness
+    costed it (status 'time_limit'), not nothing: drivable where that smoothing is, judged."""
+    for family, k, reverse in (
+        ("cluttered", 4, False),
+        ("paper", 1, False),
+        ("cluttered", 2, True),
+    ):
+        sc = _scenario(family, k)
+        R = 0.05 * _side(sc)
+        drive = dict(min_turn_radius=R, start_heading=0.5, reverse=reverse)
+        full = gapath_rs.plan(sc, "ours", 1, time_limit_s=30.0, **drive)
+        assert full.status != "time_limit" and full.smooth is not None
+        spent = dataclasses.replace(full, smooth=None)
+        late = gapath_rs.smoothing.drivable(spent, sc, CORE, started=time.perf_counter() - 60.0)
+        assert late.status == "time_limit" and late.smooth is not None
+        assert late.smooth.drivable == full.smooth.drivable
+        assert late.smooth.length >= full.smooth.length - 1e-9  # the quick mend: no shorter
+        if late.smooth.drivable:
+            _judge(sc, late.smooth)
+    with pytest.raises(TimeoutError):
+        gapath_rs.smooth(sc, full.path, R, start_heading=0.5, time_limit_s=1e-9)
 
 
 @pytest.mark.parametrize(

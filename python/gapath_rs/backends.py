@@ -131,10 +131,12 @@ class Backend:
         goal_heading: Optional[float],
         time_limit_s: Optional[float] = None,
         reverse: Optional[Tuple[float, float, float]] = None,
+        quick: bool = False,
     ) -> Any:
         """The smoothed path (a record with the fields of ``_core.Smooth``); TimeoutError past
         ``time_limit_s`` seconds. reverse: (penalty, gear change cost, min reverse length) to
-        let the car drive backward (``Config.reversing``)."""
+        let the car drive backward (``Config.reversing``). quick: the fitness's quick mend of the
+        breaks (bounded; no time limit), a plan's best so far once its limit has passed."""
         raise NotImplementedError
 
     def run(
@@ -343,11 +345,19 @@ class CoreBackend(Backend):
         )
 
     def smooth(
-        self, env, path, radius, start_heading, goal_heading, time_limit_s=None, reverse=None
+        self,
+        env,
+        path,
+        radius,
+        start_heading,
+        goal_heading,
+        time_limit_s=None,
+        reverse=None,
+        quick=False,
     ):
         pts = [tuple(map(float, p)) for p in path]
         return self.core.smooth(
-            env, pts, radius, start_heading, goal_heading, time_limit_s, reverse
+            env, pts, radius, start_heading, goal_heading, time_limit_s, reverse, quick
         )
 
     def run(self, env, start, goal, method, seed, cfg, population=None):
@@ -448,7 +458,15 @@ class ReferenceBackend(Backend):
         raise ValueError(NO_TIME)
 
     def smooth(
-        self, env, path, radius, start_heading, goal_heading, time_limit_s=None, reverse=None
+        self,
+        env,
+        path,
+        radius,
+        start_heading,
+        goal_heading,
+        time_limit_s=None,
+        reverse=None,
+        quick=False,
     ):
         raise ValueError(NO_DRIVE)
 

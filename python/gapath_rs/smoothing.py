@@ -4,6 +4,7 @@ twin gives the same pieces). See ``rust/src/smoothing.rs`` for the method."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from dataclasses import dataclass, field
@@ -191,10 +192,17 @@ def smooth(
     the robot's disc (robot_radius + safety_margin) out of the obstacles, checked exactly. Corners
     where no fillet fits are pushed outward; those that still do not are kept sharp and reported
     (``spot_turns``; ``drivable`` is then False). Of the options, safety_margin applies, and
-    time_limit_s (seconds): past it, TimeoutError (the core; the reference smooths in full); Ctrl-C
-    stops it (KeyboardInterrupt). With the option footprint (``gapath_rs.Footprint``), each line,
-    arc and turn on the spot is also checked with the area the footprint sweeps; one it cannot
-    make leaves ``feasible`` False."""
+    time_limit_s (seconds): past it, TimeoutError; Ctrl-C stops it (KeyboardInterrupt). With the
+    option footprint (``gapath_rs.Footprint``), each line, arc and turn on the spot is also
+    checked with the area the footprint sweeps; one it cannot make leaves ``feasible`` False.
+    The compiled core only (the reference backend refuses it)."""
+    return _smooth(scenario, path, min_turn_radius, (start_heading, goal_heading), backend, config,
+                   overrides)  # fmt: skip
+
+
+def _smooth(scenario, path, min_turn_radius, headings, backend, config, overrides, quick=False):
+    """``smooth``; with ``quick``, the fitness's quick mend of the breaks, in full."""
+    start_heading, goal_heading = headings
     scenario = check_scenario(scenario)
     radius = _radius(min_turn_radius)
     sh = _heading(start_heading, "start_heading")
@@ -218,7 +226,7 @@ def smooth(
             ),
         )
         pts = [tuple(p) for p in a.tolist()]
-        s = b.smooth(env, pts, radius, sh, gh, cfg.time_limit_s, cfg.reversing())
+        s = b.smooth(env, pts, radius, sh, gh, cfg.time_limit_s, cfg.reversing(), quick)
     return SmoothPath.from_record(s, radius)
 
 
@@ -229,21 +237,17 @@ def drivable(
     result: PlanResult, scenario: Scenario, backend: Backend, started: Optional[float] = None
 ) -> PlanResult:
     """``result`` with its smoothed path when the config has a turning radius (what its cost was),
-    within what is left of the config's time limit since ``started`` (a ``perf_counter`` instant):
-    a limit that passes while it is smoothed leaves ``smooth`` None and status 'time_limit'."""
+    within what is left of the config's time limit since ``started`` (a ``perf_counter`` instant).
+    A limit that passes while it is smoothed leaves the best so far: the path smoothed as the
+    fitness costed it (its breaks mended one piece either side, a few candidates each: bounded
+    work, done in full), with status 'time_limit'."""
     cfg = result.config
     if cfg.min_turn_radius > 0.0:
+        headings = (cfg.start_heading, cfg.goal_heading)
+        args = (scenario, result.path, cfg.min_turn_radius, headings, backend)
         try:
-            result.smooth = smooth(
-                scenario,
-                result.path,
-                cfg.min_turn_radius,
-                cfg.start_heading,
-                cfg.goal_heading,
-                backend=backend,
-                config=cfg.left_since(started),
-            )
+            result.smooth = _smooth(*args, cfg.left_since(started), {})
         except TimeoutError:
-            result.smooth = None
+            result.smooth = _smooth(*args, dataclasses.replace(cfg, time_limit_s=None), {}, True)
             result.status = "time_limit"
     return result

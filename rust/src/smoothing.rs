@@ -31,7 +31,7 @@ use crate::environment::{Environment, MARGIN_REL};
 use crate::geometry::{dist, P2};
 use crate::memo::Remembered;
 use crate::metrics::{canonicalize, turning_angle};
-use crate::reversing::{mend_breaks, robot_headings, runs_cost, QUICK, THOROUGH};
+use crate::reversing::{mend_breaks, robot_headings, runs_cost, Effort, QUICK, THOROUGH};
 use std::cell::RefCell;
 
 /// Push-outs tried per corner, as multiples of the first.
@@ -586,9 +586,22 @@ pub fn smooth(
         r,
         (start_heading, goal_heading),
         None,
-        true,
+        Some(THOROUGH),
         &|| false,
     )
+}
+
+/// [`smooth`] as the fitness mends its breaks (one piece either side, a few candidates, no cusp
+/// search), its pieces then tested: what a plan's result gets once the time limit has passed
+/// (the fitness costed this same smoothing, so its verdict is the GA's best so far).
+pub fn smooth_quick(
+    env: &Environment,
+    path: &[P2],
+    r: f64,
+    headings: (Option<f64>, Option<f64>),
+    reverse: Option<Reverse>,
+) -> Smooth {
+    solve(env, path, r, headings, reverse, Some(QUICK), &|| false)
 }
 
 /// [`smooth`], asking `halted` (a time limit, Ctrl-C) between its detours and every
@@ -601,7 +614,7 @@ pub fn smooth_until(
     reverse: Option<Reverse>,
     halted: &dyn Fn() -> bool,
 ) -> Option<Smooth> {
-    let s = solve(env, path, r, headings, reverse, true, halted);
+    let s = solve(env, path, r, headings, reverse, Some(THOROUGH), halted);
     (!halted()).then_some(s)
 }
 
@@ -667,7 +680,7 @@ pub fn drive_cost_plain(
         r,
         (start_heading, goal_heading),
         reverse,
-        false,
+        None,
         &|| false,
     );
     (
@@ -734,16 +747,18 @@ fn reaimed(
     (head, tail)
 }
 
-/// [`smooth`], testing every piece at the end when `check`.
+/// [`smooth`]: for a result (`result`: how hard its breaks are mended), every piece tested at the
+/// end; for the fitness (None), the quick mend and no test.
 fn solve(
     env: &Environment,
     path: &[P2],
     r: f64,
     (start_heading, goal_heading): (Option<f64>, Option<f64>),
     reverse: Option<Reverse>,
-    check: bool,
+    result: Option<Effort>,
     halted: &dyn Fn() -> bool,
 ) -> Smooth {
+    let check = result.is_some();
     let mut poly = Vec::with_capacity(path.len());
     canonicalize(path, env.tol, &mut poly);
     let (head, tail, mut heading_failed, ends) =
@@ -811,8 +826,8 @@ fn solve(
         }
         (rev, _) => {
             let geared = pieces.into_iter().map(|p| (p, 1)).collect();
-            // The fitness (not `check`) looks near each break only.
-            let effort = if check { THOROUGH } else { QUICK };
+            // The fitness (no result asked) looks near each break only.
+            let effort = result.unwrap_or(QUICK);
             let geared = mend_breaks(env, geared, r, rev.as_ref(), headings, (effort, halted));
             let (pieces, gears): (Vec<Piece>, Vec<i8>) = geared.into_iter().unzip();
             heading_failed = ends_missed(&pieces, &gears, headings);

@@ -304,6 +304,7 @@ def smooth(
     goal_heading: Optional[float] = None,
     time_limit_s: Optional[float] = None,
     reverse: Optional[Tuple[float, float, float]] = None,
+    quick: bool = False,
 ) -> Smooth: ...
 def time_path(
     env: Environment,

@@ -82,9 +82,10 @@ impl PySmooth {
 
 /// Smooths `path` on `env` into lines and arcs of radius at least `min_turn_radius` (> 0), with
 /// optional start and goal headings (radians); GIL released. TimeoutError past `time_limit_s`
-/// seconds, KeyboardInterrupt on Ctrl-C.
+/// seconds, KeyboardInterrupt on Ctrl-C. With `quick`, the fitness's quick mend of its breaks
+/// (`smoothing::smooth_quick`: bounded, no time limit): a plan's best so far at its limit.
 #[pyfunction]
-#[pyo3(signature = (env, path, min_turn_radius, start_heading=None, goal_heading=None, time_limit_s=None, reverse=None))]
+#[pyo3(signature = (env, path, min_turn_radius, start_heading=None, goal_heading=None, time_limit_s=None, reverse=None, quick=false))]
 #[allow(clippy::too_many_arguments)] // mirrors the Python signature, argument for argument
 pub fn smooth(
     py: Python<'_>,
@@ -95,6 +96,7 @@ pub fn smooth(
     goal_heading: Option<f64>,
     time_limit_s: Option<f64>,
     reverse: Option<(f64, f64, f64)>,
+    quick: bool,
 ) -> PyResult<PySmooth> {
     let p = fpts(&path, "path")?;
     if p.len() < 2 {
@@ -119,7 +121,18 @@ pub fn smooth(
     let found = py.detach(|| {
         guarded("smooth", || {
             let headings = (start_heading, goal_heading);
-            smoothing::smooth_until(e, &p, min_turn_radius, headings, reverse, &halted).map(|s| {
+            let found = if quick {
+                Some(smoothing::smooth_quick(
+                    e,
+                    &p,
+                    min_turn_radius,
+                    headings,
+                    reverse,
+                ))
+            } else {
+                smoothing::smooth_until(e, &p, min_turn_radius, headings, reverse, &halted)
+            };
+            found.map(|s| {
                 let clearance = s.clearance(e);
                 PySmooth { s, clearance }
             })
