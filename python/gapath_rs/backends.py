@@ -457,17 +457,7 @@ class ReferenceBackend(Backend):
     def time_path(self, env, movers, path, t0, speed, wait_step, max_wait, *args, **kw):
         raise ValueError(NO_TIME)
 
-    def smooth(
-        self,
-        env,
-        path,
-        radius,
-        start_heading,
-        goal_heading,
-        time_limit_s=None,
-        reverse=None,
-        quick=False,
-    ):
+    def smooth(self, env, path, radius, *args, **kwargs):
         raise ValueError(NO_DRIVE)
 
     def run(self, env, start, goal, method, seed, cfg, population=None):
