@@ -361,10 +361,8 @@ fn mend(
         pieces.clear();
         pieces.extend(starts[i].stage);
         steer_pieces(&path, starts[i].pose, &mut pieces);
-        let end = pieces.last().map(|p| p.0.end());
         // The connection must end where it was aimed (rounding aside), and be free.
-        let e = ends[j].pose;
-        if end.is_some_and(|q| dist(q, P2::new(e.x, e.y)) > 1e3 * env.tol) {
+        if misses(env, &pieces, ends[j].pose) {
             continue;
         }
         pieces.extend(ends[j].stage);
@@ -373,6 +371,15 @@ fn mend(
         }
     }
     None
+}
+
+/// Whether a connection's last piece ends off the pose it was aimed at (by more than rounding,
+/// or not at a number).
+fn misses(env: &Environment, conn: &[Geared], aim: Pose) -> bool {
+    conn.last().is_some_and(|q| {
+        let off = dist(q.0.end(), P2::new(aim.x, aim.y));
+        off.is_nan() || off > 1e3 * env.tol
+    })
 }
 
 /// Piece k cut to its part from `from` to `to` units along it (a line or an arc); None when
@@ -525,6 +532,9 @@ fn joint_pose(pieces: &[Geared], j: usize, (sh, gh): (Option<f64>, Option<f64>))
     p
 }
 
+/// Scratch of [`cheapest_free`]: the words between two poses, and those costed.
+type Words = (Vec<SteerPath>, Vec<(f64, usize)>);
+
 /// The cheapest free Reeds–Shepp connection from `a` to `b` (of the `VIA_TRIES` cheapest, under
 /// the reversing cost) costing less than `under`, appended to `out`; its cost, or None.
 fn cheapest_free(
@@ -532,10 +542,10 @@ fn cheapest_free(
     (a, b, r): (Pose, Pose, f64),
     (rev, forward_only): (&Reverse, bool),
     under: f64,
-    (all, out): (&mut Vec<SteerPath>, &mut Vec<Geared>),
+    ((all, costed), out): (&mut Words, &mut Vec<Geared>),
 ) -> Option<f64> {
     reeds_shepp_all(a, b, r, all);
-    let mut costed: Vec<(f64, usize)> = Vec::with_capacity(all.len());
+    costed.clear();
     for (i, path) in all.iter().enumerate() {
         let runs = || connection_runs(path, (None, None));
         let backward = runs().any(|(_, g)| g < 0);
@@ -549,10 +559,11 @@ fn cheapest_free(
     for &(c, i) in costed.iter().take(VIA_TRIES) {
         out.truncate(keep);
         steer_pieces(&all[i], a, out);
-        let aimed = out[keep..]
-            .last()
-            .is_some_and(|q| dist(q.0.end(), P2::new(b.x, b.y)) <= 1e3 * env.tol);
-        if aimed && out[keep..].iter().all(|(p, g)| env.piece_free(p, *g < 0)) {
+        let conn = &out[keep..];
+        if !conn.is_empty()
+            && !misses(env, conn, b)
+            && conn.iter().all(|(p, g)| env.piece_free(p, *g < 0))
+        {
             return Some(c);
         }
     }
@@ -626,8 +637,10 @@ fn refine_cusps(
     headings: (Option<f64>, Option<f64>),
     halted: &dyn Fn() -> bool,
 ) -> Vec<Geared> {
-    let (mut all, mut trial) = (Vec::new(), Vec::new());
+    let (mut words, mut trial): (Words, _) = ((Vec::new(), Vec::new()), Vec::new());
     let (mut k, mut rounds) = (1, 0);
+    // The compass's units per dimension: x, y and the two cuts in radii, the heading in radians.
+    let scale = [r, r, 1.0, r, r];
     while k < pieces.len() && rounds < VIA_ROUNDS && !halted() {
         if pieces[k - 1].1 == pieces[k].1 {
             k += 1;
@@ -647,7 +660,7 @@ fn refine_cusps(
                 b,
                 headings,
             };
-            // x, y (radii), heading (radians), the cuts before a and after b (radii).
+            // x, y, heading, the cuts before a and after b (see `scale`).
             let mut try_via = |v: [f64; 5], best: &mut (f64, Option<Vec<Geared>>)| -> bool {
                 trial.clear();
                 let m = Pose {
@@ -668,7 +681,7 @@ fn refine_cusps(
                         (p, q, r),
                         (rev, forward_only),
                         best.0 - spent,
-                        (&mut all, &mut trial),
+                        (&mut words, &mut trial),
                     );
                     if c.is_none() {
                         return false;
@@ -691,7 +704,6 @@ fn refine_cusps(
                 let mut at = [m.x + shift * cs, m.y + shift * sn, m.theta, 0.0, 0.0];
                 let mut step = VIA_STEP;
                 while step >= VIA_LAST && !halted() {
-                    let scale = [r, r, 1.0, r, r];
                     let moved = (0..10).find_map(|d| {
                         let mut v = at;
                         v[d / 2] += if d % 2 == 0 { step } else { -step } * scale[d / 2];
