@@ -21,10 +21,7 @@
 //! (products of integers below 2^26 in f64).
 
 use std::cmp::Ordering;
-use std::collections::BinaryHeap;
 use std::sync::{Mutex, OnceLock};
-
-use rayon::prelude::*;
 
 /// A point of the plane, cell units.
 pub type Pt = (f64, f64);
@@ -32,28 +29,11 @@ pub type Pt = (f64, f64);
 /// The largest side a grid may have, cells (keeps every product exact in f64).
 pub const MAX_SIDE: usize = 1 << 20;
 
-/// Corners whose edges `prepare` finds first, to estimate the memory of all of them.
-const PREPARE_SAMPLE: u32 = 64;
-
-/// Bytes an edge takes: its end (u32), direction and length (f64 each).
-const EDGE_BYTES: f64 = 20.0;
-
-/// How many settled nodes between two looks at `halted`.
-const HALT_EVERY: usize = 256;
-
 /// Widening of the float ranges that only pick candidates (exact tests decide).
 const PICK_EPS: f64 = 1e-7;
 
-/// How a query widens its ellipses: the first bound, times the straight distance (plus 2
-/// cells), the factor each later one grows by, and how many pruned searches come before an
-/// unpruned one (most shortest paths on open maps are within a few percent of straight, those
-/// of mazes many times longer). Chosen by timing the GPPC bench's nine maps each way.
-const FIRST_BOUND: f64 = 1.02;
-const GROW_BOUND: f64 = 2.0;
-const PRUNED_TRIES: usize = 1;
-
 #[derive(Clone, Copy, Debug)]
-struct Corner {
+pub(crate) struct Corner {
     x: i32,
     y: i32,
     // The blocked cell lies towards (qx, qy) from the corner.
@@ -104,7 +84,7 @@ struct Wedge {
 /// The points q with |q - s| + |q - g| <= bound: no path shorter than the bound leaves it. A ray
 /// from s leaves it once, so a wedge whose span on a line lies outside has nothing inside beyond.
 #[derive(Clone, Copy, Debug)]
-struct Ellipse {
+pub(crate) struct Ellipse {
     c: Pt,
     u: Pt,
     a2: f64,
@@ -112,7 +92,7 @@ struct Ellipse {
 }
 
 impl Ellipse {
-    fn new(s: Pt, g: Pt, bound: f64) -> Ellipse {
+    pub(crate) fn new(s: Pt, g: Pt, bound: f64) -> Ellipse {
         let d = dist(s, g);
         // Widened a little: rounding must not cut off a point on the boundary.
         let a = 0.5 * bound * (1.0 + 1e-9) + 1e-9;
@@ -160,16 +140,16 @@ pub struct Grid {
     repeats: [Vec<u32>; 2],
     // Corners of each lattice line y (0..=h) sorted by x: corners[line_start[y]..line_start[y + 1]].
     line_start: Vec<u32>,
-    corners: Vec<Corner>,
-    edges: Vec<OnceLock<Edges>>,
-    scratch: Mutex<Vec<Scratch>>,
+    pub(crate) corners: Vec<Corner>,
+    pub(crate) edges: Vec<OnceLock<Edges>>,
+    pub(crate) scratch: Mutex<Vec<Scratch>>,
 }
 
 /// A corner's taut edges, sorted by direction, with each one's [`diamond`] angle.
-struct Edges {
-    to: Box<[u32]>,
-    angle: Box<[f64]>,
-    length: Box<[f64]>,
+pub(crate) struct Edges {
+    pub(crate) to: Box<[u32]>,
+    pub(crate) angle: Box<[f64]>,
+    pub(crate) length: Box<[f64]>,
 }
 
 /// Why a grid cannot be built.
@@ -202,29 +182,18 @@ pub enum PointError {
     OffDoubleCorner,
 }
 
-/// A search stopped by its `halted` check before it finished.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Halted;
-
-/// One query's answer: the path's points (start first; one point when start == goal) and length.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Found {
-    pub path: Vec<Pt>,
-    pub length: f64,
-}
-
 /// Per-search memory, reused across queries (stamps instead of clearing).
-struct Scratch {
-    stamp: u32,
-    seen: Vec<u32>,
-    closed: Vec<u32>,
-    g: Vec<f64>,
-    parent: Vec<u32>,
-    visible: Vec<u32>,
+pub(crate) struct Scratch {
+    pub(crate) stamp: u32,
+    pub(crate) seen: Vec<u32>,
+    pub(crate) closed: Vec<u32>,
+    pub(crate) g: Vec<f64>,
+    pub(crate) parent: Vec<u32>,
+    pub(crate) visible: Vec<u32>,
 }
 
 impl Scratch {
-    fn new(n: usize) -> Scratch {
+    pub(crate) fn new(n: usize) -> Scratch {
         Scratch {
             stamp: 0,
             seen: vec![0; n],
@@ -234,7 +203,7 @@ impl Scratch {
             visible: Vec::new(),
         }
     }
-    fn next(&mut self) -> u32 {
+    pub(crate) fn next(&mut self) -> u32 {
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {
             self.seen.fill(0);
@@ -245,26 +214,11 @@ impl Scratch {
     }
 }
 
-#[derive(PartialEq)]
-struct Open(f64, u32);
-impl Eq for Open {}
-impl Ord for Open {
-    fn cmp(&self, o: &Self) -> Ordering {
-        // Smallest f first, then the smallest node (a fixed order on ties).
-        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
-    }
-}
-impl PartialOrd for Open {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-
 fn cross(a: Pt, b: Pt) -> f64 {
     a.0 * b.1 - a.1 * b.0
 }
 
-fn dist(a: Pt, b: Pt) -> f64 {
+pub(crate) fn dist(a: Pt, b: Pt) -> f64 {
     // Not hypot: a plain square root is several times faster and, on lattice points, exact up
     // to its one rounding (the squares sum exactly below 2^53).
     let (dx, dy) = (a.0 - b.0, a.1 - b.1);
@@ -481,7 +435,7 @@ impl Grid {
     }
 
     /// May a path leave (or reach) end `p` in direction `d`? Only a double corner restricts it.
-    fn end_allows(&self, p: Pt, d: Pt) -> bool {
+    pub(crate) fn end_allows(&self, p: Pt, d: Pt) -> bool {
         !self.on_double_corner(p) || (d.0 >= 0.0 && d.1 >= 0.0)
     }
 
@@ -601,7 +555,12 @@ impl Grid {
     }
 
     /// [`Grid::visible`], leaving out (some of) what lies outside `within`: true when it did.
-    fn visible_within(&self, p: Pt, within: Option<&Ellipse>, out: &mut Vec<u32>) -> bool {
+    pub(crate) fn visible_within(
+        &self,
+        p: Pt,
+        within: Option<&Ellipse>,
+        out: &mut Vec<u32>,
+    ) -> bool {
         out.clear();
         let restricted = self.on_double_corner(p);
         let mut cut = self.scan(p, true, within, out);
@@ -765,19 +724,19 @@ impl Grid {
         }
     }
 
-    fn point(&self, c: u32) -> Pt {
+    pub(crate) fn point(&self, c: u32) -> Pt {
         let k = self.corners[c as usize];
         (k.x as f64, k.y as f64)
     }
 
     /// Does the line through corner `c` in direction `d` miss c's blocked cell?
-    fn taut_end(&self, c: u32, d: Pt) -> bool {
+    pub(crate) fn taut_end(&self, c: u32, d: Pt) -> bool {
         let k = self.corners[c as usize];
         (k.qx as f64 * d.0) * (k.qy as f64 * d.1) <= 0.0
     }
 
     /// Is the turn at corner `c`, from `from` to `to`, around c's blocked cell?
-    fn taut_turn(&self, c: u32, from: Pt, to: Pt) -> bool {
+    pub(crate) fn taut_turn(&self, c: u32, from: Pt, to: Pt) -> bool {
         let k = self.corners[c as usize];
         let at = (k.x as f64, k.y as f64);
         let u = (from.0 - at.0, from.1 - at.1);
@@ -788,7 +747,7 @@ impl Grid {
     }
 
     /// The taut edges of corner `c` (found on first use, then kept), sorted by direction.
-    fn edges_of(&self, c: u32) -> &Edges {
+    pub(crate) fn edges_of(&self, c: u32) -> &Edges {
         self.edges[c as usize].get_or_init(|| {
             let mut seen = Vec::new();
             let p = self.point(c);
@@ -814,7 +773,7 @@ impl Grid {
 
     /// The edges of corner `c` a path come from `from` may leave by: those between the direction
     /// of c's blocked cell and straight on (a superset, cut by direction; `taut_turn` decides).
-    fn turn_arc(&self, e: &Edges, c: u32, from: Pt) -> [std::ops::Range<usize>; 2] {
+    pub(crate) fn turn_arc(&self, e: &Edges, c: u32, from: Pt) -> [std::ops::Range<usize>; 2] {
         let k = self.corners[c as usize];
         let on = (k.x as f64 - from.0, k.y as f64 - from.1);
         let diag = (k.qx as f64, k.qy as f64);
@@ -833,491 +792,7 @@ impl Grid {
             [first..e.to.len(), 0..after]
         }
     }
-
-    /// Finds every corner's edges now, in parallel: Ok(the number of edges, each counted at both
-    /// ends), Ok(None) when `halted` said stop first (the edges found so far are kept), Err when
-    /// the edges would not fit in this machine's memory (estimated from a sample of corners).
-    pub fn prepare(&self, halted: &(dyn Fn() -> bool + Sync)) -> Result<Option<usize>, String> {
-        let n = self.corners.len() as u32;
-        if n == 0 {
-            return Ok(Some(0));
-        }
-        let step = (n / PREPARE_SAMPLE).max(1);
-        let sample: Vec<u32> = (0..n).step_by(step as usize).collect();
-        let found: usize = sample.par_iter().map(|&c| self.edges_of(c).to.len()).sum();
-        let per_corner = found as f64 / sample.len() as f64;
-        let bytes = (per_corner * n as f64 * EDGE_BYTES * 1.5) as u64 + n as u64 * 64;
-        crate::config::affordable(bytes).map_err(|e| format!("the edges of {n} corners: {e}"))?;
-        let stop = std::sync::atomic::AtomicBool::new(false);
-        (0..n).into_par_iter().with_min_len(64).for_each(|c| {
-            if stop.load(std::sync::atomic::Ordering::Relaxed) {
-                return;
-            }
-            if c % 64 == 0 && halted() {
-                stop.store(true, std::sync::atomic::Ordering::Relaxed);
-                return;
-            }
-            self.edges_of(c);
-        });
-        if stop.into_inner() {
-            return Ok(None);
-        }
-        Ok(Some(self.edges_found()))
-    }
-
-    /// The number of edges found so far (each counted at both ends).
-    pub fn edges_found(&self) -> usize {
-        self.edges
-            .iter()
-            .map(|e| e.get().map_or(0, |v| v.to.len()))
-            .sum()
-    }
-
-    fn take_scratch(&self) -> Scratch {
-        let n = self.corners.len();
-        self.scratch
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .pop()
-            .unwrap_or_else(|| Scratch::new(n))
-    }
-
-    fn give_scratch(&self, s: Scratch) {
-        let mut pool = self.scratch.lock().unwrap_or_else(|p| p.into_inner());
-        // Keep one per thread that asked at once, not more than the pool's threads.
-        if pool.len() < rayon::current_num_threads() + 1 {
-            pool.push(s);
-        }
-    }
-
-    /// The shortest path from `a` to `b` by the GPPC rules, both checked with
-    /// [`Grid::check_point`] first: Ok(None) when none exists, Err(Halted) when `halted` said stop.
-    pub fn shortest(
-        &self,
-        a: Pt,
-        b: Pt,
-        halted: &dyn Fn() -> bool,
-    ) -> Result<Option<Found>, Halted> {
-        if a == b {
-            return Ok(Some(Found {
-                path: vec![a],
-                length: 0.0,
-            }));
-        }
-        let d = (b.0 - a.0, b.1 - a.1);
-        if self.end_allows(a, d) && self.end_allows(b, (-d.0, -d.1)) && self.segment_free(a, b) {
-            return Ok(Some(Found {
-                path: vec![a, b],
-                length: dist(a, b),
-            }));
-        }
-        let mut s = self.take_scratch();
-        let found = self.search(a, b, &mut s, halted);
-        self.give_scratch(s);
-        found
-    }
-
-    /// Is the goal `b` reached from corner `c` (come from `from`) by a taut last segment?
-    fn reaches_goal(&self, c: u32, from: Pt, b: Pt) -> bool {
-        if !self.taut_turn(c, from, b) {
-            return false;
-        }
-        let q = self.point(c);
-        let d = (b.0 - q.0, b.1 - q.1);
-        self.taut_end(c, d) && self.end_allows(b, (-d.0, -d.1)) && self.segment_free(q, b)
-    }
-
-    /// A* over the corners from `a` to `b` (not in sight of each other), within ellipses of
-    /// growing bounds: a path no longer than a bound has all its corners inside, so a search
-    /// pruned to the ellipse finds the shortest path when it is no longer than the bound, and a
-    /// search that cut nothing off is complete.
-    fn search(
-        &self,
-        a: Pt,
-        b: Pt,
-        s: &mut Scratch,
-        halted: &dyn Fn() -> bool,
-    ) -> Result<Option<Found>, Halted> {
-        // Near-straight paths are settled by searches pruned to growing ellipses.
-        let mut bound = dist(a, b) * FIRST_BOUND + 2.0;
-        for _ in 0..PRUNED_TRIES {
-            let e = Ellipse::new(a, b, bound);
-            let (found, complete) = self.search_within(a, b, Some(&e), bound, s, halted)?;
-            match found {
-                Some(f) => return Ok(Some(f)),
-                None if complete => return Ok(None),
-                None => bound *= GROW_BOUND,
-            }
-        }
-        // Then one search unpruned from the start's corners in the last ellipse: its length L
-        // bounds the shortest, whose corners lie in the ellipse of bound L.
-        let e = Ellipse::new(a, b, bound);
-        let (found, complete) = self.search_within(a, b, Some(&e), f64::INFINITY, s, halted)?;
-        match found {
-            Some(f) if f.length <= bound || complete => Ok(Some(f)),
-            Some(f) => {
-                let last = f.length * (1.0 + 1e-9);
-                let e = Ellipse::new(a, b, last);
-                let (better, _) = self.search_within(a, b, Some(&e), last, s, halted)?;
-                Ok(better.filter(|g| g.length < f.length).or(Some(f)))
-            }
-            None if complete => Ok(None),
-            None => Ok(self.search_within(a, b, None, f64::INFINITY, s, halted)?.0),
-        }
-    }
-
-    /// One A* from the start's corners within ellipse `e` (all of them without one), nodes past
-    /// `bound` dropped: (the path, whether nothing was cut off).
-    fn search_within(
-        &self,
-        a: Pt,
-        b: Pt,
-        e: Option<&Ellipse>,
-        bound: f64,
-        s: &mut Scratch,
-        halted: &dyn Fn() -> bool,
-    ) -> Result<(Option<Found>, bool), Halted> {
-        let stamp = s.next();
-        let mut vis = std::mem::take(&mut s.visible);
-        const START: u32 = u32::MAX;
-        let mut open = BinaryHeap::new();
-        let mut cut = self.visible_within(a, e, &mut vis);
-        for &c in &vis {
-            let q = self.point(c);
-            let d = (q.0 - a.0, q.1 - a.1);
-            if !(self.taut_end(c, d) && self.end_allows(a, d)) {
-                continue;
-            }
-            let g = dist(a, q);
-            let f = g + dist(q, b);
-            if f > bound {
-                cut = true;
-                continue;
-            }
-            let i = c as usize;
-            if s.seen[i] != stamp || g < s.g[i] {
-                s.seen[i] = stamp;
-                s.g[i] = g;
-                s.parent[i] = START;
-                open.push(Open(f, c));
-            }
-        }
-        s.visible = vis;
-        let mut best = f64::INFINITY;
-        let mut best_last = START;
-        let mut settled = 0usize;
-        while let Some(Open(f, c)) = open.pop() {
-            if f >= best {
-                break;
-            }
-            let i = c as usize;
-            if s.closed[i] == stamp {
-                continue;
-            }
-            s.closed[i] = stamp;
-            settled += 1;
-            if settled % HALT_EVERY == 0 && halted() {
-                return Err(Halted);
-            }
-            let here = self.point(c);
-            let from = if s.parent[i] == START {
-                a
-            } else {
-                self.point(s.parent[i])
-            };
-            let g = s.g[i];
-            let total = g + dist(here, b);
-            if total < best && self.reaches_goal(c, from, b) {
-                best = total;
-                best_last = c;
-            }
-            let edges = self.edges_of(c);
-            let arcs = if s.parent[i] == START {
-                [0..edges.to.len(), 0..0]
-            } else {
-                self.turn_arc(edges, c, from)
-            };
-            for k in arcs.into_iter().flatten() {
-                let n = edges.to[k];
-                let j = n as usize;
-                if s.closed[j] == stamp {
-                    continue;
-                }
-                let q = self.point(n);
-                if !self.taut_turn(c, from, q) {
-                    continue;
-                }
-                let gn = g + edges.length[k];
-                if s.seen[j] != stamp || gn < s.g[j] {
-                    let f = gn + dist(q, b);
-                    if f > bound {
-                        cut = true;
-                        continue;
-                    }
-                    s.seen[j] = stamp;
-                    s.g[j] = gn;
-                    s.parent[j] = c;
-                    if f < best {
-                        open.push(Open(f, n));
-                    }
-                }
-            }
-        }
-        if best_last == START {
-            return Ok((None, !cut));
-        }
-        let mut path = vec![b];
-        let mut c = best_last;
-        while c != START {
-            path.push(self.point(c));
-            c = s.parent[c as usize];
-        }
-        path.push(a);
-        path.reverse();
-        Ok((Some(Found { path, length: best }), !cut))
-    }
-
-    /// Many queries at once, in parallel: one answer per (start, goal), in order; Err(Halted) when
-    /// `halted` said stop before all were answered.
-    pub fn shortest_many(
-        &self,
-        queries: &[(Pt, Pt)],
-        halted: &(dyn Fn() -> bool + Sync),
-    ) -> Result<Vec<Option<Found>>, Halted> {
-        queries
-            .par_iter()
-            .with_min_len(4)
-            .map(|&(a, b)| self.shortest(a, b, halted))
-            .collect()
-    }
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::rng::Stream;
-
-    fn random_grid(w: usize, h: usize, fill: f64, seed: u64) -> (Grid, Vec<bool>) {
-        let mut s = Stream::new(seed, 0, 0, 0);
-        let cells: Vec<bool> = (0..w * h).map(|_| s.uniform() < fill).collect();
-        (Grid::new(w, h, &cells).unwrap(), cells)
-    }
-
-    /// The scan from `p` finds each corner once, and exactly those every segment test sees.
-    fn assert_sees_as_plain(g: &Grid, p: Pt, seed: u64) {
-        let mut got = Vec::new();
-        g.visible(p, &mut got);
-        got.retain(|&c| g.point(c) != p);
-        got.sort_unstable();
-        let n = got.len();
-        got.dedup();
-        assert_eq!(n, got.len(), "duplicates from {p:?}");
-        assert_eq!(got, plain_visible(g, p), "seed {seed}, from {p:?}");
-    }
-
-    /// Rectangles of blocked cells: rows that repeat, as in rooms, mazes and warehouses.
-    fn rect_grid(w: usize, h: usize, n: usize, seed: u64) -> Grid {
-        let mut s = Stream::new(seed, 0, 0, 5);
-        let mut cells = vec![false; w * h];
-        for _ in 0..n {
-            let (rw, rh) = (1 + s.below(5), 1 + s.below(8));
-            let (x, y) = (s.below(w - rw + 1), s.below(h - rh + 1));
-            for r in y..y + rh {
-                cells[r * w + x..r * w + x + rw].fill(true);
-            }
-        }
-        Grid::new(w, h, &cells).unwrap()
-    }
-
-    #[test]
-    fn the_scan_jumps_over_repeated_rows_and_sees_the_same() {
-        for seed in 0..30u64 {
-            let g = rect_grid(22, 18, 6 + seed as usize % 5, seed);
-            assert!(g.repeats.iter().any(|r| r.iter().any(|&k| k > 2)));
-            for p in lattice_points(&g) {
-                assert_sees_as_plain(&g, p, seed);
-            }
-        }
-    }
-
-    /// The plain computation: every lattice point (legal ones) tested against every other.
-    fn plain_visible(g: &Grid, p: Pt) -> Vec<u32> {
-        let mut v: Vec<u32> = (0..g.corners.len() as u32)
-            .filter(|&c| {
-                let q = g.point(c);
-                q != p && g.end_allows(p, (q.0 - p.0, q.1 - p.1)) && g.segment_free(p, q)
-            })
-            .collect();
-        v.sort_unstable();
-        v
-    }
-
-    /// Dijkstra over the full visibility graph of the corners and both ends.
-    fn plain_shortest(g: &Grid, a: Pt, b: Pt) -> Option<f64> {
-        if a == b {
-            return Some(0.0);
-        }
-        let mut pts: Vec<Pt> = (0..g.corners.len() as u32).map(|c| g.point(c)).collect();
-        pts.push(a);
-        pts.push(b);
-        let n = pts.len();
-        let (ia, ib) = (n - 2, n - 1);
-        let ok = |i: usize, j: usize| {
-            let d = (pts[j].0 - pts[i].0, pts[j].1 - pts[i].1);
-            let neg = (-d.0, -d.1);
-            let ends = (i < ia || g.end_allows(pts[i], d)) && (j < ia || g.end_allows(pts[j], neg));
-            ends && g.segment_free(pts[i], pts[j])
-        };
-        let mut dist_to = vec![f64::INFINITY; n];
-        let mut done = vec![false; n];
-        dist_to[ia] = 0.0;
-        loop {
-            let mut u = usize::MAX;
-            for i in 0..n {
-                if !done[i]
-                    && dist_to[i].is_finite()
-                    && (u == usize::MAX || dist_to[i] < dist_to[u])
-                {
-                    u = i;
-                }
-            }
-            if u == usize::MAX {
-                return None;
-            }
-            if u == ib {
-                return Some(dist_to[ib]);
-            }
-            done[u] = true;
-            for v in 0..n {
-                if !done[v] && v != ia && ok(u, v) {
-                    let d = dist_to[u] + dist(pts[u], pts[v]);
-                    if d < dist_to[v] {
-                        dist_to[v] = d;
-                    }
-                }
-            }
-        }
-    }
-
-    fn lattice_points(g: &Grid) -> Vec<Pt> {
-        let mut v = Vec::new();
-        for y in 0..=g.h {
-            for x in 0..=g.w {
-                let p = (x as f64, y as f64);
-                if g.check_point(p).is_ok() {
-                    v.push(p);
-                }
-            }
-        }
-        v
-    }
-
-    #[test]
-    fn the_scan_sees_exactly_what_segment_tests_see() {
-        for seed in 0..40u64 {
-            let fill = [0.1, 0.25, 0.4][seed as usize % 3];
-            let (g, _) = random_grid(9 + seed as usize % 5, 8, fill, seed);
-            let mut s = Stream::new(seed, 0, 0, 1);
-            let mut pts = lattice_points(&g);
-            // Off-lattice points too (multiples of 1/4, exact in f64).
-            for _ in 0..10 {
-                let p = (
-                    (s.uniform() * g.w as f64 * 4.0).floor() / 4.0,
-                    (s.uniform() * g.h as f64 * 4.0).floor() / 4.0,
-                );
-                if g.check_point(p).is_ok() {
-                    pts.push(p);
-                }
-            }
-            for &p in &pts {
-                assert_sees_as_plain(&g, p, seed);
-            }
-        }
-    }
-
-    #[test]
-    fn searches_give_the_lengths_of_the_full_visibility_graph() {
-        for seed in 0..60u64 {
-            let fill = [0.15, 0.3, 0.45][seed as usize % 3];
-            let (g, _) = random_grid(10, 9, fill, 100 + seed);
-            let pts = lattice_points(&g);
-            let mut s = Stream::new(seed, 0, 0, 2);
-            for _ in 0..12 {
-                let a = pts[(s.uniform() * pts.len() as f64) as usize];
-                let b = pts[(s.uniform() * pts.len() as f64) as usize];
-                let got = g.shortest(a, b, &|| false).unwrap();
-                let want = plain_shortest(&g, a, b);
-                match (&got, want) {
-                    (None, None) => {}
-                    (Some(f), Some(w)) => {
-                        assert!(
-                            (f.length - w).abs() <= 1e-12 * w.max(1.0),
-                            "seed {seed} {a:?}->{b:?}: {} vs {w}",
-                            f.length
-                        );
-                        let mut len = 0.0;
-                        for k in 1..f.path.len() {
-                            let (p, q) = (f.path[k - 1], f.path[k]);
-                            assert!(g.segment_free(p, q), "seed {seed}: {p:?}->{q:?} blocked");
-                            len += dist(p, q);
-                        }
-                        assert!((len - f.length).abs() <= 1e-12 * len.max(1.0));
-                        let n = f.path.len();
-                        if n >= 2 {
-                            let (d0, d1) = (
-                                (f.path[1].0 - a.0, f.path[1].1 - a.1),
-                                (b.0 - f.path[n - 2].0, b.1 - f.path[n - 2].1),
-                            );
-                            assert!(g.end_allows(a, d0) && g.end_allows(b, (-d1.0, -d1.1)));
-                        }
-                    }
-                    _ => panic!("seed {seed} {a:?}->{b:?}: {got:?} vs {want:?}"),
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn prepared_and_lazy_edges_and_batches_agree() {
-        let (g, cells) = random_grid(24, 20, 0.3, 7);
-        let pts = lattice_points(&g);
-        let qs: Vec<(Pt, Pt)> = (0..40)
-            .map(|i| (pts[(i * 7) % pts.len()], pts[(i * 13 + 5) % pts.len()]))
-            .collect();
-        let lazy: Vec<_> = qs
-            .iter()
-            .map(|&(a, b)| g.shortest(a, b, &|| false).unwrap())
-            .collect();
-        let h = Grid::new(24, 20, &cells).unwrap();
-        assert!(h.prepare(&|| false).unwrap().unwrap() > 0);
-        assert_eq!(h.shortest_many(&qs, &|| false).unwrap(), lazy);
-    }
-
-    #[test]
-    fn rules_of_the_standard() {
-        // .#
-        // #.   a double corner at (1, 1): closed to crossing.
-        let g = Grid::new(2, 2, &[false, true, true, false]).unwrap();
-        assert!(!g.segment_free((0.0, 0.0), (2.0, 2.0)));
-        assert!(g.segment_free((0.0, 0.0), (1.0, 1.0)));
-        assert!(g.double_corner(1, 1));
-        // Its own cell (1, 1) is free: a legal point, leaving south-east only.
-        assert_eq!(g.check_point((1.0, 1.0)), Ok(()));
-        assert!(g.end_allows((1.0, 1.0), (1.0, 0.5)));
-        assert!(!g.end_allows((1.0, 1.0), (-1.0, -0.5)));
-        // The other diagonal: its own cell blocked, refused.
-        let g = Grid::new(2, 2, &[true, false, false, true]).unwrap();
-        assert_eq!(g.check_point((1.0, 1.0)), Err(PointError::OffDoubleCorner));
-        // Along an edge between two blocked cells, and along the border: closed.
-        let g = Grid::new(3, 2, &[true, true, false, false, false, false]).unwrap();
-        assert!(g.segment_free((0.0, 1.0), (2.0, 1.0)));
-        assert!(!g.segment_free((0.0, 0.0), (2.0, 0.0)));
-        // Along the border beside free cells: open (the border is a blocked cell's edge).
-        assert!(g.segment_free((0.0, 2.0), (3.0, 2.0)));
-        assert!(g.segment_free((3.0, 0.0), (3.0, 2.0)));
-        assert!(!g.segment_free((0.0, 0.0), (0.0, 1.0)));
-        assert_eq!(g.check_point((0.5, 0.5)), Err(PointError::Blocked));
-        assert_eq!(g.check_point((0.5, 0.0)), Err(PointError::Blocked));
-        assert_eq!(g.check_point((4.0, 0.0)), Err(PointError::OutOfBounds));
-    }
-}
+mod tests;

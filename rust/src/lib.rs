@@ -8,15 +8,19 @@ pub mod broad_phase;
 pub mod clearance;
 pub mod config;
 pub mod contact;
+pub mod corner_edges;
 pub mod distance;
+pub mod dominance;
 pub mod driving;
 pub mod edge_grid;
 pub mod environment;
+pub mod fillet;
 pub mod fitness;
 pub mod footprint;
 pub mod ga;
 pub mod geometry;
 pub mod grid;
+pub mod grid_search;
 pub mod hypervolume;
 pub mod memo;
 pub mod metrics;
@@ -33,7 +37,9 @@ pub mod sipp;
 pub mod smoothing;
 pub mod steering;
 pub mod sweep;
+pub mod taut;
 pub mod timing;
+pub mod tolerance;
 pub mod visibility;
 
 #[cfg(feature = "python")]
@@ -137,6 +143,24 @@ mod layers {
             "upward or unknown uses:\n{}",
             bad.join("\n")
         );
+    }
+
+    /// One idea per module: a module's file (its tests apart, in `<module>/tests.rs`) stays short
+    /// enough to read whole.
+    #[test]
+    fn no_module_is_longer_than_800_lines() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("rust/src");
+        let mut long = Vec::new();
+        for entry in std::fs::read_dir(&root).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "rs") {
+                let n = std::fs::read_to_string(&path).unwrap().lines().count();
+                if n > 800 {
+                    long.push(format!("{}: {n} lines", path.display()));
+                }
+            }
+        }
+        assert!(long.is_empty(), "modules over 800 lines:\n{}", long.join("\n"));
     }
 
     #[test]

@@ -6,7 +6,8 @@ use pyo3::exceptions::PyMemoryError;
 use pyo3::prelude::*;
 
 use super::conversion::{check_limit, err, guarded, Deadline, SignalWatch};
-use crate::grid::{Found, Grid, GridError, PointError, Pt};
+use crate::grid::{Grid, GridError, PointError, Pt};
+use crate::grid_search::Found;
 
 /// An occupancy grid prepared for queries: `blocked` a (rows, cols) bool array, row y is cell
 /// row y (cell (x, y) is the square [x, x+1] × [y, y+1], cell units).

@@ -1,0 +1,223 @@
+use super::*;
+use crate::rng::Stream;
+
+fn random_grid(w: usize, h: usize, fill: f64, seed: u64) -> (Grid, Vec<bool>) {
+    let mut s = Stream::new(seed, 0, 0, 0);
+    let cells: Vec<bool> = (0..w * h).map(|_| s.uniform() < fill).collect();
+    (Grid::new(w, h, &cells).unwrap(), cells)
+}
+
+/// The scan from `p` finds each corner once, and exactly those every segment test sees.
+fn assert_sees_as_plain(g: &Grid, p: Pt, seed: u64) {
+    let mut got = Vec::new();
+    g.visible(p, &mut got);
+    got.retain(|&c| g.point(c) != p);
+    got.sort_unstable();
+    let n = got.len();
+    got.dedup();
+    assert_eq!(n, got.len(), "duplicates from {p:?}");
+    assert_eq!(got, plain_visible(g, p), "seed {seed}, from {p:?}");
+}
+
+/// Rectangles of blocked cells: rows that repeat, as in rooms, mazes and warehouses.
+fn rect_grid(w: usize, h: usize, n: usize, seed: u64) -> Grid {
+    let mut s = Stream::new(seed, 0, 0, 5);
+    let mut cells = vec![false; w * h];
+    for _ in 0..n {
+        let (rw, rh) = (1 + s.below(5), 1 + s.below(8));
+        let (x, y) = (s.below(w - rw + 1), s.below(h - rh + 1));
+        for r in y..y + rh {
+            cells[r * w + x..r * w + x + rw].fill(true);
+        }
+    }
+    Grid::new(w, h, &cells).unwrap()
+}
+
+#[test]
+fn the_scan_jumps_over_repeated_rows_and_sees_the_same() {
+    for seed in 0..30u64 {
+        let g = rect_grid(22, 18, 6 + seed as usize % 5, seed);
+        assert!(g.repeats.iter().any(|r| r.iter().any(|&k| k > 2)));
+        for p in lattice_points(&g) {
+            assert_sees_as_plain(&g, p, seed);
+        }
+    }
+}
+
+/// The plain computation: every lattice point (legal ones) tested against every other.
+fn plain_visible(g: &Grid, p: Pt) -> Vec<u32> {
+    let mut v: Vec<u32> = (0..g.corners.len() as u32)
+        .filter(|&c| {
+            let q = g.point(c);
+            q != p && g.end_allows(p, (q.0 - p.0, q.1 - p.1)) && g.segment_free(p, q)
+        })
+        .collect();
+    v.sort_unstable();
+    v
+}
+
+/// Dijkstra over the full visibility graph of the corners and both ends.
+fn plain_shortest(g: &Grid, a: Pt, b: Pt) -> Option<f64> {
+    if a == b {
+        return Some(0.0);
+    }
+    let mut pts: Vec<Pt> = (0..g.corners.len() as u32).map(|c| g.point(c)).collect();
+    pts.push(a);
+    pts.push(b);
+    let n = pts.len();
+    let (ia, ib) = (n - 2, n - 1);
+    let ok = |i: usize, j: usize| {
+        let d = (pts[j].0 - pts[i].0, pts[j].1 - pts[i].1);
+        let neg = (-d.0, -d.1);
+        let ends = (i < ia || g.end_allows(pts[i], d)) && (j < ia || g.end_allows(pts[j], neg));
+        ends && g.segment_free(pts[i], pts[j])
+    };
+    let mut dist_to = vec![f64::INFINITY; n];
+    let mut done = vec![false; n];
+    dist_to[ia] = 0.0;
+    loop {
+        let mut u = usize::MAX;
+        for i in 0..n {
+            if !done[i] && dist_to[i].is_finite() && (u == usize::MAX || dist_to[i] < dist_to[u]) {
+                u = i;
+            }
+        }
+        if u == usize::MAX {
+            return None;
+        }
+        if u == ib {
+            return Some(dist_to[ib]);
+        }
+        done[u] = true;
+        for v in 0..n {
+            if !done[v] && v != ia && ok(u, v) {
+                let d = dist_to[u] + dist(pts[u], pts[v]);
+                if d < dist_to[v] {
+                    dist_to[v] = d;
+                }
+            }
+        }
+    }
+}
+
+fn lattice_points(g: &Grid) -> Vec<Pt> {
+    let mut v = Vec::new();
+    for y in 0..=g.h {
+        for x in 0..=g.w {
+            let p = (x as f64, y as f64);
+            if g.check_point(p).is_ok() {
+                v.push(p);
+            }
+        }
+    }
+    v
+}
+
+#[test]
+fn the_scan_sees_exactly_what_segment_tests_see() {
+    for seed in 0..40u64 {
+        let fill = [0.1, 0.25, 0.4][seed as usize % 3];
+        let (g, _) = random_grid(9 + seed as usize % 5, 8, fill, seed);
+        let mut s = Stream::new(seed, 0, 0, 1);
+        let mut pts = lattice_points(&g);
+        // Off-lattice points too (multiples of 1/4, exact in f64).
+        for _ in 0..10 {
+            let p = (
+                (s.uniform() * g.w as f64 * 4.0).floor() / 4.0,
+                (s.uniform() * g.h as f64 * 4.0).floor() / 4.0,
+            );
+            if g.check_point(p).is_ok() {
+                pts.push(p);
+            }
+        }
+        for &p in &pts {
+            assert_sees_as_plain(&g, p, seed);
+        }
+    }
+}
+
+#[test]
+fn searches_give_the_lengths_of_the_full_visibility_graph() {
+    for seed in 0..60u64 {
+        let fill = [0.15, 0.3, 0.45][seed as usize % 3];
+        let (g, _) = random_grid(10, 9, fill, 100 + seed);
+        let pts = lattice_points(&g);
+        let mut s = Stream::new(seed, 0, 0, 2);
+        for _ in 0..12 {
+            let a = pts[(s.uniform() * pts.len() as f64) as usize];
+            let b = pts[(s.uniform() * pts.len() as f64) as usize];
+            let got = g.shortest(a, b, &|| false).unwrap();
+            let want = plain_shortest(&g, a, b);
+            match (&got, want) {
+                (None, None) => {}
+                (Some(f), Some(w)) => {
+                    assert!(
+                        (f.length - w).abs() <= 1e-12 * w.max(1.0),
+                        "seed {seed} {a:?}->{b:?}: {} vs {w}",
+                        f.length
+                    );
+                    let mut len = 0.0;
+                    for k in 1..f.path.len() {
+                        let (p, q) = (f.path[k - 1], f.path[k]);
+                        assert!(g.segment_free(p, q), "seed {seed}: {p:?}->{q:?} blocked");
+                        len += dist(p, q);
+                    }
+                    assert!((len - f.length).abs() <= 1e-12 * len.max(1.0));
+                    let n = f.path.len();
+                    if n >= 2 {
+                        let (d0, d1) = (
+                            (f.path[1].0 - a.0, f.path[1].1 - a.1),
+                            (b.0 - f.path[n - 2].0, b.1 - f.path[n - 2].1),
+                        );
+                        assert!(g.end_allows(a, d0) && g.end_allows(b, (-d1.0, -d1.1)));
+                    }
+                }
+                _ => panic!("seed {seed} {a:?}->{b:?}: {got:?} vs {want:?}"),
+            }
+        }
+    }
+}
+
+#[test]
+fn prepared_and_lazy_edges_and_batches_agree() {
+    let (g, cells) = random_grid(24, 20, 0.3, 7);
+    let pts = lattice_points(&g);
+    let qs: Vec<(Pt, Pt)> = (0..40)
+        .map(|i| (pts[(i * 7) % pts.len()], pts[(i * 13 + 5) % pts.len()]))
+        .collect();
+    let lazy: Vec<_> = qs
+        .iter()
+        .map(|&(a, b)| g.shortest(a, b, &|| false).unwrap())
+        .collect();
+    let h = Grid::new(24, 20, &cells).unwrap();
+    assert!(h.prepare(&|| false).unwrap().unwrap() > 0);
+    assert_eq!(h.shortest_many(&qs, &|| false).unwrap(), lazy);
+}
+
+#[test]
+fn rules_of_the_standard() {
+    // .#
+    // #.   a double corner at (1, 1): closed to crossing.
+    let g = Grid::new(2, 2, &[false, true, true, false]).unwrap();
+    assert!(!g.segment_free((0.0, 0.0), (2.0, 2.0)));
+    assert!(g.segment_free((0.0, 0.0), (1.0, 1.0)));
+    assert!(g.double_corner(1, 1));
+    // Its own cell (1, 1) is free: a legal point, leaving south-east only.
+    assert_eq!(g.check_point((1.0, 1.0)), Ok(()));
+    assert!(g.end_allows((1.0, 1.0), (1.0, 0.5)));
+    assert!(!g.end_allows((1.0, 1.0), (-1.0, -0.5)));
+    // The other diagonal: its own cell blocked, refused.
+    let g = Grid::new(2, 2, &[true, false, false, true]).unwrap();
+    assert_eq!(g.check_point((1.0, 1.0)), Err(PointError::OffDoubleCorner));
+    // Along an edge between two blocked cells, and along the border: closed.
+    let g = Grid::new(3, 2, &[true, true, false, false, false, false]).unwrap();
+    assert!(g.segment_free((0.0, 1.0), (2.0, 1.0)));
+    assert!(!g.segment_free((0.0, 0.0), (2.0, 0.0)));
+    // Along the border beside free cells: open (the border is a blocked cell's edge).
+    assert!(g.segment_free((0.0, 2.0), (3.0, 2.0)));
+    assert!(g.segment_free((3.0, 0.0), (3.0, 2.0)));
+    assert!(!g.segment_free((0.0, 0.0), (0.0, 1.0)));
+    assert_eq!(g.check_point((0.5, 0.5)), Err(PointError::Blocked));
+    assert_eq!(g.check_point((0.5, 0.0)), Err(PointError::Blocked));
+    assert_eq!(g.check_point((4.0, 0.0)), Err(PointError::OutOfBounds));
+}

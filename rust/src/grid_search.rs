@@ -1,0 +1,314 @@
+//! The queries on a grid's visibility graph (`crate::grid`): an A* over the convex corners within
+//! an ellipse a little longer than the straight line, widened until the path found lies within it;
+//! batches of queries in parallel; every corner's edges found at once (`Grid::prepare`).
+//!
+//! Twin: none; judged with `crate::grid` by its tests (Dijkstra over the full visibility graph).
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+use rayon::prelude::*;
+
+use crate::grid::{dist, Ellipse, Grid, Pt, Scratch};
+
+/// Corners whose edges `prepare` finds first, to estimate the memory of all of them.
+const PREPARE_SAMPLE: u32 = 64;
+
+/// Bytes an edge takes: its end (u32), direction and length (f64 each).
+const EDGE_BYTES: f64 = 20.0;
+
+/// How many settled nodes between two looks at `halted`.
+const HALT_EVERY: usize = 256;
+
+/// How a query widens its ellipses: the first bound, times the straight distance (plus 2
+/// cells), the factor each later one grows by, and how many pruned searches come before an
+/// unpruned one (most shortest paths on open maps are within a few percent of straight, those
+/// of mazes many times longer). Chosen by timing the GPPC bench's nine maps each way.
+const FIRST_BOUND: f64 = 1.02;
+const GROW_BOUND: f64 = 2.0;
+const PRUNED_TRIES: usize = 1;
+
+/// A search stopped by its `halted` check before it finished.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Halted;
+
+/// One query's answer: the path's points (start first; one point when start == goal) and length.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Found {
+    pub path: Vec<Pt>,
+    pub length: f64,
+}
+
+#[derive(PartialEq)]
+struct Open(f64, u32);
+impl Eq for Open {}
+impl Ord for Open {
+    fn cmp(&self, o: &Self) -> Ordering {
+        // Smallest f first, then the smallest node (a fixed order on ties).
+        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
+    }
+}
+impl PartialOrd for Open {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
+impl Grid {
+    /// Finds every corner's edges now, in parallel: Ok(the number of edges, each counted at both
+    /// ends), Ok(None) when `halted` said stop first (the edges found so far are kept), Err when
+    /// the edges would not fit in this machine's memory (estimated from a sample of corners).
+    pub fn prepare(&self, halted: &(dyn Fn() -> bool + Sync)) -> Result<Option<usize>, String> {
+        let n = self.corners.len() as u32;
+        if n == 0 {
+            return Ok(Some(0));
+        }
+        let step = (n / PREPARE_SAMPLE).max(1);
+        let sample: Vec<u32> = (0..n).step_by(step as usize).collect();
+        let found: usize = sample.par_iter().map(|&c| self.edges_of(c).to.len()).sum();
+        let per_corner = found as f64 / sample.len() as f64;
+        let bytes = (per_corner * n as f64 * EDGE_BYTES * 1.5) as u64 + n as u64 * 64;
+        crate::config::affordable(bytes).map_err(|e| format!("the edges of {n} corners: {e}"))?;
+        let stop = std::sync::atomic::AtomicBool::new(false);
+        (0..n).into_par_iter().with_min_len(64).for_each(|c| {
+            if stop.load(std::sync::atomic::Ordering::Relaxed) {
+                return;
+            }
+            if c % 64 == 0 && halted() {
+                stop.store(true, std::sync::atomic::Ordering::Relaxed);
+                return;
+            }
+            self.edges_of(c);
+        });
+        if stop.into_inner() {
+            return Ok(None);
+        }
+        Ok(Some(self.edges_found()))
+    }
+
+    /// The number of edges found so far (each counted at both ends).
+    pub fn edges_found(&self) -> usize {
+        self.edges
+            .iter()
+            .map(|e| e.get().map_or(0, |v| v.to.len()))
+            .sum()
+    }
+
+    fn take_scratch(&self) -> Scratch {
+        let n = self.corners.len();
+        self.scratch
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .pop()
+            .unwrap_or_else(|| Scratch::new(n))
+    }
+
+    fn give_scratch(&self, s: Scratch) {
+        let mut pool = self.scratch.lock().unwrap_or_else(|p| p.into_inner());
+        // Keep one per thread that asked at once, not more than the pool's threads.
+        if pool.len() < rayon::current_num_threads() + 1 {
+            pool.push(s);
+        }
+    }
+
+    /// The shortest path from `a` to `b` by the GPPC rules, both checked with
+    /// [`Grid::check_point`] first: Ok(None) when none exists, Err(Halted) when `halted` said stop.
+    pub fn shortest(
+        &self,
+        a: Pt,
+        b: Pt,
+        halted: &dyn Fn() -> bool,
+    ) -> Result<Option<Found>, Halted> {
+        if a == b {
+            return Ok(Some(Found {
+                path: vec![a],
+                length: 0.0,
+            }));
+        }
+        let d = (b.0 - a.0, b.1 - a.1);
+        if self.end_allows(a, d) && self.end_allows(b, (-d.0, -d.1)) && self.segment_free(a, b) {
+            return Ok(Some(Found {
+                path: vec![a, b],
+                length: dist(a, b),
+            }));
+        }
+        let mut s = self.take_scratch();
+        let found = self.search(a, b, &mut s, halted);
+        self.give_scratch(s);
+        found
+    }
+
+    /// Is the goal `b` reached from corner `c` (come from `from`) by a taut last segment?
+    fn reaches_goal(&self, c: u32, from: Pt, b: Pt) -> bool {
+        if !self.taut_turn(c, from, b) {
+            return false;
+        }
+        let q = self.point(c);
+        let d = (b.0 - q.0, b.1 - q.1);
+        self.taut_end(c, d) && self.end_allows(b, (-d.0, -d.1)) && self.segment_free(q, b)
+    }
+
+    /// A* over the corners from `a` to `b` (not in sight of each other), within ellipses of
+    /// growing bounds: a path no longer than a bound has all its corners inside, so a search
+    /// pruned to the ellipse finds the shortest path when it is no longer than the bound, and a
+    /// search that cut nothing off is complete.
+    fn search(
+        &self,
+        a: Pt,
+        b: Pt,
+        s: &mut Scratch,
+        halted: &dyn Fn() -> bool,
+    ) -> Result<Option<Found>, Halted> {
+        // Near-straight paths are settled by searches pruned to growing ellipses.
+        let mut bound = dist(a, b) * FIRST_BOUND + 2.0;
+        for _ in 0..PRUNED_TRIES {
+            let e = Ellipse::new(a, b, bound);
+            let (found, complete) = self.search_within(a, b, Some(&e), bound, s, halted)?;
+            match found {
+                Some(f) => return Ok(Some(f)),
+                None if complete => return Ok(None),
+                None => bound *= GROW_BOUND,
+            }
+        }
+        // Then one search unpruned from the start's corners in the last ellipse: its length L
+        // bounds the shortest, whose corners lie in the ellipse of bound L.
+        let e = Ellipse::new(a, b, bound);
+        let (found, complete) = self.search_within(a, b, Some(&e), f64::INFINITY, s, halted)?;
+        match found {
+            Some(f) if f.length <= bound || complete => Ok(Some(f)),
+            Some(f) => {
+                let last = f.length * (1.0 + 1e-9);
+                let e = Ellipse::new(a, b, last);
+                let (better, _) = self.search_within(a, b, Some(&e), last, s, halted)?;
+                Ok(better.filter(|g| g.length < f.length).or(Some(f)))
+            }
+            None if complete => Ok(None),
+            None => Ok(self.search_within(a, b, None, f64::INFINITY, s, halted)?.0),
+        }
+    }
+
+    /// One A* from the start's corners within ellipse `e` (all of them without one), nodes past
+    /// `bound` dropped: (the path, whether nothing was cut off).
+    fn search_within(
+        &self,
+        a: Pt,
+        b: Pt,
+        e: Option<&Ellipse>,
+        bound: f64,
+        s: &mut Scratch,
+        halted: &dyn Fn() -> bool,
+    ) -> Result<(Option<Found>, bool), Halted> {
+        let stamp = s.next();
+        let mut vis = std::mem::take(&mut s.visible);
+        const START: u32 = u32::MAX;
+        let mut open = BinaryHeap::new();
+        let mut cut = self.visible_within(a, e, &mut vis);
+        for &c in &vis {
+            let q = self.point(c);
+            let d = (q.0 - a.0, q.1 - a.1);
+            if !(self.taut_end(c, d) && self.end_allows(a, d)) {
+                continue;
+            }
+            let g = dist(a, q);
+            let f = g + dist(q, b);
+            if f > bound {
+                cut = true;
+                continue;
+            }
+            let i = c as usize;
+            if s.seen[i] != stamp || g < s.g[i] {
+                s.seen[i] = stamp;
+                s.g[i] = g;
+                s.parent[i] = START;
+                open.push(Open(f, c));
+            }
+        }
+        s.visible = vis;
+        let mut best = f64::INFINITY;
+        let mut best_last = START;
+        let mut settled = 0usize;
+        while let Some(Open(f, c)) = open.pop() {
+            if f >= best {
+                break;
+            }
+            let i = c as usize;
+            if s.closed[i] == stamp {
+                continue;
+            }
+            s.closed[i] = stamp;
+            settled += 1;
+            if settled % HALT_EVERY == 0 && halted() {
+                return Err(Halted);
+            }
+            let here = self.point(c);
+            let from = if s.parent[i] == START {
+                a
+            } else {
+                self.point(s.parent[i])
+            };
+            let g = s.g[i];
+            let total = g + dist(here, b);
+            if total < best && self.reaches_goal(c, from, b) {
+                best = total;
+                best_last = c;
+            }
+            let edges = self.edges_of(c);
+            let arcs = if s.parent[i] == START {
+                [0..edges.to.len(), 0..0]
+            } else {
+                self.turn_arc(edges, c, from)
+            };
+            for k in arcs.into_iter().flatten() {
+                let n = edges.to[k];
+                let j = n as usize;
+                if s.closed[j] == stamp {
+                    continue;
+                }
+                let q = self.point(n);
+                if !self.taut_turn(c, from, q) {
+                    continue;
+                }
+                let gn = g + edges.length[k];
+                if s.seen[j] != stamp || gn < s.g[j] {
+                    let f = gn + dist(q, b);
+                    if f > bound {
+                        cut = true;
+                        continue;
+                    }
+                    s.seen[j] = stamp;
+                    s.g[j] = gn;
+                    s.parent[j] = c;
+                    if f < best {
+                        open.push(Open(f, n));
+                    }
+                }
+            }
+        }
+        if best_last == START {
+            return Ok((None, !cut));
+        }
+        let mut path = vec![b];
+        let mut c = best_last;
+        while c != START {
+            path.push(self.point(c));
+            c = s.parent[c as usize];
+        }
+        path.push(a);
+        path.reverse();
+        Ok((Some(Found { path, length: best }), !cut))
+    }
+
+    /// Many queries at once, in parallel: one answer per (start, goal), in order; Err(Halted) when
+    /// `halted` said stop before all were answered.
+    pub fn shortest_many(
+        &self,
+        queries: &[(Pt, Pt)],
+        halted: &(dyn Fn() -> bool + Sync),
+    ) -> Result<Vec<Option<Found>>, Halted> {
+        queries
+            .par_iter()
+            .with_min_len(4)
+            .map(|&(a, b)| self.shortest(a, b, halted))
+            .collect()
+    }
+}
