@@ -7,7 +7,7 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion, Throughput};
 use gapath_rs::config::{Config, Method};
 use gapath_rs::environment::Environment;
-use gapath_rs::fitness::cost;
+use gapath_rs::fitness::{cost, Costing};
 use gapath_rs::geometry::{Shape, P2};
 use gapath_rs::operators;
 use gapath_rs::rng::Stream;
@@ -40,7 +40,7 @@ fn random_paths(count: usize, len: usize, seed: u64) -> Vec<Vec<P2>> {
 
 fn population_fitness(c: &mut Criterion) {
     let mut g = c.benchmark_group("population_fitness");
-    let w = [1.0, 0.02, 10.0, 0.0];
+    let w = Costing::plain([1.0, 0.02, 10.0, 0.0]);
     for n_obs in [10, 1000] {
         let env = squares(n_obs, 1);
         for pop in [16, 256, 4096] {
@@ -79,7 +79,7 @@ fn segment_checks(c: &mut Criterion) {
 
 fn operator_benches(c: &mut Criterion) {
     let env = squares(10, 5);
-    let w = [1.0, 0.02, 10.0, 0.0];
+    let w = Costing::plain([1.0, 0.02, 10.0, 0.0]);
     let (s0, t) = (P2::new(5.0, 5.0), P2::new(495.0, 495.0));
     let mut g = c.benchmark_group("operators");
     g.bench_function("visibility_chromosome", |b| {
@@ -156,6 +156,8 @@ fn whole_plans(c: &mut Criterion) {
                     method,
                     cfg: &cfg,
                     seed: 0,
+                    drive: None,
+                    traffic: None,
                     interrupt: None,
                 };
                 b.iter(|| gapath_rs::run(&problem, None).length)

@@ -337,10 +337,9 @@ pub fn union_covers(
     let covered = covers_in_frames(
         contacts.len(),
         |i| (&shapes[contacts[i]], a, b),
-        |_, _| true,
+        (|_, _| true, &[]),
         bounds,
         (a, b),
-        &[],
         tol,
         scratch,
     );
@@ -351,20 +350,18 @@ pub fn union_covers(
 /// The union test of [`union_covers`] when the contacts move: contact i is `contact(i)` = its
 /// shape and the robot's segment in that shape's frame (where the robot sweeps a − v·t → b −
 /// v·(t + span) for an obstacle at velocity v); `present(i, τ)` says whether it is there at the
-/// leg's fraction τ (where it is not, it is left out). Each frame's segment is linear in the one
-/// parameter τ of the leg, so the contact events of every frame, with `instants` (the fractions
-/// where an obstacle appears or disappears), cut the leg into pieces on which every contact's set
+/// leg's fraction τ (where it is not, it is left out), and `instants` are the fractions where an
+/// obstacle appears or disappears (both make `presence`). Each frame's segment is linear in the one
+/// parameter τ of the leg, so the contact events of every frame, with `instants`, cut the leg into pieces on which every contact's set
 /// of edges within `tol` is constant; a piece is blocked when the tangent cones at its midpoint
 /// cover every direction. `robot` is the leg in the world (the bounds' frame); when it and every
 /// frame's segment are single points, the one instant is tested.
-#[allow(clippy::too_many_arguments)] // the contacts, their presence, the frame and the scratch
 pub fn covers_in_frames<'s>(
     n: usize,
     contact: impl Fn(usize) -> (&'s Shape, P2, P2),
-    present: impl Fn(usize, f64) -> bool,
+    (present, instants): (impl Fn(usize, f64) -> bool, &[f64]),
     bounds: [f64; 4],
     (a, b): (P2, P2),
-    instants: &[f64],
     tol: f64,
     scratch: &mut Scratch,
 ) -> bool {

@@ -17,13 +17,11 @@ use parry2d_f64::math::Pose2;
 use parry2d_f64::shape::SharedShape;
 
 use crate::broad_phase::{to_parry, BroadPhase, CornerGrid};
-use crate::config::Drive;
 use crate::contact;
 use crate::edge_grid::{EdgeGrid, EDGE_GRID_MIN};
 use crate::footprint::Footprint;
 use crate::geometry::{Corner, Shape, P2, TOL_REL};
 use crate::memo::{remembered, Fx, Remembered};
-use crate::motion::Traffic;
 use crate::tolerance::tolerance_problem;
 
 /// Detour vertices sit this far (relative to the workspace diagonal) outside the clearance boundary.
@@ -167,15 +165,9 @@ pub struct Environment {
     pub safety_margin: f64,
     /// Soft: clearances below this are penalised by the fitness (0: off), workspace units.
     pub preferred_clearance: f64,
-    /// Drivable paths: the fitness costs the smoothed path of this turning radius (and headings),
-    /// see `crate::smoothing` (`None`: the polyline).
-    pub drive: Option<Drive>,
     /// The robot's footprint, inset by `tol` (touching allowed), checked along the drivable
     /// pieces beside the disc (`crate::footprint`; `None`: the disc alone).
     pub footprint: Option<Footprint>,
-    /// Planning in time: the moving obstacles' known motion and the robot's pace; the fitness then
-    /// costs a path by its earliest arrival (see `crate::motion::Traffic`; `None`: by length).
-    pub traffic: Option<Box<Traffic>>,
     /// Workspace diagonal, the length scale of every relative constant.
     pub diag: f64,
     /// Grazing tolerance `TOL_REL * diag`.
@@ -340,9 +332,7 @@ impl Environment {
             robot_radius,
             safety_margin,
             preferred_clearance,
-            drive: None,
             footprint: None,
-            traffic: None,
             diag,
             tol,
             broad,
@@ -413,19 +403,6 @@ impl Environment {
             self.roadmap_edges = (0..self.corners.len()).map(|_| OnceLock::new()).collect();
         }
         Ok(self)
-    }
-
-    /// This environment with `traffic` (the fitness then costs a path by its earliest arrival among
-    /// the movers, see [`Traffic`]).
-    pub fn with_traffic(mut self, traffic: Option<Traffic>) -> Self {
-        self.traffic = traffic.map(Box::new);
-        self
-    }
-
-    /// This environment with `drive` (the fitness then costs smoothed paths, see [`Drive`]).
-    pub fn with_drive(mut self, drive: Option<Drive>) -> Self {
-        self.drive = drive;
-        self
     }
 
     /// This environment with the robot's `footprint` (robot frame), kept inset by `tol`.

@@ -4,12 +4,44 @@
 
 use std::f64::consts::PI;
 
+use crate::config::Drive;
 use crate::environment::Environment;
 use crate::geometry::P2;
+use crate::motion::Traffic;
 use std::cell::RefCell;
 
 use crate::metrics::{canonicalize, is_canonical, path_length, total_turning};
 use crate::smoothing::drive_cost;
+
+/// How the fitness costs a path beside the workspace: Eq. 1's weights (length, smoothness,
+/// feasibility, clearance) and, beyond the paper, the drive whose smoothed path is costed and the
+/// traffic whose earliest arrival is. The workspace (`Environment`) holds only what is where.
+#[derive(Clone, Copy)]
+pub struct Costing<'a> {
+    pub weights: [f64; 4],
+    /// Drivable paths: the smoothed path of this turning radius (and headings) is costed
+    /// (`None`: the polyline).
+    pub drive: Option<Drive>,
+    /// Planning in time: a free path is costed by its earliest arrival among these movers
+    /// (`None`: by length).
+    pub traffic: Option<&'a Traffic>,
+}
+
+impl Costing<'_> {
+    /// The paper's costing: Eq. 1 with `weights`, of the polyline, by length.
+    pub fn plain(weights: [f64; 4]) -> Costing<'static> {
+        Costing {
+            weights,
+            drive: None,
+            traffic: None,
+        }
+    }
+
+    /// This costing with other weights.
+    pub fn with_weights(self, weights: [f64; 4]) -> Self {
+        Costing { weights, ..self }
+    }
+}
 
 thread_local! {
     /// The canonical form of the path being costed (reused: no allocation per evaluation).
@@ -20,14 +52,14 @@ thread_local! {
 /// turning, see the README's notes), on the canonical path: D the workspace diagonal, θ the total
 /// turning in radians and k the number of infeasible segments. Dimensionless; lower is better.
 /// Duplicate or collinear waypoints change none of the terms.
-pub fn cost(env: &Environment, weights: &[f64; 4], path: &[P2]) -> f64 {
+pub fn cost(env: &Environment, costing: &Costing, path: &[P2]) -> f64 {
     if is_canonical(path, env.tol) {
-        return terms(env, weights, path, env.count_infeasible(path));
+        return terms(env, costing, path, env.count_infeasible(path));
     }
     CANONICAL.with(|c| {
         let c = &mut *c.borrow_mut();
         canonicalize(path, env.tol, c);
-        terms(env, weights, c, env.count_infeasible(c))
+        terms(env, costing, c, env.count_infeasible(c))
     })
 }
 
@@ -38,8 +70,9 @@ pub fn cost(env: &Environment, weights: &[f64; 4], path: &[P2]) -> f64 {
 /// length is the distance equivalent of its earliest arrival, and one with no schedule counts one
 /// more infeasible segment (see `crate::timing::Traffic`).
 #[inline]
-pub fn terms(env: &Environment, weights: &[f64; 4], path: &[P2], infeasible: usize) -> f64 {
-    let (mut length, undrivable) = match env.drive {
+pub fn terms(env: &Environment, costing: &Costing, path: &[P2], infeasible: usize) -> f64 {
+    let weights = &costing.weights;
+    let (mut length, undrivable) = match costing.drive {
         Some(d) => drive_cost(
             env,
             path,
@@ -51,7 +84,7 @@ pub fn terms(env: &Environment, weights: &[f64; 4], path: &[P2], infeasible: usi
         None => (path_length(path), 0),
     };
     let mut untimed = 0;
-    if let Some(traffic) = &env.traffic {
+    if let Some(traffic) = costing.traffic {
         if infeasible + undrivable == 0 {
             let (l, failed) = traffic.arrival_length(env, path, length);
             length = l;
@@ -76,14 +109,14 @@ pub fn terms(env: &Environment, weights: &[f64; 4], path: &[P2], infeasible: usi
 /// in parallel (rayon); in path order whatever the thread count.
 pub fn evaluate_population(
     env: &Environment,
-    weights: &[f64; 4],
+    costing: &Costing,
     paths: &[P2],
     len: usize,
 ) -> Vec<f64> {
     use rayon::prelude::*;
     paths
         .par_chunks(len)
-        .map(|p| cost(env, weights, p))
+        .map(|p| cost(env, costing, p))
         .collect()
 }
 
@@ -106,7 +139,7 @@ mod tests {
             0.0,
         )
         .unwrap();
-        let w = [1.0, 0.0, 10.0, 0.0];
+        let w = Costing::plain([1.0, 0.0, 10.0, 0.0]);
         let free = [P2::new(0.0, 0.0), P2::new(30.0, 0.0)];
         let hit = [P2::new(0.0, 15.0), P2::new(30.0, 15.0)];
         assert!((cost(&env, &w, &free) - 30.0 / 50.0).abs() < 1e-15);
@@ -126,7 +159,7 @@ mod tests {
             2.0,
         )
         .unwrap();
-        let w = [1.0, 0.5, 10.0, 1.0];
+        let w = Costing::plain([1.0, 0.5, 10.0, 1.0]);
         let p = [P2::new(0.0, 0.0), P2::new(21.0, 9.0), P2::new(25.0, 30.0)];
         let padded = [
             P2::new(0.0, 0.0),

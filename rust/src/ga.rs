@@ -7,11 +7,13 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
+use crate::config::Drive;
 use crate::config::{Config, Method};
 use crate::environment::Environment;
-use crate::fitness::cost;
+use crate::fitness::{cost, Costing};
 use crate::geometry::{cmp_f64, P2};
 use crate::metrics::{canonicalize, max_turn, path_length, smoothness, total_turning, travel_time};
+use crate::motion::Traffic;
 use crate::operators::*;
 use crate::rng::{streams, Stream};
 use crate::roadmap::{roadmap_path_until, roadmap_tree};
@@ -73,12 +75,26 @@ pub struct Problem<'a> {
     pub method: Method,
     pub cfg: &'a Config,
     pub seed: u64,
+    /// Drivable paths: the fitness costs the smoothed path of this drive (`None`: the polyline).
+    pub drive: Option<Drive>,
+    /// Planning in time: the fitness costs a free path by its earliest arrival among these
+    /// movers (`None`: by length).
+    pub traffic: Option<&'a Traffic>,
     /// Asked between individuals and pairs: true when the run must stop at once (Ctrl-C). Such a
     /// run ends with status `Interrupted`.
     pub interrupt: Option<&'a (dyn Fn() -> bool + Sync)>,
 }
 
-impl Problem<'_> {
+impl<'a> Problem<'a> {
+    /// How the fitness costs a path here: the config's weights, the drive and the traffic.
+    pub fn costing(&self) -> Costing<'a> {
+        Costing {
+            weights: self.cfg.weights,
+            drive: self.drive,
+            traffic: self.traffic,
+        }
+    }
+
     /// Where the repairs take their detours: the paper's blob graphs for its methods, the prepared
     /// roadmap for method ours.
     pub fn detours(&self) -> Detours {
@@ -245,6 +261,7 @@ pub fn initial_population(p: &Problem, seeded: &[Vec<P2>], started: Instant) -> 
         ..
     } = *p;
     let halted = || p.halted(started);
+    let costing = p.costing();
     let via = via_chromosomes(p, seeded, started);
     let make = |i: usize| {
         let mut s = Stream::new(seed, 0, i as u64, streams::INIT);
@@ -266,7 +283,7 @@ pub fn initial_population(p: &Problem, seeded: &[Vec<P2>], started: Instant) -> 
                 &halted,
             ),
         };
-        let c = cost(env, &cfg.weights, &path);
+        let c = cost(env, &costing, &path);
         Individual { path, cost: c }
     };
     build(cfg.population_size, make)
@@ -297,7 +314,7 @@ pub fn roadmap_seeds(p: &Problem, started: Instant) -> (Vec<Vec<P2>>, bool) {
         return (Vec::new(), !halted() && env.roadmap_complete());
     };
     let mut seeds = vec![chromosome(shortest)];
-    if let Some(traffic) = &env.traffic {
+    if let Some(traffic) = p.traffic {
         // Planning in time: the earliest arrival through the roadmap's corners (safe intervals,
         // exact waits), as a route the GA times as it times every path; then the roadmap's
         // routes around where the movers will be (behind them).
@@ -341,7 +358,7 @@ pub fn roadmap_seeds(p: &Problem, started: Instant) -> (Vec<Vec<P2>>, bool) {
 /// The population of straight chromosomes [S, T] (what a run reports when T is proven unreachable).
 fn straight_population(p: &Problem) -> Vec<Individual> {
     let path = vec![p.start, p.goal];
-    let c = cost(p.env, &p.cfg.weights, &path);
+    let c = cost(p.env, &p.costing(), &path);
     vec![Individual { path, cost: c }; p.cfg.population_size]
 }
 
@@ -381,10 +398,11 @@ pub fn warm_population(
         ..
     } = *p;
     let halted = || p.halted(started);
+    let costing = p.costing();
     let make = |i: usize| {
         let mut s = Stream::new(seed, 0, i as u64, streams::INIT);
         if let Some(path) = seeded.get(i) {
-            let c = cost(env, &cfg.weights, path);
+            let c = cost(env, &costing, path);
             return Individual {
                 path: path.clone(),
                 cost: c,
@@ -402,7 +420,7 @@ pub fn warm_population(
             obstacle_avoidance(env, &mut path, p.detours(), &halted);
             tighten(env, &mut path, p.detours(), &halted);
         }
-        let c = cost(env, &cfg.weights, &path);
+        let c = cost(env, &costing, &path);
         Individual { path, cost: c }
     };
     build(cfg.population_size, make)
@@ -424,6 +442,7 @@ pub fn breed_pair(
     } = *p;
     let mut s = Stream::new(p.seed, gen, k, streams::BREED);
     let halted = || p.halted(started);
+    let costing = p.costing();
     let (i1, i2) = (rank_select(order, &mut s), rank_select(order, &mut s));
     if p.halted(started) {
         // Out of time: the parents go on as they are.
@@ -447,23 +466,23 @@ pub fn breed_pair(
         let c = match method {
             Method::Traditional => {
                 mutations += uniform_mutation(env, &mut path, cfg.mutation_rate, &mut s);
-                cost(env, &cfg.weights, &path)
+                cost(env, &costing, &path)
             }
             Method::Proposed | Method::Ours => {
                 repair_genes(env, &mut path, &mut s);
                 obstacle_avoidance(env, &mut path, p.detours(), &halted);
                 let mut f = Feasibility::of(env, &path);
-                let mut c = Feasibility::cost(env, &cfg.weights, &path, f.blocked());
+                let mut c = Feasibility::cost(env, &costing, &path, f.blocked());
                 mutations += shortest_path_mutation_tracked(
                     env,
-                    &cfg.weights,
+                    &costing,
                     &mut path,
                     &mut c,
                     &mut f,
                     cfg.mutation_rate,
                     &mut s,
                 );
-                position_update_tracked(env, &cfg.weights, &mut path, &mut c, &mut f, &mut s);
+                position_update_tracked(env, &costing, &mut path, &mut c, &mut f, &mut s);
                 c
             }
         };
@@ -509,7 +528,7 @@ fn polish_in_time(
     env: &Environment,
     traffic: &crate::motion::Traffic,
     best: Individual,
-    cfg: &Config,
+    costing: &Costing,
     seed: u64,
 ) -> Individual {
     let pace = traffic.pace;
@@ -532,7 +551,7 @@ fn polish_in_time(
         pace,
         (timing::POLISH_TRIES, seed),
     );
-    let c = cost(env, &cfg.weights, &refined.path);
+    let c = cost(env, costing, &refined.path);
     if c < best.cost {
         Individual {
             path: refined.path,
@@ -707,8 +726,8 @@ pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
     };
     let mut best = pop[order[0]].clone();
     if method == Method::Ours && !p.halted(t0) {
-        if let Some(traffic) = &env.traffic {
-            best = polish_in_time(env, traffic, best, cfg, p.seed);
+        if let Some(traffic) = p.traffic {
+            best = polish_in_time(env, traffic, best, &p.costing(), p.seed);
         }
     }
     let mut path = Vec::with_capacity(best.path.len());

@@ -160,7 +160,11 @@ mod layers {
                 }
             }
         }
-        assert!(long.is_empty(), "modules over 800 lines:\n{}", long.join("\n"));
+        assert!(
+            long.is_empty(),
+            "modules over 800 lines:\n{}",
+            long.join("\n")
+        );
     }
 
     #[test]

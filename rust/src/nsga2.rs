@@ -441,13 +441,11 @@ pub fn clearance_path(
 /// Breeds pair k of generation `gen` (stream (seed, gen, k, BREED)): two tournaments, middle
 /// crossover with probability `crossover_rate`, then per child [`mutate`], gene repair and
 /// obstacle-avoidance repair (the roadmap's detours), scored. One child when `one_child`.
-#[allow(clippy::too_many_arguments)] // the run's state, passed as the GA loop's breed_pair does
 pub fn breed_pair(
     p: &ParetoProblem,
     pop: &[Scored],
     ranks: &[(usize, usize, f64)],
-    gen: u64,
-    k: u64,
+    (gen, k): (u64, u64),
     one_child: bool,
     shortest: f64,
     started: Instant,
@@ -645,7 +643,7 @@ pub fn run(p: &ParetoProblem) -> ParetoRun {
         let pairs = n.div_ceil(2);
         let breed = |k: usize| {
             let one = 2 * k + 1 == n;
-            breed_pair(p, &pop, &ranks, gen as u64, k as u64, one, shortest, t0)
+            breed_pair(p, &pop, &ranks, (gen as u64, k as u64), one, shortest, t0)
         };
         let children: Vec<Vec<Scored>> = if parallel(pairs) {
             (0..pairs).into_par_iter().map(breed).collect()

@@ -4,7 +4,7 @@
 //! which carry the feasibility count from one tried gene to the next (same results, fewer tests).
 
 use crate::environment::Environment;
-use crate::fitness::{cost, terms};
+use crate::fitness::{cost, terms, Costing};
 use crate::geometry::{cmp_f64, dist, P2};
 use crate::metrics::is_canonical;
 use crate::rng::Stream;
@@ -308,11 +308,11 @@ impl Feasibility {
     }
 
     /// The cost of `path` whose segments are those of `self` except the ones counted in `blocked`.
-    pub fn cost(env: &Environment, weights: &[f64; 4], path: &[P2], blocked: usize) -> f64 {
+    pub fn cost(env: &Environment, costing: &Costing, path: &[P2], blocked: usize) -> f64 {
         if is_canonical(path, env.tol) {
-            terms(env, weights, path, blocked)
+            terms(env, costing, path, blocked)
         } else {
-            cost(env, weights, path)
+            cost(env, costing, path)
         }
     }
 }
@@ -320,7 +320,7 @@ impl Feasibility {
 /// Replaces gene i by `q` if that does not raise the cost; true when kept.
 fn try_gene(
     env: &Environment,
-    w: &[f64; 4],
+    costing: &Costing,
     path: &mut [P2],
     cost: &mut f64,
     f: &mut Feasibility,
@@ -334,7 +334,7 @@ fn try_gene(
     let blocked = f.blocked - usize::from(!f.free[i - 1]) - usize::from(!f.free[i])
         + usize::from(!nl)
         + usize::from(!nr);
-    let c = Feasibility::cost(env, w, path, blocked);
+    let c = Feasibility::cost(env, costing, path, blocked);
     if c <= *cost {
         *cost = c;
         f.free[i - 1] = nl;
@@ -352,20 +352,20 @@ fn try_gene(
 /// rise. Returns the number of mutations tried.
 pub fn shortest_path_mutation(
     env: &Environment,
-    weights: &[f64; 4],
+    costing: &Costing,
     path: &mut [P2],
     path_cost: &mut f64,
     rate: f64,
     s: &mut Stream,
 ) -> usize {
     let mut f = Feasibility::of(env, path);
-    shortest_path_mutation_tracked(env, weights, path, path_cost, &mut f, rate, s)
+    shortest_path_mutation_tracked(env, costing, path, path_cost, &mut f, rate, s)
 }
 
 /// [`shortest_path_mutation`] with the path's segment feasibility already known.
 pub fn shortest_path_mutation_tracked(
     env: &Environment,
-    weights: &[f64; 4],
+    costing: &Costing,
     path: &mut [P2],
     path_cost: &mut f64,
     f: &mut Feasibility,
@@ -395,7 +395,7 @@ pub fn shortest_path_mutation_tracked(
             let dy = s.range(-h2, h2);
             P2::new(v.x + dx, v.y + dy)
         };
-        try_gene(env, weights, path, path_cost, f, i, env.clamp(cand));
+        try_gene(env, costing, path, path_cost, f, i, env.clamp(cand));
     }
     count
 }
@@ -406,19 +406,19 @@ pub fn shortest_path_mutation_tracked(
 /// dropped if that does not raise the cost.
 pub fn position_update(
     env: &Environment,
-    weights: &[f64; 4],
+    costing: &Costing,
     path: &mut Vec<P2>,
     path_cost: &mut f64,
     s: &mut Stream,
 ) {
     let mut f = Feasibility::of(env, path);
-    position_update_tracked(env, weights, path, path_cost, &mut f, s)
+    position_update_tracked(env, costing, path, path_cost, &mut f, s)
 }
 
 /// [`position_update`] with the path's segment feasibility already known.
 pub fn position_update_tracked(
     env: &Environment,
-    weights: &[f64; 4],
+    costing: &Costing,
     path: &mut Vec<P2>,
     path_cost: &mut f64,
     f: &mut Feasibility,
@@ -434,7 +434,7 @@ pub fn position_update_tracked(
         if env.segment_free_seen(a, b) {
             path.remove(i);
             let blocked = f.blocked - usize::from(!f.free[i - 1]) - usize::from(!f.free[i]);
-            let c = Feasibility::cost(env, weights, path, blocked);
+            let c = Feasibility::cost(env, costing, path, blocked);
             if c <= *path_cost {
                 *path_cost = c;
                 f.free.remove(i);
@@ -462,7 +462,7 @@ pub fn position_update_tracked(
             p.x + (alpha * uax + beta * ubx),
             p.y + (alpha * uay + beta * uby),
         ));
-        try_gene(env, weights, path, path_cost, f, i, q);
+        try_gene(env, costing, path, path_cost, f, i, q);
     }
 }
 
@@ -548,7 +548,7 @@ mod tests {
     #[test]
     fn greedy_operators_never_raise_cost() {
         let e = env();
-        let w = [1.0, 0.02, 10.0, 0.0];
+        let w = Costing::plain([1.0, 0.02, 10.0, 0.0]);
         let mut st = Stream::new(3, 0, 0, 2);
         for _ in 0..50 {
             let mut p = random_chromosome(&e, P2::new(10.0, 50.0), P2::new(90.0, 50.0), 6, &mut st);

@@ -103,10 +103,9 @@ pub fn union_blocks(env: &Environment, movers: &[Mover], a: P2, b: P2, t: f64, s
         crate::contact::covers_in_frames(
             ns + touching.len(),
             contact,
-            present,
+            (present, &s.instants),
             env.bounds,
             (a, b),
-            &s.instants,
             env.tol,
             &mut s.union,
         )

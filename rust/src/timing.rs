@@ -325,6 +325,7 @@ mod tests {
 
     #[test]
     fn with_traffic_the_fitness_costs_the_arrival() {
+        use crate::fitness::Costing;
         let env = Environment::new([0.0, 0.0, 100.0, 100.0], vec![], 1.0).unwrap();
         let m = crossing_square();
         let pace = Pace {
@@ -334,31 +335,35 @@ mod tests {
         };
         let path = [P2::new(10.0, 50.0), P2::new(90.0, 50.0)];
         let w = [1.0, 0.0, 10.0, 0.0];
-        let timed = Environment::new([0.0, 0.0, 100.0, 100.0], vec![], 1.0)
-            .unwrap()
-            .with_traffic(Some(Traffic {
-                movers: vec![m.clone()],
-                t0: 0.0,
-                pace,
-            }));
+        let traffic = Traffic {
+            movers: vec![m.clone()],
+            t0: 0.0,
+            pace,
+        };
+        let timed = Costing {
+            traffic: Some(&traffic),
+            ..Costing::plain(w)
+        };
         let t = time_path(&env, std::slice::from_ref(&m), &path, 0.0, 10.0, 0.1, 20.0).unwrap();
         let want = t.arrival() * 10.0 / env.diag;
-        assert_eq!(crate::fitness::cost(&timed, &w, &path), want);
-        assert!(want > crate::fitness::cost(&env, &w, &path));
+        assert_eq!(crate::fitness::cost(&env, &timed, &path), want);
+        assert!(want > crate::fitness::cost(&env, &Costing::plain(w), &path));
         // No schedule within the waits: one more infeasible segment.
-        let stuck = Environment::new([0.0, 0.0, 100.0, 100.0], vec![], 1.0)
-            .unwrap()
-            .with_traffic(Some(Traffic {
-                movers: vec![Mover {
-                    shape: Shape::rect(P2::new(40.0, 0.0), P2::new(60.0, 100.0)).unwrap(),
-                    velocity: P2::new(0.0, 0.0),
-                    appears: f64::NEG_INFINITY,
-                    disappears: f64::INFINITY,
-                }],
-                t0: 0.0,
-                pace,
-            }));
-        let c = crate::fitness::cost(&stuck, &w, &path);
+        let wall = Traffic {
+            movers: vec![Mover {
+                shape: Shape::rect(P2::new(40.0, 0.0), P2::new(60.0, 100.0)).unwrap(),
+                velocity: P2::new(0.0, 0.0),
+                appears: f64::NEG_INFINITY,
+                disappears: f64::INFINITY,
+            }],
+            t0: 0.0,
+            pace,
+        };
+        let stuck = Costing {
+            traffic: Some(&wall),
+            ..Costing::plain(w)
+        };
+        let c = crate::fitness::cost(&env, &stuck, &path);
         assert_eq!(c, 80.0 / env.diag + 10.0);
     }
 }

@@ -10,6 +10,7 @@ use crate::config::{Drive, Reverse};
 use crate::environment::{give_up, Environment, BUILD_HALTED};
 use crate::footprint::Footprint;
 use crate::geometry::{Shape, P2};
+use crate::motion::Traffic;
 use crate::{fitness, sweep, visibility};
 use pyo3::exceptions::{PyMemoryError, PyTimeoutError, PyTypeError};
 
@@ -19,9 +20,22 @@ use pyo3::exceptions::{PyMemoryError, PyTimeoutError, PyTypeError};
 #[pyclass(name = "Environment", module = "gapath_rs._core", frozen)]
 pub struct PyEnvironment {
     pub env: Environment,
+    /// The drive the fitness costs smoothed paths of (`crate::fitness::Costing`).
+    pub drive: Option<Drive>,
+    /// The movers and pace the fitness costs arrivals among (`crate::fitness::Costing`).
+    pub traffic: Option<Box<Traffic>>,
 }
 
 impl PyEnvironment {
+    /// How the fitness costs a path on this environment with `weights` (its drive and traffic).
+    pub fn costing(&self, weights: [f64; 4]) -> fitness::Costing<'_> {
+        fitness::Costing {
+            weights,
+            drive: self.drive,
+            traffic: self.traffic.as_deref(),
+        }
+    }
+
     fn obstacle_index(&self, k: usize) -> PyResult<usize> {
         if k >= self.env.obstacles.len() {
             return Err(err(format!("obstacle index {k} out of range")));
@@ -96,11 +110,7 @@ impl PyEnvironment {
                     preferred_clearance,
                     &halted,
                 )
-                .map(|e| {
-                    e.with_drive(drive)
-                        .with_traffic(traffic)
-                        .with_footprint(footprint)
-                })
+                .map(|e| e.with_footprint(footprint))
             })
         })?;
         let env = watch.outcome(env)?;
@@ -108,6 +118,8 @@ impl PyEnvironment {
             Err(e) if e == BUILD_HALTED => Err(PyTimeoutError::new_err(BUILD_HALTED)),
             env => Ok(PyEnvironment {
                 env: env.map_err(err)?,
+                drive,
+                traffic: traffic.map(Box::new),
             }),
         }
     }
@@ -277,7 +289,7 @@ impl PyEnvironment {
     fn cost(&self, weights: [f64; 4], path: Vec<(f64, f64)>) -> PyResult<f64> {
         let p = fpts(&path, "path")?;
         guarded("Environment.cost", || {
-            fitness::cost(&self.env, &weights, &p)
+            fitness::cost(&self.env, &self.costing(weights), &p)
         })
     }
 
@@ -314,10 +326,10 @@ impl PyEnvironment {
                 i % shape[1]
             )));
         }
-        let env = &self.env;
+        let (env, costing) = (&self.env, self.costing(weights));
         let costs = py.detach(|| {
             guarded("Environment.evaluate_population", || {
-                fitness::evaluate_population(env, &weights, &flat, shape[1])
+                fitness::evaluate_population(env, &costing, &flat, shape[1])
             })
         })?;
         Ok(costs.into_pyarray(py))

@@ -135,7 +135,7 @@ fn validated(config: Config) -> PyResult<Config> {
 
 /// An error unless `env` was built with the config's turning radius and headings (the fitness
 /// reads them from the environment).
-fn same_drive(env: &crate::Environment, cfg: &Config) -> Result<(), String> {
+fn same_drive(env: &PyEnvironment, cfg: &Config) -> Result<(), String> {
     let drive = Drive::new(cfg.min_turn_radius, cfg.start_heading, cfg.goal_heading)?;
     // Reversing, like the footprint, belongs to the environment: compared without it.
     let forward = |d: Option<Drive>| d.map(|d| d.with_reverse(None));
@@ -164,8 +164,8 @@ pub fn plan(
     population: Option<PyRef<'_, PyPopulation>>,
 ) -> PyResult<PyRun> {
     let cfg = validated(config)?;
+    same_drive(env, &cfg).map_err(err)?;
     let e = &env.env;
-    same_drive(e, &cfg).map_err(err)?;
     e.check_endpoint(pt(start), "start").map_err(err)?;
     e.check_endpoint(pt(goal), "goal").map_err(err)?;
     let previous = population.as_ref().map(|p| p.paths.as_slice());
@@ -178,6 +178,8 @@ pub fn plan(
         method: method.0,
         cfg: &cfg,
         seed,
+        drive: env.drive,
+        traffic: env.traffic.as_deref(),
         interrupt: Some(&interrupt),
     };
     let run = py.detach(|| guarded("plan", || ga::run(&problem, previous)))?;
@@ -196,8 +198,8 @@ pub fn plan_many(
     use rayon::prelude::*;
     let cfg = validated(config)?;
     for (i, (env, start, goal, _)) in tasks.iter().enumerate() {
+        same_drive(env.get(), &cfg).map_err(|m| err(format!("scenarios[{i}]: {m}")))?;
         let e = &env.get().env;
-        same_drive(e, &cfg).map_err(|m| err(format!("scenarios[{i}]: {m}")))?;
         for (p, name) in [(start, "start"), (goal, "goal")] {
             e.check_endpoint(pt(*p), name)
                 .map_err(|m| err(format!("scenarios[{i}]: {m}")))?;
@@ -211,13 +213,16 @@ pub fn plan_many(
             tasks
                 .par_iter()
                 .map(|(env, start, goal, seed)| {
+                    let env = env.get();
                     let problem = Problem {
-                        env: &env.get().env,
+                        env: &env.env,
                         start: pt(*start),
                         goal: pt(*goal),
                         method: method.0,
                         cfg: &cfg,
                         seed: *seed,
+                        drive: env.drive,
+                        traffic: env.traffic.as_deref(),
                         interrupt: Some(&interrupt),
                     };
                     ga::run(&problem, None)

@@ -93,7 +93,8 @@ fn run_operator(
     if needs_interior && p.len() < 2 {
         return Err(err("path: needs at least 2 points".into()));
     }
-    let mut c = fitness::cost(e, &weights, &p);
+    let costing = env.costing(weights);
+    let mut c = fitness::cost(e, &costing, &p);
     let count = match name {
         "random_chromosome" => {
             p = operators::random_chromosome(e, pt(start), pt(goal), n, &mut s);
@@ -117,10 +118,10 @@ fn run_operator(
             0
         }
         "shortest_path_mutation" => {
-            operators::shortest_path_mutation(e, &weights, &mut p, &mut c, rate, &mut s)
+            operators::shortest_path_mutation(e, &costing, &mut p, &mut c, rate, &mut s)
         }
         "position_update" => {
-            operators::position_update(e, &weights, &mut p, &mut c, &mut s);
+            operators::position_update(e, &costing, &mut p, &mut c, &mut s);
             0
         }
         other => return Err(err(format!("unknown operator {other:?}"))),

@@ -12,6 +12,8 @@ fn run(e: &Environment, start: P2, goal: P2, method: Method, cfg: &Config, seed:
             method,
             cfg,
             seed,
+            drive: None,
+            traffic: None,
             interrupt: None,
         },
         None,
@@ -66,6 +68,8 @@ fn ours_generation_zero_is_via_corner_chromosomes_feasible_without_repairs() {
             method: Method::Ours,
             cfg: &cfg,
             seed: 0,
+            drive: None,
+            traffic: None,
             interrupt: None,
         };
         let (seeded, _) = roadmap_seeds(&p, Instant::now());
@@ -134,7 +138,7 @@ fn ours_weighs_turning_at_the_query_s_scale() {
     let (_, length, turning) = seed_of(&e, s, g);
     assert_eq!(length, r.seed_length);
     let scaled = query_weights(&cfg.weights, length, turning, e.diag).unwrap();
-    assert_eq!(r.cost, cost(&e, &scaled, &r.path));
+    assert_eq!(r.cost, cost(&e, &Costing::plain(scaled), &r.path));
 }
 
 #[test]
@@ -208,7 +212,10 @@ fn ours_trades_at_most_trade_max_of_the_shortest_length() {
         let far = (1.0 + TRADE_MAX) * (1.0 + 1e-6) * length;
         let eq1 = |w: &[f64; 4], l: f64, t: f64| crate::fitness::combine(w, l, t, 0, e.diag);
         assert!(eq1(&w, far, 0.0) > eq1(&w, length, turning), "{k}");
-        assert_eq!(cost(&e, &w, &seed), eq1(&w, length, turning));
+        assert_eq!(
+            cost(&e, &Costing::plain(w), &seed),
+            eq1(&w, length, turning)
+        );
         let mut uncapped = cfg.weights;
         uncapped[1] *= length / e.diag;
         if turning > 0.1 {
