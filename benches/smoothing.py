@@ -294,13 +294,16 @@ def footprint_cases(n, samples=200):
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
     from footprint_judge import BOUNDS, exact_free, random_case, sampled_verdict
     from gapath_rs import _core
+    from gapath_rs.params import Drive
 
     rng = np.random.default_rng(2026)
     counts = {"cases": n, "free": 0, "disagree": 0, "samples": samples}
     times = []
     for case in range(n):
         fp, obstacles, kind, args = random_case(rng, case)
-        env = _core.Environment(list(BOUNDS), obstacles, 0.0, footprint=list(fp.points))
+        env = _core.Environment(
+            list(BOUNDS), obstacles, 0.0, drive=Drive(footprint=tuple(fp.points))
+        )
         t0 = time.perf_counter()
         exact_free(env, kind, args)
         times.append(time.perf_counter() - t0)

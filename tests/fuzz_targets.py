@@ -95,21 +95,29 @@ def core_planning(args):
     method, planned in time or not, with or without a turning radius), time_path, timed_replan,
     smooth and the swept tests, with whatever numbers the strategy gives."""
     from gapath_rs.backends import CORE
+    from gapath_rs.params import Drive, Mover, Pace, Traffic
 
     core = CORE.core
     shapes, radius, (s, g), movers, method, seed, turn, timed, t0, speed = args
     obstacles = [_obstacle(k, v) for k, v in shapes]
     ms = [(_obstacle(k, v), vel, app, dis) for (k, v), vel, app, dis in movers]
-    traffic = (ms, t0, speed, 0.1, 2.0) if timed else None
+    pace = Pace(t0, speed, 0.1, 2.0)
+    traffic = Traffic(tuple(Mover(*m) for m in ms), pace)
     env = core.Environment(
-        [0.0, 0.0, 100.0, 100.0], obstacles, radius, 0.0, 0.0, turn, None, None, traffic
+        [0.0, 0.0, 100.0, 100.0],
+        obstacles,
+        radius,
+        0.0,
+        0.0,
+        Drive(turn),
+        traffic if timed else None,
     )
     cfg = gapath_rs.Config(population_size=4, max_generations=2, time_limit_s=1.0)
     for call in (
         lambda: core.plan(env, s, g, method, seed, cfg),
-        lambda: core.time_path(env, ms, [s, g], t0, speed, 0.1, 2.0, 3, seed),
-        lambda: core.timed_replan(env, ms, s, g, t0, speed, 0.1, 2.0, 0.5, 2.0, [[s, g]]),
-        lambda: core.smooth(env, [s, (50.0, 50.0), g], 1.0 if turn <= 0 else turn),
+        lambda: core.time_path(env, traffic, [s, g], 3, seed),
+        lambda: core.timed_replan(env, traffic, s, g, 0.5, 2.0, [[s, g]]),
+        lambda: core.smooth(env, [s, (50.0, 50.0), g], Drive(1.0 if turn <= 0 else turn)),
         lambda: [
             core.swept_blocks(m[0], m[1], s, g, 1.0, radius, 1e-9) for m in ms if m[1] is not None
         ],

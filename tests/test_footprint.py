@@ -13,6 +13,7 @@ from conftest import run_cli, scenario_files, shapely_obstacles
 from footprint_judge import BOUNDS, footprint_hits, placed, random_case, sampled_verdict
 from gapath_rs import Footprint, _core
 from gapath_rs.backends import REFERENCE
+from gapath_rs.params import Drive
 from shapely.geometry import Point, box
 from shapely.geometry import Polygon as SPolygon
 
@@ -27,7 +28,9 @@ def test_swept_areas_are_exact_by_dense_samples():
     verdicts = {True: 0, False: 0}
     for case in range(400):
         fp, obstacles, kind, args = random_case(rng, case)
-        env = _core.Environment(list(BOUNDS), obstacles, 0.0, footprint=list(fp.points))
+        env = _core.Environment(
+            list(BOUNDS), obstacles, 0.0, drive=Drive(footprint=tuple(fp.points))
+        )
         free, agreed = sampled_verdict(env, kind, args, fp, obstacles, SAMPLES)
         verdicts[free] += 1
         assert agreed, f"case {case}: free {free}, the samples disagree: {kind} {args} {fp}"
@@ -98,7 +101,7 @@ def test_turns_on_the_spot_are_checked_with_the_footprint():
     # In a 1.6 x 1.0 room a 1.4 m robot fits facing east but cannot turn north; a 0.8 m one can.
     long_, short = Footprint.rect(1.4, 0.3, 0.7), Footprint.rect(0.8, 0.3, 0.4)
     for fp, turns in ((long_, False), (short, True)):
-        env = _core.Environment([0, 0, 1.6, 1.0], [], 0.0, footprint=list(fp.points))
+        env = _core.Environment([0, 0, 1.6, 1.0], [], 0.0, drive=Drive(footprint=tuple(fp.points)))
         assert env.footprint_line_free((0.8, 0.5), (0.8, 0.5))
         assert env.footprint_turn_free((0.8, 0.5), 0.0, math.pi / 2) is turns
         assert env.footprint_turn_free((0.8, 0.5), 0.0, math.pi) is turns
@@ -108,7 +111,7 @@ def test_touching_is_allowed_and_entering_is_not():
     # A 0.62 m wide robot drives along a 0.62 m gap touching both walls, not along a narrower one.
     for gap, free in ((0.62, True), (0.62 - 1e-6, False)):
         walls = [gapath_rs.Rect((0, 0), (10, 1)), gapath_rs.Rect((0, 1 + gap), (10, 3))]
-        env = _core.Environment([0, 0, 10, 3], walls, 0.0, footprint=list(CAR.points))
+        env = _core.Environment([0, 0, 10, 3], walls, 0.0, drive=Drive(footprint=tuple(CAR.points)))
         y = 1 + gap / 2
         assert env.footprint_line_free((1, y), (9, y)) is free
         assert env.footprint_line_free((5, y), (5, y)) is free
@@ -160,7 +163,7 @@ def test_footprint_inputs_are_checked():
     with pytest.raises(ValueError, match="min_turn_radius: the reference backend has no drivable"):
         gapath_rs.plan(corridor(1.5), backend=REFERENCE, footprint=CAR, **DRIVE)
     with pytest.raises(ValueError, match="footprint"):
-        _core.Environment([0, 0, 1, 1], [], 0.0, footprint=[(0, 0), (1, 0), (2, 0)])
+        _core.Environment([0, 0, 1, 1], [], 0.0, drive=Drive(footprint=((0, 0), (1, 0), (2, 0))))
     # A config file's forms.
     cfg = gapath_rs.Config(
         min_turn_radius=1.0, footprint={"length": 0.9, "width": 0.62, "rear_axle_offset": 0.2}

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from conftest import EXAMPLES, scenario_files
 from gapath_rs.backends import CORE, REFERENCE
+from gapath_rs.params import Pace
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -141,7 +142,7 @@ def test_planning_in_time_optimises_the_arrival():
 
 def test_the_timed_cost_ignores_duplicate_and_collinear_waypoints():
     sc = _crossing()
-    env = CORE.environment(sc, gapath_rs.Config(max_speed=10.0), (0.0, 10.0, 0.1, 20.0))
+    env = CORE.environment(sc, gapath_rs.Config(max_speed=10.0), Pace(0.0, 10.0, 0.1, 20.0))
     w = (1.0, 0.02, 10.0, 1.0)
     p = [sc.start, (45.0, 44.5), sc.goal]
     padded = [sc.start, sc.start, (27.5, 47.25), (45.0, 44.5), (45.0, 44.5), sc.goal]
@@ -171,13 +172,13 @@ def test_a_replan_in_time_is_free_and_no_later_than_the_routes_it_was_given(vy, 
         robot_radius=1.0,
     )
     from gapath_rs.backends import movers
+    from gapath_rs.params import Pace, Traffic
 
     pos = (x, 50.0)
+    traffic = Traffic(movers(sc), Pace(t, 10.0, 0.1, 20.0))
     env = CORE.environment(gapath_rs.backends.static_part(sc))
     extra = [[pos, (60.0, 70.0), sc.goal]]
-    count, found = CORE.timed_replan(
-        env, movers(sc), pos, sc.goal, t, 10.0, 0.1, 20.0, 0.5, 8.0, extra
-    )
+    count, found = CORE.timed_replan(env, traffic, pos, sc.goal, 0.5, 8.0, extra)
     assert count >= 1
     given_route = gapath_rs.time_path(sc.replace(start=pos), extra[0], 10.0, t0=t)
     assert found is not None or given_route is None
@@ -190,7 +191,7 @@ def test_a_replan_in_time_is_free_and_no_later_than_the_routes_it_was_given(vy, 
     timed = gapath_rs.TimedPath(path, arrive, depart, 10.0)
     assert _dense_clearance(sc, timed, step=0.01) >= -1e-6
     with pytest.raises(ValueError, match="reference backend has no moving obstacles"):
-        REFERENCE.timed_replan(env, movers(sc), pos, sc.goal, t, 10.0, 0.1, 20.0, 0.5, 8.0, extra)
+        REFERENCE.timed_replan(env, traffic, pos, sc.goal, 0.5, 8.0, extra)
 
 
 def test_the_switch_margin_holds_back_small_improvements():

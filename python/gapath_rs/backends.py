@@ -15,7 +15,11 @@ import importlib
 import time
 from typing import Any, List, Optional, Sequence, Tuple
 
+from .params import Drive, Mover, Pace, ParetoOptions, Traffic
+
 Point = Tuple[float, float]
+#: The paper's robot: no turning radius, headings, footprint or reversing.
+NO_DRIVE_PARAMS = Drive()
 #: One plan_many task: (environment, start, goal, seed).
 Task = Tuple[Any, Point, Point, int]
 
@@ -32,33 +36,32 @@ class Backend:
         self,
         scenario: Any,
         cfg: Any = None,
-        traffic: Optional[Tuple[float, ...]] = None,
+        pace: Optional[Pace] = None,
         deadline: Optional[float] = None,
     ) -> Any:
-        """The prepared workspace of ``scenario`` with the safety margin and preferred clearance of
-        ``cfg`` (a Config; None: neither), built once per scenario and margins, cached on it.
-        traffic: (t0, speed, wait_step, max_wait) to plan in time (seconds, units/s): the
-        workspace holds the static obstacles, and its fitness costs a path by its earliest arrival
-        among the moving ones. deadline: a ``time.perf_counter()`` instant; a build still going
-        then raises TimeoutError (the core's; the reference builds in full), and nothing is
-        cached."""
+        """The prepared workspace of ``scenario`` with the safety margin, preferred clearance and
+        drive of ``cfg`` (a Config; None: none of them), built once per scenario and settings,
+        cached on it. pace: to plan in time: the workspace holds the static obstacles, and its
+        fitness costs a path by its earliest arrival among the moving ones. deadline: a
+        ``time.perf_counter()`` instant; a build still going then raises TimeoutError (the
+        core's; the reference builds in full), and nothing is cached."""
         margin = 0.0 if cfg is None else cfg.safety_margin
         preferred = 0.0 if cfg is None else cfg.preferred_clearance
-        drive = (0.0, None, None, None, None) if cfg is None else drive_of(cfg)
-        key = (self.name, margin, preferred, drive, traffic)
+        drive = Drive.of(cfg)
+        key = (self.name, margin, preferred, drive, pace)
         cache = scenario._environments
         env = cache.get(key)
         if env is None:
             check_environment_memory(scenario, cfg)
             time_limit_s = None if deadline is None else max(deadline - time.perf_counter(), 1e-9)
-            if traffic is None:
+            if pace is None:
                 env = self.build_environment(
                     scenario, margin, preferred, drive, time_limit_s=time_limit_s
                 )
             else:
-                moving = (movers(scenario), *traffic)
+                traffic = Traffic(movers(scenario), pace)
                 env = self.build_environment(
-                    static_part(scenario), margin, preferred, drive, moving, time_limit_s
+                    static_part(scenario), margin, preferred, drive, traffic, time_limit_s
                 )
             cache[key] = env
         return env
@@ -68,14 +71,12 @@ class Backend:
         scenario: Any,
         safety_margin: float,
         preferred: float,
-        drive: Tuple = (0.0, None, None, None),
-        traffic: Optional[Tuple] = None,
+        drive: Drive = NO_DRIVE_PARAMS,
+        traffic: Optional[Traffic] = None,
         time_limit_s: Optional[float] = None,
     ) -> Any:
-        """The environment; ``drive`` is (min_turn_radius, start_heading, goal_heading,
-        footprint points or None);
-        ``traffic`` is (movers, t0, speed, wait_step, max_wait); past ``time_limit_s`` seconds
-        the core's build raises TimeoutError."""
+        """The environment, its fitness costing ``drive`` and ``traffic``; past ``time_limit_s``
+        seconds the core's build raises TimeoutError."""
         raise NotImplementedError
 
     def prepare_roadmap(self, env: Any, time_limit_s: Optional[float] = None) -> Optional[int]:
@@ -87,18 +88,14 @@ class Backend:
     def time_path(
         self,
         env: Any,
-        movers: Sequence[Tuple[Any, Point, Optional[float], Optional[float]]],
+        traffic: Traffic,
         path: Sequence[Point],
-        t0: float,
-        speed: float,
-        wait_step: float,
-        max_wait: float,
         iterations: int = 0,
         seed: int = 0,
         time_limit_s: Optional[float] = None,
     ) -> Optional[Tuple[List[Point], List[float], List[float]]]:
-        """(path, arrival times, departure times) of the earliest schedule among ``movers``
-        ((obstacle at time 0, velocity, appears_at, disappears_at)), refined on its arrival by
+        """(path, arrival times, departure times) of the earliest schedule among the traffic's
+        movers at its pace, refined on its arrival by
         ``iterations`` tries, or None; TimeoutError when ``time_limit_s`` passes before the
         schedule is found (the refinement stops with the best so far)."""
         raise NotImplementedError
@@ -106,18 +103,14 @@ class Backend:
     def timed_replan(
         self,
         env: Any,
-        movers: Sequence[Tuple[Any, Point, Optional[float], Optional[float]]],
+        traffic: Traffic,
         pos: Point,
         goal: Point,
-        t0: float,
-        speed: float,
-        wait_step: float,
-        max_wait: float,
         step: float,
         horizon: float,
         extra: Sequence[Sequence[Point]],
     ) -> Tuple[int, Optional[Tuple[List[Point], List[float], List[float]]]]:
-        """One replan in time from pos at t0: the roadmap's routes to goal around the static
+        """One replan in time from pos at the pace's t0: the roadmap's routes to goal around the static
         obstacles and around the movers' snapshots every ``step`` s up to ``horizon`` s, plus the
         ``extra`` routes, each timed: (routes timed, the earliest (path, arrive, depart) or None)."""
         raise NotImplementedError
@@ -126,16 +119,12 @@ class Backend:
         self,
         env: Any,
         path: Sequence[Point],
-        radius: float,
-        start_heading: Optional[float],
-        goal_heading: Optional[float],
+        drive: Drive,
         time_limit_s: Optional[float] = None,
-        reverse: Optional[Tuple[float, float, float]] = None,
         quick: bool = False,
     ) -> Any:
-        """The smoothed path (a record with the fields of ``_core.Smooth``); TimeoutError past
-        ``time_limit_s`` seconds. reverse: (penalty, gear change cost, min reverse length) to
-        let the car drive backward (``Config.reversing``). quick: the fitness's quick mend of the
+        """The path smoothed for ``drive`` (a record with the fields of ``_core.Smooth``);
+        TimeoutError past ``time_limit_s`` seconds. quick: the fitness's quick mend of the
         breaks (bounded; no time limit), a plan's best so far once its limit has passed."""
         raise NotImplementedError
 
@@ -163,9 +152,7 @@ class Backend:
         goal: Point,
         seed: int,
         cfg: Any,
-        objectives: Sequence[str],
-        clearance_cap: Optional[float],
-        clearance_levels: int,
+        options: ParetoOptions,
     ) -> Any:
         """One multi-objective run (NSGA-II): a record with the fields of ``_core.ParetoRun``."""
         raise NotImplementedError
@@ -227,17 +214,10 @@ BYTES_PER_OBSTACLE = 2560
 BYTES_PER_POINT = 64
 
 
-def drive_of(cfg: Any) -> Tuple[Any, ...]:
-    """(min_turn_radius, start_heading, goal_heading, footprint points or None, reversing or
-    None) of a Config."""
-    fp = None if cfg.footprint is None else cfg.footprint.points
-    return (cfg.min_turn_radius, cfg.start_heading, cfg.goal_heading, fp, cfg.reversing())
-
-
-def movers(scenario: Any) -> List[Tuple[Any, Tuple[float, float], Any, Any]]:
-    """The scenario's moving (or appearing) obstacles as (obstacle at time 0, velocity, appears_at,
-    disappears_at): one per constant-velocity piece of each (``pieces``)."""
-    return [p for o in scenario.obstacles if o.moving for p in o.pieces()]
+def movers(scenario: Any) -> Tuple[Mover, ...]:
+    """The scenario's moving (or appearing) obstacles: one ``Mover`` per constant-velocity piece
+    of each (``pieces``)."""
+    return tuple(Mover(*p) for o in scenario.obstacles if o.moving for p in o.pieces())
 
 
 def static_part(scenario: Any) -> Any:
@@ -298,7 +278,7 @@ class CoreBackend(Backend):
         scenario,
         safety_margin,
         preferred,
-        drive=(0.0, None, None, None),
+        drive=NO_DRIVE_PARAMS,
         traffic=None,
         time_limit_s=None,
     ):
@@ -308,57 +288,25 @@ class CoreBackend(Backend):
             scenario.robot_radius,
             safety_margin,
             preferred,
-            *drive[:3],
+            drive,
             traffic,
             time_limit_s,
-            drive[3] if len(drive) > 3 else None,
-            drive[4] if len(drive) > 4 else None,
         )
 
     def prepare_roadmap(self, env, time_limit_s=None):
         return env.prepare_roadmap(time_limit_s)
 
-    def time_path(
-        self,
-        env,
-        movers,
-        path,
-        t0,
-        speed,
-        wait_step,
-        max_wait,
-        iterations=0,
-        seed=0,
-        time_limit_s=None,
-    ):
+    def time_path(self, env, traffic, path, iterations=0, seed=0, time_limit_s=None):
         pts = [tuple(map(float, p)) for p in path]
-        return self.core.time_path(
-            env, list(movers), pts, t0, speed, wait_step, max_wait, iterations, seed, time_limit_s
-        )
+        return self.core.time_path(env, traffic, pts, iterations, seed, time_limit_s)
 
-    def timed_replan(
-        self, env, movers, pos, goal, t0, speed, wait_step, max_wait, step, horizon, extra
-    ):
+    def timed_replan(self, env, traffic, pos, goal, step, horizon, extra):
         routes = [[tuple(map(float, p)) for p in r] for r in extra]
-        return self.core.timed_replan(
-            env, list(movers), pos, goal, t0, speed, wait_step, max_wait, step, horizon, routes
-        )
+        return self.core.timed_replan(env, traffic, pos, goal, step, horizon, routes)
 
-    def smooth(
-        self,
-        env,
-        path,
-        radius,
-        start_heading,
-        goal_heading,
-        time_limit_s=None,
-        reverse=None,
-        quick=False,
-    ):
+    def smooth(self, env, path, drive, time_limit_s=None, quick=False):
         pts = [tuple(map(float, p)) for p in path]
-        return self.core.smooth(
-            env, pts, radius, start_heading, goal_heading, time_limit_s, reverse, quick
-        )
+        return self.core.smooth(env, pts, drive, time_limit_s, quick)
 
     def run(self, env, start, goal, method, seed, cfg, population=None):
         return self.core.plan(env, start, goal, method, seed, cfg, population)
@@ -366,10 +314,8 @@ class CoreBackend(Backend):
     def run_many(self, tasks, method, cfg):
         return self.core.plan_many(list(tasks), method, cfg)
 
-    def pareto(self, env, start, goal, seed, cfg, objectives, clearance_cap, clearance_levels):
-        return self.core.pareto(
-            env, start, goal, seed, cfg, list(objectives), clearance_cap, clearance_levels
-        )
+    def pareto(self, env, start, goal, seed, cfg, options):
+        return self.core.pareto(env, start, goal, seed, cfg, options)
 
     def pareto_objectives(self, env, paths, shortest, cap):
         return self.core.pareto_objectives(env, [list(map(tuple, p)) for p in paths], shortest, cap)
@@ -436,11 +382,11 @@ class ReferenceBackend(Backend):
         scenario,
         safety_margin,
         preferred,
-        drive=(0.0, None, None, None),
+        drive=NO_DRIVE_PARAMS,
         traffic=None,
         time_limit_s=None,
     ):
-        if drive[0] > 0.0:
+        if drive.min_turn_radius > 0.0:
             raise ValueError(NO_DRIVE)
         if traffic is not None:
             raise ValueError(NO_TIME)
@@ -449,15 +395,13 @@ class ReferenceBackend(Backend):
         shapes = [self.shape(o) for o in scenario.obstacles]
         return Environment(scenario.bounds, shapes, scenario.robot_radius, safety_margin, preferred)
 
-    def timed_replan(
-        self, env, movers, pos, goal, t0, speed, wait_step, max_wait, step, horizon, extra
-    ):
+    def timed_replan(self, env, traffic, pos, goal, step, horizon, extra):
         raise ValueError(NO_TIME)
 
-    def time_path(self, env, movers, path, t0, speed, wait_step, max_wait, *args, **kw):
+    def time_path(self, env, traffic, path, iterations=0, seed=0, time_limit_s=None):
         raise ValueError(NO_TIME)
 
-    def smooth(self, env, path, radius, *args, **kwargs):
+    def smooth(self, env, path, drive, time_limit_s=None, quick=False):
         raise ValueError(NO_DRIVE)
 
     def run(self, env, start, goal, method, seed, cfg, population=None):
@@ -485,7 +429,7 @@ class ReferenceBackend(Backend):
 
         return roadmap_path(env, start, goal)
 
-    def pareto(self, env, start, goal, seed, cfg, objectives, clearance_cap, clearance_levels):
+    def pareto(self, env, start, goal, seed, cfg, options):
         raise ValueError(NO_PARETO)
 
     def pareto_objectives(self, env, paths, shortest, cap):

@@ -21,6 +21,7 @@ import numpy as np
 from ._check import real
 from .backends import CORE, Backend, check_backend
 from .config import Config, check_seed
+from .params import ParetoOptions
 from .planner import ConfigArg
 from .scenario import Scenario, check_scenario
 
@@ -371,7 +372,8 @@ def pareto(
         except TimeoutError:  # the limit passed while the environment was built: no front
             return ParetoResult.unplanned(names, seed, cfg, started)
         run_cfg = cfg.left_since(started)  # what the build left of the limit
-        r = b.pareto(env, scenario.start, scenario.goal, seed, run_cfg, names, cap, levels)
+        options = ParetoOptions(tuple(names), cap, levels)
+        r = b.pareto(env, scenario.start, scenario.goal, seed, run_cfg, options)
     return ParetoResult.from_run(r, env, names, seed, cfg)
 
 

@@ -15,6 +15,7 @@ import numpy as np
 from ._check import pair
 from .backends import CORE, Backend, check_backend, movers
 from .config import Config, check_method, check_seed, time_left
+from .params import Pace, Traffic
 from .result import PlanResult
 from .scenario import Scenario, check_scenario, movers_of
 from .smoothing import drivable, smooth
@@ -76,16 +77,16 @@ def plan(
     timed = check_timed(timed, scenario)
     cfg = Config.resolve_for(scenario, config, **overrides)
     b = check_backend(backend)
-    traffic = traffic_of(cfg, 0.0) if timed else None
+    pace = pace_of(cfg, 0.0) if timed else None
     deadline = None if cfg.time_limit_s is None else started + cfg.time_limit_s
     with scenario.named_errors():
         try:
-            env = b.environment(scenario, cfg, traffic, deadline)
+            env = b.environment(scenario, cfg, pace, deadline)
         except TimeoutError:
             return PlanResult.unplanned(scenario.start, scenario.goal, method, seed, cfg, started)
         r = b.run(env, scenario.start, scenario.goal, method, seed, run_config(cfg, started, timed))
     result = PlanResult.from_run(r, method, seed, cfg)
-    return finished(result, scenario, b, env, traffic, started)
+    return finished(result, scenario, b, env, pace, started)
 
 
 def run_config(cfg: Config, started: float, timed: bool) -> Config:
@@ -105,14 +106,14 @@ def finished(
     scenario: Scenario,
     b: Backend,
     env: Any,
-    traffic: Optional[tuple],
+    pace: Optional[Pace],
     started: Optional[float] = None,
 ) -> PlanResult:
     """A GA's result with what ``plan`` adds: its drivable path (a turning radius; free headings
-    searched), and in time its schedule (``traffic``), else the count of movers it left out."""
+    searched), and in time its schedule (at ``pace``), else the count of movers it left out."""
     result = drivable(result, scenario, b, started)
-    if traffic is not None:
-        result = scheduled(result, env, scenario, b, traffic, started)
+    if pace is not None:
+        result = scheduled(result, env, scenario, b, pace, started)
     else:
         result.movers_left_out = movers_of(scenario)
     return with_free_headings(result, scenario, b, started)
@@ -179,10 +180,9 @@ def check_timed(timed: Any, scenario: Scenario) -> bool:
     return timed
 
 
-def traffic_of(cfg: Config, t0: float, speed: Optional[float] = None) -> tuple:
-    """The (t0, speed, wait_step, max_wait) of a plan in time from t0 (s) at ``speed`` (units/s;
-    None: config.max_speed)."""
-    return (float(t0), float(cfg.max_speed if speed is None else speed), WAIT_STEP, MAX_WAIT)
+def pace_of(cfg: Config, t0: float, speed: Optional[float] = None) -> Pace:
+    """The pace of a plan in time from t0 (s) at ``speed`` (units/s; None: config.max_speed)."""
+    return Pace(float(t0), float(cfg.max_speed if speed is None else speed), WAIT_STEP, MAX_WAIT)
 
 
 def scheduled(
@@ -190,23 +190,20 @@ def scheduled(
     env: Any,
     scenario: Scenario,
     b: Backend,
-    traffic,
+    pace: Pace,
     started: Optional[float] = None,
 ) -> PlanResult:
-    """``result`` with the schedule its cost was of (``traffic``: see ``traffic_of``); a path
+    """``result`` with the schedule its cost was of (at ``pace``: see ``pace_of``); a path
     that cannot be timed is not feasible. Within what is left of the config's time limit since
     ``started``: a limit that passes first leaves no schedule, not feasible, status 'time_limit'."""
-    t0, speed, wait_step, max_wait = traffic
     pts = [pair(p) for p in result.path]
     left = time_left(result.config.time_limit_s, started)
     try:
-        found = b.time_path(
-            env, movers(scenario), pts, t0, speed, wait_step, max_wait, time_limit_s=left
-        )
+        found = b.time_path(env, Traffic(movers(scenario), pace), pts, time_limit_s=left)
     except TimeoutError:
         result.schedule, result.feasible, result.status = None, False, "time_limit"
         return result
-    result.schedule = None if found is None else of_record(found, speed)
+    result.schedule = None if found is None else of_record(found, pace.speed)
     if found is None and result.feasible:
         result.feasible = False
         result.status = "no_feasible_path"
@@ -251,16 +248,16 @@ def plan_many(
     # Scenarios of maps may default to different clearances: one batch per config.
     for cfg in dict.fromkeys(cfgs):
         idx = [i for i, c in enumerate(cfgs) if c == cfg]
-        traffic = [traffic_of(cfg, 0.0) if timed_list[i] else None for i in idx]
-        envs = [b.environment(scenarios[i], cfg, tr) for i, tr in zip(idx, traffic)]
+        paces = [pace_of(cfg, 0.0) if timed_list[i] else None for i in idx]
+        envs = [b.environment(scenarios[i], cfg, pc) for i, pc in zip(idx, paces)]
         tasks = [
             (env, scenarios[i].start, scenarios[i].goal, seed_list[i]) for i, env in zip(idx, envs)
         ]
         runs = _run_batches(b, tasks, method, cfg, report, done, len(scenarios))
         done += len(runs)
-        for i, r, env, tr in zip(idx, runs, envs, traffic):
+        for i, r, env, pc in zip(idx, runs, envs, paces):
             res = PlanResult.from_run(r, method, seed_list[i], cfg)
-            results[i] = finished(res, scenarios[i], b, env, tr)
+            results[i] = finished(res, scenarios[i], b, env, pc)
     if report is not None and not scenarios:
         report(0, 0)
     return results

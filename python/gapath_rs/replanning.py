@@ -15,7 +15,7 @@ from typing import Any, Mapping, Optional, Sequence, Union
 from ._check import real
 from .backends import CORE, Backend, check_backend
 from .config import Config, check_method, check_seed
-from .planner import check_timed, scheduled, traffic_of
+from .planner import check_timed, pace_of, scheduled
 from .result import PlanResult
 from .scenario import Obstacle, Scenario, check_scenario, movers_of, obstacle_from_dict
 from .smoothing import drivable
@@ -69,9 +69,9 @@ class Planner:
         seed = self._seed()
         b = self.backend
         previous = self.population if warm and self.population else None
-        traffic = traffic_of(self.config, self.t) if self.timed else None
+        pace = pace_of(self.config, self.t) if self.timed else None
         with scenario.named_errors():
-            env = b.environment(scenario, self.config, traffic)
+            env = b.environment(scenario, self.config, pace)
             r = b.run(
                 env,
                 scenario.start,
@@ -85,10 +85,10 @@ class Planner:
         self.scenario = scenario
         self.population = r.population
         result = drivable(PlanResult.from_run(r, self.method, seed, self.config), scenario, b)
-        if traffic is None:
+        if pace is None:
             result.movers_left_out = max(self._movers, movers_of(scenario))
         else:
-            result = scheduled(result, env, scenario, b, traffic)
+            result = scheduled(result, env, scenario, b, pace)
         self.last = result
         return result
 

@@ -5,13 +5,51 @@ from __future__ import annotations
 import json
 import math
 import time
-from dataclasses import dataclass
-from typing import Any, Dict, Optional
+from dataclasses import MISSING as dataclasses_MISSING
+from dataclasses import dataclass, field, fields
+from typing import Any, Callable, Dict, Optional
 
 import numpy as np
 
 from . import poses as _poses
 from .config import Config
+
+#: How a field of ``PlanResult`` is filled, besides read from the run record by name: given by
+#: the caller, derived from other fields, or set after the run (smoothing, timing).
+_GIVEN = {"source": "given"}
+_DERIVED = {"source": "derived"}
+_LATER = {"source": "later"}
+
+#: A run record's value as a field of each type, and each type's zero (an unplanned run's).
+_CONVERT: Dict[str, Callable[[Any], Any]] = {
+    "np.ndarray": lambda v: np.asarray(v, dtype=np.float64),
+    "float": float,
+    "int": int,
+    "str": str,
+}
+_ZERO: Dict[str, Callable[[], Any]] = {
+    "np.ndarray": lambda: np.zeros(0),
+    "float": float,
+    "int": int,
+    "str": str,
+}
+
+
+def _from_run(f: Any) -> bool:
+    return "source" not in f.metadata
+
+
+def _no_default(f: Any) -> bool:
+    return f.default is dataclasses_MISSING
+
+
+def _jsonable(v: Any) -> Any:
+    """``v`` as JSON: arrays as lists, non-finite floats as None, objects by their ``to_dict``."""
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    return v.to_dict() if hasattr(v, "to_dict") else v
 
 
 @dataclass
@@ -56,7 +94,7 @@ class PlanResult:
     total_turning: float
     max_turn: float
     travel_time: float
-    feasible: bool
+    feasible: bool = field(metadata=_DERIVED)
     infeasible_segments: int
     clearance: float
     cost: float
@@ -67,47 +105,29 @@ class PlanResult:
     best_length_history: np.ndarray
     time_history: np.ndarray
     elapsed_s: float
-    method: str
-    seed: int
+    method: str = field(metadata=_GIVEN)
+    seed: int = field(metadata=_GIVEN)
     status: str
-    config: Config
-    smooth: Optional[Any] = None
-    schedule: Optional[Any] = None
+    config: Config = field(metadata=_GIVEN)
+    smooth: Optional[Any] = field(default=None, metadata=_LATER)
+    schedule: Optional[Any] = field(default=None, metadata=_LATER)
     seed_length: float = math.inf
     seed_time_s: float = math.inf
-    movers_left_out: int = 0
+    movers_left_out: int = field(default=0, metadata=_LATER)
 
     @classmethod
     def from_run(cls, r: Any, method: str, seed: int, config: Config) -> "PlanResult":
-        """From a backend's run record (attributes named as the fields here)."""
-        path = np.asarray(r.path, dtype=np.float64).reshape(-1, 2)
-        if len(path) > 1 and float(r.length) == 0.0 and bool(np.all(path == path[0])):
+        """From a backend's run record: every field not marked otherwise is read from the
+        attribute of its name, converted by its type."""
+        kw: Dict[str, Any] = {
+            f.name: _CONVERT[f.type](getattr(r, f.name)) for f in fields(cls) if _from_run(f)
+        }
+        path = kw["path"].reshape(-1, 2)
+        if len(path) > 1 and kw["length"] == 0.0 and bool(np.all(path == path[0])):
             path = path[:1]  # start == goal: the one-point path, as every entry point gives it
-        return cls(
-            path=path,
-            length=float(r.length),
-            smoothness=float(r.smoothness),
-            total_turning=float(r.total_turning),
-            max_turn=float(r.max_turn),
-            travel_time=float(r.travel_time),
-            feasible=int(r.infeasible_segments) == 0,
-            infeasible_segments=int(r.infeasible_segments),
-            clearance=float(r.clearance),
-            cost=float(r.cost),
-            generations=int(r.generations),
-            mutations=int(r.mutations),
-            best_history=np.asarray(r.best_history, dtype=np.float64),
-            mean_history=np.asarray(r.mean_history, dtype=np.float64),
-            best_length_history=np.asarray(r.best_length_history, dtype=np.float64),
-            time_history=np.asarray(r.time_history, dtype=np.float64),
-            elapsed_s=float(r.elapsed_s),
-            method=method,
-            seed=seed,
-            status=str(r.status),
-            config=config,
-            seed_length=float(r.seed_length),
-            seed_time_s=float(r.seed_time_s),
-        )
+        kw["path"] = path
+        kw["feasible"] = kw["infeasible_segments"] == 0
+        return cls(method=method, seed=seed, config=config, **kw)
 
     @classmethod
     def unplanned(
@@ -118,30 +138,22 @@ class PlanResult:
         clearance NaN), no generation, status 'time_limit'; ``started``: its perf_counter start."""
         path = np.array([start, goal], dtype=np.float64)
         length = float(np.hypot(*(path[1] - path[0])))
-        empty = np.zeros(0)
-        return cls(
+        # Every run field its type's zero (or its default), then what an unplanned run has.
+        kw: Dict[str, Any] = {
+            f.name: _ZERO[f.type]() for f in fields(cls) if _from_run(f) and _no_default(f)
+        }
+        kw.update(
             path=path,
             length=length,
-            smoothness=0.0,
-            total_turning=0.0,
-            max_turn=0.0,
             travel_time=length / config.max_speed,
             feasible=False,
             infeasible_segments=1,
             clearance=math.nan,
             cost=math.nan,
-            generations=0,
-            mutations=0,
-            best_history=empty,
-            mean_history=empty,
-            best_length_history=empty,
-            time_history=empty,
             elapsed_s=time.perf_counter() - started,
-            method=method,
-            seed=seed,
             status="time_limit",
-            config=config,
         )
+        return cls(method=method, seed=seed, config=config, **kw)
 
     def time_to_within(self, target_length: float) -> float:
         """Seconds until the run had a path at most ``target_length`` long (inf if never): the
@@ -173,35 +185,9 @@ class PlanResult:
         return _poses.of_polyline(self.path, step, cfg.max_speed, cfg.max_turn_rate)
 
     def to_dict(self) -> Dict[str, Any]:
-        """A JSON-ready dict (inf clearance becomes null)."""
-        return {
-            "method": self.method,
-            "seed": self.seed,
-            "status": self.status,
-            "feasible": self.feasible,
-            "infeasible_segments": self.infeasible_segments,
-            "length": self.length,
-            "smoothness": self.smoothness,
-            "total_turning": self.total_turning,
-            "max_turn": self.max_turn,
-            "travel_time": self.travel_time,
-            "clearance": self.clearance if math.isfinite(self.clearance) else None,
-            "cost": self.cost if math.isfinite(self.cost) else None,
-            "generations": self.generations,
-            "mutations": self.mutations,
-            "elapsed_s": self.elapsed_s,
-            "path": self.path.tolist(),
-            "best_history": self.best_history.tolist(),
-            "mean_history": self.mean_history.tolist(),
-            "best_length_history": self.best_length_history.tolist(),
-            "time_history": self.time_history.tolist(),
-            "seed_length": self.seed_length if math.isfinite(self.seed_length) else None,
-            "seed_time_s": self.seed_time_s if math.isfinite(self.seed_time_s) else None,
-            "config": self.config.to_dict(),
-            "smooth": None if self.smooth is None else self.smooth.to_dict(),
-            "schedule": None if self.schedule is None else self.schedule.to_dict(),
-            "movers_left_out": self.movers_left_out,
-        }
+        """A JSON-ready dict of every field (arrays as lists, non-finite numbers as null, the
+        config, smooth path and schedule as their dicts)."""
+        return {f.name: _jsonable(getattr(self, f.name)) for f in fields(self)}
 
     def to_json(self) -> str:
         return json.dumps(self.to_dict())

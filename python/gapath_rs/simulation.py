@@ -24,7 +24,8 @@ import numpy as np
 from ._check import finite, pair
 from ._text import short_repr as _short
 from .backends import CORE, Backend, check_backend, movers, static_part
-from .planner import traffic_of
+from .params import Traffic
+from .planner import pace_of
 from .replanning import Planner
 from .scenario import Scenario, check_scenario
 
@@ -349,7 +350,7 @@ class _TimedRun(_Run):
         cfg, b = self.planner.config, self.backend
         here = self.scenario.with_ends(start=pos)
         try:
-            env = b.environment(here, cfg, traffic_of(cfg, t, self.speed), self.deadline)
+            env = b.environment(here, cfg, pace_of(cfg, t, self.speed), self.deadline)
         except TimeoutError:  # the wall-clock limit passed while it was built
             return None
         if not env.point_free(pos):
@@ -362,20 +363,22 @@ class _TimedRun(_Run):
     def earliest(self, t: float, pos: Point, extra: List[List[Point]]):
         """The earliest schedule among the roadmap's snapshot routes and ``extra`` (one core
         call), with the number of routes timed."""
-        from .timing import MAX_WAIT, WAIT_STEP, of_record
+        from .timing import of_record
 
         count, found = self.backend.timed_replan(
-            self.static_env, self.movers, pos, self.scenario.goal, t, self.speed,
-            WAIT_STEP, MAX_WAIT, SNAPSHOT_STEP, SNAPSHOT_HORIZON, extra,
+            self.static_env, self.traffic(t), pos, self.scenario.goal,
+            SNAPSHOT_STEP, SNAPSHOT_HORIZON, extra,
         )  # fmt: skip
         return count, (None if found is None else of_record(found, self.speed))
 
-    def timed(self, route: List[Point], t: float, refine: int = 0):
-        from .timing import MAX_WAIT, WAIT_STEP, of_record
+    def traffic(self, t: float) -> Traffic:
+        """The movers, and the pace from time t at the simulation's speed."""
+        return Traffic(self.movers, pace_of(self.planner.config, t, self.speed))
 
-        found = self.backend.time_path(
-            self.static_env, self.movers, route, t, self.speed, WAIT_STEP, MAX_WAIT, refine, 0
-        )
+    def timed(self, route: List[Point], t: float, refine: int = 0):
+        from .timing import of_record
+
+        found = self.backend.time_path(self.static_env, self.traffic(t), route, refine, 0)
         return None if found is None else of_record(found, self.speed)
 
     def plan_timed(self, t: float, pos: Point, reason: str) -> None:

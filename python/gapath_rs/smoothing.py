@@ -16,6 +16,7 @@ from . import poses as _poses
 from ._check import points
 from .backends import CORE, Backend, check_backend
 from .config import Config, check_heading, positive_radius
+from .params import Drive
 from .result import PlanResult
 from .scenario import Scenario, check_scenario
 
@@ -226,7 +227,9 @@ def _smooth(scenario, path, min_turn_radius, headings, backend, config, override
             ),
         )
         pts = [tuple(p) for p in a.tolist()]
-        s = b.smooth(env, pts, radius, sh, gh, cfg.time_limit_s, cfg.reversing(), quick)
+        # The footprint is the environment's: the drive says how to turn and reverse.
+        drive = Drive(radius, sh, gh, None, cfg.reversing())
+        s = b.smooth(env, pts, drive, cfg.time_limit_s, quick)
     return SmoothPath.from_record(s, radius)
 
 

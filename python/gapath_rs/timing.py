@@ -19,6 +19,7 @@ from ._check import finite, points, real
 from ._text import short_repr
 from .backends import CORE, Backend, check_backend, movers, static_part
 from .config import Config, check_seed, time_left
+from .params import Pace, Traffic
 from .scenario import Scenario, check_scenario
 
 #: Waits are tried in steps of this many seconds unless told otherwise.
@@ -136,18 +137,8 @@ def time_path(
         with scenario.named_errors():
             env = b.environment(static_part(scenario), cfg)
             left = time_left(cfg.time_limit_s, started)
-            found = b.time_path(
-                env,
-                movers(scenario),
-                pts,
-                t0,
-                speed,
-                wait_step,
-                float(max_wait),
-                tries,
-                seed,
-                left,
-            )
+            pace = Pace(t0, speed, wait_step, float(max_wait))
+            found = b.time_path(env, Traffic(movers(scenario), pace), pts, tries, seed, left)
     except TimeoutError:
         raise TimeoutError(
             f"time_path: the time limit of {cfg.time_limit_s:g} s passed before a schedule was found"
@@ -197,15 +188,14 @@ def earliest_path(
         with scenario.named_errors():
             env = CORE.environment(static_part(scenario), cfg)
             left = time_left(cfg.time_limit_s, started)
+            # Exact waits: the pace's wait steps are not used.
+            traffic = Traffic(movers(scenario), Pace(t0, speed, WAIT_STEP, MAX_WAIT))
             found = _core.earliest_path(
                 env,
-                movers(scenario),
+                traffic,
                 scenario.start,
                 scenario.goal,
-                pts,
-                _flag(corners, "corners"),
-                t0,
-                speed,
+                (pts, _flag(corners, "corners")),
                 horizon,
                 left,
             )

@@ -6,6 +6,7 @@ import numpy as np
 import numpy.typing as npt
 from typing_extensions import TypeAlias, final
 
+from ..params import Drive, ParetoOptions, Traffic
 from . import testing as testing
 
 __all__ = [
@@ -94,21 +95,9 @@ class Environment:
         robot_radius: float,
         safety_margin: float = 0.0,
         preferred_clearance: float = 0.0,
-        min_turn_radius: float = 0.0,
-        start_heading: Optional[float] = None,
-        goal_heading: Optional[float] = None,
-        traffic: Optional[
-            Tuple[
-                Sequence[Tuple[_Obstacle, _Point, Optional[float], Optional[float]]],
-                float,
-                float,
-                float,
-                float,
-            ]
-        ] = None,
+        drive: Optional[Drive] = None,
+        traffic: Optional[Traffic] = None,
         time_limit_s: Optional[float] = None,
-        footprint: Optional[Sequence[_Point]] = None,
-        reverse: Optional[Tuple[float, float, float]] = None,
     ) -> "Environment": ...
     def footprint_line_free(self, a: _Point, b: _Point) -> bool: ...
     def footprint_arc_free(
@@ -261,9 +250,7 @@ def pareto(
     goal: _Point,
     seed: int,
     config: _Config,
-    objectives: Sequence[str],
-    clearance_cap: Optional[float],
-    clearance_levels: int,
+    options: ParetoOptions,
 ) -> ParetoRun: ...
 def pareto_objectives(
     env: Environment, paths: Sequence[Sequence[_Point]], shortest: float, cap: float
@@ -299,34 +286,24 @@ class Smooth:
 def smooth(
     env: Environment,
     path: Sequence[_Point],
-    min_turn_radius: float,
-    start_heading: Optional[float] = None,
-    goal_heading: Optional[float] = None,
+    drive: Drive,
     time_limit_s: Optional[float] = None,
-    reverse: Optional[Tuple[float, float, float]] = None,
     quick: bool = False,
 ) -> Smooth: ...
 def time_path(
     env: Environment,
-    movers: Sequence[Tuple[_Obstacle, _Point, Optional[float], Optional[float]]],
+    traffic: Traffic,
     path: Sequence[_Point],
-    t0: float,
-    speed: float,
-    wait_step: float,
-    max_wait: float,
     iterations: int = 0,
     seed: int = 0,
     time_limit_s: Optional[float] = None,
 ) -> Optional[Tuple[List[_Point], List[float], List[float]]]: ...
 def earliest_path(
     env: Environment,
-    movers: Sequence[Tuple[_Obstacle, _Point, Optional[float], Optional[float]]],
+    traffic: Traffic,
     start: _Point,
     goal: _Point,
-    extra: Sequence[_Point],
-    corners: bool,
-    t0: float,
-    speed: float,
+    through: Tuple[Sequence[_Point], bool],
     horizon: float,
     time_limit_s: Optional[float] = None,
 ) -> Optional[Tuple[List[_Point], List[float], List[float]]]: ...
@@ -383,13 +360,9 @@ def union_blocks(
 ) -> bool: ...
 def timed_replan(
     env: Environment,
-    movers: Sequence[Tuple[_Obstacle, _Point, Optional[float], Optional[float]]],
+    traffic: Traffic,
     pos: _Point,
     goal: _Point,
-    t0: float,
-    speed: float,
-    wait_step: float,
-    max_wait: float,
     step: float,
     horizon: float,
     extra: Sequence[Sequence[_Point]],

@@ -3,8 +3,8 @@ every obstacle's free expanded corner, which holds the Euclidean shortest path a
 the A*-guided Dijkstra that searches it (and the paper's blob graph, ``visibility``); the
 shortest-path trees grown past a query's goal. The plain search: every edge tested as it is met.
 
-Twin: ``rust/src/roadmap.rs`` with ``corner_edges.rs`` and ``taut.rs`` (which add cached edges, shadows and rings of cells, each proved
-there to give what this plain search gives).
+Twin: ``rust/src/roadmap.rs`` with ``corner_edges.rs`` and ``taut.rs`` (which add cached
+edges, shadows and rings of cells, each proved there to give what this plain search gives).
 """
 
 from __future__ import annotations

@@ -273,3 +273,40 @@ impl SignalWatch {
         }
     }
 }
+
+/// How the robot drives (a `gapath_rs.params.Drive`, read by attribute): the turning radius
+/// (units; 0: none), the headings (radians), the footprint's outline (units, robot frame) and
+/// reversing as (penalty, gear change cost, min reverse length).
+#[derive(FromPyObject)]
+pub struct DriveArg {
+    pub min_turn_radius: f64,
+    pub start_heading: Option<f64>,
+    pub goal_heading: Option<f64>,
+    pub footprint: Option<Vec<(f64, f64)>>,
+    pub reverse: Option<(f64, f64, f64)>,
+}
+
+impl DriveArg {
+    /// The core's drive (`None`: no turning radius) with its reversing; errors name the field.
+    pub fn drive(&self) -> PyResult<Option<crate::config::Drive>> {
+        use crate::config::{Drive, Reverse};
+        let drive = Drive::new(self.min_turn_radius, self.start_heading, self.goal_heading)
+            .map_err(err)?;
+        let reverse = self
+            .reverse
+            .map(|(p, c, m)| Reverse::new(p, c, m).map_err(err))
+            .transpose()?;
+        if reverse.is_some() && drive.is_none() {
+            return Err(err("reverse: needs min_turn_radius > 0".to_string()));
+        }
+        Ok(drive.map(|d| d.with_reverse(reverse)))
+    }
+
+    /// The footprint, checked (`None`: the disc alone).
+    pub fn footprint(&self) -> PyResult<Option<crate::footprint::Footprint>> {
+        self.footprint
+            .as_ref()
+            .map(|f| crate::footprint::Footprint::new(&fpts(f, "footprint")?).map_err(err))
+            .transpose()
+    }
+}

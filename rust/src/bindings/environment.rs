@@ -3,12 +3,11 @@
 use pyo3::prelude::*;
 
 use super::conversion::{
-    check_limit, err, fpt, fpts, guarded, pt, tuples, Deadline, ObstacleArg, SignalWatch,
+    check_limit, err, fpt, fpts, guarded, pt, tuples, Deadline, DriveArg, ObstacleArg, SignalWatch,
 };
 use super::timing::{to_traffic, TrafficArg};
-use crate::config::{Drive, Reverse};
+use crate::config::Drive;
 use crate::environment::{give_up, Environment, BUILD_HALTED};
-use crate::footprint::Footprint;
 use crate::geometry::{Shape, P2};
 use crate::motion::Traffic;
 use crate::{fitness, sweep, visibility};
@@ -47,39 +46,28 @@ impl PyEnvironment {
 #[pymethods]
 impl PyEnvironment {
     #[new]
-    #[pyo3(signature = (bounds, obstacles, robot_radius, safety_margin=0.0, preferred_clearance=0.0, min_turn_radius=0.0, start_heading=None, goal_heading=None, traffic=None, time_limit_s=None, footprint=None, reverse=None))]
-    #[allow(clippy::too_many_arguments)] // mirrors the Python signature, argument for argument
+    #[pyo3(signature = (bounds, obstacles, robot_radius, safety_margin=0.0, preferred_clearance=0.0, drive=None, traffic=None, time_limit_s=None))]
+    #[allow(clippy::too_many_arguments)] // the constructor's keywords, argument for argument
     fn new(
-        py: Python<'_>,
         bounds: [f64; 4],
         obstacles: &Bound<'_, PyAny>,
         robot_radius: f64,
         safety_margin: f64,
         preferred_clearance: f64,
-        min_turn_radius: f64,
-        start_heading: Option<f64>,
-        goal_heading: Option<f64>,
+        drive: Option<DriveArg>,
         traffic: Option<TrafficArg>,
         time_limit_s: Option<f64>,
-        footprint: Option<Vec<(f64, f64)>>,
-        reverse: Option<(f64, f64, f64)>,
     ) -> PyResult<Self> {
+        let py = obstacles.py();
         // With a time limit (seconds from this call) the build gives up with TimeoutError, in
         // the conversion of the obstacles as in the core's build.
         let deadline = Deadline::new(time_limit_s);
         let over = || deadline.passed();
-        let drive = Drive::new(min_turn_radius, start_heading, goal_heading).map_err(err)?;
-        let reverse = reverse
-            .map(|(p, c, m)| Reverse::new(p, c, m).map_err(err))
-            .transpose()?;
-        if reverse.is_some() && drive.is_none() {
-            return Err(err("reverse: needs min_turn_radius > 0".to_string()));
-        }
-        let drive = drive.map(|d| d.with_reverse(reverse));
+        let (drive, footprint) = match &drive {
+            Some(d) => (d.drive()?, d.footprint()?),
+            None => (None, None),
+        };
         let traffic = traffic.as_ref().map(to_traffic).transpose()?;
-        let footprint = footprint
-            .map(|f| Footprint::new(&fpts(&f, "footprint")?).map_err(err))
-            .transpose()?;
         let mut args: Vec<ObstacleArg> = Vec::new();
         for (i, item) in obstacles.try_iter()?.enumerate() {
             if i % 1024 == 0 && over() {

@@ -98,12 +98,19 @@ impl PyParetoRun {
     }
 }
 
-/// Runs NSGA-II from start to goal on `env` (GIL released). `objectives`: names from
-/// "length", "turning", "clearance"; `clearance_cap` in workspace units (None: 10% of the
-/// shorter side); `clearance_levels` seeded.
+/// A multi-objective run's options (a `gapath_rs.params.ParetoOptions`, read by attribute):
+/// `objectives`, names from "length", "turning", "clearance"; `clearance_cap` in workspace units
+/// (None: 10% of the shorter side); `clearance_levels` seeded.
+#[derive(FromPyObject)]
+pub struct ParetoArg {
+    objectives: Vec<String>,
+    clearance_cap: Option<f64>,
+    clearance_levels: usize,
+}
+
+/// Runs NSGA-II from start to goal on `env` (GIL released) with `options`.
 #[pyfunction]
-#[pyo3(signature = (env, start, goal, seed, config, objectives, clearance_cap, clearance_levels))]
-#[allow(clippy::too_many_arguments)] // mirrors the Python signature, argument for argument
+#[pyo3(signature = (env, start, goal, seed, config, options))]
 pub fn pareto(
     py: Python<'_>,
     env: &PyEnvironment,
@@ -111,10 +118,13 @@ pub fn pareto(
     goal: (f64, f64),
     seed: u64,
     config: Config,
-    objectives: Vec<String>,
-    clearance_cap: Option<f64>,
-    clearance_levels: usize,
+    options: ParetoArg,
 ) -> PyResult<PyParetoRun> {
+    let ParetoArg {
+        objectives,
+        clearance_cap,
+        clearance_levels,
+    } = options;
     config.validate().map_err(err)?;
     config.validate_pareto().map_err(err)?;
     crate::config::affordable(config.pareto_memory_estimate()).map_err(|e| {

@@ -152,10 +152,8 @@ fn same_drive(env: &PyEnvironment, cfg: &Config) -> Result<(), String> {
 /// `population` (a former run's) when given. `config` is read by attribute (a `gapath_rs.Config`).
 #[pyfunction]
 #[pyo3(signature = (env, start, goal, method, seed, config, population=None))]
-#[allow(clippy::too_many_arguments)] // mirrors the Python signature, argument for argument
 pub fn plan(
-    py: Python<'_>,
-    env: &PyEnvironment,
+    env: &Bound<'_, PyEnvironment>,
     start: (f64, f64),
     goal: (f64, f64),
     method: MethodArg,
@@ -163,6 +161,8 @@ pub fn plan(
     config: Config,
     population: Option<PyRef<'_, PyPopulation>>,
 ) -> PyResult<PyRun> {
+    let py = env.py();
+    let env = env.get();
     let cfg = validated(config)?;
     same_drive(env, &cfg).map_err(err)?;
     let e = &env.env;

@@ -2,9 +2,10 @@
 
 use pyo3::prelude::*;
 
-use super::conversion::{check_limit, err, fpts, guarded, tuples, Deadline, SignalWatch};
+use super::conversion::{
+    check_limit, err, fpts, guarded, tuples, Deadline, DriveArg, SignalWatch,
+};
 use super::environment::PyEnvironment;
-use crate::config::{Drive, Reverse};
 use crate::smoothing::{self, Piece, Smooth};
 
 /// A smoothed path (see `gapath_rs.SmoothPath`, built from it): lengths in workspace units,
@@ -85,17 +86,13 @@ impl PySmooth {
 /// seconds, KeyboardInterrupt on Ctrl-C. With `quick`, the fitness's quick mend of its breaks
 /// (`smoothing::smooth_quick`: bounded, no time limit): a plan's best so far at its limit.
 #[pyfunction]
-#[pyo3(signature = (env, path, min_turn_radius, start_heading=None, goal_heading=None, time_limit_s=None, reverse=None, quick=false))]
-#[allow(clippy::too_many_arguments)] // mirrors the Python signature, argument for argument
+#[pyo3(signature = (env, path, drive, time_limit_s=None, quick=false))]
 pub fn smooth(
     py: Python<'_>,
     env: &PyEnvironment,
     path: Vec<(f64, f64)>,
-    min_turn_radius: f64,
-    start_heading: Option<f64>,
-    goal_heading: Option<f64>,
+    drive: DriveArg,
     time_limit_s: Option<f64>,
-    reverse: Option<(f64, f64, f64)>,
     quick: bool,
 ) -> PyResult<PySmooth> {
     let p = fpts(&path, "path")?;
@@ -105,15 +102,14 @@ pub fn smooth(
             p.len()
         )));
     }
+    let min_turn_radius = drive.min_turn_radius;
     if !min_turn_radius.is_finite() || min_turn_radius <= 0.0 {
         return Err(err(format!(
             "min_turn_radius: must be finite and > 0 (workspace units), got {min_turn_radius}"
         )));
     }
-    Drive::new(min_turn_radius, start_heading, goal_heading).map_err(err)?;
-    let reverse = reverse
-        .map(|(p, c, m)| Reverse::new(p, c, m).map_err(err))
-        .transpose()?;
+    let reverse = drive.drive()?.and_then(|d| d.reverse);
+    let (start_heading, goal_heading) = (drive.start_heading, drive.goal_heading);
     check_limit(time_limit_s)?;
     let e = &env.env;
     let (over, watch) = (Deadline::new(time_limit_s), SignalWatch::new(py)?);

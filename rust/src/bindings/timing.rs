@@ -13,9 +13,21 @@ use crate::timing;
 /// One moving obstacle: the obstacle where it is at time 0, its velocity, and its presence window
 /// (None: always).
 pub type MoverArg = (ObstacleArg, (f64, f64), Option<f64>, Option<f64>);
-/// Planning in time: (movers, the start's time t0 in s, speed in units/s, wait_step in s,
-/// max_wait in s).
-pub type TrafficArg = (Vec<MoverArg>, f64, f64, f64, f64);
+/// How a plan in time moves (a `gapath_rs.params.Pace`, read by attribute): the start's time t0
+/// in s, speed in units/s, wait_step and max_wait in s.
+#[derive(FromPyObject)]
+pub struct PaceArg {
+    pub t0: f64,
+    pub speed: f64,
+    pub wait_step: f64,
+    pub max_wait: f64,
+}
+/// Planning in time (a `gapath_rs.params.Traffic`): the movers' pieces and the pace.
+#[derive(FromPyObject)]
+pub struct TrafficArg {
+    pub movers: Vec<MoverArg>,
+    pub pace: PaceArg,
+}
 /// A timed path: its waypoints, arrival and departure times.
 type TimedTuple = (Vec<(f64, f64)>, Vec<f64>, Vec<f64>);
 
@@ -24,17 +36,12 @@ type TimedTuple = (Vec<(f64, f64)>, Vec<f64>, Vec<f64>);
 /// and of the `movers`, then refined on its arrival by `iterations` tries (stream `seed`):
 /// (path, arrival times, departure times) per waypoint, or None.
 #[pyfunction]
-#[pyo3(signature = (env, movers, path, t0, speed, wait_step, max_wait, iterations=0, seed=0, time_limit_s=None))]
-#[allow(clippy::too_many_arguments)] // mirrors the Python signature, argument for argument
+#[pyo3(signature = (env, traffic, path, iterations=0, seed=0, time_limit_s=None))]
 pub fn time_path(
     py: Python<'_>,
     env: &PyEnvironment,
-    movers: Vec<MoverArg>,
+    traffic: TrafficArg,
     path: Vec<(f64, f64)>,
-    t0: f64,
-    speed: f64,
-    wait_step: f64,
-    max_wait: f64,
     iterations: usize,
     seed: u64,
     time_limit_s: Option<f64>,
@@ -46,8 +53,7 @@ pub fn time_path(
             p.len()
         )));
     }
-    check_pace(t0, speed, wait_step, max_wait)?;
-    let movers = to_movers(&movers)?;
+    let Traffic { movers, t0, pace } = to_traffic(&traffic)?;
     let e = &env.env;
     if iterations > 1_000_000 {
         return Err(err(format!("iterations: at most 10^6, got {iterations}")));
@@ -55,11 +61,6 @@ pub fn time_path(
     check_limit(time_limit_s)?;
     let (over, watch) = (Deadline::new(time_limit_s), SignalWatch::new(py)?);
     let halted = || over.passed() || watch.check();
-    let pace = Pace {
-        speed,
-        wait_step,
-        max_wait,
-    };
     let found = py.detach(|| {
         guarded("time_path", || {
             // The schedule's search halted: no answer; the refinement halted: the best so far.
@@ -77,28 +78,25 @@ pub fn time_path(
     Ok(found.map(|t| (tuples(&t.path), t.arrive, t.depart)))
 }
 
-/// The earliest timed path from `start` at `t0` to `goal` at `speed` (units/s) among the
-/// `movers`, through the free `extra` points and (with `corners`) `env`'s corners, waiting
+/// The earliest timed path from `start` at the pace's `t0` to `goal` at its `speed` (units/s)
+/// among the `traffic`'s movers (its waits are exact, not its pace's steps), through (`through`)
+/// the free `extra` points and (with `corners`) `env`'s corners, waiting
 /// wherever it pays (exact waits: safe intervals), arriving within `horizon` s of `t0`: (path,
 /// arrival times, departure times), or None when there is none.
 #[pyfunction]
-#[pyo3(signature = (env, movers, start, goal, extra, corners, t0, speed, horizon, time_limit_s=None))]
-#[allow(clippy::too_many_arguments)] // mirrors the Python signature, argument for argument
+#[pyo3(signature = (env, traffic, start, goal, through, horizon, time_limit_s=None))]
 pub fn earliest_path(
-    py: Python<'_>,
-    env: &PyEnvironment,
-    movers: Vec<MoverArg>,
+    env: &Bound<'_, PyEnvironment>,
+    traffic: TrafficArg,
     start: (f64, f64),
     goal: (f64, f64),
-    extra: Vec<(f64, f64)>,
-    corners: bool,
-    t0: f64,
-    speed: f64,
+    through: (Vec<(f64, f64)>, bool),
     horizon: f64,
     time_limit_s: Option<f64>,
 ) -> PyResult<Option<TimedTuple>> {
+    let py = env.py();
     let (a, b) = (fpt(start, "start")?, fpt(goal, "goal")?);
-    let extra = fpts(&extra, "extra")?;
+    let (extra, corners) = (fpts(&through.0, "extra")?, through.1);
     if extra.len() > crate::sipp::MAX_POINTS {
         return Err(err(format!(
             "extra: at most {} points, got {} (each expanded point keeps a row of every other)",
@@ -106,14 +104,14 @@ pub fn earliest_path(
             extra.len()
         )));
     }
-    check_pace(t0, speed, 1.0, 0.0)?;
+    let Traffic { movers, t0, pace } = to_traffic(&traffic)?;
+    let speed = pace.speed;
     if !(horizon.is_finite() && horizon > 0.0) {
         return Err(err(format!(
             "horizon: must be finite and > 0 s, got {horizon}"
         )));
     }
-    let movers = to_movers(&movers)?;
-    let e = &env.env;
+    let e = &env.get().env;
     e.check_endpoint(a, "start").map_err(err)?;
     e.check_endpoint(b, "goal").map_err(err)?;
     check_limit(time_limit_s)?;
@@ -202,23 +200,18 @@ pub fn check_pace(t0: f64, speed: f64, wait_step: f64, max_wait: f64) -> PyResul
 /// `extra` routes, each timed (speed in units/s, waits in s): (routes timed, the earliest
 /// schedule as (path, arrival times, departure times) or None).
 #[pyfunction]
-#[pyo3(signature = (env, movers, pos, goal, t0, speed, wait_step, max_wait, step, horizon, extra))]
-#[allow(clippy::too_many_arguments)] // mirrors the Python signature, argument for argument
+#[pyo3(signature = (env, traffic, pos, goal, step, horizon, extra))]
 pub fn timed_replan(
-    py: Python<'_>,
-    env: &PyEnvironment,
-    movers: Vec<MoverArg>,
+    env: &Bound<'_, PyEnvironment>,
+    traffic: TrafficArg,
     pos: (f64, f64),
     goal: (f64, f64),
-    t0: f64,
-    speed: f64,
-    wait_step: f64,
-    max_wait: f64,
     step: f64,
     horizon: f64,
     extra: Vec<Vec<(f64, f64)>>,
 ) -> PyResult<(usize, Option<TimedTuple>)> {
-    check_pace(t0, speed, wait_step, max_wait)?;
+    let py = env.py();
+    let Traffic { movers, t0, pace } = to_traffic(&traffic)?;
     if !(step.is_finite() && step > 0.0 && horizon.is_finite() && horizon >= 0.0) {
         return Err(err(format!(
             "step and horizon: need step > 0 and horizon >= 0 (seconds), got {step}, {horizon}"
@@ -241,14 +234,8 @@ pub fn timed_replan(
             Ok(p)
         })
         .collect::<PyResult<Vec<_>>>()?;
-    let movers = to_movers(&movers)?;
-    let e = &env.env;
+    let e = &env.get().env;
     let snaps = timing::Snapshots { step, horizon };
-    let pace = Pace {
-        speed,
-        wait_step,
-        max_wait,
-    };
     let (count, found) = py.detach(|| {
         guarded("timed_replan", || {
             timing::replan(e, &movers, (pos, goal), t0, snaps, pace, &extra)
@@ -259,15 +246,20 @@ pub fn timed_replan(
 
 /// The traffic of a plan in time from its Python form; errors name the field.
 pub fn to_traffic(arg: &TrafficArg) -> PyResult<Traffic> {
-    let (movers, t0, speed, wait_step, max_wait) = arg;
-    check_pace(*t0, *speed, *wait_step, *max_wait)?;
+    let PaceArg {
+        t0,
+        speed,
+        wait_step,
+        max_wait,
+    } = arg.pace;
+    check_pace(t0, speed, wait_step, max_wait)?;
     Ok(Traffic {
-        movers: to_movers(movers)?,
-        t0: *t0,
+        movers: to_movers(&arg.movers)?,
+        t0,
         pace: Pace {
-            speed: *speed,
-            wait_step: *wait_step,
-            max_wait: *max_wait,
+            speed,
+            wait_step,
+            max_wait,
         },
     })
 }
