@@ -290,8 +290,8 @@ impl DriveArg {
     /// The core's drive (`None`: no turning radius) with its reversing; errors name the field.
     pub fn drive(&self) -> PyResult<Option<crate::config::Drive>> {
         use crate::config::{Drive, Reverse};
-        let drive = Drive::new(self.min_turn_radius, self.start_heading, self.goal_heading)
-            .map_err(err)?;
+        let drive =
+            Drive::new(self.min_turn_radius, self.start_heading, self.goal_heading).map_err(err)?;
         let reverse = self
             .reverse
             .map(|(p, c, m)| Reverse::new(p, c, m).map_err(err))

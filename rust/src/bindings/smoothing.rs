@@ -2,9 +2,7 @@
 
 use pyo3::prelude::*;
 
-use super::conversion::{
-    check_limit, err, fpts, guarded, tuples, Deadline, DriveArg, SignalWatch,
-};
+use super::conversion::{check_limit, err, fpts, guarded, tuples, Deadline, DriveArg, SignalWatch};
 use super::environment::PyEnvironment;
 use crate::smoothing::{self, Piece, Smooth};
 
