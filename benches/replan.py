@@ -14,6 +14,7 @@ from pathlib import Path
 import gapath_rs
 import numpy as np
 from _progress import progress
+from gapath_rs.backends import CORE
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -41,7 +42,7 @@ def main(argv=None):
             new_obs = list(sc.obstacles) + [blocker_on(base.path, 20.0)]
             start = tuple(base.path[1]) if len(base.path) > 2 else sc.start
             changed = sc.replace(obstacles=tuple(new_obs), start=start)
-            env = changed.reference_environment()
+            env = changed.core_environment()
             if not (env.point_free(changed.start) and env.point_free(changed.goal)):
                 continue
             tw, tc = [], []
@@ -54,7 +55,7 @@ def main(argv=None):
                 t0 = time.perf_counter()
                 c = gapath_rs.Planner(changed, method=args.method, seed=1).plan()
                 tc.append(time.perf_counter() - t0)
-                changed._environments.clear()  # rebuild the environment each time, as replan does
+                CORE.forget(changed)  # rebuild the environment each time, as replan does
             warm_t.append(statistics.median(tw))
             cold_t.append(statistics.median(tc))
             warm_len.append(w.length)

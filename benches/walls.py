@@ -95,7 +95,7 @@ def touching_scene(rng):
 
 
 def scene_rows(n_scenes, rng):
-    from conftest import blocked_region
+    from scenes import blocked_region
 
     counts = {m: [0, 0, 0] for m in ("roadmap",) + METHODS}
     for _ in range(n_scenes):

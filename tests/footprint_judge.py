@@ -132,7 +132,7 @@ def poses_of(smooth, step):
 
 def footprint_hits(sc, fp, smooth, step=0.002):
     """Sampled poses whose footprint enters an obstacle or leaves the bounds by more than 1e-7."""
-    from conftest import shapely_obstacles
+    from scenes import shapely_obstacles
 
     walls = shapely.unary_union(shapely_obstacles(sc))
     inside = box(*sc.bounds)
@@ -145,7 +145,7 @@ def sampled_verdict(env, kind, args, fp, obstacles, samples):
     """(exact free, the samples agree): free must mean no sampled footprint (inset by 1e-6)
     meets an obstacle or leaves the bounds; blocked must mean some sampled footprint grown by the
     samples' spacing (and 1e-6) comes that near one."""
-    from conftest import shapely_obstacles
+    from scenes import shapely_obstacles
 
     # Everything outside the bounds (far enough to hold any motion here) is blocked.
     x0, y0, x1, y1 = BOUNDS

@@ -6,11 +6,11 @@ import gapath_rs
 import gapath_rs.reference as reference
 import numpy as np
 import pytest
-from conftest import coord, free_scenario, scenario_files, scenarios
 from gapath_rs.backends import CORE, REFERENCE
 from gapath_rs.reference import fitness, metrics, operators, rng
 from hypothesis import assume, given
 from hypothesis import strategies as st
+from scenes import coord, free_scenario, scenario_files, scenarios
 
 u64 = st.integers(min_value=0, max_value=2**64 - 1)
 paths = st.lists(st.tuples(coord, coord), min_size=2, max_size=12)

@@ -10,7 +10,7 @@ import gapath_rs
 import gapath_rs.reference as reference
 import numpy as np
 import pytest
-from conftest import EXAMPLES, ROOT
+from scenes import EXAMPLES, ROOT
 
 
 def test_result_fields(paper_example):
@@ -210,7 +210,7 @@ def test_stub_matches_compiled_module():
 
 
 def test_plan_many_matches_plan_in_input_order():
-    from conftest import scenario_files
+    from scenes import scenario_files
 
     scs = [gapath_rs.load_scenario(f) for f in scenario_files("paper")[:6]]
     seeds = [5, 1, 4, 1, 5, 9]
@@ -250,7 +250,7 @@ def test_roadmap_path_api(paper_example):
 
 
 def test_a_scenario_prints_on_one_short_line():
-    from conftest import EXAMPLES
+    from scenes import EXAMPLES
 
     grid = gapath_rs.maps.load_movingai_map(EXAMPLES / "arena.map")
     text = repr(grid.scenario((1.5, 1.5), (40.5, 40.5)))
@@ -260,7 +260,7 @@ def test_a_scenario_prints_on_one_short_line():
 
 
 def test_plan_many_reports_progress_and_gives_the_same_runs():
-    from conftest import EXAMPLES
+    from scenes import EXAMPLES
 
     sc = gapath_rs.load_scenario(EXAMPLES / "paper_n5.json")
     scenarios = [sc] * 20

@@ -7,10 +7,10 @@ import gapath_rs
 import gapath_rs.reference as reference
 import numpy as np
 import pytest
-from conftest import EXAMPLES, ROOT, coord, obstacles, shapely_obstacles
-from gapath_rs.backends import CORE, REFERENCE
+from gapath_rs.backends import CORE, NO_TIME, REFERENCE, core_of
 from hypothesis import given
 from hypothesis import strategies as st
+from scenes import EXAMPLES, ROOT, coord, obstacles, shapely_obstacles
 from shapely.geometry import LineString
 from shapely.geometry import Point as SPoint
 
@@ -99,4 +99,4 @@ def test_swept_clearance_is_the_closest_approach(obstacle, velocity, a, b, span,
         d = seg.distance(shapely_obstacles(sc)[0])
     assert got == pytest.approx(d - radius, abs=1e-9 * (1 + abs(d)))
     with pytest.raises(ValueError, match="reference backend has no moving obstacles"):
-        REFERENCE.swept_clearance(obstacle, velocity, a, b, span, radius)
+        core_of(REFERENCE, NO_TIME).swept_clearance(obstacle, velocity, a, b, span, radius)

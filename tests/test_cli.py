@@ -7,8 +7,8 @@ import subprocess
 import sys
 
 import pytest
-from conftest import EXAMPLES, GAPATH, ROOT
-from conftest import run_cli as run
+from scenes import EXAMPLES, GAPATH, ROOT
+from scenes import run_cli as run
 
 
 def test_entry_point_is_installed():

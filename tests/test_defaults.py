@@ -8,8 +8,8 @@ import gapath_rs
 import numpy as np
 import pytest
 import shapely
-from conftest import EXAMPLES, run_cli
 from gapath_rs import maps
+from scenes import EXAMPLES, run_cli
 
 DEPOT = EXAMPLES / "depot.yaml"
 ENDS = ((3.3, 0.7), (29.65, 14.5))

@@ -9,11 +9,9 @@ import shlex
 import subprocess
 import sys
 
+import blocks as doc  # docs/ is on the test path (pyproject.toml)
 import pytest
-from conftest import EXAMPLES, ROOT, run_cli
-
-sys.path.insert(0, str(ROOT / "docs"))
-import blocks as doc
+from scenes import EXAMPLES, ROOT, run_cli
 
 PY = doc.python_blocks()
 SHELL = doc.shell_commands()

@@ -6,7 +6,7 @@ import gapath_rs
 import gapath_rs.reference as reference
 import numpy as np
 import pytest
-from conftest import EXAMPLES
+from scenes import EXAMPLES
 
 SMALL = dict(population_size=12, max_generations=15)
 

@@ -9,11 +9,11 @@ import gapath_rs
 import numpy as np
 import pytest
 import shapely
-from conftest import run_cli, scenario_files, shapely_obstacles
 from footprint_judge import BOUNDS, footprint_hits, placed, random_case, sampled_verdict
 from gapath_rs import Footprint, _core
 from gapath_rs.backends import REFERENCE
 from gapath_rs.params import Drive
+from scenes import run_cli, scenario_files, shapely_obstacles
 from shapely.geometry import Point, box
 from shapely.geometry import Polygon as SPolygon
 

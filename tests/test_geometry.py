@@ -6,7 +6,9 @@ import math
 import gapath_rs
 import numpy as np
 import pytest
-from conftest import (
+from hypothesis import assume, given
+from hypothesis import strategies as st
+from scenes import (
     blocked_region,
     coord,
     scenario_files,
@@ -14,8 +16,6 @@ from conftest import (
     shapely_obstacles,
     union_depth_verdict,
 )
-from hypothesis import assume, given
-from hypothesis import strategies as st
 from shapely.geometry import LineString, Point
 
 seg = st.tuples(st.floats(-5, 135), st.floats(-5, 135), st.floats(-5, 135), st.floats(-5, 135))

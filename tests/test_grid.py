@@ -6,7 +6,6 @@ import math
 
 import numpy as np
 import pytest
-from conftest import SHARED
 from gapath_rs import maps
 from gapath_rs.grid import GridMap
 from gppc_judge import (
@@ -19,6 +18,7 @@ from gppc_judge import (
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
+from scenes import SHARED
 
 MOVINGAI = SHARED / "maps" / "movingai"
 
@@ -281,7 +281,7 @@ def test_ros_maps_convert_between_metres_and_cells(tmp_path):
 
 
 def test_cli_shortest(tmp_path):
-    from conftest import run_cli
+    from scenes import run_cli
 
     out = tmp_path / "arena.json"
     scen = MOVINGAI / "arena.map.scen"

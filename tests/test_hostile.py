@@ -11,10 +11,10 @@ import gapath_rs
 import gapath_rs.reference
 import numpy as np
 import pytest
-from conftest import EXAMPLES, ROOT, free_scenario, run_cli, scenarios
 from gapath_rs.backends import CORE, REFERENCE
 from hypothesis import assume, given
 from hypothesis import strategies as st
+from scenes import EXAMPLES, ROOT, free_scenario, run_cli, scenarios
 
 BASE = {"bounds": [0, 0, 10, 10], "start": [1, 1], "goal": [9, 9], "obstacles": []}
 
@@ -128,10 +128,10 @@ def test_a_time_limit_holds_while_the_environment_is_built():
     assert r.status == "time_limit" and not r.feasible and r.generations == 0
     assert r.path.tolist() == [[0.1, 0.1], [999.9, 999.9]] and r.infeasible_segments == 1
     assert math.isnan(r.cost) and json.loads(r.to_json())["cost"] is None
-    assert not sc._environments
     from gapath_rs.backends import CORE
 
-    assert CORE.environment(sc).point_free(sc.start) and len(sc._environments) == 1
+    assert CORE.cached(sc) == 0
+    assert CORE.environment(sc).point_free(sc.start) and CORE.cached(sc) == 1
 
 
 def test_ctrl_c_interrupts_a_plan_and_the_interpreter_stays_usable():
@@ -268,8 +268,7 @@ def test_sweeps_survive_bad_records_stale_records_and_refused_scenarios(tmp_path
     with pytest.warns(UserWarning, match=r"skipped 4 line\(s\) that are not version-2 records"):
         assert len(read_records(out)) == len(first)
     # A scenario changed under the same name is planned again, not served from the file.
-    moved = [scs[0].replace(goal=(scs[0].goal[0] - 1.0, scs[0].goal[1])), scs[1]]
-    moved[0].name = scs[0].name
+    moved = [scs[0].replace(goal=(scs[0].goal[0] - 1.0, scs[0].goal[1]), name=scs[0].name), scs[1]]
     with pytest.warns(UserWarning):
         again = run_sweep(moved, 1, cfg, methods=("proposed",), out=out)
     assert again[0]["key"] != first[0]["key"] and again[1]["key"] == first[1]["key"]
@@ -277,9 +276,9 @@ def test_sweeps_survive_bad_records_stale_records_and_refused_scenarios(tmp_path
     bad = scs[0].replace(
         start=scs[0].obstacles[0].center
         if hasattr(scs[0].obstacles[0], "center")
-        else tuple((a + b) / 2 for a, b in zip(scs[0].obstacles[0].min, scs[0].obstacles[0].max))
+        else tuple((a + b) / 2 for a, b in zip(scs[0].obstacles[0].min, scs[0].obstacles[0].max)),
+        name="refused",
     )
-    bad.name = "refused"
     recs = run_sweep([bad, scs[1]], 1, cfg, methods=("proposed",))
     assert recs[0]["status"] == "error" and "lies inside obstacle 0" in recs[0]["error"]
     assert recs[1]["status"] != "error" and recs[1]["feasible"]

@@ -5,7 +5,7 @@ twin of this test is ``layers::no_module_uses_one_above_it`` in ``rust/src/lib.r
 import ast
 from pathlib import Path
 
-from conftest import ROOT
+from scenes import ROOT
 
 PKG = ROOT / "python" / "gapath_rs"
 

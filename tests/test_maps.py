@@ -6,11 +6,11 @@ import json
 import gapath_rs
 import numpy as np
 import pytest
-from conftest import SHARED, run_cli
 from gapath_rs import maps
 from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
+from scenes import SHARED, run_cli
 from shapely.geometry import LineString, Point, box
 from shapely.ops import unary_union
 

@@ -7,11 +7,11 @@ import gapath_rs
 import gapath_rs.reference
 import numpy as np
 import pytest
-from conftest import coord, scenario_files, scenarios, shapely_obstacles
 from gapath_rs.backends import CORE, REFERENCE
 from gapath_rs.reference import fitness, metrics
 from hypothesis import given
 from hypothesis import strategies as st
+from scenes import coord, scenario_files, scenarios, shapely_obstacles
 
 paths = st.lists(st.tuples(coord, coord), min_size=2, max_size=10)
 WEIGHTS = (1.0, 0.3, 10.0, 1.0)

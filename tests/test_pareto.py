@@ -13,10 +13,10 @@ import sys
 import gapath_rs
 import numpy as np
 import pytest
-from conftest import free_scenario, run_cli, scenario_files, scenarios, shapely_obstacles
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from pymoo.indicators.hv import HV
+from scenes import free_scenario, run_cli, scenario_files, scenarios, shapely_obstacles
 from shapely.geometry import LineString, Point, box
 from shapely.ops import unary_union
 

@@ -7,8 +7,8 @@ import gapath_rs
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
-from conftest import EXAMPLES
 from gapath_rs.plot import plot_fitness, plot_result
+from scenes import EXAMPLES
 
 
 def test_plot_into_axes(paper_example, tmp_path):

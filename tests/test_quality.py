@@ -7,7 +7,7 @@ import math
 import gapath_rs
 import numpy as np
 import pytest
-from conftest import scenario_files, shapely_obstacles
+from scenes import scenario_files, shapely_obstacles
 from shapely.geometry import LineString, box
 
 

@@ -9,10 +9,10 @@ import gapath_rs
 import numpy as np
 import pytest
 import shapely
-from conftest import run_cli, shapely_obstacles
 from footprint_judge import footprint_hits
 from gapath_rs import Footprint, examples
 from gapath_rs.backends import REFERENCE
+from scenes import run_cli, shapely_obstacles
 
 R = 1.0
 CAR = Footprint.rect(0.9, 0.6, 0.3)

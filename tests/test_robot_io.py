@@ -16,11 +16,11 @@ import gapath_rs
 import numpy as np
 import pytest
 import shapely
-from conftest import EXAMPLES
-from conftest import run_cli as run
 from gapath_rs import costmap, maps, poses
 from hypothesis import given
 from hypothesis import strategies as st
+from scenes import EXAMPLES
+from scenes import run_cli as run
 
 ros = pytest.importorskip("gapath_rs.ros")
 pytest.importorskip("rosbags")

@@ -5,9 +5,9 @@ import math
 
 import gapath_rs
 import pytest
-from conftest import shapely_obstacles
 from gapath_rs.reference.geometry import ROUND_ERR
 from gapath_rs.shortest import shortest_path
+from scenes import shapely_obstacles
 
 R = 2.0
 

@@ -10,11 +10,11 @@ import time
 import gapath_rs
 import numpy as np
 import pytest
-from conftest import run_cli, scenario_files, shapely_obstacles
 from gapath_rs.backends import CORE, REFERENCE
 from helpers import g1_by_positions
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
+from scenes import run_cli, scenario_files, shapely_obstacles
 from shapely import points as spoints
 from shapely.ops import unary_union
 

@@ -9,11 +9,11 @@ import math
 import gapath_rs
 import numpy as np
 import pytest
-from conftest import EXAMPLES, scenario_files
-from gapath_rs.backends import CORE, REFERENCE
+from gapath_rs.backends import CORE, NO_TIME, REFERENCE, core_of
 from gapath_rs.params import Pace
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from scenes import EXAMPLES, scenario_files
 
 
 def _crossing():
@@ -23,7 +23,7 @@ def _crossing():
 def _dense_clearance(sc, timed, step=0.002):
     """The smallest gap between the robot's disc and any obstacle, judged at many instants (the
     obstacles moved there, the robot where the schedule puts it), with shapely."""
-    from conftest import shapely_obstacles
+    from scenes import shapely_obstacles
     from shapely.geometry import Point
 
     best = math.inf
@@ -191,7 +191,7 @@ def test_a_replan_in_time_is_free_and_no_later_than_the_routes_it_was_given(vy, 
     timed = gapath_rs.TimedPath(path, arrive, depart, 10.0)
     assert _dense_clearance(sc, timed, step=0.01) >= -1e-6
     with pytest.raises(ValueError, match="reference backend has no moving obstacles"):
-        REFERENCE.timed_replan(env, traffic, pos, sc.goal, 0.5, 8.0, extra)
+        core_of(REFERENCE, NO_TIME).timed_replan(env, traffic, pos, sc.goal, 0.5, 8.0, extra)
 
 
 def test_the_switch_margin_holds_back_small_improvements():
@@ -242,7 +242,7 @@ def test_bad_simulation_options_name_the_option():
 
 
 def test_cli_simulates_in_time(tmp_path):
-    from conftest import run_cli
+    from scenes import run_cli
 
     out = run_cli(
         "simulate", str(EXAMPLES / "crossing.json"), "--timed", "--json", str(tmp_path / "s.json")
@@ -256,7 +256,7 @@ def test_cli_simulates_in_time(tmp_path):
 
 
 def test_cli_plans_in_time(tmp_path):
-    from conftest import run_cli
+    from scenes import run_cli
 
     out = run_cli(
         "plan",

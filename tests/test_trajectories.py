@@ -9,10 +9,10 @@ import math
 import gapath_rs
 import numpy as np
 import pytest
-from conftest import EXAMPLES
 from gapath_rs.scenario import Circle, Polygon, Rect, Scenario, obstacle_from_dict
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from scenes import EXAMPLES
 from shapely.geometry import LineString
 from shapely.geometry import Point as SPoint
 from shapely.geometry import Polygon as SPolygon

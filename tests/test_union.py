@@ -10,12 +10,12 @@ import gapath_rs
 import gapath_rs.reference as reference
 import numpy as np
 import pytest
-from conftest import SHARED, blocked_region
 from gapath_rs import maps
 from gapath_rs.reference.ga import TRADE_MAX
 from helpers import WallJudge, grid_pinches, grid_region, random_grid_points
 from hypothesis import assume, given
 from hypothesis import strategies as st
+from scenes import SHARED, blocked_region
 from shapely.geometry import LineString, Point
 
 METHODS = ("traditional", "proposed", "ours")

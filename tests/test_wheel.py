@@ -10,7 +10,7 @@ import sys
 import zipfile
 
 import pytest
-from conftest import EXAMPLES, ROOT
+from scenes import EXAMPLES, ROOT
 
 pytestmark = pytest.mark.slow
 

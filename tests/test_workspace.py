@@ -4,9 +4,9 @@ import gapath_rs
 import gapath_rs.reference
 import numpy as np
 import pytest
-from conftest import ROOT, SHARED, run_cli
 from gapath_rs import maps
 from gapath_rs.backends import CORE, REFERENCE
+from scenes import ROOT, SHARED, run_cli
 
 MOVINGAI = SHARED / "maps" / "movingai"
 

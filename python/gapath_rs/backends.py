@@ -2,8 +2,10 @@
 
 ``CORE`` is the compiled Rust core (``gapath_rs._core``; this is the only module that imports it)
 and ``REFERENCE`` the pure-Python oracle (``gapath_rs.reference``'s modules). Both have the small
-interface of :class:`Backend`; ``plan``, ``plan_many``, ``roadmap_path``, ``Planner`` and
-``simulate`` are written once against it and take ``backend=``.
+interface of :class:`Backend` (a protocol: the paper's planner, its environments cached by the
+backend); ``plan``, ``plan_many``, ``roadmap_path``, ``Planner`` and ``simulate`` are written once
+against it and take ``backend=``. What only the core has is ``CoreBackend``'s, reached through
+``core_of``, which gives the reference's reason for refusing it.
 
 Each backend loads its implementation on first use, so the reference runs without a compiled build
 and the compiled path never imports the reference.
@@ -13,9 +15,10 @@ from __future__ import annotations
 
 import importlib
 import time
-from typing import Any, List, Optional, Sequence, Tuple
+import weakref
+from typing import Any, Dict, List, Optional, Protocol, Sequence, Tuple, runtime_checkable
 
-from .params import Drive, Mover, Pace, ParetoOptions, Traffic
+from .params import Drive, Mover, Pace, Traffic
 
 Point = Tuple[float, float]
 #: The paper's robot: no turning radius, headings, footprint or reversing.
@@ -24,13 +27,17 @@ NO_DRIVE_PARAMS = Drive()
 Task = Tuple[Any, Point, Point, int]
 
 
-class Backend:
-    """What the public API needs from an implementation. Environments are built once per scenario
-    (cached on it); runs check their start and goal (``ValueError`` naming them) and return a record
+@runtime_checkable
+class Backend(Protocol):
+    """What the public API needs from an implementation of the paper's planner: both ``CORE`` and
+    ``REFERENCE`` give it. Environments are built once per scenario (and settings) and cached by
+    the backend; runs check their start and goal (``ValueError`` naming them) and return a record
     with the fields of ``PlanResult`` plus ``population``, an opaque value a later run can be
-    warm-started from."""
+    warm-started from. What only the core has (drivable paths, planning in time, the Pareto
+    search, swept tests) is ``CoreBackend``'s alone: ``core_of`` gives it, or the reason the
+    reference refuses."""
 
-    name = ""
+    name: str
 
     def environment(
         self,
@@ -41,30 +48,12 @@ class Backend:
     ) -> Any:
         """The prepared workspace of ``scenario`` with the safety margin, preferred clearance and
         drive of ``cfg`` (a Config; None: none of them), built once per scenario and settings,
-        cached on it. pace: to plan in time: the workspace holds the static obstacles, and its
-        fitness costs a path by its earliest arrival among the moving ones. deadline: a
-        ``time.perf_counter()`` instant; a build still going then raises TimeoutError (the
-        core's; the reference builds in full), and nothing is cached."""
-        margin = 0.0 if cfg is None else cfg.safety_margin
-        preferred = 0.0 if cfg is None else cfg.preferred_clearance
-        drive = Drive.of(cfg)
-        key = (self.name, margin, preferred, drive, pace)
-        cache = scenario._environments
-        env = cache.get(key)
-        if env is None:
-            check_environment_memory(scenario, cfg)
-            time_limit_s = None if deadline is None else max(deadline - time.perf_counter(), 1e-9)
-            if pace is None:
-                env = self.build_environment(
-                    scenario, margin, preferred, drive, time_limit_s=time_limit_s
-                )
-            else:
-                traffic = Traffic(movers(scenario), pace)
-                env = self.build_environment(
-                    static_part(scenario), margin, preferred, drive, traffic, time_limit_s
-                )
-            cache[key] = env
-        return env
+        cached by the backend (copies made by ``Scenario.with_ends`` share it). pace: to plan in
+        time: the workspace holds the static obstacles, and its fitness costs a path by its
+        earliest arrival among the moving ones. deadline: a ``time.perf_counter()`` instant; a
+        build still going then raises TimeoutError (the core's; the reference builds in full),
+        and nothing is cached."""
+        ...
 
     def build_environment(
         self,
@@ -75,134 +64,84 @@ class Backend:
         traffic: Optional[Traffic] = None,
         time_limit_s: Optional[float] = None,
     ) -> Any:
-        """The environment, its fitness costing ``drive`` and ``traffic``; past ``time_limit_s``
-        seconds the core's build raises TimeoutError."""
-        raise NotImplementedError
+        """The environment, built now, its fitness costing ``drive`` and ``traffic``; past
+        ``time_limit_s`` seconds the core's build raises TimeoutError."""
+        ...
 
     def prepare_roadmap(self, env: Any, time_limit_s: Optional[float] = None) -> Optional[int]:
         """Finds every corner's roadmap edges of ``env`` now (the core: in parallel, GIL released)
         so that no later query has to: the number of edges, or None where nothing is cached (the
         reference searches in full every time; an environment of over 20 000 corners)."""
-        return None
-
-    def time_path(
-        self,
-        env: Any,
-        traffic: Traffic,
-        path: Sequence[Point],
-        iterations: int = 0,
-        seed: int = 0,
-        time_limit_s: Optional[float] = None,
-    ) -> Optional[Tuple[List[Point], List[float], List[float]]]:
-        """(path, arrival times, departure times) of the earliest schedule among the traffic's
-        movers at its pace, refined on its arrival by
-        ``iterations`` tries, or None; TimeoutError when ``time_limit_s`` passes before the
-        schedule is found (the refinement stops with the best so far)."""
-        raise NotImplementedError
-
-    def timed_replan(
-        self,
-        env: Any,
-        traffic: Traffic,
-        pos: Point,
-        goal: Point,
-        step: float,
-        horizon: float,
-        extra: Sequence[Sequence[Point]],
-    ) -> Tuple[int, Optional[Tuple[List[Point], List[float], List[float]]]]:
-        """One replan in time from pos at the pace's t0: the roadmap's routes to goal around the static
-        obstacles and around the movers' snapshots every ``step`` s up to ``horizon`` s, plus the
-        ``extra`` routes, each timed: (routes timed, the earliest (path, arrive, depart) or None)."""
-        raise NotImplementedError
-
-    def smooth(
-        self,
-        env: Any,
-        path: Sequence[Point],
-        drive: Drive,
-        time_limit_s: Optional[float] = None,
-        quick: bool = False,
-    ) -> Any:
-        """The path smoothed for ``drive`` (a record with the fields of ``_core.Smooth``);
-        TimeoutError past ``time_limit_s`` seconds. quick: the fitness's quick mend of the
-        breaks (bounded; no time limit), a plan's best so far once its limit has passed."""
-        raise NotImplementedError
+        ...
 
     def run(
         self, env: Any, start: Point, goal: Point, method: str, seed: int, cfg: Any, population=None
     ) -> Any:
         """One run of the GA (warm-started from ``population`` when given)."""
-        raise NotImplementedError
+        ...
 
     def run_many(self, tasks: Sequence[Task], method: str, cfg: Any) -> List[Any]:
         """Many runs, results in input order; a bad start or goal is reported as 'scenarios[i]: ...'
         before any run."""
-        raise NotImplementedError
+        ...
 
     def roadmap_path(
         self, env: Any, start: Point, goal: Point, time_limit_s: Optional[float] = None
     ) -> Optional[List[Point]]:
         """The corners of the global roadmap's shortest path from start to goal (None: unreachable)."""
-        return env.roadmap_path(start, goal, time_limit_s)
-
-    def pareto(
-        self,
-        env: Any,
-        start: Point,
-        goal: Point,
-        seed: int,
-        cfg: Any,
-        options: ParetoOptions,
-    ) -> Any:
-        """One multi-objective run (NSGA-II): a record with the fields of ``_core.ParetoRun``."""
-        raise NotImplementedError
-
-    def pareto_objectives(
-        self, env: Any, paths: Sequence[Sequence[Point]], shortest: float, cap: float
-    ) -> List[Tuple[float, float, float, int]]:
-        """(length / shortest, turning / pi, -min(clearance, cap) / cap, infeasible segments) of
-        each path, on its canonical form."""
-        raise NotImplementedError
-
-    def swept_clearance(
-        self, obstacle: Any, velocity: Point, a: Point, b: Point, span: float, radius: float
-    ) -> float:
-        """Clearance of the robot's disc moving a -> b during ``span`` s against ``obstacle`` moving
-        at ``velocity`` (see ``rust/src/sweep.rs``)."""
-        raise NotImplementedError
-
-    def swept_blocks(
-        self,
-        obstacle: Any,
-        velocity: Point,
-        a: Point,
-        b: Point,
-        span: float,
-        radius: float,
-        tol: float,
-    ) -> bool:
-        """Does that disc come nearer than radius - tol, or (a point robot) go deeper inside than
-        tol, where the clearance is 0?"""
-        raise NotImplementedError
-
-    def union_blocks(
-        self,
-        env: Any,
-        movers: Sequence[Tuple[Any, Point, Optional[float], Optional[float]]],
-        a: Point,
-        b: Point,
-        t: float,
-        span: float,
-    ) -> bool:
-        """Point robot: does a -> b over [t, t + span] (a = b: standing still) pass, at some
-        instant, through the interior of the union of the movers touching it, ``env``'s static
-        obstacles and the outside of its bounds (a wall of touching movers)?"""
-        raise NotImplementedError
+        ...
 
     @property
     def testing(self) -> Any:
         """The cross-check entry points: run_operator, rng_draws, path_length, path_smoothness."""
-        raise NotImplementedError
+        ...
+
+
+class _Cached:
+    """The environment cache both backends share the code of: per scenario family (a scenario and
+    its ``with_ends`` copies), per settings; the scenario's family is weakly held, so the cache
+    goes with the scenario."""
+
+    name = ""
+
+    def __init__(self) -> None:
+        self._cache: "weakref.WeakKeyDictionary[Any, Dict[Any, Any]]" = weakref.WeakKeyDictionary()
+
+    def environment(self, scenario, cfg=None, pace=None, deadline=None):
+        margin = 0.0 if cfg is None else cfg.safety_margin
+        preferred = 0.0 if cfg is None else cfg.preferred_clearance
+        drive = Drive.of(cfg)
+        key = (margin, preferred, drive, pace)
+        cache = self._cache.setdefault(scenario.family, {})
+        env = cache.get(key)
+        if env is None:
+            check_environment_memory(scenario, cfg)
+            time_limit_s = None if deadline is None else max(deadline - time.perf_counter(), 1e-9)
+            if pace is None:
+                env = self.build_environment(  # type: ignore[attr-defined]
+                    scenario, margin, preferred, drive, time_limit_s=time_limit_s
+                )
+            else:
+                traffic = Traffic(movers(scenario), pace)
+                env = self.build_environment(  # type: ignore[attr-defined]
+                    static_part(scenario), margin, preferred, drive, traffic, time_limit_s
+                )
+            cache[key] = env
+        return env
+
+    def cached(self, scenario: Any) -> int:
+        """How many environments of ``scenario``'s family this backend keeps."""
+        return len(self._cache.get(scenario.family, {}))
+
+    def forget(self, scenario: Any) -> None:
+        """Drop the environments of ``scenario``'s family (the next use builds again)."""
+        self._cache.pop(scenario.family, None)
+
+    def prepare_roadmap(self, env: Any, time_limit_s: Optional[float] = None) -> Optional[int]:
+        return None
+
+    def roadmap_path(self, env, start, goal, time_limit_s=None):
+        return env.roadmap_path(start, goal, time_limit_s)
 
     def __repr__(self) -> str:
         return f"<gapath_rs backend {self.name!r}>"
@@ -221,19 +160,18 @@ def movers(scenario: Any) -> Tuple[Mover, ...]:
 
 
 def static_part(scenario: Any) -> Any:
-    """The scenario without its moving (or appearing) obstacles, made once and kept beside its
-    environments (so that its own environments are built once too). For its environments only:
-    copies that share them (``Scenario.with_ends``) share it, start and goal included."""
-    cache = scenario._environments
-    static = cache.get(STATIC_PART)
+    """The scenario without its moving (or appearing) obstacles, made once per scenario family
+    and kept while it lives (so that its own environments are built once too): copies that share
+    the family (``Scenario.with_ends``) share it, start and goal included."""
+    static = _STATIC.get(scenario.family)
     if static is None:
         static = scenario.replace(obstacles=tuple(o for o in scenario.obstacles if not o.moving))
-        cache[STATIC_PART] = static
+        _STATIC[scenario.family] = static
     return static
 
 
-#: The key of a scenario's static part among its cached environments.
-STATIC_PART = ("static part",)
+#: The static part of each scenario family (``static_part``), held while the family lives.
+_STATIC: "weakref.WeakKeyDictionary[Any, Any]" = weakref.WeakKeyDictionary()
 
 
 def environment_estimate(scenario: Any) -> int:
@@ -262,8 +200,10 @@ def check_environment_memory(scenario: Any, cfg: Any) -> None:
     check_affordable(need, f"the environment of {len(scenario.obstacles)} obstacles")
 
 
-class CoreBackend(Backend):
-    """The compiled Rust core: parallel (rayon), GIL released while planning."""
+class CoreBackend(_Cached):
+    """The compiled Rust core: parallel (rayon), GIL released while planning. Beside the
+    ``Backend`` protocol it has what the reference refuses: ``time_path``, ``timed_replan``,
+    ``smooth``, ``pareto``, ``pareto_objectives`` and the swept tests."""
 
     name = "core"
 
@@ -295,6 +235,8 @@ class CoreBackend(Backend):
 
     def prepare_roadmap(self, env, time_limit_s=None):
         return env.prepare_roadmap(time_limit_s)
+
+    # What only the core has (the reference refuses it: see ``core_of``).
 
     def time_path(self, env, traffic, path, iterations=0, seed=0, time_limit_s=None):
         pts = [tuple(map(float, p)) for p in path]
@@ -361,7 +303,7 @@ NO_TIME = (
 )
 
 
-class ReferenceBackend(Backend):
+class ReferenceBackend(_Cached):
     """The pure-Python reference: one run after another, slow, written to be read."""
 
     name = "reference"
@@ -395,15 +337,6 @@ class ReferenceBackend(Backend):
         shapes = [self.shape(o) for o in scenario.obstacles]
         return Environment(scenario.bounds, shapes, scenario.robot_radius, safety_margin, preferred)
 
-    def timed_replan(self, env, traffic, pos, goal, step, horizon, extra):
-        raise ValueError(NO_TIME)
-
-    def time_path(self, env, traffic, path, iterations=0, seed=0, time_limit_s=None):
-        raise ValueError(NO_TIME)
-
-    def smooth(self, env, path, drive, time_limit_s=None, quick=False):
-        raise ValueError(NO_DRIVE)
-
     def run(self, env, start, goal, method, seed, cfg, population=None):
         from .reference import ga
 
@@ -429,28 +362,21 @@ class ReferenceBackend(Backend):
 
         return roadmap_path(env, start, goal)
 
-    def pareto(self, env, start, goal, seed, cfg, options):
-        raise ValueError(NO_PARETO)
-
-    def pareto_objectives(self, env, paths, shortest, cap):
-        raise ValueError(NO_PARETO)
-
-    def swept_clearance(self, obstacle, velocity, a, b, span, radius):
-        raise ValueError(NO_TIME)
-
-    def swept_blocks(self, obstacle, velocity, a, b, span, radius, tol):
-        raise ValueError(NO_TIME)
-
-    def union_blocks(self, env, movers, a, b, t, span):
-        raise ValueError(NO_TIME)
-
     @property
     def testing(self):
         return importlib.import_module("gapath_rs.reference.testing")
 
 
-CORE: Backend = CoreBackend()
+CORE = CoreBackend()
 REFERENCE: Backend = ReferenceBackend()
+
+
+def core_of(backend: Backend, refused: str) -> CoreBackend:
+    """The core, when ``backend`` is it, for what only the core has; else ValueError(``refused``):
+    ``NO_DRIVE``, ``NO_TIME`` or ``NO_PARETO``, the reason the reference refuses it."""
+    if not isinstance(backend, CoreBackend):
+        raise ValueError(refused)
+    return backend
 
 
 def check_backend(backend: Any) -> Backend:

@@ -63,17 +63,17 @@ def paper_scenario(n_obstacles: int, index: int, seed: int = 0) -> Scenario:
             obstacles=tuple(obs),
             name=f"paper-n{n_obstacles}-i{index}-{names[i]}{names[j]}",
         )
-        if sc.reference_environment().segment_free(start, goal):
+        if sc.core_environment().segment_free(start, goal):
             continue  # the straight line is free: nothing to plan
         sp = shortest_path(sc)
         if sp is None:
             continue
-        sc.reference = {
+        reference = {
             "shortest_length": sp[0],
             "shortest_path": [list(p) for p in sp[1]],
             "solver": "gapath_rs.shortest",
         }
-        return sc
+        return sc.with_ends(reference=reference)
     raise RuntimeError("could not generate a scenario")  # pragma: no cover
 
 

@@ -168,13 +168,13 @@ class OccupancyMap:
             )
         except ValueError as e:
             raise ValueError(f"{self.source}: {e}") from None
-        sc.source, sc.unit = self.source, self.unit
         # A robot on a map gets a band to keep, as nav2's inflation layer gives it by default.
+        band = 0.0
         if self.preferred_clearance > 0:
-            sc.map_clearance = self.preferred_clearance
+            band = self.preferred_clearance
         elif robot_radius > 0:
-            sc.map_clearance = INFLATION_PER_RADIUS * float(robot_radius)
-        return sc
+            band = INFLATION_PER_RADIUS * float(robot_radius)
+        return sc.labelled(self.source, band, self.unit)
 
     def grid(self) -> Any:
         """The map's exact grid engine (``gapath_rs.grid.GridMap``, built on first use and kept):

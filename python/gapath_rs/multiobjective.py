@@ -19,7 +19,7 @@ from typing import Any, Dict, Iterator, Optional, Sequence, Tuple
 import numpy as np
 
 from ._check import real
-from .backends import CORE, Backend, check_backend
+from .backends import CORE, NO_PARETO, Backend, check_backend, core_of
 from .config import Config, check_seed
 from .params import ParetoOptions
 from .planner import ConfigArg
@@ -373,7 +373,7 @@ def pareto(
             return ParetoResult.unplanned(names, seed, cfg, started)
         run_cfg = cfg.left_since(started)  # what the build left of the limit
         options = ParetoOptions(tuple(names), cap, levels)
-        r = b.pareto(env, scenario.start, scenario.goal, seed, run_cfg, options)
+        r = core_of(b, NO_PARETO).pareto(env, scenario.start, scenario.goal, seed, run_cfg, options)
     return ParetoResult.from_run(r, env, names, seed, cfg)
 
 
@@ -413,7 +413,7 @@ def path_objectives(
         length += math.sqrt(dx * dx + dy * dy)
     side = min(scenario.bounds[2] - scenario.bounds[0], scenario.bounds[3] - scenario.bounds[1])
     cap = _check_cap(clearance_cap) or 0.1 * side
-    rows = b.pareto_objectives(env, arrays, max(length, env.tol), cap)
+    rows = core_of(b, NO_PARETO).pareto_objectives(env, arrays, max(length, env.tol), cap)
     return np.array(rows, dtype=np.float64).reshape(-1, 4)
 
 

@@ -13,7 +13,7 @@ from typing import Any, Callable, List, Mapping, Optional, Sequence, Union
 import numpy as np
 
 from ._check import pair
-from .backends import CORE, Backend, check_backend, movers
+from .backends import CORE, NO_TIME, Backend, check_backend, core_of, movers
 from .config import Config, check_method, check_seed, time_left
 from .params import Pace, Traffic
 from .result import PlanResult
@@ -199,7 +199,8 @@ def scheduled(
     pts = [pair(p) for p in result.path]
     left = time_left(result.config.time_limit_s, started)
     try:
-        found = b.time_path(env, Traffic(movers(scenario), pace), pts, time_limit_s=left)
+        traffic = Traffic(movers(scenario), pace)
+        found = core_of(b, NO_TIME).time_path(env, traffic, pts, time_limit_s=left)
     except TimeoutError:
         result.schedule, result.feasible, result.status = None, False, "time_limit"
         return result

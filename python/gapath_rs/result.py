@@ -120,7 +120,7 @@ class PlanResult:
         """From a backend's run record: every field not marked otherwise is read from the
         attribute of its name, converted by its type."""
         kw: Dict[str, Any] = {
-            f.name: _CONVERT[f.type](getattr(r, f.name)) for f in fields(cls) if _from_run(f)
+            f.name: _CONVERT[str(f.type)](getattr(r, f.name)) for f in fields(cls) if _from_run(f)
         }
         path = kw["path"].reshape(-1, 2)
         if len(path) > 1 and kw["length"] == 0.0 and bool(np.all(path == path[0])):
@@ -140,7 +140,7 @@ class PlanResult:
         length = float(np.hypot(*(path[1] - path[0])))
         # Every run field its type's zero (or its default), then what an unplanned run has.
         kw: Dict[str, Any] = {
-            f.name: _ZERO[f.type]() for f in fields(cls) if _from_run(f) and _no_default(f)
+            f.name: _ZERO[str(f.type)]() for f in fields(cls) if _from_run(f) and _no_default(f)
         }
         kw.update(
             path=path,

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import bisect
 import copy
+import functools
 import json
 import math
 import os
@@ -352,7 +353,14 @@ def obstacle_from_dict(d: Any, where: str) -> Obstacle:
         raise type(e)(f"{where}.{e}") from None
 
 
-@dataclass(repr=False)
+class Family:
+    """The identity a scenario shares with its ``with_ends`` copies: the backends cache its
+    environments under it (held weakly: they go with the last scenario of the family)."""
+
+    __slots__ = ("__weakref__",)
+
+
+@dataclass(frozen=True, repr=False)
 class Scenario:
     """A planning problem. ``bounds`` is [xmin, ymin, xmax, ymax]; ``start``/``goal`` are the robot's
     centre; ``robot_radius`` (>= 0) the clearance every path keeps; ``reference`` the optional exact
@@ -373,10 +381,9 @@ class Scenario:
     map_clearance: float = field(default=0.0, init=False, repr=False, compare=False)
     #: The unit of its coordinates, for figures and reports: 'cells' or 'm' on maps.
     unit: str = field(default="units", init=False, repr=False, compare=False)
-    #: Prepared environments by backend name (``gapath_rs.backends``), built on first use.
-    _environments: Dict[str, Any] = field(
-        default_factory=dict, init=False, repr=False, compare=False
-    )
+    #: Shared with the copies ``with_ends`` makes (their environments are the same); the
+    #: backends key their caches of prepared environments by it.
+    family: Family = field(default_factory=Family, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         b = self.bounds
@@ -385,10 +392,11 @@ class Scenario:
         bounds = tuple(_number(v, f"bounds[{i}]") for i, v in enumerate(b))
         if not (bounds[2] > bounds[0] and bounds[3] > bounds[1]):
             raise ValueError(f"bounds: need xmax > xmin and ymax > ymin, got {list(bounds)}")
-        self.bounds = bounds  # type: ignore[assignment]
-        self.start = _point(self.start, "start")
-        self.goal = _point(self.goal, "goal")
-        self.robot_radius = _number(self.robot_radius, "robot_radius")
+        set_ = functools.partial(object.__setattr__, self)  # frozen: set once, here
+        set_("bounds", bounds)
+        set_("start", _point(self.start, "start"))
+        set_("goal", _point(self.goal, "goal"))
+        set_("robot_radius", _number(self.robot_radius, "robot_radius"))
         if self.robot_radius < 0.0:
             raise ValueError(f"robot_radius: must be >= 0, got {self.robot_radius}")
         obs = []
@@ -397,10 +405,10 @@ class Scenario:
                 obs.append(o)
             else:
                 obs.append(obstacle_from_dict(o, f"obstacles[{i}]"))
-        self.obstacles = tuple(obs)
+        set_("obstacles", tuple(obs))
         self._check_ends()
-        self.reference = _reference(self.reference)
-        self.name = _name(self.name)
+        set_("reference", _reference(self.reference))
+        set_("name", _name(self.name))
 
     def _check_ends(self) -> None:
         """ValueError unless the start and goal keep the robot inside the bounds."""
@@ -458,8 +466,20 @@ class Scenario:
         d.update(changes)
         with self.named_errors():
             copy = Scenario(**d)
-        copy.source, copy.map_clearance, copy.unit = self.source, self.map_clearance, self.unit
-        return copy
+        return copy.labelled(self.source, self.map_clearance, self.unit)
+
+    def labelled(
+        self,
+        source: Optional[str] = None,
+        map_clearance: Optional[float] = None,
+        unit: Optional[str] = None,
+    ) -> "Scenario":
+        """This scenario (not a copy) with the file it came from, its map's preferred clearance
+        and its coordinates' unit set, where given: what a loader knows after building it."""
+        for name, v in (("source", source), ("map_clearance", map_clearance), ("unit", unit)):
+            if v is not None:
+                object.__setattr__(self, name, v)
+        return self
 
     def with_ends(
         self,
@@ -474,15 +494,16 @@ class Scenario:
         # A shallow copy: the obstacles, checked when this scenario was built, are shared as they
         # are (checking thousands of map rectangles again cost more than a roadmap query).
         q = copy.copy(self)
+        set_ = functools.partial(object.__setattr__, q)  # a new copy, set before anyone sees it
         with self.named_errors():
             if start is not None:
-                q.start = _point(start, "start")
+                set_("start", _point(start, "start"))
             if goal is not None:
-                q.goal = _point(goal, "goal")
+                set_("goal", _point(goal, "goal"))
             q._check_ends()
             if name is not None:
-                q.name = _name(name)
-            q.reference = _reference(reference)
+                set_("name", _name(name))
+            set_("reference", _reference(reference))
         return q
 
     @property
@@ -580,9 +601,9 @@ def load_scenario(path: Union[str, os.PathLike]) -> Scenario:
             f"{p}: malformed JSON at line {e.lineno}, column {e.colno}: {e.msg}"
         ) from None
     sc = Scenario.from_dict(d, source=p)
-    sc.source = p
+    sc.labelled(source=p)
     if not sc.name:
-        sc.name = os.path.splitext(os.path.basename(p))[0]
+        sc = sc.with_ends(name=os.path.splitext(os.path.basename(p))[0], reference=sc.reference)
     return sc
 
 

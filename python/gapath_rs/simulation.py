@@ -23,7 +23,7 @@ import numpy as np
 
 from ._check import finite, pair
 from ._text import short_repr as _short
-from .backends import CORE, Backend, check_backend, movers, static_part
+from .backends import CORE, NO_TIME, Backend, check_backend, core_of, movers, static_part
 from .params import Traffic
 from .planner import pace_of
 from .replanning import Planner
@@ -365,7 +365,7 @@ class _TimedRun(_Run):
         call), with the number of routes timed."""
         from .timing import of_record
 
-        count, found = self.backend.timed_replan(
+        count, found = core_of(self.backend, NO_TIME).timed_replan(
             self.static_env, self.traffic(t), pos, self.scenario.goal,
             SNAPSHOT_STEP, SNAPSHOT_HORIZON, extra,
         )  # fmt: skip
@@ -378,7 +378,8 @@ class _TimedRun(_Run):
     def timed(self, route: List[Point], t: float, refine: int = 0):
         from .timing import of_record
 
-        found = self.backend.time_path(self.static_env, self.traffic(t), route, refine, 0)
+        core = core_of(self.backend, NO_TIME)
+        found = core.time_path(self.static_env, self.traffic(t), route, refine, 0)
         return None if found is None else of_record(found, self.speed)
 
     def plan_timed(self, t: float, pos: Point, reason: str) -> None:

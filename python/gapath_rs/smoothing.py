@@ -14,7 +14,7 @@ import numpy as np
 
 from . import poses as _poses
 from ._check import points
-from .backends import CORE, Backend, check_backend
+from .backends import CORE, NO_DRIVE, Backend, check_backend, core_of
 from .config import Config, check_heading, positive_radius
 from .params import Drive
 from .result import PlanResult
@@ -229,7 +229,7 @@ def _smooth(scenario, path, min_turn_radius, headings, backend, config, override
         pts = [tuple(p) for p in a.tolist()]
         # The footprint is the environment's: the drive says how to turn and reverse.
         drive = Drive(radius, sh, gh, None, cfg.reversing())
-        s = b.smooth(env, pts, drive, cfg.time_limit_s, quick)
+        s = core_of(b, NO_DRIVE).smooth(env, pts, drive, cfg.time_limit_s, quick)
     return SmoothPath.from_record(s, radius)
 
 

@@ -17,7 +17,7 @@ from . import _core
 from . import poses as _poses
 from ._check import finite, points, real
 from ._text import short_repr
-from .backends import CORE, Backend, check_backend, movers, static_part
+from .backends import CORE, NO_TIME, Backend, check_backend, core_of, movers, static_part
 from .config import Config, check_seed, time_left
 from .params import Pace, Traffic
 from .scenario import Scenario, check_scenario
@@ -138,7 +138,8 @@ def time_path(
             env = b.environment(static_part(scenario), cfg)
             left = time_left(cfg.time_limit_s, started)
             pace = Pace(t0, speed, wait_step, float(max_wait))
-            found = b.time_path(env, Traffic(movers(scenario), pace), pts, tries, seed, left)
+            traffic = Traffic(movers(scenario), pace)
+            found = core_of(b, NO_TIME).time_path(env, traffic, pts, tries, seed, left)
     except TimeoutError:
         raise TimeoutError(
             f"time_path: the time limit of {cfg.time_limit_s:g} s passed before a schedule was found"
