@@ -171,10 +171,9 @@ def test_whole_runs_identical_on_shared_scenarios(family, method):
     sc=scenarios(max_obstacles=5),
     seed=u64,
     margin=st.sampled_from([0.0, 0.5, 2.0]),
-    preferred=st.sampled_from([0.0, 3.0]),
 )
-def test_runs_with_margins_identical(method, sc, seed, margin, preferred):
-    cfg = dict(SMALL, safety_margin=margin, preferred_clearance=preferred)
+def test_runs_with_margins_identical(method, sc, seed, margin):
+    cfg = dict(SMALL, safety_margin=margin)
     try:
         a = gapath_rs.plan(sc, method, seed, **cfg)
     except ValueError as e:  # start or goal inside an obstacle or its margin: the same refusal
@@ -196,12 +195,24 @@ def test_ours_runs_identical_on_a_dense_scenario():
     _same_run(gapath_rs.plan(sc, "ours", 1, **cfg), reference.plan(sc, "ours", 1, **cfg))
 
 
-def test_ours_second_seed_is_the_same_from_a_kept_workspace(paper_example):
-    """The workspace with the preferred clearance as a margin is built once and kept by the core
-    (its roadmap edges cached across plans): plans on a prepared workspace are still the
-    reference's, which builds it afresh each time."""
+def test_ours_runs_are_the_same_from_a_kept_workspace(paper_example):
+    """A workspace is built once and kept by the core (its roadmap edges cached across plans):
+    plans on it are still the reference's, which builds it afresh each time."""
+    ws = gapath_rs.Workspace(paper_example, **SMALL)
+    for seed, (s, g) in enumerate([((60, 60), (440, 440)), ((440, 60), (60, 440))] * 2):
+        sc = paper_example.with_ends(s, g)
+        _same_run(ws.plan(s, g, "ours", seed), reference.plan(sc, "ours", seed, **SMALL))
+
+
+def test_the_second_seed_is_the_same_from_a_kept_workspace(paper_example):
+    """With a preferred clearance (not the paper's: no twin), method ours also seeds the shortest
+    path keeping it as a margin, from a second workspace the core builds once and keeps: plans
+    on a kept workspace are those of a fresh one's, and the reference refuses it."""
     cfg = dict(SMALL, preferred_clearance=8.0)
     ws = gapath_rs.Workspace(paper_example, **cfg)
     for seed, (s, g) in enumerate([((60, 60), (440, 440)), ((440, 60), (60, 440))] * 2):
-        sc = paper_example.with_ends(s, g)
-        _same_run(ws.plan(s, g, "ours", seed), reference.plan(sc, "ours", seed, **cfg))
+        fresh = gapath_rs.plan(paper_example.replace(start=s, goal=g), "ours", seed, **cfg)
+        kept = ws.plan(s, g, "ours", seed)
+        assert kept.path.tolist() == fresh.path.tolist() and kept.cost == fresh.cost
+    with pytest.raises(ValueError, match="reference backend has no preferred clearance"):
+        reference.plan(paper_example, "ours", 0, **cfg)

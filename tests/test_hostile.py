@@ -200,25 +200,31 @@ def test_a_panic_prints_nothing_on_stderr():
 
 
 def _meeting_brute(points):
-    from gapath_rs.reference.geometry import dist_segment_segment, segments_cross
+    """The first pair of non-adjacent edges that meet, by shapely (exact on lattice points)."""
+    from shapely.geometry import LineString
 
     n = len(points)
+    edges = [LineString([points[i], points[(i + 1) % n]]) for i in range(n)]
     for i in range(n):
-        for j in range(i + 1, n):
-            if j == i + 1 or (i == 0 and j == n - 1):
-                continue
-            a, b, c, d = points[i], points[(i + 1) % n], points[j], points[(j + 1) % n]
-            if segments_cross(a, b, c, d) or dist_segment_segment(a, b, c, d) == 0.0:
+        for j in range(i + 2, n):
+            if not (i == 0 and j == n - 1) and edges[i].intersects(edges[j]):
                 return (i, j)
     return None
 
 
 @given(st.lists(st.tuples(st.integers(0, 6), st.integers(0, 6)), min_size=3, max_size=10))
 def test_the_polygon_sweep_finds_the_pair_every_pair_check_finds(points):
-    from gapath_rs.reference.geometry import meeting_edges
+    """The core's polygon check (a sweep over the edges' x-extents) names the first pair of edges
+    that meet, as shapely comparing every pair finds it."""
+    from gapath_rs import _core
 
     assume(all(points[i] != points[(i + 1) % len(points)] for i in range(len(points))))
-    assert meeting_edges(points) == _meeting_brute(points)
+    want = _meeting_brute(points)
+    got = _core.polygon_problem([tuple(map(float, p)) for p in points])
+    if want is None:
+        assert got is None or "self-intersecting" not in got, got
+    else:
+        assert got == f"self-intersecting (edges {want[0]} and {want[1]} meet)"
 
 
 def test_maps_and_files_within_bounds(tmp_path):

@@ -5,13 +5,13 @@ import math
 
 import gapath_rs
 import gapath_rs.reference
-import numpy as np
 import pytest
 from gapath_rs.backends import CORE, REFERENCE
 from gapath_rs.reference import fitness, metrics
 from hypothesis import given
 from hypothesis import strategies as st
 from scenes import coord, scenario_files, scenarios, shapely_obstacles
+from shapely.geometry import LineString
 
 paths = st.lists(st.tuples(coord, coord), min_size=2, max_size=10)
 WEIGHTS = (1.0, 0.3, 10.0, 1.0)
@@ -56,11 +56,59 @@ def test_padding_changes_no_metric(path, kinds):
 )
 def test_padding_changes_no_cost(sc, path, kinds, preferred):
     cfg = gapath_rs.Config(preferred_clearance=preferred, weights=WEIGHTS)
-    core, ref = CORE.environment(sc, cfg), REFERENCE.environment(sc, cfg)
+    core = CORE.environment(sc, cfg)
     longer = padded(path, kinds)
-    for c in (core.cost(WEIGHTS, path), fitness.cost(ref, WEIGHTS, path)):
-        assert core.cost(WEIGHTS, longer) == pytest.approx(c, rel=1e-9, abs=1e-9)
-    assert core.cost(WEIGHTS, longer) == fitness.cost(ref, WEIGHTS, longer)
+    assert core.cost(WEIGHTS, longer) == pytest.approx(core.cost(WEIGHTS, path), rel=1e-9, abs=1e-9)
+    if preferred == 0.0:  # the paper's fitness: the reference's too
+        ref = REFERENCE.environment(sc, cfg)
+        assert core.cost(WEIGHTS, path) == pytest.approx(fitness.cost(ref, WEIGHTS, path))
+        assert core.cost(WEIGHTS, longer) == fitness.cost(ref, WEIGHTS, longer)
+
+
+def _shortfall_judge(sc, path, pc):
+    """The clearance shortfall integrated along ``path`` by the midpoint rule the core documents
+    (on each segment ceil(length / (pc / 2)) pieces, 1 to 64), each midpoint's clearance measured
+    by shapely (discs in closed form): max(0, pc - min(pc, distance to the obstacles - radius))."""
+    from shapely.geometry import Point as SPoint
+
+    shapes = [
+        None if isinstance(o, gapath_rs.Circle) else g
+        for o, g in zip(sc.obstacles, shapely_obstacles(sc))
+    ]
+    total = 0.0
+    for a, b in zip(path, path[1:]):
+        length = math.dist(a, b)
+        m = min(64, max(1, math.ceil(length / (0.5 * pc))))
+        for j in range(m):
+            t = (j + 0.5) / m
+            p = (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]))
+            c = pc
+            for o, g in zip(sc.obstacles, shapes):
+                d = (
+                    max(math.dist(p, o.center) - o.radius, 0.0)
+                    if g is None
+                    else g.distance(SPoint(p))
+                )
+                c = min(c, d - sc.robot_radius)
+            total += (length / m) * (pc - c)
+    return total
+
+
+@given(sc=scenarios(), path=paths, pc=st.sampled_from([1.0, 4.0, 9.0]))
+def test_the_clearance_term_is_the_shortfall_shapely_measures(sc, path, pc):
+    """The preferred clearance's term (not the paper's: judged, not twinned): the core's shortfall
+    is the documented quadrature of shapely's distances, and the fitness adds
+    w_clear * shortfall / (pc * diagonal) to Eq. 1."""
+    env = CORE.environment(sc, gapath_rs.Config(preferred_clearance=pc))
+    pts = [tuple(map(float, p)) for p in path]
+    want = _shortfall_judge(sc, pts, pc)
+    got = env.clearance_shortfall(pts)
+    assert got == pytest.approx(want, rel=1e-9, abs=1e-9 * pc * len(pts))
+    seg = pts[:2]  # one leg: its own canonical form
+    if math.dist(*seg) > 1e-6:
+        plain = env.cost((1.0, 0.5, 10.0, 0.0), seg)
+        term = 2.0 * env.clearance_shortfall(seg) / (pc * env.diag)
+        assert env.cost((1.0, 0.5, 10.0, 2.0), seg) == pytest.approx(plain + term, rel=1e-12)
 
 
 def test_turning_metrics_by_hand():
@@ -132,10 +180,9 @@ def test_preferred_clearance_buys_distance_for_length():
     assert a.feasible and b.feasible
     assert a.clearance < 1.0 and b.clearance > a.clearance + 2.0
     assert b.length > a.length
-    c = gapath_rs.reference.plan(
-        sc, "ours", 0, preferred_clearance=8.0, weights=(1.0, 0.02, 10.0, 5.0)
-    )
-    assert np.array_equal(b.path, c.path)
+    # Its clearance as shapely measures it (the result's own figure is the core's).
+    line = LineString(b.path)
+    assert line.distance(shapely_obstacles(sc)[0]) == pytest.approx(b.clearance, abs=1e-9)
 
 
 @pytest.mark.parametrize(

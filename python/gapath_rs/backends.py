@@ -294,6 +294,15 @@ NO_DRIVE = (
 )
 
 
+#: Why the reference backend refuses a preferred clearance: the paper's fitness has no clearance
+#: term, so the shortfall and its cost are judged (shapely's distances, the term's closed form:
+#: tests/test_objectives.py), not twinned.
+NO_PREFERRED = (
+    "preferred_clearance: the reference backend has no preferred clearance (it is the oracle of"
+    " the paper's planner, whose fitness has no clearance term); use backend=CORE"
+)
+
+
 #: Why the reference backend refuses moving obstacles: the paper's obstacles stand still, so
 #: planning in time, schedules and swept tests are judged (closed-form closest approach, sampled
 #: space-time clearance: tests/test_timing.py, test_trajectories.py), not twinned.
@@ -330,12 +339,14 @@ class ReferenceBackend(_Cached):
     ):
         if drive.min_turn_radius > 0.0:
             raise ValueError(NO_DRIVE)
+        if preferred > 0.0:
+            raise ValueError(NO_PREFERRED)
         if traffic is not None:
             raise ValueError(NO_TIME)
         from .reference.environment import Environment
 
         shapes = [self.shape(o) for o in scenario.obstacles]
-        return Environment(scenario.bounds, shapes, scenario.robot_radius, safety_margin, preferred)
+        return Environment(scenario.bounds, shapes, scenario.robot_radius, safety_margin)
 
     def run(self, env, start, goal, method, seed, cfg, population=None):
         from .reference import ga

@@ -86,6 +86,49 @@ pub struct Problem<'a> {
 }
 
 impl<'a> Problem<'a> {
+    /// A problem checked once, where it is made: the config's options, the drive the environment
+    /// was built with against the config's turning radius and headings (reversing and the
+    /// footprint are the environment's own), and both ends (inside the bounds, free). Errors name
+    /// the option or the end. Not interrupted until [`Problem::interrupted_by`].
+    pub fn new(
+        env: &'a Environment,
+        (start, goal): (P2, P2),
+        method: Method,
+        cfg: &'a Config,
+        seed: u64,
+        (drive, traffic): (Option<Drive>, Option<&'a Traffic>),
+    ) -> Result<Problem<'a>, String> {
+        cfg.validate()?;
+        let asked = Drive::new(cfg.min_turn_radius, cfg.start_heading, cfg.goal_heading)?;
+        let forward = |d: Option<Drive>| d.map(|d| d.with_reverse(None));
+        if forward(asked) != forward(drive) {
+            return Err(format!(
+                "min_turn_radius: the environment was built for {drive:?}, the config asks for {asked:?}; build it with the config's min_turn_radius and headings"
+            ));
+        }
+        env.check_endpoint(start, "start")?;
+        env.check_endpoint(goal, "goal")?;
+        Ok(Problem {
+            env,
+            start,
+            goal,
+            method,
+            cfg,
+            seed,
+            drive,
+            traffic,
+            interrupt: None,
+        })
+    }
+
+    /// This problem, stopped at once when `interrupt` says so (Ctrl-C).
+    pub fn interrupted_by(self, interrupt: &'a (dyn Fn() -> bool + Sync)) -> Self {
+        Problem {
+            interrupt: Some(interrupt),
+            ..self
+        }
+    }
+
     /// How the fitness costs a path here: the config's weights, the drive and the traffic.
     pub fn costing(&self) -> Costing<'a> {
         Costing {

@@ -237,61 +237,33 @@ def union_covers(
     tol: float,
 ) -> bool:
     """Does a piece of a->b (or the point a, when a == b) lie inside the union of the contact obstacles
-    and the outside of the bounds? Assumes no single obstacle is entered deeper than tol."""
-    framed = [(shapes[k], a, b) for k in contacts]
-    return covers_in_frames(framed, lambda i, tau: True, bounds, a, b, (), tol)
-
-
-def _cones_at(framed, present, frame, a: Point, b: Point, tm: float, tol: float) -> List[Cone]:
-    """The tangent cones at the leg's fraction tm: of each contact there (in its frame) and of the
-    bounds' half-planes the robot is within tol of."""
-    cones: List[Cone] = []
-    for k, (shape, ca, cb) in enumerate(framed):
-        if present(k, tm):
-            m = (ca[0] + tm * (cb[0] - ca[0]), ca[1] + tm * (cb[1] - ca[1]))
-            tangent_cones(shape, m, tol, cones)
-    m = (a[0] + tm * (b[0] - a[0]), a[1] + tm * (b[1] - a[1]))
-    for n, off in frame:
-        v = _f(n, off, m)
-        if -tol <= v <= tol:
-            cones.append((n,))
-    return cones
-
-
-def covers_in_frames(
-    framed: Sequence[Tuple[Shape, Point, Point]],
-    present,
-    bounds: Sequence[float],
-    a: Point,
-    b: Point,
-    instants: Sequence[float],
-    tol: float,
-) -> bool:
-    """The union test when the contacts move: ``framed[i]`` is contact i's shape with the robot's
-    segment in its frame, ``present(i, tau)`` whether it is there at the leg's fraction tau. The
-    contact events of every frame (all linear in tau) and the ``instants`` cut the leg into pieces
-    of constant contact edges; a piece is blocked when the cones at its midpoint cover every
-    direction. a -> b is the leg in the world (the bounds' frame)."""
+    and the outside of the bounds? Assumes no single obstacle is entered deeper than tol. The contact
+    events of every contact and of the bounds cut the segment into pieces of constant contact
+    edges; a piece is blocked when the tangent cones at its midpoint cover every direction. (The
+    core's test also takes moving contacts, each in its own frame; the paper's obstacles stand
+    still.)"""
     frame = frame_halfplanes(bounds)
     near_frame = sum(1 for n, off in frame if min(_f(n, off, a), _f(n, off, b)) <= tol)
-    if len(framed) + near_frame < 2:
+    if len(contacts) + near_frame < 2:
         return False  # one convex or simple obstacle alone is decided by its own test
     ts = [0.0, 1.0]
-    degenerate = a == b and not instants and all(ca == cb for _, ca, cb in framed)
-    if not degenerate:
-        for shape, ca, cb in framed:
-            contact_events(shape, ca, cb, tol, ts)
+    if a != b:
+        for k in contacts:
+            contact_events(shapes[k], a, b, tol, ts)
         for n, off in frame:
             halfplane_events(_f(n, off, a), _f(n, off, b), tol, ts)
-        ts.extend(t for t in instants if 0.0 < t < 1.0)
         ts.sort()
-    for i in range(1, len(ts)):
-        t0, t1 = ts[i - 1], ts[i]
+    for t0, t1 in zip(ts, ts[1:]):
         if t1 <= t0:
             continue
-        tm = 0.0 if degenerate else 0.5 * (t0 + t1)
-        if cover_all(_cones_at(framed, present, frame, a, b, tm, tol)):
+        tm = 0.0 if a == b else 0.5 * (t0 + t1)
+        m = (a[0] + tm * (b[0] - a[0]), a[1] + tm * (b[1] - a[1]))
+        cones: List[Cone] = []
+        for k in contacts:
+            tangent_cones(shapes[k], m, tol, cones)
+        cones.extend((n,) for n, off in frame if -tol <= _f(n, off, m) <= tol)
+        if cover_all(cones):
             return True
-        if degenerate:
+        if a == b:
             break
     return False

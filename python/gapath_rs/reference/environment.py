@@ -13,7 +13,7 @@ import math
 from typing import List, Optional, Sequence, Tuple
 
 from . import contact
-from .geometry import TOL_REL, Circle, Corner, Point, Rect, Shape, dist, tolerance_problem
+from .geometry import TOL_REL, Circle, Corner, Point, Rect, Shape, tolerance_problem
 
 
 def num(x: float) -> str:
@@ -60,10 +60,6 @@ def dist2_point_box(p: Point, lo: Point, hi: Point) -> float:
     return dx * dx + dy * dy
 
 
-#: Most pieces per segment of the clearance shortfall's quadrature.
-SHORTFALL_MAX_PIECES = 64
-
-
 def originals(shapes: Sequence[Shape]) -> List[int]:
     """For each shape, the index of the first one identical to it (same kind and numbers; -0.0 and
     0.0 count equal, as in Python's float equality)."""
@@ -81,9 +77,10 @@ def originals(shapes: Sequence[Shape]) -> List[int]:
 
 
 class Environment:
-    """Bounds ``[xmin, ymin, xmax, ymax]``, obstacle shapes, the robot radius and its clearances
-    (workspace units). ``radius`` is the clearance every segment keeps: robot radius + safety
-    margin; ``preferred_clearance`` is the soft one the fitness rewards (0: off)."""
+    """Bounds ``[xmin, ymin, xmax, ymax]``, obstacle shapes, the robot radius and its safety
+    margin (workspace units): ``radius`` is the clearance every segment keeps, robot radius +
+    safety margin. (The core's also takes a preferred clearance the fitness rewards: not the
+    paper's.)"""
 
     def __init__(
         self,
@@ -91,14 +88,9 @@ class Environment:
         obstacles: List[Shape],
         radius: float,
         safety_margin: float = 0.0,
-        preferred_clearance: float = 0.0,
     ) -> None:
-        for name, v in (
-            ("safety_margin", safety_margin),
-            ("preferred_clearance", preferred_clearance),
-        ):
-            if not (math.isfinite(v) and v >= 0.0):
-                raise ValueError(f"{name}: must be finite and >= 0, got {v}")
+        if not (math.isfinite(safety_margin) and safety_margin >= 0.0):
+            raise ValueError(f"safety_margin: must be finite and >= 0, got {safety_margin}")
         self.bounds = tuple(float(v) for v in bounds)
         x0, y0, x1, y1 = self.bounds
         if not all(math.isfinite(v) for v in self.bounds):
@@ -111,7 +103,6 @@ class Environment:
         h = y1 - y0
         self.robot_radius = float(radius)
         self.safety_margin = float(safety_margin)
-        self.preferred_clearance = float(preferred_clearance)
         radius = self.robot_radius + self.safety_margin
         if 2.0 * self.robot_radius >= min(w, h):
             raise ValueError(
@@ -338,35 +329,3 @@ class Environment:
             for s in self.obstacles:
                 best = min(best, s.distance_to_segment(path[i], path[i + 1]) - self.robot_radius)
         return best
-
-    def shortfall_at(self, p: Point) -> float:
-        """How far below ``preferred_clearance`` the robot's disc comes at p (0 when it does not)."""
-        pc = self.preferred_clearance
-        reach = self.robot_radius + pc
-        c = pc
-        for k, s in enumerate(self.obstacles):
-            lo, hi = self.boxes[k]
-            if dist2_point_box(p, lo, hi) < reach * reach:
-                c = min(c, s.distance_to_segment(p, p) - self.robot_radius)
-        return pc - c
-
-    def clearance_shortfall(self, path: Sequence[Point]) -> float:
-        """The shortfall integrated along the path (units²): on each segment, the midpoint rule over
-        ceil(length / (preferred_clearance / 2)) equal pieces (1 to SHORTFALL_MAX_PIECES)."""
-        if self.preferred_clearance <= 0.0:
-            return 0.0
-        s = 0.0
-        for i in range(len(path) - 1):
-            a, b = path[i], path[i + 1]
-            length = dist(a, b)
-            m = min(
-                SHORTFALL_MAX_PIECES, max(1, math.ceil(length / (0.5 * self.preferred_clearance)))
-            )
-            h = length / float(m)
-            seg = 0.0  # each segment's pieces summed, then the segments (the core remembers them)
-            for j in range(m):
-                t = (float(j) + 0.5) / float(m)
-                p = (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]))
-                seg += h * self.shortfall_at(p)
-            s += seg
-        return s

@@ -6,7 +6,7 @@ Twin: ``rust/src/fitness.rs``.
 from __future__ import annotations
 
 import math
-from typing import List, Sequence
+from typing import Sequence
 
 from .environment import Environment
 from .geometry import Point
@@ -27,15 +27,9 @@ def combine(
 def terms(
     env: Environment, weights: Sequence[float], path: Sequence[Point], infeasible: int
 ) -> float:
-    """Eq. 1 of a canonical path whose infeasible segments are known, plus the clearance term
-    w_clear * shortfall / (preferred_clearance * D) when the environment has a preferred clearance.
-    (The core also costs drivable paths and paths in time; neither is the paper's.)"""
-    c = combine(weights, path_length(path), total_turning(path), infeasible, env.diag)
-    if env.preferred_clearance > 0.0:
-        return c + weights[3] * (
-            env.clearance_shortfall(path) / (env.preferred_clearance * env.diag)
-        )
-    return c
+    """Eq. 1 of a canonical path whose infeasible segments are known. (The core also costs a
+    preferred clearance's shortfall, drivable paths and paths in time; none is the paper's.)"""
+    return combine(weights, path_length(path), total_turning(path), infeasible, env.diag)
 
 
 def cost(env: Environment, weights: Sequence[float], path: Sequence[Point]) -> float:
@@ -43,8 +37,3 @@ def cost(env: Environment, weights: Sequence[float], path: Sequence[Point]) -> f
     the README's notes): duplicate or collinear waypoints change none of the terms."""
     c = canonical(path, env.tol)
     return terms(env, weights, c, env.count_infeasible(c))
-
-
-def evaluate_population(env: Environment, weights: Sequence[float], paths) -> List[float]:
-    """The costs of many paths, in order (the twin of the core's parallel evaluation)."""
-    return [cost(env, weights, p) for p in paths]

@@ -121,9 +121,9 @@ def mean_cost(pop: Sequence[Individual]) -> float:
 
 
 def roadmap_seeds(p: Problem, started: float) -> Tuple[List[List[Point]], bool]:
-    """Method ours: the chromosomes [S, roadmap corners..., T] of the global shortest path and, when
-    the environment has a preferred clearance above its safety margin, of the shortest path that
-    keeps that clearance as a margin. Empty for the paper's methods, or when T cannot be reached.
+    """Method ours: the chromosome [S, roadmap corners..., T] of the global shortest path (the
+    core also seeds, with a preferred clearance, the shortest path that keeps it as a margin).
+    Empty for the paper's methods, or when T cannot be reached.
     The flag is true when the roadmap proves T unreachable (no path, not cut short, and the roadmap
     is complete here: ``Environment.roadmap_complete``)."""
     env, start, goal = p.env, p.start, p.goal
@@ -136,18 +136,7 @@ def roadmap_seeds(p: Problem, started: float) -> Tuple[List[List[Point]], bool]:
     shortest = roadmap_path(env, start, goal, halted)
     if shortest is None:
         return [], not halted() and env.roadmap_complete()
-    seeds = [[start] + shortest + [goal]]
-    pc = env.preferred_clearance
-    if pc > env.safety_margin and p.cfg.population_size > 1:
-        try:
-            wide = Environment(env.bounds, env.obstacles, env.robot_radius, pc, 0.0)
-        except ValueError:
-            wide = None
-        if wide is not None and wide.point_free(start) and wide.point_free(goal):
-            corners = roadmap_path(wide, start, goal, halted)
-            if corners is not None:
-                seeds.append([start] + corners + [goal])
-    return seeds, False
+    return [[start] + shortest + [goal]], False
 
 
 def straight_population(p: Problem) -> List[Individual]:

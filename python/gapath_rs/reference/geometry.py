@@ -487,29 +487,17 @@ class Simple(_Polygon):
 
 def meeting_edges(points: Sequence[Point]) -> Optional[Tuple[int, int]]:
     """The first pair (i, j), i < j, of non-adjacent edges of the closed polygon that meet (edge i
-    runs from point i to point i + 1), or None. A sweep over the edges' x-extents: only edges whose
-    bounding boxes overlap are compared (the same answer as comparing every pair, in about
-    n log n for a polygon that does not fold over itself much)."""
+    runs from point i to point i + 1), or None: every pair compared, in order. (The core sweeps
+    over the edges' x-extents for the same answer.)"""
     n = len(points)
-    edges = [(points[i], points[(i + 1) % n]) for i in range(n)]
-    box = [(min(a[0], b[0]), max(a[0], b[0]), min(a[1], b[1]), max(a[1], b[1])) for a, b in edges]
-    best: Optional[Tuple[int, int]] = None
-    active: List[int] = []
-    for e in sorted(range(n), key=lambda k: (box[k][0], k)):
-        x0, _, y0, y1 = box[e]
-        active = [f for f in active if box[f][1] >= x0]
-        for f in active:
-            if box[f][3] < y0 or box[f][2] > y1:
+    for i in range(n):
+        for j in range(i + 2, n):
+            if i == 0 and j == n - 1:
                 continue
-            i, j = min(e, f), max(e, f)
-            if j == i + 1 or (i == 0 and j == n - 1):
-                continue
-            (a, b), (c, d) = edges[i], edges[j]
+            a, b, c, d = points[i], points[i + 1], points[j], points[(j + 1) % n]
             if segments_cross(a, b, c, d) or dist_segment_segment(a, b, c, d) == 0.0:
-                if best is None or (i, j) < best:
-                    best = (i, j)
-        active.append(e)
-    return best
+                return (i, j)
+    return None
 
 
 def polygon_problem(points: Sequence[Point]) -> Optional[str]:

@@ -6,7 +6,6 @@ use pyo3::prelude::*;
 use super::conversion::{err, guarded, pt, tuples, MethodArg, SignalWatch};
 use super::environment::PyEnvironment;
 use crate::config::Config;
-use crate::config::Drive;
 use crate::ga::{self, Problem, RunResult};
 use crate::geometry::P2;
 
@@ -122,30 +121,14 @@ impl PyPopulation {
     }
 }
 
-fn validated(config: Config) -> PyResult<Config> {
-    config.validate().map_err(err)?;
+/// MemoryError unless this machine has the memory a run of `config` (valid) needs.
+fn affordable(config: &Config) -> PyResult<()> {
     crate::config::affordable(config.memory_estimate()).map_err(|e| {
         PyMemoryError::new_err(format!(
             "a run with population_size {}: {e}",
             config.population_size
         ))
-    })?;
-    Ok(config)
-}
-
-/// An error unless `env` was built with the config's turning radius and headings (the fitness
-/// reads them from the environment).
-fn same_drive(env: &PyEnvironment, cfg: &Config) -> Result<(), String> {
-    let drive = Drive::new(cfg.min_turn_radius, cfg.start_heading, cfg.goal_heading)?;
-    // Reversing, like the footprint, belongs to the environment: compared without it.
-    let forward = |d: Option<Drive>| d.map(|d| d.with_reverse(None));
-    if forward(drive) != forward(env.drive) {
-        return Err(format!(
-            "min_turn_radius: the environment was built for {:?}, the config asks for {drive:?}; build it with the config's min_turn_radius and headings",
-            env.drive
-        ));
-    }
-    Ok(())
+    })
 }
 
 /// Plans from start to goal on `env` (GIL released while the GA runs), warm-started from
@@ -163,25 +146,15 @@ pub fn plan(
 ) -> PyResult<PyRun> {
     let py = env.py();
     let env = env.get();
-    let cfg = validated(config)?;
-    same_drive(env, &cfg).map_err(err)?;
-    let e = &env.env;
-    e.check_endpoint(pt(start), "start").map_err(err)?;
-    e.check_endpoint(pt(goal), "goal").map_err(err)?;
+    let cfg = config;
+    let costing = (env.drive, env.traffic.as_deref());
+    let ends = (pt(start), pt(goal));
+    let problem = Problem::new(&env.env, ends, method.0, &cfg, seed, costing).map_err(err)?;
+    affordable(&cfg)?;
     let previous = population.as_ref().map(|p| p.paths.as_slice());
     let watch = SignalWatch::new(py)?;
     let interrupt = || watch.check();
-    let problem = Problem {
-        env: e,
-        start: pt(start),
-        goal: pt(goal),
-        method: method.0,
-        cfg: &cfg,
-        seed,
-        drive: env.drive,
-        traffic: env.traffic.as_deref(),
-        interrupt: Some(&interrupt),
-    };
+    let problem = problem.interrupted_by(&interrupt);
     let run = py.detach(|| guarded("plan", || ga::run(&problem, previous)))?;
     watch.outcome(PyRun { run })
 }
@@ -196,38 +169,31 @@ pub fn plan_many(
     config: Config,
 ) -> PyResult<Vec<PyRun>> {
     use rayon::prelude::*;
-    let cfg = validated(config)?;
-    for (i, (env, start, goal, _)) in tasks.iter().enumerate() {
-        same_drive(env.get(), &cfg).map_err(|m| err(format!("scenarios[{i}]: {m}")))?;
-        let e = &env.get().env;
-        for (p, name) in [(start, "start"), (goal, "goal")] {
-            e.check_endpoint(pt(*p), name)
-                .map_err(|m| err(format!("scenarios[{i}]: {m}")))?;
-        }
-    }
+    let cfg = config;
+    cfg.validate().map_err(err)?; // once, before any task's (errors unprefixed)
+    affordable(&cfg)?;
     let watch = SignalWatch::new(py)?;
     let interrupt = || watch.check();
+    let problems = (tasks.iter().enumerate())
+        .map(|(i, (env, start, goal, seed))| {
+            let env = env.get();
+            let costing = (env.drive, env.traffic.as_deref());
+            Problem::new(
+                &env.env,
+                (pt(*start), pt(*goal)),
+                method.0,
+                &cfg,
+                *seed,
+                costing,
+            )
+            .map(|p| p.interrupted_by(&interrupt))
+            .map_err(|m| err(format!("scenarios[{i}]: {m}")))
+        })
+        .collect::<PyResult<Vec<_>>>()?;
     // On a helper thread, this one watching for Ctrl-C: each task stops at its next check.
     let runs: Vec<RunResult> = watch.run(py, || {
         guarded("plan_many", || {
-            tasks
-                .par_iter()
-                .map(|(env, start, goal, seed)| {
-                    let env = env.get();
-                    let problem = Problem {
-                        env: &env.env,
-                        start: pt(*start),
-                        goal: pt(*goal),
-                        method: method.0,
-                        cfg: &cfg,
-                        seed: *seed,
-                        drive: env.drive,
-                        traffic: env.traffic.as_deref(),
-                        interrupt: Some(&interrupt),
-                    };
-                    ga::run(&problem, None)
-                })
-                .collect()
+            problems.par_iter().map(|p| ga::run(p, None)).collect()
         })
     })?;
     watch.outcome(runs.into_iter().map(|run| PyRun { run }).collect())

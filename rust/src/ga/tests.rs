@@ -329,3 +329,31 @@ fn enclosed_goal_reports_no_feasible_path() {
     assert_eq!(r.status, Status::NoFeasiblePath);
     assert!(r.infeasible_segments > 0);
 }
+
+#[test]
+fn a_problem_is_checked_where_it_is_made() {
+    let e = Environment::new(
+        [0.0, 0.0, 10.0, 10.0],
+        vec![Shape::rect(P2::new(4.0, 4.0), P2::new(6.0, 6.0)).unwrap()],
+        0.0,
+    )
+    .unwrap();
+    let cfg = Config::default();
+    let ends = (P2::new(1.0, 1.0), P2::new(9.0, 9.0));
+    let new = |ends, cfg, drive| Problem::new(&e, ends, Method::Proposed, cfg, 0, (drive, None));
+    assert!(new(ends, &cfg, None).is_ok());
+    let inside = new((P2::new(5.0, 5.0), ends.1), &cfg, None).err().unwrap();
+    assert!(inside.starts_with("start"), "{inside}");
+    let outside = new((ends.0, P2::new(11.0, 9.0)), &cfg, None).err().unwrap();
+    assert!(outside.starts_with("goal"), "{outside}");
+    let bad = Config {
+        population_size: 0,
+        ..Config::default()
+    };
+    let refused = new(ends, &bad, None).err().unwrap();
+    assert!(refused.contains("population_size"), "{refused}");
+    // An environment built for a turning radius the config does not ask for.
+    let drive = crate::config::Drive::new(2.0, None, None).unwrap();
+    let mismatch = new(ends, &cfg, drive).err().unwrap();
+    assert!(mismatch.starts_with("min_turn_radius"), "{mismatch}");
+}
