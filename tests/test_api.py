@@ -198,10 +198,36 @@ def test_goal_unreachable_reports_status():
         assert not r4.feasible and r4.generations == 5
 
 
+def test_a_result_field_is_declared_once(paper_example):
+    """The core's run hands on exactly the fields ``PlanResult`` reads from a run (one list in
+    ``ga::RunResult::fields``; no getter or stub line per field), as does the reference's run."""
+    import dataclasses
+
+    from gapath_rs.backends import CORE, REFERENCE
+    from gapath_rs.result import PlanResult
+
+    wanted = {f.name for f in dataclasses.fields(PlanResult) if "source" not in f.metadata}
+    cfg = gapath_rs.Config(population_size=4, max_generations=2)
+    sc = paper_example
+    core = CORE.run(CORE.environment(sc), sc.start, sc.goal, "proposed", 0, cfg)
+    assert set(dir(core)) - {"population"} == wanted
+    with pytest.raises(AttributeError, match="no attribute 'nonsense'"):
+        core.nonsense  # noqa: B018
+    ref = REFERENCE.run(REFERENCE.environment(sc), sc.start, sc.goal, "proposed", 0, cfg)
+    assert {f.name for f in dataclasses.fields(ref)} - {"population"} == wanted
+
+
 def test_stub_matches_compiled_module():
     p = subprocess.run(
         # Checks the stub package, gapath_rs._core and its submodule testing.
-        [sys.executable, "-m", "mypy.stubtest", "gapath_rs._core"],
+        [
+            sys.executable,
+            "-m",
+            "mypy.stubtest",
+            "gapath_rs._core",
+            "--allowlist",
+            str(ROOT / "tests" / "stubtest_allowlist.txt"),
+        ],  # fmt: skip
         capture_output=True,
         text=True,
         cwd=ROOT,

@@ -204,6 +204,44 @@ pub struct RunResult {
     pub population: Vec<Vec<P2>>,
 }
 
+/// A field of a [`RunResult`] as [`RunResult::fields`] hands it on.
+pub enum Field<'a> {
+    Number(f64),
+    Count(usize),
+    Numbers(&'a [f64]),
+    Points(&'a [P2]),
+    Name(&'static str),
+}
+
+impl RunResult {
+    /// Every field a result carries by name (the population apart): the one list a new field
+    /// joins beside the struct (the bindings hand these on; `PlanResult` reads them by name).
+    pub fn fields(&self) -> [(&'static str, Field<'_>); 19] {
+        use Field::{Count, Name, Number, Numbers, Points};
+        [
+            ("path", Points(&self.path)),
+            ("cost", Number(self.cost)),
+            ("length", Number(self.length)),
+            ("smoothness", Number(self.smoothness)),
+            ("total_turning", Number(self.total_turning)),
+            ("max_turn", Number(self.max_turn)),
+            ("travel_time", Number(self.travel_time)),
+            ("infeasible_segments", Count(self.infeasible_segments)),
+            ("clearance", Number(self.clearance)),
+            ("generations", Count(self.generations)),
+            ("mutations", Count(self.mutations)),
+            ("best_history", Numbers(&self.best_history)),
+            ("mean_history", Numbers(&self.mean_history)),
+            ("best_length_history", Numbers(&self.best_length_history)),
+            ("seed_length", Number(self.seed_length)),
+            ("seed_time_s", Number(self.seed_time_s)),
+            ("time_history", Numbers(&self.time_history)),
+            ("elapsed_s", Number(self.elapsed_s)),
+            ("status", Name(self.status.name())),
+        ]
+    }
+}
+
 /// The canonical form of `path` (see `metrics::canonicalize`).
 fn canonical(path: &[P2], tol: f64) -> Vec<P2> {
     let mut c = Vec::with_capacity(path.len());

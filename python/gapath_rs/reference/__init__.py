@@ -3,8 +3,8 @@
 ``gapath_rs.reference.plan`` (and ``plan_many``, ``roadmap_path``, ``Planner``, ``simulate``)
 is the public API bound to the reference backend (``gapath_rs.backends.REFERENCE``): the same
 signatures and results as ``gapath_rs.plan`` and the same run for the same seed and config.
-What is not the paper's planner (drivable paths, footprints, reversing, the Pareto front,
-moving obstacles) it refuses with a ValueError: those are judged by independent judges, not
+What is not the paper's planner (drivable paths, footprints, reversing, a preferred clearance,
+the Pareto front, moving obstacles) it refuses with a ValueError: those are judged by independent judges, not
 twinned.
 
 Modules, each the twin of the Rust module of the same name (``rust/src``): rng, geometry,

@@ -1,12 +1,12 @@
 //! Runs of the GA: `plan`, `plan_many`, their result `Run` and the opaque `Population`.
 
-use pyo3::exceptions::PyMemoryError;
+use pyo3::exceptions::{PyAttributeError, PyMemoryError};
 use pyo3::prelude::*;
 
 use super::conversion::{err, guarded, pt, tuples, MethodArg, SignalWatch};
 use super::environment::PyEnvironment;
 use crate::config::Config;
-use crate::ga::{self, Problem, RunResult};
+use crate::ga::{self, Field, Problem, RunResult};
 use crate::geometry::P2;
 
 /// One `plan_many` task: environment, start, goal, seed.
@@ -21,84 +21,33 @@ pub struct PyRun {
 
 #[pymethods]
 impl PyRun {
-    #[getter]
-    fn path(&self) -> Vec<(f64, f64)> {
-        tuples(&self.run.path)
-    }
-    #[getter]
-    fn cost(&self) -> f64 {
-        self.run.cost
-    }
-    #[getter]
-    fn length(&self) -> f64 {
-        self.run.length
-    }
-    #[getter]
-    fn smoothness(&self) -> f64 {
-        self.run.smoothness
-    }
-    #[getter]
-    fn total_turning(&self) -> f64 {
-        self.run.total_turning
-    }
-    #[getter]
-    fn max_turn(&self) -> f64 {
-        self.run.max_turn
-    }
-    #[getter]
-    fn travel_time(&self) -> f64 {
-        self.run.travel_time
-    }
-    #[getter]
-    fn infeasible_segments(&self) -> usize {
-        self.run.infeasible_segments
-    }
-    #[getter]
-    fn clearance(&self) -> f64 {
-        self.run.clearance
-    }
-    #[getter]
-    fn generations(&self) -> usize {
-        self.run.generations
-    }
-    #[getter]
-    fn mutations(&self) -> usize {
-        self.run.mutations
-    }
-    #[getter]
-    fn best_history(&self) -> Vec<f64> {
-        self.run.best_history.clone()
-    }
-    #[getter]
-    fn mean_history(&self) -> Vec<f64> {
-        self.run.mean_history.clone()
-    }
-    #[getter]
-    fn best_length_history(&self) -> Vec<f64> {
-        self.run.best_length_history.clone()
+    /// Each field of `ga::RunResult::fields` as an attribute (`run.cost`, `run.path`, ...): the
+    /// list there is the only one a new field joins.
+    fn __getattr__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
+        let Some((_, field)) = self.run.fields().into_iter().find(|(n, _)| *n == name) else {
+            return Err(PyAttributeError::new_err(format!(
+                "'Run' object has no attribute '{name}'"
+            )));
+        };
+        Ok(match field {
+            Field::Number(v) => v.into_pyobject(py)?.into_any(),
+            Field::Count(v) => v.into_pyobject(py)?.into_any(),
+            Field::Numbers(v) => v.into_pyobject(py)?.into_any(),
+            Field::Points(v) => tuples(v).into_pyobject(py)?.into_any(),
+            Field::Name(v) => v.into_pyobject(py)?.into_any(),
+        })
     }
 
-    #[getter]
-    fn seed_length(&self) -> f64 {
-        self.run.seed_length
+    /// The names `__getattr__` answers (so that `dir(run)` lists them).
+    fn __dir__(&self) -> Vec<&'static str> {
+        self.run
+            .fields()
+            .iter()
+            .map(|(n, _)| *n)
+            .chain(["population"])
+            .collect()
     }
 
-    #[getter]
-    fn seed_time_s(&self) -> f64 {
-        self.run.seed_time_s
-    }
-    #[getter]
-    fn time_history(&self) -> Vec<f64> {
-        self.run.time_history.clone()
-    }
-    #[getter]
-    fn elapsed_s(&self) -> f64 {
-        self.run.elapsed_s
-    }
-    #[getter]
-    fn status(&self) -> &'static str {
-        self.run.status.name()
-    }
     /// The final population, for a warm start (`plan(..., population=run.population)`).
     #[getter]
     fn population(&self) -> PyPopulation {
