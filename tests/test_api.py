@@ -200,7 +200,7 @@ def test_goal_unreachable_reports_status():
 
 def test_a_result_field_is_declared_once(paper_example):
     """The core's run hands on exactly the fields ``PlanResult`` reads from a run (one list in
-    ``ga::RunResult::fields``; no getter or stub line per field), as does the reference's run."""
+    ``outcome::RunResult::fields``; no getter or stub line per field), as does the reference's run."""
     import dataclasses
 
     from gapath_rs.backends import CORE, REFERENCE

@@ -27,6 +27,7 @@ pub mod metrics;
 pub mod motion;
 pub mod nsga2;
 pub mod operators;
+pub mod outcome;
 pub mod poses;
 pub mod reversing;
 pub mod rng;

@@ -134,7 +134,7 @@ class Population:
 
 @final
 class Run:
-    """One run's outcome: the fields of gapath_rs.PlanResult that ``ga::RunResult::fields``
+    """One run's outcome: the fields of gapath_rs.PlanResult that ``outcome::RunResult::fields``
     lists, as attributes, plus the final population."""
 
     def __getattr__(self, name: str) -> Any: ...

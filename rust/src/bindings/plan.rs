@@ -21,7 +21,7 @@ pub struct PyRun {
 
 #[pymethods]
 impl PyRun {
-    /// Each field of `ga::RunResult::fields` as an attribute (`run.cost`, `run.path`, ...): the
+    /// Each field of `outcome::RunResult::fields` as an attribute (`run.cost`, `run.path`, ...): the
     /// list there is the only one a new field joins.
     fn __getattr__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
         let Some((_, field)) = self.run.fields().into_iter().find(|(n, _)| *n == name) else {
