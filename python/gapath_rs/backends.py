@@ -299,7 +299,8 @@ NO_DRIVE = (
 #: tests/test_objectives.py), not twinned.
 NO_PREFERRED = (
     "preferred_clearance: the reference backend has no preferred clearance (it is the oracle of"
-    " the paper's planner, whose fitness has no clearance term); use backend=CORE"
+    " the paper's planner, whose fitness has no clearance term; a map's scenario asks for one by"
+    " default); pass preferred_clearance=0, or use backend=CORE"
 )
 
 
