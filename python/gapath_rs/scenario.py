@@ -364,7 +364,8 @@ class Family:
 class Scenario:
     """A planning problem. ``bounds`` is [xmin, ymin, xmax, ymax]; ``start``/``goal`` are the robot's
     centre; ``robot_radius`` (>= 0) the clearance every path keeps; ``reference`` the optional exact
-    shortest path of FORMAT.md (``shortest_length``, ``shortest_path``, ``solver``)."""
+    shortest path of FORMAT.md (``shortest_length``, ``shortest_path``, ``solver``). Frozen:
+    ``replace`` makes a changed copy, ``with_ends`` one that shares the prepared environments."""
 
     bounds: Tuple[float, float, float, float]
     start: Point
