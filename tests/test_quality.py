@@ -70,8 +70,6 @@ def test_ours_has_its_roadmap_seed_before_generation_zero():
 @pytest.mark.parametrize("family", ["paper", "polygons", "dense"])
 def test_ours_via_corner_chromosomes_are_feasible_without_repairs(family):
     # Generation 0 after ours's seeds: paths through the two shortest-path trees, judged by shapely.
-    import time
-
     from gapath_rs.config import Config
     from gapath_rs.reference import ga as rga
     from gapath_rs.reference.metrics import path_length
@@ -84,7 +82,7 @@ def test_ours_via_corner_chromosomes_are_feasible_without_repairs(family):
         p = rga.Problem(env, sc.start, sc.goal, "ours", Config(), 0)
         seed = [sc.start] + roadmap_path(env, sc.start, sc.goal) + [sc.goal]
         shortest = path_length(seed)
-        via = rga.via_chromosomes(p, [seed], time.perf_counter())
+        via = rga.via_chromosomes(p, [seed])
         assert len(via) <= 39
         for k, path in enumerate(via):
             assert path[0] == sc.start and path[-1] == sc.goal

@@ -4,8 +4,10 @@
 is the public API bound to the reference backend (``gapath_rs.backends.REFERENCE``): the same
 signatures and results as ``gapath_rs.plan`` and the same run for the same seed and config.
 What is not the paper's planner (drivable paths, footprints, reversing, a preferred clearance,
-the Pareto front, moving obstacles) it refuses with a ValueError: those are judged by independent judges, not
-twinned.
+the Pareto front, moving obstacles) it refuses with a ValueError: those are judged by independent
+judges, not twinned. It specifies results: its time limit (``time_limit_s``) is looked at between
+generations only, and its searches run in full (a run a limit cuts short is not reproducible,
+so there is nothing to compare); Ctrl-C raises KeyboardInterrupt.
 
 Modules, each the twin of the Rust module of the same name (``rust/src``): rng, geometry,
 contact, environment, metrics (Eq. 3-6), fitness (Eq. 1), roadmap (the search and ours's

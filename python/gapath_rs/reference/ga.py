@@ -11,7 +11,7 @@ import dataclasses
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Any, Callable, List, Optional, Sequence, Tuple
+from typing import Any, List, Optional, Sequence, Tuple
 
 from . import rng
 from .environment import Environment
@@ -59,25 +59,11 @@ class Problem:
     method: str
     cfg: Any
     seed: int
-    #: Asked between individuals and pairs: True when the run must stop at once (status
-    #: 'interrupted'). Python's own Ctrl-C needs none: KeyboardInterrupt stops the run.
-    interrupt: Optional[Callable[[], bool]] = None
 
     def detours(self) -> str:
         """Where the repairs take their detours: the paper's blob graphs for its methods, the
         prepared roadmap for method ours (``operators.ROADMAP``)."""
         return ROADMAP if self.method == "ours" else BLOB
-
-    def halted(self, started: float) -> bool:
-        """True when the run must wind down: its time limit has passed (counted from ``started``,
-        a perf_counter time) or it was interrupted. Breeding then copies the parents and the initial
-        population takes straight chromosomes, so a limit holds within a generation."""
-        limit = self.cfg.time_limit_s
-        return (limit is not None and time.perf_counter() - started >= limit) or self.interrupted()
-
-    def interrupted(self) -> bool:
-        """True when ``interrupt`` says so."""
-        return self.interrupt is not None and self.interrupt()
 
 
 @dataclass
@@ -120,22 +106,18 @@ def mean_cost(pop: Sequence[Individual]) -> float:
     return s / float(len(pop))
 
 
-def roadmap_seeds(p: Problem, started: float) -> Tuple[List[List[Point]], bool]:
+def roadmap_seeds(p: Problem) -> Tuple[List[List[Point]], bool]:
     """Method ours: the chromosome [S, roadmap corners..., T] of the global shortest path (the
     core also seeds, with a preferred clearance, the shortest path that keeps it as a margin).
     Empty for the paper's methods, or when T cannot be reached.
-    The flag is true when the roadmap proves T unreachable (no path, not cut short, and the roadmap
-    is complete here: ``Environment.roadmap_complete``)."""
+    The flag is true when the roadmap proves T unreachable (no path, and the roadmap is complete
+    here: ``Environment.roadmap_complete``)."""
     env, start, goal = p.env, p.start, p.goal
     if p.method != "ours":
         return [], False
-
-    def halted() -> bool:
-        return p.halted(started)
-
-    shortest = roadmap_path(env, start, goal, halted)
+    shortest = roadmap_path(env, start, goal)
     if shortest is None:
-        return [], not halted() and env.roadmap_complete()
+        return [], env.roadmap_complete()
     return [[start] + shortest + [goal]], False
 
 
@@ -153,27 +135,23 @@ VIA_SLACK = 0.1
 VIA_EXTRA = 2
 
 
-def via_chromosomes(p: Problem, seeded: List[List[Point]], started: float) -> List[List[Point]]:
+def via_chromosomes(p: Problem, seeded: List[List[Point]]) -> List[List[Point]]:
     """Method ours's generation 0 after its seeds (not the paper's): the via-corner chromosomes
     [S, tree path to v, v, tree path from v, T] for the corners v settled in the shortest-path trees
     from both ends (``roadmap_tree``, grown to the ellipse d(S, v) + d(v, T) <= (1 + VIA_SLACK) *
     the length of the first seed, the shortest path, and VIA_EXTRA corners per individual past the
     far end), shortest first (ties: the lower corner), each once and none a seed, one per
     individual left at most. Every edge is a roadmap edge: feasible without repairs. Empty without
-    seeds, when halted, or when the shortest path is the straight line (no other turns less:
-    nothing to trade for)."""
+    seeds or when the shortest path is the straight line (no other turns less: nothing to trade
+    for)."""
     env, start, goal = p.env, p.start, p.goal
     if not seeded or len(seeded[0]) <= 2:
         return []
     count = max(p.cfg.population_size - len(seeded), 0)
-
-    def halted() -> bool:
-        return p.halted(started)
-
     bound = (1.0 + VIA_SLACK) * path_length(seeded[0])
     extra = VIA_EXTRA * p.cfg.population_size
-    from_s = roadmap_tree(env, start, goal, bound, extra, halted)
-    from_t = roadmap_tree(env, goal, start, bound, extra, halted)
+    from_s = roadmap_tree(env, start, goal, bound, extra)
+    from_t = roadmap_tree(env, goal, start, bound, extra)
     if from_s is None or from_t is None:
         return []
     via = []
@@ -193,13 +171,13 @@ def via_chromosomes(p: Problem, seeded: List[List[Point]], started: float) -> Li
     return out
 
 
-def initial_population(p: Problem, seeded: List[List[Point]], started: float) -> List[Individual]:
+def initial_population(p: Problem, seeded: List[List[Point]]) -> List[Individual]:
     """Generation 0, individual i drawing from stream (seed, 0, i, INIT): random chromosomes for the
     traditional GA, visibility chromosomes (Alg. 1 step 2) otherwise; method ours puts its roadmap
     seeds in place of the first individuals, then its via-corner chromosomes in turn (visibility
     chromosomes when there are none, or when the shortest path is the straight line)."""
     env, start, goal, method, cfg, seed = p.env, p.start, p.goal, p.method, p.cfg, p.seed
-    via = via_chromosomes(p, seeded, started)
+    via = via_chromosomes(p, seeded)
     pop = []
     for i in range(cfg.population_size):
         s = rng.Stream(seed, 0, i, rng.INIT)
@@ -207,21 +185,15 @@ def initial_population(p: Problem, seeded: List[List[Point]], started: float) ->
             path = list(seeded[i])
         elif via:
             path = list(via[(i - len(seeded)) % len(via)])
-        elif p.halted(started):
-            path = [start, goal]  # out of time: the straight chromosome costs nothing to build
         elif method == "traditional":
             path = random_chromosome(env, start, goal, cfg.n_waypoints, s)
         else:
-            path = visibility_chromosome(
-                env, start, goal, cfg.n_waypoints, s, p.detours(), lambda: p.halted(started)
-            )
+            path = visibility_chromosome(env, start, goal, cfg.n_waypoints, s, p.detours())
         pop.append(Individual(path, cost(env, cfg.weights, path)))
     return pop
 
 
-def warm_population(
-    p: Problem, previous, seeded: List[List[Point]], started: float
-) -> List[Individual]:
+def warm_population(p: Problem, previous, seeded: List[List[Point]]) -> List[Individual]:
     """Replanning: individual i continues previous[i % len] with its ends moved to the new start and
     goal; for the proposed method its genes are repaired, blocked segments detoured, path made taut.
     Method ours puts the new roadmap seeds in place of the first individuals."""
@@ -234,26 +206,22 @@ def warm_population(
             continue
         old = previous[i % len(previous)]
         path = [start] + [tuple(q) for q in old[1:-1]] + [goal]
-        if method != "traditional" and not p.halted(started):
+        if method != "traditional":
             repair_genes(env, path, s)
-            obstacle_avoidance(env, path, p.detours(), lambda: p.halted(started))
-            tighten(env, path, p.detours(), lambda: p.halted(started))
+            obstacle_avoidance(env, path, p.detours())
+            tighten(env, path, p.detours())
         pop.append(Individual(path, cost(env, cfg.weights, path)))
     return pop
 
 
 def breed_pair(
-    p: Problem, pop, order, gen: int, k: int, one_child: bool, started: float
+    p: Problem, pop, order, gen: int, k: int, one_child: bool
 ) -> Tuple[List[Individual], int]:
     """Pair k of generation gen: rank selection, middle crossover, then the method's operators on
     each child (one when ``one_child``); returns the children and the mutations applied."""
     env, method, cfg = p.env, p.method, p.cfg
     s = rng.Stream(p.seed, gen, k, rng.BREED)
     i1, i2 = rank_select(order, s), rank_select(order, s)
-    if p.halted(started):  # out of time: the parents go on as they are
-        return [
-            Individual(list(pop[i].path), pop[i].cost) for i in (i1, i2)[: 1 if one_child else 2]
-        ], 0
     p1 = pop[i1].path
     p2 = pop[i2].path
     if s.uniform() < cfg.crossover_rate:
@@ -268,7 +236,7 @@ def breed_pair(
             c = cost(env, cfg.weights, path)
         else:
             repair_genes(env, path, s)
-            obstacle_avoidance(env, path, p.detours(), lambda: p.halted(started))
+            obstacle_avoidance(env, path, p.detours())
             c = cost(env, cfg.weights, path)
             c, m = shortest_path_mutation(env, cfg.weights, path, c, cfg.mutation_rate, s)
             mutations += m
@@ -304,21 +272,21 @@ def query_weights(
 
 def limit_reached(p: Problem, unreachable: bool, gen: int, t0: float) -> Optional[str]:
     """Why a run stops before breeding generation gen + 1 other than by converging: a proven
-    unreachable goal, the generation limit, Ctrl-C or the time limit (in that order)."""
+    unreachable goal, the generation limit or the time limit (in that order). The oracle looks at
+    its time limit here only, between generations (the core also within one: a run the limit cuts
+    short is not reproducible, so there is nothing to compare). Ctrl-C: KeyboardInterrupt."""
     cfg = p.cfg
     if unreachable:
         return "no_feasible_path"
     if gen >= cfg.max_generations:
         return "max_generations"
-    if p.interrupted():
-        return "interrupted"
     if cfg.time_limit_s is not None and time.perf_counter() - t0 >= cfg.time_limit_s:
         return "time_limit"
     return None
 
 
 def next_generation(
-    p: Problem, pop: List[Individual], order: List[int], elite: int, gen: int, t0: float
+    p: Problem, pop: List[Individual], order: List[int], elite: int, gen: int
 ) -> Tuple[List[Individual], int]:
     """Generation gen: the elite best of pop (ranked by order) kept, the rest bred pair by pair,
     and the mutations it applied."""
@@ -327,7 +295,7 @@ def next_generation(
     nxt = [Individual(list(pop[i].path), pop[i].cost) for i in order[:elite]]
     mutations = 0
     for k in range(n_pairs):
-        children, m = breed_pair(p, pop, order, gen, k, 2 * k + 1 == n_children, t0)
+        children, m = breed_pair(p, pop, order, gen, k, 2 * k + 1 == n_children)
         mutations += m
         nxt.extend(children)
     return nxt, mutations
@@ -340,7 +308,7 @@ def run(p: Problem, previous=None) -> RunResult:
     t0 = time.perf_counter()
     n = cfg.population_size
     elite = min(ELITE, n - 1)
-    seeded, unreachable = roadmap_seeds(p, t0)
+    seeded, unreachable = roadmap_seeds(p)
     seed_length, seed_turning, seed_time_s = math.inf, 0.0, math.inf
     if seeded:
         seed_path = canonical(seeded[0], env.tol)
@@ -353,9 +321,9 @@ def run(p: Problem, previous=None) -> RunResult:
     if unreachable:  # proven unreachable (method ours): nothing to breed
         pop = straight_population(p)
     elif previous:
-        pop = warm_population(p, previous, seeded, t0)
+        pop = warm_population(p, previous, seeded)
     else:
-        pop = initial_population(p, seeded, t0)
+        pop = initial_population(p, seeded)
     best_history: List[float] = []
     mean_history: List[float] = []
     best_length_history: List[float] = []
@@ -390,13 +358,13 @@ def run(p: Problem, previous=None) -> RunResult:
             status = stop
             break
         gen += 1
-        pop, m = next_generation(p, pop, order, elite, gen, t0)
+        pop, m = next_generation(p, pop, order, elite, gen)
         mutations += m
     best_ind = pop[order[0]]
     path = canonical(best_ind.path, env.tol)
     infeasible = env.count_infeasible(path)
-    # Stopped by its limit or by Ctrl-C, a run says so even without a feasible path.
-    if infeasible > 0 and status not in ("time_limit", "interrupted"):
+    # Stopped by its limit, a run says so even without a feasible path.
+    if infeasible > 0 and status != "time_limit":
         status = "no_feasible_path"
     return RunResult(
         path=path,

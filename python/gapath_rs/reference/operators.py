@@ -6,13 +6,13 @@ carry the feasibility count from one tried gene to the next: the same results, f
 
 from __future__ import annotations
 
-from typing import Callable, List, Optional, Sequence, Tuple
+from typing import List, Optional, Sequence, Tuple
 
 from .environment import Environment
 from .fitness import cost
 from .geometry import Point, dist
 from .rng import Stream
-from .roadmap import never, roadmap_path
+from .roadmap import roadmap_path
 from .visibility import detour, free_detour, visible_point
 
 MUTATION_STEP_REL = 0.05  # neighbourhood half-width of a uniform mutation (x diagonal)
@@ -42,27 +42,25 @@ ROADMAP = "roadmap"
 SMALL_BLOB = 32
 
 
-def detour_of(
-    env: Environment, a: Point, b: Point, how: str, halted: Callable[[], bool] = never
-) -> Optional[Path]:
+def detour_of(env: Environment, a: Point, b: Point, how: str) -> Optional[Path]:
     """The detour points of the blocked segment a->b (None: no detour found)."""
     k = env.blocking_obstacle(a, b)
     if how == BLOB:
-        return None if k is None else detour(env, a, b, k, halted)
+        return None if k is None else detour(env, a, b, k)
     # Ours: a small blob's own detour when it is free, else the roadmap's path, else the blob's.
     small = k is not None and len(env.blobs[k]) <= SMALL_BLOB
-    local = free_detour(env, a, b, k, halted) if small and k is not None else None
+    local = free_detour(env, a, b, k) if small and k is not None else None
     if local is not None and local[1]:
         return local[0]
     if env.point_free(a) and env.point_free(b):
-        q = roadmap_path(env, a, b, halted)
+        q = roadmap_path(env, a, b)
         if q is not None:
             return q
     if local is not None:
         return local[0]
     if small or k is None:
         return None
-    return detour(env, a, b, k, halted)
+    return detour(env, a, b, k)
 
 
 def random_point(env: Environment, s: Stream) -> Point:
@@ -90,14 +88,13 @@ def visibility_chromosome(
     n_max: int,
     s: Stream,
     how: str = BLOB,
-    halted: Callable[[], bool] = never,
 ) -> Path:
     """Algorithm 1 steps 3-4: from S, step into the visible space until T is visible (at most a random
     number of steps in [0, n_max], for a varied population), then close with T, repair, make taut."""
     path = [start]
     cur = start
     for _ in range(s.below(n_max + 1)):
-        if env.segment_free(cur, goal) or halted():
+        if env.segment_free(cur, goal):
             break
         p = visible_point(env, cur, s)
         if p is None:
@@ -105,26 +102,23 @@ def visibility_chromosome(
         path.append(p)
         cur = p
     path.append(goal)
-    obstacle_avoidance(env, path, how, halted)
-    tighten(env, path, how, halted)
+    obstacle_avoidance(env, path, how)
+    tighten(env, path, how)
     return path
 
 
-def tighten(
-    env: Environment, path: Path, how: str = BLOB, halted: Callable[[], bool] = never
-) -> None:
+def tighten(env: Environment, path: Path, how: str = BLOB) -> None:
     """Algorithm 1 step 5 ("determine the feasible path"), from S to T: drop a point whose neighbours
     see each other (the limit case of the position update); replace a point whose neighbours' chord is
-    blocked by the §III.B detour of that chord when the detour is free and shorter. Stops where it is
-    once ``halted`` says so."""
+    blocked by the §III.B detour of that chord when the detour is free and shorter."""
     budget = detour_budget(env)
     i = 1
-    while i + 1 < len(path) and not halted():
+    while i + 1 < len(path):
         a, p, c = path[i - 1], path[i], path[i + 1]
         if env.segment_free(a, c):
             del path[i]
             continue
-        q = detour_of(env, a, c, how, halted)
+        q = detour_of(env, a, c, how)
         if q and len(q) <= budget + 1:
             legs = [a] + q + [c]
             free = all(env.segment_free(x, y) for x, y in zip(legs, legs[1:]))
@@ -193,20 +187,18 @@ def repair_genes(env: Environment, path: Path, s: Stream) -> None:
             del path[i]
 
 
-def obstacle_avoidance(
-    env: Environment, path: Path, how: str = BLOB, halted: Callable[[], bool] = never
-) -> int:
+def obstacle_avoidance(env: Environment, path: Path, how: str = BLOB) -> int:
     """§III.B: insert the Dijkstra detour around the blocking obstacle (``how``: BLOB, the paper's;
-    ROADMAP, method ours) into each blocked segment (stopping where it is once ``halted`` says so)."""
+    ROADMAP, method ours) into each blocked segment."""
     budget = detour_budget(env)
     inserted = 0
     i = 0
-    while i + 1 < len(path) and not halted():
+    while i + 1 < len(path):
         a, b = path[i], path[i + 1]
         if env.segment_free(a, b):
             i += 1
             continue
-        q = detour_of(env, a, b, how, halted)
+        q = detour_of(env, a, b, how)
         if q and len(q) <= budget:
             budget -= len(q)
             inserted += len(q)

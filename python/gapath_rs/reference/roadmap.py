@@ -18,18 +18,12 @@ from .environment import Environment
 from .geometry import Corner, Point, dist, edge_side
 
 
-def never() -> bool:
-    """A ``halted`` that never halts."""
-    return False
-
-
 def shortest_path(
     a: Point,
     b: Point,
     corners: Sequence[Corner],
     tangent_slack: Optional[float],
     free: Callable[[Point, Point], bool],
-    halted: Callable[[], bool] = never,
     lazy_ends: bool = False,
     grow: Optional["Grow"] = None,
     taut: bool = False,
@@ -42,7 +36,7 @@ def shortest_path(
     roadmap), the edges from a and those to b are tested only when their entry is popped (lazy A*:
     still a shortest path; a's edges to every corner would otherwise each cost a test). An entry is
     (estimate, node, pending, parent), popped smallest first. Returns the corners between a and b, or
-    None when b cannot be reached or ``halted`` (asked before each node is settled) says to give up.
+    None when b cannot be reached.
     With ``grow``, the search goes on past b (see ``roadmap_tree``). With ``taut`` (the global
     roadmap), a corner's edges that turn away from its obstacle or double back past it are not
     relaxed (``taut_at``): no shortest path through the corner takes them."""
@@ -78,8 +72,6 @@ def shortest_path(
                 break
             done[1] = True  # grown past b: b is a leaf (not a corner), the search goes on
             continue
-        if halted():
-            return None
         done[u] = True
         if u >= 2 and grow.settle(u - 2, d[u], prev[u]):
             break
@@ -214,14 +206,12 @@ def _tangent_ends(
     )
 
 
-def roadmap_path(
-    env: Environment, a: Point, b: Point, halted: Callable[[], bool] = never
-) -> Optional[List[Point]]:
+def roadmap_path(env: Environment, a: Point, b: Point) -> Optional[List[Point]]:
     """Ours, not the paper's: the shortest path from a to b on the global roadmap, the reduced
     visibility graph of a, b and every obstacle's free expanded corner (see ``shortest_path``).
     Returns the corners between a and b, or None when b cannot be reached."""
     return shortest_path(
-        a, b, env.corners, env.corner_slack, env.segment_free, halted, lazy_ends=True, taut=True
+        a, b, env.corners, env.corner_slack, env.segment_free, lazy_ends=True, taut=True
     )
 
 
@@ -277,13 +267,11 @@ class Tree:
         return seq
 
 
-def roadmap_tree(
-    env: Environment, a: Point, b: Point, bound: float, extra: int, halted=never
-) -> Optional[Tree]:
+def roadmap_tree(env: Environment, a: Point, b: Point, bound: float, extra: int) -> Optional[Tree]:
     """The shortest-path tree from a on the global roadmap, as far as a search toward b settles it:
     the search of ``roadmap_path`` goes on past b, settling every corner v with d(a, v) + |vb| <=
     ``bound`` (length units), in the same order, until ``extra`` corners have settled after b. None
-    when b cannot be reached or ``halted`` said stop."""
+    when b cannot be reached."""
     grow = Grow(bound, extra)
     found = shortest_path(
         a,
@@ -291,7 +279,6 @@ def roadmap_tree(
         env.corners,
         env.corner_slack,
         env.segment_free,
-        halted,
         lazy_ends=True,
         grow=grow,
         taut=True,

@@ -6,12 +6,12 @@ Twin: ``rust/src/visibility.rs``.
 
 from __future__ import annotations
 
-from typing import Callable, List, Optional, Tuple
+from typing import List, Optional, Tuple
 
 from .environment import Environment
 from .geometry import Corner, Point
 from .rng import Stream
-from .roadmap import never, shortest_path
+from .roadmap import shortest_path
 
 VISIBLE_TRIES = 32
 
@@ -20,22 +20,18 @@ VISIBLE_TRIES = 32
 BLOB_LEVELS = (8, 32, 128)
 
 
-def detour(
-    env: Environment, a: Point, b: Point, k: int, halted: Callable[[], bool] = never
-) -> Optional[List[Point]]:
+def detour(env: Environment, a: Point, b: Point, k: int) -> Optional[List[Point]]:
     """§III.B: the points of the shortest path from a to b around obstacle k's blob (k and the
     obstacles overlapping it): the visibility graph of a, b and the blob's free expanded vertices,
     edges entering the blob deleted, then Dijkstra (``shortest_path``, tangent edges only). When that
     detour runs into obstacles outside the blob, the same nodes are searched again with the edges
     entering any obstacle deleted; the blob grows through BLOB_LEVELS until a detour free of every
     obstacle is found. Falls back to the first blob-only detour; None if there is none."""
-    found = free_detour(env, a, b, k, halted)
+    found = free_detour(env, a, b, k)
     return None if found is None else found[0]
 
 
-def free_detour(
-    env: Environment, a: Point, b: Point, k: int, halted: Callable[[], bool] = never
-) -> Optional[Tuple[List[Point], bool]]:
+def free_detour(env: Environment, a: Point, b: Point, k: int) -> Optional[Tuple[List[Point], bool]]:
     """``detour``, with whether the detour is free of every obstacle (False for the blob-only
     fallback)."""
     blob = env.blobs[k]
@@ -55,7 +51,6 @@ def free_detour(
             nodes,
             env.corner_slack,
             lambda p, q: not any(env.obstacle_blocks_fast(j, p, q) for j in group),
-            halted,
         )
         if local is None:
             continue
@@ -63,7 +58,7 @@ def free_detour(
         if all(env.segment_free(p, q) for p, q in zip(legs, legs[1:])):
             return local, True
         # Around outside obstacles the path may bend at a blob corner the other way: no tangent rule.
-        found = shortest_path(a, b, nodes, None, env.segment_free, halted)
+        found = shortest_path(a, b, nodes, None, env.segment_free)
         if found is not None:
             return found, True
         if fallback is None:
