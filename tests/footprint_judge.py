@@ -162,7 +162,12 @@ def sampled_verdict(env, kind, args, fp, obstacles, samples):
         inset = SPolygon(fp.points).buffer(-1e-6, join_style="mitre").exterior.coords[:-1]
         return free, not shapely.intersects(placed(inset, poses), walls).any()
     eps = spread(kind, args, fp, samples) + 1e-6
-    return free, bool(shapely.dwithin(placed(fp.points, poses), walls, eps).any())
+    polys = placed(fp.points, poses)
+    # One sample that near is enough: in chunks, stopping at the first that has one.
+    near = (
+        shapely.dwithin(polys[i : i + 128], walls, eps).any() for i in range(0, len(polys), 128)
+    )
+    return free, any(near)
 
 
 def random_case(rng, case):
