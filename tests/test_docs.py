@@ -8,6 +8,7 @@ import os
 import shlex
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 
 import blocks as doc  # docs/ is on the test path (pyproject.toml)
 import pytest
@@ -38,16 +39,52 @@ def test_a_block_with_wrong_output_is_caught():
     assert doc.comparable(wrong) != doc.comparable(b.output)
 
 
-@pytest.mark.parametrize("block", PY, ids=[b.where for b in PY])
-def test_python_block_runs_alone(tmp_path, block):
-    p = subprocess.run(
+def _run_python(block, cwd):
+    return subprocess.run(
         [sys.executable, "-c", block.code],
-        cwd=workdir(tmp_path),
+        cwd=cwd,
         capture_output=True,
         text=True,
         env=dict(os.environ, MPLBACKEND="Agg"),
         timeout=600,
     )
+
+
+def _run_shell(command, cwd):
+    return run_cli(*shlex.split(command)[1:], cwd=cwd, timeout=600)
+
+
+def _run_transcript(block, cwd):
+    return _run_shell(block.code.partition("\n")[0][2:], cwd)
+
+
+RUNNERS = {
+    "test_python_block_runs_alone": ("block", _run_python),
+    "test_shell_command_runs_as_pasted": ("command", _run_shell),
+    "test_transcript_is_what_the_command_prints": ("block", _run_transcript),
+}
+
+
+@pytest.fixture(scope="module")
+def runs(request, tmp_path_factory):
+    """Every selected block's run, started at once on a pool of one worker per core: each still
+    runs alone, in a fresh interpreter and a fresh folder, and its test waits for its own."""
+    pool = ThreadPoolExecutor(max_workers=os.cpu_count() or 2)
+    futures = {}
+    for item in request.session.items:
+        kind = RUNNERS.get(getattr(item, "originalname", ""))
+        if kind is None or item.module is not request.module:
+            continue
+        arg, run = kind
+        what = item.callspec.params[arg]
+        futures[item.nodeid] = pool.submit(run, what, workdir(tmp_path_factory.mktemp("doc")))
+    yield futures
+    pool.shutdown(wait=True, cancel_futures=True)
+
+
+@pytest.mark.parametrize("block", PY, ids=[b.where for b in PY])
+def test_python_block_runs_alone(runs, request, block):
+    p = runs[request.node.nodeid].result()
     assert p.returncode == 0, (block.where, p.stderr[-3000:])
     if block.output is not None:
         assert doc.comparable(p.stdout) == doc.comparable(block.output), (
@@ -57,14 +94,14 @@ def test_python_block_runs_alone(tmp_path, block):
 
 
 @pytest.mark.parametrize("command", [c for _, c in SHELL], ids=[b.where for b, _ in SHELL])
-def test_shell_command_runs_as_pasted(tmp_path, command):
-    p = run_cli(*shlex.split(command)[1:], cwd=workdir(tmp_path), timeout=600)
+def test_shell_command_runs_as_pasted(runs, request, command):
+    p = runs[request.node.nodeid].result()
     assert p.returncode == 0, (command, p.stderr[-2000:])
 
 
 @pytest.mark.parametrize("block", TRANSCRIPTS, ids=[b.where for b in TRANSCRIPTS])
-def test_transcript_is_what_the_command_prints(tmp_path, block):
+def test_transcript_is_what_the_command_prints(runs, request, block):
     command, _, shown = block.code.partition("\n")
-    p = run_cli(*shlex.split(command[2:])[1:], cwd=workdir(tmp_path), timeout=600)
+    p = runs[request.node.nodeid].result()
     assert p.returncode == 0, (command, p.stderr[-2000:])
     assert doc.comparable(p.stdout) == doc.comparable(shown), block.where
