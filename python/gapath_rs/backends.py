@@ -118,16 +118,28 @@ class _Cached:
             check_environment_memory(scenario, cfg)
             time_limit_s = None if deadline is None else max(deadline - time.perf_counter(), 1e-9)
             if pace is None:
-                env = self.build_environment(  # type: ignore[attr-defined]
+                env = self.build_environment(
                     scenario, margin, preferred, drive, time_limit_s=time_limit_s
                 )
             else:
                 traffic = Traffic(movers(scenario), pace)
-                env = self.build_environment(  # type: ignore[attr-defined]
+                env = self.build_environment(
                     static_part(scenario), margin, preferred, drive, traffic, time_limit_s
                 )
             cache[key] = env
         return env
+
+    def build_environment(
+        self,
+        scenario,
+        safety_margin,
+        preferred,
+        drive=NO_DRIVE_PARAMS,
+        traffic=None,
+        time_limit_s=None,
+    ) -> Any:
+        """See ``Backend.build_environment``; each backend builds its own."""
+        raise NotImplementedError
 
     def cached(self, scenario: Any) -> int:
         """How many environments of ``scenario``'s family this backend keeps."""
@@ -239,14 +251,22 @@ class CoreBackend(_Cached):
     # What only the core has (the reference refuses it: see ``core_of``).
 
     def time_path(self, env, traffic, path, iterations=0, seed=0, time_limit_s=None):
+        """(path, arrival times, departure times) of the earliest schedule along ``path`` among
+        the traffic's movers at its pace (s, units/s), refined on its arrival by ``iterations``
+        tries, or None; TimeoutError when ``time_limit_s`` passes before a schedule is found."""
         pts = [tuple(map(float, p)) for p in path]
         return self.core.time_path(env, traffic, pts, iterations, seed, time_limit_s)
 
     def timed_replan(self, env, traffic, pos, goal, step, horizon, extra):
+        """One replan in time from pos at the pace's t0: the roadmap's routes to goal around the
+        static obstacles and the movers' snapshots every ``step`` s up to ``horizon`` s, plus the
+        ``extra`` routes, each timed: (routes timed, the earliest (path, arrive, depart) or None)."""
         routes = [[tuple(map(float, p)) for p in r] for r in extra]
         return self.core.timed_replan(env, traffic, pos, goal, step, horizon, routes)
 
     def smooth(self, env, path, drive, time_limit_s=None, quick=False):
+        """``path`` smoothed for ``drive`` (a record with the fields of ``_core.Smooth``);
+        TimeoutError past ``time_limit_s`` s. quick: the fitness's bounded mend of the breaks."""
         pts = [tuple(map(float, p)) for p in path]
         return self.core.smooth(env, pts, drive, time_limit_s, quick)
 
@@ -257,18 +277,26 @@ class CoreBackend(_Cached):
         return self.core.plan_many(list(tasks), method, cfg)
 
     def pareto(self, env, start, goal, seed, cfg, options):
+        """One NSGA-II run: a record with the fields of ``_core.ParetoRun``."""
         return self.core.pareto(env, start, goal, seed, cfg, options)
 
     def pareto_objectives(self, env, paths, shortest, cap):
+        """(length / shortest, turning / pi, -min(clearance, cap) / cap, infeasible segments) of
+        each path, on its canonical form."""
         return self.core.pareto_objectives(env, [list(map(tuple, p)) for p in paths], shortest, cap)
 
     def swept_clearance(self, obstacle, velocity, a, b, span, radius):
+        """Clearance of the robot's disc moving a -> b during ``span`` s against ``obstacle``
+        moving at ``velocity`` (units/s; see ``rust/src/sweep.rs``)."""
         return self.core.swept_clearance(obstacle, velocity, a, b, span, radius)
 
     def swept_blocks(self, obstacle, velocity, a, b, span, radius, tol):
+        """Does that disc come nearer than radius - tol (a point robot: deeper than tol)?"""
         return self.core.swept_blocks(obstacle, velocity, a, b, span, radius, tol)
 
     def union_blocks(self, env, movers, a, b, t, span):
+        """Point robot: does a -> b over [t, t + span] pass through the interior of the union of
+        the movers touching it, ``env``'s obstacles and the outside of its bounds?"""
         return self.core.union_blocks(env, list(movers), a, b, t, span)
 
     @property
@@ -393,7 +421,9 @@ def core_of(backend: Backend, refused: str) -> CoreBackend:
 
 def check_backend(backend: Any) -> Backend:
     """``backend`` if it is one (``gapath_rs.backends.CORE`` or ``REFERENCE``), else TypeError."""
-    if not isinstance(backend, Backend):
+    # The two classes, not the protocol: a runtime protocol check costs 10 µs a call, on every
+    # roadmap query of a Workspace.
+    if not isinstance(backend, (CoreBackend, ReferenceBackend)):
         raise TypeError(
             "backend: expected gapath_rs.backends.CORE or REFERENCE, got "
             f"{type(backend).__name__} {backend!r}"

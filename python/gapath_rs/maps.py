@@ -174,7 +174,7 @@ class OccupancyMap:
             band = self.preferred_clearance
         elif robot_radius > 0:
             band = INFLATION_PER_RADIUS * float(robot_radius)
-        return sc.labelled(self.source, band, self.unit)
+        return sc._labelled(self.source, band, self.unit)
 
     def grid(self) -> Any:
         """The map's exact grid engine (``gapath_rs.grid.GridMap``, built on first use and kept):

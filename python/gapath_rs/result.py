@@ -5,8 +5,7 @@ from __future__ import annotations
 import json
 import math
 import time
-from dataclasses import MISSING as dataclasses_MISSING
-from dataclasses import dataclass, field, fields
+from dataclasses import MISSING, dataclass, field, fields
 from typing import Any, Callable, Dict, Optional
 
 import numpy as np
@@ -40,7 +39,7 @@ def _from_run(f: Any) -> bool:
 
 
 def _no_default(f: Any) -> bool:
-    return f.default is dataclasses_MISSING
+    return f.default is MISSING
 
 
 def _jsonable(v: Any) -> Any:

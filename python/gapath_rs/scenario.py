@@ -467,9 +467,9 @@ class Scenario:
         d.update(changes)
         with self.named_errors():
             copy = Scenario(**d)
-        return copy.labelled(self.source, self.map_clearance, self.unit)
+        return copy._labelled(self.source, self.map_clearance, self.unit)
 
-    def labelled(
+    def _labelled(
         self,
         source: Optional[str] = None,
         map_clearance: Optional[float] = None,
@@ -602,7 +602,7 @@ def load_scenario(path: Union[str, os.PathLike]) -> Scenario:
             f"{p}: malformed JSON at line {e.lineno}, column {e.colno}: {e.msg}"
         ) from None
     sc = Scenario.from_dict(d, source=p)
-    sc.labelled(source=p)
+    sc._labelled(source=p)
     if not sc.name:
         sc = sc.with_ends(name=os.path.splitext(os.path.basename(p))[0], reference=sc.reference)
     return sc

@@ -95,11 +95,11 @@ pub fn plan(
 ) -> PyResult<PyRun> {
     let py = env.py();
     let env = env.get();
-    let cfg = config;
+    let cfg = &config;
     let costing = (env.drive, env.traffic.as_deref());
     let ends = (pt(start), pt(goal));
-    let problem = Problem::new(&env.env, ends, method.0, &cfg, seed, costing).map_err(err)?;
-    affordable(&cfg)?;
+    let problem = Problem::new(&env.env, ends, method.0, cfg, seed, costing).map_err(err)?;
+    affordable(cfg)?;
     let previous = population.as_ref().map(|p| p.paths.as_slice());
     let watch = SignalWatch::new(py)?;
     let interrupt = || watch.check();
@@ -118,9 +118,9 @@ pub fn plan_many(
     config: Config,
 ) -> PyResult<Vec<PyRun>> {
     use rayon::prelude::*;
-    let cfg = config;
+    let cfg = &config;
     cfg.validate().map_err(err)?; // once, before any task's (errors unprefixed)
-    affordable(&cfg)?;
+    affordable(cfg)?;
     let watch = SignalWatch::new(py)?;
     let interrupt = || watch.check();
     let problems = (tasks.iter().enumerate())
@@ -131,7 +131,7 @@ pub fn plan_many(
                 &env.env,
                 (pt(*start), pt(*goal)),
                 method.0,
-                &cfg,
+                cfg,
                 *seed,
                 costing,
             )
