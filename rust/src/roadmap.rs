@@ -627,10 +627,11 @@ fn roadmap_search(
     halted: &dyn Fn() -> bool,
     grow: Option<&mut Grow>,
 ) -> Option<Vec<P2>> {
-    // With the environment's cached corner edges, a corner is expanded by its list.
+    // With the environment's cached corner edges, a corner is expanded by its list. A grown tree
+    // is the plain search's: the taut rule keeps a shortest path to b, not to every corner.
     let shortcuts = Shortcuts {
         lazy_ends: true,
-        taut: true,
+        taut: grow.is_none(),
         nearby: Some(env.corner_grid()),
         shade: Some(env).filter(|e| e.shades_queries()),
     };

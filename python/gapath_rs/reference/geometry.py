@@ -295,13 +295,6 @@ class Corner:
         m = TANGENT_EPS * length + slack  # |w x d| <= (eps + slack/|w|) |w| |d|, squared
         return edge_side(w, self.d1, m) * edge_side(w, self.d2, m) >= 0
 
-    def side(self, w: Point, length: float, slack: float) -> int:
-        """For a tangent line along ``w`` (same ``length`` and ``slack`` as ``tangent``), the side of
-        it (1 left, -1 right) where the corner's obstacle lies; 0 when both edges count as on it."""
-        m = TANGENT_EPS * length + slack
-        s = edge_side(w, self.d1, m)
-        return edge_side(w, self.d2, m) if s == 0 else s
-
 
 def edge_side(w: Point, d: Point, m: float) -> int:
     """The side of the line along ``w`` that direction ``d`` points to: 1 left, -1 right, 0 when

@@ -4,7 +4,8 @@ the A*-guided Dijkstra that searches it (and the paper's blob graph, ``visibilit
 shortest-path trees grown past a query's goal. The plain search: every edge tested as it is met.
 
 Twin: ``rust/src/roadmap.rs`` with ``corner_edges.rs`` and ``taut.rs`` (which add cached
-edges, shadows and rings of cells, each proved there to give what this plain search gives).
+edges, shadows, rings of cells and, toward a query's goal, the taut-path pruning, each proved
+there to give what this plain search gives; a grown tree is this plain search's).
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from dataclasses import dataclass, field
 from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
 from .environment import Environment
-from .geometry import Corner, Point, dist, edge_side
+from .geometry import Corner, Point, dist
 
 
 def shortest_path(
@@ -26,7 +27,6 @@ def shortest_path(
     free: Callable[[Point, Point], bool],
     lazy_ends: bool = False,
     grow: Optional["Grow"] = None,
-    taut: bool = False,
 ) -> Optional[List[Point]]:
     """Dijkstra on the visibility graph of a, b and ``corners`` (nodes 0, 1, 2...), guided by the
     straight-line distance to b (A*). Nodes are joined where ``free`` says the segment is; with
@@ -37,9 +37,7 @@ def shortest_path(
     still a shortest path; a's edges to every corner would otherwise each cost a test). An entry is
     (estimate, node, pending, parent), popped smallest first. Returns the corners between a and b, or
     None when b cannot be reached.
-    With ``grow``, the search goes on past b (see ``roadmap_tree``). With ``taut`` (the global
-    roadmap), a corner's edges that turn away from its obstacle or double back past it are not
-    relaxed (``taut_at``): no shortest path through the corner takes them."""
+    With ``grow``, the search goes on past b (see ``roadmap_tree``)."""
     n = len(corners) + 2
     grow = grow or Grow(math.inf, 0)  # not grown: the search stops at b
 
@@ -75,65 +73,8 @@ def shortest_path(
         done[u] = True
         if u >= 2 and grow.settle(u - 2, d[u], prev[u]):
             break
-        pp = point(prev[u]) if u >= 2 else a  # a corner's parent (a has none)
-        bend = taut_at(taut, corners, tangent_slack, u, pp, point(u))
-        relax.edges_from(u, point, bend)
+        relax.edges_from(u, point)
     return None if d[1] == math.inf else _corners_to(1, prev, point)
-
-
-#: The least turn (radians) the taut-path rule prunes (see ``taut_at``).
-TAUT_EPS = 1e-6
-
-
-@dataclass
-class Bend:
-    """The taut-path rule at a corner u reached from p (``taut_at``): p->u, its length, the side
-    (+1 left, -1 right) of it where u's obstacle lies, the tangent rule's slack."""
-
-    w: Point
-    length: float
-    side: float
-    slack: float
-
-    def turns_away(self, pu: Point, pv: Point, length: float) -> bool:
-        """u->v (of ``length``) turns away from u's obstacle, clearly (by more than TAUT_EPS plus
-        the slack)."""
-        t = self.w[0] * (pv[1] - pu[1]) - self.w[1] * (pv[0] - pu[0])
-        m = TAUT_EPS * self.length * length + self.slack * (self.length + length)
-        return t * self.side < 0.0 and abs(t) > m
-
-    def prunes(
-        self, corners: Sequence[Corner], u: int, v: int, pu: Point, pv: Point, length: float
-    ) -> bool:
-        """Edge u->v breaks the rule: it turns away, or (v a corner) doubles back."""
-        return self.turns_away(pu, pv, length) or (
-            v >= 2 and self.doubles_back(corners[u - 2], pu, pv, length)
-        )
-
-    def doubles_back(self, cu: Corner, pu: Point, pv: Point, length: float) -> bool:
-        """u->v (v a corner) has u's obstacle ``cu`` on its other side than p->u had it."""
-        s = cu.side((pv[0] - pu[0], pv[1] - pu[1]), length, self.slack)
-        return s != 0 and float(s) != self.side
-
-
-def taut_at(
-    taut: bool, corners: Sequence[Corner], slack: Optional[float], u: int, pp: Point, pu: Point
-) -> Optional[Bend]:
-    """With ``taut``, the taut-path rule at node u reached from pp: a shortest path that bends at a
-    corner u bends around u's own obstacle, keeping it on one side. None at a or b, without the
-    tangent rule, or when p->u runs along an edge of u's obstacle, or has its edges on both sides
-    (no bend to follow)."""
-    if not taut or slack is None or u < 2:
-        return None
-    c = corners[u - 2]
-    w = (pu[0] - pp[0], pu[1] - pp[1])
-    length = dist(pp, pu)
-    m = TAUT_EPS * length + slack
-    s1, s2 = edge_side(w, c.d1, m), edge_side(w, c.d2, m)
-    side = s1 if s1 != 0 else s2
-    if side == 0 or s1 * s2 < 0:
-        return None
-    return Bend(w, length, float(side), slack)
 
 
 @dataclass
@@ -150,9 +91,9 @@ class Relax:
     done: List[bool]
     open_: list
 
-    def edges_from(self, u: int, point: Callable[[int], Point], bend: Optional["Bend"]) -> None:
+    def edges_from(self, u: int, point: Callable[[int], Point]) -> None:
         """Relaxes every edge u->v to an unsettled node v that would shorten v's distance, is
-        tangent at its corner ends, not pruned by ``bend`` and free (lazy ends: entered untested)."""
+        tangent at its corner ends and free (lazy ends: entered untested)."""
         d, prev, open_, corners = self.d, self.prev, self.open_, self.corners
         pu = point(u)
         for v in range(1, len(d)):
@@ -162,8 +103,6 @@ class Relax:
             length = dist(pu, pv)
             nd = d[u] + length
             if nd >= d[v] or not _tangent_ends(corners, u, v, pu, pv, length, self.tangent_slack):
-                continue
-            if bend is not None and bend.prunes(corners, u, v, pu, pv, length):
                 continue
             if self.lazy_ends and (u == 0 or v == 1):
                 heapq.heappush(open_, (nd + dist(pv, self.b), v, 1, u))
@@ -210,9 +149,7 @@ def roadmap_path(env: Environment, a: Point, b: Point) -> Optional[List[Point]]:
     """Ours, not the paper's: the shortest path from a to b on the global roadmap, the reduced
     visibility graph of a, b and every obstacle's free expanded corner (see ``shortest_path``).
     Returns the corners between a and b, or None when b cannot be reached."""
-    return shortest_path(
-        a, b, env.corners, env.corner_slack, env.segment_free, lazy_ends=True, taut=True
-    )
+    return shortest_path(a, b, env.corners, env.corner_slack, env.segment_free, lazy_ends=True)
 
 
 @dataclass
@@ -281,6 +218,5 @@ def roadmap_tree(env: Environment, a: Point, b: Point, bound: float, extra: int)
         env.segment_free,
         lazy_ends=True,
         grow=grow,
-        taut=True,
     )
     return None if found is None else Tree(env, grow.settled)

@@ -109,9 +109,10 @@ fn cached_roadmap_edges_lazy_ends_and_taut_turns_give_the_same_paths() {
 
 #[test]
 fn roadmap_trees_are_those_of_a_plain_search() {
-    // Cached edges (by side), the start's rings and shadows, the goal's shadows: the same
+    // Cached edges (both sides), the start's rings and shadows, the goal's shadows: the same
     // corners settle, in the same order, with the same distances and parents as relaxing
-    // every corner with the taut rule alone; and a tree's path to b is the roadmap's path.
+    // every corner, as the plain search does (no taut rule: it keeps the shortest path to b,
+    // not to every corner); and a tree's path to b is the roadmap's path.
     let mut st = Stream::new(11, 0, 0, 0);
     let mut fields: Vec<Vec<Shape>> = (0..3).map(|_| random_field(&mut st, 0)).collect();
     fields.extend((1..6).map(|case| random_field(&mut st, case)));
@@ -144,7 +145,6 @@ fn roadmap_trees_are_those_of_a_plain_search() {
                 let mut plain = Grow::new(bound, extra);
                 let plain_search = Shortcuts {
                     lazy_ends: true,
-                    taut: true,
                     ..Shortcuts::default()
                 };
                 let path = search(
