@@ -14,6 +14,9 @@ import blocks as doc  # docs/ is on the test path (pyproject.toml)
 import pytest
 from scenes import EXAMPLES, ROOT, run_cli
 
+# Every test here waits on the module's one pool of runs (``runs``): they stay on one worker.
+pytestmark = pytest.mark.xdist_group("docs")
+
 PY = doc.python_blocks()
 SHELL = doc.shell_commands()
 TRANSCRIPTS = doc.transcripts()
