@@ -17,8 +17,9 @@ entry come from the same run.
   child's ``ru_maxrss``.
 - **gapath_rs**, in a fresh interpreter per map (peak memory is that process's): ``GridMap``
   built from the map, then the queries on the fresh map (each corner's edges found on first use:
-  "fresh"), ``prepare()`` (timed), the queries again ("prepared"), and all of them in one
-  ``shortest_paths`` call ("batch": total time / n). Times are through Python, per call.
+  "fresh"), ``prepare()`` (timed), the queries again ("prepared"), and ``shortest_paths`` calls
+  of 1 000 queries each (the map's, repeated: "batch", a call's time / 1 000, the median of 3
+  calls). Times are through Python, per call, the path's array made.
 - **Judges**: every gapath_rs path goes to the GPPC validator compiled from ``DIR/startkit``
   (``validator/Anyangle_Path_Checker``, a fresh process per map: it keeps one map), and to our
   own judge of the rules (``tests/gppc_judge.py``: exact rationals). start == goal is written as
@@ -256,6 +257,11 @@ def load_occ(map_path):
 # Workers (each in a fresh interpreter)
 
 
+#: How many queries one batch call answers, and how many calls its time is the median of.
+BATCH = 1000
+BATCH_CALLS = 3
+
+
 def worker_gapath(map_path, scen_path, out_path):
     from gapath_rs.grid import GridMap
 
@@ -282,11 +288,17 @@ def worker_gapath(map_path, scen_path, out_path):
     edges = grid.prepare()
     prepare_s = time.perf_counter() - t0
     prep_t, lengths, paths = one_pass()
-    starts = np.array([s for s, _, _ in qs], dtype=float)
-    goals = np.array([g for _, g, _ in qs], dtype=float)
-    t = time.perf_counter_ns()
-    grid.shortest_paths(starts, goals)
-    batch_ns = (time.perf_counter_ns() - t) / max(1, len(qs))
+    # The batch: BATCH queries (the map's, repeated), the median of BATCH_CALLS calls.
+    starts = np.array([s for s, _, _ in qs], dtype=float).reshape(-1, 2)
+    goals = np.array([g for _, g, _ in qs], dtype=float).reshape(-1, 2)
+    reps = -(-BATCH // max(1, len(qs)))
+    starts, goals = np.tile(starts, (reps, 1))[:BATCH], np.tile(goals, (reps, 1))[:BATCH]
+    calls = []
+    for _ in range(BATCH_CALLS):
+        t = time.perf_counter_ns()
+        grid.shortest_paths(starts, goals)
+        calls.append((time.perf_counter_ns() - t) / max(1, len(starts)))
+    batch_ns = statistics.median(calls)
     peak = vm_hwm_mb()
     Path(out_path).write_text(
         json.dumps(

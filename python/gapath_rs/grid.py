@@ -31,23 +31,12 @@ from typing import Any, List, Optional, Sequence, Tuple
 import numpy as np
 
 from ._check import points, real
+from ._core import GridPath
+
+__all__ = ["GridMap", "GridPath"]
 
 Point = Tuple[float, float]
 _PLAIN = (float, int)  # exactly these types (a bool is not a coordinate)
-
-
-class GridPath:
-    """A shortest path on a grid: ``points`` an (n, 2) float array (start first, goal last; one
-    point when start == goal) and its ``length`` in cell units."""
-
-    __slots__ = ("length", "points")
-
-    def __init__(self, points: np.ndarray, length: float) -> None:
-        self.points = points
-        self.length = length
-
-    def __repr__(self) -> str:
-        return f"GridPath({len(self.points)} points, length {self.length!r})"
 
 
 def _core() -> Any:
@@ -140,12 +129,23 @@ class GridMap:
         """The shortest path from ``start`` to ``goal`` (cell units), or None when the goal cannot
         be reached. ValueError naming the point when one is illegal; TimeoutError past
         ``time_limit_s`` seconds; Ctrl-C raises KeyboardInterrupt."""
+        if (  # the common case, straight to the core (its checks cost as much as the query)
+            time_limit_s is None
+            and type(start) is tuple
+            and type(goal) is tuple
+            and len(start) == 2
+            and len(goal) == 2
+            and type(start[0]) in _PLAIN
+            and type(start[1]) in _PLAIN
+            and type(goal[0]) in _PLAIN
+            and type(goal[1]) in _PLAIN
+        ):
+            try:
+                return self._grid.shortest_path(start, goal)
+            except OverflowError:
+                pass  # an int too large for a float: the checks below say which
         a, b = _point(start, "start"), _point(goal, "goal")
-        found = self._grid.shortest_path(a, b, _limit(time_limit_s))
-        if found is None:
-            return None
-        pts, length = found
-        return GridPath(points=pts, length=float(length))
+        return self._grid.shortest_path(a, b, _limit(time_limit_s))
 
     def shortest_paths(
         self,

@@ -171,7 +171,7 @@ impl std::fmt::Display for GridError {
 
 /// Bytes a corner takes in the grid (its edges' slot) and in one search's memory.
 const CORNER_BYTES: u64 = 64;
-const SCRATCH_BYTES: u64 = 20;
+const SCRATCH_BYTES: u64 = 24;
 
 /// Why a query point is refused.
 #[derive(Debug, Clone, PartialEq)]
@@ -185,29 +185,31 @@ pub enum PointError {
 /// Per-search memory, reused across queries (stamps instead of clearing).
 pub(crate) struct Scratch {
     pub(crate) stamp: u32,
-    pub(crate) seen: Vec<u32>,
-    pub(crate) closed: Vec<u32>,
-    pub(crate) g: Vec<f64>,
-    pub(crate) parent: Vec<u32>,
+    pub(crate) nodes: Vec<Node>,
     pub(crate) visible: Vec<u32>,
+}
+
+/// One corner's state in a search (`g` valid when `seen` is its stamp), in one cache line.
+#[derive(Clone, Copy, Default)]
+pub(crate) struct Node {
+    pub(crate) g: f64,
+    pub(crate) seen: u32,
+    pub(crate) closed: u32,
+    pub(crate) parent: u32,
 }
 
 impl Scratch {
     pub(crate) fn new(n: usize) -> Scratch {
         Scratch {
             stamp: 0,
-            seen: vec![0; n],
-            closed: vec![0; n],
-            g: vec![0.0; n],
-            parent: vec![0; n],
+            nodes: vec![Node::default(); n],
             visible: Vec::new(),
         }
     }
     pub(crate) fn next(&mut self) -> u32 {
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {
-            self.seen.fill(0);
-            self.closed.fill(0);
+            self.nodes.fill(Node::default());
             self.stamp = 1;
         }
         self.stamp

@@ -203,6 +203,7 @@ impl Grid {
         const START: u32 = u32::MAX;
         let mut open = BinaryHeap::new();
         let mut cut = self.visible_within(a, e, &mut vis);
+        let nodes = &mut s.nodes;
         for &c in &vis {
             let q = self.point(c);
             let d = (q.0 - a.0, q.1 - a.1);
@@ -215,11 +216,9 @@ impl Grid {
                 cut = true;
                 continue;
             }
-            let i = c as usize;
-            if s.seen[i] != stamp || g < s.g[i] {
-                s.seen[i] = stamp;
-                s.g[i] = g;
-                s.parent[i] = START;
+            let node = &mut nodes[c as usize];
+            if node.seen != stamp || g < node.g {
+                (node.seen, node.g, node.parent) = (stamp, g, START);
                 open.push(Open(f, c));
             }
         }
@@ -231,37 +230,37 @@ impl Grid {
             if f >= best {
                 break;
             }
-            let i = c as usize;
-            if s.closed[i] == stamp {
+            let node = &mut nodes[c as usize];
+            if node.closed == stamp {
                 continue;
             }
-            s.closed[i] = stamp;
+            node.closed = stamp;
+            let (g, parent) = (node.g, node.parent);
             settled += 1;
             if settled % HALT_EVERY == 0 && halted() {
                 return Err(Halted);
             }
             let here = self.point(c);
-            let from = if s.parent[i] == START {
+            let from = if parent == START {
                 a
             } else {
-                self.point(s.parent[i])
+                self.point(parent)
             };
-            let g = s.g[i];
             let total = g + dist(here, b);
             if total < best && self.reaches_goal(c, from, b) {
                 best = total;
                 best_last = c;
             }
             let edges = self.edges_of(c);
-            let arcs = if s.parent[i] == START {
+            let arcs = if parent == START {
                 [0..edges.to.len(), 0..0]
             } else {
                 self.turn_arc(edges, c, from)
             };
             for k in arcs.into_iter().flatten() {
                 let n = edges.to[k];
-                let j = n as usize;
-                if s.closed[j] == stamp {
+                let next = &mut nodes[n as usize];
+                if next.closed == stamp {
                     continue;
                 }
                 let q = self.point(n);
@@ -269,15 +268,13 @@ impl Grid {
                     continue;
                 }
                 let gn = g + edges.length[k];
-                if s.seen[j] != stamp || gn < s.g[j] {
+                if next.seen != stamp || gn < next.g {
                     let f = gn + dist(q, b);
                     if f > bound {
                         cut = true;
                         continue;
                     }
-                    s.seen[j] = stamp;
-                    s.g[j] = gn;
-                    s.parent[j] = c;
+                    (next.seen, next.g, next.parent) = (stamp, gn, c);
                     if f < best {
                         open.push(Open(f, n));
                     }
@@ -291,7 +288,7 @@ impl Grid {
         let mut c = best_last;
         while c != START {
             path.push(self.point(c));
-            c = s.parent[c as usize];
+            c = nodes[c as usize].parent;
         }
         path.push(a);
         path.reverse();

@@ -12,6 +12,7 @@ from . import testing as testing
 __all__ = [
     "Environment",
     "Grid",
+    "GridPath",
     "ParetoMember",
     "ParetoRun",
     "Population",
@@ -61,6 +62,15 @@ class Stream:
     def below(self, n: int) -> int: ...
 
 @final
+class GridPath:
+    """A shortest path on a grid: ``points`` (n, 2), start first, and its ``length`` (cells)."""
+
+    @property
+    def points(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def length(self) -> float: ...
+
+@final
 class Grid:
     """An occupancy grid, ``blocked`` a (rows, cols) bool array; cell units, GPPC rules."""
 
@@ -76,7 +86,7 @@ class Grid:
     def prepare(self, time_limit_s: Optional[float] = None) -> int: ...
     def shortest_path(
         self, start: _Point, goal: _Point, time_limit_s: Optional[float] = None
-    ) -> Optional[Tuple[npt.NDArray[np.float64], float]]: ...
+    ) -> Optional[GridPath]: ...
     def shortest_paths(
         self,
         starts: npt.NDArray[np.float64],

@@ -16,6 +16,38 @@ pub struct PyGrid {
     grid: Grid,
 }
 
+// Made here, not in Python: a query's answer costs one object, not a tuple unpacked into one.
+/// A shortest path on a grid: `points`, an (n, 2) float array (start first, goal last; one point
+/// when start == goal), and its `length` in cell units.
+#[pyclass(name = "GridPath", module = "gapath_rs._core", frozen)]
+pub struct PyGridPath {
+    #[pyo3(get)]
+    points: Py<numpy::PyArray2<f64>>,
+    #[pyo3(get)]
+    length: f64,
+}
+
+#[pymethods]
+impl PyGridPath {
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let n = self.points.bind(py).shape()[0];
+        format!("GridPath({n} points, length {})", Repr(self.length))
+    }
+}
+
+/// A float as Python's repr writes it (shortest round-trip digits; `1.0`, not `1`).
+struct Repr(f64);
+
+impl std::fmt::Display for Repr {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.0.fract() == 0.0 && self.0.is_finite() && self.0.abs() < 1e16 {
+            write!(f, "{:.1}", self.0)
+        } else {
+            write!(f, "{:?}", self.0)
+        }
+    }
+}
+
 fn explain(what: &str, p: Pt, e: PointError) -> PyErr {
     let why = match e {
         PointError::NotFinite => "coordinates must be finite",
@@ -43,7 +75,14 @@ impl PyGrid {
         }
         let v = a.as_array();
         (0..shape[0])
-            .map(|i| self.check(&format!("{what}[{i}]"), (v[[i, 0]], v[[i, 1]])))
+            .map(|i| {
+                let p = (v[[i, 0]], v[[i, 1]]);
+                // The name is written only for a refused point: a batch checks thousands.
+                self.grid
+                    .check_point(p)
+                    .map(|()| p)
+                    .map_err(|e| explain(&format!("{what}[{i}]"), p, e))
+            })
             .collect()
     }
 }
@@ -118,16 +157,16 @@ impl PyGrid {
         n.ok_or_else(|| over.error("Grid.prepare"))
     }
 
-    /// The shortest path from `start` to `goal`: (points as an (n, 2) array, length), or None
-    /// when there is none. start == goal gives the one-point path and length 0.
+    /// The shortest path from `start` to `goal` (a `GridPath`: points as an (n, 2) array,
+    /// length), or None when there is none. start == goal gives the one-point path and length 0.
     #[pyo3(signature = (start, goal, time_limit_s=None))]
-    fn shortest_path<'py>(
+    fn shortest_path(
         &self,
-        py: Python<'py>,
+        py: Python<'_>,
         start: (f64, f64),
         goal: (f64, f64),
         time_limit_s: Option<f64>,
-    ) -> PyResult<Option<(Bound<'py, numpy::PyArray2<f64>>, f64)>> {
+    ) -> PyResult<Option<PyGridPath>> {
         let (a, b) = (self.check("start", start)?, self.check("goal", goal)?);
         check_limit(time_limit_s)?;
         let (over, watch) = (Deadline::new(time_limit_s), SignalWatch::new(py)?);
@@ -135,7 +174,10 @@ impl PyGrid {
         let grid = &self.grid;
         let found = py.detach(|| guarded("Grid.shortest_path", || grid.shortest(a, b, &halted)))?;
         match watch.outcome(found)? {
-            Ok(f) => Ok(f.map(|f| (path_array(py, &f), f.length))),
+            Ok(f) => Ok(f.map(|f| PyGridPath {
+                points: path_array(py, &f).unbind(),
+                length: f.length,
+            })),
             Err(_) => Err(over.error("Grid.shortest_path")),
         }
     }

@@ -38,6 +38,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     conversion::quiet_panics();
     m.add_class::<environment::PyEnvironment>()?;
     m.add_class::<grid::PyGrid>()?;
+    m.add_class::<grid::PyGridPath>()?;
     m.add_function(wrap_pyfunction!(distance::cell_distances, m)?)?;
     m.add_function(wrap_pyfunction!(distance::band_reach, m)?)?;
     m.add_class::<rng::PyStream>()?;
