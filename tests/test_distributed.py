@@ -20,7 +20,11 @@ CFG = {"max_generations": 25, "population_size": 16}
 @pytest.fixture(scope="module")
 def client():
     cluster = LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+        n_workers=2,
+        threads_per_worker=1,
+        processes=True,
+        host="127.0.0.1",
+        dashboard_address=":0",  # a free port: None means 8787, which another test may hold
     )
     c = Client(cluster)
     yield c

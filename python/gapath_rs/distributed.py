@@ -386,7 +386,7 @@ def make_client(scheduler: str) -> Any:
             threads_per_worker=1,
             processes=True,
             host="127.0.0.1",
-            dashboard_address=None,
+            dashboard_address=":0",  # a free port: None means 8787, which a second sweep finds taken
         )
         return Client(cluster)
     return Client(scheduler)

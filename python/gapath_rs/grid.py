@@ -31,18 +31,12 @@ from typing import Any, List, Optional, Sequence, Tuple
 import numpy as np
 
 from ._check import points, real
-from ._core import GridPath
+from ._core import Grid, GridPath  # the compiled engine: this module has no pure-Python twin
 
 __all__ = ["GridMap", "GridPath"]
 
 Point = Tuple[float, float]
 _PLAIN = (float, int)  # exactly these types (a bool is not a coordinate)
-
-
-def _core() -> Any:
-    from . import _core as core  # the compiled engine; this module has no pure-Python twin
-
-    return core
 
 
 def _limit(time_limit_s: Optional[float]) -> Optional[float]:
@@ -88,7 +82,7 @@ class GridMap:
             if not (np.issubdtype(arr.dtype, np.number) or arr.dtype == object):
                 raise TypeError(f"occupied: expected a boolean array, got dtype {arr.dtype}")
             arr = arr.astype(bool)
-        self._grid = _core().Grid(np.ascontiguousarray(arr))
+        self._grid = Grid(np.ascontiguousarray(arr))
         self.occupied = arr
 
     @property
