@@ -222,6 +222,27 @@ def test_bad_input_is_named():
         grid.shortest_paths([0, 1], [1, 1])
     with pytest.raises(ValueError, match="time_limit_s: must be a positive"):
         grid.shortest_path((0, 0), (1, 1), time_limit_s=0)
+    # Plain tuples go straight to the core; what it cannot take gets the checks' own messages.
+    with pytest.raises(ValueError, match=r"start\[0\]: too large for a float"):
+        grid.shortest_path((10**400, 0), (1, 1))
+    with pytest.raises(TypeError, match=r"goal\[1\]: expected a number, got bool"):
+        grid.shortest_path((0, 0), (1, True))
+
+
+def test_every_form_of_a_point_gives_the_same_answer():
+    occ = np.zeros((6, 6), dtype=bool)
+    occ[1:5, 2] = True
+    grid = GridMap(occ)
+    want = grid.shortest_path((0.0, 3.0), (5.0, 3.0))
+    assert want is not None and len(want.points) == 4
+    assert repr(want) == f"GridPath(4 points, length {want.length!r})"
+    forms = [(0, 3), [0, 3], np.array([0.0, 3.0]), (np.float64(0), np.int64(3))]
+    for start in forms:
+        got = grid.shortest_path(start, (5, 3))
+        assert got is not None and got.length == want.length
+        assert np.array_equal(got.points, want.points) and got.points.dtype == np.float64
+    limited = grid.shortest_path((0, 3), (5, 3), time_limit_s=10.0)
+    assert limited is not None and np.array_equal(limited.points, want.points)
 
 
 def test_time_limits_are_honoured():

@@ -49,8 +49,6 @@ def _limit(time_limit_s: Optional[float]) -> Optional[float]:
 
 
 def _point(p: Any, what: str) -> Point:
-    if type(p) is tuple and len(p) == 2 and type(p[0]) in _PLAIN and type(p[1]) in _PLAIN:
-        return (float(p[0]), float(p[1]))  # the common case, without the checks' cost
     try:
         x, y = p
     except (TypeError, ValueError):
