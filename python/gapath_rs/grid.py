@@ -69,7 +69,8 @@ class GridMap:
     occupied: a 2-D array (rows, cols), true where a cell is blocked (any array numpy turns into
     bool: a MovingAI map's ``OccupancyMap.occupied``, a costmap thresholded by the caller).
     Building takes a few milliseconds a million cells; each corner's edges are found on first
-    use and kept (``prepare`` finds them all now). Thread-safe; queries release the GIL.
+    use and kept (``prepare`` finds them all now). Thread-safe; a query releases the GIL while
+    it searches (its straight line, a few microseconds at most, is tested with the GIL held).
     """
 
     def __init__(self, occupied: Any) -> None:

@@ -111,6 +111,24 @@ impl Grid {
         }
     }
 
+    /// The path from `a` to `b` when it is the straight line (or the one point, a == b): no
+    /// search, no scratch.
+    pub fn direct(&self, a: Pt, b: Pt) -> Option<Found> {
+        if a == b {
+            return Some(Found {
+                path: vec![a],
+                length: 0.0,
+            });
+        }
+        let d = (b.0 - a.0, b.1 - a.1);
+        let free =
+            self.end_allows(a, d) && self.end_allows(b, (-d.0, -d.1)) && self.segment_free(a, b);
+        free.then(|| Found {
+            path: vec![a, b],
+            length: dist(a, b),
+        })
+    }
+
     /// The shortest path from `a` to `b` by the GPPC rules, both checked with
     /// [`Grid::check_point`] first: Ok(None) when none exists, Err(Halted) when `halted` said stop.
     pub fn shortest(
@@ -119,18 +137,8 @@ impl Grid {
         b: Pt,
         halted: &dyn Fn() -> bool,
     ) -> Result<Option<Found>, Halted> {
-        if a == b {
-            return Ok(Some(Found {
-                path: vec![a],
-                length: 0.0,
-            }));
-        }
-        let d = (b.0 - a.0, b.1 - a.1);
-        if self.end_allows(a, d) && self.end_allows(b, (-d.0, -d.1)) && self.segment_free(a, b) {
-            return Ok(Some(Found {
-                path: vec![a, b],
-                length: dist(a, b),
-            }));
+        if let Some(found) = self.direct(a, b) {
+            return Ok(Some(found));
         }
         let mut s = self.take_scratch();
         let found = self.search(a, b, &mut s, halted);

@@ -169,15 +169,20 @@ impl PyGrid {
     ) -> PyResult<Option<PyGridPath>> {
         let (a, b) = (self.check("start", start)?, self.check("goal", goal)?);
         check_limit(time_limit_s)?;
+        let answer = |f: Found| PyGridPath {
+            points: path_array(py, &f).unbind(),
+            length: f.length,
+        };
+        // A straight line is tested with the GIL held: it costs less than releasing it.
+        if let Some(f) = self.grid.direct(a, b) {
+            return Ok(Some(answer(f)));
+        }
         let (over, watch) = (Deadline::new(time_limit_s), SignalWatch::new(py)?);
         let halted = || over.passed() || watch.check();
         let grid = &self.grid;
         let found = py.detach(|| guarded("Grid.shortest_path", || grid.shortest(a, b, &halted)))?;
         match watch.outcome(found)? {
-            Ok(f) => Ok(f.map(|f| PyGridPath {
-                points: path_array(py, &f).unbind(),
-                length: f.length,
-            })),
+            Ok(f) => Ok(f.map(answer)),
             Err(_) => Err(over.error("Grid.shortest_path")),
         }
     }
