@@ -3,6 +3,7 @@
 
 import json
 import math
+import pickle
 
 import numpy as np
 import pytest
@@ -243,6 +244,8 @@ def test_every_form_of_a_point_gives_the_same_answer():
         assert np.array_equal(got.points, want.points) and got.points.dtype == np.float64
     limited = grid.shortest_path((0, 3), (5, 3), time_limit_s=10.0)
     assert limited is not None and np.array_equal(limited.points, want.points)
+    back = pickle.loads(pickle.dumps(want))  # a result sent to another process
+    assert back.length == want.length and np.array_equal(back.points, want.points)
 
 
 def test_time_limits_are_honoured():

@@ -29,6 +29,25 @@ pub struct PyGridPath {
 
 #[pymethods]
 impl PyGridPath {
+    #[new]
+    fn new(points: Bound<'_, numpy::PyArray2<f64>>, length: f64) -> Self {
+        PyGridPath {
+            points: points.unbind(),
+            length,
+        }
+    }
+
+    // Pickled as its two fields (a result sent to another process).
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> (
+        Bound<'py, pyo3::types::PyType>,
+        (Py<numpy::PyArray2<f64>>, f64),
+    ) {
+        let me = slf.get();
+        (slf.get_type(), (me.points.clone_ref(slf.py()), me.length))
+    }
+
     fn __repr__(&self, py: Python<'_>) -> String {
         let n = self.points.bind(py).shape()[0];
         format!("GridPath({n} points, length {})", Repr(self.length))
