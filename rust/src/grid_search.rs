@@ -137,9 +137,19 @@ impl Grid {
         b: Pt,
         halted: &dyn Fn() -> bool,
     ) -> Result<Option<Found>, Halted> {
-        if let Some(found) = self.direct(a, b) {
-            return Ok(Some(found));
+        match self.direct(a, b) {
+            Some(found) => Ok(Some(found)),
+            None => self.searched(a, b, halted),
         }
+    }
+
+    /// [`Grid::shortest`] where [`Grid::direct`] has said no: the search alone.
+    pub fn searched(
+        &self,
+        a: Pt,
+        b: Pt,
+        halted: &dyn Fn() -> bool,
+    ) -> Result<Option<Found>, Halted> {
         let mut s = self.take_scratch();
         let found = self.search(a, b, &mut s, halted);
         self.give_scratch(s);

@@ -48,22 +48,10 @@ impl PyGridPath {
         (slf.get_type(), (me.points.clone_ref(slf.py()), me.length))
     }
 
-    fn __repr__(&self, py: Python<'_>) -> String {
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
         let n = self.points.bind(py).shape()[0];
-        format!("GridPath({n} points, length {})", Repr(self.length))
-    }
-}
-
-/// A float as Python's repr writes it (shortest round-trip digits; `1.0`, not `1`).
-struct Repr(f64);
-
-impl std::fmt::Display for Repr {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        if self.0.fract() == 0.0 && self.0.is_finite() && self.0.abs() < 1e16 {
-            write!(f, "{:.1}", self.0)
-        } else {
-            write!(f, "{:?}", self.0)
-        }
+        let length = pyo3::types::PyFloat::new(py, self.length).repr()?;
+        Ok(format!("GridPath({n} points, length {length})"))
     }
 }
 
@@ -199,7 +187,7 @@ impl PyGrid {
         let (over, watch) = (Deadline::new(time_limit_s), SignalWatch::new(py)?);
         let halted = || over.passed() || watch.check();
         let grid = &self.grid;
-        let found = py.detach(|| guarded("Grid.shortest_path", || grid.shortest(a, b, &halted)))?;
+        let found = py.detach(|| guarded("Grid.shortest_path", || grid.searched(a, b, &halted)))?;
         match watch.outcome(found)? {
             Ok(f) => Ok(f.map(answer)),
             Err(_) => Err(over.error("Grid.shortest_path")),
