@@ -88,3 +88,41 @@ def test_roadmap_within_its_bound_of_the_disc_shortest_path(name):
     assert exact * (1 - 2e-3) <= length <= exact * (1 + ROUND_ERR), (length, exact)
     ref = gapath_rs.reference.roadmap_path(sc)
     assert (ref == p).all()
+
+
+def corridor_2r(narrowed=0.0):
+    """An L-shaped corridor exactly 2r wide for r = 0.5 (one cell of a grid map): along y in
+    [4, 5], then up x in [5, 6]; a disc passes touching both walls, as the union predicate allows.
+    ``narrowed``: the corridor that much narrower over x in [2, 3]."""
+    obs = [
+        gapath_rs.Rect((0, 0), (10, 4)),
+        gapath_rs.Rect((0, 5), (5, 10)),
+        gapath_rs.Rect((6, 4), (10, 10)),
+    ]
+    if narrowed:
+        obs.append(gapath_rs.Rect((2, 5 - narrowed), (3, 5)))
+    return gapath_rs.Scenario((0, 0, 10, 10), (0.5, 4.5), (5.5, 9.5), obs, robot_radius=0.5)
+
+
+@pytest.mark.parametrize("backend", ["core", "reference"])
+def test_a_disc_passes_a_corridor_exactly_two_radii_wide(backend):
+    from shapely.geometry import LineString, box
+
+    api = gapath_rs if backend == "core" else gapath_rs.reference
+    sc = corridor_2r()
+    diag = math.hypot(10, 10)
+    p = api.roadmap_path(sc)
+    assert p is not None  # the corners used to sit 1e-6 of the diagonal inside the other wall
+    # Along the corridor, round the corner (5, 5) on a quarter circle of radius r: 9 + pi/4.
+    length = sum(math.dist(a, b) for a, b in zip(p, p[1:]))
+    assert 9 + math.pi / 4 <= length * (1 + 1e-9) and length <= (9 + math.pi / 4) * (1 + ROUND_ERR)
+    r = api.plan(sc, "ours", 0, max_generations=30)
+    assert r.feasible
+    for path in (p, r.path):
+        line = LineString(path)
+        # The judge: the disc touches the walls at most (tolerance 1e-9 of the diagonal), ...
+        assert min(line.distance(s) for s in shapely_obstacles(sc)) >= 0.5 - 1e-9 * diag
+        # ... and stays in the bounds.
+        assert box(0.5, 0.5, 9.5, 9.5).buffer(1e-9 * diag).contains(line)
+    # A corridor narrower than 2r stays closed.
+    assert api.roadmap_path(corridor_2r(narrowed=1e-6)) is None

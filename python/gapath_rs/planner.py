@@ -311,7 +311,9 @@ def roadmap_path(
 ) -> Optional[np.ndarray]:
     """The shortest path from start to goal on the global roadmap (ours, what method 'ours' seeds its
     population with): the reduced visibility graph of every obstacle's convex corners, pushed out by
-    the robot radius plus 1e-6 of the diagonal, searched by A* (Rust, GIL released).
+    1e-6 of the diagonal for a point robot and onto the outer polygon of the rounded corner (its
+    ends exactly the radius from the edges, so a corridor exactly 2r wide stays open) for a disc,
+    searched by A* (Rust, GIL released).
 
     Returns a float64 array (n, 2) from start to goal (workspace units; the one point ``[start]``
     when start == goal), or None when the goal cannot be reached. Exact for a point robot among

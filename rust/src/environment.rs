@@ -24,8 +24,21 @@ use crate::geometry::{Corner, Shape, P2, TOL_REL};
 use crate::memo::{remembered, Fx, Remembered};
 use crate::tolerance::tolerance_problem;
 
-/// Detour vertices sit this far (relative to the workspace diagonal) outside the clearance boundary.
+/// A point robot's detour vertices sit this far (relative to the workspace diagonal) outside the
+/// obstacles (see [`corner_offset`]); drivable fillets keep the same margin.
 pub const MARGIN_REL: f64 = 1e-6;
+
+/// How far the roadmap's corners sit from their obstacles (workspace units): a disc robot's
+/// exactly on its clearance boundary (a disc may pass a gap exactly 2r wide touching both walls,
+/// as the union predicate allows), a point robot's `MARGIN_REL` of the diagonal out (an exact
+/// corner would sit on a double corner, which a path may visit but not cross).
+pub fn corner_offset(radius: f64, diag: f64) -> f64 {
+    if radius > 0.0 {
+        radius
+    } else {
+        MARGIN_REL * diag
+    }
+}
 /// A corner's roadmap edges in three runs, each ascending: those with the corner's obstacle on
 /// their right, on both sides (along it), on their left.
 pub(crate) struct CornerEdges {
@@ -363,7 +376,7 @@ impl Environment {
     /// edges when they are few enough), or the time limit's error.
     fn with_free_corners(mut self, halted: &dyn Fn() -> bool) -> Result<Environment, String> {
         let radius = self.radius;
-        let e = radius + MARGIN_REL * self.diag;
+        let e = corner_offset(radius, self.diag);
         let mut free_corners: Vec<Vec<Corner>> = Vec::with_capacity(self.obstacles.len());
         for k in 0..self.obstacles.len() {
             if k % HALT_EVERY == 0 && halted() {

@@ -26,7 +26,8 @@ def point(p: Sequence[float]) -> str:
     return f"({num(p[0])}, {num(p[1])})"
 
 
-#: Detour vertices sit this far (relative to the diagonal) outside the clearance boundary.
+#: A point robot's detour vertices sit this far (relative to the diagonal) outside the obstacles;
+#: a disc's sit on its clearance boundary (Rust's corner_offset).
 MARGIN_REL = 1e-6
 #: A blob (obstacles with overlapping boxes) is listed breadth first, up to this many members.
 BLOB_MAX = 128
@@ -130,7 +131,9 @@ class Environment:
         self.fat_boxes = [
             ((lo[0] - pad, lo[1] - pad), (hi[0] + pad, hi[1] + pad)) for lo, hi in self.boxes
         ]
-        e = self.radius + MARGIN_REL * self.diag
+        # A disc's corners on its clearance boundary (gaps exactly 2r wide stay open), a point's
+        # pushed out (an exact corner would sit on a double corner): Rust's corner_offset.
+        e = self.radius if self.radius > 0.0 else MARGIN_REL * self.diag
         free_corners = [
             [c for c in s.expanded_corners(e, radius > 0.0) if self.point_free(c.p)]
             if self.original[k] == k
