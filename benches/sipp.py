@@ -284,8 +284,16 @@ def run_ours(inst, time_limit: float, seed: int, radius: float):
     """(found, wall time in s, schedule or None, status)."""
     sc = scenario_of(inst, radius)
     t0 = time.perf_counter()
+    # Arrival alone, as TO-AA-SIPP: no preferred clearance (a map's default is nav2's inflation
+    # band, which the GA would trade arrival for).
     res = gapath_rs.plan(
-        sc, method="ours", seed=seed, timed=True, max_speed=SPEED, time_limit_s=time_limit
+        sc,
+        method="ours",
+        seed=seed,
+        timed=True,
+        max_speed=SPEED,
+        time_limit_s=time_limit,
+        preferred_clearance=0.0,
     )
     wall = time.perf_counter() - t0
     s = res.schedule

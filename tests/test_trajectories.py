@@ -150,12 +150,12 @@ def test_a_piece_blocks_only_within_its_window():
 
 
 def test_a_robot_waits_for_a_trajectory_and_no_longer_than_a_step_more():
-    """A cart stands on the corridor until t = 3 s, then leaves along it and off it: the robot
-    waits about 3 s (one wait step of slack), not for the cart's extrapolated motion."""
+    """A cart stands on the corridor until t = 3 s, then leaves along it and off it: with wait
+    steps the robot waits about 3 s (one step of slack), not for the cart's extrapolated motion."""
     rows = [[0.0, 5.0, 5.0], [3.0, 5.0, 5.0], [4.0, 5.0, 9.0]]
     c = Circle((5.0, 5.0), 1.0, trajectory=rows)
     sc = Scenario(bounds=(0, 0, 10, 10), start=(2.0, 5), goal=(8.0, 5), obstacles=(c,))
-    t = gapath_rs.time_path(sc, [(2.0, 5), (8.0, 5)], speed=2.0)
+    t = gapath_rs.time_path(sc, [(2.0, 5), (8.0, 5)], speed=2.0, wait_step=0.1)
     assert t is not None
     assert judge_discs(t, 0.0, [(1.0, rows, "stay", "stay")]) > -1e-9
     # Free once the cart is more than 1 away from the robot: it must not wait for much more.
@@ -298,9 +298,10 @@ def _earliest_departure_by_brute_force(sc, discs, speed, step=1e-4, until=20.0):
     return None
 
 
-def test_earliest_path_waits_exactly_as_long_as_needed():
-    """One leg, a cart that stands on it until 3 s and then drives off: the departure is the
-    brute-force earliest to 1e-4 s (time_path's wait steps lose up to 0.1 s)."""
+def test_earliest_path_and_time_path_wait_exactly_as_long_as_needed():
+    """One leg, a cart that stands on it until 3 s and then drives off: earliest_path's and
+    time_path's (exact waits) departure is the brute-force earliest to 1e-4 s (wait steps of 0.1 s
+    lose up to 0.1 s)."""
     rows = [[0.0, 5.0, 5.0], [3.0, 5.0, 5.0], [4.0, 5.0, 9.0]]
     c = Circle((5.0, 5.0), 1.0, trajectory=rows)
     sc = Scenario(bounds=(0, 0, 10, 10), start=(2.0, 5), goal=(8.0, 5), obstacles=(c,))
@@ -310,8 +311,12 @@ def test_earliest_path_waits_exactly_as_long_as_needed():
     assert e is not None and len(e.path) == 2
     assert judge_discs(e, 0.0, discs) >= -1e-12
     assert want - 1e-4 <= e.depart[0] <= want + 1e-9
-    stepped = gapath_rs.time_path(sc, [sc.start, sc.goal], speed=2.0)
-    assert e.arrival <= stepped.arrival
+    exact = gapath_rs.time_path(sc, [sc.start, sc.goal], speed=2.0)
+    assert judge_discs(exact, 0.0, discs) >= -1e-12
+    assert want - 1e-4 <= exact.depart[0] <= want + 1e-9
+    stepped = gapath_rs.time_path(sc, [sc.start, sc.goal], speed=2.0, wait_step=0.1)
+    assert e.arrival <= stepped.arrival and exact.arrival <= stepped.arrival
+    assert stepped.arrival - exact.arrival > 0.01  # the steps do lose time here
 
 
 @settings(max_examples=40, deadline=None)
@@ -338,9 +343,35 @@ def test_earliest_paths_never_collide_and_beat_the_stepped_schedule(movers, radi
             assert all(leg.distance(box_of(w)) >= radius - 1e-9 for w in wall if scene is walled)
         assert e.arrival >= math.dist(sc.start, sc.goal) - 1e-9
     straight = gapath_rs.earliest_path(sc, speed=1.0, corners=False)
-    stepped = gapath_rs.time_path(sc, [sc.start, sc.goal], speed=1.0)
+    stepped = gapath_rs.time_path(sc, [sc.start, sc.goal], speed=1.0, wait_step=0.1)
     if stepped is not None:
         assert straight is not None and straight.arrival <= stepped.arrival + 1e-9
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    st.lists(_mover, min_size=1, max_size=6),
+    st.sampled_from([0.0, 0.3]),
+    st.tuples(st.floats(2.0, 10.0), st.floats(1.0, 11.0)),
+)
+def test_exact_waits_along_a_path_never_collide_and_beat_every_wait_step(movers, radius, via):
+    """time_path's exact waits on a two-leg path among random trajectories: the schedule misses
+    every disc by the closed form, and arrives no later than the stepped search at any step."""
+    spec = [(_rows(steps), b, a, r) for steps, b, a, r in movers]
+    sc = _discs_scene(spec, radius)
+    discs = [(r, rows, b, a) for rows, b, a, r in spec]
+    path = [sc.start, via, sc.goal]
+    try:
+        exact = gapath_rs.time_path(sc, path, speed=1.0)
+    except ValueError:  # the start or goal covered: refused by the environment
+        return
+    for step in (0.5, 0.1, 0.02):
+        stepped = gapath_rs.time_path(sc, path, speed=1.0, wait_step=step)
+        if stepped is not None:
+            assert exact is not None and exact.arrival <= stepped.arrival + 1e-9
+    if exact is not None:
+        assert judge_discs(exact, radius, discs) >= -1e-12
+        assert np.allclose(exact.path, path) and (exact.depart >= exact.arrive - 1e-12).all()
 
 
 def box_of(r):

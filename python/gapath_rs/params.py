@@ -51,8 +51,9 @@ class Mover(NamedTuple):
 
 @dataclass(frozen=True)
 class Pace:
-    """How a plan in time moves: from time ``t0`` (s) at ``speed`` (units/s), waiting at a
-    waypoint in steps of ``wait_step`` (s), up to ``max_wait`` (s) at each."""
+    """How a plan in time moves: from time ``t0`` (s) at ``speed`` (units/s), waiting at
+    waypoints exactly (``wait_step`` 0: safe intervals, up to ``max_wait`` s a leg in all) or in
+    steps of ``wait_step`` (s), up to ``max_wait`` (s) at each."""
 
     t0: float
     speed: float

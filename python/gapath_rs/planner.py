@@ -19,7 +19,7 @@ from .params import Pace, Traffic
 from .result import PlanResult
 from .scenario import Scenario, check_scenario, movers_of
 from .smoothing import drivable, smooth
-from .timing import MAX_WAIT, WAIT_STEP, of_record
+from .timing import EXACT, MAX_WAIT, of_record
 
 ConfigArg = Optional[Union[Config, Mapping[str, Any]]]
 
@@ -182,7 +182,7 @@ def check_timed(timed: Any, scenario: Scenario) -> bool:
 
 def pace_of(cfg: Config, t0: float, speed: Optional[float] = None) -> Pace:
     """The pace of a plan in time from t0 (s) at ``speed`` (units/s; None: config.max_speed)."""
-    return Pace(float(t0), float(cfg.max_speed if speed is None else speed), WAIT_STEP, MAX_WAIT)
+    return Pace(float(t0), float(cfg.max_speed if speed is None else speed), EXACT, MAX_WAIT)
 
 
 def scheduled(

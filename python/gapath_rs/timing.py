@@ -22,9 +22,9 @@ from .config import Config, check_seed, time_left
 from .params import Pace, Traffic
 from .scenario import Scenario, check_scenario
 
-#: Waits are tried in steps of this many seconds unless told otherwise.
-WAIT_STEP = 0.1
-#: The longest wait at one waypoint tried, seconds.
+#: Exact waits (safe intervals): the pace's wait step that asks for them.
+EXACT = 0.0
+#: Waiting allowed, seconds a leg: in all with exact waits, at each waypoint with wait steps.
 MAX_WAIT = 20.0
 
 
@@ -94,7 +94,7 @@ def time_path(
     path: Any,
     speed: float,
     t0: float = 0.0,
-    wait_step: float = WAIT_STEP,
+    wait_step: Optional[float] = None,
     max_wait: float = MAX_WAIT,
     refine: int = 0,
     seed: int = 0,
@@ -103,8 +103,11 @@ def time_path(
     **overrides: Any,
 ) -> Optional[TimedPath]:
     """The earliest schedule along ``path`` (an (n, 2) array or a PlanResult) from time ``t0``
-    (seconds) at ``speed`` (units per second), waiting at waypoints (up to ``max_wait`` s each, in
-    steps of ``wait_step`` s) where the scenario's moving obstacles require; every leg and wait
+    (seconds) at ``speed`` (units per second), waiting at waypoints where the scenario's moving
+    obstacles require. Waits are exact by default (``wait_step`` None: safe intervals, the
+    earliest arrival along the path to 1e-12 relative, waiting up to ``max_wait`` s a leg in
+    all); a ``wait_step`` in seconds tries the waits 0, step, 2·step, … up to ``max_wait`` s at
+    each waypoint instead (never earlier than exact). Every leg and wait
     keeps the robot's disc (plus safety_margin, the one option that applies) clear of the static
     obstacles and of the moving ones along their known motion, checked exactly. ``refine``: that
     many tries of a local search on the arrival time (a waypoint moved, inserted or dropped, kept
@@ -116,7 +119,7 @@ def time_path(
 
     scenario = check_scenario(scenario)
     speed = _positive(speed, "speed")
-    wait_step = _positive(wait_step, "wait_step")
+    wait_step = EXACT if wait_step is None else _positive(wait_step, "wait_step")
     if (
         isinstance(max_wait, bool)
         or not isinstance(max_wait, (int, float))
@@ -190,7 +193,7 @@ def earliest_path(
             env = CORE.environment(static_part(scenario), cfg)
             left = time_left(cfg.time_limit_s, started)
             # Exact waits: the pace's wait steps are not used.
-            traffic = Traffic(movers(scenario), Pace(t0, speed, WAIT_STEP, MAX_WAIT))
+            traffic = Traffic(movers(scenario), Pace(t0, speed, EXACT, MAX_WAIT))
             found = _core.earliest_path(
                 env,
                 traffic,

@@ -506,15 +506,8 @@ fn polish_in_time(
     seed: u64,
 ) -> Individual {
     let pace = traffic.pace;
-    let Some(timed) = crate::schedule::time_path(
-        env,
-        &traffic.movers,
-        &best.path,
-        traffic.t0,
-        pace.speed,
-        pace.wait_step,
-        pace.max_wait,
-    ) else {
+    let Some(timed) = crate::sipp::time_path(env, &traffic.movers, &best.path, traffic.t0, pace)
+    else {
         return best;
     };
     let refined = timing::refine(

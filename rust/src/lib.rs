@@ -4,6 +4,7 @@
 //! (the PyO3 bindings live in `bindings`, compiled only with the `python` feature).
 #![warn(clippy::too_many_lines)]
 pub mod arc;
+pub mod blocking;
 pub mod broad_phase;
 pub mod clearance;
 pub mod config;

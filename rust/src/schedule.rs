@@ -142,13 +142,8 @@ pub fn time_path_until(
     pace: Pace,
     halted: &dyn Fn() -> bool,
 ) -> Option<Option<Timed>> {
-    for (i, w) in path.windows(2).enumerate() {
-        if i % HALT_EVERY == 0 && halted() {
-            return None;
-        }
-        if !env.segment_free(w[0], w[1]) {
-            return Some(None);
-        }
+    if !statically_free(env, path, halted)? {
+        return Some(None);
     }
     let mut s = Search::default();
     let found = schedule_until(env, movers, path, t0, pace, &mut s, halted)?;
@@ -157,6 +152,20 @@ pub fn time_path_until(
         arrive: s.arrive,
         depart: s.depart,
     }))
+}
+
+/// True when every leg of `path` is free of the static obstacles; `None` once `halted` says so
+/// (asked every [`HALT_EVERY`] legs).
+pub fn statically_free(env: &Environment, path: &[P2], halted: &dyn Fn() -> bool) -> Option<bool> {
+    for (i, w) in path.windows(2).enumerate() {
+        if i % HALT_EVERY == 0 && halted() {
+            return None;
+        }
+        if !env.segment_free(w[0], w[1]) {
+            return Some(false);
+        }
+    }
+    Some(true)
 }
 
 /// Legs (or waits) tried between two asks of the halting check.
@@ -307,10 +316,14 @@ pub fn leg_budget(n: usize) -> usize {
 }
 
 impl Traffic {
-    /// The length term of a statically free `path` and whether it could not be timed: the
-    /// distance equivalent of its earliest arrival, or (its length, true). No allocation: the
-    /// search's buffers are the thread's.
-    pub fn arrival_length(&self, env: &Environment, path: &[P2], length: f64) -> (f64, bool) {
+    /// [`Traffic::arrival_length`] by the stepped search (a positive `wait_step`). No
+    /// allocation: the search's buffers are the thread's.
+    pub(crate) fn stepped_arrival_length(
+        &self,
+        env: &Environment,
+        path: &[P2],
+        length: f64,
+    ) -> (f64, bool) {
         let p = self.pace;
         SEARCH.with(|cell| {
             let s = &mut *cell.borrow_mut();

@@ -13,7 +13,8 @@ use crate::motion::{Mover, Pace};
 use crate::operators::MUTATION_STEP_REL;
 use crate::rng::{streams, Stream};
 use crate::roadmap::roadmap_path;
-use crate::schedule::{leg_free, time_path, time_path_until, Timed};
+use crate::schedule::{leg_free, Timed};
+use crate::sipp::{time_path, time_path_until};
 
 /// Tries of [`refine`] on the best path of a plan in time (method ours).
 pub const POLISH_TRIES: usize = 200;
@@ -170,15 +171,7 @@ pub fn earliest(
 ) -> Option<(usize, Timed)> {
     let mut best: Option<(usize, Timed)> = None;
     for (i, route) in routes.iter().enumerate() {
-        if let Some(s) = time_path(
-            env,
-            movers,
-            route,
-            t,
-            pace.speed,
-            pace.wait_step,
-            pace.max_wait,
-        ) {
+        if let Some(s) = time_path(env, movers, route, t, pace) {
             if best
                 .as_ref()
                 .map_or(true, |(_, b)| s.arrival() < b.arrival())
@@ -218,6 +211,7 @@ mod tests {
     use crate::geometry::dist;
     use crate::geometry::Shape;
     use crate::motion::Traffic;
+    use crate::schedule::time_path;
 
     /// A square crossing the line y = 50 at x = 50, coming up at 10 units/s from y = 10.
     fn crossing_square() -> Mover {

@@ -7,8 +7,8 @@ use super::conversion::{
 };
 use super::environment::PyEnvironment;
 use crate::motion::{Mover, Pace, Traffic};
-use crate::schedule;
 use crate::timing;
+use crate::{schedule, sipp};
 
 /// One moving obstacle: the obstacle where it is at time 0, its velocity, and its presence window
 /// (None: always).
@@ -31,8 +31,9 @@ pub struct TrafficArg {
 /// A timed path: its waypoints, arrival and departure times.
 type TimedTuple = (Vec<(f64, f64)>, Vec<f64>, Vec<f64>);
 
-/// The earliest schedule along `path` from time `t0` at `speed` (units/s), waiting up to
-/// `max_wait` s in steps of `wait_step` s at each waypoint, every leg free of `env`'s obstacles
+/// The earliest schedule along `path` from time `t0` at `speed` (units/s), waiting exactly
+/// (`wait_step` 0: safe intervals, up to `max_wait` s a leg in all) or up to `max_wait` s in
+/// steps of `wait_step` s at each waypoint, every leg free of `env`'s obstacles
 /// and of the `movers`, then refined on its arrival by `iterations` tries (stream `seed`):
 /// (path, arrival times, departure times) per waypoint, or None.
 #[pyfunction]
@@ -64,7 +65,7 @@ pub fn time_path(
     let found = py.detach(|| {
         guarded("time_path", || {
             // The schedule's search halted: no answer; the refinement halted: the best so far.
-            schedule::time_path_until(e, &movers, &p, t0, pace, &halted).map(|found| {
+            sipp::time_path_until(e, &movers, &p, t0, pace, &halted).map(|found| {
                 found.map(|t| {
                     let tries = (iterations, seed);
                     timing::refine_until(e, &movers, t, t0, pace, tries, &halted)
@@ -175,19 +176,22 @@ pub fn to_movers(movers: &[MoverArg]) -> PyResult<Vec<Mover>> {
         .collect()
 }
 
-/// ValueError unless the start time, speed and waits are usable.
+/// ValueError unless the start time, speed and waits are usable (a `wait_step` of 0: exact waits).
 pub fn check_pace(t0: f64, speed: f64, wait_step: f64, max_wait: f64) -> PyResult<()> {
-    for (name, v) in [("speed", speed), ("wait_step", wait_step)] {
-        if !v.is_finite() || v <= 0.0 {
-            return Err(err(format!("{name}: must be finite and > 0, got {v}")));
-        }
+    if !speed.is_finite() || speed <= 0.0 {
+        return Err(err(format!("speed: must be finite and > 0, got {speed}")));
+    }
+    if !wait_step.is_finite() || wait_step < 0.0 {
+        return Err(err(format!(
+            "wait_step: must be finite and >= 0 (0: exact waits), got {wait_step}"
+        )));
     }
     if !t0.is_finite() || !max_wait.is_finite() || max_wait < 0.0 {
         return Err(err(format!(
             "t0 and max_wait must be finite (max_wait >= 0), got {t0}, {max_wait}"
         )));
     }
-    if max_wait / wait_step > 1e6 {
+    if wait_step > 0.0 && max_wait / wait_step > 1e6 {
         return Err(err(format!(
             "max_wait: {max_wait} s in steps of {wait_step} s is more than 10^6 waits"
         )));

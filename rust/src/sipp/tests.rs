@@ -1,4 +1,6 @@
 use super::*;
+use crate::blocking::hull;
+use crate::geometry::Shape;
 use crate::rng::Stream;
 
 /// A U of side 2 (non-convex: its hull is its box).

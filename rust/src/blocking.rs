@@ -1,0 +1,305 @@
+//! The departures one mover piece blocks on a leg: the robot's clearance to a convex shape, as a
+//! function of its departure, is convex (a partial minimum of a convex function over a convex
+//! set), so they form one interval, found by a golden-section search for the least clearance and a
+//! bisection either side to 1e-12 relative; a non-convex polygon is tested as its convex hull
+//! (never more permissive). Buckets over the workspace list the pieces that may come near a leg.
+//!
+//! No twin: the safe-interval searches above it ([`crate::sipp`]) check every wait and leg they
+//! follow by the exact swept test; a Rust test (`sipp::tests`) scans the intervals against it.
+
+use crate::geometry::{cmp_f64, dist, Shape, P2};
+use crate::motion::Mover;
+
+/// Golden-section steps of the least-clearance search (the bracket shrinks 0.618× a step).
+const GOLDEN_STEPS: usize = 90;
+/// Bisection steps for an interval's ends.
+const BISECT_STEPS: usize = 64;
+
+/// One mover piece as the interval search sees it: the mover with a convex shape (a non-convex
+/// polygon's hull) and its box at time 0.
+pub(crate) struct Piece {
+    pub(crate) m: Mover,
+    lo: P2,
+    hi: P2,
+}
+
+impl Piece {
+    pub(crate) fn of(m: &Mover) -> Piece {
+        let shape = match &m.shape {
+            Shape::Simple { pts } => Shape::polygon(&hull(pts)).unwrap_or_else(|_| m.shape.clone()),
+            s => s.clone(),
+        };
+        let (lo, hi) = shape.aabb();
+        Piece {
+            m: Mover { shape, ..m.clone() },
+            lo,
+            hi,
+        }
+    }
+
+    /// The robot's clearance to this piece on the leg a → b of `span` seconds left at `tau`
+    /// (only the part inside the window; `INFINITY` when the leg misses it).
+    pub(crate) fn clearance(&self, a: P2, b: P2, span: f64, tau: f64) -> f64 {
+        let m = &self.m;
+        if tau + span < m.appears || tau > m.disappears {
+            return f64::INFINITY;
+        }
+        let (pa, pb, t, s) = m.window_part(a, b, tau, span);
+        let (ra, rb) = m.frame(pa, pb, t, s);
+        m.shape.distance_to_segment(ra, rb)
+    }
+
+    /// The departures in [lo, hi] at which the leg comes nearer than `need`: one interval
+    /// [t1, t2) (t2 a departure that keeps `need`), or `None`.
+    pub(crate) fn blocked(
+        &self,
+        a: P2,
+        b: P2,
+        span: f64,
+        lo: f64,
+        hi: f64,
+        need: f64,
+    ) -> Option<(f64, f64)> {
+        let (dlo, dhi) = (lo.max(self.m.appears - span), hi.min(self.m.disappears));
+        if dlo > dhi || !self.may_meet(a, b, span, dlo, dhi, need) {
+            return None;
+        }
+        let c = |tau: f64| self.clearance(a, b, span, tau);
+        // The least clearance: c is convex on [dlo, dhi].
+        let (mut x0, mut x1) = (dlo, dhi);
+        let g = 0.5 * (5f64.sqrt() - 1.0);
+        let (mut p, mut q) = (x1 - g * (x1 - x0), x0 + g * (x1 - x0));
+        let (mut cp, mut cq) = (c(p), c(q));
+        let (c_lo, c_hi) = (c(dlo), c(dhi));
+        let mut best = (c_lo, dlo).min_by_clearance((c_hi, dhi));
+        // The clearance changes at most this fast with the departure (the frame's ends move at
+        // the robot's and the piece's speeds): a bracket whose ends keep need + lip · width
+        // holds no departure nearer than need.
+        let v = self.m.velocity;
+        let lip = (v.x.hypot(v.y) + dist(a, b) / span.max(f64::MIN_POSITIVE)).min(f64::MAX);
+        for _ in 0..GOLDEN_STEPS {
+            best = best.min_by_clearance((cp, p)).min_by_clearance((cq, q));
+            if best.0 < need || x1 - x0 <= 1e-13 * (1.0 + x0.abs()) {
+                break;
+            }
+            if cp.max(cq) - lip * (x1 - x0) >= need {
+                return None;
+            }
+            if cp <= cq {
+                (x1, q, cq) = (q, p, cp);
+                p = x1 - g * (x1 - x0);
+                cp = c(p);
+            } else {
+                (x0, p, cp) = (p, q, cq);
+                q = x0 + g * (x1 - x0);
+                cq = c(q);
+            }
+        }
+        let (cmin, at) = best;
+        if cmin >= need {
+            return None;
+        }
+        let t1 = if c_lo < need {
+            dlo
+        } else {
+            bisect(dlo, at, |t| c(t) >= need)
+        };
+        let t2 = if c_hi < need {
+            dhi
+        } else {
+            bisect(dhi, at, |t| c(t) >= need)
+        };
+        Some((t1, t2))
+    }
+
+    /// False when the leg, left at any time in [lo, hi], stays `need` away from the piece's box:
+    /// in its frame the leg sweeps the parallelogram of its ends at the window's two ends.
+    fn may_meet(&self, a: P2, b: P2, span: f64, lo: f64, hi: f64, need: f64) -> bool {
+        let v = self.m.velocity;
+        // Where the piece is while the robot may be on the leg, against the leg's own box.
+        let (ta, tb) = (lo.max(self.m.appears), (hi + span).min(self.m.disappears));
+        let (sl, sh) = (
+            P2::new(
+                self.lo.x + (v.x * ta).min(v.x * tb),
+                self.lo.y + (v.y * ta).min(v.y * tb),
+            ),
+            P2::new(
+                self.hi.x + (v.x * ta).max(v.x * tb),
+                self.hi.y + (v.y * ta).max(v.y * tb),
+            ),
+        );
+        let (ll, lh) = (
+            P2::new(a.x.min(b.x), a.y.min(b.y)),
+            P2::new(a.x.max(b.x), a.y.max(b.y)),
+        );
+        let gap2 = box_gap2((sl, sh), (ll, lh));
+        if gap2.is_finite() && gap2 >= need * need {
+            return false;
+        }
+        let pts = [
+            P2::new(a.x - v.x * lo, a.y - v.y * lo),
+            P2::new(a.x - v.x * hi, a.y - v.y * hi),
+            P2::new(b.x - v.x * (lo + span), b.y - v.y * (lo + span)),
+            P2::new(b.x - v.x * (hi + span), b.y - v.y * (hi + span)),
+        ];
+        let (mut bl, mut bh) = (pts[0], pts[0]);
+        for p in &pts[1..] {
+            bl = P2::new(bl.x.min(p.x), bl.y.min(p.y));
+            bh = P2::new(bh.x.max(p.x), bh.y.max(p.y));
+        }
+        let gap2 = box_gap2((self.lo, self.hi), (bl, bh));
+        gap2 < need * need || !gap2.is_finite()
+    }
+}
+
+/// The squared gap between two boxes (lo, hi) (0 when they meet; NaN or inf from unbounded ones).
+fn box_gap2((alo, ahi): (P2, P2), (blo, bhi): (P2, P2)) -> f64 {
+    let dx = (alo.x - bhi.x).max(blo.x - ahi.x).max(0.0);
+    let dy = (alo.y - bhi.y).max(blo.y - ahi.y).max(0.0);
+    dx * dx + dy * dy
+}
+
+/// The pieces by where they can be: a uniform grid of buckets over the workspace, each piece in
+/// the buckets its box over its whole window (padded by the clearance needed) covers; a piece
+/// whose window is unbounded while it moves can be anywhere.
+pub(crate) struct Buckets {
+    origin: P2,
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    cells: Vec<Vec<u32>>,
+    anywhere: Vec<u32>,
+    /// Per piece, the query that listed it last (so each is listed once a query).
+    stamp: Vec<u32>,
+    query: u32,
+}
+
+/// Buckets per side of the grid over the workspace.
+const BUCKETS_PER_SIDE: usize = 32;
+
+impl Buckets {
+    pub(crate) fn new(bounds: [f64; 4], pieces: &[Piece], pad: f64) -> Buckets {
+        let (w, h) = (bounds[2] - bounds[0], bounds[3] - bounds[1]);
+        let cell = w.max(h) / BUCKETS_PER_SIDE as f64;
+        let nx = ((w / cell).ceil() as usize).max(1);
+        let ny = ((h / cell).ceil() as usize).max(1);
+        let mut b = Buckets {
+            origin: P2::new(bounds[0], bounds[1]),
+            cell,
+            nx,
+            ny,
+            cells: vec![Vec::new(); nx * ny],
+            anywhere: Vec::new(),
+            stamp: vec![u32::MAX; pieces.len()],
+            query: 0,
+        };
+        for (i, p) in pieces.iter().enumerate() {
+            let v = p.m.velocity;
+            let (ta, tb) = (p.m.appears, p.m.disappears);
+            let still = v.x == 0.0 && v.y == 0.0;
+            if !(still || ta.is_finite() && tb.is_finite()) {
+                b.anywhere.push(i as u32);
+                continue;
+            }
+            let (ta, tb) = if still { (0.0, 0.0) } else { (ta, tb) };
+            let lo = P2::new(
+                p.lo.x + (v.x * ta).min(v.x * tb) - pad,
+                p.lo.y + (v.y * ta).min(v.y * tb) - pad,
+            );
+            let hi = P2::new(
+                p.hi.x + (v.x * ta).max(v.x * tb) + pad,
+                p.hi.y + (v.y * ta).max(v.y * tb) + pad,
+            );
+            let ((x0, y0), (x1, y1)) = (b.index(lo), b.index(hi));
+            for y in y0..=y1 {
+                for x in x0..=x1 {
+                    b.cells[y * b.nx + x].push(i as u32);
+                }
+            }
+        }
+        b
+    }
+
+    /// The bucket of point p, clamped to the grid.
+    fn index(&self, p: P2) -> (usize, usize) {
+        let f =
+            |v: f64, o: f64, n: usize| (((v - o) / self.cell).floor().max(0.0) as usize).min(n - 1);
+        (
+            f(p.x, self.origin.x, self.nx),
+            f(p.y, self.origin.y, self.ny),
+        )
+    }
+
+    /// The pieces that may come near the box [lo, hi], each once, into `out`.
+    pub(crate) fn near(&mut self, lo: P2, hi: P2, out: &mut Vec<u32>) {
+        out.clear();
+        self.query = self.query.wrapping_add(1);
+        out.extend_from_slice(&self.anywhere);
+        let ((x0, y0), (x1, y1)) = (self.index(lo), self.index(hi));
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                for &i in &self.cells[y * self.nx + x] {
+                    if self.stamp[i as usize] != self.query {
+                        self.stamp[i as usize] = self.query;
+                        out.push(i);
+                    }
+                }
+            }
+        }
+        out.sort_unstable(); // the pieces in their order: the same intervals, the same sums
+    }
+}
+
+/// (clearance, time) pairs, the smaller clearance kept.
+trait MinBy {
+    fn min_by_clearance(self, other: Self) -> Self;
+}
+
+impl MinBy for (f64, f64) {
+    fn min_by_clearance(self, other: Self) -> Self {
+        if other.0 < self.0 {
+            other
+        } else {
+            self
+        }
+    }
+}
+
+/// The point between `good` (where `ok` holds) and `bad` nearest to `bad` at which `ok` holds,
+/// to [`BISECT_STEPS`] halvings.
+fn bisect(mut good: f64, mut bad: f64, ok: impl Fn(f64) -> bool) -> f64 {
+    for _ in 0..BISECT_STEPS {
+        let mid = 0.5 * (good + bad);
+        if mid == good || mid == bad {
+            break;
+        }
+        if ok(mid) {
+            good = mid;
+        } else {
+            bad = mid;
+        }
+    }
+    good
+}
+
+/// The convex hull of `pts`, counter-clockwise (Andrew's monotone chain).
+pub(crate) fn hull(pts: &[P2]) -> Vec<P2> {
+    let mut p: Vec<P2> = pts.to_vec();
+    p.sort_by(|a, b| cmp_f64(a.x, b.x).then(cmp_f64(a.y, b.y)));
+    let cross = |o: P2, a: P2, b: P2| (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+    let mut h: Vec<P2> = Vec::with_capacity(2 * p.len());
+    for pass in 0..2 {
+        let start = h.len();
+        for &q in &p {
+            while h.len() >= start + 2 && cross(h[h.len() - 2], h[h.len() - 1], q) <= 0.0 {
+                h.pop();
+            }
+            h.push(q);
+        }
+        h.pop();
+        if pass == 0 {
+            p.reverse();
+        }
+    }
+    h
+}
