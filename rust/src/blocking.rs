@@ -174,13 +174,16 @@ pub(crate) struct Buckets {
     query: u32,
 }
 
-/// Buckets per side of the grid over the workspace.
+/// Buckets per side at most (fewer for few pieces: a search along a short route among a handful of
+/// movers would spend more on empty buckets than on the pieces).
 const BUCKETS_PER_SIDE: usize = 32;
 
 impl Buckets {
     pub(crate) fn new(bounds: [f64; 4], pieces: &[Piece], pad: f64) -> Buckets {
         let (w, h) = (bounds[2] - bounds[0], bounds[3] - bounds[1]);
-        let cell = w.max(h) / BUCKETS_PER_SIDE as f64;
+        let side =
+            ((2.0 * (pieces.len() as f64).sqrt()).ceil() as usize).clamp(1, BUCKETS_PER_SIDE);
+        let cell = w.max(h) / side as f64;
         let nx = ((w / cell).ceil() as usize).max(1);
         let ny = ((h / cell).ceil() as usize).max(1);
         let mut b = Buckets {

@@ -490,7 +490,7 @@ fn timed_seed(
 }
 
 /// States the timed seed's search expands at most (a plan in time must not wait on it).
-pub const SEED_EXPANSIONS: usize = 20_000;
+pub const SEED_EXPANSIONS: usize = 200_000;
 /// The timed seed's horizon: this many times the diagonal's driving time after the start.
 pub const SEED_HORIZON_DIAGS: f64 = 20.0;
 
@@ -672,7 +672,14 @@ pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
         mean_history.push(mean);
         best_length_history.push(canonical_length(&pop[order[0]].path, env.tol));
         time_history.push(t0.elapsed().as_secs_f64());
-        let feasible = || env.count_infeasible(&pop[order[0]].path) == 0;
+        // In time, a best with no schedule is no solution either (its cost carries the penalty).
+        let feasible = || {
+            let mut path = Vec::new();
+            canonicalize(&pop[order[0]].path, env.tol, &mut path);
+            env.count_infeasible(&path) == 0
+                && p.traffic
+                    .map_or(true, |t| !t.arrival_length(env, &path, 0.0).1)
+        };
         let stalled = method == Method::Ours
             && gen >= STALL_GENERATIONS
             && best_history[gen - STALL_GENERATIONS] - best <= cfg.stop_tolerance * best.abs();
