@@ -3,12 +3,17 @@
 //! set), so they form one interval, found by a golden-section search for the least clearance and a
 //! bisection either side to 1e-12 relative; a non-convex polygon is tested as its convex hull
 //! (never more permissive). Buckets over the workspace list the pieces that may come near a leg.
+//! The movers a plan is timed among ([`Traffic`]) keep their pieces and buckets ([`Lanes`]), made
+//! once: the fitness times every path of a run among the same movers.
 //!
 //! No twin: the safe-interval searches above it ([`crate::sipp`]) check every wait and leg they
 //! follow by the exact swept test; a Rust test (`sipp::tests`) scans the intervals against it.
 
+use std::borrow::Cow;
+use std::sync::OnceLock;
+
 use crate::geometry::{cmp_f64, dist, Shape, P2};
-use crate::motion::Mover;
+use crate::motion::{Mover, Pace};
 
 /// Golden-section steps of the least-clearance search (the bracket shrinks 0.618× a step).
 const GOLDEN_STEPS: usize = 90;
@@ -17,6 +22,7 @@ const BISECT_STEPS: usize = 64;
 
 /// One mover piece as the interval search sees it: the mover with a convex shape (a non-convex
 /// polygon's hull) and its box at time 0.
+#[derive(Clone, Debug)]
 pub(crate) struct Piece {
     pub(crate) m: Mover,
     lo: P2,
@@ -162,6 +168,7 @@ fn box_gap2((alo, ahi): (P2, P2), (blo, bhi): (P2, P2)) -> f64 {
 /// The pieces by where they can be: a uniform grid of buckets over the workspace, each piece in
 /// the buckets its box over its whole window (padded by the clearance needed) covers; a piece
 /// whose window is unbounded while it moves can be anywhere.
+#[derive(Clone, Debug)]
 pub(crate) struct Buckets {
     origin: P2,
     cell: f64,
@@ -169,9 +176,23 @@ pub(crate) struct Buckets {
     ny: usize,
     cells: Vec<Vec<u32>>,
     anywhere: Vec<u32>,
-    /// Per piece, the query that listed it last (so each is listed once a query).
+}
+
+/// What one search's bucket queries mark (so each piece is listed once a query): per piece, the
+/// query that listed it last.
+#[derive(Default)]
+pub(crate) struct Marks {
     stamp: Vec<u32>,
     query: u32,
+}
+
+impl Marks {
+    /// Ready for queries among `n` pieces (the buffer kept).
+    pub(crate) fn reset(&mut self, n: usize) {
+        self.stamp.clear();
+        self.stamp.resize(n, u32::MAX);
+        self.query = 0;
+    }
 }
 
 /// Buckets per side at most (fewer for few pieces: a search along a short route among a handful of
@@ -193,8 +214,6 @@ impl Buckets {
             ny,
             cells: vec![Vec::new(); nx * ny],
             anywhere: Vec::new(),
-            stamp: vec![u32::MAX; pieces.len()],
-            query: 0,
         };
         for (i, p) in pieces.iter().enumerate() {
             let v = p.m.velocity;
@@ -234,22 +253,81 @@ impl Buckets {
     }
 
     /// The pieces that may come near the box [lo, hi], each once, into `out`.
-    pub(crate) fn near(&mut self, lo: P2, hi: P2, out: &mut Vec<u32>) {
+    pub(crate) fn near(&self, lo: P2, hi: P2, marks: &mut Marks, out: &mut Vec<u32>) {
         out.clear();
-        self.query = self.query.wrapping_add(1);
+        marks.query = marks.query.wrapping_add(1);
         out.extend_from_slice(&self.anywhere);
         let ((x0, y0), (x1, y1)) = (self.index(lo), self.index(hi));
         for y in y0..=y1 {
             for x in x0..=x1 {
                 for &i in &self.cells[y * self.nx + x] {
-                    if self.stamp[i as usize] != self.query {
-                        self.stamp[i as usize] = self.query;
+                    if marks.stamp[i as usize] != marks.query {
+                        marks.stamp[i as usize] = marks.query;
                         out.push(i);
                     }
                 }
             }
         }
         out.sort_unstable(); // the pieces in their order: the same intervals, the same sums
+    }
+}
+
+/// The movers' pieces ready for interval queries, with their buckets over the workspace `bounds`,
+/// padded by the clearance `need`.
+#[derive(Clone, Debug)]
+pub(crate) struct Lanes {
+    pub(crate) pieces: Vec<Piece>,
+    pub(crate) buckets: Buckets,
+    bounds: [f64; 4],
+    need: f64,
+}
+
+impl Lanes {
+    pub(crate) fn new(movers: &[Mover], bounds: [f64; 4], need: f64) -> Lanes {
+        let pieces: Vec<Piece> = movers.iter().map(Piece::of).collect();
+        Lanes {
+            buckets: Buckets::new(bounds, &pieces, need),
+            pieces,
+            bounds,
+            need,
+        }
+    }
+}
+
+/// What planning in time needs besides the static obstacles: the movers, when the robot leaves
+/// the start (seconds) and its pace. With it, the fitness's length term is the distance the robot
+/// could have driven by its earliest arrival, (arrival − `t0`) · speed, waits included; a path
+/// with no schedule counts one more infeasible segment (see `crate::fitness::terms`).
+#[derive(Clone, Debug)]
+pub struct Traffic {
+    pub movers: Vec<Mover>,
+    pub t0: f64,
+    pub pace: Pace,
+    /// The movers' lanes, made on first use (the movers must not change after).
+    lanes: OnceLock<Lanes>,
+}
+
+impl Traffic {
+    pub fn new(movers: Vec<Mover>, t0: f64, pace: Pace) -> Traffic {
+        Traffic {
+            movers,
+            t0,
+            pace,
+            lanes: OnceLock::new(),
+        }
+    }
+
+    /// The movers' lanes for a workspace's `bounds` and the clearance `need`: kept from the first
+    /// use, or made afresh for another workspace or clearance.
+    pub(crate) fn lanes(&self, bounds: [f64; 4], need: f64) -> Cow<'_, Lanes> {
+        let kept = self
+            .lanes
+            .get_or_init(|| Lanes::new(&self.movers, bounds, need));
+        if kept.bounds == bounds && kept.need == need {
+            Cow::Borrowed(kept)
+        } else {
+            Cow::Owned(Lanes::new(&self.movers, bounds, need))
+        }
     }
 }
 

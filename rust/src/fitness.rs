@@ -4,10 +4,10 @@
 
 use std::f64::consts::PI;
 
+use crate::blocking::Traffic;
 use crate::config::Drive;
 use crate::environment::Environment;
 use crate::geometry::P2;
-use crate::motion::Traffic;
 use std::cell::RefCell;
 
 use crate::metrics::{canonicalize, is_canonical, path_length, total_turning};

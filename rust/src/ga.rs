@@ -7,13 +7,13 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
+use crate::blocking::Traffic;
 use crate::config::Drive;
 use crate::config::{Config, Method};
 use crate::environment::Environment;
 use crate::fitness::{cost, Costing};
 use crate::geometry::{cmp_f64, P2};
 use crate::metrics::{canonicalize, max_turn, path_length, smoothness, total_turning, travel_time};
-use crate::motion::Traffic;
 use crate::operators::*;
 pub use crate::outcome::{Field, RunResult, Status};
 use crate::rng::{streams, Stream};
@@ -470,7 +470,7 @@ pub fn breed_pair(
 /// `None` when it finds none by then (or `halted` says stop).
 fn timed_seed(
     env: &Environment,
-    traffic: &crate::motion::Traffic,
+    traffic: &Traffic,
     start: P2,
     goal: P2,
     halted: &dyn Fn() -> bool,
@@ -500,22 +500,19 @@ pub const SEED_HORIZON_DIAGS: f64 = 20.0;
 /// passes behind a mover; small moves tried one at a time do that.
 fn polish_in_time(
     env: &Environment,
-    traffic: &crate::motion::Traffic,
+    traffic: &Traffic,
     best: Individual,
     costing: &Costing,
     seed: u64,
 ) -> Individual {
-    let pace = traffic.pace;
-    let Some(timed) = crate::sipp::time_path(env, &traffic.movers, &best.path, traffic.t0, pace)
-    else {
+    let Some(timed) = crate::sipp::time_path(env, traffic, &best.path, traffic.t0) else {
         return best;
     };
     let refined = timing::refine(
         env,
-        &traffic.movers,
+        traffic,
         timed,
         traffic.t0,
-        pace,
         (timing::POLISH_TRIES, seed),
     );
     let c = cost(env, costing, &refined.path);
@@ -674,11 +671,14 @@ pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
         time_history.push(t0.elapsed().as_secs_f64());
         // In time, a best with no schedule is no solution either (its cost carries the penalty).
         let feasible = || {
-            let mut path = Vec::new();
-            canonicalize(&pop[order[0]].path, env.tol, &mut path);
-            env.count_infeasible(&path) == 0
-                && p.traffic
-                    .map_or(true, |t| !t.arrival_length(env, &path, 0.0).1)
+            let path = &pop[order[0]].path;
+            env.count_infeasible(path) == 0
+                && p.traffic.map_or(true, |t| {
+                    // Timed as the cost timed it: on the canonical path.
+                    let mut canonical = Vec::new();
+                    canonicalize(path, env.tol, &mut canonical);
+                    !t.arrival_length(env, &canonical, 0.0).1
+                })
         };
         let stalled = method == Method::Ours
             && gen >= STALL_GENERATIONS

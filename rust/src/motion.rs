@@ -88,24 +88,14 @@ impl Mover {
     }
 }
 
-/// How a route is timed: `speed` (units per second) and waits up to `max_wait` in steps of
-/// `wait_step` (seconds) at each waypoint, as [`time_path`] takes them.
+/// How a route is timed: `speed` (units per second) and its waits: exact with a `wait_step` of 0
+/// (safe intervals, up to `max_wait` seconds a leg in all), else up to `max_wait` in steps of
+/// `wait_step` (seconds) at each waypoint, as `crate::sipp::time_path` takes them.
 #[derive(Clone, Copy, Debug)]
 pub struct Pace {
     pub speed: f64,
     pub wait_step: f64,
     pub max_wait: f64,
-}
-
-/// What planning in time needs besides the static obstacles: the movers, when the robot leaves
-/// the start (seconds) and its pace. With it, the fitness's length term is the distance the robot
-/// could have driven by its earliest arrival, (arrival − `t0`) · speed, waits included; a path
-/// with no schedule counts one more infeasible segment (see `crate::fitness::terms`).
-#[derive(Clone, Debug)]
-pub struct Traffic {
-    pub movers: Vec<Mover>,
-    pub t0: f64,
-    pub pace: Pace,
 }
 
 #[cfg(test)]

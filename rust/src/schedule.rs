@@ -12,10 +12,11 @@
 //! arrival time in steps of Δ) are not tried again, and the search gives up after
 //! [`leg_budget`] waits tried.
 
+use crate::blocking::Traffic;
 use crate::config::never;
 use crate::environment::Environment;
 use crate::geometry::{dist, P2};
-use crate::motion::{Mover, Pace, Traffic};
+use crate::motion::{Mover, Pace};
 
 /// A timed path: the waypoints, when the robot reaches each and when it leaves it (seconds; the
 /// difference is its wait there), and the arrival at the goal.

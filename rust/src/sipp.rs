@@ -16,13 +16,15 @@
 //! departures and against the stepped search of [`crate::schedule::time_path`] on the same routes
 //! (never later at any step).
 
-use crate::blocking::{Buckets, Piece};
+use crate::blocking::{Lanes, Marks, Traffic};
 use crate::config::never;
 use crate::environment::Environment;
 use crate::geometry::{cmp_f64, dist, P2};
 use crate::metrics::path_length;
-use crate::motion::{Mover, Pace, Traffic};
+use crate::motion::{Mover, Pace};
 use crate::schedule::{self, leg_free, Timed};
+use std::borrow::Cow;
+use std::cell::RefCell;
 use std::collections::{BinaryHeap, HashMap};
 
 /// Nudges tried past a departure the exact test refuses (each 10× the last, from 1e-9 relative).
@@ -39,29 +41,53 @@ const HALT_EVERY: usize = 64;
 pub struct Sipp<'e> {
     env: &'e Environment,
     movers: &'e [Mover],
-    pieces: Vec<Piece>,
+    lanes: Cow<'e, Lanes>,
     speed: f64,
     need: f64,
     /// The latest time the search considers (seconds): no wait or arrival beyond it.
     horizon: f64,
-    buckets: Buckets,
-    near: Vec<u32>,
-    cands: Vec<u32>,
     /// The most states a search expands before it reports no path (`usize::MAX`: no bound).
     pub max_expansions: usize,
-    /// The vertices: the start, the goal, the environment's corners (`corners` of them), then the
-    /// extra points.
-    verts: Vec<P2>,
     corners: usize,
+    seen_bytes: usize,
+    /// The most bytes of remembered segment tests ([`SEEN_BYTES`]; a test may lower it).
+    seen_budget: usize,
+    b: Buffers,
+}
+
+/// A search's buffers, kept per thread between searches (the fitness times a path per
+/// evaluation: no allocation once they have grown).
+#[derive(Default)]
+struct Buffers {
+    /// The vertices: the start, the goal, the environment's corners (`corners` of them), then the
+    /// extra points; or a route's waypoints in order.
+    verts: Vec<P2>,
     /// Per vertex, where its safe intervals lie in `intervals` (computed on first use).
     safe: Vec<Option<(u32, u32)>>,
     intervals: Vec<(f64, f64)>,
     /// Per vertex, the legs to every vertex: 0 not asked, 1 free, 2 blocked.
     seen: Vec<Option<Vec<u8>>>,
-    seen_bytes: usize,
-    /// The most bytes of remembered segment tests ([`SEEN_BYTES`]; a test may lower it).
-    seen_budget: usize,
+    near: Vec<u32>,
+    cands: Vec<u32>,
+    marks: Marks,
     blocked: Vec<(f64, f64)>,
+    bad: Vec<(f64, f64)>,
+    /// A route's states and, per safe interval of the next waypoint, its state ([`Sipp::along`]).
+    states: Vec<State>,
+    slot: Vec<u32>,
+}
+
+thread_local! {
+    /// Buffers of finished searches (a stack: a search inside a search takes its own).
+    static BUFFERS: RefCell<Vec<Buffers>> = const { RefCell::new(Vec::new()) };
+}
+
+impl Drop for Sipp<'_> {
+    fn drop(&mut self) {
+        let mut b = std::mem::take(&mut self.b);
+        b.seen.clear(); // a search's remembered segment tests (up to SEEN_BYTES) are not kept
+        BUFFERS.with(|s| s.borrow_mut().push(b));
+    }
 }
 
 /// A state of the search: a vertex in one of its safe intervals, reached at `g` (seconds) from
@@ -71,6 +97,17 @@ struct State {
     g: f64,
     parent: u32,
     left: f64,
+}
+
+/// The clearance a search keeps from the movers: the full radius (the exact test allows tol
+/// less), so departures at an interval's end touch a mover, never enter it; a point robot is kept
+/// off the movers by tol.
+fn need(env: &Environment) -> f64 {
+    if env.point_robot() {
+        env.tol
+    } else {
+        env.radius
+    }
 }
 
 impl<'e> Sipp<'e> {
@@ -84,89 +121,93 @@ impl<'e> Sipp<'e> {
         speed: f64,
         horizon: f64,
     ) -> Self {
-        let mut verts = vec![start, goal];
+        let need = need(env);
+        let lanes = Cow::Owned(Lanes::new(movers, env.bounds, need));
         let corners = if corners { env.corners().len() } else { 0 };
-        verts.extend(env.corners()[..corners].iter().map(|c| c.p));
-        verts.extend(extra.iter().filter(|&&p| env.point_free(p)));
-        Sipp::with_verts(env, movers, (verts, corners), speed, horizon)
+        let mut s = Sipp::with_lanes(env, movers, lanes, (speed, need), horizon);
+        s.corners = corners;
+        s.b.verts.extend([start, goal]);
+        s.b.verts
+            .extend(env.corners()[..corners].iter().map(|c| c.p));
+        s.b.verts
+            .extend(extra.iter().filter(|&&p| env.point_free(p)));
+        s.sized()
     }
 
-    /// A search along `path` in its order ([`Sipp::along`]), whose legs the caller knows to be
-    /// statically free.
-    pub fn on_route(
-        env: &'e Environment,
-        movers: &'e [Mover],
-        path: &[P2],
-        speed: f64,
-        horizon: f64,
-    ) -> Self {
-        Sipp::with_verts(env, movers, (path.to_vec(), 0), speed, horizon)
+    /// A search along `path` in its order ([`Sipp::along`]) among the traffic's movers at its
+    /// speed, whose legs the caller knows to be statically free.
+    pub fn on_route(env: &'e Environment, traffic: &'e Traffic, path: &[P2], horizon: f64) -> Self {
+        let need = need(env);
+        let lanes = traffic.lanes(env.bounds, need);
+        let speed = (traffic.pace.speed, need);
+        let mut s = Sipp::with_lanes(env, &traffic.movers, lanes, speed, horizon);
+        s.b.verts.extend_from_slice(path);
+        s.sized()
     }
 
-    fn with_verts(
+    /// A search with no vertices yet, on a thread's kept buffers.
+    fn with_lanes(
         env: &'e Environment,
         movers: &'e [Mover],
-        (verts, corners): (Vec<P2>, usize),
-        speed: f64,
+        lanes: Cow<'e, Lanes>,
+        (speed, need): (f64, f64),
         horizon: f64,
     ) -> Self {
-        // The full clearance (the exact test allows tol less): departures at an interval's end
-        // touch a mover, never enter it. A point robot is kept off the movers by tol.
-        let need = if env.point_robot() {
-            env.tol
-        } else {
-            env.radius
-        };
-        let n = verts.len();
-        let pieces: Vec<Piece> = movers.iter().map(Piece::of).collect();
+        let mut b = BUFFERS.with(|s| s.borrow_mut().pop()).unwrap_or_default();
+        b.verts.clear();
+        b.intervals.clear();
+        b.marks.reset(lanes.pieces.len());
         Sipp {
             env,
             movers,
-            buckets: Buckets::new(env.bounds, &pieces, need),
-            near: Vec::new(),
-            cands: Vec::new(),
+            lanes,
             max_expansions: usize::MAX,
-            pieces,
-            corners,
+            corners: 0,
             speed,
             need,
             horizon,
-            verts,
-            safe: vec![None; n],
-            intervals: Vec::new(),
-            seen: (0..n).map(|_| None).collect(),
             seen_bytes: 0,
             seen_budget: SEEN_BYTES,
-            blocked: Vec::new(),
+            b,
         }
+    }
+
+    /// This search with its per-vertex buffers sized to its vertices.
+    fn sized(mut self) -> Self {
+        let n = self.b.verts.len();
+        self.b.safe.clear();
+        self.b.safe.resize(n, None);
+        self.b.seen.clear();
+        self.b.seen.resize_with(n, || None);
+        self
     }
 
     /// Where vertex v's safe intervals from `t0` to the horizon lie in `intervals`: [start, end]
     /// each, ascending.
     fn safe(&mut self, v: usize, t0: f64) -> std::ops::Range<usize> {
-        if self.safe[v].is_none() {
-            let p = self.verts[v];
-            self.buckets.near(p, p, &mut self.near);
-            let mut bad: Vec<(f64, f64)> = (self.near.iter())
-                .filter_map(|&i| {
-                    self.pieces[i as usize].blocked(p, p, 0.0, t0, self.horizon, self.need)
-                })
-                .collect();
-            bad.sort_by(|x, y| cmp_f64(x.0, y.0));
-            let first = self.intervals.len() as u32;
+        if self.b.safe[v].is_none() {
+            let p = self.b.verts[v];
+            let b = &mut self.b;
+            self.lanes.buckets.near(p, p, &mut b.marks, &mut b.near);
+            b.bad.clear();
+            b.bad.extend((b.near.iter()).filter_map(|&i| {
+                self.lanes.pieces[i as usize].blocked(p, p, 0.0, t0, self.horizon, self.need)
+            }));
+            b.bad.sort_by(|x, y| cmp_f64(x.0, y.0));
+            let first = b.intervals.len() as u32;
             let mut from = t0;
-            for (b1, b2) in bad {
+            for &(b1, b2) in &b.bad {
                 if b1 > from {
-                    self.intervals.push((from, b1));
+                    b.intervals.push((from, b1));
                 }
                 from = from.max(b2);
             }
             if from <= self.horizon {
-                self.intervals.push((from, self.horizon));
+                b.intervals.push((from, self.horizon));
             }
-            self.safe[v] = Some((first, self.intervals.len() as u32));
+            b.safe[v] = Some((first, b.intervals.len() as u32));
         }
-        let (first, end) = self.safe[v].unwrap_or((0, 0));
+        let (first, end) = self.b.safe[v].unwrap_or((0, 0));
         first as usize..end as usize
     }
 
@@ -176,9 +217,9 @@ impl<'e> Sipp<'e> {
     /// Waits happen anywhere on the path, corners included.
     fn candidates(&mut self, v: usize, out: &mut Vec<u32>) {
         out.clear();
-        let (env, n, nc) = (self.env, self.verts.len(), self.corners);
+        let (env, n, nc) = (self.env, self.b.verts.len(), self.corners);
         let slack = env.corner_slack();
-        let p = self.verts[v];
+        let p = self.b.verts[v];
         let tangent_at = |ci: usize, q: P2| {
             let c = &env.corners()[ci];
             let w = P2::new(q.x - c.p.x, q.y - c.p.y);
@@ -189,7 +230,7 @@ impl<'e> Sipp<'e> {
             let ci = v - 2;
             out.extend(
                 others
-                    .filter(|&w| tangent_at(ci, self.verts[w]))
+                    .filter(|&w| tangent_at(ci, self.b.verts[w]))
                     .map(|w| w as u32),
             );
             match (
@@ -207,7 +248,7 @@ impl<'e> Sipp<'e> {
                 }
                 _ => out.extend(
                     (0..nc)
-                        .filter(|&j| j != ci && tangent_at(ci, self.verts[j + 2]))
+                        .filter(|&j| j != ci && tangent_at(ci, self.b.verts[j + 2]))
                         .filter(|&j| tangent_at(j, p))
                         .map(|j| (j + 2) as u32),
                 ),
@@ -227,7 +268,7 @@ impl<'e> Sipp<'e> {
     /// Is the leg v → w statically free? Asked lazily (most legs a search could take cannot
     /// improve on what it has found) and remembered per expanded vertex.
     fn sees(&mut self, v: usize, w: usize) -> bool {
-        let (env, a, b) = (self.env, self.verts[v], self.verts[w]);
+        let (env, a, b) = (self.env, self.b.verts[v], self.b.verts[w]);
         let Some(row) = self.row(v) else {
             return env.segment_free(a, b);
         };
@@ -240,31 +281,34 @@ impl<'e> Sipp<'e> {
     /// Vertex v's row of remembered segment tests, made on first use while the rows stay within
     /// its budget (past that, tests are not remembered: the same answers, more tests).
     fn row(&mut self, v: usize) -> Option<&mut Vec<u8>> {
-        let n = self.verts.len();
-        if self.seen[v].is_none() {
+        let n = self.b.verts.len();
+        if self.b.seen[v].is_none() {
             if self.seen_bytes + n > self.seen_budget {
                 return None;
             }
             self.seen_bytes += n;
-            self.seen[v] = Some(vec![0; n]);
+            self.b.seen[v] = Some(vec![0; n]);
         }
-        self.seen[v].as_mut()
+        self.b.seen[v].as_mut()
     }
 
     /// The pieces' blocked departures on the leg a → b (`span` s) within [lo, hi], ascending.
     fn collect_blocked(&mut self, a: P2, b: P2, span: f64, lo: f64, hi: f64) {
-        self.blocked.clear();
         let (bl, bh) = (
             P2::new(a.x.min(b.x), a.y.min(b.y)),
             P2::new(a.x.max(b.x), a.y.max(b.y)),
         );
-        self.buckets.near(bl, bh, &mut self.near);
-        for &i in &self.near {
-            if let Some(iv) = self.pieces[i as usize].blocked(a, b, span, lo, hi, self.need) {
-                self.blocked.push(iv);
+        let buf = &mut self.b;
+        buf.blocked.clear();
+        self.lanes
+            .buckets
+            .near(bl, bh, &mut buf.marks, &mut buf.near);
+        for &i in &buf.near {
+            if let Some(iv) = self.lanes.pieces[i as usize].blocked(a, b, span, lo, hi, self.need) {
+                buf.blocked.push(iv);
             }
         }
-        self.blocked.sort_by(|x, y| cmp_f64(x.0, y.0));
+        buf.blocked.sort_by(|x, y| cmp_f64(x.0, y.0));
     }
 
     /// The earliest departure in [lo, hi] on the leg a → b (`span` s) outside the blocked
@@ -280,7 +324,7 @@ impl<'e> Sipp<'e> {
     ) -> Option<f64> {
         let mut tau = lo;
         loop {
-            for &(t1, t2) in &self.blocked {
+            for &(t1, t2) in &self.b.blocked {
                 if t1 <= tau && tau < t2 {
                     tau = t2;
                 }
@@ -304,7 +348,7 @@ impl<'e> Sipp<'e> {
                 }
             }
             // Still refused: past the next interval end, if any lies ahead.
-            let next = (self.blocked.iter())
+            let next = (self.b.blocked.iter())
                 .map(|iv| iv.1)
                 .filter(|&t2| t2 > tau)
                 .fold(f64::INFINITY, f64::min);
@@ -318,23 +362,16 @@ impl<'e> Sipp<'e> {
     /// The earliest arrival at the goal leaving the start at `t0`: `Some(the timed path)`,
     /// `Some(None)` when no schedule reaches it by the horizon, `None` once `halted` says so.
     pub fn search(&mut self, t0: f64, halted: &dyn Fn() -> bool) -> Option<Option<Timed>> {
-        let goal = self.verts[1];
+        let goal = self.b.verts[1];
         let speed = self.speed;
         let h = move |p: P2| dist(p, goal) / speed;
-        let starts = self.safe(0, t0);
-        let first = self.intervals[starts].first().copied();
-        if !matches!(first, Some((s, _)) if s <= t0) {
+        let Some(first) = self.first_state(t0) else {
             return Some(None); // a mover covers the start at t0
-        }
-        let mut states = vec![State {
-            v: 0,
-            g: t0,
-            parent: u32::MAX,
-            left: t0,
-        }];
+        };
+        let mut states = vec![first];
         let mut best: HashMap<(u32, u32), u32> = HashMap::from([((0, 0), 0)]);
         let mut open = BinaryHeap::new();
-        open.push(Open(t0 + h(self.verts[0]), 0));
+        open.push(Open(t0 + h(self.b.verts[0]), 0));
         let mut closed = vec![false];
         let mut goal_best = f64::INFINITY;
         let mut expanded = 0usize;
@@ -355,18 +392,19 @@ impl<'e> Sipp<'e> {
                 return Some(Some(self.timed(&states, id)));
             }
             let end = self.interval_end(v, g, t0);
-            let a = self.verts[v];
-            let mut cands = std::mem::take(&mut self.cands);
+            let a = self.b.verts[v];
+            let mut cands = std::mem::take(&mut self.b.cands);
             self.candidates(v, &mut cands);
             for &w in &cands {
-                let b = self.verts[w as usize];
+                let b = self.b.verts[w as usize];
                 let span = dist(a, b) / self.speed;
                 // No leg through w can arrive before the goal's best arrival so far.
                 if g + span + h(b) >= goal_best {
                     continue;
                 }
                 // A vertex's safe intervals cost more than a segment test: asked once it is seen.
-                if w as usize == v || (self.safe[w as usize].is_none() && !self.sees(v, w as usize))
+                if w as usize == v
+                    || (self.b.safe[w as usize].is_none() && !self.sees(v, w as usize))
                 {
                     continue;
                 }
@@ -374,14 +412,15 @@ impl<'e> Sipp<'e> {
                 // Only the intervals this leg could reach earlier than found so far are tried.
                 let reach =
                     |k: usize, iv| improves(&best, &states, &closed, (w, k as u32), iv, g + span);
-                if !(self.intervals[range.clone()].iter().enumerate()).any(|(k, &iv)| reach(k, iv))
+                if !(self.b.intervals[range.clone()].iter().enumerate())
+                    .any(|(k, &iv)| reach(k, iv))
                     || !self.sees(v, w as usize)
                 {
                     continue;
                 }
                 self.collect_blocked(a, b, span, g, end);
                 for (k, i) in range.enumerate() {
-                    let (s, e) = self.intervals[i];
+                    let (s, e) = self.b.intervals[i];
                     let (lo, hi) = (g.max(s - span), end.min(e - span));
                     if lo > hi
                         || !improves(&best, &states, &closed, (w, k as u32), (s, e), g + span)
@@ -413,7 +452,7 @@ impl<'e> Sipp<'e> {
                     }
                 }
             }
-            self.cands = cands;
+            self.b.cands = cands;
         }
         Some(None)
     }
@@ -424,20 +463,61 @@ impl<'e> Sipp<'e> {
     /// possible) are settled waypoint by waypoint, no open list needed. `Some(None)` when no
     /// schedule reaches the last vertex by the horizon, `None` once `halted` says so.
     pub fn along(&mut self, t0: f64, halted: &dyn Fn() -> bool) -> Option<Option<Timed>> {
-        let starts = self.safe(0, t0);
-        if !matches!(self.intervals[starts].first(), Some(&(s, _)) if s <= t0) {
-            return Some(None); // a mover covers the start at t0
+        let Some(last) = self.settle_route(t0, halted)? else {
+            return Some(None);
+        };
+        let states = &self.b.states;
+        let mut chain = vec![last];
+        while states[chain[chain.len() - 1] as usize].parent != u32::MAX {
+            chain.push(states[chain[chain.len() - 1] as usize].parent);
         }
+        chain.reverse();
+        let arrive: Vec<f64> = chain.iter().map(|&i| states[i as usize].g).collect();
+        let mut depart: Vec<f64> = (chain[1..].iter())
+            .map(|&i| states[i as usize].left)
+            .collect();
+        depart.push(arrive[arrive.len() - 1]);
+        Some(Some(Timed {
+            path: self.b.verts.clone(),
+            arrive,
+            depart,
+        }))
+    }
+
+    /// [`Sipp::along`]'s arrival alone (no allocation once the thread's buffers have grown).
+    pub fn arrival_along(&mut self, t0: f64, halted: &dyn Fn() -> bool) -> Option<Option<f64>> {
+        let last = self.settle_route(t0, halted)?;
+        Some(last.map(|id| self.b.states[id as usize].g))
+    }
+
+    /// The states of [`Sipp::along`], in `self.b.states`: the goal's earliest state, `Some(None)`
+    /// when none, `None` once `halted` says so.
+    fn settle_route(&mut self, t0: f64, halted: &dyn Fn() -> bool) -> Option<Option<u32>> {
         // In a route's states, `v` is the safe interval's index at its waypoint.
-        let mut states = vec![State {
-            v: 0,
-            g: t0,
-            parent: u32::MAX,
-            left: t0,
-        }];
-        let (mut from, mut slot, mut tried) = (0usize, Vec::new(), 0usize);
-        for i in 0..self.verts.len() - 1 {
-            let (to, (a, b)) = (states.len(), (self.verts[i], self.verts[i + 1]));
+        let Some(first) = self.first_state(t0) else {
+            return Some(None);
+        };
+        let (mut states, mut slot) = (
+            std::mem::take(&mut self.b.states),
+            std::mem::take(&mut self.b.slot),
+        );
+        states.clear();
+        states.push(first);
+        let found = self.settle_with(t0, halted, &mut states, &mut slot);
+        (self.b.states, self.b.slot) = (states, slot);
+        found
+    }
+
+    fn settle_with(
+        &mut self,
+        t0: f64,
+        halted: &dyn Fn() -> bool,
+        states: &mut Vec<State>,
+        slot: &mut Vec<u32>,
+    ) -> Option<Option<u32>> {
+        let (mut from, mut tried) = (0usize, 0usize);
+        for i in 0..self.b.verts.len() - 1 {
+            let (to, (a, b)) = (states.len(), (self.b.verts[i], self.b.verts[i + 1]));
             let span = dist(a, b) / self.speed;
             let range = self.safe(i + 1, t0);
             slot.clear();
@@ -451,7 +531,7 @@ impl<'e> Sipp<'e> {
                 let end = self.interval_end(i, g, t0);
                 self.collect_blocked(a, b, span, g, end);
                 for (k, j) in range.clone().enumerate() {
-                    let (s, e) = self.intervals[j];
+                    let (s, e) = self.b.intervals[j];
                     let (lo, hi) = (g.max(s - span), end.min(e - span));
                     let known = slot[k];
                     // Within one safe interval the earliest arrival dominates (it may wait).
@@ -481,27 +561,24 @@ impl<'e> Sipp<'e> {
             from = to;
         }
         let last = (from..states.len()).min_by(|&x, &y| cmp_f64(states[x].g, states[y].g));
-        let mut chain = vec![last.unwrap_or(from) as u32];
-        while states[chain[chain.len() - 1] as usize].parent != u32::MAX {
-            chain.push(states[chain[chain.len() - 1] as usize].parent);
-        }
-        chain.reverse();
-        let arrive: Vec<f64> = chain.iter().map(|&i| states[i as usize].g).collect();
-        let mut depart: Vec<f64> = (chain[1..].iter())
-            .map(|&i| states[i as usize].left)
-            .collect();
-        depart.push(arrive[arrive.len() - 1]);
-        Some(Some(Timed {
-            path: self.verts.clone(),
-            arrive,
-            depart,
-        }))
+        Some(Some(last.unwrap_or(from) as u32))
+    }
+
+    /// The state at the first vertex at `t0`: `None` when a mover covers it then.
+    fn first_state(&mut self, t0: f64) -> Option<State> {
+        let starts = self.safe(0, t0);
+        matches!(self.b.intervals[starts].first(), Some(&(s, _)) if s <= t0).then_some(State {
+            v: 0,
+            g: t0,
+            parent: u32::MAX,
+            left: t0,
+        })
     }
 
     /// The end of the safe interval of vertex v that holds time g.
     fn interval_end(&mut self, v: usize, g: f64, t0: f64) -> f64 {
         let range = self.safe(v, t0);
-        (self.intervals[range].iter())
+        (self.b.intervals[range].iter())
             .find(|&&(s, e)| s <= g && g <= e)
             .map_or(g, |iv| iv.1)
     }
@@ -516,7 +593,7 @@ impl<'e> Sipp<'e> {
         chain.reverse();
         let path = chain
             .iter()
-            .map(|&i| self.verts[states[i as usize].v as usize])
+            .map(|&i| self.b.verts[states[i as usize].v as usize])
             .collect();
         let arrive: Vec<f64> = chain.iter().map(|&i| states[i as usize].g).collect();
         let mut depart: Vec<f64> = chain[1..]
@@ -586,37 +663,31 @@ pub fn earliest(
     s.search(t0, halted)
 }
 
-/// The earliest schedule along `path` from `t0` at the pace's speed (see
+/// The earliest schedule along `path` from `t0` among the traffic's movers at its pace (see
 /// [`crate::schedule::time_path`]): with `pace.wait_step` 0 the waits are exact (safe intervals,
 /// [`Sipp::along`]), bounded only by a horizon of the driving time plus `max_wait` a leg; with
 /// a positive step, the stepped search. `None` once `halted` says so, else the schedule found or
 /// not.
 pub fn time_path_until(
     env: &Environment,
-    movers: &[Mover],
+    traffic: &Traffic,
     path: &[P2],
     t0: f64,
-    pace: Pace,
     halted: &dyn Fn() -> bool,
 ) -> Option<Option<Timed>> {
+    let pace = traffic.pace;
     if pace.wait_step > 0.0 {
-        return schedule::time_path_until(env, movers, path, t0, pace, halted);
+        return schedule::time_path_until(env, &traffic.movers, path, t0, pace, halted);
     }
     if !schedule::statically_free(env, path, halted)? {
         return Some(None);
     }
-    Sipp::on_route(env, movers, path, pace.speed, t0 + horizon(path, pace)).along(t0, halted)
+    Sipp::on_route(env, traffic, path, t0 + horizon(path, pace)).along(t0, halted)
 }
 
 /// [`time_path_until`] with no halting check: the schedule, or `None` when there is none.
-pub fn time_path(
-    env: &Environment,
-    movers: &[Mover],
-    path: &[P2],
-    t0: f64,
-    pace: Pace,
-) -> Option<Timed> {
-    time_path_until(env, movers, path, t0, pace, &never).flatten()
+pub fn time_path(env: &Environment, traffic: &Traffic, path: &[P2], t0: f64) -> Option<Timed> {
+    time_path_until(env, traffic, path, t0, &never).flatten()
 }
 
 /// How long after its start an exact schedule along `path` may arrive (seconds): the driving time
@@ -635,8 +706,8 @@ impl Traffic {
             return self.stepped_arrival_length(env, path, length);
         }
         let until = self.t0 + horizon(path, p);
-        match Sipp::on_route(env, &self.movers, path, p.speed, until).along(self.t0, &never) {
-            Some(Some(t)) => ((t.arrival() - self.t0) * p.speed, false),
+        match Sipp::on_route(env, self, path, until).arrival_along(self.t0, &never) {
+            Some(Some(arrival)) => ((arrival - self.t0) * p.speed, false),
             _ => (length, true),
         }
     }

@@ -6,10 +6,11 @@
 //! sampled space-time clearance (`tests/test_timing.py`, `test_moving_union.py`,
 //! `test_trajectories.py`, `test_backends.py`).
 
+use crate::blocking::Traffic;
 use crate::config::never;
 use crate::environment::Environment;
 use crate::geometry::P2;
-use crate::motion::{Mover, Pace};
+use crate::motion::Mover;
 use crate::operators::MUTATION_STEP_REL;
 use crate::rng::{streams, Stream};
 use crate::roadmap::roadmap_path;
@@ -31,23 +32,21 @@ pub const MIN_STEP_SCALE: f64 = 0.01;
 /// earlier. Draws from the stream (seed, 0, 0, TIMING): the same result on any machine.
 pub fn refine(
     env: &Environment,
-    movers: &[Mover],
+    traffic: &Traffic,
     timed: Timed,
     t0: f64,
-    pace: Pace,
     (iterations, seed): (usize, u64),
 ) -> Timed {
-    refine_until(env, movers, timed, t0, pace, (iterations, seed), &never)
+    refine_until(env, traffic, timed, t0, (iterations, seed), &never)
 }
 
 /// [`refine`], stopping with the best schedule so far once `halted` says so (asked before each
 /// try and within its timing).
 pub fn refine_until(
     env: &Environment,
-    movers: &[Mover],
+    traffic: &Traffic,
     timed: Timed,
     t0: f64,
-    pace: Pace,
     (iterations, seed): (usize, u64),
     halted: &dyn Fn() -> bool,
 ) -> Timed {
@@ -76,7 +75,7 @@ pub fn refine_until(
         } else {
             continue;
         }
-        if let Some(Some(t)) = time_path_until(env, movers, &path, t0, pace, halted) {
+        if let Some(Some(t)) = time_path_until(env, traffic, &path, t0, halted) {
             if t.arrival() < best.arrival() {
                 best = t;
             }
@@ -164,14 +163,13 @@ pub fn snapshot_routes(
 /// go to the first): its index and schedule, or `None` when none can be timed.
 pub fn earliest(
     env: &Environment,
-    movers: &[Mover],
+    traffic: &Traffic,
     routes: &[Vec<P2>],
     t: f64,
-    pace: Pace,
 ) -> Option<(usize, Timed)> {
     let mut best: Option<(usize, Timed)> = None;
     for (i, route) in routes.iter().enumerate() {
-        if let Some(s) = time_path(env, movers, route, t, pace) {
+        if let Some(s) = time_path(env, traffic, route, t) {
             if best
                 .as_ref()
                 .map_or(true, |(_, b)| s.arrival() < b.arrival())
@@ -188,29 +186,29 @@ pub fn earliest(
 /// the number of routes timed.
 pub fn replan(
     env: &Environment,
-    movers: &[Mover],
+    traffic: &Traffic,
     (pos, goal): (P2, P2),
     t: f64,
     snaps: Snapshots,
-    pace: Pace,
     extra: &[Vec<P2>],
 ) -> (usize, Option<Timed>) {
-    let mut routes = snapshot_routes(env, movers, pos, goal, t, snaps);
+    let mut routes = snapshot_routes(env, &traffic.movers, pos, goal, t, snaps);
     for r in extra {
         if !routes.contains(r) {
             routes.push(r.clone());
         }
     }
-    let best = earliest(env, movers, &routes, t, pace);
+    let best = earliest(env, traffic, &routes, t);
     (routes.len(), best.map(|(_, s)| s))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
     use crate::geometry::dist;
     use crate::geometry::Shape;
-    use crate::motion::Traffic;
+    use crate::motion::Pace;
     use crate::schedule::time_path;
 
     /// A square crossing the line y = 50 at x = 50, coming up at 10 units/s from y = 10.
@@ -241,7 +239,8 @@ mod tests {
             wait_step: 0.1,
             max_wait: 20.0,
         };
-        let better = refine(&env, ms, t.clone(), 0.0, pace, (300, 1));
+        let traffic = Traffic::new(ms.to_vec(), 0.0, pace);
+        let better = refine(&env, &traffic, t.clone(), 0.0, (300, 1));
         assert!(
             better.arrival() < t.arrival(),
             "{} {}",
@@ -329,11 +328,7 @@ mod tests {
         };
         let path = [P2::new(10.0, 50.0), P2::new(90.0, 50.0)];
         let w = [1.0, 0.0, 10.0, 0.0];
-        let traffic = Traffic {
-            movers: vec![m.clone()],
-            t0: 0.0,
-            pace,
-        };
+        let traffic = Traffic::new(vec![m.clone()], 0.0, pace);
         let timed = Costing {
             traffic: Some(&traffic),
             ..Costing::plain(w)
@@ -343,16 +338,16 @@ mod tests {
         assert_eq!(crate::fitness::cost(&env, &timed, &path), want);
         assert!(want > crate::fitness::cost(&env, &Costing::plain(w), &path));
         // No schedule within the waits: one more infeasible segment.
-        let wall = Traffic {
-            movers: vec![Mover {
+        let wall = Traffic::new(
+            vec![Mover {
                 shape: Shape::rect(P2::new(40.0, 0.0), P2::new(60.0, 100.0)).unwrap(),
                 velocity: P2::new(0.0, 0.0),
                 appears: f64::NEG_INFINITY,
                 disappears: f64::INFINITY,
             }],
-            t0: 0.0,
+            0.0,
             pace,
-        };
+        );
         let stuck = Costing {
             traffic: Some(&wall),
             ..Costing::plain(w)

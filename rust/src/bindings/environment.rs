@@ -6,10 +6,10 @@ use super::conversion::{
     check_limit, err, fpt, fpts, guarded, pt, tuples, Deadline, DriveArg, ObstacleArg, SignalWatch,
 };
 use super::timing::{to_traffic, TrafficArg};
+use crate::blocking::Traffic;
 use crate::config::Drive;
 use crate::environment::{give_up, Environment, BUILD_HALTED};
 use crate::geometry::{Shape, P2};
-use crate::motion::Traffic;
 use crate::{fitness, sweep, visibility};
 use pyo3::exceptions::{PyMemoryError, PyTimeoutError, PyTypeError};
 

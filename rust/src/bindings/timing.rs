@@ -6,7 +6,8 @@ use super::conversion::{
     check_limit, err, fpt, fpts, guarded, tuples, Deadline, ObstacleArg, SignalWatch,
 };
 use super::environment::PyEnvironment;
-use crate::motion::{Mover, Pace, Traffic};
+use crate::blocking::Traffic;
+use crate::motion::{Mover, Pace};
 use crate::timing;
 use crate::{schedule, sipp};
 
@@ -54,8 +55,8 @@ pub fn time_path(
             p.len()
         )));
     }
-    let Traffic { movers, t0, pace } = to_traffic(&traffic)?;
-    let e = &env.env;
+    let traffic = to_traffic(&traffic)?;
+    let (e, t0) = (&env.env, traffic.t0);
     if iterations > 1_000_000 {
         return Err(err(format!("iterations: at most 10^6, got {iterations}")));
     }
@@ -65,10 +66,10 @@ pub fn time_path(
     let found = py.detach(|| {
         guarded("time_path", || {
             // The schedule's search halted: no answer; the refinement halted: the best so far.
-            sipp::time_path_until(e, &movers, &p, t0, pace, &halted).map(|found| {
+            sipp::time_path_until(e, &traffic, &p, t0, &halted).map(|found| {
                 found.map(|t| {
                     let tries = (iterations, seed);
-                    timing::refine_until(e, &movers, t, t0, pace, tries, &halted)
+                    timing::refine_until(e, &traffic, t, t0, tries, &halted)
                 })
             })
         })
@@ -105,7 +106,9 @@ pub fn earliest_path(
             extra.len()
         )));
     }
-    let Traffic { movers, t0, pace } = to_traffic(&traffic)?;
+    let Traffic {
+        movers, t0, pace, ..
+    } = to_traffic(&traffic)?;
     let speed = pace.speed;
     if !(horizon.is_finite() && horizon > 0.0) {
         return Err(err(format!(
@@ -215,7 +218,7 @@ pub fn timed_replan(
     extra: Vec<Vec<(f64, f64)>>,
 ) -> PyResult<(usize, Option<TimedTuple>)> {
     let py = env.py();
-    let Traffic { movers, t0, pace } = to_traffic(&traffic)?;
+    let traffic = to_traffic(&traffic)?;
     if !(step.is_finite() && step > 0.0 && horizon.is_finite() && horizon >= 0.0) {
         return Err(err(format!(
             "step and horizon: need step > 0 and horizon >= 0 (seconds), got {step}, {horizon}"
@@ -242,7 +245,7 @@ pub fn timed_replan(
     let snaps = timing::Snapshots { step, horizon };
     let (count, found) = py.detach(|| {
         guarded("timed_replan", || {
-            timing::replan(e, &movers, (pos, goal), t0, snaps, pace, &extra)
+            timing::replan(e, &traffic, (pos, goal), traffic.t0, snaps, &extra)
         })
     })?;
     Ok((count, found.map(|t| (tuples(&t.path), t.arrive, t.depart))))
@@ -257,13 +260,10 @@ pub fn to_traffic(arg: &TrafficArg) -> PyResult<Traffic> {
         max_wait,
     } = arg.pace;
     check_pace(t0, speed, wait_step, max_wait)?;
-    Ok(Traffic {
-        movers: to_movers(&arg.movers)?,
-        t0,
-        pace: Pace {
-            speed,
-            wait_step,
-            max_wait,
-        },
-    })
+    let pace = Pace {
+        speed,
+        wait_step,
+        max_wait,
+    };
+    Ok(Traffic::new(to_movers(&arg.movers)?, t0, pace))
 }

@@ -1,5 +1,5 @@
 use super::*;
-use crate::blocking::hull;
+use crate::blocking::{hull, Piece};
 use crate::geometry::Shape;
 use crate::rng::Stream;
 
