@@ -270,11 +270,14 @@ def test_cli_plans_in_time(tmp_path):
         str(tmp_path / "p.json"),
     )
     assert out.returncode == 0, out.stderr
-    assert "arrival      8.3" in out.stdout and "among the moving obstacles" in out.stdout
     import json
+    import re
 
     d = json.loads((tmp_path / "p.json").read_text())
     assert d["schedule"]["arrival"] < 8.5 and d["config"]["max_speed"] == 10.0
+    # The report prints the schedule's arrival, among the movers.
+    shown = re.search(r"arrival +([0-9.]+) s among the moving obstacles", out.stdout)
+    assert shown and float(shown.group(1)) == round(d["schedule"]["arrival"], 3)
     # Nothing moves in a paper scenario: --timed says so instead of planning.
     static = run_cli("plan", str(EXAMPLES / "paper_n5.json"), "--timed")
     assert static.returncode != 0 and "no moving obstacles" in static.stderr

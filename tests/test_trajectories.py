@@ -437,3 +437,41 @@ def test_a_plan_in_time_cut_by_its_limit_keeps_its_best_schedule():
     carts = [o for o in sc.obstacles if o.trajectory is not None and isinstance(o, Circle)]
     discs = [(c.radius, c.trajectory, c.before, c.after) for c in carts]
     assert judge_discs(r.schedule, sc.robot_radius, discs) >= -1e-9
+
+
+def _crossing_carts(seed: int) -> Scenario:
+    """An empty 12 × 6 room crossed by 8 carts (radius 0.5, speed about 1) on straight lines
+    from one end wall to the other, each present only while it crosses; the robot (radius 0.5)
+    goes from (1, 3) to (11, 3)."""
+    rng = np.random.default_rng(seed)
+    carts = []
+    for _ in range(8):
+        y0, y1 = rng.uniform(0.5, 5.5, 2)
+        t0 = rng.uniform(0, 6)
+        ends = [[t0, 11.5, y0], [t0 + 11, 0.5, y1]]
+        rows = ends if rng.random() < 0.5 else [[t0, 0.5, y0], [t0 + 11, 11.5, y1]]
+        rows = [[round(v, 2) for v in r] for r in rows]
+        carts.append(
+            Circle(tuple(rows[0][1:]), 0.5, trajectory=rows, before="absent", after="absent")
+        )
+    sc = Scenario(bounds=(0, 0, 12, 6), start=(1, 3), goal=(11, 3), obstacles=tuple(carts))
+    return sc.replace(robot_radius=0.5)
+
+
+@pytest.mark.parametrize("seed", [0, 2, 16, 25])
+def test_a_plan_in_time_waits_where_the_corners_leave_no_place_to(seed):
+    """An empty room has no corners, so the earliest arrival through them (the start and goal
+    alone) finds none among the carts; the GA's timed seed waits on its lattice of wait points
+    (here the unit cells' centres) and arrives within 1% of the earliest arrival through those
+    points, judged free by the closed-form disc check. (Seeded through the corners alone, the
+    GA found no schedule for seeds 0 and 2 and arrived 20–45% late for 16 and 25.)"""
+    sc = _crossing_carts(seed)
+    assert gapath_rs.earliest_path(sc, speed=1.0) is None
+    centres = np.array([(x + 0.5, y + 0.5) for y in range(6) for x in range(12)], float)
+    best = gapath_rs.earliest_path(sc, speed=1.0, extra=centres, corners=False)
+    assert best is not None
+    r = gapath_rs.plan(sc, "ours", 0, max_speed=1.0, preferred_clearance=0.0)
+    assert r.feasible and r.schedule is not None
+    assert r.schedule.arrival <= 1.01 * best.arrival, (r.schedule.arrival, best.arrival)
+    discs = [(0.5, c.trajectory, c.before, c.after) for c in sc.obstacles]
+    assert judge_discs(r.schedule, 0.5, discs) >= -1e-9

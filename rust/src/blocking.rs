@@ -1,13 +1,15 @@
 //! The departures one mover piece blocks on a leg: the robot's clearance to a convex shape, as a
 //! function of its departure, is convex (a partial minimum of a convex function over a convex
-//! set), so they form one interval, found by a golden-section search for the least clearance and a
-//! bisection either side to 1e-12 relative; a non-convex polygon is tested as its convex hull
-//! (never more permissive). Buckets over the workspace list the pieces that may come near a leg.
+//! set), so they form one interval: for a disc, in closed form (quadratics); for other shapes, by a
+//! golden-section search for the least clearance and a bisection either side to 1e-12 relative; a
+//! non-convex polygon is tested as its convex hull (never more permissive). Buckets over the
+//! workspace list the pieces that may come near a leg.
 //! The movers a plan is timed among ([`Traffic`]) keep their pieces and buckets ([`Lanes`]), made
 //! once: the fitness times every path of a run among the same movers.
 //!
 //! No twin: the safe-interval searches above it ([`crate::sipp`]) check every wait and leg they
-//! follow by the exact swept test; a Rust test (`sipp::tests`) scans the intervals against it.
+//! follow by the exact swept test; Rust tests (`sipp::tests`) scan the intervals against it and
+//! hold the disc's closed form to the search it replaces.
 
 use std::borrow::Cow;
 use std::sync::OnceLock;
@@ -55,8 +57,9 @@ impl Piece {
         m.shape.distance_to_segment(ra, rb)
     }
 
-    /// The departures in [lo, hi] at which the leg comes nearer than `need`: one interval
-    /// [t1, t2) (t2 a departure that keeps `need`), or `None`.
+    /// The departures in [lo, hi] at which the leg comes nearer than `need`: one open interval
+    /// (t1, t2), t1 and t2 departures that keep `need` (t1 just below lo when lo is blocked),
+    /// or `None`.
     pub(crate) fn blocked(
         &self,
         a: P2,
@@ -70,6 +73,108 @@ impl Piece {
         if dlo > dhi || !self.may_meet(a, b, span, dlo, dhi, need) {
             return None;
         }
+        match self.m.shape {
+            Shape::Circle { center, radius } => {
+                self.disc_blocked(a, b, span, (dlo, dhi), center, radius + need)
+            }
+            _ => self.searched_blocked(a, b, span, (dlo, dhi), need),
+        }
+    }
+
+    /// [`Piece::blocked`] for a disc piece of centre `c` (at time 0), in closed form: the
+    /// departures τ in [dlo, dhi] at which the robot's centre comes nearer than `reach` (the
+    /// disc's radius plus the clearance needed) to the disc's centre. The nearest approach over
+    /// the leg's part inside the window lies at one of its ends (the leg's, or where the piece
+    /// appears or disappears) or where the relative motion passes the centre closest; each case
+    /// is a relative position linear in τ, within an interval of τ where it applies, and blocks
+    /// where a quadratic is negative. The blocked set is one interval: their hull.
+    fn disc_blocked(
+        &self,
+        a: P2,
+        b: P2,
+        span: f64,
+        (dlo, dhi): (f64, f64),
+        c: P2,
+        reach: f64,
+    ) -> Option<(f64, f64)> {
+        let (ap, dis) = (self.m.appears, self.m.disappears);
+        let v = self.m.velocity;
+        let u = if span > 0.0 {
+            P2::new((b.x - a.x) / span, (b.y - a.y) / span)
+        } else {
+            P2::new(0.0, 0.0)
+        };
+        // The relative position at leg time s of a departure at τ: p + A·s + B·τ.
+        let p = P2::new(a.x - c.x, a.y - c.y);
+        let am = P2::new(u.x - v.x, u.y - v.y);
+        let bm = P2::new(-v.x, -v.y);
+        let at = |s: f64| P2::new(p.x + am.x * s, p.y + am.y * s);
+        let ba = P2::new(bm.x - am.x, bm.y - am.y);
+        let mut hull: Option<(f64, f64)> = None;
+        let mut add = |q: P2, d: P2, lo: f64, hi: f64| {
+            if let Some((t1, t2)) = quadratic_within(q, d, reach, lo.max(dlo), hi.min(dhi)) {
+                hull = Some(hull.map_or((t1, t2), |(h1, h2)| (h1.min(t1), h2.max(t2))));
+            }
+        };
+        add(p, bm, ap, dis); // the leg's start, s = 0
+        add(at(span), bm, ap - span, dis - span); // its end, s = span
+        if ap.is_finite() {
+            add(at(ap), ba, ap - span, ap); // s = ap − τ: the piece appears mid-leg
+        }
+        if dis.is_finite() {
+            add(at(dis), ba, dis - span, dis); // s = dis − τ: it disappears mid-leg
+        }
+        let aa = am.x * am.x + am.y * am.y;
+        if span > 0.0 && aa > 0.0 {
+            // The closest point of the relative motion, s*(τ) = σ0 + σ1·τ, where it lies inside
+            // the leg's part in the window.
+            let (s0, s1) = (
+                -(am.x * p.x + am.y * p.y) / aa,
+                -(am.x * bm.x + am.y * bm.y) / aa,
+            );
+            let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+            for (c0, c1) in [
+                (s0, s1),
+                (span - s0, -s1),
+                (s0 - ap, s1 + 1.0),
+                (dis - s0, -(s1 + 1.0)),
+            ] {
+                (lo, hi) = at_least_zero(c0, c1, lo, hi);
+            }
+            let q = P2::new(p.x + am.x * s0, p.y + am.y * s0);
+            let d = P2::new(bm.x + am.x * s1, bm.y + am.y * s1);
+            add(q, d, lo, hi);
+        }
+        hull
+    }
+
+    /// [`Piece::blocked`] by search whatever the shape (what the disc's closed form replaces).
+    #[cfg(test)]
+    pub(crate) fn blocked_by_search(
+        &self,
+        a: P2,
+        b: P2,
+        span: f64,
+        (lo, hi): (f64, f64),
+        need: f64,
+    ) -> Option<(f64, f64)> {
+        let (dlo, dhi) = (lo.max(self.m.appears - span), hi.min(self.m.disappears));
+        if dlo > dhi || !self.may_meet(a, b, span, dlo, dhi, need) {
+            return None;
+        }
+        self.searched_blocked(a, b, span, (dlo, dhi), need)
+    }
+
+    /// [`Piece::blocked`] by search: a golden-section search for the least clearance on
+    /// [dlo, dhi], then a bisection either side.
+    fn searched_blocked(
+        &self,
+        a: P2,
+        b: P2,
+        span: f64,
+        (dlo, dhi): (f64, f64),
+        need: f64,
+    ) -> Option<(f64, f64)> {
         let c = |tau: f64| self.clearance(a, b, span, tau);
         // The least clearance: c is convex on [dlo, dhi].
         let (mut x0, mut x1) = (dlo, dhi);
@@ -106,7 +211,7 @@ impl Piece {
             return None;
         }
         let t1 = if c_lo < need {
-            dlo
+            below(dlo)
         } else {
             bisect(dlo, at, |t| c(t) >= need)
         };
@@ -155,6 +260,73 @@ impl Piece {
         }
         let gap2 = box_gap2((self.lo, self.hi), (bl, bh));
         gap2 < need * need || !gap2.is_finite()
+    }
+}
+
+/// The τ in [lo, hi] at which |q + d·τ| < reach (q, d: a position and its rate), as the open
+/// interval between the roots of the quadratic, clipped as [`Piece::blocked`] says; `None`
+/// when none or a single instant.
+/// Touching is not blocking, and a pass that comes no nearer than [`GRAZE`] · (|q| + reach)
+/// inside reach is touching: on a grid, movers pass cell centres at exactly two radii, and the
+/// roots of a rounded quadratic would block an instant of width √ε there.
+fn quadratic_within(q: P2, d: P2, reach: f64, lo: f64, hi: f64) -> Option<(f64, f64)> {
+    if lo > hi || lo.is_nan() || hi.is_nan() {
+        return None;
+    }
+    let a = d.x * d.x + d.y * d.y;
+    let bh = q.x * d.x + q.y * d.y;
+    let qq2 = q.x * q.x + q.y * q.y;
+    let eps = GRAZE * (qq2.sqrt() + reach);
+    // The nearest approach over all τ, and its depth inside reach.
+    let nearest2 = if a > 0.0 {
+        (qq2 - bh * bh / a).max(0.0)
+    } else {
+        qq2
+    };
+    if reach - nearest2.sqrt() <= eps {
+        return None;
+    }
+    if a == 0.0 {
+        return (lo < hi).then_some((below(lo), hi));
+    }
+    let c = qq2 - reach * reach;
+    let disc = bh * bh - a * c;
+    if disc <= 0.0 || disc.is_nan() {
+        return None;
+    }
+    // The roots without cancellation: q' = −(b + sign(b)·√disc), then q'/a and c/q'.
+    let root = disc.sqrt();
+    let qq = -(bh + root.copysign(bh));
+    let (x, y) = (qq / a, c / qq); // qq ≠ 0: disc > 0
+    let (r1, r2) = (x.min(y), x.max(y));
+    // Open at a root (touching there), closed at lo when blocked there; a single instant is
+    // touching.
+    (r1.max(lo) < r2.min(hi)).then_some((r1.max(below(lo)), r2.min(hi)))
+}
+
+/// A time just below x (x itself when not finite): where an interval closed at x starts, as an
+/// open one.
+fn below(x: f64) -> f64 {
+    if x.is_finite() {
+        x - (x.abs() * f64::EPSILON).max(f64::MIN_POSITIVE)
+    } else {
+        x
+    }
+}
+
+/// How deep inside reach (relative to the distances involved) a disc pass must come to block.
+const GRAZE: f64 = 1e-12;
+
+/// [lo, hi] cut to where c0 + c1·τ ≥ 0.
+fn at_least_zero(c0: f64, c1: f64, lo: f64, hi: f64) -> (f64, f64) {
+    if c1 > 0.0 {
+        (lo.max(-c0 / c1), hi)
+    } else if c1 < 0.0 {
+        (lo, hi.min(-c0 / c1))
+    } else if c0 >= 0.0 {
+        (lo, hi)
+    } else {
+        (f64::INFINITY, f64::NEG_INFINITY)
     }
 }
 

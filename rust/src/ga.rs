@@ -266,8 +266,9 @@ pub fn initial_population(p: &Problem, seeded: &[Vec<P2>], started: Instant) -> 
 /// For method ours, the chromosomes [S, roadmap corners…, T] of the global shortest path and, when
 /// the environment has a preferred clearance above its safety margin, of the shortest path that
 /// keeps that clearance as a margin (so the GA starts from both ends of the trade-off); planning in
-/// time, also the roadmap's routes around the movers' snapshots (`timing::snapshot_routes`,
-/// leaving room for one bred individual). Empty for
+/// time, also the earliest route of [`timed_seed`] or, where it finds none, the roadmap's routes
+/// around the movers' snapshots (`timing::snapshot_routes`, leaving room for one bred
+/// individual). Empty for
 /// the paper's methods, or when T cannot be reached. The flag is true when the roadmap *proves* T
 /// unreachable: it found no path, was not cut short, and is complete here
 /// ([`Environment::roadmap_complete`]).
@@ -289,9 +290,9 @@ pub fn roadmap_seeds(p: &Problem, started: Instant) -> (Vec<Vec<P2>>, bool) {
     };
     let mut seeds = vec![chromosome(shortest)];
     if let Some(traffic) = p.traffic {
-        // Planning in time: the earliest arrival through the roadmap's corners (safe intervals,
-        // exact waits), as a route the GA times as it times every path; then the roadmap's
-        // routes around where the movers will be (behind them).
+        // Planning in time: the earliest arrival through the roadmap's corners and a lattice
+        // of wait points (safe intervals, exact waits), as a route the GA times as it times
+        // every path; without one, the roadmap's routes around where the movers will be.
         if p.cfg.population_size > 1 {
             if let Some(route) = timed_seed(env, traffic, start, goal, &halted) {
                 if !seeds.contains(&route) {
@@ -299,14 +300,21 @@ pub fn roadmap_seeds(p: &Problem, started: Instant) -> (Vec<Vec<P2>>, bool) {
                 }
             }
         }
-        let routes = timing::snapshot_routes(
-            env,
-            &traffic.movers,
-            start,
-            goal,
-            traffic.t0,
-            timing::SNAPSHOTS,
-        );
+        // The snapshots' routes only where the exact search found no route (they cost more
+        // than it on a map of dense movers, and it already passes behind them).
+        let timed_found = seeds.len() > 1;
+        let routes = if timed_found {
+            Vec::new()
+        } else {
+            timing::snapshot_routes(
+                env,
+                &traffic.movers,
+                start,
+                goal,
+                traffic.t0,
+                timing::SNAPSHOTS,
+            )
+        };
         for r in routes {
             if seeds.len() >= p.cfg.population_size.saturating_sub(1) {
                 break;
@@ -466,8 +474,9 @@ pub fn breed_pair(
 }
 
 /// The route of [`crate::sipp`]'s earliest arrival from start to goal through the roadmap's
-/// corners, within [`SEED_EXPANSIONS`] states and [`SEED_HORIZON_DIAGS`] diagonals' driving time;
-/// `None` when it finds none by then (or `halted` says stop).
+/// corners and the wait points of [`seed_lattice`], within [`SEED_EXPANSIONS`] states and
+/// [`SEED_HORIZON_DIAGS`] diagonals' driving time; `None` when it finds none by then (or `halted`
+/// says stop).
 fn timed_seed(
     env: &Environment,
     traffic: &Traffic,
@@ -477,17 +486,51 @@ fn timed_seed(
 ) -> Option<Vec<P2>> {
     let speed = traffic.pace.speed;
     let horizon = traffic.t0 + SEED_HORIZON_DIAGS * env.diag / speed;
+    let waits = seed_lattice(env);
     let mut search = crate::sipp::Sipp::new(
         env,
         &traffic.movers,
         (start, goal),
-        (&[], true),
+        (&waits, true),
         speed,
         horizon,
     );
     search.max_expansions = SEED_EXPANSIONS;
     search.search(traffic.t0, halted).flatten().map(|t| t.path)
 }
+
+/// The timed seed's wait points beside the corners: the free points of a square lattice one
+/// robot diameter apart (a point robot: 1/64 of the diagonal; coarser where that would pass
+/// [`SEED_LATTICE_MAX`] points), centred in the bounds, row by row. Among dense movers the
+/// corners alone leave too few places to let one pass.
+pub fn seed_lattice(env: &Environment) -> Vec<P2> {
+    let [x0, y0, x1, y1] = env.bounds;
+    let mut spacing = if env.point_robot() {
+        env.diag / 64.0
+    } else {
+        2.0 * env.radius
+    };
+    let cells = (x1 - x0) * (y1 - y0) / (spacing * spacing);
+    if cells > SEED_LATTICE_MAX as f64 {
+        spacing *= (cells / SEED_LATTICE_MAX as f64).sqrt();
+    }
+    // Points along one axis, and the offset that centres them (on a grid of cells `spacing`
+    // wide, the cell centres).
+    let axis = |lo: f64, hi: f64| {
+        let n = ((hi - lo) / spacing).floor().max(0.0) as usize;
+        (n, lo + 0.5 * (hi - lo - (n.max(1) - 1) as f64 * spacing))
+    };
+    let ((nx, ox), (ny, oy)) = (axis(x0, x1), axis(y0, y1));
+    (0..ny)
+        .flat_map(|j| {
+            (0..nx).map(move |i| P2::new(ox + i as f64 * spacing, oy + j as f64 * spacing))
+        })
+        .filter(|&p| env.point_free(p))
+        .collect()
+}
+
+/// The most lattice points the timed seed waits at.
+pub const SEED_LATTICE_MAX: usize = 4096;
 
 /// States the timed seed's search expands at most (a plan in time must not wait on it).
 pub const SEED_EXPANSIONS: usize = 200_000;

@@ -42,7 +42,23 @@ pub fn leg_free(env: &Environment, movers: &[Mover], a: P2, b: P2, t: f64, span:
     movers
         .iter()
         .all(|m| !m.blocks(a, b, t, span, env.radius, env.tol))
-        && !(env.point_robot() && union_blocks(env, movers, a, b, t, span))
+        && !(env.point_robot() && union_blocks_of(env, movers, 0..movers.len(), a, b, t, span))
+}
+
+/// [`leg_free`] for a statically free leg among the movers `ids` (ascending), which the caller
+/// knows to hold every mover that may come within the robot's clearance of the leg while present
+/// (a bucket query over its box).
+pub fn leg_free_among(
+    env: &Environment,
+    movers: &[Mover],
+    ids: &[u32],
+    (a, b): (P2, P2),
+    t: f64,
+    span: f64,
+) -> bool {
+    let ids = || ids.iter().map(|&i| i as usize);
+    ids().all(|i| !movers[i].blocks(a, b, t, span, env.radius, env.tol))
+        && !(env.point_robot() && union_blocks_of(env, movers, ids(), a, b, t, span))
 }
 
 /// The contacts of one [`union_blocks`] test, reused per thread.
@@ -65,11 +81,25 @@ thread_local! {
 /// movers, a mover flush with a wall or the frame)? Without a mover touching the leg the static
 /// test (`Environment::segment_free`) has decided already.
 pub fn union_blocks(env: &Environment, movers: &[Mover], a: P2, b: P2, t: f64, span: f64) -> bool {
+    union_blocks_of(env, movers, 0..movers.len(), a, b, t, span)
+}
+
+/// [`union_blocks`] among the movers `ids` (ascending).
+fn union_blocks_of(
+    env: &Environment,
+    movers: &[Mover],
+    ids: impl Iterator<Item = usize>,
+    a: P2,
+    b: P2,
+    t: f64,
+    span: f64,
+) -> bool {
     TOUCHING.with(|cell| {
         let s = &mut *cell.borrow_mut();
         s.movers.clear();
         s.instants.clear();
-        for (k, m) in movers.iter().enumerate() {
+        for k in ids {
+            let m = &movers[k];
             if t + span < m.appears || t >= m.disappears {
                 continue;
             }

@@ -10,7 +10,8 @@
 //!
 //! The times at which one mover piece meets a wait or a leg form one interval
 //! ([`crate::blocking`]). Every wait and leg the search follows is then checked by the exact swept
-//! test of the schedule ([`crate::schedule::leg_free`], union semantics included).
+//! test of the schedule among the movers near it ([`crate::schedule::leg_free_among`], union
+//! semantics included).
 //!
 //! No twin: judged in tests by closed-form disc–disc closest approaches, by a brute-force scan of
 //! departures and against the stepped search of [`crate::schedule::time_path`] on the same routes
@@ -22,10 +23,10 @@ use crate::environment::Environment;
 use crate::geometry::{cmp_f64, dist, P2};
 use crate::metrics::path_length;
 use crate::motion::{Mover, Pace};
-use crate::schedule::{self, leg_free, Timed};
+use crate::schedule::{self, leg_free_among, Timed};
 use std::borrow::Cow;
 use std::cell::RefCell;
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::BinaryHeap;
 
 /// Nudges tried past a departure the exact test refuses (each 10× the last, from 1e-9 relative).
 const NUDGES: usize = 4;
@@ -183,7 +184,8 @@ impl<'e> Sipp<'e> {
     }
 
     /// Where vertex v's safe intervals from `t0` to the horizon lie in `intervals`: [start, end]
-    /// each, ascending.
+    /// each, ascending. The blocked sets are open, so an instant between two of them (a mover
+    /// touching as another leaves, or one touching at `t0`) is an interval too.
     fn safe(&mut self, v: usize, t0: f64) -> std::ops::Range<usize> {
         if self.b.safe[v].is_none() {
             let p = self.b.verts[v];
@@ -197,7 +199,7 @@ impl<'e> Sipp<'e> {
             let first = b.intervals.len() as u32;
             let mut from = t0;
             for &(b1, b2) in &b.bad {
-                if b1 > from {
+                if b1 >= from {
                     b.intervals.push((from, b1));
                 }
                 from = from.max(b2);
@@ -322,10 +324,11 @@ impl<'e> Sipp<'e> {
         (lo, hi): (f64, f64),
         waited_from: f64,
     ) -> Option<f64> {
+        let (env, movers) = (self.env, self.movers);
         let mut tau = lo;
         loop {
             for &(t1, t2) in &self.b.blocked {
-                if t1 <= tau && tau < t2 {
+                if t1 < tau && tau < t2 {
                     tau = t2;
                 }
             }
@@ -335,10 +338,12 @@ impl<'e> Sipp<'e> {
             // The exact test (and for a point robot the union with the walls) has the last word.
             let mut nudge = 1e-9 * (1.0 + tau.abs());
             for _ in 0..=NUDGES {
-                if !leg_free(self.env, self.movers, a, a, waited_from, tau - waited_from) {
+                // The pieces near the leg's box hold those near the wait at a.
+                let near = &self.b.near;
+                if !leg_free_among(env, movers, near, (a, a), waited_from, tau - waited_from) {
                     return None;
                 }
-                if leg_free(self.env, self.movers, a, b, tau, span) {
+                if leg_free_among(env, movers, near, (a, b), tau, span) {
                     return Some(tau);
                 }
                 tau += nudge;
@@ -361,6 +366,11 @@ impl<'e> Sipp<'e> {
 
     /// The earliest arrival at the goal leaving the start at `t0`: `Some(the timed path)`,
     /// `Some(None)` when no schedule reaches it by the horizon, `None` once `halted` says so.
+    ///
+    /// A* on (vertex, safe interval) with lazy legs: expanding a state queues each leg it could
+    /// take at its optimistic f (leaving at once, no mover, seen), and a leg is tested (segment,
+    /// safe intervals, departures) only when it comes first. A leg's real f is never below its
+    /// optimistic one, so a state closed before every queued leg is still the earliest.
     pub fn search(&mut self, t0: f64, halted: &dyn Fn() -> bool) -> Option<Option<Timed>> {
         let goal = self.b.verts[1];
         let speed = self.speed;
@@ -368,93 +378,147 @@ impl<'e> Sipp<'e> {
         let Some(first) = self.first_state(t0) else {
             return Some(None); // a mover covers the start at t0
         };
-        let mut states = vec![first];
-        let mut best: HashMap<(u32, u32), u32> = HashMap::from([((0, 0), 0)]);
-        let mut open = BinaryHeap::new();
-        open.push(Open(t0 + h(self.b.verts[0]), 0));
-        let mut closed = vec![false];
-        let mut goal_best = f64::INFINITY;
-        let mut expanded = 0usize;
-        while let Some(Open(_, id)) = open.pop() {
-            if closed[id as usize] {
-                continue;
-            }
-            closed[id as usize] = true;
-            expanded += 1;
-            if expanded % HALT_EVERY == 0 && halted() {
+        let mut q = Queue {
+            states: vec![first],
+            best: Vec::new(),
+            closed: vec![false],
+            open: BinaryHeap::new(),
+            legs: Vec::new(),
+            runs: Vec::new(),
+            goal_best: f64::INFINITY,
+        };
+        let at_start = self.safe(0, t0).start; // the start's first safe interval
+        q.best.resize(at_start + 1, u32::MAX);
+        q.best[at_start] = 0;
+        q.open.push(Open(t0 + h(self.b.verts[0]), false, 0));
+        let (mut expanded, mut steps) = (0usize, 0usize);
+        while let Some(Open(_, leg, id)) = q.open.pop() {
+            steps += 1;
+            if steps % HALT_EVERY == 0 && halted() {
                 return None;
             }
+            if leg {
+                // The run's next leg goes back on the list at its f.
+                let (from, next, end) = q.runs[id as usize];
+                let w = q.legs[next as usize].1;
+                if next + 1 < end {
+                    q.runs[id as usize].1 = next + 1;
+                    q.open.push(Open(q.legs[next as usize + 1].0, true, id));
+                }
+                self.take_leg(&mut q, from, w, t0);
+                continue;
+            }
+            if q.closed[id as usize] {
+                continue;
+            }
+            q.closed[id as usize] = true;
+            expanded += 1;
             if expanded > self.max_expansions {
                 return Some(None);
             }
-            let (v, g) = (states[id as usize].v as usize, states[id as usize].g);
+            let (v, g) = (q.states[id as usize].v as usize, q.states[id as usize].g);
             if v == 1 {
-                return Some(Some(self.timed(&states, id)));
+                return Some(Some(self.timed(&q.states, id)));
             }
-            let end = self.interval_end(v, g, t0);
             let a = self.b.verts[v];
             let mut cands = std::mem::take(&mut self.b.cands);
             self.candidates(v, &mut cands);
+            let first = q.legs.len();
             for &w in &cands {
                 let b = self.b.verts[w as usize];
-                let span = dist(a, b) / self.speed;
+                let f = g + dist(a, b) / speed + h(b);
                 // No leg through w can arrive before the goal's best arrival so far.
-                if g + span + h(b) >= goal_best {
+                if w as usize == v || f >= q.goal_best || self.known_blocked(v, w as usize) {
                     continue;
                 }
-                // A vertex's safe intervals cost more than a segment test: asked once it is seen.
-                if w as usize == v
-                    || (self.b.safe[w as usize].is_none() && !self.sees(v, w as usize))
-                {
+                if !self.reaches(&q, w, g + dist(a, b) / speed, t0) {
                     continue;
                 }
-                let range = self.safe(w as usize, t0);
-                // Only the intervals this leg could reach earlier than found so far are tried.
-                let reach =
-                    |k: usize, iv| improves(&best, &states, &closed, (w, k as u32), iv, g + span);
-                if !(self.b.intervals[range.clone()].iter().enumerate())
-                    .any(|(k, &iv)| reach(k, iv))
-                    || !self.sees(v, w as usize)
-                {
-                    continue;
-                }
-                self.collect_blocked(a, b, span, g, end);
-                for (k, i) in range.enumerate() {
-                    let (s, e) = self.b.intervals[i];
-                    let (lo, hi) = (g.max(s - span), end.min(e - span));
-                    if lo > hi
-                        || !improves(&best, &states, &closed, (w, k as u32), (s, e), g + span)
-                    {
-                        continue;
-                    }
-                    let Some(tau) = self.depart(a, b, span, (lo, hi), g) else {
-                        continue;
-                    };
-                    let arrive = tau + span;
-                    let key = (w, k as u32);
-                    let better = best.get(&key).map_or(true, |&j| {
-                        arrive < states[j as usize].g && !closed[j as usize]
-                    });
-                    if better {
-                        let j = states.len() as u32;
-                        states.push(State {
-                            v: w,
-                            g: arrive,
-                            parent: id,
-                            left: tau,
-                        });
-                        closed.push(false);
-                        best.insert(key, j);
-                        open.push(Open(arrive + h(b), j));
-                        if w == 1 {
-                            goal_best = goal_best.min(arrive);
-                        }
-                    }
-                }
+                q.legs.push((f, w));
             }
             self.b.cands = cands;
+            // The state's legs as one run in f order, on the list at its first (a small list:
+            // one entry per run, not per leg).
+            let run = &mut q.legs[first..];
+            if !run.is_empty() {
+                run.sort_unstable_by(|x, y| cmp_f64(x.0, y.0).then(x.1.cmp(&y.1)));
+                q.open.push(Open(run[0].0, true, q.runs.len() as u32));
+                q.runs.push((id, first as u32, q.legs.len() as u32));
+            }
         }
         Some(None)
+    }
+
+    /// Tests the leg from state `from` to vertex w and queues the states it reaches earlier than
+    /// found so far, one per safe interval of w.
+    fn take_leg(&mut self, q: &mut Queue, from: u32, w: u32, t0: f64) {
+        let goal = self.b.verts[1];
+        let (v, g) = (
+            q.states[from as usize].v as usize,
+            q.states[from as usize].g,
+        );
+        let (a, b) = (self.b.verts[v], self.b.verts[w as usize]);
+        let span = dist(a, b) / self.speed;
+        let h = dist(b, goal) / self.speed;
+        if g + span + h >= q.goal_best {
+            return;
+        }
+        // Only a leg that could reach some safe interval of w earlier than found so far is
+        // tested, and the (cheaper) intervals first.
+        if !self.reaches(q, w, g + span, t0) || !self.sees(v, w as usize) {
+            return;
+        }
+        let range = self.safe(w as usize, t0);
+        let end = self.interval_end(v, g, t0);
+        self.collect_blocked(a, b, span, g, end);
+        for i in range {
+            let (s, e) = self.b.intervals[i];
+            let (lo, hi) = (g.max(s - span), end.min(e - span));
+            if lo > hi || !q.improves(i, (s, e), g + span) {
+                continue;
+            }
+            let Some(tau) = self.depart(a, b, span, (lo, hi), g) else {
+                continue;
+            };
+            let arrive = tau + span;
+            let known = q.known(i);
+            if known.is_some_and(|j| arrive >= q.states[j as usize].g || q.closed[j as usize]) {
+                continue;
+            }
+            let j = q.states.len() as u32;
+            q.states.push(State {
+                v: w,
+                g: arrive,
+                parent: from,
+                left: tau,
+            });
+            q.closed.push(false);
+            if let Some(old) = known {
+                q.closed[old as usize] = true; // superseded: never expanded
+            }
+            if q.best.len() <= i {
+                q.best.resize(i + 1, u32::MAX);
+            }
+            q.best[i] = j;
+            q.open.push(Open(arrive + h, false, j));
+            if w == 1 {
+                q.goal_best = q.goal_best.min(arrive);
+            }
+        }
+    }
+
+    /// Could a leg arriving at w at `soonest` at the earliest reach one of its safe intervals
+    /// earlier than found so far?
+    fn reaches(&mut self, q: &Queue, w: u32, soonest: f64, t0: f64) -> bool {
+        let range = self.safe(w as usize, t0);
+        range
+            .into_iter()
+            .any(|i| q.improves(i, self.b.intervals[i], soonest))
+    }
+
+    /// Is the leg v → w known (remembered) to be statically blocked?
+    fn known_blocked(&self, v: usize, w: usize) -> bool {
+        self.b.seen[v].as_ref().is_some_and(|row| row[w] == 2)
     }
 
     /// The earliest schedule through the vertices in their order (a route, [`Sipp::on_route`])
@@ -466,17 +530,8 @@ impl<'e> Sipp<'e> {
         let Some(last) = self.settle_route(t0, halted)? else {
             return Some(None);
         };
-        let states = &self.b.states;
-        let mut chain = vec![last];
-        while states[chain[chain.len() - 1] as usize].parent != u32::MAX {
-            chain.push(states[chain[chain.len() - 1] as usize].parent);
-        }
-        chain.reverse();
-        let arrive: Vec<f64> = chain.iter().map(|&i| states[i as usize].g).collect();
-        let mut depart: Vec<f64> = (chain[1..].iter())
-            .map(|&i| states[i as usize].left)
-            .collect();
-        depart.push(arrive[arrive.len() - 1]);
+        let (chain, arrive, depart) = chain_of(&self.b.states, last);
+        debug_assert_eq!(chain.len(), self.b.verts.len());
         Some(Some(Timed {
             path: self.b.verts.clone(),
             arrive,
@@ -585,22 +640,10 @@ impl<'e> Sipp<'e> {
 
     /// The timed path that ends in state `id`.
     fn timed(&self, states: &[State], id: u32) -> Timed {
-        let mut chain = vec![id];
-        while states[*chain.last().unwrap_or(&0) as usize].parent != u32::MAX {
-            let last = *chain.last().unwrap_or(&0) as usize;
-            chain.push(states[last].parent);
-        }
-        chain.reverse();
-        let path = chain
-            .iter()
+        let (chain, arrive, depart) = chain_of(states, id);
+        let path = (chain.iter())
             .map(|&i| self.b.verts[states[i as usize].v as usize])
             .collect();
-        let arrive: Vec<f64> = chain.iter().map(|&i| states[i as usize].g).collect();
-        let mut depart: Vec<f64> = chain[1..]
-            .iter()
-            .map(|&i| states[i as usize].left)
-            .collect();
-        depart.push(arrive[arrive.len() - 1]);
         Timed {
             path,
             arrive,
@@ -609,25 +652,62 @@ impl<'e> Sipp<'e> {
     }
 }
 
-/// Could a leg arriving at `soonest` at the earliest reach the safe interval (s, e) of state
-/// `key` earlier than found so far (and before its closing)?
-fn improves(
-    best: &HashMap<(u32, u32), u32>,
-    states: &[State],
-    closed: &[bool],
-    key: (u32, u32),
-    (s, e): (f64, f64),
-    soonest: f64,
-) -> bool {
-    let soonest = soonest.max(s);
-    soonest <= e
-        && best.get(&key).map_or(true, |&j| {
-            !closed[j as usize] && states[j as usize].g > soonest
-        })
+/// The states from the first to `last` by their parents, with their arrival and departure
+/// times (the last departs when it arrives).
+fn chain_of(states: &[State], last: u32) -> (Vec<u32>, Vec<f64>, Vec<f64>) {
+    let mut chain = vec![last];
+    while let Some(&i) = chain
+        .last()
+        .filter(|&&i| states[i as usize].parent != u32::MAX)
+    {
+        chain.push(states[i as usize].parent);
+    }
+    chain.reverse();
+    let arrive: Vec<f64> = chain.iter().map(|&i| states[i as usize].g).collect();
+    let mut depart: Vec<f64> = (chain[1..].iter())
+        .map(|&i| states[i as usize].left)
+        .collect();
+    depart.push(arrive[arrive.len() - 1]);
+    (chain, arrive, depart)
 }
 
-/// A state on the open list: f = arrival + the straight-line time to the goal, ties by index.
-struct Open(f64, u32);
+/// A search's open list and what it has found: the states, the best per (vertex, safe
+/// interval), which are closed, the legs queued and the goal's best arrival so far.
+struct Queue {
+    states: Vec<State>,
+    /// Per safe interval (its index in the search's `intervals`), its best state (`u32::MAX`:
+    /// none yet).
+    best: Vec<u32>,
+    closed: Vec<bool>,
+    open: BinaryHeap<Open>,
+    /// The queued legs, (optimistic f, vertex reached), in runs: one per expanded state.
+    legs: Vec<(f64, u32)>,
+    /// Per run: the state its legs leave, its next leg and its end in `legs`.
+    runs: Vec<(u32, u32, u32)>,
+    goal_best: f64,
+}
+
+impl Queue {
+    /// The best state in safe interval i so far.
+    fn known(&self, i: usize) -> Option<u32> {
+        self.best.get(i).copied().filter(|&j| j != u32::MAX)
+    }
+
+    /// Could a leg arriving at `soonest` at the earliest reach safe interval i, (s, e), earlier
+    /// than found so far (and before its closing)?
+    fn improves(&self, i: usize, (s, e): (f64, f64), soonest: f64) -> bool {
+        let soonest = soonest.max(s);
+        soonest <= e
+            && self.known(i).map_or(true, |j| {
+                !self.closed[j as usize] && self.states[j as usize].g > soonest
+            })
+    }
+}
+
+/// An entry of the open list: f (arrival + the straight-line time to the goal; for a run of
+/// queued legs, its next leg's optimistic f), whether it is a run, and the state's or run's
+/// index. Ties: states before runs, then the lowest index.
+struct Open(f64, bool, u32);
 
 impl PartialEq for Open {
     fn eq(&self, other: &Self) -> bool {
@@ -642,8 +722,10 @@ impl PartialOrd for Open {
 }
 impl Ord for Open {
     fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        // Reversed: the heap pops the smallest f first, then the lowest index.
-        cmp_f64(other.0, self.0).then(other.1.cmp(&self.1))
+        // Reversed: the heap pops the smallest f first, then states, then the lowest index.
+        cmp_f64(other.0, self.0)
+            .then(other.1.cmp(&self.1))
+            .then(other.2.cmp(&self.2))
     }
 }
 
