@@ -475,3 +475,29 @@ def test_a_plan_in_time_waits_where_the_corners_leave_no_place_to(seed):
     assert r.schedule.arrival <= 1.01 * best.arrival, (r.schedule.arrival, best.arrival)
     discs = [(0.5, c.trajectory, c.before, c.after) for c in sc.obstacles]
     assert judge_discs(r.schedule, 0.5, discs) >= -1e-9
+
+
+def test_a_plan_in_time_keeps_a_wait_on_a_straight_leg():
+    """A cart crosses the start soon after t = 0 and another crosses the way ahead for a while:
+    the earliest arrival drives off at once and waits on the straight line, short of the second
+    cart's lane. In time the GA keeps such a waypoint (a place to wait) instead of dropping it as
+    collinear: it arrives no later than the earliest arrival through the cells' centres, judged
+    free in closed form."""
+    # A corridor hardly wider than the robot; the carts cross it upwards.
+    first = Circle((0.5, -1.0), 0.5, trajectory=[[1.0, 0.5, -1.0], [4.0, 0.5, 2.0]], after="absent")
+    second = Circle(
+        (6.0, -1.0), 0.5, trajectory=[[2.0, 6.0, -1.0], [10.0, 6.0, 2.0]], after="absent"
+    )
+    sc = Scenario(
+        bounds=(0, 0, 10, 1.2), start=(0.5, 0.6), goal=(9.5, 0.6), obstacles=(first, second)
+    )
+    sc = sc.replace(robot_radius=0.5)
+    centres = np.array([(x + 0.5, 0.6) for x in range(10)], float)
+    best = gapath_rs.earliest_path(sc, speed=1.0, extra=centres, corners=False)
+    assert best is not None and best.arrival > 10.0
+    r = gapath_rs.plan(sc, "ours", 0, max_speed=1.0, preferred_clearance=0.0)
+    assert r.feasible and r.schedule is not None
+    assert r.schedule.arrival <= best.arrival + 1e-9, (r.schedule.arrival, best.arrival)
+    s = r.schedule
+    discs = [(0.5, c.trajectory, c.before, c.after) for c in sc.obstacles]
+    assert judge_discs(s, 0.5, discs) >= -1e-9

@@ -10,7 +10,7 @@ use crate::environment::Environment;
 use crate::geometry::P2;
 use std::cell::RefCell;
 
-use crate::metrics::{canonicalize, is_canonical, path_length, total_turning};
+use crate::metrics::{canonicalize_with, is_canonical_with, path_length, total_turning};
 use crate::smoothing::drive_cost;
 
 /// How the fitness costs a path beside the workspace: Eq. 1's weights (length, smoothness,
@@ -25,6 +25,9 @@ pub struct Costing<'a> {
     /// Planning in time: a free path is costed by its earliest arrival among these movers
     /// (`None`: by length).
     pub traffic: Option<&'a Traffic>,
+    /// Waypoints on straight legs are kept, not canonicalized away (method ours in time: the
+    /// robot may wait there; see `metrics::canonicalize_with`).
+    pub keep_lines: bool,
 }
 
 impl Costing<'_> {
@@ -34,6 +37,7 @@ impl Costing<'_> {
             weights,
             drive: None,
             traffic: None,
+            keep_lines: false,
         }
     }
 
@@ -51,14 +55,16 @@ thread_local! {
 /// F = w_len · λ/D + w_smooth · θ/π + w_feas · k (Eq. 1, with the smoothness term read as total
 /// turning, see the README's notes), on the canonical path: D the workspace diagonal, θ the total
 /// turning in radians and k the number of infeasible segments. Dimensionless; lower is better.
-/// Duplicate or collinear waypoints change none of the terms.
+/// Duplicate or collinear waypoints change none of the terms (collinear ones are kept with
+/// `keep_lines`: in time they are places to wait).
 pub fn cost(env: &Environment, costing: &Costing, path: &[P2]) -> f64 {
-    if is_canonical(path, env.tol) {
+    let lines = !costing.keep_lines;
+    if is_canonical_with(path, env.tol, lines) {
         return terms(env, costing, path, env.count_infeasible(path));
     }
     CANONICAL.with(|c| {
         let c = &mut *c.borrow_mut();
-        canonicalize(path, env.tol, c);
+        canonicalize_with(path, env.tol, lines, c);
         terms(env, costing, c, env.count_infeasible(c))
     })
 }

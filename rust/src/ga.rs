@@ -13,7 +13,9 @@ use crate::config::{Config, Method};
 use crate::environment::Environment;
 use crate::fitness::{cost, Costing};
 use crate::geometry::{cmp_f64, P2};
-use crate::metrics::{canonicalize, max_turn, path_length, smoothness, total_turning, travel_time};
+use crate::metrics::{
+    canonicalize, canonicalize_with, max_turn, path_length, smoothness, total_turning, travel_time,
+};
 use crate::operators::*;
 pub use crate::outcome::{Field, RunResult, Status};
 use crate::rng::{streams, Stream};
@@ -106,7 +108,14 @@ impl<'a> Problem<'a> {
             weights: self.cfg.weights,
             drive: self.drive,
             traffic: self.traffic,
+            keep_lines: self.keeps_lines(),
         }
+    }
+
+    /// Whether waypoints on straight legs stay (method ours in time: places to wait; the
+    /// paper's methods keep the paper's canonical path, and their twin).
+    pub fn keeps_lines(&self) -> bool {
+        self.method == Method::Ours && self.traffic.is_some()
     }
 
     /// Where the repairs take their detours: the paper's blob graphs for its methods, the prepared
@@ -719,7 +728,7 @@ pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
                 && p.traffic.map_or(true, |t| {
                     // Timed as the cost timed it: on the canonical path.
                     let mut canonical = Vec::new();
-                    canonicalize(path, env.tol, &mut canonical);
+                    canonicalize_with(path, env.tol, !p.keeps_lines(), &mut canonical);
                     !t.arrival_length(env, &canonical, 0.0).1
                 })
         };
@@ -748,7 +757,7 @@ pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
         }
     }
     let mut path = Vec::with_capacity(best.path.len());
-    canonicalize(&best.path, env.tol, &mut path);
+    canonicalize_with(&best.path, env.tol, !p.keeps_lines(), &mut path);
     let infeasible = env.count_infeasible(&path);
     // Stopped by its limit or by Ctrl-C, a run says so even without a feasible path: it did not
     // end its search, and `no_feasible_path` would read as "the goal cannot be reached".
@@ -757,12 +766,14 @@ pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
         _ if infeasible > 0 => Status::NoFeasiblePath,
         _ => status,
     };
+    // The figures of the path's geometry, on its canonical form (a wait point turns by 0).
+    let shape = canonical(&path, env.tol);
     RunResult {
-        length: path_length(&path),
-        smoothness: smoothness(&path),
-        total_turning: total_turning(&path),
-        max_turn: max_turn(&path),
-        travel_time: travel_time(&path, cfg.max_speed, cfg.max_turn_rate),
+        length: path_length(&shape),
+        smoothness: smoothness(&shape),
+        total_turning: total_turning(&shape),
+        max_turn: max_turn(&shape),
+        travel_time: travel_time(&shape, cfg.max_speed, cfg.max_turn_rate),
         infeasible_segments: infeasible,
         clearance: env.clearance(&path),
         cost: best.cost,

@@ -13,10 +13,17 @@ use crate::geometry::{dist, dist_point_segment, P2};
 /// longer than `tol` and no interior waypoint lies within `tol` of the segment joining its
 /// neighbours. Then [`canonicalize`] returns the path unchanged.
 pub fn is_canonical(path: &[P2], tol: f64) -> bool {
+    is_canonical_with(path, tol, true)
+}
+
+/// [`is_canonical`], or with `lines` false the waypoints on straight legs kept (planning in time
+/// with method ours: a place to wait), only zero-length legs ruled out.
+pub fn is_canonical_with(path: &[P2], tol: f64, lines: bool) -> bool {
     path.windows(2).all(|w| dist(w[0], w[1]) > tol)
-        && path
-            .windows(3)
-            .all(|w| dist_point_segment(w[1], w[0], w[2]) > tol)
+        && (!lines
+            || path
+                .windows(3)
+                .all(|w| dist_point_segment(w[1], w[0], w[2]) > tol))
 }
 
 /// The canonical form of `path` into `out`: start and goal kept, every waypoint dropped that lies
@@ -24,6 +31,12 @@ pub fn is_canonical(path: &[P2], tol: f64) -> bool {
 /// before it to the next (on a straight leg), left to right. The result passes [`is_canonical`]
 /// (start and goal within `tol` of each other excepted) and stays within `tol` of `path`.
 pub fn canonicalize(path: &[P2], tol: f64, out: &mut Vec<P2>) {
+    canonicalize_with(path, tol, true, out);
+}
+
+/// [`canonicalize`], or with `lines` false the waypoints on straight legs kept (see
+/// [`is_canonical_with`]).
+pub fn canonicalize_with(path: &[P2], tol: f64, lines: bool, out: &mut Vec<P2>) {
     out.clear();
     let Some(&first) = path.first() else {
         return;
@@ -42,7 +55,9 @@ pub fn canonicalize(path: &[P2], tol: f64, out: &mut Vec<P2>) {
             }
             out.pop(); // the goal takes the place of the waypoint at its place
         }
-        while out.len() >= 2 && dist_point_segment(out[out.len() - 1], out[out.len() - 2], p) <= tol
+        while lines
+            && out.len() >= 2
+            && dist_point_segment(out[out.len() - 1], out[out.len() - 2], p) <= tol
         {
             out.pop();
         }

@@ -6,7 +6,7 @@
 use crate::environment::Environment;
 use crate::fitness::{cost, terms, Costing};
 use crate::geometry::{cmp_f64, dist, P2};
-use crate::metrics::is_canonical;
+use crate::metrics::is_canonical_with;
 use crate::rng::Stream;
 use crate::roadmap::roadmap_path_until;
 use crate::visibility::{detour, free_detour, visible_point};
@@ -309,7 +309,7 @@ impl Feasibility {
 
     /// The cost of `path` whose segments are those of `self` except the ones counted in `blocked`.
     pub fn cost(env: &Environment, costing: &Costing, path: &[P2], blocked: usize) -> f64 {
-        if is_canonical(path, env.tol) {
+        if is_canonical_with(path, env.tol, !costing.keep_lines) {
             terms(env, costing, path, blocked)
         } else {
             cost(env, costing, path)

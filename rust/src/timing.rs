@@ -355,4 +355,57 @@ mod tests {
         let c = crate::fitness::cost(&env, &stuck, &path);
         assert_eq!(c, 80.0 / env.diag + 10.0);
     }
+
+    /// In time with `keep_lines` (method ours), a waypoint on a straight leg is a place to wait:
+    /// the cost times the path through it. In a corridor one cart crosses the start just after
+    /// t = 0 and another the way ahead for a while; waiting short of the second cart's lane
+    /// arrives (the exact waits along the three waypoints), while the canonical two-point path
+    /// may wait only at the start, where the first cart comes: no schedule.
+    #[test]
+    fn a_kept_waypoint_on_a_line_is_a_place_to_wait() {
+        use crate::fitness::{cost, Costing};
+        use crate::metrics::canonicalize_with;
+        let env = Environment::new([0.0, 0.0, 10.0, 1.2], vec![], 0.5).unwrap();
+        let cart = |x: f64, t0: f64, t1: f64| Mover {
+            shape: Shape::circle(P2::new(x, -1.0 - 3.0 * t0 / (t1 - t0)), 0.5).unwrap(),
+            velocity: P2::new(0.0, 3.0 / (t1 - t0)),
+            appears: t0,
+            disappears: f64::INFINITY,
+        };
+        let pace = Pace {
+            speed: 1.0,
+            wait_step: 0.0,
+            max_wait: 60.0,
+        };
+        let traffic = Traffic::new(vec![cart(0.5, 1.0, 4.0), cart(6.0, 2.0, 10.0)], 0.0, pace);
+        let path = [P2::new(0.5, 0.6), P2::new(4.5, 0.6), P2::new(9.5, 0.6)];
+        let mut kept = Vec::new();
+        canonicalize_with(&path, env.tol, false, &mut kept);
+        assert_eq!(kept, path);
+        canonicalize_with(
+            &[path[0], path[0], path[1], path[2]],
+            env.tol,
+            false,
+            &mut kept,
+        );
+        assert_eq!(kept, path, "duplicates still merge");
+        let w = [1.0, 0.0, 10.0, 0.0];
+        let timed = Costing {
+            traffic: Some(&traffic),
+            keep_lines: true,
+            ..Costing::plain(w)
+        };
+        let t = crate::sipp::time_path(&env, &traffic, &path, 0.0).unwrap();
+        assert!(
+            t.depart[1] - t.arrive[1] > 1.0,
+            "it waits at the middle waypoint: {t:?}"
+        );
+        assert_eq!(cost(&env, &timed, &path), t.arrival() / env.diag);
+        let dropped = Costing {
+            keep_lines: false,
+            ..timed
+        };
+        assert!(crate::sipp::time_path(&env, &traffic, &[path[0], path[2]], 0.0).is_none());
+        assert_eq!(cost(&env, &dropped, &path), 9.0 / env.diag + 10.0);
+    }
 }

@@ -32,6 +32,7 @@ impl PyEnvironment {
             weights,
             drive: self.drive,
             traffic: self.traffic.as_deref(),
+            keep_lines: false,
         }
     }
 
