@@ -438,6 +438,7 @@ fn safe_intervals(c: &mut Criterion) {
                     (a, b),
                     (extra, true),
                     (0.0, 20.0, 1e4),
+                    false,
                     &|| false,
                 )
                 .flatten()

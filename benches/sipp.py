@@ -190,8 +190,9 @@ def rows_of(path: List[Cell]) -> List[Tuple[float, float, float]]:
     return rows
 
 
-def write_xml(inst, path: str, time_limit: float) -> None:
-    """The instance as TO-AA-SIPP's all-in-one XML."""
+def write_xml(inst, path: str, time_limit: float, optimal: bool = True) -> None:
+    """The instance as TO-AA-SIPP's all-in-one XML: its time-optimal mode, or (``optimal``
+    False) the greedy AA-SIPP it improves on."""
     g = inst["grid"]
     root = ET.Element("root")
     grid = ET.SubElement(ET.SubElement(root, "map"), "grid", width=str(g.w), height=str(g.h))
@@ -211,7 +212,7 @@ def write_xml(inst, path: str, time_limit: float) -> None:
     )
     alg = ET.SubElement(root, "algorithm")
     for tag, text in [
-        ("use_toaasipp", "true"), ("use_perfecth", "true"), ("allowanyangle", "true"),
+        ("use_toaasipp", "true" if optimal else "false"), ("use_perfecth", "true"), ("allowanyangle", "true"),
         ("connectedness", "5"), ("startsafeinterval", "0"), ("timelimit", str(time_limit)),
         ("prioritization", "fifo"), ("rescheduling", "no"), ("planforturns", "false"),
         ("waitbeforemove", "0"), ("inflatecollisionintervals", "0"),
@@ -294,6 +295,7 @@ def run_ours(inst, time_limit: float, seed: int, radius: float):
         max_speed=SPEED,
         time_limit_s=time_limit,
         preferred_clearance=0.0,
+        stay_at_goal=True,  # TO-AA-SIPP's task: the agent stays at its goal
     )
     wall = time.perf_counter() - t0
     s = res.schedule
@@ -312,7 +314,12 @@ def run_earliest(inst, time_limit: float, radius: float, corners: bool = True):
     t0 = time.perf_counter()
     try:
         s = gapath_rs.earliest_path(
-            sc, speed=SPEED, extra=centres, corners=corners, time_limit_s=time_limit
+            sc,
+            speed=SPEED,
+            extra=centres,
+            corners=corners,
+            time_limit_s=time_limit,
+            stay_at_goal=True,
         )
     except TimeoutError:
         return False, time.perf_counter() - t0, None, "time_limit"
@@ -415,8 +422,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument(
         "--planners",
         default="earliest,ours",
-        help="gapath_rs planners: earliest (earliest_path through corners and cell centres),"
-        " centres (through the cell centres alone) and/or ours (the GA in time)",
+        help="planners beside TO-AA-SIPP: earliest (earliest_path through corners and cell"
+        " centres), centres (through the cell centres alone), ours (the GA in time) and/or"
+        " aasipp (the greedy AA-SIPP of TO-AA-SIPP's binary; needs --tosipp)",
     )
     args = ap.parse_args(argv)
     if args.build:
@@ -424,6 +432,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         return 0
     rng = np.random.default_rng(args.seed)
     planners = [p for p in args.planners.split(",") if p]
+    if "aasipp" in planners and not args.tosipp:
+        ap.error("--planners aasipp runs TO-AA-SIPP's binary: give --tosipp")
     fixed = None
     if args.map:
         from gapath_rs import maps
@@ -438,26 +448,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                 inst = instance(rng, args.size, args.density, n, fixed)
                 if inst is None:
                     continue
-                row = {"movers": n}
-                if args.tosipp:
-                    xml = os.path.join(tmp, f"m{n}_{len(rows)}.xml")
-                    write_xml(inst, xml, args.time_limit)
-                    found, rt, sched = run_tosipp(args.tosipp, xml, args.time_limit + 5)
-                    row["tosipp"] = {"found": found, "time_s": rt}
-                    if found:
-                        mg, sg = judge(inst, sched)
-                        row["tosipp"].update(arrival=float(sched[1][-1]), gap=mg, wall_gap=sg)
-                for name in planners:
-                    limit, r = args.time_limit, args.ours_radius
-                    if name == "ours":
-                        found, wall, sched, status = run_ours(inst, limit, len(rows), r)
-                    else:
-                        corners = name == "earliest"
-                        found, wall, sched, status = run_earliest(inst, limit, r, corners)
-                    row[name] = {"found": found, "time_s": wall, "status": status}
-                    if found:
-                        mg, sg = judge(inst, sched, args.ours_radius)
-                        row[name].update(arrival=float(sched[1][-1]), gap=mg, wall_gap=sg)
+                row = run_all(
+                    inst, args, planners, os.path.join(tmp, f"m{n}_{len(rows)}"), n, len(rows)
+                )
                 rows.append(row)
                 print(json.dumps(row), file=sys.stderr, flush=True)
             table.extend(summary(n, rows, planners))
@@ -468,6 +461,38 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     return 0
 
 
+def run_tosipp_judged(inst, binary: str, xml: str, limit: float, optimal: bool) -> dict:
+    """TO-AA-SIPP (or with ``optimal`` False its greedy AA-SIPP) on the instance, judged."""
+    write_xml(inst, xml, limit, optimal)
+    found, rt, sched = run_tosipp(binary, xml, limit + 5)
+    out = {"found": found, "time_s": rt}
+    if found:
+        mg, sg = judge(inst, sched)
+        out.update(arrival=float(sched[1][-1]), gap=mg, wall_gap=sg)
+    return out
+
+
+def run_all(inst, args, planners: List[str], stem: str, n: int, index: int) -> dict:
+    """One instance's row: TO-AA-SIPP (with ``--tosipp``) and each planner, each judged."""
+    row: dict = {"movers": n}
+    limit, r = args.time_limit, args.ours_radius
+    if args.tosipp:
+        row["tosipp"] = run_tosipp_judged(inst, args.tosipp, stem + ".xml", limit, True)
+    for name in planners:
+        if name == "aasipp":
+            row[name] = run_tosipp_judged(inst, args.tosipp, stem + "_greedy.xml", limit, False)
+            continue
+        if name == "ours":
+            found, wall, sched, status = run_ours(inst, limit, index, r)
+        else:
+            found, wall, sched, status = run_earliest(inst, limit, r, name == "earliest")
+        row[name] = {"found": found, "time_s": wall, "status": status}
+        if found:
+            mg, sg = judge(inst, sched, r)
+            row[name].update(arrival=float(sched[1][-1]), gap=mg, wall_gap=sg)
+    return row
+
+
 def summary(n: int, rows: List[dict], planners: List[str]) -> List[dict]:
     """One line per planner of one setting: solved, arrivals against TO-AA-SIPP's, the median
     planning time (and its ratio to TO-AA-SIPP's), collisions by the judge."""
@@ -476,7 +501,8 @@ def summary(n: int, rows: List[dict], planners: List[str]) -> List[dict]:
     names = (["tosipp"] if tosipp else []) + planners
     for name in names:
         runs = [r[name] for r in rows]
-        tol = 1e-5 if name == "tosipp" else 1e-9  # its times are written as 32-bit floats
+        # Its times are written as 32-bit floats.
+        tol = 1e-5 if name in ("tosipp", "aasipp") else 1e-9
         line = {
             "movers": n,
             "planner": name,
@@ -498,6 +524,12 @@ def summary(n: int, rows: List[dict], planners: List[str]) -> List[dict]:
                 within_1pct=sum(1 for x in ratio if x <= 1.01),
                 time_ratio=line["time_median_s"] / median([r["tosipp"]["time_s"] for r in rows]),
             )
+        if "aasipp" in rows[0] and name != "aasipp":
+            pair = [r for r in rows if r["aasipp"]["found"] and r[name]["found"]]
+            line["later_than_aasipp"] = sum(
+                1 for r in pair if r[name]["arrival"] > r["aasipp"]["arrival"] * (1 + 1e-6)
+            )
+            line["both_with_aasipp"] = len(pair)
         out.append(line)
     return out
 
@@ -505,19 +537,26 @@ def summary(n: int, rows: List[dict], planners: List[str]) -> List[dict]:
 def print_table(table: List[dict]) -> None:
     """The table, one line per setting and planner (markdown)."""
     if "tosipp_solved" in table[0]:
+        greedy = any("later_than_aasipp" in t for t in table)
         print(
             "| movers | planner | solved (where TO-AA-SIPP solves) | arrival ÷ TO-AA-SIPP,"
             " median / max | within 1% | planning time, median | ÷ TO-AA-SIPP | collisions |"
+            + (" later than AA-SIPP |" if greedy else "")
         )
-        print("|---|---|---|---|---|---|---|---|")
+        print("|---|---|---|---|---|---|---|---|" + ("---|" if greedy else ""))
         for t in table:
             both = t["solved_where_tosipp"]
+            later = (
+                f" {t['later_than_aasipp']}/{t['both_with_aasipp']} |"
+                if "later_than_aasipp" in t
+                else (" – |" if greedy else "")
+            )
             print(
                 f"| {t['movers']} | {t['planner']} | {t['solved']}/{t['instances']}"
                 f" ({both}/{t['tosipp_solved']})"
                 f" | {t['arrival_ratio_median']:.4f} / {t['arrival_ratio_max']:.4f}"
                 f" | {t['within_1pct']}/{both} | {1e3 * t['time_median_s']:.2f} ms"
-                f" | {t['time_ratio']:.2f} | {t['collisions']} |"
+                f" | {t['time_ratio']:.2f} | {t['collisions']} |" + later
             )
     else:
         print("| movers | planner | solved | planning time, median | collisions |")

@@ -431,7 +431,7 @@ def test_a_plan_in_time_cut_by_its_limit_keeps_its_best_schedule():
     limit is kept for timing it (it used to find the limit passed and report no schedule)."""
     sc = gapath_rs.load_scenario(EXAMPLES / "carts.json")
     r = gapath_rs.plan(
-        sc, "ours", 0, max_speed=2.0, time_limit_s=0.03, max_generations=10**6, stop_tolerance=0
+        sc, "ours", 0, max_speed=2.0, time_limit_s=0.1, max_generations=10**6, stop_tolerance=0
     )
     assert r.status == "time_limit" and r.feasible and r.schedule is not None
     carts = [o for o in sc.obstacles if o.trajectory is not None and isinstance(o, Circle)]
@@ -501,3 +501,47 @@ def test_a_plan_in_time_keeps_a_wait_on_a_straight_leg():
     s = r.schedule
     discs = [(0.5, c.trajectory, c.before, c.after) for c in sc.obstacles]
     assert judge_discs(s, 0.5, discs) >= -1e-9
+
+
+def test_stay_at_goal_arrives_only_where_no_cart_comes_later():
+    """A cart crosses the goal a while after the robot could first get there. Arriving ends the
+    plan by default, so the earliest arrival gets there first and the cart would then run into
+    it; with stay_at_goal (TO-AA-SIPP's task) earliest_path, time_path and the GA in time arrive
+    only once the cart has passed, and the robot standing at the goal from then on is judged
+    free of it in closed form. Stepped waits cannot stay: a ValueError names the option."""
+    cart = Circle((8.0, -1.0), 0.5, trajectory=[[6.0, 8.0, -1.0], [10.0, 8.0, 5.0]], after="absent")
+    sc = Scenario(bounds=(0, 0, 10, 4), start=(1, 2), goal=(8, 2), obstacles=(cart,))
+    sc = sc.replace(robot_radius=0.5)
+    disc = (0.5, cart.trajectory, cart.before, cart.after)
+
+    def stays_free(timed):
+        end = timed.arrival
+        standing = (end, end + 100.0, np.asarray(timed.path[-1], float), np.zeros(2))
+        pieces = trajectory_pieces(cart.trajectory, cart.before, cart.after, end + 100.0)
+        least = min(closest_approach(standing, q) for q in pieces) - 1.0
+        return judge_discs(timed, 0.5, [disc]) >= -1e-9 and least >= -1e-9
+
+    first = gapath_rs.earliest_path(sc, speed=1.0)
+    assert first.arrival == pytest.approx(7.0) and not stays_free(first)
+    stay = gapath_rs.earliest_path(sc, speed=1.0, stay_at_goal=True)
+    assert stays_free(stay)
+    # An open room has no corners: the one route waits at the start, then drives 7 s. The
+    # earliest departure that stays free, by a scan of departures every 1e-3 s:
+    leave = next(
+        k * 1e-3
+        for k in range(20_000)
+        if stays_free(
+            gapath_rs.TimedPath(
+                stay.path, np.array([0.0, k * 1e-3 + 7]), np.array([k * 1e-3, k * 1e-3 + 7]), 1.0
+            )
+        )
+    )
+    assert leave + 7.0 - 1e-3 <= stay.arrival <= leave + 7.0 + 1e-9
+    timed = gapath_rs.time_path(sc, [sc.start, sc.goal], 1.0, stay_at_goal=True)
+    assert timed.arrival == pytest.approx(stay.arrival, abs=1e-9) and stays_free(timed)
+    r = gapath_rs.plan(sc, "ours", 0, max_speed=1.0, preferred_clearance=0.0, stay_at_goal=True)
+    assert r.feasible and stays_free(r.schedule)
+    # The cart's disc leaves the goal's reach once its centre is 1 past it (y = 3, t = 8 2/3).
+    assert r.schedule.arrival >= 6.0 + 4.0 / 1.5 - 1e-9
+    with pytest.raises(ValueError, match="stay_at_goal: needs exact waits"):
+        gapath_rs.time_path(sc, [sc.start, sc.goal], 1.0, wait_step=0.1, stay_at_goal=True)

@@ -40,6 +40,9 @@ class Config:
     stop_tolerance: stop when mean - best <= stop_tolerance * |best| (the paper's criterion).
     max_speed, max_turn_rate: the robot of ``PlanResult.travel_time`` (units/s, rad/s): it drives
         each leg at max_speed and turns on the spot at each waypoint at max_turn_rate.
+    stay_at_goal: planning in time (exact waits), the robot stays at its goal: a schedule may
+        arrive only when no moving obstacle comes to the goal afterwards (TO-AA-SIPP's task;
+        False: arriving ends the plan).
     safety_margin: hard constraint: every segment keeps the robot's disc at least this far from the
         obstacles (workspace units; the bounds need only the robot radius).
     preferred_clearance: soft: the cost grows with the path's length-weighted shortfall below this
@@ -74,6 +77,7 @@ class Config:
     stop_tolerance: float = 1e-3
     max_speed: float = 1.0
     max_turn_rate: float = 1.0
+    stay_at_goal: bool = False
     safety_margin: float = 0.0
     preferred_clearance: float = 0.0
     max_memory_bytes: int = 4 * 2**30
@@ -137,6 +141,9 @@ class Config:
             raise ValueError(
                 "footprint: needs min_turn_radius > 0 (it is checked along the smoothed path)"
             )
+        if not isinstance(self.stay_at_goal, bool):
+            t = type(self.stay_at_goal).__name__
+            raise TypeError(f"stay_at_goal: expected True or False, got {t}")
         if not isinstance(self.reverse, bool):
             raise TypeError(f"reverse: expected True or False, got {type(self.reverse).__name__}")
         if self.reverse and self.min_turn_radius == 0.0:

@@ -53,12 +53,14 @@ class Mover(NamedTuple):
 class Pace:
     """How a plan in time moves: from time ``t0`` (s) at ``speed`` (units/s), waiting at
     waypoints exactly (``wait_step`` 0: safe intervals, up to ``max_wait`` s a leg in all) or in
-    steps of ``wait_step`` (s), up to ``max_wait`` (s) at each."""
+    steps of ``wait_step`` (s), up to ``max_wait`` (s) at each; with ``stay`` (exact waits only)
+    staying at the last waypoint."""
 
     t0: float
     speed: float
     wait_step: float
     max_wait: float
+    stay: bool = False
 
 
 @dataclass(frozen=True)

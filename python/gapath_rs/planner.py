@@ -182,7 +182,8 @@ def check_timed(timed: Any, scenario: Scenario) -> bool:
 
 def pace_of(cfg: Config, t0: float, speed: Optional[float] = None) -> Pace:
     """The pace of a plan in time from t0 (s) at ``speed`` (units/s; None: config.max_speed)."""
-    return Pace(float(t0), float(cfg.max_speed if speed is None else speed), EXACT, MAX_WAIT)
+    speed = float(cfg.max_speed if speed is None else speed)
+    return Pace(float(t0), speed, EXACT, MAX_WAIT, cfg.stay_at_goal)
 
 
 def scheduled(

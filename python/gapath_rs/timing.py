@@ -107,9 +107,10 @@ def time_path(
     obstacles require. Waits are exact by default (``wait_step`` None: safe intervals, the
     earliest arrival along the path to 1e-12 relative, waiting up to ``max_wait`` s a leg in
     all); a ``wait_step`` in seconds tries the waits 0, step, 2·step, … up to ``max_wait`` s at
-    each waypoint instead (never earlier than exact). Every leg and wait
-    keeps the robot's disc (plus safety_margin, the one option that applies) clear of the static
-    obstacles and of the moving ones along their known motion, checked exactly. ``refine``: that
+    each waypoint instead (never earlier than exact). config.stay_at_goal (exact waits only): the
+    robot stays at the path's end, so it arrives only when no mover comes there later. Every leg
+    and wait keeps the robot's disc (plus safety_margin) clear of the static obstacles and of the
+    moving ones along their known motion, checked exactly. ``refine``: that
     many tries of a local search on the arrival time (a waypoint moved, inserted or dropped, kept
     when the schedule arrives earlier; deterministic for a ``seed``), so the path itself may change.
     None when no schedule exists within those waits. config.time_limit_s (seconds): past it before
@@ -133,6 +134,8 @@ def time_path(
     if a.ndim != 2 or a.shape[1] != 2 or len(a) < 2 or not np.isfinite(a).all():
         raise ValueError(f"path: expected an (n >= 2, 2) array of finite points, got {a.shape}")
     cfg = Config.resolve(config, **overrides)
+    if cfg.stay_at_goal and wait_step != EXACT:
+        raise ValueError(f"stay_at_goal: needs exact waits (wait_step None), got {wait_step:g} s")
     b = check_backend(backend)
     tries, seed = _count(refine, "refine"), check_seed(seed)
     pts = [tuple(p) for p in a.tolist()]
@@ -140,7 +143,7 @@ def time_path(
         with scenario.named_errors():
             env = b.environment(static_part(scenario), cfg)
             left = time_left(cfg.time_limit_s, started)
-            pace = Pace(t0, speed, wait_step, float(max_wait))
+            pace = Pace(t0, speed, wait_step, float(max_wait), cfg.stay_at_goal)
             traffic = Traffic(movers(scenario), pace)
             found = core_of(b, NO_TIME).time_path(env, traffic, pts, tries, seed, left)
     except TimeoutError:
@@ -171,7 +174,8 @@ def earliest_path(
     keeps the robot's disc (plus safety_margin) clear of the static obstacles and of the movers
     along their known motion, checked exactly; a point robot is kept off the movers by the
     tolerance (1e-9 of the diagonal). None when no such path arrives within ``horizon`` seconds
-    of t0 (None: 100 times the diagonal's driving time). The core only (no twin: judged in tests
+    of t0 (None: 100 times the diagonal's driving time); with config.stay_at_goal, none that can
+    stay at the goal until then (TO-AA-SIPP's task). The core only (no twin: judged in tests
     by closed forms). config.time_limit_s: past it, TimeoutError; Ctrl-C stops it."""
     started = time.perf_counter()
     scenario = check_scenario(scenario)
@@ -193,7 +197,8 @@ def earliest_path(
             env = CORE.environment(static_part(scenario), cfg)
             left = time_left(cfg.time_limit_s, started)
             # Exact waits: the pace's wait steps are not used.
-            traffic = Traffic(movers(scenario), Pace(t0, speed, EXACT, MAX_WAIT))
+            pace = Pace(t0, speed, EXACT, MAX_WAIT, cfg.stay_at_goal)
+            traffic = Traffic(movers(scenario), pace)
             found = _core.earliest_path(
                 env,
                 traffic,

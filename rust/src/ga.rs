@@ -505,6 +505,7 @@ fn timed_seed(
         horizon,
     );
     search.max_expansions = SEED_EXPANSIONS;
+    search.stay = traffic.pace.stay;
     search.search(traffic.t0, halted).flatten().map(|t| t.path)
 }
 

@@ -33,6 +33,7 @@ pub mod poses;
 pub mod reversing;
 pub mod rng;
 pub mod roadmap;
+pub mod safe_states;
 pub mod schedule;
 pub mod shadow;
 pub mod sipp;

@@ -90,12 +90,15 @@ impl Mover {
 
 /// How a route is timed: `speed` (units per second) and its waits: exact with a `wait_step` of 0
 /// (safe intervals, up to `max_wait` seconds a leg in all), else up to `max_wait` in steps of
-/// `wait_step` (seconds) at each waypoint, as `crate::sipp::time_path` takes them.
+/// `wait_step` (seconds) at each waypoint, as `crate::sipp::time_path` takes them. With `stay`
+/// (exact waits only) the robot stays at the last waypoint: it arrives only in its last safe
+/// interval, when no mover comes there later.
 #[derive(Clone, Copy, Debug)]
 pub struct Pace {
     pub speed: f64,
     pub wait_step: f64,
     pub max_wait: f64,
+    pub stay: bool,
 }
 
 #[cfg(test)]

@@ -159,6 +159,7 @@ pub fn time_path(
         speed,
         wait_step,
         max_wait,
+        stay: false,
     };
     time_path_until(env, movers, path, t0, pace, &never).flatten()
 }
@@ -241,6 +242,7 @@ fn schedule_until(
         speed,
         wait_step,
         max_wait,
+        ..
     } = pace;
     let waits = (max_wait / wait_step).floor() as usize;
     s.failed.clear();

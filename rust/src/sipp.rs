@@ -23,6 +23,7 @@ use crate::environment::Environment;
 use crate::geometry::{cmp_f64, dist, P2};
 use crate::metrics::path_length;
 use crate::motion::{Mover, Pace};
+use crate::safe_states::{chain_of, Open, Queue, State};
 use crate::schedule::{self, leg_free_among, Timed};
 use std::borrow::Cow;
 use std::cell::RefCell;
@@ -49,6 +50,9 @@ pub struct Sipp<'e> {
     horizon: f64,
     /// The most states a search expands before it reports no path (`usize::MAX`: no bound).
     pub max_expansions: usize,
+    /// The robot stays at the goal: it arrives only in the goal's last safe interval (which
+    /// reaches the horizon).
+    pub stay: bool,
     corners: usize,
     seen_bytes: usize,
     /// The most bytes of remembered segment tests ([`SEEN_BYTES`]; a test may lower it).
@@ -89,15 +93,6 @@ impl Drop for Sipp<'_> {
         b.seen.clear(); // a search's remembered segment tests (up to SEEN_BYTES) are not kept
         BUFFERS.with(|s| s.borrow_mut().push(b));
     }
-}
-
-/// A state of the search: a vertex in one of its safe intervals, reached at `g` (seconds) from
-/// state `parent`, which it left at `left`.
-struct State {
-    v: u32,
-    g: f64,
-    parent: u32,
-    left: f64,
 }
 
 /// The clearance a search keeps from the movers: the full radius (the exact test allows tol
@@ -142,6 +137,7 @@ impl<'e> Sipp<'e> {
         let lanes = traffic.lanes(env.bounds, need);
         let speed = (traffic.pace.speed, need);
         let mut s = Sipp::with_lanes(env, &traffic.movers, lanes, speed, horizon);
+        s.stay = traffic.pace.stay;
         s.b.verts.extend_from_slice(path);
         s.sized()
     }
@@ -163,6 +159,7 @@ impl<'e> Sipp<'e> {
             movers,
             lanes,
             max_expansions: usize::MAX,
+            stay: false,
             corners: 0,
             speed,
             need,
@@ -417,7 +414,7 @@ impl<'e> Sipp<'e> {
                 return Some(None);
             }
             let (v, g) = (q.states[id as usize].v as usize, q.states[id as usize].g);
-            if v == 1 {
+            if v == 1 && self.may_end(v, g, t0) {
                 return Some(Some(self.timed(&q.states, id)));
             }
             let a = self.b.verts[v];
@@ -501,7 +498,7 @@ impl<'e> Sipp<'e> {
             }
             q.best[i] = j;
             q.open.push(Open(arrive + h, false, j));
-            if w == 1 {
+            if w == 1 && (!self.stay || e >= self.horizon) {
                 q.goal_best = q.goal_best.min(arrive);
             }
         }
@@ -514,6 +511,12 @@ impl<'e> Sipp<'e> {
         range
             .into_iter()
             .any(|i| q.improves(i, self.b.intervals[i], soonest))
+    }
+
+    /// May a path end at vertex v reached at g: always, or with `stay` only in its last safe
+    /// interval (one that reaches the horizon).
+    fn may_end(&mut self, v: usize, g: f64, t0: f64) -> bool {
+        !self.stay || self.interval_end(v, g, t0) >= self.horizon
     }
 
     /// Is the leg v → w known (remembered) to be statically blocked?
@@ -615,8 +618,14 @@ impl<'e> Sipp<'e> {
             }
             from = to;
         }
-        let last = (from..states.len()).min_by(|&x, &y| cmp_f64(states[x].g, states[y].g));
-        Some(Some(last.unwrap_or(from) as u32))
+        // With `stay`, only a state in the last waypoint's last safe interval ends the route.
+        let ends = self.safe(self.b.verts.len() - 1, t0);
+        let final_k = ends.len().saturating_sub(1) as u32;
+        let lasts = !ends.is_empty() && self.b.intervals[ends.end - 1].1 >= self.horizon;
+        let last = (from..states.len())
+            .filter(|&x| !self.stay || (states[x].v == final_k && lasts))
+            .min_by(|&x, &y| cmp_f64(states[x].g, states[y].g));
+        Some(last.map(|x| x as u32))
     }
 
     /// The state at the first vertex at `t0`: `None` when a mover covers it then.
@@ -652,96 +661,21 @@ impl<'e> Sipp<'e> {
     }
 }
 
-/// The states from the first to `last` by their parents, with their arrival and departure
-/// times (the last departs when it arrives).
-fn chain_of(states: &[State], last: u32) -> (Vec<u32>, Vec<f64>, Vec<f64>) {
-    let mut chain = vec![last];
-    while let Some(&i) = chain
-        .last()
-        .filter(|&&i| states[i as usize].parent != u32::MAX)
-    {
-        chain.push(states[i as usize].parent);
-    }
-    chain.reverse();
-    let arrive: Vec<f64> = chain.iter().map(|&i| states[i as usize].g).collect();
-    let mut depart: Vec<f64> = (chain[1..].iter())
-        .map(|&i| states[i as usize].left)
-        .collect();
-    depart.push(arrive[arrive.len() - 1]);
-    (chain, arrive, depart)
-}
-
-/// A search's open list and what it has found: the states, the best per (vertex, safe
-/// interval), which are closed, the legs queued and the goal's best arrival so far.
-struct Queue {
-    states: Vec<State>,
-    /// Per safe interval (its index in the search's `intervals`), its best state (`u32::MAX`:
-    /// none yet).
-    best: Vec<u32>,
-    closed: Vec<bool>,
-    open: BinaryHeap<Open>,
-    /// The queued legs, (optimistic f, vertex reached), in runs: one per expanded state.
-    legs: Vec<(f64, u32)>,
-    /// Per run: the state its legs leave, its next leg and its end in `legs`.
-    runs: Vec<(u32, u32, u32)>,
-    goal_best: f64,
-}
-
-impl Queue {
-    /// The best state in safe interval i so far.
-    fn known(&self, i: usize) -> Option<u32> {
-        self.best.get(i).copied().filter(|&j| j != u32::MAX)
-    }
-
-    /// Could a leg arriving at `soonest` at the earliest reach safe interval i, (s, e), earlier
-    /// than found so far (and before its closing)?
-    fn improves(&self, i: usize, (s, e): (f64, f64), soonest: f64) -> bool {
-        let soonest = soonest.max(s);
-        soonest <= e
-            && self.known(i).map_or(true, |j| {
-                !self.closed[j as usize] && self.states[j as usize].g > soonest
-            })
-    }
-}
-
-/// An entry of the open list: f (arrival + the straight-line time to the goal; for a run of
-/// queued legs, its next leg's optimistic f), whether it is a run, and the state's or run's
-/// index. Ties: states before runs, then the lowest index.
-struct Open(f64, bool, u32);
-
-impl PartialEq for Open {
-    fn eq(&self, other: &Self) -> bool {
-        self.cmp(other) == std::cmp::Ordering::Equal
-    }
-}
-impl Eq for Open {}
-impl PartialOrd for Open {
-    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for Open {
-    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        // Reversed: the heap pops the smallest f first, then states, then the lowest index.
-        cmp_f64(other.0, self.0)
-            .then(other.1.cmp(&self.1))
-            .then(other.2.cmp(&self.2))
-    }
-}
-
 /// The earliest timed path from `start` at `t0` to `goal` at `speed` (units per second) among
 /// `movers`, through the free `extra` points and (with `corners`) the environment's corners,
-/// waiting wherever it pays, no later than `t0 + horizon` s: `Some(None)` when none, `None` once
-/// `halted` says so.
+/// waiting wherever it pays, no later than `t0 + horizon` s (with `stay`, to stay at the goal
+/// up to the horizon): `Some(None)` when none, `None` once `halted` says so.
 pub fn earliest(
     env: &Environment,
     movers: &[Mover],
     (start, goal): (P2, P2),
     points: (&[P2], bool),
     (t0, speed, horizon): (f64, f64, f64),
+    stay: bool,
     halted: &dyn Fn() -> bool,
 ) -> Option<Option<Timed>> {
     let mut s = Sipp::new(env, movers, (start, goal), points, speed, t0 + horizon);
+    s.stay = stay;
     s.search(t0, halted)
 }
 

@@ -238,6 +238,7 @@ mod tests {
             speed: 10.0,
             wait_step: 0.1,
             max_wait: 20.0,
+            stay: false,
         };
         let traffic = Traffic::new(ms.to_vec(), 0.0, pace);
         let better = refine(&env, &traffic, t.clone(), 0.0, (300, 1));
@@ -325,6 +326,7 @@ mod tests {
             speed: 10.0,
             wait_step: 0.1,
             max_wait: 20.0,
+            stay: false,
         };
         let path = [P2::new(10.0, 50.0), P2::new(90.0, 50.0)];
         let w = [1.0, 0.0, 10.0, 0.0];
@@ -376,6 +378,7 @@ mod tests {
             speed: 1.0,
             wait_step: 0.0,
             max_wait: 60.0,
+            stay: false,
         };
         let traffic = Traffic::new(vec![cart(0.5, 1.0, 4.0), cart(6.0, 2.0, 10.0)], 0.0, pace);
         let path = [P2::new(0.5, 0.6), P2::new(4.5, 0.6), P2::new(9.5, 0.6)];

@@ -15,13 +15,14 @@ use crate::{schedule, sipp};
 /// (None: always).
 pub type MoverArg = (ObstacleArg, (f64, f64), Option<f64>, Option<f64>);
 /// How a plan in time moves (a `gapath_rs.params.Pace`, read by attribute): the start's time t0
-/// in s, speed in units/s, wait_step and max_wait in s.
+/// in s, speed in units/s, wait_step and max_wait in s, and whether it stays at its goal.
 #[derive(FromPyObject)]
 pub struct PaceArg {
     pub t0: f64,
     pub speed: f64,
     pub wait_step: f64,
     pub max_wait: f64,
+    pub stay: bool,
 }
 /// Planning in time (a `gapath_rs.params.Traffic`): the movers' pieces and the pace.
 #[derive(FromPyObject)]
@@ -109,6 +110,7 @@ pub fn earliest_path(
     let Traffic {
         movers, t0, pace, ..
     } = to_traffic(&traffic)?;
+    let stay = pace.stay;
     let speed = pace.speed;
     if !(horizon.is_finite() && horizon > 0.0) {
         return Err(err(format!(
@@ -124,7 +126,8 @@ pub fn earliest_path(
     let found = py.detach(|| {
         guarded("earliest_path", || {
             let points = (&extra[..], corners);
-            crate::sipp::earliest(e, &movers, (a, b), points, (t0, speed, horizon), &halted)
+            let times = (t0, speed, horizon);
+            crate::sipp::earliest(e, &movers, (a, b), points, times, stay, &halted)
         })
     })?;
     let found = watch
@@ -258,12 +261,19 @@ pub fn to_traffic(arg: &TrafficArg) -> PyResult<Traffic> {
         speed,
         wait_step,
         max_wait,
+        stay,
     } = arg.pace;
     check_pace(t0, speed, wait_step, max_wait)?;
+    if stay && wait_step > 0.0 {
+        return Err(err(format!(
+            "stay_at_goal: needs exact waits (wait_step 0), got wait_step {wait_step}"
+        )));
+    }
     let pace = Pace {
         speed,
         wait_step,
         max_wait,
+        stay,
     };
     Ok(Traffic::new(to_movers(&arg.movers)?, t0, pace))
 }

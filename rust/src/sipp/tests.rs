@@ -286,6 +286,7 @@ fn the_earliest_arrival_is_no_later_than_any_route_through_its_points() {
             speed: 1.0,
             wait_step: 0.0,
             max_wait: 60.0,
+            stay: false,
         };
         let traffic = Traffic::new(movers.clone(), 0.0, pace);
         let found = earliest(
@@ -294,6 +295,7 @@ fn the_earliest_arrival_is_no_later_than_any_route_through_its_points() {
             (start, goal),
             (&extra, false),
             (0.0, 1.0, 500.0),
+            false,
             &never,
         )
         .unwrap();
