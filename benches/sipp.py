@@ -285,8 +285,8 @@ def run_ours(inst, time_limit: float, seed: int, radius: float):
     """(found, wall time in s, schedule or None, status)."""
     sc = scenario_of(inst, radius)
     t0 = time.perf_counter()
-    # Arrival alone, as TO-AA-SIPP: no preferred clearance (a map's default is nav2's inflation
-    # band, which the GA would trade arrival for).
+    # Arrival alone, as TO-AA-SIPP: no smoothness term and no preferred clearance (a map's
+    # default is nav2's inflation band), both of which the GA would trade arrival for.
     res = gapath_rs.plan(
         sc,
         method="ours",
@@ -295,6 +295,7 @@ def run_ours(inst, time_limit: float, seed: int, radius: float):
         max_speed=SPEED,
         time_limit_s=time_limit,
         preferred_clearance=0.0,
+        weights=(1.0, 0.0, 10.0, 1.0),
         stay_at_goal=True,  # TO-AA-SIPP's task: the agent stays at its goal
     )
     wall = time.perf_counter() - t0
