@@ -477,12 +477,12 @@ def test_a_plan_in_time_waits_where_the_corners_leave_no_place_to(seed):
     assert judge_discs(r.schedule, 0.5, discs) >= -1e-9
 
 
-def test_a_plan_in_time_keeps_a_wait_on_a_straight_leg():
+def test_a_plan_in_time_that_must_wait_on_a_straight_leg_arrives_as_early():
     """A cart crosses the start soon after t = 0 and another crosses the way ahead for a while:
     the earliest arrival drives off at once and waits on the straight line, short of the second
-    cart's lane. In time the GA keeps such a waypoint (a place to wait) instead of dropping it as
-    collinear: it arrives no later than the earliest arrival through the cells' centres, judged
-    free in closed form."""
+    cart's lane. The GA in time arrives no later than the earliest arrival through the cells'
+    centres, judged free in closed form (that a kept waypoint on a line is a place to wait is
+    `timing::tests::a_kept_waypoint_on_a_line_is_a_place_to_wait`)."""
     # A corridor hardly wider than the robot; the carts cross it upwards.
     first = Circle((0.5, -1.0), 0.5, trajectory=[[1.0, 0.5, -1.0], [4.0, 0.5, 2.0]], after="absent")
     second = Circle(

@@ -69,10 +69,7 @@ impl Piece {
         hi: f64,
         need: f64,
     ) -> Option<(f64, f64)> {
-        let (dlo, dhi) = (lo.max(self.m.appears - span), hi.min(self.m.disappears));
-        if dlo > dhi || !self.may_meet(a, b, span, dlo, dhi, need) {
-            return None;
-        }
+        let (dlo, dhi) = self.window(a, b, span, (lo, hi), need)?;
         match self.m.shape {
             Shape::Circle { center, radius } => {
                 self.disc_blocked(a, b, span, (dlo, dhi), center, radius + need)
@@ -141,9 +138,8 @@ impl Piece {
             ] {
                 (lo, hi) = at_least_zero(c0, c1, lo, hi);
             }
-            let q = P2::new(p.x + am.x * s0, p.y + am.y * s0);
             let d = P2::new(bm.x + am.x * s1, bm.y + am.y * s1);
-            add(q, d, lo, hi);
+            add(at(s0), d, lo, hi);
         }
         hull
     }
@@ -158,11 +154,22 @@ impl Piece {
         (lo, hi): (f64, f64),
         need: f64,
     ) -> Option<(f64, f64)> {
-        let (dlo, dhi) = (lo.max(self.m.appears - span), hi.min(self.m.disappears));
-        if dlo > dhi || !self.may_meet(a, b, span, dlo, dhi, need) {
-            return None;
-        }
+        let (dlo, dhi) = self.window(a, b, span, (lo, hi), need)?;
         self.searched_blocked(a, b, span, (dlo, dhi), need)
+    }
+
+    /// The departures in [lo, hi] at which the leg overlaps the piece's window, [dlo, dhi];
+    /// `None` when none, or when their boxes keep `need` apart.
+    fn window(
+        &self,
+        a: P2,
+        b: P2,
+        span: f64,
+        (lo, hi): (f64, f64),
+        need: f64,
+    ) -> Option<(f64, f64)> {
+        let (dlo, dhi) = (lo.max(self.m.appears - span), hi.min(self.m.disappears));
+        (dlo <= dhi && self.may_meet(a, b, span, dlo, dhi, need)).then_some((dlo, dhi))
     }
 
     /// [`Piece::blocked`] by search: a golden-section search for the least clearance on

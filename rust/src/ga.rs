@@ -524,19 +524,7 @@ pub fn seed_lattice(env: &Environment) -> Vec<P2> {
     if cells > SEED_LATTICE_MAX as f64 {
         spacing *= (cells / SEED_LATTICE_MAX as f64).sqrt();
     }
-    // Points along one axis, and the offset that centres them (on a grid of cells `spacing`
-    // wide, the cell centres).
-    let axis = |lo: f64, hi: f64| {
-        let n = ((hi - lo) / spacing).floor().max(0.0) as usize;
-        (n, lo + 0.5 * (hi - lo - (n.max(1) - 1) as f64 * spacing))
-    };
-    let ((nx, ox), (ny, oy)) = (axis(x0, x1), axis(y0, y1));
-    (0..ny)
-        .flat_map(|j| {
-            (0..nx).map(move |i| P2::new(ox + i as f64 * spacing, oy + j as f64 * spacing))
-        })
-        .filter(|&p| env.point_free(p))
-        .collect()
+    crate::sipp::lattice(env, spacing)
 }
 
 /// The most lattice points the timed seed waits at.
@@ -768,13 +756,19 @@ pub fn run(p: &Problem, previous: Option<&[Vec<P2>]>) -> RunResult {
         _ => status,
     };
     // The figures of the path's geometry, on its canonical form (a wait point turns by 0).
-    let shape = canonical(&path, env.tol);
+    let kept;
+    let shape: &[P2] = if p.keeps_lines() {
+        kept = canonical(&path, env.tol);
+        &kept
+    } else {
+        &path
+    };
     RunResult {
-        length: path_length(&shape),
-        smoothness: smoothness(&shape),
-        total_turning: total_turning(&shape),
-        max_turn: max_turn(&shape),
-        travel_time: travel_time(&shape, cfg.max_speed, cfg.max_turn_rate),
+        length: path_length(shape),
+        smoothness: smoothness(shape),
+        total_turning: total_turning(shape),
+        max_turn: max_turn(shape),
+        travel_time: travel_time(shape, cfg.max_speed, cfg.max_turn_rate),
         infeasible_segments: infeasible,
         clearance: env.clearance(&path),
         cost: best.cost,

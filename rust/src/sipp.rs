@@ -423,12 +423,13 @@ impl<'e> Sipp<'e> {
             let first = q.legs.len();
             for &w in &cands {
                 let b = self.b.verts[w as usize];
-                let f = g + dist(a, b) / speed + h(b);
+                let soonest = g + dist(a, b) / speed;
+                let f = soonest + h(b);
                 // No leg through w can arrive before the goal's best arrival so far.
                 if w as usize == v || f >= q.goal_best || self.known_blocked(v, w as usize) {
                     continue;
                 }
-                if !self.reaches(&q, w, g + dist(a, b) / speed, t0) {
+                if !self.reaches(&q, w, soonest, t0) {
                     continue;
                 }
                 q.legs.push((f, w));
@@ -659,6 +660,24 @@ impl<'e> Sipp<'e> {
             depart,
         }
     }
+}
+
+/// The free points of a square lattice `spacing` apart over `env`'s bounds, centred in them (on
+/// a grid of cells `spacing` wide, the cell centres), row by row: places to wait.
+pub fn lattice(env: &Environment, spacing: f64) -> Vec<P2> {
+    let [x0, y0, x1, y1] = env.bounds;
+    // Points along one axis, and the offset that centres them.
+    let axis = |lo: f64, hi: f64| {
+        let n = ((hi - lo) / spacing).floor().max(0.0) as usize;
+        (n, lo + 0.5 * (hi - lo - (n.max(1) - 1) as f64 * spacing))
+    };
+    let ((nx, ox), (ny, oy)) = (axis(x0, x1), axis(y0, y1));
+    (0..ny)
+        .flat_map(|j| {
+            (0..nx).map(move |i| P2::new(ox + i as f64 * spacing, oy + j as f64 * spacing))
+        })
+        .filter(|&p| env.point_free(p))
+        .collect()
 }
 
 /// The earliest timed path from `start` at `t0` to `goal` at `speed` (units per second) among
