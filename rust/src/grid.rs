@@ -34,11 +34,11 @@ const PICK_EPS: f64 = 1e-7;
 
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Corner {
-    x: i32,
-    y: i32,
+    pub(crate) x: i32,
+    pub(crate) y: i32,
     // The blocked cell lies towards (qx, qy) from the corner.
-    qx: i8,
-    qy: i8,
+    pub(crate) qx: i8,
+    pub(crate) qy: i8,
 }
 
 /// A slope dx/dy of a ray going away from the scan's point (den > 0).
@@ -85,6 +85,8 @@ struct Wedge {
 /// from s leaves it once, so a wedge whose span on a line lies outside has nothing inside beyond.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Ellipse {
+    // The bound it was made for: a point q is inside when |q - s| + |q - g| <= bound.
+    pub(crate) bound: f64,
     c: Pt,
     u: Pt,
     a2: f64,
@@ -103,6 +105,7 @@ impl Ellipse {
             (1.0, 0.0)
         };
         Ellipse {
+            bound,
             c: (0.5 * (s.0 + g.0), 0.5 * (s.1 + g.1)),
             u,
             a2: a * a,
@@ -145,11 +148,27 @@ pub struct Grid {
     pub(crate) scratch: Mutex<Vec<Scratch>>,
 }
 
-/// A corner's taut edges, sorted by direction, with each one's [`diamond`] angle.
+/// A corner's taut edges, sorted by direction counter-clockwise from its blocked cell's, so that
+/// the edges a turn may leave by are a prefix or a suffix.
 pub(crate) struct Edges {
-    pub(crate) to: Box<[u32]>,
-    pub(crate) angle: Box<[f64]>,
-    pub(crate) length: Box<[f64]>,
+    pub(crate) to: Box<[Edge]>,
+}
+
+/// An edge: its far corner, that corner's point (at hand: the search reads no other corner's
+/// record) and its direction, in `grid_edges::diamond` units from the blocked cell's, in [0, 4)
+/// (f32: it only picks candidates, exact tests decide).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Edge {
+    pub(crate) to: u32,
+    pub(crate) x: i32,
+    pub(crate) y: i32,
+    pub(crate) turn: f32,
+}
+
+impl Edge {
+    pub(crate) fn point(self) -> Pt {
+        (self.x as f64, self.y as f64)
+    }
 }
 
 /// Why a grid cannot be built.
@@ -187,23 +206,28 @@ pub(crate) struct Scratch {
     pub(crate) stamp: u32,
     pub(crate) nodes: Vec<Node>,
     pub(crate) visible: Vec<u32>,
+    // When a search scans from the goal: see `grid_search::GOAL_WALK_PER_CORNER`.
+    pub(crate) goal_walk_per_corner: f64,
 }
 
-/// One corner's state in a search (`g` valid when `seen` is its stamp), in one cache line.
+/// One corner's state in a search (`g` valid when `seen` is its stamp), 24 bytes.
 #[derive(Clone, Copy, Default)]
 pub(crate) struct Node {
     pub(crate) g: f64,
     pub(crate) seen: u32,
     pub(crate) closed: u32,
     pub(crate) parent: u32,
+    // The goal is in sight of this corner, by a taut last segment's end (valid when the stamp).
+    pub(crate) sees_goal: u32,
 }
 
 impl Scratch {
-    pub(crate) fn new(n: usize) -> Scratch {
+    pub(crate) fn new(n: usize, goal_walk_per_corner: f64) -> Scratch {
         Scratch {
             stamp: 0,
             nodes: vec![Node::default(); n],
             visible: Vec::new(),
+            goal_walk_per_corner,
         }
     }
     pub(crate) fn next(&mut self) -> u32 {
@@ -216,7 +240,7 @@ impl Scratch {
     }
 }
 
-fn cross(a: Pt, b: Pt) -> f64 {
+pub(crate) fn cross(a: Pt, b: Pt) -> f64 {
     a.0 * b.1 - a.1 * b.0
 }
 
@@ -227,18 +251,10 @@ pub(crate) fn dist(a: Pt, b: Pt) -> f64 {
     (dx * dx + dy * dy).sqrt()
 }
 
-/// A number that grows with the direction's angle, in [0, 4) (cheaper than atan2).
-fn diamond(dx: f64, dy: f64) -> f64 {
-    let p = dx / (dx.abs() + dy.abs());
-    if dy >= 0.0 {
-        1.0 - p
-    } else {
-        3.0 + p
-    }
+/// May an end on a double corner (`restricted`) be left in direction `d`? Only into its cell.
+pub(crate) fn quadrant_allows(restricted: bool, d: Pt) -> bool {
+    !restricted || (d.0 >= 0.0 && d.1 >= 0.0)
 }
-
-/// Widening of an arc of directions, in [`diamond`] units (exact tests decide at its ends).
-const ARC_EPS: f64 = 1e-9;
 
 fn is_int(v: f64) -> bool {
     v == v.floor()
@@ -432,13 +448,13 @@ impl Grid {
     }
 
     /// Is `p` a query point on a double corner (it leaves through its cell's quadrant only)?
-    fn on_double_corner(&self, p: Pt) -> bool {
+    pub(crate) fn on_double_corner(&self, p: Pt) -> bool {
         is_int(p.0) && is_int(p.1) && self.double_corner(p.0 as i32, p.1 as i32)
     }
 
     /// May a path leave (or reach) end `p` in direction `d`? Only a double corner restricts it.
     pub(crate) fn end_allows(&self, p: Pt, d: Pt) -> bool {
-        !self.on_double_corner(p) || (d.0 >= 0.0 && d.1 >= 0.0)
+        quadrant_allows(self.on_double_corner(p), d)
     }
 
     /// Is the segment from `a` to `b` free by the GPPC rules (its ends' own restrictions aside)?
@@ -552,7 +568,7 @@ impl Grid {
 
     /// Ids of the corners visible from `p`, in `out` (cleared first; no duplicates). `p` must be a
     /// legal point; on a double corner only its cell's quadrant is looked into.
-    fn visible(&self, p: Pt, out: &mut Vec<u32>) {
+    pub(crate) fn visible(&self, p: Pt, out: &mut Vec<u32>) {
         self.visible_within(p, None, out);
     }
 
@@ -729,70 +745,6 @@ impl Grid {
     pub(crate) fn point(&self, c: u32) -> Pt {
         let k = self.corners[c as usize];
         (k.x as f64, k.y as f64)
-    }
-
-    /// Does the line through corner `c` in direction `d` miss c's blocked cell?
-    pub(crate) fn taut_end(&self, c: u32, d: Pt) -> bool {
-        let k = self.corners[c as usize];
-        (k.qx as f64 * d.0) * (k.qy as f64 * d.1) <= 0.0
-    }
-
-    /// Is the turn at corner `c`, from `from` to `to`, around c's blocked cell?
-    pub(crate) fn taut_turn(&self, c: u32, from: Pt, to: Pt) -> bool {
-        let k = self.corners[c as usize];
-        let at = (k.x as f64, k.y as f64);
-        let u = (from.0 - at.0, from.1 - at.1);
-        let w = (to.0 - at.0, to.1 - at.1);
-        let diag = (k.qx as f64, k.qy as f64);
-        let s = cross(u, w);
-        s != 0.0 && cross(u, diag) * s > 0.0 && cross(diag, w) * s > 0.0
-    }
-
-    /// The taut edges of corner `c` (found on first use, then kept), sorted by direction.
-    pub(crate) fn edges_of(&self, c: u32) -> &Edges {
-        self.edges[c as usize].get_or_init(|| {
-            let mut seen = Vec::new();
-            let p = self.point(c);
-            self.visible(p, &mut seen);
-            let mut v: Vec<(f64, u32)> = seen
-                .into_iter()
-                .filter_map(|n| {
-                    let q = self.point(n);
-                    let d = (q.0 - p.0, q.1 - p.1);
-                    let keep = n != c && self.taut_end(c, d) && self.taut_end(n, d);
-                    keep.then(|| (diamond(d.0, d.1), n))
-                })
-                .collect();
-            // By direction, so that a turn looks only at the arc it may leave by.
-            v.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-            Edges {
-                to: v.iter().map(|x| x.1).collect(),
-                angle: v.iter().map(|x| x.0).collect(),
-                length: v.iter().map(|x| dist(p, self.point(x.1))).collect(),
-            }
-        })
-    }
-
-    /// The edges of corner `c` a path come from `from` may leave by: those between the direction
-    /// of c's blocked cell and straight on (a superset, cut by direction; `taut_turn` decides).
-    pub(crate) fn turn_arc(&self, e: &Edges, c: u32, from: Pt) -> [std::ops::Range<usize>; 2] {
-        let k = self.corners[c as usize];
-        let on = (k.x as f64 - from.0, k.y as f64 - from.1);
-        let diag = (k.qx as f64, k.qy as f64);
-        let (a, b) = (diamond(diag.0, diag.1), diamond(on.0, on.1));
-        // The arc from the blocked cell's direction to straight on, the short way.
-        let (lo, hi) = if cross(diag, on) > 0.0 {
-            (a, b)
-        } else {
-            (b, a)
-        };
-        let first = e.angle.partition_point(|&x| x < lo - ARC_EPS);
-        let after = e.angle.partition_point(|&x| x <= hi + ARC_EPS);
-        if lo <= hi {
-            [first..after.max(first), 0..0]
-        } else {
-            [first..e.to.len(), 0..after]
-        }
     }
 }
 

@@ -9,13 +9,14 @@ use std::collections::BinaryHeap;
 
 use rayon::prelude::*;
 
-use crate::grid::{dist, Ellipse, Grid, Pt, Scratch};
+use crate::grid::{dist, quadrant_allows, Ellipse, Grid, Pt, Scratch};
+use crate::grid_edges::Arc;
 
 /// Corners whose edges `prepare` finds first, to estimate the memory of all of them.
 const PREPARE_SAMPLE: u32 = 64;
 
-/// Bytes an edge takes: its end (u32), direction and length (f64 each).
-const EDGE_BYTES: f64 = 20.0;
+/// Bytes an edge takes: its end (u32, two i32) and direction (f32).
+const EDGE_BYTES: f64 = 16.0;
 
 /// How many settled nodes between two looks at `halted`.
 const HALT_EVERY: usize = 256;
@@ -27,6 +28,11 @@ const HALT_EVERY: usize = 256;
 const FIRST_BOUND: f64 = 1.02;
 const GROW_BOUND: f64 = 2.0;
 const PRUNED_TRIES: usize = 1;
+
+/// Cells crossed by segment tests from settled corners to the goal (|dx| + |dy|), per corner the
+/// start's scan found, before one scan from the goal marks the corners that see it instead (the
+/// two scans cost about the same). Chosen by timing the same nine maps.
+const GOAL_WALK_PER_CORNER: f64 = 16.0;
 
 /// A search stopped by its `halted` check before it finished.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -100,7 +106,7 @@ impl Grid {
             .lock()
             .unwrap_or_else(|p| p.into_inner())
             .pop()
-            .unwrap_or_else(|| Scratch::new(n))
+            .unwrap_or_else(|| Scratch::new(n, GOAL_WALK_PER_CORNER))
     }
 
     fn give_scratch(&self, s: Scratch) {
@@ -156,21 +162,40 @@ impl Grid {
         found
     }
 
-    /// Is the goal `b` reached from corner `c` (come from `from`) by a taut last segment?
-    fn reaches_goal(&self, c: u32, from: Pt, b: Pt) -> bool {
-        if !self.taut_turn(c, from, b) {
-            return false;
-        }
+    /// Does corner `c` see the goal `b` by a taut last segment (`restricted`: b on a double
+    /// corner)?
+    fn sees_goal(&self, c: u32, b: Pt, restricted: bool) -> bool {
         let q = self.point(c);
         let d = (b.0 - q.0, b.1 - q.1);
-        self.taut_end(c, d) && self.end_allows(b, (-d.0, -d.1)) && self.segment_free(q, b)
+        self.taut_end(c, d) && quadrant_allows(restricted, (-d.0, -d.1)) && self.segment_free(q, b)
+    }
+
+    /// Marks (`sees_goal` = `stamp`) every corner within `e` that [`Grid::sees_goal`], by one scan
+    /// from the goal.
+    fn mark_sees_goal(
+        &self,
+        b: Pt,
+        restricted: bool,
+        e: Option<&Ellipse>,
+        stamp: u32,
+        nodes: &mut [crate::grid::Node],
+        vis: &mut Vec<u32>,
+    ) {
+        self.visible_within(b, e, vis);
+        for &c in vis.iter() {
+            let q = self.point(c);
+            let d = (b.0 - q.0, b.1 - q.1);
+            if self.taut_end(c, d) && quadrant_allows(restricted, (-d.0, -d.1)) {
+                nodes[c as usize].sees_goal = stamp;
+            }
+        }
     }
 
     /// A* over the corners from `a` to `b` (not in sight of each other), within ellipses of
     /// growing bounds: a path no longer than a bound has all its corners inside, so a search
     /// pruned to the ellipse finds the shortest path when it is no longer than the bound, and a
     /// search that cut nothing off is complete.
-    fn search(
+    pub(crate) fn search(
         &self,
         a: Pt,
         b: Pt,
@@ -220,12 +245,15 @@ impl Grid {
         let mut vis = std::mem::take(&mut s.visible);
         const START: u32 = u32::MAX;
         let mut open = BinaryHeap::new();
-        let mut cut = self.visible_within(a, e, &mut vis);
         let nodes = &mut s.nodes;
+        let mut cut = self.visible_within(a, e, &mut vis);
+        // The scan from the goal costs about what the start's did, which found these.
+        let budget = s.goal_walk_per_corner * vis.len() as f64;
+        let start_restricted = self.on_double_corner(a);
         for &c in &vis {
             let q = self.point(c);
             let d = (q.0 - a.0, q.1 - a.1);
-            if !(self.taut_end(c, d) && self.end_allows(a, d)) {
+            if !(self.taut_end(c, d) && quadrant_allows(start_restricted, d)) {
                 continue;
             }
             let g = dist(a, q);
@@ -240,7 +268,16 @@ impl Grid {
                 open.push(Open(f, c));
             }
         }
-        s.visible = vis;
+        let goal_restricted = self.on_double_corner(b);
+        // The last segment: a segment test per settled corner, until they have cost about one
+        // scan from the goal; then that scan marks the corners that see the goal (exact inside
+        // `e`, where a bounded search settles all its corners).
+        let mut goal_walk = 0.0;
+        let mut marked = false;
+        let inside = |q: Pt| match e {
+            Some(e) if bound.is_infinite() => dist(a, q) + dist(q, b) <= e.bound,
+            _ => true,
+        };
         let mut best = f64::INFINITY;
         let mut best_last = START;
         let mut settled = 0usize;
@@ -265,27 +302,39 @@ impl Grid {
                 self.point(parent)
             };
             let total = g + dist(here, b);
-            if total < best && self.reaches_goal(c, from, b) {
-                best = total;
-                best_last = c;
+            if total < best && self.taut_turn(c, from, b) {
+                if !marked && goal_walk >= budget {
+                    self.mark_sees_goal(b, goal_restricted, e, stamp, nodes, &mut vis);
+                    marked = true;
+                }
+                let reached = if marked && inside(here) {
+                    nodes[c as usize].sees_goal == stamp
+                } else {
+                    goal_walk += (b.0 - here.0).abs() + (b.1 - here.1).abs();
+                    self.sees_goal(c, b, goal_restricted)
+                };
+                if reached {
+                    best = total;
+                    best_last = c;
+                }
             }
             let edges = self.edges_of(c);
-            let arcs = if parent == START {
-                [0..edges.to.len(), 0..0]
+            let arc = if parent == START {
+                Arc::All(edges.to.iter())
             } else {
                 self.turn_arc(edges, c, from)
             };
-            for k in arcs.into_iter().flatten() {
-                let n = edges.to[k];
+            for edge in arc {
+                let n = edge.to;
                 let next = &mut nodes[n as usize];
                 if next.closed == stamp {
                     continue;
                 }
-                let q = self.point(n);
+                let q = edge.point();
                 if !self.taut_turn(c, from, q) {
                     continue;
                 }
-                let gn = g + edges.length[k];
+                let gn = g + dist(here, q);
                 if next.seen != stamp || gn < next.g {
                     let f = gn + dist(q, b);
                     if f > bound {
@@ -299,6 +348,7 @@ impl Grid {
                 }
             }
         }
+        s.visible = vis;
         if best_last == START {
             return Ok((None, !cut));
         }

@@ -21,6 +21,7 @@ pub mod footprint;
 pub mod ga;
 pub mod geometry;
 pub mod grid;
+pub mod grid_edges;
 pub mod grid_search;
 pub mod hypervolume;
 pub mod memo;

@@ -221,3 +221,39 @@ fn rules_of_the_standard() {
     assert_eq!(g.check_point((0.5, 0.0)), Err(PointError::Blocked));
     assert_eq!(g.check_point((4.0, 0.0)), Err(PointError::OutOfBounds));
 }
+
+/// A settled corner's last segment is judged by a segment test, or by the marks of one scan from
+/// the goal once the tests have cost enough: both ways, and a switch part-way, give the lengths
+/// of the full visibility graph.
+#[test]
+fn the_goal_is_reached_alike_by_segment_tests_and_by_its_scan() {
+    for seed in 0..12u64 {
+        let g = if seed % 2 == 0 {
+            rect_grid(40, 30, 45, seed)
+        } else {
+            random_grid(36, 28, 0.25, 200 + seed).0
+        };
+        let pts = lattice_points(&g);
+        let mut s = Stream::new(seed, 0, 0, 3);
+        for _ in 0..8 {
+            let a = pts[(s.uniform() * pts.len() as f64) as usize];
+            let b = pts[(s.uniform() * pts.len() as f64) as usize];
+            let want = plain_shortest(&g, a, b);
+            for walk in [0.0, 1.0, f64::INFINITY] {
+                let got = g.direct(a, b).or_else(|| {
+                    let mut scratch = Scratch::new(g.corners.len(), walk);
+                    g.search(a, b, &mut scratch, &|| false).unwrap()
+                });
+                match (&got, want) {
+                    (None, None) => {}
+                    (Some(f), Some(w)) => assert!(
+                        (f.length - w).abs() <= 1e-12 * w.max(1.0),
+                        "seed {seed}, walk {walk}, {a:?}->{b:?}: {} vs {w}",
+                        f.length
+                    ),
+                    _ => panic!("seed {seed}, walk {walk}, {a:?}->{b:?}: {got:?} vs {want:?}"),
+                }
+            }
+        }
+    }
+}
