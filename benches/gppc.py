@@ -17,9 +17,12 @@ entry come from the same run.
   child's ``ru_maxrss``.
 - **gapath_rs**, in a fresh interpreter per map (peak memory is that process's): ``GridMap``
   built from the map, then the queries on the fresh map (each corner's edges found on first use:
-  "fresh"), ``prepare()`` (timed), the queries again ("prepared"), and ``shortest_paths`` calls
-  of 1 000 queries each (the map's, repeated: "batch", a call's time / 1 000, the median of 3
-  calls). Times are through Python, per call, the path's array made.
+  "fresh"), ``prepare()`` (timed), the queries again ("prepared"), and batch calls of 1 000
+  queries each (the map's, repeated; a call's time / 1 000, the median of 3 calls):
+  ``shortest_paths_flat``, all paths in one array ("batch", what a service calls), and
+  ``shortest_paths``, one array a path ("batch, list"). Times are through Python, per call, the
+  paths' arrays made. A batch's time a query is a mean over the map's queries, so its ratio is
+  to the entry's mean.
 - **Judges**: every gapath_rs path goes to the GPPC validator compiled from ``DIR/startkit``
   (``validator/Anyangle_Path_Checker``, a fresh process per map: it keeps one map), and to our
   own judge of the rules (``tests/gppc_judge.py``: exact rationals). start == goal is written as
@@ -293,12 +296,17 @@ def worker_gapath(map_path, scen_path, out_path):
     goals = np.array([g for _, g, _ in qs], dtype=float).reshape(-1, 2)
     reps = -(-BATCH // max(1, len(qs)))
     starts, goals = np.tile(starts, (reps, 1))[:BATCH], np.tile(goals, (reps, 1))[:BATCH]
-    calls = []
-    for _ in range(BATCH_CALLS):
-        t = time.perf_counter_ns()
-        grid.shortest_paths(starts, goals)
-        calls.append((time.perf_counter_ns() - t) / max(1, len(starts)))
-    batch_ns = statistics.median(calls)
+
+    def batch(call):
+        times = []
+        for _ in range(BATCH_CALLS):
+            t = time.perf_counter_ns()
+            call(starts, goals)
+            times.append((time.perf_counter_ns() - t) / max(1, len(starts)))
+        return statistics.median(times)
+
+    batch_ns = batch(grid.shortest_paths_flat)  # what a service calls: one array of paths
+    batch_list_ns = batch(grid.shortest_paths)  # one array a path
     peak = vm_hwm_mb()
     Path(out_path).write_text(
         json.dumps(
@@ -309,6 +317,7 @@ def worker_gapath(map_path, scen_path, out_path):
                 "fresh_ns": fresh_t,
                 "prepared_ns": prep_t,
                 "batch_ns": batch_ns,
+                "batch_list_ns": batch_list_ns,
                 "lengths": lengths,
                 "paths": paths,
                 "peak_mb": peak,
@@ -631,6 +640,10 @@ def finish(results, the_maps, entries_dir, work):
         rows["gapath_rs batch"] = {
             "mean_us": statistics.median(o["batch_ns"] for o in ours) / 1e3,
         }
+        if all("batch_list_ns" in o for o in ours):  # saved runs from before have no list row
+            rows["gapath_rs batch, list"] = {
+                "mean_us": statistics.median(o["batch_list_ns"] for o in ours) / 1e3,
+            }
         for runner, r in runs.items():
             if runner == "gapath_rs":
                 continue
@@ -658,7 +671,8 @@ def finish(results, the_maps, entries_dir, work):
                 "prepared_median": rows["gapath_rs prepared"]["median_us"] / row["median_us"],
                 "fresh_median": rows["gapath_rs fresh"]["median_us"] / row["median_us"],
                 "fresh_mean": rows["gapath_rs fresh"]["mean_us"] / row["mean_us"],
-                "batch_mean": rows["gapath_rs batch"]["mean_us"] / row["median_us"],
+                # A batch's time a query is a mean over the map's queries: against the entry's.
+                "batch_mean": rows["gapath_rs batch"]["mean_us"] / row["mean_us"],
             }
         report["maps"][name] = {
             "size": list(occ.shape[::-1]),

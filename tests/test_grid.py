@@ -178,6 +178,14 @@ def test_batches_answer_as_single_queries():
         else:
             assert n == one.length and np.array_equal(p, one.points)
             assert path_valid(occ, p)[0]
+    # The flat form holds the same paths: empty where there is none.
+    flat_lengths, points, offsets = grid.shortest_paths_flat(starts, goals)
+    assert np.array_equal(flat_lengths, lengths, equal_nan=True) and offsets.dtype == np.int64
+    assert offsets[0] == 0 and offsets[-1] == len(points) and len(offsets) == len(starts) + 1
+    assert any(p is None for p in paths)  # the random map has unreachable pairs
+    for k, p in enumerate(paths):
+        got = points[offsets[k] : offsets[k + 1]]
+        assert (p is None and len(got) == 0) or np.array_equal(got, p)
 
 
 @pytest.mark.parametrize("name", ["arena", "maze512-32-0", "random2000-20-s2"])
@@ -302,6 +310,13 @@ def test_ros_maps_convert_between_metres_and_cells(tmp_path):
     assert lengths[1] == 0.0 and paths[1].shape == (1, 2)
     with pytest.raises(ValueError, match=r"t: goals\[0\] \(18\.0, 21\.5\) m: lies outside the map"):
         m.shortest_paths([(11.0, 21.5)], [(18.0, 21.5)])
+    flat_lengths, points, offsets = m.shortest_paths_flat(
+        [(11.0, 21.5), (10.5, 20.5)], [(13.5, 21.5), (10.5, 20.5)]
+    )
+    assert np.array_equal(flat_lengths, lengths) and list(offsets) == [0, len(path), len(path) + 1]
+    assert np.array_equal(points[: len(path)], path) and np.array_equal(points[-1], paths[1][0])
+    with pytest.raises(ValueError, match=r"goals\[0\] \(18\.0, 21\.5\) m: lies outside the map"):
+        m.shortest_paths_flat([(11.0, 21.5)], [(18.0, 21.5)])
 
 
 def test_cli_shortest(tmp_path):

@@ -157,6 +157,22 @@ class GridMap:
         lengths, paths = self._grid.shortest_paths(a, b, _limit(time_limit_s))
         return lengths, list(paths)
 
+    def shortest_paths_flat(
+        self,
+        starts: Any,
+        goals: Any,
+        time_limit_s: Optional[float] = None,
+    ) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``shortest_paths`` with every path in one array, for services that answer thousands
+        of queries a call (no Python object a path): the lengths (cell units, NaN where no path
+        exists), the points of all paths one after another ((m, 2), cell units) and the offsets
+        ((n + 1,) int64): path i is ``points[offsets[i]:offsets[i + 1]]``, empty where none
+        exists. Same errors as ``shortest_paths``."""
+        a, b = _points(starts, "starts"), _points(goals, "goals")
+        if len(a) != len(b):
+            raise ValueError(f"starts and goals: {len(a)} starts but {len(b)} goals")
+        return self._grid.shortest_paths_flat(a, b, _limit(time_limit_s))
+
     def __repr__(self) -> str:
         w, h = self.size
         return f"GridMap({w} x {h} cells, {self.corners} corners)"

@@ -234,6 +234,37 @@ class OccupancyMap:
     ) -> Tuple[np.ndarray, List[Optional[np.ndarray]]]:
         """Many queries at once (world coordinates, arrays of shape (n, 2)), in parallel with the
         GIL released: the lengths (world units, NaN where no path exists) and the paths."""
+        a, b, cells = self._batch_cells(starts, goals)
+        lengths, paths = self.grid().shortest_paths(cells[0], cells[1], time_limit_s=time_limit_s)
+        out: List[Optional[np.ndarray]] = []
+        for k, p in enumerate(paths):
+            if p is None:
+                out.append(None)
+                continue
+            w = self.to_world(p)
+            w[0], w[-1] = a[k], b[k]  # the ends exactly as given
+            out.append(w)
+        return lengths * self.resolution, out
+
+    def shortest_paths_flat(
+        self, starts: Any, goals: Any, time_limit_s: Optional[float] = None
+    ) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``shortest_paths`` with every path in one array (world coordinates): the lengths
+        (world units, NaN where no path exists), all paths' points one after another ((m, 2))
+        and the offsets ((n + 1,) int64): path i is ``points[offsets[i]:offsets[i + 1]]``,
+        empty where none exists."""
+        a, b, cells = self._batch_cells(starts, goals)
+        lengths, points, offsets = self.grid().shortest_paths_flat(
+            cells[0], cells[1], time_limit_s=time_limit_s
+        )
+        world = self.to_world(points)
+        found = offsets[1:] > offsets[:-1]
+        world[offsets[:-1][found]] = a[found]  # the ends exactly as given
+        world[offsets[1:][found] - 1] = b[found]
+        return lengths * self.resolution, world, offsets
+
+    def _batch_cells(self, starts: Any, goals: Any) -> Tuple[np.ndarray, np.ndarray, List[Any]]:
+        """A batch's world points as arrays, and in cell units (each checked, named if refused)."""
         a, b = np.asarray(starts, dtype=float), np.asarray(goals, dtype=float)
         for what, arr in (("starts", a), ("goals", b)):
             if arr.ndim != 2 or arr.shape[1] != 2:
@@ -246,16 +277,7 @@ class OccupancyMap:
             )
             for w, arr in (("starts", a), ("goals", b))
         ]
-        lengths, paths = self.grid().shortest_paths(cells[0], cells[1], time_limit_s=time_limit_s)
-        out: List[Optional[np.ndarray]] = []
-        for k, p in enumerate(paths):
-            if p is None:
-                out.append(None)
-                continue
-            w = self.to_world(p)
-            w[0], w[-1] = a[k], b[k]  # the ends exactly as given
-            out.append(w)
-        return lengths * self.resolution, out
+        return a, b, cells
 
     def to_costmap(
         self,

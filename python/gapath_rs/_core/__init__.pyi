@@ -95,6 +95,12 @@ class Grid:
         goals: npt.NDArray[np.float64],
         time_limit_s: Optional[float] = None,
     ) -> Tuple[npt.NDArray[np.float64], List[Optional[npt.NDArray[np.float64]]]]: ...
+    def shortest_paths_flat(
+        self,
+        starts: npt.NDArray[np.float64],
+        goals: npt.NDArray[np.float64],
+        time_limit_s: Optional[float] = None,
+    ) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.int64]]: ...
 
 @final
 class Environment:

@@ -101,6 +101,47 @@ fn path_array<'py>(py: Python<'py>, f: &Found) -> Bound<'py, numpy::PyArray2<f64
         .into_pyarray(py)
 }
 
+impl PyGrid {
+    /// The queries of a batch, checked and answered (GIL released, rayon across queries).
+    fn batch(
+        &self,
+        py: Python<'_>,
+        starts: &PyReadonlyArray2<'_, f64>,
+        goals: &PyReadonlyArray2<'_, f64>,
+        time_limit_s: Option<f64>,
+    ) -> PyResult<Vec<Option<Found>>> {
+        let (a, b) = (self.points("starts", starts)?, self.points("goals", goals)?);
+        if a.len() != b.len() {
+            return Err(err(format!(
+                "starts and goals: {} starts but {} goals",
+                a.len(),
+                b.len()
+            )));
+        }
+        check_limit(time_limit_s)?;
+        let queries: Vec<(Pt, Pt)> = a.into_iter().zip(b).collect();
+        let (over, watch) = (Deadline::new(time_limit_s), SignalWatch::new(py)?);
+        let halted = || over.passed() || watch.check();
+        let grid = &self.grid;
+        let found = watch.run(py, || {
+            guarded("Grid.shortest_paths", || {
+                grid.shortest_many(&queries, &halted)
+            })
+        })?;
+        watch
+            .outcome(found)?
+            .map_err(|_| over.error("Grid.shortest_paths"))
+    }
+}
+
+/// A batch's lengths: NaN where no path exists.
+fn lengths_of(found: &[Option<Found>]) -> Vec<f64> {
+    found
+        .iter()
+        .map(|f| f.as_ref().map_or(f64::NAN, |f| f.length))
+        .collect()
+}
+
 #[pymethods]
 impl PyGrid {
     #[new]
@@ -209,39 +250,48 @@ impl PyGrid {
         Bound<'py, PyArray1<f64>>,
         Vec<Option<Bound<'py, numpy::PyArray2<f64>>>>,
     )> {
-        let (a, b) = (
-            self.points("starts", &starts)?,
-            self.points("goals", &goals)?,
-        );
-        if a.len() != b.len() {
-            return Err(err(format!(
-                "starts and goals: {} starts but {} goals",
-                a.len(),
-                b.len()
-            )));
-        }
-        check_limit(time_limit_s)?;
-        let queries: Vec<(Pt, Pt)> = a.into_iter().zip(b).collect();
-        let (over, watch) = (Deadline::new(time_limit_s), SignalWatch::new(py)?);
-        let halted = || over.passed() || watch.check();
-        let grid = &self.grid;
-        let found = watch.run(py, || {
-            guarded("Grid.shortest_paths", || {
-                grid.shortest_many(&queries, &halted)
-            })
-        })?;
-        let found = watch
-            .outcome(found)?
-            .map_err(|_| over.error("Grid.shortest_paths"))?;
-        let lengths: Vec<f64> = found
-            .iter()
-            .map(|f| f.as_ref().map_or(f64::NAN, |f| f.length))
-            .collect();
+        let found = self.batch(py, &starts, &goals, time_limit_s)?;
         let paths = found
             .iter()
             .map(|f| f.as_ref().map(|f| path_array(py, f)))
             .collect();
-        Ok((lengths.into_pyarray(py), paths))
+        Ok((lengths_of(&found).into_pyarray(py), paths))
+    }
+
+    /// [`PyGrid::shortest_paths`] with the paths in three arrays: (lengths; every path's points
+    /// one after another, (m, 2); offsets, (n + 1,) int64: path i is points[offsets[i]:offsets[i +
+    /// 1]], empty where none exists).
+    #[pyo3(signature = (starts, goals, time_limit_s=None))]
+    #[allow(clippy::type_complexity)] // a triple of what Python gets back
+    fn shortest_paths_flat<'py>(
+        &self,
+        py: Python<'py>,
+        starts: PyReadonlyArray2<'py, f64>,
+        goals: PyReadonlyArray2<'py, f64>,
+        time_limit_s: Option<f64>,
+    ) -> PyResult<(
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, numpy::PyArray2<f64>>,
+        Bound<'py, PyArray1<i64>>,
+    )> {
+        let found = self.batch(py, &starts, &goals, time_limit_s)?;
+        let mut offsets = Vec::with_capacity(found.len() + 1);
+        offsets.push(0i64);
+        let mut flat = Vec::new();
+        for f in &found {
+            if let Some(f) = f {
+                flat.extend(f.path.iter().flat_map(|p| [p.0, p.1]));
+            }
+            offsets.push((flat.len() / 2) as i64);
+        }
+        let points = numpy::ndarray::Array2::from_shape_vec((flat.len() / 2, 2), flat)
+            .expect("two coordinates a point")
+            .into_pyarray(py);
+        Ok((
+            lengths_of(&found).into_pyarray(py),
+            points,
+            offsets.into_pyarray(py),
+        ))
     }
 
     fn __repr__(&self) -> String {
