@@ -169,8 +169,12 @@ def test_batches_answer_as_single_queries():
     pts = np.array(lattice(occ), dtype=float)
     idx = rng.integers(len(pts), size=(120, 2))
     starts, goals = pts[idx[:, 0]], pts[idx[:, 1]]
-    lengths, paths = grid.shortest_paths(starts, goals)
+    lazy, _ = grid.shortest_paths(starts, goals)
+    # Prepared, a small grid answers by its corner table: where several paths are equally short
+    # it may return another of them, so lengths agree to rounding.
     assert grid.prepare() > 0
+    lengths, paths = grid.shortest_paths(starts, goals)
+    np.testing.assert_allclose(lengths, lazy, rtol=1e-12)
     for a, b, n, p in zip(starts, goals, lengths, paths):
         one = grid.shortest_path(a, b)
         if one is None:

@@ -107,8 +107,11 @@ class GridMap:
 
     def prepare(self, time_limit_s: Optional[float] = None) -> int:
         """Finds every corner's edges now, on the core's threads (GIL released); returns how many
-        (each counted at both ends). Queries give the same answers either way; prepared, none
-        pays for edges. TimeoutError past ``time_limit_s`` seconds (the edges found stay);
+        (each counted at both ends). Prepared, no query pays for edges, and a small grid (at
+        most 1 024 corners) also gets a table of the shortest distance between every two corners
+        (12 bytes a pair), which answers the queries that a search would answer slowly: the
+        same lengths (to rounding), though where several paths are equally short it may return
+        another of them. TimeoutError past ``time_limit_s`` seconds (the edges found stay);
         MemoryError when they would not fit in this machine's memory (estimated first from a
         sample of corners: a map of scattered single cells can have millions of corners)."""
         return int(self._grid.prepare(_limit(time_limit_s)))

@@ -146,6 +146,18 @@ pub struct Grid {
     pub(crate) corners: Vec<Corner>,
     pub(crate) edges: Vec<OnceLock<Edges>>,
     pub(crate) scratch: Mutex<Vec<Scratch>>,
+    // A small grid's corner table, once prepared (`grid_table`).
+    pub(crate) table: OnceLock<Table>,
+}
+
+/// The shortest distance between every two corners (row-major, n × n; infinite where out of
+/// reach) and the corner after the first on the way (`next[s * n + g]`).
+pub(crate) struct Table {
+    pub(crate) n: usize,
+    pub(crate) dist: Box<[f64]>,
+    pub(crate) next: Box<[u32]>,
+    // Whether a query tries the search within a thin ellipse first (most paths near straight).
+    pub(crate) search_first: bool,
 }
 
 /// A corner's taut edges, sorted by direction counter-clockwise from its blocked cell's, so that
@@ -297,6 +309,7 @@ impl Grid {
             corners: Vec::new(),
             edges: Vec::new(),
             scratch: Mutex::new(Vec::new()),
+            table: OnceLock::new(),
         };
         for y in 0..hi {
             g.row_runs.push(g.runs.len() as u32);

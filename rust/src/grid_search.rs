@@ -18,6 +18,10 @@ const PREPARE_SAMPLE: u32 = 64;
 /// Bytes an edge takes: its end (u32, two i32) and direction (f32).
 const EDGE_BYTES: f64 = 16.0;
 
+/// Sample queries that decide whether a small grid asks its table first (see
+/// `near_straight_share`).
+const SAMPLE_QUERIES: usize = 32;
+
 /// How many settled nodes between two looks at `halted`.
 const HALT_EVERY: usize = 256;
 
@@ -61,9 +65,10 @@ impl PartialOrd for Open {
 }
 
 impl Grid {
-    /// Finds every corner's edges now, in parallel: Ok(the number of edges, each counted at both
-    /// ends), Ok(None) when `halted` said stop first (the edges found so far are kept), Err when
-    /// the edges would not fit in this machine's memory (estimated from a sample of corners).
+    /// Finds every corner's edges now, in parallel, and a small grid's corner table
+    /// (`grid_table`): Ok(the number of edges, each counted at both ends), Ok(None) when `halted`
+    /// said stop first (the edges found so far are kept), Err when the edges would not fit in
+    /// this machine's memory (estimated from a sample of corners).
     pub fn prepare(&self, halted: &(dyn Fn() -> bool + Sync)) -> Result<Option<usize>, String> {
         let n = self.corners.len() as u32;
         if n == 0 {
@@ -86,7 +91,8 @@ impl Grid {
             }
             self.edges_of(c);
         });
-        if stop.into_inner() {
+        let search_first = || self.near_straight_share() >= 0.5;
+        if stop.into_inner() || !self.build_table(&search_first, halted)? {
             return Ok(None);
         }
         Ok(Some(self.edges_found()))
@@ -202,8 +208,15 @@ impl Grid {
         s: &mut Scratch,
         halted: &dyn Fn() -> bool,
     ) -> Result<Option<Found>, Halted> {
-        // Near-straight paths are settled by searches pruned to growing ellipses.
         let mut bound = dist(a, b) * FIRST_BOUND + 2.0;
+        // A small grid whose paths mostly wind asks its table at once.
+        if self.table.get().is_some_and(|t| !t.search_first) {
+            let answer = self.by_table(a, b, bound, &mut s.visible);
+            return Ok(answer
+                .and_then(|a| a)
+                .map(|(path, length)| Found { path, length }));
+        }
+        // Near-straight paths are settled by searches pruned to growing ellipses.
         for _ in 0..PRUNED_TRIES {
             let e = Ellipse::new(a, b, bound);
             let (found, complete) = self.search_within(a, b, Some(&e), bound, s, halted)?;
@@ -212,6 +225,10 @@ impl Grid {
                 None if complete => return Ok(None),
                 None => bound *= GROW_BOUND,
             }
+        }
+        // Then a small grid's table, where a search would settle most of its corners.
+        if let Some(answer) = self.by_table(a, b, bound, &mut s.visible) {
+            return Ok(answer.map(|(path, length)| Found { path, length }));
         }
         // Then one search unpruned from the start's corners in the last ellipse: its length L
         // bounds the shortest, whose corners lie in the ellipse of bound L.
@@ -361,6 +378,37 @@ impl Grid {
         path.push(a);
         path.reverse();
         Ok((Some(Found { path, length: best }), !cut))
+    }
+
+    /// The share of sample queries (between corners spread over the grid, not in sight of each
+    /// other) that the first search, within a thin ellipse, answers: paths near straight.
+    fn near_straight_share(&self) -> f64 {
+        let n = self.corners.len();
+        let (mut tried, mut answered) = (0usize, 0usize);
+        let mut s = self.take_scratch();
+        for k in 0..SAMPLE_QUERIES {
+            let (a, b) = (
+                self.point((k * n / SAMPLE_QUERIES) as u32),
+                self.point(((k * n / SAMPLE_QUERIES + n / 2) % n) as u32),
+            );
+            if self.direct(a, b).is_some() {
+                continue;
+            }
+            let bound = dist(a, b) * FIRST_BOUND + 2.0;
+            let e = Ellipse::new(a, b, bound);
+            tried += 1;
+            if let Ok((found, complete)) =
+                self.search_within(a, b, Some(&e), bound, &mut s, &|| false)
+            {
+                answered += usize::from(found.is_some() || complete);
+            }
+        }
+        self.give_scratch(s);
+        if tried == 0 {
+            1.0
+        } else {
+            answered as f64 / tried as f64
+        }
     }
 
     /// Many queries at once, in parallel: one answer per (start, goal), in order; Err(Halted) when

@@ -23,6 +23,7 @@ pub mod geometry;
 pub mod grid;
 pub mod grid_edges;
 pub mod grid_search;
+pub mod grid_table;
 pub mod hypervolume;
 pub mod memo;
 pub mod metrics;

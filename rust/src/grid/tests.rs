@@ -1,4 +1,5 @@
 use super::*;
+use crate::grid_search::Found;
 use crate::rng::Stream;
 
 fn random_grid(w: usize, h: usize, fill: f64, seed: u64) -> (Grid, Vec<bool>) {
@@ -136,6 +137,38 @@ fn the_scan_sees_exactly_what_segment_tests_see() {
     }
 }
 
+/// `got` is the shortest path from `a` to `b` when its length is the full visibility graph's,
+/// every segment is free and its ends leave and reach their points as the rules allow.
+fn assert_shortest(g: &Grid, a: Pt, b: Pt, got: &Option<Found>, what: &str) {
+    let want = plain_shortest(g, a, b);
+    match (got, want) {
+        (None, None) => {}
+        (Some(f), Some(w)) => {
+            assert!(
+                (f.length - w).abs() <= 1e-12 * w.max(1.0),
+                "{what} {a:?}->{b:?}: {} vs {w}",
+                f.length
+            );
+            let mut len = 0.0;
+            for k in 1..f.path.len() {
+                let (p, q) = (f.path[k - 1], f.path[k]);
+                assert!(g.segment_free(p, q), "{what}: {p:?}->{q:?} blocked");
+                len += dist(p, q);
+            }
+            assert!((len - f.length).abs() <= 1e-12 * len.max(1.0));
+            let n = f.path.len();
+            if n >= 2 {
+                let (d0, d1) = (
+                    (f.path[1].0 - a.0, f.path[1].1 - a.1),
+                    (b.0 - f.path[n - 2].0, b.1 - f.path[n - 2].1),
+                );
+                assert!(g.end_allows(a, d0) && g.end_allows(b, (-d1.0, -d1.1)));
+            }
+        }
+        _ => panic!("{what} {a:?}->{b:?}: {got:?} vs {want:?}"),
+    }
+}
+
 #[test]
 fn searches_give_the_lengths_of_the_full_visibility_graph() {
     for seed in 0..60u64 {
@@ -147,35 +180,49 @@ fn searches_give_the_lengths_of_the_full_visibility_graph() {
             let a = pts[(s.uniform() * pts.len() as f64) as usize];
             let b = pts[(s.uniform() * pts.len() as f64) as usize];
             let got = g.shortest(a, b, &|| false).unwrap();
-            let want = plain_shortest(&g, a, b);
-            match (&got, want) {
-                (None, None) => {}
-                (Some(f), Some(w)) => {
+            assert_shortest(&g, a, b, &got, &format!("seed {seed}"));
+        }
+    }
+}
+
+/// A small prepared grid answers by its corner table, asked first or after a search within a
+/// thin ellipse: the same lengths, paths as free, and no point passed straight through.
+#[test]
+fn the_corner_table_gives_the_lengths_of_the_full_visibility_graph() {
+    for seed in 0..16u64 {
+        for search_first in [false, true] {
+            let g = if seed % 2 == 0 {
+                rect_grid(30, 24, 30, 40 + seed)
+            } else {
+                random_grid(24, 20, [0.2, 0.35][seed as usize % 4 / 2], 300 + seed).0
+            };
+            assert!(g.build_table(&|| search_first, &|| false).unwrap());
+            assert!(g
+                .table
+                .get()
+                .is_some_and(|t| t.search_first == search_first));
+            let pts = lattice_points(&g);
+            let mut s = Stream::new(seed, 0, 0, 4);
+            for _ in 0..10 {
+                let a = pts[(s.uniform() * pts.len() as f64) as usize];
+                let b = pts[(s.uniform() * pts.len() as f64) as usize];
+                let got = g.shortest(a, b, &|| false).unwrap();
+                assert_shortest(&g, a, b, &got, &format!("table, seed {seed}"));
+                for w in got.iter().flat_map(|f| f.path.windows(3)) {
+                    let u = (w[1].0 - w[0].0, w[1].1 - w[0].1);
+                    let v = (w[2].0 - w[1].0, w[2].1 - w[1].1);
                     assert!(
-                        (f.length - w).abs() <= 1e-12 * w.max(1.0),
-                        "seed {seed} {a:?}->{b:?}: {} vs {w}",
-                        f.length
+                        cross(u, v) != 0.0,
+                        "seed {seed}: straight through {:?}",
+                        w[1]
                     );
-                    let mut len = 0.0;
-                    for k in 1..f.path.len() {
-                        let (p, q) = (f.path[k - 1], f.path[k]);
-                        assert!(g.segment_free(p, q), "seed {seed}: {p:?}->{q:?} blocked");
-                        len += dist(p, q);
-                    }
-                    assert!((len - f.length).abs() <= 1e-12 * len.max(1.0));
-                    let n = f.path.len();
-                    if n >= 2 {
-                        let (d0, d1) = (
-                            (f.path[1].0 - a.0, f.path[1].1 - a.1),
-                            (b.0 - f.path[n - 2].0, b.1 - f.path[n - 2].1),
-                        );
-                        assert!(g.end_allows(a, d0) && g.end_allows(b, (-d1.0, -d1.1)));
-                    }
                 }
-                _ => panic!("seed {seed} {a:?}->{b:?}: {got:?} vs {want:?}"),
             }
         }
     }
+    // prepare() builds it on a small grid.
+    let g = rect_grid(30, 24, 30, 1);
+    assert!(g.prepare(&|| false).unwrap().is_some() && g.table.get().is_some());
 }
 
 #[test]
@@ -191,7 +238,15 @@ fn prepared_and_lazy_edges_and_batches_agree() {
         .collect();
     let h = Grid::new(24, 20, &cells).unwrap();
     assert!(h.prepare(&|| false).unwrap().unwrap() > 0);
-    assert_eq!(h.shortest_many(&qs, &|| false).unwrap(), lazy);
+    // The prepared grid answers by its table: the same lengths, each path judged as shortest.
+    let batch = h.shortest_many(&qs, &|| false).unwrap();
+    for ((&(a, b), got), one) in qs.iter().zip(&batch).zip(&lazy) {
+        assert_eq!(
+            got.as_ref().map(|f| f.length),
+            one.as_ref().map(|f| f.length)
+        );
+        assert_shortest(&h, a, b, got, "batch");
+    }
 }
 
 #[test]
