@@ -36,7 +36,6 @@ from ._core import Grid, GridPath  # the compiled engine: this module has no pur
 __all__ = ["GridMap", "GridPath"]
 
 Point = Tuple[float, float]
-_PLAIN = (float, int)  # exactly these types (a bool is not a coordinate)
 
 
 def _limit(time_limit_s: Optional[float]) -> Optional[float]:
@@ -125,21 +124,10 @@ class GridMap:
         """The shortest path from ``start`` to ``goal`` (cell units), or None when the goal cannot
         be reached. ValueError naming the point when one is illegal; TimeoutError past
         ``time_limit_s`` seconds; Ctrl-C raises KeyboardInterrupt."""
-        if (  # the common case, straight to the core (its checks cost as much as the query)
-            time_limit_s is None
-            and type(start) is tuple
-            and type(goal) is tuple
-            and len(start) == 2
-            and len(goal) == 2
-            and type(start[0]) in _PLAIN
-            and type(start[1]) in _PLAIN
-            and type(goal[0]) in _PLAIN
-            and type(goal[1]) in _PLAIN
-        ):
-            try:
-                return self._grid.shortest_path(start, goal)
-            except OverflowError:
-                pass  # an int too large for a float: the checks below say which
+        if time_limit_s is None:  # the common case: plain tuples, checked by the core alone
+            found = self._grid.shortest_path_plain(start, goal)
+            if found is not NotImplemented:
+                return found
         a, b = _point(start, "start"), _point(goal, "goal")
         return self._grid.shortest_path(a, b, _limit(time_limit_s))
 

@@ -89,6 +89,7 @@ class Grid:
     def shortest_path(
         self, start: _Point, goal: _Point, time_limit_s: Optional[float] = None
     ) -> Optional[GridPath]: ...
+    def shortest_path_plain(self, start: object, goal: object) -> Any: ...
     def shortest_paths(
         self,
         starts: npt.NDArray[np.float64],

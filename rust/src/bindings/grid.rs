@@ -1,9 +1,10 @@
 //! The grid-map engine, as `gapath_rs._core.Grid`: exact any-angle shortest paths by the GPPC
 //! rules, one query or a batch (GIL released, rayon across queries).
 
-use numpy::{IntoPyArray, PyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{IntoPyArray, PyArray1, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyMemoryError;
 use pyo3::prelude::*;
+use pyo3::types::{PyFloat, PyInt, PyTuple};
 
 use super::conversion::{check_limit, err, guarded, Deadline, SignalWatch};
 use crate::grid::{Grid, GridError, PointError, Pt};
@@ -68,6 +69,34 @@ fn explain(what: &str, p: Pt, e: PointError) -> PyErr {
 }
 
 impl PyGrid {
+    /// One query, its points checked: the straight line with the GIL held, a search without.
+    fn query(
+        &self,
+        py: Python<'_>,
+        start: Pt,
+        goal: Pt,
+        time_limit_s: Option<f64>,
+    ) -> PyResult<Option<PyGridPath>> {
+        let (a, b) = (self.check("start", start)?, self.check("goal", goal)?);
+        check_limit(time_limit_s)?;
+        let answer = |f: Found| PyGridPath {
+            points: path_array(py, &f).unbind(),
+            length: f.length,
+        };
+        // A straight line is tested with the GIL held: it costs less than releasing it.
+        if let Some(f) = self.grid.direct(a, b) {
+            return Ok(Some(answer(f)));
+        }
+        let (over, watch) = (Deadline::new(time_limit_s), SignalWatch::new(py)?);
+        let halted = || over.passed() || watch.check();
+        let grid = &self.grid;
+        let found = py.detach(|| guarded("Grid.shortest_path", || grid.searched(a, b, &halted)))?;
+        match watch.outcome(found)? {
+            Ok(f) => Ok(f.map(answer)),
+            Err(_) => Err(over.error("Grid.shortest_path")),
+        }
+    }
+
     fn check(&self, what: &str, p: Pt) -> PyResult<Pt> {
         self.grid.check_point(p).map_err(|e| explain(what, p, e))?;
         Ok(p)
@@ -95,10 +124,36 @@ impl PyGrid {
 }
 
 fn path_array<'py>(py: Python<'py>, f: &Found) -> Bound<'py, numpy::PyArray2<f64>> {
-    let flat: Vec<f64> = f.path.iter().flat_map(|p| [p.0, p.1]).collect();
-    numpy::ndarray::Array2::from_shape_vec((f.path.len(), 2), flat)
-        .expect("two coordinates a point")
-        .into_pyarray(py)
+    // Filled in place: no Rust buffer handed over to numpy (one object less a query).
+    let a = numpy::PyArray2::<f64>::zeros(py, [f.path.len(), 2], false);
+    // SAFETY: the array was made just above, is C-contiguous and no one else holds it.
+    let out = unsafe { a.as_slice_mut() }.expect("a new array is contiguous");
+    for (o, p) in out.chunks_exact_mut(2).zip(&f.path) {
+        (o[0], o[1]) = (p.0, p.1);
+    }
+    a
+}
+
+/// A point given as a tuple of two Python floats or ints (not bools), if it is one.
+fn plain_point(p: &Bound<'_, PyAny>) -> Option<Pt> {
+    let t = p.cast_exact::<PyTuple>().ok()?;
+    if t.len() != 2 {
+        return None;
+    }
+    let coordinate = |v: Bound<'_, PyAny>| -> Option<f64> {
+        if let Ok(f) = v.cast_exact::<PyFloat>() {
+            Some(f.value())
+        } else if v.is_exact_instance_of::<PyInt>() {
+            // An int too large for a float is left to the checks, which name it.
+            v.extract::<f64>().ok()
+        } else {
+            None
+        }
+    };
+    Some((
+        coordinate(t.get_item(0).ok()?)?,
+        coordinate(t.get_item(1).ok()?)?,
+    ))
 }
 
 impl PyGrid {
@@ -215,26 +270,22 @@ impl PyGrid {
         goal: (f64, f64),
         time_limit_s: Option<f64>,
     ) -> PyResult<Option<PyGridPath>> {
-        let (a, b) = (self.check("start", start)?, self.check("goal", goal)?);
-        check_limit(time_limit_s)?;
-        let answer = |f: Found| PyGridPath {
-            points: path_array(py, &f).unbind(),
-            length: f.length,
-        };
-        // A straight line is tested with the GIL held: it costs less than releasing it.
-        if let Some(f) = self.grid.direct(a, b) {
-            return Ok(Some(answer(f)));
-        }
-        let (over, watch) = (Deadline::new(time_limit_s), SignalWatch::new(py)?);
-        let halted = || over.passed() || watch.check();
-        let grid = &self.grid;
-        let found = py.detach(|| guarded("Grid.shortest_path", || grid.searched(a, b, &halted)))?;
-        match watch.outcome(found)? {
-            Ok(f) => Ok(f.map(answer)),
-            Err(_) => Err(over.error("Grid.shortest_path")),
-        }
+        self.query(py, start, goal, time_limit_s)
     }
 
+    /// [`PyGrid::shortest_path`] with no time limit when both points are tuples of two floats or
+    /// ints; NotImplemented for anything else (the caller's checks then name what is wrong).
+    fn shortest_path_plain<'py>(
+        &self,
+        py: Python<'py>,
+        start: &Bound<'py, PyAny>,
+        goal: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (Some(a), Some(b)) = (plain_point(start), plain_point(goal)) else {
+            return Ok(py.NotImplemented().into_bound(py));
+        };
+        Ok(self.query(py, a, b, None)?.into_pyobject(py)?.into_any())
+    }
     /// Many queries at once (GIL released, rayon across queries): `starts` and `goals` (n, 2)
     /// arrays; returns (lengths, a float64 array with NaN where no path exists; paths, a list of
     /// (k, 2) arrays or None).
