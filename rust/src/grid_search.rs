@@ -418,10 +418,34 @@ impl Grid {
         queries: &[(Pt, Pt)],
         halted: &(dyn Fn() -> bool + Sync),
     ) -> Result<Vec<Option<Found>>, Halted> {
+        // One scratch a piece of work, not a query: the pool's lock is shared by the threads.
         queries
             .par_iter()
             .with_min_len(4)
-            .map(|&(a, b)| self.shortest(a, b, halted))
+            .map_init(
+                || Lease(self, Some(self.take_scratch())),
+                |lease, &(a, b)| match self.direct(a, b) {
+                    Some(found) => Ok(Some(found)),
+                    None => self.search(a, b, lease.scratch(), halted),
+                },
+            )
             .collect()
+    }
+}
+
+/// A scratch taken from a grid's pool, given back when dropped.
+struct Lease<'g>(&'g Grid, Option<Scratch>);
+
+impl Lease<'_> {
+    fn scratch(&mut self) -> &mut Scratch {
+        self.1.as_mut().expect("held until dropped")
+    }
+}
+
+impl Drop for Lease<'_> {
+    fn drop(&mut self) {
+        if let Some(s) = self.1.take() {
+            self.0.give_scratch(s);
+        }
     }
 }
