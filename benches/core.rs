@@ -230,7 +230,49 @@ fn grid_queries(c: &mut Criterion) {
     g.bench_function("200 queries, batch", |b| {
         b.iter(|| grid.shortest_many(&qs, &|| false).unwrap().len())
     });
+    // A small grid (under 1 024 corners) answers by its corner table once prepared.
+    let (small, qs) = small_grid();
+    g.bench_function("200 queries, small grid, searched", |b| {
+        b.iter(|| {
+            qs.iter()
+                .filter(|(a, z)| matches!(small.shortest(*a, *z, &|| false), Ok(Some(_))))
+                .count()
+        })
+    });
+    small.prepare(&|| false).unwrap();
+    g.bench_function("200 queries, small grid, corner table", |b| {
+        b.iter(|| {
+            qs.iter()
+                .filter(|(a, z)| matches!(small.shortest(*a, *z, &|| false), Ok(Some(_))))
+                .count()
+        })
+    });
     g.finish();
+}
+
+/// A 512×512 grid of 60 blocked rectangles (8–64 cells a side: a few hundred corners) and 200
+/// queries between random free cell corners.
+fn small_grid() -> (gapath_rs::grid::Grid, Vec<Query>) {
+    let n = 512;
+    let mut s = Stream::new(12, 0, 0, 97);
+    let mut cells = vec![false; n * n];
+    for _ in 0..60 {
+        let (w, h) = (8 + s.below(57), 8 + s.below(57));
+        let (x, y) = (s.below(n - w), s.below(n - h));
+        for r in y..y + h {
+            cells[r * n + x..r * n + x + w].fill(true);
+        }
+    }
+    let grid = gapath_rs::grid::Grid::new(n, n, &cells).unwrap();
+    assert!(grid.corner_count() < 1024);
+    let mut free = || loop {
+        let (x, y) = (s.below(n), s.below(n));
+        if !cells[y * n + x] {
+            return (x as f64, y as f64);
+        }
+    };
+    let qs = (0..200).map(|_| (free(), free())).collect();
+    (grid, qs)
 }
 
 /// What is tuned by hand: the roadmap query cold (a fresh environment's first) and with every

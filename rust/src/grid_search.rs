@@ -1,16 +1,17 @@
 //! The queries on a grid's visibility graph (`crate::grid`): an A* over the convex corners within
-//! an ellipse a little longer than the straight line, widened until the path found lies within it;
-//! batches of queries in parallel; every corner's edges found at once (`Grid::prepare`).
+//! an ellipse a little longer than the straight line, widened until the path found lies within it
+//! (or a small grid's corner table, `crate::grid_table`); batches of queries in parallel; every
+//! corner's edges found at once (`Grid::prepare`).
 //!
 //! Twin: none; judged with `crate::grid` by its tests (Dijkstra over the full visibility graph).
 
-use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 use rayon::prelude::*;
 
 use crate::grid::{dist, quadrant_allows, Ellipse, Grid, Pt, Scratch};
 use crate::grid_edges::Arc;
+use crate::grid_table::Open;
 
 /// Corners whose edges `prepare` finds first, to estimate the memory of all of them.
 const PREPARE_SAMPLE: u32 = 64;
@@ -47,21 +48,6 @@ pub struct Halted;
 pub struct Found {
     pub path: Vec<Pt>,
     pub length: f64,
-}
-
-#[derive(PartialEq)]
-struct Open(f64, u32);
-impl Eq for Open {}
-impl Ord for Open {
-    fn cmp(&self, o: &Self) -> Ordering {
-        // Smallest f first, then the smallest node (a fixed order on ties).
-        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
-    }
-}
-impl PartialOrd for Open {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
 }
 
 impl Grid {

@@ -21,9 +21,10 @@ use crate::grid::{cross, dist, quadrant_allows, Ellipse, Grid, Pt, Table};
 const TABLE_CORNERS: usize = 1024;
 const TABLE_WORK: usize = 20_000_000;
 
-/// A corner on Dijkstra's open list: its distance, then its id (a fixed order on ties).
+/// A corner on an open list (Dijkstra's here, the search's A*): its key (distance, or f), then
+/// its id; the smallest key first, then the smallest id (a fixed order on ties).
 #[derive(PartialEq)]
-struct Open(f64, u32);
+pub(crate) struct Open(pub(crate) f64, pub(crate) u32);
 impl Eq for Open {}
 impl Ord for Open {
     fn cmp(&self, o: &Self) -> Ordering {

@@ -286,6 +286,7 @@ impl PyGrid {
         };
         Ok(self.query(py, a, b, None)?.into_pyobject(py)?.into_any())
     }
+
     /// Many queries at once (GIL released, rayon across queries): `starts` and `goals` (n, 2)
     /// arrays; returns (lengths, a float64 array with NaN where no path exists; paths, a list of
     /// (k, 2) arrays or None).
