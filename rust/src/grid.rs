@@ -166,21 +166,13 @@ pub(crate) struct Edges {
     pub(crate) to: Box<[Edge]>,
 }
 
-/// An edge: its far corner, that corner's point (at hand: the search reads no other corner's
-/// record) and its direction, in `grid_edges::diamond` units from the blocked cell's, in [0, 4)
-/// (f32: it only picks candidates, exact tests decide).
+/// An edge, 8 bytes: its far corner and its direction, in `grid_edges::diamond` units from the
+/// blocked cell's, in [0, 4) (f32: it only picks candidates, exact tests decide). The far
+/// corner's point is in the search's node for it, read anyway.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Edge {
     pub(crate) to: u32,
-    pub(crate) x: i32,
-    pub(crate) y: i32,
     pub(crate) turn: f32,
-}
-
-impl Edge {
-    pub(crate) fn point(self) -> Pt {
-        (self.x as f64, self.y as f64)
-    }
 }
 
 /// Why a grid cannot be built.
@@ -202,7 +194,7 @@ impl std::fmt::Display for GridError {
 
 /// Bytes a corner takes in the grid (its edges' slot) and in one search's memory.
 const CORNER_BYTES: u64 = 64;
-const SCRATCH_BYTES: u64 = 24;
+const SCRATCH_BYTES: u64 = 32;
 
 /// Why a query point is refused.
 #[derive(Debug, Clone, PartialEq)]
@@ -222,7 +214,8 @@ pub(crate) struct Scratch {
     pub(crate) goal_walk_per_corner: f64,
 }
 
-/// One corner's state in a search (`g` valid when `seen` is its stamp), 24 bytes.
+/// One corner's state in a search (`g` valid when `seen` is its stamp) and its point, 32 bytes:
+/// relaxing an edge reads one cache line for its far corner.
 #[derive(Clone, Copy, Default)]
 pub(crate) struct Node {
     pub(crate) g: f64,
@@ -231,13 +224,28 @@ pub(crate) struct Node {
     pub(crate) parent: u32,
     // The goal is in sight of this corner, by a taut last segment's end (valid when the stamp).
     pub(crate) sees_goal: u32,
+    pub(crate) x: i32,
+    pub(crate) y: i32,
+}
+
+impl Node {
+    pub(crate) fn point(&self) -> Pt {
+        (self.x as f64, self.y as f64)
+    }
 }
 
 impl Scratch {
-    pub(crate) fn new(n: usize, goal_walk_per_corner: f64) -> Scratch {
+    pub(crate) fn new(corners: &[Corner], goal_walk_per_corner: f64) -> Scratch {
         Scratch {
             stamp: 0,
-            nodes: vec![Node::default(); n],
+            nodes: corners
+                .iter()
+                .map(|k| Node {
+                    x: k.x,
+                    y: k.y,
+                    ..Node::default()
+                })
+                .collect(),
             visible: Vec::new(),
             goal_walk_per_corner,
         }
@@ -245,7 +253,9 @@ impl Scratch {
     pub(crate) fn next(&mut self) -> u32 {
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {
-            self.nodes.fill(Node::default());
+            for node in &mut self.nodes {
+                (node.seen, node.closed, node.sees_goal) = (0, 0, 0);
+            }
             self.stamp = 1;
         }
         self.stamp

@@ -60,14 +60,9 @@ impl Grid {
             Edges {
                 to: v
                     .iter()
-                    .map(|x| {
-                        let k = self.corners[x.1 as usize];
-                        Edge {
-                            to: x.1,
-                            x: k.x,
-                            y: k.y,
-                            turn: x.0 as f32,
-                        }
+                    .map(|x| Edge {
+                        to: x.1,
+                        turn: x.0 as f32,
                     })
                     .collect(),
             }

@@ -16,8 +16,8 @@ use crate::grid_table::Open;
 /// Corners whose edges `prepare` finds first, to estimate the memory of all of them.
 const PREPARE_SAMPLE: u32 = 64;
 
-/// Bytes an edge takes: its end (u32, two i32) and direction (f32).
-const EDGE_BYTES: f64 = 16.0;
+/// Bytes an edge takes: its end (u32) and direction (f32).
+const EDGE_BYTES: f64 = 8.0;
 
 /// Sample queries that decide whether a small grid asks its table first (see
 /// `near_straight_share`).
@@ -93,12 +93,11 @@ impl Grid {
     }
 
     fn take_scratch(&self) -> Scratch {
-        let n = self.corners.len();
         self.scratch
             .lock()
             .unwrap_or_else(|p| p.into_inner())
             .pop()
-            .unwrap_or_else(|| Scratch::new(n, GOAL_WALK_PER_CORNER))
+            .unwrap_or_else(|| Scratch::new(&self.corners, GOAL_WALK_PER_CORNER))
     }
 
     fn give_scratch(&self, s: Scratch) {
@@ -333,7 +332,7 @@ impl Grid {
                 if next.closed == stamp {
                     continue;
                 }
-                let q = edge.point();
+                let q = next.point();
                 if !self.taut_turn(c, from, q) {
                     continue;
                 }

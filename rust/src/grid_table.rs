@@ -107,7 +107,7 @@ impl Grid {
             let here = self.point(u);
             for e in self.edges_of(u).to.iter() {
                 let v = e.to as usize;
-                let gv = g + dist(here, e.point());
+                let gv = g + dist(here, self.point(e.to));
                 if !done[v] && gv < d[v] {
                     d[v] = gv;
                     first[v] = if u == s { e.to } else { first[u as usize] };

@@ -296,7 +296,7 @@ fn the_goal_is_reached_alike_by_segment_tests_and_by_its_scan() {
             let want = plain_shortest(&g, a, b);
             for walk in [0.0, 1.0, f64::INFINITY] {
                 let got = g.direct(a, b).or_else(|| {
-                    let mut scratch = Scratch::new(g.corners.len(), walk);
+                    let mut scratch = Scratch::new(&g.corners, walk);
                     g.search(a, b, &mut scratch, &|| false).unwrap()
                 });
                 match (&got, want) {
