@@ -4,7 +4,7 @@
 //!
 //! Twin: none; judged with `crate::grid` by its tests (Dijkstra over the full visibility graph).
 
-use crate::grid::{cross, Edge, Edges, Grid, Pt};
+use crate::grid::{cross, quadrant_allows, Edge, Edges, Grid, Pt};
 
 /// A number that grows with the direction's angle, in [0, 4) (cheaper than atan2).
 fn diamond(dx: f64, dy: f64) -> f64 {
@@ -25,6 +25,14 @@ impl Grid {
     pub(crate) fn taut_end(&self, c: u32, d: Pt) -> bool {
         let k = self.corners[c as usize];
         (k.qx as f64 * d.0) * (k.qy as f64 * d.1) <= 0.0
+    }
+
+    /// May a path's end `p` be joined to corner `c` by a segment taut at `c`, leaving (or
+    /// reaching) `p` through its quadrant when `restricted` (p on a double corner)?
+    pub(crate) fn joins_end(&self, c: u32, p: Pt, restricted: bool) -> bool {
+        let q = self.point(c);
+        let d = (q.0 - p.0, q.1 - p.1);
+        self.taut_end(c, d) && quadrant_allows(restricted, d)
     }
 
     /// Is the turn at corner `c`, from `from` to `to`, around c's blocked cell?

@@ -9,7 +9,7 @@ use std::collections::BinaryHeap;
 
 use rayon::prelude::*;
 
-use crate::grid::{dist, quadrant_allows, Ellipse, Grid, Pt, Scratch};
+use crate::grid::{dist, Ellipse, Grid, Pt, Scratch};
 use crate::grid_edges::Arc;
 use crate::grid_table::Open;
 
@@ -156,9 +156,7 @@ impl Grid {
     /// Does corner `c` see the goal `b` by a taut last segment (`restricted`: b on a double
     /// corner)?
     fn sees_goal(&self, c: u32, b: Pt, restricted: bool) -> bool {
-        let q = self.point(c);
-        let d = (b.0 - q.0, b.1 - q.1);
-        self.taut_end(c, d) && quadrant_allows(restricted, (-d.0, -d.1)) && self.segment_free(q, b)
+        self.joins_end(c, b, restricted) && self.segment_free(self.point(c), b)
     }
 
     /// Marks (`sees_goal` = `stamp`) every corner within `e` that [`Grid::sees_goal`], by one scan
@@ -174,9 +172,7 @@ impl Grid {
     ) {
         self.visible_within(b, e, vis);
         for &c in vis.iter() {
-            let q = self.point(c);
-            let d = (b.0 - q.0, b.1 - q.1);
-            if self.taut_end(c, d) && quadrant_allows(restricted, (-d.0, -d.1)) {
+            if self.joins_end(c, b, restricted) {
                 nodes[c as usize].sees_goal = stamp;
             }
         }
@@ -194,15 +190,13 @@ impl Grid {
         halted: &dyn Fn() -> bool,
     ) -> Result<Option<Found>, Halted> {
         let mut bound = dist(a, b) * FIRST_BOUND + 2.0;
-        // A small grid whose paths mostly wind asks its table at once.
-        if self.table.get().is_some_and(|t| !t.search_first) {
-            let answer = self.by_table(a, b, bound, &mut s.visible);
-            return Ok(answer
-                .and_then(|a| a)
-                .map(|(path, length)| Found { path, length }));
-        }
-        // Near-straight paths are settled by searches pruned to growing ellipses.
-        for _ in 0..PRUNED_TRIES {
+        // Near-straight paths are settled by searches pruned to growing ellipses (but a small
+        // grid whose paths mostly wind asks its table at once).
+        let tries = match self.table.get() {
+            Some(t) if !t.search_first => 0,
+            _ => PRUNED_TRIES,
+        };
+        for _ in 0..tries {
             let e = Ellipse::new(a, b, bound);
             let (found, complete) = self.search_within(a, b, Some(&e), bound, s, halted)?;
             match found {
@@ -253,11 +247,10 @@ impl Grid {
         let budget = s.goal_walk_per_corner * vis.len() as f64;
         let start_restricted = self.on_double_corner(a);
         for &c in &vis {
-            let q = self.point(c);
-            let d = (q.0 - a.0, q.1 - a.1);
-            if !(self.taut_end(c, d) && quadrant_allows(start_restricted, d)) {
+            if !self.joins_end(c, a, start_restricted) {
                 continue;
             }
+            let q = self.point(c);
             let g = dist(a, q);
             let f = g + dist(q, b);
             if f > bound {

@@ -14,7 +14,7 @@ use std::collections::BinaryHeap;
 
 use rayon::prelude::*;
 
-use crate::grid::{cross, dist, quadrant_allows, Ellipse, Grid, Pt, Table};
+use crate::grid::{cross, dist, Ellipse, Grid, Pt, Table};
 
 /// A table is kept for grids of at most this many corners (12 bytes a pair: 12.6 MB at most)
 /// and whose Dijkstras relax at most this many edges in all (a few tens of ms on one core).
@@ -172,12 +172,8 @@ impl Grid {
             self.visible_within(p, e, vis);
             let restricted = self.on_double_corner(p);
             vis.iter()
-                .filter_map(|&c| {
-                    let q = self.point(c);
-                    let d = (q.0 - p.0, q.1 - p.1);
-                    let ok = self.taut_end(c, d) && quadrant_allows(restricted, d);
-                    ok.then(|| (c, q, dist(p, q)))
-                })
+                .filter(|&&c| self.joins_end(c, p, restricted))
+                .map(|&c| (c, self.point(c), dist(p, self.point(c))))
                 .collect()
         };
         let from = ends(a);
