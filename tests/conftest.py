@@ -3,6 +3,7 @@
 import inspect
 import os
 import re
+import subprocess
 
 import gapath_rs
 import pytest
@@ -19,6 +20,11 @@ settings.register_profile(
 )
 settings.register_profile("fuzz", max_examples=2000, deadline=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+# Python 3.11 spawns by vfork with the GIL released; with the docs tests' threads spawning at once,
+# a child's exec failed once in CI with EFAULT ("Bad address"). fork is CPython's failsafe (gh-91401).
+if hasattr(subprocess, "_USE_VFORK"):
+    subprocess._USE_VFORK = False  # type: ignore[misc]
 
 
 @pytest.fixture(scope="session")
