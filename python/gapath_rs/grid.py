@@ -108,9 +108,11 @@ class GridMap:
         """Finds every corner's edges now, on the core's threads (GIL released); returns how many
         (each counted at both ends). Prepared, no query pays for edges, and a small grid (at
         most 1 024 corners) also gets a table of the shortest distance between every two corners
-        (12 bytes a pair), which answers the queries that a search would answer slowly: the
-        same lengths (to rounding), though where several paths are equally short it may return
-        another of them. TimeoutError past ``time_limit_s`` seconds (the edges found stay);
+        (12 bytes a pair), which answers the queries that a search would answer slowly, and a
+        larger one whose paths mostly wind may get landmarks (8 corners' distances to every
+        corner, 32 bytes a corner) that bound a long search's rest of the way: the same lengths
+        (to rounding), though where several paths are equally short it may return another of
+        them. TimeoutError past ``time_limit_s`` seconds (the edges found stay);
         MemoryError when they would not fit in this machine's memory (estimated first from a
         sample of corners: a map of scattered single cells can have millions of corners)."""
         return int(self._grid.prepare(_limit(time_limit_s)))

@@ -148,6 +148,8 @@ pub struct Grid {
     pub(crate) scratch: Mutex<Vec<Scratch>>,
     // A small grid's corner table, once prepared (`grid_table`).
     pub(crate) table: OnceLock<Table>,
+    // A larger grid's landmarks, once prepared (`grid_landmarks`).
+    pub(crate) landmarks: OnceLock<Landmarks>,
 }
 
 /// The shortest distance between every two corners (row-major, n × n; infinite where out of
@@ -158,6 +160,16 @@ pub(crate) struct Table {
     pub(crate) next: Box<[u32]>,
     // Whether a query tries the search within a thin ellipse first (most paths near straight).
     pub(crate) search_first: bool,
+}
+
+/// Landmarks of a grid: 8 distances of 4 bytes a corner, half a cache line.
+pub(crate) const LANDMARKS: usize = 8;
+
+/// Distances from a few corners to every corner, corner by corner (`grid_landmarks`).
+pub(crate) struct Landmarks {
+    pub(crate) dist: Box<[[f32; LANDMARKS]]>,
+    // What rounding to f32 may cost a bound.
+    pub(crate) slack: f64,
 }
 
 /// A corner's taut edges, sorted by direction counter-clockwise from its blocked cell's, so that
@@ -212,6 +224,8 @@ pub(crate) struct Scratch {
     pub(crate) visible: Vec<u32>,
     // When a search scans from the goal: see `grid_search::GOAL_WALK_PER_CORNER`.
     pub(crate) goal_walk_per_corner: f64,
+    // Corners settled by the searches so far (what landmarks must save to be kept).
+    pub(crate) settled: u64,
 }
 
 /// One corner's state in a search (`g` valid when `seen` is its stamp) and its point, 32 bytes:
@@ -248,6 +262,7 @@ impl Scratch {
                 .collect(),
             visible: Vec::new(),
             goal_walk_per_corner,
+            settled: 0,
         }
     }
     pub(crate) fn next(&mut self) -> u32 {
@@ -320,6 +335,7 @@ impl Grid {
             edges: Vec::new(),
             scratch: Mutex::new(Vec::new()),
             table: OnceLock::new(),
+            landmarks: OnceLock::new(),
         };
         for y in 0..hi {
             g.row_runs.push(g.runs.len() as u32);
@@ -575,7 +591,7 @@ impl Grid {
     }
 
     /// Corner ids of lattice line `y` (none outside).
-    fn line(&self, y: i32) -> std::ops::Range<usize> {
+    pub(crate) fn line(&self, y: i32) -> std::ops::Range<usize> {
         if y < 0 || y > self.h {
             return 0..0;
         }

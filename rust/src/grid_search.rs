@@ -9,8 +9,9 @@ use std::collections::BinaryHeap;
 
 use rayon::prelude::*;
 
-use crate::grid::{dist, Ellipse, Grid, Pt, Scratch};
+use crate::grid::{dist, Ellipse, Grid, Landmarks, Pt, Scratch};
 use crate::grid_edges::Arc;
+use crate::grid_landmarks::EndBounds;
 use crate::grid_table::Open;
 
 /// Corners whose edges `prepare` finds first, to estimate the memory of all of them.
@@ -22,6 +23,10 @@ const EDGE_BYTES: f64 = 8.0;
 /// Sample queries that decide whether a small grid asks its table first (see
 /// `near_straight_share`).
 const SAMPLE_QUERIES: usize = 32;
+
+/// The share of the corners sample queries settle without landmarks that they may settle with
+/// them, for a grid to keep them (they cost a little on every corner reached).
+const KEEP_IF_SETTLED: f64 = 0.6;
 
 /// How many settled nodes between two looks at `halted`.
 const HALT_EVERY: usize = 256;
@@ -38,6 +43,78 @@ const PRUNED_TRIES: usize = 1;
 /// start's scan found, before one scan from the goal marks the corners that see it instead (the
 /// two scans cost about the same). Chosen by timing the same nine maps.
 const GOAL_WALK_PER_CORNER: f64 = 16.0;
+
+/// Corners a search settles by the straight line's bound alone before it asks the landmarks
+/// (near-straight paths need few, and then pay nothing for them).
+const LANDMARKS_AFTER: usize = 128;
+
+/// Landmarks as one query sees them: its goal's distances from them, bounded once asked.
+pub(crate) struct Guide<'l> {
+    lm: &'l Landmarks,
+    // Corners settled by a search before it asks (`LANDMARKS_AFTER`).
+    after: usize,
+    goal: Option<(&'l Landmarks, EndBounds)>,
+    asked: bool,
+}
+
+/// What a search bounds the rest of the way by: the straight line alone (a grid without
+/// landmarks: no cost for them), or a `Guide`.
+pub(crate) trait Rest {
+    /// A lower bound on the rest of the way from corner `c` at `q` to `b` (consistent, so A*
+    /// settles each corner once; infinite where c cannot reach b).
+    fn rest(&self, c: u32, q: Pt, b: Pt) -> f64;
+    /// Told after each corner a search settles (`settled` so far).
+    fn settled(&mut self, grid: &Grid, b: Pt, settled: usize);
+    /// A lower bound on the whole way from `a` to `b` (0 when only the straight line's).
+    fn lower(&mut self, grid: &Grid, a: Pt, b: Pt) -> f64;
+}
+
+/// The straight line to the goal.
+pub(crate) struct Straight;
+
+impl Rest for Straight {
+    #[inline]
+    fn rest(&self, _: u32, q: Pt, b: Pt) -> f64 {
+        dist(q, b)
+    }
+    #[inline]
+    fn settled(&mut self, _: &Grid, _: Pt, _: usize) {}
+    fn lower(&mut self, _: &Grid, _: Pt, _: Pt) -> f64 {
+        0.0
+    }
+}
+
+impl Guide<'_> {
+    /// Bounds the goal `b`'s distances from the landmarks (once; None when none near).
+    fn ask(&mut self, grid: &Grid, b: Pt) {
+        if !std::mem::replace(&mut self.asked, true) {
+            self.goal = grid.end_bounds(self.lm, b).map(|g| (self.lm, g));
+        }
+    }
+}
+
+impl Rest for Guide<'_> {
+    #[inline]
+    fn rest(&self, c: u32, q: Pt, b: Pt) -> f64 {
+        match &self.goal {
+            Some((lm, g)) => dist(q, b).max(lm.towards(c, g)),
+            None => dist(q, b),
+        }
+    }
+    #[inline]
+    fn settled(&mut self, grid: &Grid, b: Pt, settled: usize) {
+        if settled >= self.after && !self.asked {
+            self.ask(grid, b);
+        }
+    }
+    fn lower(&mut self, grid: &Grid, a: Pt, b: Pt) -> f64 {
+        self.ask(grid, b);
+        match &self.goal {
+            Some((lm, g)) => grid.end_bounds(lm, a).map_or(0.0, |s| lm.between(&s, g)),
+            None => 0.0,
+        }
+    }
+}
 
 /// A search stopped by its `halted` check before it finished.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -80,6 +157,16 @@ impl Grid {
         let search_first = || self.near_straight_share() >= 0.5;
         if stop.into_inner() || !self.build_table(&search_first, halted)? {
             return Ok(None);
+        }
+        // Landmarks for a grid without a table whose paths mostly wind (built, then kept if
+        // they save enough).
+        let winding = || self.near_straight_share() < 0.5;
+        if self.table.get().is_none() && self.landmarks.get().is_none() && winding() {
+            match self.find_landmarks(halted) {
+                Some(lm) if self.landmarks_pay(&lm, halted) => drop(self.landmarks.set(lm)),
+                _ if halted() => return Ok(None),
+                _ => {}
+            }
         }
         Ok(Some(self.edges_found()))
     }
@@ -189,6 +276,45 @@ impl Grid {
         s: &mut Scratch,
         halted: &dyn Fn() -> bool,
     ) -> Result<Option<Found>, Halted> {
+        let lm = self.landmarks.get();
+        self.search_by(a, b, lm, LANDMARKS_AFTER, s, halted)
+    }
+
+    /// [`Grid::search`] with landmarks `lm` (or none), asked once a search has settled `after`
+    /// corners.
+    pub(crate) fn search_by(
+        &self,
+        a: Pt,
+        b: Pt,
+        lm: Option<&Landmarks>,
+        after: usize,
+        s: &mut Scratch,
+        halted: &dyn Fn() -> bool,
+    ) -> Result<Option<Found>, Halted> {
+        // Landmarks bound the rest of the way from each corner, once a search settles many.
+        match lm {
+            Some(lm) => {
+                let mut guide = Guide {
+                    lm,
+                    after,
+                    goal: None,
+                    asked: false,
+                };
+                self.search_with(a, b, &mut guide, s, halted)
+            }
+            None => self.search_with(a, b, &mut Straight, s, halted),
+        }
+    }
+
+    /// [`Grid::search`] with the rest of the way bounded by `guide`.
+    fn search_with<R: Rest>(
+        &self,
+        a: Pt,
+        b: Pt,
+        guide: &mut R,
+        s: &mut Scratch,
+        halted: &dyn Fn() -> bool,
+    ) -> Result<Option<Found>, Halted> {
         let mut bound = dist(a, b) * FIRST_BOUND + 2.0;
         // Near-straight paths are settled by searches pruned to growing ellipses (but a small
         // grid whose paths mostly wind asks its table at once).
@@ -198,12 +324,18 @@ impl Grid {
         };
         for _ in 0..tries {
             let e = Ellipse::new(a, b, bound);
-            let (found, complete) = self.search_within(a, b, Some(&e), bound, s, halted)?;
+            let (found, complete) = self.search_within(a, b, guide, Some(&e), bound, s, halted)?;
             match found {
                 Some(f) => return Ok(Some(f)),
                 None if complete => return Ok(None),
                 None => bound *= GROW_BOUND,
             }
+            // The landmarks also bound the whole way, so that the next ellipse holds it.
+            let lower = guide.lower(self, a, b);
+            if lower == f64::INFINITY {
+                return Ok(None); // a landmark reaches one end and not the other
+            }
+            bound = bound.max(lower * FIRST_BOUND + 2.0);
         }
         // Then a small grid's table, where a search would settle most of its corners.
         if let Some(answer) = self.by_table(a, b, bound, &mut s.visible) {
@@ -212,26 +344,32 @@ impl Grid {
         // Then one search unpruned from the start's corners in the last ellipse: its length L
         // bounds the shortest, whose corners lie in the ellipse of bound L.
         let e = Ellipse::new(a, b, bound);
-        let (found, complete) = self.search_within(a, b, Some(&e), f64::INFINITY, s, halted)?;
+        let (found, complete) =
+            self.search_within(a, b, guide, Some(&e), f64::INFINITY, s, halted)?;
         match found {
             Some(f) if f.length <= bound || complete => Ok(Some(f)),
             Some(f) => {
                 let last = f.length * (1.0 + 1e-9);
                 let e = Ellipse::new(a, b, last);
-                let (better, _) = self.search_within(a, b, Some(&e), last, s, halted)?;
+                let (better, _) = self.search_within(a, b, guide, Some(&e), last, s, halted)?;
                 Ok(better.filter(|g| g.length < f.length).or(Some(f)))
             }
             None if complete => Ok(None),
-            None => Ok(self.search_within(a, b, None, f64::INFINITY, s, halted)?.0),
+            None => Ok(self
+                .search_within(a, b, guide, None, f64::INFINITY, s, halted)?
+                .0),
         }
     }
 
     /// One A* from the start's corners within ellipse `e` (all of them without one), nodes past
-    /// `bound` dropped: (the path, whether nothing was cut off).
-    fn search_within(
+    /// `bound` dropped, the goal's distances from the landmarks bounded by `goal` once found:
+    /// (the path, whether nothing was cut off).
+    #[allow(clippy::too_many_arguments)]
+    fn search_within<R: Rest>(
         &self,
         a: Pt,
         b: Pt,
+        guide: &mut R,
         e: Option<&Ellipse>,
         bound: f64,
         s: &mut Scratch,
@@ -252,9 +390,8 @@ impl Grid {
             }
             let q = self.point(c);
             let g = dist(a, q);
-            let f = g + dist(q, b);
-            if f > bound {
-                cut = true;
+            let f = g + guide.rest(c, q, b);
+            if !within(f, bound, &mut cut) {
                 continue;
             }
             let node = &mut nodes[c as usize];
@@ -287,6 +424,7 @@ impl Grid {
             node.closed = stamp;
             let (g, parent) = (node.g, node.parent);
             settled += 1;
+            guide.settled(self, b, settled);
             if settled % HALT_EVERY == 0 && halted() {
                 return Err(Halted);
             }
@@ -331,9 +469,8 @@ impl Grid {
                 }
                 let gn = g + dist(here, q);
                 if next.seen != stamp || gn < next.g {
-                    let f = gn + dist(q, b);
-                    if f > bound {
-                        cut = true;
+                    let f = gn + guide.rest(n, q, b);
+                    if !within(f, bound, &mut cut) {
                         continue;
                     }
                     (next.seen, next.g, next.parent) = (stamp, gn, c);
@@ -344,6 +481,7 @@ impl Grid {
             }
         }
         s.visible = vis;
+        s.settled += settled as u64;
         if best_last == START {
             return Ok((None, !cut));
         }
@@ -356,6 +494,37 @@ impl Grid {
         path.push(a);
         path.reverse();
         Ok((Some(Found { path, length: best }), !cut))
+    }
+
+    /// Whether landmarks `lm` save enough work: sample queries between corners spread over the
+    /// grid settle at most `KEEP_IF_SETTLED` of the corners with them that they settle without
+    /// (a count, so the same choice on every run).
+    fn landmarks_pay(&self, lm: &Landmarks, halted: &(dyn Fn() -> bool + Sync)) -> bool {
+        let n = self.corners.len();
+        let mut s = self.take_scratch();
+        let mut settled = [0u64; 2];
+        for k in 0..SAMPLE_QUERIES {
+            let (a, b) = (
+                self.point((k * n / SAMPLE_QUERIES) as u32),
+                self.point(((k * n / SAMPLE_QUERIES + n / 2) % n) as u32),
+            );
+            if self.direct(a, b).is_some() {
+                continue;
+            }
+            for (i, with) in [None, Some(lm)].into_iter().enumerate() {
+                s.settled = 0;
+                if self
+                    .search_by(a, b, with, LANDMARKS_AFTER, &mut s, halted)
+                    .is_err()
+                {
+                    self.give_scratch(s);
+                    return false;
+                }
+                settled[i] += s.settled;
+            }
+        }
+        self.give_scratch(s);
+        settled[0] > 0 && settled[1] as f64 <= KEEP_IF_SETTLED * settled[0] as f64
     }
 
     /// The share of sample queries (between corners spread over the grid, not in sight of each
@@ -376,7 +545,7 @@ impl Grid {
             let e = Ellipse::new(a, b, bound);
             tried += 1;
             if let Ok((found, complete)) =
-                self.search_within(a, b, Some(&e), bound, &mut s, &|| false)
+                self.search_within(a, b, &mut Straight, Some(&e), bound, &mut s, &|| false)
             {
                 answered += usize::from(found.is_some() || complete);
             }
@@ -409,6 +578,17 @@ impl Grid {
             )
             .collect()
     }
+}
+
+/// Is key `f` within `bound`? A key past it is cut off (`cut`); an infinite one cannot reach
+/// the goal at all.
+#[inline]
+fn within(f: f64, bound: f64, cut: &mut bool) -> bool {
+    if f == f64::INFINITY {
+        return false;
+    }
+    *cut |= f > bound;
+    f <= bound
 }
 
 /// A scratch taken from a grid's pool, given back when dropped.

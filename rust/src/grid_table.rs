@@ -90,7 +90,7 @@ impl Grid {
 
     /// Dijkstra from corner `s` over the taut edges: each corner's distance (infinite where out
     /// of reach) and the first corner after `s` on the way (u32::MAX where none).
-    fn distances_from(&self, s: u32) -> (Vec<f64>, Vec<u32>) {
+    pub(crate) fn distances_from(&self, s: u32) -> (Vec<f64>, Vec<u32>) {
         let n = self.corners.len();
         let mut d = vec![f64::INFINITY; n];
         let mut first = vec![u32::MAX; n];

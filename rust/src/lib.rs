@@ -22,6 +22,7 @@ pub mod ga;
 pub mod geometry;
 pub mod grid;
 pub mod grid_edges;
+pub mod grid_landmarks;
 pub mod grid_search;
 pub mod grid_table;
 pub mod hypervolume;

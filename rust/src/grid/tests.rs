@@ -312,3 +312,81 @@ fn the_goal_is_reached_alike_by_segment_tests_and_by_its_scan() {
         }
     }
 }
+
+/// Landmarks hold each corner's shortest distance from them as a path's end (not only as a
+/// taut turn), and a search guided by them from its first corner gives the full visibility
+/// graph's lengths, on maps with double corners and with parts out of each other's reach.
+#[test]
+fn landmarks_bound_the_way_and_keep_searches_exact() {
+    for seed in 0..12u64 {
+        let g = if seed % 2 == 0 {
+            rect_grid(34, 26, 34, 70 + seed)
+        } else {
+            random_grid(30, 22, [0.2, 0.35][seed as usize % 4 / 2], 500 + seed).0
+        };
+        let lm = g.find_landmarks(&|| false).expect("corners");
+        let sites = g.landmark_sites();
+        for (i, &l) in sites.iter().enumerate() {
+            for c in (0..g.corners.len() as u32).step_by(3) {
+                let want = plain_shortest(&g, g.point(l), g.point(c)).unwrap_or(f64::INFINITY);
+                let got = lm.dist[c as usize][i] as f64;
+                assert!(
+                    got == want || (got - want).abs() <= 1e-6 * want,
+                    "seed {seed}: landmark {l} to corner {c}: {got} vs {want}"
+                );
+            }
+        }
+        let pts = lattice_points(&g);
+        let mut s = Stream::new(seed, 0, 0, 6);
+        let mut scratch = Scratch::new(&g.corners, 16.0);
+        for _ in 0..12 {
+            let a = pts[(s.uniform() * pts.len() as f64) as usize];
+            let b = pts[(s.uniform() * pts.len() as f64) as usize];
+            if g.direct(a, b).is_some() {
+                continue;
+            }
+            let got = g
+                .search_by(a, b, Some(&lm), 0, &mut scratch, &|| false)
+                .unwrap();
+            assert_shortest(&g, a, b, &got, &format!("landmarks, seed {seed}"));
+        }
+    }
+}
+
+/// A serpentine of walls with scattered blocked cells: too many corners for a table, paths that
+/// wind. `prepare` keeps its landmarks, and its answers have the lazy grid's lengths.
+#[test]
+fn a_winding_grid_keeps_landmarks_and_its_lengths() {
+    let (w, h) = (120usize, 90usize);
+    let mut s = Stream::new(3, 0, 0, 7);
+    let mut cells = vec![false; w * h];
+    for (k, y) in (4..h - 2).step_by(6).enumerate() {
+        let gap = if k % 2 == 0 { w - 3..w } else { 0..3 };
+        for x in (0..w).filter(|x| !gap.contains(x)) {
+            cells[y * w + x] = true;
+        }
+    }
+    for _ in 0..900 {
+        let (x, y) = (s.below(w), s.below(h));
+        cells[y * w + x] = true;
+    }
+    let lazy = Grid::new(w, h, &cells).unwrap();
+    let g = Grid::new(w, h, &cells).unwrap();
+    assert!(g.prepare(&|| false).unwrap().is_some());
+    assert!(g.table.get().is_none(), "{} corners", g.corners.len());
+    assert!(g.landmarks.get().is_some(), "the landmarks were not kept");
+    let pts = lattice_points(&g);
+    for k in 0..40 {
+        let a = pts[(k * 7919) % pts.len()];
+        let b = pts[(k * 104_729 + pts.len() / 2) % pts.len()];
+        let got = g.shortest(a, b, &|| false).unwrap();
+        let want = lazy.shortest(a, b, &|| false).unwrap();
+        match (&got, &want) {
+            (Some(f), Some(w)) => assert!((f.length - w.length).abs() <= 1e-12 * w.length),
+            _ => assert_eq!(got.is_some(), want.is_some(), "{a:?} -> {b:?}"),
+        }
+        if k < 3 {
+            assert_shortest(&g, a, b, &got, "landmarks, prepared");
+        }
+    }
+}
