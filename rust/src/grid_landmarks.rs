@@ -13,7 +13,6 @@
 use rayon::prelude::*;
 
 use crate::grid::{dist, Grid, Landmarks, Pt, LANDMARKS};
-use crate::grid_table::Open;
 
 /// How near an end the corners that bound its distances are looked for (cells, each radius in
 /// turn until one is seen), and how many are tested at most.
@@ -122,42 +121,16 @@ impl Grid {
     /// each corner as a turn of the path (taut there), infinite where out of reach; None when
     /// `halted` said stop.
     fn turns_from(&self, s: u32, halted: &(dyn Fn() -> bool + Sync)) -> Option<Vec<f64>> {
-        let n = self.corners.len();
-        let mut d = vec![f64::INFINITY; n];
-        let mut open = std::collections::BinaryHeap::new();
         let p = self.point(s);
         let mut vis = Vec::new();
         self.visible(p, &mut vis);
-        d[s as usize] = 0.0;
-        open.push(Open(0.0, s));
-        for &u in &vis {
-            let du = dist(p, self.point(u));
-            if self.joins_end(u, p, false) && du < d[u as usize] {
-                d[u as usize] = du;
-                open.push(Open(du, u));
-            }
-        }
-        let mut done = vec![false; n];
-        let mut settled = 0usize;
-        while let Some(Open(g, u)) = open.pop() {
-            if std::mem::replace(&mut done[u as usize], true) {
-                continue;
-            }
-            settled += 1;
-            if settled % 4096 == 0 && halted() {
-                return None;
-            }
-            let here = self.point(u);
-            for e in self.edges_of(u).to.iter() {
-                let v = e.to as usize;
-                let gv = g + dist(here, self.point(e.to));
-                if !done[v] && gv < d[v] {
-                    d[v] = gv;
-                    open.push(Open(gv, e.to));
-                }
-            }
-        }
-        Some(d)
+        let mut seeds = vec![(s, 0.0)];
+        seeds.extend(
+            vis.iter()
+                .filter(|&&u| self.joins_end(u, p, false))
+                .map(|&u| (u, dist(p, self.point(u)))),
+        );
+        Some(self.dijkstra(&seeds, None, halted)?.0)
     }
 
     /// The landmarks' corners: in each of `LANDMARKS` equal sectors of angle around the grid's

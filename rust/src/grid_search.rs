@@ -500,17 +500,9 @@ impl Grid {
     /// grid settle at most `KEEP_IF_SETTLED` of the corners with them that they settle without
     /// (a count, so the same choice on every run).
     fn landmarks_pay(&self, lm: &Landmarks, halted: &(dyn Fn() -> bool + Sync)) -> bool {
-        let n = self.corners.len();
         let mut s = self.take_scratch();
         let mut settled = [0u64; 2];
-        for k in 0..SAMPLE_QUERIES {
-            let (a, b) = (
-                self.point((k * n / SAMPLE_QUERIES) as u32),
-                self.point(((k * n / SAMPLE_QUERIES + n / 2) % n) as u32),
-            );
-            if self.direct(a, b).is_some() {
-                continue;
-            }
+        for (a, b) in self.sample_pairs() {
             for (i, with) in [None, Some(lm)].into_iter().enumerate() {
                 s.settled = 0;
                 if self
@@ -527,20 +519,24 @@ impl Grid {
         settled[0] > 0 && settled[1] as f64 <= KEEP_IF_SETTLED * settled[0] as f64
     }
 
+    /// The sample queries that decide on a table's order and on landmarks: between corners
+    /// spread over the grid, half its corners apart in order, not in sight of each other.
+    fn sample_pairs(&self) -> impl Iterator<Item = (Pt, Pt)> + '_ {
+        let n = self.corners.len();
+        (0..SAMPLE_QUERIES)
+            .map(move |k| {
+                let c = k * n / SAMPLE_QUERIES;
+                (self.point(c as u32), self.point(((c + n / 2) % n) as u32))
+            })
+            .filter(|&(a, b)| self.direct(a, b).is_none())
+    }
+
     /// The share of sample queries (between corners spread over the grid, not in sight of each
     /// other) that the first search, within a thin ellipse, answers: paths near straight.
     fn near_straight_share(&self) -> f64 {
-        let n = self.corners.len();
         let (mut tried, mut answered) = (0usize, 0usize);
         let mut s = self.take_scratch();
-        for k in 0..SAMPLE_QUERIES {
-            let (a, b) = (
-                self.point((k * n / SAMPLE_QUERIES) as u32),
-                self.point(((k * n / SAMPLE_QUERIES + n / 2) % n) as u32),
-            );
-            if self.direct(a, b).is_some() {
-                continue;
-            }
+        for (a, b) in self.sample_pairs() {
             let bound = dist(a, b) * FIRST_BOUND + 2.0;
             let e = Ellipse::new(a, b, bound);
             tried += 1;

@@ -90,32 +90,57 @@ impl Grid {
 
     /// Dijkstra from corner `s` over the taut edges: each corner's distance (infinite where out
     /// of reach) and the first corner after `s` on the way (u32::MAX where none).
-    pub(crate) fn distances_from(&self, s: u32) -> (Vec<f64>, Vec<u32>) {
+    fn distances_from(&self, s: u32) -> (Vec<f64>, Vec<u32>) {
+        self.dijkstra(&[(s, 0.0)], Some(s), &|| false)
+            .expect("never halted")
+    }
+
+    /// Dijkstra over the taut edges from `seeds` (corner, distance): each corner's distance
+    /// (infinite where out of reach) and, given the `source` among them, the first corner after
+    /// it on the way (u32::MAX where none; empty without a source); None when `halted` said stop.
+    pub(crate) fn dijkstra(
+        &self,
+        seeds: &[(u32, f64)],
+        source: Option<u32>,
+        halted: &dyn Fn() -> bool,
+    ) -> Option<(Vec<f64>, Vec<u32>)> {
         let n = self.corners.len();
         let mut d = vec![f64::INFINITY; n];
-        let mut first = vec![u32::MAX; n];
+        let mut first = vec![u32::MAX; if source.is_some() { n } else { 0 }];
         let mut done = vec![false; n];
         let mut open = BinaryHeap::new();
-        d[s as usize] = 0.0;
-        first[s as usize] = s;
-        open.push(Open(0.0, s));
+        for &(c, g) in seeds {
+            if g < d[c as usize] {
+                d[c as usize] = g;
+                open.push(Open(g, c));
+            }
+        }
+        if let Some(s) = source {
+            first[s as usize] = s;
+        }
+        let mut settled = 0usize;
         while let Some(Open(g, u)) = open.pop() {
-            if done[u as usize] {
+            if std::mem::replace(&mut done[u as usize], true) {
                 continue;
             }
-            done[u as usize] = true;
+            settled += 1;
+            if settled % 4096 == 0 && halted() {
+                return None;
+            }
             let here = self.point(u);
             for e in self.edges_of(u).to.iter() {
                 let v = e.to as usize;
                 let gv = g + dist(here, self.point(e.to));
                 if !done[v] && gv < d[v] {
                     d[v] = gv;
-                    first[v] = if u == s { e.to } else { first[u as usize] };
+                    if let Some(s) = source {
+                        first[v] = if u == s { e.to } else { first[u as usize] };
+                    }
                     open.push(Open(gv, e.to));
                 }
             }
         }
-        (d, first)
+        Some((d, first))
     }
 
     /// The shortest path from `a` to `b` (not in sight of each other) by the corner table, if
