@@ -222,6 +222,9 @@ pub(crate) struct Scratch {
     pub(crate) stamp: u32,
     pub(crate) nodes: Vec<Node>,
     pub(crate) visible: Vec<u32>,
+    // The A*'s open list, kept between searches: (f's bits, id), least first (f ≥ 0 orders as
+    // its bits do; ties to the lowest id).
+    pub(crate) open: std::collections::BinaryHeap<std::cmp::Reverse<(u64, u32)>>,
     // When a search scans from the goal: see `grid_search::GOAL_WALK_PER_CORNER`.
     pub(crate) goal_walk_per_corner: f64,
     // Corners settled by the searches so far (what landmarks must save to be kept).
@@ -261,6 +264,7 @@ impl Scratch {
                 })
                 .collect(),
             visible: Vec::new(),
+            open: Default::default(),
             goal_walk_per_corner,
             settled: 0,
         }

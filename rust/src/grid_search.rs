@@ -5,14 +5,13 @@
 //!
 //! Twin: none; judged with `crate::grid` by its tests (Dijkstra over the full visibility graph).
 
-use std::collections::BinaryHeap;
+use std::cmp::Reverse;
 
 use rayon::prelude::*;
 
 use crate::grid::{dist, Ellipse, Grid, Landmarks, Pt, Scratch};
 use crate::grid_edges::Arc;
 use crate::grid_landmarks::EndBounds;
-use crate::grid_table::Open;
 
 /// Corners whose edges `prepare` finds first, to estimate the memory of all of them.
 const PREPARE_SAMPLE: u32 = 64;
@@ -378,7 +377,8 @@ impl Grid {
         let stamp = s.next();
         let mut vis = std::mem::take(&mut s.visible);
         const START: u32 = u32::MAX;
-        let mut open = BinaryHeap::new();
+        let mut open = std::mem::take(&mut s.open);
+        open.clear();
         let nodes = &mut s.nodes;
         let mut cut = self.visible_within(a, e, &mut vis);
         // The scan from the goal costs about what the start's did, which found these.
@@ -397,7 +397,7 @@ impl Grid {
             let node = &mut nodes[c as usize];
             if node.seen != stamp || g < node.g {
                 (node.seen, node.g, node.parent) = (stamp, g, START);
-                open.push(Open(f, c));
+                open.push(Reverse((f.to_bits(), c)));
             }
         }
         let goal_restricted = self.on_double_corner(b);
@@ -413,7 +413,8 @@ impl Grid {
         let mut best = f64::INFINITY;
         let mut best_last = START;
         let mut settled = 0usize;
-        while let Some(Open(f, c)) = open.pop() {
+        while let Some(Reverse((key, c))) = open.pop() {
+            let f = f64::from_bits(key);
             if f >= best {
                 break;
             }
@@ -475,12 +476,13 @@ impl Grid {
                     }
                     (next.seen, next.g, next.parent) = (stamp, gn, c);
                     if f < best {
-                        open.push(Open(f, n));
+                        open.push(Reverse((f.to_bits(), n)));
                     }
                 }
             }
         }
         s.visible = vis;
+        s.open = open;
         s.settled += settled as u64;
         if best_last == START {
             return Ok((None, !cut));

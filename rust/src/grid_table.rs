@@ -21,10 +21,10 @@ use crate::grid::{cross, dist, Ellipse, Grid, Pt, Table};
 const TABLE_CORNERS: usize = 1024;
 const TABLE_WORK: usize = 20_000_000;
 
-/// A corner on an open list (Dijkstra's here, the search's A*): its key (distance, or f), then
-/// its id; the smallest key first, then the smallest id (a fixed order on ties).
+/// A corner on a Dijkstra's open list: its distance, then its id; the smallest distance first,
+/// then the smallest id (a fixed order on ties).
 #[derive(PartialEq)]
-pub(crate) struct Open(pub(crate) f64, pub(crate) u32);
+struct Open(f64, u32);
 impl Eq for Open {}
 impl Ord for Open {
     fn cmp(&self, o: &Self) -> Ordering {
