@@ -79,9 +79,11 @@ impl Grid {
                     return None;
                 }
                 let q = self.point(c);
+                // As a turn (a site's own distance is 0: its Dijkstra's seed), or by a last
+                // segment from a turn, or straight from the site.
                 let mut best = [f64::INFINITY; LANDMARKS];
-                for (i, t) in turns.iter().enumerate() {
-                    best[i] = if sites[i] == c { 0.0 } else { t[c as usize] };
+                for (b, t) in best.iter_mut().zip(&turns) {
+                    *b = t[c as usize];
                 }
                 self.visible(q, vis);
                 for &u in vis.iter() {
@@ -97,7 +99,7 @@ impl Grid {
                 }
                 let mut row = [f32::INFINITY; LANDMARKS];
                 for i in 0..LANDMARKS {
-                    // Rows past the sites found (fewer corners than landmarks) repeat the first.
+                    // Rows past the sites found (fewer corners than landmarks) repeat the last.
                     row[i] = best[i.min(sites.len() - 1)] as f32;
                 }
                 Some(row)
@@ -110,11 +112,10 @@ impl Grid {
             .filter(|d| d.is_finite())
             .fold(0.0f64, |m, &d| m.max(d as f64));
         let slack = 4.0 * longest * f32::EPSILON as f64 + 1e-9;
-        let lm = Landmarks {
+        Some(Landmarks {
             dist: dist.into(),
             slack,
-        };
-        Some(lm)
+        })
     }
 
     /// Dijkstra from corner `s` as a path's end over the taut edges: the shortest distance to

@@ -52,7 +52,7 @@ pub(crate) struct Guide<'l> {
     lm: &'l Landmarks,
     // Corners settled by a search before it asks (`LANDMARKS_AFTER`).
     after: usize,
-    goal: Option<(&'l Landmarks, EndBounds)>,
+    goal: Option<EndBounds>,
     asked: bool,
 }
 
@@ -87,7 +87,7 @@ impl Guide<'_> {
     /// Bounds the goal `b`'s distances from the landmarks (once; None when none near).
     fn ask(&mut self, grid: &Grid, b: Pt) {
         if !std::mem::replace(&mut self.asked, true) {
-            self.goal = grid.end_bounds(self.lm, b).map(|g| (self.lm, g));
+            self.goal = grid.end_bounds(self.lm, b);
         }
     }
 }
@@ -96,7 +96,7 @@ impl Rest for Guide<'_> {
     #[inline]
     fn rest(&self, c: u32, q: Pt, b: Pt) -> f64 {
         match &self.goal {
-            Some((lm, g)) => dist(q, b).max(lm.towards(c, g)),
+            Some(g) => dist(q, b).max(self.lm.towards(c, g)),
             None => dist(q, b),
         }
     }
@@ -109,7 +109,9 @@ impl Rest for Guide<'_> {
     fn lower(&mut self, grid: &Grid, a: Pt, b: Pt) -> f64 {
         self.ask(grid, b);
         match &self.goal {
-            Some((lm, g)) => grid.end_bounds(lm, a).map_or(0.0, |s| lm.between(&s, g)),
+            Some(g) => grid
+                .end_bounds(self.lm, a)
+                .map_or(0.0, |s| self.lm.between(&s, g)),
             None => 0.0,
         }
     }
@@ -361,8 +363,8 @@ impl Grid {
     }
 
     /// One A* from the start's corners within ellipse `e` (all of them without one), nodes past
-    /// `bound` dropped, the goal's distances from the landmarks bounded by `goal` once found:
-    /// (the path, whether nothing was cut off).
+    /// `bound` dropped, the rest of the way bounded by `guide`: (the path, whether nothing was cut
+    /// off).
     #[allow(clippy::too_many_arguments)]
     fn search_within<R: Rest>(
         &self,
@@ -502,22 +504,21 @@ impl Grid {
     /// grid settle at most `KEEP_IF_SETTLED` of the corners with them that they settle without
     /// (a count, so the same choice on every run).
     fn landmarks_pay(&self, lm: &Landmarks, halted: &(dyn Fn() -> bool + Sync)) -> bool {
-        let mut s = self.take_scratch();
+        let mut lease = Lease(self, Some(self.take_scratch()));
+        let s = lease.scratch();
         let mut settled = [0u64; 2];
         for (a, b) in self.sample_pairs() {
             for (i, with) in [None, Some(lm)].into_iter().enumerate() {
                 s.settled = 0;
                 if self
-                    .search_by(a, b, with, LANDMARKS_AFTER, &mut s, halted)
+                    .search_by(a, b, with, LANDMARKS_AFTER, s, halted)
                     .is_err()
                 {
-                    self.give_scratch(s);
                     return false;
                 }
                 settled[i] += s.settled;
             }
         }
-        self.give_scratch(s);
         settled[0] > 0 && settled[1] as f64 <= KEEP_IF_SETTLED * settled[0] as f64
     }
 
@@ -537,18 +538,18 @@ impl Grid {
     /// other) that the first search, within a thin ellipse, answers: paths near straight.
     fn near_straight_share(&self) -> f64 {
         let (mut tried, mut answered) = (0usize, 0usize);
-        let mut s = self.take_scratch();
+        let mut lease = Lease(self, Some(self.take_scratch()));
+        let s = lease.scratch();
         for (a, b) in self.sample_pairs() {
             let bound = dist(a, b) * FIRST_BOUND + 2.0;
             let e = Ellipse::new(a, b, bound);
             tried += 1;
             if let Ok((found, complete)) =
-                self.search_within(a, b, &mut Straight, Some(&e), bound, &mut s, &|| false)
+                self.search_within(a, b, &mut Straight, Some(&e), bound, s, &|| false)
             {
                 answered += usize::from(found.is_some() || complete);
             }
         }
-        self.give_scratch(s);
         if tried == 0 {
             1.0
         } else {
