@@ -20,9 +20,12 @@ entry come from the same run.
   "fresh"), ``prepare()`` (timed), the queries again ("prepared"), and batch calls of 1 000
   queries each (the map's, repeated; a call's time / 1 000, the median of 3 calls):
   ``shortest_paths_flat``, all paths in one array ("batch", what a service calls), and
-  ``shortest_paths``, one array a path ("batch, list"). Times are through Python, per call, the
-  paths' arrays made. A batch's time a query is a mean over the map's queries, so its ratio is
-  to the entry's mean.
+  ``shortest_paths``, one array a path ("batch, list"), then method ours on a point-robot
+  ``Workspace`` of the map (its roadmap prepared; its seed and repairs from the engine) once
+  per query ("ours": its paths judged like the engine's, "optimal" within 1e-9 of the best
+  length, which the GA may trade for smoothness; a start on a double corner is refused by the
+  GA's rectangles and counted). Times are through Python, per call, the paths' arrays made.
+  A batch's time a query is a mean over the map's queries, so its ratio is to the entry's mean.
 - **Judges**: every gapath_rs path goes to the GPPC validator compiled from ``DIR/startkit``
   (``validator/Anyangle_Path_Checker``, a fresh process per map: it keeps one map), and to our
   own judge of the rules (``tests/gppc_judge.py``: exact rationals). start == goal is written as
@@ -308,6 +311,7 @@ def worker_gapath(map_path, scen_path, out_path):
     batch_ns = batch(grid.shortest_paths_flat)  # what a service calls: one array of paths
     batch_list_ns = batch(grid.shortest_paths)  # one array a path
     peak = vm_hwm_mb()
+    ours = ours_pass(map_path, qs)
     Path(out_path).write_text(
         json.dumps(
             {
@@ -322,9 +326,32 @@ def worker_gapath(map_path, scen_path, out_path):
                 "paths": paths,
                 "peak_mb": peak,
                 "engine_mb": peak - base,
+                **ours,
             }
         )
     )
+
+
+def ours_pass(map_path, qs):
+    """Method ours on a point-robot ``Workspace`` of the map (its seed and repairs from the grid
+    engine), its roadmap prepared: each query's time through ``ws.plan``, and its path (None
+    where it found no feasible one, or refused the query: a start on a double corner, which
+    the GA's rectangles close with a plug)."""
+    from gapath_rs import Workspace, maps
+
+    ws = Workspace(maps.load_movingai_map(map_path), robot_radius=0.0)
+    ws.prepare_roadmap()
+    times, paths, refused = [], [], 0
+    for s, g, _ in qs:
+        t = time.perf_counter_ns()
+        try:
+            r = ws.plan(s, g, "ours")
+        except ValueError:
+            refused += 1
+            r = None
+        times.append(time.perf_counter_ns() - t)
+        paths.append(r.path.tolist() if r is not None and r.feasible else None)
+    return {"ours_ns": times, "ours_paths": paths, "ours_refused": refused}
 
 
 def worker_validate(startkit, map_path, paths_path, out_path):
@@ -644,6 +671,10 @@ def finish(results, the_maps, entries_dir, work):
             rows["gapath_rs batch, list"] = {
                 "mean_us": statistics.median(o["batch_list_ns"] for o in ours) / 1e3,
             }
+        if all("ours_ns" in o for o in ours):  # saved runs from before have no ours row
+            rows["gapath_rs ours"] = ours_row(
+                (name, mpath, occ, qs), ours, best, entries_dir, work, rows["gapath_rs prepared"]
+            )
         for runner, r in runs.items():
             if runner == "gapath_rs":
                 continue
@@ -683,6 +714,61 @@ def finish(results, the_maps, entries_dir, work):
     return report
 
 
+def path_length(p):
+    d = np.diff(np.asarray(p, dtype=float).reshape(-1, 2), axis=0)
+    return float(np.sum(np.hypot(d[:, 0], d[:, 1])))
+
+
+def ours_row(the_map, ours, best, entries_dir, work, prepared):
+    """The row of method ours: its paths judged like the engine's (GPPC validator, our judge),
+    "optimal" within OPTIMAL_REL of the best known (the GA trades length for smoothness), its
+    worst length ratio, and its median time per query over the engine's prepared one."""
+    name, mpath, occ, qs = the_map
+    paths = ours[-1]["ours_paths"]
+    ok_ours = judge_paths(occ, qs, paths)
+    gppc_ok = None
+    if entries_dir is not None:
+        pfile, vfile = work / f"{name}.ours.paths.json", work / f"{name}.ours.verdicts.json"
+        pfile.write_text(json.dumps(paths))
+        run_self("--worker-validate", entries_dir / "startkit", mpath, pfile, vfile)
+        gppc_ok = [v is not None and v < 0 for v in json.loads(vfile.read_text())]
+    lengths = [None if p is None else path_length(p) for p in paths]
+    ratio = [
+        lengths[k] / best[k]
+        for k in range(len(qs))
+        if lengths[k] is not None and 0 < best[k] < math.inf
+    ]
+    row = dict(
+        solved=sum(p is not None for p in paths),
+        refused=max(o["ours_refused"] for o in ours),
+        optimal=sum(
+            1
+            for k in range(len(qs))
+            if lengths[k] is not None and lengths[k] <= best[k] * (1 + OPTIMAL_REL)
+        ),
+        valid_own_judge=sum(bool(v) for v in ok_ours),
+        valid_gppc=None if gppc_ok is None else sum(gppc_ok),
+        invalid=[
+            (list(qs[k][0]), list(qs[k][1]))
+            for k in range(len(qs))
+            if paths[k] is not None and (not ok_ours[k] or (gppc_ok is not None and not gppc_ok[k]))
+        ][:20],
+        worst_length_ratio=max(ratio, default=1.0),
+        **summary(per_query_median([o["ours_ns"] for o in ours])),
+    )
+    row["over_engine_median"] = row["median_us"] / prepared["median_us"]
+    return row
+
+
+def ours_line(o):
+    """One sentence on method ours's row: its time over the engine's, its lengths, what it refused."""
+    return (
+        f"Method ours: median {o['over_engine_median']:.1f}× the engine's prepared query,"
+        f" longest {o['worst_length_ratio']:.4f}× the best known length, {o['solved']} planned"
+        f" feasible, {o['refused']} refused (a start or goal on a double corner)."
+    )
+
+
 def print_tables(report):
     print(f"GPPC any-angle, {report['machine']}; times through each runner's own call, µs")
     for name, m in report["maps"].items():
@@ -708,6 +794,9 @@ def print_tables(report):
                 f" {f('mean_us', '.1f'):>9} {f('median_us', '.1f'):>9} {f('p90_us', '.1f'):>9}"
                 f" {f('pre_s', '.3f'):>7} {f('storage_mb', '.1f'):>8} {f('peak_mb', '.0f'):>7}"
             )
+        o = m["rows"].get("gapath_rs ours")
+        if o is not None:
+            print(f"  {ours_line(o)}")
         for runner, r in m["ratios"].items():
             print(
                 f"  gapath_rs / {runner}: prepared median {r['prepared_median']:.2f}x, fresh"
@@ -744,6 +833,9 @@ def markdown(report):
                 f" {f('mean_us', '.1f')} | {f('median_us', '.1f')} | {f('p90_us', '.1f')} |"
                 f" {f('pre_s', '.3f')} | {f('storage_mb', '.1f')} | {ram} |"
             )
+        o = m["rows"].get("gapath_rs ours")
+        if o is not None:
+            out.append(f"\n{ours_line(o)}")
         if m["ratios"]:
             out.append(
                 "\n| gapath_rs ÷ entry | prepared, median | fresh, median | fresh, mean | batch |"

@@ -210,7 +210,8 @@ def test_a_result_field_is_declared_once(paper_example):
     cfg = gapath_rs.Config(population_size=4, max_generations=2)
     sc = paper_example
     core = CORE.run(CORE.environment(sc), sc.start, sc.goal, "proposed", 0, cfg)
-    assert set(dir(core)) - {"population"} == wanted
+    assert set(dir(core)) - {"population", "record"} == wanted
+    assert set(core.record()) == wanted  # all at once, as PlanResult.from_run reads them
     with pytest.raises(AttributeError, match="no attribute 'nonsense'"):
         core.nonsense  # noqa: B018
     ref = REFERENCE.run(REFERENCE.environment(sc), sc.start, sc.goal, "proposed", 0, cfg)

@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import time
 from dataclasses import MISSING, dataclass, field, fields
-from typing import Any, Callable, Dict, Optional
+from typing import Any, Callable, Dict, Optional, Tuple
 
 import numpy as np
 
@@ -36,6 +37,12 @@ _ZERO: Dict[str, Callable[[], Any]] = {
 
 def _from_run(f: Any) -> bool:
     return "source" not in f.metadata
+
+
+@functools.lru_cache(maxsize=None)
+def _run_fields() -> Tuple[Tuple[str, Callable[[Any], Any]], ...]:
+    """The fields of ``PlanResult`` read from a run record, each with its converter."""
+    return tuple((f.name, _CONVERT[str(f.type)]) for f in fields(PlanResult) if _from_run(f))
 
 
 def _no_default(f: Any) -> bool:
@@ -118,9 +125,9 @@ class PlanResult:
     def from_run(cls, r: Any, method: str, seed: int, config: Config) -> "PlanResult":
         """From a backend's run record: every field not marked otherwise is read from the
         attribute of its name, converted by its type."""
-        kw: Dict[str, Any] = {
-            f.name: _CONVERT[str(f.type)](getattr(r, f.name)) for f in fields(cls) if _from_run(f)
-        }
+        record = getattr(r, "record", None)  # the core's run hands every field in one dict
+        values = record() if record is not None else vars(r)
+        kw: Dict[str, Any] = {name: convert(values[name]) for name, convert in _run_fields()}
         path = kw["path"].reshape(-1, 2)
         if len(path) > 1 and kw["length"] == 0.0 and bool(np.all(path == path[0])):
             path = path[:1]  # start == goal: the one-point path, as every entry point gives it

@@ -385,6 +385,9 @@ class Scenario:
     #: Shared with the copies ``with_ends`` makes (their environments are the same); the
     #: backends key their caches of prepared environments by it.
     family: Family = field(default_factory=Family, init=False, repr=False, compare=False)
+    #: How many obstacles move, appear or disappear (counted once: a map has thousands, and
+    #: every plan asks).
+    movers: int = field(default=0, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         b = self.bounds
@@ -407,6 +410,7 @@ class Scenario:
             else:
                 obs.append(obstacle_from_dict(o, f"obstacles[{i}]"))
         set_("obstacles", tuple(obs))
+        set_("movers", sum(1 for o in obs if o.moving))
         self._check_ends()
         set_("reference", _reference(self.reference))
         set_("name", _name(self.name))
@@ -428,7 +432,7 @@ class Scenario:
         kinds: Dict[str, int] = {}
         for o in self.obstacles:
             kinds[type(o).__name__] = kinds.get(type(o).__name__, 0) + 1
-        moving = sum(1 for o in self.obstacles if o.moving)
+        moving = self.movers
         counts = ", ".join(f"{n} {k}" for k, n in sorted(kinds.items())) or "none"
         name = f"{self.name[:60]!r}, " if self.name else ""
         r = (
@@ -442,7 +446,7 @@ class Scenario:
     @property
     def dynamic(self) -> bool:
         """Does any obstacle move, appear or disappear?"""
-        return any(o.moving for o in self.obstacles)
+        return self.movers > 0
 
     def at_time(self, t: float) -> "Scenario":
         """The static scenario at time t (seconds): moving obstacles where they are then, only those
@@ -586,7 +590,7 @@ class Scenario:
 
 def movers_of(scenario: Scenario) -> int:
     """How many of the scenario's obstacles move, appear or disappear."""
-    return sum(1 for o in scenario.obstacles if o.moving)
+    return scenario.movers
 
 
 def load_scenario(path: Union[str, os.PathLike]) -> Scenario:

@@ -53,6 +53,17 @@ class Workspace:
         self.backend = check_backend(backend)
         #: The prepared environment (of the workspace's own margins).
         self.environment = self.backend.environment(scenario, self.config)
+        m = self._grid_map()
+        if m is not None and self.config.min_turn_radius == 0:
+            # Method ours's seed and repairs (and every roadmap query) from the exact engine.
+            x0, y0, _, y1 = m.bounds
+            top = None if m.y_down else y1
+            self.environment.use_grid(m.grid()._grid, (x0, y0), m.resolution, top)
+
+    def _grid_map(self) -> Any:
+        """The map whose exact grid engine answers this workspace's point-robot queries, or None."""
+        point = self.scenario.robot_radius == 0 and self.config.safety_margin == 0
+        return self.map if point and self.backend is CORE else None
 
     def prepare_roadmap(self, time_limit_s: Optional[float] = None) -> Optional[int]:
         """Finds every corner's roadmap edges now, on the core's threads (GIL released), so that no
@@ -89,13 +100,9 @@ class Workspace:
         map, for a point robot without a safety margin, the exact grid engine answers instead
         (``OccupancyMap.shortest_path``: the GPPC rules, corners exact, starts on double corners
         accepted)."""
-        if (
-            self.map is not None
-            and self.scenario.robot_radius == 0
-            and self.config.safety_margin == 0
-            and self.backend is CORE
-        ):
-            return self.map.shortest_path(start, goal, time_limit_s=self.config.time_limit_s)
+        m = self._grid_map()
+        if m is not None:
+            return m.shortest_path(start, goal, time_limit_s=self.config.time_limit_s)
         return roadmap_path(self.query(start, goal), self.backend, self.config)
 
     def plan(
@@ -109,7 +116,11 @@ class Workspace:
         **overrides: Any,
     ) -> PlanResult:
         """``gapath_rs.plan`` from start to goal on the prepared workspace (``timed`` as there: in
-        time among the moving obstacles by default when the workspace has any)."""
+        time among the moving obstacles by default when the workspace has any). On an occupancy
+        map, for a point robot without a safety margin or turning radius, method ours seeds and
+        repairs from the exact grid engine (its seed turns exactly at the cells' corners); the
+        fitness still judges on the map's rectangles, whose plugs refuse a start or goal on a
+        double corner."""
         cfg = self._config(config, overrides)
         return plan(self.query(start, goal), method, seed, cfg, self.backend, timed)
 

@@ -108,11 +108,17 @@ impl Default for Config {
 /// [`Config::pareto_memory_estimate`]).
 pub const PARETO_BYTES_PER_MEMBER: u64 = 512;
 
+/// Estimates up to this many bytes are not checked (any machine that runs us has them).
+pub const ASK_SYSTEM_ABOVE: u64 = 16 << 20;
+
 /// Ok when `bytes` more can be had now: at most what the system reports available (memory and
 /// swap, Linux's `/proc/meminfo`; elsewhere not checked) and a reservation of that size succeeds.
 /// A run past it would end the process on its first failed allocation (Rust aborts there), so
 /// this is asked before allocating, whatever `max_memory_bytes` allows.
 pub fn affordable(bytes: u64) -> Result<(), String> {
+    if bytes <= ASK_SYSTEM_ABOVE {
+        return Ok(()); // reading /proc/meminfo costs ~25 µs, more than a short plan
+    }
     if let Some(free) = available_bytes() {
         if bytes > free {
             return Err(format!(

@@ -19,6 +19,7 @@ use parry2d_f64::shape::SharedShape;
 use crate::broad_phase::{to_parry, BroadPhase, CornerGrid};
 use crate::contact;
 use crate::edge_grid::{EdgeGrid, EDGE_GRID_MIN};
+use crate::exact_paths::ExactPaths;
 use crate::footprint::Footprint;
 use crate::geometry::{Corner, Shape, P2, TOL_REL};
 use crate::memo::{remembered, Fx, Remembered};
@@ -199,6 +200,8 @@ pub struct Environment {
     pub(crate) roadmap_edges: Vec<OnceLock<CornerEdges>>,
     /// The corners in grid cells, for the roadmap search's start (built on first use).
     corner_grid: OnceLock<CornerGrid>,
+    /// Another engine's exact shortest paths here, asked before the roadmap (`set_exact`).
+    exact: OnceLock<Box<dyn ExactPaths>>,
     /// This workspace with `preferred_clearance` as a hard margin (method ours's second seed),
     /// built on first use and kept, so its roadmap edges are cached across plans (`wide`).
     wide: OnceLock<Option<Box<Environment>>>,
@@ -353,6 +356,7 @@ impl Environment {
             corners: Vec::new(),
             roadmap_edges: Vec::new(),
             corner_grid: OnceLock::new(),
+            exact: OnceLock::new(),
             wide: OnceLock::new(),
             ring_outcomes: [AtomicU32::new(0), AtomicU32::new(0)],
             corner_start: Vec::new(),
@@ -750,6 +754,18 @@ impl Environment {
         path.windows(2)
             .filter(|w| !self.segment_free_seen(w[0], w[1]))
             .count()
+    }
+
+    /// Lets `engine` answer this workspace's shortest paths before the roadmap (a grid map's
+    /// exact engine: method ours's seed and repairs then turn exactly at the cells' corners).
+    /// False when one was set already (it stays).
+    pub fn set_exact(&self, engine: Box<dyn ExactPaths>) -> bool {
+        self.exact.set(engine).is_ok()
+    }
+
+    /// The engine of [`Environment::set_exact`], if any.
+    pub fn exact(&self) -> Option<&dyn ExactPaths> {
+        self.exact.get().map(|e| e.as_ref())
     }
 
     /// This workspace keeping `preferred_clearance` as a hard margin (no drive, no traffic), built

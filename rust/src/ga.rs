@@ -5,8 +5,6 @@
 use std::f64::consts::PI;
 use std::time::Instant;
 
-use rayon::prelude::*;
-
 use crate::blocking::Traffic;
 use crate::config::Drive;
 use crate::config::{Config, Method};
@@ -18,6 +16,7 @@ use crate::metrics::{
 };
 use crate::operators::*;
 pub use crate::outcome::{Field, RunResult, Status};
+use crate::par::map_indexed;
 use crate::rng::{streams, Stream};
 use crate::roadmap::{roadmap_path_until, roadmap_tree};
 use crate::timing;
@@ -28,8 +27,6 @@ pub const ELITE: usize = 2;
 /// over this many generations: the seeded best rarely moves, and waiting for the mean to meet it
 /// costs whole generations of repairs.
 pub const STALL_GENERATIONS: usize = 10;
-/// Below this many pairs, breeding runs on the calling thread (rayon's overhead would dominate).
-const PAR_MIN_PAIRS: usize = 4;
 
 /// A chromosome [S, p_0 … p_n, T] with its cost.
 #[derive(Clone, Debug)]
@@ -353,20 +350,9 @@ fn straight_population(p: &Problem) -> Vec<Individual> {
     vec![Individual { path, cost: c }; p.cfg.population_size]
 }
 
-/// Whether `items` work items are worth sending to rayon: enough of them, and more than one thread
-/// (a one-thread pool would only add a context switch per call).
-#[inline]
-fn parallel(items: usize, min: usize) -> bool {
-    items >= min && rayon::current_num_threads() > 1
-}
-
-/// Individuals 0..n made by `make`, in parallel for populations large enough to pay for it.
+/// Individuals 0..n made by `make`, on rayon's threads once that pays (`par::map_indexed`).
 fn build(n: usize, make: impl Fn(usize) -> Individual + Sync + Send) -> Vec<Individual> {
-    if parallel(n, 2 * PAR_MIN_PAIRS) {
-        (0..n).into_par_iter().map(make).collect()
-    } else {
-        (0..n).map(make).collect()
-    }
+    map_indexed(n, make)
 }
 
 /// A warm-start population (replanning): individual i continues `previous[i % len]` with its ends
@@ -625,7 +611,7 @@ fn limit_reached(p: &Problem, unreachable: bool, gen: usize, t0: Instant) -> Opt
 }
 
 /// Generation `gen`: the `elite` best of `pop` (ranked by `order`) kept, the rest bred pair by
-/// pair (in parallel past `PAR_MIN_PAIRS`, each pair from its own streams), and the mutations
+/// pair (on rayon's threads once that pays, each pair from its own streams), and the mutations
 /// it applied.
 fn next_generation(
     p: &Problem,
@@ -641,11 +627,7 @@ fn next_generation(
         let one = 2 * k + 1 == n_children;
         breed_pair(p, pop, order, gen as u64, k as u64, one, t0)
     };
-    let bred: Vec<(Vec<Individual>, usize)> = if parallel(n_pairs, PAR_MIN_PAIRS) {
-        (0..n_pairs).into_par_iter().map(breed).collect()
-    } else {
-        (0..n_pairs).map(breed).collect()
-    };
+    let bred: Vec<(Vec<Individual>, usize)> = map_indexed(n_pairs, breed);
     let mut next: Vec<Individual> = order[..elite].iter().map(|&i| pop[i].clone()).collect();
     let mut mutations = 0;
     for (children, m) in bred {

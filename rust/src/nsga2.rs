@@ -16,8 +16,6 @@
 use std::f64::consts::PI;
 use std::time::Instant;
 
-use rayon::prelude::*;
-
 use crate::config::Config;
 pub use crate::dominance::{
     crowding_distance, dominates, fronts_until, non_dominated_fronts, select, tournament, Scored,
@@ -30,6 +28,7 @@ use crate::operators::{
     middle_crossover, obstacle_avoidance, repair_genes, visibility_chromosome, Detours, AROUND_REL,
     MUTATION_STEP_REL, POSITION_STEP_REL,
 };
+use crate::par::map_indexed;
 use crate::rng::{streams, Stream};
 use crate::roadmap::roadmap_path_until;
 
@@ -55,8 +54,6 @@ pub const MAX_CLEARANCE_LEVELS: usize = 64;
 pub const STALL_GENERATIONS: usize = 20;
 /// The smallest factor a mutation's step is scaled by (drawn log-uniformly in [this, 1]).
 pub const MIN_STEP_SCALE: f64 = 0.01;
-/// Below this many pairs, breeding runs on the calling thread.
-const PAR_MIN_PAIRS: usize = 4;
 
 /// Which objectives and how clearance is capped; [`ParetoOptions::new`] checks them.
 #[derive(Clone, Debug, PartialEq)]
@@ -504,12 +501,6 @@ pub fn front_hypervolume(
     hypervolume(&pts, &reference) / scale
 }
 
-/// Whether `items` work items are worth sending to rayon.
-#[inline]
-fn parallel(items: usize) -> bool {
-    items >= PAR_MIN_PAIRS && rayon::current_num_threads() > 1
-}
-
 /// Generation 0: the seeds, then visibility chromosomes (each from its own stream), scored. Past
 /// the time limit no more members are made: the population is the seeds and those made by then.
 fn initial_population(
@@ -538,12 +529,8 @@ fn initial_population(
         };
         Some(score(env, path, shortest, cap))
     };
-    if parallel(n / 2) {
-        let made: Vec<Option<Scored>> = (0..n).into_par_iter().map(make).collect();
-        made.into_iter().flatten().collect()
-    } else {
-        (0..n).map_while(make).collect()
-    }
+    // Once halted, every later member is None too (the seeds come first).
+    map_indexed(n, make).into_iter().flatten().collect()
 }
 
 /// The feasible members of the first front (`ranks`: index, rank, crowding), sorted by their
@@ -645,11 +632,7 @@ pub fn run(p: &ParetoProblem) -> ParetoRun {
             let one = 2 * k + 1 == n;
             breed_pair(p, &pop, &ranks, (gen as u64, k as u64), one, shortest, t0)
         };
-        let children: Vec<Vec<Scored>> = if parallel(pairs) {
-            (0..pairs).into_par_iter().map(breed).collect()
-        } else {
-            (0..pairs).map(breed).collect()
-        };
+        let children: Vec<Vec<Scored>> = map_indexed(pairs, breed);
         let mut pool = std::mem::take(&mut pop);
         for c in children {
             evaluations += c.len();

@@ -616,6 +616,9 @@ pub fn roadmap_path_until(
     b: P2,
     halted: &dyn Fn() -> bool,
 ) -> Option<Vec<P2>> {
+    if let Some(found) = env.exact().and_then(|e| e.corners(a, b, halted)) {
+        return found; // an exact engine's answer (a grid map's), where it gives one
+    }
     roadmap_search(env, a, b, halted, None)
 }
 

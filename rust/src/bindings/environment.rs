@@ -10,6 +10,7 @@ use crate::blocking::Traffic;
 use crate::config::Drive;
 use crate::environment::{give_up, Environment, BUILD_HALTED};
 use crate::geometry::{Shape, P2};
+use crate::map_paths::{MapPaths, Placement};
 use crate::{fitness, sweep, visibility};
 use pyo3::exceptions::{PyMemoryError, PyTimeoutError, PyTypeError};
 
@@ -204,6 +205,43 @@ impl PyEnvironment {
             visibility::detour(&self.env, a, b, k, &crate::config::never)
         })?;
         Ok(found.map(|d| tuples(&d)))
+    }
+
+    /// Lets the grid engine `grid` answer this workspace's shortest paths (its roadmap queries,
+    /// method ours's seed and repairs) where it takes both ends: for a workspace made from that
+    /// grid's cells, placed with cell (x, y) at `origin + scale * (x, y)`, or rows running down
+    /// from `top` when given (workspace units). Only a point robot without margins plans on it
+    /// (ValueError otherwise). False when an engine was set already (it stays).
+    #[pyo3(signature = (grid, origin, scale, top=None))]
+    fn use_grid(
+        &self,
+        grid: &super::grid::PyGrid,
+        origin: (f64, f64),
+        scale: f64,
+        top: Option<f64>,
+    ) -> PyResult<bool> {
+        if self.env.radius != 0.0 || self.drive.is_some() || self.env.footprint.is_some() {
+            return Err(err(
+                "use_grid: only a point robot without margins plans on a grid's engine".to_string(),
+            ));
+        }
+        let finite =
+            origin.0.is_finite() && origin.1.is_finite() && top.map_or(true, f64::is_finite);
+        if !(finite && scale.is_finite() && scale > 0.0) {
+            return Err(err(format!(
+                "use_grid: origin {origin:?}, scale {scale} and top {top:?} must be finite, scale > 0"
+            )));
+        }
+        let placement = Placement {
+            origin: pt(origin),
+            scale,
+            top,
+        };
+        let paths = MapPaths {
+            grid: grid.grid.clone(),
+            placement,
+        };
+        Ok(self.env.set_exact(Box::new(paths)))
     }
 
     #[pyo3(signature = (a, b, time_limit_s=None))]

@@ -7,6 +7,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyFloat, PyInt, PyTuple};
 
 use super::conversion::{check_limit, err, guarded, Deadline, SignalWatch};
+use std::sync::Arc;
+
 use crate::grid::{Grid, GridError, PointError, Pt};
 use crate::grid_search::Found;
 
@@ -14,7 +16,8 @@ use crate::grid_search::Found;
 /// row y (cell (x, y) is the square [x, x+1] × [y, y+1], cell units).
 #[pyclass(name = "Grid", module = "gapath_rs._core", frozen)]
 pub struct PyGrid {
-    grid: Grid,
+    /// Shared with the workspaces that plan on it (`Environment.use_grid`).
+    pub grid: Arc<Grid>,
 }
 
 // Made here, not in Python: a query's answer costs one object, not a tuple unpacked into one.
@@ -209,7 +212,9 @@ impl PyGrid {
                 GridError::Invalid(m) => err(format!("blocked: {m}")),
                 GridError::Memory(m) => PyMemoryError::new_err(format!("blocked: {m}")),
             })?;
-        Ok(PyGrid { grid })
+        Ok(PyGrid {
+            grid: Arc::new(grid),
+        })
     }
 
     /// (width, height), cells.

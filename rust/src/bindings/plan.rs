@@ -2,12 +2,24 @@
 
 use pyo3::exceptions::{PyAttributeError, PyMemoryError};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 use super::conversion::{err, guarded, pt, tuples, MethodArg, SignalWatch};
 use super::environment::PyEnvironment;
 use crate::config::Config;
 use crate::ga::{self, Field, Problem, RunResult};
 use crate::geometry::P2;
+
+/// A run's field as Python sees it: a float, an int, a list of floats or of (x, y), a str.
+fn value<'py>(py: Python<'py>, field: Field<'_>) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match field {
+        Field::Number(v) => v.into_pyobject(py)?.into_any(),
+        Field::Count(v) => v.into_pyobject(py)?.into_any(),
+        Field::Numbers(v) => v.into_pyobject(py)?.into_any(),
+        Field::Points(v) => tuples(v).into_pyobject(py)?.into_any(),
+        Field::Name(v) => v.into_pyobject(py)?.into_any(),
+    })
+}
 
 /// One `plan_many` task: environment, start, goal, seed.
 type PlanTask = (Py<PyEnvironment>, (f64, f64), (f64, f64), u64);
@@ -29,13 +41,17 @@ impl PyRun {
                 "'Run' object has no attribute '{name}'"
             )));
         };
-        Ok(match field {
-            Field::Number(v) => v.into_pyobject(py)?.into_any(),
-            Field::Count(v) => v.into_pyobject(py)?.into_any(),
-            Field::Numbers(v) => v.into_pyobject(py)?.into_any(),
-            Field::Points(v) => tuples(v).into_pyobject(py)?.into_any(),
-            Field::Name(v) => v.into_pyobject(py)?.into_any(),
-        })
+        value(py, field)
+    }
+
+    /// Every field of `__getattr__` in one dict (what `PlanResult.from_run` reads: one call,
+    /// where an attribute a field costs a failed lookup each).
+    fn record<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (name, field) in self.run.fields() {
+            d.set_item(name, value(py, field)?)?;
+        }
+        Ok(d)
     }
 
     /// The names `__getattr__` answers (so that `dir(run)` lists them).
@@ -44,7 +60,7 @@ impl PyRun {
             .fields()
             .iter()
             .map(|(n, _)| *n)
-            .chain(["population"])
+            .chain(["population", "record"])
             .collect()
     }
 
