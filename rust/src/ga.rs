@@ -266,7 +266,7 @@ pub fn initial_population(p: &Problem, seeded: &[Vec<P2>], started: Instant) -> 
         let c = cost(env, &costing, &path);
         Individual { path, cost: c }
     };
-    build(cfg.population_size, make)
+    map_indexed(cfg.population_size, make)
 }
 
 /// For method ours, the chromosomes [S, roadmap corners…, T] of the global shortest path and, when
@@ -350,11 +350,6 @@ fn straight_population(p: &Problem) -> Vec<Individual> {
     vec![Individual { path, cost: c }; p.cfg.population_size]
 }
 
-/// Individuals 0..n made by `make`, on rayon's threads once that pays (`par::map_indexed`).
-fn build(n: usize, make: impl Fn(usize) -> Individual + Sync + Send) -> Vec<Individual> {
-    map_indexed(n, make)
-}
-
 /// A warm-start population (replanning): individual i continues `previous[i % len]` with its ends
 /// moved to the new start and goal; then, for the proposed method, its genes are repaired, its blocked
 /// segments detoured and the path made taut, exactly as a new chromosome would be (stream INIT).
@@ -400,7 +395,7 @@ pub fn warm_population(
         let c = cost(env, &costing, &path);
         Individual { path, cost: c }
     };
-    build(cfg.population_size, make)
+    map_indexed(cfg.population_size, make)
 }
 
 /// Breeds pair k of generation `gen`: selection, crossover, then the method's operators on each child.

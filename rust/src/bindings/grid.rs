@@ -1,14 +1,14 @@
 //! The grid-map engine, as `gapath_rs._core.Grid`: exact any-angle shortest paths by the GPPC
 //! rules, one query or a batch (GIL released, rayon across queries).
 
+use std::sync::Arc;
+
 use numpy::{IntoPyArray, PyArray1, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyMemoryError;
 use pyo3::prelude::*;
 use pyo3::types::{PyFloat, PyInt, PyTuple};
 
 use super::conversion::{check_limit, err, guarded, Deadline, SignalWatch};
-use std::sync::Arc;
-
 use crate::grid::{Grid, GridError, PointError, Pt};
 use crate::grid_search::Found;
 
