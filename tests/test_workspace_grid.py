@@ -108,3 +108,15 @@ def test_only_a_point_robot_without_margins_plans_on_the_engine():
     assert free.use_grid(om.grid()._grid, (0.0, 0.0), 1.0)
     assert not free.use_grid(om.grid()._grid, (0.0, 0.0), 1.0)  # the first stays
     assert math.isfinite(on.length)
+
+
+def test_a_map_too_large_for_the_roadmap_cache_plans_from_the_engine_alone():
+    # Scattered cells: tens of thousands of corners, more than the roadmap caches edges for.
+    rng = np.random.default_rng(7)
+    occ = rng.random((300, 300)) < 0.1
+    om = maps.from_array(occ, first_row="bottom")
+    ws = gapath_rs.Workspace(om, robot_radius=0.0)
+    assert ws.prepare_roadmap() is None  # nothing cached: the via-corner trees are skipped
+    pts = _free_corners(occ, rng, 8)
+    ratios = _judged(om, ws, list(zip(pts[::2], pts[1::2])), seed=2)
+    assert len(ratios) == 4

@@ -187,13 +187,19 @@ pub const VIA_EXTRA: usize = 2;
 /// length of the first seed, the shortest path, and `VIA_EXTRA` corners per individual past the
 /// far end), shortest first (ties: the lower corner), each once and none a seed, one per
 /// individual left at most. Every edge is a roadmap edge: feasible without repairs. Empty without
-/// seeds, when halted, or when the shortest path is the straight line (no other turns less:
-/// nothing to trade for).
+/// seeds, when halted, when the shortest path is the straight line (no other turns less:
+/// nothing to trade for), or on an environment with an exact engine whose roadmap caches no
+/// edges (a map of more than `ROADMAP_CACHE_MAX` corners; no twin has an engine).
 pub fn via_chromosomes(p: &Problem, seeded: &[Vec<P2>], started: Instant) -> Vec<Vec<P2>> {
     let (env, start, goal) = (p.env, p.start, p.goal);
     let Some(shortest) = seeded.first().filter(|s| s.len() > 2) else {
         return Vec::new();
     };
+    if env.exact().is_some() && !env.caches_roadmap() {
+        // A map's engine seeds and repairs, but its roadmap keeps no edges (too many corners):
+        // each tree would test every settled corner's segments anew, seconds a run.
+        return Vec::new();
+    }
     let count = p.cfg.population_size.saturating_sub(seeded.len());
     let halted = || p.halted(started);
     let bound = (1.0 + VIA_SLACK) * path_length(shortest);
